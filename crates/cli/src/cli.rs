@@ -1,0 +1,31 @@
+//! The command line: one subcommand family per module (`ctr`, `fit`, `hexapod`, `demo`).
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::{ctr, demo};
+
+/// Modelling of micro-robots: concentric-tube robots, circle fitting, hexapods.
+#[derive(Debug, Parser)]
+#[command(name = "microkin", version, about, long_about = None)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+/// The command families.
+#[derive(Debug, Subcommand)]
+pub(crate) enum Command {
+    /// Concentric-tube robots: arc chains, shapes, stability.
+    #[command(subcommand)]
+    Ctr(ctr::CtrCommand),
+    /// Run every model on the bundled fixtures and write plots and meshes.
+    Demo(demo::DemoArgs),
+}
+
+/// Options shared by every command that prints a report.
+#[derive(Debug, Clone, Copy, Args)]
+pub(crate) struct OutputArgs {
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub(crate) json: bool,
+}

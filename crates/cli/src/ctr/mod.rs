@@ -1,0 +1,26 @@
+//! `microkin ctr …`: concentric-tube robots.
+
+mod arcs;
+
+use clap::Subcommand;
+
+use crate::failure::Failure;
+
+pub(crate) use arcs::ArcsArgs;
+
+/// The `ctr` subcommands.
+#[derive(Debug, Subcommand)]
+pub(crate) enum CtrCommand {
+    /// Chain constant-curvature arcs (Webster & Jones): tip, arc end frames, backbone.
+    Arcs(ArcsArgs),
+}
+
+/// Runs one `ctr` subcommand.
+pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
+    match command {
+        CtrCommand::Arcs(args) => arcs::run(&args),
+    }
+}
+
+pub(crate) use arcs::arcs_from_ron;
+pub(crate) use arcs::evaluate as evaluate_arcs;

@@ -1,0 +1,85 @@
+//! `microkin demo [--out DIR]`: runs every capability on the bundled fixtures, prints a
+//! short summary and writes the plots and meshes into DIR (default `microkin-demo/`).
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use crate::failure::Failure;
+use crate::fixtures;
+use crate::outputs::write_atomically;
+use crate::{ctr, printer::num};
+
+/// Arguments of `demo`.
+#[derive(Debug, Args)]
+pub(crate) struct DemoArgs {
+    /// Folder for the plots and meshes (created if missing).
+    #[arg(long, default_value = "microkin-demo")]
+    pub(crate) out: PathBuf,
+}
+
+/// What the demo has done so far: summary lines and files written.
+struct Demo {
+    dir: PathBuf,
+    lines: Vec<String>,
+    files: Vec<PathBuf>,
+}
+
+impl Demo {
+    fn write(&mut self, name: &str, contents: &[u8]) -> Result<(), Failure> {
+        let path = self.dir.join(name);
+        write_atomically(&path, contents)?;
+        self.files.push(path);
+        Ok(())
+    }
+}
+
+/// Runs the demo.
+pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
+    std::fs::create_dir_all(&args.out).map_err(|err| {
+        Failure::input(format!(
+            "{}: cannot create the demo folder: {err}",
+            args.out.display()
+        ))
+    })?;
+    let mut demo = Demo {
+        dir: args.out.clone(),
+        lines: Vec::new(),
+        files: Vec::new(),
+    };
+    arcs(&mut demo)?;
+    println!("microkin demo: every model on the bundled fixtures\n");
+    for line in &demo.lines {
+        println!("  {line}");
+    }
+    println!(
+        "\nwrote {} files into {}:",
+        demo.files.len(),
+        display(&demo.dir)
+    );
+    for file in &demo.files {
+        println!("  {}", display(file));
+    }
+    Ok(())
+}
+
+fn display(path: &Path) -> String {
+    path.display().to_string()
+}
+
+fn arcs(demo: &mut Demo) -> Result<(), Failure> {
+    let fixture = fixtures::ARCS_THREE;
+    let chain = ctr::arcs_from_ron(fixture.name, fixture.text)?;
+    let (report, svg) = ctr::evaluate_arcs(&chain, 40, &format!("ctr arcs: {}", fixture.name));
+    let tip = chain.tip().translation.vector;
+    demo.lines.push(format!(
+        "ctr arcs     {}: {} arcs, tip at ({}, {}, {}) mm",
+        fixture.name,
+        chain.len(),
+        num(tip.x * 1e3, 5),
+        num(tip.y * 1e3, 5),
+        num(tip.z * 1e3, 5)
+    ));
+    drop(report);
+    demo.write("ctr-arcs.svg", svg.as_bytes())
+}

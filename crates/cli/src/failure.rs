@@ -1,0 +1,42 @@
+//! The one error type of the CLI and its exit codes (SPEC.md, Errors).
+
+use std::fmt;
+use std::process::ExitCode;
+
+/// Why a command failed. The message is complete: it names the file, position and field
+/// for bad input, and says what failed and what to try for numerical failures.
+#[derive(Debug)]
+pub(crate) enum Failure {
+    /// Bad input: unreadable file, syntax, unknown or missing field, non-physical value.
+    Input(String),
+    /// The input was valid but the computation failed (no convergence, unreachable…).
+    Numerical(String),
+}
+
+impl Failure {
+    /// A bad-input failure (exit status 2).
+    pub(crate) fn input(message: impl Into<String>) -> Self {
+        Self::Input(message.into())
+    }
+
+    /// A numerical failure (exit status 1).
+    pub(crate) fn numerical(message: impl Into<String>) -> Self {
+        Self::Numerical(message.into())
+    }
+
+    /// The process exit status for this failure.
+    pub(crate) fn exit_code(&self) -> ExitCode {
+        match self {
+            Self::Input(_) => ExitCode::from(2),
+            Self::Numerical(_) => ExitCode::from(1),
+        }
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Input(message) | Self::Numerical(message) => f.write_str(message),
+        }
+    }
+}

@@ -1,0 +1,21 @@
+//! Example inputs compiled into the binary, so that `microkin demo` works from any
+//! directory. The same files live in the repository's `fixtures/` folder.
+
+/// A fixture: its file name in `fixtures/` and its text.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fixture {
+    pub(crate) name: &'static str,
+    pub(crate) text: &'static str,
+}
+
+macro_rules! fixture {
+    ($ident:ident, $file:literal) => {
+        #[doc = concat!("`fixtures/", $file, "`.")]
+        pub(crate) const $ident: Fixture = Fixture {
+            name: concat!("fixtures/", $file),
+            text: include_str!(concat!("../../../fixtures/", $file)),
+        };
+    };
+}
+
+fixture!(ARCS_THREE, "arcs-three.ron");

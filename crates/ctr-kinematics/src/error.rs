@@ -1,0 +1,35 @@
+//! Errors of the arc-parameter model.
+
+use std::fmt;
+
+/// Why a set of arcs was rejected.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum KinematicsError {
+    /// A field of arc `index` is not finite, or a length is negative.
+    InvalidArc {
+        /// 0-based position of the arc in the list.
+        index: usize,
+        /// The offending field (`curvature`, `bending_direction` or `length`).
+        field: &'static str,
+        /// The value found.
+        value: f64,
+        /// What was expected instead.
+        expected: &'static str,
+    },
+}
+
+impl fmt::Display for KinematicsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::InvalidArc {
+                index,
+                field,
+                value,
+                expected,
+            } => write!(f, "arcs[{index}].{field}: expected {expected}, got {value}"),
+        }
+    }
+}
+
+impl std::error::Error for KinematicsError {}
