@@ -1,0 +1,117 @@
+//! `TestEnv`: a temporary folder with input files, and a runner for the `microkin` binary
+//! that captures stdout, stderr and the exit status (after fd's test helper).
+#![allow(dead_code, unreachable_pub)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+/// A fresh temporary folder, removed when dropped.
+pub struct TestEnv {
+    dir: PathBuf,
+}
+
+/// The outcome of one run of the binary.
+#[derive(Debug)]
+pub struct Outcome {
+    pub status: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+impl Outcome {
+    /// The stdout parsed as one JSON object; panics with the outcome if it is not.
+    pub fn json(&self) -> serde_json::Value {
+        assert_eq!(self.status, 0, "command failed: {self:?}");
+        serde_json::from_str(&self.stdout)
+            .unwrap_or_else(|err| panic!("not JSON ({err}): {self:?}"))
+    }
+
+    /// Asserts a bad-input failure (exit 2, `error:` message, no panic) whose message
+    /// contains every one of `needles`.
+    pub fn assert_input_error(&self, needles: &[&str]) {
+        self.assert_error(2, needles);
+    }
+
+    /// Asserts a failure with `status` whose message contains every one of `needles`.
+    pub fn assert_error(&self, status: i32, needles: &[&str]) {
+        assert_eq!(self.status, status, "wrong exit status: {self:?}");
+        assert!(
+            self.stderr.starts_with("error:"),
+            "stderr must begin with error: {self:?}"
+        );
+        assert!(!self.stderr.contains("panicked"), "panicked: {self:?}");
+        for needle in needles {
+            assert!(
+                self.stderr.contains(needle),
+                "stderr lacks {needle:?}: {self:?}"
+            );
+        }
+    }
+}
+
+impl TestEnv {
+    /// A new empty folder.
+    pub fn new() -> Self {
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("microkin-test-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("create temp dir");
+        Self { dir }
+    }
+
+    /// The folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Writes `contents` to `name` in the folder and returns its path.
+    pub fn write(&self, name: &str, contents: impl AsRef<[u8]>) -> PathBuf {
+        let path = self.dir.join(name);
+        std::fs::write(&path, contents).expect("write test input");
+        path
+    }
+
+    /// A path in the folder (not created).
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.dir.join(name)
+    }
+
+    /// Runs `microkin` with `args` in the folder.
+    pub fn run<S: AsRef<std::ffi::OsStr>>(&self, args: &[S]) -> Outcome {
+        let output = Command::new(env!("CARGO_BIN_EXE_microkin"))
+            .args(args)
+            .current_dir(&self.dir)
+            .output()
+            .expect("run microkin");
+        Outcome {
+            status: output.status.code().unwrap_or(-1),
+            stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
+            stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
+        }
+    }
+}
+
+impl Drop for TestEnv {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+/// The project's `fixtures/` folder.
+pub fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(name)
+}
+
+/// `../shared/data/<name>` next to the project, when present (tests on real data skip
+/// when it is absent).
+pub fn shared_data(name: &str) -> Option<PathBuf> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data")
+        .join(name);
+    path.exists().then_some(path)
+}
