@@ -1,0 +1,158 @@
+//! Minimal-cost path over the ridge response (Dijkstra 1959 on the 8-connected pixel grid).
+//!
+//! Each pixel costs c = 1/(ε + r/r_ref) per unit length, with r the ridge response and
+//! r_ref its 99.9th percentile over the image (so the cost does not depend on contrast);
+//! a step between neighbours p, q costs |p − q|·(c_p + c_q)/2. Along a clear ridge the cost
+//! is ≈ 1 per pixel, across background ≈ 1/ε. All buffers are allocated once per
+//! [`MinimalPath`] and reused for every leg.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use super::{RidgeMap, TraceError};
+
+/// ε of the cost 1/(ε + r/r_ref).
+const EPSILON: f32 = 0.02;
+
+/// Dijkstra's state on one image: the cost map and reusable buffers.
+#[derive(Debug)]
+pub struct MinimalPath {
+    width: usize,
+    height: usize,
+    cost: Vec<f32>,
+    dist: Vec<f32>,
+    prev: Vec<u32>,
+    heap: BinaryHeap<Node>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Node {
+    dist: f32,
+    index: u32,
+}
+
+impl Eq for Node {}
+
+impl Ord for Node {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // min-heap on distance
+        other.dist.total_cmp(&self.dist)
+    }
+}
+
+impl PartialOrd for Node {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl MinimalPath {
+    /// The cost map of `ridge` and empty buffers.
+    pub fn new(ridge: &RidgeMap) -> Self {
+        let r_ref = percentile(ridge.response(), 0.999).max(f32::MIN_POSITIVE);
+        let cost = ridge
+            .response()
+            .iter()
+            .map(|&r| 1.0 / (EPSILON + r / r_ref))
+            .collect::<Vec<_>>();
+        let n = cost.len();
+        Self {
+            width: ridge.width(),
+            height: ridge.height(),
+            cost,
+            dist: vec![f32::INFINITY; n],
+            prev: vec![u32::MAX; n],
+            heap: BinaryHeap::with_capacity(1 << 14),
+        }
+    }
+
+    /// The cheapest 8-connected pixel path from `from` to `to` (pixel coordinates, rounded),
+    /// both ends included.
+    pub fn find(&mut self, from: [f64; 2], to: [f64; 2]) -> Result<Vec<[usize; 2]>, TraceError> {
+        let start = self.pixel(from)?;
+        let goal = self.pixel(to)?;
+        self.dist.fill(f32::INFINITY);
+        self.prev.fill(u32::MAX);
+        self.heap.clear();
+        let (w, h) = (self.width, self.height);
+        self.dist[start] = 0.0;
+        self.heap.push(Node {
+            dist: 0.0,
+            index: start as u32,
+        });
+        const STEPS: [(isize, isize, f32); 8] = [
+            (1, 0, 1.0),
+            (-1, 0, 1.0),
+            (0, 1, 1.0),
+            (0, -1, 1.0),
+            (1, 1, std::f32::consts::SQRT_2),
+            (1, -1, std::f32::consts::SQRT_2),
+            (-1, 1, std::f32::consts::SQRT_2),
+            (-1, -1, std::f32::consts::SQRT_2),
+        ];
+        let mut reached = false;
+        while let Some(Node { dist, index }) = self.heap.pop() {
+            let i = index as usize;
+            if i == goal {
+                reached = true;
+                break;
+            }
+            if dist > self.dist[i] {
+                continue;
+            }
+            let (x, y) = ((i % w) as isize, (i / w) as isize);
+            for &(dx, dy, len) in &STEPS {
+                let (nx, ny) = (x + dx, y + dy);
+                if nx < 0 || ny < 0 || nx >= w as isize || ny >= h as isize {
+                    continue;
+                }
+                let j = ny as usize * w + nx as usize;
+                let d = dist + len * 0.5 * (self.cost[i] + self.cost[j]);
+                if d < self.dist[j] {
+                    self.dist[j] = d;
+                    self.prev[j] = index;
+                    self.heap.push(Node {
+                        dist: d,
+                        index: j as u32,
+                    });
+                }
+            }
+        }
+        if !reached {
+            return Err(TraceError::NoPath { from, to });
+        }
+        let mut path = vec![[goal % w, goal / w]];
+        let mut i = goal;
+        while i != start {
+            i = self.prev[i] as usize;
+            path.push([i % w, i / w]);
+        }
+        path.reverse();
+        Ok(path)
+    }
+
+    fn pixel(&self, p: [f64; 2]) -> Result<usize, TraceError> {
+        let (x, y) = (p[0].round(), p[1].round());
+        let inside = x >= 0.0 && y >= 0.0 && x < self.width as f64 && y < self.height as f64;
+        if !inside {
+            return Err(TraceError::PointOutside {
+                x: p[0],
+                y: p[1],
+                width: self.width,
+                height: self.height,
+            });
+        }
+        Ok(y as usize * self.width + x as usize)
+    }
+}
+
+/// The q-quantile (0 ≤ q ≤ 1) of finite values, by selection; 0 for an empty slice.
+pub(super) fn percentile(values: &[f32], q: f64) -> f32 {
+    let mut v: Vec<f32> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return 0.0;
+    }
+    let k = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
+    let (_, kth, _) = v.select_nth_unstable_by(k, f32::total_cmp);
+    *kth
+}

@@ -1,0 +1,316 @@
+//! Multi-scale ridge response: the scale-normalised Hessian of the feature image.
+//!
+//! At each scale σ the Hessian H = [[Lxx, Lxy], [Lxy, Lyy]] of the Gaussian-smoothed image
+//! (separable sampled Gaussian-derivative kernels, replicated borders) has eigenvalues
+//! λ₁ ≤ λ₂. The response of a bright line is r = σ²·max(0, −λ₁) (γ = 2 normalisation,
+//! Lindeberg 1998): for a bar of width w and height a it peaks at σ = w/2 with
+//! r = 2a·e^{−1/2}/√(2π) ≈ 0.484·a whatever w, so the scale with the largest response
+//! measures the width and the response the contrast. Each pixel keeps the scale of its
+//! largest response, the unit normal (eigenvector of λ₁, across the line) and the
+//! anisotropy |λ₂|/|λ₁| (≈ 0 on a line, ≈ 1 on a blob or where two lines cross).
+
+use super::GrayImage;
+use super::image::bilinear;
+
+/// The ridge response of every pixel, with its normal, anisotropy and scale.
+#[derive(Debug, Clone)]
+pub struct RidgeMap {
+    width: usize,
+    height: usize,
+    response: Vec<f32>,
+    normal: Vec<[f32; 2]>,
+    anisotropy: Vec<f32>,
+    scale: Vec<f32>,
+}
+
+/// What the ridge map says at one (possibly sub-pixel) point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RidgeSample {
+    /// σ²·max(0, −λ₁), interpolated.
+    pub response: f64,
+    /// Unit normal across the ridge (nearest pixel).
+    pub normal: [f64; 2],
+    /// |λ₂|/|λ₁| (nearest pixel).
+    pub anisotropy: f64,
+    /// The selected Gaussian scale σ (pixels, nearest pixel).
+    pub scale: f64,
+}
+
+impl RidgeMap {
+    /// Width (pixels).
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height (pixels).
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The response of every pixel, row-major.
+    pub fn response(&self) -> &[f32] {
+        &self.response
+    }
+
+    /// Whether (x, y) lies within the pixel-centre hull.
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        x >= 0.0 && y >= 0.0 && x <= self.width as f64 - 1.0 && y <= self.height as f64 - 1.0
+    }
+
+    /// The ridge at (x, y): bilinear response, nearest-pixel normal, anisotropy and scale;
+    /// `None` outside the image.
+    pub fn sample(&self, x: f64, y: f64) -> Option<RidgeSample> {
+        let response = bilinear(&self.response, self.width, self.height, x, y)?;
+        let i = self.index(x.round() as usize, y.round() as usize);
+        let n = self.normal[i];
+        Some(RidgeSample {
+            response: f64::from(response),
+            normal: [f64::from(n[0]), f64::from(n[1])],
+            anisotropy: f64::from(self.anisotropy[i]),
+            scale: f64::from(self.scale[i]),
+        })
+    }
+
+    /// The normal at pixel `i` (row-major index).
+    pub(super) fn normal_at(&self, i: usize) -> [f32; 2] {
+        self.normal[i]
+    }
+
+    /// The anisotropy at pixel `i` (row-major index).
+    pub(super) fn anisotropy_at(&self, i: usize) -> f32 {
+        self.anisotropy[i]
+    }
+
+    pub(super) fn index(&self, x: usize, y: usize) -> usize {
+        y.min(self.height - 1) * self.width + x.min(self.width - 1)
+    }
+}
+
+/// Scales σ (pixels) covering line widths from `min_width` to `max_width` (σ = w/2), in
+/// steps of a factor ≈ 1.5; at least one.
+///
+/// ```
+/// let s = geometry_fit::ridge_scales(3.0, 10.0);
+/// assert_eq!(s.first(), Some(&1.5));
+/// assert!(*s.last().unwrap() >= 4.5 && *s.last().unwrap() <= 5.0);
+/// ```
+pub fn ridge_scales(min_width: f64, max_width: f64) -> Vec<f64> {
+    let lo = (min_width / 2.0).max(0.7);
+    let hi = (max_width / 2.0).max(lo);
+    let steps = ((hi / lo).ln() / 1.5_f64.ln()).ceil().max(0.0) as usize;
+    if steps == 0 {
+        return vec![lo];
+    }
+    let ratio = (hi / lo).powf(1.0 / steps as f64);
+    (0..=steps).map(|k| lo * ratio.powi(k as i32)).collect()
+}
+
+/// The bright-ridge map of `feature` over the scales σ (pixels).
+///
+/// ```
+/// use geometry_fit::{ridge_map, GrayImage};
+/// // a 4-px bright horizontal bar of height 1
+/// let mut g = GrayImage::new(40, 40);
+/// for y in 18..22 { for x in 0..40 { g.data_mut()[y * 40 + x] = 1.0; } }
+/// let r = ridge_map(&g, &[1.0, 2.0, 3.0]);
+/// let s = r.sample(20.0, 19.5).unwrap();
+/// assert!((s.response - 0.484).abs() < 0.03);
+/// assert!(s.normal[1].abs() > 0.99 && s.scale == 2.0);
+/// ```
+pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
+    let (w, h) = (feature.width(), feature.height());
+    let n = w * h;
+    let mut map = RidgeMap {
+        width: w,
+        height: h,
+        response: vec![0.0; n],
+        normal: vec![[0.0, 1.0]; n],
+        anisotropy: vec![1.0; n],
+        scale: vec![scales.first().copied().unwrap_or(1.0) as f32; n],
+    };
+    let mut rows = [vec![0.0_f32; n], vec![0.0_f32; n], vec![0.0_f32; n]];
+    let mut hess = [vec![0.0_f32; n], vec![0.0_f32; n], vec![0.0_f32; n]];
+    for &sigma in scales {
+        let kernels = GaussKernels::new(sigma);
+        // rows: smoothed g, first derivative g', second derivative g'' along x
+        for (out, k) in rows.iter_mut().zip([&kernels.g, &kernels.d1, &kernels.d2]) {
+            convolve_rows(feature.data(), w, h, k, out);
+        }
+        // Lxx = g''(x) g(y), Lxy = g'(x) g'(y), Lyy = g(x) g''(y)
+        convolve_cols(&rows[2], w, h, &kernels.g, &mut hess[0]);
+        convolve_cols(&rows[1], w, h, &kernels.d1, &mut hess[1]);
+        convolve_cols(&rows[0], w, h, &kernels.d2, &mut hess[2]);
+        let norm = (sigma * sigma) as f32;
+        let [hxx, hxy, hyy] = &hess;
+        for (i, ((&a, &b), &c)) in hxx.iter().zip(hxy).zip(hyy).enumerate() {
+            let mean = 0.5 * (a + c);
+            let rad = (0.25 * (a - c) * (a - c) + b * b).sqrt();
+            let (l1, l2) = (mean - rad, mean + rad);
+            let r = norm * (-l1).max(0.0);
+            if r > map.response[i] {
+                map.response[i] = r;
+                // eigenvector of l1: (b, l1 − a) or (l1 − c, b), the better conditioned
+                let (u, v) = if (l1 - a).abs() > (l1 - c).abs() {
+                    (b, l1 - a)
+                } else {
+                    (l1 - c, b)
+                };
+                let len = (u * u + v * v).sqrt();
+                map.normal[i] = if len > 0.0 {
+                    [u / len, v / len]
+                } else {
+                    [0.0, 1.0]
+                };
+                map.anisotropy[i] = (l2.abs() / l1.abs()).min(1.0);
+                map.scale[i] = sigma as f32;
+            }
+        }
+    }
+    map
+}
+
+/// Sampled Gaussian and its first two derivatives, with the discrete moments corrected so
+/// that they differentiate polynomials exactly: Σg = 1, Σ j·g′ = −1, Σg″ = 0, Σ j²·g″ = 2
+/// (kernels applied as out(x) = Σ_j k(j)·f(x − j)).
+struct GaussKernels {
+    g: Vec<f32>,
+    d1: Vec<f32>,
+    d2: Vec<f32>,
+}
+
+impl GaussKernels {
+    fn new(sigma: f64) -> Self {
+        let r = (3.5 * sigma).ceil().max(1.0) as i64;
+        let js: Vec<f64> = (-r..=r).map(|j| j as f64).collect();
+        let s2 = sigma * sigma;
+        let g: Vec<f64> = js.iter().map(|j| (-j * j / (2.0 * s2)).exp()).collect();
+        let total: f64 = g.iter().sum();
+        let g: Vec<f64> = g.iter().map(|v| v / total).collect();
+        let d1: Vec<f64> = js.iter().zip(&g).map(|(j, v)| -j / s2 * v).collect();
+        let m1: f64 = js.iter().zip(&d1).map(|(j, v)| j * v).sum();
+        let d1: Vec<f64> = d1.iter().map(|v| v / -m1).collect();
+        let d2: Vec<f64> = js
+            .iter()
+            .zip(&g)
+            .map(|(j, v)| (j * j / (s2 * s2) - 1.0 / s2) * v)
+            .collect();
+        let mean = d2.iter().sum::<f64>() / d2.len() as f64;
+        let d2: Vec<f64> = d2.iter().map(|v| v - mean).collect();
+        let m2: f64 = js.iter().zip(&d2).map(|(j, v)| j * j * v).sum();
+        let d2: Vec<f64> = d2.iter().map(|v| v * 2.0 / m2).collect();
+        let f = |v: Vec<f64>| v.into_iter().map(|x| x as f32).collect();
+        Self {
+            g: f(g),
+            d1: f(d1),
+            d2: f(d2),
+        }
+    }
+}
+
+/// out(x, y) = Σ_j k(j)·f(x − j, y), borders replicated; k has odd length 2r+1.
+fn convolve_rows(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
+    let r = k.len() / 2;
+    for y in 0..h {
+        let row = &src[y * w..(y + 1) * w];
+        let dst = &mut out[y * w..(y + 1) * w];
+        dst.fill(0.0);
+        if w > 2 * r {
+            // interior: dst[x] += k[j]·row[x − (j − r)], vectorisable over x
+            for (jj, &kj) in k.iter().enumerate() {
+                let shift = jj as isize - r as isize;
+                let lo = r;
+                let hi = w - r;
+                let s0 = (lo as isize - shift) as usize;
+                for (d, &s) in dst[lo..hi].iter_mut().zip(&row[s0..s0 + (hi - lo)]) {
+                    *d += kj * s;
+                }
+            }
+        }
+        let border = |x: usize| x < r || x + r >= w;
+        for x in (0..w).filter(|&x| border(x) || w <= 2 * r) {
+            let mut acc = 0.0;
+            for (jj, &kj) in k.iter().enumerate() {
+                let xs = (x as isize - (jj as isize - r as isize)).clamp(0, w as isize - 1);
+                acc += kj * row[xs as usize];
+            }
+            dst[x] = acc;
+        }
+    }
+}
+
+/// out(x, y) = Σ_j k(j)·f(x, y − j), borders replicated, as row-wise axpy.
+fn convolve_cols(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
+    let r = k.len() / 2;
+    for y in 0..h {
+        let dst = &mut out[y * w..(y + 1) * w];
+        dst.fill(0.0);
+        for (jj, &kj) in k.iter().enumerate() {
+            let ys = (y as isize - (jj as isize - r as isize)).clamp(0, h as isize - 1) as usize;
+            for (d, &s) in dst.iter_mut().zip(&src[ys * w..(ys + 1) * w]) {
+                *d += kj * s;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernels_differentiate_quadratics_exactly() {
+        // f = 0.3 x² − 2 x y + 0.7 y² + x: Lxx = 0.6, Lxy = −2, Lyy = 1.4 at interior pixels
+        let (w, h) = (41, 41);
+        let mut g = GrayImage::new(w, h);
+        for y in 0..h {
+            for x in 0..w {
+                let (xf, yf) = (x as f32 - 20.0, y as f32 - 20.0);
+                g.data_mut()[y * w + x] = 0.3 * xf * xf - 2.0 * xf * yf + 0.7 * yf * yf + xf;
+            }
+        }
+        let kern = GaussKernels::new(2.0);
+        let n = w * h;
+        let mut rows = vec![0.0; n];
+        let mut out = vec![0.0; n];
+        convolve_rows(g.data(), w, h, &kern.d2, &mut rows);
+        convolve_cols(&rows, w, h, &kern.g, &mut out);
+        assert!(
+            (out[20 * w + 20] - 0.6).abs() < 1e-3,
+            "{}",
+            out[20 * w + 20]
+        );
+        convolve_rows(g.data(), w, h, &kern.d1, &mut rows);
+        convolve_cols(&rows, w, h, &kern.d1, &mut out);
+        assert!(
+            (out[20 * w + 20] + 2.0).abs() < 1e-3,
+            "{}",
+            out[20 * w + 20]
+        );
+        convolve_rows(g.data(), w, h, &kern.g, &mut rows);
+        convolve_cols(&rows, w, h, &kern.d2, &mut out);
+        assert!(
+            (out[20 * w + 20] - 1.4).abs() < 1e-3,
+            "{}",
+            out[20 * w + 20]
+        );
+    }
+
+    #[test]
+    fn crossing_lines_are_isotropic_and_a_line_is_not() {
+        let (w, h) = (61, 61);
+        let mut g = GrayImage::new(w, h);
+        for y in 0..h {
+            for x in 0..w {
+                if (29..32).contains(&x) || (29..32).contains(&y) {
+                    g.data_mut()[y * w + x] = 1.0;
+                }
+            }
+        }
+        let map = ridge_map(&g, &[1.5]);
+        let cross = map.sample(30.0, 30.0).unwrap();
+        let line = map.sample(30.0, 8.0).unwrap();
+        assert!(cross.anisotropy > 0.9, "{cross:?}");
+        assert!(line.anisotropy < 0.05, "{line:?}");
+        assert!(line.normal[0].abs() > 0.999, "{line:?}");
+    }
+}
