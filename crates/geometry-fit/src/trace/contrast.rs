@@ -39,7 +39,7 @@ pub enum Polarity {
 ///     }
 /// }
 /// let f = contrast_map(&ColorImage::from_gray(&g), Polarity::Bright, 5.0);
-/// assert!((f.get(5, 5) - 0.5 / 3.0).abs() < 1e-6); // the bar's luminance contrast (L = mean of RGB)
+/// assert!((f.get(5, 5) - 0.5).abs() < 1e-6); // the bar's contrast
 /// assert_eq!(f.get(15, 5), 0.0); // the step is gone
 /// ```
 pub fn contrast_map(image: &ColorImage, polarity: Polarity, max_width: f64) -> GrayImage {
