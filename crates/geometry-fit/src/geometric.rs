@@ -1,0 +1,163 @@
+//! The geometric (orthogonal distance) fit: minimise `Σ δ_k²` over the curve parameters
+//! by Levenberg–Marquardt (Chernov 2010, ch. 4), started from an algebraic fit.
+//!
+//! Parameters are `(κ, θ, s)`: signed curvature, tangent heading, and the offset of the
+//! anchor `p = r + s·n(θ)` along the normal from a fixed reference point `r` on the
+//! starting curve (see [`crate::Circle`] for `δ`). With `w = x − p`, `Q = √(1 + 2κF)`:
+//!
+//! ```text
+//! ∂δ/∂κ = (|w|² − δ²) / 2Q,   ∂δ/∂θ = (w·t)(1 + sκ) / Q,   ∂δ/∂s = (1 − κ w·n) / Q
+//! ```
+//!
+//! smooth through κ = 0, so near-straight points converge to a line rather than to a
+//! huge unstable radius. Each iteration accumulates the 3×3 normal equations directly:
+//! nothing is allocated. The covariance of `(κ, θ, s)` is `σ²(JᵀJ)⁻¹`, `σ² = RSS/(N − 3)`.
+
+use nalgebra::{Matrix3, Point2, Vector2, Vector3};
+
+use crate::circle::signed_distance;
+use crate::frame::Frame;
+use crate::{Circle, FitError};
+
+const MAX_ITERATIONS: usize = 200;
+
+/// Normal equations `JᵀJ`, `Jᵀδ` and `Σδ²` of the points (local frame) at `(κ, θ, s)`.
+fn normal_equations(
+    points: &[Point2<f64>],
+    frame: &Frame,
+    reference: &Point2<f64>,
+    p: &Vector3<f64>,
+) -> (Matrix3<f64>, Vector3<f64>, f64) {
+    let (k, theta, s) = (p.x, p.y, p.z);
+    let t = Vector2::new(theta.cos(), theta.sin());
+    let n = Vector2::new(-t.y, t.x);
+    let anchor = reference + s * n;
+    let mut jtj = Matrix3::zeros();
+    let mut jtr = Vector3::zeros();
+    let mut rss = 0.0;
+    for x in points {
+        let w = frame.local(x) - anchor;
+        let (row, delta) = jacobian_row(k, s, &w, &t, &n);
+        jtj += row * row.transpose();
+        jtr += row * delta;
+        rss += delta * delta;
+    }
+    (jtj, jtr, rss)
+}
+
+/// `(∂δ/∂(κ, θ, s), δ)` for one point.
+fn jacobian_row(
+    k: f64,
+    s: f64,
+    w: &Vector2<f64>,
+    t: &Vector2<f64>,
+    n: &Vector2<f64>,
+) -> (Vector3<f64>, f64) {
+    let delta = signed_distance(k, w, n);
+    let f = 0.5 * k * w.norm_squared() - n.dot(w);
+    let q = (1.0 + 2.0 * k * f).max(1e-24).sqrt();
+    let row = Vector3::new(
+        (w.norm_squared() - delta * delta) / (2.0 * q),
+        w.dot(t) * (1.0 + s * k) / q,
+        (1.0 - k * w.dot(n)) / q,
+    );
+    (row, delta)
+}
+
+fn sum_squares(
+    points: &[Point2<f64>],
+    frame: &Frame,
+    reference: &Point2<f64>,
+    p: &Vector3<f64>,
+) -> f64 {
+    let t = Vector2::new(p.y.cos(), p.y.sin());
+    let n = Vector2::new(-t.y, t.x);
+    let anchor = reference + p.z * n;
+    points
+        .iter()
+        .map(|x| signed_distance(p.x, &(frame.local(x) - anchor), &n).powi(2))
+        .sum()
+}
+
+/// Refines `start` (local frame, anchored on the curve) by Levenberg–Marquardt.
+/// Returns the refined local curve and the iterations used.
+pub(crate) fn refine(
+    points: &[Point2<f64>],
+    frame: &Frame,
+    start: &Circle,
+) -> Result<(Circle, usize), FitError> {
+    let reference = start.anchor;
+    let mut p = Vector3::new(start.curvature, start.heading, 0.0);
+    let mut lambda = 1e-3;
+    let (mut jtj, mut jtr, mut rss) = normal_equations(points, frame, &reference, &p);
+    let floor = 1e-30 * points.len() as f64;
+    for iteration in 1..=MAX_ITERATIONS {
+        if rss <= floor || jtr.amax() <= 1e-15 * (1.0 + rss.sqrt()) {
+            return Ok((circle(&reference, &p), iteration - 1));
+        }
+        let mut improved = false;
+        while lambda < 1e16 {
+            let mut a = jtj;
+            for i in 0..3 {
+                a[(i, i)] += lambda * jtj[(i, i)].max(1e-12);
+            }
+            let Some(step) = a.cholesky().map(|c| c.solve(&(-jtr))) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let candidate = p + step;
+            let rss_new = sum_squares(points, frame, &reference, &candidate);
+            if rss_new.is_finite() && rss_new <= rss {
+                let small =
+                    step.amax() <= 1e-13 * (1.0 + candidate.amax()) || rss - rss_new <= 1e-15 * rss;
+                p = candidate;
+                lambda = (lambda * 0.1).max(1e-12);
+                (jtj, jtr, rss) = normal_equations(points, frame, &reference, &p);
+                improved = true;
+                if small {
+                    return Ok((circle(&reference, &p), iteration));
+                }
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            // No step reduces the sum of squares: a (numerical) minimum.
+            return Ok((circle(&reference, &p), iteration));
+        }
+    }
+    Err(FitError::NotConverged {
+        what: "geometric circle fit",
+        iterations: MAX_ITERATIONS,
+        rms: frame.scale * (rss / points.len() as f64).sqrt(),
+    })
+}
+
+fn circle(reference: &Point2<f64>, p: &Vector3<f64>) -> Circle {
+    let n = Vector2::new(-p.y.sin(), p.y.cos());
+    Circle {
+        anchor: reference + p.z * n,
+        heading: p.y,
+        curvature: p.x,
+    }
+}
+
+/// Covariance of `(κ, θ, s)` in the caller's units for the curve `local` (local frame),
+/// with `s` the normal offset at the curve's anchor; `None` with fewer than 4 points or a
+/// singular `JᵀJ`.
+pub(crate) fn covariance(
+    points: &[Point2<f64>],
+    frame: &Frame,
+    local: &Circle,
+) -> Option<Matrix3<f64>> {
+    if points.len() < 4 {
+        return None;
+    }
+    let p = Vector3::new(local.curvature, local.heading, 0.0);
+    let (jtj, _, rss) = normal_equations(points, frame, &local.anchor, &p);
+    let sigma2 = rss / (points.len() - 3) as f64;
+    let inverse = jtj.try_inverse()?;
+    let d = Matrix3::from_diagonal(&Vector3::new(1.0 / frame.scale, 1.0, frame.scale));
+    let cov = d * inverse * d * sigma2;
+    cov.iter().all(|v| v.is_finite()).then_some(cov)
+}
