@@ -8,7 +8,9 @@ mod error;
 mod fit;
 mod frame;
 mod geometric;
+mod rng;
 
 pub use crate::circle::*;
 pub use crate::error::*;
 pub use crate::fit::*;
+pub use crate::rng::*;
