@@ -61,7 +61,7 @@ pub(crate) fn kasa(moments: &Moments) -> Option<[f64; 4]> {
     );
     let rhs = -Vector3::new(m[(1, 0)], m[(2, 0)], m[(3, 0)]);
     // The local frame has unit spread, so the determinant measures the conditioning.
-    if !(normal.determinant() > 1e-12) {
+    if normal.determinant().is_nan() || normal.determinant() <= 1e-12 {
         return None;
     }
     let solution = normal.cholesky()?.solve(&rhs);

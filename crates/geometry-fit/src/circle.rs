@@ -103,13 +103,13 @@ impl Circle {
             a * r.norm_squared() + b * r.x + c * r.y + d,
         );
         let q2 = b * b + c * c - 4.0 * a * d;
-        if !(q2 > 0.0) || !q2.is_finite() {
+        if q2.is_nan() || q2 <= 0.0 || !q2.is_finite() {
             return None;
         }
         let q = q2.sqrt();
         let (a, b, c, d) = (a / q, b / q, c / q, d / q);
         let p = b.hypot(c);
-        if !(p > 0.0) {
+        if p.is_nan() || p <= 0.0 {
             return None;
         }
         let n = Vector2::new(-b / p, -c / p);

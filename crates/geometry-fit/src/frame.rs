@@ -36,7 +36,7 @@ impl Frame {
             .sum::<f64>()
             / n;
         let scale = spread.sqrt();
-        if !(scale > 1e-300) || !scale.is_finite() {
+        if scale.is_nan() || scale <= 1e-300 || !scale.is_finite() {
             return Err(FitError::Degenerate {
                 reason: "all points are equal",
             });

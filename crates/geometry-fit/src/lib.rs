@@ -8,9 +8,13 @@ mod error;
 mod fit;
 mod frame;
 mod geometric;
+mod plane;
 mod rng;
+mod robust;
 
 pub use crate::circle::*;
 pub use crate::error::*;
 pub use crate::fit::*;
+pub use crate::plane::*;
 pub use crate::rng::*;
+pub use crate::robust::*;

@@ -1,5 +1,7 @@
 //! Published data sets and the bias regimes of the algebraic fits.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+// Straight lines report a curvature of exactly 0.
+#![allow(clippy::float_cmp)]
 
 use geometry_fit::{Method, fit_circle};
 use nalgebra::Point2;
