@@ -7,6 +7,7 @@ mod cli;
 mod ctr;
 mod demo;
 mod failure;
+mod fit;
 mod fixtures;
 mod load;
 mod outputs;
@@ -43,6 +44,7 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<ExitCode, Failure> {
     match cli.command {
         Command::Ctr(args) => ctr::run(args)?,
+        Command::Fit(args) => fit::run(args)?,
         Command::Demo(args) => demo::run(args)?,
     }
     Ok(ExitCode::SUCCESS)

@@ -1,0 +1,36 @@
+//! `microkin fit …`: circles and constant-curvature arc chains fitted to points.
+
+mod circle;
+mod plot;
+mod points;
+
+use clap::Subcommand;
+
+use crate::failure::Failure;
+
+pub(crate) use circle::{CircleArgs, fit_circle_text};
+
+/// The `fit` subcommands.
+#[derive(Debug, Subcommand)]
+pub(crate) enum FitCommand {
+    /// Fit a circle (or a line) to x,y or x,y,z points: centre, radius, curvature, σ.
+    Circle(CircleArgs),
+}
+
+/// Runs one `fit` subcommand.
+pub(crate) fn run(command: FitCommand) -> Result<(), Failure> {
+    match command {
+        FitCommand::Circle(args) => circle::run(&args),
+    }
+}
+
+/// A library error as a CLI failure: bad data exit 2, numerical failures exit 1.
+pub(crate) fn failure(name: &str, err: &geometry_fit::FitError) -> Failure {
+    use geometry_fit::FitError;
+    match err {
+        FitError::TooFewPoints { .. }
+        | FitError::NonFinite { .. }
+        | FitError::Degenerate { .. } => Failure::input(format!("{name}: {err}")),
+        _ => Failure::numerical(format!("{name}: {err}")),
+    }
+}

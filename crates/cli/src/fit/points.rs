@@ -1,0 +1,122 @@
+//! Point files for `fit`: CSV with columns `x,y` or `x,y,z` (matched by name, extra columns
+//! ignored), and the pixel scaling options shared by the fit commands.
+
+use clap::Args;
+use nalgebra::{Point2, Point3};
+
+use crate::failure::Failure;
+use crate::load::{self, CsvTable};
+
+/// Pixel scaling of the input coordinates.
+#[derive(Debug, Clone, Args)]
+pub(crate) struct ScaleArgs {
+    /// Multiply every coordinate by S (e.g. mm per pixel).
+    #[arg(long, value_name = "S", conflicts_with = "reference")]
+    pub(crate) scale: Option<f64>,
+    /// Two points in input coordinates a known distance D apart: scale = D / ‖p2 − p1‖.
+    #[arg(long, value_name = "x1,y1,x2,y2,D", allow_hyphen_values = true)]
+    pub(crate) reference: Option<String>,
+    /// Negate y (image rows grow downward) before fitting.
+    #[arg(long)]
+    pub(crate) flip_y: bool,
+}
+
+impl ScaleArgs {
+    /// The factor from input units to output units.
+    pub(crate) fn factor(&self) -> Result<f64, Failure> {
+        if let Some(s) = self.scale {
+            if !(s.is_finite() && s > 0.0) {
+                return Err(Failure::input(format!(
+                    "--scale: expected a positive finite number, got {s}"
+                )));
+            }
+            return Ok(s);
+        }
+        let Some(text) = &self.reference else {
+            return Ok(1.0);
+        };
+        let v = load::number_list("--reference", text, 5)?;
+        let pixels = (v[2] - v[0]).hypot(v[3] - v[1]);
+        if pixels.is_nan() || pixels <= 0.0 {
+            return Err(Failure::input(
+                "--reference: the two reference points are the same point",
+            ));
+        }
+        if v[4].is_nan() || v[4] <= 0.0 {
+            return Err(Failure::input(format!(
+                "--reference: expected a positive distance D, got {}",
+                v[4]
+            )));
+        }
+        Ok(v[4] / pixels)
+    }
+}
+
+/// The points of a file, in output units.
+#[derive(Debug, Clone)]
+pub(crate) enum Points {
+    Plane(Vec<Point2<f64>>),
+    Space(Vec<Point3<f64>>),
+}
+
+impl Points {
+    pub(crate) fn len(&self) -> usize {
+        match self {
+            Self::Plane(p) => p.len(),
+            Self::Space(p) => p.len(),
+        }
+    }
+}
+
+/// Reads `x,y[,z]` points from CSV text, scales them and flips y when asked.
+pub(crate) fn parse(
+    name: &str,
+    text: &str,
+    scale: &ScaleArgs,
+    minimum: usize,
+) -> Result<Points, Failure> {
+    let table = CsvTable::parse(name, text, "points with columns x,y (or x,y,z)")?;
+    let factor = scale.factor()?;
+    let flip = if scale.flip_y { -1.0 } else { 1.0 };
+    let points = if table.has("z") {
+        let rows = table.numeric(&["x", "y", "z"])?;
+        Points::Space(
+            rows.iter()
+                .map(|r| Point3::new(r[0] * factor, flip * r[1] * factor, r[2] * factor))
+                .collect(),
+        )
+    } else {
+        let rows = table.numeric(&["x", "y"])?;
+        Points::Plane(
+            rows.iter()
+                .map(|r| Point2::new(r[0] * factor, flip * r[1] * factor))
+                .collect(),
+        )
+    };
+    if points.len() < minimum {
+        return Err(Failure::input(format!(
+            "{name}: {} data rows, at least {minimum} points needed",
+            points.len()
+        )));
+    }
+    check_finite(&table, &points)?;
+    Ok(points)
+}
+
+/// Scaling can overflow finite inputs (1e300 × 1e10): name the row.
+fn check_finite(table: &CsvTable, points: &Points) -> Result<(), Failure> {
+    let bad = match points {
+        Points::Plane(p) => p.iter().position(|q| !(q.x.is_finite() && q.y.is_finite())),
+        Points::Space(p) => p
+            .iter()
+            .position(|q| !q.coords.iter().all(|c| c.is_finite())),
+    };
+    match bad {
+        Some(row) => Err(Failure::input(format!(
+            "{}:{}: the scaled coordinates overflow; expected smaller values or --scale",
+            table.name(),
+            table.line_of(row)
+        ))),
+        None => Ok(()),
+    }
+}
