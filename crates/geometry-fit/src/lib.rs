@@ -3,6 +3,7 @@
 //! constant-curvature arcs. See MODELS.md §4 (Chernov 2010; Al-Sharadqah & Chernov 2009).
 
 mod algebraic;
+mod arcs;
 mod circle;
 mod error;
 mod fit;
@@ -12,6 +13,7 @@ mod plane;
 mod rng;
 mod robust;
 
+pub use crate::arcs::*;
 pub use crate::circle::*;
 pub use crate::error::*;
 pub use crate::fit::*;
