@@ -8,7 +8,7 @@ use clap::Args;
 use crate::failure::Failure;
 use crate::fixtures;
 use crate::outputs::write_atomically;
-use crate::{ctr, printer::num};
+use crate::{ctr, fit, printer::num};
 
 /// Arguments of `demo`.
 #[derive(Debug, Args)]
@@ -48,6 +48,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
         files: Vec::new(),
     };
     arcs(&mut demo)?;
+    fits(&mut demo)?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
         println!("  {line}");
@@ -82,4 +83,41 @@ fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     ));
     drop(report);
     demo.write("ctr-arcs.svg", svg.as_bytes())
+}
+
+fn fits(demo: &mut Demo) -> Result<(), Failure> {
+    // 20 clicks in an image at 0.1 mm per pixel, two of them bad.
+    let fixture = fixtures::ARC_POINTS;
+    let scale = fit::ScaleArgs {
+        scale: Some(0.1),
+        reference: None,
+        flip_y: true,
+    };
+    let circle = fit::fit_circle_text(
+        fixture.name,
+        fixture.text,
+        geometry_fit::Method::Geometric,
+        &scale,
+        true,
+    )?;
+    demo.lines.push(format!(
+        "fit circle   {}: {}",
+        fixture.name,
+        circle.summary()
+    ));
+    demo.write("fit-circle.svg", circle.svg.as_bytes())?;
+    let fixture = fixtures::TUBE_POINTS;
+    let unscaled = fit::ScaleArgs {
+        scale: None,
+        reference: None,
+        flip_y: false,
+    };
+    let (report, svg, _) =
+        fit::fit_arcs_text(fixture.name, fixture.text, fit::Sections::Auto, &unscaled)?;
+    demo.lines.push(format!(
+        "fit arcs     {}: {}",
+        fixture.name,
+        report.summary()
+    ));
+    demo.write("fit-arcs.svg", svg.as_bytes())
 }

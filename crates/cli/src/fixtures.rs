@@ -19,3 +19,5 @@ macro_rules! fixture {
 }
 
 fixture!(ARCS_THREE, "arcs-three.ron");
+fixture!(ARC_POINTS, "arc-points.csv");
+fixture!(TUBE_POINTS, "tube-points.csv");

@@ -157,6 +157,30 @@ impl Report for CircleReport {
     }
 }
 
+impl CircleOutcome {
+    /// One line for the demo summary.
+    pub(crate) fn summary(&self) -> String {
+        self.report.summary()
+    }
+}
+
+impl CircleReport {
+    /// One line for the demo summary.
+    pub(crate) fn summary(&self) -> String {
+        let outliers = self.outliers.as_ref().map_or(0, Vec::len);
+        match self.radius {
+            Some(r) => format!(
+                "radius {} ± {} mm, curvature {} /mm, {} outliers",
+                num(r, 5),
+                num(self.radius_std.unwrap_or(0.0), 2),
+                num(self.curvature, 4),
+                outliers
+            ),
+            None => format!("straight line, {outliers} outliers"),
+        }
+    }
+}
+
 /// The outcome of a fit, ready to print and plot.
 pub(crate) struct CircleOutcome {
     pub(crate) report: CircleReport,

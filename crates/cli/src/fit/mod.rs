@@ -1,5 +1,6 @@
 //! `microkin fit …`: circles and constant-curvature arc chains fitted to points.
 
+mod arcs;
 mod circle;
 mod plot;
 mod points;
@@ -8,19 +9,24 @@ use clap::Subcommand;
 
 use crate::failure::Failure;
 
+pub(crate) use arcs::{ArcsArgs, Sections, fit_arcs_text};
 pub(crate) use circle::{CircleArgs, fit_circle_text};
+pub(crate) use points::ScaleArgs;
 
 /// The `fit` subcommands.
 #[derive(Debug, Subcommand)]
 pub(crate) enum FitCommand {
     /// Fit a circle (or a line) to x,y or x,y,z points: centre, radius, curvature, σ.
     Circle(CircleArgs),
+    /// Fit a tangent-continuous chain of constant-curvature sections to ordered points.
+    Arcs(ArcsArgs),
 }
 
 /// Runs one `fit` subcommand.
 pub(crate) fn run(command: FitCommand) -> Result<(), Failure> {
     match command {
         FitCommand::Circle(args) => circle::run(&args),
+        FitCommand::Arcs(args) => arcs::run(&args),
     }
 }
 

@@ -4,7 +4,7 @@
 use geometry_fit::{Circle, CircleFit};
 use nalgebra::Point2;
 
-use crate::plot::{Figure, Panel, Shape, Stroke, colour};
+use crate::plot::{Figure, Item, Panel, Shape, Stroke, colour};
 use crate::printer::num;
 
 /// Samples of `curve` between arc coordinates `from` and `to`.
@@ -110,4 +110,100 @@ pub(crate) fn circle_figure(
         }
     ));
     figure.render()
+}
+
+/// The figure of an arc-chain fit.
+pub(crate) fn arcs_figure(
+    title: &str,
+    points: &[Point2<f64>],
+    fit: &geometry_fit::ArcsFit,
+    in_plane: bool,
+) -> String {
+    let (xl, yl) = if in_plane { ("u", "v") } else { ("x", "y") };
+    let mut shape = Panel::new("points and sections", xl, yl).equal_aspect();
+    let mut residuals = Panel::new("orthogonal residuals (magnified)", "arc length", "residual");
+    let count = fit.sections.len();
+    let mut offset = 0.0;
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for (j, section) in fit.sections.iter().enumerate() {
+        let c = section.circle();
+        let from = if j == 0 {
+            c.arc_coordinate(&points[0]).min(0.0)
+        } else {
+            0.0
+        };
+        shape.line(
+            sample(&c, from, section.length, 200),
+            Stroke::solid(section_colour(j), 2.5),
+            Some(&format!("section {j}: κ {}", num(section.curvature, 3))),
+        );
+        let rows = section.first..=section.last.min(points.len().saturating_sub(1));
+        let own: Vec<[f64; 2]> = rows.clone().filter_map(|i| points.get(i)).map(xy).collect();
+        shape.push(Item::Markers {
+            points: own,
+            shape: Shape::Dot,
+            colour: colour(7),
+            size: 2.0,
+            label: None,
+        });
+        let r: Vec<[f64; 2]> = rows
+            .filter_map(|i| points.get(i))
+            .map(|p| [offset + c.arc_coordinate(p), c.signed_distance(p)])
+            .collect();
+        for p in &r {
+            lo = lo.min(p[0]);
+            hi = hi.max(p[0]);
+        }
+        residuals.markers(r, Shape::Dot, section_colour(j), None);
+        if j + 1 < count {
+            let end = c.point_at(section.length);
+            shape.markers(
+                vec![xy(&end)],
+                Shape::Ring,
+                colour(3),
+                (j == 0).then_some("breakpoints"),
+            );
+        }
+        offset += section.length;
+    }
+    if lo <= hi {
+        residuals.line(
+            vec![[lo, 0.0], [hi, 0.0]],
+            Stroke::dashed(colour(7), 1.0),
+            None,
+        );
+    }
+    let mut figure = Figure::new(title, 2, 420.0, 340.0);
+    figure.panel(shape).panel(residuals);
+    let parts: Vec<String> = fit
+        .sections
+        .iter()
+        .enumerate()
+        .map(|(j, s)| {
+            format!(
+                "{j}: κ {}{} over {} (rows {}–{})",
+                num(s.curvature, 4),
+                s.curvature_std
+                    .map_or(String::new(), |v| format!(" ± {}", num(v, 2))),
+                num(s.length, 4),
+                s.first,
+                s.last
+            )
+        })
+        .collect();
+    figure.caption(format!("{} sections — {}", count, parts.join("; ")));
+    figure.caption(format!(
+        "{} points, RMS residual {}, max {}, BIC {}",
+        fit.points,
+        num(fit.rms_residual, 3),
+        num(fit.max_residual, 3),
+        num(fit.bic, 5)
+    ));
+    figure.render()
+}
+
+/// Section colours: the palette without the breakpoint colour and black.
+fn section_colour(j: usize) -> &'static str {
+    colour([0, 1, 2, 4, 5, 6][j % 6])
 }

@@ -11,7 +11,12 @@ use crate::load::{self, CsvTable};
 #[derive(Debug, Clone, Args)]
 pub(crate) struct ScaleArgs {
     /// Multiply every coordinate by S (e.g. mm per pixel).
-    #[arg(long, value_name = "S", conflicts_with = "reference")]
+    #[arg(
+        long,
+        value_name = "S",
+        conflicts_with = "reference",
+        allow_hyphen_values = true
+    )]
     pub(crate) scale: Option<f64>,
     /// Two points in input coordinates a known distance D apart: scale = D / ‖p2 − p1‖.
     #[arg(long, value_name = "x1,y1,x2,y2,D", allow_hyphen_values = true)]
