@@ -113,19 +113,35 @@ pub(crate) fn constrained(moments: &Moments, constraint: Constraint) -> Option<[
         }
         eta = next;
     }
-    let svd = (m - eta * n).svd(false, true);
-    let v_t = svd.v_t?;
-    let (k, _) =
-        svd.singular_values
-            .iter()
-            .enumerate()
-            .fold(
+    // The null vector of K = M − ηN: two steps of inverse iteration from the dominant
+    // column of K⁻¹ (whose columns all lean toward it), or the SVD when K is singular.
+    let k = m - eta * n;
+    let a = match k.try_inverse() {
+        Some(inverse) => {
+            let column = (0..4)
+                .max_by(|&i, &j| {
+                    inverse
+                        .column(i)
+                        .norm()
+                        .total_cmp(&inverse.column(j).norm())
+                })
+                .unwrap_or(0);
+            let mut v = inverse.column(column).normalize();
+            for _ in 0..2 {
+                v = (inverse * v).normalize();
+            }
+            v
+        }
+        None => {
+            let svd = k.svd(false, true);
+            let v_t = svd.v_t?;
+            let (i, _) = svd.singular_values.iter().enumerate().fold(
                 (0, f64::INFINITY),
-                |(kb, vb), (k, &v)| {
-                    if v < vb { (k, v) } else { (kb, vb) }
-                },
+                |(ib, vb), (i, &v)| if v < vb { (i, v) } else { (ib, vb) },
             );
-    let a = v_t.row(k);
+            v_t.row(i).transpose()
+        }
+    };
     let coefficients = [a[0], a[1], a[2], a[3]];
     coefficients
         .iter()

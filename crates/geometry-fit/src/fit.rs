@@ -146,35 +146,19 @@ fn fit_local(
     }
 }
 
-/// The curve of algebraic `coefficients` (local frame), anchored at the foot of the point
-/// nearest to it.
+/// The curve of algebraic `coefficients` (local frame), anchored at the foot of the first
+/// point that is not at its centre.
 fn anchored(
     points: &[Point2<f64>],
     frame: &Frame,
     coefficients: [f64; 4],
 ) -> Result<Circle, FitError> {
-    let degenerate = FitError::Degenerate {
-        reason: "the algebraic fit has no real solution",
-    };
-    let mut first = None;
-    for p in points {
-        if let Some(c) = Circle::from_algebraic(coefficients, &frame.local(p)) {
-            first = Some(c);
-            break;
-        }
-    }
-    let first = first.ok_or(degenerate.clone())?;
-    let nearest = points
+    points
         .iter()
-        .map(|p| frame.local(p))
-        .min_by(|a, b| {
-            first
-                .signed_distance(a)
-                .abs()
-                .total_cmp(&first.signed_distance(b).abs())
+        .find_map(|p| Circle::from_algebraic(coefficients, &frame.local(p)))
+        .ok_or(FitError::Degenerate {
+            reason: "the algebraic fit has no real solution",
         })
-        .ok_or(degenerate.clone())?;
-    Circle::from_algebraic(coefficients, &nearest).ok_or(degenerate)
 }
 
 /// The result, in the caller's units, for the local curve `local`.
@@ -194,14 +178,9 @@ pub(crate) fn summarise(
         heading: local.heading,
         curvature: local.curvature / frame.scale,
     };
-    let (mut sum2, mut max) = (0.0_f64, 0.0_f64);
-    for p in points {
-        let d = curve.signed_distance(p);
-        sum2 += d * d;
-        max = max.max(d.abs());
-    }
+    let stats = geometric::statistics(points, frame, &local);
     let center = curve.center();
-    let std = geometric::covariance(points, frame, &local).and_then(|cov| {
+    let std = stats.covariance.and_then(|cov| {
         let curvature = cov[(0, 0)].max(0.0).sqrt();
         if curve.curvature == 0.0 {
             return Some(Uncertainty {
@@ -233,20 +212,38 @@ pub(crate) fn summarise(
         center,
         radius: curve.radius(),
         points: points.len(),
-        rms_residual: (sum2 / points.len() as f64).sqrt(),
-        max_residual: max,
-        angular_span: center.map_or(0.0, |c| angular_span(points, &c)),
+        rms_residual: stats.rms * frame.scale,
+        max_residual: stats.max * frame.scale,
+        angular_span: if center.is_some() {
+            angular_span(points, &curve)
+        } else {
+            0.0
+        },
         std,
         iterations,
     }
 }
 
-/// `2π` minus the largest angular gap between the points seen from `center`.
-fn angular_span(points: &[Point2<f64>], center: &Point2<f64>) -> f64 {
-    let mut angles: Vec<f64> = points
-        .iter()
-        .map(|p| (p.y - center.y).atan2(p.x - center.x))
-        .collect();
+/// The angle of the shortest arc of `curve` holding every point's foot: the range of the
+/// points' angles about the centre seen from the anchor when they lie within a half turn
+/// of it, else `2π` minus the largest gap between the sorted angles.
+fn angular_span(points: &[Point2<f64>], curve: &Circle) -> f64 {
+    let (t, n, k) = (curve.tangent(), curve.normal(), curve.curvature);
+    // The angle about the centre from the anchor to the foot of `p`, in (−π, π].
+    let angle = |p: &Point2<f64>| {
+        let w = p - curve.anchor;
+        (k * w.dot(&t)).atan2(1.0 - k * w.dot(&n)) * k.signum()
+    };
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for p in points {
+        let a = angle(p);
+        lo = lo.min(a);
+        hi = hi.max(a);
+    }
+    if hi - lo < std::f64::consts::PI {
+        return (hi - lo).max(0.0);
+    }
+    let mut angles: Vec<f64> = points.iter().map(angle).collect();
     angles.sort_by(f64::total_cmp);
     let (Some(&first), Some(&last)) = (angles.first(), angles.last()) else {
         return 0.0;

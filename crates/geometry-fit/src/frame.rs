@@ -10,6 +10,7 @@ use crate::FitError;
 pub(crate) struct Frame {
     pub(crate) origin: Vector2<f64>,
     pub(crate) scale: f64,
+    inverse: f64,
 }
 
 impl Frame {
@@ -41,12 +42,16 @@ impl Frame {
                 reason: "all points are equal",
             });
         }
-        Ok(Self { origin, scale })
+        Ok(Self {
+            origin,
+            scale,
+            inverse: 1.0 / scale,
+        })
     }
 
     /// A point in local coordinates.
     pub(crate) fn local(&self, p: &Point2<f64>) -> Point2<f64> {
-        Point2::from((p.coords - self.origin) / self.scale)
+        Point2::from((p.coords - self.origin) * self.inverse)
     }
 
     /// A local point in the caller's coordinates.

@@ -105,11 +105,16 @@ pub(crate) fn refine(
                 lambda *= 10.0;
                 continue;
             };
+            // Converged when even the predicted reduction is negligible: an RSS change of
+            // 1e-12 relative moves the parameters by ~1e-5 of their σ.
+            if -jtr.dot(&step) <= 1e-12 * rss {
+                return Ok((circle(&reference, &p), iteration));
+            }
             let candidate = p + step;
             let rss_new = sum_squares(points, frame, &reference, &candidate);
             if rss_new.is_finite() && rss_new <= rss {
                 let small =
-                    step.amax() <= 1e-13 * (1.0 + candidate.amax()) || rss - rss_new <= 1e-15 * rss;
+                    step.amax() <= 1e-13 * (1.0 + candidate.amax()) || rss - rss_new <= 1e-12 * rss;
                 p = candidate;
                 lambda = (lambda * 0.1).max(1e-12);
                 (jtj, jtr, rss) = normal_equations(points, frame, &reference, &p);
@@ -142,22 +147,41 @@ fn circle(reference: &Point2<f64>, p: &Vector3<f64>) -> Circle {
     }
 }
 
-/// Covariance of `(κ, θ, s)` in the caller's units for the curve `local` (local frame),
-/// with `s` the normal offset at the curve's anchor; `None` with fewer than 4 points or a
-/// singular `JᵀJ`.
-pub(crate) fn covariance(
-    points: &[Point2<f64>],
-    frame: &Frame,
-    local: &Circle,
-) -> Option<Matrix3<f64>> {
-    if points.len() < 4 {
-        return None;
+/// Residual statistics of a local curve (local units) and the covariance of `(κ, θ, s)`
+/// in the caller's units, `s` the normal offset at the curve's anchor.
+pub(crate) struct Statistics {
+    pub(crate) rms: f64,
+    pub(crate) max: f64,
+    /// `None` with fewer than 4 points or a singular `JᵀJ`.
+    pub(crate) covariance: Option<Matrix3<f64>>,
+}
+
+/// One pass over the points: residuals and `σ²(JᵀJ)⁻¹`.
+pub(crate) fn statistics(points: &[Point2<f64>], frame: &Frame, local: &Circle) -> Statistics {
+    let (k, theta) = (local.curvature, local.heading);
+    let t = Vector2::new(theta.cos(), theta.sin());
+    let n = Vector2::new(-t.y, t.x);
+    let mut jtj = Matrix3::zeros();
+    let (mut rss, mut max) = (0.0_f64, 0.0_f64);
+    for x in points {
+        let w = frame.local(x) - local.anchor;
+        let (row, delta) = jacobian_row(k, 0.0, &w, &t, &n);
+        jtj += row * row.transpose();
+        rss += delta * delta;
+        max = max.max(delta.abs());
     }
-    let p = Vector3::new(local.curvature, local.heading, 0.0);
-    let (jtj, _, rss) = normal_equations(points, frame, &local.anchor, &p);
-    let sigma2 = rss / (points.len() - 3) as f64;
-    let inverse = jtj.try_inverse()?;
-    let d = Matrix3::from_diagonal(&Vector3::new(1.0 / frame.scale, 1.0, frame.scale));
-    let cov = d * inverse * d * sigma2;
-    cov.iter().all(|v| v.is_finite()).then_some(cov)
+    let covariance = (points.len() > 3)
+        .then(|| jtj.try_inverse())
+        .flatten()
+        .map(|inverse| {
+            let sigma2 = rss / (points.len() - 3) as f64;
+            let d = Matrix3::from_diagonal(&Vector3::new(1.0 / frame.scale, 1.0, frame.scale));
+            d * inverse * d * sigma2
+        })
+        .filter(|cov| cov.iter().all(|v| v.is_finite()));
+    Statistics {
+        rms: (rss / points.len() as f64).sqrt(),
+        max,
+        covariance,
+    }
 }

@@ -139,7 +139,7 @@ fn least_median(
         for (r, p) in scratch.iter_mut().zip(&local) {
             *r = circle.signed_distance(p).powi(2);
         }
-        let m = median(&scratch);
+        let m = *scratch.select_nth_unstable_by(n / 2, f64::total_cmp).1;
         if m.is_finite() && best.as_ref().is_none_or(|b| m < b.1) {
             *best = Some((circle, m));
         }

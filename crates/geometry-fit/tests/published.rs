@@ -159,3 +159,22 @@ fn too_few_equal_and_non_finite_points_are_errors() {
         Err(FitError::NonFinite { index: 1 })
     );
 }
+
+#[test]
+fn angular_span_of_short_and_long_arcs() {
+    for degrees in [10.0f64, 90.0, 179.0, 181.0, 300.0] {
+        let span = degrees.to_radians();
+        let points: Vec<_> = (0..25)
+            .map(|i| {
+                let a = 2.0 + span * i as f64 / 24.0;
+                Point2::new(3.0 + 2.0 * a.cos(), 1.0 + 2.0 * a.sin())
+            })
+            .collect();
+        let fit = fit_circle(&points, Method::Geometric).unwrap();
+        assert!(
+            (fit.angular_span - span).abs() < 1e-9,
+            "{degrees}: {}",
+            fit.angular_span
+        );
+    }
+}
