@@ -172,7 +172,7 @@ fn least_median(
 fn through(a: &Point2<f64>, b: &Point2<f64>, c: &Point2<f64>) -> Option<Circle> {
     let rows = [a, b, c].map(|p| [p.x * p.x + p.y * p.y, p.x, p.y, 1.0]);
     let minor = |skip: usize| {
-        let cols: Vec<usize> = (0..4).filter(|&j| j != skip).collect();
+        let cols = [0, 1, 2].map(|s| if s < skip { s } else { s + 1 });
         Matrix3::from_fn(|r, s| rows[r][cols[s]]).determinant()
     };
     let coefficients = [minor(0), -minor(1), minor(2), -minor(3)];

@@ -69,7 +69,9 @@ pub(crate) fn circle_figure(
         .filter(|&i| !is_out(i))
         .map(|i| [s[i], curve.signed_distance(&points[i])])
         .collect();
-    residuals.line(r_in.clone(), Stroke::solid(colour(5), 1.0), None);
+    let mut ordered = r_in.clone();
+    ordered.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    residuals.line(ordered, Stroke::solid(colour(5), 1.0), None);
     residuals.markers(r_in, Shape::Dot, colour(7), Some("inliers"));
     let mut figure = Figure::new(title, 2, 400.0, 340.0);
     figure.panel(shape).panel(residuals);
@@ -77,9 +79,14 @@ pub(crate) fn circle_figure(
     let pm = |v: Option<f64>| v.map_or(String::new(), |s| format!(" ± {}", num(s, 2)));
     match (fit.center, fit.radius) {
         (Some(c), Some(r)) => figure.caption(format!(
-            "{} fit of {} points: centre ({}, {}), radius {}{}, curvature {}{}",
+            "{} fit of {} points: centre {}({}, {}), radius {}{}, curvature {}{}",
             fit.method.name(),
             fit.points,
+            if in_plane {
+                "in the plane's (u, v) "
+            } else {
+                ""
+            },
             num(c.x, 6),
             num(c.y, 6),
             num(r, 6),
