@@ -225,3 +225,17 @@ fn svg_is_written_only_on_success() {
     .assert_input_error(&["bad.csv"]);
     assert!(!fresh.exists());
 }
+
+#[test]
+fn extreme_magnitudes_fit_without_overflow() {
+    let env = TestEnv::new();
+    for (name, text) in [
+        ("big.csv", "x,y\n1e200,1\n2e200,2\n0,1e200\n4e199,3e199\n"),
+        ("tiny.csv", "x,y\n1e-300,1e-300\n-1e-300,2e-300\n0,1e-300\n5e-300,5e-300\n"),
+    ] {
+        let file = env.write(name, text);
+        let out = env.run(&["fit", "circle", file.to_str().unwrap(), "--json"]);
+        assert!(!out.stdout.contains("NaN") && !out.stdout.contains("inf"), "{out:?}");
+        assert!(out.json()["radius"].as_f64().unwrap() > 0.0);
+    }
+}

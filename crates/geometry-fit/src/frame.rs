@@ -30,18 +30,28 @@ impl Frame {
             return Err(FitError::NonFinite { index });
         }
         let n = points.len() as f64;
-        let origin = points.iter().map(|p| p.coords).sum::<Vector2<f64>>() / n;
-        let spread = points
+        // Scaled sums, so that neither 1e300 nor 1e-300 coordinates overflow or underflow.
+        let origin = points.iter().map(|p| p.coords / n).sum::<Vector2<f64>>();
+        let largest = points
             .iter()
-            .map(|p| (p.coords - origin).norm_squared())
-            .sum::<f64>()
-            / n;
-        let scale = spread.sqrt();
-        if scale.is_nan() || scale <= 1e-300 || !scale.is_finite() {
+            .map(|p| (p.coords - origin).amax())
+            .fold(0.0_f64, f64::max);
+        if !largest.is_finite() {
+            return Err(FitError::Degenerate {
+                reason: "the coordinates are too large to fit (their spread overflows)",
+            });
+        }
+        if largest <= 0.0 {
             return Err(FitError::Degenerate {
                 reason: "all points are equal",
             });
         }
+        let spread = points
+            .iter()
+            .map(|p| ((p.coords - origin) / largest).norm_squared())
+            .sum::<f64>()
+            / n;
+        let scale = largest * spread.sqrt();
         Ok(Self {
             origin,
             scale,
