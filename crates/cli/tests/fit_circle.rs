@@ -231,11 +231,32 @@ fn extreme_magnitudes_fit_without_overflow() {
     let env = TestEnv::new();
     for (name, text) in [
         ("big.csv", "x,y\n1e200,1\n2e200,2\n0,1e200\n4e199,3e199\n"),
-        ("tiny.csv", "x,y\n1e-300,1e-300\n-1e-300,2e-300\n0,1e-300\n5e-300,5e-300\n"),
+        (
+            "tiny.csv",
+            "x,y\n1e-300,1e-300\n-1e-300,2e-300\n0,1e-300\n5e-300,5e-300\n",
+        ),
     ] {
         let file = env.write(name, text);
         let out = env.run(&["fit", "circle", file.to_str().unwrap(), "--json"]);
-        assert!(!out.stdout.contains("NaN") && !out.stdout.contains("inf"), "{out:?}");
+        assert!(
+            !out.stdout.contains("NaN") && !out.stdout.contains("inf"),
+            "{out:?}"
+        );
         assert!(out.json()["radius"].as_f64().unwrap() > 0.0);
     }
+}
+
+#[test]
+fn robust_with_an_algebraic_method_is_refused() {
+    let env = TestEnv::new();
+    let file = env.write("points.csv", GANDER);
+    env.run(&[
+        "fit",
+        "circle",
+        file.to_str().unwrap(),
+        "--robust",
+        "--method",
+        "kasa",
+    ])
+    .assert_input_error(&["--robust", "kasa"]);
 }

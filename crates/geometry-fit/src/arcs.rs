@@ -264,6 +264,12 @@ pub fn fit_arcs(points: &[Point2<f64>], sections: usize) -> Result<ArcsFit, FitE
                 continue;
             };
             let step = cholesky.solve(&(-&jtr));
+            // Negligible predicted reduction (1e-12 of the RSS): converged.
+            if -jtr.dot(&step) <= 1e-12 * rss {
+                lambda = f64::INFINITY;
+                improved = true;
+                break;
+            }
             let candidate = &p + &step;
             if !problem.lengths_positive(&candidate) {
                 lambda *= 10.0;
@@ -274,7 +280,7 @@ pub fn fit_arcs(points: &[Point2<f64>], sections: usize) -> Result<ArcsFit, FitE
             let rss_new = problem.residuals(&trial_starts, &trial_assignment, &mut r_trial);
             if rss_new.is_finite() && rss_new < rss {
                 let small =
-                    rss - rss_new <= 1e-14 * rss || step.amax() <= 1e-12 * (1.0 + candidate.amax());
+                    rss - rss_new <= 1e-12 * rss || step.amax() <= 1e-12 * (1.0 + candidate.amax());
                 p = candidate;
                 std::mem::swap(&mut assignment, &mut trial_assignment);
                 std::mem::swap(&mut starts, &mut trial_starts);

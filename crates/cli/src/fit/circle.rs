@@ -320,11 +320,13 @@ fn report(
 pub(crate) fn run(args: &CircleArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
     let text = load::read_text(&args.file, "points with columns x,y (or x,y,z)")?;
-    let method = if args.robust {
-        Method::Geometric
-    } else {
-        args.method.into()
-    };
+    let method: Method = args.method.into();
+    if args.robust && method != Method::Geometric {
+        return Err(Failure::input(format!(
+            "--robust refits the inliers geometrically; it cannot be combined with --method {}",
+            method.name()
+        )));
+    }
     let outcome = fit_circle_text(&name, &text, method, &args.scale, args.robust)?;
     for warning in &outcome.warnings {
         eprintln!("warning: {warning}");
