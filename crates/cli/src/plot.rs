@@ -3,7 +3,9 @@
 //! aspect) and a caption. Panels hold polylines, markers, arrows and labels in data units.
 
 use svg::Document;
-use svg::node::element::{Circle, Group, Line, Polyline, Rectangle, Text as TextElement, Title};
+use svg::node::element::{
+    Circle, Group, Image as SvgImage, Line, Polyline, Rectangle, Text as TextElement, Title,
+};
 
 /// Colours of a categorical palette (Okabe–Ito, readable by colour-blind readers).
 pub(crate) const PALETTE: [&str; 8] = [
@@ -83,6 +85,13 @@ pub(crate) enum Item {
         text: String,
         colour: &'static str,
     },
+    /// A raster picture (`href`, e.g. a `data:image/png;base64,…` URI) stretched over the
+    /// data rectangle from `lo` to `hi`.
+    Image {
+        href: String,
+        lo: [f64; 2],
+        hi: [f64; 2],
+    },
 }
 
 /// One set of 2-D axes.
@@ -92,6 +101,7 @@ pub(crate) struct Panel {
     x_label: String,
     y_label: String,
     equal_aspect: bool,
+    y_down: bool,
     items: Vec<Item>,
 }
 
@@ -103,6 +113,7 @@ impl Panel {
             x_label: x_label.to_owned(),
             y_label: y_label.to_owned(),
             equal_aspect: false,
+            y_down: false,
             items: Vec::new(),
         }
     }
@@ -110,6 +121,12 @@ impl Panel {
     /// Makes one data unit the same length on both axes.
     pub(crate) fn equal_aspect(mut self) -> Self {
         self.equal_aspect = true;
+        self
+    }
+
+    /// Makes y grow downward (image rows), x still to the right.
+    pub(crate) fn y_down(mut self) -> Self {
+        self.y_down = true;
         self
     }
 
@@ -171,6 +188,10 @@ impl Panel {
                     include(to);
                 }
                 Item::Label { at, .. } => include(at),
+                Item::Image { lo, hi, .. } => {
+                    include(lo);
+                    include(hi);
+                }
             }
         }
         (lo[0] <= hi[0]).then_some((lo, hi))
@@ -275,6 +296,7 @@ struct Frame {
     h: f64,
     lo: [f64; 2],
     hi: [f64; 2],
+    y_down: bool,
 }
 
 impl Frame {
@@ -305,13 +327,19 @@ impl Frame {
             h,
             lo,
             hi,
+            y_down: panel.y_down,
         }
     }
 
     fn px(&self, p: [f64; 2]) -> (f64, f64) {
+        let fy = (p[1] - self.lo[1]) / (self.hi[1] - self.lo[1]) * self.h;
         (
             self.x0 + (p[0] - self.lo[0]) / (self.hi[0] - self.lo[0]) * self.w,
-            self.y0 + self.h - (p[1] - self.lo[1]) / (self.hi[1] - self.lo[1]) * self.h,
+            if self.y_down {
+                self.y0 + fy
+            } else {
+                self.y0 + self.h - fy
+            },
         )
     }
 }
@@ -439,6 +467,19 @@ fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
                 let (x, y) = frame.px(*at);
                 group =
                     group.add(text(x + 4.0, y - 4.0, content, 11.0, "start").set("fill", *colour));
+            }
+            Item::Image { href, lo, hi } => {
+                let (xa, ya) = frame.px(*lo);
+                let (xb, yb) = frame.px(*hi);
+                group = group.add(
+                    SvgImage::new()
+                        .set("href", href.as_str())
+                        .set("x", xa.min(xb))
+                        .set("y", ya.min(yb))
+                        .set("width", (xb - xa).abs())
+                        .set("height", (yb - ya).abs())
+                        .set("preserveAspectRatio", "none"),
+                );
             }
         }
     }

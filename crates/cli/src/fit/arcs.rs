@@ -43,7 +43,7 @@ pub(crate) enum Sections {
     Auto,
 }
 
-fn parse_sections(text: &str) -> Result<Sections, String> {
+pub(crate) fn parse_sections(text: &str) -> Result<Sections, String> {
     if text == "auto" {
         return Ok(Sections::Auto);
     }

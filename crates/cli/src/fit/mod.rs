@@ -2,6 +2,7 @@
 
 mod arcs;
 mod circle;
+mod image;
 mod plot;
 mod points;
 
@@ -20,6 +21,8 @@ pub(crate) enum FitCommand {
     Circle(CircleArgs),
     /// Fit a tangent-continuous chain of constant-curvature sections to ordered points.
     Arcs(ArcsArgs),
+    /// Trace a tube in a camera image and fit its sections: curvature per section, σ.
+    Image(image::ImageArgs),
 }
 
 /// Runs one `fit` subcommand.
@@ -27,6 +30,7 @@ pub(crate) fn run(command: FitCommand) -> Result<(), Failure> {
     match command {
         FitCommand::Circle(args) => circle::run(&args),
         FitCommand::Arcs(args) => arcs::run(&args),
+        FitCommand::Image(args) => image::run(&args),
     }
 }
 
