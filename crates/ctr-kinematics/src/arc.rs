@@ -11,7 +11,7 @@ use crate::KinematicsError;
 
 /// Bending angles |κℓ| below this use the Taylor series for the in-plane offset.
 /// The first neglected term is (κℓ)⁶/5040 relative, below 1e-21 here.
-const SERIES_ANGLE: f64 = 1e-3;
+pub(crate) const SERIES_ANGLE: f64 = 1e-3;
 
 /// A circular arc of constant curvature.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -109,10 +109,7 @@ pub fn planar_offset(kappa: f64, s: f64) -> (f64, f64) {
 fn planar_offset_from_half_angle(kappa: f64, s: f64, half_sin: f64, half_cos: f64) -> (f64, f64) {
     let theta = kappa * s;
     if theta.abs() < SERIES_ANGLE {
-        let t2 = theta * theta;
-        let x = 0.5 * theta * s * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
-        let z = s * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
-        (x, z)
+        series_offset(theta, s)
     } else {
         // 1 − cos θ = 2 sin²(θ/2) and sin θ = 2 sin(θ/2) cos(θ/2): no cancellation.
         (
@@ -120,6 +117,16 @@ fn planar_offset_from_half_angle(kappa: f64, s: f64, half_sin: f64, half_cos: f6
             2.0 * half_sin * half_cos / kappa,
         )
     }
+}
+
+/// The in-plane offset `((1 − cos θ)/κ, sin θ / κ)` for a small bending angle θ = κs,
+/// by its Taylor series in θ (exact at θ = 0; relative error below θ⁶/5040).
+#[inline]
+pub(crate) fn series_offset(theta: f64, s: f64) -> (f64, f64) {
+    let t2 = theta * theta;
+    let x = 0.5 * theta * s * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
+    let z = s * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
+    (x, z)
 }
 
 /// Webster & Jones' arc transform with a relative bending direction.

@@ -29,9 +29,16 @@
 //! ```
 
 mod arc;
+mod backbone;
 mod chain;
 mod error;
+mod lookup;
+mod mesh;
+mod mesh_io;
 
 pub use crate::arc::*;
+pub use crate::backbone::*;
 pub use crate::chain::*;
 pub use crate::error::*;
+pub use crate::lookup::*;
+pub use crate::mesh::*;

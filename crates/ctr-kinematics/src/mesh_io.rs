@@ -1,0 +1,68 @@
+//! Writing a [`TriMesh`]: Wavefront OBJ (text, `v` and 1-based `f` lines) and binary STL
+//! (80-byte header, little-endian u32 triangle count, then per triangle the unit normal and
+//! three vertices as f32 and a zero u16). Coordinates are written as they are (metres for
+//! chains): both formats carry no unit.
+
+use std::io::{self, Write};
+
+use crate::TriMesh;
+
+impl TriMesh {
+    /// Writes the mesh as Wavefront OBJ.
+    ///
+    /// ```
+    /// use ctr_kinematics::sweep_tube;
+    /// use nalgebra::Isometry3;
+    /// let frames = [Isometry3::identity(), Isometry3::translation(0.0, 0.0, 1.0)];
+    /// let mut obj = Vec::new();
+    /// sweep_tube(&frames, 0.1, 0.0, 8).write_obj(&mut obj).unwrap();
+    /// let text = String::from_utf8(obj).unwrap();
+    /// assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), 32);
+    /// ```
+    pub fn write_obj(&self, out: &mut impl Write) -> io::Result<()> {
+        let mut out = io::BufWriter::new(out);
+        writeln!(
+            out,
+            "# microkin tube mesh: {} vertices, {} triangles",
+            self.vertices.len(),
+            self.triangles.len()
+        )?;
+        for v in &self.vertices {
+            writeln!(out, "v {} {} {}", v.x, v.y, v.z)?;
+        }
+        for [a, b, c] in &self.triangles {
+            writeln!(out, "f {} {} {}", a + 1, b + 1, c + 1)?;
+        }
+        out.flush()
+    }
+
+    /// Writes the mesh as binary STL (f32 coordinates). Fails with
+    /// [`io::ErrorKind::InvalidInput`] beyond 2³² − 1 triangles.
+    pub fn write_stl_binary(&self, out: &mut impl Write) -> io::Result<()> {
+        let count = u32::try_from(self.triangles.len()).map_err(|_| {
+            io::Error::new(
+                io::ErrorKind::InvalidInput,
+                "binary STL holds at most 2³² − 1 triangles",
+            )
+        })?;
+        let mut out = io::BufWriter::new(out);
+        let mut header = [b' '; 80];
+        let title = b"microkin tube mesh (binary STL)";
+        header[..title.len()].copy_from_slice(title);
+        out.write_all(&header)?;
+        out.write_all(&count.to_le_bytes())?;
+        for (t, triangle) in self.triangles.iter().enumerate() {
+            let normal = self.normal(t);
+            let mut record = [0u8; 50];
+            let corners = triangle.map(|i| self.vertices[i as usize].coords);
+            let values = std::iter::once(normal)
+                .chain(corners)
+                .flat_map(|v| [v.x, v.y, v.z]);
+            for (chunk, value) in record.chunks_exact_mut(4).zip(values) {
+                chunk.copy_from_slice(&(value as f32).to_le_bytes());
+            }
+            out.write_all(&record)?;
+        }
+        out.flush()
+    }
+}
