@@ -70,16 +70,19 @@ fn display(path: &Path) -> String {
 fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     let fixture = fixtures::ARCS_THREE;
     let chain = ctr::arcs_from_ron(fixture.name, fixture.text)?;
-    let (report, svg) = ctr::evaluate_arcs(&chain, 40, &format!("ctr arcs: {}", fixture.name));
+    let evaluation = ctr::evaluate_arcs(&chain, 40, &format!("ctr arcs: {}", fixture.name));
     let tip = chain.tip().translation.vector;
+    // A 1 mm rod with a 0.6 mm bore, swept along the backbone.
+    let mesh = ctr::tube_mesh(&evaluation.samples, 0.5e-3, 0.3e-3);
     demo.lines.push(format!(
-        "ctr arcs     {}: {} arcs, tip at ({}, {}, {}) mm",
+        "ctr arcs     {}: {} arcs, tip at ({}, {}, {}) mm; tube mesh of {} triangles",
         fixture.name,
         chain.len(),
         num(tip.x * 1e3, 5),
         num(tip.y * 1e3, 5),
-        num(tip.z * 1e3, 5)
+        num(tip.z * 1e3, 5),
+        mesh.triangles.len()
     ));
-    drop(report);
-    demo.write("ctr-arcs.svg", svg.as_bytes())
+    demo.write("ctr-arcs.svg", evaluation.svg.as_bytes())?;
+    demo.write("ctr-arcs.obj", &ctr::MeshFormat::Obj.encode(&mesh)?)
 }

@@ -34,6 +34,7 @@ impl Stroke {
     }
 
     /// A dashed line of `width` pixels.
+    #[allow(dead_code)] // used by fit/hexapod commands (issues 4, 5)
     pub(crate) fn dashed(colour: &'static str, width: f64) -> Self {
         Self {
             colour,
@@ -502,7 +503,7 @@ fn text(x: f64, y: f64, content: &str, size: f64, anchor: &str) -> TextElement {
 /// Round tick positions covering [lo, hi], about five of them.
 fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = hi - lo;
-    if !(span > 0.0) || !span.is_finite() {
+    if !span.is_finite() || span <= 0.0 {
         return Vec::new();
     }
     let raw = span / 5.0;

@@ -1,10 +1,12 @@
 //! `microkin ctr arcs FILE.ron`: the arc-parameter model of SPEC.md. Bending directions in
-//! the file are relative to the previous arc's end frame.
+//! the file are relative to the previous arc's end frame. The backbone is sampled at
+//! `--samples` points per arc with twist-free frames; `--mesh` sweeps a rod of `--radius`
+//! (a bare arc list has no tube sizes; default 0.5 mm) along those frames.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
-use ctr_kinematics::{Arc, ArcChain, Directions};
+use ctr_kinematics::{Arc, ArcChain, BackboneSample, Directions, TriMesh, sweep_tube};
 use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
@@ -12,7 +14,7 @@ use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::load;
 use crate::outputs::Outputs;
-use crate::plot::{Figure, Panel, Shape, Stroke, colour};
+use crate::plot::{Figure, Item, Panel, Shape, Stroke, colour};
 use crate::printer::{self, Report, Table, num, vec3};
 
 /// Arguments of `ctr arcs`.
@@ -20,12 +22,23 @@ use crate::printer::{self, Report, Table, num, vec3};
 pub(crate) struct ArcsArgs {
     /// RON file with `arcs: [(curvature, bending_direction, length), …]` (SI units).
     pub(crate) file: PathBuf,
-    /// Backbone points per arc (the base point is added once).
-    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    /// Backbone points per arc, 1 to 10000 (the base point is added once).
+    #[arg(long, default_value_t = 20, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub(crate) samples: u32,
     /// Write the backbone in three orthographic views to this SVG file.
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
+    /// Write a tube swept along the backbone to this mesh file (`.obj` or binary `.stl`;
+    /// coordinates in metres). Its rings sit at the backbone samples.
+    #[arg(long)]
+    pub(crate) mesh: Option<PathBuf>,
+    /// Outer radius of the meshed tube (m); keep it below the smallest radius of
+    /// curvature 1/|κ|, or the surface folds over itself.
+    #[arg(long, default_value_t = 0.5e-3, allow_hyphen_values = true)]
+    pub(crate) radius: f64,
+    /// Inner radius of the meshed tube (m); 0 meshes a solid rod.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub(crate) inner_radius: f64,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -62,6 +75,75 @@ pub(crate) struct ArcsReport {
     frames: Vec<FrameReport>,
     backbone: Vec<[f64; 3]>,
     total_length: f64,
+    samples_per_arc: usize,
+    /// Arc length at the end of each arc (m).
+    arc_ends: Vec<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mesh: Option<MeshReport>,
+}
+
+/// The mesh written with `--mesh`.
+#[derive(Debug, Serialize)]
+pub(crate) struct MeshReport {
+    path: String,
+    vertices: usize,
+    triangles: usize,
+}
+
+/// Mesh file formats, chosen by the file extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum MeshFormat {
+    /// Wavefront OBJ.
+    Obj,
+    /// Binary STL.
+    Stl,
+}
+
+impl MeshFormat {
+    /// The format of `path` from its extension (case-insensitive).
+    pub(crate) fn from_path(path: &Path) -> Result<Self, Failure> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("obj") => Ok(Self::Obj),
+            Some("stl") => Ok(Self::Stl),
+            _ => Err(Failure::input(format!(
+                "--mesh {}: unknown mesh format; expected a file name ending in .obj or .stl",
+                path.display()
+            ))),
+        }
+    }
+
+    /// The mesh encoded in this format.
+    pub(crate) fn encode(self, mesh: &TriMesh) -> Result<Vec<u8>, Failure> {
+        let mut bytes = Vec::new();
+        match self {
+            Self::Obj => mesh.write_obj(&mut bytes),
+            Self::Stl => mesh.write_stl_binary(&mut bytes),
+        }
+        .map_err(|err| Failure::numerical(format!("cannot encode the mesh: {err}")))?;
+        Ok(bytes)
+    }
+}
+
+/// Radial segments of the meshed tube.
+const RADIAL_SEGMENTS: usize = 24;
+
+/// Checks the tube radii given on the command line.
+fn check_radii(radius: f64, inner: f64) -> Result<(), Failure> {
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(Failure::input(format!(
+            "--radius: expected a finite tube radius > 0 (m), got {radius}"
+        )));
+    }
+    if !(inner.is_finite() && inner >= 0.0 && inner < radius) {
+        return Err(Failure::input(format!(
+            "--inner-radius: expected a radius ≥ 0 and below --radius {radius} (m), got {inner}"
+        )));
+    }
+    Ok(())
 }
 
 impl Report for ArcsReport {
@@ -71,11 +153,12 @@ impl Report for ArcsReport {
             self.frames.len(),
             num(self.total_length, 6)
         ));
-        let mut table = Table::new(&["arc", "end x (m)", "end y (m)", "end z (m)"]);
+        let mut table = Table::new(&["arc", "end s (m)", "end x (m)", "end y (m)", "end z (m)"]);
         for (j, frame) in self.frames.iter().enumerate() {
             let p = frame.position;
             table.row(vec![
                 j.to_string(),
+                num(self.arc_ends[j], 6),
                 num(p[0], 6),
                 num(p[1], 6),
                 num(p[2], 6),
@@ -84,10 +167,18 @@ impl Report for ArcsReport {
         table.render(out);
         let r = &self.tip.rotation;
         out.push_str(&format!(
-            "\ntip position {} m\ntip tangent  {}\n",
+            "\ntip position {} m\ntip tangent  {}\nbackbone     {} points ({} per arc)\n",
             vec3(&self.tip.position, 6),
-            vec3(&[r[0][2], r[1][2], r[2][2]], 6)
+            vec3(&[r[0][2], r[1][2], r[2][2]], 6),
+            self.backbone.len(),
+            self.samples_per_arc
         ));
+        if let Some(mesh) = &self.mesh {
+            out.push_str(&format!(
+                "mesh         {}: {} vertices, {} triangles\n",
+                mesh.path, mesh.vertices, mesh.triangles
+            ));
+        }
     }
 }
 
@@ -98,28 +189,42 @@ pub(crate) fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure>
         .map_err(|err| Failure::input(format!("{name}: {err}")))
 }
 
-/// The report and the SVG (when asked) for a chain.
-pub(crate) fn evaluate(chain: &ArcChain, samples: u32, title: &str) -> (ArcsReport, String) {
-    let per_arc = samples as usize;
-    let mut backbone = vec![[0.0; 3]];
-    for j in 0..chain.len() {
-        let (start, length) = (chain.arc_start(j), chain.arcs()[j].length);
-        for k in 1..=per_arc {
-            let s = start + length * k as f64 / per_arc as f64;
-            backbone.push(chain.point_at(s).coords.into());
-        }
-    }
+/// Everything `ctr arcs` computes for a chain: the report, the SVG text and the backbone
+/// samples (for a mesh).
+pub(crate) struct Evaluation {
+    pub(crate) report: ArcsReport,
+    pub(crate) svg: String,
+    pub(crate) samples: Vec<BackboneSample>,
+}
+
+/// Evaluates a chain at `per_arc` samples per arc; `title` heads the SVG.
+pub(crate) fn evaluate(chain: &ArcChain, per_arc: usize, title: &str) -> Evaluation {
+    let mut samples = Vec::new();
+    chain.sample_into(per_arc, &mut samples);
     let report = ArcsReport {
         tip: FrameReport::from_isometry(&chain.tip()),
         frames: chain
             .end_frames()
             .map(|f| FrameReport::from_isometry(&f))
             .collect(),
-        backbone,
+        backbone: samples.iter().map(|p| p.position.coords.into()).collect(),
         total_length: chain.total_length(),
+        samples_per_arc: per_arc,
+        arc_ends: (1..=chain.len()).map(|j| chain.arc_start(j)).collect(),
+        mesh: None,
     };
     let svg = three_views(&report, title);
-    (report, svg)
+    Evaluation {
+        report,
+        svg,
+        samples,
+    }
+}
+
+/// A tube of `radius` (and `inner`, 0 for solid) swept along the sampled backbone.
+pub(crate) fn tube_mesh(samples: &[BackboneSample], radius: f64, inner: f64) -> TriMesh {
+    let frames: Vec<Isometry3<f64>> = samples.iter().map(BackboneSample::frame).collect();
+    sweep_tube(&frames, radius, inner, RADIAL_SEGMENTS)
 }
 
 fn three_views(report: &ArcsReport, title: &str) -> String {
@@ -138,38 +243,84 @@ fn three_views(report: &ArcsReport, title: &str) -> String {
         );
         panel.markers(vec![[0.0, 0.0]], Shape::Ring, colour(7), Some("base"));
         panel.markers(
-            report
-                .frames
-                .iter()
-                .map(|f| mm(&f.position, a, b))
-                .collect(),
-            Shape::Dot,
-            colour(1),
-            Some("arc ends"),
+            vec![mm(&report.tip.position, a, b)],
+            Shape::Cross,
+            colour(2),
+            Some("tip"),
         );
+        let ends: Vec<[f64; 2]> = report
+            .frames
+            .iter()
+            .map(|f| mm(&f.position, a, b))
+            .collect();
+        panel.markers(ends.clone(), Shape::Dot, colour(1), Some("arc ends"));
+        for (j, at) in ends.iter().enumerate() {
+            panel.push(Item::Label {
+                at: *at,
+                text: j.to_string(),
+                colour: colour(1),
+            });
+        }
+        // The tip tangent, drawn a tenth of the total length long.
+        let tip = report.tip.position;
+        let r = &report.tip.rotation;
+        let reach = 0.1 * report.total_length;
+        let ahead = [0, 1, 2].map(|k| tip[k] + reach * r[k][2]);
+        panel.push(Item::Arrow {
+            from: mm(&tip, a, b),
+            to: mm(&ahead, a, b),
+            colour: colour(2),
+        });
         figure.panel(panel);
     }
     let tip = report.tip.position;
     figure.caption(format!(
-        "{} arcs, length {} mm; tip at ({}, {}, {}) mm",
+        "{} arcs, length {} mm; tip at ({}, {}, {}) mm; green arrow: tip tangent",
         report.frames.len(),
         num(report.total_length * 1e3, 5),
         num(tip[0] * 1e3, 5),
         num(tip[1] * 1e3, 5),
         num(tip[2] * 1e3, 5)
     ));
+    figure.caption(format!(
+        "orange dots: the end of each arc, labelled by its index; {} samples per arc",
+        report.samples_per_arc
+    ));
     figure.render()
 }
 
 /// Runs `ctr arcs`.
 pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
-    let name = args.file.display().to_string();
-    let text = load::read_text(&args.file, "an arc list")?;
-    let chain = arcs_from_ron(&name, &text)?;
-    let (report, svg) = evaluate(&chain, args.samples, &format!("ctr arcs: {name}"));
+    let mesh_format = args
+        .mesh
+        .as_deref()
+        .map(MeshFormat::from_path)
+        .transpose()?;
+    if args.mesh.is_some() {
+        check_radii(args.radius, args.inner_radius)?;
+    }
+    let chain = arcs_from_ron(
+        &args.file.display().to_string(),
+        &load::read_text(&args.file, "an arc list")?,
+    )?;
+    let title = format!("ctr arcs: {}", args.file.display());
+    let Evaluation {
+        mut report,
+        svg,
+        samples,
+    } = evaluate(&chain, args.samples as usize, &title);
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
         outputs.add(path, svg.into_bytes());
+    }
+    if let (Some(path), Some(format)) = (&args.mesh, mesh_format) {
+        let mesh = tube_mesh(&samples, args.radius, args.inner_radius);
+        outputs.add(path, format.encode(&mesh)?);
+        report.mesh = Some(MeshReport {
+            path: path.display().to_string(),
+            vertices: mesh.vertices.len(),
+            triangles: mesh.triangles.len(),
+        });
     }
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)

@@ -22,5 +22,4 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
     }
 }
 
-pub(crate) use arcs::arcs_from_ron;
-pub(crate) use arcs::evaluate as evaluate_arcs;
+pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};

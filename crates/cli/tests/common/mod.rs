@@ -1,6 +1,6 @@
 //! `TestEnv`: a temporary folder with input files, and a runner for the `microkin` binary
 //! that captures stdout, stderr and the exit status (after fd's test helper).
-#![allow(dead_code, unreachable_pub)]
+#![allow(dead_code, unreachable_pub, clippy::panic)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
