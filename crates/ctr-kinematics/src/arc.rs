@@ -8,6 +8,7 @@ use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::KinematicsError;
+use crate::trig::sin_cos;
 
 /// Bending angles |κℓ| below this use the Taylor series for the in-plane offset.
 /// The first neglected term is (κℓ)⁶/5040 relative, below 1e-21 here.
@@ -99,7 +100,7 @@ impl Arc {
 /// plane: `(x, z) = ((1 − cos κs)/κ, sin κs / κ)`, by series when |κs| is small
 /// (exactly `(0, s)` at κ = 0).
 pub fn planar_offset(kappa: f64, s: f64) -> (f64, f64) {
-    let (half_sin, half_cos) = (0.5 * kappa * s).sin_cos();
+    let (half_sin, half_cos) = sin_cos(0.5 * kappa * s);
     planar_offset_from_half_angle(kappa, s, half_sin, half_cos)
 }
 
@@ -132,8 +133,8 @@ pub(crate) fn series_offset(theta: f64, s: f64) -> (f64, f64) {
 /// Webster & Jones' arc transform with a relative bending direction.
 #[inline]
 pub fn relative_transform(kappa: f64, phi: f64, length: f64) -> Isometry3<f64> {
-    let (sy, cy) = (0.5 * kappa * length).sin_cos();
-    let (sz, cz) = (0.5 * phi).sin_cos();
+    let (sy, cy) = sin_cos(0.5 * kappa * length);
+    let (sz, cz) = sin_cos(0.5 * phi);
     let (px, pz) = planar_offset_from_half_angle(kappa, length, sy, cy);
     // cos φ and sin φ from the half angle.
     let (cos_phi, sin_phi) = (cz * cz - sz * sz, 2.0 * sz * cz);
@@ -147,8 +148,8 @@ pub fn relative_transform(kappa: f64, phi: f64, length: f64) -> Isometry3<f64> {
 /// Rz(φ)·e_y, with an absolute bending direction.
 #[inline]
 pub fn bishop_transform(kappa: f64, phi: f64, length: f64) -> Isometry3<f64> {
-    let (sy, cy) = (0.5 * kappa * length).sin_cos();
-    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (sy, cy) = sin_cos(0.5 * kappa * length);
+    let (sin_phi, cos_phi) = sin_cos(phi);
     let (px, pz) = planar_offset_from_half_angle(kappa, length, sy, cy);
     let rotation =
         UnitQuaternion::new_unchecked(Quaternion::new(cy, -sy * sin_phi, sy * cos_phi, 0.0));

@@ -22,6 +22,7 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vect
 
 use crate::ArcChain;
 use crate::arc::{SERIES_ANGLE, series_offset};
+use crate::trig::sin_cos;
 
 /// One backbone point with its twist-free frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -90,7 +91,7 @@ impl ArcChain {
         let (s0, s1) = (self.arc_start(j), self.arc_start(j + 1));
         let q0 = start.rotation;
         let p0 = start.translation.vector;
-        let (sin_phi, cos_phi) = self.absolute_direction(j).sin_cos();
+        let (sin_phi, cos_phi) = sin_cos(self.absolute_direction(j));
         let e1 = q0 * Vector3::new(cos_phi, sin_phi, 0.0);
         let e2 = q0 * Vector3::new(-sin_phi, cos_phi, 0.0);
         let e3 = q0 * Vector3::z();
@@ -98,11 +99,12 @@ impl ArcChain {
         let qj = *q0.quaternion();
         let axis_q = Quaternion::from_imag(e2) * qj;
         let step = arc.length / per_arc as f64;
-        let (step_sin, step_cos) = (0.5 * kappa * step).sin_cos();
+        let (step_sin, step_cos) = sin_cos(0.5 * kappa * step);
         let series = (kappa * arc.length).abs() < SERIES_ANGLE;
         let inv_kappa = if series { 0.0 } else { 1.0 / kappa };
         let (mut half_sin, mut half_cos) = (0.0_f64, 1.0_f64);
-        for k in 1..=per_arc {
+        // `extend` over a range knows its length: no capacity check per sample.
+        out.extend((1..=per_arc).map(|k| {
             (half_sin, half_cos) = (
                 half_sin * step_cos + half_cos * step_sin,
                 half_cos * step_cos - half_sin * step_sin,
@@ -115,14 +117,13 @@ impl ArcChain {
             } else {
                 (one_minus_cos * inv_kappa, sin_theta * inv_kappa)
             };
-            let rotation = UnitQuaternion::new_unchecked(qj * half_cos + axis_q * half_sin);
-            out.push(BackboneSample {
+            BackboneSample {
                 s: if k == per_arc { s1 } else { s0 + sigma },
                 position: Point3::from(p0 + e1 * px + e3 * pz),
                 tangent: e3 * (1.0 - one_minus_cos) + e1 * sin_theta,
-                rotation,
-            });
-        }
+                rotation: UnitQuaternion::new_unchecked(qj * half_cos + axis_q * half_sin),
+            }
+        }));
     }
 }
 

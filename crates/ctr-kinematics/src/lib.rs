@@ -35,6 +35,7 @@ mod error;
 mod lookup;
 mod mesh;
 mod mesh_io;
+mod trig;
 
 pub use crate::arc::*;
 pub use crate::backbone::*;
