@@ -6,6 +6,9 @@
 //! the standard library. The arc transforms call this twice per arc, which is what makes
 //! a chained transform take nanoseconds rather than the ~20 ns of two libm calls.
 
+// The constants are fdlibm's, digit for digit as published.
+#![allow(clippy::excessive_precision)]
+
 use std::f64::consts::FRAC_2_PI;
 
 const PIO2_HI: f64 = 1.570_796_326_734_125_614_17e+00;
@@ -29,7 +32,7 @@ const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 /// `(sin x, cos x)`.
 #[inline]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() <= 1_048_576.0) {
+    if !x.is_finite() || x.abs() > 1_048_576.0 {
         return x.sin_cos();
     }
     let k = (x * FRAC_2_PI + ROUND) - ROUND;
