@@ -432,3 +432,23 @@ fn demo_writes_the_arcs_plot_and_a_closed_mesh() {
     assert!(!vertices.is_empty());
     assert_closed(&triangles);
 }
+
+#[test]
+fn empty_list_and_overflowing_arcs_are_rejected() {
+    let env = TestEnv::new();
+    let empty = env.write("empty-list.ron", "( arcs: [] )");
+    env.run(&["ctr", "arcs", empty.to_str().unwrap()])
+        .assert_input_error(&["empty-list.ron", "at least one arc"]);
+    let huge = env.write(
+        "huge.ron",
+        "( arcs: [ (curvature: 1e308, bending_direction: 0.0, length: 1e300) ] )",
+    );
+    env.run(&["ctr", "arcs", huge.to_str().unwrap()])
+        .assert_input_error(&["huge.ron", "arcs[0].curvature", "bending angle"]);
+    let long = env.write(
+        "long.ron",
+        "( arcs: [ (curvature: 0.0, bending_direction: 0.0, length: 1e308), (curvature: 0.0, bending_direction: 0.0, length: 1e308) ] )",
+    );
+    env.run(&["ctr", "arcs", long.to_str().unwrap()])
+        .assert_error(1, &["long.ron", "overflowed"]);
+}

@@ -38,8 +38,8 @@ impl Arc {
         }
     }
 
-    /// Checks that every field is finite and the length is non-negative;
-    /// `index` names the arc in the error.
+    /// Checks that every field is finite, the length is non-negative and the bending
+    /// angle κℓ does not overflow; `index` names the arc in the error.
     pub fn validate(&self, index: usize) -> Result<(), KinematicsError> {
         let check = |field, value: f64, ok: bool, expected| {
             if ok {
@@ -70,6 +70,12 @@ impl Arc {
             self.length,
             self.length.is_finite() && self.length >= 0.0,
             "a finite length ≥ 0 (m)",
+        )?;
+        check(
+            "curvature",
+            self.curvature,
+            self.angle().is_finite(),
+            "a curvature whose bending angle curvature × length is finite",
         )
     }
 

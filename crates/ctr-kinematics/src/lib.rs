@@ -20,6 +20,12 @@
 //! frames, where each arc contributes Rz(φ)·Ry(κℓ)·Rz(−φ). Both give the same positions
 //! and tangents; the end frames differ by Rz(Φ), Φ the accumulated direction.
 //!
+//! Along a chain: [`ArcChain::sample_into`] fills a reused buffer with backbone samples
+//! (arc length, point, tangent, Bishop frame) by an in-plane recurrence;
+//! [`ArcChain::point_at`]/[`ArcChain::bishop_frame_at`] evaluate one arc length and
+//! [`ArcChain::project`] finds the arc length nearest to a point; [`sweep_tube`] meshes a
+//! hollow or solid tube along any twist-free frames, and [`TriMesh`] writes OBJ and STL.
+//!
 //! ```
 //! use ctr_kinematics::{Arc, ArcChain, Directions};
 //! let arcs = [Arc::new(10.0, 0.0, 0.1), Arc::new(0.0, 1.0, 0.01)];

@@ -185,6 +185,11 @@ impl Report for ArcsReport {
 /// Parses an arc list from RON text.
 pub(crate) fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure> {
     let file: ArcsFile = load::ron_str(name, text, "an arc list `( arcs: [...] )`")?;
+    if file.arcs.is_empty() {
+        return Err(Failure::input(format!(
+            "{name}: arcs: expected at least one arc, got an empty list"
+        )));
+    }
     ArcChain::new(&file.arcs, Directions::Relative)
         .map_err(|err| Failure::input(format!("{name}: {err}")))
 }
@@ -309,6 +314,16 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
         svg,
         samples,
     } = evaluate(&chain, args.samples as usize, &title);
+    if !samples
+        .iter()
+        .all(|p| p.position.coords.iter().all(|c| c.is_finite()))
+    {
+        return Err(Failure::numerical(format!(
+            "{}: the backbone overflowed (non-finite points); use lengths and curvatures of \
+             a physical size (m, 1/m)",
+            args.file.display()
+        )));
+    }
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
         outputs.add(path, svg.into_bytes());
