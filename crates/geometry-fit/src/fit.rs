@@ -234,14 +234,23 @@ fn angular_span(points: &[Point2<f64>], curve: &Circle) -> f64 {
         let w = p - curve.anchor;
         (k * w.dot(&t)).atan2(1.0 - k * w.dot(&n)) * k.signum()
     };
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for p in points {
-        let a = angle(p);
-        lo = lo.min(a);
-        hi = hi.max(a);
+    // Extremes by a cheap pseudo-angle (monotone in the angle), then two true angles.
+    let (mut lo, mut hi) = ((f64::INFINITY, 0), (f64::NEG_INFINITY, 0));
+    for (i, p) in points.iter().enumerate() {
+        let w = p - curve.anchor;
+        let (y, x) = (k * w.dot(&t) * k.signum(), 1.0 - k * w.dot(&n));
+        let q = y / (x.abs() + y.abs()).max(f64::MIN_POSITIVE);
+        let pseudo = if x >= 0.0 { q } else { 2.0_f64.copysign(y) - q };
+        if pseudo < lo.0 {
+            lo = (pseudo, i);
+        }
+        if pseudo > hi.0 {
+            hi = (pseudo, i);
+        }
     }
-    if hi - lo < std::f64::consts::PI {
-        return (hi - lo).max(0.0);
+    let range = angle(&points[hi.1]) - angle(&points[lo.1]);
+    if range < std::f64::consts::PI {
+        return range.max(0.0);
     }
     let mut angles: Vec<f64> = points.iter().map(angle).collect();
     angles.sort_by(f64::total_cmp);
