@@ -347,13 +347,14 @@ fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
         (0, (frame.lo[0], frame.hi[0])),
         (1, (frame.lo[1], frame.hi[1])),
     ] {
-        for tick in ticks(lo, hi) {
+        let (positions, step) = ticks(lo, hi);
+        for tick in positions {
             let (px, py) = if axis == 0 {
                 frame.px([tick, frame.lo[1]])
             } else {
                 frame.px([frame.lo[0], tick])
             };
-            let label = tick_label(tick, hi - lo);
+            let label = tick_label(tick, step);
             group = if axis == 0 {
                 group.add(grid_line(px, y0, px, y0 + h)).add(text(
                     px,
@@ -501,10 +502,10 @@ fn text(x: f64, y: f64, content: &str, size: f64, anchor: &str) -> TextElement {
 }
 
 /// Round tick positions covering [lo, hi], about five of them.
-fn ticks(lo: f64, hi: f64) -> Vec<f64> {
+fn ticks(lo: f64, hi: f64) -> (Vec<f64>, f64) {
     let span = hi - lo;
     if !span.is_finite() || span <= 0.0 {
-        return Vec::new();
+        return (Vec::new(), 1.0);
     }
     let raw = span / 5.0;
     let power = 10f64.powf(raw.log10().floor());
@@ -515,12 +516,17 @@ fn ticks(lo: f64, hi: f64) -> Vec<f64> {
         .unwrap_or(10.0 * power);
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
-    (first..=last).map(|k| k as f64 * step).collect()
+    ((first..=last).map(|k| k as f64 * step).collect(), step)
 }
 
-fn tick_label(value: f64, span: f64) -> String {
-    let decimals = (2.0 - (span / 5.0).log10().floor()).clamp(0.0, 8.0) as usize;
-    let decimals = decimals.saturating_sub(1);
+/// A tick label with just the decimals that the tick step needs (10, 20 / 2.5, 5.0 / 0.05).
+fn tick_label(value: f64, step: f64) -> String {
+    let decimals = (0..=12)
+        .find(|&d| {
+            let scaled = step * 10f64.powi(d);
+            (scaled - scaled.round()).abs() < 1e-6 * scaled.max(1.0)
+        })
+        .unwrap_or(12) as usize;
     let label = format!("{value:.decimals$}");
     if label.starts_with('-') && label.trim_start_matches(['-', '0', '.']).is_empty() {
         label[1..].to_owned()
