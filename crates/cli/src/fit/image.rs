@@ -396,6 +396,9 @@ fn analyse(name: &str, rgb: &image::RgbImage, args: &ImageArgs) -> Result<Analys
     Ok((report, fit, trace, points))
 }
 
+/// A fit, the points it used and the outliers removed.
+type RobustFit = (ArcsFit, Vec<Point2<f64>>, Vec<Point2<f64>>);
+
 /// Removes points more than 4 robust σ (1.4826·MAD of the residuals, at least 0.25 px) off a
 /// fit of the asked number of sections (two for `auto`, the usual concentric-tube case; a
 /// more flexible chain would absorb the very stretches to be removed) and refits, up to
@@ -405,7 +408,7 @@ fn analyse(name: &str, rgb: &image::RgbImage, args: &ImageArgs) -> Result<Analys
 fn fit_robust(
     traced: &[Point2<f64>],
     sections: Sections,
-) -> Result<(ArcsFit, Vec<Point2<f64>>, Vec<Point2<f64>>), geometry_fit::FitError> {
+) -> Result<RobustFit, geometry_fit::FitError> {
     let flexible = |points: &[Point2<f64>]| {
         let k = match sections {
             Sections::Fixed(k) => k,
