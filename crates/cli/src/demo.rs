@@ -49,6 +49,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     };
     arcs(&mut demo)?;
     fits(&mut demo)?;
+    fit_image(&mut demo)?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
         println!("  {line}");
@@ -123,4 +124,11 @@ fn fits(demo: &mut Demo) -> Result<(), Failure> {
         report.summary()
     ));
     demo.write("fit-arcs.svg", svg.as_bytes())
+}
+
+fn fit_image(demo: &mut Demo) -> Result<(), Failure> {
+    let (summary, svg) = fit::fit_image_demo()?;
+    demo.lines
+        .push(format!("fit image    synthetic tube: {summary}"));
+    demo.write("fit-image.svg", svg.as_bytes())
 }

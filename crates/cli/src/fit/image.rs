@@ -226,6 +226,111 @@ pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
     printer::print_stdout(&report, args.output.json)
 }
 
+/// The demo: a synthetic 640×480 camera image of a two-section tube (gold, 8 px wide,
+/// κ = −1/700 px⁻¹ for 300 px, then pink, 4 px, κ = −1/450 px⁻¹ for 330 px) over a dark
+/// background with a bright 160-px grid and seeded noise, traced from its two ends. Returns
+/// the summary line and the SVG.
+pub(crate) fn demo() -> Result<(String, String), Failure> {
+    let (rgb, from, to) = demo_image();
+    let args = ImageArgs {
+        file: PathBuf::from("synthetic-tube.png"),
+        from: Some(format!("{},{}", from[0], from[1])),
+        to: Some(format!("{},{}", to[0], to[1])),
+        via: Vec::new(),
+        reference: None,
+        sections: Sections::Fixed(2),
+        dark: false,
+        max_width: 12.0,
+        svg: None,
+        points_out: None,
+        output: OutputArgs { json: false },
+    };
+    let name = "synthetic tube (κ = −0.001429, −0.002222 /px)";
+    let (report, fit, trace, points) = analyse(name, &rgb, &args)?;
+    let svg = figure(name, &rgb, &report, &fit, &trace, &points)?;
+    let parts: Vec<String> = report
+        .sections
+        .iter()
+        .map(|s| {
+            format!(
+                "κ {} ± {} over {} px",
+                num(s.curvature, 4),
+                s.curvature_std.map_or("–".to_owned(), |v| num(v, 2)),
+                num(s.length, 3)
+            )
+        })
+        .collect();
+    Ok((
+        format!(
+            "{} of {} traced points kept, {}",
+            report.points,
+            report.traced,
+            parts.join(", ")
+        ),
+        svg,
+    ))
+}
+
+fn demo_image() -> (image::RgbImage, [f64; 2], [f64; 2]) {
+    let (w, h) = (640_u32, 480_u32);
+    let sections = [(-1.0 / 700.0, 300.0, 4.0), (-1.0 / 450.0, 330.0, 2.0)];
+    let start = [60.0, 430.0];
+    let mut heading = -15_f64.to_radians();
+    let mut p = start;
+    let mut discs = Vec::new();
+    for &(k, length, radius) in &sections {
+        let mut s = 0.0;
+        while s <= length {
+            discs.push((
+                [
+                    p[0] + ((heading + k * s).sin() - heading.sin()) / k,
+                    p[1] + (heading.cos() - (heading + k * s).cos()) / k,
+                ],
+                radius,
+            ));
+            s += 0.5;
+        }
+        p = [
+            p[0] + ((heading + k * length).sin() - heading.sin()) / k,
+            p[1] + (heading.cos() - (heading + k * length).cos()) / k,
+        ];
+        heading += k * length;
+    }
+    let mut img = image::RgbImage::from_fn(w, h, |x, y| {
+        if (x + 40) % 160 < 4 || (y + 20) % 160 < 4 {
+            image::Rgb([190, 190, 190])
+        } else {
+            image::Rgb([50, 43, 40])
+        }
+    });
+    for (c, r) in &discs {
+        let colour = if *r > 3.0 {
+            [230, 190, 80]
+        } else {
+            [190, 160, 160]
+        };
+        for y in (c[1] - r).floor() as i64..=(c[1] + r).ceil() as i64 {
+            for x in (c[0] - r).floor() as i64..=(c[0] + r).ceil() as i64 {
+                let inside = (x as f64 - c[0]).hypot(y as f64 - c[1]) <= *r;
+                if inside && x >= 0 && y >= 0 && x < i64::from(w) && y < i64::from(h) {
+                    img.put_pixel(x as u32, y as u32, image::Rgb(colour));
+                }
+            }
+        }
+    }
+    // seeded noise, ±6 grey levels (SplitMix64)
+    let mut state = 7_u64;
+    for px in img.pixels_mut() {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        let n = ((z ^ (z >> 31)) % 13) as i16 - 6;
+        px.0 = px.0.map(|v| (i16::from(v) + n).clamp(0, 255) as u8);
+    }
+    (img, start, p)
+}
+
 /// Reads and decodes the image, as 8-bit RGB.
 fn load_image(path: &Path) -> Result<image::RgbImage, Failure> {
     let name = path.display();
@@ -571,7 +676,7 @@ fn figure(
     panel.push(Item::Markers {
         points: points.iter().map(|p| [p.x, p.y]).collect(),
         shape: Shape::Dot,
-        colour: "#ffffff",
+        colour: "#e040fb",
         size: 1.2,
         label: Some(format!("kept ({})", points.len())),
     });
@@ -628,11 +733,12 @@ fn figure(
         ));
     }
     figure.caption(format!(
-        "{} kept of {} traced points, {} dropped (weak or crossing), residual RMS {} px; \
-         image frame: y down, κ > 0 turns clockwise on screen",
+        "{} kept of {} traced points, {} dropped (weak or crossing), {} fit outliers, \
+         residual RMS {} px; image frame: y down, κ > 0 turns clockwise on screen",
         report.points,
         report.traced,
         report.dropped,
+        report.outliers,
         num(report.rms_residual, 3)
     ));
     Ok(figure.render())
