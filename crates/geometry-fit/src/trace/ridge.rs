@@ -1,11 +1,13 @@
 //! Multi-scale ridge response: the scale-normalised Hessian of the feature image.
 //!
 //! At each scale σ the Hessian H = [[Lxx, Lxy], [Lxy, Lyy]] of the Gaussian-smoothed image
-//! (separable sampled Gaussian-derivative kernels, replicated borders) has eigenvalues
+//! (separable sampled Gaussians applied as a cascade, σ² adding up, then central second
+//! differences; replicated borders) has eigenvalues
 //! λ₁ ≤ λ₂. The response of a bright line is r = σ²·max(0, −λ₁) (γ = 2 normalisation,
 //! Lindeberg 1998): for a bar of width w and height a it peaks at σ = w/2 with
 //! r = 2a·e^{−1/2}/√(2π) ≈ 0.484·a whatever w, so the scale with the largest response
-//! measures the width and the response the contrast. Each pixel keeps the scale of its
+//! measures the width and the response the contrast (central differences lower r by
+//! ≈ 1/(4σ²), 6 % at σ = 2, the same for every line at that scale). Each pixel keeps the scale of its
 //! largest response, the unit normal (eigenvector of λ₁, across the line) and the
 //! anisotropy |λ₂|/|λ₁| (≈ 0 on a line, ≈ 1 on a blob or where two lines cross).
 
@@ -109,12 +111,13 @@ pub fn ridge_scales(min_width: f64, max_width: f64) -> Vec<f64> {
 ///
 /// ```
 /// use geometry_fit::{ridge_map, GrayImage};
-/// // a 4-px bright horizontal bar of height 1
+/// // a 4-px bright horizontal bar of height 1: 0.484 in the continuum at σ = 2, lowered
+/// // by the central differences' ≈ 1/(4σ²) = 6 %
 /// let mut g = GrayImage::new(40, 40);
 /// for y in 18..22 { for x in 0..40 { g.data_mut()[y * 40 + x] = 1.0; } }
 /// let r = ridge_map(&g, &[1.0, 2.0, 3.0]);
 /// let s = r.sample(20.0, 19.5).unwrap();
-/// assert!((s.response - 0.484).abs() < 0.03);
+/// assert!((s.response - 0.484 * (1.0 - 1.0 / 16.0)).abs() < 0.015, "{}", s.response);
 /// assert!(s.normal[1].abs() > 0.99 && s.scale == 2.0);
 /// ```
 pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
@@ -128,18 +131,20 @@ pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
         anisotropy: vec![1.0; n],
         scale: vec![scales.first().copied().unwrap_or(1.0) as f32; n],
     };
-    let mut rows = [vec![0.0_f32; n], vec![0.0_f32; n], vec![0.0_f32; n]];
+    // the scales as a cascade: L_σ = G_√(σ² − σ′²) * L_σ′ (the Gaussian semigroup)
+    let mut smooth = feature.data().to_vec();
+    let mut rows = vec![0.0_f32; n];
     let mut hess = [vec![0.0_f32; n], vec![0.0_f32; n], vec![0.0_f32; n]];
+    let mut reached = 0.0_f64;
     for &sigma in scales {
-        let kernels = GaussKernels::new(sigma);
-        // rows: smoothed g, first derivative g', second derivative g'' along x
-        for (out, k) in rows.iter_mut().zip([&kernels.g, &kernels.d1, &kernels.d2]) {
-            convolve_rows(feature.data(), w, h, k, out);
+        let step = (sigma * sigma - reached * reached).max(0.0).sqrt();
+        if step > 0.0 {
+            let g = gaussian(step);
+            convolve_rows(&smooth, w, h, &g, &mut rows);
+            convolve_cols(&rows, w, h, &g, &mut smooth);
+            reached = reached.max(sigma);
         }
-        // Lxx = g''(x) g(y), Lxy = g'(x) g'(y), Lyy = g(x) g''(y)
-        convolve_cols(&rows[2], w, h, &kernels.g, &mut hess[0]);
-        convolve_cols(&rows[1], w, h, &kernels.d1, &mut hess[1]);
-        convolve_cols(&rows[0], w, h, &kernels.d2, &mut hess[2]);
+        hessian(&smooth, w, h, &mut hess);
         let norm = (sigma * sigma) as f32;
         let [hxx, hxy, hyy] = &hess;
         for (i, ((&a, &b), &c)) in hxx.iter().zip(hxy).zip(hyy).enumerate() {
@@ -169,40 +174,34 @@ pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
     map
 }
 
-/// Sampled Gaussian and its first two derivatives, with the discrete moments corrected so
-/// that they differentiate polynomials exactly: Σg = 1, Σ j·g′ = −1, Σg″ = 0, Σ j²·g″ = 2
-/// (kernels applied as out(x) = Σ_j k(j)·f(x − j)).
-struct GaussKernels {
-    g: Vec<f32>,
-    d1: Vec<f32>,
-    d2: Vec<f32>,
+/// The sampled Gaussian of standard deviation σ, radius ⌈3.5σ⌉, normalised to sum 1.
+fn gaussian(sigma: f64) -> Vec<f32> {
+    let r = (3.5 * sigma).ceil().max(1.0) as i64;
+    let g: Vec<f64> = (-r..=r)
+        .map(|j| (-(j * j) as f64 / (2.0 * sigma * sigma)).exp())
+        .collect();
+    let total: f64 = g.iter().sum();
+    g.iter().map(|v| (v / total) as f32).collect()
 }
 
-impl GaussKernels {
-    fn new(sigma: f64) -> Self {
-        let r = (3.5 * sigma).ceil().max(1.0) as i64;
-        let js: Vec<f64> = (-r..=r).map(|j| j as f64).collect();
-        let s2 = sigma * sigma;
-        let g: Vec<f64> = js.iter().map(|j| (-j * j / (2.0 * s2)).exp()).collect();
-        let total: f64 = g.iter().sum();
-        let g: Vec<f64> = g.iter().map(|v| v / total).collect();
-        let d1: Vec<f64> = js.iter().zip(&g).map(|(j, v)| -j / s2 * v).collect();
-        let m1: f64 = js.iter().zip(&d1).map(|(j, v)| j * v).sum();
-        let d1: Vec<f64> = d1.iter().map(|v| v / -m1).collect();
-        let d2: Vec<f64> = js
-            .iter()
-            .zip(&g)
-            .map(|(j, v)| (j * j / (s2 * s2) - 1.0 / s2) * v)
-            .collect();
-        let mean = d2.iter().sum::<f64>() / d2.len() as f64;
-        let d2: Vec<f64> = d2.iter().map(|v| v - mean).collect();
-        let m2: f64 = js.iter().zip(&d2).map(|(j, v)| j * j * v).sum();
-        let d2: Vec<f64> = d2.iter().map(|v| v * 2.0 / m2).collect();
-        let f = |v: Vec<f64>| v.into_iter().map(|x| x as f32).collect();
-        Self {
-            g: f(g),
-            d1: f(d1),
-            d2: f(d2),
+/// Central second differences of a smoothed image (replicated borders): Lxx, Lxy, Lyy.
+/// Exact for quadratics; on an image smoothed at σ they differ from the Gaussian-derivative
+/// Hessian by O(1/σ²) (≈ ∂⁴/12), the same in every direction up to that order.
+fn hessian(s: &[f32], w: usize, h: usize, out: &mut [Vec<f32>; 3]) {
+    let [hxx, hxy, hyy] = out;
+    for y in 0..h {
+        let (ym, yp) = (y.saturating_sub(1), (y + 1).min(h - 1));
+        let (rm, r0, rp) = (
+            &s[ym * w..ym * w + w],
+            &s[y * w..y * w + w],
+            &s[yp * w..yp * w + w],
+        );
+        for x in 0..w {
+            let (xm, xp) = (x.saturating_sub(1), (x + 1).min(w - 1));
+            let i = y * w + x;
+            hxx[i] = r0[xp] - 2.0 * r0[x] + r0[xm];
+            hyy[i] = rp[x] - 2.0 * r0[x] + rm[x];
+            hxy[i] = 0.25 * (rp[xp] - rp[xm] - rm[xp] + rm[xm]);
         }
     }
 }
@@ -258,41 +257,27 @@ mod tests {
     use super::*;
 
     #[test]
-    fn kernels_differentiate_quadratics_exactly() {
+    fn smoothing_and_differences_are_exact_on_quadratics() {
         // f = 0.3 x² − 2 x y + 0.7 y² + x: Lxx = 0.6, Lxy = −2, Lyy = 1.4 at interior pixels
+        // (a normalised symmetric kernel adds only a constant to a quadratic)
         let (w, h) = (41, 41);
-        let mut g = GrayImage::new(w, h);
+        let mut f = vec![0.0_f32; w * h];
         for y in 0..h {
             for x in 0..w {
                 let (xf, yf) = (x as f32 - 20.0, y as f32 - 20.0);
-                g.data_mut()[y * w + x] = 0.3 * xf * xf - 2.0 * xf * yf + 0.7 * yf * yf + xf;
+                f[y * w + x] = 0.3 * xf * xf - 2.0 * xf * yf + 0.7 * yf * yf + xf;
             }
         }
-        let kern = GaussKernels::new(2.0);
-        let n = w * h;
-        let mut rows = vec![0.0; n];
-        let mut out = vec![0.0; n];
-        convolve_rows(g.data(), w, h, &kern.d2, &mut rows);
-        convolve_cols(&rows, w, h, &kern.g, &mut out);
-        assert!(
-            (out[20 * w + 20] - 0.6).abs() < 1e-3,
-            "{}",
-            out[20 * w + 20]
-        );
-        convolve_rows(g.data(), w, h, &kern.d1, &mut rows);
-        convolve_cols(&rows, w, h, &kern.d1, &mut out);
-        assert!(
-            (out[20 * w + 20] + 2.0).abs() < 1e-3,
-            "{}",
-            out[20 * w + 20]
-        );
-        convolve_rows(g.data(), w, h, &kern.g, &mut rows);
-        convolve_cols(&rows, w, h, &kern.d2, &mut out);
-        assert!(
-            (out[20 * w + 20] - 1.4).abs() < 1e-3,
-            "{}",
-            out[20 * w + 20]
-        );
+        let g = gaussian(2.0);
+        let (mut rows, mut smooth) = (vec![0.0; w * h], vec![0.0; w * h]);
+        convolve_rows(&f, w, h, &g, &mut rows);
+        convolve_cols(&rows, w, h, &g, &mut smooth);
+        let mut hess = [vec![0.0; w * h], vec![0.0; w * h], vec![0.0; w * h]];
+        hessian(&smooth, w, h, &mut hess);
+        let c = 20 * w + 20;
+        assert!((hess[0][c] - 0.6).abs() < 1e-3, "{}", hess[0][c]);
+        assert!((hess[1][c] + 2.0).abs() < 1e-3, "{}", hess[1][c]);
+        assert!((hess[2][c] - 1.4).abs() < 1e-3, "{}", hess[2][c]);
     }
 
     #[test]
