@@ -46,6 +46,9 @@ pub fn contrast_map(image: &ColorImage, polarity: Polarity, max_width: f64) -> G
     let (w, h) = (image.width(), image.height());
     let r = (max_width.max(1.0) / 2.0).floor() as usize + 1;
     let n = w * h;
+    if n == 0 {
+        return GrayImage::new(w, h);
+    }
     let mut morph = Morphology::default();
     let mut channel = vec![0.0_f32; n];
     let mut filtered = vec![0.0_f32; n];

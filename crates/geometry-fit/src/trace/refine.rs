@@ -22,7 +22,7 @@ use super::{RidgeMap, TraceError};
 /// Settings of [`trace_centreline`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct TraceOptions {
-    /// Output point spacing (pixels); `None`: 2σ of the median ridge scale, at least 2 px.
+    /// Output point spacing (pixels, at least 2); `None`: 2σ of the median ridge scale.
     pub spacing: Option<f64>,
     /// A point whose response is below this fraction of its neighbours' median is weak.
     pub weak_fraction: f64,
@@ -107,7 +107,11 @@ pub fn trace_centreline(
         .map(|(r, _)| r.scale)
         .collect();
     let scale = median(&mut scales).unwrap_or(1.0);
-    let spacing = options.spacing.unwrap_or((2.0 * scale).max(2.0));
+    let spacing = options
+        .spacing
+        .filter(|s| s.is_finite())
+        .unwrap_or(2.0 * scale)
+        .max(MIN_SPACING);
     let (points, keep) = resample(&centreline, &keep, spacing);
     let dropped = centreline
         .iter()
@@ -143,6 +147,8 @@ struct Refined {
 }
 
 const REACH: i32 = 3;
+/// Smallest output spacing (pixels): closer points would repeat the same pixels.
+const MIN_SPACING: f64 = 2.0;
 
 fn refine(ridge: &RidgeMap, pixel: [usize; 2]) -> Refined {
     let (x, y) = (pixel[0] as f64, pixel[1] as f64);

@@ -189,6 +189,9 @@ fn gaussian(sigma: f64) -> Vec<f32> {
 /// Hessian by O(1/σ²) (≈ ∂⁴/12), the same in every direction up to that order.
 fn hessian(s: &[f32], w: usize, h: usize, out: &mut [Vec<f32>; 3]) {
     let [hxx, hxy, hyy] = out;
+    if w == 0 {
+        return;
+    }
     for y in 0..h {
         let (ym, yp) = (y.saturating_sub(1), (y + 1).min(h - 1));
         let (rm, r0, rp) = (
@@ -196,12 +199,25 @@ fn hessian(s: &[f32], w: usize, h: usize, out: &mut [Vec<f32>; 3]) {
             &s[y * w..y * w + w],
             &s[yp * w..yp * w + w],
         );
+        let (dxx, dxy, dyy) = (
+            &mut hxx[y * w..y * w + w],
+            &mut hxy[y * w..y * w + w],
+            &mut hyy[y * w..y * w + w],
+        );
         for x in 0..w {
+            dyy[x] = rp[x] - 2.0 * r0[x] + rm[x];
+        }
+        if w >= 3 {
+            // interior columns, vectorisable
+            for (x, (o, q)) in dxx[1..w - 1].iter_mut().zip(&mut dxy[1..w - 1]).enumerate() {
+                *o = r0[x + 2] - 2.0 * r0[x + 1] + r0[x];
+                *q = 0.25 * (rp[x + 2] - rp[x] - rm[x + 2] + rm[x]);
+            }
+        }
+        for x in [0, w - 1] {
             let (xm, xp) = (x.saturating_sub(1), (x + 1).min(w - 1));
-            let i = y * w + x;
-            hxx[i] = r0[xp] - 2.0 * r0[x] + r0[xm];
-            hyy[i] = rp[x] - 2.0 * r0[x] + rm[x];
-            hxy[i] = 0.25 * (rp[xp] - rp[xm] - rm[xp] + rm[xm]);
+            dxx[x] = r0[xp] - 2.0 * r0[x] + r0[xm];
+            dxy[x] = 0.25 * (rp[xp] - rp[xm] - rm[xp] + rm[xm]);
         }
     }
 }

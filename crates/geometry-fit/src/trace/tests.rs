@@ -307,3 +307,39 @@ fn bad_waypoints_are_errors() {
         Err(TraceError::NoTubeFound { .. })
     ));
 }
+
+#[test]
+fn degenerate_images_do_not_panic() {
+    for (w, h) in [(0, 0), (0, 5), (5, 0), (1, 1), (1, 7), (7, 1), (2, 2)] {
+        let img = ColorImage::from_gray(&GrayImage::new(w, h));
+        let ridge = ridge_map(&contrast_map(&img, Polarity::Bright, 12.0), &[1.5, 3.0]);
+        assert!(find_tube(&ridge, 10.0).is_err());
+        let far = [w as f64 - 1.0, h as f64 - 1.0];
+        assert!(trace_centreline(&ridge, &[[0.0, 0.0], far], &TraceOptions::default()).is_err());
+    }
+}
+
+#[test]
+fn odd_spacings_fall_back_to_the_minimum() {
+    let s = scene(300.0, 50.0, 4.0, 0.03);
+    let img = s.render(&mut Rng(9));
+    let ridge = ridge_map(
+        &contrast_map(&ColorImage::from_gray(&img), Polarity::Bright, 12.0),
+        &[2.0],
+    );
+    let ends = [s.point(s.angles[0]), s.point(s.angles[1])];
+    for spacing in [0.0, -3.0, 1e-12, f64::NAN, f64::INFINITY] {
+        let options = TraceOptions {
+            spacing: Some(spacing),
+            ..TraceOptions::default()
+        };
+        match trace_centreline(&ridge, &ends, &options) {
+            Ok(t) => assert!(
+                t.spacing >= 2.0 && t.spacing.is_finite(),
+                "{spacing}: {}",
+                t.spacing
+            ),
+            Err(e) => assert!(spacing.is_infinite(), "{spacing}: {e}"),
+        }
+    }
+}
