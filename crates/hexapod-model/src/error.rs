@@ -1,0 +1,128 @@
+//! The one error type of the crate: invalid geometry and numerical failures, each
+//! carrying the numbers a user needs to understand what went wrong.
+
+use std::fmt;
+
+/// Why a geometry was rejected or a computation failed.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// A list in the geometry has the wrong number of entries.
+    WrongCount {
+        /// The field, e.g. `base_joints`.
+        field: &'static str,
+        /// How many entries the field needs.
+        expected: usize,
+        /// How many entries were given.
+        found: usize,
+    },
+    /// A value is NaN or infinite.
+    NonFinite {
+        /// The field and position, e.g. `base_joints[2].z`.
+        field: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// Two joints of the same set coincide (closer than 1e-9 of the geometry's size).
+    CoincidentJoints {
+        /// `base_joints` or `platform_joints`.
+        field: &'static str,
+        /// 0-based index of the first joint.
+        first: usize,
+        /// 0-based index of the second joint.
+        second: usize,
+    },
+    /// The stroke does not satisfy `min < max`.
+    StrokeOrder {
+        /// The lower limit given.
+        min: f64,
+        /// The upper limit given.
+        max: f64,
+    },
+    /// A joint-angle limit outside (0, 180] degrees, or another out-of-range value.
+    OutOfRange {
+        /// The field.
+        field: String,
+        /// The value given.
+        value: f64,
+        /// What the field needs, e.g. `in (0, 180] degrees`.
+        expected: &'static str,
+    },
+    /// The direct geometric model found no pose with these leg lengths from the start
+    /// pose (the lengths may be unreachable, or the start too far from any assembly mode).
+    NoAssembly {
+        /// Newton iterations performed.
+        iterations: usize,
+        /// The largest leg-length residual reached, in length units.
+        residual: f64,
+    },
+    /// The Jacobian became singular during the direct geometric model.
+    Singular {
+        /// Newton iterations performed before the singularity.
+        iterations: usize,
+        /// The largest leg-length residual at that point, in length units.
+        residual: f64,
+    },
+    /// The workspace computation could not proceed.
+    Workspace {
+        /// What is wrong and what to try.
+        reason: String,
+    },
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::WrongCount {
+                field,
+                expected,
+                found,
+            } => write!(
+                f,
+                "{field}: expected exactly {expected} entries (one per leg), found {found}"
+            ),
+            Self::NonFinite { field, value } => {
+                write!(f, "{field}: expected a finite number, got {value}")
+            }
+            Self::CoincidentJoints {
+                field,
+                first,
+                second,
+            } => write!(
+                f,
+                "{field}[{first}] and {field}[{second}] (legs {} and {}) coincide; joints must be distinct",
+                first + 1,
+                second + 1
+            ),
+            Self::StrokeOrder { min, max } => write!(
+                f,
+                "stroke: expected min < max, got min = {min} and max = {max}"
+            ),
+            Self::OutOfRange {
+                field,
+                value,
+                expected,
+            } => write!(f, "{field}: expected a value {expected}, got {value}"),
+            Self::NoAssembly {
+                iterations,
+                residual,
+            } => write!(
+                f,
+                "no assembly mode found for these leg lengths: Newton stopped after {iterations} iterations \
+                 with a largest leg-length residual of {residual:.3e}; the lengths may be unreachable \
+                 — check them, or try another --guess or --all"
+            ),
+            Self::Singular {
+                iterations,
+                residual,
+            } => write!(
+                f,
+                "the Jacobian became singular after {iterations} Newton iterations (largest leg-length \
+                 residual {residual:.3e}); try another --guess or --all"
+            ),
+            Self::Workspace { reason } => write!(f, "workspace: {reason}"),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}

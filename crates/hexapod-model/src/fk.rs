@@ -1,0 +1,210 @@
+//! The direct geometric model (MODELS.md §5): given leg lengths ρ*, find the pose x with
+//! ρ(x) = ρ*. Newton's method on SE(3): solve J(x)·δ = −(ρ(x) − ρ*) for δ = [δv; δω]
+//! (J the inverse Jacobian of [`Geometry::jacobian`]), then t ← t + α·δv and
+//! R ← exp([α·δω]×)·R, with α = 1 unless a backtracking line search on ‖ρ(x) − ρ*‖ has to
+//! shorten the step (damped Newton). Convergence is quadratic near a solution: about four
+//! iterations from home for poses in the workspace. All linear algebra is fixed-size on
+//! the stack (`Matrix6`, LU with partial pivoting): an iteration never allocates.
+//!
+//! The residual reported is the largest leg-length error max_i |ρ_i(x) − ρ*_i|.
+
+use nalgebra::{
+    Isometry3, Matrix3, Matrix6, RowVector6, Translation3, UnitQuaternion, Vector3, Vector6,
+};
+use rayon::prelude::*;
+
+use crate::error::ModelError;
+use crate::geometry::Geometry;
+
+/// A pose found by the direct model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FkSolution {
+    /// The platform pose.
+    pub pose: Isometry3<f64>,
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// Largest leg-length residual, length units.
+    pub residual: f64,
+}
+
+/// Settings of the Newton solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FkOptions {
+    /// Iteration limit.
+    pub max_iterations: usize,
+    /// Convergence threshold on the largest leg-length residual, as a fraction of
+    /// [`Geometry::size`].
+    pub relative_tolerance: f64,
+}
+
+impl Default for FkOptions {
+    fn default() -> Self {
+        Self {
+            max_iterations: 50,
+            relative_tolerance: 1e-13,
+        }
+    }
+}
+
+/// Residual f = ρ(x) − ρ* and Jacobian at (R, t), in one pass over the legs.
+#[inline]
+fn residual_and_jacobian(
+    g: &Geometry,
+    r: &Matrix3<f64>,
+    t: &Vector3<f64>,
+    lengths: &[f64; 6],
+) -> (Vector6<f64>, Matrix6<f64>) {
+    let mut f = Vector6::zeros();
+    let mut j = Matrix6::zeros();
+    for i in 0..6 {
+        let rb = r * g.platform[i];
+        let leg = rb + t - g.base[i];
+        let rho = leg.norm();
+        f[i] = rho - lengths[i];
+        let u = leg / rho;
+        let m = rb.cross(&u);
+        j.set_row(i, &RowVector6::new(u.x, u.y, u.z, m.x, m.y, m.z));
+    }
+    (f, j)
+}
+
+#[inline]
+fn residual(g: &Geometry, r: &Matrix3<f64>, t: &Vector3<f64>, lengths: &[f64; 6]) -> Vector6<f64> {
+    Vector6::from_fn(|i, _| (r * g.platform[i] + t - g.base[i]).norm() - lengths[i])
+}
+
+impl Geometry {
+    /// The pose with leg lengths `lengths` (ρ_i, not readings) nearest, in Newton's sense,
+    /// to `guess`.
+    ///
+    /// ```
+    /// # use hexapod_model::{Pose, SymmetricLayout};
+    /// let g = SymmetricLayout::bora_like().build()?;
+    /// let target = Pose::new(3.0, -2.0, 146.0, 2.0, 1.0, -4.0).to_isometry();
+    /// let rho = g.leg_lengths(&target);
+    /// let found = g.forward(&rho, &g.home().to_isometry())?;
+    /// assert!((found.pose.translation.vector - target.translation.vector).norm() < 1e-9);
+    /// # Ok::<(), hexapod_model::ModelError>(())
+    /// ```
+    pub fn forward(
+        &self,
+        lengths: &[f64; 6],
+        guess: &Isometry3<f64>,
+    ) -> Result<FkSolution, ModelError> {
+        self.forward_with(lengths, guess, FkOptions::default())
+    }
+
+    /// [`Geometry::forward`] from actuator readings q_i (ρ_i = q_i + L_i).
+    pub fn forward_from_readings(
+        &self,
+        readings: &[f64; 6],
+        guess: &Isometry3<f64>,
+    ) -> Result<FkSolution, ModelError> {
+        self.forward(&self.lengths_of_readings(readings), guess)
+    }
+
+    /// [`Geometry::forward`] with explicit solver settings.
+    pub fn forward_with(
+        &self,
+        lengths: &[f64; 6],
+        guess: &Isometry3<f64>,
+        options: FkOptions,
+    ) -> Result<FkSolution, ModelError> {
+        let tol = options.relative_tolerance * self.size();
+        let mut rot = guess.rotation;
+        let mut r = rot.to_rotation_matrix().into_inner();
+        let mut t = guess.translation.vector;
+        let (mut f, mut j) = residual_and_jacobian(self, &r, &t, lengths);
+        let mut norm = f.norm();
+        for iteration in 0..=options.max_iterations {
+            let worst = f.amax();
+            if !worst.is_finite() {
+                return Err(ModelError::NoAssembly {
+                    iterations: iteration,
+                    residual: worst,
+                });
+            }
+            if worst <= tol {
+                return Ok(FkSolution {
+                    pose: Isometry3::from_parts(Translation3::from(t), rot),
+                    iterations: iteration,
+                    residual: worst,
+                });
+            }
+            if iteration == options.max_iterations {
+                break;
+            }
+            let Some(step) = j.lu().solve(&(-f)) else {
+                return Err(ModelError::Singular {
+                    iterations: iteration,
+                    residual: worst,
+                });
+            };
+            // Backtracking line search on ‖f‖ (Armijo with c = 1e-4).
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            for _ in 0..12 {
+                let dv = Vector3::new(step[0], step[1], step[2]) * alpha;
+                let dw = Vector3::new(step[3], step[4], step[5]) * alpha;
+                let rot_new = UnitQuaternion::from_scaled_axis(dw) * rot;
+                let r_new = rot_new.to_rotation_matrix().into_inner();
+                let t_new = t + dv;
+                let f_new = residual(self, &r_new, &t_new, lengths);
+                let norm_new = f_new.norm();
+                if norm_new <= (1.0 - 1e-4 * alpha) * norm || f_new.amax() <= tol {
+                    rot = rot_new;
+                    r = r_new;
+                    t = t_new;
+                    accepted = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                // A local minimum of ‖f‖ that is not a solution.
+                return Err(ModelError::NoAssembly {
+                    iterations: iteration + 1,
+                    residual: worst,
+                });
+            }
+            (f, j) = residual_and_jacobian(self, &r, &t, lengths);
+            norm = f.norm();
+        }
+        Err(ModelError::NoAssembly {
+            iterations: options.max_iterations,
+            residual: f.amax(),
+        })
+    }
+
+    /// The direct model for many sets of leg lengths, in parallel: rows are split into
+    /// chunks of `chunk` consecutive rows; within a chunk each row starts from the previous
+    /// row's solution (trajectories change little from row to row) and falls back to home
+    /// when that fails.
+    pub fn forward_batch(
+        &self,
+        rows: &[[f64; 6]],
+        chunk: usize,
+    ) -> Vec<Result<FkSolution, ModelError>> {
+        let home = self.home.to_isometry();
+        rows.par_chunks(chunk.max(1))
+            .flat_map_iter(|rows| {
+                let mut guess = home;
+                rows.iter()
+                    .map(|lengths| {
+                        let result = self.forward(lengths, &guess).or_else(|err| {
+                            if guess == home {
+                                Err(err)
+                            } else {
+                                self.forward(lengths, &home)
+                            }
+                        });
+                        if let Ok(solution) = &result {
+                            guess = solution.pose;
+                        }
+                        result
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,379 @@
+//! The hexapod geometry (SPEC.md, Files): six base joints A_i in the base frame, six
+//! platform joints B_i in the platform frame, leg offsets L_i (ρ_i = q_i + L_i, q_i the
+//! actuator reading), an optional stroke on q_i, optional joint-angle limits (degrees;
+//! base joints from the base +z axis, platform joints from the platform −z axis) and the
+//! home pose (initial guess of the direct model and centre of the workspace).
+//!
+//! The serde form is the RON file format itself (`base_joints: [(x, y, z), …]`, …), in
+//! both directions: a [`Geometry`] deserializes with every check of [`Geometry::new`]
+//! (so a file with five joints or a NaN is rejected with the field and index named) and
+//! serializes back to the same format, loadable again (used to write calibrated
+//! geometries). Optional fields that are absent are not written.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::ModelError;
+use crate::pose::Pose;
+
+/// Limits on the actuator readings q_i (length units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stroke {
+    /// Smallest allowed reading.
+    pub min: f64,
+    /// Largest allowed reading.
+    pub max: f64,
+}
+
+impl Stroke {
+    /// A stroke `[min, max]`; rejects non-finite values and `min ≥ max`.
+    pub fn new(min: f64, max: f64) -> Result<Self, ModelError> {
+        finite("stroke.min", min)?;
+        finite("stroke.max", max)?;
+        if min >= max {
+            return Err(ModelError::StrokeOrder { min, max });
+        }
+        Ok(Self { min, max })
+    }
+
+    /// Whether `q` lies in `[min, max]`.
+    pub fn contains(&self, q: f64) -> bool {
+        (self.min..=self.max).contains(&q)
+    }
+}
+
+/// A validated hexapod geometry. Joint positions are vectors from the origin of their
+/// frame (base joints in the base frame, platform joints in the platform frame).
+///
+/// ```
+/// use hexapod_model::{Geometry, Pose};
+/// use nalgebra::Vector3;
+/// let base = [0.0f64, 60.0, 120.0, 180.0, 240.0, 300.0]
+///     .map(|a| Vector3::new(80.0 * a.to_radians().cos(), 80.0 * a.to_radians().sin(), 0.0));
+/// let platform = [30.0f64, 90.0, 150.0, 210.0, 270.0, 330.0]
+///     .map(|a| Vector3::new(50.0 * a.to_radians().cos(), 50.0 * a.to_radians().sin(), 0.0));
+/// let geometry = Geometry::new(base, platform, [0.0; 6])?
+///     .with_home(Pose::new(0.0, 0.0, 100.0, 0.0, 0.0, 0.0))?;
+/// let rho = geometry.leg_lengths(&geometry.home().to_isometry());
+/// assert!(rho.iter().all(|r| (r - rho[0]).abs() < 1e-12));
+/// # Ok::<(), hexapod_model::ModelError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "GeometryFile", into = "GeometryFile")]
+pub struct Geometry {
+    pub(crate) base: [Vector3<f64>; 6],
+    pub(crate) platform: [Vector3<f64>; 6],
+    pub(crate) offsets: [f64; 6],
+    pub(crate) stroke: Option<Stroke>,
+    pub(crate) base_max_angle: Option<f64>,
+    pub(crate) platform_max_angle: Option<f64>,
+    pub(crate) home: Pose,
+    pub(crate) home_given: bool,
+}
+
+impl Geometry {
+    /// A geometry from its joints and leg offsets, without limits; the home pose defaults
+    /// to the identity orientation at the height where the mean leg length equals the
+    /// mean offset (see [`Geometry::with_home`] to set it).
+    pub fn new(
+        base_joints: [Vector3<f64>; 6],
+        platform_joints: [Vector3<f64>; 6],
+        leg_offsets: [f64; 6],
+    ) -> Result<Self, ModelError> {
+        for (field, joints) in [
+            ("base_joints", &base_joints),
+            ("platform_joints", &platform_joints),
+        ] {
+            for (i, p) in joints.iter().enumerate() {
+                for (axis, v) in ["x", "y", "z"].iter().zip(p.iter()) {
+                    finite(&format!("{field}[{i}].{axis}"), *v)?;
+                }
+            }
+        }
+        for (i, &l) in leg_offsets.iter().enumerate() {
+            finite(&format!("leg_offsets[{i}]"), l)?;
+        }
+        let size = base_joints
+            .iter()
+            .chain(&platform_joints)
+            .map(|p| p.norm())
+            .fold(0.0, f64::max)
+            .max(1e-300);
+        for (field, joints) in [
+            ("base_joints", &base_joints),
+            ("platform_joints", &platform_joints),
+        ] {
+            for i in 0..6 {
+                for j in i + 1..6 {
+                    if (joints[i] - joints[j]).norm() <= 1e-9 * size {
+                        return Err(ModelError::CoincidentJoints {
+                            field,
+                            first: i,
+                            second: j,
+                        });
+                    }
+                }
+            }
+        }
+        let mut geometry = Self {
+            base: base_joints,
+            platform: platform_joints,
+            offsets: leg_offsets,
+            stroke: None,
+            base_max_angle: None,
+            platform_max_angle: None,
+            home: Pose::default(),
+            home_given: false,
+        };
+        geometry.home = geometry.default_home();
+        Ok(geometry)
+    }
+
+    /// The same geometry with a stroke on the actuator readings.
+    pub fn with_stroke(mut self, stroke: Stroke) -> Result<Self, ModelError> {
+        self.stroke = Some(Stroke::new(stroke.min, stroke.max)?);
+        if !self.home_given {
+            self.home = self.default_home();
+        }
+        Ok(self)
+    }
+
+    /// The same geometry with joint-angle limits in degrees, each in (0, 180] (`None`:
+    /// unlimited).
+    pub fn with_joint_max_angles(
+        mut self,
+        base: Option<f64>,
+        platform: Option<f64>,
+    ) -> Result<Self, ModelError> {
+        for (field, value) in [
+            ("base_joint_max_angle", base),
+            ("platform_joint_max_angle", platform),
+        ] {
+            if let Some(v) = value {
+                if !(v > 0.0 && v <= 180.0) {
+                    return Err(ModelError::OutOfRange {
+                        field: field.to_owned(),
+                        value: v,
+                        expected: "in (0, 180] degrees",
+                    });
+                }
+            }
+        }
+        self.base_max_angle = base;
+        self.platform_max_angle = platform;
+        Ok(self)
+    }
+
+    /// The same geometry with another home pose.
+    pub fn with_home(mut self, home: Pose) -> Result<Self, ModelError> {
+        for (name, v) in ["tx", "ty", "tz", "rx", "ry", "rz"]
+            .iter()
+            .zip(home.to_array())
+        {
+            finite(&format!("home.{name}"), v)?;
+        }
+        self.home = home;
+        self.home_given = true;
+        Ok(self)
+    }
+
+    /// The same geometry with other joints and offsets (limits and home kept), validated
+    /// as in [`Geometry::new`]; for calibration results.
+    pub fn with_legs(
+        &self,
+        base_joints: [Vector3<f64>; 6],
+        platform_joints: [Vector3<f64>; 6],
+        leg_offsets: [f64; 6],
+    ) -> Result<Self, ModelError> {
+        let mut g = Self::new(base_joints, platform_joints, leg_offsets)?;
+        g.stroke = self.stroke;
+        g.base_max_angle = self.base_max_angle;
+        g.platform_max_angle = self.platform_max_angle;
+        if self.home_given {
+            g.home = self.home;
+            g.home_given = true;
+        } else {
+            g.home = g.default_home();
+        }
+        Ok(g)
+    }
+
+    /// Base joints A_i (base frame).
+    pub fn base_joints(&self) -> &[Vector3<f64>; 6] {
+        &self.base
+    }
+
+    /// Platform joints B_i (platform frame).
+    pub fn platform_joints(&self) -> &[Vector3<f64>; 6] {
+        &self.platform
+    }
+
+    /// Leg offsets L_i: ρ_i = q_i + L_i.
+    pub fn leg_offsets(&self) -> &[f64; 6] {
+        &self.offsets
+    }
+
+    /// The stroke on q_i, if limited.
+    pub fn stroke(&self) -> Option<Stroke> {
+        self.stroke
+    }
+
+    /// Largest base joint angle from the base +z axis, degrees, if limited.
+    pub fn base_joint_max_angle(&self) -> Option<f64> {
+        self.base_max_angle
+    }
+
+    /// Largest platform joint angle from the platform −z axis, degrees, if limited.
+    pub fn platform_joint_max_angle(&self) -> Option<f64> {
+        self.platform_max_angle
+    }
+
+    /// The home pose.
+    pub fn home(&self) -> Pose {
+        self.home
+    }
+
+    /// The platform radius: mean distance of the platform joints from the platform
+    /// origin. The characteristic length that scales rotations in condition numbers.
+    pub fn platform_radius(&self) -> f64 {
+        self.platform.iter().map(|b| b.norm()).sum::<f64>() / 6.0
+    }
+
+    /// A length describing the size of the machine: the largest joint distance from
+    /// its frame origin or leg length at home. Tolerances scale with it.
+    pub fn size(&self) -> f64 {
+        let home = self.leg_lengths(&self.home.to_isometry());
+        self.base
+            .iter()
+            .chain(&self.platform)
+            .map(|p| p.norm())
+            .chain(home)
+            .fold(0.0, f64::max)
+            .max(1e-300)
+    }
+
+    /// Whether all base joints share one plane z = c and all platform joints lie in the
+    /// platform plane z = 0 (to 1e-9 of the size): then every assembly mode has a mirror
+    /// image with the same leg lengths (MODELS.md §5). Returns c.
+    pub fn planar_base_height(&self) -> Option<f64> {
+        let scale = self
+            .base
+            .iter()
+            .chain(&self.platform)
+            .map(|p| p.norm())
+            .fold(0.0, f64::max);
+        let c = self.base[0].z;
+        let tol = 1e-9 * scale.max(1e-300);
+        (self.base.iter().all(|a| (a.z - c).abs() <= tol)
+            && self.platform.iter().all(|b| b.z.abs() <= tol))
+        .then_some(c)
+    }
+
+    /// Identity orientation at the height where the mean leg length is the mid-stroke
+    /// length (mean offset plus stroke centre), or 1.5 base radii if that is not positive.
+    fn default_home(&self) -> Pose {
+        let mid = self.stroke.map_or(0.0, |s| 0.5 * (s.min + s.max));
+        let target = self.offsets.iter().sum::<f64>() / 6.0 + mid;
+        let base_radius = self.base.iter().map(|a| a.xy().norm()).sum::<f64>() / 6.0;
+        let horizontal2 = (0..6)
+            .map(|i| (self.platform[i].xy() - self.base[i].xy()).norm_squared())
+            .sum::<f64>()
+            / 6.0;
+        let dz = (0..6)
+            .map(|i| self.base[i].z - self.platform[i].z)
+            .sum::<f64>()
+            / 6.0;
+        let target = if target > 0.0 {
+            target
+        } else {
+            1.5 * base_radius.max(1e-300)
+        };
+        let height = (target * target - horizontal2)
+            .max((0.25 * target).powi(2))
+            .sqrt();
+        Pose::new(0.0, 0.0, dz + height, 0.0, 0.0, 0.0)
+    }
+}
+
+/// Rejects a non-finite value, naming the field.
+pub(crate) fn finite(field: &str, value: f64) -> Result<f64, ModelError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ModelError::NonFinite {
+            field: field.to_owned(),
+            value,
+        })
+    }
+}
+
+/// The RON file form of a geometry (SPEC.md, Files).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GeometryFile {
+    base_joints: Vec<[f64; 3]>,
+    platform_joints: Vec<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    leg_offsets: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    stroke: Option<Stroke>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    base_joint_max_angle: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    platform_joint_max_angle: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    home: Option<Pose>,
+}
+
+fn six(field: &'static str, list: &[[f64; 3]]) -> Result<[Vector3<f64>; 6], ModelError> {
+    let array: &[[f64; 3]; 6] = list.try_into().map_err(|_| ModelError::WrongCount {
+        field,
+        expected: 6,
+        found: list.len(),
+    })?;
+    Ok(array.map(Vector3::from))
+}
+
+impl TryFrom<GeometryFile> for Geometry {
+    type Error = ModelError;
+
+    fn try_from(file: GeometryFile) -> Result<Self, ModelError> {
+        let base = six("base_joints", &file.base_joints)?;
+        let platform = six("platform_joints", &file.platform_joints)?;
+        let offsets = match &file.leg_offsets {
+            None => [0.0; 6],
+            Some(list) => {
+                <[f64; 6]>::try_from(list.as_slice()).map_err(|_| ModelError::WrongCount {
+                    field: "leg_offsets",
+                    expected: 6,
+                    found: list.len(),
+                })?
+            }
+        };
+        let mut geometry = Self::new(base, platform, offsets)?;
+        if let Some(stroke) = file.stroke {
+            geometry = geometry.with_stroke(stroke)?;
+        }
+        geometry = geometry
+            .with_joint_max_angles(file.base_joint_max_angle, file.platform_joint_max_angle)?;
+        if let Some(home) = file.home {
+            geometry = geometry.with_home(home)?;
+        }
+        Ok(geometry)
+    }
+}
+
+impl From<Geometry> for GeometryFile {
+    fn from(g: Geometry) -> Self {
+        Self {
+            base_joints: g.base.iter().map(|&a| a.into()).collect(),
+            platform_joints: g.platform.iter().map(|&b| b.into()).collect(),
+            leg_offsets: Some(g.offsets.to_vec()),
+            stroke: g.stroke,
+            base_joint_max_angle: g.base_max_angle,
+            platform_joint_max_angle: g.platform_max_angle,
+            home: g.home_given.then_some(g.home),
+        }
+    }
+}
