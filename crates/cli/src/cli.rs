@@ -2,7 +2,7 @@
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::{ctr, demo};
+use crate::{ctr, demo, hexapod};
 
 /// Modelling of micro-robots: concentric-tube robots, circle fitting, hexapods.
 #[derive(Debug, Parser)]
@@ -18,6 +18,9 @@ pub(crate) enum Command {
     /// Concentric-tube robots: arc chains, shapes, stability.
     #[command(subcommand)]
     Ctr(ctr::CtrCommand),
+    /// Hexapods (Gough–Stewart): inverse and direct models, Jacobian, workspace.
+    #[command(subcommand)]
+    Hexapod(hexapod::HexapodCommand),
     /// Run every model on the bundled fixtures and write plots and meshes.
     Demo(demo::DemoArgs),
 }

@@ -48,6 +48,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
         files: Vec::new(),
     };
     arcs(&mut demo)?;
+    hexapod(&mut demo)?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
         println!("  {line}");
@@ -82,4 +83,59 @@ fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     ));
     drop(report);
     demo.write("ctr-arcs.svg", svg.as_bytes())
+}
+
+fn hexapod(demo: &mut Demo) -> Result<(), Failure> {
+    use hexapod_model::{AssemblyOptions, Pose, SymmetricLayout, WorkspaceOptions};
+    let fixture = fixtures::HEXAPOD_H811;
+    let h811 = crate::hexapod::geometry_from_ron(fixture.name, fixture.text)?;
+    let numerical = |err: hexapod_model::ModelError| Failure::numerical(err.to_string());
+    let pose = Pose::new(5.0, -3.0, 2.0, 4.0, -2.0, 10.0);
+    let q = h811.readings(&pose.to_isometry());
+    let back = h811
+        .forward_from_readings(&q, &h811.home().to_isometry())
+        .map_err(numerical)?;
+    demo.lines.push(format!(
+        "hexapod ik/fk {}: pose {:?} -> q1 = {} -> pose again in {} Newton iterations (error {})",
+        fixture.name,
+        pose.to_array(),
+        num(q[0], 8),
+        back.iterations,
+        num(h811.pose_distance(&back.pose, &pose.to_isometry()), 2)
+    ));
+    let lengths = h811.lengths_of_readings(&[2.0, 1.0, 0.5, -1.0, 0.0, 1.0]);
+    let start = std::time::Instant::now();
+    let modes = h811.assembly_modes(&lengths, AssemblyOptions::default());
+    demo.lines.push(format!(
+        "hexapod fk --all {}: {} assembly modes in {} s",
+        fixture.name,
+        modes.len(),
+        num(start.elapsed().as_secs_f64(), 3)
+    ));
+    let bora_fixture = fixtures::HEXAPOD_BORA;
+    let bora = crate::hexapod::geometry_from_ron(bora_fixture.name, bora_fixture.text)?;
+    let options = WorkspaceOptions {
+        orientation: bora.home().to_isometry().rotation,
+        angular_step: 4.0,
+        leg_diameter: Some(8.0),
+    };
+    let ws = bora.workspace(&options).map_err(numerical)?;
+    demo.lines.push(format!(
+        "hexapod workspace {}: volume {} mm³, x [{}, {}] mm (legs 8 mm thick)",
+        bora_fixture.name,
+        num(ws.volume, 5),
+        num(ws.extent[0][0], 4),
+        num(ws.extent[0][1], 4)
+    ));
+    let svg = crate::hexapod::workspace_svg(
+        &bora,
+        &ws,
+        &format!("hexapod workspace: {}", bora_fixture.name),
+    );
+    demo.write("hexapod-workspace.svg", svg.as_bytes())?;
+    let layout = SymmetricLayout::bora_like().build().map_err(numerical)?;
+    demo.write(
+        "hexapod-bora-layout.ron",
+        crate::hexapod::geometry_to_ron(&layout)?.as_bytes(),
+    )
 }

@@ -19,3 +19,5 @@ macro_rules! fixture {
 }
 
 fixture!(ARCS_THREE, "arcs-three.ron");
+fixture!(HEXAPOD_H811, "hexapod-h811.ron");
+fixture!(HEXAPOD_BORA, "hexapod-bora.ron");

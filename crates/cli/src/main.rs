@@ -8,6 +8,7 @@ mod ctr;
 mod demo;
 mod failure;
 mod fixtures;
+mod hexapod;
 mod load;
 mod outputs;
 mod plot;
@@ -43,6 +44,7 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<ExitCode, Failure> {
     match cli.command {
         Command::Ctr(args) => ctr::run(args)?,
+        Command::Hexapod(args) => hexapod::run(args)?,
         Command::Demo(args) => demo::run(args)?,
     }
     Ok(ExitCode::SUCCESS)

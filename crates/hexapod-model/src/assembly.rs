@@ -8,9 +8,10 @@
 //! the base joint centroid at the mean leg length, and level with it. Converged poses
 //! (residual ≤ 1e-9 of the geometry's size) are de-duplicated with the distance
 //! ‖Δt‖ + r·θ(ΔR) (r the platform radius, θ the rotation angle) below 1e-6 of the size.
-//! Each mode found also seeds Newton from its mirror image (M·R·M, M·t + 2c·e_z),
-//! M = diag(1, 1, −1) about the mean base height c — an exact mode again when base and
-//! platform are planar (MODELS.md §5), a nearby start otherwise.
+//! Each mode found also seeds Newton from its mirror image (M·R·M, M·t + 2c·e_z − 2h·M·R·M·e_z),
+//! M = diag(1, 1, −1), about the mean base joint height c (h the mean platform joint height
+//! in the platform frame) — an exact mode again when base and platform joints are each
+//! coplanar (MODELS.md §5 for h = 0), a nearby start otherwise.
 //!
 //! This is a numerical search, not an algebraic elimination: a mode whose basin of
 //! attraction misses every start can in principle be missed. The tests compare it with
@@ -61,7 +62,7 @@ impl Geometry {
     /// let g = SymmetricLayout::bora_like().build()?;
     /// let rho = g.leg_lengths(&Pose::new(1.0, 2.0, 140.0, 3.0, -2.0, 5.0).to_isometry());
     /// let modes = g.assembly_modes(&rho, AssemblyOptions::default());
-    /// // Planar base and platform: every mode comes with its mirror image.
+    /// // Coplanar base and platform joints: every mode comes with its mirror image.
     /// assert!(modes.len() >= 2 && modes.len() % 2 == 0);
     /// # Ok::<(), hexapod_model::ModelError>(())
     /// ```
@@ -94,12 +95,15 @@ impl Geometry {
         }
         // Mirror images as further starts, until no new mode appears.
         let c = centroid_a.z;
+        let h = centroid_b.z;
         let mirror = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
         let mut k = 0;
         while k < modes.len() {
             let p = modes[k].pose;
             let r = mirror * p.rotation.to_rotation_matrix().into_inner() * mirror;
-            let t = mirror * p.translation.vector + Vector3::new(0.0, 0.0, 2.0 * c);
+            // Platform joints at height h in the platform frame: M·B = B − 2h·e_z.
+            let t = mirror * p.translation.vector + Vector3::new(0.0, 0.0, 2.0 * c)
+                - 2.0 * h * (r * Vector3::z());
             let start =
                 Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_matrix(&r));
             if let Ok(s) = self.forward_with(lengths, &start, fk) {

@@ -310,7 +310,7 @@ pub(crate) fn finite(field: &str, value: f64) -> Result<f64, ModelError> {
 
 /// The RON file form of a geometry (SPEC.md, Files).
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Geometry")]
 struct GeometryFile {
     base_joints: Vec<[f64; 3]>,
     platform_joints: Vec<[f64; 3]>,

@@ -1,7 +1,8 @@
 //! The inverse geometric model (MODELS.md §5): ρ_i = ‖t + R·B_i − A_i‖, q_i = ρ_i − L_i,
 //! and the feasibility limits of a pose: stroke q_min ≤ q_i ≤ q_max, base joint angle
-//! acos(u_i·e_z) ≤ θ_A, platform joint angle acos(−u_i·R·e_z) ≤ θ_B, with u_i the unit
-//! leg vector from A_i to the platform joint (all in the base frame).
+//! acos(u_i·e_z) ≤ θ_A, platform joint angle acos(−u_i·R·n_B) ≤ θ_B with n_B = −e_z the
+//! platform −z axis (the leg leaves the platform joint along −u_i), i.e. acos(u_i·R·e_z);
+//! u_i is the unit leg vector from A_i to the platform joint, in the base frame.
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
@@ -113,7 +114,7 @@ impl Geometry {
         let base_joint_angles =
             std::array::from_fn(|i| unit(i).z.clamp(-1.0, 1.0).acos().to_degrees());
         let platform_joint_angles =
-            std::array::from_fn(|i| (-unit(i).dot(&n_b)).clamp(-1.0, 1.0).acos().to_degrees());
+            std::array::from_fn(|i| unit(i).dot(&n_b).clamp(-1.0, 1.0).acos().to_degrees());
         let mut violations = Vec::new();
         for i in 0..6 {
             let q: f64 = legs[i];
@@ -173,7 +174,7 @@ impl Geometry {
             let q = rho - self.offsets[i];
             self.stroke.is_none_or(|s| s.contains(q))
                 && cos_a.is_none_or(|c| legs_v[i].z >= c * rho)
-                && cos_b.is_none_or(|c| -legs_v[i].dot(&n_b) >= c * rho)
+                && cos_b.is_none_or(|c| legs_v[i].dot(&n_b) >= c * rho)
         })
     }
 }

@@ -1,0 +1,181 @@
+//! `microkin hexapod fk GEOM.ron --legs q1,…,q6 [--guess pose] [--all] | --legs-file Q.csv`:
+//! the direct geometric model (Newton on SE(3) from the guess or home; `--all`: every
+//! assembly mode by multistart damped Newton, see `hexapod_model::Geometry::assembly_modes`).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use hexapod_model::{AssemblyOptions, FkSolution, Pose};
+use serde::Serialize;
+
+use crate::cli::OutputArgs;
+use crate::failure::Failure;
+use crate::hexapod::input::{csv_rows, load_geometry, parse_pose, parse_six};
+use crate::hexapod::report::pose_text;
+use crate::printer::{self, Report, Table, num};
+
+/// Arguments of `hexapod fk`.
+#[derive(Debug, Args)]
+pub(crate) struct FkArgs {
+    /// Hexapod geometry (RON).
+    pub(crate) geometry: PathBuf,
+    /// Leg readings q1,…,q6 (ρ_i = q_i + L_i).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        required_unless_present = "legs_file",
+        conflicts_with = "legs_file"
+    )]
+    pub(crate) legs: Option<String>,
+    /// Starting pose tx,ty,tz,rx,ry,rz for Newton (default: the geometry's home).
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "all")]
+    pub(crate) guess: Option<String>,
+    /// Find every real assembly mode.
+    #[arg(long)]
+    pub(crate) all: bool,
+    /// CSV of leg readings with columns q1,…,q6, one pose per row (solved in parallel,
+    /// each row warm-started from the previous one).
+    #[arg(long, conflicts_with = "all")]
+    pub(crate) legs_file: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) output: OutputArgs,
+}
+
+/// One pose found.
+#[derive(Debug, Serialize)]
+struct SolutionOut {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    row: Option<usize>,
+    pose: [f64; 6],
+    iterations: usize,
+    residual: f64,
+}
+
+impl SolutionOut {
+    fn new(s: &FkSolution, row: Option<usize>) -> Self {
+        Self {
+            row,
+            pose: Pose::from_isometry(&s.pose).to_array(),
+            iterations: s.iterations,
+            residual: s.residual,
+        }
+    }
+}
+
+impl Report for SolutionOut {
+    fn human(&self, out: &mut String) {
+        out.push_str(&format!(
+            "pose {}\n{} Newton iterations, largest leg residual {}\n",
+            pose_text(&self.pose),
+            self.iterations,
+            num(self.residual, 3)
+        ));
+    }
+}
+
+/// What `hexapod fk --all` prints.
+#[derive(Debug, Serialize)]
+struct AllOut {
+    solutions: Vec<SolutionOut>,
+    count: usize,
+    seconds: f64,
+}
+
+impl Report for AllOut {
+    fn human(&self, out: &mut String) {
+        out.push_str(&format!(
+            "{} assembly modes (nearest to home first), found in {} s\n\n",
+            self.count,
+            num(self.seconds, 3)
+        ));
+        let mut table = Table::new(&[
+            "mode", "tx", "ty", "tz", "rx (°)", "ry (°)", "rz (°)", "residual",
+        ]);
+        for (k, s) in self.solutions.iter().enumerate() {
+            let mut row = vec![(k + 1).to_string()];
+            row.extend(s.pose.iter().map(|v| num(*v, 7)));
+            row.push(num(s.residual, 2));
+            table.row(row);
+        }
+        table.render(out);
+    }
+}
+
+/// What `hexapod fk --legs-file` prints.
+#[derive(Debug, Serialize)]
+struct BatchOut {
+    results: Vec<SolutionOut>,
+}
+
+impl Report for BatchOut {
+    fn human(&self, out: &mut String) {
+        let mut table = Table::new(&[
+            "pose", "tx", "ty", "tz", "rx (°)", "ry (°)", "rz (°)", "iter", "residual",
+        ]);
+        for s in &self.results {
+            let mut row = vec![s.row.unwrap_or(0).to_string()];
+            row.extend(s.pose.iter().map(|v| num(*v, 7)));
+            row.push(s.iterations.to_string());
+            row.push(num(s.residual, 2));
+            table.row(row);
+        }
+        table.render(out);
+    }
+}
+
+/// Runs `hexapod fk`.
+pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
+    let geometry = load_geometry(&args.geometry)?;
+    if let Some(path) = &args.legs_file {
+        let (table, rows) = csv_rows(path, &["q1", "q2", "q3", "q4", "q5", "q6"], "leg readings")?;
+        let lengths: Vec<[f64; 6]> = rows
+            .iter()
+            .map(|q| geometry.lengths_of_readings(q))
+            .collect();
+        let solved = geometry.forward_batch(&lengths, 64);
+        let mut results = Vec::with_capacity(solved.len());
+        for (k, s) in solved.into_iter().enumerate() {
+            let s = s.map_err(|err| {
+                Failure::numerical(format!("{}:{}: {err}", table.name(), table.line_of(k)))
+            })?;
+            results.push(SolutionOut::new(&s, Some(k + 1)));
+        }
+        return printer::print_stdout(&BatchOut { results }, args.output.json);
+    }
+    let q = parse_six("--legs", args.legs.as_deref().unwrap_or_default())?;
+    let lengths = geometry.lengths_of_readings(&q);
+    if let Some((i, rho)) = lengths.iter().enumerate().find(|(_, r)| **r <= 0.0) {
+        return Err(Failure::input(format!(
+            "--legs: leg {} has length q + L = {} ≤ 0; expected positive leg lengths",
+            i + 1,
+            num(*rho, 6)
+        )));
+    }
+    if args.all {
+        let start = Instant::now();
+        let modes = geometry.assembly_modes(&lengths, AssemblyOptions::default());
+        let seconds = start.elapsed().as_secs_f64();
+        if modes.is_empty() {
+            return Err(Failure::numerical(
+                "no assembly mode found for these leg readings: they are unreachable for this geometry \
+                 (check the readings and the leg_offsets)",
+            ));
+        }
+        let solutions: Vec<SolutionOut> = modes.iter().map(|s| SolutionOut::new(s, None)).collect();
+        let report = AllOut {
+            count: solutions.len(),
+            solutions,
+            seconds,
+        };
+        return printer::print_stdout(&report, args.output.json);
+    }
+    let guess = match &args.guess {
+        Some(text) => parse_pose("--guess", text)?,
+        None => geometry.home(),
+    };
+    let solution = geometry
+        .forward(&lengths, &guess.to_isometry())
+        .map_err(|err| Failure::numerical(err.to_string()))?;
+    printer::print_stdout(&SolutionOut::new(&solution, None), args.output.json)
+}

@@ -1,0 +1,41 @@
+//! `microkin hexapod …`: Gough–Stewart hexapods. One file per subcommand; shared
+//! loading (geometry RON both ways, pose options) lives in `input.rs` and the JSON
+//! pieces in `report.rs`, for sibling commands (`calibrate`, `validate`, `plan-poses`).
+
+mod fk;
+mod ik;
+mod input;
+mod jacobian;
+mod report;
+mod workspace;
+
+use clap::Subcommand;
+
+use crate::failure::Failure;
+
+pub(crate) use input::{geometry_from_ron, geometry_to_ron};
+pub(crate) use workspace::workspace_svg;
+
+/// The `hexapod` subcommands.
+#[derive(Debug, Subcommand)]
+pub(crate) enum HexapodCommand {
+    /// Inverse geometric model: leg readings and lengths of a pose, and the limits.
+    Ik(ik::IkArgs),
+    /// Direct geometric model: the pose of leg readings (Newton on SE(3)), or every
+    /// assembly mode with --all.
+    Fk(fk::FkArgs),
+    /// The inverse Jacobian at a pose and its conditioning.
+    Jacobian(jacobian::JacobianArgs),
+    /// Constant-orientation workspace: volume, extent and single-axis limits.
+    Workspace(workspace::WorkspaceArgs),
+}
+
+/// Runs one `hexapod` subcommand.
+pub(crate) fn run(command: HexapodCommand) -> Result<(), Failure> {
+    match command {
+        HexapodCommand::Ik(args) => ik::run(&args),
+        HexapodCommand::Fk(args) => fk::run(&args),
+        HexapodCommand::Jacobian(args) => jacobian::run(&args),
+        HexapodCommand::Workspace(args) => workspace::run(&args),
+    }
+}
