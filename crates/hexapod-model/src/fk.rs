@@ -32,8 +32,8 @@ pub struct FkSolution {
 pub struct FkOptions {
     /// Iteration limit.
     pub max_iterations: usize,
-    /// Convergence threshold on the largest leg-length residual, as a fraction of
-    /// [`Geometry::size`].
+    /// Convergence threshold on the largest leg-length residual, as a fraction of the
+    /// longest leg.
     pub relative_tolerance: f64,
 }
 
@@ -41,7 +41,7 @@ impl Default for FkOptions {
     fn default() -> Self {
         Self {
             max_iterations: 50,
-            relative_tolerance: 1e-13,
+            relative_tolerance: 1e-14,
         }
     }
 }
@@ -66,11 +66,6 @@ fn residual_and_jacobian(
         j.set_row(i, &RowVector6::new(u.x, u.y, u.z, m.x, m.y, m.z));
     }
     (f, j)
-}
-
-#[inline]
-fn residual(g: &Geometry, r: &Matrix3<f64>, t: &Vector3<f64>, lengths: &[f64; 6]) -> Vector6<f64> {
-    Vector6::from_fn(|i, _| (r * g.platform[i] + t - g.base[i]).norm() - lengths[i])
 }
 
 impl Geometry {
@@ -110,12 +105,17 @@ impl Geometry {
         guess: &Isometry3<f64>,
         options: FkOptions,
     ) -> Result<FkSolution, ModelError> {
-        let tol = options.relative_tolerance * self.size();
+        // Tolerances scale with the leg lengths (no per-call geometry work).
+        let scale = lengths
+            .iter()
+            .fold(0.0f64, |m, l| m.max(l.abs()))
+            .max(1e-300);
+        let tol = options.relative_tolerance * scale;
         let mut rot = guess.rotation;
-        let mut r = rot.to_rotation_matrix().into_inner();
         let mut t = guess.translation.vector;
-        let (mut f, mut j) = residual_and_jacobian(self, &r, &t, lengths);
-        let mut norm = f.norm();
+        let (mut f, mut j) =
+            residual_and_jacobian(self, &rot.to_rotation_matrix().into_inner(), &t, lengths);
+        let mut norm2 = f.norm_squared();
         for iteration in 0..=options.max_iterations {
             let worst = f.amax();
             if !worst.is_finite() {
@@ -124,12 +124,13 @@ impl Geometry {
                     residual: worst,
                 });
             }
+            let done = move |worst: f64| FkSolution {
+                pose: Isometry3::from_parts(Translation3::from(t), rot),
+                iterations: iteration,
+                residual: worst,
+            };
             if worst <= tol {
-                return Ok(FkSolution {
-                    pose: Isometry3::from_parts(Translation3::from(t), rot),
-                    iterations: iteration,
-                    residual: worst,
-                });
+                return Ok(done(worst));
             }
             if iteration == options.max_iterations {
                 break;
@@ -140,35 +141,43 @@ impl Geometry {
                     residual: worst,
                 });
             };
-            // Backtracking line search on ‖f‖ (Armijo with c = 1e-4).
+            // Backtracking line search on ‖f‖ (Armijo, c = 1e-4); the accepted trial's
+            // residual and Jacobian serve the next iteration.
             let mut alpha = 1.0;
             let mut accepted = false;
             for _ in 0..12 {
                 let dv = Vector3::new(step[0], step[1], step[2]) * alpha;
                 let dw = Vector3::new(step[3], step[4], step[5]) * alpha;
                 let rot_new = UnitQuaternion::from_scaled_axis(dw) * rot;
-                let r_new = rot_new.to_rotation_matrix().into_inner();
                 let t_new = t + dv;
-                let f_new = residual(self, &r_new, &t_new, lengths);
-                let norm_new = f_new.norm();
-                if norm_new <= (1.0 - 1e-4 * alpha) * norm || f_new.amax() <= tol {
+                let (f_new, j_new) = residual_and_jacobian(
+                    self,
+                    &rot_new.to_rotation_matrix().into_inner(),
+                    &t_new,
+                    lengths,
+                );
+                let norm2_new = f_new.norm_squared();
+                let bound = 1.0 - 1e-4 * alpha;
+                if norm2_new <= bound * bound * norm2 || f_new.amax() <= tol {
                     rot = rot_new;
-                    r = r_new;
                     t = t_new;
+                    (f, j, norm2) = (f_new, j_new, norm2_new);
                     accepted = true;
                     break;
                 }
                 alpha *= 0.5;
             }
             if !accepted {
+                // At the rounding floor no step can decrease ‖f‖ any more: converged.
+                if worst <= 100.0 * tol {
+                    return Ok(done(worst));
+                }
                 // A local minimum of ‖f‖ that is not a solution.
                 return Err(ModelError::NoAssembly {
                     iterations: iteration + 1,
                     residual: worst,
                 });
             }
-            (f, j) = residual_and_jacobian(self, &r, &t, lengths);
-            norm = f.norm();
         }
         Err(ModelError::NoAssembly {
             iterations: options.max_iterations,

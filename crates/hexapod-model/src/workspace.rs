@@ -11,7 +11,8 @@
 //! 1e-9 of the size. The workspace is thus the region that is star-shaped from the
 //! centre (regions reachable only around a hole are not counted). Volume
 //! V = (4π/N)·Σ r_k³/3 over the N rays; the extent is the bounding box of the boundary
-//! points (it approaches the true box from inside as δ shrinks). `axis_limits` move one
+//! points and of six extra rays along ±x, ±y, ±z (it approaches the true box from inside
+//! as δ shrinks). `axis_limits` move one
 //! pose coordinate from home with the other five held and bisect the first limit in
 //! each direction (the same 1-D search). Two slices through the centre (x–y and x–z
 //! planes) use 360 rays each.
@@ -147,7 +148,16 @@ impl Geometry {
         let volume = 4.0 * std::f64::consts::PI / n as f64
             * radii.iter().map(|(_, r)| r.powi(3) / 3.0).sum::<f64>();
         let mut extent = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
-        for (d, r) in &radii {
+        // The six axis directions as well: the box is then exact where it is reached on them.
+        let mut axes = Vec::with_capacity(6);
+        for k in 0..3 {
+            for sign in [-1.0, 1.0] {
+                let mut d = Vector3::zeros();
+                d[k] = sign;
+                axes.push((d, radius_along(d)?));
+            }
+        }
+        for (d, r) in radii.iter().chain(&axes) {
             let p = centre + d * *r;
             for k in 0..3 {
                 extent[k][0] = extent[k][0].min(p[k]);
