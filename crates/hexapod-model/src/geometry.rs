@@ -73,9 +73,10 @@ pub struct Geometry {
 }
 
 impl Geometry {
-    /// A geometry from its joints and leg offsets, without limits; the home pose defaults
-    /// to the identity orientation at the height where the mean leg length equals the
-    /// mean offset (see [`Geometry::with_home`] to set it).
+    /// A geometry from its joints and leg offsets, without limits; until
+    /// [`Geometry::with_home`] sets it, the home pose is the identity orientation at the
+    /// height where the mean leg is at mid-stroke (mean offset plus stroke centre; 1.5 base
+    /// radii when that is not positive).
     pub fn new(
         base_joints: [Vector3<f64>; 6],
         platform_joints: [Vector3<f64>; 6],
