@@ -349,6 +349,10 @@ fn bad_options_and_csv_are_named() {
         .assert_input_error(&["--orientation", "3"]);
     env.run(&["hexapod", "workspace", &h811(), "--resolution", "0"])
         .assert_input_error(&["--resolution"]);
+    env.run(&["hexapod", "workspace", &h811(), "--resolution", "0.1"])
+        .assert_input_error(&["--resolution"]);
+    env.run(&["hexapod", "workspace", &h811(), "--resolution", "nan"])
+        .assert_input_error(&["--resolution"]);
     env.run(&["hexapod", "fk", &h811(), "--legs", "-200,0,0,0,0,0"])
         .assert_input_error(&["--legs", "leg 1"]);
 }

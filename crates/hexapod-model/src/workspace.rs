@@ -31,7 +31,8 @@ use crate::pose::Pose;
 pub struct WorkspaceOptions {
     /// Platform orientation held constant.
     pub orientation: UnitQuaternion<f64>,
-    /// Angular spacing of the rays, degrees (sets their number, ≈ 4π/δ²).
+    /// Angular spacing of the rays, degrees, in [0.25, 90] (sets their number, ≈ 4π/δ²:
+    /// 1651 rays at 5°, 660 000 at 0.25°).
     pub angular_step: f64,
     /// Leg diameter for the clearance check (`None`: legs may cross).
     pub leg_diameter: Option<f64>,
@@ -92,11 +93,11 @@ impl Geometry {
     /// The constant-orientation workspace at `options.orientation` around home.
     pub fn workspace(&self, options: &WorkspaceOptions) -> Result<Workspace, ModelError> {
         let step = options.angular_step;
-        if !(step > 0.0 && step <= 90.0) {
+        if !(0.25..=90.0).contains(&step) {
             return Err(ModelError::OutOfRange {
                 field: "angular step".to_owned(),
                 value: step,
-                expected: "in (0, 90] degrees",
+                expected: "in [0.25, 90] degrees",
             });
         }
         if let Some(d) = options.leg_diameter {

@@ -25,7 +25,8 @@ pub(crate) struct WorkspaceArgs {
     /// Constant platform orientation rx,ry,rz in degrees (default: home's).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) orientation: Option<String>,
-    /// Angular spacing of the boundary rays in degrees (smaller: more accurate, slower).
+    /// Angular spacing of the boundary rays in degrees, 0.25 to 90 (smaller: more
+    /// accurate, slower; 5° gives 1651 rays).
     #[arg(long, default_value_t = 5.0)]
     pub(crate) resolution: f64,
     /// Leg diameter: also require the legs (capsules) to keep clear of each other.
@@ -185,9 +186,9 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         }
         None => [home.rx, home.ry, home.rz],
     };
-    if !(args.resolution > 0.0 && args.resolution <= 90.0) {
+    if !(0.25..=90.0).contains(&args.resolution) {
         return Err(Failure::input(format!(
-            "--resolution: expected an angular spacing in (0, 90] degrees, got {}",
+            "--resolution: expected an angular spacing in [0.25, 90] degrees, got {}",
             args.resolution
         )));
     }
