@@ -21,3 +21,5 @@ macro_rules! fixture {
 fixture!(ARCS_THREE, "arcs-three.ron");
 fixture!(ARC_POINTS, "arc-points.csv");
 fixture!(TUBE_POINTS, "tube-points.csv");
+fixture!(HEXAPOD_H811, "hexapod-h811.ron");
+fixture!(HEXAPOD_BORA, "hexapod-bora.ron");
