@@ -23,13 +23,6 @@ pub(crate) fn read_text(path: &Path, what: &str) -> Result<String, Failure> {
     })
 }
 
-/// Parses a RON file into `T`.
-#[allow(dead_code)] // used by fit/hexapod commands (issues 4, 5)
-pub(crate) fn ron_file<T: DeserializeOwned>(path: &Path, what: &str) -> Result<T, Failure> {
-    let text = read_text(path, what)?;
-    ron_str(&path.display().to_string(), &text, what)
-}
-
 /// Parses RON `text` (from the file or fixture called `name`) into `T`.
 pub(crate) fn ron_str<T: DeserializeOwned>(
     name: &str,
@@ -54,7 +47,6 @@ pub(crate) fn ron_str<T: DeserializeOwned>(
 
 /// A CSV table with a header row, read whole; cells are trimmed.
 #[derive(Debug, Clone)]
-#[allow(dead_code)] // used by fit/hexapod commands (issues 4, 5)
 pub(crate) struct CsvTable {
     name: String,
     headers: Vec<String>,
@@ -62,7 +54,6 @@ pub(crate) struct CsvTable {
     rows: Vec<(u64, Vec<String>)>,
 }
 
-#[allow(dead_code)] // used by fit/hexapod commands (issues 4, 5)
 impl CsvTable {
     /// Reads the CSV file at `path`; `what` names the expected content for messages.
     pub(crate) fn read(path: &Path, what: &str) -> Result<Self, Failure> {
@@ -161,12 +152,10 @@ impl CsvTable {
     }
 }
 
-#[allow(dead_code)] // used by fit/hexapod commands (issues 4, 5)
 fn parse_finite(cell: &str) -> Option<f64> {
     cell.parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
-#[allow(dead_code)] // used by fit/hexapod commands (issues 4, 5)
 fn csv_failure(name: &str, err: &csv::Error) -> Failure {
     match err.kind() {
         csv::ErrorKind::UnequalLengths {
@@ -183,7 +172,6 @@ fn csv_failure(name: &str, err: &csv::Error) -> Failure {
 
 /// Parses a comma-separated list of exactly `n` finite numbers given for option `option`,
 /// such as `--pose 1,2,3,0,0,0`.
-#[allow(dead_code)] // used by fit/hexapod commands (issues 4, 5)
 pub(crate) fn number_list(option: &str, text: &str, n: usize) -> Result<Vec<f64>, Failure> {
     let values = text
         .split(',')

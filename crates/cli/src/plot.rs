@@ -34,7 +34,6 @@ impl Stroke {
     }
 
     /// A dashed line of `width` pixels.
-    #[allow(dead_code)] // used by fit/hexapod commands (issues 4, 5)
     pub(crate) fn dashed(colour: &'static str, width: f64) -> Self {
         Self {
             colour,
