@@ -1,0 +1,184 @@
+//! The one error type of the mechanics models.
+
+use std::fmt;
+
+use ctr_kinematics::KinematicsError;
+
+/// Why a robot, an actuation or a solve was rejected.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum MechanicsError {
+    /// The robot has no tubes.
+    NoTubes,
+    /// More tubes than the fixed-size solvers hold.
+    TooManyTubes {
+        /// Tubes given.
+        count: usize,
+        /// The capacity, [`crate::MAX_TUBES`].
+        max: usize,
+    },
+    /// A field of tube `index` is non-physical.
+    InvalidTube {
+        /// 0-based tube index (outermost first).
+        index: usize,
+        /// The offending field.
+        field: &'static str,
+        /// The value found.
+        value: f64,
+        /// What was expected instead.
+        expected: &'static str,
+    },
+    /// Tube `inner` does not fit in the bore of tube `inner − 1`.
+    TubeDoesNotFit {
+        /// The inner tube.
+        inner: usize,
+        /// Its outer diameter (m).
+        outer_diameter: f64,
+        /// The bore (inner diameter) of the tube around it (m).
+        bore: f64,
+    },
+    /// An actuation list has the wrong length.
+    CountMismatch {
+        /// `rotations` or `translations`.
+        field: &'static str,
+        /// The number of tubes.
+        expected: usize,
+        /// The number of values given.
+        found: usize,
+    },
+    /// An actuation value is non-physical.
+    InvalidActuation {
+        /// `rotations` or `translations`.
+        field: &'static str,
+        /// The tube.
+        index: usize,
+        /// The value found.
+        value: f64,
+        /// What was expected instead.
+        expected: &'static str,
+    },
+    /// Tube `inner`'s base is in front of the base of the tube around it.
+    BaseInFront {
+        /// The inner tube.
+        inner: usize,
+        /// Its base position β (m).
+        inner_base: f64,
+        /// The base position of tube `inner − 1` (m).
+        outer_base: f64,
+    },
+    /// Tube `inner`'s tip is behind the tip of the tube around it.
+    TipBehind {
+        /// The inner tube.
+        inner: usize,
+        /// Its tip position β + L (m).
+        inner_tip: f64,
+        /// The tip position of tube `inner − 1` (m).
+        outer_tip: f64,
+    },
+    /// The torsion solver did not reach the commanded rotations.
+    NotConverged {
+        /// Largest rotation error left (rad).
+        residual: f64,
+        /// Newton iterations spent.
+        iterations: usize,
+    },
+    /// The arc-parameter model rejected the sections (only for unchecked input).
+    Kinematics(KinematicsError),
+    /// Equilibria were found but every one of them is unstable.
+    NoStableEquilibrium {
+        /// How many (unstable) equilibria were found.
+        found: usize,
+    },
+}
+
+impl fmt::Display for MechanicsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NoTubes => write!(f, "tubes: expected at least one tube, got none"),
+            Self::TooManyTubes { count, max } => {
+                write!(f, "tubes: at most {max} tubes are supported, got {count}")
+            }
+            Self::InvalidTube {
+                index,
+                field,
+                value,
+                expected,
+            } => write!(
+                f,
+                "tubes[{index}].{field}: expected {expected}, got {value}"
+            ),
+            Self::TubeDoesNotFit {
+                inner,
+                outer_diameter,
+                bore,
+            } => write!(
+                f,
+                "tubes[{inner}].outer_diameter: {outer_diameter} m does not fit in the bore of \
+                 tubes[{}] (inner_diameter {bore} m); tubes are listed outermost first",
+                inner - 1
+            ),
+            Self::CountMismatch {
+                field,
+                expected,
+                found,
+            } => write!(
+                f,
+                "{field}: expected {expected} values (one per tube), got {found}"
+            ),
+            Self::InvalidActuation {
+                field,
+                index,
+                value,
+                expected,
+            } => write!(
+                f,
+                "{field}[{index}] (tubes[{index}]): expected {expected}, got {value}"
+            ),
+            Self::BaseInFront {
+                inner,
+                inner_base,
+                outer_base,
+            } => write!(
+                f,
+                "translations[{inner}]: the base of tubes[{inner}] (s = {inner_base} m) is in \
+                 front of the base of tubes[{}] (s = {outer_base} m); an inner tube's base must \
+                 not be in front of its outer tube's base",
+                inner - 1
+            ),
+            Self::TipBehind {
+                inner,
+                inner_tip,
+                outer_tip,
+            } => write!(
+                f,
+                "translations[{inner}]: the tip of tubes[{inner}] (s = {inner_tip} m) is behind \
+                 the tip of tubes[{}] (s = {outer_tip} m); lengthen the inner tube or translate \
+                 it forward",
+                inner - 1
+            ),
+            Self::NotConverged {
+                residual,
+                iterations,
+            } => write!(
+                f,
+                "the torsion model did not converge: rotation error {residual:.3e} rad after \
+                 {iterations} Newton iterations; try the bending model, or a looser integration \
+                 tolerance"
+            ),
+            Self::Kinematics(err) => write!(f, "sections: {err}"),
+            Self::NoStableEquilibrium { found } => write!(
+                f,
+                "the torsion model found {found} equilibria and every one is unstable (S ≤ 0); \
+                 the robot snaps at this actuation: change the rotations slightly"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for MechanicsError {}
+
+impl From<KinematicsError> for MechanicsError {
+    fn from(err: KinematicsError) -> Self {
+        Self::Kinematics(err)
+    }
+}

@@ -1,0 +1,87 @@
+//! Robots shared by the integration tests.
+#![allow(dead_code, unreachable_pub, missing_docs)]
+
+use ctr_mechanics::{Actuation, Robot, Tube};
+
+/// A small deterministic generator (SplitMix64).
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+}
+
+pub fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
+    Tube {
+        outer_diameter: od,
+        inner_diameter: id,
+        youngs_modulus: 60e9,
+        poisson_ratio: 0.33,
+        straight_length: straight,
+        curved_length: curved,
+        curvature,
+        density: None,
+    }
+}
+
+/// A random valid 3-tube robot and actuation.
+pub fn random_three(rng: &mut Rng) -> (Robot, Actuation) {
+    let diameters = [(2.2e-3, 1.9e-3), (1.7e-3, 1.4e-3), (1.2e-3, 0.9e-3)];
+    loop {
+        let tubes: Vec<Tube> = diameters
+            .iter()
+            .map(|&(od, id)| {
+                tube(
+                    od,
+                    id,
+                    rng.uniform(0.05, 0.2),
+                    rng.uniform(0.02, 0.1),
+                    rng.uniform(2.0, 20.0),
+                )
+            })
+            .collect();
+        let mut beta = [0.0; 3];
+        beta[0] = -rng.uniform(0.0, 0.1);
+        for i in 1..3 {
+            beta[i] = beta[i - 1] - rng.uniform(0.0, 0.05);
+        }
+        let rotations = (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect();
+        let robot = Robot::new(tubes).unwrap();
+        let actuation = Actuation {
+            rotations,
+            translations: beta.to_vec(),
+        };
+        if robot.check(&actuation).is_ok() {
+            return (robot, actuation);
+        }
+    }
+}
+
+/// SPEC.md's two-tube example.
+pub fn spec_two_tube() -> (Robot, Actuation) {
+    let mut a = tube(1.07e-3, 0.77e-3, 0.10, 0.064, 14.4);
+    let mut b = tube(0.65e-3, 0.42e-3, 0.15, 0.05, 11.02);
+    a.youngs_modulus = 80e9;
+    b.youngs_modulus = 80e9;
+    a.poisson_ratio = 0.3;
+    b.poisson_ratio = 0.3;
+    (
+        Robot::new(vec![a, b]).unwrap(),
+        Actuation {
+            rotations: vec![1.5708, 1.5708],
+            translations: vec![-0.02, -0.025],
+        },
+    )
+}
