@@ -75,6 +75,13 @@ pub enum MechanicsError {
         /// The tip position of tube `inner − 1` (m).
         outer_tip: f64,
     },
+    /// The ODE integrator could not keep the error within tolerance.
+    IntegrationFailed {
+        /// Arc length reached (m).
+        s: f64,
+        /// The step size it had shrunk to (m).
+        step: f64,
+    },
     /// The torsion solver did not reach the commanded rotations.
     NotConverged {
         /// Largest rotation error left (rad).
@@ -84,6 +91,11 @@ pub enum MechanicsError {
     },
     /// The arc-parameter model rejected the sections (only for unchecked input).
     Kinematics(KinematicsError),
+    /// The S-curve sweep is defined for two tubes.
+    SweepNeedsTwoTubes {
+        /// Tubes in the robot.
+        tubes: usize,
+    },
     /// Equilibria were found but every one of them is unstable.
     NoStableEquilibrium {
         /// How many (unstable) equilibria were found.
@@ -156,6 +168,11 @@ impl fmt::Display for MechanicsError {
                  it forward",
                 inner - 1
             ),
+            Self::IntegrationFailed { s, step } => write!(
+                f,
+                "the torsion ODE could not be integrated past s = {s} m (step shrank to \
+                 {step:.3e} m); the equations are too stiff at this tolerance: loosen it"
+            ),
             Self::NotConverged {
                 residual,
                 iterations,
@@ -166,6 +183,11 @@ impl fmt::Display for MechanicsError {
                  tolerance"
             ),
             Self::Kinematics(err) => write!(f, "sections: {err}"),
+            Self::SweepNeedsTwoTubes { tubes } => write!(
+                f,
+                "tubes: the stability sweep plots the S-curve of a two-tube robot, this one has \
+                 {tubes} tubes"
+            ),
             Self::NoStableEquilibrium { found } => write!(
                 f,
                 "the torsion model found {found} equilibria and every one is unstable (S ≤ 0); \

@@ -22,15 +22,21 @@
 mod backbone;
 mod bending;
 mod error;
+mod ode;
 mod robot;
 mod sections;
+mod stability;
+mod torsion;
 mod tube;
 
 pub use crate::backbone::*;
 pub use crate::bending::*;
 pub use crate::error::*;
+pub use crate::ode::*;
 pub use crate::robot::*;
 pub use crate::sections::*;
+pub use crate::stability::*;
+pub use crate::torsion::*;
 pub use crate::tube::*;
 
 /// The most tubes the fixed-size solvers hold.

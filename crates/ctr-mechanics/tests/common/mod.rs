@@ -1,5 +1,5 @@
 //! Robots shared by the integration tests.
-#![allow(dead_code, unreachable_pub, missing_docs)]
+#![allow(dead_code, unreachable_pub, missing_docs, clippy::approx_constant)]
 
 use ctr_mechanics::{Actuation, Robot, Tube};
 

@@ -1,0 +1,165 @@
+//! Elastic stability (snapping) of concentric-tube robots (Gilbert, Hendrick & Webster,
+//! "Elastic stability of concentric tube robots: a stability measure and design test",
+//! TRO 2016; MODELS.md §3).
+//!
+//! Two tubes curved over an overlap L, θ = ψ₂ − ψ₁, obey θ'' = c·sin θ with
+//! c = κ₁κ₂ · k₁k₂/(k₁ + k₂) · (1/G₁J₁ + 1/G₂J₂) (one material: c = (1 + ν)κ₁κ₂), and
+//! λ = L√c. With straight transmissions L_ti = −β_i, the effective transmission is
+//! L_t = (L_t1 G₂J₂ + L_t2 G₁J₁)/(G₁J₁ + G₂J₂). Linearising about anti-aligned tips gives
+//! S = cos λ − (L_t/L)·λ·sin λ, so the design snaps for some rotation iff S ≤ 0 there:
+//! λ ≥ λ* with λ*·tan λ* = L/L_t (λ* = π/2 without transmission). The S-curve (relative
+//! tip angle against relative base rotation) of a two-tube robot folds exactly then.
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+use crate::{Actuation, Tube};
+use crate::{MERGE_TOLERANCE, MechanicsError, Robot, TorsionModel, TubeVector};
+
+/// The design test for one pair of tubes whose curved parts overlap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairStability {
+    /// The two tubes (outer first).
+    pub tubes: [usize; 2],
+    /// Length L of the overlap of their curved parts in front of the plate (m).
+    pub overlap: f64,
+    /// The coupling c of θ'' = c·sin θ (1/m²).
+    pub coupling: f64,
+    /// λ = L√c.
+    pub lambda: f64,
+    /// Effective transmission length L_t (m).
+    pub transmission: f64,
+    /// λ*, the largest snap-free λ for this L_t/L.
+    pub lambda_critical: f64,
+}
+
+impl PairStability {
+    /// Whether this pair cannot snap for any rotation: λ < λ*.
+    pub fn snap_free(&self) -> bool {
+        self.lambda < self.lambda_critical
+    }
+}
+
+/// S = cos λ − r·λ·sin λ: the stability measure at anti-aligned tips, r = L_t/L.
+pub fn anti_aligned_stability(lambda: f64, ratio: f64) -> f64 {
+    lambda.cos() - ratio * lambda * lambda.sin()
+}
+
+/// λ* solving λ·tan λ = 1/r on (0, π/2], i.e. the root of [`anti_aligned_stability`]
+/// (decreasing there), by bisection to machine precision; π/2 for r = 0.
+///
+/// ```
+/// let l = ctr_mechanics::lambda_critical(1.0);
+/// assert!((l * l.tan() - 1.0).abs() < 1e-12);
+/// assert!((l - 0.8603).abs() < 1e-4);
+/// ```
+pub fn lambda_critical(ratio: f64) -> f64 {
+    if ratio.is_nan() || ratio <= 0.0 {
+        return FRAC_PI_2;
+    }
+    let (mut lo, mut hi) = (0.0, FRAC_PI_2);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if anti_aligned_stability(mid, ratio) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The coupling c of two tubes curved together.
+pub fn coupling(outer: &Tube, inner: &Tube) -> f64 {
+    let (k1, k2) = (outer.bending_stiffness(), inner.bending_stiffness());
+    outer.curvature * inner.curvature * k1 * k2 / (k1 + k2)
+        * (1.0 / outer.torsional_stiffness() + 1.0 / inner.torsional_stiffness())
+}
+
+/// The design test for every pair of tubes whose curved parts overlap in front of the
+/// plate at these translations. The actuation must have passed [`Robot::check`].
+pub fn pair_stability(robot: &Robot, actuation: &Actuation) -> Vec<PairStability> {
+    let tubes = robot.tubes();
+    let beta = |i: usize| actuation.translations.get(i).copied().unwrap_or(0.0);
+    let mut pairs = Vec::new();
+    for i in 0..tubes.len() {
+        for j in i + 1..tubes.len() {
+            let (a, b) = (&tubes[i], &tubes[j]);
+            let start = (beta(i) + a.straight_length)
+                .max(beta(j) + b.straight_length)
+                .max(0.0);
+            let end = (beta(i) + a.length()).min(beta(j) + b.length());
+            let overlap = end - start;
+            if overlap <= MERGE_TOLERANCE || a.curvature <= 0.0 || b.curvature <= 0.0 {
+                continue;
+            }
+            let c = coupling(a, b);
+            let (gj1, gj2) = (a.torsional_stiffness(), b.torsional_stiffness());
+            let transmission = (-beta(i) * gj2 - beta(j) * gj1) / (gj1 + gj2);
+            let lambda = overlap * c.sqrt();
+            pairs.push(PairStability {
+                tubes: [i, j],
+                overlap,
+                coupling: c,
+                lambda,
+                transmission,
+                lambda_critical: lambda_critical(transmission / overlap),
+            });
+        }
+    }
+    pairs
+}
+
+/// One point of the S-curve of a two-tube robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SCurvePoint {
+    /// Relative tip angle ψ_L1 − ψ_L0 (rad).
+    pub tip: f64,
+    /// Relative base rotation α_1 − α_0 that holds it in equilibrium (rad).
+    pub base: f64,
+    /// S = det(∂α/∂ψ_L) there (= d base / d tip for two tubes).
+    pub stability: f64,
+}
+
+/// The S-curve of a two-tube robot over a full turn of the relative tip angle
+/// (0 to 2π, anti-aligned tips in the middle), traced by arclength continuation in the
+/// tip angle: each IVP gives the base rotation and its derivative, and the step in tip
+/// angle is chosen so that successive points are about `2π/points` apart along the curve,
+/// so a fold (S ≤ 0, several tip angles for one base rotation) shows.
+pub fn s_curve(model: &TorsionModel, points: usize) -> Result<Vec<SCurvePoint>, MechanicsError> {
+    if model.len() != 2 {
+        return Err(MechanicsError::SweepNeedsTwoTubes { tubes: model.len() });
+    }
+    let target = TAU / points.max(8) as f64;
+    let eval = |theta: f64| -> Result<SCurvePoint, MechanicsError> {
+        let mut psi = TubeVector::zeros();
+        psi[1] = theta;
+        let e = model.evaluate(&psi)?;
+        Ok(SCurvePoint {
+            tip: theta,
+            base: e.rotations[1] - e.rotations[0],
+            stability: e.jacobian.determinant(),
+        })
+    };
+    let mut curve = vec![eval(0.0)?];
+    let mut theta = 0.0;
+    let mut passed_middle = false;
+    while theta < TAU {
+        let slope = curve.last().map_or(1.0, |p| p.stability);
+        let mut step = (target / (1.0 + slope * slope).sqrt()).clamp(target * 1e-3, target);
+        if !passed_middle && theta + step >= PI {
+            step = PI - theta;
+            passed_middle = true;
+        }
+        theta = (theta + step).min(TAU);
+        curve.push(eval(theta)?);
+    }
+    Ok(curve)
+}
+
+/// Whether an S-curve folds back (S ≤ 0 somewhere): then some base rotation snaps.
+pub fn has_fold(curve: &[SCurvePoint]) -> bool {
+    curve.iter().any(|p| p.stability <= 0.0) || curve.windows(2).any(|w| w[1].base < w[0].base)
+}
