@@ -40,12 +40,12 @@ pub(crate) struct ArcsFile {
 /// A frame in JSON: position and row-major rotation.
 #[derive(Debug, Serialize)]
 pub(crate) struct FrameReport {
-    position: [f64; 3],
-    rotation: [[f64; 3]; 3],
+    pub(crate) position: [f64; 3],
+    pub(crate) rotation: [[f64; 3]; 3],
 }
 
 impl FrameReport {
-    fn from_isometry(frame: &Isometry3<f64>) -> Self {
+    pub(crate) fn from_isometry(frame: &Isometry3<f64>) -> Self {
         let m = frame.rotation.to_rotation_matrix();
         let m = m.matrix();
         Self {

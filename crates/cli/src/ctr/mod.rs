@@ -1,24 +1,35 @@
 //! `microkin ctr …`: concentric-tube robots.
 
 mod arcs;
+mod robot_file;
+mod shape;
+mod stability;
 
 use clap::Subcommand;
 
 use crate::failure::Failure;
 
 pub(crate) use arcs::ArcsArgs;
+pub(crate) use shape::ShapeArgs;
+pub(crate) use stability::StabilityArgs;
 
 /// The `ctr` subcommands.
 #[derive(Debug, Subcommand)]
 pub(crate) enum CtrCommand {
     /// Chain constant-curvature arcs (Webster & Jones): tip, arc end frames, backbone.
     Arcs(ArcsArgs),
+    /// Shape of a concentric-tube robot: bending-only or torsionally compliant model.
+    Shape(ShapeArgs),
+    /// Snapping: the design test per overlapping pair, S at the given rotations, S-curve.
+    Stability(StabilityArgs),
 }
 
 /// Runs one `ctr` subcommand.
 pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
     match command {
         CtrCommand::Arcs(args) => arcs::run(&args),
+        CtrCommand::Shape(args) => shape::run(&args),
+        CtrCommand::Stability(args) => stability::run(&args),
     }
 }
 

@@ -1,0 +1,542 @@
+//! `microkin ctr shape FILE.ron`: the bending-only or the torsionally compliant model of
+//! a concentric-tube robot (SPEC.md; MODELS.md §2–3), for the file's actuation or for
+//! every row of `--actuations A.csv`.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use ctr_mechanics::{
+    Actuation, BendingShape, Equilibrium, Robot, Sections, TorsionModel, TorsionOptions,
+    TorsionSolution, TubeVector, pair_stability,
+};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use nalgebra::Isometry3;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::cli::OutputArgs;
+use crate::ctr::arcs::FrameReport;
+use crate::ctr::robot_file;
+use crate::failure::Failure;
+use crate::load::{self, CsvTable};
+use crate::outputs::Outputs;
+use crate::plot::{Figure, Panel, Shape, Stroke, colour};
+use crate::printer::{self, Report, Table, num, vec3};
+
+/// Which mechanics model to evaluate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum Model {
+    /// Torsionally rigid tubes: each section a circular arc (f_specific).
+    Bending,
+    /// Torsionally compliant tubes (Dupont et al. 2010), every equilibrium searched.
+    Torsion,
+}
+
+/// Arguments of `ctr shape`.
+#[derive(Debug, Args)]
+pub(crate) struct ShapeArgs {
+    /// RON file with `tubes`, `rotations` and `translations` (SI units).
+    pub(crate) file: PathBuf,
+    /// The mechanics model.
+    #[arg(long, value_enum, default_value_t = Model::Torsion)]
+    pub(crate) model: Model,
+    /// Backbone points per section (the base point is added once).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub(crate) samples: u32,
+    /// Write the backbone in three views, sections coloured by tube set, to this SVG file.
+    #[arg(long)]
+    pub(crate) svg: Option<PathBuf>,
+    /// Evaluate every row of this CSV (columns rotation_0…, translation_0…) instead of the
+    /// file's actuation, in parallel, warm-starting along the rows.
+    #[arg(long)]
+    pub(crate) actuations: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) output: OutputArgs,
+}
+
+/// One section in JSON.
+#[derive(Debug, Serialize)]
+pub(crate) struct SectionReport {
+    start: f64,
+    end: f64,
+    /// Bending: the section's constant curvature. Torsion: the curvature at its start.
+    curvature: f64,
+    /// Absolute bending direction in the Bishop frame (rad), same convention.
+    bending_direction: f64,
+    tubes: Vec<usize>,
+}
+
+/// What `ctr shape` prints for one actuation.
+#[derive(Debug, Serialize)]
+pub(crate) struct ShapeReport {
+    model: Model,
+    tip: FrameReport,
+    sections: Vec<SectionReport>,
+    backbone: Vec<[f64; 3]>,
+    /// Backbone length in front of the plate (m).
+    length: f64,
+    /// ψ_i(ℓ_i) − α_i: each tube's twist from its base to its tip (rad).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    twist: Option<Vec<f64>>,
+    /// ψ_i(ℓ_i): each tube's angle at its tip in the Bishop frame (rad).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tip_angles: Option<Vec<f64>>,
+    /// S = det(∂α/∂ψ_L) of the returned equilibrium (> 0: stable).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stability: Option<f64>,
+    /// How many distinct equilibria the search found.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    equilibria: Option<usize>,
+    /// Elastic energy of the returned equilibrium (J).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    energy: Option<f64>,
+    /// Energy and S of every equilibrium found, least energy first.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    all_equilibria: Option<Vec<EquilibriumReport>>,
+}
+
+/// One equilibrium in JSON.
+#[derive(Debug, Serialize)]
+pub(crate) struct EquilibriumReport {
+    energy: f64,
+    stability: f64,
+    twist: Vec<f64>,
+}
+
+impl Report for ShapeReport {
+    fn human(&self, out: &mut String) {
+        let model = match self.model {
+            Model::Bending => "bending-only (torsionally rigid)",
+            Model::Torsion => "torsionally compliant",
+        };
+        out.push_str(&format!(
+            "{model} model: {} sections, length {} m\n\n",
+            self.sections.len(),
+            num(self.length, 6)
+        ));
+        let mut table = Table::new(&[
+            "section",
+            "start (m)",
+            "end (m)",
+            "curvature (1/m)",
+            "direction (rad)",
+            "tubes",
+        ]);
+        for (j, s) in self.sections.iter().enumerate() {
+            table.row(vec![
+                j.to_string(),
+                num(s.start, 6),
+                num(s.end, 6),
+                num(s.curvature, 6),
+                num(s.bending_direction, 6),
+                tube_list(&s.tubes),
+            ]);
+        }
+        table.render(out);
+        let r = &self.tip.rotation;
+        out.push_str(&format!(
+            "\ntip position {} m\ntip tangent  {}\n",
+            vec3(&self.tip.position, 6),
+            vec3(&[r[0][2], r[1][2], r[2][2]], 6)
+        ));
+        if let (Some(twist), Some(s), Some(count), Some(energy)) =
+            (&self.twist, self.stability, self.equilibria, self.energy)
+        {
+            let twist: Vec<String> = twist.iter().map(|t| num(*t, 5)).collect();
+            out.push_str(&format!(
+                "twist (tip − base) [{}] rad\nstability S = {} ({}), energy {} J\n\
+                 equilibria found: {count}{}\n",
+                twist.join(", "),
+                num(s, 5),
+                if s > 0.0 { "stable" } else { "unstable" },
+                num(energy, 5),
+                if count > 1 {
+                    " (the least-energy stable one is shown)"
+                } else {
+                    ""
+                }
+            ));
+        }
+    }
+}
+
+fn tube_list(tubes: &[usize]) -> String {
+    tubes
+        .iter()
+        .map(usize::to_string)
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn section_reports(sections: &Sections) -> Vec<SectionReport> {
+    sections
+        .as_slice()
+        .iter()
+        .map(|s| SectionReport {
+            start: s.start,
+            end: s.end,
+            curvature: s.curvature,
+            bending_direction: s.bending_direction,
+            tubes: s.tubes.iter().collect(),
+        })
+        .collect()
+}
+
+fn position(frame: &Isometry3<f64>) -> [f64; 3] {
+    frame.translation.vector.into()
+}
+
+/// The bending-only report.
+pub(crate) fn bending_report(
+    robot: &Robot,
+    actuation: &Actuation,
+    samples: usize,
+) -> Result<ShapeReport, Failure> {
+    let shape = BendingShape::new(robot, actuation)
+        .map_err(|err| Failure::numerical(format!("bending model: {err}")))?;
+    Ok(ShapeReport {
+        model: Model::Bending,
+        tip: FrameReport::from_isometry(&shape.tip()),
+        sections: section_reports(shape.sections()),
+        backbone: shape
+            .backbone(samples)
+            .iter()
+            .map(|p| position(&p.frame))
+            .collect(),
+        length: shape.sections().total_length(),
+        twist: None,
+        tip_angles: None,
+        stability: None,
+        equilibria: None,
+        energy: None,
+        all_equilibria: None,
+    })
+}
+
+/// Solves the torsion model with the full equilibrium search.
+pub(crate) fn solve_torsion(
+    robot: &Robot,
+    actuation: &Actuation,
+) -> Result<(TorsionModel, TorsionSolution), Failure> {
+    let model = TorsionModel::new(robot, actuation, TorsionOptions::default());
+    let solution = model
+        .solve(&actuation.rotations)
+        .map_err(|err| Failure::numerical(err.to_string()))?;
+    Ok((model, solution))
+}
+
+/// The torsion report.
+pub(crate) fn torsion_report(
+    robot: &Robot,
+    actuation: &Actuation,
+    samples: usize,
+) -> Result<ShapeReport, Failure> {
+    let (model, solution) = solve_torsion(robot, actuation)?;
+    let eq = solution.equilibrium;
+    let n = robot.len();
+    let profile = model
+        .profile(&eq.tip_angles, samples)
+        .map_err(|err| Failure::numerical(err.to_string()))?;
+    let mut sections = section_reports(model.sections());
+    // Curvature and direction at each section's start, from the tube angles there.
+    for (j, (report, section)) in sections
+        .iter_mut()
+        .zip(model.sections().as_slice())
+        .enumerate()
+    {
+        let Some(sample) = profile.get(j * samples) else {
+            continue;
+        };
+        let (mut bx, mut by) = (0.0, 0.0);
+        for i in section.curved.iter() {
+            let tube = &robot.tubes()[i];
+            let m = tube.bending_stiffness() * tube.curvature / section.stiffness;
+            bx += m * sample.angles[i].cos();
+            by += m * sample.angles[i].sin();
+        }
+        report.curvature = bx.hypot(by);
+        if report.curvature > 0.0 {
+            report.bending_direction = by.atan2(bx);
+        }
+    }
+    let first = |v: TubeVector| v.iter().take(n).copied().collect::<Vec<f64>>();
+    Ok(ShapeReport {
+        model: Model::Torsion,
+        tip: FrameReport::from_isometry(&eq.tip),
+        sections,
+        backbone: profile.iter().map(|p| position(&p.frame)).collect(),
+        length: model.sections().total_length(),
+        twist: Some(first(eq.twist())),
+        tip_angles: Some(first(eq.tip_angles)),
+        stability: Some(eq.stability),
+        equilibria: Some(solution.equilibria.len()),
+        energy: Some(eq.energy),
+        all_equilibria: Some(
+            solution
+                .equilibria
+                .iter()
+                .map(|e| EquilibriumReport {
+                    energy: e.energy,
+                    stability: e.stability,
+                    twist: first(e.twist()),
+                })
+                .collect(),
+        ),
+    })
+}
+
+/// The shape in three orthographic views, each section coloured by its set of tubes.
+pub(crate) fn three_views(report: &ShapeReport, title: &str, samples: usize) -> String {
+    let mm = |p: &[f64; 3], a: usize, b: usize| [p[a] * 1e3, p[b] * 1e3];
+    let mut sets: Vec<&[usize]> = Vec::new();
+    for s in &report.sections {
+        if !sets.contains(&s.tubes.as_slice()) {
+            sets.push(&s.tubes);
+        }
+    }
+    let mut figure = Figure::new(title, 3, 300.0, 300.0);
+    for (name, a, b, xl, yl) in [
+        ("x–z view", 0, 2, "x (mm)", "z (mm)"),
+        ("y–z view", 1, 2, "y (mm)", "z (mm)"),
+        ("x–y view", 0, 1, "x (mm)", "y (mm)"),
+    ] {
+        let mut panel = Panel::new(name, xl, yl).equal_aspect();
+        let mut labelled = Vec::new();
+        for (j, section) in report.sections.iter().enumerate() {
+            let lo = j * samples;
+            let hi = ((j + 1) * samples + 1).min(report.backbone.len());
+            let Some(points) = report.backbone.get(lo..hi) else {
+                continue;
+            };
+            let set = sets
+                .iter()
+                .position(|s| *s == section.tubes.as_slice())
+                .unwrap_or(0);
+            let label = (!labelled.contains(&set)).then(|| {
+                labelled.push(set);
+                format!("tubes {}", tube_list(&section.tubes))
+            });
+            panel.line(
+                points.iter().map(|p| mm(p, a, b)).collect(),
+                Stroke::solid(colour(set), 3.0),
+                label.as_deref(),
+            );
+        }
+        panel.markers(vec![[0.0, 0.0]], Shape::Ring, colour(7), Some("base"));
+        panel.markers(
+            vec![mm(&report.tip.position, a, b)],
+            Shape::Dot,
+            colour(7),
+            Some("tip"),
+        );
+        figure.panel(panel);
+    }
+    let tip = report.tip.position;
+    figure.caption(format!(
+        "{} model, {} sections, length {} mm; tip at ({}, {}, {}) mm",
+        match report.model {
+            Model::Bending => "bending-only",
+            Model::Torsion => "torsion",
+        },
+        report.sections.len(),
+        num(report.length * 1e3, 5),
+        num(tip[0] * 1e3, 5),
+        num(tip[1] * 1e3, 5),
+        num(tip[2] * 1e3, 5)
+    ));
+    if let (Some(s), Some(count)) = (report.stability, report.equilibria) {
+        figure.caption(format!(
+            "stability S = {}; {count} equilibri{} found, least-energy stable shown",
+            num(s, 4),
+            if count == 1 { "um" } else { "a" }
+        ));
+    }
+    figure.render()
+}
+
+/// One row of `--actuations`.
+#[derive(Debug, Serialize)]
+pub(crate) struct RowReport {
+    tip: FrameReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stability: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    equilibria: Option<usize>,
+}
+
+/// What `ctr shape --actuations` prints.
+#[derive(Debug, Serialize)]
+pub(crate) struct BatchReport {
+    model: Model,
+    results: Vec<RowReport>,
+}
+
+impl Report for BatchReport {
+    fn human(&self, out: &mut String) {
+        out.push_str(&format!(
+            "{} actuations, {} model\n\n",
+            self.results.len(),
+            match self.model {
+                Model::Bending => "bending-only",
+                Model::Torsion => "torsion",
+            }
+        ));
+        let mut table = Table::new(&["row", "tip x (m)", "tip y (m)", "tip z (m)", "S"]);
+        for (k, r) in self.results.iter().enumerate() {
+            let p = r.tip.position;
+            table.row(vec![
+                (k + 1).to_string(),
+                num(p[0], 6),
+                num(p[1], 6),
+                num(p[2], 6),
+                r.stability.map_or_else(String::new, |s| num(s, 4)),
+            ]);
+        }
+        table.render(out);
+    }
+}
+
+/// Reads `--actuations`: one actuation per row, checked against the robot.
+fn read_actuations(table: &CsvTable, robot: &Robot) -> Result<Vec<Actuation>, Failure> {
+    let n = robot.len();
+    let names: Vec<String> = (0..n)
+        .map(|i| format!("rotation_{i}"))
+        .chain((0..n).map(|i| format!("translation_{i}")))
+        .collect();
+    let columns: Vec<&str> = names.iter().map(String::as_str).collect();
+    let rows = table.numeric(&columns)?;
+    if rows.is_empty() {
+        return Err(Failure::input(format!(
+            "{}: no data rows; expected one actuation per row with columns {}",
+            table.name(),
+            columns.join(",")
+        )));
+    }
+    rows.into_iter()
+        .enumerate()
+        .map(|(k, row)| {
+            let actuation = Actuation {
+                rotations: row[..n].to_vec(),
+                translations: row[n..].to_vec(),
+            };
+            robot.check(&actuation).map_err(|err| {
+                Failure::input(format!("{}:{}: {err}", table.name(), table.line_of(k)))
+            })?;
+            Ok(actuation)
+        })
+        .collect()
+}
+
+/// Evaluates one row; `previous` is the equilibrium of the row before in the same chunk.
+fn torsion_row(
+    robot: &Robot,
+    actuation: &Actuation,
+    previous: Option<&Equilibrium>,
+) -> Result<(Equilibrium, usize), ctr_mechanics::MechanicsError> {
+    let model = TorsionModel::new(robot, actuation, TorsionOptions::default());
+    // Warm start only where the design cannot snap (a unique equilibrium); elsewhere
+    // search every equilibrium as for a single actuation.
+    let unique = pair_stability(robot, actuation)
+        .iter()
+        .all(|p| p.snap_free());
+    if let (true, Some(prev)) = (unique, previous) {
+        let mut guess = prev.tip_angles;
+        for (i, a) in actuation.rotations.iter().enumerate() {
+            guess[i] += a - prev.rotations[i];
+        }
+        if let Ok(eq) = model.solve_from(&actuation.rotations, &guess) {
+            if eq.is_stable() {
+                return Ok((eq, 1));
+            }
+        }
+    }
+    let solution = model.solve(&actuation.rotations)?;
+    Ok((solution.equilibrium, solution.equilibria.len()))
+}
+
+fn run_batch(args: &ShapeArgs, robot: &Robot, path: &std::path::Path) -> Result<(), Failure> {
+    let table = CsvTable::read(path, "actuations")?;
+    let actuations = read_actuations(&table, robot)?;
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = ProgressBar::with_draw_target(
+            Some(actuations.len() as u64),
+            ProgressDrawTarget::stderr(),
+        );
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} rows, {eta} left") {
+            bar.set_style(style);
+        }
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let chunk = actuations
+        .len()
+        .div_ceil(4 * rayon::current_num_threads())
+        .max(1);
+    let model = args.model;
+    let results: Vec<Result<RowReport, Failure>> = actuations
+        .par_chunks(chunk)
+        .enumerate()
+        .flat_map_iter(|(c, rows)| {
+            let mut previous: Option<Equilibrium> = None;
+            let bar = bar.clone();
+            let table = &table;
+            rows.iter()
+                .enumerate()
+                .map(move |(k, actuation)| {
+                    let line = table.line_of(c * chunk + k);
+                    let report = match model {
+                        Model::Bending => Ok(RowReport {
+                            tip: FrameReport::from_isometry(&ctr_mechanics::bending_tip(
+                                robot, actuation,
+                            )),
+                            stability: None,
+                            equilibria: None,
+                        }),
+                        Model::Torsion => torsion_row(robot, actuation, previous.as_ref())
+                            .map(|(eq, count)| {
+                                previous = Some(eq);
+                                RowReport {
+                                    tip: FrameReport::from_isometry(&eq.tip),
+                                    stability: Some(eq.stability),
+                                    equilibria: Some(count),
+                                }
+                            })
+                            .map_err(|err| {
+                                Failure::numerical(format!("{}:{line}: {err}", table.name()))
+                            }),
+                    };
+                    bar.inc(1);
+                    report
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    bar.finish_and_clear();
+    let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    printer::print_stdout(&BatchReport { model, results }, args.output.json)
+}
+
+/// Runs `ctr shape`.
+pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
+    let name = args.file.display().to_string();
+    let text = load::read_text(&args.file, robot_file::WHAT)?;
+    let (robot, actuation) = robot_file::robot_from_ron(&name, &text)?;
+    if let Some(path) = &args.actuations {
+        return run_batch(args, &robot, path);
+    }
+    let samples = args.samples as usize;
+    let report = match args.model {
+        Model::Bending => bending_report(&robot, &actuation, samples)?,
+        Model::Torsion => torsion_report(&robot, &actuation, samples)?,
+    };
+    let mut outputs = Outputs::default();
+    if let Some(path) = &args.svg {
+        let svg = three_views(&report, &format!("ctr shape: {name}"), samples);
+        outputs.add(path, svg.into_bytes());
+    }
+    outputs.commit()?;
+    printer::print_stdout(&report, args.output.json)
+}
