@@ -48,6 +48,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
         files: Vec::new(),
     };
     arcs(&mut demo)?;
+    ctr_mechanics(&mut demo)?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
         println!("  {line}");
@@ -82,4 +83,67 @@ fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     ));
     drop(report);
     demo.write("ctr-arcs.svg", svg.as_bytes())
+}
+
+fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {
+    let samples = 30;
+    for (fixture, model, file) in [
+        (
+            fixtures::CTR_TWO_TUBE,
+            ctr::Model::Bending,
+            "ctr-shape-bending.svg",
+        ),
+        (
+            fixtures::CTR_THREE_TUBE,
+            ctr::Model::Torsion,
+            "ctr-shape-torsion.svg",
+        ),
+    ] {
+        let (robot, actuation) = ctr::robot_from_ron(fixture.name, fixture.text)?;
+        let report = match model {
+            ctr::Model::Bending => ctr::bending_report(&robot, &actuation, samples)?,
+            ctr::Model::Torsion => ctr::torsion_report(&robot, &actuation, samples)?,
+        };
+        let tip = report.tip.position;
+        demo.lines.push(format!(
+            "ctr shape    {}: {} model, tip at ({}, {}, {}) mm{}",
+            fixture.name,
+            if model == ctr::Model::Bending {
+                "bending-only"
+            } else {
+                "torsion"
+            },
+            num(tip[0] * 1e3, 5),
+            num(tip[1] * 1e3, 5),
+            num(tip[2] * 1e3, 5),
+            report
+                .stability
+                .map_or_else(String::new, |s| format!(", S = {}", num(s, 4)))
+        ));
+        let svg = ctr::shape_svg(&report, &format!("ctr shape: {}", fixture.name), samples);
+        demo.write(file, svg.as_bytes())?;
+    }
+    let fixture = fixtures::CTR_SNAPPING;
+    let (robot, actuation) = ctr::robot_from_ron(fixture.name, fixture.text)?;
+    let (report, curve) = ctr::stability_report(&robot, &actuation, Some(360))?;
+    if let Some(curve) = curve {
+        let svg = ctr::sweep_svg(
+            &curve,
+            &report,
+            &actuation,
+            &format!("ctr stability: {}", fixture.name),
+        );
+        demo.write("ctr-stability-sweep.svg", svg.as_bytes())?;
+    }
+    demo.lines.push(format!(
+        "ctr stability {}: snap-free {}, {} equilibria at its rotations",
+        fixture.name,
+        if report.snap_free {
+            "yes"
+        } else {
+            "no (the S-curve folds)"
+        },
+        report.equilibria
+    ));
+    Ok(())
 }

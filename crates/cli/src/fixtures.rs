@@ -19,3 +19,6 @@ macro_rules! fixture {
 }
 
 fixture!(ARCS_THREE, "arcs-three.ron");
+fixture!(CTR_TWO_TUBE, "ctr-two-tube.ron");
+fixture!(CTR_THREE_TUBE, "ctr-three-tube.ron");
+fixture!(CTR_SNAPPING, "ctr-snapping.ron");

@@ -1,6 +1,6 @@
 //! End-to-end tests of `microkin ctr shape`: JSON keys, both models on the fixtures,
 //! `--actuations`, outputs, and every validation error (exit 2, naming tube and field).
-#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
 

@@ -1,6 +1,6 @@
 //! End-to-end tests of `microkin ctr stability`: the design test on the fixtures, the
 //! sweep outputs and their fold, and errors.
-#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
 

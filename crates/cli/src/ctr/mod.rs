@@ -35,3 +35,6 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
 
 pub(crate) use arcs::arcs_from_ron;
 pub(crate) use arcs::evaluate as evaluate_arcs;
+pub(crate) use robot_file::robot_from_ron;
+pub(crate) use shape::{Model, bending_report, three_views as shape_svg, torsion_report};
+pub(crate) use stability::{evaluate as stability_report, sweep_svg};

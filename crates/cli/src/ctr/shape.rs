@@ -72,7 +72,7 @@ pub(crate) struct SectionReport {
 #[derive(Debug, Serialize)]
 pub(crate) struct ShapeReport {
     model: Model,
-    tip: FrameReport,
+    pub(crate) tip: FrameReport,
     sections: Vec<SectionReport>,
     backbone: Vec<[f64; 3]>,
     /// Backbone length in front of the plate (m).
@@ -85,7 +85,7 @@ pub(crate) struct ShapeReport {
     tip_angles: Option<Vec<f64>>,
     /// S = det(∂α/∂ψ_L) of the returned equilibrium (> 0: stable).
     #[serde(skip_serializing_if = "Option::is_none")]
-    stability: Option<f64>,
+    pub(crate) stability: Option<f64>,
     /// How many distinct equilibria the search found.
     #[serde(skip_serializing_if = "Option::is_none")]
     equilibria: Option<usize>,

@@ -63,10 +63,10 @@ pub(crate) struct SweepReport {
 /// What `ctr stability` prints.
 #[derive(Debug, Serialize)]
 pub(crate) struct StabilityReport {
-    snap_free: bool,
+    pub(crate) snap_free: bool,
     pairs: Vec<PairReport>,
     stability: f64,
-    equilibria: usize,
+    pub(crate) equilibria: usize,
     #[serde(skip_serializing_if = "Option::is_none")]
     sweep: Option<SweepReport>,
 }
