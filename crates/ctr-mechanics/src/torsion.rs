@@ -33,9 +33,21 @@ use crate::{
     Actuation, DormandPrince, MAX_SECTIONS, MAX_TUBES, MechanicsError, Robot, Sections, System,
 };
 
-/// State entries: ψ and u_z per tube, their derivatives with respect to every tip angle,
-/// the relative frame Q (9) and position q (3), and the energy.
-pub const STATE_CAPACITY: usize = 2 * MAX_TUBES + 2 * MAX_TUBES * MAX_TUBES + 13;
+/// State entries: ψ and u_z per tube, their derivatives with respect to the tip angles
+/// of tubes 1…n−1 (the derivative along the common rotation of all tip angles is exactly
+/// ∂α = (1, …, 1), so tube 0's column follows from the others), the relative frame Q (9)
+/// and position q (3), and the energy.
+pub const STATE_CAPACITY: usize = 2 * MAX_TUBES * MAX_TUBES + 13;
+
+/// Where the variational column of tip angle `col` ≥ 1 starts.
+const fn column_offset(n: usize, col: usize) -> usize {
+    2 * n + 2 * n * (col - 1)
+}
+
+/// Where the frame states start (after the n − 1 variational columns).
+const fn frames_offset(n: usize) -> usize {
+    2 * n * n
+}
 
 /// A square matrix over the tubes; rows and columns beyond the tube count are identity.
 pub type TubeMatrix = SMatrix<f64, MAX_TUBES, MAX_TUBES>;
@@ -61,7 +73,7 @@ impl Default for TorsionOptions {
     fn default() -> Self {
         Self {
             tolerance: 1e-8,
-            newton_tolerance: 1e-12,
+            newton_tolerance: 1e-11,
             max_iterations: 40,
             starts_per_tube: 0,
         }
@@ -183,17 +195,13 @@ struct Ivp<'a> {
     n: usize,
     c: &'a Coefficients,
     length: f64,
-}
-
-impl Ivp<'_> {
-    fn frames_offset(&self) -> usize {
-        2 * self.n + 2 * self.n * self.n
-    }
+    /// Whether the frame and energy states are integrated too.
+    frames: bool,
 }
 
 impl System<STATE_CAPACITY> for Ivp<'_> {
     fn dim(&self) -> usize {
-        self.frames_offset() + 13
+        frames_offset(self.n) + if self.frames { 13 } else { 0 }
     }
 
     #[inline]
@@ -217,8 +225,8 @@ impl System<STATE_CAPACITY> for Ivp<'_> {
             dy[n + i] = c.a[i] * (sin[i] * cx - cos[i] * cy);
             twist_energy += c.torsional[i] * u * u;
         }
-        for col in 0..n {
-            let base = 2 * n + 2 * n * col;
+        for col in 1..n {
+            let base = column_offset(n, col);
             let (mut dcx, mut dcy) = (0.0, 0.0);
             for j in 0..n {
                 let d = y[base + j];
@@ -232,7 +240,10 @@ impl System<STATE_CAPACITY> for Ivp<'_> {
                     c.a[i] * ((cos[i] * cx + sin[i] * cy) * d + sin[i] * dcx - cos[i] * dcy);
             }
         }
-        let f = self.frames_offset();
+        if !self.frames {
+            return;
+        }
+        let f = frames_offset(n);
         let ux = -cy * c.inverse_stiffness;
         let uy = cx * c.inverse_stiffness;
         for r in 0..3 {
@@ -248,7 +259,7 @@ impl System<STATE_CAPACITY> for Ivp<'_> {
 
     fn weight(&self, k: usize) -> f64 {
         let n = self.n;
-        let f = self.frames_offset();
+        let f = frames_offset(n);
         if k < n {
             1.0
         } else if k < 2 * n {
@@ -333,20 +344,23 @@ impl TorsionModel {
         let mut y = [0.0; STATE_CAPACITY];
         for i in 0..n {
             y[i] = tip_angles[i];
-            y[2 * n + 2 * n * i + i] = 1.0;
         }
-        let f = 2 * n + 2 * n * n;
+        for col in 1..n {
+            y[column_offset(n, col) + col] = 1.0;
+        }
+        let f = frames_offset(n);
         for r in 0..3 {
             y[f + 4 * r] = 1.0;
         }
         y
     }
 
-    fn ivp(&self, section: usize) -> Ivp<'_> {
+    fn ivp(&self, section: usize, frames: bool) -> Ivp<'_> {
         Ivp {
             n: self.n,
             c: &self.coefficients[section],
             length: self.length,
+            frames,
         }
     }
 
@@ -357,10 +371,19 @@ impl TorsionModel {
     /// Solves the tip-angle initial-value problem from the distal end to the plate:
     /// α(ψ_L), ∂α/∂ψ_L, the base twist rates, the energy and the tip frame. No allocation.
     pub fn evaluate(&self, tip_angles: &TubeVector) -> Result<TipAngleEvaluation, MechanicsError> {
+        self.evaluate_with(tip_angles, true)
+    }
+
+    /// [`Self::evaluate`]; without `frames` the tip frame is the identity and the energy 0.
+    fn evaluate_with(
+        &self,
+        tip_angles: &TubeVector,
+        frames: bool,
+    ) -> Result<TipAngleEvaluation, MechanicsError> {
         let mut y = self.initial_state(tip_angles);
         let mut ode = self.integrator();
         for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
-            ode.integrate(&self.ivp(j), &mut y, section.end, section.start)?;
+            ode.integrate(&self.ivp(j, frames), &mut y, section.end, section.start)?;
         }
         let mut eval = self.read_base(&y);
         eval.steps = (ode.stats.accepted, ode.stats.rejected);
@@ -372,16 +395,20 @@ impl TorsionModel {
         let mut rotations = TubeVector::zeros();
         let mut rates = TubeVector::zeros();
         let mut jacobian = TubeMatrix::identity();
-        let mut energy = -y[2 * n + 2 * n * n + 12];
+        let mut energy = -y[frames_offset(n) + 12];
         for i in 0..n {
             let beta = self.translations[i];
             rates[i] = y[n + i];
             rotations[i] = y[i] + beta * y[n + i];
             energy += 0.5 * self.torsional[i] * (-beta) * y[n + i] * y[n + i];
-            for col in 0..n {
-                let base = 2 * n + 2 * n * col;
+            let mut others = 0.0;
+            for col in 1..n {
+                let base = column_offset(n, col);
                 jacobian[(i, col)] = y[base + i] + beta * y[base + n + i];
+                others += jacobian[(i, col)];
             }
+            // A common rotation of every tip angle rotates every base by the same amount.
+            jacobian[(i, 0)] = 1.0 - others;
         }
         let (q_rot, q_pos) = self.relative_frame(y);
         // Q(0) = R(ℓ)ᵀ R(0) with R(0) = I; q(0) = R(ℓ)ᵀ (p(0) − p(ℓ)), p(0) = 0.
@@ -401,7 +428,7 @@ impl TorsionModel {
         &self,
         y: &[f64; STATE_CAPACITY],
     ) -> (UnitQuaternion<f64>, nalgebra::Vector3<f64>) {
-        let f = 2 * self.n + 2 * self.n * self.n;
+        let f = frames_offset(self.n);
         let m = Matrix3::from_row_slice(&y[f..f + 9]);
         // Q is orthonormal to the integration tolerance: Shepperd's quaternion, normalised.
         let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
@@ -441,7 +468,7 @@ impl TorsionModel {
             let mut from = section.end;
             for k in (0..per_section).rev() {
                 let to = section.start + section.length() * k as f64 / per_section as f64;
-                ode.integrate(&self.ivp(j), &mut y, from, to)?;
+                ode.integrate(&self.ivp(j, true), &mut y, from, to)?;
                 record(to, &y, &mut raw);
                 from = to;
             }
@@ -480,13 +507,14 @@ impl TorsionModel {
             &self.padded(rotations),
             *guess,
             self.options.newton_tolerance,
+            true,
         )
     }
 
     /// Newton's method started from zero twist (ψ_L = α): the classic single solve.
     pub fn solve_zero_twist(&self, rotations: &[f64]) -> Result<Equilibrium, MechanicsError> {
         let target = self.padded(rotations);
-        self.newton(&target, target, self.options.newton_tolerance)
+        self.newton(&target, target, self.options.newton_tolerance, true)
     }
 
     fn newton(
@@ -494,14 +522,25 @@ impl TorsionModel {
         target: &TubeVector,
         start: TubeVector,
         tolerance: f64,
+        with_frames: bool,
     ) -> Result<Equilibrium, MechanicsError> {
         let mut psi = start;
-        let mut eval = self.evaluate(&psi)?;
+        // Frames and energy are integrated only where convergence is expected (after a
+        // small step); a converged evaluation without them is repeated with them.
+        let mut frames = false;
+        let mut eval = self.evaluate_with(&psi, frames)?;
         let mut r = eval.rotations - target;
         let mut norm = r.norm();
         let mut iterations = 0;
         loop {
             let residual = r.amax();
+            if residual <= tolerance && with_frames && !frames {
+                frames = true;
+                eval = self.evaluate_with(&psi, true)?;
+                r = eval.rotations - target;
+                norm = r.norm();
+                continue;
+            }
             if residual <= tolerance {
                 return Ok(Equilibrium {
                     tubes: self.n,
@@ -539,11 +578,12 @@ impl TorsionModel {
             if big > 1.0 {
                 step /= big;
             }
+            frames = with_frames && big < 1e-4;
             // Backtracking on ‖r‖.
             let mut accepted = false;
             for _ in 0..8 {
                 let trial = psi + step;
-                let trial_eval = self.evaluate(&trial)?;
+                let trial_eval = self.evaluate_with(&trial, frames)?;
                 let trial_r = trial_eval.rotations - target;
                 let trial_norm = trial_r.norm();
                 if trial_norm < norm || trial_norm <= tolerance {
@@ -597,7 +637,7 @@ impl TorsionModel {
                     offset
                 };
             }
-            match self.newton(&target, start, 1e-7) {
+            match self.newton(&target, start, 1e-7, false) {
                 Ok(eq) => {
                     if !roots.iter().any(|r| (r - eq.tip_angles).amax() < 1e-5) {
                         roots.push(eq.tip_angles);
@@ -608,7 +648,7 @@ impl TorsionModel {
         }
         let mut equilibria: Vec<Equilibrium> = Vec::with_capacity(roots.len());
         for root in roots {
-            match self.newton(&target, root, self.options.newton_tolerance) {
+            match self.newton(&target, root, self.options.newton_tolerance, true) {
                 Ok(eq) => {
                     if !equilibria
                         .iter()

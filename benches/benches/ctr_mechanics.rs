@@ -1,0 +1,149 @@
+//! Benchmarks of the mechanics models on seeded three-tube robots: the bending-only tip,
+//! one tip-angle IVP of the torsion model, a cold and a warm Newton solve, the full
+//! multi-start equilibrium search, and a warm-started batch along a trajectory.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use ctr_mechanics::{
+    Actuation, Robot, TorsionModel, TorsionOptions, Tube, TubeVector, bending_tip,
+};
+use microkin_benches::SplitMix64;
+use std::hint::black_box;
+
+fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
+    Tube {
+        outer_diameter: od,
+        inner_diameter: id,
+        youngs_modulus: 60e9,
+        poisson_ratio: 0.33,
+        straight_length: straight,
+        curved_length: curved,
+        curvature,
+        density: None,
+    }
+}
+
+/// The fixture's three-tube robot (fixtures/ctr-three-tube.ron).
+fn robot() -> Robot {
+    Robot::new(vec![
+        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
+        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
+        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
+    ])
+    .unwrap()
+}
+
+fn actuations(rng: &mut SplitMix64, count: usize) -> Vec<Actuation> {
+    (0..count)
+        .map(|_| {
+            let b0 = -rng.uniform(0.03, 0.06);
+            let b1 = b0 - rng.uniform(0.01, 0.03);
+            let b2 = b1 - rng.uniform(0.01, 0.03);
+            Actuation {
+                rotations: (0..3).map(|_| rng.uniform(-3.0, 3.0)).collect(),
+                translations: vec![b0, b1, b2],
+            }
+        })
+        .collect()
+}
+
+fn bending(c: &mut Criterion) {
+    let robot = robot();
+    let acts = actuations(&mut SplitMix64::new(1), 64);
+    let mut k = 0;
+    c.bench_function("ctr_mechanics/bending_tip_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % acts.len();
+            bending_tip(black_box(&robot), black_box(&acts[k]))
+        })
+    });
+}
+
+fn torsion(c: &mut Criterion) {
+    let robot = robot();
+    let acts: Vec<Actuation> = actuations(&mut SplitMix64::new(2), 64)
+        .into_iter()
+        .filter(|a| robot.check(a).is_ok())
+        .collect();
+    let models: Vec<TorsionModel> = acts
+        .iter()
+        .map(|a| TorsionModel::new(&robot, a, TorsionOptions::default()))
+        .collect();
+    let solved: Vec<_> = models
+        .iter()
+        .zip(&acts)
+        .filter_map(|(m, a)| m.solve_zero_twist(&a.rotations).ok().map(|e| (m, a, e)))
+        .collect();
+    let mut k = 0;
+    c.bench_function("ctr_mechanics/torsion_ivp_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % solved.len();
+            let (m, _, e) = &solved[k];
+            m.evaluate(black_box(&e.tip_angles)).unwrap()
+        })
+    });
+    c.bench_function("ctr_mechanics/torsion_cold_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % solved.len();
+            let (m, a, _) = &solved[k];
+            m.solve_zero_twist(black_box(&a.rotations))
+        })
+    });
+    // Warm: the previous solution at rotations 0.02 rad away (a control-loop step).
+    c.bench_function("ctr_mechanics/torsion_warm_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % solved.len();
+            let (m, a, e) = &solved[k];
+            let rotations: Vec<f64> = a
+                .rotations
+                .iter()
+                .enumerate()
+                .map(|(i, r)| r + 0.02 * (i as f64 - 1.0))
+                .collect();
+            let mut guess: TubeVector = e.tip_angles;
+            for i in 0..3 {
+                guess[i] += rotations[i] - a.rotations[i];
+            }
+            m.solve_from(black_box(&rotations), &guess)
+        })
+    });
+    let mut group = c.benchmark_group("ctr_mechanics");
+    group.sample_size(20);
+    group.bench_function("torsion_search_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % solved.len();
+            let (m, a, _) = &solved[k];
+            m.solve(black_box(&a.rotations))
+        })
+    });
+    // Batch: 100 rows along a rotation trajectory, warm-started row to row (one core).
+    let act = &acts[0];
+    let model = TorsionModel::new(&robot, act, TorsionOptions::default());
+    let rows: Vec<Vec<f64>> = (0..100)
+        .map(|j| {
+            let t = j as f64 / 99.0;
+            vec![0.0, 2.0 * t, 4.0 * t]
+        })
+        .collect();
+    group.bench_function("torsion_batch_100_rows_warm", |b| {
+        b.iter_batched(
+            || model.solve_zero_twist(&rows[0]).unwrap(),
+            |first| {
+                let mut prev = first;
+                for r in &rows[1..] {
+                    let mut guess = prev.tip_angles;
+                    for i in 0..3 {
+                        guess[i] += r[i] - prev.rotations[i];
+                    }
+                    prev = model.solve_from(r, &guess).unwrap();
+                }
+                prev
+            },
+            BatchSize::SmallInput,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bending, torsion);
+criterion_main!(benches);
