@@ -25,7 +25,9 @@
 //! (twist, bending about the precurved shapes, and twist of the transmissions).
 //!
 //! The integrator is an embedded Dormand–Prince 5(4) ([`DormandPrince`]) with steps cut at
-//! every section breakpoint, on a fixed-size state of [`STATE_CAPACITY`] entries.
+//! every section breakpoint, on a fixed-size state of [`STATE_CAPACITY`] entries; cos ψ_i
+//! and sin ψ_i are integrated alongside ψ_i ((cos ψ)' = −u sin ψ, (sin ψ)' = u cos ψ) so
+//! that the right-hand side needs no trigonometric function.
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, SMatrix, SVector, Translation3, UnitQuaternion};
 
@@ -37,16 +39,17 @@ use crate::{
 /// of tubes 1…n−1 (the derivative along the common rotation of all tip angles is exactly
 /// ∂α = (1, …, 1), so tube 0's column follows from the others), the relative frame Q (9)
 /// and position q (3), and the energy.
-pub const STATE_CAPACITY: usize = 2 * MAX_TUBES * MAX_TUBES + 13;
+pub const STATE_CAPACITY: usize = 2 * MAX_TUBES * MAX_TUBES + 2 * MAX_TUBES + 13;
 
-/// Where the variational column of tip angle `col` ≥ 1 starts.
+/// Where the variational column of tip angle `col` ≥ 1 starts (after ψ, u_z, and
+/// cos ψ, sin ψ, carried as states so that no step evaluates a trigonometric function).
 const fn column_offset(n: usize, col: usize) -> usize {
-    2 * n + 2 * n * (col - 1)
+    4 * n + 2 * n * (col - 1)
 }
 
 /// Where the frame states start (after the n − 1 variational columns).
 const fn frames_offset(n: usize) -> usize {
-    2 * n * n
+    2 * n * n + 2 * n
 }
 
 /// A square matrix over the tubes; rows and columns beyond the tube count are identity.
@@ -137,6 +140,8 @@ pub struct Equilibrium {
     pub base_twist_rates: TubeVector,
     /// Gilbert et al.'s S = det(∂α/∂ψ_L): > 0 stable.
     pub stability: f64,
+    /// ∂α/∂ψ_L at the solution (identity beyond the tube count).
+    pub jacobian: TubeMatrix,
     /// Elastic energy (J).
     pub energy: f64,
     /// Tip frame in the base frame.
@@ -212,7 +217,7 @@ impl System<STATE_CAPACITY> for Ivp<'_> {
         let mut cos = [0.0; MAX_TUBES];
         let (mut cx, mut cy) = (0.0, 0.0);
         for j in 0..n {
-            let (sj, cj) = y[j].sin_cos();
+            let (cj, sj) = (y[2 * n + j], y[3 * n + j]);
             sin[j] = sj;
             cos[j] = cj;
             cx += c.m[j] * cj;
@@ -223,6 +228,8 @@ impl System<STATE_CAPACITY> for Ivp<'_> {
             let u = y[n + i];
             dy[i] = u;
             dy[n + i] = c.a[i] * (sin[i] * cx - cos[i] * cy);
+            dy[2 * n + i] = -sin[i] * u;
+            dy[3 * n + i] = cos[i] * u;
             twist_energy += c.torsional[i] * u * u;
         }
         for col in 1..n {
@@ -264,6 +271,8 @@ impl System<STATE_CAPACITY> for Ivp<'_> {
             1.0
         } else if k < 2 * n {
             1.0 / self.length
+        } else if k < 4 * n {
+            1.0
         } else if k < f {
             f64::INFINITY
         } else if k < f + 9 {
@@ -344,6 +353,9 @@ impl TorsionModel {
         let mut y = [0.0; STATE_CAPACITY];
         for i in 0..n {
             y[i] = tip_angles[i];
+            let (sin, cos) = tip_angles[i].sin_cos();
+            y[2 * n + i] = cos;
+            y[3 * n + i] = sin;
         }
         for col in 1..n {
             y[column_offset(n, col) + col] = 1.0;
@@ -511,6 +523,25 @@ impl TorsionModel {
         )
     }
 
+    /// Newton's method warm-started from a nearby equilibrium `previous` (for example the
+    /// previous row of a trajectory), with the first-order predictor
+    /// ψ_L = ψ_L,prev + (∂α/∂ψ_L)⁻¹ (α − α_prev).
+    pub fn solve_near(
+        &self,
+        rotations: &[f64],
+        previous: &Equilibrium,
+    ) -> Result<Equilibrium, MechanicsError> {
+        let target = self.padded(rotations);
+        let change = target - previous.rotations;
+        let step = previous.jacobian.lu().solve(&change).unwrap_or(change);
+        self.newton(
+            &target,
+            previous.tip_angles + step,
+            self.options.newton_tolerance,
+            true,
+        )
+    }
+
     /// Newton's method started from zero twist (ψ_L = α): the classic single solve.
     pub fn solve_zero_twist(&self, rotations: &[f64]) -> Result<Equilibrium, MechanicsError> {
         let target = self.padded(rotations);
@@ -548,6 +579,7 @@ impl TorsionModel {
                     rotations: *target,
                     base_twist_rates: eval.base_twist_rates,
                     stability: eval.jacobian.determinant(),
+                    jacobian: eval.jacobian,
                     energy: eval.energy,
                     tip: eval.tip,
                     residual,

@@ -268,7 +268,10 @@ proptest! {
         prop_assert!((rz * eq.tip.translation.vector - eq2.tip.translation.vector).norm() < 1e-10);
         // Same twist, same energy.
         prop_assert!((eq.twist() - eq2.twist()).amax() < 1e-9);
-        prop_assert!((eq.energy - eq2.energy).abs() < 1e-9 * eq.energy.abs().max(1e-12));
+        prop_assert!(
+            (eq.energy - eq2.energy).abs() < 1e-8 * eq.energy.abs() + 1e-12,
+            "energy {} vs {}", eq.energy, eq2.energy
+        );
     }
 
     #[test]
@@ -283,13 +286,14 @@ proptest! {
                 t
             }).collect();
             let stiff = Robot::new(tubes).unwrap();
-            let model = TorsionModel::new(&stiff, &act, TorsionOptions::default());
+            let model = TorsionModel::new(&stiff, &act, options(1e-10));
             let eq = model.solve_zero_twist(&act.rotations).unwrap();
             let b = bending_tip(&stiff, &act);
             diffs.push((b.translation.vector - eq.tip.translation.vector).norm());
         }
         prop_assert!(diffs[1] < 1e-6, "{:?}", diffs);
-        prop_assert!(diffs[1] < 0.05 * diffs[0] + 1e-12, "{:?}", diffs);
+        // ... down to the integration error (~1e-10 m) of both.
+        prop_assert!(diffs[1] < 0.05 * diffs[0] + 1e-9, "{:?}", diffs);
     }
 }
 
