@@ -4,9 +4,7 @@
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use ctr_mechanics::{
-    Actuation, Robot, TorsionModel, TorsionOptions, Tube, TubeVector, bending_tip,
-};
+use ctr_mechanics::{Actuation, Robot, TorsionModel, TorsionOptions, Tube, bending_tip};
 use microkin_benches::SplitMix64;
 use std::hint::black_box;
 
@@ -100,11 +98,7 @@ fn torsion(c: &mut Criterion) {
                 .enumerate()
                 .map(|(i, r)| r + 0.02 * (i as f64 - 1.0))
                 .collect();
-            let mut guess: TubeVector = e.tip_angles;
-            for i in 0..3 {
-                guess[i] += rotations[i] - a.rotations[i];
-            }
-            m.solve_from(black_box(&rotations), &guess)
+            m.solve_near(black_box(&rotations), e)
         })
     });
     let mut group = c.benchmark_group("ctr_mechanics");
@@ -131,11 +125,7 @@ fn torsion(c: &mut Criterion) {
             |first| {
                 let mut prev = first;
                 for r in &rows[1..] {
-                    let mut guess = prev.tip_angles;
-                    for i in 0..3 {
-                        guess[i] += r[i] - prev.rotations[i];
-                    }
-                    prev = model.solve_from(r, &guess).unwrap();
+                    prev = model.solve_near(r, &prev).unwrap();
                 }
                 prev
             },

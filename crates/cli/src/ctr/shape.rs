@@ -442,11 +442,7 @@ fn torsion_row(
         .iter()
         .all(|p| p.snap_free());
     if let (true, Some(prev)) = (unique, previous) {
-        let mut guess = prev.tip_angles;
-        for (i, a) in actuation.rotations.iter().enumerate() {
-            guess[i] += a - prev.rotations[i];
-        }
-        if let Ok(eq) = model.solve_from(&actuation.rotations, &guess) {
+        if let Ok(eq) = model.solve_near(&actuation.rotations, prev) {
             if eq.is_stable() {
                 return Ok((eq, 1));
             }
