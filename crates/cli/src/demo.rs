@@ -125,6 +125,13 @@ fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {
         ));
         let svg = ctr::shape_svg(&report, &format!("ctr shape: {}", fixture.name), samples);
         demo.write(file, svg.as_bytes())?;
+        if model == ctr::Model::Torsion {
+            let mesh = ctr::shape_mesh(&report, &robot, &actuation);
+            demo.write(
+                "ctr-shape-torsion.obj",
+                &ctr::MeshFormat::Obj.encode(&mesh)?,
+            )?;
+        }
     }
     let fixture = fixtures::CTR_SNAPPING;
     let (robot, actuation) = ctr::robot_from_ron(fixture.name, fixture.text)?;

@@ -393,3 +393,76 @@ fn empty_garbage_and_missing_files() {
     env.run(&["ctr", "stability", "missing.ron"])
         .assert_input_error(&["missing.ron"]);
 }
+
+/// The enclosed volume of an OBJ mesh (divergence theorem), parsed here.
+fn obj_volume(text: &str) -> f64 {
+    let mut vertices = Vec::new();
+    let mut volume = 0.0;
+    for line in text.lines() {
+        let mut parts = line.split_whitespace();
+        match parts.next() {
+            Some("v") => {
+                let v: Vec<f64> = parts.map(|x| x.parse().unwrap()).collect();
+                vertices.push([v[0], v[1], v[2]]);
+            }
+            Some("f") => {
+                let idx: Vec<usize> = parts
+                    .map(|x| x.split('/').next().unwrap().parse::<usize>().unwrap() - 1)
+                    .collect();
+                let (a, b, c) = (vertices[idx[0]], vertices[idx[1]], vertices[idx[2]]);
+                volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                    + a[2] * (b[0] * c[1] - b[1] * c[0]))
+                    / 6.0;
+            }
+            _ => {}
+        }
+    }
+    volume
+}
+
+#[test]
+fn mesh_sweeps_each_tube_over_its_exposed_extent() {
+    let env = TestEnv::new();
+    let file = fixture("ctr-three-tube.ron");
+    let mesh = env.path("robot.obj");
+    for model in ["bending", "torsion"] {
+        let out = env.run(&[
+            "ctr",
+            "shape",
+            file.to_str().unwrap(),
+            "--model",
+            model,
+            "--mesh",
+            mesh.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status, 0, "{out:?}");
+        let volume = obj_volume(&std::fs::read_to_string(&mesh).unwrap());
+        // Tube i is exposed on [0, β_i + L_i]: 0.11, 0.13 and 0.17 m (the fixture).
+        let annulus = |od: f64, id: f64| std::f64::consts::PI * (od * od - id * id) / 4.0;
+        let want = annulus(2.2e-3, 1.9e-3) * 0.11
+            + annulus(1.7e-3, 1.4e-3) * 0.13
+            + annulus(1.2e-3, 0.9e-3) * 0.17;
+        // A 24-gon has 1.1% less area than its circle.
+        assert!(
+            (volume / want - 0.989).abs() < 0.01,
+            "{model}: {volume} vs {want}"
+        );
+    }
+    let stl = env.path("robot.stl");
+    env.run(&[
+        "ctr",
+        "shape",
+        file.to_str().unwrap(),
+        "--mesh",
+        stl.to_str().unwrap(),
+    ]);
+    assert!(std::fs::metadata(&stl).unwrap().len() > 84);
+    env.run(&[
+        "ctr",
+        "shape",
+        file.to_str().unwrap(),
+        "--mesh",
+        "robot.ply",
+    ])
+    .assert_input_error(&["robot.ply", ".obj or .stl"]);
+}

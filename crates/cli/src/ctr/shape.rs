@@ -6,6 +6,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
+use ctr_kinematics::{TriMesh, sweep_tube};
 use ctr_mechanics::{
     Actuation, BendingShape, Equilibrium, Robot, Sections, TorsionModel, TorsionOptions,
     TorsionSolution, TubeVector, pair_stability,
@@ -16,7 +17,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
-use crate::ctr::arcs::FrameReport;
+use crate::ctr::arcs::{FrameReport, MeshFormat};
 use crate::ctr::robot_file;
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
@@ -48,6 +49,10 @@ pub(crate) struct ShapeArgs {
     /// Write the backbone in three views, sections coloured by tube set, to this SVG file.
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
+    /// Write every tube's exposed extent, swept with its own diameters along the backbone,
+    /// to this mesh file (`.obj` or binary `.stl`).
+    #[arg(long)]
+    pub(crate) mesh: Option<PathBuf>,
     /// Evaluate every row of this CSV (columns rotation_0…, translation_0…) instead of the
     /// file's actuation, in parallel, warm-starting along the rows.
     #[arg(long)]
@@ -95,6 +100,9 @@ pub(crate) struct ShapeReport {
     /// Energy and S of every equilibrium found, least energy first.
     #[serde(skip_serializing_if = "Option::is_none")]
     all_equilibria: Option<Vec<EquilibriumReport>>,
+    /// The Bishop frames of the backbone samples with their arc lengths (for meshes).
+    #[serde(skip)]
+    frames: Vec<(f64, Isometry3<f64>)>,
 }
 
 /// One equilibrium in JSON.
@@ -196,15 +204,13 @@ pub(crate) fn bending_report(
 ) -> Result<ShapeReport, Failure> {
     let shape = BendingShape::new(robot, actuation)
         .map_err(|err| Failure::numerical(format!("bending model: {err}")))?;
+    let backbone = shape.backbone(samples);
     Ok(ShapeReport {
         model: Model::Bending,
         tip: FrameReport::from_isometry(&shape.tip()),
         sections: section_reports(shape.sections()),
-        backbone: shape
-            .backbone(samples)
-            .iter()
-            .map(|p| position(&p.frame))
-            .collect(),
+        backbone: backbone.iter().map(|p| position(&p.frame)).collect(),
+        frames: backbone.iter().map(|p| (p.s, p.frame)).collect(),
         length: shape.sections().total_length(),
         twist: None,
         tip_angles: None,
@@ -267,6 +273,7 @@ pub(crate) fn torsion_report(
         tip: FrameReport::from_isometry(&eq.tip),
         sections,
         backbone: profile.iter().map(|p| position(&p.frame)).collect(),
+        frames: profile.iter().map(|p| (p.s, p.frame)).collect(),
         length: model.sections().total_length(),
         twist: Some(first(eq.twist())),
         tip_angles: Some(first(eq.tip_angles)),
@@ -354,6 +361,33 @@ pub(crate) fn three_views(report: &ShapeReport, title: &str, samples: usize) -> 
         ));
     }
     figure.render()
+}
+
+/// Radial segments of each meshed tube.
+const RADIAL_SEGMENTS: usize = 24;
+
+/// Each tube swept with its own outer and inner diameter along the part of the backbone
+/// where it is exposed, [0, its tip], in the Bishop frames of the backbone samples.
+pub(crate) fn tubes_mesh(report: &ShapeReport, robot: &Robot, actuation: &Actuation) -> TriMesh {
+    let mut mesh = TriMesh::new();
+    for (i, tube) in robot.tubes().iter().enumerate() {
+        let tip = actuation.translations.get(i).copied().unwrap_or(0.0) + tube.length();
+        let frames: Vec<Isometry3<f64>> = report
+            .frames
+            .iter()
+            .filter(|(s, _)| *s <= tip + ctr_mechanics::MERGE_TOLERANCE)
+            .map(|(_, f)| *f)
+            .collect();
+        if frames.len() >= 2 {
+            mesh.append(&sweep_tube(
+                &frames,
+                0.5 * tube.outer_diameter,
+                0.5 * tube.inner_diameter,
+                RADIAL_SEGMENTS,
+            ));
+        }
+    }
+    mesh
 }
 
 /// One row of `--actuations`.
@@ -520,6 +554,11 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
     let text = load::read_text(&args.file, robot_file::WHAT)?;
     let (robot, actuation) = robot_file::robot_from_ron(&name, &text)?;
+    let mesh_format = args
+        .mesh
+        .as_deref()
+        .map(MeshFormat::from_path)
+        .transpose()?;
     if let Some(path) = &args.actuations {
         return run_batch(args, &robot, path);
     }
@@ -532,6 +571,12 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     if let Some(path) = &args.svg {
         let svg = three_views(&report, &format!("ctr shape: {name}"), samples);
         outputs.add(path, svg.into_bytes());
+    }
+    if let (Some(path), Some(format)) = (&args.mesh, mesh_format) {
+        outputs.add(
+            path,
+            format.encode(&tubes_mesh(&report, &robot, &actuation))?,
+        );
     }
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)
