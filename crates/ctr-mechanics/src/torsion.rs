@@ -58,6 +58,9 @@ pub type TubeMatrix = SMatrix<f64, MAX_TUBES, MAX_TUBES>;
 /// A vector over the tubes; entries beyond the tube count are 0.
 pub type TubeVector = SVector<f64, MAX_TUBES>;
 
+/// Newton iterations allowed per start of the multi-start search.
+const SEARCH_ITERATIONS: usize = 15;
+
 /// Accuracy and effort of the torsion solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TorsionOptions {
@@ -520,6 +523,7 @@ impl TorsionModel {
             *guess,
             self.options.newton_tolerance,
             true,
+            self.options.max_iterations,
         )
     }
 
@@ -539,13 +543,20 @@ impl TorsionModel {
             previous.tip_angles + step,
             self.options.newton_tolerance,
             true,
+            self.options.max_iterations,
         )
     }
 
     /// Newton's method started from zero twist (ψ_L = α): the classic single solve.
     pub fn solve_zero_twist(&self, rotations: &[f64]) -> Result<Equilibrium, MechanicsError> {
         let target = self.padded(rotations);
-        self.newton(&target, target, self.options.newton_tolerance, true)
+        self.newton(
+            &target,
+            target,
+            self.options.newton_tolerance,
+            true,
+            self.options.max_iterations,
+        )
     }
 
     fn newton(
@@ -554,6 +565,7 @@ impl TorsionModel {
         start: TubeVector,
         tolerance: f64,
         with_frames: bool,
+        max_iterations: usize,
     ) -> Result<Equilibrium, MechanicsError> {
         let mut psi = start;
         // Frames and energy are integrated only where convergence is expected (after a
@@ -586,7 +598,7 @@ impl TorsionModel {
                     iterations,
                 });
             }
-            if iterations >= self.options.max_iterations {
+            if iterations >= max_iterations {
                 return Err(MechanicsError::NotConverged {
                     residual,
                     iterations,
@@ -669,7 +681,9 @@ impl TorsionModel {
                     offset
                 };
             }
-            match self.newton(&target, start, 1e-7, false) {
+            // Starts that have not converged after a few damped steps are abandoned: the
+            // roots they would reach are reached from nearer starts.
+            match self.newton(&target, start, 1e-7, false, SEARCH_ITERATIONS) {
                 Ok(eq) => {
                     if !roots.iter().any(|r| (r - eq.tip_angles).amax() < 1e-5) {
                         roots.push(eq.tip_angles);
@@ -680,7 +694,13 @@ impl TorsionModel {
         }
         let mut equilibria: Vec<Equilibrium> = Vec::with_capacity(roots.len());
         for root in roots {
-            match self.newton(&target, root, self.options.newton_tolerance, true) {
+            match self.newton(
+                &target,
+                root,
+                self.options.newton_tolerance,
+                true,
+                self.options.max_iterations,
+            ) {
                 Ok(eq) => {
                     if !equilibria
                         .iter()
