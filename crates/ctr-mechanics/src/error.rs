@@ -82,6 +82,11 @@ pub enum MechanicsError {
         /// The step size it had shrunk to (m).
         step: f64,
     },
+    /// A computed quantity overflowed or is undefined.
+    NonFinite {
+        /// What it was.
+        quantity: &'static str,
+    },
     /// The torsion solver did not reach the commanded rotations.
     NotConverged {
         /// Largest rotation error left (rad).
@@ -172,6 +177,11 @@ impl fmt::Display for MechanicsError {
                 f,
                 "the torsion ODE could not be integrated past s = {s} m (step shrank to \
                  {step:.3e} m); the equations are too stiff at this tolerance: loosen it"
+            ),
+            Self::NonFinite { quantity } => write!(
+                f,
+                "the torsion model produced a non-finite {quantity}: the tube parameters are \
+                 outside the range it can integrate (curvatures or stiffness ratios too large)"
             ),
             Self::NotConverged {
                 residual,

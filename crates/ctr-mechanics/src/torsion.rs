@@ -577,6 +577,18 @@ impl TorsionModel {
         let mut iterations = 0;
         loop {
             let residual = r.amax();
+            if !(residual.is_finite() && eval.jacobian.iter().all(|x| x.is_finite())) {
+                return Err(MechanicsError::NonFinite {
+                    quantity: "base rotation or Jacobian",
+                });
+            }
+            if frames
+                && !(eval.energy.is_finite() && eval.tip.translation.vector.norm().is_finite())
+            {
+                return Err(MechanicsError::NonFinite {
+                    quantity: "tip position or energy",
+                });
+            }
             if residual <= tolerance && with_frames && !frames {
                 frames = true;
                 eval = self.evaluate_with(&psi, true)?;
