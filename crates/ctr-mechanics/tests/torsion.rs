@@ -20,12 +20,15 @@ fn options(tolerance: f64) -> TorsionOptions {
 #[test]
 fn tip_is_self_convergent() {
     let mut rng = Rng::new(3);
+    let mut checked = 0;
     for _ in 0..12 {
         let (robot, act) = random_three(&mut rng);
         let coarse = TorsionModel::new(&robot, &act, TorsionOptions::default());
-        let Ok(eq) = coarse.solve_zero_twist(&act.rotations) else {
+        let Ok(sol) = coarse.solve(&act.rotations) else {
             continue;
         };
+        let eq = sol.equilibrium;
+        checked += 1;
         let fine = TorsionModel::new(&robot, &act, options(1e-2 * coarse.options().tolerance));
         let eq_fine = fine.solve_from(&act.rotations, &eq.tip_angles).unwrap();
         let d = (eq.tip.translation.vector - eq_fine.tip.translation.vector).norm();
@@ -35,6 +38,7 @@ fn tip_is_self_convergent() {
         );
         assert!(eq.residual < 1e-10 && eq_fine.residual < 1e-10);
     }
+    assert!(checked >= 10, "only {checked} robots solved");
 }
 
 /// MODELS.md §3 integrated forward from the base with a fixed-step RK4 written here:
