@@ -161,34 +161,43 @@ fn actuations_rows_match_single_evaluations() {
             .json();
         let results = json["results"].as_array().unwrap();
         assert_eq!(results.len(), 40);
-        // Row 40 equals the file's actuation (0, 2, 4; -0.05, -0.06, -0.07)? Check row 1
-        // instead against a file with that row's actuation.
-        let row = env.write(
-            "row.ron",
-            std::fs::read_to_string(&file)
-                .unwrap()
-                .replace("rotations: [0.0, 2.0, 4.0]", "rotations: [0.0, 0.0, 0.0]")
-                .replace(
+        // Row 1 (rotations 0, 0, 0) and row 40 (translations -0.05, -0.06, -0.07) against
+        // single evaluations of files with those actuations.
+        let text = std::fs::read_to_string(&file).unwrap();
+        for (k, edited) in [
+            (
+                0,
+                text.replace("rotations: [0.0, 2.0, 4.0]", "rotations: [0.0, 0.0, 0.0]"),
+            ),
+            (
+                39,
+                text.replace(
                     "translations: [-0.05, -0.07, -0.09]",
-                    "translations: [-0.05, -0.07, -0.09]",
+                    "translations: [-0.05, -0.06, -0.07]",
                 ),
-        );
-        let single = env
-            .run(&[
-                "ctr",
-                "shape",
-                row.to_str().unwrap(),
-                "--model",
-                model,
-                "--json",
-            ])
-            .json();
-        let (a, b) = (
-            f64s(&results[0]["tip"]["position"]),
-            f64s(&single["tip"]["position"]),
-        );
-        for k in 0..3 {
-            assert!((a[k] - b[k]).abs() < 1e-9, "{model}: {a:?} vs {b:?}");
+            ),
+        ] {
+            let row = env.write("row.ron", edited);
+            let single = env
+                .run(&[
+                    "ctr",
+                    "shape",
+                    row.to_str().unwrap(),
+                    "--model",
+                    model,
+                    "--json",
+                ])
+                .json();
+            let (a, b) = (
+                f64s(&results[k]["tip"]["position"]),
+                f64s(&single["tip"]["position"]),
+            );
+            for c in 0..3 {
+                assert!(
+                    (a[c] - b[c]).abs() < 1e-9,
+                    "{model} row {k}: {a:?} vs {b:?}"
+                );
+            }
         }
     }
 }
