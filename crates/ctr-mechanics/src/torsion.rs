@@ -79,7 +79,7 @@ impl Default for TorsionOptions {
     fn default() -> Self {
         Self {
             tolerance: 1e-8,
-            newton_tolerance: 1e-11,
+            newton_tolerance: 1e-10,
             max_iterations: 40,
             starts_per_tube: 0,
         }
