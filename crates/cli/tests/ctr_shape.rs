@@ -475,3 +475,35 @@ fn mesh_sweeps_each_tube_over_its_exposed_extent() {
     ])
     .assert_input_error(&["robot.ply", ".obj or .stl"]);
 }
+
+#[test]
+fn actuations_on_a_snapping_design_search_every_row() {
+    // The design can snap, so rows are not warm-started: each reports its own count, and
+    // the rotations near anti-alignment have three equilibria.
+    let env = TestEnv::new();
+    let file = fixture("ctr-snapping.ron");
+    let csv = env.write(
+        "a.csv",
+        "rotation_0,rotation_1,translation_0,translation_1\n0,0,-0.05,-0.05\n0,3.0,-0.05,-0.05\n0,3.1,-0.05,-0.05\n",
+    );
+    let json = env
+        .run(&[
+            "ctr",
+            "shape",
+            file.to_str().unwrap(),
+            "--actuations",
+            csv.to_str().unwrap(),
+            "--json",
+        ])
+        .json();
+    let counts: Vec<u64> = json["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["equilibria"].as_u64().unwrap())
+        .collect();
+    assert_eq!(counts, vec![1, 3, 3]);
+    for r in json["results"].as_array().unwrap() {
+        assert!(r["stability"].as_f64().unwrap() > 0.0);
+    }
+}
