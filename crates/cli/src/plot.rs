@@ -400,7 +400,7 @@ fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
                 }
                 group = group.add(line);
                 if let Some(label) = label {
-                    legend.push((stroke.colour, label.clone()));
+                    legend.push((stroke.colour, label.clone(), None));
                 }
             }
             Item::Markers {
@@ -415,7 +415,7 @@ fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
                     group = group.add(marker(x, y, *shape, colour, *size));
                 }
                 if let Some(label) = label {
-                    legend.push((*colour, label.clone()));
+                    legend.push((*colour, label.clone(), Some(*shape)));
                 }
             }
             Item::Arrow { from, to, colour } => {
@@ -443,11 +443,13 @@ fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
             }
         }
     }
-    for (k, (colour, label)) in legend.iter().enumerate() {
+    for (k, (colour, label, shape)) in legend.iter().enumerate() {
         let y = y0 + 14.0 + 15.0 * k as f64;
-        group = group
-            .add(line_px(x0 + 8.0, y - 4.0, x0 + 26.0, y - 4.0, colour, 3.0))
-            .add(text(x0 + 30.0, y, label, 11.0, "start"));
+        group = match shape {
+            None => group.add(line_px(x0 + 8.0, y - 4.0, x0 + 26.0, y - 4.0, colour, 3.0)),
+            Some(shape) => group.add(marker(x0 + 17.0, y - 4.0, *shape, colour, 3.5)),
+        }
+        .add(text(x0 + 30.0, y, label, 11.0, "start"));
     }
     group
 }

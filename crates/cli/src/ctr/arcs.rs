@@ -11,10 +11,11 @@ use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
 use crate::cli::OutputArgs;
+use crate::ctr::views::three_views;
 use crate::failure::Failure;
 use crate::load;
 use crate::outputs::Outputs;
-use crate::plot::{Figure, Item, Panel, Shape, Stroke, colour};
+use crate::plot::{Item, Shape, Stroke, colour};
 use crate::printer::{self, Report, Table, num, vec3};
 
 /// Arguments of `ctr arcs`.
@@ -218,7 +219,7 @@ pub(crate) fn evaluate(chain: &ArcChain, per_arc: usize, title: &str) -> Evaluat
         arc_ends: (1..=chain.len()).map(|j| chain.arc_start(j)).collect(),
         mesh: None,
     };
-    let svg = three_views(&report, title);
+    let svg = arcs_svg(&report, title);
     Evaluation {
         report,
         svg,
@@ -232,32 +233,20 @@ pub(crate) fn tube_mesh(samples: &[BackboneSample], radius: f64, inner: f64) -> 
     sweep_tube(&frames, radius, inner, RADIAL_SEGMENTS)
 }
 
-fn three_views(report: &ArcsReport, title: &str) -> String {
-    let mm = |p: &[f64; 3], a: usize, b: usize| [p[a] * 1e3, p[b] * 1e3];
-    let mut figure = Figure::new(title, 3, 300.0, 300.0);
-    for (name, a, b, xl, yl) in [
-        ("x–z view", 0, 2, "x (mm)", "z (mm)"),
-        ("y–z view", 1, 2, "y (mm)", "z (mm)"),
-        ("x–y view", 0, 1, "x (mm)", "y (mm)"),
-    ] {
-        let mut panel = Panel::new(name, xl, yl).equal_aspect();
+fn arcs_svg(report: &ArcsReport, title: &str) -> String {
+    let mut figure = three_views(title, |panel, mm| {
         panel.line(
-            report.backbone.iter().map(|p| mm(p, a, b)).collect(),
+            report.backbone.iter().map(mm).collect(),
             Stroke::solid(colour(0), 2.5),
             Some("backbone"),
         );
-        panel.markers(vec![[0.0, 0.0]], Shape::Ring, colour(7), Some("base"));
         panel.markers(
-            vec![mm(&report.tip.position, a, b)],
+            vec![mm(&report.tip.position)],
             Shape::Cross,
             colour(2),
             Some("tip"),
         );
-        let ends: Vec<[f64; 2]> = report
-            .frames
-            .iter()
-            .map(|f| mm(&f.position, a, b))
-            .collect();
+        let ends: Vec<[f64; 2]> = report.frames.iter().map(|f| mm(&f.position)).collect();
         panel.markers(ends.clone(), Shape::Dot, colour(1), Some("arc ends"));
         for (j, at) in ends.iter().enumerate() {
             panel.push(Item::Label {
@@ -272,12 +261,11 @@ fn three_views(report: &ArcsReport, title: &str) -> String {
         let reach = 0.1 * report.total_length;
         let ahead = [0, 1, 2].map(|k| tip[k] + reach * r[k][2]);
         panel.push(Item::Arrow {
-            from: mm(&tip, a, b),
-            to: mm(&ahead, a, b),
+            from: mm(&tip),
+            to: mm(&ahead),
             colour: colour(2),
         });
-        figure.panel(panel);
-    }
+    });
     let tip = report.tip.position;
     figure.caption(format!(
         "{} arcs, length {} mm; tip at ({}, {}, {}) mm; green arrow: tip tangent",

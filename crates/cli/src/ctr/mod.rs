@@ -4,6 +4,7 @@ mod arcs;
 mod robot_file;
 mod shape;
 mod stability;
+mod views;
 
 use clap::Subcommand;
 
@@ -36,6 +37,6 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
 pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
 pub(crate) use robot_file::robot_from_ron;
 pub(crate) use shape::{
-    Model, bending_report, three_views as shape_svg, torsion_report, tubes_mesh as shape_mesh,
+    Model, bending_report, shape_svg, torsion_report, tubes_mesh as shape_mesh,
 };
 pub(crate) use stability::{evaluate as stability_report, sweep_svg};

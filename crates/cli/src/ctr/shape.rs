@@ -19,10 +19,11 @@ use serde::Serialize;
 use crate::cli::OutputArgs;
 use crate::ctr::arcs::{FrameReport, MeshFormat};
 use crate::ctr::robot_file;
+use crate::ctr::views::three_views;
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
 use crate::outputs::Outputs;
-use crate::plot::{Figure, Panel, Shape, Stroke, colour};
+use crate::plot::{Shape, Stroke, colour};
 use crate::printer::{self, Report, Table, num, vec3};
 
 /// Which mechanics model to evaluate.
@@ -295,21 +296,14 @@ pub(crate) fn torsion_report(
 }
 
 /// The shape in three orthographic views, each section coloured by its set of tubes.
-pub(crate) fn three_views(report: &ShapeReport, title: &str, samples: usize) -> String {
-    let mm = |p: &[f64; 3], a: usize, b: usize| [p[a] * 1e3, p[b] * 1e3];
+pub(crate) fn shape_svg(report: &ShapeReport, title: &str, samples: usize) -> String {
     let mut sets: Vec<&[usize]> = Vec::new();
     for s in &report.sections {
         if !sets.contains(&s.tubes.as_slice()) {
             sets.push(&s.tubes);
         }
     }
-    let mut figure = Figure::new(title, 3, 300.0, 300.0);
-    for (name, a, b, xl, yl) in [
-        ("x–z view", 0, 2, "x (mm)", "z (mm)"),
-        ("y–z view", 1, 2, "y (mm)", "z (mm)"),
-        ("x–y view", 0, 1, "x (mm)", "y (mm)"),
-    ] {
-        let mut panel = Panel::new(name, xl, yl).equal_aspect();
+    let mut figure = three_views(title, |panel, mm| {
         let mut labelled = Vec::new();
         for (j, section) in report.sections.iter().enumerate() {
             let lo = j * samples;
@@ -326,20 +320,18 @@ pub(crate) fn three_views(report: &ShapeReport, title: &str, samples: usize) -> 
                 format!("tubes {}", tube_list(&section.tubes))
             });
             panel.line(
-                points.iter().map(|p| mm(p, a, b)).collect(),
+                points.iter().map(mm).collect(),
                 Stroke::solid(colour(set), 3.0),
                 label.as_deref(),
             );
         }
-        panel.markers(vec![[0.0, 0.0]], Shape::Ring, colour(7), Some("base"));
         panel.markers(
-            vec![mm(&report.tip.position, a, b)],
+            vec![mm(&report.tip.position)],
             Shape::Dot,
             colour(7),
             Some("tip"),
         );
-        figure.panel(panel);
-    }
+    });
     let tip = report.tip.position;
     figure.caption(format!(
         "{} model, {} sections, length {} mm; tip at ({}, {}, {}) mm",
@@ -569,7 +561,7 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     };
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
-        let svg = three_views(&report, &format!("ctr shape: {name}"), samples);
+        let svg = shape_svg(&report, &format!("ctr shape: {name}"), samples);
         outputs.add(path, svg.into_bytes());
     }
     if let (Some(path), Some(format)) = (&args.mesh, mesh_format) {
