@@ -9,6 +9,7 @@ mod demo;
 mod failure;
 mod fit;
 mod fixtures;
+mod hexapod;
 mod load;
 mod outputs;
 mod plot;
@@ -45,6 +46,7 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
     match cli.command {
         Command::Ctr(args) => ctr::run(args)?,
         Command::Fit(args) => fit::run(args)?,
+        Command::Hexapod(args) => hexapod::run(args)?,
         Command::Demo(args) => demo::run(args)?,
     }
     Ok(ExitCode::SUCCESS)
