@@ -1,0 +1,248 @@
+//! Pose-set design: choose `N` of a list of feasible candidate poses to maximise O1.
+//!
+//! The identification Jacobian of all six legs is block diagonal (the legs decouple), so
+//! its singular values are the union of the legs' and
+//! `O1 ∝ (Π_legs det(Ĵ_iᵀĴ_i))^{1/84}`: maximising O1 over a fixed-size set is
+//! D-optimal design on `Σ_i log det M_i`, `M_i = Σ_{k∈set} g_{ik} g_{ik}ᵀ`, with `g_{ik}`
+//! the Jacobian row of leg `i` at pose `k` at the nominal geometry. Columns are scaled by
+//! their RMS over the candidate set, a fixed scaling, so indices of different sets
+//! compare. A greedy sequential start is improved by Fedorov's exchange (Fedorov 1972):
+//! swapping pose `s` of the set for candidate `c` multiplies `det M_i` by
+//! `(1 + d_i(c))(1 − d_i(s)) + d_i(c, s)²`, `d_i(x, y) = g_xᵀ M_i⁻¹ g_y`; the best swap is
+//! made while it improves the objective. Candidate generation and feasibility belong to
+//! the caller (e.g. the workspace of `hexapod-model`).
+
+use crate::error::CalibError;
+use crate::identifiability::ObservabilityIndices;
+use crate::measurement::{LEG_UNKNOWNS, LEGS, LegParameters, Observation};
+use faer::Mat;
+use nalgebra::{Cholesky, Isometry3, SMatrix, SVector};
+
+type Row = SVector<f64, LEG_UNKNOWNS>;
+type Info = SMatrix<f64, LEG_UNKNOWNS, LEG_UNKNOWNS>;
+
+/// Number of random pose sets averaged for [`PoseDesign::random_baseline`].
+pub const BASELINE_TRIALS: usize = 32;
+
+/// A designed pose set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoseDesign {
+    /// Chosen candidates (0-based indices into the candidate list), in increasing order.
+    pub selected: Vec<usize>,
+    /// Observability indices of the chosen set over the stacked 6-leg Jacobian.
+    pub indices: ObservabilityIndices,
+    /// Mean indices of [`BASELINE_TRIALS`] random sets of the same size (seeded).
+    pub random_baseline: ObservabilityIndices,
+    /// Exchanges made after the greedy start.
+    pub exchanges: usize,
+}
+
+/// Jacobian rows of every leg at every candidate, scaled by the column RMS over candidates.
+fn scaled_rows(nominal: &[LegParameters; LEGS], candidates: &[Isometry3<f64>]) -> Vec<[Row; LEGS]> {
+    let mut rows: Vec<[Row; LEGS]> = candidates
+        .iter()
+        .map(|pose| {
+            std::array::from_fn(|i| {
+                let p = nominal[i].to_array();
+                Row::from(Observation::new(pose, 0.0).explicit(&p).1)
+            })
+        })
+        .collect();
+    for i in 0..LEGS {
+        for j in 0..LEG_UNKNOWNS {
+            let ms = rows.iter().map(|r| r[i][j] * r[i][j]).sum::<f64>() / rows.len().max(1) as f64;
+            let s = ms.sqrt();
+            if s > 0.0 && s.is_finite() {
+                for r in &mut rows {
+                    r[i][j] /= s;
+                }
+            }
+        }
+    }
+    rows
+}
+
+/// Stacked observability indices of the candidates `set` (rows from [`scaled_rows`]).
+fn stacked_indices(rows: &[[Row; LEGS]], set: &[usize]) -> ObservabilityIndices {
+    let mut singular = Vec::with_capacity(LEGS * LEG_UNKNOWNS);
+    for i in 0..LEGS {
+        let j = Mat::<f64>::from_fn(set.len().max(LEG_UNKNOWNS), LEG_UNKNOWNS, |k, c| {
+            set.get(k).map_or(0.0, |&s| rows[s][i][c])
+        });
+        match j.singular_values() {
+            Ok(s) => singular.extend(s),
+            Err(_) => singular.extend([0.0; LEG_UNKNOWNS]),
+        }
+    }
+    ObservabilityIndices::from_singular_values(&singular, set.len())
+}
+
+/// Observability indices of `poses` at the `nominal` geometry, stacked over the six legs,
+/// with columns scaled by their RMS over `poses`.
+pub fn pose_set_indices(
+    nominal: &[LegParameters; LEGS],
+    poses: &[Isometry3<f64>],
+) -> ObservabilityIndices {
+    let rows = scaled_rows(nominal, poses);
+    let all: Vec<usize> = (0..poses.len()).collect();
+    stacked_indices(&rows, &all)
+}
+
+fn information(rows: &[[Row; LEGS]], set: &[usize], ridge: f64) -> [Info; LEGS] {
+    std::array::from_fn(|i| {
+        let mut m = Info::identity() * ridge;
+        for &s in set {
+            m += rows[s][i] * rows[s][i].transpose();
+        }
+        m
+    })
+}
+
+/// Chooses `count` of `candidates` maximising O1 at the `nominal` geometry; `seed` drives
+/// the random baseline only (the design itself is deterministic).
+pub fn design_poses(
+    nominal: &[LegParameters; LEGS],
+    candidates: &[Isometry3<f64>],
+    count: usize,
+    seed: u64,
+) -> Result<PoseDesign, CalibError> {
+    if count < LEG_UNKNOWNS {
+        return Err(CalibError::TooFewPoses {
+            leg: 0,
+            poses: count,
+            required: LEG_UNKNOWNS,
+        });
+    }
+    if count > candidates.len() {
+        return Err(CalibError::NotEnoughCandidates {
+            requested: count,
+            candidates: candidates.len(),
+        });
+    }
+    let rows = scaled_rows(nominal, candidates);
+    let c = candidates.len();
+    // Greedy start on regularised information matrices.
+    let mut chosen = vec![false; c];
+    let mut set = Vec::with_capacity(count);
+    let mut info = information(&rows, &[], 1e-6);
+    while set.len() < count {
+        let inverses: [Option<Info>; LEGS] =
+            std::array::from_fn(|i| Cholesky::new(info[i]).map(|ch| ch.inverse()));
+        let mut best: Option<(usize, f64)> = None;
+        for k in (0..c).filter(|&k| !chosen[k]) {
+            let gain: f64 = (0..LEGS)
+                .map(|i| {
+                    inverses[i]
+                        .as_ref()
+                        .map_or(0.0, |inv| (1.0 + rows[k][i].dot(&(inv * rows[k][i]))).ln())
+                })
+                .sum();
+            if best.is_none_or(|(_, g)| gain > g) {
+                best = Some((k, gain));
+            }
+        }
+        let Some((k, _)) = best else { break };
+        chosen[k] = true;
+        set.push(k);
+        for (i, m) in info.iter_mut().enumerate() {
+            *m += rows[k][i] * rows[k][i].transpose();
+        }
+    }
+    // Fedorov exchange on the (lightly regularised) information matrices.
+    let mut exchanges = 0;
+    let mut info = information(&rows, &set, 1e-12);
+    for _ in 0..(20 * count) {
+        let Some(inverses) = invert_all(&info) else {
+            break;
+        };
+        let projected: Vec<[Row; LEGS]> = rows
+            .iter()
+            .map(|r| std::array::from_fn(|i| inverses[i] * r[i]))
+            .collect();
+        let mut best: Option<(usize, usize, f64)> = None;
+        for (slot, &s) in set.iter().enumerate() {
+            for k in (0..c).filter(|&k| !chosen[k]) {
+                let mut gain = 0.0;
+                for i in 0..LEGS {
+                    let dc = rows[k][i].dot(&projected[k][i]);
+                    let ds = rows[s][i].dot(&projected[s][i]);
+                    let dcs = rows[k][i].dot(&projected[s][i]);
+                    let ratio = (1.0 + dc) * (1.0 - ds) + dcs * dcs;
+                    gain += if ratio > 0.0 {
+                        ratio.ln()
+                    } else {
+                        f64::NEG_INFINITY
+                    };
+                }
+                if best.is_none_or(|(_, _, g)| gain > g) {
+                    best = Some((slot, k, gain));
+                }
+            }
+        }
+        match best {
+            Some((slot, k, gain)) if gain > 1e-10 => {
+                let s = set[slot];
+                chosen[s] = false;
+                chosen[k] = true;
+                set[slot] = k;
+                exchanges += 1;
+                for (i, m) in info.iter_mut().enumerate() {
+                    *m += rows[k][i] * rows[k][i].transpose() - rows[s][i] * rows[s][i].transpose();
+                }
+            }
+            _ => break,
+        }
+    }
+    set.sort_unstable();
+    let indices = stacked_indices(&rows, &set);
+    let random_baseline = random_baseline(&rows, count, seed);
+    Ok(PoseDesign {
+        selected: set,
+        indices,
+        random_baseline,
+        exchanges,
+    })
+}
+
+fn invert_all(info: &[Info; LEGS]) -> Option<[Info; LEGS]> {
+    let mut out = [Info::zeros(); LEGS];
+    for (o, m) in out.iter_mut().zip(info) {
+        *o = Cholesky::new(*m)?.inverse();
+    }
+    Some(out)
+}
+
+/// Mean indices of random `count`-subsets of the candidates (partial Fisher–Yates with a
+/// SplitMix64 generator).
+fn random_baseline(rows: &[[Row; LEGS]], count: usize, seed: u64) -> ObservabilityIndices {
+    let mut state = seed;
+    let mut next = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let mut sum = ObservabilityIndices::default();
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    for _ in 0..BASELINE_TRIALS {
+        for k in 0..count {
+            let j = k + (next() % (order.len() - k) as u64) as usize;
+            order.swap(k, j);
+        }
+        let o = stacked_indices(rows, &order[..count]);
+        sum.o1 += o.o1;
+        sum.o2 += o.o2;
+        sum.o3 += o.o3;
+        sum.o4 += o.o4;
+        sum.o5 += o.o5;
+    }
+    let t = BASELINE_TRIALS as f64;
+    ObservabilityIndices {
+        o1: sum.o1 / t,
+        o2: sum.o2 / t,
+        o3: sum.o3 / t,
+        o4: sum.o4 / t,
+        o5: sum.o5 / t,
+    }
+}

@@ -1,0 +1,103 @@
+//! The crate's error type.
+
+use std::fmt;
+
+/// Why a calibration, validation or pose-set design failed. Leg and pose numbers in the
+/// variants are 1-based, as shown to people.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum CalibError {
+    /// A pose or reading is NaN or infinite.
+    NonFinite {
+        /// 1-based pose number.
+        pose: usize,
+        /// What is not finite (`"pose"` or `"q3"`, …).
+        field: String,
+    },
+    /// Fewer poses than unknowns.
+    TooFewPoses {
+        /// 1-based leg number (0 when the whole set is concerned).
+        leg: usize,
+        /// Poses available.
+        poses: usize,
+        /// Poses required.
+        required: usize,
+    },
+    /// The pose set cannot separate some parameter combinations.
+    Unidentifiable {
+        /// 1-based leg number.
+        leg: usize,
+        /// The unobservable parameter combinations, e.g. `0.71·base_joint.z + 0.71·platform_joint.z`.
+        directions: Vec<String>,
+        /// `σ_min/σ_max` of the column-scaled identification Jacobian.
+        rcond: f64,
+        /// What poses to add.
+        advice: String,
+    },
+    /// The solver produced non-finite parameters.
+    NotConverged {
+        /// 1-based leg number.
+        leg: usize,
+        /// Iterations spent.
+        iterations: usize,
+    },
+    /// A pose-set design was asked for more poses than there are candidates.
+    NotEnoughCandidates {
+        /// Poses requested.
+        requested: usize,
+        /// Candidate poses available.
+        candidates: usize,
+    },
+}
+
+impl fmt::Display for CalibError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NonFinite { pose, field } => {
+                write!(f, "pose {pose}: {field} is not a finite number")
+            }
+            Self::TooFewPoses {
+                leg,
+                poses,
+                required,
+            } => {
+                if *leg > 0 {
+                    write!(f, "leg {leg}: ")?;
+                }
+                write!(
+                    f,
+                    "{poses} poses cannot identify the 7 parameters of a leg: add at least {} \
+                     poses (20–50 well-spread poses are recommended)",
+                    required - poses
+                )
+            }
+            Self::Unidentifiable {
+                leg,
+                directions,
+                rcond,
+                advice,
+            } => write!(
+                f,
+                "leg {leg}: the pose set cannot identify the parameters: {} {} unobservable \
+                 (σ_min/σ_max = {rcond:.1e}); {advice}",
+                directions.join("; "),
+                if directions.len() == 1 { "is" } else { "are" }
+            ),
+            Self::NotConverged { leg, iterations } => write!(
+                f,
+                "leg {leg}: Levenberg–Marquardt produced non-finite parameters after \
+                 {iterations} iterations; check the readings and the nominal geometry"
+            ),
+            Self::NotEnoughCandidates {
+                requested,
+                candidates,
+            } => write!(
+                f,
+                "cannot choose {requested} distinct poses from {candidates} feasible candidates; \
+                 ask for fewer poses or a finer candidate grid"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for CalibError {}

@@ -1,0 +1,226 @@
+//! Identifiability of one leg's parameters from a pose set, and their uncertainty.
+//!
+//! The identification Jacobian `J` (`m × 7`, rows `∂r_k/∂p` of the explicit residual) is
+//! column-scaled by the root-mean-square of each column, `Ĵ = J·D⁻¹`, `D_j = ‖J_·j‖/√m`,
+//! so the indices do not depend on the length unit. From its singular values
+//! `σ₁ ≥ … ≥ σ_L` (MODELS.md §6): `O1 = (Πσ)^{1/L}/√m` (Borm & Menq 1991), `O2 = σ_L/σ₁`,
+//! `O3 = σ_L`, `O4 = σ_L²/σ₁` (Nahvi & Hollerbach 1996), `O5 = 1/Σ 1/σ_i`.
+//! Parameter standard deviations are the square roots of the diagonal of
+//! `s²·(JᵀJ)⁻¹ = s²·D⁻¹·V·Σ⁻²·Vᵀ·D⁻¹` with `s² = RSS/(m − 7)`.
+
+use crate::measurement::{LEG_UNKNOWNS, PARAMETER_NAMES};
+use faer::Mat;
+
+/// Ratio `σ_min/σ_max` of the scaled Jacobian below which a direction counts as
+/// unidentifiable.
+pub const UNIDENTIFIABLE_RCOND: f64 = 1e-8;
+
+/// Observability indices of a pose set (MODELS.md §6); larger is better for all five.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ObservabilityIndices {
+    /// `(Π σ_i)^{1/L} / √m` — D-optimality.
+    pub o1: f64,
+    /// `σ_L / σ₁` — inverse condition number.
+    pub o2: f64,
+    /// `σ_L` — minimum singular value.
+    pub o3: f64,
+    /// `σ_L² / σ₁` — noise amplification index.
+    pub o4: f64,
+    /// `1 / Σ 1/σ_i`.
+    pub o5: f64,
+}
+
+impl ObservabilityIndices {
+    /// Indices from singular values (any order) of a column-scaled Jacobian of `poses` poses.
+    ///
+    /// ```
+    /// use hexapod_calib::ObservabilityIndices;
+    /// let o = ObservabilityIndices::from_singular_values(&[4.0, 1.0], 4);
+    /// assert!((o.o1 - 1.0).abs() < 1e-12 && (o.o2 - 0.25).abs() < 1e-12);
+    /// assert!((o.o4 - 0.25).abs() < 1e-12 && (o.o5 - 0.8).abs() < 1e-12);
+    /// ```
+    pub fn from_singular_values(singular_values: &[f64], poses: usize) -> Self {
+        let l = singular_values.len();
+        if l == 0 || poses == 0 {
+            return Self::default();
+        }
+        let max = singular_values.iter().copied().fold(0.0, f64::max);
+        let min = singular_values
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0);
+        let log_sum: f64 = singular_values.iter().map(|s| s.max(0.0).ln()).sum();
+        let inverse_sum: f64 = singular_values.iter().map(|s| 1.0 / s.max(0.0)).sum();
+        Self {
+            o1: (log_sum / l as f64).exp() / (poses as f64).sqrt(),
+            o2: if max > 0.0 { min / max } else { 0.0 },
+            o3: min,
+            o4: if max > 0.0 { min * min / max } else { 0.0 },
+            o5: 1.0 / inverse_sum,
+        }
+    }
+}
+
+/// Identifiability and uncertainty of one leg's parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identifiability {
+    /// Singular values of the column-scaled Jacobian, largest first.
+    pub singular_values: [f64; LEG_UNKNOWNS],
+    /// `σ₁/σ₇` of the column-scaled Jacobian.
+    pub condition_number: f64,
+    /// Observability indices O1–O5.
+    pub indices: ObservabilityIndices,
+    /// Standard deviation of each parameter (offset, base joint x y z, platform joint
+    /// x y z), from `s²(JᵀJ)⁻¹`; infinite when fewer than 8 poses leave no degrees of freedom.
+    pub parameter_std: [f64; LEG_UNKNOWNS],
+    /// Unit vectors (in parameter order, column-scaled) spanning the directions with
+    /// `σ/σ₁ < UNIDENTIFIABLE_RCOND`: the parameter combinations the poses cannot see.
+    pub null_directions: Vec<[f64; LEG_UNKNOWNS]>,
+}
+
+impl Identifiability {
+    /// Whether every parameter is identifiable.
+    pub fn is_identifiable(&self) -> bool {
+        self.null_directions.is_empty()
+    }
+}
+
+/// Analyses the Jacobian `jacobian` (rows of excluded readings must be zero), with `poses`
+/// the number of readings used and `rss` their residual sum of squares.
+pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiability {
+    let m = jacobian.nrows();
+    let mut scaled = jacobian.clone();
+    let mut scale = [1.0; LEG_UNKNOWNS];
+    for (j, s) in scale.iter_mut().enumerate() {
+        let norm = (0..m).map(|k| jacobian[(k, j)].powi(2)).sum::<f64>().sqrt();
+        let rms = norm / (poses.max(1) as f64).sqrt();
+        if rms > 0.0 && rms.is_finite() {
+            *s = rms;
+        }
+        for k in 0..m {
+            scaled[(k, j)] /= *s;
+        }
+    }
+    let mut singular_values = [0.0; LEG_UNKNOWNS];
+    let mut v = [[0.0; LEG_UNKNOWNS]; LEG_UNKNOWNS];
+    let decomposed = if m >= LEG_UNKNOWNS {
+        scaled.thin_svd().ok()
+    } else {
+        // Pad with zero rows so the thin SVD yields all seven right singular vectors.
+        let mut padded = Mat::<f64>::zeros(LEG_UNKNOWNS, LEG_UNKNOWNS);
+        for k in 0..m {
+            for j in 0..LEG_UNKNOWNS {
+                padded[(k, j)] = scaled[(k, j)];
+            }
+        }
+        padded.thin_svd().ok()
+    };
+    if let Some(svd) = decomposed {
+        let s = svd.S().column_vector();
+        for i in 0..LEG_UNKNOWNS {
+            singular_values[i] = s[i];
+            for (j, row) in v.iter_mut().enumerate() {
+                row[i] = svd.V()[(j, i)];
+            }
+        }
+    }
+    let smax = singular_values[0];
+    let smin = singular_values[LEG_UNKNOWNS - 1];
+    let condition_number = if smin > 0.0 {
+        smax / smin
+    } else {
+        f64::INFINITY
+    };
+    let null_directions: Vec<[f64; LEG_UNKNOWNS]> = (0..LEG_UNKNOWNS)
+        .filter(|&i| !(singular_values[i] > UNIDENTIFIABLE_RCOND * smax))
+        .map(|i| std::array::from_fn(|j| v[j][i]))
+        .collect();
+    let dof = poses.saturating_sub(LEG_UNKNOWNS);
+    let sigma2 = if dof > 0 {
+        rss / dof as f64
+    } else {
+        f64::INFINITY
+    };
+    let parameter_std = std::array::from_fn(|j| {
+        let quad: f64 = (0..LEG_UNKNOWNS)
+            .map(|i| (v[j][i] / singular_values[i]).powi(2))
+            .sum();
+        (sigma2 * quad).sqrt() / scale[j]
+    });
+    Identifiability {
+        singular_values,
+        condition_number,
+        indices: ObservabilityIndices::from_singular_values(&singular_values, poses),
+        parameter_std,
+        null_directions,
+    }
+}
+
+/// Describes a null direction, e.g. `0.71·base_joint.z + 0.71·platform_joint.z`.
+pub(crate) fn describe_direction(direction: &[f64; LEG_UNKNOWNS]) -> String {
+    let largest = direction.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let sign = direction
+        .iter()
+        .find(|v| v.abs() == largest)
+        .map_or(1.0, |v| v.signum());
+    let terms: Vec<String> = direction
+        .iter()
+        .zip(PARAMETER_NAMES)
+        .filter(|(v, _)| v.abs() >= 0.2 * largest)
+        .map(|(v, name)| format!("{:+.2}·{name}", sign * v))
+        .collect();
+    terms.join(" ").trim_start_matches('+').to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameter_std_matches_the_inverse_normal_matrix() {
+        // 2-parameter check embedded in a 7-column Jacobian with distinct column scales.
+        let m = 12;
+        let j = Mat::from_fn(m, LEG_UNKNOWNS, |k, c| {
+            let x = k as f64;
+            ((x + 1.0) * (c as f64 + 1.3)).sin() * 10f64.powi(c as i32 - 3)
+                + if c == k % 7 { 1e-3 } else { 0.0 }
+        });
+        let rss = 0.5;
+        let out = analyse(&j, m, rss);
+        let normal = nalgebra::DMatrix::from_fn(LEG_UNKNOWNS, LEG_UNKNOWNS, |a, b| {
+            (0..m).map(|k| j[(k, a)] * j[(k, b)]).sum::<f64>()
+        });
+        let inv = normal.cholesky().unwrap().inverse();
+        let s2 = rss / (m - LEG_UNKNOWNS) as f64;
+        for c in 0..LEG_UNKNOWNS {
+            let expected = (s2 * inv[(c, c)]).sqrt();
+            assert!(
+                (out.parameter_std[c] - expected).abs() < 1e-8 * expected,
+                "{c}: {} vs {expected}",
+                out.parameter_std[c]
+            );
+        }
+        assert!(out.is_identifiable());
+    }
+
+    #[test]
+    fn a_dependent_pair_of_columns_is_named() {
+        let m = 10;
+        let j = Mat::from_fn(m, LEG_UNKNOWNS, |k, c| {
+            let x = k as f64;
+            match c {
+                6 => ((x + 1.0) * 4.3).sin(), // equals column 3
+                _ => ((x + 1.0) * (c as f64 + 1.3)).sin(),
+            }
+        });
+        let out = analyse(&j, m, 1.0);
+        assert_eq!(out.null_directions.len(), 1);
+        let text = describe_direction(&out.null_directions[0]);
+        assert!(
+            text.contains("base_joint.z") && text.contains("platform_joint.z"),
+            "{text}"
+        );
+        assert!(!text.contains("offset"), "{text}");
+    }
+}
