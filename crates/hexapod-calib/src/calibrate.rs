@@ -136,6 +136,15 @@ pub struct Calibration {
 }
 
 impl Calibration {
+    /// 1-based numbers of the poses flagged on at least `min_legs` legs: a gross error in
+    /// the measured pose (rather than in one reading) shows on several legs at once.
+    pub fn suspect_poses(&self, min_legs: usize) -> Vec<usize> {
+        (0..self.poses)
+            .filter(|k| self.legs.iter().filter(|l| l.outliers.contains(k)).count() >= min_legs)
+            .map(|k| k + 1)
+            .collect()
+    }
+
     /// The identified parameters of the six legs.
     pub fn parameters(&self) -> [LegParameters; LEGS] {
         std::array::from_fn(|i| self.legs[i].parameters)
@@ -263,7 +272,7 @@ pub fn calibrate_leg(
     if let Some(lin) = linear {
         linear_consistency = Some(lin.consistency);
         let fit = minimise(&mut ws, &obs, &ones, kind, &lin.params, &settings);
-        if fit.cost.is_finite() && !(fit.cost >= best.cost) {
+        if fit.cost.is_finite() && (!best.cost.is_finite() || fit.cost < best.cost) {
             best = fit;
             start = Start::Linear;
         }

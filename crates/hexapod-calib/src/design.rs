@@ -63,11 +63,12 @@ fn scaled_rows(nominal: &[LegParameters; LEGS], candidates: &[Isometry3<f64>]) -
 }
 
 /// Stacked observability indices of the candidates `set` (rows from [`scaled_rows`]).
+#[allow(clippy::needless_range_loop)] // `leg` indexes the inner array inside a closure
 fn stacked_indices(rows: &[[Row; LEGS]], set: &[usize]) -> ObservabilityIndices {
     let mut singular = Vec::with_capacity(LEGS * LEG_UNKNOWNS);
-    for i in 0..LEGS {
+    for leg in 0..LEGS {
         let j = Mat::<f64>::from_fn(set.len().max(LEG_UNKNOWNS), LEG_UNKNOWNS, |k, c| {
-            set.get(k).map_or(0.0, |&s| rows[s][i][c])
+            set.get(k).map_or(0.0, |&s| rows[s][leg][c])
         });
         match j.singular_values() {
             Ok(s) => singular.extend(s),
@@ -77,15 +78,16 @@ fn stacked_indices(rows: &[[Row; LEGS]], set: &[usize]) -> ObservabilityIndices 
     ObservabilityIndices::from_singular_values(&singular, set.len())
 }
 
-/// Observability indices of `poses` at the `nominal` geometry, stacked over the six legs,
-/// with columns scaled by their RMS over `poses`.
-pub fn pose_set_indices(
+/// Observability indices of the subset `set` (0-based indices) of `candidates`, with the
+/// columns scaled by their RMS over all candidates as in [`design_poses`].
+pub fn design_indices(
     nominal: &[LegParameters; LEGS],
-    poses: &[Isometry3<f64>],
+    candidates: &[Isometry3<f64>],
+    set: &[usize],
 ) -> ObservabilityIndices {
-    let rows = scaled_rows(nominal, poses);
-    let all: Vec<usize> = (0..poses.len()).collect();
-    stacked_indices(&rows, &all)
+    let rows = scaled_rows(nominal, candidates);
+    let set: Vec<usize> = set.iter().copied().filter(|&k| k < rows.len()).collect();
+    stacked_indices(&rows, &set)
 }
 
 fn information(rows: &[[Row; LEGS]], set: &[usize], ridge: f64) -> [Info; LEGS] {

@@ -133,7 +133,11 @@ pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiab
         f64::INFINITY
     };
     let null_directions: Vec<[f64; LEG_UNKNOWNS]> = (0..LEG_UNKNOWNS)
-        .filter(|&i| !(singular_values[i] > UNIDENTIFIABLE_RCOND * smax))
+        .filter(|&i| {
+            singular_values[i] <= UNIDENTIFIABLE_RCOND * smax
+                || !singular_values[i].is_finite()
+                || smax <= 0.0
+        })
         .map(|i| std::array::from_fn(|j| v[j][i]))
         .collect();
     let dof = poses.saturating_sub(LEG_UNKNOWNS);
@@ -159,11 +163,13 @@ pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiab
 
 /// Describes a null direction, e.g. `0.71·base_joint.z + 0.71·platform_joint.z`.
 pub(crate) fn describe_direction(direction: &[f64; LEG_UNKNOWNS]) -> String {
-    let largest = direction.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-    let sign = direction
+    let largest = direction
         .iter()
-        .find(|v| v.abs() == largest)
-        .map_or(1.0, |v| v.signum());
+        .copied()
+        .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(0.0);
+    let sign = largest.signum();
+    let largest = largest.abs();
     let terms: Vec<String> = direction
         .iter()
         .zip(PARAMETER_NAMES)

@@ -24,7 +24,7 @@ mod validate;
 pub use crate::calibrate::{
     Calibration, CalibrationOptions, LegCalibration, Start, calibrate, calibrate_leg,
 };
-pub use crate::design::{BASELINE_TRIALS, PoseDesign, design_poses, pose_set_indices};
+pub use crate::design::{BASELINE_TRIALS, PoseDesign, design_indices, design_poses};
 pub use crate::error::CalibError;
 pub use crate::identifiability::{Identifiability, ObservabilityIndices, UNIDENTIFIABLE_RCOND};
 pub use crate::lm::ResidualKind;

@@ -76,7 +76,7 @@ pub(crate) fn linear_start(observations: &[Observation], active: &[bool]) -> Opt
     let (u, v) = (svd.U(), svd.V());
     let smax = s[0];
     let smin = s[LINEAR_UNKNOWNS - 1];
-    if !(smin > RCOND * smax) {
+    if smin.is_nan() || smin <= RCOND * smax {
         return None;
     }
     let mut x = [0.0; LINEAR_UNKNOWNS];
@@ -186,12 +186,8 @@ mod tests {
             })
             .collect();
         let start = linear_start(&obs, &vec![true; obs.len()]).unwrap();
-        for j in 0..LEG_UNKNOWNS {
-            assert!(
-                (start.params[j] - p[j]).abs() < 1e-7,
-                "{j}: {:?}",
-                start.params
-            );
+        for (got, want) in start.params.iter().zip(p) {
+            assert!((got - want).abs() < 1e-7, "{:?}", start.params);
         }
         assert!(start.consistency < 1e-8);
     }
@@ -209,7 +205,7 @@ mod tests {
             })
             .collect();
         assert!(
-            linear_start(&obs, &vec![true; 30]).is_none(),
+            linear_start(&obs, &[true; 30]).is_none(),
             "translations only"
         );
         assert!(

@@ -274,12 +274,8 @@ mod tests {
             let mut ws = LmWorkspace::new(obs.len());
             let out = minimise(&mut ws, &obs, &w, kind, &start, &LmSettings::default());
             assert!(out.converged, "{kind:?}");
-            for j in 0..N {
-                assert!(
-                    (out.params[j] - truth[j]).abs() < 1e-9,
-                    "{kind:?} {j}: {:?}",
-                    out.params
-                );
+            for (got, want) in out.params.iter().zip(truth) {
+                assert!((got - want).abs() < 1e-9, "{kind:?}: {:?}", out.params);
             }
         }
     }
@@ -300,8 +296,8 @@ mod tests {
             &truth,
             &LmSettings::default(),
         );
-        for j in 0..N {
-            assert!((out.params[j] - truth[j]).abs() < 1e-9);
+        for (got, want) in out.params.iter().zip(truth) {
+            assert!((got - want).abs() < 1e-9);
         }
     }
 }

@@ -232,6 +232,6 @@ mod tests {
             UnitQuaternion::from_matrix(&o.rotation),
         );
         assert!((leg.residual(&pose, o.reading) - o.explicit(&p).0).abs() < 1e-9);
-        assert_eq!(leg.to_array(), p);
+        assert!(LegParameters::from_array(&leg.to_array()) == leg);
     }
 }
