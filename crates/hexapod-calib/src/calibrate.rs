@@ -386,6 +386,10 @@ fn robust_fit(
             .map(|o| (o.reading + p[0]).abs())
             .fold(1.0_f64, f64::max);
     let mut scale = floor;
+    let pass_settings = LmSettings {
+        max_iterations: settings.max_iterations.min(5),
+        ..*settings
+    };
     for (weight, passes) in [
         (Weight::Huber, 10),
         (Weight::Tukey(options.outlier_cut), 30),
@@ -401,8 +405,9 @@ fn robust_fit(
                 change = change.max((new - *w).abs());
                 *w = new;
             }
-            p = minimise(ws, obs, &sqrt_w, kind, &p, settings).params;
-            if change < 1e-6 {
+            // One pass needs only a few iterations: the weights change anyway.
+            p = minimise(ws, obs, &sqrt_w, kind, &p, &pass_settings).params;
+            if change < 1e-4 {
                 break;
             }
         }

@@ -10,6 +10,7 @@
 
 use crate::measurement::{LEG_UNKNOWNS, PARAMETER_NAMES};
 use faer::Mat;
+use nalgebra::SMatrix;
 
 /// Ratio `σ_min/σ_max` of the scaled Jacobian below which a direction counts as
 /// unidentifiable.
@@ -102,26 +103,32 @@ pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiab
             scaled[(k, j)] /= *s;
         }
     }
+    // Ĵ = Q·R (faer), then the SVD of the 7 × 7 factor R = U·Σ·Vᵀ: Ĵ and R share Σ and V.
+    let padded;
+    let tall = if m >= LEG_UNKNOWNS {
+        &scaled
+    } else {
+        padded = Mat::<f64>::from_fn(LEG_UNKNOWNS, LEG_UNKNOWNS, |k, j| {
+            if k < m { scaled[(k, j)] } else { 0.0 }
+        });
+        &padded
+    };
+    let qr = tall.qr();
+    let r_factor = qr.R();
+    let r = SMatrix::<f64, LEG_UNKNOWNS, LEG_UNKNOWNS>::from_fn(|i, j| {
+        if j >= i { r_factor[(i, j)] } else { 0.0 }
+    });
     let mut singular_values = [0.0; LEG_UNKNOWNS];
     let mut v = [[0.0; LEG_UNKNOWNS]; LEG_UNKNOWNS];
-    let decomposed = if m >= LEG_UNKNOWNS {
-        scaled.thin_svd().ok()
-    } else {
-        // Pad with zero rows so the thin SVD yields all seven right singular vectors.
-        let mut padded = Mat::<f64>::zeros(LEG_UNKNOWNS, LEG_UNKNOWNS);
-        for k in 0..m {
-            for j in 0..LEG_UNKNOWNS {
-                padded[(k, j)] = scaled[(k, j)];
-            }
-        }
-        padded.thin_svd().ok()
-    };
-    if let Some(svd) = decomposed {
-        let s = svd.S().column_vector();
-        for i in 0..LEG_UNKNOWNS {
-            singular_values[i] = s[i];
+    let svd = r.try_svd(false, true, f64::EPSILON, 0);
+    if let Some((sv, vt)) = svd.and_then(|d| d.v_t.map(|vt| (d.singular_values, vt))) {
+        // Largest first.
+        let mut order: [usize; LEG_UNKNOWNS] = std::array::from_fn(|i| i);
+        order.sort_by(|&a, &b| sv[b].total_cmp(&sv[a]));
+        for (i, &o) in order.iter().enumerate() {
+            singular_values[i] = sv[o];
             for (j, row) in v.iter_mut().enumerate() {
-                row[i] = svd.V()[(j, i)];
+                row[i] = vt[(o, j)];
             }
         }
     }

@@ -7,8 +7,8 @@
 //! k = ‖A‖² + ‖B‖² − L²,   M = A·Bᵀ,
 //! ```
 //!
-//! linear in the 17 unknowns `(L, k, A, B, M)`. It is solved by SVD of the
-//! column-scaled `N × 17` matrix (rank checked). `M` is rank one, `k` is a function of
+//! linear in the 17 unknowns `(L, k, A, B, M)`. It is solved by column-pivoted QR of
+//! the column-scaled `N × 17` matrix (rank checked on the diagonal of `R`). `M` is rank one, `k` is a function of
 //! the rest, and noise breaks both, so three consistent candidates are formed — `(A, B)`
 //! from the linear terms, `A = M·B/‖B‖²` with that `B`, `B = Mᵀ·A/‖A‖²` with that `A` —
 //! each with the offset re-fitted as the mean of `‖R·B + t − A‖ − q`; the candidate with
@@ -17,6 +17,7 @@
 
 use crate::measurement::{LEG_UNKNOWNS, Observation};
 use faer::Mat;
+use faer::linalg::solvers::SolveLstsq;
 use nalgebra::{Matrix3, Vector3};
 
 /// Unknowns of the linearised equation.
@@ -30,7 +31,8 @@ pub(crate) struct LinearStart {
     pub(crate) consistency: f64,
 }
 
-/// Reciprocal condition number below which the linear system is declared rank deficient.
+/// Estimated reciprocal condition number below which the linear system is declared
+/// rank deficient.
 const RCOND: f64 = 1e-12;
 
 /// The closed-form start from the observations with `active[k]`, or `None` when fewer than
@@ -71,21 +73,17 @@ pub(crate) fn linear_start(observations: &[Observation], active: &[bool]) -> Opt
             a[(k, j)] /= *s;
         }
     }
-    let svd = a.thin_svd().ok()?;
-    let s = svd.S().column_vector();
-    let (u, v) = (svd.U(), svd.V());
-    let smax = s[0];
-    let smin = s[LINEAR_UNKNOWNS - 1];
-    if smin.is_nan() || smin <= RCOND * smax {
+    // Column-pivoted QR: |R_kk| decreases, so |R_last|/|R_00| estimates 1/cond.
+    let qr = a.col_piv_qr();
+    let r = qr.R();
+    let rmax = r[(0, 0)].abs();
+    let rmin = r[(LINEAR_UNKNOWNS - 1, LINEAR_UNKNOWNS - 1)].abs();
+    if rmin.is_nan() || rmin <= RCOND * rmax {
         return None;
     }
-    let mut x = [0.0; LINEAR_UNKNOWNS];
-    for i in 0..LINEAR_UNKNOWNS {
-        let coef = (0..n).map(|k| u[(k, i)] * b[k]).sum::<f64>() / s[i];
-        for (j, xj) in x.iter_mut().enumerate() {
-            *xj += v[(j, i)] * coef;
-        }
-    }
+    let mut rhs = Mat::from_fn(n, 1, |k, _| b[k]);
+    qr.solve_lstsq_in_place(rhs.as_mut());
+    let mut x: [f64; LINEAR_UNKNOWNS] = std::array::from_fn(|j| rhs[(j, 0)]);
     for (xj, sj) in x.iter_mut().zip(&scale) {
         *xj /= sj;
     }

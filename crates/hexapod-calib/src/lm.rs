@@ -15,6 +15,11 @@ use faer::Mat;
 
 const N: usize = LEG_UNKNOWNS;
 
+/// Starting damping on the column-scaled problem (columns of unit norm). Small, because a
+/// failed trial step costs only a 14 × 7 QR: Gauss–Newton steps are tried first, which
+/// matters for the small singular values (σ² ~ 1e-5) of a leg's scaled Jacobian.
+const INITIAL_LAMBDA: f64 = 1e-9;
+
 /// Which residual the solver minimises.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
@@ -34,6 +39,8 @@ pub(crate) struct LmSettings {
     pub(crate) xtol: f64,
     /// Stop when every column of `Ĵ` makes a cosine `≤ gtol` with `r`.
     pub(crate) gtol: f64,
+    /// Stop when the predicted reduction is `≤ ftol·cost`.
+    pub(crate) ftol: f64,
 }
 
 impl Default for LmSettings {
@@ -42,6 +49,7 @@ impl Default for LmSettings {
             max_iterations: 200,
             xtol: 1e-13,
             gtol: 1e-13,
+            ftol: 1e-15,
         }
     }
 }
@@ -76,7 +84,7 @@ impl LmWorkspace {
             residuals: vec![0.0; observations],
             trial_residuals: vec![0.0; observations],
             rhs: vec![0.0; observations],
-            qr: DampedQr::new(observations, N),
+            qr: DampedQr::new(observations),
         }
     }
 }
@@ -137,9 +145,8 @@ pub(crate) fn minimise(
         return outcome;
     }
     let mut scale = [0.0_f64; N];
-    let mut lambda = 1e-3;
+    let mut lambda = INITIAL_LAMBDA;
     let mut nu = 2.0;
-    let mut step = [0.0; N];
     for iteration in 1..=settings.max_iterations {
         outcome.iterations = iteration;
         if cost == 0.0 {
@@ -176,9 +183,14 @@ pub(crate) fn minimise(
         for (b, r) in ws.rhs.iter_mut().zip(&ws.residuals) {
             *b = -r;
         }
+        ws.qr.factor(ws.scaled.as_ref(), &ws.rhs);
         // Inner loop: increase λ until the step reduces the cost.
         loop {
-            ws.qr.solve(ws.scaled.as_ref(), &ws.rhs, lambda, &mut step);
+            let Some(step) = ws.qr.solve(lambda) else {
+                lambda = lambda.max(1e-12) * nu;
+                nu *= 2.0;
+                continue;
+            };
             let mut trial = p;
             let mut step_norm2 = 0.0;
             let mut p_norm2 = 0.0;
@@ -190,6 +202,11 @@ pub(crate) fn minimise(
                 p_norm2 += (d * p[j]) * (d * p[j]);
                 predicted += 0.5 * step[j] * (lambda * step[j] - gradient[j]);
             }
+            if predicted.is_nan() || predicted <= settings.ftol * cost {
+                // The model promises nothing measurable: p is a minimum to precision.
+                outcome.converged = true;
+                break;
+            }
             let trial_cost = evaluate(
                 observations,
                 sqrt_weights,
@@ -199,12 +216,8 @@ pub(crate) fn minimise(
                 &mut ws.trial_jacobian,
             );
             let small_step = step_norm2.sqrt() <= settings.xtol * (p_norm2.sqrt() + settings.xtol);
-            let gain = if predicted > 0.0 {
-                (cost - trial_cost) / predicted
-            } else {
-                -1.0
-            };
-            if trial_cost.is_finite() && gain > 0.0 && trial_cost <= cost {
+            let gain = (cost - trial_cost) / predicted;
+            if trial_cost.is_finite() && gain > 0.0 {
                 p = trial;
                 cost = trial_cost;
                 std::mem::swap(&mut ws.residuals, &mut ws.trial_residuals);
@@ -217,7 +230,6 @@ pub(crate) fn minimise(
                 break;
             }
             if small_step || lambda > 1e20 {
-                // No representable step reduces the cost: p is a minimum to precision.
                 outcome.converged = true;
                 break;
             }

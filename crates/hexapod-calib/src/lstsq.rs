@@ -1,85 +1,108 @@
-//! Damped linear least squares on faer's Householder QR, with caller-owned storage.
+//! Damped linear least squares: faer's Householder QR of the Jacobian, then the damping
+//! on the small triangular factor (Moré 1978, the MINPACK `lmpar` structure).
 //!
-//! Solves `min ‖[J; √λ·I]·x − [b; 0]‖` for an `m × n` matrix `J` (`m ≥ 0`), which is the
-//! Levenberg–Marquardt step on a column-scaled Jacobian. All storage (the augmented
-//! matrix, the Householder factors, the right-hand side and faer's scratch) is allocated
-//! once in [`DampedQr::new`]; [`DampedQr::solve`] does not touch the heap.
+//! For an `m × n` matrix `J` (`m ≥ n`) and right-hand side `b`, [`DampedQr::factor`]
+//! computes `J = Q·R` with faer and keeps `R` and `c = (Qᵀb)_{1..n}`; then for any
+//! `λ ≥ 0`, [`DampedQr::solve`] returns the minimiser of `‖[J; √λ·I]·x − [b; 0]‖`, which
+//! equals that of `‖[R; √λ·I]·x − [c; 0]‖`, by a fixed-size QR of the `2n × n` stacked
+//! matrix on the stack. One factorisation serves every λ tried at the same Jacobian. All
+//! storage is allocated once in [`DampedQr::new`]; `factor` and `solve` do not touch the
+//! heap.
 
+use crate::measurement::LEG_UNKNOWNS;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::qr::no_pivoting::{factor, solve};
-use faer::{Mat, MatRef, Par};
+use faer::linalg::householder;
+use faer::linalg::qr::no_pivoting::factor;
+use faer::{Conj, Mat, MatRef, Par};
+use nalgebra::{SMatrix, SVector};
+
+const N: usize = LEG_UNKNOWNS;
 
 pub(crate) struct DampedQr {
-    augmented: Mat<f64>,
+    factors: Mat<f64>,
     householder: Mat<f64>,
     rhs: Mat<f64>,
     scratch: MemBuffer,
-    rows: usize,
-    cols: usize,
+    r: SMatrix<f64, N, N>,
+    c: SVector<f64, N>,
 }
 
 impl DampedQr {
-    /// Storage for `rows × cols` problems (the augmented system has `rows + cols` rows).
-    pub(crate) fn new(rows: usize, cols: usize) -> Self {
-        let m = rows + cols;
-        let block = factor::recommended_block_size::<f64>(m, cols);
+    /// Storage for `rows × 7` problems, `rows ≥ 7`.
+    #[track_caller]
+    pub(crate) fn new(rows: usize) -> Self {
+        assert!(
+            rows >= N,
+            "least squares needs at least {N} rows, got {rows}"
+        );
+        let block = factor::recommended_block_size::<f64>(rows, N);
         let req = StackReq::any_of(&[
-            factor::qr_in_place_scratch::<f64>(m, cols, block, Par::Seq, Default::default()),
-            solve::solve_lstsq_in_place_scratch::<f64>(m, cols, block, 1, Par::Seq),
+            factor::qr_in_place_scratch::<f64>(rows, N, block, Par::Seq, Default::default()),
+            householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<
+                f64,
+            >(rows, block, 1),
         ]);
         Self {
-            augmented: Mat::zeros(m, cols),
-            householder: Mat::zeros(block, cols),
-            rhs: Mat::zeros(m, 1),
+            factors: Mat::zeros(rows, N),
+            householder: Mat::zeros(block, N),
+            rhs: Mat::zeros(rows, 1),
             scratch: MemBuffer::new(req),
-            rows,
-            cols,
+            r: SMatrix::zeros(),
+            c: SVector::zeros(),
         }
     }
 
-    /// Writes the minimiser of `‖[J; √λ·I]·x − [b; 0]‖` into `x`.
-    ///
-    /// `j` must be `rows × cols`, `b` of length `rows`, `x` of length `cols`, `λ > 0`
-    /// (or `λ = 0` with `J` of full column rank).
+    /// Factors `j` (`rows × 7`) and projects `b` (length `rows`).
     #[track_caller]
-    pub(crate) fn solve(&mut self, j: MatRef<'_, f64>, b: &[f64], lambda: f64, x: &mut [f64]) {
-        let (m, n) = (self.rows, self.cols);
-        assert!(j.nrows() == m && j.ncols() == n && b.len() == m && x.len() == n);
-        let damping = lambda.max(0.0).sqrt();
-        for c in 0..n {
-            for r in 0..m {
-                self.augmented[(r, c)] = j[(r, c)];
-            }
-            for r in 0..n {
-                self.augmented[(m + r, c)] = if r == c { damping } else { 0.0 };
-            }
-        }
+    pub(crate) fn factor(&mut self, j: MatRef<'_, f64>, b: &[f64]) {
+        let m = self.factors.nrows();
+        assert!(j.nrows() == m && j.ncols() == N && b.len() == m);
+        self.factors.copy_from(j);
         for (r, &v) in b.iter().enumerate() {
             self.rhs[(r, 0)] = v;
         }
-        for r in 0..n {
-            self.rhs[(m + r, 0)] = 0.0;
-        }
-        let stack = MemStack::new(&mut self.scratch);
         factor::qr_in_place(
-            self.augmented.as_mut(),
+            self.factors.as_mut(),
             self.householder.as_mut(),
             Par::Seq,
-            stack,
+            MemStack::new(&mut self.scratch),
             Default::default(),
         );
-        let stack = MemStack::new(&mut self.scratch);
-        solve::solve_lstsq_in_place(
-            self.augmented.as_ref(),
+        householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
+            self.factors.as_ref(),
             self.householder.as_ref(),
-            self.augmented.as_ref(),
+            Conj::No,
             self.rhs.as_mut(),
             Par::Seq,
-            stack,
+            MemStack::new(&mut self.scratch),
         );
-        for (c, xc) in x.iter_mut().enumerate() {
-            *xc = self.rhs[(c, 0)];
+        for row in 0..N {
+            self.c[row] = self.rhs[(row, 0)];
+            for col in 0..N {
+                self.r[(row, col)] = if col >= row {
+                    self.factors[(row, col)]
+                } else {
+                    0.0
+                };
+            }
         }
+    }
+
+    /// The minimiser of `‖[J; √λ·I]·x − [b; 0]‖` for the last factored `J`, `b`; `None`
+    /// if the damped triangular factor is singular (`λ = 0` and `J` rank deficient).
+    pub(crate) fn solve(&self, lambda: f64) -> Option<SVector<f64, N>> {
+        let damping = lambda.max(0.0).sqrt();
+        let mut stacked = SMatrix::<f64, { 2 * N }, N>::zeros();
+        stacked.fixed_view_mut::<N, N>(0, 0).copy_from(&self.r);
+        for i in 0..N {
+            stacked[(N + i, i)] = damping;
+        }
+        let mut rhs = SVector::<f64, { 2 * N }>::zeros();
+        rhs.fixed_rows_mut::<N>(0).copy_from(&self.c);
+        let qr = stacked.qr();
+        qr.q_tr_mul(&mut rhs);
+        let top: SVector<f64, N> = rhs.fixed_rows::<N>(0).into_owned();
+        qr.r().solve_upper_triangular(&top)
     }
 }
 
@@ -88,39 +111,26 @@ mod tests {
     use super::*;
 
     #[test]
-    fn matches_normal_equations() {
-        // J (4×2), b; solution of (JᵀJ + λI)x = Jᵀb computed by hand for 2×2.
-        let j = Mat::from_fn(4, 2, |r, c| {
-            [[1.0, 2.0], [0.5, -1.0], [3.0, 0.1], [-2.0, 1.5]][r][c]
+    fn matches_the_damped_normal_equations() {
+        let m = 12;
+        let j = Mat::from_fn(m, N, |r, c| {
+            ((r * N + c) as f64 * 0.37).sin() + if r == c { 2.0 } else { 0.0 }
         });
-        let b = [1.0, -2.0, 0.5, 3.0];
-        let lambda = 0.7;
-        let mut qr = DampedQr::new(4, 2);
-        let mut x = [0.0; 2];
-        qr.solve(j.as_ref(), &b, lambda, &mut x);
-        let mut n = [[0.0; 2]; 2];
-        let mut g = [0.0; 2];
-        for r in 0..4 {
-            for a in 0..2 {
-                g[a] += j[(r, a)] * b[r];
-                for c in 0..2 {
-                    n[a][c] += j[(r, a)] * j[(r, c)];
-                }
+        let b: Vec<f64> = (0..m).map(|r| (r as f64 * 1.3).cos()).collect();
+        let mut qr = DampedQr::new(m);
+        qr.factor(j.as_ref(), &b);
+        for lambda in [0.0, 1e-3, 0.7, 50.0] {
+            let x = qr.solve(lambda).unwrap();
+            let jn = nalgebra::DMatrix::from_fn(m, N, |r, c| j[(r, c)]);
+            let bn = nalgebra::DVector::from_column_slice(&b);
+            let normal = jn.transpose() * &jn + nalgebra::DMatrix::identity(N, N) * lambda;
+            let expected = normal.cholesky().unwrap().solve(&(jn.transpose() * bn));
+            for i in 0..N {
+                assert!(
+                    (x[i] - expected[i]).abs() < 1e-10,
+                    "λ = {lambda}: {x} vs {expected}"
+                );
             }
         }
-        n[0][0] += lambda;
-        n[1][1] += lambda;
-        let det = n[0][0] * n[1][1] - n[0][1] * n[1][0];
-        let x0 = (n[1][1] * g[0] - n[0][1] * g[1]) / det;
-        let x1 = (n[0][0] * g[1] - n[1][0] * g[0]) / det;
-        assert!(
-            (x[0] - x0).abs() < 1e-12 && (x[1] - x1).abs() < 1e-12,
-            "{x:?} vs {x0} {x1}"
-        );
-        // Reuse: a second solve with λ = 0 gives the plain least-squares solution.
-        qr.solve(j.as_ref(), &b, 0.0, &mut x);
-        let mut again = [0.0; 2];
-        qr.solve(j.as_ref(), &b, 0.0, &mut again);
-        assert!(x.iter().zip(again).all(|(a, b)| (a - b).abs() < 1e-15));
     }
 }
