@@ -8,7 +8,7 @@ use clap::Args;
 use crate::failure::Failure;
 use crate::fixtures;
 use crate::outputs::write_atomically;
-use crate::{ctr, printer::num};
+use crate::{ctr, fit, printer::num};
 
 /// Arguments of `demo`.
 #[derive(Debug, Args)]
@@ -48,6 +48,8 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
         files: Vec::new(),
     };
     arcs(&mut demo)?;
+    fits(&mut demo)?;
+    hexapod(&mut demo)?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
         println!("  {line}");
@@ -70,16 +72,111 @@ fn display(path: &Path) -> String {
 fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     let fixture = fixtures::ARCS_THREE;
     let chain = ctr::arcs_from_ron(fixture.name, fixture.text)?;
-    let (report, svg) = ctr::evaluate_arcs(&chain, 40, &format!("ctr arcs: {}", fixture.name));
+    let evaluation = ctr::evaluate_arcs(&chain, 40, &format!("ctr arcs: {}", fixture.name));
     let tip = chain.tip().translation.vector;
+    // A 1 mm rod with a 0.6 mm bore, swept along the backbone.
+    let mesh = ctr::tube_mesh(&evaluation.samples, 0.5e-3, 0.3e-3);
     demo.lines.push(format!(
-        "ctr arcs     {}: {} arcs, tip at ({}, {}, {}) mm",
+        "ctr arcs     {}: {} arcs, tip at ({}, {}, {}) mm; tube mesh of {} triangles",
         fixture.name,
         chain.len(),
         num(tip.x * 1e3, 5),
         num(tip.y * 1e3, 5),
-        num(tip.z * 1e3, 5)
+        num(tip.z * 1e3, 5),
+        mesh.triangles.len()
     ));
-    drop(report);
-    demo.write("ctr-arcs.svg", svg.as_bytes())
+    demo.write("ctr-arcs.svg", evaluation.svg.as_bytes())?;
+    demo.write("ctr-arcs.obj", &ctr::MeshFormat::Obj.encode(&mesh)?)
+}
+
+fn fits(demo: &mut Demo) -> Result<(), Failure> {
+    // 20 clicks in an image at 0.1 mm per pixel, two of them bad.
+    let fixture = fixtures::ARC_POINTS;
+    let scale = fit::ScaleArgs {
+        scale: Some(0.1),
+        reference: None,
+        flip_y: true,
+    };
+    let circle = fit::fit_circle_text(
+        fixture.name,
+        fixture.text,
+        geometry_fit::Method::Geometric,
+        &scale,
+        true,
+    )?;
+    demo.lines.push(format!(
+        "fit circle   {}: {}",
+        fixture.name,
+        circle.summary()
+    ));
+    demo.write("fit-circle.svg", circle.svg.as_bytes())?;
+    let fixture = fixtures::TUBE_POINTS;
+    let unscaled = fit::ScaleArgs {
+        scale: None,
+        reference: None,
+        flip_y: false,
+    };
+    let (report, svg, _) =
+        fit::fit_arcs_text(fixture.name, fixture.text, fit::Sections::Auto, &unscaled)?;
+    demo.lines.push(format!(
+        "fit arcs     {}: {}",
+        fixture.name,
+        report.summary()
+    ));
+    demo.write("fit-arcs.svg", svg.as_bytes())
+}
+
+fn hexapod(demo: &mut Demo) -> Result<(), Failure> {
+    use hexapod_model::{AssemblyOptions, Pose, SymmetricLayout, WorkspaceOptions};
+    let fixture = fixtures::HEXAPOD_H811;
+    let h811 = crate::hexapod::geometry_from_ron(fixture.name, fixture.text)?;
+    let numerical = |err: hexapod_model::ModelError| Failure::numerical(err.to_string());
+    let pose = Pose::new(5.0, -3.0, 2.0, 4.0, -2.0, 10.0);
+    let q = h811.readings(&pose.to_isometry());
+    let back = h811
+        .forward_from_readings(&q, &h811.home().to_isometry())
+        .map_err(numerical)?;
+    demo.lines.push(format!(
+        "hexapod ik/fk {}: pose {:?} -> q1 = {} -> pose again in {} Newton iterations (error {})",
+        fixture.name,
+        pose.to_array(),
+        num(q[0], 8),
+        back.iterations,
+        num(h811.pose_distance(&back.pose, &pose.to_isometry()), 2)
+    ));
+    let lengths = h811.lengths_of_readings(&[2.0, 1.0, 0.5, -1.0, 0.0, 1.0]);
+    let start = std::time::Instant::now();
+    let modes = h811.assembly_modes(&lengths, AssemblyOptions::default());
+    demo.lines.push(format!(
+        "hexapod fk --all {}: {} assembly modes in {} s",
+        fixture.name,
+        modes.len(),
+        num(start.elapsed().as_secs_f64(), 3)
+    ));
+    let bora_fixture = fixtures::HEXAPOD_BORA;
+    let bora = crate::hexapod::geometry_from_ron(bora_fixture.name, bora_fixture.text)?;
+    let options = WorkspaceOptions {
+        orientation: bora.home().to_isometry().rotation,
+        angular_step: 4.0,
+        leg_diameter: Some(8.0),
+    };
+    let ws = bora.workspace(&options).map_err(numerical)?;
+    demo.lines.push(format!(
+        "hexapod workspace {}: volume {} mm³, x [{}, {}] mm (legs 8 mm thick)",
+        bora_fixture.name,
+        num(ws.volume, 5),
+        num(ws.extent[0][0], 4),
+        num(ws.extent[0][1], 4)
+    ));
+    let svg = crate::hexapod::workspace_svg(
+        &bora,
+        &ws,
+        &format!("hexapod workspace: {}", bora_fixture.name),
+    );
+    demo.write("hexapod-workspace.svg", svg.as_bytes())?;
+    let layout = SymmetricLayout::bora_like().build().map_err(numerical)?;
+    demo.write(
+        "hexapod-bora-layout.ron",
+        crate::hexapod::geometry_to_ron(&layout)?.as_bytes(),
+    )
 }

@@ -7,7 +7,9 @@ mod cli;
 mod ctr;
 mod demo;
 mod failure;
+mod fit;
 mod fixtures;
+mod hexapod;
 mod load;
 mod outputs;
 mod plot;
@@ -43,6 +45,8 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<ExitCode, Failure> {
     match cli.command {
         Command::Ctr(args) => ctr::run(args)?,
+        Command::Fit(args) => fit::run(args)?,
+        Command::Hexapod(args) => hexapod::run(args)?,
         Command::Demo(args) => demo::run(args)?,
     }
     Ok(ExitCode::SUCCESS)

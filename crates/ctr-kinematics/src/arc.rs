@@ -8,10 +8,11 @@ use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::KinematicsError;
+use crate::trig::sin_cos;
 
 /// Bending angles |κℓ| below this use the Taylor series for the in-plane offset.
 /// The first neglected term is (κℓ)⁶/5040 relative, below 1e-21 here.
-const SERIES_ANGLE: f64 = 1e-3;
+pub(crate) const SERIES_ANGLE: f64 = 1e-3;
 
 /// A circular arc of constant curvature.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -37,8 +38,8 @@ impl Arc {
         }
     }
 
-    /// Checks that every field is finite and the length is non-negative;
-    /// `index` names the arc in the error.
+    /// Checks that every field is finite, the length is non-negative and the bending
+    /// angle κℓ does not overflow; `index` names the arc in the error.
     pub fn validate(&self, index: usize) -> Result<(), KinematicsError> {
         let check = |field, value: f64, ok: bool, expected| {
             if ok {
@@ -69,6 +70,12 @@ impl Arc {
             self.length,
             self.length.is_finite() && self.length >= 0.0,
             "a finite length ≥ 0 (m)",
+        )?;
+        check(
+            "curvature",
+            self.curvature,
+            self.angle().is_finite(),
+            "a curvature whose bending angle curvature × length is finite",
         )
     }
 
@@ -99,7 +106,7 @@ impl Arc {
 /// plane: `(x, z) = ((1 − cos κs)/κ, sin κs / κ)`, by series when |κs| is small
 /// (exactly `(0, s)` at κ = 0).
 pub fn planar_offset(kappa: f64, s: f64) -> (f64, f64) {
-    let (half_sin, half_cos) = (0.5 * kappa * s).sin_cos();
+    let (half_sin, half_cos) = sin_cos(0.5 * kappa * s);
     planar_offset_from_half_angle(kappa, s, half_sin, half_cos)
 }
 
@@ -109,10 +116,7 @@ pub fn planar_offset(kappa: f64, s: f64) -> (f64, f64) {
 fn planar_offset_from_half_angle(kappa: f64, s: f64, half_sin: f64, half_cos: f64) -> (f64, f64) {
     let theta = kappa * s;
     if theta.abs() < SERIES_ANGLE {
-        let t2 = theta * theta;
-        let x = 0.5 * theta * s * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
-        let z = s * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
-        (x, z)
+        series_offset(theta, s)
     } else {
         // 1 − cos θ = 2 sin²(θ/2) and sin θ = 2 sin(θ/2) cos(θ/2): no cancellation.
         (
@@ -122,11 +126,21 @@ fn planar_offset_from_half_angle(kappa: f64, s: f64, half_sin: f64, half_cos: f6
     }
 }
 
+/// The in-plane offset `((1 − cos θ)/κ, sin θ / κ)` for a small bending angle θ = κs,
+/// by its Taylor series in θ (exact at θ = 0; relative error below θ⁶/5040).
+#[inline]
+pub(crate) fn series_offset(theta: f64, s: f64) -> (f64, f64) {
+    let t2 = theta * theta;
+    let x = 0.5 * theta * s * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
+    let z = s * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
+    (x, z)
+}
+
 /// Webster & Jones' arc transform with a relative bending direction.
 #[inline]
 pub fn relative_transform(kappa: f64, phi: f64, length: f64) -> Isometry3<f64> {
-    let (sy, cy) = (0.5 * kappa * length).sin_cos();
-    let (sz, cz) = (0.5 * phi).sin_cos();
+    let (sy, cy) = sin_cos(0.5 * kappa * length);
+    let (sz, cz) = sin_cos(0.5 * phi);
     let (px, pz) = planar_offset_from_half_angle(kappa, length, sy, cy);
     // cos φ and sin φ from the half angle.
     let (cos_phi, sin_phi) = (cz * cz - sz * sz, 2.0 * sz * cz);
@@ -140,8 +154,8 @@ pub fn relative_transform(kappa: f64, phi: f64, length: f64) -> Isometry3<f64> {
 /// Rz(φ)·e_y, with an absolute bending direction.
 #[inline]
 pub fn bishop_transform(kappa: f64, phi: f64, length: f64) -> Isometry3<f64> {
-    let (sy, cy) = (0.5 * kappa * length).sin_cos();
-    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (sy, cy) = sin_cos(0.5 * kappa * length);
+    let (sin_phi, cos_phi) = sin_cos(phi);
     let (px, pz) = planar_offset_from_half_angle(kappa, length, sy, cy);
     let rotation =
         UnitQuaternion::new_unchecked(Quaternion::new(cy, -sy * sin_phi, sy * cos_phi, 0.0));
