@@ -50,6 +50,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     arcs(&mut demo)?;
     fits(&mut demo)?;
     hexapod(&mut demo)?;
+    hexapod_calibration(&mut demo)?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
         println!("  {line}");
@@ -178,5 +179,53 @@ fn hexapod(demo: &mut Demo) -> Result<(), Failure> {
     demo.write(
         "hexapod-bora-layout.ron",
         crate::hexapod::geometry_to_ron(&layout)?.as_bytes(),
+    )
+}
+
+fn hexapod_calibration(demo: &mut Demo) -> Result<(), Failure> {
+    use crate::hexapod::{ResidualArg, calibrate_files, calibrated_geometry, residual_svg};
+    let geometry_fixture = fixtures::HEXAPOD_CALIB_NOMINAL;
+    let meas_fixture = fixtures::HEXAPOD_CALIB_MEASUREMENTS;
+    let nominal = crate::hexapod::geometry_from_ron(geometry_fixture.name, geometry_fixture.text)?;
+    let table = crate::load::CsvTable::parse(
+        meas_fixture.name,
+        meas_fixture.text,
+        "calibration measurements",
+    )?;
+    let measurements = crate::hexapod::measurements_from_table(&table)?;
+    let (cal, _) = calibrate_files(
+        &nominal,
+        &measurements,
+        std::path::Path::new(meas_fixture.name),
+        true,
+        ResidualArg::Explicit,
+    )?;
+    let flagged: Vec<String> = cal
+        .legs
+        .iter()
+        .enumerate()
+        .flat_map(|(i, l)| {
+            l.outlier_poses()
+                .into_iter()
+                .map(move |k| format!("pose {k} leg {}", i + 1))
+        })
+        .collect();
+    demo.lines.push(format!(
+        "hexapod calibrate --robust {}: RMS residual {} mm -> {} µm, flagged: {}",
+        meas_fixture.name,
+        num(cal.rms_before, 4),
+        num(cal.rms_after * 1e3, 3),
+        if flagged.is_empty() {
+            "none".to_string()
+        } else {
+            flagged.join(", ")
+        }
+    ));
+    let svg = residual_svg(&cal, &format!("hexapod calibration: {}", meas_fixture.name));
+    demo.write("hexapod-calibration.svg", svg.as_bytes())?;
+    let calibrated = calibrated_geometry(&nominal, &cal)?;
+    demo.write(
+        "hexapod-calibrated.ron",
+        crate::hexapod::geometry_to_ron(&calibrated)?.as_bytes(),
     )
 }

@@ -23,3 +23,5 @@ fixture!(ARC_POINTS, "arc-points.csv");
 fixture!(TUBE_POINTS, "tube-points.csv");
 fixture!(HEXAPOD_H811, "hexapod-h811.ron");
 fixture!(HEXAPOD_BORA, "hexapod-bora.ron");
+fixture!(HEXAPOD_CALIB_NOMINAL, "hexapod-calib-nominal.ron");
+fixture!(HEXAPOD_CALIB_MEASUREMENTS, "hexapod-calib-measurements.csv");

@@ -2,17 +2,23 @@
 //! loading (geometry RON both ways, pose options) lives in `input.rs` and the JSON
 //! pieces in `report.rs`, for sibling commands (`calibrate`, `validate`, `plan-poses`).
 
+mod calibrate;
 mod fk;
 mod ik;
 mod input;
 mod jacobian;
+mod plan_poses;
 mod report;
+mod validate;
 mod workspace;
 
 use clap::Subcommand;
 
 use crate::failure::Failure;
 
+pub(crate) use calibrate::{
+    ResidualArg, calibrate_files, calibrated_geometry, measurements_from_table, residual_svg,
+};
 pub(crate) use input::{geometry_from_ron, geometry_to_ron};
 pub(crate) use workspace::workspace_svg;
 
@@ -28,6 +34,12 @@ pub(crate) enum HexapodCommand {
     Jacobian(jacobian::JacobianArgs),
     /// Constant-orientation workspace: volume, extent and single-axis limits.
     Workspace(workspace::WorkspaceArgs),
+    /// Per-leg kinematic calibration from measured poses and leg readings.
+    Calibrate(calibrate::CalibrateArgs),
+    /// Residuals of a geometry on a measurement set (cross-validation).
+    Validate(validate::ValidateArgs),
+    /// Choose a calibration pose set maximising the observability index O1.
+    PlanPoses(plan_poses::PlanPosesArgs),
 }
 
 /// Runs one `hexapod` subcommand.
@@ -37,5 +49,8 @@ pub(crate) fn run(command: HexapodCommand) -> Result<(), Failure> {
         HexapodCommand::Fk(args) => fk::run(&args),
         HexapodCommand::Jacobian(args) => jacobian::run(&args),
         HexapodCommand::Workspace(args) => workspace::run(&args),
+        HexapodCommand::Calibrate(args) => calibrate::run(&args),
+        HexapodCommand::Validate(args) => validate::run(&args),
+        HexapodCommand::PlanPoses(args) => plan_poses::run(&args),
     }
 }

@@ -1,0 +1,199 @@
+//! `microkin hexapod plan-poses GEOM.ron --count N [--out P.csv]`: a calibration pose set
+//! chosen by Fedorov exchange to maximise the observability index O1 (D-optimality) of the
+//! stacked per-leg identification Jacobians at the nominal geometry (hexapod-calib), from
+//! seeded random candidates around home that respect the geometry's limits (stroke, joint
+//! angles).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use hexapod_calib::{ObservabilityIndices, design_poses};
+use hexapod_model::Pose;
+use nalgebra::Isometry3;
+use serde::Serialize;
+
+use crate::cli::OutputArgs;
+use crate::failure::Failure;
+use crate::hexapod::calibrate::leg_parameters;
+use crate::hexapod::input::load_geometry;
+use crate::outputs::Outputs;
+use crate::printer::{self, Report, Table, num};
+
+/// Arguments of `hexapod plan-poses`.
+#[derive(Debug, Args)]
+pub(crate) struct PlanPosesArgs {
+    /// Nominal hexapod geometry (RON).
+    pub(crate) geometry: PathBuf,
+    /// Number of poses to choose (≥ 7; 20–50 recommended).
+    #[arg(long)]
+    pub(crate) count: usize,
+    /// Number of random feasible candidates to choose from.
+    #[arg(long, default_value_t = 1000)]
+    pub(crate) candidates: usize,
+    /// Largest translation from home along x and y (length units; default 0.4 × the
+    /// platform radius; z uses half of it).
+    #[arg(long)]
+    pub(crate) translation: Option<f64>,
+    /// Largest rotation about x and y from home (degrees; z uses 1.5 ×).
+    #[arg(long, default_value_t = 10.0)]
+    pub(crate) rotation: f64,
+    /// Seed of the candidate generator and of the random baseline.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Write the chosen poses as CSV (pose,tx,ty,tz,rx,ry,rz).
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) output: OutputArgs,
+}
+
+#[derive(Debug, Serialize)]
+struct Indices {
+    o1: f64,
+    o2: f64,
+    o3: f64,
+    o4: f64,
+    o5: f64,
+}
+
+impl From<ObservabilityIndices> for Indices {
+    fn from(o: ObservabilityIndices) -> Self {
+        Self {
+            o1: o.o1,
+            o2: o.o2,
+            o3: o.o3,
+            o4: o.o4,
+            o5: o.o5,
+        }
+    }
+}
+
+#[derive(Debug, Serialize)]
+struct PlanOut {
+    poses: Vec<[f64; 6]>,
+    indices: Indices,
+    random_baseline: Indices,
+    candidates: usize,
+    exchanges: usize,
+}
+
+impl Report for PlanOut {
+    fn human(&self, out: &mut String) {
+        out.push_str(&format!(
+            "{} poses chosen from {} feasible candidates ({} exchanges)\n\n",
+            self.poses.len(),
+            self.candidates,
+            self.exchanges
+        ));
+        let mut idx = Table::new(&["index", "designed", "random sets (mean)"]);
+        let d = &self.indices;
+        let r = &self.random_baseline;
+        for (name, a, b) in [
+            ("O1", d.o1, r.o1),
+            ("O2", d.o2, r.o2),
+            ("O3", d.o3, r.o3),
+            ("O4", d.o4, r.o4),
+            ("O5", d.o5, r.o5),
+        ] {
+            idx.row(vec![name.to_string(), num(a, 4), num(b, 4)]);
+        }
+        idx.render(out);
+        out.push('\n');
+        let mut table = Table::new(&["pose", "tx", "ty", "tz", "rx", "ry", "rz"]);
+        for (k, p) in self.poses.iter().enumerate() {
+            let mut row = vec![(k + 1).to_string()];
+            row.extend(p.iter().map(|v| num(*v, 6)));
+            table.row(row);
+        }
+        table.render(out);
+    }
+}
+
+/// SplitMix64 uniform numbers in [lo, hi).
+struct Uniform(u64);
+
+impl Uniform {
+    fn next(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// Runs `hexapod plan-poses`.
+pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
+    let geometry = load_geometry(&args.geometry)?;
+    if args.candidates < args.count.max(7) {
+        return Err(Failure::input(format!(
+            "--candidates: {} is fewer than --count {}",
+            args.candidates, args.count
+        )));
+    }
+    let span = args.translation.unwrap_or(0.4 * geometry.platform_radius());
+    if !(span.is_finite() && span > 0.0) || !(args.rotation.is_finite() && args.rotation > 0.0) {
+        return Err(Failure::input(
+            "--translation and --rotation: expected positive finite numbers".to_string(),
+        ));
+    }
+    let home = geometry.home().to_array();
+    let mut rng = Uniform(args.seed);
+    let mut candidates: Vec<Isometry3<f64>> = Vec::with_capacity(args.candidates);
+    let attempts = 200 * args.candidates;
+    for _ in 0..attempts {
+        if candidates.len() == args.candidates {
+            break;
+        }
+        let a = args.rotation;
+        let pose = Pose::new(
+            home[0] + rng.next(-span, span),
+            home[1] + rng.next(-span, span),
+            home[2] + rng.next(-0.5 * span, 0.5 * span),
+            home[3] + rng.next(-a, a),
+            home[4] + rng.next(-a, a),
+            home[5] + rng.next(-1.5 * a, 1.5 * a),
+        )
+        .to_isometry();
+        if geometry.within_limits(&pose) {
+            candidates.push(pose);
+        }
+    }
+    let design = design_poses(
+        &leg_parameters(&geometry),
+        &candidates,
+        args.count,
+        args.seed,
+    )
+    .map_err(|err| {
+        Failure::numerical(format!(
+            "{err} (found {} feasible poses in {attempts} random tries; try smaller \
+                 --translation/--rotation)",
+            candidates.len()
+        ))
+    })?;
+    let poses: Vec<[f64; 6]> = design
+        .selected
+        .iter()
+        .map(|&k| Pose::from_isometry(&candidates[k]).to_array())
+        .collect();
+    let mut outputs = Outputs::default();
+    if let Some(path) = &args.out {
+        let mut csv = String::from("pose,tx,ty,tz,rx,ry,rz\n");
+        for (k, p) in poses.iter().enumerate() {
+            let cells: Vec<String> = p.iter().map(|v| format!("{v:.6}")).collect();
+            csv.push_str(&format!("{},{}\n", k + 1, cells.join(",")));
+        }
+        outputs.add(path, csv.into_bytes());
+    }
+    outputs.commit()?;
+    let report = PlanOut {
+        poses,
+        indices: design.indices.into(),
+        random_baseline: design.random_baseline.into(),
+        candidates: candidates.len(),
+        exchanges: design.exchanges,
+    };
+    printer::print_stdout(&report, args.output.json)
+}

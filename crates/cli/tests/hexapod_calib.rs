@@ -1,0 +1,302 @@
+//! End-to-end tests of `microkin hexapod calibrate|validate|plan-poses`.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+mod common;
+
+use common::{TestEnv, fixture, shared_data};
+
+fn nominal() -> String {
+    fixture("hexapod-calib-nominal.ron")
+        .to_str()
+        .unwrap()
+        .to_owned()
+}
+
+fn measurements() -> String {
+    fixture("hexapod-calib-measurements.csv")
+        .to_str()
+        .unwrap()
+        .to_owned()
+}
+
+fn f(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap()
+}
+
+#[test]
+fn robust_calibration_of_the_fixture_flags_the_typo_and_writes_a_loadable_geometry() {
+    let env = TestEnv::new();
+    let out = env.path("cal.ron");
+    let svg = env.path("cal.svg");
+    let json = env
+        .run(&[
+            "hexapod",
+            "calibrate",
+            &nominal(),
+            &measurements(),
+            "--robust",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ])
+        .json();
+    assert_eq!(json["poses"], 40);
+    assert!(f(&json["rms_after"]) < 3e-3 && f(&json["rms_before"]) > 0.1);
+    let legs = json["legs"].as_array().unwrap();
+    assert_eq!(legs.len(), 6);
+    for (i, leg) in legs.iter().enumerate() {
+        assert_eq!(leg["leg"], i + 1);
+        assert_eq!(leg["parameter_std"].as_array().unwrap().len(), 7);
+        assert_eq!(leg["base_joint"].as_array().unwrap().len(), 3);
+        assert_eq!(leg["platform_joint"].as_array().unwrap().len(), 3);
+        for key in [
+            "offset",
+            "rms_before",
+            "rms_after",
+            "max_after",
+            "condition_number",
+        ] {
+            assert!(leg[key].is_number(), "{key}");
+        }
+        let outliers: Vec<u64> = leg["outliers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert_eq!(
+            outliers,
+            if i == 3 { vec![7] } else { vec![] },
+            "leg {}",
+            i + 1
+        );
+    }
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    // The calibrated geometry is loadable by the other hexapod commands, and validates
+    // to the calibration's residuals.
+    let ik = env
+        .run(&[
+            "hexapod",
+            "ik",
+            out.to_str().unwrap(),
+            "--pose",
+            "0,0,144,0,0,0",
+            "--json",
+        ])
+        .json();
+    assert_eq!(ik["legs"].as_array().unwrap().len(), 6);
+    let v = env
+        .run(&[
+            "hexapod",
+            "validate",
+            out.to_str().unwrap(),
+            &measurements(),
+            "--json",
+        ])
+        .json();
+    for (l, c) in v["legs"].as_array().unwrap().iter().zip(legs) {
+        if c["outliers"].as_array().unwrap().is_empty() {
+            assert!((f(&l["rms"]) - f(&c["rms_after"])).abs() < 1e-9);
+        }
+    }
+    assert!(f(&v["max"]) > 0.09, "the typo (0.1 mm) shows in validation");
+}
+
+#[test]
+fn implicit_residual_gives_the_same_geometry_to_the_noise() {
+    let env = TestEnv::new();
+    let e = env
+        .run(&[
+            "hexapod",
+            "calibrate",
+            &nominal(),
+            &measurements(),
+            "--robust",
+            "--json",
+        ])
+        .json();
+    let i = env
+        .run(&[
+            "hexapod",
+            "calibrate",
+            &nominal(),
+            &measurements(),
+            "--robust",
+            "--residual",
+            "implicit",
+            "--json",
+        ])
+        .json();
+    for (a, b) in e["legs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(i["legs"].as_array().unwrap())
+    {
+        assert!((f(&a["offset"]) - f(&b["offset"])).abs() < f(&a["parameter_std"][0]));
+    }
+}
+
+#[test]
+fn bad_measurement_files_name_the_line_and_column() {
+    let env = TestEnv::new();
+    let header = "pose,tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6\n";
+    let bad = env.write(
+        "bad.csv",
+        format!("{header}1,0,0,144,0,0,0,115,115,abc,115,115,115\n"),
+    );
+    env.run(&["hexapod", "calibrate", &nominal(), bad.to_str().unwrap()])
+        .assert_input_error(&["bad.csv:2", "q3", "abc"]);
+    let missing = env.write(
+        "missing.csv",
+        "tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5\n0,0,144,0,0,0,1,1,1,1,1\n",
+    );
+    env.run(&["hexapod", "validate", &nominal(), missing.to_str().unwrap()])
+        .assert_input_error(&["missing.csv:1", "q6"]);
+    let empty = env.write("empty.csv", header);
+    env.run(&["hexapod", "calibrate", &nominal(), empty.to_str().unwrap()])
+        .assert_input_error(&["empty.csv", "no data rows"]);
+    let nan = env.write(
+        "nan.csv",
+        format!("{header}1,0,0,144,0,0,0,115,115,NaN,115,115,115\n"),
+    );
+    env.run(&["hexapod", "calibrate", &nominal(), nan.to_str().unwrap()])
+        .assert_input_error(&["nan.csv:2", "q3"]);
+    let garbage = env.write("garbage.csv", [0xffu8, 0xfe, 0x00, 0x13, 0x80]);
+    let out = env.run(&[
+        "hexapod",
+        "calibrate",
+        &nominal(),
+        garbage.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status, 2, "{out:?}");
+    assert!(!out.stderr.contains("panicked"));
+}
+
+#[test]
+fn unidentifiable_pose_sets_exit_1_naming_the_direction() {
+    let env = TestEnv::new();
+    let mut csv = String::from("tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6\n");
+    // Translations only: readings from the nominal geometry via `hexapod ik`.
+    for k in 0..12 {
+        let pose = format!(
+            "{},{},{},0,0,0",
+            (k % 4) as f64 * 3.0 - 4.0,
+            (k % 3) as f64 * 4.0 - 4.0,
+            140.0 + k as f64
+        );
+        let ik = env
+            .run(&["hexapod", "ik", &nominal(), "--pose", &pose, "--json"])
+            .json();
+        let q: Vec<String> = ik["legs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.to_string())
+            .collect();
+        csv.push_str(&format!("{pose},{}\n", q.join(",")));
+    }
+    let path = env.write("translations.csv", csv);
+    let out = env.run(&[
+        "hexapod",
+        "calibrate",
+        &nominal(),
+        path.to_str().unwrap(),
+        "--out",
+        env.path("x.ron").to_str().unwrap(),
+    ]);
+    out.assert_error(
+        1,
+        &[
+            "cannot identify",
+            "base_joint",
+            "platform_joint",
+            "rotated about at least two",
+        ],
+    );
+    assert!(!env.path("x.ron").exists(), "nothing written on failure");
+    let few = env.write(
+        "few.csv",
+        "tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6\n0,0,144,0,0,0,115,115,115,115,115,115\n",
+    );
+    env.run(&["hexapod", "calibrate", &nominal(), few.to_str().unwrap()])
+        .assert_error(1, &["1 poses", "add at least 6"]);
+}
+
+#[test]
+fn plan_poses_beats_random_sets_and_writes_the_poses() {
+    let env = TestEnv::new();
+    let out = env.path("plan.csv");
+    let json = env
+        .run(&[
+            "hexapod",
+            "plan-poses",
+            &nominal(),
+            "--count",
+            "20",
+            "--candidates",
+            "300",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .json();
+    assert_eq!(json["poses"].as_array().unwrap().len(), 20);
+    assert!(f(&json["indices"]["o1"]) > f(&json["random_baseline"]["o1"]));
+    for k in ["o1", "o2", "o3", "o4", "o5"] {
+        assert!(json["indices"][k].is_number() && json["random_baseline"][k].is_number());
+    }
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.starts_with("pose,tx,ty,tz,rx,ry,rz\n") && text.lines().count() == 21);
+    // The planned poses are feasible: `hexapod ik --poses` reads them and finds them within limits.
+    let ik = env
+        .run(&[
+            "hexapod",
+            "ik",
+            &nominal(),
+            "--poses",
+            out.to_str().unwrap(),
+            "--json",
+        ])
+        .json();
+    assert!(
+        ik["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["within_limits"] == true)
+    );
+    env.run(&["hexapod", "plan-poses", &nominal(), "--count", "5"])
+        .assert_error(1, &["add at least 2"]);
+}
+
+#[test]
+fn bora_real_measurements_calibrate_to_the_noise_floor() {
+    let Some(path) = shared_data("bora-hexapod/measurements.csv") else {
+        eprintln!("skipped: no BORA data");
+        return;
+    };
+    let env = TestEnv::new();
+    let json = env
+        .run(&[
+            "hexapod",
+            "calibrate",
+            &nominal(),
+            path.to_str().unwrap(),
+            "--robust",
+            "--json",
+        ])
+        .json();
+    for leg in json["legs"].as_array().unwrap() {
+        assert!(f(&leg["rms_after"]) <= 12.5e-3, "{leg}");
+    }
+    assert!(
+        json["legs"][5]["outliers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|v| v == 2)
+    );
+}
