@@ -133,7 +133,8 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
         )));
     }
     let span = args.translation.unwrap_or(0.4 * geometry.platform_radius());
-    if !(span.is_finite() && span > 0.0) || !(args.rotation.is_finite() && args.rotation > 0.0) {
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    if !(positive(span) && positive(args.rotation)) {
         return Err(Failure::input(
             "--translation and --rotation: expected positive finite numbers".to_string(),
         ));
