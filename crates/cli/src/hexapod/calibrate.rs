@@ -18,7 +18,7 @@ use crate::failure::Failure;
 use crate::hexapod::input::{geometry_to_ron, load_geometry};
 use crate::load::CsvTable;
 use crate::outputs::Outputs;
-use crate::plot::{Figure, Panel, Shape, Stroke, colour};
+use crate::plot::{Figure, Item, Panel, Shape, Stroke, colour};
 use crate::printer::{self, Report, Table, num};
 
 /// Columns of a calibration measurement CSV, in order.
@@ -212,24 +212,48 @@ pub(crate) fn residual_svg(cal: &Calibration, title: &str) -> String {
                 .map(|(k, v)| [(k + 1) as f64, v * 1e3])
                 .collect()
         };
-        // Before: scaled to the after residuals' range would hide them; draw the after
-        // residuals, with the nominal ones in the caption (they are usually mm, not µm).
+        // Outliers are drawn at the edge of the kept residuals' range (value as a label),
+        // so a gross error does not flatten the others.
         let after = points(&leg.residuals);
-        panel.line(after.clone(), Stroke::solid(colour(0), 1.2), Some("after"));
         let kept: Vec<[f64; 2]> = after
             .iter()
             .enumerate()
             .filter(|(k, _)| !leg.outliers.contains(k))
             .map(|(_, p)| *p)
             .collect();
+        let edge = 1.25 * kept.iter().fold(1e-3_f64, |a, p| a.max(p[1].abs()));
+        let clamp = |p: &[f64; 2]| [p[0], p[1].clamp(-edge, edge)];
+        panel.line(
+            after.iter().map(clamp).collect(),
+            Stroke::solid(colour(0), 1.2),
+            Some("after"),
+        );
         panel.markers(kept, Shape::Dot, colour(0), None);
         let flagged: Vec<[f64; 2]> = leg
             .outliers
             .iter()
             .filter_map(|&k| after.get(k).copied())
             .collect();
+        // Label the clipped ones, skipping neighbours of a labelled one on the same side.
+        let mut last: [f64; 2] = [f64::NEG_INFINITY; 2];
+        for p in flagged.iter().filter(|p| p[1].abs() > edge) {
+            let side = usize::from(p[1] > 0.0);
+            if p[0] - last[side] >= 0.2 * leg.residuals.len() as f64 {
+                last[side] = p[0];
+                panel.push(Item::Label {
+                    at: clamp(p),
+                    text: format!("{} µm", num(p[1], 3)),
+                    colour: colour(3),
+                });
+            }
+        }
         if !flagged.is_empty() {
-            panel.markers(flagged, Shape::Cross, colour(3), Some("outlier"));
+            panel.markers(
+                flagged.iter().map(clamp).collect(),
+                Shape::Cross,
+                colour(3),
+                Some("outlier"),
+            );
         }
         let n = leg.residuals.len() as f64;
         panel.line(
