@@ -94,13 +94,18 @@ fn linear_start_alone_is_exact_on_noise_free_data() {
         // Zero iterations: the retained solution is a start, unrefined.
         let options = CalibrationOptions::default().max_iterations(0);
         let cal = calibrate(&m, &symmetric_geometry(80.0, 50.0), &options).unwrap();
+        let mut worst: f64 = 0.0;
         for (i, leg) in cal.legs.iter().enumerate() {
+            for (g, w) in leg.parameters.to_array().iter().zip(truth[i].to_array()) {
+                worst = worst.max((g - w).abs());
+            }
             assert_eq!(leg.start, Start::Linear);
             assert!(leg.linear_consistency.unwrap() < 1e-8);
             for (g, w) in leg.parameters.to_array().iter().zip(truth[i].to_array()) {
-                assert!((g - w).abs() < 1e-7, "N = {n}, leg {}: {g} vs {w}", i + 1);
+                assert!((g - w).abs() < 1e-9, "N = {n}, leg {}: {g} vs {w}", i + 1);
             }
         }
+        println!("linear start alone, N = {n}: largest parameter error {worst:.1e} mm");
     }
 }
 
