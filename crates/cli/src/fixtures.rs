@@ -26,3 +26,5 @@ fixture!(HEXAPOD_BORA, "hexapod-bora.ron");
 fixture!(CTR_TWO_TUBE, "ctr-two-tube.ron");
 fixture!(CTR_THREE_TUBE, "ctr-three-tube.ron");
 fixture!(CTR_SNAPPING, "ctr-snapping.ron");
+fixture!(HEXAPOD_CALIB_NOMINAL, "hexapod-calib-nominal.ron");
+fixture!(HEXAPOD_CALIB_MEASUREMENTS, "hexapod-calib-measurements.csv");
