@@ -376,16 +376,13 @@ const REAL: [(&str, &str, &str); 5] = [
 
 #[test]
 fn real_images_trace_on_the_tube_and_give_two_sections() {
-    check_real(&REAL[..4], true);
-    check_real(&REAL[4..], false);
+    check_real(&REAL, true);
 }
 
-/// On tube5 the two-section `fit_arcs` (also `fit arcs --sections 2` on the exported
-/// points) converges to a degenerate first section on a single point (length 0.001 px),
-/// though one arc leaves a 1.3 px RMS residual; the trace itself is fine. Kept apart until
-/// the arc fitter's start is fixed.
+/// Regression: on tube5 the two-section fit used to collapse its first section onto one
+/// point (0.001 px long), because the breakpoint search split off a three-point sliver
+/// that a circle fits exactly. It must give two supported, distinct sections.
 #[test]
-#[ignore = "geometry-fit fit_arcs: degenerate 1-point section on tube5's points"]
 fn tube5_two_section_fit_is_not_degenerate() {
     check_real(&REAL[4..], true);
 }

@@ -33,6 +33,9 @@ use crate::circle::chord;
 use crate::frame::Frame;
 use crate::{Circle, FitError};
 
+/// The fewest points a fitted section may hold (three determine a circle).
+const MIN_SECTION_POINTS: usize = 3;
+
 /// One fitted section of an arc chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArcSection {
@@ -144,6 +147,17 @@ impl Problem<'_> {
         (1..self.k).all(|j| p[2 * j + 1] > 0.0)
     }
 
+    /// Whether every section holds at least [`MIN_SECTION_POINTS`] assigned points: a
+    /// section with fewer does not determine its curvature, and letting the fit shrink a
+    /// section onto one point is a degenerate optimum, not an answer.
+    fn sections_supported(&self, assignment: &[usize], counts: &mut [usize]) -> bool {
+        counts.fill(0);
+        for &j in assignment {
+            counts[j] += 1;
+        }
+        counts.iter().all(|&c| c >= MIN_SECTION_POINTS)
+    }
+
     /// Assigns every local point to a section.
     fn assign(&self, p: &DVector<f64>, starts: &[Start], assignment: &mut [usize]) {
         for (slot, x) in assignment.iter_mut().zip(self.points) {
@@ -232,6 +246,7 @@ pub fn fit_arcs(points: &[Point2<f64>], sections: usize) -> Result<ArcsFit, FitE
     let mut r = vec![0.0; n];
     let mut r_trial = vec![0.0; n];
     let mut jacobian = DMatrix::zeros(n, m);
+    let mut counts = vec![0; sections];
     problem.starts(&p, &mut starts);
     problem.assign(&p, &starts, &mut assignment);
     let mut rss = problem.residuals(&starts, &assignment, &mut r);
@@ -277,6 +292,10 @@ pub fn fit_arcs(points: &[Point2<f64>], sections: usize) -> Result<ArcsFit, FitE
             }
             problem.starts(&candidate, &mut trial_starts);
             problem.assign(&candidate, &trial_starts, &mut trial_assignment);
+            if !problem.sections_supported(&trial_assignment, &mut counts) {
+                lambda *= 10.0;
+                continue;
+            }
             let rss_new = problem.residuals(&trial_starts, &trial_assignment, &mut r_trial);
             if rss_new.is_finite() && rss_new < rss {
                 let small =
@@ -439,20 +458,24 @@ fn range_cost(points: &[Point2<f64>]) -> f64 {
     })
 }
 
-/// The split of `points` into `k` contiguous ranges of at least 3 points that minimises
-/// the sum of their circle-fit residuals (dynamic programming, O(k N²) range fits).
+/// The split of `points` into `k` contiguous ranges that minimises the sum of their
+/// circle-fit residuals (dynamic programming, O(k N²) range fits). Each range holds at
+/// least N/(4k) points (and never fewer than 3): three points fit a circle exactly, so
+/// without that floor the search would split off a zero-cost sliver at one end instead of
+/// finding the real breakpoint; the fit then moves the breakpoints freely.
 fn best_split(points: &[Point2<f64>], k: usize) -> Option<Vec<(usize, usize)>> {
     let n = points.len();
-    const MIN: usize = 3;
-    if n < MIN * k {
+    if n < MIN_SECTION_POINTS * k {
         return None;
     }
+    let min = (n / (4 * k)).max(MIN_SECTION_POINTS);
+    let min = if n < min * k { MIN_SECTION_POINTS } else { min };
     if k == 1 {
         return Some(vec![(0, n)]);
     }
     let mut cost = vec![f64::INFINITY; n * (n + 1)];
     for a in 0..n {
-        for b in a + MIN..=n {
+        for b in a + min..=n {
             cost[a * (n + 1) + b] = range_cost(&points[a..b]);
         }
     }
@@ -461,8 +484,8 @@ fn best_split(points: &[Point2<f64>], k: usize) -> Option<Vec<(usize, usize)>> {
     let mut from = vec![vec![0usize; n + 1]; k + 1];
     best[0][0] = 0.0;
     for j in 1..=k {
-        for b in MIN * j..=n {
-            for a in MIN * (j - 1)..=b - MIN {
+        for b in min * j..=n {
+            for a in min * (j - 1)..=b - min {
                 let c = best[j - 1][a] + cost[a * (n + 1) + b];
                 if c < best[j][b] {
                     best[j][b] = c;
