@@ -21,6 +21,7 @@ use nalgebra::Point2;
 use serde::Serialize;
 
 use super::arcs::{Sections, parse_sections};
+use super::points::reference_scale;
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::load;
@@ -618,24 +619,6 @@ fn fit_sections_auto(points: &[Point2<f64>]) -> Result<ArcsFit, geometry_fit::Fi
         }
     }
     Ok(fits.swap_remove(best))
-}
-
-/// mm per pixel from `x1,y1,x2,y2,D`.
-fn reference_scale(text: &str) -> Result<f64, Failure> {
-    let v = load::number_list("--reference", text, 5)?;
-    let pixels = (v[2] - v[0]).hypot(v[3] - v[1]);
-    if pixels.is_nan() || pixels <= 0.0 {
-        return Err(Failure::input(
-            "--reference: the two reference points are the same point",
-        ));
-    }
-    if v[4].is_nan() || v[4] <= 0.0 {
-        return Err(Failure::input(format!(
-            "--reference: expected a positive distance D (mm), got {}",
-            v[4]
-        )));
-    }
-    Ok(v[4] / pixels)
 }
 
 /// The image with the trace and the fit.

@@ -40,21 +40,26 @@ impl ScaleArgs {
         let Some(text) = &self.reference else {
             return Ok(1.0);
         };
-        let v = load::number_list("--reference", text, 5)?;
-        let pixels = (v[2] - v[0]).hypot(v[3] - v[1]);
-        if pixels.is_nan() || pixels <= 0.0 {
-            return Err(Failure::input(
-                "--reference: the two reference points are the same point",
-            ));
-        }
-        if v[4].is_nan() || v[4] <= 0.0 {
-            return Err(Failure::input(format!(
-                "--reference: expected a positive distance D, got {}",
-                v[4]
-            )));
-        }
-        Ok(v[4] / pixels)
+        reference_scale(text)
     }
+}
+
+/// Units per pixel from `--reference x1,y1,x2,y2,D`: D / ‖p2 − p1‖ (the course's method).
+pub(crate) fn reference_scale(text: &str) -> Result<f64, Failure> {
+    let v = load::number_list("--reference", text, 5)?;
+    let pixels = (v[2] - v[0]).hypot(v[3] - v[1]);
+    if pixels.is_nan() || pixels <= 0.0 {
+        return Err(Failure::input(
+            "--reference: the two reference points are the same point",
+        ));
+    }
+    if v[4].is_nan() || v[4] <= 0.0 {
+        return Err(Failure::input(format!(
+            "--reference: expected a positive distance D, got {}",
+            v[4]
+        )));
+    }
+    Ok(v[4] / pixels)
 }
 
 /// The points of a file, in output units.
