@@ -6,9 +6,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hexapod_model::{AssemblyOptions, Geometry, Pose, Stroke, SymmetricLayout};
+use hexapod_model::{AssemblyOptions, Geometry, Pose, SymmetricLayout};
 use microkin_benches::SplitMix64;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::Isometry3;
 
 fn poses(g: &Geometry, n: usize, rng: &mut SplitMix64) -> Vec<Isometry3<f64>> {
     let h = g.home();
@@ -27,36 +27,12 @@ fn poses(g: &Geometry, n: usize, rng: &mut SplitMix64) -> Vec<Isometry3<f64>> {
         .collect()
 }
 
+/// PI H-811 (MODELS.md §7), from the fixture the CLI uses.
 fn h811() -> Geometry {
-    let a = [
-        (55.773843, 12.801635),
-        (-16.800381, 54.702383),
-        (-38.973463, 41.900747),
-        (-38.973463, -41.900748),
-        (-16.800381, -54.702383),
-        (55.773843, -12.801635),
-    ];
-    let b = [
-        (29.355221, 25.682309),
-        (7.563921, 38.263522),
-        (-36.919143, 12.581213),
-        (-36.919143, -12.581213),
-        (7.563922, -38.263522),
-        (29.355222, -25.682309),
-    ];
-    Geometry::new(
-        a.map(|(x, y)| Vector3::new(x, y, -88.326097)),
-        b.map(|(x, y)| Vector3::new(x, y, 0.0)),
-        [93.0878873; 6],
-    )
-    .unwrap()
-    .with_stroke(Stroke {
-        min: -15.0,
-        max: 15.0,
-    })
-    .unwrap()
-    .with_home(Pose::default())
-    .unwrap()
+    ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str(include_str!("../../fixtures/hexapod-h811.ron"))
+        .unwrap()
 }
 
 fn models(c: &mut Criterion) {
