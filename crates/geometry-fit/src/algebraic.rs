@@ -16,7 +16,7 @@
 //! from η = 0, whose step `−det/det′` is `1 / tr((M − ηN)⁻¹N)` by Jacobi's formula; the
 //! eigenvector is the null vector of `M − ηN` (a 4×4 SVD). All matrices are fixed-size.
 
-use nalgebra::{Matrix3, Matrix4, Point2, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix4, Point2, Vector3};
 
 use crate::frame::Frame;
 
@@ -28,15 +28,31 @@ pub(crate) struct Moments {
 
 impl Moments {
     pub(crate) fn of(points: &[Point2<f64>], frame: &Frame) -> Self {
-        let mut m = Matrix4::zeros();
+        // The ten distinct sums of the symmetric moment matrix of (Z, x, y, 1).
+        let (mut zz, mut zx, mut zy, mut z) = (0.0, 0.0, 0.0, 0.0);
+        let (mut xx, mut xy, mut yy, mut x, mut y) = (0.0, 0.0, 0.0, 0.0, 0.0);
         for p in points {
             let q = frame.local(p);
-            let v = Vector4::new(q.x * q.x + q.y * q.y, q.x, q.y, 1.0);
-            m += v * v.transpose();
+            let qz = q.x * q.x + q.y * q.y;
+            zz += qz * qz;
+            zx += qz * q.x;
+            zy += qz * q.y;
+            z += qz;
+            xx += q.x * q.x;
+            xy += q.x * q.y;
+            yy += q.y * q.y;
+            x += q.x;
+            y += q.y;
         }
-        Self {
-            m: m / points.len() as f64,
-        }
+        let n = points.len() as f64;
+        #[rustfmt::skip]
+        let m = Matrix4::new(
+            zz, zx, zy, z,
+            zx, xx, xy, x,
+            zy, xy, yy, y,
+            z,  x,  y,  n,
+        );
+        Self { m: m / n }
     }
 
     fn mean_z(&self) -> f64 {

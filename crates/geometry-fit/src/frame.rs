@@ -23,19 +23,21 @@ impl Frame {
                 needed,
             });
         }
-        if let Some(index) = points
-            .iter()
-            .position(|p| !(p.x.is_finite() && p.y.is_finite()))
-        {
-            return Err(FitError::NonFinite { index });
-        }
+        // One pass: finiteness, the centroid (scaled sums, so that neither 1e300 nor
+        // 1e-300 coordinates overflow or underflow) and the bounding box.
         let n = points.len() as f64;
-        // Scaled sums, so that neither 1e300 nor 1e-300 coordinates overflow or underflow.
-        let origin = points.iter().map(|p| p.coords / n).sum::<Vector2<f64>>();
-        let largest = points
-            .iter()
-            .map(|p| (p.coords - origin).amax())
-            .fold(0.0_f64, f64::max);
+        let inv_n = 1.0 / n;
+        let mut origin = Vector2::zeros();
+        let (mut lo, mut hi) = (points[0].coords, points[0].coords);
+        for (index, p) in points.iter().enumerate() {
+            if !(p.x.is_finite() && p.y.is_finite()) {
+                return Err(FitError::NonFinite { index });
+            }
+            origin += p.coords * inv_n;
+            lo = lo.inf(&p.coords);
+            hi = hi.sup(&p.coords);
+        }
+        let largest = (hi - origin).abs().sup(&(lo - origin).abs()).max();
         if !largest.is_finite() {
             return Err(FitError::Degenerate {
                 reason: "the coordinates are too large to fit (their spread overflows)",
@@ -46,11 +48,12 @@ impl Frame {
                 reason: "all points are equal",
             });
         }
+        let inv_largest = 1.0 / largest;
         let spread = points
             .iter()
-            .map(|p| ((p.coords - origin) / largest).norm_squared())
+            .map(|p| ((p.coords - origin) * inv_largest).norm_squared())
             .sum::<f64>()
-            / n;
+            * inv_n;
         let scale = largest * spread.sqrt();
         Ok(Self {
             origin,

@@ -21,6 +21,38 @@ use crate::{Circle, FitError};
 
 const MAX_ITERATIONS: usize = 200;
 
+/// `JᵀJ` accumulated row by row through its six distinct entries (the full 3×3 outer
+/// product per point costs half the fit).
+#[derive(Default)]
+struct Gram {
+    xx: f64,
+    xy: f64,
+    xz: f64,
+    yy: f64,
+    yz: f64,
+    zz: f64,
+}
+
+impl Gram {
+    #[inline]
+    fn add(&mut self, r: &Vector3<f64>) {
+        self.xx += r.x * r.x;
+        self.xy += r.x * r.y;
+        self.xz += r.x * r.z;
+        self.yy += r.y * r.y;
+        self.yz += r.y * r.z;
+        self.zz += r.z * r.z;
+    }
+
+    fn matrix(&self) -> Matrix3<f64> {
+        Matrix3::new(
+            self.xx, self.xy, self.xz, //
+            self.xy, self.yy, self.yz, //
+            self.xz, self.yz, self.zz,
+        )
+    }
+}
+
 /// Normal equations `JᵀJ`, `Jᵀδ` and `Σδ²` of the points (local frame) at `(κ, θ, s)`.
 fn normal_equations(
     points: &[Point2<f64>],
@@ -32,17 +64,17 @@ fn normal_equations(
     let t = Vector2::new(theta.cos(), theta.sin());
     let n = Vector2::new(-t.y, t.x);
     let anchor = reference + s * n;
-    let mut jtj = Matrix3::zeros();
+    let mut jtj = Gram::default();
     let mut jtr = Vector3::zeros();
     let mut rss = 0.0;
     for x in points {
         let w = frame.local(x) - anchor;
         let (row, delta) = jacobian_row(k, s, &w, &t, &n);
-        jtj += row * row.transpose();
+        jtj.add(&row);
         jtr += row * delta;
         rss += delta * delta;
     }
-    (jtj, jtr, rss)
+    (jtj.matrix(), jtr, rss)
 }
 
 /// `(∂δ/∂(κ, θ, s), δ)` for one point.
@@ -53,13 +85,20 @@ fn jacobian_row(
     t: &Vector2<f64>,
     n: &Vector2<f64>,
 ) -> (Vector3<f64>, f64) {
-    let delta = signed_distance(k, w, n);
-    let f = 0.5 * k * w.norm_squared() - n.dot(w);
-    let q = (1.0 + 2.0 * k * f).max(1e-24).sqrt();
+    // δ = 2F/(1 + q) with q = √(1 + 2κF) (as `signed_distance`), sharing the root.
+    let w2 = w.norm_squared();
+    let wn = n.dot(w);
+    let f = 0.5 * k * w2 - wn;
+    let root = (1.0 + 2.0 * k * f).max(0.0).sqrt();
+    let q = root.max(1e-12);
+    // One division for both 1/(1 + root) and 1/q.
+    let inv = 1.0 / ((1.0 + root) * q);
+    let delta = 2.0 * f * q * inv;
+    let inv_q = (1.0 + root) * inv;
     let row = Vector3::new(
-        (w.norm_squared() - delta * delta) / (2.0 * q),
-        w.dot(t) * (1.0 + s * k) / q,
-        (1.0 - k * w.dot(n)) / q,
+        0.5 * (w2 - delta * delta) * inv_q,
+        w.dot(t) * (1.0 + s * k) * inv_q,
+        (1.0 - k * wn) * inv_q,
     );
     (row, delta)
 }
@@ -161,15 +200,16 @@ pub(crate) fn statistics(points: &[Point2<f64>], frame: &Frame, local: &Circle) 
     let (k, theta) = (local.curvature, local.heading);
     let t = Vector2::new(theta.cos(), theta.sin());
     let n = Vector2::new(-t.y, t.x);
-    let mut jtj = Matrix3::zeros();
+    let mut gram = Gram::default();
     let (mut rss, mut max) = (0.0_f64, 0.0_f64);
     for x in points {
         let w = frame.local(x) - local.anchor;
         let (row, delta) = jacobian_row(k, 0.0, &w, &t, &n);
-        jtj += row * row.transpose();
+        gram.add(&row);
         rss += delta * delta;
         max = max.max(delta.abs());
     }
+    let jtj = gram.matrix();
     let covariance = (points.len() > 3)
         .then(|| jtj.try_inverse())
         .flatten()
