@@ -106,6 +106,11 @@ pub enum MechanicsError {
         /// How many (unstable) equilibria were found.
         found: usize,
     },
+    /// The equilibrium is at a bifurcation (S = det ∂α/∂ψ_L ≈ 0): no Jacobian exists.
+    SingularEquilibrium {
+        /// The stability measure S found.
+        stability: f64,
+    },
 }
 
 impl fmt::Display for MechanicsError {
@@ -202,6 +207,11 @@ impl fmt::Display for MechanicsError {
                 f,
                 "the torsion model found {found} equilibria and every one is unstable (S ≤ 0); \
                  the robot snaps at this actuation: change the rotations slightly"
+            ),
+            Self::SingularEquilibrium { stability } => write!(
+                f,
+                "the equilibrium is at a bifurcation (S = {stability:.3e}): the tip pose is not \
+                 differentiable in the actuation here; move the rotations slightly"
             ),
         }
     }

@@ -21,22 +21,27 @@
 
 mod backbone;
 mod bending;
+mod breakpoints;
 mod error;
+mod jacobian;
 mod ode;
 mod robot;
 mod sections;
 mod stability;
 mod torsion;
+mod torsion_jacobian;
 mod tube;
 
 pub use crate::backbone::*;
 pub use crate::bending::*;
 pub use crate::error::*;
+pub use crate::jacobian::*;
 pub use crate::ode::*;
 pub use crate::robot::*;
 pub use crate::sections::*;
 pub use crate::stability::*;
 pub use crate::torsion::*;
+pub use crate::torsion_jacobian::*;
 pub use crate::tube::*;
 
 /// The most tubes the fixed-size solvers hold.
