@@ -111,6 +111,29 @@ pub enum MechanicsError {
         /// The stability measure S found.
         stability: f64,
     },
+    /// An inner tube is shorter than the tube around it: no translation keeps its tip in
+    /// front of the outer tip with its base behind the outer base.
+    ShorterInnerTube {
+        /// The inner tube.
+        inner: usize,
+        /// Its length (m).
+        inner_length: f64,
+        /// The length of tube `inner − 1` (m).
+        outer_length: f64,
+    },
+    /// An inverse-kinematics target is not finite (or a direction is zero).
+    InvalidTarget {
+        /// `position` or `direction`.
+        field: &'static str,
+        /// The offending value (the direction's length for `direction`).
+        value: f64,
+    },
+    /// No start of the inverse-kinematics search passed the admissibility test (e.g. a
+    /// minimum clearance) and evaluated successfully.
+    NoAdmissibleStart {
+        /// Starts tried.
+        starts: usize,
+    },
 }
 
 impl fmt::Display for MechanicsError {
@@ -212,6 +235,27 @@ impl fmt::Display for MechanicsError {
                 f,
                 "the equilibrium is at a bifurcation (S = {stability:.3e}): the tip pose is not \
                  differentiable in the actuation here; move the rotations slightly"
+            ),
+            Self::ShorterInnerTube {
+                inner,
+                inner_length,
+                outer_length,
+            } => write!(
+                f,
+                "tubes[{inner}]: the tube ({inner_length} m) is shorter than tubes[{}] \
+                 ({outer_length} m) around it, so no translation keeps its tip in front of the \
+                 outer tip; inner tubes must be at least as long as their outer tubes",
+                inner - 1
+            ),
+            Self::InvalidTarget { field, value } => write!(
+                f,
+                "target {field}: expected finite values (a non-zero direction), got {value}"
+            ),
+            Self::NoAdmissibleStart { starts } => write!(
+                f,
+                "inverse kinematics: none of the {starts} starts was admissible (a stable \
+                 equilibrium meeting the clearance); try more --restarts or a smaller \
+                 minimum clearance"
             ),
         }
     }

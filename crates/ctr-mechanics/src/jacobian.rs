@@ -195,12 +195,13 @@ impl ArcIntegrals {
 /// let robot = Robot::new(vec![tube]).unwrap();
 /// let actuation = Actuation { rotations: vec![0.0], translations: vec![-0.15] };
 /// let j = bending_jacobian(&robot, &actuation);
-/// // Rotating the only tube spins the tip about the base z axis: ω = e_z,
-/// // δp = e_z × p.
+/// // Rotating the only tube turns the shape about the base z axis: δp = e_z × p, and
+/// // the twist-free tip frame R becomes Rz(δ)·R·Rz(−δ), so ω = e_z − R·e_z.
 /// let p = j.tip.translation.vector;
+/// let t = j.tip.rotation * nalgebra::Vector3::z();
 /// let col = j.rotation_column(0);
-/// assert!((col[5] - 1.0).abs() < 1e-12);
 /// assert!((col[1] - p.x).abs() < 1e-12 && (col[0] + p.y).abs() < 1e-12);
+/// assert!((col[3] + t.x).abs() < 1e-12 && (col[5] - (1.0 - t.z)).abs() < 1e-12);
 /// ```
 pub fn bending_jacobian(robot: &Robot, actuation: &Actuation) -> TipJacobian {
     let n = robot.len().min(MAX_TUBES);

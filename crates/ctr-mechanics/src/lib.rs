@@ -23,6 +23,7 @@ mod backbone;
 mod bending;
 mod breakpoints;
 mod error;
+mod ik;
 mod jacobian;
 mod ode;
 mod robot;
@@ -30,11 +31,13 @@ mod sections;
 mod stability;
 mod torsion;
 mod torsion_jacobian;
+mod translation_box;
 mod tube;
 
 pub use crate::backbone::*;
 pub use crate::bending::*;
 pub use crate::error::*;
+pub use crate::ik::*;
 pub use crate::jacobian::*;
 pub use crate::ode::*;
 pub use crate::robot::*;
@@ -42,6 +45,7 @@ pub use crate::sections::*;
 pub use crate::stability::*;
 pub use crate::torsion::*;
 pub use crate::torsion_jacobian::*;
+pub use crate::translation_box::*;
 pub use crate::tube::*;
 
 /// The most tubes the fixed-size solvers hold.

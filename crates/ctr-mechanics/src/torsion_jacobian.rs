@@ -231,9 +231,13 @@ impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
 /// let model = TorsionModel::new(&robot, &actuation, TorsionOptions::default());
 /// let eq = model.solve(&actuation.rotations).unwrap().equilibrium;
 /// let j = torsion_jacobian(&robot, &actuation, &eq.tip_angles, 1e-10).unwrap();
-/// // Rotating every tube together spins the robot about the base z axis.
+/// // Rotating every tube together turns the robot about the base z axis (δp = e_z × p;
+/// // the twist-free tip frame turns by ω = e_z − R·e_z).
 /// let spin = j.rotation_column(0) + j.rotation_column(1);
-/// assert!((spin[5] - 1.0).abs() < 1e-6);
+/// let p = j.tip.translation.vector;
+/// let t = j.tip.rotation * nalgebra::Vector3::z();
+/// assert!((spin[0] + p.y).abs() < 1e-8 && (spin[1] - p.x).abs() < 1e-8);
+/// assert!((spin[5] - (1.0 - t.z)).abs() < 1e-6);
 /// ```
 pub fn torsion_jacobian(
     robot: &Robot,

@@ -1,0 +1,238 @@
+//! Inverse kinematics: round trips FK ∘ IK on seeded random feasible actuations, targets
+//! out of reach, tip directions and warm-started paths.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+use ctr_mechanics::{
+    Actuation, IkModel, IkOptions, IkTarget, InverseKinematics, Robot, TorsionModel,
+    TorsionOptions, TranslationBox, Tube, bending_tip,
+};
+use nalgebra::Vector3;
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
+    Tube {
+        outer_diameter: od,
+        inner_diameter: id,
+        youngs_modulus: 60e9,
+        poisson_ratio: 0.33,
+        straight_length: straight,
+        curved_length: curved,
+        curvature,
+        density: None,
+    }
+}
+
+/// The fixture's three-tube robot (fixtures/ctr-three-tube.ron).
+fn three_tubes() -> Robot {
+    Robot::new(vec![
+        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
+        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
+        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
+    ])
+    .unwrap()
+}
+
+/// A uniformly random feasible actuation (rotations in [−π, π), translations uniform in
+/// the box of feasible coordinates).
+fn random_actuation(robot: &Robot, rng: &mut Rng) -> Actuation {
+    let bounds = TranslationBox::new(robot).unwrap();
+    let n = robot.len();
+    let mut t = [0.0; 6];
+    for v in t.iter_mut().take(n) {
+        *v = rng.next();
+    }
+    let beta = bounds.translations(&bounds.at_fractions(&t));
+    Actuation {
+        rotations: (0..n)
+            .map(|_| std::f64::consts::PI * (2.0 * rng.next() - 1.0))
+            .collect(),
+        translations: beta[..n].to_vec(),
+    }
+}
+
+fn home() -> Actuation {
+    Actuation {
+        rotations: vec![0.0, 2.0, 4.0],
+        translations: vec![-0.05, -0.07, -0.09],
+    }
+}
+
+#[test]
+fn bending_ik_reaches_random_reachable_targets() {
+    let robot = three_tubes();
+    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let mut rng = Rng(2024);
+    let trials = 200;
+    let mut reached = 0;
+    let mut worst_reached: f64 = 0.0;
+    for _ in 0..trials {
+        let goal = random_actuation(&robot, &mut rng);
+        let target = IkTarget {
+            position: bending_tip(&robot, &goal).translation.vector,
+            direction: None,
+        };
+        let solution = ik.solve(&target, &home()).unwrap();
+        robot.check(&solution.actuation).unwrap();
+        // The reported tip and residual are those of the returned actuation.
+        let tip = bending_tip(&robot, &solution.actuation).translation.vector;
+        assert!(((tip - target.position).norm() - solution.residual).abs() < 1e-12);
+        if solution.reached {
+            reached += 1;
+            worst_reached = worst_reached.max(solution.residual);
+        }
+    }
+    eprintln!("bending IK: {reached}/{trials} reached, worst residual {worst_reached:e} m");
+    assert!(reached * 100 >= 99 * trials, "{reached}/{trials} reached");
+    assert!(worst_reached <= 1e-6);
+}
+
+#[test]
+fn bending_ik_with_direction_reaches_position_and_tangent() {
+    let robot = three_tubes();
+    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let mut rng = Rng(99);
+    let trials = 40;
+    let mut reached = 0;
+    for _ in 0..trials {
+        let goal = random_actuation(&robot, &mut rng);
+        let tip = bending_tip(&robot, &goal);
+        let target = IkTarget {
+            position: tip.translation.vector,
+            direction: Some(3.0 * (tip.rotation * Vector3::z())),
+        };
+        let solution = ik.solve(&target, &home()).unwrap();
+        if solution.reached {
+            reached += 1;
+            let t = solution.tip.rotation * Vector3::z();
+            let d = (tip.rotation * Vector3::z()).normalize();
+            assert!(t.cross(&d).norm() <= 1e-6 && t.dot(&d) > 0.0);
+        }
+    }
+    eprintln!("bending IK with direction: {reached}/{trials} reached");
+    assert!(reached * 100 >= 95 * trials, "{reached}/{trials} reached");
+}
+
+#[test]
+fn unreachable_target_returns_the_closest_point() {
+    let robot = three_tubes();
+    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    // 40 mm off the axis at the plate: out of reach (the exposed tubes curve away from
+    // the plate, never back to it this far out).
+    let target = IkTarget {
+        position: Vector3::new(0.0, 0.25, 0.3),
+        direction: None,
+    };
+    let solution = ik.solve(&target, &home()).unwrap();
+    assert!(!solution.reached);
+    robot.check(&solution.actuation).unwrap();
+    // No random feasible actuation comes closer than the solution (up to 1e-6 m).
+    let mut rng = Rng(5);
+    let mut best = f64::INFINITY;
+    for _ in 0..20_000 {
+        let a = random_actuation(&robot, &mut rng);
+        best = best.min((bending_tip(&robot, &a).translation.vector - target.position).norm());
+    }
+    eprintln!(
+        "unreachable: residual {} m, best of 20000 samples {best} m",
+        solution.residual
+    );
+    assert!(solution.residual <= best + 1e-6);
+    assert!(solution.residual > 0.01);
+}
+
+#[test]
+fn path_following_is_warm_started_and_reaches_every_row() {
+    let robot = three_tubes();
+    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    // Targets along the tip path of a smooth actuation sweep.
+    let targets: Vec<IkTarget> = (0..20)
+        .map(|k| {
+            let s = f64::from(k) / 19.0;
+            let a = Actuation {
+                rotations: vec![0.3 * s, 1.0 + s, -1.0 + 0.5 * s],
+                translations: vec![-0.05 + 0.01 * s, -0.07 + 0.01 * s, -0.1 + 0.02 * s],
+            };
+            IkTarget {
+                position: bending_tip(&robot, &a).translation.vector,
+                direction: None,
+            }
+        })
+        .collect();
+    let results = ik.follow(&targets, &home(), &mut |_| true).unwrap();
+    assert_eq!(results.len(), targets.len());
+    for r in &results {
+        assert!(r.reached, "residual {}", r.residual);
+    }
+    // After the first row every warm start reaches its target without a restart.
+    assert!(results[1..].iter().all(|r| r.starts == 1));
+}
+
+#[test]
+fn an_admissibility_test_is_respected() {
+    let robot = three_tubes();
+    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let goal = Actuation {
+        rotations: vec![0.2, 1.0, -2.0],
+        translations: vec![-0.04, -0.06, -0.09],
+    };
+    let target = IkTarget {
+        position: bending_tip(&robot, &goal).translation.vector,
+        direction: None,
+    };
+    // Forbid the outer tube from going deeper than 45 mm behind the plate.
+    let mut ok = |a: &Actuation| a.translations[0] >= -0.045;
+    let solution = ik.solve_with(&target, &home(), None, &mut ok).unwrap();
+    assert!(solution.actuation.translations[0] >= -0.045);
+}
+
+#[test]
+fn torsion_ik_reaches_stable_reachable_targets() {
+    let robot = three_tubes();
+    let options = TorsionOptions::default();
+    let ik_options = IkOptions {
+        restarts: 4,
+        ..IkOptions::default()
+    };
+    let ik = InverseKinematics::new(&robot, IkModel::Torsion(options), ik_options).unwrap();
+    let mut rng = Rng(77);
+    let (mut trials, mut reached) = (0, 0);
+    while trials < 12 {
+        let goal = random_actuation(&robot, &mut rng);
+        let model = TorsionModel::new(&robot, &goal, options);
+        let Ok(solution) = model.solve(&goal.rotations) else {
+            continue;
+        };
+        trials += 1;
+        let target = IkTarget {
+            position: solution.equilibrium.tip.translation.vector,
+            direction: None,
+        };
+        let result = ik.solve(&target, &home()).unwrap();
+        robot.check(&result.actuation).unwrap();
+        let eq = result.equilibrium.unwrap();
+        assert!(eq.is_stable());
+        // The result is what `ctr shape` would return at that actuation.
+        let model = TorsionModel::new(&robot, &result.actuation, options);
+        let least = model
+            .solve(&result.actuation.rotations)
+            .unwrap()
+            .equilibrium;
+        assert!((least.tip.translation.vector - result.tip.translation.vector).norm() < 1e-8);
+        if result.reached {
+            reached += 1;
+        }
+    }
+    eprintln!("torsion IK: {reached}/{trials} reached");
+    assert!(reached * 100 >= 90 * trials, "{reached}/{trials} reached");
+}
