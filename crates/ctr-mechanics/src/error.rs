@@ -106,6 +106,38 @@ pub enum MechanicsError {
         /// How many (unstable) equilibria were found.
         found: usize,
     },
+    /// An obstacle mesh has no triangles.
+    EmptyObstacles {
+        /// Vertices it had.
+        vertices: usize,
+    },
+    /// An obstacle vertex has a non-finite coordinate.
+    NonFiniteVertex {
+        /// 0-based vertex index.
+        vertex: usize,
+        /// The coordinate: 0 = x, 1 = y, 2 = z.
+        axis: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// An obstacle triangle refers to a vertex that does not exist.
+    VertexIndexOutOfRange {
+        /// 0-based triangle index.
+        triangle: usize,
+        /// The vertex index found.
+        index: u32,
+        /// How many vertices there are.
+        vertices: usize,
+    },
+    /// An obstacle triangle has (numerically) zero area.
+    DegenerateTriangle {
+        /// 0-based triangle index.
+        triangle: usize,
+        /// Its area (m²).
+        area: f64,
+        /// Its longest edge (m).
+        longest_edge: f64,
+    },
 }
 
 impl fmt::Display for MechanicsError {
@@ -202,6 +234,37 @@ impl fmt::Display for MechanicsError {
                 f,
                 "the torsion model found {found} equilibria and every one is unstable (S ≤ 0); \
                  the robot snaps at this actuation: change the rotations slightly"
+            ),
+            Self::EmptyObstacles { vertices } => write!(
+                f,
+                "obstacles: expected at least one triangle, got none ({vertices} vertices)"
+            ),
+            Self::NonFiniteVertex {
+                vertex,
+                axis,
+                value,
+            } => write!(
+                f,
+                "obstacles: vertex {vertex}: expected a finite {} coordinate, got {value}",
+                ["x", "y", "z"].get(*axis).copied().unwrap_or("?")
+            ),
+            Self::VertexIndexOutOfRange {
+                triangle,
+                index,
+                vertices,
+            } => write!(
+                f,
+                "obstacles: triangle {triangle}: vertex index {index} is out of range (expected \
+                 0..{vertices})"
+            ),
+            Self::DegenerateTriangle {
+                triangle,
+                area,
+                longest_edge,
+            } => write!(
+                f,
+                "obstacles: triangle {triangle} is degenerate (area {area:.3e} m², longest edge \
+                 {longest_edge:.3e} m): expected three distinct, non-collinear vertices"
             ),
         }
     }

@@ -21,6 +21,7 @@
 
 mod backbone;
 mod bending;
+mod clearance;
 mod error;
 mod ode;
 mod robot;
@@ -31,6 +32,7 @@ mod tube;
 
 pub use crate::backbone::*;
 pub use crate::bending::*;
+pub use crate::clearance::*;
 pub use crate::error::*;
 pub use crate::ode::*;
 pub use crate::robot::*;
