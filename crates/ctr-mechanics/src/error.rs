@@ -138,6 +138,16 @@ pub enum MechanicsError {
         /// Its longest edge (m).
         longest_edge: f64,
     },
+    /// Tube `inner` is shorter than the tube around it, so no translation keeps its base
+    /// behind and its tip in front of the outer tube's.
+    NoFeasibleTranslation {
+        /// The inner tube.
+        inner: usize,
+        /// Its length L (m).
+        inner_length: f64,
+        /// The length of tube `inner − 1` (m).
+        outer_length: f64,
+    },
 }
 
 impl fmt::Display for MechanicsError {
@@ -265,6 +275,17 @@ impl fmt::Display for MechanicsError {
                 f,
                 "obstacles: triangle {triangle} is degenerate (area {area:.3e} m², longest edge \
                  {longest_edge:.3e} m): expected three distinct, non-collinear vertices"
+            ),
+            Self::NoFeasibleTranslation {
+                inner,
+                inner_length,
+                outer_length,
+            } => write!(
+                f,
+                "tubes[{inner}]: length {inner_length} m is shorter than tubes[{}] ({outer_length} \
+                 m), so no translation keeps its base behind and its tip in front of the outer \
+                 tube's; an inner tube must be at least as long as the tube around it",
+                inner - 1
             ),
         }
     }

@@ -23,23 +23,27 @@ mod backbone;
 mod bending;
 mod clearance;
 mod error;
+mod low_discrepancy;
 mod ode;
 mod robot;
 mod sections;
 mod stability;
 mod torsion;
 mod tube;
+mod workspace;
 
 pub use crate::backbone::*;
 pub use crate::bending::*;
 pub use crate::clearance::*;
 pub use crate::error::*;
+pub use crate::low_discrepancy::*;
 pub use crate::ode::*;
 pub use crate::robot::*;
 pub use crate::sections::*;
 pub use crate::stability::*;
 pub use crate::torsion::*;
 pub use crate::tube::*;
+pub use crate::workspace::*;
 
 /// The most tubes the fixed-size solvers hold.
 pub const MAX_TUBES: usize = 6;
