@@ -111,12 +111,44 @@ pub enum MechanicsError {
         /// The stability measure S found.
         stability: f64,
     },
-    /// An inner tube is shorter than the tube around it: no translation keeps its tip in
-    /// front of the outer tip with its base behind the outer base.
-    ShorterInnerTube {
+    /// An obstacle mesh has no triangles.
+    EmptyObstacles {
+        /// Vertices it had.
+        vertices: usize,
+    },
+    /// An obstacle vertex has a non-finite coordinate.
+    NonFiniteVertex {
+        /// 0-based vertex index.
+        vertex: usize,
+        /// The coordinate: 0 = x, 1 = y, 2 = z.
+        axis: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// An obstacle triangle refers to a vertex that does not exist.
+    VertexIndexOutOfRange {
+        /// 0-based triangle index.
+        triangle: usize,
+        /// The vertex index found.
+        index: u32,
+        /// How many vertices there are.
+        vertices: usize,
+    },
+    /// An obstacle triangle has (numerically) zero area.
+    DegenerateTriangle {
+        /// 0-based triangle index.
+        triangle: usize,
+        /// Its area (m²).
+        area: f64,
+        /// Its longest edge (m).
+        longest_edge: f64,
+    },
+    /// Tube `inner` is shorter than the tube around it, so no translation keeps its base
+    /// behind and its tip in front of the outer tube's.
+    NoFeasibleTranslation {
         /// The inner tube.
         inner: usize,
-        /// Its length (m).
+        /// Its length L (m).
         inner_length: f64,
         /// The length of tube `inner − 1` (m).
         outer_length: f64,
@@ -127,6 +159,13 @@ pub enum MechanicsError {
         field: &'static str,
         /// The offending value (the direction's length for `direction`).
         value: f64,
+    },
+    /// The robot comes closer to the obstacles than the minimum clearance asked for.
+    ClearanceBelowMinimum {
+        /// The clearance found (m; NaN if none could be computed).
+        clearance: f64,
+        /// The minimum (m).
+        minimum: f64,
     },
     /// No start of the inverse-kinematics search passed the admissibility test (e.g. a
     /// minimum clearance) and evaluated successfully.
@@ -236,20 +275,56 @@ impl fmt::Display for MechanicsError {
                 "the equilibrium is at a bifurcation (S = {stability:.3e}): the tip pose is not \
                  differentiable in the actuation here; move the rotations slightly"
             ),
-            Self::ShorterInnerTube {
+            Self::EmptyObstacles { vertices } => write!(
+                f,
+                "obstacles: expected at least one triangle, got none ({vertices} vertices)"
+            ),
+            Self::NonFiniteVertex {
+                vertex,
+                axis,
+                value,
+            } => write!(
+                f,
+                "obstacles: vertex {vertex}: expected a finite {} coordinate, got {value}",
+                ["x", "y", "z"].get(*axis).copied().unwrap_or("?")
+            ),
+            Self::VertexIndexOutOfRange {
+                triangle,
+                index,
+                vertices,
+            } => write!(
+                f,
+                "obstacles: triangle {triangle}: vertex index {index} is out of range (expected \
+                 0..{vertices})"
+            ),
+            Self::DegenerateTriangle {
+                triangle,
+                area,
+                longest_edge,
+            } => write!(
+                f,
+                "obstacles: triangle {triangle} is degenerate (area {area:.3e} m², longest edge \
+                 {longest_edge:.3e} m): expected three distinct, non-collinear vertices"
+            ),
+            Self::NoFeasibleTranslation {
                 inner,
                 inner_length,
                 outer_length,
             } => write!(
                 f,
-                "tubes[{inner}]: the tube ({inner_length} m) is shorter than tubes[{}] \
-                 ({outer_length} m) around it, so no translation keeps its tip in front of the \
-                 outer tip; inner tubes must be at least as long as their outer tubes",
+                "tubes[{inner}]: length {inner_length} m is shorter than tubes[{}] ({outer_length} \
+                 m), so no translation keeps its base behind and its tip in front of the outer \
+                 tube's; an inner tube must be at least as long as the tube around it",
                 inner - 1
             ),
             Self::InvalidTarget { field, value } => write!(
                 f,
                 "target {field}: expected finite values (a non-zero direction), got {value}"
+            ),
+            Self::ClearanceBelowMinimum { clearance, minimum } => write!(
+                f,
+                "the robot comes within {clearance:.3e} m of the obstacles, less than the \
+                 minimum clearance {minimum:.3e} m"
             ),
             Self::NoAdmissibleStart { starts } => write!(
                 f,

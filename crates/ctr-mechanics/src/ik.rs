@@ -23,15 +23,21 @@
 //! result: if the solver had followed another branch, the tip reported is that
 //! least-energy one and the target counts as not reached from this start.
 //!
-//! An optional admissibility test (for example a minimum clearance to obstacles) is
-//! applied to every trial point as a further rejection rule.
+//! An optional minimum clearance to obstacles ([`InverseKinematics::with_clearance`],
+//! [`Obstacles::clearance`] of the backbone sampled at [`CLEARANCE_SAMPLES`] points per
+//! section) is a further rejection rule: every accepted point keeps the robot at least
+//! that far from the mesh, and starts that violate it are skipped.
 
 use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 
 use crate::{
-    Actuation, Equilibrium, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, Robot, TipJacobian,
-    TorsionModel, TorsionOptions, TranslationBox, bending_jacobian, torsion_jacobian,
+    Actuation, BendingShape, Clearance, Equilibrium, MAX_ACTUATIONS, MAX_TUBES, MechanicsError,
+    Obstacles, Robot, TipJacobian, TorsionModel, TorsionOptions, TranslationBox, bending_jacobian,
+    torsion_jacobian,
 };
+
+/// Backbone points per section where the clearance constraint is evaluated.
+pub const CLEARANCE_SAMPLES: usize = 8;
 
 /// The mechanics model inverse kinematics inverts.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,6 +106,15 @@ pub struct IkSolution {
     pub starts: usize,
     /// The equilibrium (torsion model).
     pub equilibrium: Option<Equilibrium>,
+    /// The clearance to the obstacles at the solution, when a minimum was asked for.
+    pub clearance: Option<Clearance>,
+}
+
+/// A minimum clearance to obstacles.
+#[derive(Debug, Clone, Copy)]
+struct ClearanceConstraint<'a> {
+    obstacles: &'a Obstacles,
+    minimum: f64,
 }
 
 /// An inverse-kinematics solver for one robot and model.
@@ -109,6 +124,7 @@ pub struct InverseKinematics<'a> {
     model: IkModel,
     options: IkOptions,
     bounds: TranslationBox,
+    clearance: Option<ClearanceConstraint<'a>>,
 }
 
 /// A model evaluation at one point.
@@ -116,6 +132,7 @@ pub struct InverseKinematics<'a> {
 struct Evaluation {
     jacobian: TipJacobian,
     equilibrium: Option<Equilibrium>,
+    clearance: Option<Clearance>,
     residual: SVector<f64, 6>,
     cost: f64,
 }
@@ -157,7 +174,16 @@ impl<'a> InverseKinematics<'a> {
             model,
             options,
             bounds: TranslationBox::new(robot)?,
+            clearance: None,
         })
+    }
+
+    /// Requires every solution (and every iterate) to keep at least `minimum` (m) between
+    /// the robot's outer surface and `obstacles`.
+    #[must_use]
+    pub fn with_clearance(mut self, obstacles: &'a Obstacles, minimum: f64) -> Self {
+        self.clearance = Some(ClearanceConstraint { obstacles, minimum });
+        self
     }
 
     /// The options in use.
@@ -187,17 +213,16 @@ impl<'a> InverseKinematics<'a> {
         target: &IkTarget,
         start: &Actuation,
     ) -> Result<IkSolution, MechanicsError> {
-        self.solve_with(target, start, None, &mut |_| true)
+        self.solve_with(target, start, None)
     }
 
     /// [`Self::solve`] with a warm start for the torsion model (`previous`, an equilibrium
-    /// at `start`) and an admissibility test every accepted point must pass.
+    /// at `start`).
     pub fn solve_with(
         &self,
         target: &IkTarget,
         start: &Actuation,
         previous: Option<&Equilibrium>,
-        admissible: &mut dyn FnMut(&Actuation) -> bool,
     ) -> Result<IkSolution, MechanicsError> {
         let target = self.checked_target(target)?;
         let n = self.bounds.len();
@@ -222,7 +247,7 @@ impl<'a> InverseKinematics<'a> {
                 z[n..2 * n].copy_from_slice(&x[..n]);
             }
             let warm = if attempt == 0 { previous } else { None };
-            match self.descend(&target, z, warm, admissible) {
+            match self.descend(&target, z, warm) {
                 Ok((mut solution, used)) => {
                     iterations += used;
                     solution.starts = attempt + 1;
@@ -245,9 +270,14 @@ impl<'a> InverseKinematics<'a> {
                 solution.iterations = iterations;
                 Ok(solution)
             }
-            None => Err(last_error.unwrap_or(MechanicsError::NoAdmissibleStart {
-                starts: self.options.restarts + 1,
-            })),
+            None => Err(match last_error {
+                Some(MechanicsError::ClearanceBelowMinimum { .. }) | None => {
+                    MechanicsError::NoAdmissibleStart {
+                        starts: self.options.restarts + 1,
+                    }
+                }
+                Some(err) => err,
+            }),
         }
     }
 
@@ -258,13 +288,12 @@ impl<'a> InverseKinematics<'a> {
         &self,
         targets: &[IkTarget],
         start: &Actuation,
-        admissible: &mut dyn FnMut(&Actuation) -> bool,
     ) -> Result<Vec<IkSolution>, MechanicsError> {
         let mut results: Vec<IkSolution> = Vec::with_capacity(targets.len());
         let mut current = start.clone();
         let mut previous: Option<Equilibrium> = None;
         for target in targets {
-            let solution = self.solve_with(target, &current, previous.as_ref(), admissible)?;
+            let solution = self.solve_with(target, &current, previous.as_ref())?;
             current = solution.actuation.clone();
             previous = solution.equilibrium;
             results.push(solution);
@@ -342,13 +371,57 @@ impl<'a> InverseKinematics<'a> {
                 (j, Some(eq))
             }
         };
+        let clearance = match &self.clearance {
+            None => None,
+            Some(constraint) => {
+                Some(self.clearance_of(constraint, actuation, equilibrium.as_ref())?)
+            }
+        };
         let residual = self.residual(target, &jacobian.tip);
         Ok(Evaluation {
             jacobian,
             equilibrium,
+            clearance,
             residual,
             cost: residual.norm_squared(),
         })
+    }
+
+    /// The clearance at `actuation`, an error if below the minimum.
+    fn clearance_of(
+        &self,
+        constraint: &ClearanceConstraint<'_>,
+        actuation: &Actuation,
+        equilibrium: Option<&Equilibrium>,
+    ) -> Result<Clearance, MechanicsError> {
+        let clearance = match (self.model, equilibrium) {
+            (IkModel::Torsion(options), Some(eq)) => {
+                let model = TorsionModel::new(self.robot, actuation, options);
+                let profile = model.profile(&eq.tip_angles, CLEARANCE_SAMPLES)?;
+                constraint.obstacles.clearance_along(
+                    self.robot,
+                    actuation,
+                    profile
+                        .iter()
+                        .map(|p| (p.s, nalgebra::Point3::from(p.frame.translation.vector))),
+                )
+            }
+            _ => {
+                let shape = BendingShape::new(self.robot, actuation)?;
+                constraint.obstacles.clearance(
+                    self.robot,
+                    actuation,
+                    &shape.backbone(CLEARANCE_SAMPLES),
+                )
+            }
+        };
+        match clearance {
+            Some(c) if c.distance >= constraint.minimum => Ok(c),
+            other => Err(MechanicsError::ClearanceBelowMinimum {
+                clearance: other.map_or(f64::NAN, |c| c.distance),
+                minimum: constraint.minimum,
+            }),
+        }
     }
 
     /// ∂(p, w·t)/∂z in the solver's coordinates (α, then the box coordinates).
@@ -413,7 +486,6 @@ impl<'a> InverseKinematics<'a> {
         target: &IkTarget,
         mut z: [f64; MAX_ACTUATIONS],
         warm: Option<&Equilibrium>,
-        admissible: &mut dyn FnMut(&Actuation) -> bool,
     ) -> Result<(IkSolution, usize), MechanicsError> {
         let n = self.bounds.len();
         let m = 2 * n;
@@ -422,9 +494,6 @@ impl<'a> InverseKinematics<'a> {
             translations: vec![0.0; n],
         };
         self.write_actuation(&z, &mut actuation);
-        if !admissible(&actuation) {
-            return Err(MechanicsError::NoAdmissibleStart { starts: 1 });
-        }
         let mut current = self.evaluate(target, &actuation, warm)?;
         let mut lambda = 1e-3;
         let mut iterations = 0;
@@ -462,12 +531,9 @@ impl<'a> InverseKinematics<'a> {
             self.bounds.clamp(&mut x);
             trial[n..m].copy_from_slice(&x[..n]);
             self.write_actuation(&trial, &mut actuation);
-            let evaluation = if admissible(&actuation) {
-                self.evaluate(target, &actuation, current.equilibrium.as_ref())
-                    .ok()
-            } else {
-                None
-            };
+            let evaluation = self
+                .evaluate(target, &actuation, current.equilibrium.as_ref())
+                .ok();
             match evaluation {
                 Some(e) if e.cost < current.cost => {
                     let decrease = current.cost - e.cost;
@@ -504,6 +570,7 @@ impl<'a> InverseKinematics<'a> {
         self.write_actuation(&z, &mut actuation);
         let mut tip = current.jacobian.tip;
         let mut equilibrium = current.equilibrium;
+        let mut clearance = current.clearance;
         if let IkModel::Torsion(options) = self.model {
             // The result is the least-energy stable equilibrium, as `ctr shape` returns.
             let model = TorsionModel::new(self.robot, &actuation, options);
@@ -511,6 +578,10 @@ impl<'a> InverseKinematics<'a> {
             if (least.tip.translation.vector - tip.translation.vector).norm() > 1e-8 {
                 tip = least.tip;
                 equilibrium = Some(least);
+                clearance = match &self.clearance {
+                    Some(c) => self.clearance_of(c, &actuation, Some(&least)).ok(),
+                    None => None,
+                };
             }
         }
         let (residual, direction_error, reached) = self.reached(target, &tip);
@@ -524,6 +595,7 @@ impl<'a> InverseKinematics<'a> {
                 iterations,
                 starts: 1,
                 equilibrium,
+                clearance,
             },
             iterations,
         ))

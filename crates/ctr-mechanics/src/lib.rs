@@ -22,9 +22,11 @@
 mod backbone;
 mod bending;
 mod breakpoints;
+mod clearance;
 mod error;
 mod ik;
 mod jacobian;
+mod low_discrepancy;
 mod ode;
 mod robot;
 mod sections;
@@ -33,12 +35,15 @@ mod torsion;
 mod torsion_jacobian;
 mod translation_box;
 mod tube;
+mod workspace;
 
 pub use crate::backbone::*;
 pub use crate::bending::*;
+pub use crate::clearance::*;
 pub use crate::error::*;
 pub use crate::ik::*;
 pub use crate::jacobian::*;
+pub use crate::low_discrepancy::*;
 pub use crate::ode::*;
 pub use crate::robot::*;
 pub use crate::sections::*;
@@ -47,6 +52,7 @@ pub use crate::torsion::*;
 pub use crate::torsion_jacobian::*;
 pub use crate::translation_box::*;
 pub use crate::tube::*;
+pub use crate::workspace::*;
 
 /// The most tubes the fixed-size solvers hold.
 pub const MAX_TUBES: usize = 6;

@@ -35,7 +35,7 @@ impl TranslationBox {
         for i in 1..n {
             let spare = tubes[i].length() - tubes[i - 1].length();
             if spare < 0.0 {
-                return Err(MechanicsError::ShorterInnerTube {
+                return Err(MechanicsError::NoFeasibleTranslation {
                     inner: i,
                     inner_length: tubes[i].length(),
                     outer_length: tubes[i - 1].length(),
@@ -157,7 +157,7 @@ mod tests {
         let robot = Robot::new(tubes).unwrap();
         assert!(matches!(
             TranslationBox::new(&robot),
-            Err(MechanicsError::ShorterInnerTube { inner: 1, .. })
+            Err(MechanicsError::NoFeasibleTranslation { inner: 1, .. })
         ));
     }
 }

@@ -3,10 +3,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use ctr_mechanics::{
-    Actuation, IkModel, IkOptions, IkTarget, InverseKinematics, Robot, TorsionModel,
-    TorsionOptions, TranslationBox, Tube, bending_tip,
+    Actuation, BendingShape, CLEARANCE_SAMPLES, IkModel, IkOptions, IkTarget, InverseKinematics,
+    Obstacles, Robot, TorsionModel, TorsionOptions, TranslationBox, Tube, bending_tip,
 };
-use nalgebra::Vector3;
+use nalgebra::{Point3, Vector3};
 
 struct Rng(u64);
 
@@ -169,7 +169,7 @@ fn path_following_is_warm_started_and_reaches_every_row() {
             }
         })
         .collect();
-    let results = ik.follow(&targets, &home(), &mut |_| true).unwrap();
+    let results = ik.follow(&targets, &home()).unwrap();
     assert_eq!(results.len(), targets.len());
     for r in &results {
         assert!(r.reached, "residual {}", r.residual);
@@ -178,22 +178,66 @@ fn path_following_is_warm_started_and_reaches_every_row() {
     assert!(results[1..].iter().all(|r| r.starts == 1));
 }
 
+/// A wall: the plane y = `y`, as one large triangle over the robot's reach.
+fn wall(y: f64) -> Obstacles {
+    Obstacles::new(
+        vec![
+            Point3::new(-1.0, y, -1.0),
+            Point3::new(1.0, y, -1.0),
+            Point3::new(0.0, y, 2.0),
+        ],
+        vec![[0, 1, 2]],
+    )
+    .unwrap()
+}
+
+fn clearance_at(robot: &Robot, obstacles: &Obstacles, a: &Actuation, per_section: usize) -> f64 {
+    let backbone = BendingShape::new(robot, a).unwrap().backbone(per_section);
+    obstacles.clearance(robot, a, &backbone).unwrap().distance
+}
+
 #[test]
-fn an_admissibility_test_is_respected() {
+fn ik_keeps_the_minimum_clearance() {
     let robot = three_tubes();
-    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
-    let goal = Actuation {
-        rotations: vec![0.2, 1.0, -2.0],
-        translations: vec![-0.04, -0.06, -0.09],
-    };
+    let obstacles = wall(-0.03);
+    let mut rng = Rng(31);
+    let mut tested = 0;
+    while tested < 10 {
+        let goal = random_actuation(&robot, &mut rng);
+        let c_goal = clearance_at(&robot, &obstacles, &goal, CLEARANCE_SAMPLES);
+        if c_goal < 2e-3 {
+            continue;
+        }
+        tested += 1;
+        let minimum = 0.5 * c_goal;
+        let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default())
+            .unwrap()
+            .with_clearance(&obstacles, minimum);
+        let target = IkTarget {
+            position: bending_tip(&robot, &goal).translation.vector,
+            direction: None,
+        };
+        let solution = ik.solve(&target, &home()).unwrap();
+        assert!(solution.reached, "residual {}", solution.residual);
+        let reported = solution.clearance.unwrap().distance;
+        let independent = clearance_at(&robot, &obstacles, &solution.actuation, CLEARANCE_SAMPLES);
+        assert!((reported - independent).abs() < 1e-12);
+        assert!(reported >= minimum);
+    }
+    // A target 1 mm from the wall cannot be reached with 5 mm clearance: the closest
+    // admissible point is returned instead, not an error.
+    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default())
+        .unwrap()
+        .with_clearance(&obstacles, 5e-3);
     let target = IkTarget {
-        position: bending_tip(&robot, &goal).translation.vector,
+        position: Vector3::new(0.0, -0.029, 0.12),
         direction: None,
     };
-    // Forbid the outer tube from going deeper than 45 mm behind the plate.
-    let mut ok = |a: &Actuation| a.translations[0] >= -0.045;
-    let solution = ik.solve_with(&target, &home(), None, &mut ok).unwrap();
-    assert!(solution.actuation.translations[0] >= -0.045);
+    let solution = ik.solve(&target, &home()).unwrap();
+    assert!(!solution.reached);
+    assert!(solution.clearance.unwrap().distance >= 5e-3);
+    // The tip's outer surface stays 5 mm from the wall, so the tip at least 5.6 mm.
+    assert!(solution.residual >= 5e-3 + 0.6e-3 - 1e-3 - 1e-9);
 }
 
 #[test]
