@@ -49,6 +49,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     };
     arcs(&mut demo)?;
     ctr_mechanics(&mut demo)?;
+    ctr_ik(&mut demo)?;
     fits(&mut demo)?;
     fit_image(&mut demo)?;
     hexapod(&mut demo)?;
@@ -90,6 +91,56 @@ fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     ));
     demo.write("ctr-arcs.svg", evaluation.svg.as_bytes())?;
     demo.write("ctr-arcs.obj", &ctr::MeshFormat::Obj.encode(&mesh)?)
+}
+
+fn ctr_ik(demo: &mut Demo) -> Result<(), Failure> {
+    use ctr_mechanics::{Actuation, IkOptions, IkTarget, bending_tip};
+    let fixture = fixtures::CTR_THREE_TUBE;
+    let (robot, start) = ctr::robot_from_ron(fixture.name, fixture.text)?;
+    // A reachable target: the tip of another actuation (bending-only model).
+    let goal = Actuation {
+        rotations: vec![0.5, -1.0, 2.5],
+        translations: vec![-0.04, -0.06, -0.1],
+    };
+    let position = bending_tip(&robot, &goal).translation.vector;
+    let target = IkTarget {
+        position,
+        direction: None,
+    };
+    for model in [ctr::Model::Bending, ctr::Model::Torsion] {
+        let report = ctr::ik_solve(&robot, &start, model, IkOptions::default(), &target)?;
+        demo.lines.push(format!(
+            "ctr ik       {}: {} model, {}",
+            fixture.name,
+            if model == ctr::Model::Bending {
+                "bending-only"
+            } else {
+                "torsion"
+            },
+            report.summary()
+        ));
+    }
+    // A short straight path of 5 targets, 2 mm apart, warm-started row to row.
+    let targets: Vec<IkTarget> = (0..5)
+        .map(|k| IkTarget {
+            position: position + nalgebra::Vector3::new(0.002 * f64::from(k), 0.0, 0.0),
+            direction: None,
+        })
+        .collect();
+    let path = ctr::ik_follow(
+        &robot,
+        &start,
+        ctr::Model::Bending,
+        IkOptions::default(),
+        &targets,
+    )?;
+    demo.lines.push(format!(
+        "ctr ik --targets {}: {}/{} targets of a 8 mm line reached (bending-only)",
+        fixture.name,
+        path.reached_count(),
+        targets.len()
+    ));
+    Ok(())
 }
 
 fn fits(demo: &mut Demo) -> Result<(), Failure> {

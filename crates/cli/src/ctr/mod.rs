@@ -1,6 +1,8 @@
 //! `microkin ctr …`: concentric-tube robots.
 
 mod arcs;
+mod ik;
+mod jacobian;
 mod robot_file;
 mod shape;
 mod stability;
@@ -11,6 +13,8 @@ use clap::Subcommand;
 use crate::failure::Failure;
 
 pub(crate) use arcs::ArcsArgs;
+pub(crate) use ik::IkArgs;
+pub(crate) use jacobian::JacobianArgs;
 pub(crate) use shape::ShapeArgs;
 pub(crate) use stability::StabilityArgs;
 
@@ -23,6 +27,10 @@ pub(crate) enum CtrCommand {
     Shape(ShapeArgs),
     /// Snapping: the design test per overlapping pair, S at the given rotations, S-curve.
     Stability(StabilityArgs),
+    /// Tip-pose Jacobian with respect to rotations, translations and precurvatures.
+    Jacobian(JacobianArgs),
+    /// Inverse kinematics: the actuation that puts the tip at a target (or along a path).
+    Ik(IkArgs),
 }
 
 /// Runs one `ctr` subcommand.
@@ -31,10 +39,13 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
         CtrCommand::Arcs(args) => arcs::run(&args),
         CtrCommand::Shape(args) => shape::run(&args),
         CtrCommand::Stability(args) => stability::run(&args),
+        CtrCommand::Jacobian(args) => jacobian::run(&args),
+        CtrCommand::Ik(args) => ik::run(&args),
     }
 }
 
 pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
+pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
 pub(crate) use robot_file::robot_from_ron;
 pub(crate) use shape::{
     Model, bending_report, shape_svg, torsion_report, tubes_mesh as shape_mesh,

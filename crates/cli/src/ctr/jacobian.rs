@@ -1,0 +1,195 @@
+//! `microkin ctr jacobian FILE.ron [--model bending|torsion]`: the tip-pose Jacobian at the
+//! file's actuation (rows tip x, y, z in m then the base-frame rotation rate ω; columns
+//! α_0…α_{n−1} per rad then β_0…β_{n−1} per m), the Jacobian with respect to the tube
+//! precurvatures (per 1/m), and singular values of the Jacobian made unit-consistent.
+//!
+//! Bending model: analytic ([`ctr_mechanics::bending_jacobian`]). Torsion model: the
+//! least-energy stable equilibrium (as `ctr shape`), polished to a 1e-10 integration
+//! tolerance, then variational equations and the implicit function theorem
+//! ([`ctr_mechanics::torsion_jacobian`]). Where the features of two tubes coincide the
+//! pose is not differentiable in β; the translation columns are then the one-sided
+//! derivatives for extension.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use ctr_mechanics::{
+    Actuation, Robot, TipJacobian, TorsionModel, TorsionOptions, bending_jacobian, torsion_jacobian,
+};
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use crate::cli::OutputArgs;
+use crate::ctr::arcs::FrameReport;
+use crate::ctr::robot_file;
+use crate::ctr::shape::{Model, solve_torsion};
+use crate::failure::Failure;
+use crate::load;
+use crate::printer::{self, Report, Table, num, vec3};
+
+/// Integration tolerance of the torsion Jacobian (tighter than `ctr shape`'s).
+pub(crate) const JACOBIAN_TOLERANCE: f64 = 1e-10;
+
+/// Arguments of `ctr jacobian`.
+#[derive(Debug, Args)]
+pub(crate) struct JacobianArgs {
+    /// RON file with `tubes`, `rotations` and `translations` (SI units).
+    pub(crate) file: PathBuf,
+    /// The mechanics model.
+    #[arg(long, value_enum, default_value_t = Model::Torsion)]
+    pub(crate) model: Model,
+    #[command(flatten)]
+    pub(crate) output: OutputArgs,
+}
+
+/// What `ctr jacobian` prints.
+#[derive(Debug, Serialize)]
+pub(crate) struct JacobianReport {
+    model: Model,
+    tip: FrameReport,
+    /// 6 rows (x, y, z, ω_x, ω_y, ω_z) × 2n columns (α_0…, β_0…).
+    jacobian: Vec<Vec<f64>>,
+    /// 6 rows × n columns (κ_0…).
+    precurvature_jacobian: Vec<Vec<f64>>,
+    /// Singular values of diag(1,1,1,L,L,L)·J·diag(1…1, L…L), in m: rotation rows and
+    /// translation columns scaled by `scale_length` so that every entry is a length.
+    singular_values: Vec<f64>,
+    /// Largest over smallest singular value of the scaled Jacobian.
+    condition_number: f64,
+    /// The characteristic length L (m): the exposed backbone length.
+    scale_length: f64,
+    /// S = det ∂α/∂ψ_L of the equilibrium (torsion model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stability: Option<f64>,
+}
+
+impl Report for JacobianReport {
+    fn human(&self, out: &mut String) {
+        let n = self.precurvature_jacobian.first().map_or(0, Vec::len);
+        out.push_str(&format!(
+            "tip-pose Jacobian, {} model, {n} tubes; tip at {} m\n\n",
+            match self.model {
+                Model::Bending => "bending-only",
+                Model::Torsion => "torsion",
+            },
+            vec3(&self.tip.position, 6)
+        ));
+        let names: Vec<String> = (0..n)
+            .map(|i| format!("∂/∂α{i}"))
+            .chain((0..n).map(|i| format!("∂/∂β{i}")))
+            .collect();
+        let mut headers = vec!["row"];
+        headers.extend(names.iter().map(String::as_str));
+        let mut table = Table::new(&headers);
+        let rows = [
+            "x (m)",
+            "y (m)",
+            "z (m)",
+            "ωx (rad)",
+            "ωy (rad)",
+            "ωz (rad)",
+        ];
+        for (label, row) in rows.iter().zip(&self.jacobian) {
+            let mut cells = vec![(*label).to_string()];
+            cells.extend(row.iter().map(|v| num(*v, 5)));
+            table.row(cells);
+        }
+        table.render(out);
+        out.push_str("\nprecurvature Jacobian (per 1/m)\n");
+        let names: Vec<String> = (0..n).map(|i| format!("∂/∂κ{i}")).collect();
+        let mut headers = vec!["row"];
+        headers.extend(names.iter().map(String::as_str));
+        let mut table = Table::new(&headers);
+        for (label, row) in rows.iter().zip(&self.precurvature_jacobian) {
+            let mut cells = vec![(*label).to_string()];
+            cells.extend(row.iter().map(|v| num(*v, 5)));
+            table.row(cells);
+        }
+        table.render(out);
+        let sv: Vec<String> = self.singular_values.iter().map(|v| num(*v, 4)).collect();
+        out.push_str(&format!(
+            "\nsingular values (rotation rows and translation columns scaled by L = {} m): [{}] m\n\
+             condition number {}\n",
+            num(self.scale_length, 4),
+            sv.join(", "),
+            num(self.condition_number, 4)
+        ));
+        if let Some(s) = self.stability {
+            out.push_str(&format!("stability S = {}\n", num(s, 5)));
+        }
+    }
+}
+
+/// The Jacobian of `model` at `actuation`, and S for the torsion model.
+pub(crate) fn jacobian_of(
+    robot: &Robot,
+    actuation: &Actuation,
+    model: Model,
+) -> Result<(TipJacobian, Option<f64>), Failure> {
+    match model {
+        Model::Bending => Ok((bending_jacobian(robot, actuation), None)),
+        Model::Torsion => {
+            let (_, solution) = solve_torsion(robot, actuation)?;
+            let tight = TorsionOptions {
+                tolerance: JACOBIAN_TOLERANCE,
+                newton_tolerance: 1e-12,
+                ..TorsionOptions::default()
+            };
+            let polished = TorsionModel::new(robot, actuation, tight)
+                .solve_from(&actuation.rotations, &solution.equilibrium.tip_angles)
+                .map_err(|err| Failure::numerical(format!("torsion Jacobian: {err}")))?;
+            let jacobian =
+                torsion_jacobian(robot, actuation, &polished.tip_angles, JACOBIAN_TOLERANCE)
+                    .map_err(|err| Failure::numerical(format!("torsion Jacobian: {err}")))?;
+            Ok((jacobian, Some(polished.stability)))
+        }
+    }
+}
+
+/// The report of a computed Jacobian.
+pub(crate) fn report(
+    model: Model,
+    robot: &Robot,
+    actuation: &Actuation,
+    jacobian: &TipJacobian,
+    stability: Option<f64>,
+) -> JacobianReport {
+    let n = jacobian.len();
+    let scale_length = ctr_mechanics::Sections::new(robot, actuation)
+        .total_length()
+        .max(1e-6);
+    let rows = jacobian.actuation_rows();
+    let scaled = DMatrix::from_fn(6, 2 * n, |r, c| {
+        let row = if r >= 3 { scale_length } else { 1.0 };
+        let col = if c >= n { scale_length } else { 1.0 };
+        rows[r][c] * row * col
+    });
+    let mut singular_values: Vec<f64> = scaled.singular_values().iter().copied().collect();
+    singular_values.sort_by(|a, b| b.total_cmp(a));
+    let condition_number = match (singular_values.first(), singular_values.last()) {
+        (Some(&hi), Some(&lo)) if lo > 0.0 => hi / lo,
+        _ => f64::INFINITY,
+    };
+    JacobianReport {
+        model,
+        tip: FrameReport::from_isometry(&jacobian.tip),
+        jacobian: rows,
+        precurvature_jacobian: jacobian.precurvature_rows(),
+        singular_values,
+        condition_number,
+        scale_length,
+        stability,
+    }
+}
+
+/// Runs `ctr jacobian`.
+pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
+    let name = args.file.display().to_string();
+    let text = load::read_text(&args.file, robot_file::WHAT)?;
+    let (robot, actuation) = robot_file::robot_from_ron(&name, &text)?;
+    let (jacobian, stability) = jacobian_of(&robot, &actuation, args.model)?;
+    printer::print_stdout(
+        &report(args.model, &robot, &actuation, &jacobian, stability),
+        args.output.json,
+    )
+}
