@@ -14,6 +14,7 @@ mod load;
 mod outputs;
 mod plot;
 mod printer;
+mod progress;
 
 use std::process::ExitCode;
 

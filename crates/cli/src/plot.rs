@@ -102,6 +102,7 @@ pub(crate) struct Panel {
     y_label: String,
     equal_aspect: bool,
     y_down: bool,
+    hide_x_ticks: bool,
     items: Vec<Item>,
 }
 
@@ -114,6 +115,7 @@ impl Panel {
             y_label: y_label.to_owned(),
             equal_aspect: false,
             y_down: false,
+            hide_x_ticks: false,
             items: Vec::new(),
         }
     }
@@ -127,6 +129,13 @@ impl Panel {
     /// Makes y grow downward (image rows), x still to the right.
     pub(crate) fn y_down(mut self) -> Self {
         self.y_down = true;
+        self
+    }
+
+    /// Draws no x ticks, labels or grid (for a panel whose x has no meaning, e.g. a
+    /// colour bar).
+    pub(crate) fn without_x_ticks(mut self) -> Self {
+        self.hide_x_ticks = true;
         self
     }
 
@@ -374,6 +383,9 @@ fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
         (0, (frame.lo[0], frame.hi[0])),
         (1, (frame.lo[1], frame.hi[1])),
     ] {
+        if axis == 0 && panel.hide_x_ticks {
+            continue;
+        }
         let (positions, step) = ticks(lo, hi);
         for tick in positions {
             let (px, py) = if axis == 0 {

@@ -1,10 +1,12 @@
 //! `microkin ctr …`: concentric-tube robots.
 
 mod arcs;
+mod obstacles;
 mod robot_file;
 mod shape;
 mod stability;
 mod views;
+mod workspace;
 
 use clap::Subcommand;
 
@@ -13,6 +15,7 @@ use crate::failure::Failure;
 pub(crate) use arcs::ArcsArgs;
 pub(crate) use shape::ShapeArgs;
 pub(crate) use stability::StabilityArgs;
+pub(crate) use workspace::WorkspaceArgs;
 
 /// The `ctr` subcommands.
 #[derive(Debug, Subcommand)]
@@ -23,6 +26,8 @@ pub(crate) enum CtrCommand {
     Shape(ShapeArgs),
     /// Snapping: the design test per overlapping pair, S at the given rotations, S-curve.
     Stability(StabilityArgs),
+    /// Reachable workspace: sampled actuations, tip cloud, volume, optional clearance.
+    Workspace(WorkspaceArgs),
 }
 
 /// Runs one `ctr` subcommand.
@@ -31,10 +36,13 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
         CtrCommand::Arcs(args) => arcs::run(&args),
         CtrCommand::Shape(args) => shape::run(&args),
         CtrCommand::Stability(args) => stability::run(&args),
+        CtrCommand::Workspace(args) => workspace::run(&args),
     }
 }
 
 pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
+#[allow(unused_imports)] // for `ctr ik --obstacles`
+pub(crate) use obstacles::{ClearanceReport, parse_obj, read_obstacles};
 pub(crate) use robot_file::robot_from_ron;
 pub(crate) use shape::{
     Model, bending_report, shape_svg, torsion_report, tubes_mesh as shape_mesh,

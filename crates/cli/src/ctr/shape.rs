@@ -18,6 +18,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::ctr::arcs::{FrameReport, MeshFormat};
+use crate::ctr::obstacles::{ClearanceReport, read_obstacles, report_clearance};
 use crate::ctr::robot_file;
 use crate::ctr::views::three_views;
 use crate::failure::Failure;
@@ -58,6 +59,9 @@ pub(crate) struct ShapeArgs {
     /// file's actuation, in parallel, warm-starting along the rows.
     #[arg(long)]
     pub(crate) actuations: Option<PathBuf>,
+    /// Triangle mesh (OBJ, metres) to report the robot's clearance to.
+    #[arg(long)]
+    pub(crate) obstacles: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -104,6 +108,9 @@ pub(crate) struct ShapeReport {
     /// The Bishop frames of the backbone samples with their arc lengths (for meshes).
     #[serde(skip)]
     frames: Vec<(f64, Isometry3<f64>)>,
+    /// With `--obstacles`: the closest approach to the mesh.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) clearance: Option<ClearanceReport>,
 }
 
 /// One equilibrium in JSON.
@@ -168,6 +175,10 @@ impl Report for ShapeReport {
                 }
             ));
         }
+        if let Some(c) = &self.clearance {
+            out.push_str(&c.human());
+            out.push('\n');
+        }
     }
 }
 
@@ -219,6 +230,7 @@ pub(crate) fn bending_report(
         equilibria: None,
         energy: None,
         all_equilibria: None,
+        clearance: None,
     })
 }
 
@@ -292,6 +304,7 @@ pub(crate) fn torsion_report(
                 })
                 .collect(),
         ),
+        clearance: None,
     })
 }
 
@@ -331,6 +344,9 @@ pub(crate) fn shape_svg(report: &ShapeReport, title: &str, samples: usize) -> St
             colour(7),
             Some("tip"),
         );
+        if let Some(c) = &report.clearance {
+            c.draw(panel, mm);
+        }
     });
     let tip = report.tip.position;
     figure.caption(format!(
@@ -351,6 +367,9 @@ pub(crate) fn shape_svg(report: &ShapeReport, title: &str, samples: usize) -> St
             num(s, 4),
             if count == 1 { "um" } else { "a" }
         ));
+    }
+    if let Some(c) = &report.clearance {
+        figure.caption(c.human());
     }
     figure.render()
 }
@@ -551,14 +570,24 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
         .as_deref()
         .map(MeshFormat::from_path)
         .transpose()?;
+    let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
     if let Some(path) = &args.actuations {
+        if obstacles.is_some() {
+            return Err(Failure::input(
+                "--obstacles: not available with --actuations; use `ctr workspace` or one \
+                 actuation at a time",
+            ));
+        }
         return run_batch(args, &robot, path);
     }
     let samples = args.samples as usize;
-    let report = match args.model {
+    let mut report = match args.model {
         Model::Bending => bending_report(&robot, &actuation, samples)?,
         Model::Torsion => torsion_report(&robot, &actuation, samples)?,
     };
+    if let Some(obstacles) = &obstacles {
+        report.clearance = report_clearance(&report.frames, &robot, &actuation, obstacles);
+    }
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
         let svg = shape_svg(&report, &format!("ctr shape: {name}"), samples);

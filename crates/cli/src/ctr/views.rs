@@ -8,8 +8,22 @@ pub(crate) type Project<'a> = &'a dyn Fn(&[f64; 3]) -> [f64; 2];
 
 /// A figure of three views titled `title`; `draw` adds the items of one view, given the
 /// projection of that view.
-pub(crate) fn three_views(title: &str, mut draw: impl FnMut(&mut Panel, Project<'_>)) -> Figure {
-    let mut figure = Figure::new(title, 3, 300.0, 300.0);
+pub(crate) fn three_views(title: &str, draw: impl FnMut(&mut Panel, Project<'_>)) -> Figure {
+    views_into(Figure::new(title, 3, 300.0, 300.0), draw)
+}
+
+/// As [`three_views`], with a fourth panel `key` (such as a colour bar) to their right.
+pub(crate) fn three_views_with_key(
+    title: &str,
+    key: Panel,
+    draw: impl FnMut(&mut Panel, Project<'_>),
+) -> Figure {
+    let mut figure = views_into(Figure::new(title, 4, 300.0, 300.0), draw);
+    figure.panel(key);
+    figure
+}
+
+fn views_into(mut figure: Figure, mut draw: impl FnMut(&mut Panel, Project<'_>)) -> Figure {
     for (name, a, b, x_label, y_label) in [
         ("x–z view", 0, 2, "x (mm)", "z (mm)"),
         ("y–z view", 1, 2, "y (mm)", "z (mm)"),
