@@ -49,6 +49,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     };
     arcs(&mut demo)?;
     ctr_mechanics(&mut demo)?;
+    ctr_workspace(&mut demo)?;
     fits(&mut demo)?;
     fit_image(&mut demo)?;
     hexapod(&mut demo)?;
@@ -237,6 +238,18 @@ fn hexapod_calibration(demo: &mut Demo) -> Result<(), Failure> {
         "hexapod-calibrated.ron",
         crate::hexapod::geometry_to_ron(&calibrated)?.as_bytes(),
     )
+}
+
+fn ctr_workspace(demo: &mut Demo) -> Result<(), Failure> {
+    let (robot, obstacle) = (fixtures::CTR_TWO_TUBE, fixtures::CTR_OBSTACLE);
+    let (line, svg, ply) = ctr::workspace_demo(
+        (robot.name, robot.text),
+        (obstacle.name, obstacle.text),
+        8192,
+    )?;
+    demo.lines.push(line);
+    demo.write("ctr-workspace.svg", svg.as_bytes())?;
+    demo.write("ctr-workspace.ply", ply.as_bytes())
 }
 
 fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {

@@ -48,3 +48,4 @@ pub(crate) use shape::{
     Model, bending_report, shape_svg, torsion_report, tubes_mesh as shape_mesh,
 };
 pub(crate) use stability::{evaluate as stability_report, sweep_svg};
+pub(crate) use workspace::demo as workspace_demo;

@@ -546,3 +546,42 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)
 }
+
+/// What `demo` shows: the workspace of the robot in `robot` (file name, RON text) with
+/// `samples` Sobol samples of the bending model, and the clearance to the obstacle mesh
+/// `obstacles` (file name, OBJ text). Returns a summary line, the SVG and the PLY cloud.
+pub(crate) fn demo(
+    robot: (&str, &str),
+    obstacles: (&str, &str),
+    samples: u32,
+) -> Result<(String, String, String), Failure> {
+    let (name, text) = robot;
+    let (robot, actuation) = robot_file::robot_from_ron(name, text)?;
+    let mesh = crate::ctr::obstacles::parse_obj(obstacles.0, obstacles.1)?;
+    let args = WorkspaceArgs {
+        file: PathBuf::from(name),
+        samples,
+        model: Model::Bending,
+        sampler: Sampler::Sobol,
+        seed: 1,
+        resolution: None,
+        fixed_rotations: false,
+        fixed_translations: false,
+        out: None,
+        svg: None,
+        obstacles: None,
+        clearance_samples: 10,
+        output: OutputArgs { json: false },
+    };
+    let (report, cloud) = compute(name, &robot, &actuation, &args, Some(&mesh))?;
+    let line = format!(
+        "ctr workspace {name}: {} samples, volume {} cm³ ({} mm voxels), {} colliding with {}",
+        report.samples,
+        num(report.volume * 1e6, 4),
+        num(report.voxel_size * 1e3, 3),
+        report.clearance.as_ref().map_or(0, |c| c.colliding),
+        obstacles.0
+    );
+    let svg = cloud_svg(&cloud, &format!("ctr workspace: {name}"), &report);
+    Ok((line, svg, cloud_ply(&cloud)))
+}
