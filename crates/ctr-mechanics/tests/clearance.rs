@@ -315,3 +315,70 @@ fn invalid_meshes_are_rejected_with_the_numbers() {
         MechanicsError::DegenerateTriangle { .. }
     ));
 }
+
+mod invariance {
+    use super::*;
+    use nalgebra::{Rotation3, Translation3};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Adding c to every rotation turns the bending-only robot by Rz(c) about the
+        /// insertion axis; turning the mesh with it leaves the clearance unchanged and turns
+        /// the closest points. Shifting the whole robot is not possible (its base is the
+        /// plate), so this is the symmetry the capsule chain must respect.
+        #[test]
+        fn turning_robot_and_mesh_together(
+            seed in 0u64..10_000,
+            c in -3.0f64..3.0,
+        ) {
+            let mut rng = common::Rng::new(seed);
+            let robot = Robot::new(vec![
+                tube(2e-3, 1.5e-3, 0.1, 0.05, rng.uniform(2.0, 15.0)),
+                tube(1e-3, 0.5e-3, 0.15, 0.06, rng.uniform(2.0, 15.0)),
+            ])
+            .unwrap();
+            let act = Actuation {
+                rotations: vec![rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)],
+                translations: vec![-rng.uniform(0.0, 0.05), -0.1 + rng.uniform(0.0, 0.03)],
+            };
+            prop_assume!(robot.check(&act).is_ok());
+            let mut vertices = Vec::new();
+            for _ in 0..12 {
+                vertices.push(Point3::new(
+                    rng.uniform(-0.08, 0.08),
+                    rng.uniform(-0.08, 0.08),
+                    rng.uniform(0.0, 0.2),
+                ));
+            }
+            let triangles: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+            let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), c);
+            let turned: Vec<Point3<f64>> = vertices.iter().map(|p| turn * p).collect();
+            let (Ok(mesh), Ok(turned_mesh)) = (
+                Obstacles::new(vertices, triangles.clone()),
+                Obstacles::new(turned, triangles),
+            ) else {
+                return Err(TestCaseError::reject("degenerate random triangle"));
+            };
+            let turned_act = Actuation {
+                rotations: act.rotations.iter().map(|a| a + c).collect(),
+                translations: act.translations.clone(),
+            };
+            let a = clearance_of(&robot, &act, &mesh);
+            let b = clearance_of(&robot, &turned_act, &turned_mesh);
+            prop_assert!((a.distance - b.distance).abs() < 1e-12, "{} vs {}", a.distance, b.distance);
+            if a.distance > 1e-9 {
+                prop_assert!((turn * a.robot_point - b.robot_point).norm() < 1e-9);
+                prop_assert!((turn * a.obstacle_point - b.obstacle_point).norm() < 1e-9);
+            }
+            // A rigid motion of the mesh away from the robot along a wall-free direction
+            // (far below the plate) leaves nothing to touch but the base capsule.
+            let far = Translation3::new(0.0, 0.0, -10.0);
+            let moved: Vec<Point3<f64>> = mesh.vertices().iter().map(|p| far * p).collect();
+            let moved = Obstacles::new(moved, mesh.triangles().to_vec()).unwrap();
+            let d = clearance_of(&robot, &act, &moved).distance;
+            prop_assert!(d > 9.7, "{d}");
+        }
+    }
+}

@@ -502,10 +502,11 @@ pub(crate) fn compute(
         voxel_size,
         voxels: volume.voxels,
         resolution: source,
+        // + 0.0 turns the −0 of tips on an axis into 0.
         extent: ExtentReport {
-            x: extent.x,
-            y: extent.y,
-            z: extent.z,
+            x: extent.x.map(|v| v + 0.0),
+            y: extent.y.map(|v| v + 0.0),
+            z: extent.z.map(|v| v + 0.0),
         },
         depth,
         dimension,

@@ -1,0 +1,154 @@
+//! Benchmarks of the workspace and clearance layer: one workspace sample (Sobol point →
+//! feasible actuation → bending tip) of the three-tube fixture robot, one torsion-model
+//! sample of a two-tube robot, one clearance query of a sampled backbone against a
+//! 3200-triangle tissue-like sheet, and the voxel volume of 100 000 points.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use ctr_mechanics::{
+    Actuation, ActuationSpace, BendingShape, Obstacles, PointSequence, Robot, Sequence,
+    TorsionOptions, Tube, VoxelVolume, Workspace, WorkspaceModel,
+};
+use microkin_benches::SplitMix64;
+use nalgebra::Point3;
+use std::hint::black_box;
+
+fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
+    Tube {
+        outer_diameter: od,
+        inner_diameter: id,
+        youngs_modulus: 60e9,
+        poisson_ratio: 0.33,
+        straight_length: straight,
+        curved_length: curved,
+        curvature,
+        density: None,
+    }
+}
+
+/// The fixture's three-tube robot (fixtures/ctr-three-tube.ron).
+fn three_tube() -> Robot {
+    Robot::new(vec![
+        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
+        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
+        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
+    ])
+    .unwrap()
+}
+
+/// A wavy sheet z = 0.12 + 0.01 sin(40x) cos(40y) over [−0.1, 0.1]², 40 × 40 quads.
+fn sheet() -> Obstacles {
+    let n = 40;
+    let mut vertices = Vec::new();
+    for i in 0..=n {
+        for j in 0..=n {
+            let x = -0.1 + 0.2 * i as f64 / n as f64;
+            let y = -0.1 + 0.2 * j as f64 / n as f64;
+            vertices.push(Point3::new(
+                x,
+                y,
+                0.12 + 0.01 * (40.0 * x).sin() * (40.0 * y).cos(),
+            ));
+        }
+    }
+    let mut triangles = Vec::new();
+    let at = |i: u32, j: u32| i * (n + 1) + j;
+    for i in 0..n {
+        for j in 0..n {
+            triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    Obstacles::new(vertices, triangles).unwrap()
+}
+
+fn workspace(c: &mut Criterion) {
+    let robot = three_tube();
+    let space = ActuationSpace::new(&robot).unwrap();
+    let dim = space.dimension();
+    let bending = Workspace::new(
+        &robot,
+        space,
+        PointSequence::new(Sequence::Sobol, dim),
+        WorkspaceModel::Bending,
+    );
+    let mut i = 0u64;
+    c.bench_function("ctr_workspace/bending_sample_3_tubes", |b| {
+        b.iter(|| {
+            i = (i + 1) % 4096;
+            bending.evaluate(black_box(i)).unwrap().tip
+        })
+    });
+    let two = Robot::new(vec![
+        tube(1.2e-3, 1.0e-3, 0.05, 0.03, 10.0),
+        tube(0.8e-3, 0.6e-3, 0.07, 0.05, 15.0),
+    ])
+    .unwrap();
+    let space = ActuationSpace::new(&two).unwrap();
+    let dim = space.dimension();
+    let torsion = Workspace::new(
+        &two,
+        space,
+        PointSequence::new(Sequence::Sobol, dim),
+        WorkspaceModel::Torsion(TorsionOptions::default()),
+    );
+    let mut group = c.benchmark_group("ctr_workspace");
+    group.sample_size(20);
+    let mut k = 0u64;
+    group.bench_function("torsion_sample_2_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % 256;
+            torsion.evaluate(black_box(k)).is_ok()
+        })
+    });
+    group.finish();
+}
+
+fn clearance(c: &mut Criterion) {
+    let robot = three_tube();
+    let sheet = sheet();
+    let mut rng = SplitMix64::new(5);
+    let cases: Vec<(Actuation, Vec<ctr_mechanics::BackbonePoint>)> = (0..32)
+        .map(|_| {
+            let b0 = -rng.uniform(0.03, 0.06);
+            let b1 = b0 - rng.uniform(0.01, 0.03);
+            let b2 = b1 - rng.uniform(0.01, 0.03);
+            let act = Actuation {
+                rotations: (0..3).map(|_| rng.uniform(-3.0, 3.0)).collect(),
+                translations: vec![b0, b1, b2],
+            };
+            let backbone = BendingShape::new(&robot, &act).unwrap().backbone(10);
+            (act, backbone)
+        })
+        .collect();
+    let mut k = 0;
+    c.bench_function("ctr_workspace/clearance_3_tubes_3200_triangles", |b| {
+        b.iter(|| {
+            k = (k + 1) % cases.len();
+            let (act, backbone) = &cases[k];
+            sheet
+                .clearance(&robot, act, black_box(backbone))
+                .unwrap()
+                .distance
+        })
+    });
+    let mut rng = SplitMix64::new(9);
+    let points: Vec<Point3<f64>> = (0..100_000)
+        .map(|_| {
+            Point3::new(
+                rng.uniform(-0.05, 0.05),
+                rng.uniform(-0.05, 0.05),
+                rng.uniform(0.0, 0.2),
+            )
+        })
+        .collect();
+    let mut group = c.benchmark_group("ctr_workspace");
+    group.sample_size(20);
+    group.bench_function("voxel_volume_100k_points", |b| {
+        b.iter(|| VoxelVolume::of(black_box(&points), 4e-3).voxels)
+    });
+    group.finish();
+}
+
+criterion_group!(benches, workspace, clearance);
+criterion_main!(benches);
