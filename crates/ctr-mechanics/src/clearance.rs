@@ -9,8 +9,10 @@
 //! ends are hemispheres: the tip is rounded by its radius.
 //!
 //! For each capsule with axis segment σ and radius r, d_σ = min over the mesh of the
-//! distance from σ to the triangles (a bounding-volume-hierarchy query), and the clearance
-//! is
+//! distance from σ to the triangles, found by a descent of parry's bounding-volume
+//! hierarchy with an exact closed-form segment–triangle distance at the leaves (Ericson,
+//! *Real-Time Collision Detection*, §5.1), pruned by the best gap found so far; the
+//! clearance is
 //!
 //! ```text
 //! distance = min over capsules of (d_σ − r)      (m)
@@ -43,9 +45,9 @@
 //! assert_eq!(clearance.tube, 0);
 //! ```
 
-use nalgebra::{Isometry3, Point3};
-use parry3d::query::{ClosestPoints, DefaultQueryDispatcher, PointQuery, Ray, RayCast};
-use parry3d::shape::{CompositeShapeRef, Segment, TriMesh};
+use nalgebra::Point3;
+use parry3d::partitioning::BvhNode;
+use parry3d::shape::TriMesh;
 
 use crate::{Actuation, BackbonePoint, MechanicsError, Robot};
 
@@ -201,19 +203,18 @@ impl Obstacles {
         actuation: &Actuation,
         points: impl IntoIterator<Item = (f64, Point3<f64>)>,
     ) -> Option<Clearance> {
+        let points: Vec<(f64, Point3<f64>)> = points.into_iter().collect();
         let mut best: Option<Clearance> = None;
-        let mut previous: Option<(f64, Point3<f64>)> = None;
-        for (s, p) in points {
-            let capsule = previous.and_then(|(s0, p0)| {
-                Some((s0, p0, outer_tube_at(robot, actuation, 0.5 * (s0 + s))?))
-            });
-            previous = Some((s, p));
-            let Some((s0, p0, (tube, radius))) = capsule else {
+        // From the tip back: the distal end is usually nearest (it is what approaches
+        // tissue), and a tight early bound prunes the other capsules' searches.
+        for pair in points.windows(2).rev() {
+            let [(s0, p0), (s1, p1)] = [pair[0], pair[1]];
+            let Some((tube, radius)) = outer_tube_at(robot, actuation, 0.5 * (s0 + s1)) else {
                 continue;
             };
             // Only an axis nearer than the best surface gap so far (+ r) can improve it.
             let margin = best.map_or(f64::MAX, |b| b.distance + radius);
-            if let Some(c) = self.segment_clearance(s0, p0, s, p, radius, tube, margin) {
+            if let Some(c) = self.segment_clearance(s0, p0, s1, p1, radius, tube, margin) {
                 if best.is_none_or(|b| c.distance < b.distance) {
                     best = Some(c);
                 }
@@ -234,25 +235,20 @@ impl Obstacles {
         tube: usize,
         margin: f64,
     ) -> Option<Clearance> {
-        let segment = Segment::new(p0, p1);
-        // Best-first descent of the mesh's BVH; the mesh's points come back in its own
-        // frame and the segment's in the frame given (both the base frame here).
-        let (triangle, points) = CompositeShapeRef(&self.mesh).closest_points_to_shape(
-            &DefaultQueryDispatcher,
-            &Isometry3::identity(),
-            &segment,
+        let (lo, hi) = (p0.inf(&p1), p0.sup(&p1));
+        let vertices = self.mesh.vertices();
+        let indices = self.mesh.indices();
+        // Depth-first descent of the mesh's BVH, nearest child first, pruning boxes whose
+        // distance to the segment's box cannot beat the best triangle so far.
+        let (triangle, (gap, (axis_point, obstacle_point))) = self.mesh.bvh().find_best(
             margin,
+            |node: &BvhNode, _| box_distance(lo, hi, node.mins(), node.maxs()),
+            |leaf, _| {
+                let [a, b, c] = *indices.get(leaf as usize)?;
+                let vertex = |i: u32| vertices.get(i as usize).copied();
+                Some(segment_triangle(p0, p1, vertex(a)?, vertex(b)?, vertex(c)?))
+            },
         )?;
-        let (obstacle_point, axis_point, gap) = match points {
-            ClosestPoints::WithinMargin(on_mesh, on_axis) => {
-                (on_mesh, on_axis, (on_mesh - on_axis).norm())
-            }
-            ClosestPoints::Intersecting => {
-                let hit = self.crossing(p0, p1);
-                (hit, hit, 0.0)
-            }
-            ClosestPoints::Disjoint => return None,
-        };
         let along = p1 - p0;
         let length2 = along.norm_squared();
         let t = if length2 > 0.0 {
@@ -260,9 +256,8 @@ impl Obstacles {
         } else {
             0.0
         };
-        let toward = obstacle_point - axis_point;
         let robot_point = if gap > 0.0 {
-            axis_point + toward * (radius / gap)
+            axis_point + (obstacle_point - axis_point) * (radius / gap)
         } else {
             axis_point
         };
@@ -277,13 +272,157 @@ impl Obstacles {
             triangle: triangle as usize,
         })
     }
+}
 
-    /// Where the segment p0 → p1 crosses the mesh surface (it is known to touch it).
-    fn crossing(&self, p0: Point3<f64>, p1: Point3<f64>) -> Point3<f64> {
-        let ray = Ray::new(p0, p1 - p0);
-        match self.mesh.cast_local_ray(&ray, 1.0, false) {
-            Some(t) => ray.point_at(t),
-            None => self.mesh.project_local_point(&p0, false).point,
+/// Distance between two axis-aligned boxes (0 when they overlap): a lower bound of the
+/// distance between anything inside them.
+fn box_distance(lo: Point3<f64>, hi: Point3<f64>, mins: Point3<f64>, maxs: Point3<f64>) -> f64 {
+    let mut sum = 0.0;
+    for k in 0..3 {
+        let gap = (mins[k] - hi[k]).max(lo[k] - maxs[k]).max(0.0);
+        sum += gap * gap;
+    }
+    sum.sqrt()
+}
+
+/// Distance between segment p0–p1 and triangle abc, with the closest points (on the
+/// segment, on the triangle). Exact: 0 where the segment crosses the triangle; otherwise
+/// the closest pair has a segment end or a triangle edge in it, so it is the least of the
+/// two end-to-triangle and three segment-to-edge distances.
+fn segment_triangle(
+    p0: Point3<f64>,
+    p1: Point3<f64>,
+    a: Point3<f64>,
+    b: Point3<f64>,
+    c: Point3<f64>,
+) -> (f64, (Point3<f64>, Point3<f64>)) {
+    let normal = (b - a).cross(&(c - a));
+    let (d0, d1) = (normal.dot(&(p0 - a)), normal.dot(&(p1 - a)));
+    // The segment's ends on opposite sides of the plane (or one on it, not both).
+    if (d0 <= 0.0 && d1 >= 0.0 || d0 >= 0.0 && d1 <= 0.0) && (d0 - d1).abs() > 0.0 {
+        let x = p0 + (p1 - p0) * (d0 / (d0 - d1));
+        let inside = [(a, b), (b, c), (c, a)]
+            .iter()
+            .all(|&(u, v)| normal.dot(&(v - u).cross(&(x - u))) >= 0.0);
+        if inside {
+            return (0.0, (x, x));
         }
+    }
+    let mut best = (f64::INFINITY, (p0, a));
+    let mut consider = |on_segment: Point3<f64>, on_triangle: Point3<f64>| {
+        let d = (on_triangle - on_segment).norm();
+        if d < best.0 {
+            best = (d, (on_segment, on_triangle));
+        }
+    };
+    for p in [p0, p1] {
+        consider(p, point_triangle(p, a, b, c));
+    }
+    for (u, v) in [(a, b), (b, c), (c, a)] {
+        let (on_segment, on_edge) = segment_segment(p0, p1, u, v);
+        consider(on_segment, on_edge);
+    }
+    best
+}
+
+/// The point of triangle abc closest to p (Ericson, *Real-Time Collision Detection*,
+/// 2005, §5.1.5: Voronoi regions of the vertices, edges and face).
+fn point_triangle(p: Point3<f64>, a: Point3<f64>, b: Point3<f64>, c: Point3<f64>) -> Point3<f64> {
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(&ap), ac.dot(&ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(&bp), ac.dot(&bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(&cp), ac.dot(&cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let scale = 1.0 / (va + vb + vc);
+    a + ab * (vb * scale) + ac * (vc * scale)
+}
+
+/// The closest points of segments p1–q1 and p2–q2 (Ericson 2005, §5.1.9); the second
+/// segment has positive length (a validated triangle edge).
+fn segment_segment(
+    p1: Point3<f64>,
+    q1: Point3<f64>,
+    p2: Point3<f64>,
+    q2: Point3<f64>,
+) -> (Point3<f64>, Point3<f64>) {
+    let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
+    let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
+    let (s, t) = if a <= f64::MIN_POSITIVE {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(&r);
+        let b = d1.dot(&d2);
+        let denom = a * e - b * b;
+        let s = if denom > 0.0 {
+            ((b * f - c * e) / denom).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let t = (b * s + f) / e;
+        if t < 0.0 {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else if t > 1.0 {
+            (((b - c) / a).clamp(0.0, 1.0), 1.0)
+        } else {
+            (s, t)
+        }
+    };
+    (p1 + d1 * s, p2 + d2 * t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Isometry3;
+    use parry3d::query::distance;
+    use parry3d::shape::{Segment, Triangle};
+
+    /// The closed-form segment–triangle distance against parry's GJK on seeded random
+    /// pairs, near and crossing ones included.
+    #[test]
+    fn segment_triangle_matches_gjk() {
+        let mut state = 11u64;
+        let mut uniform = |lo: f64, hi: f64| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            lo + (hi - lo) * ((state >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let mut crossing = 0;
+        for _ in 0..5000 {
+            let mut point =
+                || Point3::new(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-1.0, 1.0));
+            let (p0, p1, a, b, c) = (point(), point(), point(), point(), point());
+            let (d, (on_segment, on_triangle)) = segment_triangle(p0, p1, a, b, c);
+            let id = Isometry3::identity();
+            let reference =
+                distance(&id, &Segment::new(p0, p1), &id, &Triangle::new(a, b, c)).unwrap();
+            assert!((d - reference).abs() < 1e-9, "{d} vs {reference}");
+            assert!(((on_triangle - on_segment).norm() - d).abs() < 1e-12);
+            crossing += usize::from(d == 0.0);
+        }
+        assert!(crossing > 100, "{crossing} crossing pairs");
     }
 }
