@@ -50,6 +50,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     arcs(&mut demo)?;
     ctr_mechanics(&mut demo)?;
     ctr_ik(&mut demo)?;
+    ctr_workspace(&mut demo)?;
     fits(&mut demo)?;
     fit_image(&mut demo)?;
     hexapod(&mut demo)?;
@@ -108,7 +109,7 @@ fn ctr_ik(demo: &mut Demo) -> Result<(), Failure> {
         direction: None,
     };
     for model in [ctr::Model::Bending, ctr::Model::Torsion] {
-        let report = ctr::ik_solve(&robot, &start, model, IkOptions::default(), &target)?;
+        let report = ctr::ik_solve(&robot, &start, model, IkOptions::default(), &target, None)?;
         demo.lines.push(format!(
             "ctr ik       {}: {} model, {}",
             fixture.name,
@@ -133,6 +134,7 @@ fn ctr_ik(demo: &mut Demo) -> Result<(), Failure> {
         ctr::Model::Bending,
         IkOptions::default(),
         &targets,
+        None,
     )?;
     demo.lines.push(format!(
         "ctr ik --targets {}: {}/{} targets of a 8 mm line reached (bending-only)",
@@ -288,6 +290,18 @@ fn hexapod_calibration(demo: &mut Demo) -> Result<(), Failure> {
         "hexapod-calibrated.ron",
         crate::hexapod::geometry_to_ron(&calibrated)?.as_bytes(),
     )
+}
+
+fn ctr_workspace(demo: &mut Demo) -> Result<(), Failure> {
+    let (robot, obstacle) = (fixtures::CTR_TWO_TUBE, fixtures::CTR_OBSTACLE);
+    let (line, svg, ply) = ctr::workspace_demo(
+        (robot.name, robot.text),
+        (obstacle.name, obstacle.text),
+        8192,
+    )?;
+    demo.lines.push(line);
+    demo.write("ctr-workspace.svg", svg.as_bytes())?;
+    demo.write("ctr-workspace.ply", ply.as_bytes())
 }
 
 fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {

@@ -401,3 +401,104 @@ fn jacobian_rejects_bad_files() {
     env.run(&["ctr", "jacobian", "garbage.ron"])
         .assert_input_error(&["garbage.ron"]);
 }
+
+/// The plane y = −0.03 m as two triangles over the robot's reach.
+const WALL: &str = "v -1 -0.03 -1\nv 1 -0.03 -1\nv 1 -0.03 1\nv -1 -0.03 1\nf 1 2 3\nf 1 3 4\n";
+
+#[test]
+fn ik_keeps_the_minimum_clearance_to_obstacles() {
+    let env = TestEnv::new();
+    env.write("robot.ron", ROBOT);
+    env.write("wall.obj", WALL);
+    let goal = shape_tip(&env, "bending", &[0.8, -0.3, 2.0], &[-0.04, -0.06, -0.1]);
+    let target = format!("{},{},{}", goal[0], goal[1], goal[2]);
+    let json = env
+        .run(&[
+            "ctr",
+            "ik",
+            "robot.ron",
+            "--model",
+            "bending",
+            "--target",
+            &target,
+            "--obstacles",
+            "wall.obj",
+            "--min-clearance",
+            "0.005",
+            "--json",
+        ])
+        .json();
+    assert_eq!(json["reached"], true, "{json}");
+    let clearance = &json["clearance"];
+    assert!(
+        clearance["distance"].as_f64().unwrap() >= 0.005,
+        "{clearance}"
+    );
+    // The closest robot point is on the wall's side; the mesh point on the wall.
+    assert!((clearance["obstacle_point"][1].as_f64().unwrap() + 0.03).abs() < 1e-12);
+    // A target 1 mm from the wall is out of reach with 5 mm clearance: closest point.
+    let json = env
+        .run(&[
+            "ctr",
+            "ik",
+            "robot.ron",
+            "--model",
+            "bending",
+            "--target",
+            "0,-0.029,0.12",
+            "--obstacles",
+            "wall.obj",
+            "--min-clearance",
+            "0.005",
+            "--json",
+        ])
+        .json();
+    assert_eq!(json["reached"], false);
+    assert!(json["clearance"]["distance"].as_f64().unwrap() >= 0.005);
+}
+
+#[test]
+fn bad_obstacles_are_input_errors() {
+    let env = TestEnv::new();
+    env.write("robot.ron", ROBOT);
+    env.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 nope\nf 1 2 3\n");
+    env.run(&[
+        "ctr",
+        "ik",
+        "robot.ron",
+        "--model",
+        "bending",
+        "--target",
+        "0,0,0.1",
+        "--obstacles",
+        "bad.obj",
+    ])
+    .assert_input_error(&["bad.obj:3"]);
+    let out = env.run(&[
+        "ctr",
+        "ik",
+        "robot.ron",
+        "--model",
+        "bending",
+        "--target",
+        "0,0,0.1",
+        "--min-clearance",
+        "0.001",
+    ]);
+    assert_eq!(out.status, 2);
+    env.write("wall.obj", WALL);
+    env.run(&[
+        "ctr",
+        "ik",
+        "robot.ron",
+        "--model",
+        "bending",
+        "--target",
+        "0,0,0.1",
+        "--obstacles",
+        "wall.obj",
+        "--min-clearance",
+        "inf",
+    ])
+    .assert_input_error(&["--min-clearance"]);
+}

@@ -5,18 +5,24 @@
 //! optionally dx, dy, dz) in order, each warm-started from the previous solution. A target
 //! out of reach is not an error: the closest point found is reported with
 //! `reached: false`.
+//!
+//! `--obstacles M.obj` adds the constraint that the robot's outer surface (capsules along
+//! the backbone) keeps at least `--min-clearance D` (m; default 0: no contact) from the
+//! mesh at every accepted iterate and at the solution; the clearance is reported.
 
 use std::path::{Path, PathBuf};
 
 use clap::Args;
 use ctr_mechanics::{
-    Actuation, IkModel, IkOptions, IkSolution, IkTarget, InverseKinematics, Robot, TorsionOptions,
+    Actuation, IkModel, IkOptions, IkSolution, IkTarget, InverseKinematics, Obstacles, Robot,
+    TorsionOptions,
 };
 use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::ctr::arcs::FrameReport;
+use crate::ctr::obstacles::{ClearanceReport, read_obstacles};
 use crate::ctr::robot_file;
 use crate::ctr::shape::Model;
 use crate::failure::Failure;
@@ -47,6 +53,12 @@ pub(crate) struct IkArgs {
     /// Seed of the random starts.
     #[arg(long, default_value_t = 1)]
     pub(crate) seed: u64,
+    /// Obstacles: a Wavefront OBJ triangle mesh (m, base frame) the robot must keep clear of.
+    #[arg(long)]
+    pub(crate) obstacles: Option<PathBuf>,
+    /// Minimum clearance between the robot's outer surface and the obstacles (m).
+    #[arg(long, requires = "obstacles", allow_hyphen_values = true)]
+    pub(crate) min_clearance: Option<f64>,
     /// Position tolerance for `reached` (m).
     #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
     pub(crate) tolerance: f64,
@@ -74,6 +86,9 @@ pub(crate) struct SolutionReport {
     /// S of the equilibrium (torsion model).
     #[serde(skip_serializing_if = "Option::is_none")]
     stability: Option<f64>,
+    /// Clearance to the obstacles at the solution (with `--obstacles`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    clearance: Option<ClearanceReport>,
 }
 
 impl SolutionReport {
@@ -90,6 +105,7 @@ impl SolutionReport {
             iterations: solution.iterations,
             starts: solution.starts,
             stability: solution.equilibrium.map(|e| e.stability),
+            clearance: solution.clearance.as_ref().map(ClearanceReport::from),
         }
     }
 
@@ -157,6 +173,10 @@ impl Report for IkReport {
         ));
         if let Some(st) = s.stability {
             out.push_str(&format!("stability S = {}\n", num(st, 5)));
+        }
+        if let Some(c) = &s.clearance {
+            out.push_str(&c.human());
+            out.push('\n');
         }
     }
 }
@@ -290,6 +310,23 @@ fn numerical(err: &ctr_mechanics::MechanicsError) -> Failure {
     Failure::numerical(format!("ctr ik: {err}"))
 }
 
+/// A minimum clearance to obstacles.
+pub(crate) type ClearanceLimit<'a> = Option<(&'a Obstacles, f64)>;
+
+fn solver<'a>(
+    robot: &'a Robot,
+    model: Model,
+    options: IkOptions,
+    limit: ClearanceLimit<'a>,
+) -> Result<InverseKinematics<'a>, Failure> {
+    let ik = InverseKinematics::new(robot, ik_model(model), options)
+        .map_err(|err| Failure::input(format!("tubes: {err}")))?;
+    Ok(match limit {
+        Some((obstacles, minimum)) => ik.with_clearance(obstacles, minimum),
+        None => ik,
+    })
+}
+
 /// Solves one target.
 pub(crate) fn solve_one(
     robot: &Robot,
@@ -297,9 +334,9 @@ pub(crate) fn solve_one(
     model: Model,
     options: IkOptions,
     target: &IkTarget,
+    limit: ClearanceLimit<'_>,
 ) -> Result<SolutionReport, Failure> {
-    let ik = InverseKinematics::new(robot, ik_model(model), options)
-        .map_err(|err| Failure::input(format!("tubes: {err}")))?;
+    let ik = solver(robot, model, options, limit)?;
     let solution = ik.solve(target, start).map_err(|err| numerical(&err))?;
     Ok(SolutionReport::new(target, &solution))
 }
@@ -311,9 +348,9 @@ pub(crate) fn follow(
     model: Model,
     options: IkOptions,
     targets: &[IkTarget],
+    limit: ClearanceLimit<'_>,
 ) -> Result<PathReport, Failure> {
-    let ik = InverseKinematics::new(robot, ik_model(model), options)
-        .map_err(|err| Failure::input(format!("tubes: {err}")))?;
+    let ik = solver(robot, model, options, limit)?;
     let solutions = ik.follow(targets, start).map_err(|err| numerical(&err))?;
     let results: Vec<SolutionReport> = targets
         .iter()
@@ -367,9 +404,17 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
         Some(path) => Some(read_targets(&CsvTable::read(path, "targets")?)?),
         None => None,
     };
+    let minimum = args.min_clearance.unwrap_or(0.0);
+    if !minimum.is_finite() {
+        return Err(Failure::input(format!(
+            "--min-clearance: expected a finite length (m), got {minimum}"
+        )));
+    }
+    let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
+    let limit = obstacles.as_ref().map(|o| (o, minimum));
     let (robot, start) = load_robot(&args.file)?;
     if let Some(targets) = path_targets {
-        let report = follow(&robot, &start, args.model, options, &targets)?;
+        let report = follow(&robot, &start, args.model, options, &targets, limit)?;
         return printer::print_stdout(&report, args.output.json);
     }
     let Some(target) = single else {
@@ -377,7 +422,7 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
             "--target: expected x,y,z (or --targets T.csv)",
         ));
     };
-    let solution = solve_one(&robot, &start, args.model, options, &target)?;
+    let solution = solve_one(&robot, &start, args.model, options, &target, limit)?;
     printer::print_stdout(
         &IkReport {
             model: args.model,

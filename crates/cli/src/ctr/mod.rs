@@ -3,10 +3,12 @@
 mod arcs;
 mod ik;
 mod jacobian;
+mod obstacles;
 mod robot_file;
 mod shape;
 mod stability;
 mod views;
+mod workspace;
 
 use clap::Subcommand;
 
@@ -17,6 +19,7 @@ pub(crate) use ik::IkArgs;
 pub(crate) use jacobian::JacobianArgs;
 pub(crate) use shape::ShapeArgs;
 pub(crate) use stability::StabilityArgs;
+pub(crate) use workspace::WorkspaceArgs;
 
 /// The `ctr` subcommands.
 #[derive(Debug, Subcommand)]
@@ -31,6 +34,8 @@ pub(crate) enum CtrCommand {
     Jacobian(JacobianArgs),
     /// Inverse kinematics: the actuation that puts the tip at a target (or along a path).
     Ik(IkArgs),
+    /// Reachable workspace: sampled actuations, tip cloud, volume, optional clearance.
+    Workspace(WorkspaceArgs),
 }
 
 /// Runs one `ctr` subcommand.
@@ -41,13 +46,17 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
         CtrCommand::Stability(args) => stability::run(&args),
         CtrCommand::Jacobian(args) => jacobian::run(&args),
         CtrCommand::Ik(args) => ik::run(&args),
+        CtrCommand::Workspace(args) => workspace::run(&args),
     }
 }
 
 pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
 pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
+#[allow(unused_imports)] // for `ctr ik --obstacles`
+pub(crate) use obstacles::{ClearanceReport, parse_obj, read_obstacles};
 pub(crate) use robot_file::robot_from_ron;
 pub(crate) use shape::{
     Model, bending_report, shape_svg, torsion_report, tubes_mesh as shape_mesh,
 };
 pub(crate) use stability::{evaluate as stability_report, sweep_svg};
+pub(crate) use workspace::demo as workspace_demo;
