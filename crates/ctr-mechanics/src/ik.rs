@@ -102,7 +102,7 @@ pub struct IkSolution {
     pub reached: bool,
     /// Iterations spent over all starts.
     pub iterations: usize,
-    /// Starts tried (1 + random restarts used).
+    /// Starts tried (the given one, then the random restarts used).
     pub starts: usize,
     /// The equilibrium (torsion model).
     pub equilibrium: Option<Equilibrium>,
@@ -236,7 +236,9 @@ impl<'a> InverseKinematics<'a> {
         let mut best: Option<IkSolution> = None;
         let mut iterations = 0;
         let mut last_error = None;
+        let mut tried = 0;
         for attempt in 0..=self.options.restarts {
+            tried = attempt + 1;
             if attempt > 0 {
                 let mut t = [0.0; MAX_TUBES];
                 for i in 0..n {
@@ -248,9 +250,8 @@ impl<'a> InverseKinematics<'a> {
             }
             let warm = if attempt == 0 { previous } else { None };
             match self.descend(&target, z, warm) {
-                Ok((mut solution, used)) => {
+                Ok((solution, used)) => {
                     iterations += used;
-                    solution.starts = attempt + 1;
                     let better = best.as_ref().is_none_or(|b| {
                         solution.reached && !b.reached
                             || solution.reached == b.reached && solution.residual < b.residual
@@ -268,6 +269,7 @@ impl<'a> InverseKinematics<'a> {
         match best {
             Some(mut solution) => {
                 solution.iterations = iterations;
+                solution.starts = tried;
                 Ok(solution)
             }
             None => Err(match last_error {

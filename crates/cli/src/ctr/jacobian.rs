@@ -132,12 +132,14 @@ pub(crate) fn jacobian_of(
             let (_, solution) = solve_torsion(robot, actuation)?;
             let tight = TorsionOptions {
                 tolerance: JACOBIAN_TOLERANCE,
-                newton_tolerance: 1e-12,
+                newton_tolerance: 1e-11,
                 ..TorsionOptions::default()
             };
+            // Polished where Newton gets there at the tighter tolerance; otherwise the
+            // search's equilibrium (good to its own 1e-10 rad) is used as it is.
             let polished = TorsionModel::new(robot, actuation, tight)
                 .solve_from(&actuation.rotations, &solution.equilibrium.tip_angles)
-                .map_err(|err| Failure::numerical(format!("torsion Jacobian: {err}")))?;
+                .unwrap_or(solution.equilibrium);
             let jacobian =
                 torsion_jacobian(robot, actuation, &polished.tip_angles, JACOBIAN_TOLERANCE)
                     .map_err(|err| Failure::numerical(format!("torsion Jacobian: {err}")))?;

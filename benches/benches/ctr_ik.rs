@@ -1,0 +1,131 @@
+//! Benchmarks of the tip-pose Jacobians and inverse kinematics on seeded three-tube
+//! robots (the fixture's tubes): the analytic bending-only Jacobian, the torsion Jacobian
+//! (one variational IVP at an equilibrium, 1e-10 tolerance), and one IK solve of each
+//! model to a reachable target (the tip of another random feasible actuation) from the
+//! fixture's actuation.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use ctr_mechanics::{
+    Actuation, Equilibrium, IkModel, IkOptions, IkTarget, InverseKinematics, Robot, TorsionModel,
+    TorsionOptions, TranslationBox, Tube, bending_jacobian, bending_tip, torsion_jacobian,
+};
+use microkin_benches::SplitMix64;
+use std::hint::black_box;
+
+fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
+    Tube {
+        outer_diameter: od,
+        inner_diameter: id,
+        youngs_modulus: 60e9,
+        poisson_ratio: 0.33,
+        straight_length: straight,
+        curved_length: curved,
+        curvature,
+        density: None,
+    }
+}
+
+/// The fixture's three-tube robot (fixtures/ctr-three-tube.ron).
+fn robot() -> Robot {
+    Robot::new(vec![
+        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
+        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
+        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
+    ])
+    .unwrap()
+}
+
+/// Uniformly random feasible actuations.
+fn actuations(robot: &Robot, rng: &mut SplitMix64, count: usize) -> Vec<Actuation> {
+    let bounds = TranslationBox::new(robot).unwrap();
+    (0..count)
+        .map(|_| {
+            let mut t = [0.0; 6];
+            for v in t.iter_mut().take(3) {
+                *v = rng.uniform(0.0, 1.0);
+            }
+            let beta = bounds.translations(&bounds.at_fractions(&t));
+            Actuation {
+                rotations: (0..3)
+                    .map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI))
+                    .collect(),
+                translations: beta[..3].to_vec(),
+            }
+        })
+        .collect()
+}
+
+fn home() -> Actuation {
+    Actuation {
+        rotations: vec![0.0, 2.0, 4.0],
+        translations: vec![-0.05, -0.07, -0.09],
+    }
+}
+
+fn jacobians(c: &mut Criterion) {
+    let robot = robot();
+    let acts = actuations(&robot, &mut SplitMix64::new(1), 64);
+    let mut k = 0;
+    c.bench_function("ctr_ik/bending_jacobian_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % acts.len();
+            bending_jacobian(black_box(&robot), black_box(&acts[k]))
+        })
+    });
+    let solved: Vec<(Actuation, Equilibrium)> = acts
+        .iter()
+        .filter_map(|a| {
+            let model = TorsionModel::new(&robot, a, TorsionOptions::default());
+            model
+                .solve(&a.rotations)
+                .ok()
+                .map(|s| (a.clone(), s.equilibrium))
+        })
+        .collect();
+    c.bench_function("ctr_ik/torsion_jacobian_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % solved.len();
+            let (a, eq) = &solved[k];
+            torsion_jacobian(&robot, black_box(a), black_box(&eq.tip_angles), 1e-10).unwrap()
+        })
+    });
+}
+
+fn inverse(c: &mut Criterion) {
+    let robot = robot();
+    let targets: Vec<IkTarget> = actuations(&robot, &mut SplitMix64::new(3), 64)
+        .iter()
+        .map(|a| IkTarget {
+            position: bending_tip(&robot, a).translation.vector,
+            direction: None,
+        })
+        .collect();
+    let start = home();
+    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let mut k = 0;
+    c.bench_function("ctr_ik/ik_bending_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % targets.len();
+            ik.solve(black_box(&targets[k]), &start).unwrap()
+        })
+    });
+    let torsion = InverseKinematics::new(
+        &robot,
+        IkModel::Torsion(TorsionOptions::default()),
+        IkOptions::default(),
+    )
+    .unwrap();
+    let mut group = c.benchmark_group("ctr_ik");
+    group.sample_size(10);
+    group.bench_function("ik_torsion_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % targets.len();
+            torsion.solve(black_box(&targets[k]), &start)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, jacobians, inverse);
+criterion_main!(benches);
