@@ -106,6 +106,25 @@ pub enum MechanicsError {
         /// How many (unstable) equilibria were found.
         found: usize,
     },
+    /// A load component is not finite.
+    InvalidLoad {
+        /// `tip_force`, `tip_moment`, `gravity` or `distributed_force`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// Gravity was asked for but tube `index` has no density.
+    MissingDensity {
+        /// The tube without `density`.
+        index: usize,
+    },
+    /// Load continuation stalled before the full load.
+    LoadNotReached {
+        /// Fraction of the load at which the last equilibrium converged (0…1).
+        fraction: f64,
+        /// The smallest load step it tried.
+        step: f64,
+    },
 }
 
 impl fmt::Display for MechanicsError {
@@ -202,6 +221,23 @@ impl fmt::Display for MechanicsError {
                 f,
                 "the torsion model found {found} equilibria and every one is unstable (S ≤ 0); \
                  the robot snaps at this actuation: change the rotations slightly"
+            ),
+            Self::InvalidLoad { field, value } => write!(
+                f,
+                "{field}: expected finite components (N, N·m or m/s²), got {value}"
+            ),
+            Self::MissingDensity { index } => write!(
+                f,
+                "tubes[{index}].density: gravity needs every tube's density (kg/m³) and tube \
+                 {index} has none; add `density: <kg/m³>` to it or drop the gravity"
+            ),
+            Self::LoadNotReached { fraction, step } => write!(
+                f,
+                "the loaded model converged only up to {:.1} % of the load (load continuation \
+                 stalled at steps of {:.2e} of the load); the robot may buckle or snap under it: \
+                 try a smaller load, or a load closer to the robot's tangent",
+                100.0 * fraction,
+                step
             ),
         }
     }

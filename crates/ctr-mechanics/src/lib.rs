@@ -21,7 +21,9 @@
 
 mod backbone;
 mod bending;
+mod coefficients;
 mod error;
+mod loaded;
 mod ode;
 mod robot;
 mod sections;
@@ -32,6 +34,7 @@ mod tube;
 pub use crate::backbone::*;
 pub use crate::bending::*;
 pub use crate::error::*;
+pub use crate::loaded::*;
 pub use crate::ode::*;
 pub use crate::robot::*;
 pub use crate::sections::*;

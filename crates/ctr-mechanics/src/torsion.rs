@@ -31,6 +31,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, SMatrix, SVector, Translation3, UnitQuaternion};
 
+use crate::coefficients::{Coefficients, section_coefficients, torsional_stiffnesses};
 use crate::{
     Actuation, DormandPrince, MAX_SECTIONS, MAX_TUBES, MechanicsError, Robot, Sections, System,
 };
@@ -84,21 +85,6 @@ impl Default for TorsionOptions {
             starts_per_tube: 0,
         }
     }
-}
-
-/// The ODE coefficients of one section.
-#[derive(Debug, Clone, Copy, Default)]
-struct Coefficients {
-    /// k_i κ_i / (G_iJ_i K).
-    a: [f64; MAX_TUBES],
-    /// k_i κ_i.
-    m: [f64; MAX_TUBES],
-    /// 1 / K.
-    inverse_stiffness: f64,
-    /// Σ k_i κ_i².
-    bending_constant: f64,
-    /// G_iJ_i of the tubes present, 0 for the others.
-    torsional: [f64; MAX_TUBES],
 }
 
 /// One evaluation of the tip-angle initial-value problem.
@@ -292,34 +278,14 @@ impl TorsionModel {
     /// The model of `robot` at the translations of `actuation` (its rotations are the
     /// commands given later). The actuation must have passed [`Robot::check`].
     pub fn new(robot: &Robot, actuation: &Actuation, options: TorsionOptions) -> Self {
-        let tubes = robot.tubes();
-        let n = tubes.len().min(MAX_TUBES);
+        let n = robot.len().min(MAX_TUBES);
         let sections = Sections::new(robot, actuation);
-        let mut torsional = [0.0; MAX_TUBES];
+        let torsional = torsional_stiffnesses(robot, n);
         let mut translations = [0.0; MAX_TUBES];
-        for i in 0..n {
-            torsional[i] = tubes[i].torsional_stiffness();
-            translations[i] = actuation.translations.get(i).copied().unwrap_or(0.0);
+        for (i, t) in translations.iter_mut().enumerate().take(n) {
+            *t = actuation.translations.get(i).copied().unwrap_or(0.0);
         }
-        let mut coefficients = [Coefficients::default(); MAX_SECTIONS];
-        for (c, section) in coefficients.iter_mut().zip(sections.as_slice()) {
-            let stiffness = section.stiffness;
-            c.inverse_stiffness = if stiffness > 0.0 {
-                1.0 / stiffness
-            } else {
-                0.0
-            };
-            for i in section.tubes.iter().filter(|&i| i < n) {
-                c.torsional[i] = torsional[i];
-                if section.is_curved(i) {
-                    let k = tubes[i].bending_stiffness();
-                    let kappa = tubes[i].curvature;
-                    c.m[i] = k * kappa;
-                    c.a[i] = k * kappa * c.inverse_stiffness / torsional[i];
-                    c.bending_constant += k * kappa * kappa;
-                }
-            }
-        }
+        let coefficients = section_coefficients(robot, &sections, n);
         Self {
             n,
             length: sections.total_length().max(1e-3),

@@ -1,0 +1,427 @@
+//! The externally loaded model: zero load against the torsion model, a straight cantilever
+//! against the small-deflection formula and an independent elastica, global equilibrium
+//! of force and moment, the compliance against central differences and its symmetry, the
+//! buckling load, and the input errors.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+mod common;
+
+use common::{Rng, random_three, tube};
+use ctr_mechanics::{
+    Actuation, Load, LoadedModel, LoadedOptions, MechanicsError, Robot, TorsionModel,
+    TorsionOptions,
+};
+use nalgebra::{Matrix6, Vector3};
+
+fn options(tolerance: f64) -> LoadedOptions {
+    LoadedOptions {
+        tolerance,
+        torsion: TorsionOptions {
+            tolerance,
+            ..TorsionOptions::default()
+        },
+        ..LoadedOptions::default()
+    }
+}
+
+#[test]
+fn zero_load_reproduces_the_torsion_model() {
+    let mut rng = Rng::new(11);
+    let mut checked = 0;
+    for _ in 0..8 {
+        let (robot, act) = random_three(&mut rng);
+        let torsion = TorsionModel::new(
+            &robot,
+            &act,
+            TorsionOptions {
+                tolerance: 1e-12,
+                ..TorsionOptions::default()
+            },
+        );
+        let Ok(sol) = torsion.solve(&act.rotations) else {
+            continue;
+        };
+        let model = LoadedModel::new(&robot, &act, &Load::default(), options(1e-12)).unwrap();
+        let loaded = model.solve(&act.rotations).unwrap();
+        let eq = loaded.equilibrium;
+        let d = (eq.tip.translation.vector - sol.equilibrium.tip.translation.vector).norm();
+        assert!(d < 1e-10, "tip differs by {d} m");
+        assert!(
+            (eq.tip_angles - sol.equilibrium.tip_angles).amax() < 1e-9,
+            "tip angles"
+        );
+        assert!(
+            (eq.stability - sol.equilibrium.stability).abs() < 1e-6 * eq.stability.abs().max(1.0)
+        );
+        assert!((eq.energy - sol.equilibrium.energy).abs() < 1e-9);
+        assert!(eq.base_force.norm() == 0.0 && eq.base_moment.norm() < 1e-30);
+        assert_eq!(loaded.equilibria.len(), sol.equilibria.len());
+        let a = torsion.profile(&sol.equilibrium.tip_angles, 10).unwrap();
+        let b = model.profile(&eq, 10).unwrap();
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x.s - y.s).abs() < 1e-15);
+            let d = (x.frame.translation.vector - y.frame.translation.vector).norm();
+            assert!(d < 1e-10, "backbone differs by {d} m at s = {}", x.s);
+            assert!(x.frame.rotation.angle_to(&y.frame.rotation) < 1e-9);
+        }
+        checked += 1;
+    }
+    assert!(checked >= 6, "only {checked} robots compared");
+}
+
+/// One straight tube, `exposed` m in front of the plate.
+fn cantilever(exposed: f64) -> (Robot, Actuation) {
+    let t = tube(1.2e-3, 0.9e-3, 0.3, 0.0, 0.0);
+    let robot = Robot::new(vec![t]).unwrap();
+    let act = Actuation {
+        rotations: vec![0.0],
+        translations: vec![exposed - 0.3],
+    };
+    (robot, act)
+}
+
+fn solve_with(robot: &Robot, act: &Actuation, load: Load) -> ctr_mechanics::LoadedEquilibrium {
+    let model = LoadedModel::new(robot, act, &load, options(1e-11)).unwrap();
+    model.solve(&act.rotations).unwrap().equilibrium
+}
+
+#[test]
+fn small_tip_force_matches_beam_theory() {
+    let length = 0.1;
+    let (robot, act) = cantilever(length);
+    let ei = robot.tubes()[0].bending_stiffness();
+    // Force in the y direction: δ = F L³ / (3 EI), here about 0.1 mm.
+    let force = 1e-4 * 3.0 * ei / length.powi(3);
+    let load = Load {
+        tip_force: Vector3::new(0.0, force, 0.0),
+        ..Load::default()
+    };
+    let eq = solve_with(&robot, &act, load);
+    let delta = eq.tip.translation.vector.y;
+    let expected = force * length.powi(3) / (3.0 * ei);
+    let rel = (delta - expected).abs() / expected;
+    assert!(rel < 1e-3, "δ = {delta}, beam theory {expected}, rel {rel}");
+    assert!(eq.tip.translation.vector.x.abs() < 1e-15);
+}
+
+/// The planar elastica of a cantilever under a transverse dead force, by a separate method:
+/// θ'' = −(F/EI) cos θ, θ(0) = 0, θ'(L) = 0, shot on θ'(0) by bisection and integrated by
+/// fixed-step RK4 with x = ∫ sin θ, z = ∫ cos θ.
+fn elastica(force: f64, ei: f64, length: f64) -> (f64, f64) {
+    let steps = 20_000;
+    let h = length / steps as f64;
+    let shoot = |k0: f64| {
+        // y = (θ, θ', x, z)
+        let f = |y: [f64; 4]| [y[1], -(force / ei) * y[0].cos(), y[0].sin(), y[0].cos()];
+        let mut y = [0.0, k0, 0.0, 0.0];
+        for _ in 0..steps {
+            let k1 = f(y);
+            let a = |k: [f64; 4], c: f64| {
+                [
+                    y[0] + c * k[0],
+                    y[1] + c * k[1],
+                    y[2] + c * k[2],
+                    y[3] + c * k[3],
+                ]
+            };
+            let k2 = f(a(k1, 0.5 * h));
+            let k3 = f(a(k2, 0.5 * h));
+            let k4 = f(a(k3, h));
+            for i in 0..4 {
+                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        y
+    };
+    // θ'(0) = F·z_L/EI lies in (0, F L / EI]; θ'(L) decreases with θ'(0) there.
+    let (mut lo, mut hi) = (0.0, force * length / ei);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if shoot(mid)[1] > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let y = shoot(0.5 * (lo + hi));
+    (y[2], y[3])
+}
+
+#[test]
+fn large_tip_force_matches_the_elastica() {
+    let length = 0.1;
+    let (robot, act) = cantilever(length);
+    let ei = robot.tubes()[0].bending_stiffness();
+    let force = 3.0 * ei / (length * length); // F L² / EI = 3: tip turns by ~60°
+    let (x, z) = elastica(force, ei, length);
+    assert!(
+        x > 0.5 * length,
+        "the reference is a large deflection: x = {x}"
+    );
+    let load = Load {
+        tip_force: Vector3::new(force, 0.0, 0.0),
+        ..Load::default()
+    };
+    let eq = solve_with(&robot, &act, load);
+    let p = eq.tip.translation.vector;
+    assert!((p.x - x).abs() < 1e-6, "x {} vs elastica {x}", p.x);
+    assert!((p.z - z).abs() < 1e-6, "z {} vs elastica {z}", p.z);
+    assert!(p.y.abs() < 1e-12);
+    assert!(eq.is_stable());
+}
+
+fn dense_robot() -> (Robot, Actuation) {
+    let mut rng = Rng::new(5);
+    let (robot, act) = random_three(&mut rng);
+    let tubes = robot
+        .tubes()
+        .iter()
+        .enumerate()
+        .map(|(i, t)| ctr_mechanics::Tube {
+            density: Some(6450.0 + 100.0 * i as f64),
+            ..*t
+        })
+        .collect();
+    (Robot::new(tubes).unwrap(), act)
+}
+
+/// Composite Simpson's rule over each section's samples (`per` intervals, even).
+fn simpson(values: &[Vector3<f64>], s: &[f64], per: usize) -> Vector3<f64> {
+    let mut total = Vector3::zeros();
+    for start in (0..values.len() - 1).step_by(per) {
+        let h = (s[start + per] - s[start]) / per as f64;
+        for k in 0..=per {
+            let w = if k == 0 || k == per {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            total += values[start + k] * (w * h / 3.0);
+        }
+    }
+    total
+}
+
+#[test]
+fn global_equilibrium_with_gravity_and_a_tip_wrench() {
+    let (robot, act) = dense_robot();
+    let load = Load {
+        tip_force: Vector3::new(0.05, -0.03, 0.02),
+        tip_moment: Vector3::new(1e-3, 2e-3, -1e-3),
+        gravity: Vector3::new(0.0, -9.81, 0.0),
+        distributed_force: Vector3::zeros(),
+    };
+    let model = LoadedModel::new(&robot, &act, &load, options(1e-10)).unwrap();
+    let eq = model.solve(&act.rotations).unwrap().equilibrium;
+    // ∫ f ds = g Σ ρ_i A_i × (exposed length of tube i).
+    let mut weight = Vector3::zeros();
+    for (i, t) in robot.tubes().iter().enumerate() {
+        let exposed = (act.translations[i] + t.length()).max(0.0);
+        let area =
+            std::f64::consts::PI * (t.outer_diameter.powi(2) - t.inner_diameter.powi(2)) / 4.0;
+        weight += load.gravity * (t.density.unwrap() * area * exposed);
+    }
+    let n0 = load.tip_force + weight;
+    let rel = (eq.base_force - n0).norm() / n0.norm();
+    assert!(rel < 1e-9, "n(0) {:?} vs {:?}: {rel}", eq.base_force, n0);
+    // m(0) = M + p_tip × F + ∫ p × f ds (the loads' moments about the base).
+    let per = 64;
+    let samples = model.profile(&eq, per).unwrap();
+    let s: Vec<f64> = samples.iter().map(|x| x.s).collect();
+    let sections = model.sections().as_slice();
+    // Section by section (the mass per length jumps at the breakpoints), Simpson's rule.
+    let mut moment_of_weight = Vector3::zeros();
+    for (j, section) in sections.iter().enumerate() {
+        let mass: f64 = section
+            .tubes
+            .iter()
+            .map(|i| {
+                let t = &robot.tubes()[i];
+                t.density.unwrap()
+                    * std::f64::consts::PI
+                    * (t.outer_diameter.powi(2) - t.inner_diameter.powi(2))
+                    / 4.0
+            })
+            .sum();
+        let lo = j * per;
+        let values: Vec<Vector3<f64>> = samples[lo..=lo + per]
+            .iter()
+            .map(|x| x.frame.translation.vector.cross(&(load.gravity * mass)))
+            .collect();
+        moment_of_weight += simpson(&values, &s[lo..=lo + per], per);
+    }
+    let tip = eq.tip.translation.vector;
+    let m0 = load.tip_moment + tip.cross(&load.tip_force) + moment_of_weight;
+    let rel = (eq.base_moment - m0).norm() / m0.norm();
+    assert!(rel < 1e-9, "m(0) {:?} vs {:?}: {rel}", eq.base_moment, m0);
+    // The profile ends where the solve does and starts at the plate.
+    assert!(samples[0].frame.translation.vector.norm() < 1e-15);
+    assert!((samples.last().unwrap().frame.translation.vector - tip).norm() < 1e-9);
+}
+
+fn compliance_by_differences(
+    robot: &Robot,
+    act: &Actuation,
+    load: Load,
+    h: [f64; 2],
+) -> Matrix6<f64> {
+    let base = LoadedModel::new(robot, act, &load, options(1e-11)).unwrap();
+    let eq = base.solve(&act.rotations).unwrap().equilibrium;
+    let mut c = Matrix6::zeros();
+    for col in 0..6 {
+        let mut tips = Vec::new();
+        for sign in [1.0, -1.0] {
+            let mut l = load;
+            if col < 3 {
+                l.tip_force[col] += sign * h[0];
+            } else {
+                l.tip_moment[col - 3] += sign * h[1];
+            }
+            let m = LoadedModel::new(robot, act, &l, options(1e-11)).unwrap();
+            let e = m.solve_near(&act.rotations, &eq).unwrap();
+            tips.push(e.tool_frame());
+        }
+        let step = if col < 3 { h[0] } else { h[1] };
+        let dp = (tips[0].translation.vector - tips[1].translation.vector) / (2.0 * step);
+        // Base-frame rotation rate: the rotation vector of R₊ R₋ᵀ.
+        let dr = (tips[0].rotation * tips[1].rotation.inverse()).scaled_axis() / (2.0 * step);
+        for k in 0..3 {
+            c[(k, col)] = dp[k];
+            c[(3 + k, col)] = dr[k];
+        }
+    }
+    c
+}
+
+#[test]
+fn compliance_matches_central_differences_and_is_symmetric_without_tip_moment() {
+    let (robot, act) = dense_robot();
+    for (load, symmetric) in [
+        (
+            Load {
+                tip_force: Vector3::new(0.1, 0.05, -0.05),
+                gravity: Vector3::new(0.0, -9.81, 0.0),
+                ..Load::default()
+            },
+            true,
+        ),
+        (
+            Load {
+                tip_force: Vector3::new(0.1, 0.05, -0.05),
+                tip_moment: Vector3::new(3e-3, -2e-3, 1e-3),
+                ..Load::default()
+            },
+            false,
+        ),
+    ] {
+        let model = LoadedModel::new(&robot, &act, &load, options(1e-11)).unwrap();
+        let eq = model.solve(&act.rotations).unwrap().equilibrium;
+        let c = model.compliance(&eq).unwrap();
+        let fd = compliance_by_differences(&robot, &act, load, [1e-4, 1e-6]);
+        let scale = c.amax();
+        let err = (c - fd).amax();
+        assert!(
+            err < 1e-5 * scale,
+            "compliance vs differences: {err} of {scale}\n{c}\n{fd}"
+        );
+        // Symmetry in (position, base-frame rotation vector) × (force, moment): mixed units,
+        // so compare each entry with the geometric mean of its diagonal pair.
+        let mut asym: f64 = 0.0;
+        for i in 0..6 {
+            for j in 0..6 {
+                let s = (c[(i, i)] * c[(j, j)]).abs().sqrt();
+                asym = asym.max((c[(i, j)] - c[(j, i)]).abs() / s);
+            }
+        }
+        if symmetric {
+            assert!(asym < 1e-7, "asymmetry {asym}\n{c}");
+        } else {
+            assert!(
+                asym > 1e-4,
+                "a dead tip moment should break the symmetry: {asym}"
+            );
+        }
+    }
+}
+
+#[test]
+fn axial_compression_loses_stability_at_the_euler_load() {
+    let length = 0.1;
+    let (robot, act) = cantilever(length);
+    let ei = robot.tubes()[0].bending_stiffness();
+    let critical = std::f64::consts::PI.powi(2) * ei / (4.0 * length * length);
+    for (fraction, stable) in [(0.9, true), (1.1, false)] {
+        let load = Load {
+            tip_force: Vector3::new(0.0, 0.0, -fraction * critical),
+            ..Load::default()
+        };
+        let model = LoadedModel::new(&robot, &act, &load, options(1e-10)).unwrap();
+        let torsion = model.torsion().solve(&act.rotations).unwrap().equilibrium;
+        let eq = model.solve_from(&act.rotations, &torsion).unwrap();
+        // Straight: cos(L √(P/EI)) per bending plane (linearised rod), 1 for the twist.
+        let lambda = length * (fraction * critical / ei).sqrt();
+        assert!(
+            (eq.stability - lambda.cos().powi(2)).abs() < 1e-6,
+            "S {} vs cos² λ {}",
+            eq.stability,
+            lambda.cos().powi(2)
+        );
+        assert_eq!(eq.is_stable(), stable);
+    }
+}
+
+#[test]
+fn bad_loads_are_rejected_by_name() {
+    let (robot, act) = cantilever(0.1);
+    let load = Load {
+        tip_force: Vector3::new(f64::NAN, 0.0, 0.0),
+        ..Load::default()
+    };
+    let err = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap_err();
+    assert!(matches!(
+        err,
+        MechanicsError::InvalidLoad {
+            field: "tip_force",
+            ..
+        }
+    ));
+    assert!(err.to_string().starts_with("tip_force:"));
+    let load = Load {
+        gravity: Vector3::new(0.0, 0.0, -9.81),
+        ..Load::default()
+    };
+    let err = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap_err();
+    assert_eq!(err, MechanicsError::MissingDensity { index: 0 });
+    assert!(err.to_string().starts_with("tubes[0].density"));
+}
+
+#[test]
+fn a_load_beyond_reach_reports_the_fraction_reached() {
+    let (robot, act) = cantilever(0.1);
+    let ei = robot.tubes()[0].bending_stiffness();
+    // F L²/EI = 30 with at most 2 Newton iterations per step and steps ≥ 1/4 of the load.
+    let load = Load {
+        tip_force: Vector3::new(3000.0 * ei, 0.0, 0.0),
+        ..Load::default()
+    };
+    let model = LoadedModel::new(
+        &robot,
+        &act,
+        &load,
+        LoadedOptions {
+            min_load_step: 0.25,
+            max_iterations: 2,
+            ..LoadedOptions::default()
+        },
+    )
+    .unwrap();
+    let err = model.solve(&act.rotations).unwrap_err();
+    let MechanicsError::LoadNotReached { fraction, .. } = err else {
+        panic!("expected LoadNotReached, got {err}");
+    };
+    assert!((0.0..1.0).contains(&fraction));
+    assert!(err.to_string().contains("% of the load"));
+}
