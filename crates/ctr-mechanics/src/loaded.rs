@@ -77,9 +77,13 @@
 //! tip moment (not conservative in 3-D). The tests check C against central differences
 //! of the solve, its symmetry without a tip moment and its asymmetry with one.
 //!
-//! The integrator is the shared [`DormandPrince`] on a fixed-size state of
-//! [`LOADED_CAPACITY`] entries with steps cut at the section breakpoints; cos ψ_i, sin ψ_i
-//! are integrated alongside ψ_i as in the torsion model. No heap allocation in iterations.
+//! The integrator is the shared [`DormandPrince`] on a fixed-size state (at most
+//! [`LOADED_CAPACITY`] entries, sized at compile time per tube count and per set of
+//! variational columns) with steps cut at the section breakpoints; cos ψ_i, sin ψ_i are
+//! integrated alongside ψ_i as in the torsion model. The variational entries take part in
+//! the error control with a 10× looser absolute scale (else a straight, barely loaded rod,
+//! whose backbone is trivial, would be crossed in one step that is exact for the backbone
+//! but not for its variations). No heap allocation in iterations.
 
 use nalgebra::{
     Isometry3, Matrix3, Matrix6, Rotation3, SMatrix, SVector, Translation3, UnitQuaternion, Vector3,
@@ -323,6 +327,8 @@ pub struct LoadedModel {
 /// Which variational columns an evaluation integrates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Columns {
+    /// None: the backbone only.
+    None,
     /// The unknowns (Newton).
     Unknowns,
     /// The unknowns and the six wrench components (compliance).
@@ -330,8 +336,7 @@ enum Columns {
 }
 
 /// The loaded IVP restricted to one section.
-struct Ivp<'a> {
-    n: usize,
+struct Ivp<'a, const T: usize> {
     c: &'a Coefficients,
     /// Distributed force per length here (scaled by the load fraction).
     f: Vector3<f64>,
@@ -342,7 +347,7 @@ struct Ivp<'a> {
 }
 
 #[inline(always)]
-fn mat(y: &[f64; LOADED_CAPACITY], at: usize) -> [[f64; 3]; 3] {
+fn mat<const N: usize>(y: &[f64; N], at: usize) -> [[f64; 3]; 3] {
     [
         [y[at], y[at + 1], y[at + 2]],
         [y[at + 3], y[at + 4], y[at + 5]],
@@ -351,7 +356,7 @@ fn mat(y: &[f64; LOADED_CAPACITY], at: usize) -> [[f64; 3]; 3] {
 }
 
 #[inline(always)]
-fn vec3(y: &[f64; LOADED_CAPACITY], at: usize) -> [f64; 3] {
+fn vec3<const N: usize>(y: &[f64; N], at: usize) -> [f64; 3] {
     [y[at], y[at + 1], y[at + 2]]
 }
 
@@ -367,7 +372,7 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 /// Writes d(R)/ds = R [u]× (u = (ux, uy, 0)) plus, for a variation, dR[u]× is the same
 /// formula; returns nothing, adds into `out` at `at`.
 #[inline(always)]
-fn times_skew(r: &[[f64; 3]; 3], ux: f64, uy: f64, out: &mut [f64; LOADED_CAPACITY], at: usize) {
+fn times_skew<const N: usize>(r: &[[f64; 3]; 3], ux: f64, uy: f64, out: &mut [f64; N], at: usize) {
     for row in 0..3 {
         out[at + 3 * row] += -r[row][2] * uy;
         out[at + 3 * row + 1] += r[row][2] * ux;
@@ -375,14 +380,14 @@ fn times_skew(r: &[[f64; 3]; 3], ux: f64, uy: f64, out: &mut [f64; LOADED_CAPACI
     }
 }
 
-impl System<LOADED_CAPACITY> for Ivp<'_> {
+impl<const T: usize, const N: usize> System<N> for Ivp<'_, T> {
     fn dim(&self) -> usize {
-        column_offset(self.n, self.columns)
+        column_offset(T, self.columns)
     }
 
     #[inline]
-    fn derivative(&self, _s: f64, y: &[f64; LOADED_CAPACITY], dy: &mut [f64; LOADED_CAPACITY]) {
-        let n = self.n;
+    fn derivative(&self, _s: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        let n = T;
         let c = self.c;
         let r = mat(y, R0);
         let p = vec3(y, P0);
@@ -470,7 +475,7 @@ impl System<LOADED_CAPACITY> for Ivp<'_> {
     }
 
     fn weight(&self, k: usize) -> f64 {
-        let n = self.n;
+        let n = T;
         let [length, moment, force] = self.scales;
         if k < P0 {
             1.0
@@ -489,10 +494,26 @@ impl System<LOADED_CAPACITY> for Ivp<'_> {
         } else if k < FIXED + 4 * n {
             1.0
         } else {
-            f64::INFINITY
+            // Variational entries are controlled 10× more loosely (absolute part), the
+            // position variations not at all.
+            let entry = (k - FIXED - 4 * n) % column_size(n);
+            if entry < 9 {
+                VARIATION_WEIGHT
+            } else if entry < 12 {
+                f64::INFINITY
+            } else if entry < 15 {
+                VARIATION_WEIGHT * moment
+            } else if entry < 15 + n {
+                VARIATION_WEIGHT
+            } else {
+                VARIATION_WEIGHT / length
+            }
         }
     }
 }
+
+/// Absolute scale of the variational entries in the error norm, relative to their states'.
+const VARIATION_WEIGHT: f64 = 10.0;
 
 /// What one evaluation yields.
 #[derive(Debug, Clone, Copy)]
@@ -627,16 +648,16 @@ impl LoadedModel {
     }
 
     /// The initial state at the distal end and the constant dn of every column.
-    fn initial_state(
+    fn initial_state<const N: usize>(
         &self,
         tip_angles: &TubeVector,
         tip_rotation: &Rotation3<f64>,
         fraction: f64,
         columns: usize,
         dn: &mut [Vector3<f64>; MAX_COLUMNS],
-    ) -> [f64; LOADED_CAPACITY] {
+    ) -> [f64; N] {
         let n = self.n;
-        let mut y = [0.0; LOADED_CAPACITY];
+        let mut y = [0.0; N];
         let rl = tip_rotation.matrix();
         for r in 0..3 {
             for c in 0..3 {
@@ -686,36 +707,23 @@ impl LoadedModel {
         y
     }
 
-    /// The variational columns are left out of the error control, so the step is capped
-    /// at 1/16 of the backbone: a straight, barely loaded rod would otherwise be crossed
-    /// in one step that is exact for the backbone and not for its variations.
     fn integrator(&self) -> DormandPrince {
-        let mut ode = DormandPrince::new(self.options.tolerance, 0.1 * self.length);
-        ode.max_step = self.length / 16.0;
-        ode
+        DormandPrince::new(self.options.tolerance, 0.1 * self.length)
     }
 
-    fn ivp<'a>(
+    fn ivp<'a, const T: usize>(
         &'a self,
         section: usize,
         fraction: f64,
         columns: usize,
         dn: &'a [Vector3<f64>; MAX_COLUMNS],
-    ) -> Ivp<'a> {
+    ) -> Ivp<'a, T> {
         Ivp {
-            n: self.n,
             c: &self.coefficients[section],
             f: self.distributed[section] * fraction,
             columns,
             dn,
             scales: [self.length, self.moment_scale, self.force_scale],
-        }
-    }
-
-    fn column_count(&self, columns: Columns) -> usize {
-        match columns {
-            Columns::Unknowns => self.unknowns(),
-            Columns::Wrench => self.unknowns() + 6,
         }
     }
 
@@ -727,13 +735,59 @@ impl LoadedModel {
         fraction: f64,
         columns: Columns,
     ) -> Result<Evaluation, MechanicsError> {
-        let count = self.column_count(columns);
+        macro_rules! with_tubes {
+            ($t:literal) => {
+                match columns {
+                    Columns::None => self.evaluate_n::<$t, { column_offset($t, 0) }>(
+                        rotations,
+                        tip_angles,
+                        tip_rotation,
+                        fraction,
+                        0,
+                    ),
+                    Columns::Unknowns => self.evaluate_n::<$t, { column_offset($t, $t + 3) }>(
+                        rotations,
+                        tip_angles,
+                        tip_rotation,
+                        fraction,
+                        $t + 3,
+                    ),
+                    Columns::Wrench => self.evaluate_n::<$t, { column_offset($t, $t + 9) }>(
+                        rotations,
+                        tip_angles,
+                        tip_rotation,
+                        fraction,
+                        $t + 9,
+                    ),
+                }
+            };
+        }
+        match self.n {
+            1 => with_tubes!(1),
+            2 => with_tubes!(2),
+            3 => with_tubes!(3),
+            4 => with_tubes!(4),
+            5 => with_tubes!(5),
+            _ => with_tubes!(6),
+        }
+    }
+
+    /// One IVP from the distal end to the plate, for `T` tubes on an `N`-entry state.
+    fn evaluate_n<const T: usize, const N: usize>(
+        &self,
+        rotations: &TubeVector,
+        tip_angles: &TubeVector,
+        tip_rotation: &Rotation3<f64>,
+        fraction: f64,
+        count: usize,
+    ) -> Result<Evaluation, MechanicsError> {
         let mut dn = [Vector3::zeros(); MAX_COLUMNS];
-        let mut y = self.initial_state(tip_angles, tip_rotation, fraction, count, &mut dn);
+        let mut y: [f64; N] =
+            self.initial_state(tip_angles, tip_rotation, fraction, count, &mut dn);
         let mut ode = self.integrator();
         for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
             ode.integrate(
-                &self.ivp(j, fraction, count, &dn),
+                &self.ivp::<T>(j, fraction, count, &dn),
                 &mut y,
                 section.end,
                 section.start,
@@ -742,9 +796,9 @@ impl LoadedModel {
         Ok(self.read_base(&y, rotations, count))
     }
 
-    fn read_base(
+    fn read_base<const N: usize>(
         &self,
-        y: &[f64; LOADED_CAPACITY],
+        y: &[f64; N],
         rotations: &TubeVector,
         count: usize,
     ) -> Evaluation {
@@ -817,7 +871,10 @@ impl LoadedModel {
         v
     }
 
-    /// Newton's method on the shooting residuals at `fraction` of the load.
+    /// Newton's method on the shooting residuals at `fraction` of the load. Once a step is
+    /// below 1e-6 (the quadratic regime), the next evaluation skips the variational columns
+    /// and reuses the last Jacobian (a chord step): the equilibrium's J and S are then those
+    /// of an iterate within 1e-6 rad of the solution.
     fn newton(
         &self,
         rotations: &TubeVector,
@@ -829,16 +886,18 @@ impl LoadedModel {
         let tolerance = self.options.newton_tolerance;
         let n = self.n;
         let mut eval = self.evaluate(rotations, &psi, &rotation, fraction, Columns::Unknowns)?;
+        let mut jacobian = eval.jacobian;
         let mut norm = eval.residual.norm();
         let mut iterations = 0;
         loop {
             let residual = eval.residual.amax();
-            if !(residual.is_finite() && eval.jacobian.iter().all(|x| x.is_finite())) {
+            if !(residual.is_finite() && jacobian.iter().all(|x| x.is_finite())) {
                 return Err(MechanicsError::NonFinite {
                     quantity: "shooting residual or Jacobian of the loaded model",
                 });
             }
             if residual <= tolerance {
+                eval.jacobian = jacobian;
                 return Ok(self.equilibrium(rotations, psi, rotation, fraction, &eval, iterations));
             }
             if iterations >= max_iterations {
@@ -849,11 +908,11 @@ impl LoadedModel {
             }
             iterations += 1;
             let r = eval.residual;
-            let mut step = match eval.jacobian.lu().solve(&(-r)) {
+            let mut step = match jacobian.lu().solve(&(-r)) {
                 Some(step) if step.iter().all(|x| x.is_finite()) => step,
                 _ => {
-                    let jt = eval.jacobian.transpose();
-                    let mut normal = jt * eval.jacobian;
+                    let jt = jacobian.transpose();
+                    let mut normal = jt * jacobian;
                     let mu = 1e-6 * normal.trace().max(1e-12);
                     for k in 0..MAX_UNKNOWNS {
                         normal[(k, k)] += mu;
@@ -865,6 +924,11 @@ impl LoadedModel {
             if big > 0.5 {
                 step *= 0.5 / big;
             }
+            let columns = if big < 1e-6 {
+                Columns::None
+            } else {
+                Columns::Unknowns
+            };
             let mut accepted = false;
             for _ in 0..10 {
                 let mut trial_psi = psi;
@@ -873,18 +937,16 @@ impl LoadedModel {
                 }
                 let delta = Vector3::new(step[n], step[n + 1], step[n + 2]);
                 let trial_rotation = Rotation3::new(delta) * rotation;
-                let trial = self.evaluate(
-                    rotations,
-                    &trial_psi,
-                    &trial_rotation,
-                    fraction,
-                    Columns::Unknowns,
-                )?;
+                let trial =
+                    self.evaluate(rotations, &trial_psi, &trial_rotation, fraction, columns)?;
                 let trial_norm = trial.residual.norm();
                 if trial_norm < norm || trial.residual.amax() <= tolerance {
                     psi = trial_psi;
                     rotation = trial_rotation;
                     eval = trial;
+                    if columns == Columns::Unknowns {
+                        jacobian = eval.jacobian;
+                    }
                     norm = trial_norm;
                     accepted = true;
                     break;
@@ -995,20 +1057,27 @@ impl LoadedModel {
     }
 
     /// Newton warm-started from a nearby loaded equilibrium `previous` (a previous row of
-    /// a trajectory or a slightly different load), at the full load.
+    /// a trajectory, or a slightly different load), at the full load, with the first-order
+    /// predictor x = x_prev + J_prev⁻¹ (α − α_prev, 0) of the rotation change.
     pub fn solve_near(
         &self,
         rotations: &[f64],
         previous: &LoadedEquilibrium,
     ) -> Result<LoadedEquilibrium, MechanicsError> {
+        let n = self.n;
         let target = self.padded(rotations);
-        self.newton(
-            &target,
-            previous.tip_angles + (target - previous.rotations),
-            Self::tip_rotation(&previous.tip),
-            1.0,
-            self.options.max_iterations,
-        )
+        let mut change = SVector::<f64, MAX_UNKNOWNS>::zeros();
+        for i in 0..n {
+            change[i] = target[i] - previous.rotations[i];
+        }
+        let step = previous.jacobian.lu().solve(&change).unwrap_or(change);
+        let mut psi = previous.tip_angles;
+        for i in 0..n {
+            psi[i] += step[i];
+        }
+        let rotation = Rotation3::new(Vector3::new(step[n], step[n + 1], step[n + 2]))
+            * Self::tip_rotation(&previous.tip);
+        self.newton(&target, psi, rotation, 1.0, self.options.max_iterations)
     }
 
     /// Every equilibrium of the unloaded torsion model's multi-start search continued to
@@ -1103,10 +1172,25 @@ impl LoadedModel {
         eq: &LoadedEquilibrium,
         per_section: usize,
     ) -> Result<Vec<LoadedSample>, MechanicsError> {
+        match self.n {
+            1 => self.profile_n::<1, { column_offset(1, 0) }>(eq, per_section),
+            2 => self.profile_n::<2, { column_offset(2, 0) }>(eq, per_section),
+            3 => self.profile_n::<3, { column_offset(3, 0) }>(eq, per_section),
+            4 => self.profile_n::<4, { column_offset(4, 0) }>(eq, per_section),
+            5 => self.profile_n::<5, { column_offset(5, 0) }>(eq, per_section),
+            _ => self.profile_n::<6, { column_offset(6, 0) }>(eq, per_section),
+        }
+    }
+
+    fn profile_n<const T: usize, const N: usize>(
+        &self,
+        eq: &LoadedEquilibrium,
+        per_section: usize,
+    ) -> Result<Vec<LoadedSample>, MechanicsError> {
         let n = self.n;
         let per_section = per_section.max(1);
         let mut dn = [Vector3::zeros(); MAX_COLUMNS];
-        let mut y = self.initial_state(
+        let mut y: [f64; N] = self.initial_state(
             &eq.tip_angles,
             &Self::tip_rotation(&eq.tip),
             1.0,
@@ -1115,7 +1199,7 @@ impl LoadedModel {
         );
         let mut ode = self.integrator();
         let mut raw = Vec::with_capacity(1 + per_section * self.sections.len());
-        let record = |s: f64, y: &[f64; LOADED_CAPACITY], raw: &mut Vec<LoadedSample>| {
+        let record = |s: f64, y: &[f64; N], raw: &mut Vec<LoadedSample>| {
             let m = Matrix3::from_row_slice(&y[R0..R0 + 9]);
             let rotation =
                 UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
@@ -1143,7 +1227,7 @@ impl LoadedModel {
             let mut from = section.end;
             for k in (0..per_section).rev() {
                 let to = section.start + section.length() * k as f64 / per_section as f64;
-                ode.integrate(&self.ivp(j, 1.0, 0, &dn), &mut y, from, to)?;
+                ode.integrate(&self.ivp::<T>(j, 1.0, 0, &dn), &mut y, from, to)?;
                 record(to, &y, &mut raw);
                 from = to;
             }

@@ -1,0 +1,113 @@
+//! Benchmarks of the externally loaded model on the three-tube fixture robot with tube
+//! densities, under a tip force and gravity: a warm solve (the previous equilibrium at
+//! rotations 0.02 rad away), a cold solve (torsion Newton from zero twist, then the loaded
+//! Newton from that unloaded equilibrium), the 6×6 compliance, and the full search.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use ctr_mechanics::{Actuation, Load, LoadedModel, LoadedOptions, Robot, Tube};
+use microkin_benches::SplitMix64;
+use nalgebra::Vector3;
+use std::hint::black_box;
+
+fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
+    Tube {
+        outer_diameter: od,
+        inner_diameter: id,
+        youngs_modulus: 60e9,
+        poisson_ratio: 0.33,
+        straight_length: straight,
+        curved_length: curved,
+        curvature,
+        density: Some(6450.0),
+    }
+}
+
+/// The fixture's three-tube robot (fixtures/ctr-loaded.ron).
+fn robot() -> Robot {
+    Robot::new(vec![
+        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
+        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
+        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
+    ])
+    .unwrap()
+}
+
+fn load() -> Load {
+    Load {
+        tip_force: Vector3::new(0.1, -0.05, 0.05),
+        gravity: Vector3::new(0.0, -9.81, 0.0),
+        ..Load::default()
+    }
+}
+
+fn loaded(c: &mut Criterion) {
+    let robot = robot();
+    let mut rng = SplitMix64::new(2);
+    let acts: Vec<Actuation> = (0..64)
+        .map(|_| {
+            let b0 = -rng.uniform(0.03, 0.06);
+            let b1 = b0 - rng.uniform(0.01, 0.03);
+            let b2 = b1 - rng.uniform(0.01, 0.03);
+            Actuation {
+                rotations: (0..3).map(|_| rng.uniform(-3.0, 3.0)).collect(),
+                translations: vec![b0, b1, b2],
+            }
+        })
+        .filter(|a| robot.check(a).is_ok())
+        .collect();
+    let solved: Vec<_> = acts
+        .iter()
+        .filter_map(|a| {
+            let model = LoadedModel::new(&robot, a, &load(), LoadedOptions::default()).unwrap();
+            let unloaded = model.torsion().solve_zero_twist(&a.rotations).ok()?;
+            let eq = model.solve_from(&a.rotations, &unloaded).ok()?;
+            Some((model, a, eq))
+        })
+        .collect();
+    let mut k = 0;
+    c.bench_function("ctr_loaded/warm_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % solved.len();
+            let (m, a, e) = &solved[k];
+            let rotations: Vec<f64> = a
+                .rotations
+                .iter()
+                .enumerate()
+                .map(|(i, r)| r + 0.02 * (i as f64 - 1.0))
+                .collect();
+            m.solve_near(black_box(&rotations), e)
+        })
+    });
+    c.bench_function("ctr_loaded/cold_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % solved.len();
+            let (m, a, _) = &solved[k];
+            let unloaded = m
+                .torsion()
+                .solve_zero_twist(black_box(&a.rotations))
+                .unwrap();
+            m.solve_from(&a.rotations, &unloaded)
+        })
+    });
+    c.bench_function("ctr_loaded/compliance_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % solved.len();
+            let (m, _, e) = &solved[k];
+            m.compliance(black_box(e))
+        })
+    });
+    let mut group = c.benchmark_group("ctr_loaded");
+    group.sample_size(20);
+    group.bench_function("search_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % solved.len();
+            let (m, a, _) = &solved[k];
+            m.solve(black_box(&a.rotations))
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, loaded);
+criterion_main!(benches);
