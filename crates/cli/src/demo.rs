@@ -49,6 +49,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     };
     arcs(&mut demo)?;
     ctr_mechanics(&mut demo)?;
+    ctr_loaded(&mut demo)?;
     fits(&mut demo)?;
     fit_image(&mut demo)?;
     hexapod(&mut demo)?;
@@ -239,6 +240,34 @@ fn hexapod_calibration(demo: &mut Demo) -> Result<(), Failure> {
     )
 }
 
+fn ctr_loaded(demo: &mut Demo) -> Result<(), Failure> {
+    let fixture = fixtures::CTR_LOADED;
+    let samples = 30;
+    let (robot, actuation) = ctr::robot_from_ron(fixture.name, fixture.text)?;
+    let load = ctr_mechanics::Load {
+        tip_force: nalgebra::Vector3::new(0.05, 0.0, 0.0),
+        gravity: nalgebra::Vector3::new(0.0, -9.81, 0.0),
+        ..ctr_mechanics::Load::default()
+    };
+    let model = ctr::loaded_model(fixture.name, fixture.text, &robot, &actuation, &load)?;
+    let report = ctr::loaded_report(&model, &robot, &actuation, samples)?;
+    let tip = report.tip.position;
+    demo.lines.push(format!(
+        "ctr shape    {}: loaded model (tip force 0.05 N along x, gravity along −y), tip at \
+         ({}, {}, {}) mm",
+        fixture.name,
+        num(tip[0] * 1e3, 5),
+        num(tip[1] * 1e3, 5),
+        num(tip[2] * 1e3, 5),
+    ));
+    let svg = ctr::shape_svg(
+        &report,
+        &format!("ctr shape --model loaded: {}", fixture.name),
+        samples,
+    );
+    demo.write("ctr-shape-loaded.svg", svg.as_bytes())
+}
+
 fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {
     let samples = 30;
     for (fixture, model, file) in [
@@ -256,7 +285,7 @@ fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {
         let (robot, actuation) = ctr::robot_from_ron(fixture.name, fixture.text)?;
         let report = match model {
             ctr::Model::Bending => ctr::bending_report(&robot, &actuation, samples)?,
-            ctr::Model::Torsion => ctr::torsion_report(&robot, &actuation, samples)?,
+            _ => ctr::torsion_report(&robot, &actuation, samples)?,
         };
         let tip = report.tip.position;
         demo.lines.push(format!(

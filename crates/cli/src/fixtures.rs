@@ -26,5 +26,6 @@ fixture!(HEXAPOD_BORA, "hexapod-bora.ron");
 fixture!(CTR_TWO_TUBE, "ctr-two-tube.ron");
 fixture!(CTR_THREE_TUBE, "ctr-three-tube.ron");
 fixture!(CTR_SNAPPING, "ctr-snapping.ron");
+fixture!(CTR_LOADED, "ctr-loaded.ron");
 fixture!(HEXAPOD_CALIB_NOMINAL, "hexapod-calib-nominal.ron");
 fixture!(HEXAPOD_CALIB_MEASUREMENTS, "hexapod-calib-measurements.csv");

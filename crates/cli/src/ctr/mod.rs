@@ -37,6 +37,7 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
 pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
 pub(crate) use robot_file::robot_from_ron;
 pub(crate) use shape::{
-    Model, bending_report, shape_svg, torsion_report, tubes_mesh as shape_mesh,
+    Model, bending_report, loaded_model, loaded_report, shape_svg, torsion_report,
+    tubes_mesh as shape_mesh,
 };
 pub(crate) use stability::{evaluate as stability_report, sweep_svg};

@@ -24,6 +24,8 @@ pub(crate) fn located(name: &str, text: &str, err: &MechanicsError) -> String {
     let (field, occurrence) = match err {
         MechanicsError::InvalidTube { index, field, .. } => (*field, *index),
         MechanicsError::TubeDoesNotFit { inner, .. } => ("outer_diameter", *inner),
+        // The tube has no `density:` line: point at the tube's entry.
+        MechanicsError::MissingDensity { index } => ("outer_diameter", *index),
         MechanicsError::CountMismatch { field, .. }
         | MechanicsError::InvalidActuation { field, .. } => (*field, 0),
         MechanicsError::BaseInFront { .. } | MechanicsError::TipBehind { .. } => {

@@ -1,6 +1,6 @@
-//! `microkin ctr shape FILE.ron`: the bending-only or the torsionally compliant model of
-//! a concentric-tube robot (SPEC.md; MODELS.md §2–3), for the file's actuation or for
-//! every row of `--actuations A.csv`.
+//! `microkin ctr shape FILE.ron`: the bending-only, the torsionally compliant or the
+//! externally loaded model of a concentric-tube robot (SPEC.md; MODELS.md §2–3b), for the
+//! file's actuation or for every row of `--actuations A.csv`.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -8,11 +8,12 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use ctr_kinematics::{TriMesh, sweep_tube};
 use ctr_mechanics::{
-    Actuation, BendingShape, Equilibrium, Robot, Sections, TorsionModel, TorsionOptions,
-    TorsionSolution, TubeVector, pair_stability,
+    Actuation, BendingShape, Equilibrium, Load, LoadedEquilibrium, LoadedModel, LoadedOptions,
+    MechanicsError, Robot, Sections, TorsionModel, TorsionOptions, TorsionSolution, TubeVector,
+    pair_stability,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -23,7 +24,7 @@ use crate::ctr::views::three_views;
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
 use crate::outputs::Outputs;
-use crate::plot::{Shape, Stroke, colour};
+use crate::plot::{Item, Shape, Stroke, colour};
 use crate::printer::{self, Report, Table, num, vec3};
 
 /// Which mechanics model to evaluate.
@@ -34,6 +35,20 @@ pub(crate) enum Model {
     Bending,
     /// Torsionally compliant tubes (Dupont et al. 2010), every equilibrium searched.
     Torsion,
+    /// Torsionally compliant tubes under a tip force and moment and gravity (Rucker,
+    /// Jones & Webster 2010).
+    Loaded,
+}
+
+impl Model {
+    /// How the model is named in tables and captions.
+    fn describe(self) -> &'static str {
+        match self {
+            Model::Bending => "bending-only",
+            Model::Torsion => "torsion",
+            Model::Loaded => "loaded",
+        }
+    }
 }
 
 /// Arguments of `ctr shape`.
@@ -58,6 +73,16 @@ pub(crate) struct ShapeArgs {
     /// file's actuation, in parallel, warm-starting along the rows.
     #[arg(long)]
     pub(crate) actuations: Option<PathBuf>,
+    /// Loaded model: force on the distal end, base frame (N), `fx,fy,fz`.
+    #[arg(long, value_name = "FX,FY,FZ", allow_hyphen_values = true)]
+    pub(crate) tip_force: Option<String>,
+    /// Loaded model: moment on the distal end, base frame (N·m), `mx,my,mz`.
+    #[arg(long, value_name = "MX,MY,MZ", allow_hyphen_values = true)]
+    pub(crate) tip_moment: Option<String>,
+    /// Loaded model: gravitational acceleration, base frame (m/s²), `gx,gy,gz`; needs
+    /// every tube's `density`.
+    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
+    pub(crate) gravity: Option<String>,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -101,9 +126,31 @@ pub(crate) struct ShapeReport {
     /// Energy and S of every equilibrium found, least energy first.
     #[serde(skip_serializing_if = "Option::is_none")]
     all_equilibria: Option<Vec<EquilibriumReport>>,
+    /// Loaded: the tip compliance ∂(tip position, tool-frame rotation)/∂(F, M), 6×6 rows.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    compliance: Option<Vec<[f64; 6]>>,
+    /// Loaded: the load applied (echoed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    load: Option<LoadReport>,
+    /// Loaded: internal force n(0) and moment m(0) at the front plate (N, N·m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    base_force: Option<[f64; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    base_moment: Option<[f64; 3]>,
+    /// Loaded: the unloaded (torsion) backbone the load was continued from, for the SVG.
+    #[serde(skip)]
+    unloaded: Vec<[f64; 3]>,
     /// The Bishop frames of the backbone samples with their arc lengths (for meshes).
     #[serde(skip)]
     frames: Vec<(f64, Isometry3<f64>)>,
+}
+
+/// The load in JSON.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct LoadReport {
+    tip_force: [f64; 3],
+    tip_moment: [f64; 3],
+    gravity: [f64; 3],
 }
 
 /// One equilibrium in JSON.
@@ -119,6 +166,7 @@ impl Report for ShapeReport {
         let model = match self.model {
             Model::Bending => "bending-only (torsionally rigid)",
             Model::Torsion => "torsionally compliant",
+            Model::Loaded => "externally loaded",
         };
         out.push_str(&format!(
             "{model} model: {} sections, length {} m\n\n",
@@ -167,6 +215,30 @@ impl Report for ShapeReport {
                     ""
                 }
             ));
+        }
+        if let (Some(load), Some(c), Some(n0), Some(m0)) = (
+            &self.load,
+            &self.compliance,
+            &self.base_force,
+            &self.base_moment,
+        ) {
+            out.push_str(&format!(
+                "tip force {} N, tip moment {} N·m, gravity {} m/s²\n\
+                 base force {} N, base moment {} N·m\n\ncompliance (tip position in m, \
+                 tool rotation in rad, per N and per N·m):\n",
+                vec3(&load.tip_force, 5),
+                vec3(&load.tip_moment, 5),
+                vec3(&load.gravity, 5),
+                vec3(n0, 5),
+                vec3(m0, 5)
+            ));
+            let mut table = Table::new(&["", "F_x", "F_y", "F_z", "M_x", "M_y", "M_z"]);
+            for (name, row) in ["p_x", "p_y", "p_z", "φ_x", "φ_y", "φ_z"].iter().zip(c) {
+                let mut cells = vec![(*name).to_string()];
+                cells.extend(row.iter().map(|x| num(*x, 4)));
+                table.row(cells);
+            }
+            table.render(out);
         }
     }
 }
@@ -219,6 +291,11 @@ pub(crate) fn bending_report(
         equilibria: None,
         energy: None,
         all_equilibria: None,
+        compliance: None,
+        load: None,
+        base_force: None,
+        base_moment: None,
+        unloaded: Vec::new(),
     })
 }
 
@@ -292,6 +369,145 @@ pub(crate) fn torsion_report(
                 })
                 .collect(),
         ),
+        compliance: None,
+        load: None,
+        base_force: None,
+        base_moment: None,
+        unloaded: Vec::new(),
+    })
+}
+
+/// The load of `--tip-force`, `--tip-moment` and `--gravity` (each 3 finite numbers).
+pub(crate) fn load_from_args(args: &ShapeArgs) -> Result<Option<Load>, Failure> {
+    let parse = |flag: &str, value: &Option<String>| -> Result<Vector3<f64>, Failure> {
+        match value {
+            Some(text) => Ok(Vector3::from_column_slice(&load::number_list(
+                flag, text, 3,
+            )?)),
+            None => Ok(Vector3::zeros()),
+        }
+    };
+    let load = Load {
+        tip_force: parse("--tip-force", &args.tip_force)?,
+        tip_moment: parse("--tip-moment", &args.tip_moment)?,
+        gravity: parse("--gravity", &args.gravity)?,
+        distributed_force: Vector3::zeros(),
+    };
+    let given = args.tip_force.is_some() || args.tip_moment.is_some() || args.gravity.is_some();
+    match args.model {
+        Model::Loaded => Ok(Some(load)),
+        _ if given => Err(Failure::input(format!(
+            "--tip-force, --tip-moment and --gravity need `--model loaded` (got `--model {}`)",
+            match args.model {
+                Model::Bending => "bending",
+                _ => "torsion",
+            }
+        ))),
+        _ => Ok(None),
+    }
+}
+
+/// The loaded model of `robot`, its construction errors as input errors naming the file,
+/// the line and the field (the flag for a bad load, the tube and `density` for gravity).
+pub(crate) fn loaded_model(
+    name: &str,
+    text: &str,
+    robot: &Robot,
+    actuation: &Actuation,
+    load: &Load,
+) -> Result<LoadedModel, Failure> {
+    LoadedModel::new(robot, actuation, load, LoadedOptions::default()).map_err(|err| match err {
+        MechanicsError::InvalidLoad { field, .. } => {
+            Failure::input(format!("--{}: {err}", field.replace('_', "-")))
+        }
+        MechanicsError::MissingDensity { .. } => {
+            Failure::input(robot_file::located(name, text, &err))
+        }
+        _ => Failure::numerical(err.to_string()),
+    })
+}
+
+/// The loaded report: the least-energy stable loaded equilibrium, its compliance, and the
+/// unloaded backbone it was continued from.
+pub(crate) fn loaded_report(
+    model: &LoadedModel,
+    robot: &Robot,
+    actuation: &Actuation,
+    samples: usize,
+) -> Result<ShapeReport, Failure> {
+    let numerical = |err: MechanicsError| Failure::numerical(err.to_string());
+    let solution = model.solve(&actuation.rotations).map_err(numerical)?;
+    let eq = solution.equilibrium;
+    let n = robot.len();
+    let profile = model.profile(&eq, samples).map_err(numerical)?;
+    let unloaded = model
+        .torsion()
+        .profile(&solution.unloaded.tip_angles, samples)
+        .map_err(numerical)?;
+    let compliance = model.compliance(&eq).map_err(numerical)?;
+    let mut sections = section_reports(model.sections());
+    // Curvature and direction at each section's start: u_xy = (1/K)[(Rᵀm)_xy + Σ kκ(−sin ψ, cos ψ)].
+    for (j, (report, section)) in sections
+        .iter_mut()
+        .zip(model.sections().as_slice())
+        .enumerate()
+    {
+        let Some(sample) = profile.get(j * samples) else {
+            continue;
+        };
+        let local = sample.frame.rotation.inverse() * sample.moment;
+        let (mut ux, mut uy) = (local.x, local.y);
+        for i in section.curved.iter() {
+            let tube = &robot.tubes()[i];
+            let m = tube.bending_stiffness() * tube.curvature;
+            ux -= m * sample.angles[i].sin();
+            uy += m * sample.angles[i].cos();
+        }
+        ux /= section.stiffness;
+        uy /= section.stiffness;
+        report.curvature = ux.hypot(uy);
+        if report.curvature > 0.0 {
+            report.bending_direction = (-ux).atan2(uy);
+        }
+    }
+    let first = |v: TubeVector| v.iter().take(n).copied().collect::<Vec<f64>>();
+    let load = model.load();
+    Ok(ShapeReport {
+        model: Model::Loaded,
+        tip: FrameReport::from_isometry(&eq.tip),
+        sections,
+        backbone: profile.iter().map(|p| position(&p.frame)).collect(),
+        frames: profile.iter().map(|p| (p.s, p.frame)).collect(),
+        length: model.sections().total_length(),
+        twist: Some(first(eq.twist())),
+        tip_angles: Some(first(eq.tip_angles)),
+        stability: Some(eq.stability),
+        equilibria: Some(solution.equilibria.len()),
+        energy: Some(eq.energy),
+        all_equilibria: Some(
+            solution
+                .equilibria
+                .iter()
+                .map(|e| EquilibriumReport {
+                    energy: e.energy,
+                    stability: e.stability,
+                    twist: first(e.twist()),
+                })
+                .collect(),
+        ),
+        compliance: Some(
+            (0..6)
+                .map(|r| std::array::from_fn(|c| compliance[(r, c)]))
+                .collect(),
+        ),
+        load: Some(LoadReport {
+            tip_force: load.tip_force.into(),
+            tip_moment: load.tip_moment.into(),
+            gravity: load.gravity.into(),
+        }),
+        base_force: Some(eq.base_force.into()),
+        base_moment: Some(eq.base_moment.into()),
+        unloaded: unloaded.iter().map(|p| position(&p.frame)).collect(),
     })
 }
 
@@ -303,7 +519,50 @@ pub(crate) fn shape_svg(report: &ShapeReport, title: &str, samples: usize) -> St
             sets.push(&s.tubes);
         }
     }
+    let arrow_length = 0.25 * report.length;
+    let arrows: Vec<([f64; 3], [f64; 3], &str)> = report
+        .load
+        .iter()
+        .flat_map(|load| {
+            let mut arrows = Vec::new();
+            let tip = report.tip.position;
+            let force = Vector3::from(load.tip_force);
+            if force.norm() > 0.0 {
+                let to = Vector3::from(tip) + force.normalize() * arrow_length;
+                arrows.push((tip, to.into(), "F"));
+            }
+            let gravity = Vector3::from(load.gravity);
+            if let (true, Some(mid)) = (
+                gravity.norm() > 0.0,
+                report.backbone.get(report.backbone.len() / 2),
+            ) {
+                let to = Vector3::from(*mid) + gravity.normalize() * (0.5 * arrow_length);
+                arrows.push((*mid, to.into(), "g"));
+            }
+            arrows
+        })
+        .collect();
     let mut figure = three_views(title, |panel, mm| {
+        if !report.unloaded.is_empty() {
+            panel.line(
+                report.unloaded.iter().map(mm).collect(),
+                Stroke::dashed("#999999", 1.5),
+                Some("unloaded"),
+            );
+        }
+        for (from, to, text) in &arrows {
+            let (from, to) = (mm(from), mm(to));
+            panel.push(Item::Arrow {
+                from,
+                to,
+                colour: colour(3),
+            });
+            panel.push(Item::Label {
+                at: to,
+                text: (*text).to_string(),
+                colour: colour(3),
+            });
+        }
         let mut labelled = Vec::new();
         for (j, section) in report.sections.iter().enumerate() {
             let lo = j * samples;
@@ -335,10 +594,7 @@ pub(crate) fn shape_svg(report: &ShapeReport, title: &str, samples: usize) -> St
     let tip = report.tip.position;
     figure.caption(format!(
         "{} model, {} sections, length {} mm; tip at ({}, {}, {}) mm",
-        match report.model {
-            Model::Bending => "bending-only",
-            Model::Torsion => "torsion",
-        },
+        report.model.describe(),
         report.sections.len(),
         num(report.length * 1e3, 5),
         num(tip[0] * 1e3, 5),
@@ -350,6 +606,15 @@ pub(crate) fn shape_svg(report: &ShapeReport, title: &str, samples: usize) -> St
             "stability S = {}; {count} equilibri{} found, least-energy stable shown",
             num(s, 4),
             if count == 1 { "um" } else { "a" }
+        ));
+    }
+    if let Some(load) = &report.load {
+        figure.caption(format!(
+            "tip force {} N, tip moment {} N·m, gravity {} m/s²; dashed: unloaded \
+             shape; arrows: load directions",
+            vec3(&load.tip_force, 4),
+            vec3(&load.tip_moment, 4),
+            vec3(&load.gravity, 4)
         ));
     }
     figure.render()
@@ -404,10 +669,7 @@ impl Report for BatchReport {
         out.push_str(&format!(
             "{} actuations, {} model\n\n",
             self.results.len(),
-            match self.model {
-                Model::Bending => "bending-only",
-                Model::Torsion => "torsion",
-            }
+            self.model.describe()
         ));
         let mut table = Table::new(&["row", "tip x (m)", "tip y (m)", "tip z (m)", "S"]);
         for (k, r) in self.results.iter().enumerate() {
@@ -478,9 +740,46 @@ fn torsion_row(
     Ok((solution.equilibrium, solution.equilibria.len()))
 }
 
-fn run_batch(args: &ShapeArgs, robot: &Robot, path: &std::path::Path) -> Result<(), Failure> {
+/// Evaluates one row of the loaded model, warm-started from `previous` where the design
+/// cannot snap (as [`torsion_row`]).
+fn loaded_row(
+    model: &LoadedModel,
+    robot: &Robot,
+    actuation: &Actuation,
+    previous: Option<&LoadedEquilibrium>,
+) -> Result<(LoadedEquilibrium, usize), MechanicsError> {
+    let unique = pair_stability(robot, actuation)
+        .iter()
+        .all(|p| p.snap_free());
+    if let (true, Some(prev)) = (unique, previous) {
+        if let Ok(eq) = model.solve_near(&actuation.rotations, prev) {
+            if eq.is_stable() {
+                return Ok((eq, 1));
+            }
+        }
+    }
+    let solution = model.solve(&actuation.rotations)?;
+    Ok((solution.equilibrium, solution.equilibria.len()))
+}
+
+fn run_batch(
+    args: &ShapeArgs,
+    (name, text): (&str, &str),
+    robot: &Robot,
+    load: Option<&Load>,
+    path: &std::path::Path,
+) -> Result<(), Failure> {
     let table = CsvTable::read(path, "actuations")?;
     let actuations = read_actuations(&table, robot)?;
+    // The loaded model depends on the translations: one per row, built up front so that
+    // its input errors (gravity without a density) are reported before any solve.
+    let loaded_models = match load {
+        Some(load) => actuations
+            .iter()
+            .map(|a| loaded_model(name, text, robot, a, load).map(Some))
+            .collect::<Result<Vec<_>, _>>()?,
+        None => actuations.iter().map(|_| None).collect(),
+    };
     let bar = if std::io::stderr().is_terminal() {
         let bar = ProgressBar::with_draw_target(
             Some(actuations.len() as u64),
@@ -503,8 +802,10 @@ fn run_batch(args: &ShapeArgs, robot: &Robot, path: &std::path::Path) -> Result<
         .enumerate()
         .flat_map_iter(|(c, rows)| {
             let mut previous: Option<Equilibrium> = None;
+            let mut previous_loaded: Option<LoadedEquilibrium> = None;
             let bar = bar.clone();
             let table = &table;
+            let loaded_models = &loaded_models;
             rows.iter()
                 .enumerate()
                 .map(move |(k, actuation)| {
@@ -529,6 +830,29 @@ fn run_batch(args: &ShapeArgs, robot: &Robot, path: &std::path::Path) -> Result<
                             .map_err(|err| {
                                 Failure::numerical(format!("{}:{line}: {err}", table.name()))
                             }),
+                        Model::Loaded => match loaded_models.get(c * chunk + k) {
+                            Some(Some(m)) => {
+                                loaded_row(m, robot, actuation, previous_loaded.as_ref())
+                                    .map(|(eq, count)| {
+                                        previous_loaded = Some(eq);
+                                        RowReport {
+                                            tip: FrameReport::from_isometry(&eq.tip),
+                                            stability: Some(eq.stability),
+                                            equilibria: Some(count),
+                                        }
+                                    })
+                                    .map_err(|err| {
+                                        Failure::numerical(format!(
+                                            "{}:{line}: loaded model: {err}",
+                                            table.name()
+                                        ))
+                                    })
+                            }
+                            _ => Err(Failure::numerical(format!(
+                                "{}:{line}: no loaded model for this row",
+                                table.name()
+                            ))),
+                        },
                     };
                     bar.inc(1);
                     report
@@ -551,13 +875,18 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
         .as_deref()
         .map(MeshFormat::from_path)
         .transpose()?;
+    let load = load_from_args(args)?;
     if let Some(path) = &args.actuations {
-        return run_batch(args, &robot, path);
+        return run_batch(args, (&name, &text), &robot, load.as_ref(), path);
     }
     let samples = args.samples as usize;
-    let report = match args.model {
-        Model::Bending => bending_report(&robot, &actuation, samples)?,
-        Model::Torsion => torsion_report(&robot, &actuation, samples)?,
+    let report = match (args.model, &load) {
+        (Model::Bending, _) => bending_report(&robot, &actuation, samples)?,
+        (Model::Loaded, Some(load)) => {
+            let model = loaded_model(&name, &text, &robot, &actuation, load)?;
+            loaded_report(&model, &robot, &actuation, samples)?
+        }
+        _ => torsion_report(&robot, &actuation, samples)?,
     };
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
