@@ -118,13 +118,20 @@ const fn column_size(n: usize) -> usize {
     15 + 2 * n
 }
 
-/// Where variational column `k` starts (after ψ, u, cos ψ, sin ψ).
-const fn column_offset(n: usize, k: usize) -> usize {
-    FIXED + 4 * n + k * column_size(n)
+/// State entries for `n` tubes and `columns` variational columns.
+const fn state_size(n: usize, columns: usize) -> usize {
+    FIXED + 4 * n + columns * column_size(n)
+}
+
+/// Where entry `entry` of variational column `col` is, of `columns` columns. The
+/// variations are stored entry-major (all columns of one entry side by side) so that the
+/// right-hand side runs over the columns in vectorisable loops.
+const fn var(n: usize, columns: usize, entry: usize, col: usize) -> usize {
+    FIXED + 4 * n + entry * columns + col
 }
 
 /// State entries of the loaded initial-value problem.
-pub const LOADED_CAPACITY: usize = column_offset(MAX_TUBES, MAX_COLUMNS);
+pub const LOADED_CAPACITY: usize = state_size(MAX_TUBES, MAX_COLUMNS);
 
 /// External loads, all in the base frame (SI).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -336,13 +343,13 @@ enum Columns {
 }
 
 /// The loaded IVP restricted to one section.
-struct Ivp<'a, const T: usize> {
+struct Ivp<'a, const T: usize, const C: usize> {
     c: &'a Coefficients,
     /// Distributed force per length here (scaled by the load fraction).
     f: Vector3<f64>,
-    columns: usize,
-    /// dn of each column (constant along s: n' = −f does not depend on the unknowns).
-    dn: &'a [Vector3<f64>; MAX_COLUMNS],
+    /// dn of each column, by axis (constant along s: n' = −f does not depend on the
+    /// unknowns).
+    dn: &'a [[f64; MAX_COLUMNS]; 3],
     scales: [f64; 3],
 }
 
@@ -380,9 +387,9 @@ fn times_skew<const N: usize>(r: &[[f64; 3]; 3], ux: f64, uy: f64, out: &mut [f6
     }
 }
 
-impl<const T: usize, const N: usize> System<N> for Ivp<'_, T> {
+impl<const T: usize, const C: usize, const N: usize> System<N> for Ivp<'_, T, C> {
     fn dim(&self) -> usize {
-        column_offset(T, self.columns)
+        state_size(T, C)
     }
 
     #[inline]
@@ -428,48 +435,74 @@ impl<const T: usize, const N: usize> System<N> for Ivp<'_, T> {
         dy[ENERGY] = 0.5 * (c.stiffness * (ux * ux + uy * uy) + c.bending_constant + twist)
             - (ux * cvx + uy * cvy);
         dy[WORK] = self.f[0] * p[0] + self.f[1] * p[1] + self.f[2] * p[2];
-        for col in 0..self.columns {
-            let b = column_offset(n, col);
-            let (dps, dus) = (b + 15, b + 15 + n);
-            let dr = mat(y, b);
-            let dm = vec3(y, b + 12);
-            let dmlx = dr[0][0] * m[0]
-                + dr[1][0] * m[1]
-                + dr[2][0] * m[2]
+        if C == 0 {
+            return;
+        }
+        let at = |entry: usize, col: usize| var(T, C, entry, col);
+        let mut mc = [0.0; T];
+        let mut ms = [0.0; T];
+        for j in 0..T {
+            mc[j] = c.m[j] * y[cs + j];
+            ms[j] = c.m[j] * y[ss + j];
+        }
+        // Curvature variations of every column.
+        let mut dux = [0.0; C];
+        let mut duy = [0.0; C];
+        for k in 0..C {
+            let dm = [y[at(12, k)], y[at(13, k)], y[at(14, k)]];
+            let dmlx = y[at(0, k)] * m[0]
+                + y[at(3, k)] * m[1]
+                + y[at(6, k)] * m[2]
                 + r[0][0] * dm[0]
                 + r[1][0] * dm[1]
                 + r[2][0] * dm[2];
-            let dmly = dr[0][1] * m[0]
-                + dr[1][1] * m[1]
-                + dr[2][1] * m[2]
+            let dmly = y[at(1, k)] * m[0]
+                + y[at(4, k)] * m[1]
+                + y[at(7, k)] * m[2]
                 + r[0][1] * dm[0]
                 + r[1][1] * dm[1]
                 + r[2][1] * dm[2];
-            let (mut dcvx, mut dcvy) = (0.0, 0.0);
-            for j in 0..n {
-                let d = y[dps + j];
-                dcvx -= c.m[j] * y[cs + j] * d;
-                dcvy -= c.m[j] * y[ss + j] * d;
+            let (mut dcx, mut dcy) = (0.0, 0.0);
+            for j in 0..T {
+                let d = y[at(15 + j, k)];
+                dcx -= mc[j] * d;
+                dcy -= ms[j] * d;
             }
-            let dux = c.inverse_stiffness * (dmlx + dcvx);
-            let duy = c.inverse_stiffness * (dmly + dcvy);
-            for k in 0..9 {
-                dy[b + k] = 0.0;
+            dux[k] = c.inverse_stiffness * (dmlx + dcx);
+            duy[k] = c.inverse_stiffness * (dmly + dcy);
+        }
+        // dR' = dR [u]× + R [du]×.
+        for row in 0..3 {
+            let (r0, r1, r2) = (r[row][0], r[row][1], r[row][2]);
+            for k in 0..C {
+                let (d0, d1, d2) = (
+                    y[at(3 * row, k)],
+                    y[at(3 * row + 1, k)],
+                    y[at(3 * row + 2, k)],
+                );
+                dy[at(3 * row, k)] = -d2 * uy - r2 * duy[k];
+                dy[at(3 * row + 1, k)] = d2 * ux + r2 * dux[k];
+                dy[at(3 * row + 2, k)] = d0 * uy - d1 * ux + r0 * duy[k] - r1 * dux[k];
             }
-            times_skew(&dr, ux, uy, dy, b);
-            times_skew(&r, dux, duy, dy, b);
-            let dt = [dr[0][2], dr[1][2], dr[2][2]];
+        }
+        // dp' = dR e_z, dm' = −dt × n − t × dn.
+        for k in 0..C {
+            let dt = [y[at(2, k)], y[at(5, k)], y[at(8, k)]];
+            let dn = [self.dn[0][k], self.dn[1][k], self.dn[2][k]];
             let a = cross(dt, force);
-            let e = cross(t, [self.dn[col][0], self.dn[col][1], self.dn[col][2]]);
-            for k in 0..3 {
-                dy[b + 9 + k] = dt[k];
-                dy[b + 12 + k] = -a[k] - e[k];
+            let e = cross(t, dn);
+            for q in 0..3 {
+                dy[at(9 + q, k)] = dt[q];
+                dy[at(12 + q, k)] = -a[q] - e[q];
             }
-            for i in 0..n {
-                let (ci, si) = (y[cs + i], y[ss + i]);
-                let d = y[dps + i];
-                dy[dps + i] = y[dus + i];
-                dy[dus + i] = c.b[i] * (dux * ci + duy * si + (uy * ci - ux * si) * d);
+        }
+        for i in 0..T {
+            let (ci, si) = (y[cs + i], y[ss + i]);
+            let (bc, bs, bd) = (c.b[i] * ci, c.b[i] * si, c.b[i] * (uy * ci - ux * si));
+            for k in 0..C {
+                let d = y[at(15 + i, k)];
+                dy[at(15 + i, k)] = y[at(15 + T + i, k)];
+                dy[at(15 + T + i, k)] = bc * dux[k] + bs * duy[k] + bd * d;
             }
         }
     }
@@ -496,7 +529,7 @@ impl<const T: usize, const N: usize> System<N> for Ivp<'_, T> {
         } else {
             // Variational entries are controlled 10× more loosely (absolute part), the
             // position variations not at all.
-            let entry = (k - FIXED - 4 * n) % column_size(n);
+            let entry = (k - FIXED - 4 * n) / C.max(1);
             if entry < 9 {
                 VARIATION_WEIGHT
             } else if entry < 12 {
@@ -654,7 +687,7 @@ impl LoadedModel {
         tip_rotation: &Rotation3<f64>,
         fraction: f64,
         columns: usize,
-        dn: &mut [Vector3<f64>; MAX_COLUMNS],
+        dn: &mut [[f64; MAX_COLUMNS]; 3],
     ) -> [f64; N] {
         let n = self.n;
         let mut y = [0.0; N];
@@ -680,28 +713,25 @@ impl LoadedModel {
         // The innermost tube carries the z-component of the tip moment.
         let gj = self.torsional[inner];
         y[FIXED + n + inner] = (rl.transpose() * moment)[2] / gj;
-        for (col, d) in dn.iter_mut().enumerate().take(columns) {
-            *d = Vector3::zeros();
-            let b = column_offset(n, col);
+        let at = |entry: usize, col: usize| var(n, columns, entry, col);
+        for col in 0..columns {
             if col < n {
-                y[b + 15 + col] = 1.0;
+                y[at(15 + col, col)] = 1.0;
             } else if col < n + 3 {
                 let e = unit(col - n);
                 let dr = e.cross_matrix() * rl;
                 for r in 0..3 {
                     for c in 0..3 {
-                        y[b + 3 * r + c] = dr[(r, c)];
+                        y[at(3 * r + c, col)] = dr[(r, c)];
                     }
                 }
-                y[b + 15 + n + inner] = (dr.transpose() * moment)[2] / gj;
+                y[at(15 + n + inner, col)] = (dr.transpose() * moment)[2] / gj;
             } else if col < n + 6 {
-                *d = unit(col - n - 3);
+                dn[col - n - 3][col] = 1.0;
             } else {
-                let e = unit(col - n - 6);
-                for k in 0..3 {
-                    y[b + 12 + k] = e[k];
-                }
-                y[b + 15 + n + inner] = (rl.transpose() * e)[2] / gj;
+                let axis = col - n - 6;
+                y[at(12 + axis, col)] = 1.0;
+                y[at(15 + n + inner, col)] = (rl.transpose() * unit(axis))[2] / gj;
             }
         }
         y
@@ -711,17 +741,15 @@ impl LoadedModel {
         DormandPrince::new(self.options.tolerance, 0.1 * self.length)
     }
 
-    fn ivp<'a, const T: usize>(
+    fn ivp<'a, const T: usize, const C: usize>(
         &'a self,
         section: usize,
         fraction: f64,
-        columns: usize,
-        dn: &'a [Vector3<f64>; MAX_COLUMNS],
-    ) -> Ivp<'a, T> {
+        dn: &'a [[f64; MAX_COLUMNS]; 3],
+    ) -> Ivp<'a, T, C> {
         Ivp {
             c: &self.coefficients[section],
             f: self.distributed[section] * fraction,
-            columns,
             dn,
             scales: [self.length, self.moment_scale, self.force_scale],
         }
@@ -738,27 +766,26 @@ impl LoadedModel {
         macro_rules! with_tubes {
             ($t:literal) => {
                 match columns {
-                    Columns::None => self.evaluate_n::<$t, { column_offset($t, 0) }>(
+                    Columns::None => self.evaluate_n::<$t, 0, { state_size($t, 0) }>(
                         rotations,
                         tip_angles,
                         tip_rotation,
                         fraction,
-                        0,
                     ),
-                    Columns::Unknowns => self.evaluate_n::<$t, { column_offset($t, $t + 3) }>(
-                        rotations,
-                        tip_angles,
-                        tip_rotation,
-                        fraction,
-                        $t + 3,
-                    ),
-                    Columns::Wrench => self.evaluate_n::<$t, { column_offset($t, $t + 9) }>(
-                        rotations,
-                        tip_angles,
-                        tip_rotation,
-                        fraction,
-                        $t + 9,
-                    ),
+                    Columns::Unknowns => self
+                        .evaluate_n::<$t, { $t + 3 }, { state_size($t, $t + 3) }>(
+                            rotations,
+                            tip_angles,
+                            tip_rotation,
+                            fraction,
+                        ),
+                    Columns::Wrench => self
+                        .evaluate_n::<$t, { $t + 9 }, { state_size($t, $t + 9) }>(
+                            rotations,
+                            tip_angles,
+                            tip_rotation,
+                            fraction,
+                        ),
                 }
             };
         }
@@ -773,27 +800,25 @@ impl LoadedModel {
     }
 
     /// One IVP from the distal end to the plate, for `T` tubes on an `N`-entry state.
-    fn evaluate_n<const T: usize, const N: usize>(
+    fn evaluate_n<const T: usize, const C: usize, const N: usize>(
         &self,
         rotations: &TubeVector,
         tip_angles: &TubeVector,
         tip_rotation: &Rotation3<f64>,
         fraction: f64,
-        count: usize,
     ) -> Result<Evaluation, MechanicsError> {
-        let mut dn = [Vector3::zeros(); MAX_COLUMNS];
-        let mut y: [f64; N] =
-            self.initial_state(tip_angles, tip_rotation, fraction, count, &mut dn);
+        let mut dn = [[0.0; MAX_COLUMNS]; 3];
+        let mut y: [f64; N] = self.initial_state(tip_angles, tip_rotation, fraction, C, &mut dn);
         let mut ode = self.integrator();
         for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
             ode.integrate(
-                &self.ivp::<T>(j, fraction, count, &dn),
+                &self.ivp::<T, C>(j, fraction, &dn),
                 &mut y,
                 section.end,
                 section.start,
             )?;
         }
-        Ok(self.read_base(&y, rotations, count))
+        Ok(self.read_base(&y, rotations, C))
     }
 
     fn read_base<const N: usize>(
@@ -830,16 +855,15 @@ impl LoadedModel {
         let mut dp_load = SMatrix::<f64, 3, 6>::zeros();
         let unknowns = self.unknowns();
         for col in 0..count {
-            let b = column_offset(n, col);
+            let at = |entry: usize| y[var(n, count, entry, col)];
             let mut column = SVector::<f64, MAX_UNKNOWNS>::zeros();
             for i in 0..n {
-                column[i] = y[b + 15 + i] + self.translations[i] * y[b + 15 + n + i];
+                column[i] = at(15 + i) + self.translations[i] * at(15 + n + i);
             }
-            let dr = rot_residual(b);
-            for k in 0..3 {
-                column[n + k] = dr[k];
-            }
-            let dp = Vector3::new(y[b + 9], y[b + 10], y[b + 11]);
+            column[n] = 0.5 * (at(7) - at(5));
+            column[n + 1] = 0.5 * (at(2) - at(6));
+            column[n + 2] = 0.5 * (at(3) - at(1));
+            let dp = Vector3::new(at(9), at(10), at(11));
             if col < unknowns {
                 jacobian.set_column(col, &column);
                 dp_unknowns.set_column(col, &dp);
@@ -1173,12 +1197,12 @@ impl LoadedModel {
         per_section: usize,
     ) -> Result<Vec<LoadedSample>, MechanicsError> {
         match self.n {
-            1 => self.profile_n::<1, { column_offset(1, 0) }>(eq, per_section),
-            2 => self.profile_n::<2, { column_offset(2, 0) }>(eq, per_section),
-            3 => self.profile_n::<3, { column_offset(3, 0) }>(eq, per_section),
-            4 => self.profile_n::<4, { column_offset(4, 0) }>(eq, per_section),
-            5 => self.profile_n::<5, { column_offset(5, 0) }>(eq, per_section),
-            _ => self.profile_n::<6, { column_offset(6, 0) }>(eq, per_section),
+            1 => self.profile_n::<1, { state_size(1, 0) }>(eq, per_section),
+            2 => self.profile_n::<2, { state_size(2, 0) }>(eq, per_section),
+            3 => self.profile_n::<3, { state_size(3, 0) }>(eq, per_section),
+            4 => self.profile_n::<4, { state_size(4, 0) }>(eq, per_section),
+            5 => self.profile_n::<5, { state_size(5, 0) }>(eq, per_section),
+            _ => self.profile_n::<6, { state_size(6, 0) }>(eq, per_section),
         }
     }
 
@@ -1189,7 +1213,7 @@ impl LoadedModel {
     ) -> Result<Vec<LoadedSample>, MechanicsError> {
         let n = self.n;
         let per_section = per_section.max(1);
-        let mut dn = [Vector3::zeros(); MAX_COLUMNS];
+        let mut dn = [[0.0; MAX_COLUMNS]; 3];
         let mut y: [f64; N] = self.initial_state(
             &eq.tip_angles,
             &Self::tip_rotation(&eq.tip),
@@ -1227,7 +1251,7 @@ impl LoadedModel {
             let mut from = section.end;
             for k in (0..per_section).rev() {
                 let to = section.start + section.length() * k as f64 / per_section as f64;
-                ode.integrate(&self.ivp::<T>(j, 1.0, 0, &dn), &mut y, from, to)?;
+                ode.integrate(&self.ivp::<T, 0>(j, 1.0, &dn), &mut y, from, to)?;
                 record(to, &y, &mut raw);
                 from = to;
             }
