@@ -545,6 +545,9 @@ impl<const T: usize, const C: usize, const N: usize> System<N> for Ivp<'_, T, C>
     }
 }
 
+/// Newton steps (rad) below which the Jacobian is reused (chord steps).
+const CHORD_STEP: f64 = 1e-3;
+
 /// Absolute scale of the variational entries in the error norm, relative to their states'.
 const VARIATION_WEIGHT: f64 = 10.0;
 
@@ -896,9 +899,11 @@ impl LoadedModel {
     }
 
     /// Newton's method on the shooting residuals at `fraction` of the load. Once a step is
-    /// below 1e-6 (the quadratic regime), the next evaluation skips the variational columns
-    /// and reuses the last Jacobian (a chord step): the equilibrium's J and S are then those
-    /// of an iterate within 1e-6 rad of the solution.
+    /// below [`CHORD_STEP`], the next evaluations skip the variational columns and reuse the
+    /// last Jacobian (chord steps, about 5× cheaper), until a chord step reduces the
+    /// residual less than 10×: the equilibrium's J and S are then those of an iterate
+    /// within about 1e-3 rad of the solution (S to a relative error of that order; the
+    /// compliance is always evaluated afresh at the solution).
     fn newton(
         &self,
         rotations: &TubeVector,
@@ -911,6 +916,7 @@ impl LoadedModel {
         let n = self.n;
         let mut eval = self.evaluate(rotations, &psi, &rotation, fraction, Columns::Unknowns)?;
         let mut jacobian = eval.jacobian;
+        let mut chord = true;
         let mut norm = eval.residual.norm();
         let mut iterations = 0;
         loop {
@@ -948,13 +954,13 @@ impl LoadedModel {
             if big > 0.5 {
                 step *= 0.5 / big;
             }
-            let columns = if big < 1e-6 {
+            let mut columns = if big < CHORD_STEP && chord {
                 Columns::None
             } else {
                 Columns::Unknowns
             };
             let mut accepted = false;
-            for _ in 0..10 {
+            for _ in 0..12 {
                 let mut trial_psi = psi;
                 for i in 0..n {
                     trial_psi[i] += step[i];
@@ -970,10 +976,19 @@ impl LoadedModel {
                     eval = trial;
                     if columns == Columns::Unknowns {
                         jacobian = eval.jacobian;
+                        chord = true;
+                    } else if trial_norm > 0.1 * norm {
+                        // The old Jacobian no longer contracts well: refresh it next.
+                        chord = false;
                     }
                     norm = trial_norm;
                     accepted = true;
                     break;
+                }
+                if columns == Columns::None {
+                    // Retry the same point with a fresh Jacobian before damping.
+                    columns = Columns::Unknowns;
+                    continue;
                 }
                 step *= 0.5;
             }
