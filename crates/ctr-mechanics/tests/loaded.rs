@@ -425,3 +425,38 @@ fn a_load_beyond_reach_reports_the_fraction_reached() {
     assert!((0.0..1.0).contains(&fraction));
     assert!(err.to_string().contains("% of the load"));
 }
+
+#[test]
+fn warm_starts_along_a_trajectory_agree_with_cold_solves() {
+    let (robot, act) = dense_robot();
+    let load = Load {
+        tip_force: Vector3::new(0.1, -0.05, 0.05),
+        gravity: Vector3::new(0.0, -9.81, 0.0),
+        ..Load::default()
+    };
+    let model = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap();
+    let mut previous = model.solve(&act.rotations).unwrap().equilibrium;
+    for step in 1..=10 {
+        let rotations: Vec<f64> = act
+            .rotations
+            .iter()
+            .enumerate()
+            .map(|(i, r)| r + 0.02 * step as f64 * (i as f64 - 1.0))
+            .collect();
+        let warm = model.solve_near(&rotations, &previous).unwrap();
+        let unloaded = model.torsion().solve_from(&rotations, &previous.tip_angles);
+        let cold = model.solve_from(&rotations, &unloaded.unwrap()).unwrap();
+        let d = (warm.tip.translation.vector - cold.tip.translation.vector).norm();
+        assert!(d < 1e-9, "step {step}: warm and cold tips differ by {d} m");
+        // Chord steps: J and S of the warm solve come from an iterate near the solution.
+        let rel = (warm.stability - cold.stability).abs() / cold.stability.abs();
+        assert!(
+            rel < 1e-2,
+            "step {step}: S {} vs {}",
+            warm.stability,
+            cold.stability
+        );
+        assert!(warm.residual <= 1e-10);
+        previous = warm;
+    }
+}
