@@ -118,6 +118,11 @@ pub enum MechanicsError {
         /// The tube without `density`.
         index: usize,
     },
+    /// Loaded equilibria were reached but every one of them is unstable.
+    NoStableLoadedEquilibrium {
+        /// How many (unstable) loaded equilibria were reached.
+        found: usize,
+    },
     /// Load continuation stalled before the full load.
     LoadNotReached {
         /// Fraction of the load at which the last equilibrium converged (0…1).
@@ -230,6 +235,13 @@ impl fmt::Display for MechanicsError {
                 f,
                 "tubes[{index}].density: gravity needs every tube's density (kg/m³) and tube \
                  {index} has none; add `density: <kg/m³>` to it or drop the gravity"
+            ),
+            Self::NoStableLoadedEquilibrium { found } => write!(
+                f,
+                "the loaded model reached {found} equilibri{} under this load and every one is \
+                 unstable (the shooting Jacobian has a negative real eigenvalue): the robot \
+                 buckles or snaps under it; try a smaller load or another actuation",
+                if *found == 1 { "um" } else { "a" }
             ),
             Self::LoadNotReached { fraction, step } => write!(
                 f,

@@ -56,8 +56,8 @@
 //!
 //! The start is an unloaded equilibrium of the torsion model (its tip angles and tip frame
 //! solve the loaded problem at zero load exactly); the full load is tried directly and, when
-//! Newton fails, split into steps (halved on failure, doubled on success, with a secant
-//! predictor). Every equilibrium of the torsion model's multi-start search is continued;
+//! Newton fails or lands more than 0.25 rad from its prediction (another branch), split into
+//! steps (halved on failure, doubled on success, with a secant predictor). Every equilibrium of the torsion model's multi-start search is continued;
 //! the least-energy one with S > 0 is returned. The energy compared is the potential
 //! energy: elastic (bending, twist, transmissions) − F·p_tip − ∫ f·p ds − M·φ_tool, with
 //! φ_tool the rotation vector of the tool frame (exact for a moment about a fixed axis; a
@@ -544,6 +544,10 @@ impl<const T: usize, const C: usize, const N: usize> System<N> for Ivp<'_, T, C>
         }
     }
 }
+
+/// The most a load step's solution may differ from its prediction (rad, in any tip angle or
+/// tip rotation component) before the step is taken as a jump to another branch.
+const MAX_JUMP: f64 = 0.25;
 
 /// Newton steps (rad) below which the Jacobian is reused (chord steps).
 const CHORD_STEP: f64 = 1e-3;
@@ -1049,7 +1053,8 @@ impl LoadedModel {
 
     /// Newton at the full load from an unloaded torsion equilibrium, splitting the load
     /// into steps (halved on failure, doubled on success, secant predictor) when the direct
-    /// solve fails. Errors with [`MechanicsError::LoadNotReached`] when a step would fall
+    /// solve fails or lands more than 0.25 rad from its prediction (a jump to another branch
+    /// of equilibria: the continuation follows the branch it starts on). Errors with [`MechanicsError::LoadNotReached`] when a step would fall
     /// below [`LoadedOptions::min_load_step`].
     pub fn solve_from(
         &self,
@@ -1073,8 +1078,19 @@ impl LoadedModel {
                 rot = Rotation3::new(rotation_vector(&(current.1 * rot_prev.inverse())) * ratio)
                     * current.1;
             }
-            match self.newton(&target, psi, rot, next, iterations) {
-                Ok(mut eq) => {
+            let converged = self
+                .newton(&target, psi, rot, next, iterations)
+                .ok()
+                .filter(|eq| {
+                    // A converged step that lands far from the prediction has jumped to
+                    // another branch of equilibria: follow the path with smaller steps.
+                    let moved = (eq.tip_angles - psi).amax().max(
+                        rotation_vector(&(Self::tip_rotation(&eq.tip) * rot.inverse())).amax(),
+                    );
+                    moved <= MAX_JUMP
+                });
+            match converged {
+                Some(mut eq) => {
                     steps += 1;
                     previous = Some((t, current.0, current.1));
                     current = (eq.tip_angles, Self::tip_rotation(&eq.tip));
@@ -1085,7 +1101,7 @@ impl LoadedModel {
                     }
                     step *= 2.0;
                 }
-                Err(_) => {
+                None => {
                     step *= 0.5;
                     if step < self.options.min_load_step {
                         return Err(MechanicsError::LoadNotReached { fraction: t, step });
@@ -1159,13 +1175,15 @@ impl LoadedModel {
                 equilibria: equilibria.iter().map(|(e, _)| *e).collect(),
             }),
             None if !equilibria.is_empty() && first_error.is_none() => {
-                Err(MechanicsError::NoStableEquilibrium {
+                Err(MechanicsError::NoStableLoadedEquilibrium {
                     found: equilibria.len(),
                 })
             }
-            None => Err(first_error.unwrap_or(MechanicsError::NoStableEquilibrium {
-                found: equilibria.len(),
-            })),
+            None => Err(
+                first_error.unwrap_or(MechanicsError::NoStableLoadedEquilibrium {
+                    found: equilibria.len(),
+                }),
+            ),
         }
     }
 

@@ -460,3 +460,32 @@ fn warm_starts_along_a_trajectory_agree_with_cold_solves() {
         previous = warm;
     }
 }
+
+#[test]
+fn continuation_follows_the_branch_instead_of_jumping() {
+    // A precurved tube under an axial compression beyond the straight Euler load: the direct
+    // Newton from the unloaded shape converges to the tube bent backwards (unstable); the
+    // continuation must stay on the branch it starts on, which bends further and is stable.
+    let t = tube(1.2e-3, 0.9e-3, 0.10, 0.06, 16.0);
+    let robot = Robot::new(vec![t]).unwrap();
+    let act = Actuation {
+        rotations: vec![0.5],
+        translations: vec![-0.05],
+    };
+    let mut last: Option<Vector3<f64>> = None;
+    for force in [1.3, 1.4, 1.5] {
+        let load = Load {
+            tip_force: Vector3::new(0.0, 0.0, -force),
+            ..Load::default()
+        };
+        let eq = solve_with(&robot, &act, load);
+        assert!(eq.is_stable(), "{force} N: unstable");
+        let tip = eq.tip.translation.vector;
+        // Bent toward its precurvature (rotation 0.5 rad: +x, +y), not backwards.
+        assert!(tip.x > 0.05 && tip.y > 0.02, "{force} N: tip {tip:?}");
+        if let Some(previous) = last {
+            assert!((tip - previous).norm() < 0.01, "{force} N: jumped from {previous:?}");
+        }
+        last = Some(tip);
+    }
+}
