@@ -484,7 +484,10 @@ fn continuation_follows_the_branch_instead_of_jumping() {
         // Bent toward its precurvature (rotation 0.5 rad: +x, +y), not backwards.
         assert!(tip.x > 0.05 && tip.y > 0.02, "{force} N: tip {tip:?}");
         if let Some(previous) = last {
-            assert!((tip - previous).norm() < 0.01, "{force} N: jumped from {previous:?}");
+            assert!(
+                (tip - previous).norm() < 0.01,
+                "{force} N: jumped from {previous:?}"
+            );
         }
         last = Some(tip);
     }
