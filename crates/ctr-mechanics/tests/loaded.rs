@@ -11,7 +11,7 @@ use ctr_mechanics::{
     Actuation, Load, LoadedModel, LoadedOptions, MechanicsError, Robot, TorsionModel,
     TorsionOptions,
 };
-use nalgebra::{Matrix6, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 fn options(tolerance: f64) -> LoadedOptions {
     LoadedOptions {
@@ -491,4 +491,180 @@ fn continuation_follows_the_branch_instead_of_jumping() {
         }
         last = Some(tip);
     }
+}
+
+/// MODELS.md §3b integrated forward from the base with a fixed-step RK4 written here, from
+/// the solver's base values n(0), m(0), u_iz(0) and ψ_i(0) = α_i − β_i u_iz(0): returns the
+/// tip position, frame, n and m at the distal end, and each tube's u_z at its tip.
+fn forward_loaded(
+    robot: &Robot,
+    act: &Actuation,
+    gravity: Vector3<f64>,
+    base: (Vector3<f64>, Vector3<f64>, Vec<f64>),
+) -> (
+    Vector3<f64>,
+    Matrix3<f64>,
+    Vector3<f64>,
+    Vector3<f64>,
+    Vec<f64>,
+) {
+    let tubes = robot.tubes();
+    let n = tubes.len();
+    let tip: Vec<f64> = (0..n)
+        .map(|i| act.translations[i] + tubes[i].length())
+        .collect();
+    let end = tip.iter().cloned().fold(0.0, f64::max);
+    let k: Vec<f64> = tubes.iter().map(|t| t.bending_stiffness()).collect();
+    let gj: Vec<f64> = tubes.iter().map(|t| t.torsional_stiffness()).collect();
+    let mass: Vec<f64> = tubes
+        .iter()
+        .map(|t| {
+            t.density.unwrap_or(0.0)
+                * std::f64::consts::PI
+                * (t.outer_diameter.powi(2) - t.inner_diameter.powi(2))
+                / 4.0
+        })
+        .collect();
+    let mut cuts = vec![0.0, end];
+    for i in 0..n {
+        cuts.push(act.translations[i] + tubes[i].straight_length);
+        cuts.push(tip[i]);
+    }
+    cuts.retain(|&s| s >= 0.0 && s <= end);
+    cuts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    // State: p (3), R (9, row-major), m (3), n (3), ψ (n), u (n).
+    let (n0, m0, u0) = base;
+    let mut y = vec![0.0; 18 + 2 * n];
+    for r in 0..3 {
+        y[3 + 4 * r] = 1.0;
+    }
+    for c in 0..3 {
+        y[12 + c] = m0[c];
+        y[15 + c] = n0[c];
+    }
+    for i in 0..n {
+        y[18 + n + i] = u0[i];
+        y[18 + i] = act.rotations[i] - act.translations[i] * u0[i];
+    }
+    let rhs = |mid: f64, y: &[f64]| -> Vec<f64> {
+        let present: Vec<bool> = (0..n).map(|i| tip[i] > mid).collect();
+        let kappa: Vec<f64> = (0..n)
+            .map(|i| {
+                if present[i] && act.translations[i] + tubes[i].straight_length < mid {
+                    tubes[i].curvature
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let big_k: f64 = (0..n).filter(|&i| present[i]).map(|i| k[i]).sum();
+        let r = Matrix3::from_row_slice(&y[3..12]);
+        let m = Vector3::new(y[12], y[13], y[14]);
+        let force = Vector3::new(y[15], y[16], y[17]);
+        let local = r.transpose() * m;
+        let (mut ux, mut uy) = (local.x, local.y);
+        for j in 0..n {
+            ux -= k[j] * kappa[j] * y[18 + j].sin();
+            uy += k[j] * kappa[j] * y[18 + j].cos();
+        }
+        ux /= big_k;
+        uy /= big_k;
+        let skew = Matrix3::new(0.0, 0.0, uy, 0.0, 0.0, -ux, -uy, ux, 0.0);
+        let dr = r * skew;
+        let t = r.column(2).into_owned();
+        let f: Vector3<f64> =
+            gravity * (0..n).filter(|&i| present[i]).map(|i| mass[i]).sum::<f64>();
+        let dm = -t.cross(&force);
+        let mut dy = vec![0.0; y.len()];
+        for c in 0..3 {
+            dy[c] = t[c];
+            dy[12 + c] = dm[c];
+            dy[15 + c] = -f[c];
+        }
+        for rr in 0..3 {
+            for cc in 0..3 {
+                dy[3 + 3 * rr + cc] = dr[(rr, cc)];
+            }
+        }
+        for i in 0..n {
+            if present[i] {
+                let psi = y[18 + i];
+                dy[18 + i] = y[18 + n + i];
+                dy[18 + n + i] = k[i] * kappa[i] / gj[i] * (ux * psi.cos() + uy * psi.sin());
+            }
+        }
+        dy
+    };
+    let mut tip_u = vec![0.0; n];
+    for w in cuts.windows(2) {
+        let steps = 4000;
+        let h = (w[1] - w[0]) / steps as f64;
+        let mid = 0.5 * (w[0] + w[1]);
+        for _ in 0..steps {
+            let add = |a: &[f64], b: &[f64], c: f64| -> Vec<f64> {
+                a.iter().zip(b).map(|(x, d)| x + c * d).collect()
+            };
+            let k1 = rhs(mid, &y);
+            let k2 = rhs(mid, &add(&y, &k1, 0.5 * h));
+            let k3 = rhs(mid, &add(&y, &k2, 0.5 * h));
+            let k4 = rhs(mid, &add(&y, &k3, h));
+            for q in 0..y.len() {
+                y[q] += h / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q]);
+            }
+        }
+        for i in 0..n {
+            if (tip[i] - w[1]).abs() < 1e-12 {
+                tip_u[i] = y[18 + n + i];
+            }
+        }
+    }
+    (
+        Vector3::new(y[0], y[1], y[2]),
+        Matrix3::from_row_slice(&y[3..12]),
+        Vector3::new(y[15], y[16], y[17]),
+        Vector3::new(y[12], y[13], y[14]),
+        tip_u,
+    )
+}
+
+#[test]
+fn forward_integration_from_the_base_meets_the_distal_conditions() {
+    let (robot, act) = dense_robot();
+    let n = robot.len();
+    let load = Load {
+        tip_force: Vector3::new(0.08, -0.04, 0.03),
+        tip_moment: Vector3::new(2e-3, -1e-3, 1.5e-3),
+        gravity: Vector3::new(0.0, -9.81, 0.0),
+        distributed_force: Vector3::zeros(),
+    };
+    let model = LoadedModel::new(&robot, &act, &load, options(1e-12)).unwrap();
+    let eq = model.solve(&act.rotations).unwrap().equilibrium;
+    let u0: Vec<f64> = (0..n).map(|i| eq.base_twist_rates[i]).collect();
+    let (p, r, force, moment, tip_u) = forward_loaded(
+        &robot,
+        &act,
+        load.gravity,
+        (eq.base_force, eq.base_moment, u0),
+    );
+    let dp = (p - eq.tip.translation.vector).norm();
+    assert!(dp < 1e-9, "tip differs by {dp} m");
+    assert!((force - load.tip_force).norm() < 1e-12);
+    let dm = (moment - load.tip_moment).norm();
+    assert!(dm < 1e-9 * load.tip_moment.norm(), "tip moment off by {dm}");
+    // Outer tubes torque-free at their tips; the innermost carries (Rᵀ M)_z.
+    let scale = eq.base_twist_rates.amax();
+    for (i, u) in tip_u.iter().enumerate().take(n - 1) {
+        assert!(u.abs() < 1e-8 * scale, "u_z of tube {i} at its tip: {u}");
+    }
+    let inner = (r.transpose() * load.tip_moment).z / robot.tubes()[n - 1].torsional_stiffness();
+    assert!(
+        (tip_u[n - 1] - inner).abs() < 1e-8 * scale,
+        "{} vs {inner}",
+        tip_u[n - 1]
+    );
+    assert!(
+        inner.abs() > 1e-2 * scale,
+        "the test should exercise the tip torque"
+    );
 }
