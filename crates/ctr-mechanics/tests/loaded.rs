@@ -493,6 +493,16 @@ fn continuation_follows_the_branch_instead_of_jumping() {
     }
 }
 
+/// The distal end of a forward integration: tip position, frame, n, m, and each tube's
+/// u_z at its own tip.
+type Distal = (
+    Vector3<f64>,
+    Matrix3<f64>,
+    Vector3<f64>,
+    Vector3<f64>,
+    Vec<f64>,
+);
+
 /// MODELS.md §3b integrated forward from the base with a fixed-step RK4 written here, from
 /// the solver's base values n(0), m(0), u_iz(0) and ψ_i(0) = α_i − β_i u_iz(0): returns the
 /// tip position, frame, n and m at the distal end, and each tube's u_z at its tip.
@@ -501,13 +511,7 @@ fn forward_loaded(
     act: &Actuation,
     gravity: Vector3<f64>,
     base: (Vector3<f64>, Vector3<f64>, Vec<f64>),
-) -> (
-    Vector3<f64>,
-    Matrix3<f64>,
-    Vector3<f64>,
-    Vector3<f64>,
-    Vec<f64>,
-) {
+) -> Distal {
     let tubes = robot.tubes();
     let n = tubes.len();
     let tip: Vec<f64> = (0..n)
