@@ -502,3 +502,85 @@ fn bad_obstacles_are_input_errors() {
     ])
     .assert_input_error(&["--min-clearance"]);
 }
+
+#[test]
+fn loaded_jacobian_at_zero_load_matches_the_torsion_jacobian() {
+    // Two independent methods: differences of the loaded model's solves against the
+    // torsion model's variational equations.
+    let env = TestEnv::new();
+    env.write("robot.ron", ROBOT);
+    let torsion = env
+        .run(&[
+            "ctr",
+            "jacobian",
+            "robot.ron",
+            "--model",
+            "torsion",
+            "--json",
+        ])
+        .json();
+    let loaded = env
+        .run(&[
+            "ctr",
+            "jacobian",
+            "robot.ron",
+            "--model",
+            "loaded",
+            "--json",
+        ])
+        .json();
+    assert_eq!(loaded["model"], "loaded");
+    let estimate = loaded["error_estimate"].as_f64().unwrap();
+    assert!(estimate < 1e-6, "estimate {estimate:e}");
+    for key in ["jacobian", "precurvature_jacobian"] {
+        let e = relative_error(&matrix(&torsion[key]), &matrix(&loaded[key]));
+        assert!(e < 1e-6, "{key}: relative difference {e:e}");
+    }
+    // Under a tip force the Jacobian changes, and stays well estimated.
+    let pushed = env
+        .run(&[
+            "ctr",
+            "jacobian",
+            "robot.ron",
+            "--model",
+            "loaded",
+            "--tip-force",
+            "0.05,0,0",
+            "--json",
+        ])
+        .json();
+    assert!(pushed["error_estimate"].as_f64().unwrap() < 1e-5);
+    let e = relative_error(&matrix(&torsion["jacobian"]), &matrix(&pushed["jacobian"]));
+    assert!(
+        e > 1e-3,
+        "a 0.05 N tip force should change the Jacobian ({e:e})"
+    );
+}
+
+#[test]
+fn load_flags_need_the_loaded_model_and_ik_refuses_it() {
+    let env = TestEnv::new();
+    env.write("robot.ron", ROBOT);
+    env.run(&["ctr", "jacobian", "robot.ron", "--tip-force", "0.1,0,0"])
+        .assert_input_error(&["--model loaded"]);
+    env.run(&[
+        "ctr",
+        "jacobian",
+        "robot.ron",
+        "--model",
+        "loaded",
+        "--tip-force",
+        "0.1,nan,0",
+    ])
+    .assert_input_error(&["--tip-force"]);
+    env.run(&[
+        "ctr",
+        "ik",
+        "robot.ron",
+        "--model",
+        "loaded",
+        "--target",
+        "0,0,0.1",
+    ])
+    .assert_input_error(&["--model", "loaded"]);
+}

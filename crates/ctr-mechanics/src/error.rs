@@ -173,6 +173,30 @@ pub enum MechanicsError {
         /// Starts tried.
         starts: usize,
     },
+    /// A load component is not finite.
+    InvalidLoad {
+        /// `tip_force`, `tip_moment`, `gravity` or `distributed_force`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// Gravity was asked for but tube `index` has no density.
+    MissingDensity {
+        /// The tube without `density`.
+        index: usize,
+    },
+    /// Loaded equilibria were reached but every one of them is unstable.
+    NoStableLoadedEquilibrium {
+        /// How many (unstable) loaded equilibria were reached.
+        found: usize,
+    },
+    /// Load continuation stalled before the full load.
+    LoadNotReached {
+        /// Fraction of the load at which the last equilibrium converged (0…1).
+        fraction: f64,
+        /// The smallest load step it tried.
+        step: f64,
+    },
 }
 
 impl fmt::Display for MechanicsError {
@@ -331,6 +355,30 @@ impl fmt::Display for MechanicsError {
                 "inverse kinematics: none of the {starts} starts was admissible (a stable \
                  equilibrium meeting the clearance); try more --restarts or a smaller \
                  minimum clearance"
+            ),
+            Self::InvalidLoad { field, value } => write!(
+                f,
+                "{field}: expected finite components (N, N·m or m/s²), got {value}"
+            ),
+            Self::MissingDensity { index } => write!(
+                f,
+                "tubes[{index}].density: gravity needs every tube's density (kg/m³) and tube \
+                 {index} has none; add `density: <kg/m³>` to it or drop the gravity"
+            ),
+            Self::NoStableLoadedEquilibrium { found } => write!(
+                f,
+                "the loaded model reached {found} equilibri{} under this load and every one is \
+                 unstable (the shooting Jacobian has a negative real eigenvalue): the robot \
+                 buckles or snaps under it; try a smaller load or another actuation",
+                if *found == 1 { "um" } else { "a" }
+            ),
+            Self::LoadNotReached { fraction, step } => write!(
+                f,
+                "the loaded model converged only up to {:.1} % of the load (load continuation \
+                 stalled at steps of {:.2e} of the load); the robot may buckle or snap under it: \
+                 try a smaller load, or a load closer to the robot's tangent",
+                100.0 * fraction,
+                step
             ),
         }
     }

@@ -236,14 +236,18 @@ fn model_name(model: Model) -> &'static str {
     match model {
         Model::Bending => "bending-only",
         Model::Torsion => "torsion",
+        Model::Loaded => "loaded",
     }
 }
 
-/// The library's model for the CLI's.
-pub(crate) fn ik_model(model: Model) -> IkModel {
+/// The library's model for the CLI's (the loaded model has no inverse kinematics).
+pub(crate) fn ik_model(model: Model) -> Result<IkModel, Failure> {
     match model {
-        Model::Bending => IkModel::Bending,
-        Model::Torsion => IkModel::Torsion(TorsionOptions::default()),
+        Model::Bending => Ok(IkModel::Bending),
+        Model::Torsion => Ok(IkModel::Torsion(TorsionOptions::default())),
+        Model::Loaded => Err(Failure::input(
+            "--model: inverse kinematics supports `bending` and `torsion`, not `loaded`",
+        )),
     }
 }
 
@@ -319,7 +323,7 @@ fn solver<'a>(
     options: IkOptions,
     limit: ClearanceLimit<'a>,
 ) -> Result<InverseKinematics<'a>, Failure> {
-    let ik = InverseKinematics::new(robot, ik_model(model), options)
+    let ik = InverseKinematics::new(robot, ik_model(model)?, options)
         .map_err(|err| Failure::input(format!("tubes: {err}")))?;
     Ok(match limit {
         Some((obstacles, minimum)) => ik.with_clearance(obstacles, minimum),

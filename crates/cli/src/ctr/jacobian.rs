@@ -1,4 +1,4 @@
-//! `microkin ctr jacobian FILE.ron [--model bending|torsion]`: the tip-pose Jacobian at the
+//! `microkin ctr jacobian FILE.ron [--model bending|torsion|loaded]`: the tip-pose Jacobian at the
 //! file's actuation (rows tip x, y, z in m then the base-frame rotation rate ω; columns
 //! α_0…α_{n−1} per rad then β_0…β_{n−1} per m), the Jacobian with respect to the tube
 //! precurvatures (per 1/m), and singular values of the Jacobian made unit-consistent.
@@ -8,21 +8,25 @@
 //! tolerance, then variational equations and the implicit function theorem
 //! ([`ctr_mechanics::torsion_jacobian`]). Where the features of two tubes coincide the
 //! pose is not differentiable in β; the translation columns are then the one-sided
-//! derivatives for extension.
+//! derivatives for extension. Loaded model (`--tip-force`, `--tip-moment`, `--gravity` as
+//! for `ctr shape`): central differences of warm-started solves integrated to 1e-12
+//! ([`ctr_mechanics::loaded_jacobian`]), with their estimated relative error.
 
 use std::path::PathBuf;
 
 use clap::Args;
 use ctr_mechanics::{
-    Actuation, Robot, TipJacobian, TorsionModel, TorsionOptions, bending_jacobian, torsion_jacobian,
+    Actuation, Load, LoadedModel, LoadedOptions, Robot, TipJacobian, TorsionModel, TorsionOptions,
+    bending_jacobian, loaded_jacobian, torsion_jacobian,
 };
 use nalgebra::DMatrix;
+use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::ctr::arcs::FrameReport;
 use crate::ctr::robot_file;
-use crate::ctr::shape::{Model, solve_torsion};
+use crate::ctr::shape::{Model, loaded_model, solve_torsion};
 use crate::failure::Failure;
 use crate::load;
 use crate::printer::{self, Report, Table, num, vec3};
@@ -38,6 +42,15 @@ pub(crate) struct JacobianArgs {
     /// The mechanics model.
     #[arg(long, value_enum, default_value_t = Model::Torsion)]
     pub(crate) model: Model,
+    /// Loaded model: force on the distal end, base frame (N), `fx,fy,fz`.
+    #[arg(long, value_name = "FX,FY,FZ", allow_hyphen_values = true)]
+    pub(crate) tip_force: Option<String>,
+    /// Loaded model: moment on the distal end, base frame (N·m), `mx,my,mz`.
+    #[arg(long, value_name = "MX,MY,MZ", allow_hyphen_values = true)]
+    pub(crate) tip_moment: Option<String>,
+    /// Loaded model: gravitational acceleration, base frame (m/s²), `gx,gy,gz`.
+    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
+    pub(crate) gravity: Option<String>,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -58,9 +71,12 @@ pub(crate) struct JacobianReport {
     condition_number: f64,
     /// The characteristic length L (m): the exposed backbone length.
     scale_length: f64,
-    /// S = det ∂α/∂ψ_L of the equilibrium (torsion model).
+    /// S = det ∂α/∂ψ_L of the equilibrium (torsion model; the loaded model's S).
     #[serde(skip_serializing_if = "Option::is_none")]
     stability: Option<f64>,
+    /// Loaded model: estimated relative error of the differenced Jacobian.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error_estimate: Option<f64>,
 }
 
 impl Report for JacobianReport {
@@ -71,6 +87,7 @@ impl Report for JacobianReport {
             match self.model {
                 Model::Bending => "bending-only",
                 Model::Torsion => "torsion",
+                Model::Loaded => "loaded (differenced)",
             },
             vec3(&self.tip.position, 6)
         ));
@@ -117,17 +134,53 @@ impl Report for JacobianReport {
         if let Some(s) = self.stability {
             out.push_str(&format!("stability S = {}\n", num(s, 5)));
         }
+        if let Some(e) = self.error_estimate {
+            out.push_str(&format!(
+                "estimated relative error of the differences {}\n",
+                num(e, 2)
+            ));
+        }
     }
 }
 
-/// The Jacobian of `model` at `actuation`, and S for the torsion model.
+/// The Jacobian of `model` at `actuation`, S for the torsion and loaded models, and the
+/// error estimate of the loaded model's differences.
 pub(crate) fn jacobian_of(
     robot: &Robot,
     actuation: &Actuation,
     model: Model,
-) -> Result<(TipJacobian, Option<f64>), Failure> {
+    load: &Load,
+) -> Result<(TipJacobian, Option<f64>, Option<f64>), Failure> {
     match model {
-        Model::Bending => Ok((bending_jacobian(robot, actuation), None)),
+        Model::Bending => Ok((bending_jacobian(robot, actuation), None, None)),
+        Model::Loaded => {
+            let torsion = TorsionOptions {
+                tolerance: 1e-12,
+                newton_tolerance: 1e-11,
+                ..TorsionOptions::default()
+            };
+            let options = LoadedOptions {
+                tolerance: 1e-12,
+                newton_tolerance: 1e-11,
+                torsion,
+                ..LoadedOptions::default()
+            };
+            let numerical = |err: ctr_mechanics::MechanicsError| {
+                Failure::numerical(format!("loaded Jacobian: {err}"))
+            };
+            let model = LoadedModel::new(robot, actuation, load, options).map_err(numerical)?;
+            let eq = model
+                .solve(&actuation.rotations)
+                .map_err(numerical)?
+                .equilibrium;
+            let result =
+                loaded_jacobian(robot, actuation, load, &eq, options).map_err(numerical)?;
+            Ok((
+                result.jacobian,
+                Some(eq.stability),
+                Some(result.error_estimate),
+            ))
+        }
         Model::Torsion => {
             let (_, solution) = solve_torsion(robot, actuation)?;
             let tight = TorsionOptions {
@@ -143,7 +196,7 @@ pub(crate) fn jacobian_of(
             let jacobian =
                 torsion_jacobian(robot, actuation, &polished.tip_angles, JACOBIAN_TOLERANCE)
                     .map_err(|err| Failure::numerical(format!("torsion Jacobian: {err}")))?;
-            Ok((jacobian, Some(polished.stability)))
+            Ok((jacobian, Some(polished.stability), None))
         }
     }
 }
@@ -155,6 +208,7 @@ pub(crate) fn report(
     actuation: &Actuation,
     jacobian: &TipJacobian,
     stability: Option<f64>,
+    error_estimate: Option<f64>,
 ) -> JacobianReport {
     let n = jacobian.len();
     let scale_length = ctr_mechanics::Sections::new(robot, actuation)
@@ -181,6 +235,7 @@ pub(crate) fn report(
         condition_number,
         scale_length,
         stability,
+        error_estimate,
     }
 }
 
@@ -189,9 +244,38 @@ pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
     let text = load::read_text(&args.file, robot_file::WHAT)?;
     let (robot, actuation) = robot_file::robot_from_ron(&name, &text)?;
-    let (jacobian, stability) = jacobian_of(&robot, &actuation, args.model)?;
+    let load = load_from_args(args)?;
+    if args.model == Model::Loaded {
+        // Input errors of the load (flags, densities) named as `ctr shape` names them.
+        loaded_model(&name, &text, &robot, &actuation, &load)?;
+    }
+    let (jacobian, stability, error) = jacobian_of(&robot, &actuation, args.model, &load)?;
     printer::print_stdout(
-        &report(args.model, &robot, &actuation, &jacobian, stability),
+        &report(args.model, &robot, &actuation, &jacobian, stability, error),
         args.output.json,
     )
+}
+
+/// The load of the flags: only with `--model loaded`.
+fn load_from_args(args: &JacobianArgs) -> Result<Load, Failure> {
+    let parse = |flag: &str, value: &Option<String>| -> Result<Vector3<f64>, Failure> {
+        match value {
+            Some(text) => Ok(Vector3::from_column_slice(&load::number_list(
+                flag, text, 3,
+            )?)),
+            None => Ok(Vector3::zeros()),
+        }
+    };
+    let given = args.tip_force.is_some() || args.tip_moment.is_some() || args.gravity.is_some();
+    if given && args.model != Model::Loaded {
+        return Err(Failure::input(
+            "--tip-force, --tip-moment and --gravity need `--model loaded`",
+        ));
+    }
+    Ok(Load {
+        tip_force: parse("--tip-force", &args.tip_force)?,
+        tip_moment: parse("--tip-moment", &args.tip_moment)?,
+        gravity: parse("--gravity", &args.gravity)?,
+        ..Load::default()
+    })
 }

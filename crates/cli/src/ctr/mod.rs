@@ -56,7 +56,8 @@ pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
 pub(crate) use obstacles::{ClearanceReport, parse_obj, read_obstacles};
 pub(crate) use robot_file::robot_from_ron;
 pub(crate) use shape::{
-    Model, bending_report, shape_svg, torsion_report, tubes_mesh as shape_mesh,
+    Model, bending_report, loaded_model, loaded_report, shape_svg, torsion_report,
+    tubes_mesh as shape_mesh,
 };
 pub(crate) use stability::{evaluate as stability_report, sweep_svg};
 pub(crate) use workspace::demo as workspace_demo;

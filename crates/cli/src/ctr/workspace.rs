@@ -183,7 +183,7 @@ impl Report for WorkspaceReport {
             self.dimension,
             match self.model {
                 Model::Bending => "bending-only",
-                Model::Torsion => "torsion",
+                Model::Torsion | Model::Loaded => "torsion",
             },
             self.stable,
             self.excluded.unstable,
@@ -460,6 +460,12 @@ pub(crate) fn compute(
     let model = match args.model {
         Model::Bending => WorkspaceModel::Bending,
         Model::Torsion => WorkspaceModel::Torsion(TorsionOptions::default()),
+        // Merge placeholder (ctr-ik merging main): the workspace has no loaded model yet.
+        Model::Loaded => {
+            return Err(Failure::input(
+                "--model: the workspace supports `bending` and `torsion`, not `loaded`",
+            ));
+        }
     };
     let mut workspace =
         Workspace::new(robot, space, PointSequence::new(sequence, dimension), model);
