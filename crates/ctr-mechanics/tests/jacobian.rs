@@ -232,3 +232,32 @@ fn stiff_torsion_recovers_the_bending_jacobian() {
         assert!(e < 1e-5, "relative difference {e:e}");
     }
 }
+
+#[test]
+fn at_a_breakpoint_kink_the_translation_columns_are_one_sided_for_extension() {
+    // The fixture's actuation: tube 0's tip and tube 2's curved start coincide at s = 0.11.
+    let robot = three_tubes();
+    let a = Actuation {
+        rotations: vec![0.0, 2.0, 4.0],
+        translations: vec![-0.05, -0.07, -0.09],
+    };
+    let j = bending_jacobian(&robot, &a);
+    let tip = bending_tip(&robot, &a);
+    let h = 1e-8;
+    let (mut forward_err, mut backward_err): (f64, f64) = (0.0, 0.0);
+    for i in 0..3 {
+        let mut plus = a.clone();
+        plus.translations[i] += h;
+        let mut minus = a.clone();
+        minus.translations[i] -= h;
+        let forward = pose_difference(&bending_tip(&robot, &plus), &tip, 0.5 * h);
+        let backward = pose_difference(&tip, &bending_tip(&robot, &minus), 0.5 * h);
+        let column = j.translation_column(i);
+        forward_err = forward_err.max((column - forward).norm() / column.norm());
+        backward_err = backward_err.max((column - backward).norm() / column.norm());
+    }
+    eprintln!("kink: forward {forward_err:e}, backward {backward_err:e}");
+    assert!(forward_err < 1e-5, "forward difference {forward_err:e}");
+    // … and the backward derivative differs there (it is a kink).
+    assert!(backward_err > 1e-3, "backward difference {backward_err:e}");
+}
