@@ -1,7 +1,8 @@
 //! Benchmarks of the workspace and clearance layer: one workspace sample (Sobol point →
 //! feasible actuation → bending tip) of the three-tube fixture robot, one torsion-model
-//! sample of a two-tube robot, one clearance query of a sampled backbone against a
-//! 3200-triangle tissue-like sheet, and the voxel volume of 100 000 points.
+//! sample of a two-tube robot, one clearance query of a sampled backbone (51 points)
+//! against a 3200-triangle tissue-like sheet that cuts the robot or clears it, and the
+//! voxel volume of 100 000 points.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -36,8 +37,8 @@ fn three_tube() -> Robot {
     .unwrap()
 }
 
-/// A wavy sheet z = 0.12 + 0.01 sin(40x) cos(40y) over [−0.1, 0.1]², 40 × 40 quads.
-fn sheet() -> Obstacles {
+/// A wavy sheet z = z0 + 0.01 sin(40x) cos(40y) over [−0.1, 0.1]², 40 × 40 quads.
+fn sheet(z0: f64) -> Obstacles {
     let n = 40;
     let mut vertices = Vec::new();
     for i in 0..=n {
@@ -106,7 +107,6 @@ fn workspace(c: &mut Criterion) {
 
 fn clearance(c: &mut Criterion) {
     let robot = three_tube();
-    let sheet = sheet();
     let mut rng = SplitMix64::new(5);
     let cases: Vec<(Actuation, Vec<ctr_mechanics::BackbonePoint>)> = (0..32)
         .map(|_| {

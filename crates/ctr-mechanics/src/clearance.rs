@@ -204,14 +204,28 @@ impl Obstacles {
         points: impl IntoIterator<Item = (f64, Point3<f64>)>,
     ) -> Option<Clearance> {
         let points: Vec<(f64, Point3<f64>)> = points.into_iter().collect();
+        // The capsules with a lower bound of their gap: the distance from the segment's box
+        // to the mesh's box, less the radius. Searching the most promising first (ties: the
+        // distal end first, usually what approaches tissue) gives a tight bound early,
+        // which prunes the other capsules' searches.
+        let (mesh_lo, mesh_hi) = self.bounds();
+        let mut capsules: Vec<(f64, usize, usize, f64)> = points
+            .windows(2)
+            .enumerate()
+            .filter_map(|(k, pair)| {
+                let [(s0, p0), (s1, p1)] = [pair[0], pair[1]];
+                let (tube, radius) = outer_tube_at(robot, actuation, 0.5 * (s0 + s1))?;
+                let bound = box_distance(p0.inf(&p1), p0.sup(&p1), mesh_lo, mesh_hi) - radius;
+                Some((bound, k, tube, radius))
+            })
+            .collect();
+        capsules.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
         let mut best: Option<Clearance> = None;
-        // From the tip back: the distal end is usually nearest (it is what approaches
-        // tissue), and a tight early bound prunes the other capsules' searches.
-        for pair in points.windows(2).rev() {
-            let [(s0, p0), (s1, p1)] = [pair[0], pair[1]];
-            let Some((tube, radius)) = outer_tube_at(robot, actuation, 0.5 * (s0 + s1)) else {
-                continue;
-            };
+        for (bound, k, tube, radius) in capsules {
+            if best.is_some_and(|b| bound >= b.distance) {
+                break;
+            }
+            let [(s0, p0), (s1, p1)] = [points[k], points[k + 1]];
             // Only an axis nearer than the best surface gap so far (+ r) can improve it.
             let margin = best.map_or(f64::MAX, |b| b.distance + radius);
             if let Some(c) = self.segment_clearance(s0, p0, s1, p1, radius, tube, margin) {
