@@ -48,7 +48,7 @@ fn sheet(z0: f64) -> Obstacles {
             vertices.push(Point3::new(
                 x,
                 y,
-                0.12 + 0.01 * (40.0 * x).sin() * (40.0 * y).cos(),
+                z0 + 0.01 * (40.0 * x).sin() * (40.0 * y).cos(),
             ));
         }
     }
@@ -121,17 +121,23 @@ fn clearance(c: &mut Criterion) {
             (act, backbone)
         })
         .collect();
-    let mut k = 0;
-    c.bench_function("ctr_workspace/clearance_3_tubes_3200_triangles", |b| {
-        b.iter(|| {
-            k = (k + 1) % cases.len();
-            let (act, backbone) = &cases[k];
-            sheet
-                .clearance(&robot, act, black_box(backbone))
-                .unwrap()
-                .distance
-        })
-    });
+    // The sheet at z0 = 0.12 cuts most of these robots; at 0.25 it clears them all.
+    for (name, z0) in [("crossing", 0.12), ("clear", 0.25)] {
+        let mesh = sheet(z0);
+        let mut k = 0;
+        c.bench_function(
+            &format!("ctr_workspace/clearance_3_tubes_3200_triangles_{name}"),
+            |b| {
+                b.iter(|| {
+                    k = (k + 1) % cases.len();
+                    let (act, backbone) = &cases[k];
+                    mesh.clearance(&robot, act, black_box(backbone))
+                        .unwrap()
+                        .distance
+                })
+            },
+        );
+    }
     let mut rng = SplitMix64::new(9);
     let points: Vec<Point3<f64>> = (0..100_000)
         .map(|_| {
