@@ -300,7 +300,7 @@ fn torsion_model_counts_every_sample() {
     let excluded = json["excluded"]["unstable"].as_u64().unwrap()
         + json["excluded"]["not_converged"].as_u64().unwrap();
     assert_eq!(stable + excluded, 40);
-    assert!(stable >= 30, "{json}");
+    assert!(stable >= 38, "{json}");
 }
 
 /// A 2 m × 2 m plane x = d made of two triangles (a quad face, fan-triangulated).

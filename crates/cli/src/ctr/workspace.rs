@@ -459,7 +459,13 @@ pub(crate) fn compute(
     };
     let model = match args.model {
         Model::Bending => WorkspaceModel::Bending,
-        Model::Torsion => WorkspaceModel::Torsion(TorsionOptions::default()),
+        // Newton to 1e-8 rad (tips to ~1e-9 m): the default 1e-10 rad polish sits at the
+        // noise floor of the 1e-8 integration tolerance and fails on ~7 % of random
+        // actuations after its first iteration.
+        Model::Torsion => WorkspaceModel::Torsion(TorsionOptions {
+            newton_tolerance: 1e-8,
+            ..TorsionOptions::default()
+        }),
     };
     let mut workspace =
         Workspace::new(robot, space, PointSequence::new(sequence, dimension), model);
