@@ -42,7 +42,7 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
 
 pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
 #[allow(unused_imports)] // for `ctr ik --obstacles`
-pub(crate) use obstacles::{ClearanceReport, parse_obj, read_obstacles};
+pub(crate) use obstacles::{ClearanceReport, parse_obj, read_obstacles, report_clearance};
 pub(crate) use robot_file::robot_from_ron;
 pub(crate) use shape::{
     Model, bending_report, shape_svg, torsion_report, tubes_mesh as shape_mesh,
