@@ -997,10 +997,17 @@ impl LoadedModel {
                 step *= 0.5;
             }
             if !accepted {
-                return Err(MechanicsError::NotConverged {
-                    residual: eval.residual.amax(),
-                    iterations,
-                });
+                // No step lowers ‖r‖: the integration's noise is reached. Below the
+                // integration tolerance that is convergence (as in the torsion model).
+                let residual = eval.residual.amax();
+                if residual > tolerance.max(self.options.tolerance) {
+                    return Err(MechanicsError::NotConverged {
+                        residual,
+                        iterations,
+                    });
+                }
+                eval.jacobian = jacobian;
+                return Ok(self.equilibrium(rotations, psi, rotation, fraction, &eval, iterations));
             }
         }
     }

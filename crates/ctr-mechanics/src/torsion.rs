@@ -525,6 +525,30 @@ impl TorsionModel {
         )
     }
 
+    /// The equilibrium at tip angles `psi` whose evaluation `eval` meets `target` to
+    /// `residual`.
+    fn equilibrium(
+        &self,
+        psi: TubeVector,
+        target: &TubeVector,
+        eval: &TipAngleEvaluation,
+        residual: f64,
+        iterations: usize,
+    ) -> Equilibrium {
+        Equilibrium {
+            tubes: self.n,
+            tip_angles: psi,
+            rotations: *target,
+            base_twist_rates: eval.base_twist_rates,
+            stability: eval.jacobian.determinant(),
+            jacobian: eval.jacobian,
+            energy: eval.energy,
+            tip: eval.tip,
+            residual,
+            iterations,
+        }
+    }
+
     fn newton(
         &self,
         target: &TubeVector,
@@ -563,18 +587,7 @@ impl TorsionModel {
                 continue;
             }
             if residual <= tolerance {
-                return Ok(Equilibrium {
-                    tubes: self.n,
-                    tip_angles: psi,
-                    rotations: *target,
-                    base_twist_rates: eval.base_twist_rates,
-                    stability: eval.jacobian.determinant(),
-                    jacobian: eval.jacobian,
-                    energy: eval.energy,
-                    tip: eval.tip,
-                    residual,
-                    iterations,
-                });
+                return Ok(self.equilibrium(psi, target, &eval, residual, iterations));
             }
             if iterations >= max_iterations {
                 return Err(MechanicsError::NotConverged {
@@ -619,10 +632,21 @@ impl TorsionModel {
                 step *= 0.5;
             }
             if !accepted {
-                return Err(MechanicsError::NotConverged {
-                    residual: r.amax(),
-                    iterations,
-                });
+                // No step lowers ‖r‖: Newton has reached the noise of the integration.
+                // Below the integration tolerance that is convergence, not failure.
+                let residual = r.amax();
+                if residual > tolerance.max(self.options.tolerance) {
+                    return Err(MechanicsError::NotConverged {
+                        residual,
+                        iterations,
+                    });
+                }
+                if with_frames {
+                    // `frames` describes the rejected trials, not necessarily `eval`.
+                    eval = self.evaluate_with(&psi, true)?;
+                    r = eval.rotations - target;
+                }
+                return Ok(self.equilibrium(psi, target, &eval, r.amax(), iterations));
             }
         }
     }

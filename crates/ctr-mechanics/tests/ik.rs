@@ -254,9 +254,7 @@ fn torsion_ik_reaches_stable_reachable_targets() {
     while trials < 12 {
         let goal = random_actuation(&robot, &mut rng);
         let model = TorsionModel::new(&robot, &goal, options);
-        let Ok(solution) = model.solve(&goal.rotations) else {
-            continue;
-        };
+        let solution = model.solve(&goal.rotations).unwrap();
         trials += 1;
         let target = IkTarget {
             position: solution.equilibrium.tip.translation.vector,

@@ -27,7 +27,6 @@ fn options(tolerance: f64) -> LoadedOptions {
 #[test]
 fn zero_load_reproduces_the_torsion_model() {
     let mut rng = Rng::new(11);
-    let mut checked = 0;
     for _ in 0..8 {
         let (robot, act) = random_three(&mut rng);
         let torsion = TorsionModel::new(
@@ -38,9 +37,7 @@ fn zero_load_reproduces_the_torsion_model() {
                 ..TorsionOptions::default()
             },
         );
-        let Ok(sol) = torsion.solve(&act.rotations) else {
-            continue;
-        };
+        let sol = torsion.solve(&act.rotations).unwrap();
         let model = LoadedModel::new(&robot, &act, &Load::default(), options(1e-12)).unwrap();
         let loaded = model.solve(&act.rotations).unwrap();
         let eq = loaded.equilibrium;
@@ -65,9 +62,7 @@ fn zero_load_reproduces_the_torsion_model() {
             assert!(d < 1e-10, "backbone differs by {d} m at s = {}", x.s);
             assert!(x.frame.rotation.angle_to(&y.frame.rotation) < 1e-9);
         }
-        checked += 1;
     }
-    assert!(checked >= 6, "only {checked} robots compared");
 }
 
 /// One straight tube, `exposed` m in front of the plate.
@@ -671,4 +666,52 @@ fn forward_integration_from_the_base_meets_the_distal_conditions() {
         inner.abs() > 1e-2 * scale,
         "the test should exercise the tip torque"
     );
+}
+
+/// Every seeded actuation of a three-tube robot solves under gravity and a tip force, and
+/// to the tip of a 100× tighter integration (Newton's polish may stall on the
+/// integrator's noise; below the integration tolerance that is convergence).
+#[test]
+fn every_random_actuation_solves_under_gravity_and_a_tip_force() {
+    let mut tubes = vec![
+        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
+        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
+        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
+    ];
+    for t in &mut tubes {
+        t.density = Some(6450.0);
+    }
+    let robot = Robot::new(tubes).unwrap();
+    let load = Load {
+        tip_force: Vector3::new(0.02, -0.01, 0.0),
+        gravity: Vector3::new(0.0, -9.81, 0.0),
+        ..Load::default()
+    };
+    let mut rng = Rng::new(23);
+    let mut solved = 0;
+    while solved < 40 {
+        let b0 = -rng.uniform(0.0, 0.16);
+        let b1 = b0 - rng.uniform(0.0, 0.04);
+        let b2 = b1 - rng.uniform(0.0, 0.06);
+        let act = Actuation {
+            rotations: (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect(),
+            translations: vec![b0, b1, b2],
+        };
+        if robot.check(&act).is_err() {
+            continue;
+        }
+        let model = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap();
+        let eq = model
+            .solve(&act.rotations)
+            .unwrap_or_else(|e| panic!("{act:?}: {e}"))
+            .equilibrium;
+        let fine = LoadedModel::new(&robot, &act, &load, options(1e-10)).unwrap();
+        let eq_fine = fine.solve(&act.rotations).unwrap().equilibrium;
+        let d = (eq.tip.translation.vector - eq_fine.tip.translation.vector).norm();
+        assert!(
+            d < 1e-8,
+            "{act:?}: tip differs by {d} m from the fine solve"
+        );
+        solved += 1;
+    }
 }

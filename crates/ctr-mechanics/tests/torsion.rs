@@ -20,15 +20,10 @@ fn options(tolerance: f64) -> TorsionOptions {
 #[test]
 fn tip_is_self_convergent() {
     let mut rng = Rng::new(3);
-    let mut checked = 0;
     for _ in 0..12 {
         let (robot, act) = random_three(&mut rng);
         let coarse = TorsionModel::new(&robot, &act, TorsionOptions::default());
-        let Ok(sol) = coarse.solve(&act.rotations) else {
-            continue;
-        };
-        let eq = sol.equilibrium;
-        checked += 1;
+        let eq = coarse.solve(&act.rotations).unwrap().equilibrium;
         let fine = TorsionModel::new(&robot, &act, options(1e-2 * coarse.options().tolerance));
         let eq_fine = fine.solve_from(&act.rotations, &eq.tip_angles).unwrap();
         let d = (eq.tip.translation.vector - eq_fine.tip.translation.vector).norm();
@@ -36,9 +31,60 @@ fn tip_is_self_convergent() {
             d < 1e-9,
             "tip moved {d} m when the tolerance was tightened 100×"
         );
-        assert!(eq.residual < 1e-10 && eq_fine.residual < 1e-10);
+        // Newton stops at its tolerance or, where the integration's noise is reached
+        // first, below the integration tolerance.
+        assert!(eq.residual <= coarse.options().tolerance, "{}", eq.residual);
+        assert!(
+            eq_fine.residual <= fine.options().tolerance,
+            "{}",
+            eq_fine.residual
+        );
     }
-    assert!(checked >= 10, "only {checked} robots solved");
+}
+
+/// Newton's polish below the integration tolerance stalls on the integrator's noise for a
+/// few percent of actuations (a regression: those solves used to fail with a rotation
+/// error of a few 1e-10 rad). Every seeded actuation of the fixture's robot must solve,
+/// and to the tip of a 100× tighter integration.
+#[test]
+fn every_random_actuation_of_the_fixture_robot_solves() {
+    let robot = Robot::new(vec![
+        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
+        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
+        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
+    ])
+    .unwrap();
+    let mut rng = Rng::new(17);
+    let mut cases = vec![Actuation {
+        rotations: vec![1.0, -0.5, 2.5],
+        translations: vec![-0.04, -0.06, -0.1],
+    }];
+    while cases.len() < 150 {
+        let b0 = -rng.uniform(0.0, 0.16);
+        let b1 = b0 - rng.uniform(0.0, 0.04);
+        let b2 = b1 - rng.uniform(0.0, 0.06);
+        let act = Actuation {
+            rotations: (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect(),
+            translations: vec![b0, b1, b2],
+        };
+        if robot.check(&act).is_ok() {
+            cases.push(act);
+        }
+    }
+    for act in &cases {
+        let model = TorsionModel::new(&robot, act, TorsionOptions::default());
+        let eq = model
+            .solve(&act.rotations)
+            .unwrap_or_else(|e| panic!("{act:?}: {e}"))
+            .equilibrium;
+        let fine = TorsionModel::new(&robot, act, options(1e-10));
+        let eq_fine = fine.solve_from(&act.rotations, &eq.tip_angles).unwrap();
+        let d = (eq.tip.translation.vector - eq_fine.tip.translation.vector).norm();
+        assert!(
+            d < 1e-8,
+            "{act:?}: tip differs by {d} m from the fine solve"
+        );
+    }
 }
 
 /// MODELS.md §3 integrated forward from the base with a fixed-step RK4 written here:
@@ -141,13 +187,10 @@ fn forward(robot: &Robot, act: &Actuation, psi0: &[f64], u0: &[f64]) -> (Vec<f64
 #[test]
 fn forward_integration_from_the_base_is_torque_free_at_every_tip() {
     let mut rng = Rng::new(11);
-    let mut checked = 0;
     for _ in 0..6 {
         let (robot, act) = random_three(&mut rng);
         let model = TorsionModel::new(&robot, &act, options(1e-11));
-        let Ok(sol) = model.solve(&act.rotations) else {
-            continue;
-        };
+        let sol = model.solve(&act.rotations).unwrap();
         let eq = sol.equilibrium;
         let n = robot.len();
         let u0: Vec<f64> = (0..n).map(|i| eq.base_twist_rates[i]).collect();
@@ -164,9 +207,7 @@ fn forward_integration_from_the_base_is_torque_free_at_every_tip() {
         }
         let d = (tip_p - eq.tip.translation.vector).norm();
         assert!(d < 1e-8, "forward tip differs by {d} m");
-        checked += 1;
     }
-    assert!(checked >= 4);
 }
 
 fn spread_robot() -> (Robot, Actuation) {

@@ -459,13 +459,7 @@ pub(crate) fn compute(
     };
     let model = match args.model {
         Model::Bending => WorkspaceModel::Bending,
-        // Newton to 1e-8 rad (tips to ~1e-9 m): the default 1e-10 rad polish sits at the
-        // noise floor of the 1e-8 integration tolerance and fails on ~7 % of random
-        // actuations after its first iteration.
-        Model::Torsion => WorkspaceModel::Torsion(TorsionOptions {
-            newton_tolerance: 1e-8,
-            ..TorsionOptions::default()
-        }),
+        Model::Torsion => WorkspaceModel::Torsion(TorsionOptions::default()),
         Model::Loaded => {
             return Err(Failure::input(
                 "--model: the workspace supports `bending` and `torsion`, not `loaded`",
