@@ -8,33 +8,10 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{
     Actuation, Equilibrium, IkModel, IkOptions, IkTarget, InverseKinematics, Robot, TorsionModel,
-    TorsionOptions, TranslationBox, Tube, bending_jacobian, bending_tip, torsion_jacobian,
+    TorsionOptions, TranslationBox, bending_jacobian, bending_tip, torsion_jacobian,
 };
-use microkin_benches::SplitMix64;
+use microkin_benches::{SplitMix64, three_tube_robot};
 use std::hint::black_box;
-
-fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
-    Tube {
-        outer_diameter: od,
-        inner_diameter: id,
-        youngs_modulus: 60e9,
-        poisson_ratio: 0.33,
-        straight_length: straight,
-        curved_length: curved,
-        curvature,
-        density: None,
-    }
-}
-
-/// The fixture's three-tube robot (fixtures/ctr-three-tube.ron).
-fn robot() -> Robot {
-    Robot::new(vec![
-        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
-        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
-        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
-    ])
-    .unwrap()
-}
 
 /// Uniformly random feasible actuations.
 fn actuations(robot: &Robot, rng: &mut SplitMix64, count: usize) -> Vec<Actuation> {
@@ -64,7 +41,7 @@ fn home() -> Actuation {
 }
 
 fn jacobians(c: &mut Criterion) {
-    let robot = robot();
+    let robot = three_tube_robot().0;
     let acts = actuations(&robot, &mut SplitMix64::new(1), 64);
     let mut k = 0;
     c.bench_function("ctr_ik/bending_jacobian_3_tubes", |b| {
@@ -93,7 +70,7 @@ fn jacobians(c: &mut Criterion) {
 }
 
 fn inverse(c: &mut Criterion) {
-    let robot = robot();
+    let robot = three_tube_robot().0;
     let targets: Vec<IkTarget> = actuations(&robot, &mut SplitMix64::new(3), 64)
         .iter()
         .map(|a| IkTarget {

@@ -5,33 +5,10 @@
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ctr_mechanics::{Actuation, Load, LoadedModel, LoadedOptions, Robot, Tube};
-use microkin_benches::SplitMix64;
+use ctr_mechanics::{Actuation, Load, LoadedModel, LoadedOptions};
+use microkin_benches::{SplitMix64, loaded_robot};
 use nalgebra::Vector3;
 use std::hint::black_box;
-
-fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
-    Tube {
-        outer_diameter: od,
-        inner_diameter: id,
-        youngs_modulus: 60e9,
-        poisson_ratio: 0.33,
-        straight_length: straight,
-        curved_length: curved,
-        curvature,
-        density: Some(6450.0),
-    }
-}
-
-/// The fixture's three-tube robot (fixtures/ctr-loaded.ron).
-fn robot() -> Robot {
-    Robot::new(vec![
-        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
-        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
-        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
-    ])
-    .unwrap()
-}
 
 fn load() -> Load {
     Load {
@@ -42,7 +19,7 @@ fn load() -> Load {
 }
 
 fn loaded(c: &mut Criterion) {
-    let robot = robot();
+    let robot = loaded_robot().0;
     let mut rng = SplitMix64::new(2);
     let acts: Vec<Actuation> = (0..64)
         .map(|_| {

@@ -4,32 +4,9 @@
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use ctr_mechanics::{Actuation, Robot, TorsionModel, TorsionOptions, Tube, bending_tip};
-use microkin_benches::SplitMix64;
+use ctr_mechanics::{Actuation, TorsionModel, TorsionOptions, bending_tip};
+use microkin_benches::{SplitMix64, three_tube_robot};
 use std::hint::black_box;
-
-fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
-    Tube {
-        outer_diameter: od,
-        inner_diameter: id,
-        youngs_modulus: 60e9,
-        poisson_ratio: 0.33,
-        straight_length: straight,
-        curved_length: curved,
-        curvature,
-        density: None,
-    }
-}
-
-/// The fixture's three-tube robot (fixtures/ctr-three-tube.ron).
-fn robot() -> Robot {
-    Robot::new(vec![
-        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
-        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
-        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
-    ])
-    .unwrap()
-}
 
 fn actuations(rng: &mut SplitMix64, count: usize) -> Vec<Actuation> {
     (0..count)
@@ -46,7 +23,7 @@ fn actuations(rng: &mut SplitMix64, count: usize) -> Vec<Actuation> {
 }
 
 fn bending(c: &mut Criterion) {
-    let robot = robot();
+    let robot = three_tube_robot().0;
     let acts = actuations(&mut SplitMix64::new(1), 64);
     let mut k = 0;
     c.bench_function("ctr_mechanics/bending_tip_3_tubes", |b| {
@@ -58,7 +35,7 @@ fn bending(c: &mut Criterion) {
 }
 
 fn torsion(c: &mut Criterion) {
-    let robot = robot();
+    let robot = three_tube_robot().0;
     let acts: Vec<Actuation> = actuations(&mut SplitMix64::new(2), 64)
         .into_iter()
         .filter(|a| robot.check(a).is_ok())

@@ -7,35 +7,12 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{
-    Actuation, ActuationSpace, BendingShape, Obstacles, PointSequence, Robot, Sequence,
-    TorsionOptions, Tube, VoxelVolume, Workspace, WorkspaceModel,
+    Actuation, ActuationSpace, BendingShape, Obstacles, PointSequence, Sequence, TorsionOptions,
+    VoxelVolume, Workspace, WorkspaceModel,
 };
-use microkin_benches::SplitMix64;
+use microkin_benches::{SplitMix64, three_tube_robot, two_tube_robot};
 use nalgebra::Point3;
 use std::hint::black_box;
-
-fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
-    Tube {
-        outer_diameter: od,
-        inner_diameter: id,
-        youngs_modulus: 60e9,
-        poisson_ratio: 0.33,
-        straight_length: straight,
-        curved_length: curved,
-        curvature,
-        density: None,
-    }
-}
-
-/// The fixture's three-tube robot (fixtures/ctr-three-tube.ron).
-fn three_tube() -> Robot {
-    Robot::new(vec![
-        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
-        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
-        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
-    ])
-    .unwrap()
-}
 
 /// A wavy sheet z = z0 + 0.01 sin(40x) cos(40y) over [−0.1, 0.1]², 40 × 40 quads.
 fn sheet(z0: f64) -> Obstacles {
@@ -64,7 +41,7 @@ fn sheet(z0: f64) -> Obstacles {
 }
 
 fn workspace(c: &mut Criterion) {
-    let robot = three_tube();
+    let robot = three_tube_robot().0;
     let space = ActuationSpace::new(&robot).unwrap();
     let dim = space.dimension();
     let bending = Workspace::new(
@@ -80,11 +57,7 @@ fn workspace(c: &mut Criterion) {
             bending.evaluate(black_box(i)).unwrap().tip
         })
     });
-    let two = Robot::new(vec![
-        tube(1.2e-3, 1.0e-3, 0.05, 0.03, 10.0),
-        tube(0.8e-3, 0.6e-3, 0.07, 0.05, 15.0),
-    ])
-    .unwrap();
+    let (two, _) = two_tube_robot();
     let space = ActuationSpace::new(&two).unwrap();
     let dim = space.dimension();
     let torsion = Workspace::new(
@@ -106,7 +79,7 @@ fn workspace(c: &mut Criterion) {
 }
 
 fn clearance(c: &mut Criterion) {
-    let robot = three_tube();
+    let robot = three_tube_robot().0;
     let mut rng = SplitMix64::new(5);
     let cases: Vec<(Actuation, Vec<ctr_mechanics::BackbonePoint>)> = (0..32)
         .map(|_| {

@@ -1,4 +1,33 @@
-//! Criterion benchmarks of microkin's hot paths live in `benches/`; this library only
-//! names the seeded generator they share (geometry-fit's SplitMix64).
+//! Criterion benchmarks of microkin's hot paths live in `benches/`; this library holds what
+//! they share: the seeded generator (geometry-fit's SplitMix64) and the bundled CTR
+//! fixtures, read from the same RON files the CLI and the README use.
+
+use ctr_mechanics::{Actuation, Configuration, Robot};
 
 pub use geometry_fit::SplitMix64;
+
+/// The three-tube nitinol robot of `fixtures/ctr-three-tube.ron` and its actuation.
+pub fn three_tube_robot() -> (Robot, Actuation) {
+    ctr_fixture(include_str!("../../fixtures/ctr-three-tube.ron"))
+}
+
+/// The same robot with every tube's density (`fixtures/ctr-loaded.ron`), for gravity.
+pub fn loaded_robot() -> (Robot, Actuation) {
+    ctr_fixture(include_str!("../../fixtures/ctr-loaded.ron"))
+}
+
+/// SPEC's two-tube example (`fixtures/ctr-two-tube.ron`).
+pub fn two_tube_robot() -> (Robot, Actuation) {
+    ctr_fixture(include_str!("../../fixtures/ctr-two-tube.ron"))
+}
+
+/// A bundled fixture, parsed and validated. The fixtures are fixed text checked by the
+/// CLI's tests, so a failure here is a broken checkout.
+#[allow(clippy::expect_used)]
+fn ctr_fixture(text: &str) -> (Robot, Actuation) {
+    let config: Configuration = ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str(text)
+        .expect("bundled CTR fixture parses");
+    config.validate().expect("bundled CTR fixture is valid")
+}
