@@ -2,46 +2,14 @@
 //! out of reach, tip directions and warm-started paths.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
+mod common;
+
+use common::{Rng, three_tubes};
 use ctr_mechanics::{
     Actuation, BendingShape, CLEARANCE_SAMPLES, IkModel, IkOptions, IkTarget, InverseKinematics,
-    Obstacles, Robot, TorsionModel, TorsionOptions, TranslationBox, Tube, bending_tip,
+    Obstacles, Robot, TorsionModel, TorsionOptions, TranslationBox, bending_tip,
 };
 use nalgebra::{Point3, Vector3};
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
-    Tube {
-        outer_diameter: od,
-        inner_diameter: id,
-        youngs_modulus: 60e9,
-        poisson_ratio: 0.33,
-        straight_length: straight,
-        curved_length: curved,
-        curvature,
-        density: None,
-    }
-}
-
-/// The fixture's three-tube robot (fixtures/ctr-three-tube.ron).
-fn three_tubes() -> Robot {
-    Robot::new(vec![
-        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
-        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
-        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
-    ])
-    .unwrap()
-}
 
 /// A uniformly random feasible actuation (rotations in [−π, π), translations uniform in
 /// the box of feasible coordinates).
@@ -50,12 +18,12 @@ fn random_actuation(robot: &Robot, rng: &mut Rng) -> Actuation {
     let n = robot.len();
     let mut t = [0.0; 6];
     for v in t.iter_mut().take(n) {
-        *v = rng.next();
+        *v = rng.next_f64();
     }
     let beta = bounds.translations(&bounds.at_fractions(&t));
     Actuation {
         rotations: (0..n)
-            .map(|_| std::f64::consts::PI * (2.0 * rng.next() - 1.0))
+            .map(|_| std::f64::consts::PI * (2.0 * rng.next_f64() - 1.0))
             .collect(),
         translations: beta[..n].to_vec(),
     }
@@ -72,7 +40,7 @@ fn home() -> Actuation {
 fn bending_ik_reaches_random_reachable_targets() {
     let robot = three_tubes();
     let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
-    let mut rng = Rng(2024);
+    let mut rng = Rng::new(2024);
     let trials = 200;
     let mut reached = 0;
     let mut worst_reached: f64 = 0.0;
@@ -101,7 +69,7 @@ fn bending_ik_reaches_random_reachable_targets() {
 fn bending_ik_with_direction_reaches_position_and_tangent() {
     let robot = three_tubes();
     let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     let trials = 40;
     let mut reached = 0;
     for _ in 0..trials {
@@ -137,7 +105,7 @@ fn unreachable_target_returns_the_closest_point() {
     assert!(!solution.reached);
     robot.check(&solution.actuation).unwrap();
     // No random feasible actuation comes closer than the solution (up to 1e-6 m).
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     let mut best = f64::INFINITY;
     for _ in 0..20_000 {
         let a = random_actuation(&robot, &mut rng);
@@ -200,7 +168,7 @@ fn clearance_at(robot: &Robot, obstacles: &Obstacles, a: &Actuation, per_section
 fn ik_keeps_the_minimum_clearance() {
     let robot = three_tubes();
     let obstacles = wall(-0.03);
-    let mut rng = Rng(31);
+    let mut rng = Rng::new(31);
     let mut tested = 0;
     while tested < 10 {
         let goal = random_actuation(&robot, &mut rng);
@@ -249,7 +217,7 @@ fn torsion_ik_reaches_stable_reachable_targets() {
         ..IkOptions::default()
     };
     let ik = InverseKinematics::new(&robot, IkModel::Torsion(options), ik_options).unwrap();
-    let mut rng = Rng(77);
+    let mut rng = Rng::new(77);
     let (mut trials, mut reached) = (0, 0);
     while trials < 12 {
         let goal = random_actuation(&robot, &mut rng);

@@ -2,49 +2,14 @@
 //! random configurations away from the kinks where breakpoints cross.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
+mod common;
+
+use common::{Rng, three_tubes, tube};
 use ctr_mechanics::{
-    Actuation, Robot, TipJacobian, TorsionModel, TorsionOptions, Tube, bending_jacobian,
-    bending_tip, torsion_jacobian,
+    Actuation, Robot, TipJacobian, TorsionModel, TorsionOptions, bending_jacobian, bending_tip,
+    torsion_jacobian,
 };
 use nalgebra::{Isometry3, SMatrix, Vector6};
-
-/// SplitMix64, for seeded cases.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
-
-fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
-    Tube {
-        outer_diameter: od,
-        inner_diameter: id,
-        youngs_modulus: 60e9,
-        poisson_ratio: 0.33,
-        straight_length: straight,
-        curved_length: curved,
-        curvature,
-        density: None,
-    }
-}
-
-fn three_tubes() -> Robot {
-    Robot::new(vec![
-        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
-        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
-        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
-    ])
-    .unwrap()
-}
 
 /// A random feasible actuation whose breakpoints are all at least `gap` apart and from
 /// the plate.
@@ -116,7 +81,7 @@ fn with_curvature(robot: &Robot, i: usize, delta: f64) -> Robot {
 #[test]
 fn bending_jacobian_matches_central_differences() {
     let robot = three_tubes();
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
         let a = actuation(&robot, &mut rng, 1e-4);
@@ -198,7 +163,7 @@ fn torsion_case(
 #[test]
 fn torsion_jacobian_matches_central_differences() {
     let robot = three_tubes();
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let (mut worst, mut cases): (f64, usize) = (0.0, 0);
     while cases < 12 {
         let a = actuation(&robot, &mut rng, 1e-3);
@@ -221,7 +186,7 @@ fn stiff_torsion_recovers_the_bending_jacobian() {
         t.poisson_ratio = -1.0 + 1e-7;
     }
     let robot = Robot::new(tubes).unwrap();
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     for _ in 0..5 {
         let a = actuation(&robot, &mut rng, 1e-3);
         let model = TorsionModel::new(&robot, &a, tight());

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{Rng, random_three, tube};
+use common::{Rng, random_three, three_tubes, tube};
 use ctr_mechanics::{
     Actuation, Load, LoadedModel, LoadedOptions, MechanicsError, Robot, TorsionModel,
     TorsionOptions,
@@ -673,11 +673,7 @@ fn forward_integration_from_the_base_meets_the_distal_conditions() {
 /// integrator's noise; below the integration tolerance that is convergence).
 #[test]
 fn every_random_actuation_solves_under_gravity_and_a_tip_force() {
-    let mut tubes = vec![
-        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
-        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
-        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
-    ];
+    let mut tubes = three_tubes().tubes().to_vec();
     for t in &mut tubes {
         t.density = Some(6450.0);
     }

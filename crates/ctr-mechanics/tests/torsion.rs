@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{Rng, random_three, spec_two_tube, tube};
+use common::{Rng, random_three, spec_two_tube, three_tubes, tube};
 use ctr_mechanics::{Actuation, Robot, TorsionModel, TorsionOptions, TubeVector, bending_tip};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
@@ -48,12 +48,7 @@ fn tip_is_self_convergent() {
 /// and to the tip of a 100× tighter integration.
 #[test]
 fn every_random_actuation_of_the_fixture_robot_solves() {
-    let robot = Robot::new(vec![
-        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
-        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
-        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
-    ])
-    .unwrap();
+    let robot = three_tubes();
     let mut rng = Rng::new(17);
     let mut cases = vec![Actuation {
         rotations: vec![1.0, -0.5, 2.5],

@@ -36,6 +36,16 @@ pub fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tub
     }
 }
 
+/// The three-tube nitinol robot of fixtures/ctr-three-tube.ron.
+pub fn three_tubes() -> Robot {
+    Robot::new(vec![
+        tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
+        tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
+        tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
+    ])
+    .unwrap()
+}
+
 /// A random valid 3-tube robot and actuation.
 pub fn random_three(rng: &mut Rng) -> (Robot, Actuation) {
     let diameters = [(2.2e-3, 1.9e-3), (1.7e-3, 1.4e-3), (1.2e-3, 0.9e-3)];
