@@ -1,4 +1,5 @@
-//! The feasible translations as a box, for bounded steps of inverse kinematics.
+//! The feasible translations as a box: bounded steps of inverse kinematics, and the
+//! unit-cube map of the workspace sampler ([`crate::ActuationSpace`]).
 //!
 //! SPEC's constraints on the translations (tubes outermost first, lengths L_i): β_i ≤ 0;
 //! an inner base never in front of its outer base, β_i ≤ β_{i−1}; an inner tip never
@@ -14,7 +15,7 @@
 //! feasible set is then a clamp, and β = M·(x_0, d) with M lower triangular
 //! (∂β_i/∂x_0 = 1, ∂β_i/∂d_k = −1 for 1 ≤ k ≤ i).
 
-use crate::{MAX_TUBES, MechanicsError, Robot};
+use crate::{MAX_TUBES, MERGE_TOLERANCE, MechanicsError, Robot};
 
 /// The box of feasible translation coordinates of one robot.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,14 +35,14 @@ impl TranslationBox {
         lower[0] = -tubes[0].length();
         for i in 1..n {
             let spare = tubes[i].length() - tubes[i - 1].length();
-            if spare < 0.0 {
+            if spare < -MERGE_TOLERANCE {
                 return Err(MechanicsError::NoFeasibleTranslation {
                     inner: i,
                     inner_length: tubes[i].length(),
                     outer_length: tubes[i - 1].length(),
                 });
             }
-            upper[i] = spare;
+            upper[i] = spare.max(0.0);
         }
         Ok(Self { n, lower, upper })
     }

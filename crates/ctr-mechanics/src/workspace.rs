@@ -27,14 +27,14 @@
 use nalgebra::Point3;
 
 use crate::{
-    Actuation, Clearance, MERGE_TOLERANCE, MechanicsError, Obstacles, PointSequence, Robot,
-    Sections, TorsionModel, TorsionOptions, bending_tip,
+    Actuation, Clearance, MAX_TUBES, MechanicsError, Obstacles, PointSequence, Robot, Sections,
+    TorsionModel, TorsionOptions, TranslationBox, bending_tip,
 };
 
 /// The feasible actuations of a robot as the image of the unit cube (module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActuationSpace {
-    lengths: Vec<f64>,
+    translation_box: TranslationBox,
     rotations: Option<Vec<f64>>,
     translations: Option<Vec<f64>>,
 }
@@ -43,18 +43,8 @@ impl ActuationSpace {
     /// Every rotation and every feasible translation of `robot`; an error when an inner
     /// tube is shorter than the tube around it (no translation is feasible).
     pub fn new(robot: &Robot) -> Result<Self, MechanicsError> {
-        let lengths: Vec<f64> = robot.tubes().iter().map(|t| t.length()).collect();
-        for (inner, pair) in lengths.windows(2).enumerate() {
-            if pair[1] < pair[0] - MERGE_TOLERANCE {
-                return Err(MechanicsError::NoFeasibleTranslation {
-                    inner: inner + 1,
-                    inner_length: pair[1],
-                    outer_length: pair[0],
-                });
-            }
-        }
         Ok(Self {
-            lengths,
+            translation_box: TranslationBox::new(robot)?,
             rotations: None,
             translations: None,
         })
@@ -76,19 +66,19 @@ impl ActuationSpace {
 
     /// Number of tubes.
     pub fn tubes(&self) -> usize {
-        self.lengths.len()
+        self.translation_box.len()
     }
 
     /// Number of free unit coordinates: n per free set (rotations, translations).
     pub fn dimension(&self) -> usize {
-        let n = self.lengths.len();
+        let n = self.translation_box.len();
         n * usize::from(self.rotations.is_none()) + n * usize::from(self.translations.is_none())
     }
 
     /// The actuation at the unit-cube point `unit` (its first [`Self::dimension`]
     /// coordinates, each in [0, 1]; missing coordinates count as 0).
     pub fn actuation(&self, unit: &[f64]) -> Actuation {
-        let n = self.lengths.len();
+        let n = self.translation_box.len();
         let mut coords = unit.iter().copied();
         let rotations = match &self.rotations {
             Some(fixed) => fixed.clone(),
@@ -110,21 +100,20 @@ impl ActuationSpace {
     }
 
     /// The translations β at the unit translation coordinates `u` (one per tube, in
-    /// [0, 1]): t_0 = u_0 L_0, t_i = t_{i−1} + u_i (L_i − L_{i−1}), β_i = t_i − L_i, clamped
-    /// to β ≤ 0 against rounding.
+    /// [0, 1]): t_0 = u_0 L_0, t_i = t_{i−1} + u_i (L_i − L_{i−1}), β_i = t_i − L_i, i.e.
+    /// the point of the [`TranslationBox`] at fractions (u_0, 1 − u_1, …), clamped to β ≤ 0
+    /// against rounding.
     pub fn translations_at(&self, u: &[f64]) -> Vec<f64> {
-        let mut tip = 0.0;
-        let mut previous = 0.0;
-        self.lengths
-            .iter()
-            .enumerate()
-            .map(|(i, &length)| {
-                let u_i = u.get(i).copied().unwrap_or(0.0).clamp(0.0, 1.0);
-                tip += u_i * (length - previous).max(0.0);
-                previous = length;
-                (tip - length).min(0.0)
-            })
-            .collect()
+        let n = self.translation_box.len();
+        let mut fractions = [0.0; MAX_TUBES];
+        for (k, f) in fractions.iter_mut().enumerate().take(n) {
+            let u_k = u.get(k).copied().unwrap_or(0.0).clamp(0.0, 1.0);
+            *f = if k == 0 { u_k } else { 1.0 - u_k };
+        }
+        let beta = self
+            .translation_box
+            .translations(&self.translation_box.at_fractions(&fractions));
+        beta[..n].iter().map(|b| b.min(0.0)).collect()
     }
 }
 
