@@ -20,11 +20,12 @@ use ctr_mechanics::{
     bending_jacobian, loaded_jacobian, torsion_jacobian,
 };
 use nalgebra::DMatrix;
-use nalgebra::Vector3;
+
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::ctr::arcs::FrameReport;
+use crate::ctr::load_args::LoadArgs;
 use crate::ctr::robot_file;
 use crate::ctr::shape::{Model, loaded_model, solve_torsion};
 use crate::failure::Failure;
@@ -42,15 +43,8 @@ pub(crate) struct JacobianArgs {
     /// The mechanics model.
     #[arg(long, value_enum, default_value_t = Model::Torsion)]
     pub(crate) model: Model,
-    /// Loaded model: force on the distal end, base frame (N), `fx,fy,fz`.
-    #[arg(long, value_name = "FX,FY,FZ", allow_hyphen_values = true)]
-    pub(crate) tip_force: Option<String>,
-    /// Loaded model: moment on the distal end, base frame (N·m), `mx,my,mz`.
-    #[arg(long, value_name = "MX,MY,MZ", allow_hyphen_values = true)]
-    pub(crate) tip_moment: Option<String>,
-    /// Loaded model: gravitational acceleration, base frame (m/s²), `gx,gy,gz`.
-    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
-    pub(crate) gravity: Option<String>,
+    #[command(flatten)]
+    pub(crate) load: LoadArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -244,7 +238,7 @@ pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
     let text = load::read_text(&args.file, robot_file::WHAT)?;
     let (robot, actuation) = robot_file::robot_from_ron(&name, &text)?;
-    let load = load_from_args(args)?;
+    let load = args.load.load(args.model)?.unwrap_or_default();
     if args.model == Model::Loaded {
         // Input errors of the load (flags, densities) named as `ctr shape` names them.
         loaded_model(&name, &text, &robot, &actuation, &load)?;
@@ -254,28 +248,4 @@ pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
         &report(args.model, &robot, &actuation, &jacobian, stability, error),
         args.output.json,
     )
-}
-
-/// The load of the flags: only with `--model loaded`.
-fn load_from_args(args: &JacobianArgs) -> Result<Load, Failure> {
-    let parse = |flag: &str, value: &Option<String>| -> Result<Vector3<f64>, Failure> {
-        match value {
-            Some(text) => Ok(Vector3::from_column_slice(&load::number_list(
-                flag, text, 3,
-            )?)),
-            None => Ok(Vector3::zeros()),
-        }
-    };
-    let given = args.tip_force.is_some() || args.tip_moment.is_some() || args.gravity.is_some();
-    if given && args.model != Model::Loaded {
-        return Err(Failure::input(
-            "--tip-force, --tip-moment and --gravity need `--model loaded`",
-        ));
-    }
-    Ok(Load {
-        tip_force: parse("--tip-force", &args.tip_force)?,
-        tip_moment: parse("--tip-moment", &args.tip_moment)?,
-        gravity: parse("--gravity", &args.gravity)?,
-        ..Load::default()
-    })
 }

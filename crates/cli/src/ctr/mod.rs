@@ -3,6 +3,7 @@
 mod arcs;
 mod ik;
 mod jacobian;
+mod load_args;
 mod obstacles;
 mod robot_file;
 mod shape;

@@ -19,6 +19,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::ctr::arcs::{FrameReport, MeshFormat};
+use crate::ctr::load_args::LoadArgs;
 use crate::ctr::obstacles::{ClearanceReport, read_obstacles, report_clearance};
 use crate::ctr::robot_file;
 use crate::ctr::views::three_views;
@@ -42,6 +43,15 @@ pub(crate) enum Model {
 }
 
 impl Model {
+    /// The model's name on the command line.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Model::Bending => "bending",
+            Model::Torsion => "torsion",
+            Model::Loaded => "loaded",
+        }
+    }
+
     /// How the model is named in tables and captions.
     fn describe(self) -> &'static str {
         match self {
@@ -77,16 +87,8 @@ pub(crate) struct ShapeArgs {
     /// Triangle mesh (OBJ, metres) to report the robot's clearance to.
     #[arg(long)]
     pub(crate) obstacles: Option<PathBuf>,
-    /// Loaded model: force on the distal end, base frame (N), `fx,fy,fz`.
-    #[arg(long, value_name = "FX,FY,FZ", allow_hyphen_values = true)]
-    pub(crate) tip_force: Option<String>,
-    /// Loaded model: moment on the distal end, base frame (N·m), `mx,my,mz`.
-    #[arg(long, value_name = "MX,MY,MZ", allow_hyphen_values = true)]
-    pub(crate) tip_moment: Option<String>,
-    /// Loaded model: gravitational acceleration, base frame (m/s²), `gx,gy,gz`; needs
-    /// every tube's `density`.
-    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
-    pub(crate) gravity: Option<String>,
+    #[command(flatten)]
+    pub(crate) load: LoadArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -388,36 +390,6 @@ pub(crate) fn torsion_report(
         base_moment: None,
         unloaded: Vec::new(),
     })
-}
-
-/// The load of `--tip-force`, `--tip-moment` and `--gravity` (each 3 finite numbers).
-pub(crate) fn load_from_args(args: &ShapeArgs) -> Result<Option<Load>, Failure> {
-    let parse = |flag: &str, value: &Option<String>| -> Result<Vector3<f64>, Failure> {
-        match value {
-            Some(text) => Ok(Vector3::from_column_slice(&load::number_list(
-                flag, text, 3,
-            )?)),
-            None => Ok(Vector3::zeros()),
-        }
-    };
-    let load = Load {
-        tip_force: parse("--tip-force", &args.tip_force)?,
-        tip_moment: parse("--tip-moment", &args.tip_moment)?,
-        gravity: parse("--gravity", &args.gravity)?,
-        distributed_force: Vector3::zeros(),
-    };
-    let given = args.tip_force.is_some() || args.tip_moment.is_some() || args.gravity.is_some();
-    match args.model {
-        Model::Loaded => Ok(Some(load)),
-        _ if given => Err(Failure::input(format!(
-            "--tip-force, --tip-moment and --gravity need `--model loaded` (got `--model {}`)",
-            match args.model {
-                Model::Bending => "bending",
-                _ => "torsion",
-            }
-        ))),
-        _ => Ok(None),
-    }
 }
 
 /// The loaded model of `robot`, its construction errors as input errors naming the file,
@@ -896,7 +868,7 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
         .map(MeshFormat::from_path)
         .transpose()?;
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
-    let load = load_from_args(args)?;
+    let load = args.load.load(args.model)?;
     if let Some(path) = &args.actuations {
         if obstacles.is_some() {
             return Err(Failure::input(
