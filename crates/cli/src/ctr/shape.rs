@@ -332,54 +332,93 @@ pub(crate) fn torsion_report(
     samples: usize,
 ) -> Result<ShapeReport, Failure> {
     let (model, solution) = solve_torsion(robot, actuation)?;
-    let eq = solution.equilibrium;
-    let n = robot.len();
+    let eq = &solution.equilibrium;
     let profile = model
         .profile(&eq.tip_angles, samples)
         .map_err(|err| Failure::numerical(err.to_string()))?;
-    let mut sections = section_reports(model.sections());
-    // Curvature and direction at each section's start, from the tube angles there.
-    for (j, (report, section)) in sections
-        .iter_mut()
-        .zip(model.sections().as_slice())
-        .enumerate()
-    {
-        let Some(sample) = profile.get(j * samples) else {
+    let starts: Vec<_> = profile
+        .iter()
+        .map(|p| (p.angles, Vector3::zeros()))
+        .collect();
+    let summary = |e: &Equilibrium| Summary {
+        twist: e.twist(),
+        tip_angles: e.tip_angles,
+        stability: e.stability,
+        energy: e.energy,
+    };
+    Ok(twisted_report(
+        Model::Torsion,
+        robot,
+        model.sections(),
+        samples,
+        (&eq.tip, summary(eq)),
+        profile.iter().map(|p| (p.s, p.frame)).collect(),
+        &starts,
+        solution.equilibria.iter().map(summary).collect(),
+    ))
+}
+
+/// What the torsion and loaded reports say of one equilibrium.
+struct Summary {
+    twist: TubeVector,
+    tip_angles: TubeVector,
+    stability: f64,
+    energy: f64,
+}
+
+/// The report of a twisted (torsion or loaded) equilibrium `chosen` at tip frame `tip`,
+/// with its backbone `frames` (`samples` per section) and, at each sample, the tube angles
+/// and the internal moment in the backbone frame (zero without load); `all` are every
+/// equilibrium found. Each section's curvature and direction are those at its start:
+/// u_xy = (1/K)[(Rᵀm)_xy + Σ k_iκ_i(−sin ψ_i, cos ψ_i)] (MODELS.md §3b; §3 at m = 0).
+#[allow(clippy::too_many_arguments)]
+fn twisted_report(
+    model: Model,
+    robot: &Robot,
+    sections: &Sections,
+    samples: usize,
+    (tip, chosen): (&Isometry3<f64>, Summary),
+    frames: Vec<(f64, Isometry3<f64>)>,
+    at_samples: &[(TubeVector, Vector3<f64>)],
+    all: Vec<Summary>,
+) -> ShapeReport {
+    let n = robot.len();
+    let mut reports = section_reports(sections);
+    for (j, (report, section)) in reports.iter_mut().zip(sections.as_slice()).enumerate() {
+        let Some((angles, moment)) = at_samples.get(j * samples) else {
             continue;
         };
-        let (mut bx, mut by) = (0.0, 0.0);
+        let (mut ux, mut uy) = (moment.x, moment.y);
         for i in section.curved.iter() {
             let tube = &robot.tubes()[i];
-            let m = tube.bending_stiffness() * tube.curvature / section.stiffness;
-            bx += m * sample.angles[i].cos();
-            by += m * sample.angles[i].sin();
+            let m = tube.bending_stiffness() * tube.curvature;
+            ux -= m * angles[i].sin();
+            uy += m * angles[i].cos();
         }
-        report.curvature = bx.hypot(by);
+        report.curvature = ux.hypot(uy) / section.stiffness;
         if report.curvature > 0.0 {
-            report.bending_direction = by.atan2(bx);
+            report.bending_direction = (-ux).atan2(uy);
         }
     }
     let first = |v: TubeVector| v.iter().take(n).copied().collect::<Vec<f64>>();
-    Ok(ShapeReport {
-        model: Model::Torsion,
-        tip: FrameReport::from_isometry(&eq.tip),
-        sections,
-        backbone: profile.iter().map(|p| position(&p.frame)).collect(),
-        frames: profile.iter().map(|p| (p.s, p.frame)).collect(),
-        length: model.sections().total_length(),
-        twist: Some(first(eq.twist())),
-        tip_angles: Some(first(eq.tip_angles)),
-        stability: Some(eq.stability),
-        equilibria: Some(solution.equilibria.len()),
-        energy: Some(eq.energy),
+    ShapeReport {
+        model,
+        tip: FrameReport::from_isometry(tip),
+        sections: reports,
+        backbone: frames.iter().map(|(_, f)| position(f)).collect(),
+        frames,
+        length: sections.total_length(),
+        twist: Some(first(chosen.twist)),
+        tip_angles: Some(first(chosen.tip_angles)),
+        stability: Some(chosen.stability),
+        equilibria: Some(all.len()),
+        energy: Some(chosen.energy),
         all_equilibria: Some(
-            solution
-                .equilibria
-                .iter()
+            all.into_iter()
                 .map(|e| EquilibriumReport {
                     energy: e.energy,
                     stability: e.stability,
-                    twist: first(e.twist()),
+                    twist: first(e.twist),
                 })
                 .collect(),
         ),
@@ -389,7 +428,7 @@ pub(crate) fn torsion_report(
         base_force: None,
         base_moment: None,
         unloaded: Vec::new(),
-    })
+    }
 }
 
 /// The loaded model of `robot`, its construction errors as input errors naming the file,
@@ -422,79 +461,48 @@ pub(crate) fn loaded_report(
 ) -> Result<ShapeReport, Failure> {
     let numerical = |err: MechanicsError| Failure::numerical(err.to_string());
     let solution = model.solve(&actuation.rotations).map_err(numerical)?;
-    let eq = solution.equilibrium;
-    let n = robot.len();
-    let profile = model.profile(&eq, samples).map_err(numerical)?;
+    let eq = &solution.equilibrium;
+    let profile = model.profile(eq, samples).map_err(numerical)?;
     let unloaded = model
         .torsion()
         .profile(&solution.unloaded.tip_angles, samples)
         .map_err(numerical)?;
-    let compliance = model.compliance(&eq).map_err(numerical)?;
-    let mut sections = section_reports(model.sections());
-    // Curvature and direction at each section's start: u_xy = (1/K)[(Rᵀm)_xy + Σ kκ(−sin ψ, cos ψ)].
-    for (j, (report, section)) in sections
-        .iter_mut()
-        .zip(model.sections().as_slice())
-        .enumerate()
-    {
-        let Some(sample) = profile.get(j * samples) else {
-            continue;
-        };
-        let local = sample.frame.rotation.inverse() * sample.moment;
-        let (mut ux, mut uy) = (local.x, local.y);
-        for i in section.curved.iter() {
-            let tube = &robot.tubes()[i];
-            let m = tube.bending_stiffness() * tube.curvature;
-            ux -= m * sample.angles[i].sin();
-            uy += m * sample.angles[i].cos();
-        }
-        ux /= section.stiffness;
-        uy /= section.stiffness;
-        report.curvature = ux.hypot(uy);
-        if report.curvature > 0.0 {
-            report.bending_direction = (-ux).atan2(uy);
-        }
-    }
-    let first = |v: TubeVector| v.iter().take(n).copied().collect::<Vec<f64>>();
+    let compliance = model.compliance(eq).map_err(numerical)?;
+    let starts: Vec<_> = profile
+        .iter()
+        .map(|p| (p.angles, p.frame.rotation.inverse() * p.moment))
+        .collect();
+    let summary = |e: &LoadedEquilibrium| Summary {
+        twist: e.twist(),
+        tip_angles: e.tip_angles,
+        stability: e.stability,
+        energy: e.energy,
+    };
+    let mut report = twisted_report(
+        Model::Loaded,
+        robot,
+        model.sections(),
+        samples,
+        (&eq.tip, summary(eq)),
+        profile.iter().map(|p| (p.s, p.frame)).collect(),
+        &starts,
+        solution.equilibria.iter().map(summary).collect(),
+    );
     let load = model.load();
-    Ok(ShapeReport {
-        model: Model::Loaded,
-        tip: FrameReport::from_isometry(&eq.tip),
-        sections,
-        backbone: profile.iter().map(|p| position(&p.frame)).collect(),
-        frames: profile.iter().map(|p| (p.s, p.frame)).collect(),
-        length: model.sections().total_length(),
-        twist: Some(first(eq.twist())),
-        tip_angles: Some(first(eq.tip_angles)),
-        stability: Some(eq.stability),
-        equilibria: Some(solution.equilibria.len()),
-        energy: Some(eq.energy),
-        all_equilibria: Some(
-            solution
-                .equilibria
-                .iter()
-                .map(|e| EquilibriumReport {
-                    energy: e.energy,
-                    stability: e.stability,
-                    twist: first(e.twist()),
-                })
-                .collect(),
-        ),
-        compliance: Some(
-            (0..6)
-                .map(|r| std::array::from_fn(|c| compliance[(r, c)]))
-                .collect(),
-        ),
-        load: Some(LoadReport {
-            tip_force: load.tip_force.into(),
-            tip_moment: load.tip_moment.into(),
-            gravity: load.gravity.into(),
-        }),
-        base_force: Some(eq.base_force.into()),
-        base_moment: Some(eq.base_moment.into()),
-        unloaded: unloaded.iter().map(|p| position(&p.frame)).collect(),
-        clearance: None,
-    })
+    report.compliance = Some(
+        (0..6)
+            .map(|r| std::array::from_fn(|c| compliance[(r, c)]))
+            .collect(),
+    );
+    report.load = Some(LoadReport {
+        tip_force: load.tip_force.into(),
+        tip_moment: load.tip_moment.into(),
+        gravity: load.gravity.into(),
+    });
+    report.base_force = Some(eq.base_force.into());
+    report.base_moment = Some(eq.base_moment.into());
+    report.unloaded = unloaded.iter().map(|p| position(&p.frame)).collect();
+    Ok(report)
 }
 
 /// The shape in three orthographic views, each section coloured by its set of tubes.
