@@ -722,44 +722,68 @@ fn torsion_row(
     robot: &Robot,
     actuation: &Actuation,
     previous: Option<&Equilibrium>,
-) -> Result<(Equilibrium, usize), ctr_mechanics::MechanicsError> {
+) -> Result<(Equilibrium, usize), MechanicsError> {
     let model = TorsionModel::new(robot, actuation, TorsionOptions::default());
-    // Warm start only where the design cannot snap (a unique equilibrium); elsewhere
-    // search every equilibrium as for a single actuation.
-    let unique = pair_stability(robot, actuation)
-        .iter()
-        .all(|p| p.snap_free());
-    if let (true, Some(prev)) = (unique, previous) {
-        if let Ok(eq) = model.solve_near(&actuation.rotations, prev) {
-            if eq.is_stable() {
-                return Ok((eq, 1));
-            }
-        }
-    }
-    let solution = model.solve(&actuation.rotations)?;
-    Ok((solution.equilibrium, solution.equilibria.len()))
+    warm_or_search(
+        robot,
+        actuation,
+        previous,
+        |prev| {
+            model
+                .solve_near(&actuation.rotations, prev)
+                .ok()
+                .filter(Equilibrium::is_stable)
+        },
+        || {
+            let solution = model.solve(&actuation.rotations)?;
+            Ok((solution.equilibrium, solution.equilibria.len()))
+        },
+    )
 }
 
-/// Evaluates one row of the loaded model, warm-started from `previous` where the design
-/// cannot snap (as [`torsion_row`]).
+/// Evaluates one row of the loaded model, warm-started from `previous` as [`torsion_row`].
 fn loaded_row(
     model: &LoadedModel,
     robot: &Robot,
     actuation: &Actuation,
     previous: Option<&LoadedEquilibrium>,
 ) -> Result<(LoadedEquilibrium, usize), MechanicsError> {
+    warm_or_search(
+        robot,
+        actuation,
+        previous,
+        |prev| {
+            model
+                .solve_near(&actuation.rotations, prev)
+                .ok()
+                .filter(LoadedEquilibrium::is_stable)
+        },
+        || {
+            let solution = model.solve(&actuation.rotations)?;
+            Ok((solution.equilibrium, solution.equilibria.len()))
+        },
+    )
+}
+
+/// A warm start from `previous` (`warm`, which returns only a stable equilibrium) where
+/// the design cannot snap, so the equilibrium is unique; elsewhere, or when the warm start
+/// fails, every equilibrium is searched (`search`, which also says how many it found).
+fn warm_or_search<E>(
+    robot: &Robot,
+    actuation: &Actuation,
+    previous: Option<&E>,
+    warm: impl FnOnce(&E) -> Option<E>,
+    search: impl FnOnce() -> Result<(E, usize), MechanicsError>,
+) -> Result<(E, usize), MechanicsError> {
     let unique = pair_stability(robot, actuation)
         .iter()
         .all(|p| p.snap_free());
     if let (true, Some(prev)) = (unique, previous) {
-        if let Ok(eq) = model.solve_near(&actuation.rotations, prev) {
-            if eq.is_stable() {
-                return Ok((eq, 1));
-            }
+        if let Some(eq) = warm(prev) {
+            return Ok((eq, 1));
         }
     }
-    let solution = model.solve(&actuation.rotations)?;
-    Ok((solution.equilibrium, solution.equilibria.len()))
+    search()
 }
 
 fn run_batch(
