@@ -555,3 +555,50 @@ fn bad_arguments_are_input_errors() {
     ])
     .assert_input_error(&["short.ron"]);
 }
+
+#[test]
+fn loaded_workspace_under_gravity_sags_and_needs_densities() {
+    let env = TestEnv::new();
+    let robot = fixture("ctr-loaded.ron");
+    let robot = robot.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["ctr", "workspace", robot, "--samples", "24", "--json"];
+        args.extend_from_slice(extra);
+        env.run(&args).json()
+    };
+    let torsion = run(&["--model", "torsion"]);
+    let loaded = run(&["--model", "loaded", "--gravity", "0,-9.81,0"]);
+    assert_eq!(loaded["model"], "loaded");
+    assert!(loaded["stable"].as_u64().unwrap() >= 20, "{loaded}");
+    // Gravity along −y pulls the cloud's lower y bound further down.
+    let y_min = |j: &serde_json::Value| j["extent"]["y"][0].as_f64().unwrap();
+    assert!(
+        y_min(&loaded) < y_min(&torsion),
+        "{} vs {}",
+        y_min(&loaded),
+        y_min(&torsion)
+    );
+    // Gravity on tubes without a density is an input error naming the tube's field.
+    env.run(&[
+        "ctr",
+        "workspace",
+        fixture("ctr-two-tube.ron").to_str().unwrap(),
+        "--samples",
+        "8",
+        "--model",
+        "loaded",
+        "--gravity",
+        "0,0,-9.81",
+    ])
+    .assert_input_error(&["ctr-two-tube.ron", "density"]);
+    env.run(&[
+        "ctr",
+        "workspace",
+        robot,
+        "--samples",
+        "8",
+        "--tip-force",
+        "0,0,1",
+    ])
+    .assert_input_error(&["--model loaded"]);
+}

@@ -27,8 +27,8 @@
 use nalgebra::Point3;
 
 use crate::{
-    Actuation, Clearance, MAX_TUBES, MechanicsError, Obstacles, PointSequence, Robot, Sections,
-    TorsionModel, TorsionOptions, TranslationBox, bending_tip,
+    Actuation, Clearance, Load, LoadedModel, LoadedOptions, MAX_TUBES, MechanicsError, Obstacles,
+    PointSequence, Robot, Sections, TorsionModel, TorsionOptions, TranslationBox, bending_tip,
 };
 
 /// The feasible actuations of a robot as the image of the unit cube (module docs).
@@ -124,6 +124,9 @@ pub enum WorkspaceModel {
     Bending,
     /// The torsion model's least-energy stable equilibrium ([`TorsionModel::solve`]).
     Torsion(TorsionOptions),
+    /// The externally loaded model's least-energy stable equilibrium under one load for
+    /// every sample ([`LoadedModel::solve`]), e.g. the workspace under gravity.
+    Loaded(Load, LoadedOptions),
 }
 
 /// One evaluated sample.
@@ -260,6 +263,36 @@ impl<'a> Workspace<'a> {
                         let profile = model
                             .profile(&eq.tip_angles, per_section)
                             .map_err(Excluded::Failed)?;
+                        obstacles.clearance_along(
+                            robot,
+                            &actuation,
+                            profile
+                                .iter()
+                                .map(|p| (p.s, Point3::from(p.frame.translation.vector))),
+                        )
+                    }
+                    None => None,
+                };
+                (
+                    Point3::from(eq.tip.translation.vector),
+                    Some(eq.stability),
+                    clearance,
+                )
+            }
+            WorkspaceModel::Loaded(load, options) => {
+                let model = LoadedModel::new(robot, &actuation, &load, options)
+                    .map_err(Excluded::Failed)?;
+                let eq = match model.solve(&actuation.rotations) {
+                    Ok(solution) => solution.equilibrium,
+                    Err(
+                        MechanicsError::NoStableEquilibrium { .. }
+                        | MechanicsError::NoStableLoadedEquilibrium { .. },
+                    ) => return Err(Excluded::Unstable),
+                    Err(err) => return Err(Excluded::Failed(err)),
+                };
+                let clearance = match self.obstacles {
+                    Some((obstacles, per_section)) => {
+                        let profile = model.profile(&eq, per_section).map_err(Excluded::Failed)?;
                         obstacles.clearance_along(
                             robot,
                             &actuation,

@@ -1,17 +1,17 @@
 //! The workspace sampler: the unit cube maps onto exactly the feasible translations, a
 //! two-tube cloud at fixed rotations matches tips computed here from the planar arc
-//! formulas, the voxel volume converges with N, and the torsion model excludes snapping
-//! configurations.
+//! formulas, the voxel volume converges with N, the torsion model excludes snapping
+//! configurations, and the loaded model's workspace reduces to the torsion model's.
 #![allow(clippy::unwrap_used, missing_docs)]
 
 mod common;
 
 use common::{Rng, tube};
 use ctr_mechanics::{
-    Actuation, ActuationSpace, Excluded, Extent, MechanicsError, PointSequence, Robot, Sequence,
-    TorsionOptions, VoxelVolume, Workspace, WorkspaceModel,
+    Actuation, ActuationSpace, Excluded, Extent, Load, LoadedOptions, MechanicsError,
+    PointSequence, Robot, Sequence, TorsionOptions, VoxelVolume, Workspace, WorkspaceModel,
 };
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 /// Outer tube: straight 0.05, curved 0.03 at κ = 10; inner: straight 0.07, curved 0.05 at
 /// κ = 15 (lengths 0.08 and 0.12).
@@ -291,4 +291,52 @@ fn torsion_cloud_holds_only_stable_equilibria() {
         stable >= 48,
         "{stable} stable, {unstable} unstable, {failed} failed"
     );
+}
+
+/// The loaded model's workspace: at zero load it is the torsion model's, sample by sample;
+/// under a small tip force F every tip moves so that the force does positive work,
+/// (p_F − p_0)·F > 0 (the compliance is positive definite for a conservative load).
+#[test]
+fn loaded_workspace_reduces_to_torsion_and_yields_to_a_tip_force() {
+    let robot = two_tube();
+    let sequence = || PointSequence::new(Sequence::Sobol, 4);
+    let space = || ActuationSpace::new(&robot).unwrap();
+    let torsion = Workspace::new(
+        &robot,
+        space(),
+        sequence(),
+        WorkspaceModel::Torsion(TorsionOptions::default()),
+    );
+    let zero = Workspace::new(
+        &robot,
+        space(),
+        sequence(),
+        WorkspaceModel::Loaded(Load::default(), LoadedOptions::default()),
+    );
+    let force = Vector3::new(0.02, -0.01, 0.005);
+    let pushed = Workspace::new(
+        &robot,
+        space(),
+        sequence(),
+        WorkspaceModel::Loaded(
+            Load {
+                tip_force: force,
+                ..Load::default()
+            },
+            LoadedOptions::default(),
+        ),
+    );
+    let mut compared = 0;
+    for i in 1..48 {
+        let (Ok(a), Ok(b), Ok(c)) = (torsion.evaluate(i), zero.evaluate(i), pushed.evaluate(i))
+        else {
+            continue;
+        };
+        assert!((a.tip - b.tip).norm() < 1e-9, "sample {i}");
+        assert!(b.stability.unwrap() > 0.0 && c.stability.unwrap() > 0.0);
+        let work = (c.tip - b.tip).dot(&force);
+        assert!(work > 0.0, "sample {i}: the tip force does work {work} J");
+        compared += 1;
+    }
+    assert!(compared >= 44, "only {compared} samples compared");
 }

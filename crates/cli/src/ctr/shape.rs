@@ -53,7 +53,7 @@ impl Model {
     }
 
     /// How the model is named in tables and captions.
-    fn describe(self) -> &'static str {
+    pub(crate) fn describe(self) -> &'static str {
         match self {
             Model::Bending => "bending-only",
             Model::Torsion => "torsion",

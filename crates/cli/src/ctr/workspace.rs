@@ -10,17 +10,18 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use ctr_mechanics::{
-    ActuationSpace, Excluded, Extent, Obstacles, PointSequence, Robot, Sequence, TipSample,
-    TorsionOptions, VoxelVolume, Workspace, WorkspaceModel, default_voxel_size,
+    ActuationSpace, Excluded, Extent, LoadedOptions, Obstacles, PointSequence, Robot, Sequence,
+    TipSample, TorsionOptions, VoxelVolume, Workspace, WorkspaceModel, default_voxel_size,
 };
 use nalgebra::Point3;
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
+use crate::ctr::load_args::LoadArgs;
 use crate::ctr::obstacles::{ClearanceReport, read_obstacles};
 use crate::ctr::robot_file;
-use crate::ctr::shape::Model;
+use crate::ctr::shape::{Model, loaded_model};
 use crate::ctr::views::three_views_with_key;
 use crate::failure::Failure;
 use crate::load;
@@ -82,6 +83,9 @@ pub(crate) struct WorkspaceArgs {
     /// Backbone points per section for the clearance.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub(crate) clearance_samples: u32,
+    /// The load of `--model loaded`, the same for every sample.
+    #[command(flatten)]
+    pub(crate) load: LoadArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -181,10 +185,7 @@ impl Report for WorkspaceReport {
                 Sampler::Random => "random",
             },
             self.dimension,
-            match self.model {
-                Model::Bending => "bending-only",
-                Model::Torsion | Model::Loaded => "torsion",
-            },
+            self.model.describe(),
             self.stable,
             self.excluded.unstable,
             self.excluded.not_converged
@@ -460,11 +461,10 @@ pub(crate) fn compute(
     let model = match args.model {
         Model::Bending => WorkspaceModel::Bending,
         Model::Torsion => WorkspaceModel::Torsion(TorsionOptions::default()),
-        Model::Loaded => {
-            return Err(Failure::input(
-                "--model: the workspace supports `bending` and `torsion`, not `loaded`",
-            ));
-        }
+        Model::Loaded => WorkspaceModel::Loaded(
+            args.load.load(Model::Loaded)?.unwrap_or_default(),
+            LoadedOptions::default(),
+        ),
     };
     let mut workspace =
         Workspace::new(robot, space, PointSequence::new(sequence, dimension), model);
@@ -531,6 +531,11 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         .map(CloudFormat::from_path)
         .transpose()?;
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
+    if let Some(load) = args.load.load(args.model)? {
+        // Validated once here so that a bad load or a missing density is an input error
+        // naming the flag or the tube's line, not a failure of every sample.
+        loaded_model(&name, &text, &robot, &actuation, &load)?;
+    }
     let (report, cloud) = compute(&name, &robot, &actuation, args, obstacles.as_ref())?;
     let mut outputs = Outputs::default();
     if let (Some(path), Some(format)) = (&args.out, format) {
@@ -538,7 +543,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
             CloudFormat::Csv => cloud_csv(
                 &cloud,
                 robot.len(),
-                args.model == Model::Torsion,
+                args.model != Model::Bending,
                 obstacles.is_some(),
             ),
             CloudFormat::Ply => cloud_ply(&cloud),
@@ -577,6 +582,11 @@ pub(crate) fn demo(
         svg: None,
         obstacles: None,
         clearance_samples: 10,
+        load: LoadArgs {
+            tip_force: None,
+            tip_moment: None,
+            gravity: None,
+        },
         output: OutputArgs { json: false },
     };
     let (report, cloud) = compute(name, &robot, &actuation, &args, Some(&mesh))?;
