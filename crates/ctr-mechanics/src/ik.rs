@@ -30,6 +30,7 @@
 
 use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 
+use crate::low_discrepancy::{SPLIT_MIX_GAMMA, split_mix_unit};
 use crate::{
     Actuation, BendingShape, Clearance, Equilibrium, MAX_ACTUATIONS, MAX_TUBES, MechanicsError,
     Obstacles, Robot, TipJacobian, TorsionModel, TorsionOptions, TranslationBox, bending_jacobian,
@@ -142,11 +143,9 @@ struct SplitMix64(u64);
 
 impl SplitMix64 {
     fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        let u = split_mix_unit(self.0);
+        self.0 = self.0.wrapping_add(SPLIT_MIX_GAMMA);
+        u
     }
 }
 

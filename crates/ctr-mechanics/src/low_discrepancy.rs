@@ -127,7 +127,7 @@ impl PointSequence {
                     let key = seed
                         ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03)
                         ^ (k as u64).wrapping_mul(0x8CB9_2BA7_2F3D_8DD7);
-                    *x = (split_mix(key) >> 11) as f64 / (1u64 << 53) as f64;
+                    *x = split_mix_unit(key);
                 }
             }
         }
@@ -146,12 +146,15 @@ fn radical_inverse(mut index: u64, base: u64) -> f64 {
     value
 }
 
-/// One SplitMix64 output for state `x`.
-fn split_mix(x: u64) -> u64 {
-    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+/// SplitMix64's state increment (Steele, Lea & Flood 2014).
+pub(crate) const SPLIT_MIX_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// The SplitMix64 output that follows state `x`, as a double in [0, 1) (53 bits).
+pub(crate) fn split_mix_unit(x: u64) -> f64 {
+    let mut z = x.wrapping_add(SPLIT_MIX_GAMMA);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// The direction numbers of Sobol coordinate `k` (0-based), scaled by 2^32.
