@@ -7,10 +7,12 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{
-    Actuation, Equilibrium, IkModel, IkOptions, IkTarget, InverseKinematics, Robot, TorsionModel,
-    TorsionOptions, TranslationBox, bending_jacobian, bending_tip, torsion_jacobian,
+    Actuation, Equilibrium, IkModel, IkOptions, IkTarget, InverseKinematics, Load, LoadedOptions,
+    Robot, TorsionModel, TorsionOptions, TranslationBox, bending_jacobian, bending_tip,
+    torsion_jacobian,
 };
-use microkin_benches::{SplitMix64, three_tube_robot};
+use microkin_benches::{SplitMix64, loaded_robot, three_tube_robot};
+use nalgebra::Vector3;
 use std::hint::black_box;
 
 /// Uniformly random feasible actuations.
@@ -99,6 +101,24 @@ fn inverse(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % targets.len();
             torsion.solve(black_box(&targets[k]), &start)
+        })
+    });
+    // Under gravity (the fixture's tubes with densities): same targets, loaded model.
+    let loaded_robot = loaded_robot().0;
+    let gravity = Load {
+        gravity: Vector3::new(0.0, -9.81, 0.0),
+        ..Load::default()
+    };
+    let loaded = InverseKinematics::new(
+        &loaded_robot,
+        IkModel::Loaded(gravity, LoadedOptions::default()),
+        IkOptions::default(),
+    )
+    .unwrap();
+    group.bench_function("ik_loaded_3_tubes_gravity", |b| {
+        b.iter(|| {
+            k = (k + 1) % targets.len();
+            loaded.solve(black_box(&targets[k]), &start)
         })
     });
     group.finish();

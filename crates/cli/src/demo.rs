@@ -110,7 +110,14 @@ fn ctr_ik(demo: &mut Demo) -> Result<(), Failure> {
         direction: None,
     };
     for model in [ctr::Model::Bending, ctr::Model::Torsion] {
-        let report = ctr::ik_solve(&robot, &start, model, IkOptions::default(), &target, None)?;
+        let report = ctr::ik_solve(
+            &robot,
+            &start,
+            (model, None),
+            IkOptions::default(),
+            &target,
+            None,
+        )?;
         demo.lines.push(format!(
             "ctr ik       {}: {} model, {}",
             fixture.name,
@@ -132,7 +139,7 @@ fn ctr_ik(demo: &mut Demo) -> Result<(), Failure> {
     let path = ctr::ik_follow(
         &robot,
         &start,
-        ctr::Model::Bending,
+        (ctr::Model::Bending, None),
         IkOptions::default(),
         &targets,
         None,

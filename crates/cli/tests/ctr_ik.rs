@@ -142,7 +142,12 @@ fn torsion_jacobian_matches_differences_of_ctr_shape() {
     assert!(e < 1e-3, "relative error {e:e}");
 }
 
-fn shape_tip(env: &TestEnv, model: &str, rotations: &[f64], translations: &[f64]) -> Vec<f64> {
+fn shape_tip(
+    env: &TestEnv,
+    (model, load): (&str, &[&str]),
+    rotations: &[f64],
+    translations: &[f64],
+) -> Vec<f64> {
     let fmt = |v: &[f64]| {
         v.iter()
             .map(|x| format!("{x:.17e}"))
@@ -156,9 +161,9 @@ fn shape_tip(env: &TestEnv, model: &str, rotations: &[f64], translations: &[f64]
             &format!("[{}]", fmt(translations)),
         );
     env.write("check.ron", text);
-    let json = env
-        .run(&["ctr", "shape", "check.ron", "--model", model, "--json"])
-        .json();
+    let mut args = vec!["ctr", "shape", "check.ron", "--model", model, "--json"];
+    args.extend_from_slice(load);
+    let json = env.run(&args).json();
     f64s(&json["tip"]["position"])
 }
 
@@ -174,23 +179,33 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
 fn ik_round_trips_through_ctr_shape() {
     let env = TestEnv::new();
     env.write("robot.ron", ROBOT);
-    for model in ["bending", "torsion"] {
-        // (At rotations [1.0, -0.5, 2.5] `ctr shape --model torsion` itself fails to
-        // converge: a torsion-solver issue reported to its owner.)
-        let goal = shape_tip(&env, model, &[0.8, -0.3, 2.0], &[-0.04, -0.06, -0.1]);
+    let tip_force: &[&str] = &["--tip-force", "0.03,0,-0.02"];
+    for (model, load) in [
+        ("bending", &[][..]),
+        ("torsion", &[]),
+        ("loaded", tip_force),
+    ] {
+        // (At these rotations the torsion solver's polish used to stall on the
+        // integrator's noise and `ctr shape` failed: a regression check.)
+        let goal = shape_tip(
+            &env,
+            (model, load),
+            &[1.0, -0.5, 2.5],
+            &[-0.04, -0.06, -0.1],
+        );
         let target = format!("{},{},{}", goal[0], goal[1], goal[2]);
-        let json = env
-            .run(&[
-                "ctr",
-                "ik",
-                "robot.ron",
-                "--target",
-                &target,
-                "--model",
-                model,
-                "--json",
-            ])
-            .json();
+        let mut args = vec![
+            "ctr",
+            "ik",
+            "robot.ron",
+            "--target",
+            &target,
+            "--model",
+            model,
+            "--json",
+        ];
+        args.extend_from_slice(load);
+        let json = env.run(&args).json();
         assert_eq!(json["reached"], true, "{json}");
         assert!(json["residual"].as_f64().unwrap() <= 1e-6);
         let rotations = f64s(&json["rotations"]);
@@ -199,7 +214,7 @@ fn ik_round_trips_through_ctr_shape() {
         let tip = f64s(&json["tip"]["position"]);
         assert_eq!(matrix(&json["tip"]["rotation"]).len(), 3);
         // `ctr shape` at the returned actuation puts the tip on the target.
-        let again = shape_tip(&env, model, &rotations, &translations);
+        let again = shape_tip(&env, (model, load), &rotations, &translations);
         assert!(
             distance(&again, &goal) <= 1e-6,
             "{model}: {again:?} vs {goal:?}"
@@ -278,7 +293,12 @@ fn unreachable_target_reports_the_closest_point() {
 fn targets_csv_follows_a_path_row_by_row() {
     let env = TestEnv::new();
     env.write("robot.ron", ROBOT);
-    let goal = shape_tip(&env, "bending", &[1.0, -0.5, 2.5], &[-0.04, -0.06, -0.1]);
+    let goal = shape_tip(
+        &env,
+        ("bending", &[]),
+        &[1.0, -0.5, 2.5],
+        &[-0.04, -0.06, -0.1],
+    );
     let mut csv = String::from("x,y,z,label\n");
     for k in 0..4 {
         let dx = 0.001 * f64::from(k);
@@ -410,7 +430,12 @@ fn ik_keeps_the_minimum_clearance_to_obstacles() {
     let env = TestEnv::new();
     env.write("robot.ron", ROBOT);
     env.write("wall.obj", WALL);
-    let goal = shape_tip(&env, "bending", &[0.8, -0.3, 2.0], &[-0.04, -0.06, -0.1]);
+    let goal = shape_tip(
+        &env,
+        ("bending", &[]),
+        &[0.8, -0.3, 2.0],
+        &[-0.04, -0.06, -0.1],
+    );
     let target = format!("{},{},{}", goal[0], goal[1], goal[2]);
     let json = env
         .run(&[
@@ -558,7 +583,7 @@ fn loaded_jacobian_at_zero_load_matches_the_torsion_jacobian() {
 }
 
 #[test]
-fn load_flags_need_the_loaded_model_and_ik_refuses_it() {
+fn load_flags_need_the_loaded_model_and_densities_for_gravity() {
     let env = TestEnv::new();
     env.write("robot.ron", ROBOT);
     env.run(&["ctr", "jacobian", "robot.ron", "--tip-force", "0.1,0,0"])
@@ -577,10 +602,23 @@ fn load_flags_need_the_loaded_model_and_ik_refuses_it() {
         "ctr",
         "ik",
         "robot.ron",
+        "--target",
+        "0,0,0.1",
+        "--tip-force",
+        "0.1,0,0",
+    ])
+    .assert_input_error(&["--model loaded"]);
+    // ROBOT's tubes have no density: gravity is refused before solving, naming the line.
+    env.run(&[
+        "ctr",
+        "ik",
+        "robot.ron",
         "--model",
         "loaded",
+        "--gravity",
+        "0,0,-9.81",
         "--target",
         "0,0,0.1",
     ])
-    .assert_input_error(&["--model", "loaded"]);
+    .assert_input_error(&["robot.ron:3", "density"]);
 }

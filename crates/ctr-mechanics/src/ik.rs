@@ -5,7 +5,8 @@
 //! adaptive damping λ: ÷3 after a step that lowers the cost, ×4 after one that does not)
 //! on the residual r = (p* − p, w·(d* − t)), t = R·e_z the tip tangent and w a length
 //! (m/rad) that weighs direction against position. The Jacobian is
-//! [`crate::bending_jacobian`] or [`crate::torsion_jacobian`], with the direction rows
+//! [`crate::bending_jacobian`], [`crate::torsion_jacobian`] or, under a load,
+//! [`crate::loaded_jacobian`] (differences of warm-started solves), with the direction rows
 //! ∂t = ω × t. Translations move in the box coordinates of [`TranslationBox`] and every
 //! trial point is clamped into the box, so each iterate satisfies SPEC's constraints
 //! (β ≤ 0, bases and tips in order, every tube reaching the plate). Rotations are wrapped
@@ -21,7 +22,9 @@
 //! the robot would snap). The final actuation is re-solved with the full equilibrium
 //! search, and its least-energy stable equilibrium (the one `ctr shape` returns) is the
 //! result: if the solver had followed another branch, the tip reported is that
-//! least-energy one and the target counts as not reached from this start.
+//! least-energy one and the target counts as not reached from this start. The loaded
+//! model ([`IkModel::Loaded`]: one fixed load, e.g. gravity or a tip force from tissue)
+//! follows the same rules with its own stability test and least-energy equilibrium.
 //!
 //! An optional minimum clearance to obstacles ([`InverseKinematics::with_clearance`],
 //! [`Obstacles::clearance`] of the backbone sampled at [`CLEARANCE_SAMPLES`] points per
@@ -32,8 +35,9 @@ use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 
 use crate::low_discrepancy::{SPLIT_MIX_GAMMA, split_mix_unit};
 use crate::{
-    Actuation, BendingShape, Clearance, Equilibrium, MAX_ACTUATIONS, MAX_TUBES, MechanicsError,
-    Obstacles, Robot, TipJacobian, TorsionModel, TorsionOptions, TranslationBox, bending_jacobian,
+    Actuation, BendingShape, Clearance, Equilibrium, Load, LoadedEquilibrium, LoadedModel,
+    LoadedOptions, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, Obstacles, Robot, TipJacobian,
+    TorsionModel, TorsionOptions, TranslationBox, bending_jacobian, loaded_jacobian,
     torsion_jacobian,
 };
 
@@ -47,6 +51,8 @@ pub enum IkModel {
     Bending,
     /// The torsionally compliant model, with its solver options.
     Torsion(TorsionOptions),
+    /// The externally loaded model under one fixed load, with its solver options.
+    Loaded(Load, LoadedOptions),
 }
 
 /// A target: a tip position (m, base frame) and optionally a tip direction.
@@ -107,6 +113,8 @@ pub struct IkSolution {
     pub starts: usize,
     /// The equilibrium (torsion model).
     pub equilibrium: Option<Equilibrium>,
+    /// The equilibrium (loaded model).
+    pub loaded: Option<LoadedEquilibrium>,
     /// The clearance to the obstacles at the solution, when a minimum was asked for.
     pub clearance: Option<Clearance>,
 }
@@ -128,11 +136,32 @@ pub struct InverseKinematics<'a> {
     clearance: Option<ClearanceConstraint<'a>>,
 }
 
+/// The equilibrium of a twisting model at an iterate: the warm start of the next one.
+/// Held inline (not boxed) so that iterations do not allocate.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy)]
+enum Twisted {
+    Torsion(Equilibrium),
+    Loaded(LoadedEquilibrium),
+}
+
+impl Twisted {
+    /// Follows a wrap of tube `i`'s rotation by `shift` (a multiple of 2π).
+    fn shift_rotation(&mut self, i: usize, shift: f64) {
+        let (tip_angles, rotations) = match self {
+            Twisted::Torsion(eq) => (&mut eq.tip_angles, &mut eq.rotations),
+            Twisted::Loaded(eq) => (&mut eq.tip_angles, &mut eq.rotations),
+        };
+        tip_angles[i] += shift;
+        rotations[i] += shift;
+    }
+}
+
 /// A model evaluation at one point.
 #[derive(Debug, Clone, Copy)]
 struct Evaluation {
     jacobian: TipJacobian,
-    equilibrium: Option<Equilibrium>,
+    equilibrium: Option<Twisted>,
     clearance: Option<Clearance>,
     residual: SVector<f64, 6>,
     cost: f64,
@@ -223,6 +252,16 @@ impl<'a> InverseKinematics<'a> {
         start: &Actuation,
         previous: Option<&Equilibrium>,
     ) -> Result<IkSolution, MechanicsError> {
+        self.solve_from_state(target, start, previous.copied().map(Twisted::Torsion))
+    }
+
+    /// [`Self::solve_with`] for any model's warm start.
+    fn solve_from_state(
+        &self,
+        target: &IkTarget,
+        start: &Actuation,
+        previous: Option<Twisted>,
+    ) -> Result<IkSolution, MechanicsError> {
         let target = self.checked_target(target)?;
         let n = self.bounds.len();
         let mut z = [0.0; MAX_ACTUATIONS];
@@ -247,7 +286,11 @@ impl<'a> InverseKinematics<'a> {
                 let x = self.bounds.at_fractions(&t);
                 z[n..2 * n].copy_from_slice(&x[..n]);
             }
-            let warm = if attempt == 0 { previous } else { None };
+            let warm = if attempt == 0 {
+                previous.as_ref()
+            } else {
+                None
+            };
             match self.descend(&target, z, warm) {
                 Ok((solution, used)) => {
                     iterations += used;
@@ -292,11 +335,14 @@ impl<'a> InverseKinematics<'a> {
     ) -> Result<Vec<IkSolution>, MechanicsError> {
         let mut results: Vec<IkSolution> = Vec::with_capacity(targets.len());
         let mut current = start.clone();
-        let mut previous: Option<Equilibrium> = None;
+        let mut previous: Option<Twisted> = None;
         for target in targets {
-            let solution = self.solve_with(target, &current, previous.as_ref())?;
+            let solution = self.solve_from_state(target, &current, previous)?;
             current = solution.actuation.clone();
-            previous = solution.equilibrium;
+            previous = solution
+                .equilibrium
+                .map(Twisted::Torsion)
+                .or(solution.loaded.map(Twisted::Loaded));
             results.push(solution);
         }
         Ok(results)
@@ -355,21 +401,33 @@ impl<'a> InverseKinematics<'a> {
         &self,
         target: &IkTarget,
         actuation: &Actuation,
-        warm: Option<&Equilibrium>,
+        warm: Option<&Twisted>,
     ) -> Result<Evaluation, MechanicsError> {
         let (jacobian, equilibrium) = match self.model {
             IkModel::Bending => (bending_jacobian(self.robot, actuation), None),
             IkModel::Torsion(options) => {
                 let model = TorsionModel::new(self.robot, actuation, options);
                 let eq = match warm {
-                    Some(prev) => model.solve_near(&actuation.rotations, prev)?,
-                    None => model.solve(&actuation.rotations)?.equilibrium,
+                    Some(Twisted::Torsion(prev)) => model.solve_near(&actuation.rotations, prev)?,
+                    _ => model.solve(&actuation.rotations)?.equilibrium,
                 };
                 if !eq.is_stable() {
                     return Err(MechanicsError::NoStableEquilibrium { found: 1 });
                 }
                 let j = torsion_jacobian(self.robot, actuation, &eq.tip_angles, options.tolerance)?;
-                (j, Some(eq))
+                (j, Some(Twisted::Torsion(eq)))
+            }
+            IkModel::Loaded(load, options) => {
+                let model = LoadedModel::new(self.robot, actuation, &load, options)?;
+                let eq = match warm {
+                    Some(Twisted::Loaded(prev)) => model.solve_near(&actuation.rotations, prev)?,
+                    _ => model.solve(&actuation.rotations)?.equilibrium,
+                };
+                if !eq.is_stable() {
+                    return Err(MechanicsError::NoStableLoadedEquilibrium { found: 1 });
+                }
+                let j = loaded_jacobian(self.robot, actuation, &load, &eq, options)?.jacobian;
+                (j, Some(Twisted::Loaded(eq)))
             }
         };
         let clearance = match &self.clearance {
@@ -393,18 +451,26 @@ impl<'a> InverseKinematics<'a> {
         &self,
         constraint: &ClearanceConstraint<'_>,
         actuation: &Actuation,
-        equilibrium: Option<&Equilibrium>,
+        equilibrium: Option<&Twisted>,
     ) -> Result<Clearance, MechanicsError> {
+        let point = |frame: &Isometry3<f64>| nalgebra::Point3::from(frame.translation.vector);
         let clearance = match (self.model, equilibrium) {
-            (IkModel::Torsion(options), Some(eq)) => {
+            (IkModel::Torsion(options), Some(Twisted::Torsion(eq))) => {
                 let model = TorsionModel::new(self.robot, actuation, options);
                 let profile = model.profile(&eq.tip_angles, CLEARANCE_SAMPLES)?;
                 constraint.obstacles.clearance_along(
                     self.robot,
                     actuation,
-                    profile
-                        .iter()
-                        .map(|p| (p.s, nalgebra::Point3::from(p.frame.translation.vector))),
+                    profile.iter().map(|p| (p.s, point(&p.frame))),
+                )
+            }
+            (IkModel::Loaded(load, options), Some(Twisted::Loaded(eq))) => {
+                let model = LoadedModel::new(self.robot, actuation, &load, options)?;
+                let profile = model.profile(eq, CLEARANCE_SAMPLES)?;
+                constraint.obstacles.clearance_along(
+                    self.robot,
+                    actuation,
+                    profile.iter().map(|p| (p.s, point(&p.frame))),
                 )
             }
             _ => {
@@ -486,7 +552,7 @@ impl<'a> InverseKinematics<'a> {
         &self,
         target: &IkTarget,
         mut z: [f64; MAX_ACTUATIONS],
-        warm: Option<&Equilibrium>,
+        warm: Option<&Twisted>,
     ) -> Result<(IkSolution, usize), MechanicsError> {
         let n = self.bounds.len();
         let m = 2 * n;
@@ -551,8 +617,7 @@ impl<'a> InverseKinematics<'a> {
                         let shift = wrapped - *angle;
                         *angle = wrapped;
                         if let Some(eq) = current.equilibrium.as_mut() {
-                            eq.tip_angles[i] += shift;
-                            eq.rotations[i] += shift;
+                            eq.shift_rotation(i, shift);
                         }
                     }
                     lambda = (lambda / 3.0).max(1e-12);
@@ -572,12 +637,23 @@ impl<'a> InverseKinematics<'a> {
         let mut tip = current.jacobian.tip;
         let mut equilibrium = current.equilibrium;
         let mut clearance = current.clearance;
-        if let IkModel::Torsion(options) = self.model {
-            // The result is the least-energy stable equilibrium, as `ctr shape` returns.
-            let model = TorsionModel::new(self.robot, &actuation, options);
-            let least = model.solve(&actuation.rotations)?.equilibrium;
-            if (least.tip.translation.vector - tip.translation.vector).norm() > 1e-8 {
-                tip = least.tip;
+        // The result is the least-energy stable equilibrium, as `ctr shape` returns.
+        let least = match self.model {
+            IkModel::Bending => None,
+            IkModel::Torsion(options) => {
+                let model = TorsionModel::new(self.robot, &actuation, options);
+                let eq = model.solve(&actuation.rotations)?.equilibrium;
+                Some((eq.tip, Twisted::Torsion(eq)))
+            }
+            IkModel::Loaded(load, options) => {
+                let model = LoadedModel::new(self.robot, &actuation, &load, options)?;
+                let eq = model.solve(&actuation.rotations)?.equilibrium;
+                Some((eq.tip, Twisted::Loaded(eq)))
+            }
+        };
+        if let Some((least_tip, least)) = least {
+            if (least_tip.translation.vector - tip.translation.vector).norm() > 1e-8 {
+                tip = least_tip;
                 equilibrium = Some(least);
                 clearance = match &self.clearance {
                     Some(c) => self.clearance_of(c, &actuation, Some(&least)).ok(),
@@ -595,7 +671,14 @@ impl<'a> InverseKinematics<'a> {
                 reached,
                 iterations,
                 starts: 1,
-                equilibrium,
+                equilibrium: match equilibrium {
+                    Some(Twisted::Torsion(eq)) => Some(eq),
+                    _ => None,
+                },
+                loaded: match equilibrium {
+                    Some(Twisted::Loaded(eq)) => Some(eq),
+                    _ => None,
+                },
                 clearance,
             },
             iterations,

@@ -7,7 +7,8 @@ mod common;
 use common::{Rng, three_tubes};
 use ctr_mechanics::{
     Actuation, BendingShape, CLEARANCE_SAMPLES, IkModel, IkOptions, IkTarget, InverseKinematics,
-    Obstacles, Robot, TorsionModel, TorsionOptions, TranslationBox, bending_tip,
+    Load, LoadedModel, LoadedOptions, Obstacles, Robot, TorsionModel, TorsionOptions,
+    TranslationBox, bending_tip,
 };
 use nalgebra::{Point3, Vector3};
 
@@ -245,4 +246,61 @@ fn torsion_ik_reaches_stable_reachable_targets() {
     }
     eprintln!("torsion IK: {reached}/{trials} reached");
     assert!(reached * 100 >= 90 * trials, "{reached}/{trials} reached");
+}
+
+/// Under gravity and a tip force: FK ∘ IK of the loaded model, with the answer being the
+/// loaded model's least-energy stable equilibrium at the actuation found, and the load
+/// mattering (the unloaded robot at that actuation misses the target).
+#[test]
+fn loaded_ik_reaches_targets_under_gravity_and_a_tip_force() {
+    let mut tubes = three_tubes().tubes().to_vec();
+    for t in &mut tubes {
+        t.density = Some(6450.0);
+    }
+    let robot = Robot::new(tubes).unwrap();
+    let load = Load {
+        tip_force: Vector3::new(0.03, 0.0, -0.02),
+        gravity: Vector3::new(0.0, -9.81, 0.0),
+        ..Load::default()
+    };
+    let options = LoadedOptions::default();
+    let ik_options = IkOptions {
+        restarts: 3,
+        ..IkOptions::default()
+    };
+    let ik = InverseKinematics::new(&robot, IkModel::Loaded(load, options), ik_options).unwrap();
+    let mut rng = Rng::new(41);
+    let (mut trials, mut reached) = (0, 0);
+    while trials < 6 {
+        let goal = random_actuation(&robot, &mut rng);
+        let model = LoadedModel::new(&robot, &goal, &load, options).unwrap();
+        let solution = model.solve(&goal.rotations).unwrap();
+        trials += 1;
+        let target = IkTarget {
+            position: solution.equilibrium.tip.translation.vector,
+            direction: None,
+        };
+        let result = ik.solve(&target, &home()).unwrap();
+        robot.check(&result.actuation).unwrap();
+        let eq = result.loaded.unwrap();
+        assert!(eq.is_stable() && result.equilibrium.is_none());
+        let model = LoadedModel::new(&robot, &result.actuation, &load, options).unwrap();
+        let least = model
+            .solve(&result.actuation.rotations)
+            .unwrap()
+            .equilibrium;
+        assert!((least.tip.translation.vector - result.tip.translation.vector).norm() < 1e-8);
+        if result.reached {
+            reached += 1;
+            let unloaded = TorsionModel::new(&robot, &result.actuation, TorsionOptions::default())
+                .solve(&result.actuation.rotations)
+                .unwrap()
+                .equilibrium;
+            let sag = (unloaded.tip.translation.vector - target.position).norm();
+            // Far beyond the 1e-6 m tolerance: the unloaded model would miss the target.
+            assert!(sag > 1e-5, "the load moved the tip only {sag} m");
+        }
+    }
+    eprintln!("loaded IK: {reached}/{trials} reached");
+    assert!(reached == trials, "{reached}/{trials} reached");
 }

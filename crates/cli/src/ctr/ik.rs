@@ -14,17 +14,18 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use ctr_mechanics::{
-    Actuation, IkModel, IkOptions, IkSolution, IkTarget, InverseKinematics, Obstacles, Robot,
-    TorsionOptions,
+    Actuation, IkModel, IkOptions, IkSolution, IkTarget, InverseKinematics, Load, LoadedOptions,
+    Obstacles, Robot, TorsionOptions,
 };
 use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::ctr::arcs::FrameReport;
+use crate::ctr::load_args::LoadArgs;
 use crate::ctr::obstacles::{ClearanceReport, read_obstacles};
 use crate::ctr::robot_file;
-use crate::ctr::shape::Model;
+use crate::ctr::shape::{Model, loaded_model};
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
 use crate::printer::{self, Report, Table, num, vec3};
@@ -62,6 +63,9 @@ pub(crate) struct IkArgs {
     /// Position tolerance for `reached` (m).
     #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
     pub(crate) tolerance: f64,
+    /// The load of `--model loaded`.
+    #[command(flatten)]
+    pub(crate) load: LoadArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -104,7 +108,10 @@ impl SolutionReport {
             reached: solution.reached,
             iterations: solution.iterations,
             starts: solution.starts,
-            stability: solution.equilibrium.map(|e| e.stability),
+            stability: solution
+                .equilibrium
+                .map(|e| e.stability)
+                .or(solution.loaded.map(|e| e.stability)),
             clearance: solution.clearance.as_ref().map(ClearanceReport::from),
         }
     }
@@ -240,14 +247,14 @@ fn model_name(model: Model) -> &'static str {
     }
 }
 
-/// The library's model for the CLI's (the loaded model has no inverse kinematics).
-pub(crate) fn ik_model(model: Model) -> Result<IkModel, Failure> {
+/// The library's model for the CLI's (`load`: that of `--model loaded`, zero if absent).
+fn ik_model(model: Model, load: Option<&Load>) -> IkModel {
     match model {
-        Model::Bending => Ok(IkModel::Bending),
-        Model::Torsion => Ok(IkModel::Torsion(TorsionOptions::default())),
-        Model::Loaded => Err(Failure::input(
-            "--model: inverse kinematics supports `bending` and `torsion`, not `loaded`",
-        )),
+        Model::Bending => IkModel::Bending,
+        Model::Torsion => IkModel::Torsion(TorsionOptions::default()),
+        Model::Loaded => {
+            IkModel::Loaded(load.copied().unwrap_or_default(), LoadedOptions::default())
+        }
     }
 }
 
@@ -319,11 +326,11 @@ pub(crate) type ClearanceLimit<'a> = Option<(&'a Obstacles, f64)>;
 
 fn solver<'a>(
     robot: &'a Robot,
-    model: Model,
+    (model, load): (Model, Option<&Load>),
     options: IkOptions,
     limit: ClearanceLimit<'a>,
 ) -> Result<InverseKinematics<'a>, Failure> {
-    let ik = InverseKinematics::new(robot, ik_model(model)?, options)
+    let ik = InverseKinematics::new(robot, ik_model(model, load), options)
         .map_err(|err| Failure::input(format!("tubes: {err}")))?;
     Ok(match limit {
         Some((obstacles, minimum)) => ik.with_clearance(obstacles, minimum),
@@ -335,7 +342,7 @@ fn solver<'a>(
 pub(crate) fn solve_one(
     robot: &Robot,
     start: &Actuation,
-    model: Model,
+    model: (Model, Option<&Load>),
     options: IkOptions,
     target: &IkTarget,
     limit: ClearanceLimit<'_>,
@@ -349,7 +356,7 @@ pub(crate) fn solve_one(
 pub(crate) fn follow(
     robot: &Robot,
     start: &Actuation,
-    model: Model,
+    model: (Model, Option<&Load>),
     options: IkOptions,
     targets: &[IkTarget],
     limit: ClearanceLimit<'_>,
@@ -362,7 +369,7 @@ pub(crate) fn follow(
         .map(|(t, s)| SolutionReport::new(t, s))
         .collect();
     Ok(PathReport {
-        model,
+        model: model.0,
         reached: results.iter().filter(|r| r.reached).count(),
         results,
     })
@@ -383,10 +390,17 @@ fn options(args: &IkArgs) -> Result<IkOptions, Failure> {
     })
 }
 
-fn load_robot(path: &Path) -> Result<(Robot, Actuation), Failure> {
+/// The robot of `path` and, for `--model loaded`, the load (checked against the tubes:
+/// gravity needs every tube's density, named by file and line).
+fn load_robot(path: &Path, args: &IkArgs) -> Result<(Robot, Actuation, Option<Load>), Failure> {
     let name = path.display().to_string();
     let text = load::read_text(path, robot_file::WHAT)?;
-    robot_file::robot_from_ron(&name, &text)
+    let (robot, actuation) = robot_file::robot_from_ron(&name, &text)?;
+    let load = args.load.load(args.model)?;
+    if let Some(load) = &load {
+        loaded_model(&name, &text, &robot, &actuation, load)?;
+    }
+    Ok((robot, actuation, load))
 }
 
 /// Runs `ctr ik`.
@@ -416,9 +430,10 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     }
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
     let limit = obstacles.as_ref().map(|o| (o, minimum));
-    let (robot, start) = load_robot(&args.file)?;
+    let (robot, start, load) = load_robot(&args.file, args)?;
+    let model = (args.model, load.as_ref());
     if let Some(targets) = path_targets {
-        let report = follow(&robot, &start, args.model, options, &targets, limit)?;
+        let report = follow(&robot, &start, model, options, &targets, limit)?;
         return printer::print_stdout(&report, args.output.json);
     }
     let Some(target) = single else {
@@ -426,7 +441,7 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
             "--target: expected x,y,z (or --targets T.csv)",
         ));
     };
-    let solution = solve_one(&robot, &start, args.model, options, &target, limit)?;
+    let solution = solve_one(&robot, &start, model, options, &target, limit)?;
     printer::print_stdout(
         &IkReport {
             model: args.model,
