@@ -6,7 +6,8 @@
 //! on the residual r = (p* − p, w·(d* − t)), t = R·e_z the tip tangent and w a length
 //! (m/rad) that weighs direction against position. The Jacobian is
 //! [`crate::bending_jacobian`], [`crate::torsion_jacobian`] or, under a load,
-//! [`crate::loaded_jacobian`] (differences of warm-started solves), with the direction rows
+//! the actuation columns of [`crate::loaded_jacobian`] (central differences of
+//! warm-started solves, without its error estimate), with the direction rows
 //! ∂t = ω × t. Translations move in the box coordinates of [`TranslationBox`] and every
 //! trial point is clamped into the box, so each iterate satisfies SPEC's constraints
 //! (β ≤ 0, bases and tips in order, every tube reaching the plate). Rotations are wrapped
@@ -33,12 +34,12 @@
 
 use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 
+use crate::loaded_jacobian::loaded_actuation_jacobian;
 use crate::low_discrepancy::{SPLIT_MIX_GAMMA, split_mix_unit};
 use crate::{
     Actuation, BendingShape, Clearance, Equilibrium, Load, LoadedEquilibrium, LoadedModel,
     LoadedOptions, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, Obstacles, Robot, TipJacobian,
-    TorsionModel, TorsionOptions, TranslationBox, bending_jacobian, loaded_jacobian,
-    torsion_jacobian,
+    TorsionModel, TorsionOptions, TranslationBox, bending_jacobian, torsion_jacobian,
 };
 
 /// Backbone points per section where the clearance constraint is evaluated.
@@ -426,7 +427,7 @@ impl<'a> InverseKinematics<'a> {
                 if !eq.is_stable() {
                     return Err(MechanicsError::NoStableLoadedEquilibrium { found: 1 });
                 }
-                let j = loaded_jacobian(self.robot, actuation, &load, &eq, options)?.jacobian;
+                let j = loaded_actuation_jacobian(self.robot, actuation, &load, &eq, options)?;
                 (j, Some(Twisted::Loaded(eq)))
             }
         };

@@ -64,6 +64,35 @@ fn perturbed_tip(
     Ok(model.solve_near(&a.rotations, eq)?.tip)
 }
 
+/// Column k of the 3n (rotations, translations, precurvatures) and its step h_k.
+fn parameter(robot: &Robot, n: usize, k: usize) -> (Parameter, f64) {
+    if k < n {
+        (Parameter::Rotation(k), 1e-5)
+    } else if k < 2 * n {
+        (Parameter::Translation(k - n), 1e-6)
+    } else {
+        let i = k - 2 * n;
+        (
+            Parameter::Curvature(i),
+            1e-5 * robot.tubes()[i].curvature.max(1.0),
+        )
+    }
+}
+
+/// The central difference of the tip pose along `parameter` with step `h`.
+fn central_difference(
+    robot: &Robot,
+    actuation: &Actuation,
+    load: &Load,
+    options: LoadedOptions,
+    eq: &LoadedEquilibrium,
+    (parameter, h): (Parameter, f64),
+) -> Result<Vector6<f64>, MechanicsError> {
+    let plus = perturbed_tip(robot, actuation, load, options, eq, parameter, h)?;
+    let minus = perturbed_tip(robot, actuation, load, options, eq, parameter, -h)?;
+    Ok(pose_rate(&plus, &minus, h))
+}
+
 /// The loaded-model Jacobian at equilibrium `eq` of `robot` at `actuation` under `load`.
 /// Allocates (a model per column); 4 solves per column.
 pub fn loaded_jacobian(
@@ -77,22 +106,10 @@ pub fn loaded_jacobian(
     let mut fine = TipJacobian::zero(n, eq.tip);
     let mut coarse = TipJacobian::zero(n, eq.tip);
     for k in 0..3 * n {
-        let (parameter, h) = if k < n {
-            (Parameter::Rotation(k), 1e-5)
-        } else if k < 2 * n {
-            (Parameter::Translation(k - n), 1e-6)
-        } else {
-            let i = k - 2 * n;
-            (
-                Parameter::Curvature(i),
-                1e-5 * robot.tubes()[i].curvature.max(1.0),
-            )
-        };
+        let (parameter, h) = parameter(robot, n, k);
         let mut columns = [Vector6::zeros(); 2];
         for (column, step) in columns.iter_mut().zip([h, 2.0 * h]) {
-            let plus = perturbed_tip(robot, actuation, load, options, eq, parameter, step)?;
-            let minus = perturbed_tip(robot, actuation, load, options, eq, parameter, -step)?;
-            *column = pose_rate(&plus, &minus, step);
+            *column = central_difference(robot, actuation, load, options, eq, (parameter, step))?;
         }
         for (jac, column) in [(&mut fine, columns[0]), (&mut coarse, columns[1])] {
             if k < 2 * n {
@@ -109,4 +126,24 @@ pub fn loaded_jacobian(
         jacobian: fine,
         error_estimate: (difference / size).sqrt() / 3.0,
     })
+}
+
+/// Only the actuation columns of [`loaded_jacobian`], at step h alone (2 solves per
+/// column, no error estimate; the precurvature block is left zero): what inverse
+/// kinematics needs at every iterate.
+pub(crate) fn loaded_actuation_jacobian(
+    robot: &Robot,
+    actuation: &Actuation,
+    load: &Load,
+    eq: &LoadedEquilibrium,
+    options: LoadedOptions,
+) -> Result<TipJacobian, MechanicsError> {
+    let n = robot.len().min(MAX_TUBES);
+    let mut jacobian = TipJacobian::zero(n, eq.tip);
+    for k in 0..2 * n {
+        let column =
+            central_difference(robot, actuation, load, options, eq, parameter(robot, n, k))?;
+        jacobian.actuation.set_column(k, &column);
+    }
+    Ok(jacobian)
 }
