@@ -87,20 +87,18 @@ fn relative_error(j: &[Vec<f64>], fd: &[Vec<f64>]) -> f64 {
     (diff / norm).sqrt()
 }
 
+/// `ctr jacobian robot.ron --model MODEL EXTRA… --json`.
+fn jacobian_json(env: &TestEnv, model: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["ctr", "jacobian", "robot.ron", "--model", model, "--json"];
+    args.extend_from_slice(extra);
+    env.run(&args).json()
+}
+
 #[test]
 fn bending_jacobian_matches_differences_of_ctr_shape() {
     let env = TestEnv::new();
     env.write("robot.ron", ROBOT);
-    let json = env
-        .run(&[
-            "ctr",
-            "jacobian",
-            "robot.ron",
-            "--model",
-            "bending",
-            "--json",
-        ])
-        .json();
+    let json = jacobian_json(&env, "bending", &[]);
     assert_eq!(json["model"], "bending");
     let j = matrix(&json["jacobian"]);
     assert_eq!(j.len(), 6);
@@ -122,16 +120,7 @@ fn bending_jacobian_matches_differences_of_ctr_shape() {
 fn torsion_jacobian_matches_differences_of_ctr_shape() {
     let env = TestEnv::new();
     env.write("robot.ron", ROBOT);
-    let json = env
-        .run(&[
-            "ctr",
-            "jacobian",
-            "robot.ron",
-            "--model",
-            "torsion",
-            "--json",
-        ])
-        .json();
+    let json = jacobian_json(&env, "torsion", &[]);
     assert_eq!(json["model"], "torsion");
     assert!(json["stability"].as_f64().unwrap() > 0.0);
     let j = matrix(&json["jacobian"]);
@@ -534,26 +523,8 @@ fn loaded_jacobian_at_zero_load_matches_the_torsion_jacobian() {
     // torsion model's variational equations.
     let env = TestEnv::new();
     env.write("robot.ron", ROBOT);
-    let torsion = env
-        .run(&[
-            "ctr",
-            "jacobian",
-            "robot.ron",
-            "--model",
-            "torsion",
-            "--json",
-        ])
-        .json();
-    let loaded = env
-        .run(&[
-            "ctr",
-            "jacobian",
-            "robot.ron",
-            "--model",
-            "loaded",
-            "--json",
-        ])
-        .json();
+    let torsion = jacobian_json(&env, "torsion", &[]);
+    let loaded = jacobian_json(&env, "loaded", &[]);
     assert_eq!(loaded["model"], "loaded");
     let estimate = loaded["error_estimate"].as_f64().unwrap();
     assert!(estimate < 1e-6, "estimate {estimate:e}");
@@ -562,18 +533,7 @@ fn loaded_jacobian_at_zero_load_matches_the_torsion_jacobian() {
         assert!(e < 1e-6, "{key}: relative difference {e:e}");
     }
     // Under a tip force the Jacobian changes, and stays well estimated.
-    let pushed = env
-        .run(&[
-            "ctr",
-            "jacobian",
-            "robot.ron",
-            "--model",
-            "loaded",
-            "--tip-force",
-            "0.05,0,0",
-            "--json",
-        ])
-        .json();
+    let pushed = jacobian_json(&env, "loaded", &["--tip-force", "0.05,0,0"]);
     assert!(pushed["error_estimate"].as_f64().unwrap() < 1e-5);
     let e = relative_error(&matrix(&torsion["jacobian"]), &matrix(&pushed["jacobian"]));
     assert!(
