@@ -6,7 +6,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{Actuation, Load, LoadedModel, LoadedOptions};
-use microkin_benches::{SplitMix64, loaded_robot};
+use microkin_benches::{SplitMix64, loaded_robot, nudged};
 use nalgebra::Vector3;
 use std::hint::black_box;
 
@@ -43,17 +43,16 @@ fn loaded(c: &mut Criterion) {
         })
         .collect();
     let mut k = 0;
+    // The targets are computed outside the timed loop.
+    let targets: Vec<Vec<f64>> = solved
+        .iter()
+        .map(|(_, a, _)| nudged(&a.rotations))
+        .collect();
     c.bench_function("ctr_loaded/warm_3_tubes", |b| {
         b.iter(|| {
             k = (k + 1) % solved.len();
-            let (m, a, e) = &solved[k];
-            let rotations: Vec<f64> = a
-                .rotations
-                .iter()
-                .enumerate()
-                .map(|(i, r)| r + 0.02 * (i as f64 - 1.0))
-                .collect();
-            m.solve_near(black_box(&rotations), e)
+            let (m, _, e) = &solved[k];
+            m.solve_near(black_box(&targets[k]), e)
         })
     });
     c.bench_function("ctr_loaded/cold_3_tubes", |b| {

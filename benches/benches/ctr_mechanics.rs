@@ -5,7 +5,7 @@
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{Actuation, TorsionModel, TorsionOptions, bending_tip};
-use microkin_benches::{SplitMix64, three_tube_robot};
+use microkin_benches::{SplitMix64, nudged, three_tube_robot};
 use std::hint::black_box;
 
 fn actuations(rng: &mut SplitMix64, count: usize) -> Vec<Actuation> {
@@ -65,17 +65,16 @@ fn torsion(c: &mut Criterion) {
         })
     });
     // Warm: the previous solution at rotations 0.02 rad away (a control-loop step).
+    // The targets are computed outside the timed loop.
+    let targets: Vec<Vec<f64>> = solved
+        .iter()
+        .map(|(_, a, _)| nudged(&a.rotations))
+        .collect();
     c.bench_function("ctr_mechanics/torsion_warm_3_tubes", |b| {
         b.iter(|| {
             k = (k + 1) % solved.len();
-            let (m, a, e) = &solved[k];
-            let rotations: Vec<f64> = a
-                .rotations
-                .iter()
-                .enumerate()
-                .map(|(i, r)| r + 0.02 * (i as f64 - 1.0))
-                .collect();
-            m.solve_near(black_box(&rotations), e)
+            let (m, _, e) = &solved[k];
+            m.solve_near(black_box(&targets[k]), e)
         })
     });
     let mut group = c.benchmark_group("ctr_mechanics");

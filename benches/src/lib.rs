@@ -21,6 +21,16 @@ pub fn two_tube_robot() -> (Robot, Actuation) {
     ctr_fixture(include_str!("../../fixtures/ctr-two-tube.ron"))
 }
 
+/// The rotations of the next step of a control loop, 0.02 rad away from `rotations`
+/// (tube i turned by 0.02·(i − 1)): the target of the warm-start benches.
+pub fn nudged(rotations: &[f64]) -> Vec<f64> {
+    rotations
+        .iter()
+        .enumerate()
+        .map(|(i, r)| r + 0.02 * (i as f64 - 1.0))
+        .collect()
+}
+
 /// A bundled fixture, parsed and validated. The fixtures are fixed text checked by the
 /// CLI's tests, so a failure here is a broken checkout.
 #[allow(clippy::expect_used)]

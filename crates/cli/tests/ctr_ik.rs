@@ -212,10 +212,9 @@ fn ik_round_trips_through_ctr_shape() {
     }
 }
 
-#[test]
-fn ik_with_direction_reaches_position_and_tangent() {
-    let env = TestEnv::new();
-    env.write("robot.ron", ROBOT);
+/// The bending-only tip (position, rotation rows) of ROBOT at rotations [1.0, -0.5, 2.5]:
+/// a reachable goal with a known tangent.
+fn goal_tip(env: &TestEnv) -> (Vec<f64>, Vec<Vec<f64>>) {
     env.write(
         "goal.ron",
         ROBOT.replace("[0.3, 2.0, -1.5]", "[1.0, -0.5, 2.5]"),
@@ -223,8 +222,17 @@ fn ik_with_direction_reaches_position_and_tangent() {
     let shape = env
         .run(&["ctr", "shape", "goal.ron", "--model", "bending", "--json"])
         .json();
-    let p = f64s(&shape["tip"]["position"]);
-    let r = matrix(&shape["tip"]["rotation"]);
+    (
+        f64s(&shape["tip"]["position"]),
+        matrix(&shape["tip"]["rotation"]),
+    )
+}
+
+#[test]
+fn ik_with_direction_reaches_position_and_tangent() {
+    let env = TestEnv::new();
+    env.write("robot.ron", ROBOT);
+    let (p, r) = goal_tip(&env);
     let t = [r[0][2], r[1][2], r[2][2]];
     let json = env
         .run(&[
@@ -323,15 +331,7 @@ fn targets_csv_follows_a_path_row_by_row() {
 fn targets_csv_with_directions() {
     let env = TestEnv::new();
     env.write("robot.ron", ROBOT);
-    env.write(
-        "goal.ron",
-        ROBOT.replace("[0.3, 2.0, -1.5]", "[1.0, -0.5, 2.5]"),
-    );
-    let shape = env
-        .run(&["ctr", "shape", "goal.ron", "--model", "bending", "--json"])
-        .json();
-    let p = f64s(&shape["tip"]["position"]);
-    let r = matrix(&shape["tip"]["rotation"]);
+    let (p, r) = goal_tip(&env);
     env.write(
         "path.csv",
         format!(
