@@ -38,6 +38,7 @@ mod torsion;
 mod torsion_jacobian;
 mod translation_box;
 mod tube;
+mod uniqueness;
 mod workspace;
 
 pub use crate::backbone::*;
@@ -57,6 +58,9 @@ pub use crate::torsion::*;
 pub use crate::torsion_jacobian::*;
 pub use crate::translation_box::*;
 pub use crate::tube::*;
+pub use crate::uniqueness::{
+    CERTIFICATE_MARGIN_FLOOR, Certificate, UniquenessTest, uniqueness_certificate,
+};
 pub use crate::workspace::*;
 
 /// The most tubes the fixed-size solvers hold.
