@@ -87,7 +87,8 @@
 //! assert!(test.certificate(&actuation.rotations).margin > 0.9);
 //! ```
 
-use nalgebra::{Cholesky, SMatrix};
+mod enclosure;
+mod sweep;
 
 use crate::coefficients::section_coefficients;
 use crate::{Actuation, MAX_SECTIONS, MAX_TUBES, Robot, Sections, TubeSet};
@@ -95,15 +96,30 @@ use crate::{Actuation, MAX_SECTIONS, MAX_TUBES, Robot, Sections, TubeSet};
 /// A margin μ at or below this does not certify (a guard against rounding at the boundary).
 pub const CERTIFICATE_MARGIN_FLOOR: f64 = 1e-8;
 
-/// Steps per section beyond which the form counts as not positive definite (a bound on
-/// the work; only couplings far beyond any certifiable one reach it).
+/// Pieces a coupled section is cut into, so that the enclosure's bounds follow the twist
+/// along it (an uncoupled section is one piece).
+const PIECES_PER_SECTION: usize = 4;
+
+/// The most pieces.
+const MAX_PIECES: usize = PIECES_PER_SECTION * MAX_SECTIONS;
+
+/// The most pairs of tubes.
+const MAX_PAIRS: usize = MAX_TUBES * (MAX_TUBES - 1) / 2;
+
+/// Steps per piece beyond which the form counts as not positive definite (a bound on the
+/// work; only couplings far beyond any certifiable one reach it).
 const MAX_STEPS: f64 = 4096.0;
 
 /// Iterations of the enclosure (each one valid; they stop earlier at a fixed point).
 const ENCLOSURE_ITERATIONS: usize = 30;
 
-/// Per-section, per-pair lower bounds γ_ij on cos(ψ_i − ψ_j).
-type Weights = [[[f64; MAX_TUBES]; MAX_TUBES]; MAX_SECTIONS];
+/// Per piece and pair i < j (see [`pair`]), a bound: γ_ij ≤ cos(ψ_i − ψ_j), or a sine bound.
+type Weights = [[f64; MAX_PAIRS]; MAX_PIECES];
+
+/// The index of the pair i < j.
+const fn pair(i: usize, j: usize) -> usize {
+    i * (2 * MAX_TUBES - i - 1) / 2 + (j - i - 1)
+}
 
 /// The verdict of the uniqueness certificate at one actuation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,21 +139,27 @@ impl Certificate {
     }
 }
 
-/// The certificate's data at one set of translations: per section the couplings
-/// c_ij = k_iκ_i k_jκ_j / K and the enclosure's rates, per tube the transmission.
+/// The certificate's data at one set of translations: the sections cut into pieces,
+/// per section the couplings c_ij = k_iκ_i k_jκ_j / K and the enclosure's rates, per tube
+/// the torsional stiffness and the transmission.
 #[derive(Debug, Clone)]
 pub struct UniquenessTest {
     n: usize,
+    /// Number of pieces.
     count: usize,
-    length: [f64; MAX_SECTIONS],
-    present: [TubeSet; MAX_SECTIONS],
-    /// c_ij (N·m²·/m² = N), symmetric, 0 on the diagonal and for uncoupled pairs.
-    coupling: [[[f64; MAX_TUBES]; MAX_TUBES]; MAX_SECTIONS],
-    /// k_iκ_i (N·m) where tube i is present and curved.
+    /// Each piece's length (m) and section.
+    length: [f64; MAX_PIECES],
+    section: [usize; MAX_PIECES],
+    /// The tubes present on each piece.
+    present: [TubeSet; MAX_PIECES],
+    /// c_ij of each section (N), 0 for uncoupled pairs.
+    coupling: [[f64; MAX_PAIRS]; MAX_SECTIONS],
+    /// k_iκ_i of each section (N·m), 0 where tube i is straight or absent.
     moment: [[f64; MAX_TUBES]; MAX_SECTIONS],
-    /// k_iκ_i / (G_iJ_i K) (1/(N·m²)… per unit moment: rad/m² per N·m).
+    /// k_iκ_i / (G_iJ_i K) of each section (1/(N·m²)): u_iz' = rate·Σ_j k_jκ_j sin(ψ_i − ψ_j).
     rate: [[f64; MAX_TUBES]; MAX_SECTIONS],
-    /// 1/√(G_iJ_i).
+    /// G_iJ_i (N·m²) and 1/√(G_iJ_i).
+    torsional: [f64; MAX_TUBES],
     inverse_root_torsional: [f64; MAX_TUBES],
     /// L_ti = −β_i (m).
     transmission: [f64; MAX_TUBES],
@@ -152,30 +174,39 @@ impl UniquenessTest {
         let coefficients = section_coefficients(robot, &sections, n);
         let mut test = Self {
             n,
-            count: sections.len(),
-            length: [0.0; MAX_SECTIONS],
-            present: [TubeSet::EMPTY; MAX_SECTIONS],
-            coupling: [[[0.0; MAX_TUBES]; MAX_TUBES]; MAX_SECTIONS],
+            count: 0,
+            length: [0.0; MAX_PIECES],
+            section: [0; MAX_PIECES],
+            present: [TubeSet::EMPTY; MAX_PIECES],
+            coupling: [[0.0; MAX_PAIRS]; MAX_SECTIONS],
             moment: [[0.0; MAX_TUBES]; MAX_SECTIONS],
             rate: [[0.0; MAX_TUBES]; MAX_SECTIONS],
+            torsional: [0.0; MAX_TUBES],
             inverse_root_torsional: [0.0; MAX_TUBES],
             transmission: [0.0; MAX_TUBES],
         };
         for (i, tube) in robot.tubes().iter().enumerate().take(n) {
-            test.inverse_root_torsional[i] = 1.0 / tube.torsional_stiffness().sqrt();
+            test.torsional[i] = tube.torsional_stiffness();
+            test.inverse_root_torsional[i] = 1.0 / test.torsional[i].sqrt();
             test.transmission[i] = -actuation.translations.get(i).copied().unwrap_or(0.0);
         }
         for (j, (section, c)) in sections.as_slice().iter().zip(&coefficients).enumerate() {
-            test.length[j] = section.length();
-            test.present[j] = section.tubes;
             test.moment[j] = c.m;
             test.rate[j] = c.a;
+            let mut coupled = false;
             for i in 0..n {
-                for k in 0..n {
-                    if i != k {
-                        test.coupling[j][i][k] = c.m[i] * c.m[k] * c.inverse_stiffness;
-                    }
+                for l in i + 1..n {
+                    let value = c.m[i] * c.m[l] * c.inverse_stiffness;
+                    test.coupling[j][pair(i, l)] = value;
+                    coupled |= value != 0.0;
                 }
+            }
+            let pieces = if coupled { PIECES_PER_SECTION } else { 1 };
+            for _ in 0..pieces {
+                test.length[test.count] = section.length() / pieces as f64;
+                test.section[test.count] = j;
+                test.present[test.count] = section.tubes;
+                test.count += 1;
             }
         }
         test
@@ -206,7 +237,7 @@ impl UniquenessTest {
         }
     }
 
-    /// Whether Q_γ exceeds the floor: R + t·coupling ≻ 0 at t = 1/(1 − floor).
+    /// Whether Q_γ clears the floor: R + t·coupling ≻ 0 at t = 1/(1 − floor).
     fn certifies(&self, weights: &Weights) -> bool {
         self.positive_definite(weights, 1.0 / (1.0 - CERTIFICATE_MARGIN_FLOOR))
     }
@@ -249,150 +280,10 @@ impl UniquenessTest {
     /// Whether every coupled pair has γ ≥ 0 (the coupling is then positive semidefinite
     /// and Q_γ ⪰ R for every scale).
     fn stabilising(&self, weights: &Weights) -> bool {
-        (0..self.count).all(|j| {
-            (0..self.n).all(|i| {
-                (i + 1..self.n).all(|k| self.coupling[j][i][k] == 0.0 || weights[j][i][k] >= 0.0)
-            })
+        (0..self.count).all(|k| {
+            let coupling = &self.coupling[self.section[k]];
+            (0..MAX_PAIRS).all(|q| coupling[q] == 0.0 || weights[k][q] >= 0.0)
         })
-    }
-
-    /// Whether R + t·Σ c_ij γ_ij (δ_i − δ_j)² is positive definite (module docs).
-    fn positive_definite(&self, weights: &Weights, scale: f64) -> bool {
-        match self.n {
-            0 | 1 => true,
-            2 => self.sweep::<2>(weights, scale),
-            3 => self.sweep::<3>(weights, scale),
-            4 => self.sweep::<4>(weights, scale),
-            5 => self.sweep::<5>(weights, scale),
-            _ => self.sweep::<MAX_TUBES>(weights, scale),
-        }
-    }
-
-    /// The discrete Riccati sweep from the tips to the plate on D = n tubes.
-    fn sweep<const D: usize>(&self, weights: &Weights, scale: f64) -> bool {
-        let identity = SMatrix::<f64, D, D>::identity();
-        let mut p = SMatrix::<f64, D, D>::zeros();
-        for j in (0..self.count).rev() {
-            let n = self.potential::<D>(j, &weights[j], scale);
-            let norm = n
-                .row_iter()
-                .map(|r| r.iter().map(|x| x.abs()).sum::<f64>())
-                .fold(0.0, f64::max);
-            let steps = (self.length[j] * norm.sqrt()).ceil().max(1.0);
-            if !(steps <= MAX_STEPS) {
-                return false;
-            }
-            let h = self.length[j] / steps;
-            let (c, s) = if norm == 0.0 {
-                (identity, identity * h)
-            } else {
-                hyperbolic(&n, h)
-            };
-            let Some(s_inverse) = Cholesky::new(s).map(|f| f.inverse()) else {
-                return false;
-            };
-            let pivot_base = symmetric(s_inverse * c);
-            let ns = n * s;
-            for _ in 0..steps as usize {
-                let Some(pivot) = Cholesky::new(symmetric(pivot_base + p)) else {
-                    return false;
-                };
-                // P ← (NS + CP) H⁻¹ S⁻¹ = (C + SP)⁻¹-form of the module docs.
-                let y = pivot.solve(&(ns + p * c));
-                p = symmetric(y.transpose() * s_inverse);
-            }
-        }
-        // The plate: springs 1/L_ti of the transmissions; β_i = 0 fixes w_i(0) = 0.
-        let first = self.present.first().copied().unwrap_or(TubeSet::EMPTY);
-        for i in 0..D {
-            let spring = 1.0 / self.transmission[i];
-            if first.contains(i) && spring.is_finite() {
-                p[(i, i)] += spring;
-            } else {
-                p.row_mut(i).fill(0.0);
-                p.column_mut(i).fill(0.0);
-                p[(i, i)] = 1.0;
-            }
-        }
-        p.iter().all(|x| x.is_finite()) && Cholesky::new(symmetric(p)).is_some()
-    }
-
-    /// N = t·G^{-1/2} Lap(c∘γ) G^{-1/2} of section `j`.
-    fn potential<const D: usize>(
-        &self,
-        j: usize,
-        weights: &[[f64; MAX_TUBES]; MAX_TUBES],
-        scale: f64,
-    ) -> SMatrix<f64, D, D> {
-        let r = &self.inverse_root_torsional;
-        let mut n = SMatrix::<f64, D, D>::zeros();
-        for i in 0..D {
-            for k in 0..D {
-                let c = self.coupling[j][i][k];
-                if i != k && c != 0.0 {
-                    let w = scale * c * weights[i][k];
-                    n[(i, k)] = -w * r[i] * r[k];
-                    n[(i, i)] += w * r[i] * r[i];
-                }
-            }
-        }
-        n
-    }
-
-    /// The enclosure's weights γ at `rotations` (module docs): σ and γ from the windows
-    /// α_i − α_j ± (T_i + T_j), iterated to a fixed point. No allocation.
-    fn enclosure(&self, rotations: &[f64]) -> Weights {
-        let n = self.n;
-        let alpha = |i: usize| rotations.get(i).copied().unwrap_or(0.0);
-        let mut sine = [[[1.0; MAX_TUBES]; MAX_TUBES]; MAX_SECTIONS];
-        let mut weights = anti_aligned();
-        for _ in 0..ENCLOSURE_ITERATIONS {
-            // U_i at the start and the end of each section, from the tips back.
-            let mut start = [[0.0; MAX_TUBES]; MAX_SECTIONS];
-            let mut end = [[0.0; MAX_TUBES]; MAX_SECTIONS];
-            let mut next = [0.0; MAX_TUBES];
-            for j in (0..self.count).rev() {
-                for i in self.present[j].iter().filter(|&i| i < n) {
-                    let torque: f64 = (0..n)
-                        .filter(|&k| k != i)
-                        .map(|k| self.moment[j][k] * sine[j][i][k])
-                        .sum();
-                    end[j][i] = next[i];
-                    start[j][i] = next[i] + self.length[j] * self.rate[j][i] * torque;
-                    next[i] = start[j][i];
-                }
-            }
-            // T_i at each section's end, from the plate out; then the windows.
-            let mut twist = [0.0; MAX_TUBES];
-            for (i, t) in twist.iter_mut().enumerate().take(n) {
-                *t = self.transmission[i] * start[0][i];
-            }
-            let mut change: f64 = 0.0;
-            for j in 0..self.count {
-                for i in self.present[j].iter().filter(|&i| i < n) {
-                    twist[i] += 0.5 * self.length[j] * (start[j][i] + end[j][i]);
-                }
-                for i in 0..n {
-                    for k in i + 1..n {
-                        if self.coupling[j][i][k] == 0.0 {
-                            continue;
-                        }
-                        let (centre, half) = (alpha(i) - alpha(k), twist[i] + twist[k]);
-                        let s = largest_abs_sine(centre, half).min(sine[j][i][k]);
-                        change = change.max(sine[j][i][k] - s);
-                        sine[j][i][k] = s;
-                        sine[j][k][i] = s;
-                        let g = smallest_cosine(centre, half).max(weights[j][i][k]);
-                        weights[j][i][k] = g;
-                        weights[j][k][i] = g;
-                    }
-                }
-            }
-            if change < 1e-12 {
-                break;
-            }
-        }
-        weights
     }
 }
 
@@ -403,83 +294,5 @@ pub fn uniqueness_certificate(robot: &Robot, actuation: &Actuation) -> Certifica
 
 /// γ = −1 everywhere: the bound for every rotation.
 fn anti_aligned() -> Weights {
-    [[[-1.0; MAX_TUBES]; MAX_TUBES]; MAX_SECTIONS]
-}
-
-/// C = cosh(√N h) = Σ (Nh²)^k/(2k)! and S = sinh(√N h)/√N = h Σ (Nh²)^k/(2k+1)!, by
-/// Horner to k = 9 (‖Nh²‖∞ ≤ 1: the tails are below 1/20! and 1/21!).
-fn hyperbolic<const D: usize>(
-    n: &SMatrix<f64, D, D>,
-    h: f64,
-) -> (SMatrix<f64, D, D>, SMatrix<f64, D, D>) {
-    let identity = SMatrix::<f64, D, D>::identity();
-    let x = n * (h * h);
-    let (mut c, mut s) = (identity, identity);
-    for k in (1..=9).rev() {
-        let k = f64::from(k);
-        c = identity + x * c / ((2.0 * k - 1.0) * (2.0 * k));
-        s = identity + x * s / ((2.0 * k) * (2.0 * k + 1.0));
-    }
-    (symmetric(c), symmetric(s * h))
-}
-
-fn symmetric<const D: usize>(m: SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
-    (m + m.transpose()) * 0.5
-}
-
-/// max |sin θ| over θ ∈ [centre − half, centre + half] (1 when not finite).
-fn largest_abs_sine(centre: f64, half: f64) -> f64 {
-    use std::f64::consts::{FRAC_PI_2, PI};
-    if !(centre.is_finite() && half.is_finite() && half < FRAC_PI_2) {
-        return 1.0;
-    }
-    let x = centre - FRAC_PI_2;
-    if (x - PI * (x / PI).round()).abs() <= half {
-        return 1.0;
-    }
-    (centre - half).sin().abs().max((centre + half).sin().abs())
-}
-
-/// min cos θ over θ ∈ [centre − half, centre + half] (−1 when not finite).
-fn smallest_cosine(centre: f64, half: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    if !(centre.is_finite() && half.is_finite() && half < PI) {
-        return -1.0;
-    }
-    let x = centre - PI;
-    if (x - TAU * (x / TAU).round()).abs() <= half {
-        return -1.0;
-    }
-    (centre - half).cos().min((centre + half).cos())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn windows_bound_sine_and_cosine_on_a_fine_grid() {
-        for centre in [-7.0, -3.2, -1.0, 0.0, 0.4, 1.5, 2.9, 3.3, 6.0, 12.0] {
-            for half in [0.0, 0.05, 0.3, 0.9, 1.4, 1.6, 2.5, 3.0, 3.5] {
-                let (mut sine, mut cosine) = (0.0_f64, 1.0_f64);
-                for k in 0..=2000 {
-                    let t = centre - half + 2.0 * half * f64::from(k) / 2000.0;
-                    sine = sine.max(t.sin().abs());
-                    cosine = cosine.min(t.cos());
-                }
-                assert!(largest_abs_sine(centre, half) >= sine - 1e-12);
-                assert!(largest_abs_sine(centre, half) <= sine + 1e-5);
-                assert!(smallest_cosine(centre, half) <= cosine + 1e-12);
-                assert!(smallest_cosine(centre, half) >= cosine - 1e-5);
-            }
-        }
-    }
-
-    #[test]
-    fn the_series_matches_cos_and_sin_for_one_mode() {
-        let n = SMatrix::<f64, 1, 1>::new(-0.81);
-        let (c, s) = hyperbolic(&n, 1.1);
-        assert!((c[(0, 0)] - (0.9 * 1.1_f64).cos()).abs() < 1e-15);
-        assert!((s[(0, 0)] - (0.9 * 1.1_f64).sin() / 0.9).abs() < 1e-15);
-    }
+    [[-1.0; MAX_PAIRS]; MAX_PIECES]
 }
