@@ -33,15 +33,25 @@
 //!   verdict covers every rotation at these translations. For two tubes the bound is
 //!   attained (anti-aligned tubes are an equilibrium at α₁ − α₀ = π) and the test is
 //!   exact: it holds iff λ < λ* (below).
-//! - **These rotations**: an a-priori enclosure of every equilibrium. With bounds
-//!   σ_ij ≥ |sin(ψ_i − ψ_j)| (first σ = 1), |u_iz'| ≤ a_i = (m_i/(g_iK)) Σ_j m_j σ_ij, so
-//!   |u_iz(s)| ≤ U_i(s) = ∫_s^{ℓ_i} a_i (torque-free tip) and
-//!   |ψ_i(s) − α_i| ≤ T_i(s) = L_ti U_i(0) + ∫_0^s U_i (L_ti = −β_i). Every equilibrium
-//!   lies in the box 𝒦 = {|ψ_i − α_i| ≤ T_i} (convex), where ψ_i − ψ_j stays within
-//!   W_ij = T_i + T_j of α_i − α_j: γ_ij = min cos and σ_ij = max |sin| over that window.
-//!   The new σ gives new (valid) bounds; the iteration is repeated to a fixed point. Per
-//!   section the window at the section's end (T grows with s) is used, so γ is
-//!   piecewise constant. γ ≥ −1 always, so this test certifies whatever the first one does.
+//! - **These rotations**: an a-priori enclosure of every equilibrium by intervals. Given
+//!   s⁻ ≤ sin(ψ_i − ψ_j) ≤ s⁺ on a section (first [−1, 1]),
+//!   u_iz' = (m_i/(g_iK)) Σ_j m_j sin(ψ_i − ψ_j) lies in an interval; integrating from the
+//!   torque-free tips bounds u_iz(s) by linear functions on each section, and from the
+//!   plate (ψ_i(0) − α_i = L_ti u_iz(0)) bounds ψ_i(s) − α_i by quadratics, whose hull over
+//!   the section is exact. The torque balance Σ g_i u_iz = 0
+//!   (no external torque), and so of the integrals, tightens each tube by the others.
+//!   Every equilibrium lies in the box 𝒦 of these intervals (convex); on it ψ_i − ψ_j
+//!   stays in a window: γ_ij = min cos over it, and new sine bounds, iterated to a fixed
+//!   point (every iterate is valid).
+//! - *Maximum principle* (*derived*). Take the rotations' representatives α_i + 2πk_i
+//!   on the shortest arc (the equilibria of the two differ by the same 2πk_i). If every
+//!   coupled window lies inside (−π, π) (hypothesis H), then every equilibrium has
+//!   min α ≤ ψ_i(s) ≤ max α. Proof: test the weak equilibrium equation
+//!   Σ_i ∫ g_i ψ_i' η_i' + ∫ Σ_{i<j} c_ij sin(ψ_i − ψ_j)(η_i − η_j) = 0 with
+//!   η_i = (ψ_i − max α)⁺ (admissible: η_i(β_i) = 0). η is nondecreasing in ψ, so
+//!   η_i − η_j has the sign of ψ_i − ψ_j, and under H so does the sine: both integrals
+//!   are ≥ 0, so both vanish, η_i' = 0 and η_i ≡ 0. Likewise from below. The box then
+//!   joins the enclosure. γ ≥ −1 always, so this test certifies whatever the first does.
 //!
 //! **The exact positive-definiteness test.** With w_i = √g_i δ_i the form is
 //! Q[w] = Σ_i w_i(0)²/L_ti + ∫_0^L (|w'|² + wᵀN w) ds, N = G^{-1/2} Lap(c∘γ) G^{-1/2}
@@ -83,38 +93,35 @@
 //! let robot = Robot::new(vec![tube(2.0e-3, 1.6e-3, 5.0), tube(1.5e-3, 1.1e-3, 5.0)]).unwrap();
 //! let actuation = Actuation { rotations: vec![0.0, 3.0], translations: vec![-0.02, -0.02] };
 //! let test = UniquenessTest::new(&robot, &actuation);
-//! assert!(test.every_rotation()); // λ ≈ 0.28 < λ* ≈ 1.13: snap-free
-//! assert!(test.certificate(&actuation.rotations).margin > 0.9);
+//! // λ ≈ 0.29 < λ* ≈ 0.86 (transmission 0.02 m + 0.03 m straight in front): snap-free
+//! assert!(test.every_rotation());
+//! assert!(test.certificate(&actuation.rotations).margin > 0.8);
 //! ```
 
 mod enclosure;
 mod sweep;
 
+use self::enclosure::Enclosure;
 use crate::coefficients::section_coefficients;
 use crate::{Actuation, MAX_SECTIONS, MAX_TUBES, Robot, Sections, TubeSet};
 
 /// A margin μ at or below this does not certify (a guard against rounding at the boundary).
 pub const CERTIFICATE_MARGIN_FLOOR: f64 = 1e-8;
 
-/// Pieces a coupled section is cut into, so that the enclosure's bounds follow the twist
-/// along it (an uncoupled section is one piece).
-const PIECES_PER_SECTION: usize = 4;
-
-/// The most pieces.
-const MAX_PIECES: usize = PIECES_PER_SECTION * MAX_SECTIONS;
-
 /// The most pairs of tubes.
 const MAX_PAIRS: usize = MAX_TUBES * (MAX_TUBES - 1) / 2;
 
-/// Steps per piece beyond which the form counts as not positive definite (a bound on the
-/// work; only couplings far beyond any certifiable one reach it).
+/// Steps per section beyond which the form counts as not positive definite (a bound on
+/// the work; only couplings far beyond any certifiable one reach it).
 const MAX_STEPS: f64 = 4096.0;
 
-/// Iterations of the enclosure (each one valid; they stop earlier at a fixed point).
-const ENCLOSURE_ITERATIONS: usize = 30;
+/// Enclosure iterations after which the cheap form tries the sweep before the bounds
+/// have settled (every iterate is valid, and the weights only grow).
+const CHECKPOINTS: [usize; 3] = [2, 4, 8];
 
-/// Per piece and pair i < j (see [`pair`]), a bound: γ_ij ≤ cos(ψ_i − ψ_j), or a sine bound.
-type Weights = [[f64; MAX_PAIRS]; MAX_PIECES];
+/// Per section and pair i < j (see [`pair`]), a bound: γ_ij ≤ cos(ψ_i − ψ_j), or a sine
+/// bound.
+type Weights = [[f64; MAX_PAIRS]; MAX_SECTIONS];
 
 /// The index of the pair i < j.
 const fn pair(i: usize, j: usize) -> usize {
@@ -139,24 +146,22 @@ impl Certificate {
     }
 }
 
-/// The certificate's data at one set of translations: the sections cut into pieces,
-/// per section the couplings c_ij = k_iκ_i k_jκ_j / K and the enclosure's rates, per tube
-/// the torsional stiffness and the transmission.
+/// The certificate's data at one set of translations: per section the couplings
+/// c_ij = k_iκ_i k_jκ_j / K and the enclosure's rates, per tube the torsional stiffness
+/// and the transmission.
 #[derive(Debug, Clone)]
 pub struct UniquenessTest {
     n: usize,
-    /// Number of pieces.
+    /// Number of sections.
     count: usize,
-    /// Each piece's length (m) and section.
-    length: [f64; MAX_PIECES],
-    section: [usize; MAX_PIECES],
-    /// The tubes present on each piece.
-    present: [TubeSet; MAX_PIECES],
-    /// c_ij of each section (N), 0 for uncoupled pairs.
+    /// Each section's length (m) and the tubes present on it.
+    length: [f64; MAX_SECTIONS],
+    present: [TubeSet; MAX_SECTIONS],
+    /// c_ij (N), 0 for uncoupled pairs.
     coupling: [[f64; MAX_PAIRS]; MAX_SECTIONS],
-    /// k_iκ_i of each section (N·m), 0 where tube i is straight or absent.
+    /// k_iκ_i (N·m), 0 where tube i is straight or absent.
     moment: [[f64; MAX_TUBES]; MAX_SECTIONS],
-    /// k_iκ_i / (G_iJ_i K) of each section (1/(N·m²)): u_iz' = rate·Σ_j k_jκ_j sin(ψ_i − ψ_j).
+    /// k_iκ_i / (G_iJ_i K) (1/(N·m²)): u_iz' = rate·Σ_j k_jκ_j sin(ψ_i − ψ_j).
     rate: [[f64; MAX_TUBES]; MAX_SECTIONS],
     /// G_iJ_i (N·m²) and 1/√(G_iJ_i).
     torsional: [f64; MAX_TUBES],
@@ -174,10 +179,9 @@ impl UniquenessTest {
         let coefficients = section_coefficients(robot, &sections, n);
         let mut test = Self {
             n,
-            count: 0,
-            length: [0.0; MAX_PIECES],
-            section: [0; MAX_PIECES],
-            present: [TubeSet::EMPTY; MAX_PIECES],
+            count: sections.len(),
+            length: [0.0; MAX_SECTIONS],
+            present: [TubeSet::EMPTY; MAX_SECTIONS],
             coupling: [[0.0; MAX_PAIRS]; MAX_SECTIONS],
             moment: [[0.0; MAX_TUBES]; MAX_SECTIONS],
             rate: [[0.0; MAX_TUBES]; MAX_SECTIONS],
@@ -191,22 +195,14 @@ impl UniquenessTest {
             test.transmission[i] = -actuation.translations.get(i).copied().unwrap_or(0.0);
         }
         for (j, (section, c)) in sections.as_slice().iter().zip(&coefficients).enumerate() {
+            test.length[j] = section.length();
+            test.present[j] = section.tubes;
             test.moment[j] = c.m;
             test.rate[j] = c.a;
-            let mut coupled = false;
             for i in 0..n {
                 for l in i + 1..n {
-                    let value = c.m[i] * c.m[l] * c.inverse_stiffness;
-                    test.coupling[j][pair(i, l)] = value;
-                    coupled |= value != 0.0;
+                    test.coupling[j][pair(i, l)] = c.m[i] * c.m[l] * c.inverse_stiffness;
                 }
-            }
-            let pieces = if coupled { PIECES_PER_SECTION } else { 1 };
-            for _ in 0..pieces {
-                test.length[test.count] = section.length() / pieces as f64;
-                test.section[test.count] = j;
-                test.present[test.count] = section.tubes;
-                test.count += 1;
             }
         }
         test
@@ -219,17 +215,32 @@ impl UniquenessTest {
     }
 
     /// The cheap form at `rotations` (one per tube, rad): whether the equilibrium there
-    /// is certified unique (the enclosure, then one Riccati sweep).
+    /// is certified unique. The test for every rotation first; failing that, the
+    /// enclosure, with a sweep at a few checkpoints and when its bounds have settled.
+    /// The same verdict as [`Self::certificate`]'s `unique`.
     pub fn at(&self, rotations: &[f64]) -> bool {
-        self.certifies(&self.enclosure(rotations))
+        if self.every_rotation() {
+            return true;
+        }
+        let mut enclosure = Enclosure::new(self, rotations);
+        loop {
+            let settled = enclosure.refine(self);
+            let checkpoint = CHECKPOINTS.contains(&enclosure.iterations());
+            if (settled || checkpoint) && self.certifies(enclosure.weights()) {
+                return true;
+            }
+            if settled {
+                return false;
+            }
+        }
     }
 
     /// The full certificate at `rotations`, with both margins (about 40 sweeps each).
     pub fn certificate(&self, rotations: &[f64]) -> Certificate {
         let every_rotation_margin = self.margin(&anti_aligned());
-        let margin = self
-            .margin(&self.enclosure(rotations))
-            .max(every_rotation_margin);
+        let mut enclosure = Enclosure::new(self, rotations);
+        while !enclosure.refine(self) {}
+        let margin = self.margin(enclosure.weights()).max(every_rotation_margin);
         Certificate {
             unique: margin > CERTIFICATE_MARGIN_FLOOR,
             margin,
@@ -243,7 +254,7 @@ impl UniquenessTest {
     }
 
     /// μ = 1 − 1/t*, t* = sup{t : R + t·coupling ≻ 0}, by bracketing and geometric
-    /// bisection (relative precision of t* about 1e-12).
+    /// bisection (relative precision of t* about 1e-10).
     fn margin(&self, weights: &Weights) -> f64 {
         if self.stabilising(weights) {
             return 1.0;
@@ -266,7 +277,7 @@ impl UniquenessTest {
                 }
             }
         }
-        for _ in 0..40 {
+        for _ in 0..32 {
             let mid = (lo * hi).sqrt();
             if self.positive_definite(weights, mid) {
                 lo = mid;
@@ -280,10 +291,8 @@ impl UniquenessTest {
     /// Whether every coupled pair has γ ≥ 0 (the coupling is then positive semidefinite
     /// and Q_γ ⪰ R for every scale).
     fn stabilising(&self, weights: &Weights) -> bool {
-        (0..self.count).all(|k| {
-            let coupling = &self.coupling[self.section[k]];
-            (0..MAX_PAIRS).all(|q| coupling[q] == 0.0 || weights[k][q] >= 0.0)
-        })
+        (0..self.count)
+            .all(|j| (0..MAX_PAIRS).all(|q| self.coupling[j][q] == 0.0 || weights[j][q] >= 0.0))
     }
 }
 
@@ -294,5 +303,5 @@ pub fn uniqueness_certificate(robot: &Robot, actuation: &Actuation) -> Certifica
 
 /// γ = −1 everywhere: the bound for every rotation.
 fn anti_aligned() -> Weights {
-    [[-1.0; MAX_PAIRS]; MAX_PIECES]
+    [[-1.0; MAX_PAIRS]; MAX_SECTIONS]
 }

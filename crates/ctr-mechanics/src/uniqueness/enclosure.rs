@@ -1,65 +1,106 @@
 //! The a-priori enclosure of every equilibrium at given rotations (module docs of
 //! [`super`]): signed interval bounds on the twist rates and angles, the torque balance,
 //! and the maximum-principle box, iterated to a fixed point; it yields the bounds
-//! γ_ij ≤ cos(ψ_i − ψ_j) of each piece.
+//! γ_ij ≤ cos(ψ_i − ψ_j) of each section.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use super::{ENCLOSURE_ITERATIONS, MAX_PAIRS, MAX_PIECES, UniquenessTest, Weights, pair};
-use crate::{MAX_TUBES, TubeSet};
+use super::{MAX_PAIRS, UniquenessTest, Weights, pair};
+use crate::{MAX_SECTIONS, MAX_TUBES, TubeSet};
 
-/// Per piece and tube, a bound (rad, rad/m or rad/m² by use).
-type Bounds = [[f64; MAX_TUBES]; MAX_PIECES];
+/// Per section and tube, a bound (rad, rad/m or rad/m² by use).
+type Bounds = [[f64; MAX_TUBES]; MAX_SECTIONS];
 
 /// The fixed point stops when no sine bound moves by more than this.
-const SETTLED: f64 = 1e-6;
+const SETTLED: f64 = 1e-3;
 
-impl UniquenessTest {
-    /// The weights γ at `rotations`. No allocation.
-    pub(super) fn enclosure(&self, rotations: &[f64]) -> Weights {
-        let n = self.n;
-        let (alpha, spread) = representatives(rotations, n);
-        let lowest = alpha[..n].iter().copied().fold(f64::INFINITY, f64::min);
-        let limits = (lowest, lowest + spread);
-        let mut sine_lo: Weights = [[-1.0; MAX_PAIRS]; MAX_PIECES];
-        let mut sine_hi: Weights = [[1.0; MAX_PAIRS]; MAX_PIECES];
-        let mut weights: Weights = [[-1.0; MAX_PAIRS]; MAX_PIECES];
-        let mut ordered = false;
-        for _ in 0..ENCLOSURE_ITERATIONS {
-            let (lo, hi) = self.angle_hulls(&sine_lo, &sine_hi, &alpha, ordered.then_some(limits));
-            let mut inside = true;
-            let mut change: f64 = 0.0;
-            for k in 0..self.count {
-                let coupling = &self.coupling[self.section[k]];
-                for i in 0..n {
-                    for l in i + 1..n {
-                        let q = pair(i, l);
-                        if coupling[q] == 0.0 {
-                            continue;
-                        }
-                        let (w_lo, w_hi) = (lo[k][i] - hi[k][l], hi[k][i] - lo[k][l]);
-                        inside &= w_lo > -PI && w_hi < PI;
-                        let (s_lo, s_hi) = sine_range(w_lo, w_hi);
-                        let (s_lo, s_hi) = (s_lo.max(sine_lo[k][q]), s_hi.min(sine_hi[k][q]));
-                        change = change.max(s_lo - sine_lo[k][q]).max(sine_hi[k][q] - s_hi);
-                        sine_lo[k][q] = s_lo;
-                        sine_hi[k][q] = s_hi;
-                        weights[k][q] = weights[k][q].max(smallest_cosine(w_lo, w_hi));
-                    }
-                }
-            }
-            // Every coupled difference inside (−π, π) for every equilibrium (hypothesis H
-            // of the module docs): from now on every angle lies in [min α, max α].
-            let newly_ordered = inside && !ordered;
-            ordered |= inside;
-            if change < SETTLED && !newly_ordered {
-                break;
-            }
+/// The most iterations (each one valid).
+const MAX_ITERATIONS: usize = 15;
+
+/// The enclosure's state: the rotations' representatives, sine bounds and weights.
+pub(super) struct Enclosure {
+    alpha: [f64; MAX_TUBES],
+    /// (min α, max α) of the representatives.
+    limits: (f64, f64),
+    /// Whether hypothesis H holds (then every angle lies within `limits`).
+    ordered: bool,
+    sine_lo: Weights,
+    sine_hi: Weights,
+    weights: Weights,
+    iterations: usize,
+}
+
+impl Enclosure {
+    /// The trivial enclosure at `rotations`: sines in [−1, 1], γ = −1.
+    pub(super) fn new(test: &UniquenessTest, rotations: &[f64]) -> Self {
+        let (alpha, spread) = representatives(rotations, test.n);
+        let lowest = alpha[..test.n]
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        Self {
+            alpha,
+            limits: (lowest, lowest + spread),
+            ordered: false,
+            sine_lo: [[-1.0; MAX_PAIRS]; MAX_SECTIONS],
+            sine_hi: [[1.0; MAX_PAIRS]; MAX_SECTIONS],
+            weights: [[-1.0; MAX_PAIRS]; MAX_SECTIONS],
+            iterations: 0,
         }
-        weights
     }
 
-    /// The hull of ψ_i(s) over each piece for every equilibrium, given the bounds
+    /// The weights γ_ij ≤ cos(ψ_i − ψ_j), valid for every equilibrium.
+    pub(super) fn weights(&self) -> &Weights {
+        &self.weights
+    }
+
+    /// Iterations done.
+    pub(super) fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// One iteration: windows of ψ_i − ψ_j from the current sine bounds, then new sine
+    /// bounds and weights. Whether the bounds have settled (or the iterations run out).
+    pub(super) fn refine(&mut self, test: &UniquenessTest) -> bool {
+        let n = test.n;
+        let limits = self.ordered.then_some(self.limits);
+        let (lo, hi) = test.angle_hulls(&self.sine_lo, &self.sine_hi, &self.alpha, limits);
+        let mut inside = true;
+        let mut change: f64 = 0.0;
+        for j in 0..test.count {
+            for i in 0..n {
+                for l in i + 1..n {
+                    let q = pair(i, l);
+                    if test.coupling[j][q] == 0.0 {
+                        continue;
+                    }
+                    let (w_lo, w_hi) = (lo[j][i] - hi[j][l], hi[j][i] - lo[j][l]);
+                    inside &= w_lo > -PI && w_hi < PI;
+                    let Some(window) = Window::new(w_lo, w_hi) else {
+                        continue;
+                    };
+                    let (s_lo, s_hi) = window.sine();
+                    let (s_lo, s_hi) = (s_lo.max(self.sine_lo[j][q]), s_hi.min(self.sine_hi[j][q]));
+                    change = change
+                        .max(s_lo - self.sine_lo[j][q])
+                        .max(self.sine_hi[j][q] - s_hi);
+                    self.sine_lo[j][q] = s_lo;
+                    self.sine_hi[j][q] = s_hi;
+                    self.weights[j][q] = self.weights[j][q].max(window.smallest_cosine());
+                }
+            }
+        }
+        // Every coupled difference inside (−π, π) for every equilibrium (hypothesis H of
+        // the module docs): from now on every angle lies in [min α, max α].
+        let newly_ordered = inside && !self.ordered;
+        self.ordered |= inside;
+        self.iterations += 1;
+        (change < SETTLED && !newly_ordered) || self.iterations >= MAX_ITERATIONS
+    }
+}
+
+impl UniquenessTest {
+    /// The hull of ψ_i(s) over each section for every equilibrium, given the bounds
     /// `sine_lo ≤ sin(ψ_i − ψ_l) ≤ sine_hi` (i < l) and, once hypothesis H holds, the box
     /// `limits` = (min α, max α).
     fn angle_hulls(
@@ -70,39 +111,38 @@ impl UniquenessTest {
         limits: Option<(f64, f64)>,
     ) -> (Bounds, Bounds) {
         let n = self.n;
-        // Backward from the tips (u_i(ℓ_i) = 0): on each piece u_i' ∈ [d_lo, d_hi], so
+        // Backward from the tips (u_i(ℓ_i) = 0): on each section u_i' ∈ [d_lo, d_hi], so
         // u_i(t) ∈ [e_lo − (s_e − t) d_hi, e_hi − (s_e − t) d_lo] from its end values e.
         let (mut rate_lo, mut rate_hi) = (
-            [[0.0; MAX_TUBES]; MAX_PIECES],
-            [[0.0; MAX_TUBES]; MAX_PIECES],
+            [[0.0; MAX_TUBES]; MAX_SECTIONS],
+            [[0.0; MAX_TUBES]; MAX_SECTIONS],
         );
         let (mut end_lo, mut end_hi) = (
-            [[0.0; MAX_TUBES]; MAX_PIECES],
-            [[0.0; MAX_TUBES]; MAX_PIECES],
+            [[0.0; MAX_TUBES]; MAX_SECTIONS],
+            [[0.0; MAX_TUBES]; MAX_SECTIONS],
         );
         let (mut next_lo, mut next_hi) = ([0.0; MAX_TUBES], [0.0; MAX_TUBES]);
-        for k in (0..self.count).rev() {
-            let j = self.section[k];
-            let h = self.length[k];
-            let present = self.present[k];
+        for j in (0..self.count).rev() {
+            let h = self.length[j];
+            let present = self.present[j];
             let (mut start_lo, mut start_hi) = ([0.0; MAX_TUBES], [0.0; MAX_TUBES]);
             for i in tubes(present, n) {
                 let (mut lo, mut hi) = (0.0, 0.0);
                 for l in (0..n).filter(|&l| l != i && self.moment[j][l] != 0.0) {
                     let (s_lo, s_hi) = if i < l {
-                        (sine_lo[k][pair(i, l)], sine_hi[k][pair(i, l)])
+                        (sine_lo[j][pair(i, l)], sine_hi[j][pair(i, l)])
                     } else {
-                        (-sine_hi[k][pair(l, i)], -sine_lo[k][pair(l, i)])
+                        (-sine_hi[j][pair(l, i)], -sine_lo[j][pair(l, i)])
                     };
                     lo += self.moment[j][l] * s_lo;
                     hi += self.moment[j][l] * s_hi;
                 }
-                rate_lo[k][i] = self.rate[j][i] * lo;
-                rate_hi[k][i] = self.rate[j][i] * hi;
-                end_lo[k][i] = next_lo[i];
-                end_hi[k][i] = next_hi[i];
-                start_lo[i] = next_lo[i] - h * rate_hi[k][i];
-                start_hi[i] = next_hi[i] - h * rate_lo[k][i];
+                rate_lo[j][i] = self.rate[j][i] * lo;
+                rate_hi[j][i] = self.rate[j][i] * hi;
+                end_lo[j][i] = next_lo[i];
+                end_hi[j][i] = next_hi[i];
+                start_lo[i] = next_lo[i] - h * rate_hi[j][i];
+                start_hi[i] = next_hi[i] - h * rate_lo[j][i];
             }
             (next_lo, next_hi) = self.balanced(&start_lo, &start_hi, present);
         }
@@ -124,18 +164,18 @@ impl UniquenessTest {
             }
         };
         let (mut hull_lo, mut hull_hi) = (
-            [[0.0; MAX_TUBES]; MAX_PIECES],
-            [[0.0; MAX_TUBES]; MAX_PIECES],
+            [[0.0; MAX_TUBES]; MAX_SECTIONS],
+            [[0.0; MAX_TUBES]; MAX_SECTIONS],
         );
-        for k in 0..self.count {
-            let h = self.length[k];
-            let present = self.present[k];
+        for j in 0..self.count {
+            let h = self.length[j];
+            let present = self.present[j];
             let (mut inc_lo, mut inc_hi) = ([0.0; MAX_TUBES], [0.0; MAX_TUBES]);
             for i in tubes(present, n) {
                 clamp(&mut twist_lo[i], &mut twist_hi[i], i);
-                // ∫_0^x of the linear bounds, x ∈ [0, h] from the piece's start.
-                let (lo0, lo_slope) = (end_lo[k][i] - h * rate_hi[k][i], rate_hi[k][i]);
-                let (hi0, hi_slope) = (end_hi[k][i] - h * rate_lo[k][i], rate_lo[k][i]);
+                // ∫_0^x of the linear bounds, x ∈ [0, h] from the section's start.
+                let (lo0, lo_slope) = (end_lo[j][i] - h * rate_hi[j][i], rate_hi[j][i]);
+                let (hi0, hi_slope) = (end_hi[j][i] - h * rate_lo[j][i], rate_lo[j][i]);
                 inc_lo[i] = h * lo0 + 0.5 * lo_slope * h * h;
                 inc_hi[i] = h * hi0 + 0.5 * hi_slope * h * h;
                 let (mut lo, mut hi) = (
@@ -143,8 +183,8 @@ impl UniquenessTest {
                     twist_hi[i] + extreme_of_integral(hi0, hi_slope, h, f64::max),
                 );
                 clamp(&mut lo, &mut hi, i);
-                hull_lo[k][i] = alpha[i] + lo;
-                hull_hi[k][i] = alpha[i] + hi;
+                hull_lo[j][i] = alpha[i] + lo;
+                hull_hi[j][i] = alpha[i] + hi;
             }
             let (inc_lo, inc_hi) = self.balanced(&inc_lo, &inc_hi, present);
             for i in tubes(present, n) {
@@ -164,15 +204,16 @@ impl UniquenessTest {
         present: TubeSet,
     ) -> ([f64; MAX_TUBES], [f64; MAX_TUBES]) {
         let g = &self.torsional;
+        let (mut total_lo, mut total_hi) = (0.0, 0.0);
+        for i in tubes(present, self.n) {
+            total_lo += g[i] * lo[i];
+            total_hi += g[i] * hi[i];
+        }
         let (mut out_lo, mut out_hi) = (*lo, *hi);
         for i in tubes(present, self.n) {
-            let (mut others_lo, mut others_hi) = (0.0, 0.0);
-            for l in tubes(present, self.n).filter(|&l| l != i) {
-                others_lo += g[l] * lo[l];
-                others_hi += g[l] * hi[l];
-            }
-            out_lo[i] = lo[i].max(-others_hi / g[i]);
-            out_hi[i] = hi[i].min(-others_lo / g[i]);
+            // The others' sum is the total less tube i's own term.
+            out_lo[i] = lo[i].max(-(total_hi - g[i] * hi[i]) / g[i]);
+            out_hi[i] = hi[i].min(-(total_lo - g[i] * lo[i]) / g[i]);
         }
         (out_lo, out_hi)
     }
@@ -180,7 +221,7 @@ impl UniquenessTest {
 
 /// The tubes of `set` below `n`.
 fn tubes(set: TubeSet, n: usize) -> impl Iterator<Item = usize> {
-    set.iter().take_while(move |&i| i < n)
+    (0..n).filter(move |&i| set.contains(i))
 }
 
 /// The extreme (`pick` = min or max) over x ∈ [0, h] of ∫_0^x (f0 + slope·t) dt.
@@ -225,32 +266,48 @@ pub(super) fn representatives(rotations: &[f64], n: usize) -> ([f64; MAX_TUBES],
     (alpha, TAU - gap)
 }
 
-/// (min sin θ, max sin θ) over θ ∈ [lo, hi] ((−1, 1) when not finite).
-fn sine_range(lo: f64, hi: f64) -> (f64, f64) {
-    if !(lo.is_finite() && hi.is_finite() && hi - lo < TAU) {
-        return (-1.0, 1.0);
-    }
-    let (a, b) = (lo.sin(), hi.sin());
-    // The first peak (π/2 + 2kπ) and trough (−π/2 + 2kπ) at or above lo.
-    let peak = FRAC_PI_2 + TAU * ((lo - FRAC_PI_2) / TAU).ceil();
-    let trough = -FRAC_PI_2 + TAU * ((lo + FRAC_PI_2) / TAU).ceil();
-    (
-        if trough <= hi { -1.0 } else { a.min(b) },
-        if peak <= hi { 1.0 } else { a.max(b) },
-    )
+/// A window [lo, hi] of an angle, narrower than a full turn, with the sines and cosines
+/// of its ends.
+struct Window {
+    lo: f64,
+    hi: f64,
+    ends: [(f64, f64); 2],
 }
 
-/// min cos θ over θ ∈ [lo, hi] (−1 when not finite).
-fn smallest_cosine(lo: f64, hi: f64) -> f64 {
-    if !(lo.is_finite() && hi.is_finite() && hi - lo < TAU) {
-        return -1.0;
+impl Window {
+    /// The window, or `None` when it is not finite or spans a full turn (every bound
+    /// trivial).
+    fn new(lo: f64, hi: f64) -> Option<Self> {
+        (lo.is_finite() && hi.is_finite() && hi - lo < TAU).then(|| Self {
+            lo,
+            hi,
+            ends: [lo.sin_cos(), hi.sin_cos()],
+        })
     }
-    // The first trough of cos (π + 2kπ) at or above lo.
-    let trough = PI + TAU * ((lo - PI) / TAU).ceil();
-    if trough <= hi {
-        return -1.0;
+
+    /// Whether the first point θ₀ + 2kπ at or above lo lies in the window.
+    fn holds(&self, theta: f64) -> bool {
+        theta + TAU * ((self.lo - theta) / TAU).ceil() <= self.hi
     }
-    lo.cos().min(hi.cos())
+
+    /// (min sin θ, max sin θ) over the window.
+    fn sine(&self) -> (f64, f64) {
+        let [(a, _), (b, _)] = self.ends;
+        (
+            if self.holds(-FRAC_PI_2) {
+                -1.0
+            } else {
+                a.min(b)
+            },
+            if self.holds(FRAC_PI_2) { 1.0 } else { a.max(b) },
+        )
+    }
+
+    /// min cos θ over the window.
+    fn smallest_cosine(&self) -> f64 {
+        let [(_, a), (_, b)] = self.ends;
+        if self.holds(PI) { -1.0 } else { a.min(b) }
+    }
 }
 
 #[cfg(test)]
@@ -260,7 +317,7 @@ mod tests {
     #[test]
     fn ranges_bound_sine_and_cosine_on_a_fine_grid() {
         for centre in [-7.0, -3.2, -1.0, 0.0, 0.4, 1.5, 2.9, 3.3, 6.0, 12.0] {
-            for half in [0.0, 0.05, 0.3, 0.9, 1.4, 1.6, 2.5, 3.0, 3.5] {
+            for half in [0.0, 0.05, 0.3, 0.9, 1.4, 1.6, 2.5, 3.0, 3.5, 4.0] {
                 let (lo, hi) = (centre - half, centre + half);
                 let (mut s_lo, mut s_hi, mut c_lo) = (1.0_f64, -1.0_f64, 1.0_f64);
                 for k in 0..=2000 {
@@ -269,7 +326,11 @@ mod tests {
                     s_hi = s_hi.max(t.sin());
                     c_lo = c_lo.min(t.cos());
                 }
-                let (a, b) = sine_range(lo, hi);
+                let Some(window) = Window::new(lo, hi) else {
+                    assert!(hi - lo >= TAU);
+                    continue;
+                };
+                let (a, b) = window.sine();
                 assert!(
                     a <= s_lo + 1e-12 && a >= s_lo - 1e-5,
                     "{lo} {hi}: {a} {s_lo}"
@@ -278,7 +339,7 @@ mod tests {
                     b >= s_hi - 1e-12 && b <= s_hi + 1e-5,
                     "{lo} {hi}: {b} {s_hi}"
                 );
-                let c = smallest_cosine(lo, hi);
+                let c = window.smallest_cosine();
                 assert!(
                     c <= c_lo + 1e-12 && c >= c_lo - 1e-5,
                     "{lo} {hi}: {c} {c_lo}"

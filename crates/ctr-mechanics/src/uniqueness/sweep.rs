@@ -3,7 +3,7 @@
 
 use nalgebra::{Cholesky, SMatrix};
 
-use super::{MAX_STEPS, UniquenessTest, Weights, pair};
+use super::{MAX_PAIRS, MAX_STEPS, UniquenessTest, Weights, pair};
 use crate::{MAX_TUBES, TubeSet};
 
 impl UniquenessTest {
@@ -22,21 +22,10 @@ impl UniquenessTest {
     /// The sweep from the tips to the plate on D = n tubes, in w = √(G J)·δ.
     fn sweep<const D: usize>(&self, weights: &Weights, scale: f64) -> bool {
         let mut p = SMatrix::<f64, D, D>::zeros();
-        // Pieces of one section with the same weights share their step matrices.
-        let mut cached: Option<(usize, usize, Step<D>)> = None;
-        for k in (0..self.count).rev() {
-            let step = match cached {
-                Some((piece, section, step))
-                    if section == self.section[k] && same(&weights[piece], &weights[k]) =>
-                {
-                    step
-                }
-                _ => match self.step::<D>(k, weights, scale) {
-                    Some(step) => step,
-                    None => return false,
-                },
+        for j in (0..self.count).rev() {
+            let Some(step) = self.step::<D>(j, &weights[j], scale) else {
+                return false;
             };
-            cached = Some((k, self.section[k], step));
             for _ in 0..step.count {
                 let Some(pivot) = Cholesky::new(symmetric(step.pivot + p)) else {
                     return false;
@@ -65,17 +54,22 @@ impl UniquenessTest {
         p.iter().all(|x| x.is_finite()) && Cholesky::new(symmetric(p)).is_some()
     }
 
-    /// The step matrices of piece `k`: N = t·G^{-1/2} Lap(c∘γ) G^{-1/2}, cut into steps
+    /// The step matrices of section `j`: N = t·G^{-1/2} Lap(c∘γ) G^{-1/2}, cut into steps
     /// with ‖N‖∞h² ≤ 1; `None` past [`MAX_STEPS`] (far beyond any certifiable coupling).
-    fn step<const D: usize>(&self, k: usize, weights: &Weights, scale: f64) -> Option<Step<D>> {
+    fn step<const D: usize>(
+        &self,
+        j: usize,
+        weights: &[f64; MAX_PAIRS],
+        scale: f64,
+    ) -> Option<Step<D>> {
         let r = &self.inverse_root_torsional;
-        let coupling = &self.coupling[self.section[k]];
+        let coupling = &self.coupling[j];
         let mut n = SMatrix::<f64, D, D>::zeros();
         for i in 0..D {
             for l in i + 1..D {
                 let c = coupling[pair(i, l)];
                 if c != 0.0 {
-                    let w = scale * c * weights[k][pair(i, l)];
+                    let w = scale * c * weights[pair(i, l)];
                     n[(i, l)] = -w * r[i] * r[l];
                     n[(l, i)] = n[(i, l)];
                     n[(i, i)] += w * r[i] * r[i];
@@ -87,11 +81,11 @@ impl UniquenessTest {
             .row_iter()
             .map(|row| row.iter().map(|x| x.abs()).sum::<f64>())
             .fold(0.0, f64::max);
-        let count = (self.length[k] * norm.sqrt()).ceil().max(1.0);
+        let count = (self.length[j] * norm.sqrt()).ceil().max(1.0);
         if !(count <= MAX_STEPS) {
             return None;
         }
-        let h = self.length[k] / count;
+        let h = self.length[j] / count;
         let identity = SMatrix::<f64, D, D>::identity();
         let (c, s) = if norm == 0.0 {
             (identity, identity * h)
@@ -109,7 +103,7 @@ impl UniquenessTest {
     }
 }
 
-/// One step's matrices: C, S⁻¹, NS and S⁻¹C, and how many steps the piece takes.
+/// One step's matrices: C, S⁻¹, NS and S⁻¹C, and how many steps the section takes.
 #[derive(Clone, Copy)]
 struct Step<const D: usize> {
     count: usize,
@@ -120,25 +114,31 @@ struct Step<const D: usize> {
 }
 
 /// C = cosh(√N h) = Σ (Nh²)^k/(2k)! and S = sinh(√N h)/√N = h Σ (Nh²)^k/(2k+1)!, by
-/// Horner to k = 9 (‖Nh²‖∞ ≤ 1: the tails are below 1/20! and 1/21!).
+/// Horner. With x = ‖Nh²‖∞ ≤ 1 the series stop at the first K whose next term
+/// x^{K+1}/(2K+2)! is below 1e-17 (K ≤ 9; S's tail is smaller still).
 fn hyperbolic<const D: usize>(
     n: &SMatrix<f64, D, D>,
     h: f64,
 ) -> (SMatrix<f64, D, D>, SMatrix<f64, D, D>) {
     let identity = SMatrix::<f64, D, D>::identity();
     let x = n * (h * h);
+    let size = x
+        .row_iter()
+        .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let (mut terms, mut next) = (0_u32, 0.5 * size);
+    while next > 1e-17 && terms < 9 {
+        terms += 1;
+        let k = f64::from(terms);
+        next *= size / ((2.0 * k + 1.0) * (2.0 * k + 2.0));
+    }
     let (mut c, mut s) = (identity, identity);
-    for k in (1..=9).rev() {
+    for k in (1..=terms).rev() {
         let k = f64::from(k);
         c = identity + x * c / ((2.0 * k - 1.0) * (2.0 * k));
         s = identity + x * s / ((2.0 * k) * (2.0 * k + 1.0));
     }
     (symmetric(c), symmetric(s * h))
-}
-
-/// Bitwise equality of two weight rows.
-fn same(a: &[f64], b: &[f64]) -> bool {
-    a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 fn symmetric<const D: usize>(m: SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
