@@ -3,7 +3,13 @@
 //! finite-element eigenvalue; and it is never wrong: where it says unique, the full
 //! multi-start search finds exactly one equilibrium, on every fixture robot and on the
 //! Khadem set.
-#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::float_cmp,
+    missing_docs
+)]
 
 mod common;
 

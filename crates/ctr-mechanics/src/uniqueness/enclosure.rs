@@ -358,7 +358,7 @@ mod tests {
             assert!((a - want).abs() < 1e-12, "{alpha:?}");
         }
         let (_, spread) = representatives(&[1.0, 1.0], 2);
-        assert_eq!(spread, 0.0);
+        assert!(spread.abs() < 1e-15, "{spread}");
     }
 
     #[test]

@@ -82,7 +82,7 @@ impl UniquenessTest {
             .map(|row| row.iter().map(|x| x.abs()).sum::<f64>())
             .fold(0.0, f64::max);
         let count = (self.length[j] * norm.sqrt()).ceil().max(1.0);
-        if !(count <= MAX_STEPS) {
+        if !count.is_finite() || count > MAX_STEPS {
             return None;
         }
         let h = self.length[j] / count;
