@@ -145,6 +145,10 @@ fn two_tubes_certificate_is_lambda_below_lambda_star_with_transmission() {
             }
         }
     }
+    println!(
+        "{compared} two-tube designs with a curved overlap ({flush} flush with the plate), \
+         {certified} certified for every rotation"
+    );
     assert!(compared > 400 && flush > 200, "{compared} {flush}");
     assert!(
         certified > 50 && certified < compared - 50,
