@@ -79,7 +79,9 @@
 //! [`CERTIFICATE_MARGIN_FLOOR`].
 //!
 //! Assumptions: the model of §3 (free space, piecewise constant precurvature, straight
-//! transmissions that twist freely); a certificate is a statement about that model.
+//! transmissions that twist freely); a certificate is a statement about that model. The
+//! bounds are computed in floating point without directed rounding: the enclosure's
+//! rounding (≈ 1e-15 rad) is far inside its slack, and the margin floor guards the sweep.
 //! Sources: Gilbert, Hendrick & Webster, TRO 2016 (the energy and λ*); Ha, Park & Dupont,
 //! "Elastic stability of concentric tube robots subject to external loads", TBME 2016
 //! (the Jacobi / conjugate-point view); Gelfand & Fomin, *Calculus of Variations* §26–29
@@ -235,7 +237,8 @@ impl UniquenessTest {
         }
     }
 
-    /// The full certificate at `rotations`, with both margins (about 40 sweeps each).
+    /// The full certificate at `rotations`, with both margins (a bisection of about 35
+    /// sweeps for each; the enclosure run until its bounds settle).
     pub fn certificate(&self, rotations: &[f64]) -> Certificate {
         let every_rotation_margin = self.margin(&anti_aligned());
         let mut enclosure = Enclosure::new(self, rotations);
@@ -250,7 +253,8 @@ impl UniquenessTest {
 
     /// Whether Q_γ clears the floor: R + t·coupling ≻ 0 at t = 1/(1 − floor).
     fn certifies(&self, weights: &Weights) -> bool {
-        self.positive_definite(weights, 1.0 / (1.0 - CERTIFICATE_MARGIN_FLOOR))
+        self.stabilising(weights)
+            || self.positive_definite(weights, 1.0 / (1.0 - CERTIFICATE_MARGIN_FLOOR))
     }
 
     /// μ = 1 − 1/t*, t* = sup{t : R + t·coupling ≻ 0}, by bracketing and geometric
