@@ -323,13 +323,14 @@ fn margin_matches_an_independent_finite_element_eigenvalue() {
             continue;
         }
         checked += 1;
-        let coarse = finite_element_margin(&robot, &act, 25);
-        let fine = finite_element_margin(&robot, &act, 50);
-        // FE is an upper bound converging as h²: extrapolate and compare.
+        let coarse = finite_element_margin(&robot, &act, 12);
+        let fine = finite_element_margin(&robot, &act, 24);
+        // FE is an upper bound converging as h²: Richardson-extrapolated it agrees with the
+        // sweep to about 2e-9.
         let extrapolated = fine + (fine - coarse) / 3.0;
         assert!(fine >= cert.every_rotation_margin - 1e-9, "{fine} {cert:?}");
         assert!(
-            (extrapolated - cert.every_rotation_margin).abs() < 2e-4 * (1.0 + fine.abs()),
+            (extrapolated - cert.every_rotation_margin).abs() < 1e-7 * (1.0 + fine.abs()),
             "FE {coarse} {fine} → {extrapolated}, sweep {cert:?}"
         );
     }
