@@ -1,5 +1,5 @@
-//! Every real assembly mode of the direct geometric model: all poses with the given leg
-//! lengths. A generic 6-6 platform has up to 40 (Raghavan 1993; Husty 1996; Dietmaier
+//! Every real assembly mode of the direct geometric model: all poses with the given
+//! actuator readings (strut twist included when the geometry has it). A generic 6-6 platform has up to 40 (Raghavan 1993; Husty 1996; Dietmaier
 //! 1998 built one with all 40 real).
 //!
 //! Method: multistart damped Newton ([`Geometry::forward_with`]). Starting orientations
@@ -55,20 +55,20 @@ fn super_fibonacci(i: usize, n: usize) -> UnitQuaternion<f64> {
 }
 
 impl Geometry {
-    /// Every assembly mode found for leg lengths `lengths`, nearest to home first.
+    /// Every assembly mode found for readings `readings`, nearest to home first.
     ///
     /// ```
     /// # use hexapod_model::{AssemblyOptions, Pose, SymmetricLayout};
     /// let g = SymmetricLayout::bora_like().build()?;
-    /// let rho = g.leg_lengths(&Pose::new(1.0, 2.0, 140.0, 3.0, -2.0, 5.0).to_isometry());
-    /// let modes = g.assembly_modes(&rho, AssemblyOptions::default());
+    /// let q = g.readings(&Pose::new(1.0, 2.0, 140.0, 3.0, -2.0, 5.0).to_isometry());
+    /// let modes = g.assembly_modes(&q, AssemblyOptions::default());
     /// // Coplanar base and platform joints: every mode comes with its mirror image.
     /// assert!(modes.len() >= 2 && modes.len() % 2 == 0);
     /// # Ok::<(), hexapod_model::ModelError>(())
     /// ```
-    pub fn assembly_modes(&self, lengths: &[f64; 6], options: AssemblyOptions) -> Vec<FkSolution> {
+    pub fn assembly_modes(&self, readings: &[f64; 6], options: AssemblyOptions) -> Vec<FkSolution> {
         let n = options.orientations.max(1);
-        let mean_rho = lengths.iter().sum::<f64>() / 6.0;
+        let mean_rho = (0..6).map(|i| readings[i] + self.offsets[i]).sum::<f64>() / 6.0;
         let centroid_a = self.base.iter().sum::<Vector3<f64>>() / 6.0;
         let centroid_b = self.platform.iter().sum::<Vector3<f64>>() / 6.0;
         let fk = FkOptions {
@@ -84,7 +84,7 @@ impl Geometry {
                 [mean_rho, -mean_rho, 0.0].into_iter().filter_map(move |h| {
                     let t = centroid_a - rb + Vector3::new(0.0, 0.0, h);
                     let start = Isometry3::from_parts(Translation3::from(t), q);
-                    self.forward_with(lengths, &start, fk).ok()
+                    self.forward_with(readings, &start, fk).ok()
                 })
             })
             .filter(|s| s.residual <= accept)
@@ -106,7 +106,7 @@ impl Geometry {
                 - 2.0 * h * (r * Vector3::z());
             let start =
                 Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_matrix(&r));
-            if let Ok(s) = self.forward_with(lengths, &start, fk) {
+            if let Ok(s) = self.forward_with(readings, &start, fk) {
                 if s.residual <= accept {
                     self.insert_distinct(&mut modes, s);
                 }

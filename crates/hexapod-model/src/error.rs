@@ -23,7 +23,7 @@ pub enum ModelError {
         /// The offending value.
         value: f64,
     },
-    /// Two joints of the same set coincide (closer than 1e-9 of the geometry's size).
+    /// Two joints of the same set coincide (closer than 1e-9 of their distance from the origin).
     CoincidentJoints {
         /// `base_joints` or `platform_joints`.
         field: &'static str,
@@ -68,6 +68,40 @@ pub enum ModelError {
         /// What is wrong and what to try.
         reason: String,
     },
+    /// The strut-twist fields (`screw_leads`, `base_axes`, `platform_axes`) are invalid.
+    Twist {
+        /// The field and position, e.g. `base_axes[2]`.
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A pose, reading or option value the model cannot use (e.g. infinite legs).
+    BadValue {
+        /// What the value is, e.g. `pose` or `--resolution`.
+        field: String,
+        /// The value.
+        value: f64,
+        /// What is expected.
+        expected: &'static str,
+    },
+}
+
+impl ModelError {
+    /// Whether the error is bad input (exit 2: a value in a file or option is wrong)
+    /// rather than a numerical failure of valid input (exit 1: no assembly mode, a
+    /// singularity, a workspace that cannot be computed).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Self::WrongCount { .. }
+            | Self::NonFinite { .. }
+            | Self::CoincidentJoints { .. }
+            | Self::StrokeOrder { .. }
+            | Self::OutOfRange { .. }
+            | Self::Twist { .. }
+            | Self::BadValue { .. } => true,
+            Self::NoAssembly { .. } | Self::Singular { .. } | Self::Workspace { .. } => false,
+        }
+    }
 }
 
 impl fmt::Display for ModelError {
@@ -121,6 +155,12 @@ impl fmt::Display for ModelError {
                  residual {residual:.3e}); try another --guess or --all"
             ),
             Self::Workspace { reason } => write!(f, "workspace: {reason}"),
+            Self::Twist { field, reason } => write!(f, "{field}: {reason}"),
+            Self::BadValue {
+                field,
+                value,
+                expected,
+            } => write!(f, "{field}: expected {expected}, got {value}"),
         }
     }
 }

@@ -1,16 +1,17 @@
-//! The direct geometric model (MODELS.md §5): given leg lengths ρ*, find the pose x with
-//! ρ(x) = ρ*. Newton's method on SE(3): solve J(x)·δ = −(ρ(x) − ρ*) for δ = [δv; δω]
-//! (J the inverse Jacobian of [`Geometry::jacobian`]), then t ← t + α·δv and
+//! The direct geometric model (MODELS.md §5): given actuator readings q*, find the pose x
+//! with q(x) = q*, q the reading of [`crate::Leg`] (ρ − L, plus the strut-twist correction
+//! of MODELS.md §6b when the geometry has it). Newton's method on SE(3): solve
+//! J(x)·δ = −(q(x) − q*) for δ = [δv; δω] (J = ∂q/∂x of [`Geometry::jacobian`], twist
+//! included), then t ← t + α·δv and
 //! R ← exp([α·δω]×)·R, with α = 1 unless a backtracking line search on ‖ρ(x) − ρ*‖ has to
 //! shorten the step (damped Newton). Convergence is quadratic near a solution: about four
 //! iterations from home for poses in the workspace. All linear algebra is fixed-size on
 //! the stack (`Matrix6`, LU with partial pivoting): an iteration never allocates.
 //!
-//! The residual reported is the largest leg-length error max_i |ρ_i(x) − ρ*_i|.
+//! The residual reported is the largest reading error max_i |q_i(x) − q*_i| (length units;
+//! without twist the leg-length error).
 
-use nalgebra::{
-    Isometry3, Matrix3, Matrix6, RowVector6, Translation3, UnitQuaternion, Vector3, Vector6,
-};
+use nalgebra::{Isometry3, Matrix3, Matrix6, Translation3, UnitQuaternion, Vector3, Vector6};
 use rayon::prelude::*;
 
 use crate::error::ModelError;
@@ -23,7 +24,7 @@ pub struct FkSolution {
     pub pose: Isometry3<f64>,
     /// Newton iterations used.
     pub iterations: usize,
-    /// Largest leg-length residual, length units.
+    /// Largest reading residual max_i |q_i(x) − q*_i|, length units.
     pub residual: f64,
 }
 
@@ -32,8 +33,8 @@ pub struct FkSolution {
 pub struct FkOptions {
     /// Iteration limit.
     pub max_iterations: usize,
-    /// Convergence threshold on the largest leg-length residual, as a fraction of the
-    /// longest leg.
+    /// Convergence threshold on the largest reading residual, as a fraction of the
+    /// longest leg (q* + L).
     pub relative_tolerance: f64,
 }
 
@@ -46,75 +47,80 @@ impl Default for FkOptions {
     }
 }
 
-/// Residual f = ρ(x) − ρ* and Jacobian at (R, t), in one pass over the legs.
+/// Residual f = q(x) − q* and Jacobian ∂q/∂x at (R, t), in one pass over the legs.
 #[inline]
 fn residual_and_jacobian(
     g: &Geometry,
     r: &Matrix3<f64>,
     t: &Vector3<f64>,
-    lengths: &[f64; 6],
+    readings: &[f64; 6],
 ) -> (Vector6<f64>, Matrix6<f64>) {
     let mut f = Vector6::zeros();
     let mut j = Matrix6::zeros();
     for i in 0..6 {
-        let rb = r * g.platform[i];
-        let leg = rb + t - g.base[i];
-        let rho = leg.norm();
-        f[i] = rho - lengths[i];
-        let u = leg / rho;
-        let m = rb.cross(&u);
-        j.set_row(i, &RowVector6::new(u.x, u.y, u.z, m.x, m.y, m.z));
+        let state = g.leg(i).state(r, t);
+        f[i] = state.reading - readings[i];
+        j.set_row(i, &state.pose_row());
     }
     (f, j)
 }
 
 impl Geometry {
-    /// The pose with leg lengths `lengths` (ρ_i, not readings) nearest, in Newton's sense,
-    /// to `guess`.
+    /// The pose with actuator readings `readings` nearest, in Newton's sense, to `guess`.
     ///
     /// ```
     /// # use hexapod_model::{Pose, SymmetricLayout};
     /// let g = SymmetricLayout::bora_like().build()?;
     /// let target = Pose::new(3.0, -2.0, 146.0, 2.0, 1.0, -4.0).to_isometry();
-    /// let rho = g.leg_lengths(&target);
-    /// let found = g.forward(&rho, &g.home().to_isometry())?;
+    /// let q = g.readings(&target);
+    /// let found = g.forward(&q, &g.home().to_isometry())?;
     /// assert!((found.pose.translation.vector - target.translation.vector).norm() < 1e-9);
     /// # Ok::<(), hexapod_model::ModelError>(())
     /// ```
     pub fn forward(
         &self,
-        lengths: &[f64; 6],
-        guess: &Isometry3<f64>,
-    ) -> Result<FkSolution, ModelError> {
-        self.forward_with(lengths, guess, FkOptions::default())
-    }
-
-    /// [`Geometry::forward`] from actuator readings q_i (ρ_i = q_i + L_i).
-    pub fn forward_from_readings(
-        &self,
         readings: &[f64; 6],
         guess: &Isometry3<f64>,
     ) -> Result<FkSolution, ModelError> {
-        self.forward(&self.lengths_of_readings(readings), guess)
+        self.forward_with(readings, guess, FkOptions::default())
+    }
+
+    /// Checks readings before a direct model: finite, within [`crate::MAX_MAGNITUDE`], and
+    /// giving positive leg lengths q_i + L_i (the correction of a twist term aside).
+    pub fn check_readings(&self, readings: &[f64; 6]) -> Result<(), ModelError> {
+        for (i, &q) in readings.iter().enumerate() {
+            let field = format!("q{}", i + 1);
+            crate::geometry::finite(&field, q)?;
+            if q + self.offsets[i] <= 0.0 {
+                return Err(ModelError::BadValue {
+                    field,
+                    value: q,
+                    expected: "a reading with a positive leg length q + L (check the reading \
+                               and leg_offsets)",
+                });
+            }
+        }
+        Ok(())
     }
 
     /// [`Geometry::forward`] with explicit solver settings.
     pub fn forward_with(
         &self,
-        lengths: &[f64; 6],
+        readings: &[f64; 6],
         guess: &Isometry3<f64>,
         options: FkOptions,
     ) -> Result<FkSolution, ModelError> {
         // Tolerances scale with the leg lengths (no per-call geometry work).
-        let scale = lengths
+        let scale = readings
             .iter()
-            .fold(0.0f64, |m, l| m.max(l.abs()))
+            .zip(&self.offsets)
+            .fold(0.0f64, |m, (q, l)| m.max((q + l).abs()))
             .max(1e-300);
         let tol = options.relative_tolerance * scale;
         let mut rot = guess.rotation;
         let mut t = guess.translation.vector;
         let (mut f, mut j) =
-            residual_and_jacobian(self, &rot.to_rotation_matrix().into_inner(), &t, lengths);
+            residual_and_jacobian(self, &rot.to_rotation_matrix().into_inner(), &t, readings);
         let mut norm2 = f.norm_squared();
         for iteration in 0..=options.max_iterations {
             let worst = f.amax();
@@ -154,7 +160,7 @@ impl Geometry {
                     self,
                     &rot_new.to_rotation_matrix().into_inner(),
                     &t_new,
-                    lengths,
+                    readings,
                 );
                 let norm2_new = f_new.norm_squared();
                 let bound = 1.0 - 1e-4 * alpha;
@@ -185,7 +191,7 @@ impl Geometry {
         })
     }
 
-    /// The direct model for many sets of leg lengths, in parallel: rows are split into
+    /// The direct model for many sets of readings, in parallel: rows are split into
     /// chunks of `chunk` consecutive rows; within a chunk each row starts from the previous
     /// row's solution (trajectories change little from row to row) and falls back to home
     /// when that fails.
@@ -199,12 +205,12 @@ impl Geometry {
             .flat_map_iter(|rows| {
                 let mut guess = home;
                 rows.iter()
-                    .map(|lengths| {
-                        let result = self.forward(lengths, &guess).or_else(|err| {
+                    .map(|readings| {
+                        let result = self.forward(readings, &guess).or_else(|err| {
                             if guess == home {
                                 Err(err)
                             } else {
-                                self.forward(lengths, &home)
+                                self.forward(readings, &home)
                             }
                         });
                         if let Ok(solution) = &result {

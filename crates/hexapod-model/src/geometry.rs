@@ -2,7 +2,9 @@
 //! platform joints B_i in the platform frame, leg offsets L_i (ρ_i = q_i + L_i, q_i the
 //! actuator reading), an optional stroke on q_i, optional joint-angle limits (degrees;
 //! base joints from the base +z axis, platform joints from the platform −z axis) and the
-//! home pose (initial guess of the direct model and centre of the workspace).
+//! home pose (initial guess of the direct model and centre of the workspace), and
+//! optionally the strut twist through the screw of every leg (MODELS.md §6b, see
+//! [`crate::Leg`]): `screw_leads`, `base_axes`, `platform_axes`, all three or none.
 //!
 //! The serde form is the RON file format itself (`base_joints: [(x, y, z), …]`, …), in
 //! both directions: a [`Geometry`] deserializes with every check of [`Geometry::new`]
@@ -14,6 +16,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ModelError;
+use crate::leg::{Leg, ScrewTwist};
 use crate::pose::Pose;
 
 /// Limits on the actuator readings q_i (length units).
@@ -70,6 +73,7 @@ pub struct Geometry {
     pub(crate) platform_max_angle: Option<f64>,
     pub(crate) home: Pose,
     pub(crate) home_given: bool,
+    pub(crate) twist: Option<[ScrewTwist; 6]>,
 }
 
 impl Geometry {
@@ -95,19 +99,16 @@ impl Geometry {
         for (i, &l) in leg_offsets.iter().enumerate() {
             finite(&format!("leg_offsets[{i}]"), l)?;
         }
-        let size = base_joints
-            .iter()
-            .chain(&platform_joints)
-            .map(|p| p.norm())
-            .fold(0.0, f64::max)
-            .max(1e-300);
+        // Two joints coincide when they agree to 1e-9 of their own distance from the
+        // origin (a relative test per pair, so one far joint does not merge the others).
         for (field, joints) in [
             ("base_joints", &base_joints),
             ("platform_joints", &platform_joints),
         ] {
             for i in 0..6 {
                 for j in i + 1..6 {
-                    if (joints[i] - joints[j]).norm() <= 1e-9 * size {
+                    let scale = joints[i].norm().max(joints[j].norm()).max(1e-300);
+                    if (joints[i] - joints[j]).norm() <= 1e-9 * scale {
                         return Err(ModelError::CoincidentJoints {
                             field,
                             first: i,
@@ -126,6 +127,7 @@ impl Geometry {
             platform_max_angle: None,
             home: Pose::default(),
             home_given: false,
+            twist: None,
         };
         geometry.home = geometry.default_home();
         Ok(geometry)
@@ -176,6 +178,7 @@ impl Geometry {
         }
         self.home = home;
         self.home_given = true;
+        self.check_twist()?;
         Ok(self)
     }
 
@@ -188,6 +191,7 @@ impl Geometry {
         leg_offsets: [f64; 6],
     ) -> Result<Self, ModelError> {
         let mut g = Self::new(base_joints, platform_joints, leg_offsets)?;
+        g.twist = self.twist;
         g.stroke = self.stroke;
         g.base_max_angle = self.base_max_angle;
         g.platform_max_angle = self.platform_max_angle;
@@ -197,7 +201,81 @@ impl Geometry {
         } else {
             g.home = g.default_home();
         }
+        g.check_twist()?;
         Ok(g)
+    }
+
+    /// The same geometry with the legs `legs` (joints, offsets and twist; limits and home
+    /// kept): the legs of a calibration. Either every leg has a twist term or none has.
+    pub fn with_leg_models(&self, legs: &[Leg; 6]) -> Result<Self, ModelError> {
+        let g = self.with_legs(
+            legs.map(|l| l.base_joint),
+            legs.map(|l| l.platform_joint),
+            legs.map(|l| l.offset),
+        )?;
+        let with = legs.iter().filter(|l| l.twist.is_some()).count();
+        if with == 0 {
+            return g.with_twist(None);
+        }
+        let all: Option<Vec<ScrewTwist>> = legs.iter().map(|l| l.twist).collect();
+        match all.and_then(|v| <[ScrewTwist; 6]>::try_from(v).ok()) {
+            Some(twist) => g.with_twist(Some(twist)),
+            None => Err(ModelError::Twist {
+                field: "screw_leads".to_owned(),
+                reason: format!("{with} of the 6 legs have a screw twist; give it to all or none"),
+            }),
+        }
+    }
+
+    /// The same geometry with (or without) the strut twist through the screw of every leg
+    /// (MODELS.md §6b). Axes are normalised; each must be finite and non-zero, and at home
+    /// neither may be parallel to its leg (the spin would be undefined).
+    pub fn with_twist(mut self, twist: Option<[ScrewTwist; 6]>) -> Result<Self, ModelError> {
+        self.twist = match twist {
+            None => None,
+            Some(list) => {
+                let mut out = list;
+                for (i, (t, o)) in list.iter().zip(out.iter_mut()).enumerate() {
+                    finite(&format!("screw_leads[{i}]"), t.lead)?;
+                    o.base_axis = unit_axis(&format!("base_axes[{i}]"), &t.base_axis)?;
+                    o.platform_axis = unit_axis(&format!("platform_axes[{i}]"), &t.platform_axis)?;
+                }
+                Some(out)
+            }
+        };
+        self.check_twist()?;
+        Ok(self)
+    }
+
+    /// Checks that no joint axis is parallel to its leg at home.
+    fn check_twist(&self) -> Result<(), ModelError> {
+        let Some(twist) = &self.twist else {
+            return Ok(());
+        };
+        let home = self.home.to_isometry();
+        let r = home.rotation.to_rotation_matrix().into_inner();
+        for (i, t) in twist.iter().enumerate() {
+            let d = r * self.platform[i] + home.translation.vector - self.base[i];
+            let u = d / d.norm();
+            for (field, axis) in [
+                ("base_axes", t.base_axis),
+                ("platform_axes", r * t.platform_axis),
+            ] {
+                let sin = axis.cross(&u).norm();
+                if !(sin > 1e-3) {
+                    return Err(ModelError::Twist {
+                        field: format!("{field}[{i}]"),
+                        reason: format!(
+                            "the axis is within {:.3}° of leg {} at home, so the strut's spin \
+                             about its own axis is undefined; joint axes are across the leg",
+                            sin.clamp(0.0, 1.0).asin().to_degrees(),
+                            i + 1
+                        ),
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Base joints A_i (base frame).
@@ -233,6 +311,27 @@ impl Geometry {
     /// The home pose.
     pub fn home(&self) -> Pose {
         self.home
+    }
+
+    /// The strut twist of every leg, if the geometry models it.
+    pub fn twist(&self) -> Option<&[ScrewTwist; 6]> {
+        self.twist.as_ref()
+    }
+
+    /// Leg `i` (0-based): joints, offset and twist.
+    #[inline]
+    pub fn leg(&self, i: usize) -> Leg {
+        Leg {
+            offset: self.offsets[i],
+            base_joint: self.base[i],
+            platform_joint: self.platform[i],
+            twist: self.twist.map(|t| t[i]),
+        }
+    }
+
+    /// The six legs.
+    pub fn legs(&self) -> [Leg; 6] {
+        std::array::from_fn(|i| self.leg(i))
     }
 
     /// The platform radius: mean distance of the platform joints from the platform
@@ -297,16 +396,41 @@ impl Geometry {
     }
 }
 
-/// Rejects a non-finite value, naming the field.
+/// Largest magnitude accepted for a length or angle of the geometry: squares of larger
+/// values overflow, so a leg length of a joint at 1e308 would be infinite.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// Rejects a non-finite value, or one beyond [`MAX_MAGNITUDE`], naming the field.
 pub(crate) fn finite(field: &str, value: f64) -> Result<f64, ModelError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
+    if !value.is_finite() {
         Err(ModelError::NonFinite {
             field: field.to_owned(),
             value,
         })
+    } else if value.abs() > MAX_MAGNITUDE {
+        Err(ModelError::OutOfRange {
+            field: field.to_owned(),
+            value,
+            expected: "of magnitude at most 1e100 (larger values overflow the leg lengths)",
+        })
+    } else {
+        Ok(value)
     }
+}
+
+/// A unit vector along `v`, or an error naming `field` when it is not finite or zero.
+fn unit_axis(field: &str, v: &Vector3<f64>) -> Result<Vector3<f64>, ModelError> {
+    for (axis, c) in ["x", "y", "z"].iter().zip(v.iter()) {
+        finite(&format!("{field}.{axis}"), *c)?;
+    }
+    let n = v.norm();
+    if !(n > 0.0 && n.is_finite()) {
+        return Err(ModelError::Twist {
+            field: field.to_owned(),
+            reason: "expected a non-zero axis direction (x, y, z)".to_owned(),
+        });
+    }
+    Ok(v / n)
 }
 
 /// The RON file form of a geometry (SPEC.md, Files).
@@ -325,6 +449,12 @@ struct GeometryFile {
     platform_joint_max_angle: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     home: Option<Pose>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    screw_leads: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    base_axes: Option<Vec<[f64; 3]>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    platform_axes: Option<Vec<[f64; 3]>>,
 }
 
 fn six(field: &'static str, list: &[[f64; 3]]) -> Result<[Vector3<f64>; 6], ModelError> {
@@ -344,13 +474,7 @@ impl TryFrom<GeometryFile> for Geometry {
         let platform = six("platform_joints", &file.platform_joints)?;
         let offsets = match &file.leg_offsets {
             None => [0.0; 6],
-            Some(list) => {
-                <[f64; 6]>::try_from(list.as_slice()).map_err(|_| ModelError::WrongCount {
-                    field: "leg_offsets",
-                    expected: 6,
-                    found: list.len(),
-                })?
-            }
+            Some(list) => six_numbers("leg_offsets", list)?,
         };
         let mut geometry = Self::new(base, platform, offsets)?;
         if let Some(stroke) = file.stroke {
@@ -361,8 +485,46 @@ impl TryFrom<GeometryFile> for Geometry {
         if let Some(home) = file.home {
             geometry = geometry.with_home(home)?;
         }
-        Ok(geometry)
+        let twist = match (&file.screw_leads, &file.base_axes, &file.platform_axes) {
+            (None, None, None) => None,
+            (Some(leads), Some(base), Some(platform)) => {
+                let leads = six_numbers("screw_leads", leads)?;
+                let base = six("base_axes", base)?;
+                let platform = six("platform_axes", platform)?;
+                Some(std::array::from_fn(|i| ScrewTwist {
+                    lead: leads[i],
+                    base_axis: base[i],
+                    platform_axis: platform[i],
+                }))
+            }
+            (leads, base, platform) => {
+                let name = |present: bool, n: &'static str| (!present).then_some(n);
+                let missing: Vec<&str> = [
+                    name(leads.is_some(), "screw_leads"),
+                    name(base.is_some(), "base_axes"),
+                    name(platform.is_some(), "platform_axes"),
+                ]
+                .into_iter()
+                .flatten()
+                .collect();
+                return Err(ModelError::Twist {
+                    field: missing.join(", "),
+                    reason: "missing: screw_leads, base_axes and platform_axes model the strut \
+                             twist together; give all three or none"
+                        .to_owned(),
+                });
+            }
+        };
+        geometry.with_twist(twist)
     }
+}
+
+fn six_numbers(field: &'static str, list: &[f64]) -> Result<[f64; 6], ModelError> {
+    <[f64; 6]>::try_from(list).map_err(|_| ModelError::WrongCount {
+        field,
+        expected: 6,
+        found: list.len(),
+    })
 }
 
 impl From<Geometry> for GeometryFile {
@@ -375,6 +537,11 @@ impl From<Geometry> for GeometryFile {
             base_joint_max_angle: g.base_max_angle,
             platform_joint_max_angle: g.platform_max_angle,
             home: g.home_given.then_some(g.home),
+            screw_leads: g.twist.map(|t| t.iter().map(|x| x.lead).collect()),
+            base_axes: g.twist.map(|t| t.iter().map(|x| x.base_axis.into()).collect()),
+            platform_axes: g
+                .twist
+                .map(|t| t.iter().map(|x| x.platform_axis.into()).collect()),
         }
     }
 }

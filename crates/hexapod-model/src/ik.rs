@@ -1,5 +1,6 @@
-//! The inverse geometric model (MODELS.md §5): ρ_i = ‖t + R·B_i − A_i‖, q_i = ρ_i − L_i,
-//! and the feasibility limits of a pose: stroke q_min ≤ q_i ≤ q_max, base joint angle
+//! The inverse geometric model (MODELS.md §5): ρ_i = ‖t + R·B_i − A_i‖, q_i = ρ_i − L_i
+//! (plus the strut-twist correction p_i·θ_i/2π of MODELS.md §6b when the geometry has it,
+//! see [`crate::Leg`]), and the feasibility limits of a pose: stroke q_min ≤ q_i ≤ q_max, base joint angle
 //! acos(u_i·e_z) ≤ θ_A, platform joint angle acos(−u_i·R·n_B) ≤ θ_B with n_B = −e_z the
 //! platform −z axis (the leg leaves the platform joint along −u_i), i.e. acos(u_i·R·e_z);
 //! u_i is the unit leg vector from A_i to the platform joint, in the base frame.
@@ -92,16 +93,12 @@ impl Geometry {
         self.leg_vectors(pose).map(|v| v.norm())
     }
 
-    /// Actuator readings q_i = ρ_i − L_i at `pose`.
+    /// Actuator readings q_i = ρ_i − L_i (+ p_i·θ_i/2π with a twist term) at `pose`.
     #[inline]
     pub fn readings(&self, pose: &Isometry3<f64>) -> [f64; 6] {
-        let rho = self.leg_lengths(pose);
-        std::array::from_fn(|i| rho[i] - self.offsets[i])
-    }
-
-    /// Leg lengths ρ_i = q_i + L_i of readings `q`.
-    pub fn lengths_of_readings(&self, q: &[f64; 6]) -> [f64; 6] {
-        std::array::from_fn(|i| q[i] + self.offsets[i])
+        let r: Matrix3<f64> = pose.rotation.to_rotation_matrix().into_inner();
+        let t = pose.translation.vector;
+        std::array::from_fn(|i| self.leg(i).state(&r, &t).reading)
     }
 
     /// The inverse model with joint angles and every violated limit.
@@ -109,7 +106,7 @@ impl Geometry {
         let legs_v = self.leg_vectors(pose);
         let n_b = pose.rotation * Vector3::z();
         let lengths = legs_v.map(|v| v.norm());
-        let legs = std::array::from_fn(|i| lengths[i] - self.offsets[i]);
+        let legs = self.readings(pose);
         let unit = |i: usize| legs_v[i] / lengths[i].max(1e-300);
         let base_joint_angles =
             std::array::from_fn(|i| unit(i).z.clamp(-1.0, 1.0).acos().to_degrees());
@@ -165,16 +162,17 @@ impl Geometry {
 
     /// Whether `pose` satisfies the stroke and joint-angle limits (no allocation).
     pub fn within_limits(&self, pose: &Isometry3<f64>) -> bool {
-        let legs_v = self.leg_vectors(pose);
+        let r: Matrix3<f64> = pose.rotation.to_rotation_matrix().into_inner();
+        let t = pose.translation.vector;
         let n_b = pose.rotation * Vector3::z();
         let cos_a = self.base_max_angle.map(|m| m.to_radians().cos());
         let cos_b = self.platform_max_angle.map(|m| m.to_radians().cos());
         (0..6).all(|i| {
-            let rho = legs_v[i].norm();
-            let q = rho - self.offsets[i];
+            let state = self.leg(i).state(&r, &t);
+            let (rho, q, d) = (state.length, state.reading, state.leg_vector);
             self.stroke.is_none_or(|s| s.contains(q))
-                && cos_a.is_none_or(|c| legs_v[i].z >= c * rho)
-                && cos_b.is_none_or(|c| legs_v[i].dot(&n_b) >= c * rho)
+                && cos_a.is_none_or(|c| d.z >= c * rho)
+                && cos_b.is_none_or(|c| d.dot(&n_b) >= c * rho)
         })
     }
 }

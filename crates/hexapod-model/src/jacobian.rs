@@ -1,6 +1,7 @@
-//! The inverse kinematic Jacobian (MODELS.md §5): ρ̇ = J·[v; ω] with row
+//! The inverse kinematic Jacobian (MODELS.md §5): q̇ = J·[v; ω] with row
 //! J_i = [u_iᵀ, ((R·B_i) × u_i)ᵀ], u_i the unit leg vector, v the platform-origin velocity
-//! and ω the angular velocity, both in the base frame.
+//! and ω the angular velocity, both in the base frame. With the strut-twist term
+//! (MODELS.md §6b) the rows are those of the full reading, [`crate::LegState::pose_row`].
 //!
 //! Its columns mix units (length/length for v, length/radian for ω). The conditioning
 //! measures therefore use the scaled matrix J·diag(1, 1, 1, 1/r, 1/r, 1/r), r the
@@ -8,7 +9,7 @@
 //! tangential speed r·ω it gives at the platform joints. `determinant` is that of the
 //! unscaled J.
 
-use nalgebra::{Isometry3, Matrix6, RowVector6};
+use nalgebra::{Isometry3, Matrix6};
 
 use crate::geometry::Geometry;
 
@@ -30,18 +31,15 @@ pub struct JacobianReport {
 }
 
 impl Geometry {
-    /// The inverse Jacobian J at `pose` (rows [u_iᵀ, ((R·B_i) × u_i)ᵀ]).
+    /// The inverse Jacobian J = ∂q/∂[v; ω] at `pose` (rows [u_iᵀ, ((R·B_i) × u_i)ᵀ]
+    /// without twist).
     #[inline]
     pub fn jacobian(&self, pose: &Isometry3<f64>) -> Matrix6<f64> {
         let r = pose.rotation.to_rotation_matrix().into_inner();
         let t = pose.translation.vector;
         let mut j = Matrix6::zeros();
         for i in 0..6 {
-            let rb = r * self.platform[i];
-            let leg = rb + t - self.base[i];
-            let u = leg / leg.norm();
-            let m = rb.cross(&u);
-            j.set_row(i, &RowVector6::new(u.x, u.y, u.z, m.x, m.y, m.z));
+            j.set_row(i, &self.leg(i).state(&r, &t).pose_row());
         }
         j
     }

@@ -4,14 +4,16 @@
 //! Conventions (SPEC.md): a pose `(tx, ty, tz, rx, ry, rz)` places the platform frame in
 //! the base frame with R = Rz(rz)·Ry(ry)·Rx(rx), angles in degrees; a platform point B
 //! maps to R·B + t; leg i has length ρ_i = ‖R·B_i + t − A_i‖ = q_i + L_i, q_i the
-//! actuator reading. One length unit throughout (the fixtures use millimetres).
+//! actuator reading. A geometry may also model the strut twist through the screw of each
+//! leg (MODELS.md §6b): q_i = ρ_i − L_i + p_i·θ_i/2π, see [`Leg`]. One length unit
+//! throughout (the fixtures use millimetres).
 //!
 //! ```
 //! use hexapod_model::{Pose, SymmetricLayout};
 //! let geometry = SymmetricLayout::bora_like().build()?;
 //! let pose = Pose::new(2.0, 0.0, 145.0, 0.0, 1.0, 0.0).to_isometry();
 //! let q = geometry.readings(&pose);
-//! let back = geometry.forward_from_readings(&q, &geometry.home().to_isometry())?;
+//! let back = geometry.forward(&q, &geometry.home().to_isometry())?;
 //! assert!(geometry.pose_distance(&back.pose, &pose) < 1e-9);
 //! # Ok::<(), hexapod_model::ModelError>(())
 //! ```
@@ -22,6 +24,7 @@ mod fk;
 mod geometry;
 mod ik;
 mod jacobian;
+mod leg;
 mod pose;
 mod symmetric;
 mod workspace;
@@ -29,9 +32,10 @@ mod workspace;
 pub use crate::assembly::AssemblyOptions;
 pub use crate::error::ModelError;
 pub use crate::fk::{FkOptions, FkSolution};
-pub use crate::geometry::{Geometry, Stroke};
+pub use crate::geometry::{Geometry, MAX_MAGNITUDE, Stroke};
 pub use crate::ik::{LegSolution, LimitKind, Violation};
 pub use crate::jacobian::JacobianReport;
+pub use crate::leg::{Leg, LegState, ScrewTwist};
 pub use crate::pose::Pose;
 pub use crate::symmetric::SymmetricLayout;
 pub use crate::workspace::{Slice, Workspace, WorkspaceOptions};

@@ -65,6 +65,28 @@ impl SymmetricLayout {
         }
     }
 
+    /// The nominal BORA-class geometry of the calibration examples and tests (mm): base
+    /// joints on a circle of radius 80 at 120°·k ∓ 10°, platform joints on a circle of
+    /// radius 50 at 120°·k + 60° ∓ 10° (legs 2k+2, 2k+3), both in their frame's z = 0
+    /// plane, home 144 above the base with every reading 115; no limits. The starting
+    /// point for calibrating the real set (`../shared/data/bora-hexapod/`), written out as
+    /// `fixtures/hexapod-calib-nominal.ron`.
+    pub fn bora_nominal() -> Self {
+        Self {
+            base_radius: 80.0,
+            platform_radius: 50.0,
+            base_half_angle: 10.0,
+            platform_half_angle: 10.0,
+            phase: 0.0,
+            base_height: 0.0,
+            platform_height: 0.0,
+            home_height: 144.0,
+            home_reading: 115.0,
+            stroke: None,
+            joint_max_angles: (None, None),
+        }
+    }
+
     /// The geometry of this layout.
     pub fn build(&self) -> Result<Geometry, ModelError> {
         for (field, v) in [

@@ -76,7 +76,8 @@ fn exhaustive(g: &Geometry, lengths: &[f64; 6]) -> Vec<[Vector3<f64>; 6]> {
 }
 
 fn check(g: &Geometry, lengths: &[f64; 6]) -> (usize, usize) {
-    let modes = g.assembly_modes(lengths, AssemblyOptions::default());
+    let readings = std::array::from_fn(|i| lengths[i] - g.leg_offsets()[i]);
+    let modes = g.assembly_modes(&readings, AssemblyOptions::default());
     let ours: Vec<_> = modes
         .iter()
         .map(|s| {
@@ -122,12 +123,13 @@ fn generic_geometry_finds_every_mode_of_the_exhaustive_search() {
 #[test]
 fn planar_h811_modes_come_in_mirror_pairs() {
     let g = common::h811();
-    let lengths = g.lengths_of_readings(&[2.0, 1.0, 0.5, -1.0, 0.0, 1.0]);
+    let readings = [2.0, 1.0, 0.5, -1.0, 0.0, 1.0];
+    let lengths = std::array::from_fn(|i| readings[i] + g.leg_offsets()[i]);
     let (ours, reference) = check(&g, &lengths);
     eprintln!("h811: {ours} modes, exhaustive search {reference}");
     assert_eq!(ours % 2, 0);
     let c = g.planar_base_height().unwrap();
-    let modes = g.assembly_modes(&lengths, AssemblyOptions::default());
+    let modes = g.assembly_modes(&readings, AssemblyOptions::default());
     for s in &modes {
         let p = Pose::from_isometry(&s.pose);
         let mirrored = joints(&g, &p).map(|v| Vector3::new(v.x, v.y, 2.0 * c - v.z));

@@ -87,8 +87,8 @@ proptest! {
     fn fk_of_ik_round_trips(p in pose_strategy(), which in 0usize..3) {
         let g = [bora(), common::h811(), common::generic()][which].clone();
         let target = shifted(&g, p);
-        let rho = g.leg_lengths(&target);
-        let found = g.forward(&rho, &g.home().to_isometry()).unwrap();
+        let q = g.readings(&target);
+        let found = g.forward(&q, &g.home().to_isometry()).unwrap();
         // Length units: platform joint positions agree to 1e-9.
         let r_found = found.pose.rotation.to_rotation_matrix();
         let r_target = target.rotation.to_rotation_matrix();
@@ -146,7 +146,7 @@ proptest! {
             Translation3::from(t + Vector3::new(0.5, -0.5, 1.0)),
             UnitQuaternion::from_scaled_axis(Vector3::new(0.01, 0.02, -0.01)) * mirror.rotation,
         );
-        let found = g.forward(&a, &start).unwrap();
+        let found = g.forward(&g.readings(&x), &start).unwrap();
         prop_assert!(g.pose_distance(&found.pose, &mirror) < 1e-9);
     }
 }
@@ -154,8 +154,9 @@ proptest! {
 #[test]
 fn unreachable_lengths_fail_with_the_residual() {
     let g = bora();
-    // Legs far too long for the joints to be apart that much in any pose? No: too short.
-    let err = g.forward(&[1.0; 6], &g.home().to_isometry()).unwrap_err();
+    // Legs far too short for the joints to be that close in any pose.
+    let q = std::array::from_fn(|i| 1.0 - g.leg_offsets()[i]);
+    let err = g.forward(&q, &g.home().to_isometry()).unwrap_err();
     let msg = err.to_string();
     assert!(msg.contains("residual"), "{msg}");
     match err {
@@ -179,16 +180,16 @@ fn batch_matches_single_solves() {
                 -2.0,
                 10.0 * s,
             );
-            g.leg_lengths(&p.to_isometry())
+            g.readings(&p.to_isometry())
         })
         .collect();
     let batch = g.forward_batch(&rows, 16);
     assert_eq!(batch.len(), rows.len());
     for (row, result) in rows.iter().zip(&batch) {
         let s = result.as_ref().unwrap();
-        let rho = g.leg_lengths(&s.pose);
+        let q = g.readings(&s.pose);
         for i in 0..6 {
-            assert!((rho[i] - row[i]).abs() < 1e-9);
+            assert!((q[i] - row[i]).abs() < 1e-9);
         }
     }
 }

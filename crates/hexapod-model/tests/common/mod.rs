@@ -56,3 +56,20 @@ pub fn generic() -> Geometry {
         .with_home(Pose::default())
         .unwrap()
 }
+
+/// `g` with a screw twist on every leg: lead `lead` (alternating sign with `alternate`)
+/// and tangential joint axes turned by a few degrees per leg, so the axes are generic.
+pub fn twisted(g: &Geometry, lead: f64) -> Geometry {
+    use hexapod_model::ScrewTwist;
+    use nalgebra::UnitQuaternion;
+    let twist = std::array::from_fn(|i| {
+        let t = ScrewTwist::tangential(lead, &g.base_joints()[i], &g.platform_joints()[i]);
+        let turn = |deg: f64| UnitQuaternion::from_scaled_axis(Vector3::z() * deg.to_radians());
+        ScrewTwist {
+            lead: lead * (1.0 + 0.03 * i as f64),
+            base_axis: turn(7.0 * i as f64 - 15.0) * t.base_axis,
+            platform_axis: turn(20.0 - 5.0 * i as f64) * t.platform_axis,
+        }
+    });
+    g.clone().with_twist(Some(twist)).unwrap()
+}
