@@ -1,28 +1,35 @@
-//! Per-leg calibration: which start, which solver, which readings, how well known.
+//! Per-leg calibration: which model, which start, which readings, how well known.
 //!
 //! With the full platform pose measured, the six legs decouple (Zhuang & Roth 1993): each
-//! leg's seven parameters `(L, A, B)` are identified from that leg's readings alone. Per leg:
+//! leg's parameters are identified from that leg's readings alone. Per leg:
 //!
-//! 1. Levenberg–Marquardt ([`ResidualKind`]) from the nominal parameters and, when
-//!    `N ≥ 17`, from the closed-form linear start; the lower cost wins, so the calibration
-//!    converges even when the poses are measured in another frame (a camera) than the
-//!    nominal base frame — the identified `A_i` are then in the measurement frame.
-//! 2. With `robust`, IRLS with a redescending weight flags gross errors (see `robust.rs`)
-//!    and the leg is refitted without them.
-//! 3. The identification Jacobian at the solution gives the condition number, the
-//!    observability indices and the parameter standard deviations; a pose set that leaves
-//!    a direction unobservable is an error naming it.
+//! 1. Each model asked for ([`LegModel`]) is fitted from all its starts (`fit.rs`): the
+//!    classical leg `(L, A, B)` from the nominal parameters and the closed-form linear
+//!    start; the twist model (MODELS.md §6b) adds the screw lead and, where the data
+//!    determine them, the in-plane angles of the joint axes.
+//! 2. With `robust`, gross errors are flagged and the leg refitted without them, in each
+//!    model (`robust.rs`): the twist term is not mistaken for outliers.
+//! 3. k-fold cross-validation (`crossval.rs`) of every model tried, on the same readings
+//!    (those the most general model kept). [`LegModel::Auto`] keeps the twist model only
+//!    where it predicts held-out poses better and its lead is significant (|p| ≥ 3σ).
+//!    A lead the poses cannot identify falls back to the classical leg, with the reason.
+//! 4. The identification Jacobian at the solution gives the condition number, the
+//!    observability indices and the parameter standard deviations (lead and axis angles
+//!    included); a pose set that leaves a direction unobservable is an error naming it,
+//!    and a fit that fails where the nominal geometry is observable is reported as a
+//!    likely gross error, not as a pose-set problem.
+
+use hexapod_model::{Geometry, Leg, ModelError, ScrewTwist};
 
 use crate::advice::pose_advice;
+use crate::crossval::cross_validated_rms;
 use crate::error::CalibError;
-use crate::identifiability::{Identifiability, analyse, describe_direction};
-use crate::linear_start::{LINEAR_UNKNOWNS, linear_start};
-use crate::lm::{LmSettings, LmWorkspace, ResidualKind, minimise};
-use crate::measurement::{
-    LEG_UNKNOWNS, LEGS, LegParameters, Measurement, Observation, observations,
-};
-use crate::robust::{MIN_KEPT, Weight, mad_scale};
-use faer::Mat;
+use crate::fit::{Fitted, Kind, LegProblem};
+use crate::identifiability::{Identifiability, describe_direction};
+use crate::lm::{LmSettings, ResidualKind};
+use crate::measurement::{LEG_UNKNOWNS, LEGS, Measurement, observations};
+use crate::models::TwistFixed;
+use crate::robust::robust_fit;
 
 /// Settings of [`calibrate`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +45,13 @@ pub struct CalibrationOptions {
     pub max_outlier_fraction: f64,
     /// Iteration limit of each Levenberg–Marquardt run (default 200).
     pub max_iterations: usize,
+    /// Which leg model(s) to fit (default [`LegModel::Auto`]).
+    pub model: LegModel,
+    /// Folds of the cross-validation (default 5).
+    pub folds: usize,
+    /// Identify the joint axes' in-plane angles in the twist model where the data
+    /// determine them (default true); otherwise only the lead, with the starting axes.
+    pub identify_axes: bool,
 }
 
 impl Default for CalibrationOptions {
@@ -48,6 +62,34 @@ impl Default for CalibrationOptions {
             outlier_cut: 4.685,
             max_outlier_fraction: 0.2,
             max_iterations: 200,
+            model: LegModel::Auto,
+            folds: 5,
+            identify_axes: true,
+        }
+    }
+}
+
+/// Which leg model the calibration fits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum LegModel {
+    /// `q = ρ − L`: offset and joint centres (7 unknowns).
+    Classical,
+    /// `q = ρ − L + p·θ/2π` (MODELS.md §6b): also the screw lead and, where the data
+    /// determine them, the joint axes' in-plane angles (8 or 10 unknowns).
+    Twist,
+    /// Both; keeps the twist model on a leg only where it predicts better.
+    #[default]
+    Auto,
+}
+
+impl LegModel {
+    /// `classical`, `twist` or `auto`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Classical => "classical",
+            Self::Twist => "twist",
+            Self::Auto => "auto",
         }
     }
 }
@@ -71,6 +113,12 @@ impl CalibrationOptions {
         self.residual = residual;
         self
     }
+
+    /// Options fitting the given leg model(s).
+    pub fn model(mut self, model: LegModel) -> Self {
+        self.model = model;
+        self
+    }
 }
 
 /// Which start produced the retained solution.
@@ -81,16 +129,48 @@ pub enum Start {
     Nominal,
     /// The closed-form linear solution.
     Linear,
+    /// An earlier fit of the same leg (robust refits).
+    Previous,
+}
+
+/// The twist model's estimates on one leg, whether or not the leg keeps it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwistEstimate {
+    /// The identified leg (joints, offset, lead and axes).
+    pub leg: Leg,
+    /// Standard deviation of the lead.
+    pub lead_std: f64,
+    /// Whether the joint axes were identified (otherwise the starting axes were kept).
+    pub axes_identified: bool,
+    /// Standard deviations of the base and platform axis angles (radians), when identified.
+    pub axis_angle_std: Option<[f64; 2]>,
+}
+
+/// k-fold cross-validated RMS of each model tried (length units).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CrossValidation {
+    /// The classical leg's.
+    pub classical: Option<f64>,
+    /// The twist model's.
+    pub twist: Option<f64>,
 }
 
 /// One leg's calibration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LegCalibration {
-    /// Identified parameters.
-    pub parameters: LegParameters,
-    /// Explicit residual of every pose with the nominal parameters.
+    /// The identified leg in the model kept (with its twist term for the twist model).
+    pub leg: Leg,
+    /// The model kept: [`LegModel::Classical`] or [`LegModel::Twist`].
+    pub model: LegModel,
+    /// The twist model's estimates, when it was fitted.
+    pub twist: Option<TwistEstimate>,
+    /// Cross-validated RMS of each model tried.
+    pub cv_rms: CrossValidation,
+    /// Why the twist model was not kept, when it was tried and not kept.
+    pub note: Option<String>,
+    /// Explicit residual of every pose with the nominal leg.
     pub residuals_before: Vec<f64>,
-    /// Explicit residual of every pose (outliers included) with the identified parameters.
+    /// Explicit residual of every pose (outliers included) with the identified leg.
     pub residuals: Vec<f64>,
     /// RMS of `residuals_before`.
     pub rms_before: f64,
@@ -118,7 +198,19 @@ impl LegCalibration {
 
     /// Standard deviations of offset, base joint x y z, platform joint x y z.
     pub fn parameter_std(&self) -> [f64; LEG_UNKNOWNS] {
-        self.identifiability.parameter_std
+        std::array::from_fn(|i| {
+            self.identifiability
+                .parameter_std
+                .get(i)
+                .copied()
+                .unwrap_or(f64::INFINITY)
+        })
+    }
+
+    /// The lead and its standard deviation, for a leg that keeps the twist model.
+    pub fn lead(&self) -> Option<(f64, f64)> {
+        let twist = self.twist.filter(|_| self.model == LegModel::Twist)?;
+        Some((twist.leg.twist?.lead, twist.lead_std))
     }
 }
 
@@ -145,27 +237,67 @@ impl Calibration {
             .collect()
     }
 
-    /// The identified parameters of the six legs.
-    pub fn parameters(&self) -> [LegParameters; LEGS] {
-        std::array::from_fn(|i| self.legs[i].parameters)
+    /// The identified legs.
+    pub fn legs(&self) -> [Leg; LEGS] {
+        std::array::from_fn(|i| self.legs[i].leg)
+    }
+
+    /// The calibrated geometry: `nominal` with the identified legs (limits and home kept).
+    /// When any leg keeps the twist model, the others get a zero lead on their starting
+    /// axes, so that the file's `screw_leads`, `base_axes`, `platform_axes` are complete.
+    pub fn geometry(&self, nominal: &Geometry) -> Result<Geometry, ModelError> {
+        let mut legs = self.legs();
+        if legs.iter().any(|l| l.twist.is_some()) {
+            for (i, leg) in legs.iter_mut().enumerate() {
+                if leg.twist.is_none() {
+                    let start = start_axes(&nominal.leg(i));
+                    leg.twist = Some(ScrewTwist {
+                        lead: 0.0,
+                        base_axis: start.base_axis,
+                        platform_axis: start.platform_axis,
+                    });
+                }
+            }
+        }
+        nominal.with_leg_models(&legs)
     }
 }
 
-/// Checks that every pose and reading is finite.
+/// The twist model's starting axes of a leg: its own axes when the nominal geometry has
+/// them, else tangential ([`ScrewTwist::tangential`]).
+fn start_axes(nominal: &Leg) -> TwistFixed {
+    let t = nominal.twist.unwrap_or_else(|| {
+        ScrewTwist::tangential(0.0, &nominal.base_joint, &nominal.platform_joint)
+    });
+    TwistFixed {
+        base_axis: t.base_axis,
+        platform_axis: t.platform_axis,
+    }
+}
+
+/// Checks that every pose and reading is finite and within [`hexapod_model::MAX_MAGNITUDE`]
+/// (beyond it, squares overflow and residuals become infinite).
 pub(crate) fn check_finite(measurements: &[Measurement]) -> Result<(), CalibError> {
+    let ok = |v: f64| v.is_finite() && v.abs() <= hexapod_model::MAX_MAGNITUDE;
     for (k, m) in measurements.iter().enumerate() {
         let t = m.pose.translation.vector;
         let q = m.pose.rotation.coords;
-        if !(t.iter().chain(q.iter()).all(|v| v.is_finite())) {
+        if let Some((i, v)) = t.iter().enumerate().find(|(_, v)| !ok(**v)) {
             return Err(CalibError::NonFinite {
                 pose: k + 1,
-                field: "pose".to_string(),
+                field: format!("{} = {v}", ["tx", "ty", "tz"][i]),
             });
         }
-        if let Some(i) = m.readings.iter().position(|v| !v.is_finite()) {
+        if !q.iter().all(|v| v.is_finite()) {
             return Err(CalibError::NonFinite {
                 pose: k + 1,
-                field: format!("q{}", i + 1),
+                field: "pose rotation".to_string(),
+            });
+        }
+        if let Some((i, v)) = m.readings.iter().enumerate().find(|(_, v)| !ok(**v)) {
+            return Err(CalibError::NonFinite {
+                pose: k + 1,
+                field: format!("q{} = {v}", i + 1),
             });
         }
     }
@@ -175,38 +307,43 @@ pub(crate) fn check_finite(measurements: &[Measurement]) -> Result<(), CalibErro
 /// Calibrates all six legs from `measurements`, starting from `nominal`.
 ///
 /// ```
-/// use hexapod_calib::{CalibrationOptions, LegParameters, Measurement, calibrate};
-/// use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+/// use hexapod_calib::{CalibrationOptions, LegModel, Measurement, calibrate};
+/// use hexapod_model::{Pose, SymmetricLayout};
 ///
-/// let truth: [LegParameters; 6] = std::array::from_fn(|i| {
-///     let a = i as f64 * 1.047;
-///     LegParameters::new(30.0, Point3::new(80.0 * a.cos(), 80.0 * a.sin(), 0.0),
-///                        Point3::new(50.0 * (a + 0.5).cos(), 50.0 * (a + 0.5).sin(), 0.0))
-/// });
+/// let nominal = SymmetricLayout::bora_nominal().build()?;
+/// let mut truth = nominal.clone();
+/// let mut legs = truth.legs();
+/// for leg in &mut legs { leg.base_joint.x += 0.5; leg.offset -= 0.3; }
+/// truth = truth.with_leg_models(&legs)?;
 /// let measurements: Vec<Measurement> = (0..30).map(|k| {
 ///     let s = k as f64;
-///     let pose = Isometry3::from_parts(
-///         Vector3::new(5.0 * (0.7 * s).sin(), 5.0 * (1.3 * s).cos(), 144.0 + (2.1 * s).sin()).into(),
-///         UnitQuaternion::from_euler_angles(0.1 * (0.9 * s).sin(), 0.1 * (1.7 * s).cos(), 0.2 * (0.4 * s).sin()),
-///     );
-///     Measurement::new(pose, std::array::from_fn(|i| truth[i].length(&pose) - truth[i].offset))
+///     let pose = Pose::new(5.0 * (0.7 * s).sin(), 5.0 * (1.3 * s).cos(), 144.0 + (2.1 * s).sin(),
+///                          6.0 * (0.9 * s).sin(), 6.0 * (1.7 * s).cos(), 11.0 * (0.4 * s).sin())
+///         .to_isometry();
+///     Measurement::new(pose, truth.readings(&pose))
 /// }).collect();
-/// let mut nominal = truth;
-/// for leg in &mut nominal { leg.base_joint.x += 0.5; leg.offset -= 0.3; }
-/// let cal = calibrate(&measurements, &nominal, &CalibrationOptions::default())?;
+/// let options = CalibrationOptions::default().model(LegModel::Classical);
+/// let cal = calibrate(&measurements, &nominal, &options)?;
 /// assert!(cal.rms_after < 1e-9);
-/// assert!((cal.legs[0].parameters.base_joint - truth[0].base_joint).norm() < 1e-8);
-/// # Ok::<(), hexapod_calib::CalibError>(())
+/// assert!((cal.legs[0].leg.base_joint - legs[0].base_joint).norm() < 1e-8);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn calibrate(
     measurements: &[Measurement],
-    nominal: &[LegParameters; LEGS],
+    nominal: &Geometry,
     options: &CalibrationOptions,
 ) -> Result<Calibration, CalibError> {
     check_finite(measurements)?;
+    if measurements.len() < LEG_UNKNOWNS {
+        return Err(CalibError::TooFewPoses {
+            leg: 0,
+            poses: measurements.len(),
+            required: LEG_UNKNOWNS,
+        });
+    }
     let mut legs = Vec::with_capacity(LEGS);
-    for (leg, start) in nominal.iter().enumerate() {
-        legs.push(calibrate_leg(measurements, leg, start, options)?);
+    for leg in 0..LEGS {
+        legs.push(calibrate_leg(measurements, leg, &nominal.leg(leg), options)?);
     }
     let total = |f: &dyn Fn(&LegCalibration) -> (f64, usize)| {
         let (ss, n) = legs
@@ -233,11 +370,21 @@ pub fn calibrate(
     })
 }
 
+/// Significance (in standard deviations) a lead needs for `auto` to keep the twist model.
+const LEAD_SIGNIFICANCE: f64 = 3.0;
+
+/// One model's result on a leg.
+struct Tried {
+    fitted: Fitted,
+    kept: Vec<bool>,
+    identifiability: Identifiability,
+}
+
 /// Calibrates leg `leg` (0-based) from `measurements`, starting from `nominal`.
 pub fn calibrate_leg(
     measurements: &[Measurement],
     leg: usize,
-    nominal: &LegParameters,
+    nominal: &Leg,
     options: &CalibrationOptions,
 ) -> Result<LegCalibration, CalibError> {
     assert!(leg < LEGS, "leg index {leg} out of range");
@@ -251,67 +398,153 @@ pub fn calibrate_leg(
         });
     }
     let obs = observations(measurements, leg);
-    let settings = LmSettings {
-        max_iterations: options.max_iterations,
-        ..LmSettings::default()
+    let problem = LegProblem {
+        observations: &obs,
+        nominal: [
+            nominal.offset,
+            nominal.base_joint.x,
+            nominal.base_joint.y,
+            nominal.base_joint.z,
+            nominal.platform_joint.x,
+            nominal.platform_joint.y,
+            nominal.platform_joint.z,
+        ],
+        axes: start_axes(nominal),
+        lead: nominal.twist.map_or(0.0, |t| t.lead),
+        identify_axes: options.identify_axes,
+        settings: LmSettings {
+            max_iterations: options.max_iterations,
+            ..LmSettings::default()
+        },
+        residual: options.residual,
     };
-    let kind = options.residual;
-    let mut ws = LmWorkspace::new(n);
-    let ones = vec![1.0; n];
     let all = vec![true; n];
-
-    let nominal_p = nominal.to_array();
-    let mut best = minimise(&mut ws, &obs, &ones, kind, &nominal_p, &settings);
-    let mut start = Start::Nominal;
-    let mut linear_consistency = None;
-    let linear = if n >= LINEAR_UNKNOWNS {
-        linear_start(&obs, &all)
-    } else {
-        None
-    };
-    if let Some(lin) = linear {
-        linear_consistency = Some(lin.consistency);
-        let fit = minimise(&mut ws, &obs, &ones, kind, &lin.params, &settings);
-        if fit.cost.is_finite() && (!best.cost.is_finite() || fit.cost < best.cost) {
-            best = fit;
-            start = Start::Linear;
+    let attempt = |kind: Kind| {
+        let fitted = problem.fit(kind, &all, None);
+        let (fitted, kept) = if options.robust {
+            robust_fit(
+                &problem,
+                kind,
+                &fitted,
+                options.outlier_cut,
+                options.max_outlier_fraction,
+            )
+        } else {
+            (fitted, all.clone())
+        };
+        let identifiability = problem.identifiability(&fitted.params, &kept);
+        Tried {
+            fitted,
+            kept,
+            identifiability,
         }
-    }
-    let mut params = best.params;
-    let mut iterations = best.iterations;
-    let mut kept = all.clone();
-    if options.robust {
-        let (p, flags, its) = robust_fit(&mut ws, &obs, kind, &params, &settings, options);
-        params = p;
-        kept = flags;
-        iterations = its;
-    }
-    if !params.iter().all(|v| v.is_finite()) {
-        return Err(CalibError::NotConverged {
-            leg: leg + 1,
-            iterations,
-        });
-    }
-    let identifiability = analysis(&obs, &kept, &params);
-    if !identifiability.is_identifiable() {
-        let s = identifiability.singular_values;
-        return Err(CalibError::Unidentifiable {
-            leg: leg + 1,
-            directions: identifiability
-                .null_directions
-                .iter()
-                .map(describe_direction)
-                .collect(),
-            rcond: if s[0] > 0.0 {
-                s[LEG_UNKNOWNS - 1] / s[0]
+    };
+    let mut note = None;
+    let twist = match options.model {
+        LegModel::Classical => None,
+        _ => {
+            let t = attempt(Kind::Twist);
+            if t.identifiability.involves(7) {
+                note = Some(
+                    "the poses cannot identify the screw lead (they hardly turn the strut about \
+                     its own axis): classical model kept"
+                        .to_string(),
+                );
+                None
             } else {
-                0.0
-            },
-            advice: pose_advice(&obs, &kept),
-        });
+                Some(t)
+            }
+        }
+    };
+    let classical = match (options.model, &twist) {
+        (LegModel::Twist, Some(_)) => None,
+        _ => Some(attempt(Kind::Classical)),
+    };
+    // Cross-validation on the readings the most general model kept.
+    let mask = twist
+        .as_ref()
+        .or(classical.as_ref())
+        .map_or(all.clone(), |t| t.kept.clone());
+    let cv_rms = CrossValidation {
+        classical: classical
+            .as_ref()
+            .and_then(|_| cross_validated_rms(&problem, Kind::Classical, &mask, options.folds)),
+        twist: twist
+            .as_ref()
+            .and_then(|_| cross_validated_rms(&problem, Kind::Twist, &mask, options.folds)),
+    };
+    let twist_estimate = twist.as_ref().map(|t| estimate(&problem, t));
+    let keep_twist = match (&twist, &classical) {
+        (Some(_), None) => true,
+        (None, _) => false,
+        (Some(t), Some(_)) => {
+            let lead = t.fitted.params[7];
+            let std = t.identifiability.parameter_std[7];
+            let significant = lead.abs() >= LEAD_SIGNIFICANCE * std;
+            let better = match (cv_rms.twist, cv_rms.classical) {
+                (Some(a), Some(b)) => a < b,
+                _ => false,
+            };
+            if !significant {
+                note = Some(format!(
+                    "the lead {lead:.3e} ± {std:.1e} is not significant: classical model kept"
+                ));
+            } else if !better {
+                note = Some(
+                    "the twist model does not predict held-out poses better: classical model kept"
+                        .to_string(),
+                );
+            }
+            significant && better
+        }
+    };
+    let (chosen, model) = match (keep_twist, twist, classical) {
+        (true, Some(t), _) | (_, Some(t), None) => (t, LegModel::Twist),
+        (_, _, Some(c)) => (c, LegModel::Classical),
+        (_, None, None) => (attempt(Kind::Classical), LegModel::Classical),
+    };
+    finish(
+        &problem,
+        leg,
+        nominal,
+        chosen,
+        model,
+        twist_estimate,
+        cv_rms,
+        note,
+    )
+}
+
+/// The twist model's estimate for the report.
+fn estimate(problem: &LegProblem<'_>, t: &Tried) -> TwistEstimate {
+    let p = &t.fitted.params;
+    let std = &t.identifiability.parameter_std;
+    TwistEstimate {
+        leg: problem.leg(p),
+        lead_std: std.get(7).copied().unwrap_or(f64::INFINITY),
+        axes_identified: p.len() == 10,
+        axis_angle_std: (p.len() == 10).then(|| [std[8], std[9]]),
     }
-    let residuals_before: Vec<f64> = obs.iter().map(|o| o.explicit(&nominal_p).0).collect();
-    let residuals: Vec<f64> = obs.iter().map(|o| o.explicit(&params).0).collect();
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    problem: &LegProblem<'_>,
+    leg: usize,
+    nominal: &Leg,
+    chosen: Tried,
+    model: LegModel,
+    twist: Option<TwistEstimate>,
+    cv_rms: CrossValidation,
+    note: Option<String>,
+) -> Result<LegCalibration, CalibError> {
+    let Tried {
+        fitted,
+        kept,
+        identifiability,
+    } = chosen;
+    let n = kept.len();
+    let residuals = problem.residuals(&fitted.params);
     let kept_residuals = || {
         residuals
             .iter()
@@ -320,16 +553,63 @@ pub fn calibrate_leg(
             .map(|(r, _)| *r)
     };
     let kept_count = kept.iter().filter(|k| **k).count();
+    let rms_after = rms(kept_residuals(), kept_count);
+    if !(fitted.params.iter().all(|v| v.is_finite()) && rms_after.is_finite()) {
+        return Err(CalibError::NotConverged {
+            leg: leg + 1,
+            iterations: fitted.iterations,
+        });
+    }
+    if !identifiability.is_identifiable() {
+        // A pose set that identifies the nominal leg: the fit, not the poses, went wrong.
+        let at_nominal = problem.identifiability(&problem.nominal, &kept);
+        if at_nominal.is_identifiable() {
+            let (worst, r) = residuals
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| kept[*k])
+                .fold((0, 0.0_f64), |a, (k, r)| if r.abs() > a.1.abs() { (k, *r) } else { a });
+            return Err(CalibError::Implausible {
+                leg: leg + 1,
+                pose: worst + 1,
+                residual: r,
+            });
+        }
+        let s = &identifiability.singular_values;
+        return Err(CalibError::Unidentifiable {
+            leg: leg + 1,
+            directions: identifiability
+                .null_directions
+                .iter()
+                .map(|d| describe_direction(d))
+                .collect(),
+            rcond: if s[0] > 0.0 { s[s.len() - 1] / s[0] } else { 0.0 },
+            advice: pose_advice(problem.observations, &kept),
+        });
+    }
+    let residuals_before: Vec<f64> = problem
+        .observations
+        .iter()
+        .map(|o| nominal.state(&o.rotation, &o.translation).reading - o.reading)
+        .collect();
+    let leg_model = match model {
+        LegModel::Twist => problem.leg(&fitted.params),
+        _ => problem.leg(&fitted.params[..LEG_UNKNOWNS]),
+    };
     Ok(LegCalibration {
-        parameters: LegParameters::from_array(&params),
+        leg: leg_model,
+        model,
+        twist,
+        cv_rms,
+        note: if model == LegModel::Twist { None } else { note },
         rms_before: rms(residuals_before.iter().copied(), n),
-        rms_after: rms(kept_residuals(), kept_count),
+        rms_after,
         max_after: kept_residuals().fold(0.0, |a, r| a.max(r.abs())),
         outliers: (0..n).filter(|&k| !kept[k]).collect(),
         identifiability,
-        start,
-        iterations,
-        linear_consistency,
+        start: fitted.start,
+        iterations: fitted.iterations,
+        linear_consistency: fitted.linear_consistency,
         residuals_before,
         residuals,
     })
@@ -342,100 +622,3 @@ fn rms(values: impl Iterator<Item = f64>, count: usize) -> f64 {
     (values.map(|r| r * r).sum::<f64>() / count as f64).sqrt()
 }
 
-/// Identifiability of `params` from the kept readings (explicit-residual Jacobian).
-pub(crate) fn analysis(
-    obs: &[Observation],
-    kept: &[bool],
-    params: &[f64; LEG_UNKNOWNS],
-) -> Identifiability {
-    let mut jac = Mat::<f64>::zeros(obs.len(), LEG_UNKNOWNS);
-    let mut rss = 0.0;
-    for (k, o) in obs.iter().enumerate() {
-        if !kept[k] {
-            continue;
-        }
-        let (r, g) = o.explicit(params);
-        rss += r * r;
-        for (j, gj) in g.iter().enumerate() {
-            jac[(k, j)] = *gj;
-        }
-    }
-    analyse(&jac, kept.iter().filter(|k| **k).count(), rss)
-}
-
-/// IRLS (Huber, then Tukey), flagging, capping and the final refit without the flagged
-/// readings. Returns the parameters, the kept mask and the final fit's iterations.
-fn robust_fit(
-    ws: &mut LmWorkspace,
-    obs: &[Observation],
-    kind: ResidualKind,
-    start: &[f64; LEG_UNKNOWNS],
-    settings: &LmSettings,
-    options: &CalibrationOptions,
-) -> ([f64; LEG_UNKNOWNS], Vec<bool>, usize) {
-    let n = obs.len();
-    let all = vec![true; n];
-    let mut p = *start;
-    let mut residuals = vec![0.0; n];
-    let mut sqrt_w = vec![1.0; n];
-    let mut scratch = Vec::with_capacity(n);
-    // Scale floor: readings are never standardised by less than 1e-9 of the leg length.
-    let floor = 1e-9
-        * obs
-            .iter()
-            .map(|o| (o.reading + p[0]).abs())
-            .fold(1.0_f64, f64::max);
-    let mut scale = floor;
-    let pass_settings = LmSettings {
-        max_iterations: settings.max_iterations.min(5),
-        ..*settings
-    };
-    for (weight, passes) in [
-        (Weight::Huber, 10),
-        (Weight::Tukey(options.outlier_cut), 30),
-    ] {
-        for _ in 0..passes {
-            for (r, o) in residuals.iter_mut().zip(obs) {
-                *r = o.explicit(&p).0;
-            }
-            scale = mad_scale(&residuals, &all, &mut scratch).max(floor);
-            let mut change = 0.0_f64;
-            for (w, r) in sqrt_w.iter_mut().zip(&residuals) {
-                let new = weight.of(r / scale).sqrt();
-                change = change.max((new - *w).abs());
-                *w = new;
-            }
-            // One pass needs only a few iterations: the weights change anyway.
-            p = minimise(ws, obs, &sqrt_w, kind, &p, &pass_settings).params;
-            if change < 1e-4 {
-                break;
-            }
-        }
-    }
-    for (r, o) in residuals.iter_mut().zip(obs) {
-        *r = o.explicit(&p).0;
-    }
-    // Flag |r| ≥ c·s, largest first, within the cap.
-    let mut flagged: Vec<usize> = (0..n)
-        .filter(|&k| residuals[k].abs() >= options.outlier_cut * scale)
-        .collect();
-    flagged.sort_by(|&a, &b| residuals[b].abs().total_cmp(&residuals[a].abs()));
-    let fraction_cap = (options.max_outlier_fraction.clamp(0.0, 1.0) * n as f64).floor() as usize;
-    flagged.truncate(fraction_cap.min(n.saturating_sub(MIN_KEPT)));
-    let mut kept = vec![true; n];
-    loop {
-        kept.iter_mut().for_each(|k| *k = true);
-        for &k in &flagged {
-            kept[k] = false;
-        }
-        if flagged.is_empty() || analysis(obs, &kept, &p).is_identifiable() {
-            break;
-        }
-        flagged.pop();
-    }
-    for (w, k) in sqrt_w.iter_mut().zip(&kept) {
-        *w = if *k { 1.0 } else { 0.0 };
-    }
-    let fit = minimise(ws, obs, &sqrt_w, kind, &p, settings);
-    (fit.params, kept, fit.iterations)
-}

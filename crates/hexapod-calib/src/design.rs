@@ -10,16 +10,20 @@
 //! swapping pose `s` of the set for candidate `c` multiplies `det M_i` by
 //! `(1 + d_i(c))(1 − d_i(s)) + d_i(c, s)²`, `d_i(x, y) = g_xᵀ M_i⁻¹ g_y`; the best swap is
 //! made while it improves the objective. Candidate generation and feasibility belong to
-//! the caller (e.g. the workspace of `hexapod-model`).
+//! the caller (e.g. the workspace of `hexapod-model`). A geometry with the strut twist
+//! (MODELS.md §6b) is designed for its twist model: each leg's rows carry the lead's column
+//! too (8 unknowns per leg, the joint axes as given).
 
 use crate::error::CalibError;
 use crate::identifiability::ObservabilityIndices;
-use crate::measurement::{LEG_UNKNOWNS, LEGS, LegParameters, Observation};
+use crate::measurement::{LEG_UNKNOWNS, LEGS, Observation};
+use crate::models::{Classical, LegModel, TwistFixed};
 use faer::Mat;
+use hexapod_model::Geometry;
 use nalgebra::{Cholesky, Isometry3, SMatrix, SVector};
 
-type Row = SVector<f64, LEG_UNKNOWNS>;
-type Info = SMatrix<f64, LEG_UNKNOWNS, LEG_UNKNOWNS>;
+type Row<const N: usize> = SVector<f64, N>;
+type Info<const N: usize> = SMatrix<f64, N, N>;
 
 /// Number of random pose sets averaged for [`PoseDesign::random_baseline`].
 pub const BASELINE_TRIALS: usize = 32;
@@ -38,18 +42,19 @@ pub struct PoseDesign {
 }
 
 /// Jacobian rows of every leg at every candidate, scaled by the column RMS over candidates.
-fn scaled_rows(nominal: &[LegParameters; LEGS], candidates: &[Isometry3<f64>]) -> Vec<[Row; LEGS]> {
-    let mut rows: Vec<[Row; LEGS]> = candidates
+fn scaled_rows<const N: usize>(
+    row: impl Fn(usize, &Observation) -> [f64; N],
+    candidates: &[Isometry3<f64>],
+) -> Vec<[Row<N>; LEGS]> {
+    let mut rows: Vec<[Row<N>; LEGS]> = candidates
         .iter()
         .map(|pose| {
-            std::array::from_fn(|i| {
-                let p = nominal[i].to_array();
-                Row::from(Observation::new(pose, 0.0).explicit(&p).1)
-            })
+            let o = Observation::new(pose, 0.0);
+            std::array::from_fn(|i| Row::from(row(i, &o)))
         })
         .collect();
     for i in 0..LEGS {
-        for j in 0..LEG_UNKNOWNS {
+        for j in 0..N {
             let ms = rows.iter().map(|r| r[i][j] * r[i][j]).sum::<f64>() / rows.len().max(1) as f64;
             let s = ms.sqrt();
             if s > 0.0 && s.is_finite() {
@@ -62,17 +67,49 @@ fn scaled_rows(nominal: &[LegParameters; LEGS], candidates: &[Isometry3<f64>]) -
     rows
 }
 
+/// The design problem of `nominal`: the rows of its model (classical, or with the lead).
+enum Rows {
+    Classical(Vec<[Row<7>; LEGS]>),
+    Twist(Vec<[Row<8>; LEGS]>),
+}
+
+impl Rows {
+    fn new(nominal: &Geometry, candidates: &[Isometry3<f64>]) -> Self {
+        let legs = nominal.legs();
+        let classical: [[f64; 7]; LEGS] = legs.map(|l| {
+            let (a, b) = (l.base_joint, l.platform_joint);
+            [l.offset, a.x, a.y, a.z, b.x, b.y, b.z]
+        });
+        match nominal.twist() {
+            None => Self::Classical(scaled_rows(
+                |i, o| Classical.explicit(o, &classical[i]).1,
+                candidates,
+            )),
+            Some(twist) => {
+                let models = twist.map(|t| TwistFixed {
+                    base_axis: t.base_axis,
+                    platform_axis: t.platform_axis,
+                });
+                let params: [[f64; 8]; LEGS] = std::array::from_fn(|i| {
+                    std::array::from_fn(|j| if j < 7 { classical[i][j] } else { twist[i].lead })
+                });
+                Self::Twist(scaled_rows(|i, o| models[i].explicit(o, &params[i]).1, candidates))
+            }
+        }
+    }
+}
+
 /// Stacked observability indices of the candidates `set` (rows from [`scaled_rows`]).
 #[allow(clippy::needless_range_loop)] // `leg` indexes the inner array inside a closure
-fn stacked_indices(rows: &[[Row; LEGS]], set: &[usize]) -> ObservabilityIndices {
-    let mut singular = Vec::with_capacity(LEGS * LEG_UNKNOWNS);
+fn stacked_indices<const N: usize>(rows: &[[Row<N>; LEGS]], set: &[usize]) -> ObservabilityIndices {
+    let mut singular = Vec::with_capacity(LEGS * N);
     for leg in 0..LEGS {
-        let j = Mat::<f64>::from_fn(set.len().max(LEG_UNKNOWNS), LEG_UNKNOWNS, |k, c| {
+        let j = Mat::<f64>::from_fn(set.len().max(N), N, |k, c| {
             set.get(k).map_or(0.0, |&s| rows[s][leg][c])
         });
         match j.singular_values() {
             Ok(s) => singular.extend(s),
-            Err(_) => singular.extend([0.0; LEG_UNKNOWNS]),
+            Err(_) => singular.extend([0.0; N]),
         }
     }
     ObservabilityIndices::from_singular_values(&singular, set.len())
@@ -81,16 +118,18 @@ fn stacked_indices(rows: &[[Row; LEGS]], set: &[usize]) -> ObservabilityIndices 
 /// Observability indices of the subset `set` (0-based indices) of `candidates`, with the
 /// columns scaled by their RMS over all candidates as in [`design_poses`].
 pub fn design_indices(
-    nominal: &[LegParameters; LEGS],
+    nominal: &Geometry,
     candidates: &[Isometry3<f64>],
     set: &[usize],
 ) -> ObservabilityIndices {
-    let rows = scaled_rows(nominal, candidates);
-    let set: Vec<usize> = set.iter().copied().filter(|&k| k < rows.len()).collect();
-    stacked_indices(&rows, &set)
+    let set: Vec<usize> = set.iter().copied().filter(|&k| k < candidates.len()).collect();
+    match Rows::new(nominal, candidates) {
+        Rows::Classical(rows) => stacked_indices(&rows, &set),
+        Rows::Twist(rows) => stacked_indices(&rows, &set),
+    }
 }
 
-fn information(rows: &[[Row; LEGS]], set: &[usize], ridge: f64) -> [Info; LEGS] {
+fn information<const N: usize>(rows: &[[Row<N>; LEGS]], set: &[usize], ridge: f64) -> [Info<N>; LEGS] {
     std::array::from_fn(|i| {
         let mut m = Info::identity() * ridge;
         for &s in set {
@@ -103,7 +142,7 @@ fn information(rows: &[[Row; LEGS]], set: &[usize], ridge: f64) -> [Info; LEGS] 
 /// Chooses `count` of `candidates` maximising O1 at the `nominal` geometry; `seed` drives
 /// the random baseline only (the design itself is deterministic).
 pub fn design_poses(
-    nominal: &[LegParameters; LEGS],
+    nominal: &Geometry,
     candidates: &[Isometry3<f64>],
     count: usize,
     seed: u64,
@@ -121,14 +160,21 @@ pub fn design_poses(
             candidates: candidates.len(),
         });
     }
-    let rows = scaled_rows(nominal, candidates);
-    let c = candidates.len();
+    Ok(match Rows::new(nominal, candidates) {
+        Rows::Classical(rows) => exchange(&rows, count, seed),
+        Rows::Twist(rows) => exchange(&rows, count, seed),
+    })
+}
+
+/// Greedy start and Fedorov exchange on the rows.
+fn exchange<const N: usize>(rows: &[[Row<N>; LEGS]], count: usize, seed: u64) -> PoseDesign {
+    let c = rows.len();
     // Greedy start on regularised information matrices.
     let mut chosen = vec![false; c];
     let mut set = Vec::with_capacity(count);
-    let mut info = information(&rows, &[], 1e-6);
+    let mut info = information(rows, &[], 1e-6);
     while set.len() < count {
-        let inverses: [Option<Info>; LEGS] =
+        let inverses: [Option<Info<N>>; LEGS] =
             std::array::from_fn(|i| Cholesky::new(info[i]).map(|ch| ch.inverse()));
         let mut best: Option<(usize, f64)> = None;
         for k in (0..c).filter(|&k| !chosen[k]) {
@@ -152,12 +198,12 @@ pub fn design_poses(
     }
     // Fedorov exchange on the (lightly regularised) information matrices.
     let mut exchanges = 0;
-    let mut info = information(&rows, &set, 1e-12);
+    let mut info = information(rows, &set, 1e-12);
     for _ in 0..(20 * count) {
         let Some(inverses) = invert_all(&info) else {
             break;
         };
-        let projected: Vec<[Row; LEGS]> = rows
+        let projected: Vec<[Row<N>; LEGS]> = rows
             .iter()
             .map(|r| std::array::from_fn(|i| inverses[i] * r[i]))
             .collect();
@@ -196,18 +242,18 @@ pub fn design_poses(
         }
     }
     set.sort_unstable();
-    let indices = stacked_indices(&rows, &set);
-    let random_baseline = random_baseline(&rows, count, seed);
-    Ok(PoseDesign {
+    let indices = stacked_indices(rows, &set);
+    let random_baseline = random_baseline(rows, count, seed);
+    PoseDesign {
         selected: set,
         indices,
         random_baseline,
         exchanges,
-    })
+    }
 }
 
-fn invert_all(info: &[Info; LEGS]) -> Option<[Info; LEGS]> {
-    let mut out = [Info::zeros(); LEGS];
+fn invert_all<const N: usize>(info: &[Info<N>; LEGS]) -> Option<[Info<N>; LEGS]> {
+    let mut out = [Info::<N>::zeros(); LEGS];
     for (o, m) in out.iter_mut().zip(info) {
         *o = Cholesky::new(*m)?.inverse();
     }
@@ -216,7 +262,11 @@ fn invert_all(info: &[Info; LEGS]) -> Option<[Info; LEGS]> {
 
 /// Mean indices of random `count`-subsets of the candidates (partial Fisher–Yates with a
 /// SplitMix64 generator).
-fn random_baseline(rows: &[[Row; LEGS]], count: usize, seed: u64) -> ObservabilityIndices {
+fn random_baseline<const N: usize>(
+    rows: &[[Row<N>; LEGS]],
+    count: usize,
+    seed: u64,
+) -> ObservabilityIndices {
     let mut state = seed;
     let mut next = move || {
         state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);

@@ -7,11 +7,11 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum CalibError {
-    /// A pose or reading is NaN or infinite.
+    /// A pose or reading is NaN, infinite or beyond 1e100 (squares would overflow).
     NonFinite {
         /// 1-based pose number.
         pose: usize,
-        /// What is not finite (`"pose"` or `"q3"`, …).
+        /// What is wrong, with its value (`"q3 = 1e308"`, …).
         field: String,
     },
     /// Fewer poses than unknowns.
@@ -41,6 +41,16 @@ pub enum CalibError {
         /// Iterations spent.
         iterations: usize,
     },
+    /// The fit left the pose set's observable region although the nominal leg is
+    /// observable from the same poses: most likely a gross error in a reading.
+    Implausible {
+        /// 1-based leg number.
+        leg: usize,
+        /// 1-based pose with the largest residual.
+        pose: usize,
+        /// Its residual, length units.
+        residual: f64,
+    },
     /// A pose-set design was asked for more poses than there are candidates.
     NotEnoughCandidates {
         /// Poses requested.
@@ -53,9 +63,10 @@ pub enum CalibError {
 impl fmt::Display for CalibError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NonFinite { pose, field } => {
-                write!(f, "pose {pose}: {field} is not a finite number")
-            }
+            Self::NonFinite { pose, field } => write!(
+                f,
+                "pose {pose}: {field}: expected a finite number of magnitude at most 1e100"
+            ),
             Self::TooFewPoses {
                 leg,
                 poses,
@@ -88,6 +99,16 @@ impl fmt::Display for CalibError {
                 "leg {leg}: Levenberg–Marquardt produced non-finite parameters after \
                  {iterations} iterations; check the readings and the nominal geometry"
             ),
+            Self::Implausible {
+                leg,
+                pose,
+                residual,
+            } => write!(
+                f,
+                "leg {leg}: the fit went astray although the poses identify the nominal leg: \
+                 pose {pose} has a residual of {residual:.4e}, most likely a gross error in \
+                 its reading; check it, or run with --robust"
+            ),
             Self::NotEnoughCandidates {
                 requested,
                 candidates,
@@ -96,6 +117,21 @@ impl fmt::Display for CalibError {
                 "cannot choose {requested} distinct poses from {candidates} feasible candidates; \
                  ask for fewer poses or a finer candidate grid"
             ),
+        }
+    }
+}
+
+impl CalibError {
+    /// Whether the error is bad input (exit 2: a value in the measurements or the request
+    /// is unusable, too few poses) rather than a numerical failure of valid input (exit 1:
+    /// no convergence, an unidentifiable pose set, a fit that went astray).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Self::NonFinite { .. } | Self::TooFewPoses { .. } => true,
+            Self::Unidentifiable { .. }
+            | Self::NotConverged { .. }
+            | Self::Implausible { .. }
+            | Self::NotEnoughCandidates { .. } => false,
         }
     }
 }

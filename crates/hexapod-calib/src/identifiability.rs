@@ -1,16 +1,17 @@
 //! Identifiability of one leg's parameters from a pose set, and their uncertainty.
 //!
-//! The identification Jacobian `J` (`m × 7`, rows `∂r_k/∂p` of the explicit residual) is
+//! The identification Jacobian `J` (`m × n`, rows `∂r_k/∂p` of the explicit residual, n = 7
+//! for the classical leg, 8 or 10 with the strut twist: lead, axis angles) is
 //! column-scaled by the root-mean-square of each column, `Ĵ = J·D⁻¹`, `D_j = ‖J_·j‖/√m`,
 //! so the indices do not depend on the length unit. From its singular values
 //! `σ₁ ≥ … ≥ σ_L` (MODELS.md §6): `O1 = (Πσ)^{1/L}/√m` (Borm & Menq 1991), `O2 = σ_L/σ₁`,
 //! `O3 = σ_L`, `O4 = σ_L²/σ₁` (Nahvi & Hollerbach 1996), `O5 = 1/Σ 1/σ_i`.
 //! Parameter standard deviations are the square roots of the diagonal of
-//! `s²·(JᵀJ)⁻¹ = s²·D⁻¹·V·Σ⁻²·Vᵀ·D⁻¹` with `s² = RSS/(m − 7)`.
+//! `s²·(JᵀJ)⁻¹ = s²·D⁻¹·V·Σ⁻²·Vᵀ·D⁻¹` with `s² = RSS/(m − n)`.
 
-use crate::measurement::{LEG_UNKNOWNS, PARAMETER_NAMES};
+use crate::measurement::PARAMETER_NAMES;
 use faer::Mat;
-use nalgebra::SMatrix;
+use nalgebra::DMatrix;
 
 /// Ratio `σ_min/σ_max` of the scaled Jacobian below which a direction counts as
 /// unidentifiable.
@@ -63,21 +64,23 @@ impl ObservabilityIndices {
     }
 }
 
-/// Identifiability and uncertainty of one leg's parameters.
+/// Identifiability and uncertainty of one leg's parameters (in the order of
+/// [`crate::PARAMETER_NAMES`], as many as the model has).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Identifiability {
     /// Singular values of the column-scaled Jacobian, largest first.
-    pub singular_values: [f64; LEG_UNKNOWNS],
-    /// `σ₁/σ₇` of the column-scaled Jacobian.
+    pub singular_values: Vec<f64>,
+    /// `σ₁/σ_n` of the column-scaled Jacobian.
     pub condition_number: f64,
     /// Observability indices O1–O5.
     pub indices: ObservabilityIndices,
     /// Standard deviation of each parameter (offset, base joint x y z, platform joint
-    /// x y z), from `s²(JᵀJ)⁻¹`; infinite when fewer than 8 poses leave no degrees of freedom.
-    pub parameter_std: [f64; LEG_UNKNOWNS],
+    /// x y z, then lead and axis angles in radians), from `s²(JᵀJ)⁻¹`; infinite when no
+    /// degrees of freedom are left.
+    pub parameter_std: Vec<f64>,
     /// Unit vectors (in parameter order, column-scaled) spanning the directions with
     /// `σ/σ₁ < UNIDENTIFIABLE_RCOND`: the parameter combinations the poses cannot see.
-    pub null_directions: Vec<[f64; LEG_UNKNOWNS]>,
+    pub null_directions: Vec<Vec<f64>>,
 }
 
 impl Identifiability {
@@ -85,45 +88,48 @@ impl Identifiability {
     pub fn is_identifiable(&self) -> bool {
         self.null_directions.is_empty()
     }
+
+    /// Whether parameter `index` takes part in an unidentifiable direction (a component of
+    /// at least 0.2 in it).
+    pub fn involves(&self, index: usize) -> bool {
+        self.involves_any(&[index])
+    }
+
+    /// Whether any of the parameters `indices` takes part in an unidentifiable direction.
+    pub fn involves_any(&self, indices: &[usize]) -> bool {
+        self.null_directions
+            .iter()
+            .any(|d| indices.iter().any(|&i| d.get(i).is_some_and(|v| v.abs() >= 0.2)))
+    }
 }
 
 /// Analyses the Jacobian `jacobian` (rows of excluded readings must be zero), with `poses`
 /// the number of readings used and `rss` their residual sum of squares.
 pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiability {
     let m = jacobian.nrows();
-    let mut scaled = jacobian.clone();
-    let mut scale = [1.0; LEG_UNKNOWNS];
+    let n = jacobian.ncols();
+    let mut scale = vec![1.0; n];
     for (j, s) in scale.iter_mut().enumerate() {
         let norm = (0..m).map(|k| jacobian[(k, j)].powi(2)).sum::<f64>().sqrt();
         let rms = norm / (poses.max(1) as f64).sqrt();
         if rms > 0.0 && rms.is_finite() {
             *s = rms;
         }
-        for k in 0..m {
-            scaled[(k, j)] /= *s;
-        }
     }
-    // Ĵ = Q·R (faer), then the SVD of the 7 × 7 factor R = U·Σ·Vᵀ: Ĵ and R share Σ and V.
-    let padded;
-    let tall = if m >= LEG_UNKNOWNS {
-        &scaled
-    } else {
-        padded = Mat::<f64>::from_fn(LEG_UNKNOWNS, LEG_UNKNOWNS, |k, j| {
-            if k < m { scaled[(k, j)] } else { 0.0 }
-        });
-        &padded
-    };
-    let qr = tall.qr();
-    let r_factor = qr.R();
-    let r = SMatrix::<f64, LEG_UNKNOWNS, LEG_UNKNOWNS>::from_fn(|i, j| {
-        if j >= i { r_factor[(i, j)] } else { 0.0 }
+    // Ĵ = Q·R (faer), then the SVD of the n × n factor R = U·Σ·Vᵀ: Ĵ and R share Σ and V.
+    let rows = m.max(n);
+    let scaled = Mat::<f64>::from_fn(rows, n, |k, j| {
+        if k < m { jacobian[(k, j)] / scale[j] } else { 0.0 }
     });
-    let mut singular_values = [0.0; LEG_UNKNOWNS];
-    let mut v = [[0.0; LEG_UNKNOWNS]; LEG_UNKNOWNS];
+    let qr = scaled.qr();
+    let r_factor = qr.R();
+    let r = DMatrix::<f64>::from_fn(n, n, |i, j| if j >= i { r_factor[(i, j)] } else { 0.0 });
+    let mut singular_values = vec![0.0; n];
+    let mut v = vec![vec![0.0; n]; n];
     let svd = r.try_svd(false, true, f64::EPSILON, 0);
     if let Some((sv, vt)) = svd.and_then(|d| d.v_t.map(|vt| (d.singular_values, vt))) {
         // Largest first.
-        let mut order: [usize; LEG_UNKNOWNS] = std::array::from_fn(|i| i);
+        let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&a, &b| sv[b].total_cmp(&sv[a]));
         for (i, &o) in order.iter().enumerate() {
             singular_values[i] = sv[o];
@@ -133,43 +139,43 @@ pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiab
         }
     }
     let smax = singular_values[0];
-    let smin = singular_values[LEG_UNKNOWNS - 1];
+    let smin = singular_values[n - 1];
     let condition_number = if smin > 0.0 {
         smax / smin
     } else {
         f64::INFINITY
     };
-    let null_directions: Vec<[f64; LEG_UNKNOWNS]> = (0..LEG_UNKNOWNS)
+    let null_directions: Vec<Vec<f64>> = (0..n)
         .filter(|&i| {
             singular_values[i] <= UNIDENTIFIABLE_RCOND * smax
                 || !singular_values[i].is_finite()
                 || smax <= 0.0
         })
-        .map(|i| std::array::from_fn(|j| v[j][i]))
+        .map(|i| (0..n).map(|j| v[j][i]).collect())
         .collect();
-    let dof = poses.saturating_sub(LEG_UNKNOWNS);
+    let dof = poses.saturating_sub(n);
     let sigma2 = if dof > 0 {
         rss / dof as f64
     } else {
         f64::INFINITY
     };
-    let parameter_std = std::array::from_fn(|j| {
-        let quad: f64 = (0..LEG_UNKNOWNS)
-            .map(|i| (v[j][i] / singular_values[i]).powi(2))
-            .sum();
-        (sigma2 * quad).sqrt() / scale[j]
-    });
+    let parameter_std = (0..n)
+        .map(|j| {
+            let quad: f64 = (0..n).map(|i| (v[j][i] / singular_values[i]).powi(2)).sum();
+            (sigma2 * quad).sqrt() / scale[j]
+        })
+        .collect();
     Identifiability {
+        indices: ObservabilityIndices::from_singular_values(&singular_values, poses),
         singular_values,
         condition_number,
-        indices: ObservabilityIndices::from_singular_values(&singular_values, poses),
         parameter_std,
         null_directions,
     }
 }
 
 /// Describes a null direction, e.g. `0.71·base_joint.z + 0.71·platform_joint.z`.
-pub(crate) fn describe_direction(direction: &[f64; LEG_UNKNOWNS]) -> String {
+pub(crate) fn describe_direction(direction: &[f64]) -> String {
     let largest = direction
         .iter()
         .copied()
@@ -189,6 +195,8 @@ pub(crate) fn describe_direction(direction: &[f64; LEG_UNKNOWNS]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const LEG_UNKNOWNS: usize = 7;
 
     #[test]
     fn parameter_std_matches_the_inverse_normal_matrix() {

@@ -16,6 +16,7 @@
 //! linear solution (≈ 0 on exact data).
 
 use crate::measurement::{LEG_UNKNOWNS, Observation};
+use crate::models::{Classical, LegModel};
 use faer::Mat;
 use faer::linalg::solvers::SolveLstsq;
 use nalgebra::{Matrix3, Vector3};
@@ -106,13 +107,10 @@ pub(crate) fn linear_start(observations: &[Observation], active: &[bool]) -> Opt
     let mut best: Option<([f64; LEG_UNKNOWNS], f64)> = None;
     for (ca, cb) in candidates {
         let mut p = [0.0, ca.x, ca.y, ca.z, cb.x, cb.y, cb.z];
-        let offset = rows
-            .iter()
-            .map(|o| o.leg_vector(&p).norm() - o.reading)
-            .sum::<f64>()
-            / n as f64;
+        // With L = 0 the explicit residual is ρ − q: its mean is the best offset.
+        let offset = rows.iter().map(|o| Classical.explicit(o, &p).0).sum::<f64>() / n as f64;
         p[0] = offset;
-        let rss: f64 = rows.iter().map(|o| o.explicit(&p).0.powi(2)).sum();
+        let rss: f64 = rows.iter().map(|o| Classical.explicit(o, &p).0.powi(2)).sum();
         if rss.is_finite() && best.is_none_or(|(_, r)| rss < r) {
             best = Some((p, rss));
         }
@@ -158,7 +156,7 @@ mod tests {
         let k = a.norm_squared() + bb.norm_squared() - p[0] * p[0];
         for pose in poses(5) {
             let mut o = Observation::new(&pose, 0.0);
-            o.reading = o.leg_vector(&p).norm() - p[0];
+            o.reading = Classical.explicit(&o, &p).0;
             let (q, t, r) = (o.reading, o.translation, o.rotation);
             let lhs = q * q - t.norm_squared();
             let m = a * bb.transpose();
@@ -179,7 +177,7 @@ mod tests {
             .iter()
             .map(|pose| {
                 let mut o = Observation::new(pose, 0.0);
-                o.reading = o.leg_vector(&p).norm() - p[0];
+                o.reading = Classical.explicit(&o, &p).0;
                 o
             })
             .collect();
@@ -198,7 +196,7 @@ mod tests {
                 let pose =
                     Isometry3::translation(k as f64 * 0.3, (k % 7) as f64, 144.0 + (k % 3) as f64);
                 let mut o = Observation::new(&pose, 0.0);
-                o.reading = o.leg_vector(&p).norm() - p[0];
+                o.reading = Classical.explicit(&o, &p).0;
                 o
             })
             .collect();

@@ -1,7 +1,9 @@
-//! Levenberg–Marquardt for one leg's seven parameters.
+//! Levenberg–Marquardt for one leg's `N` parameters (7 classical, 8 or 10 with the
+//! strut twist; see `models.rs`).
 //!
-//! Minimises `½ Σ_k w_k r_k(p)²` with `r` the explicit residual `‖R_k·B + t_k − A‖ −
-//! (q_k + L)` or the implicit one `(q_k + L)² − ‖R_k·B + t_k − A‖²` (MODELS.md §6). Each
+//! Minimises `½ Σ_k w_k r_k(p)²` with `r` the explicit residual `q(p) − q_k`
+//! (`‖R_k·B + t_k − A‖ − (q_k + L)` for the classical leg) or, for the classical leg, the
+//! implicit one `(q_k + L)² − ‖R_k·B + t_k − A‖²` (MODELS.md §6). Each
 //! step solves the damped, column-scaled least-squares problem
 //! `min ‖[Ĵ; √λ·I]·h + [r; 0]‖` by QR (`Ĵ = J·D⁻¹`, `D` the running maximum of the
 //! column norms, Moré 1978), and λ follows Nielsen's rule (Madsen, Nielsen & Tingleff,
@@ -10,10 +12,9 @@
 //! The iteration itself does not allocate: [`LmWorkspace`] owns every buffer.
 
 use crate::lstsq::DampedQr;
-use crate::measurement::{LEG_UNKNOWNS, Observation};
+use crate::measurement::Observation;
+use crate::models::LegModel;
 use faer::Mat;
-
-const N: usize = LEG_UNKNOWNS;
 
 /// Starting damping on the column-scaled problem (columns of unit norm). Small, because a
 /// failed trial step costs only a 14 × 7 QR: Gauss–Newton steps are tried first, which
@@ -27,7 +28,8 @@ pub enum ResidualKind {
     /// `‖R·B + t − A‖ − (q + L)`, in length units (the default).
     #[default]
     Explicit,
-    /// `(q + L)² − ‖R·B + t − A‖²`, the form of the original course (≈ −2ρ·r).
+    /// `(q + L)² − ‖R·B + t − A‖²`, the form of the original course (≈ −2ρ·r); classical
+    /// legs only (the twist model always minimises the explicit residual).
     Implicit,
 }
 
@@ -56,7 +58,7 @@ impl Default for LmSettings {
 
 /// Result of one Levenberg–Marquardt run.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct LmOutcome {
+pub(crate) struct LmOutcome<const N: usize> {
     pub(crate) params: [f64; N],
     /// `½ Σ w r²` at `params`.
     pub(crate) cost: f64,
@@ -64,18 +66,18 @@ pub(crate) struct LmOutcome {
     pub(crate) converged: bool,
 }
 
-/// Buffers for one leg with a fixed number of observations.
-pub(crate) struct LmWorkspace {
+/// Buffers for one leg with a fixed number of observations and `N` unknowns.
+pub(crate) struct LmWorkspace<const N: usize> {
     jacobian: Mat<f64>,
     trial_jacobian: Mat<f64>,
     scaled: Mat<f64>,
     residuals: Vec<f64>,
     trial_residuals: Vec<f64>,
     rhs: Vec<f64>,
-    qr: DampedQr,
+    qr: DampedQr<N>,
 }
 
-impl LmWorkspace {
+impl<const N: usize> LmWorkspace<N> {
     pub(crate) fn new(observations: usize) -> Self {
         Self {
             jacobian: Mat::zeros(observations, N),
@@ -90,7 +92,8 @@ impl LmWorkspace {
 }
 
 /// Weighted residuals and Jacobian rows (`√w_k` times each), and the cost `½ Σ (√w r)²`.
-fn evaluate(
+fn evaluate<const N: usize, M: LegModel<N>>(
+    model: &M,
     observations: &[Observation],
     sqrt_weights: &[f64],
     kind: ResidualKind,
@@ -101,8 +104,10 @@ fn evaluate(
     let mut cost = 0.0;
     for (k, (o, &w)) in observations.iter().zip(sqrt_weights).enumerate() {
         let (r, g) = match kind {
-            ResidualKind::Explicit => o.explicit(p),
-            ResidualKind::Implicit => o.implicit(p),
+            ResidualKind::Implicit => model
+                .implicit(o, p)
+                .unwrap_or_else(|| model.explicit(o, p)),
+            ResidualKind::Explicit => model.explicit(o, p),
         };
         residuals[k] = w * r;
         for (j, gj) in g.iter().enumerate() {
@@ -115,19 +120,21 @@ fn evaluate(
 
 /// Runs Levenberg–Marquardt from `start`. `sqrt_weights[k]` multiplies residual `k`
 /// (0 removes it). Never returns a worse point than `start`.
-pub(crate) fn minimise(
-    ws: &mut LmWorkspace,
+pub(crate) fn minimise<const N: usize, M: LegModel<N>>(
+    ws: &mut LmWorkspace<N>,
+    model: &M,
     observations: &[Observation],
     sqrt_weights: &[f64],
     kind: ResidualKind,
     start: &[f64; N],
     settings: &LmSettings,
-) -> LmOutcome {
+) -> LmOutcome<N> {
     let m = observations.len();
     debug_assert_eq!(sqrt_weights.len(), m);
     debug_assert_eq!(ws.residuals.len(), m);
     let mut p = *start;
     let mut cost = evaluate(
+        model,
         observations,
         sqrt_weights,
         kind,
@@ -208,6 +215,7 @@ pub(crate) fn minimise(
                 break;
             }
             let trial_cost = evaluate(
+                model,
                 observations,
                 sqrt_weights,
                 kind,
@@ -250,7 +258,10 @@ pub(crate) fn minimise(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::models::Classical;
     use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+
+    const N: usize = 7;
 
     fn data(truth: &[f64; N]) -> Vec<Observation> {
         let mut out = Vec::new();
@@ -270,7 +281,7 @@ mod tests {
                 ),
             );
             let mut o = Observation::new(&pose, 0.0);
-            o.reading = o.leg_vector(truth).norm() - truth[0];
+            o.reading = Classical.explicit(&o, truth).0;
             out.push(o);
         }
         out
@@ -283,8 +294,8 @@ mod tests {
         let w = vec![1.0; obs.len()];
         let start = [0.0, 72.0, 28.0, 0.0, 41.0, 23.0, 0.0];
         for kind in [ResidualKind::Explicit, ResidualKind::Implicit] {
-            let mut ws = LmWorkspace::new(obs.len());
-            let out = minimise(&mut ws, &obs, &w, kind, &start, &LmSettings::default());
+            let mut ws = LmWorkspace::<N>::new(obs.len());
+            let out = minimise(&mut ws, &Classical, &obs, &w, kind, &start, &LmSettings::default());
             assert!(out.converged, "{kind:?}");
             for (got, want) in out.params.iter().zip(truth) {
                 assert!((got - want).abs() < 1e-9, "{kind:?}: {:?}", out.params);
@@ -299,9 +310,10 @@ mod tests {
         obs[3].reading += 5.0;
         let mut w = vec![1.0; obs.len()];
         w[3] = 0.0;
-        let mut ws = LmWorkspace::new(obs.len());
+        let mut ws = LmWorkspace::<N>::new(obs.len());
         let out = minimise(
             &mut ws,
+            &Classical,
             &obs,
             &w,
             ResidualKind::Explicit,

@@ -4,21 +4,19 @@
 //! For an `m × n` matrix `J` (`m ≥ n`) and right-hand side `b`, [`DampedQr::factor`]
 //! computes `J = Q·R` with faer and keeps `R` and `c = (Qᵀb)_{1..n}`; then for any
 //! `λ ≥ 0`, [`DampedQr::solve`] returns the minimiser of `‖[J; √λ·I]·x − [b; 0]‖`, which
-//! equals that of `‖[R; √λ·I]·x − [c; 0]‖`, by a fixed-size QR of the `2n × n` stacked
-//! matrix on the stack. One factorisation serves every λ tried at the same Jacobian. All
+//! equals that of `‖[R; √λ·I]·x − [c; 0]‖`: the damping rows are rotated into `R` one by
+//! one with Givens rotations on the stack (MINPACK `qrsolv`). One factorisation serves every λ tried at the same Jacobian. All
 //! storage is allocated once in [`DampedQr::new`]; `factor` and `solve` do not touch the
 //! heap.
 
-use crate::measurement::LEG_UNKNOWNS;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::householder;
 use faer::linalg::qr::no_pivoting::factor;
 use faer::{Conj, Mat, MatRef, Par};
 use nalgebra::{SMatrix, SVector};
 
-const N: usize = LEG_UNKNOWNS;
-
-pub(crate) struct DampedQr {
+/// The factorisation for problems with `N` unknowns.
+pub(crate) struct DampedQr<const N: usize> {
     factors: Mat<f64>,
     householder: Mat<f64>,
     rhs: Mat<f64>,
@@ -27,8 +25,8 @@ pub(crate) struct DampedQr {
     c: SVector<f64, N>,
 }
 
-impl DampedQr {
-    /// Storage for `rows × 7` problems, `rows ≥ 7`.
+impl<const N: usize> DampedQr<N> {
+    /// Storage for `rows × N` problems, `rows ≥ N`.
     #[track_caller]
     pub(crate) fn new(rows: usize) -> Self {
         assert!(
@@ -52,7 +50,7 @@ impl DampedQr {
         }
     }
 
-    /// Factors `j` (`rows × 7`) and projects `b` (length `rows`).
+    /// Factors `j` (`rows × N`) and projects `b` (length `rows`).
     #[track_caller]
     pub(crate) fn factor(&mut self, j: MatRef<'_, f64>, b: &[f64]) {
         let m = self.factors.nrows();
@@ -92,23 +90,44 @@ impl DampedQr {
     /// if the damped triangular factor is singular (`λ = 0` and `J` rank deficient).
     pub(crate) fn solve(&self, lambda: f64) -> Option<SVector<f64, N>> {
         let damping = lambda.max(0.0).sqrt();
-        let mut stacked = SMatrix::<f64, { 2 * N }, N>::zeros();
-        stacked.fixed_view_mut::<N, N>(0, 0).copy_from(&self.r);
-        for i in 0..N {
-            stacked[(N + i, i)] = damping;
+        let mut s = self.r;
+        let mut z = self.c;
+        if damping > 0.0 {
+            for j in 0..N {
+                // Row √λ·e_jᵀ with right-hand side 0, rotated into the triangle.
+                let mut row = [0.0; N];
+                row[j] = damping;
+                let mut extra = 0.0;
+                for k in j..N {
+                    if row[k] == 0.0 {
+                        continue;
+                    }
+                    let (a, b) = (s[(k, k)], row[k]);
+                    let h = a.hypot(b);
+                    let (c, sn) = (a / h, b / h);
+                    for l in k..N {
+                        let (x, y) = (s[(k, l)], row[l]);
+                        s[(k, l)] = c * x + sn * y;
+                        row[l] = c * y - sn * x;
+                    }
+                    let x = z[k];
+                    z[k] = c * x + sn * extra;
+                    extra = c * extra - sn * x;
+                }
+            }
         }
-        let mut rhs = SVector::<f64, { 2 * N }>::zeros();
-        rhs.fixed_rows_mut::<N>(0).copy_from(&self.c);
-        let qr = stacked.qr();
-        qr.q_tr_mul(&mut rhs);
-        let top: SVector<f64, N> = rhs.fixed_rows::<N>(0).into_owned();
-        qr.r().solve_upper_triangular(&top)
+        if (0..N).any(|i| !(s[(i, i)].abs() > 0.0)) {
+            return None;
+        }
+        s.solve_upper_triangular(&z)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const N: usize = 7;
 
     #[test]
     fn matches_the_damped_normal_equations() {
@@ -117,7 +136,7 @@ mod tests {
             ((r * N + c) as f64 * 0.37).sin() + if r == c { 2.0 } else { 0.0 }
         });
         let b: Vec<f64> = (0..m).map(|r| (r as f64 * 1.3).cos()).collect();
-        let mut qr = DampedQr::new(m);
+        let mut qr = DampedQr::<N>::new(m);
         qr.factor(j.as_ref(), &b);
         for lambda in [0.0, 1e-3, 0.7, 50.0] {
             let x = qr.solve(lambda).unwrap();

@@ -8,7 +8,21 @@
 //! redescends: readings with `|r| ≥ c·s` get weight zero and are flagged. The flagged set
 //! is capped (a fraction of the poses, at least [`MIN_KEPT`] kept, the remaining set still
 //! identifiable; the smallest residuals are un-flagged first) and the leg is refitted
-//! without them.
+//! without them, from every start of its model again (a fit dragged far off by a gross
+//! error is no start for the refit). The refit is checked: its residuals are flagged
+//! again, and the refit repeated, until the flagged set no longer changes (at most four
+//! rounds). Detection runs in whichever model is being fitted, so a missing model term
+//! (the strut twist) is not mistaken for gross errors.
+//!
+//! Readings written with a fixed number of decimals (the real BORA set: 0.1 µm) have a
+//! resolution; once a model fits to a fraction of it, the MAD measures rounding rather
+//! than the sensor, and model error of two or three resolution steps would sit in its
+//! "tails". A gross error is a reading wrong by far more than its resolution, so no
+//! reading within [`RESOLUTION_STEPS`] steps of its fit is flagged (the resolution is the
+//! largest power of ten of which every reading is a multiple, see [`reading_resolution`]).
+
+use crate::fit::{Fitted, Kind, LegProblem};
+use crate::lm::LmSettings;
 
 /// Fewest readings a leg keeps after rejection: twice the number of unknowns.
 pub const MIN_KEPT: usize = 14;
@@ -73,6 +87,124 @@ impl Weight {
                 }
             }
         }
+    }
+}
+
+/// Rounds of "flag, refit from every start" after IRLS.
+const ROUNDS: usize = 4;
+
+/// Residuals within this many resolution steps of the fit are never gross errors.
+pub const RESOLUTION_STEPS: f64 = 5.0;
+
+/// The readings' resolution: the largest power of ten 10⁻ᵏ (k = 0…9) of which every
+/// reading is a multiple to 1e-6 of the step; 0 when there is none (full-precision data).
+///
+/// ```
+/// assert_eq!(hexapod_calib::reading_resolution(&[115.3537, 112.1702, 110.0]), 1e-4);
+/// assert_eq!(hexapod_calib::reading_resolution(&[1.0 / 3.0]), 0.0);
+/// ```
+pub fn reading_resolution(readings: &[f64]) -> f64 {
+    (0..=9)
+        .map(|k| 10f64.powi(-k))
+        .find(|step| {
+            readings.iter().all(|q| {
+                let x = q / step;
+                (x - x.round()).abs() <= 1e-6
+            })
+        })
+        .unwrap_or(0.0)
+}
+
+/// Robust fit of one leg in `kind`, starting from the ordinary fit `start`: the final fit
+/// without the flagged readings and the kept mask.
+pub(crate) fn robust_fit(
+    problem: &LegProblem<'_>,
+    kind: Kind,
+    start: &Fitted,
+    cut: f64,
+    max_fraction: f64,
+) -> (Fitted, Vec<bool>) {
+    let obs = problem.observations;
+    let n = obs.len();
+    let all = vec![true; n];
+    let mut p = start.params.clone();
+    let mut sqrt_w = vec![1.0; n];
+    let mut scratch = Vec::with_capacity(n);
+    // Scale floor: readings are never standardised by less than 1e-9 of the leg length,
+    // nor flagged within RESOLUTION_STEPS steps of their resolution.
+    let readings: Vec<f64> = obs.iter().map(|o| o.reading).collect();
+    let floor = (1e-9
+        * obs
+            .iter()
+            .map(|o| (o.reading + p[0]).abs())
+            .fold(1.0_f64, f64::max))
+    .max(RESOLUTION_STEPS * reading_resolution(&readings) / cut.max(1e-300));
+    let pass = LmSettings {
+        max_iterations: problem.settings.max_iterations.min(5),
+        ..problem.settings
+    };
+    for (weight, passes) in [(Weight::Huber, 10), (Weight::Tukey(cut), 30)] {
+        for _ in 0..passes {
+            let residuals = problem.residuals(&p);
+            let scale = mad_scale(&residuals, &all, &mut scratch).max(floor);
+            let mut change = 0.0_f64;
+            for (w, r) in sqrt_w.iter_mut().zip(&residuals) {
+                let new = weight.of(r / scale).sqrt();
+                change = change.max((new - *w).abs());
+                *w = new;
+            }
+            // One pass needs only a few iterations: the weights change anyway.
+            let (q, cost, _) = problem.refine(&p, &sqrt_w, &pass);
+            if cost.is_finite() && q.iter().all(|v| v.is_finite()) {
+                p = q;
+            }
+            if change < 1e-4 {
+                break;
+            }
+        }
+    }
+    let mut kept = all.clone();
+    let mut fitted = start.clone();
+    for round in 0..ROUNDS {
+        let residuals = problem.residuals(&p);
+        let scale = mad_scale(&residuals, &all, &mut scratch).max(floor);
+        let flags = flag(problem, &p, &residuals, cut * scale, max_fraction);
+        if round > 0 && flags == kept {
+            break;
+        }
+        kept = flags;
+        fitted = problem.fit(kind, &kept, Some(&p));
+        p = fitted.params.clone();
+    }
+    (fitted, kept)
+}
+
+/// The kept mask: readings with `|r| ≥ threshold` flagged, largest first, within the cap
+/// (a fraction of the readings, at least [`MIN_KEPT`] kept) and un-flagging the smallest
+/// until the rest identifies `params`.
+fn flag(
+    problem: &LegProblem<'_>,
+    params: &[f64],
+    residuals: &[f64],
+    threshold: f64,
+    max_fraction: f64,
+) -> Vec<bool> {
+    let n = residuals.len();
+    let mut flagged: Vec<usize> = (0..n)
+        .filter(|&k| !(residuals[k].abs() < threshold))
+        .collect();
+    flagged.sort_by(|&a, &b| residuals[b].abs().total_cmp(&residuals[a].abs()));
+    let fraction_cap = (max_fraction.clamp(0.0, 1.0) * n as f64).floor() as usize;
+    flagged.truncate(fraction_cap.min(n.saturating_sub(MIN_KEPT)));
+    loop {
+        let mut kept = vec![true; n];
+        for &k in &flagged {
+            kept[k] = false;
+        }
+        if flagged.is_empty() || problem.identifiability(params, &kept).is_identifiable() {
+            return kept;
+        }
+        flagged.pop();
     }
 }
 

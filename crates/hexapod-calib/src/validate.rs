@@ -1,10 +1,13 @@
 //! Residual statistics of a geometry on a measurement set (cross-validation on poses not
 //! used for calibration). Residuals are the explicit ones of SPEC.md,
-//! `‖R·B_i + t − A_i‖ − (q_i + L_i)`, in length units.
+//! `‖R·B_i + t − A_i‖ − (q_i + L_i)`, in length units; with the geometry's strut twist
+//! (MODELS.md §6b) the model's reading minus the measured one ([`hexapod_model::Leg`]).
+
+use hexapod_model::Geometry;
 
 use crate::calibrate::check_finite;
 use crate::error::CalibError;
-use crate::measurement::{LEGS, LegParameters, Measurement};
+use crate::measurement::Measurement;
 
 /// Residuals of one leg.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,24 +31,24 @@ pub struct Validation {
     pub legs: Vec<LegResiduals>,
 }
 
-/// Residuals of `legs` on `measurements`.
+/// Residuals of `geometry` on `measurements`.
 ///
 /// ```
-/// use hexapod_calib::{LegParameters, Measurement, validate};
-/// use nalgebra::{Isometry3, Point3};
-/// let leg = LegParameters::new(1.0, Point3::new(3.0, 0.0, 0.0), Point3::origin());
-/// let pose = Isometry3::translation(0.0, 0.0, 4.0); // every leg 5 long
-/// let v = validate(&[Measurement::new(pose, [4.0, 4.0, 4.0, 4.0, 4.0, 3.5])], &[leg; 6])?;
+/// use hexapod_calib::{Measurement, validate};
+/// use hexapod_model::{Pose, SymmetricLayout};
+/// let g = SymmetricLayout::bora_nominal().build()?;
+/// let pose = Pose::new(1.0, 2.0, 145.0, 3.0, 0.0, 5.0).to_isometry();
+/// let mut q = g.readings(&pose);
+/// q[5] -= 0.5;
+/// let v = validate(&[Measurement::new(pose, q)], &g)?;
 /// assert!((v.legs[5].max - 0.5).abs() < 1e-12 && v.legs[0].max < 1e-12);
-/// # Ok::<(), hexapod_calib::CalibError>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn validate(
-    measurements: &[Measurement],
-    legs: &[LegParameters; LEGS],
-) -> Result<Validation, CalibError> {
+pub fn validate(measurements: &[Measurement], geometry: &Geometry) -> Result<Validation, CalibError> {
     check_finite(measurements)?;
     let n = measurements.len();
-    let per_leg: Vec<LegResiduals> = legs
+    let per_leg: Vec<LegResiduals> = geometry
+        .legs()
         .iter()
         .enumerate()
         .map(|(i, leg)| {
@@ -61,7 +64,7 @@ pub fn validate(
             }
         })
         .collect();
-    let total = n * LEGS;
+    let total = n * 6;
     let ss: f64 = per_leg.iter().map(|l| l.rms * l.rms * n as f64).sum();
     Ok(Validation {
         rms: if total > 0 {

@@ -1,95 +1,89 @@
-//! Calibration of the real BORA hexapod measurements (skipped when the data are absent).
-//! `/work/shared/data/bora-hexapod/measurements.csv`: columns pose,tx,ty,tz,rx,ry,rz,q1..q6
+//! Calibration of the real BORA hexapod measurements (skipped when `../shared` is absent).
+//! `../shared/data/bora-hexapod/measurements.csv`: columns pose,tx,ty,tz,rx,ry,rz,q1..q6
 //! in mm and degrees, R = Rz(rz)·Ry(ry)·Rx(rx). The data are not copied into the repository.
+//! Nominal start: base radius 80, platform radius 50 (`SymmetricLayout::bora_nominal`).
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 mod common;
 
-use common::{pose, symmetric_geometry};
-use hexapod_calib::{CalibrationOptions, Measurement, calibrate, validate};
-use std::path::Path;
-
-const DATA: &str = "../../../shared/data/bora-hexapod/measurements.csv";
-
-fn load(path: &Path) -> Vec<Measurement> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').map(str::trim).collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let names = [
-        "tx", "ty", "tz", "rx", "ry", "rz", "q1", "q2", "q3", "q4", "q5", "q6",
-    ];
-    let idx: Vec<usize> = names.iter().map(|n| col(n)).collect();
-    lines
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            let fields: Vec<f64> = l.split(',').map(|f| f.trim().parse().unwrap()).collect();
-            let v: Vec<f64> = idx.iter().map(|&i| fields[i]).collect();
-            Measurement::new(
-                pose([v[0], v[1], v[2]], [v[3], v[4], v[5]]),
-                [v[6], v[7], v[8], v[9], v[10], v[11]],
-            )
-        })
-        .collect()
-}
+use common::{bora_measurements, symmetric_geometry};
+use hexapod_calib::{CalibrationOptions, LegModel, calibrate, validate};
 
 #[test]
-fn bora_robust_calibration_reaches_the_noise_floor() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(DATA);
-    if !path.exists() {
-        eprintln!("skipped: {} not found", path.display());
+fn bora_twist_calibration_explains_the_real_data() {
+    let Some(m) = bora_measurements() else {
         return;
-    }
-    let m = load(&path);
+    };
     assert_eq!(m.len(), 40);
     let nominal = symmetric_geometry(80.0, 50.0);
     let cal = calibrate(&m, &nominal, &CalibrationOptions::default().robust(true)).unwrap();
-    let plain = calibrate(&m, &nominal, &CalibrationOptions::default()).unwrap();
-    println!(
-        "BORA: {} poses, rms before {:.4} mm, after {:.2} µm",
-        cal.poses,
-        cal.rms_before,
-        cal.rms_after * 1e3
-    );
-    for (i, (leg, p)) in cal.legs.iter().zip(&plain.legs).enumerate() {
-        let a = leg.parameters;
+    let leads: Vec<f64> = cal.legs.iter().map(|l| l.lead().unwrap().0).collect();
+    let mean = leads.iter().sum::<f64>() / 6.0;
+    println!("leg  model  fit µm  max µm  cv classical µm  cv twist µm  lead mm  σ lead  outliers");
+    for (i, leg) in cal.legs.iter().enumerate() {
+        let (lead, std) = leg.lead().unwrap();
         println!(
-            "leg {}: rms {:.2} µm (non-robust {:.2} µm), max {:.2} µm, outliers {:?}, start {:?}, cond {:.0}, \
-             L = {:.4}, A = ({:.3}, {:.3}, {:.3}), B = ({:.3}, {:.3}, {:.3}), σ = {:?}",
+            "{}  {}  {:.3}  {:.3}  {:.2}  {:.3}  {:.5}  {:.1e}  {:?}",
             i + 1,
+            leg.model.name(),
             leg.rms_after * 1e3,
-            p.rms_after * 1e3,
             leg.max_after * 1e3,
-            leg.outlier_poses(),
-            leg.start,
-            leg.identifiability.condition_number,
-            a.offset,
-            a.base_joint.x,
-            a.base_joint.y,
-            a.base_joint.z,
-            a.platform_joint.x,
-            a.platform_joint.y,
-            a.platform_joint.z,
-            leg.parameter_std().map(|s| (s * 1e4).round() / 1e4),
+            leg.cv_rms.classical.unwrap() * 1e3,
+            leg.cv_rms.twist.unwrap() * 1e3,
+            lead,
+            std,
+            leg.outlier_poses()
         );
     }
     for (i, leg) in cal.legs.iter().enumerate() {
+        assert_eq!(leg.model, LegModel::Twist, "leg {}", i + 1);
+        assert!(leg.rms_after <= 1e-3, "leg {}: fit {:.3} µm", i + 1, leg.rms_after * 1e3);
+        let cv = leg.cv_rms.twist.unwrap();
+        assert!(cv <= 1.5e-3, "leg {}: cv {:.3} µm", i + 1, cv * 1e3);
+        let expected: Vec<usize> = if i == 5 { vec![2] } else { vec![] };
+        assert_eq!(leg.outlier_poses(), expected, "leg {}", i + 1);
         assert!(
-            leg.rms_after <= 12.5e-3,
-            "leg {}: rms {:.2} µm",
+            (leads[i] - mean).abs() <= 0.05 * mean.abs(),
+            "leg {}: lead {} vs mean {mean}",
             i + 1,
-            leg.rms_after * 1e3
+            leads[i]
         );
-        assert!(leg.outliers.len() <= 8);
+        // The classical model, cross-validated on the same readings, is an order worse.
+        assert!(leg.cv_rms.classical.unwrap() > 5.0 * cv);
     }
-    // Pose 2, leg 6 reads 121.9974, the value of leg 5 copied: a gross error.
-    assert!(cal.legs[5].outlier_poses().contains(&2));
-    assert!(plain.legs[5].rms_after > 0.1);
-    println!(
-        "poses flagged on at least 4 legs: {:?}",
-        cal.suspect_poses(4)
-    );
-    // validate agrees with the calibration on the kept readings.
-    let v = validate(&m, &cal.parameters()).unwrap();
-    assert!(v.rms >= cal.rms_after * (1.0 - 1e-12));
+    // The calibrated geometry (axes and leads) reproduces the fit through `validate`.
+    let geometry = cal.geometry(&nominal).unwrap();
+    let v = validate(&m, &geometry).unwrap();
+    for (i, (l, c)) in v.legs.iter().zip(&cal.legs).enumerate() {
+        let kept: Vec<f64> = (0..m.len())
+            .filter(|k| !c.outliers.contains(k))
+            .map(|k| l.residuals[k])
+            .collect();
+        let rms = (kept.iter().map(|r| r * r).sum::<f64>() / kept.len() as f64).sqrt();
+        assert!((rms - c.rms_after).abs() < 1e-9, "leg {}", i + 1);
+    }
 }
+
+#[test]
+fn bora_classical_calibration_shows_the_rz_signature() {
+    let Some(m) = bora_measurements() else {
+        return;
+    };
+    let nominal = symmetric_geometry(80.0, 50.0);
+    let options = CalibrationOptions::default().model(LegModel::Classical);
+    let cal = calibrate(&m, &nominal, &options).unwrap();
+    // MODELS §6b: fit 10.2–12.0 µm per leg (pose 2 left out on leg 6), cross-validated
+    // 12.8–16.0 µm. Here pose 2 is kept on leg 6, so only legs 1–5 compare.
+    for leg in &cal.legs[..5] {
+        assert!((10.0e-3..12.5e-3).contains(&leg.rms_after), "{}", leg.rms_after);
+        let cv = leg.cv_rms.classical.unwrap();
+        assert!((12.5e-3..16.5e-3).contains(&cv), "{cv}");
+    }
+    // Residuals common to all legs and proportional to rz: poses 12 (rz = 15°) and 13
+    // (rz = −15°) have opposite residuals of the same sign on every leg.
+    for leg in &cal.legs[..5] {
+        assert!(leg.residuals[11] * leg.residuals[12] < 0.0);
+        assert!(leg.residuals[11].signum() == cal.legs[0].residuals[11].signum());
+    }
+}
+

@@ -1,9 +1,10 @@
 //! Shared helpers of the integration tests: a BORA-like test geometry, seeded poses and
 //! noise. Units mm and rad.
-#![allow(dead_code, unreachable_pub, missing_docs)]
+#![allow(dead_code, unreachable_pub, missing_docs, clippy::unwrap_used)]
 
-use hexapod_calib::{LEGS, LegParameters, Measurement};
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use hexapod_calib::Measurement;
+use hexapod_model::{Geometry, Leg, Pose, ScrewTwist, SymmetricLayout};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// SplitMix64 with a Box–Muller normal.
 pub struct Rng(u64);
@@ -30,45 +31,58 @@ impl Rng {
     }
 }
 
-/// Pose from mm and degrees with R = Rz(rz)·Ry(ry)·Rx(rx).
+/// Pose from mm and degrees with R = Rz(rz)·Ry(ry)·Rx(rx) (hexapod-model's convention).
 pub fn pose(t: [f64; 3], r_deg: [f64; 3]) -> Isometry3<f64> {
-    let [rx, ry, rz] = r_deg.map(f64::to_radians);
-    Isometry3::from_parts(
-        Translation3::new(t[0], t[1], t[2]),
-        UnitQuaternion::from_euler_angles(rx, ry, rz),
-    )
+    Pose::new(t[0], t[1], t[2], r_deg[0], r_deg[1], r_deg[2]).to_isometry()
 }
 
 pub const HEIGHT: f64 = 144.0;
 
-/// A symmetric BORA-like geometry: base joints on a circle of radius 80 mm at
-/// 120°·k ± 10°, platform joints on a circle of radius 50 mm at 120°·k + 60° ∓ 50°
-/// (z = 0 in both frames), offsets such that the readings at home (tz = 144) are 115 mm.
-pub fn symmetric_geometry(base_radius: f64, platform_radius: f64) -> [LegParameters; LEGS] {
-    std::array::from_fn(|i| {
-        let k = (i / 2) as f64;
-        let side = if i % 2 == 0 { -1.0 } else { 1.0 };
-        let ab = (120.0 * k + side * 10.0).to_radians();
-        let ap = (120.0 * k + side * 50.0).to_radians();
-        let a = Point3::new(base_radius * ab.cos(), base_radius * ab.sin(), 0.0);
-        let b = Point3::new(platform_radius * ap.cos(), platform_radius * ap.sin(), 0.0);
-        let home = pose([0.0, 0.0, HEIGHT], [0.0; 3]);
-        let mut leg = LegParameters::new(0.0, a, b);
-        leg.offset = leg.length(&home) - 115.0;
-        leg
-    })
+/// The nominal BORA-class geometry of hexapod-model (`SymmetricLayout::bora_nominal`) with
+/// other circle radii: readings 115 mm at home (tz = 144).
+pub fn symmetric_geometry(base_radius: f64, platform_radius: f64) -> Geometry {
+    SymmetricLayout {
+        base_radius,
+        platform_radius,
+        ..SymmetricLayout::bora_nominal()
+    }
+    .build()
+    .unwrap()
+}
+
+/// `(L, A, B)` of a leg.
+pub fn params(leg: &Leg) -> [f64; 7] {
+    let (a, b) = (leg.base_joint, leg.platform_joint);
+    [leg.offset, a.x, a.y, a.z, b.x, b.y, b.z]
 }
 
 /// The "true" test geometry: the symmetric one with seeded manufacturing errors of
 /// about 0.3 mm on joints and offsets.
-pub fn true_geometry(seed: u64) -> [LegParameters; LEGS] {
+pub fn true_geometry(seed: u64) -> Geometry {
     let mut rng = Rng::new(seed);
-    symmetric_geometry(80.0, 50.0).map(|mut leg| {
+    let nominal = symmetric_geometry(80.0, 50.0);
+    let legs = nominal.legs().map(|mut leg| {
         leg.offset += rng.uniform(-0.3, 0.3);
         leg.base_joint += Vector3::from_fn(|_, _| rng.uniform(-0.3, 0.3));
         leg.platform_joint += Vector3::from_fn(|_, _| rng.uniform(-0.3, 0.3));
         leg
-    })
+    });
+    nominal.with_leg_models(&legs).unwrap()
+}
+
+/// `geometry` with a screw twist of lead `lead` (mm per turn) on every leg, on its
+/// tangential joint axes turned by `base_turn` and `platform_turn` degrees about z.
+pub fn with_twist(geometry: &Geometry, lead: f64, base_turn: f64, platform_turn: f64) -> Geometry {
+    let turn = |deg: f64| nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), deg.to_radians());
+    let legs = geometry.legs().map(|leg| {
+        let t = ScrewTwist::tangential(lead, &leg.base_joint, &leg.platform_joint);
+        leg.with_twist(Some(ScrewTwist {
+            lead,
+            base_axis: turn(base_turn) * t.base_axis,
+            platform_axis: turn(platform_turn) * t.platform_axis,
+        }))
+    });
+    geometry.with_leg_models(&legs).unwrap()
 }
 
 /// `count` seeded poses: x, y ±15 mm, z 144 ± 8 mm, rx, ry ±8°, rz ±12°.
@@ -96,7 +110,7 @@ pub fn random_poses(count: usize, seed: u64) -> Vec<Isometry3<f64>> {
 /// reported poses with normal noise of `translation_sigma` (mm) per axis and
 /// `rotation_sigma` (rad) per axis.
 pub fn measure(
-    truth: &[LegParameters; LEGS],
+    truth: &Geometry,
     poses: &[Isometry3<f64>],
     translation_sigma: f64,
     rotation_sigma: f64,
@@ -107,9 +121,8 @@ pub fn measure(
     poses
         .iter()
         .map(|p| {
-            let readings = std::array::from_fn(|i| {
-                truth[i].length(p) - truth[i].offset + leg_sigma * rng.normal()
-            });
+            let exact = truth.readings(p);
+            let readings = std::array::from_fn(|i| exact[i] + leg_sigma * rng.normal());
             let dt = Vector3::from_fn(|_, _| translation_sigma * rng.normal());
             let dr = Vector3::from_fn(|_, _| rotation_sigma * rng.normal());
             let reported = Isometry3::from_parts(
@@ -119,4 +132,32 @@ pub fn measure(
             Measurement::new(reported, readings)
         })
         .collect()
+}
+
+/// The real BORA measurements of `../shared` (`None` when absent: the tests skip).
+pub fn bora_measurements() -> Option<Vec<Measurement>> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/bora-hexapod/measurements.csv");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        eprintln!("skipped: {} not found", path.display());
+        return None;
+    };
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').map(str::trim).collect();
+    let names = [
+        "tx", "ty", "tz", "rx", "ry", "rz", "q1", "q2", "q3", "q4", "q5", "q6",
+    ];
+    let idx: Vec<usize> = names
+        .iter()
+        .map(|n| header.iter().position(|h| h == n).unwrap())
+        .collect();
+    Some(
+        lines
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| {
+                let fields: Vec<f64> = l.split(',').map(|f| f.trim().parse().unwrap()).collect();
+                Measurement::from_row(&std::array::from_fn(|i| fields[idx[i]]))
+            })
+            .collect(),
+    )
 }
