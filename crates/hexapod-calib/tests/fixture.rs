@@ -9,8 +9,9 @@
 
 mod common;
 
-use common::{Rng, pose, symmetric_geometry, true_geometry};
-use hexapod_calib::{CalibrationOptions, LegParameters, Measurement, calibrate};
+use common::{Rng, pose, symmetric_geometry, true_geometry, params};
+use hexapod_calib::{CalibrationOptions, Measurement, calibrate};
+use hexapod_model::{Geometry, Leg};
 use std::fmt::Write;
 use std::path::PathBuf;
 
@@ -20,9 +21,10 @@ fn fixtures() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
 }
 
-fn geometry_ron(legs: &[LegParameters; 6], comment: &str) -> String {
-    let point = |p: nalgebra::Point3<f64>| format!("({:.4}, {:.4}, {:.4})", p.x, p.y, p.z);
-    let join = |f: &dyn Fn(&LegParameters) -> String| {
+fn geometry_ron(geometry: &Geometry, comment: &str) -> String {
+    let legs = geometry.legs();
+    let point = |p: nalgebra::Vector3<f64>| format!("({:.4}, {:.4}, {:.4})", p.x, p.y, p.z);
+    let join = |f: &dyn Fn(&Leg) -> String| {
         legs.iter().map(f).collect::<Vec<_>>().join(",\n    ")
     };
     format!(
@@ -39,13 +41,16 @@ fn geometry_ron(legs: &[LegParameters; 6], comment: &str) -> String {
 }
 
 /// The rounded geometry a RON file with 4 decimals describes.
-fn rounded(legs: &[LegParameters; 6]) -> [LegParameters; 6] {
+fn rounded(geometry: &Geometry) -> Geometry {
     let r = |v: f64| (v * 1e4).round() / 1e4;
-    legs.map(|l| LegParameters::from_array(&l.to_array().map(r)))
+    let legs = geometry.legs().map(|l| {
+        Leg::new(r(l.offset), l.base_joint.map(r), l.platform_joint.map(r))
+    });
+    geometry.with_leg_models(&legs).unwrap()
 }
 
 /// Rows `(pose angles in degrees, readings)` and the CSV text.
-fn measurements(truth: &[LegParameters; 6]) -> (Vec<Measurement>, String) {
+fn measurements(truth: &Geometry) -> (Vec<Measurement>, String) {
     let mut rng = Rng::new(SEED);
     let mut csv = String::from("pose,tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6\n");
     let mut out = Vec::new();
@@ -62,9 +67,8 @@ fn measurements(truth: &[LegParameters; 6]) -> (Vec<Measurement>, String) {
             rng.uniform(-12.0, 12.0),
         ];
         let actual = pose(t, r);
-        let mut q: [f64; 6] = std::array::from_fn(|i| {
-            truth[i].length(&actual) - truth[i].offset + 0.5e-3 * rng.normal()
-        });
+        let exact = truth.readings(&actual);
+        let mut q: [f64; 6] = std::array::from_fn(|i| exact[i] + 0.5e-3 * rng.normal());
         if k == 6 {
             q[3] += 0.1;
         }
@@ -127,11 +131,9 @@ fn calibration_fixtures_are_reproducible_and_calibrate() {
         let expected: Vec<usize> = if i == 3 { vec![7] } else { vec![] };
         assert_eq!(leg.outlier_poses(), expected, "leg {}", i + 1);
         assert!(leg.rms_after < 4e-3);
-        for ((g, w), s) in leg
-            .parameters
-            .to_array()
+        for ((g, w), s) in params(&leg.leg)
             .iter()
-            .zip(truth[i].to_array())
+            .zip(params(&truth.leg(i)))
             .zip(leg.parameter_std())
         {
             assert!(

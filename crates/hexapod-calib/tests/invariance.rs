@@ -32,11 +32,11 @@ proptest! {
             o.pose = c * o.pose;
         }
         let cal = calibrate(&m, &symmetric_geometry(80.0, 50.0), &CalibrationOptions::default()).unwrap();
-        for (leg, t) in cal.legs.iter().zip(&truth) {
-            let p = leg.parameters;
+        for (leg, t) in cal.legs.iter().zip(truth.legs()) {
+            let p = leg.leg;
             prop_assert!((p.offset - t.offset).abs() < 1e-8);
             prop_assert!((p.platform_joint - t.platform_joint).norm() < 1e-8);
-            prop_assert!((p.base_joint - c * t.base_joint).norm() < 1e-8);
+            prop_assert!((p.base_joint - c.transform_vector(&t.base_joint) - c.translation.vector).norm() < 1e-8);
             prop_assert!(leg.rms_after < 1e-9);
         }
     }

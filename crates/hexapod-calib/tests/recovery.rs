@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{measure, random_poses, symmetric_geometry, true_geometry};
+use common::{measure, random_poses, symmetric_geometry, true_geometry, params};
 use hexapod_calib::{
     CalibrationOptions, PARAMETER_NAMES, ResidualKind, Start, calibrate, validate,
 };
@@ -25,8 +25,8 @@ fn noisy_recovery_is_within_four_sigma_for_all_42_parameters() {
     let mut worst: f64 = 0.0;
     let mut sum_z2 = 0.0;
     for (i, leg) in cal.legs.iter().enumerate() {
-        let got = leg.parameters.to_array();
-        let want = truth[i].to_array();
+        let got = params(&leg.leg);
+        let want = params(&truth.leg(i));
         let std = leg.parameter_std();
         for j in 0..7 {
             let z = (got[j] - want[j]) / std[j];
@@ -77,7 +77,7 @@ fn noise_free_recovery_is_exact() {
         let options = CalibrationOptions::default().residual(kind);
         let cal = calibrate(&m, &symmetric_geometry(80.0, 50.0), &options).unwrap();
         for (i, leg) in cal.legs.iter().enumerate() {
-            for (g, w) in leg.parameters.to_array().iter().zip(truth[i].to_array()) {
+            for (g, w) in params(&leg.leg).iter().zip(params(&truth.leg(i))) {
                 assert!((g - w).abs() < 1e-9, "{kind:?} leg {}: {g} vs {w}", i + 1);
             }
         }
@@ -96,12 +96,12 @@ fn linear_start_alone_is_exact_on_noise_free_data() {
         let cal = calibrate(&m, &symmetric_geometry(80.0, 50.0), &options).unwrap();
         let mut worst: f64 = 0.0;
         for (i, leg) in cal.legs.iter().enumerate() {
-            for (g, w) in leg.parameters.to_array().iter().zip(truth[i].to_array()) {
+            for (g, w) in params(&leg.leg).iter().zip(params(&truth.leg(i))) {
                 worst = worst.max((g - w).abs());
             }
             assert_eq!(leg.start, Start::Linear);
             assert!(leg.linear_consistency.unwrap() < 1e-8);
-            for (g, w) in leg.parameters.to_array().iter().zip(truth[i].to_array()) {
+            for (g, w) in params(&leg.leg).iter().zip(params(&truth.leg(i))) {
                 assert!((g - w).abs() < 1e-9, "N = {n}, leg {}: {g} vs {w}", i + 1);
             }
         }
@@ -131,11 +131,9 @@ fn implicit_and_explicit_agree_to_the_noise_level() {
     for (le, li) in e.legs.iter().zip(&i.legs) {
         // The explicit fit minimises the explicit RSS: the implicit one cannot beat it.
         assert!(le.rms_after <= li.rms_after * (1.0 + 1e-9));
-        for ((a, b), s) in le
-            .parameters
-            .to_array()
+        for ((a, b), s) in params(&le.leg)
             .iter()
-            .zip(li.parameters.to_array())
+            .zip(params(&li.leg))
             .zip(le.parameter_std())
         {
             assert!((a - b).abs() < s, "{a} vs {b} (σ {s})");
@@ -160,7 +158,7 @@ fn validate_reports_the_calibration_residuals() {
         &CalibrationOptions::default(),
     )
     .unwrap();
-    let v = validate(&m, &cal.parameters()).unwrap();
+    let v = validate(&m, &cal.geometry(&symmetric_geometry(80.0, 50.0)).unwrap()).unwrap();
     for (l, c) in v.legs.iter().zip(&cal.legs) {
         assert!((l.rms - c.rms_after).abs() < 1e-12);
         assert!((l.max - c.max_after).abs() < 1e-12);
@@ -175,7 +173,7 @@ fn validate_reports_the_calibration_residuals() {
         0.5e-3,
         SEED + 34,
     );
-    let v = validate(&fresh, &cal.parameters()).unwrap();
+    let v = validate(&fresh, &cal.geometry(&symmetric_geometry(80.0, 50.0)).unwrap()).unwrap();
     assert!(v.rms < 5e-3, "{}", v.rms);
     let before = validate(&fresh, &symmetric_geometry(80.0, 50.0)).unwrap();
     assert!(before.rms > 10.0 * v.rms);

@@ -4,7 +4,7 @@
 mod common;
 
 use common::{measure, pose, random_poses, symmetric_geometry, true_geometry};
-use hexapod_calib::{CalibError, CalibrationOptions, LegParameters, calibrate};
+use hexapod_calib::{CalibError, CalibrationOptions, calibrate};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 const SEED: u64 = 77;
@@ -113,10 +113,12 @@ fn poses_in_a_camera_frame_converge_as_from_a_perfect_start() {
         o.pose = camera * o.pose;
     }
     // Perfect start: the truth expressed in the camera frame (A_i ↦ C·A_i).
-    let perfect: [LegParameters; 6] = truth.map(|mut l| {
-        l.base_joint = camera * l.base_joint;
-        l
-    });
+    let perfect = truth
+        .with_leg_models(&truth.legs().map(|mut l| {
+            l.base_joint = (camera * nalgebra::Point3::from(l.base_joint)).coords;
+            l
+        }))
+        .unwrap();
     let options = CalibrationOptions::default();
     let from_nominal = calibrate(&cam_m, &symmetric_geometry(80.0, 50.0), &options).unwrap();
     let from_perfect = calibrate(&cam_m, &perfect, &options).unwrap();
@@ -128,7 +130,7 @@ fn poses_in_a_camera_frame_converge_as_from_a_perfect_start() {
             b.rms_after
         );
         // The identified base joints live in the camera frame.
-        assert!((a.parameters.base_joint - b.parameters.base_joint).norm() < 1e-6);
+        assert!((a.leg.base_joint - b.leg.base_joint).norm() < 1e-6);
         assert!(
             a.rms_before > 10.0,
             "nominal is far off in the camera frame"
