@@ -285,7 +285,7 @@ pub(crate) fn check_finite(measurements: &[Measurement]) -> Result<(), CalibErro
         if let Some((i, v)) = t.iter().enumerate().find(|(_, v)| !ok(**v)) {
             return Err(CalibError::NonFinite {
                 pose: k + 1,
-                field: format!("{} = {v}", ["tx", "ty", "tz"][i]),
+                field: format!("{} = {v:e}", ["tx", "ty", "tz"][i]),
             });
         }
         if !q.iter().all(|v| v.is_finite()) {
@@ -297,7 +297,7 @@ pub(crate) fn check_finite(measurements: &[Measurement]) -> Result<(), CalibErro
         if let Some((i, v)) = m.readings.iter().enumerate().find(|(_, v)| !ok(**v)) {
             return Err(CalibError::NonFinite {
                 pose: k + 1,
-                field: format!("q{} = {v}", i + 1),
+                field: format!("q{} = {v:e}", i + 1),
             });
         }
     }

@@ -193,7 +193,14 @@ pub(crate) fn minimise<const N: usize, M: LegModel<N>>(
         ws.qr.factor(ws.scaled.as_ref(), &ws.rhs);
         // Inner loop: increase λ until the step reduces the cost.
         loop {
-            let Some(step) = ws.qr.solve(lambda) else {
+            let Some(step) = ws.qr.solve(lambda).filter(|s| s.iter().all(|v| v.is_finite()))
+            else {
+                // A singular or non-finite factor (e.g. a NaN Jacobian row): damp harder,
+                // and give up where no damping helps.
+                if !(lambda < 1e20) {
+                    outcome.converged = false;
+                    break;
+                }
                 lambda = lambda.max(1e-12) * nu;
                 nu *= 2.0;
                 continue;
