@@ -205,7 +205,7 @@ fn hexapod(demo: &mut Demo) -> Result<(), Failure> {
     let pose = Pose::new(5.0, -3.0, 2.0, 4.0, -2.0, 10.0);
     let q = h811.readings(&pose.to_isometry());
     let back = h811
-        .forward_from_readings(&q, &h811.home().to_isometry())
+        .forward(&q, &h811.home().to_isometry())
         .map_err(numerical)?;
     demo.lines.push(format!(
         "hexapod ik/fk {}: pose {:?} -> q1 = {} -> pose again in {} Newton iterations (error {})",
@@ -215,9 +215,8 @@ fn hexapod(demo: &mut Demo) -> Result<(), Failure> {
         back.iterations,
         num(h811.pose_distance(&back.pose, &pose.to_isometry()), 2)
     ));
-    let lengths = h811.lengths_of_readings(&[2.0, 1.0, 0.5, -1.0, 0.0, 1.0]);
     let start = std::time::Instant::now();
-    let modes = h811.assembly_modes(&lengths, AssemblyOptions::default());
+    let modes = h811.assembly_modes(&[2.0, 1.0, 0.5, -1.0, 0.0, 1.0], AssemblyOptions::default());
     demo.lines.push(format!(
         "hexapod fk --all {}: {} assembly modes in {} s",
         fixture.name,
@@ -253,7 +252,9 @@ fn hexapod(demo: &mut Demo) -> Result<(), Failure> {
 }
 
 fn hexapod_calibration(demo: &mut Demo) -> Result<(), Failure> {
-    use crate::hexapod::{ResidualArg, calibrate_files, calibrated_geometry, residual_svg};
+    use crate::hexapod::{
+        ModelArg, ResidualArg, calibrate_files, calibrated_geometry, residual_svg,
+    };
     let geometry_fixture = fixtures::HEXAPOD_CALIB_NOMINAL;
     let meas_fixture = fixtures::HEXAPOD_CALIB_MEASUREMENTS;
     let nominal = crate::hexapod::geometry_from_ron(geometry_fixture.name, geometry_fixture.text)?;
@@ -269,6 +270,7 @@ fn hexapod_calibration(demo: &mut Demo) -> Result<(), Failure> {
         std::path::Path::new(meas_fixture.name),
         true,
         ResidualArg::Explicit,
+        ModelArg::Auto,
     )?;
     let flagged: Vec<String> = cal
         .legs
@@ -291,7 +293,11 @@ fn hexapod_calibration(demo: &mut Demo) -> Result<(), Failure> {
             flagged.join(", ")
         }
     ));
-    let svg = residual_svg(&cal, &format!("hexapod calibration: {}", meas_fixture.name));
+    let svg = residual_svg(
+        &cal,
+        &measurements,
+        &format!("hexapod calibration: {}", meas_fixture.name),
+    );
     demo.write("hexapod-calibration.svg", svg.as_bytes())?;
     let calibrated = calibrated_geometry(&nominal, &cal)?;
     demo.write(

@@ -89,6 +89,15 @@ impl Pose {
         Self::new(t.x, t.y, t.z, rx, ry, rz)
     }
 
+    /// The pose if every coordinate is finite and within [`crate::MAX_MAGNITUDE`] (beyond
+    /// it leg lengths overflow), else the error naming the coordinate.
+    pub fn checked(self) -> Result<Self, crate::ModelError> {
+        for (name, v) in ["tx", "ty", "tz", "rx", "ry", "rz"].iter().zip(self.to_array()) {
+            crate::geometry::finite(name, v)?;
+        }
+        Ok(self)
+    }
+
     /// Whether all six coordinates are finite.
     pub fn is_finite(&self) -> bool {
         self.to_array().iter().all(|v| v.is_finite())

@@ -1,16 +1,17 @@
-//! `microkin hexapod calibrate GEOM.ron MEAS.csv [--robust] [--residual explicit|implicit]
-//! [--out CAL.ron] [--svg F]`: per-leg kinematic calibration (hexapod-calib, MODELS.md §6)
-//! from measured poses and leg readings. Residuals are the explicit ones of SPEC.md,
-//! `‖R·B_i + t − A_i‖ − (q_i + L_i)`, in the geometry's length unit.
+//! `microkin hexapod calibrate GEOM.ron MEAS.csv [--robust] [--model classical|twist|auto]
+//! [--residual explicit|implicit] [--out CAL.ron] [--svg F]`: per-leg kinematic calibration
+//! (hexapod-calib, MODELS.md §6, §6b) from measured poses and leg readings, with k-fold
+//! cross-validated RMS per model. Residuals are the explicit ones of SPEC.md,
+//! `‖R·B_i + t − A_i‖ − (q_i + L_i)` (with the twist term, model reading minus measured),
+//! in the geometry's length unit.
 
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use hexapod_calib::{
-    Calibration, CalibrationOptions, LegParameters, Measurement, ResidualKind, calibrate,
+    CalibError, Calibration, CalibrationOptions, LegModel, Measurement, ResidualKind, calibrate,
 };
-use hexapod_model::{Geometry, Pose};
-use nalgebra::{Point3, Vector3};
+use hexapod_model::Geometry;
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
@@ -18,7 +19,7 @@ use crate::failure::Failure;
 use crate::hexapod::input::{geometry_to_ron, load_geometry};
 use crate::load::CsvTable;
 use crate::outputs::Outputs;
-use crate::plot::{Figure, Item, Panel, Shape, Stroke, colour};
+use crate::plot::{Figure, Panel, Shape, colour};
 use crate::printer::{self, Report, Table, num};
 
 /// Columns of a calibration measurement CSV, in order.
@@ -35,6 +36,17 @@ pub(crate) enum ResidualArg {
     Implicit,
 }
 
+/// Which leg model(s) to fit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum ModelArg {
+    /// q = ρ − L (offset and joints).
+    Classical,
+    /// q = ρ − L + p·θ/2π: also the screw lead and the joint axes (MODELS §6b).
+    Twist,
+    /// Both; keep the twist model on a leg where it predicts held-out poses better.
+    Auto,
+}
+
 /// Arguments of `hexapod calibrate`.
 #[derive(Debug, Args)]
 pub(crate) struct CalibrateArgs {
@@ -45,13 +57,16 @@ pub(crate) struct CalibrateArgs {
     /// Detect gross errors (IRLS, Tukey biweight, MAD scale) and refit without them.
     #[arg(long)]
     pub(crate) robust: bool,
-    /// Residual minimised by Levenberg–Marquardt.
+    /// Residual minimised by Levenberg–Marquardt (implicit: classical legs only).
     #[arg(long, value_enum, default_value = "explicit")]
     pub(crate) residual: ResidualArg,
+    /// Leg model: classical, twist (strut twist through the screw) or auto.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub(crate) model: ModelArg,
     /// Write the calibrated geometry (RON, loadable by every hexapod command).
     #[arg(long)]
     pub(crate) out: Option<PathBuf>,
-    /// Write per-leg residuals before and after as SVG.
+    /// Write residuals against each pose coordinate, before and after, as SVG.
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
     #[command(flatten)]
@@ -76,32 +91,24 @@ pub(crate) fn measurements_from_table(table: &CsvTable) -> Result<Vec<Measuremen
     Ok(table
         .numeric(&MEASUREMENT_COLUMNS)?
         .iter()
-        .map(|r| {
-            let pose = Pose::new(r[0], r[1], r[2], r[3], r[4], r[5]).to_isometry();
-            Measurement::new(pose, [r[6], r[7], r[8], r[9], r[10], r[11]])
-        })
+        .map(|r| Measurement::from_row(&std::array::from_fn(|i| r[i])))
         .collect())
 }
 
-/// The geometry's legs as calibration parameters.
-pub(crate) fn leg_parameters(geometry: &Geometry) -> [LegParameters; 6] {
-    std::array::from_fn(|i| {
-        LegParameters::new(
-            geometry.leg_offsets()[i],
-            Point3::from(geometry.base_joints()[i]),
-            Point3::from(geometry.platform_joints()[i]),
-        )
-    })
+/// A library failure as a CLI failure naming the measurement file.
+pub(crate) fn calib_failure(path: &Path, err: &CalibError) -> Failure {
+    let message = format!("{}: {err}", path.display());
+    if err.is_bad_input() {
+        Failure::input(message)
+    } else {
+        Failure::numerical(message)
+    }
 }
 
-/// A library failure as a CLI failure naming the measurement file.
-pub(crate) fn calib_failure(path: &Path, err: &hexapod_calib::CalibError) -> Failure {
-    match err {
-        hexapod_calib::CalibError::NonFinite { .. } => {
-            Failure::input(format!("{}: {err}", path.display()))
-        }
-        _ => Failure::numerical(format!("{}: {err}", path.display())),
-    }
+#[derive(Debug, Serialize)]
+struct CvOut {
+    classical: Option<f64>,
+    twist: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -119,6 +126,15 @@ struct LegOut {
     observability: [f64; 5],
     start: &'static str,
     iterations: usize,
+    model: &'static str,
+    lead: Option<f64>,
+    lead_std: Option<f64>,
+    base_axis: Option<[f64; 3]>,
+    platform_axis: Option<[f64; 3]>,
+    axes_identified: Option<bool>,
+    cv_rms: CvOut,
+    note: Option<String>,
+    residuals: Vec<f64>,
 }
 
 /// What `hexapod calibrate` prints.
@@ -129,6 +145,7 @@ pub(crate) struct CalibrateOut {
     rms_after: f64,
     residual: &'static str,
     robust: bool,
+    model: &'static str,
     legs: Vec<LegOut>,
     /// Poses flagged on at least four legs: likely errors of the measured pose itself.
     suspect_poses: Vec<usize>,
@@ -137,13 +154,36 @@ pub(crate) struct CalibrateOut {
 impl Report for CalibrateOut {
     fn human(&self, out: &mut String) {
         out.push_str(&format!(
-            "{} poses, RMS residual {} before, {} after ({} residual{})\n\n",
+            "{} poses, RMS residual {} before, {} after ({} residual, model {}{})\n\n",
             self.poses,
             num(self.rms_before, 4),
             num(self.rms_after, 4),
             self.residual,
+            self.model,
             if self.robust { ", robust" } else { "" }
         ));
+        let opt = |v: Option<f64>, d: usize| v.map_or("—".to_owned(), |v| num(v, d));
+        let mut models = Table::new(&[
+            "leg", "model", "fit rms", "cv classical", "cv twist", "lead", "σ lead",
+        ]);
+        for l in &self.legs {
+            models.row(vec![
+                l.leg.to_string(),
+                l.model.to_owned(),
+                num(l.rms_after, 3),
+                opt(l.cv_rms.classical, 3),
+                opt(l.cv_rms.twist, 3),
+                opt(l.lead, 6),
+                opt(l.lead_std, 2),
+            ]);
+        }
+        models.render(out);
+        for l in &self.legs {
+            if let Some(note) = &l.note {
+                out.push_str(&format!("leg {}: {note}\n", l.leg));
+            }
+        }
+        out.push('\n');
         let mut table = Table::new(&[
             "leg",
             "offset",
@@ -201,125 +241,74 @@ impl Report for CalibrateOut {
     }
 }
 
-/// The SVG of per-leg residuals before (nominal) and after calibration, outliers marked.
-pub(crate) fn residual_svg(cal: &Calibration, title: &str) -> String {
+/// The SVG of residuals against each pose coordinate, before (nominal) and after, all
+/// legs overlaid (one colour per leg, outliers crossed): a missing model term shows as a
+/// trend against one coordinate, common to the legs (the strut twist: against rz).
+pub(crate) fn residual_svg(cal: &Calibration, measurements: &[Measurement], title: &str) -> String {
+    const NAMES: [&str; 6] = ["tx", "ty", "tz", "rx (°)", "ry (°)", "rz (°)"];
+    let coords: Vec<[f64; 6]> = measurements
+        .iter()
+        .map(|m| hexapod_model::Pose::from_isometry(&m.pose).to_array())
+        .collect();
     let mut figure = Figure::new(title, 3, 330.0, 240.0);
-    for (i, leg) in cal.legs.iter().enumerate() {
-        let mut panel = Panel::new(&format!("leg {}", i + 1), "pose", "residual (µm)");
-        let points = |r: &[f64]| -> Vec<[f64; 2]> {
-            r.iter()
-                .enumerate()
-                .map(|(k, v)| [(k + 1) as f64, v * 1e3])
-                .collect()
-        };
-        // Outliers are drawn at the edge of the kept residuals' range (value as a label),
-        // so a gross error does not flatten the others.
-        let after = points(&leg.residuals);
-        let kept: Vec<[f64; 2]> = after
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| !leg.outliers.contains(k))
-            .map(|(_, p)| *p)
-            .collect();
-        let edge = 1.25 * kept.iter().fold(1e-3_f64, |a, p| a.max(p[1].abs()));
-        let clamp = |p: &[f64; 2]| [p[0], p[1].clamp(-edge, edge)];
-        panel.line(
-            after.iter().map(clamp).collect(),
-            Stroke::solid(colour(0), 1.2),
-            Some("after"),
-        );
-        panel.markers(kept, Shape::Dot, colour(0), None);
-        let flagged: Vec<[f64; 2]> = leg
-            .outliers
-            .iter()
-            .filter_map(|&k| after.get(k).copied())
-            .collect();
-        // Label the clipped ones, skipping neighbours of a labelled one on the same side.
-        let mut last: [f64; 2] = [f64::NEG_INFINITY; 2];
-        for p in flagged.iter().filter(|p| p[1].abs() > edge) {
-            let side = usize::from(p[1] > 0.0);
-            if p[0] - last[side] >= 0.2 * leg.residuals.len() as f64 {
-                last[side] = p[0];
-                panel.push(Item::Label {
-                    at: clamp(p),
-                    text: format!("{} µm", num(p[1], 3)),
-                    colour: colour(3),
-                });
+    for (when, pick) in [("before (nominal)", true), ("after", false)] {
+        for (c, name) in NAMES.iter().enumerate() {
+            let mut panel = Panel::new(&format!("{when}: residual vs {name}"), name, "residual (µm)");
+            for (i, leg) in cal.legs.iter().enumerate() {
+                let values = if pick { &leg.residuals_before } else { &leg.residuals };
+                let kept: Vec<[f64; 2]> = values
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| pick || !leg.outliers.contains(k))
+                    .map(|(k, v)| [coords[k][c], v * 1e3])
+                    .collect();
+                let label = (c == 0).then(|| format!("leg {}", i + 1));
+                panel.markers(kept, Shape::Dot, colour(i), label.as_deref());
+                if !pick && !leg.outliers.is_empty() {
+                    let edge = leg.max_after * 1e3 * 1.25;
+                    let flagged: Vec<[f64; 2]> = leg
+                        .outliers
+                        .iter()
+                        .map(|&k| [coords[k][c], (values[k] * 1e3).clamp(-edge, edge)])
+                        .collect();
+                    panel.markers(flagged, Shape::Cross, colour(i), None);
+                }
             }
+            figure.panel(panel);
         }
-        if !flagged.is_empty() {
-            panel.markers(
-                flagged.iter().map(clamp).collect(),
-                Shape::Cross,
-                colour(3),
-                Some("outlier"),
-            );
-        }
-        let n = leg.residuals.len() as f64;
-        panel.line(
-            vec![[1.0, 0.0], [n, 0.0]],
-            Stroke::dashed("#888888", 0.8),
-            None,
-        );
-        figure.panel(panel);
-    }
-    for (i, leg) in cal.legs.iter().enumerate() {
-        let mut panel = Panel::new(
-            &format!("leg {}: before (nominal)", i + 1),
-            "pose",
-            "residual (µm)",
-        );
-        let before: Vec<[f64; 2]> = leg
-            .residuals_before
-            .iter()
-            .enumerate()
-            .map(|(k, v)| [(k + 1) as f64, v * 1e3])
-            .collect();
-        panel.line(
-            before.clone(),
-            Stroke::solid(colour(1), 1.2),
-            Some("before"),
-        );
-        panel.markers(before, Shape::Ring, colour(1), None);
-        figure.panel(panel);
     }
     figure.caption(format!(
-        "RMS residual {} µm before (nominal geometry), {} µm after calibration; crosses: readings flagged as gross errors and excluded",
+        "RMS residual {} µm before (nominal geometry), {} µm after calibration; crosses: readings \
+         flagged as gross errors (drawn at the edge of the kept range)",
         num(cal.rms_before * 1e3, 4),
         num(cal.rms_after * 1e3, 4)
     ));
     figure.render()
 }
 
-/// The calibrated geometry: joints and offsets replaced, limits and home kept.
-pub(crate) fn calibrated_geometry(
-    nominal: &Geometry,
-    cal: &Calibration,
-) -> Result<Geometry, Failure> {
-    let legs = cal.parameters();
-    nominal
-        .with_legs(
-            legs.map(|l| Vector3::from(l.base_joint.coords)),
-            legs.map(|l| Vector3::from(l.platform_joint.coords)),
-            legs.map(|l| l.offset),
-        )
-        .map_err(|err| Failure::numerical(format!("the calibrated geometry is not valid: {err}")))
-}
-
-/// Runs the calibration and builds the report and outputs (shared with `demo`).
+/// Runs the calibration and builds the report (shared with `demo`).
 pub(crate) fn calibrate_files(
     geometry: &Geometry,
     measurements: &[Measurement],
     meas_path: &Path,
     robust: bool,
     residual: ResidualArg,
+    model: ModelArg,
 ) -> Result<(Calibration, CalibrateOut), Failure> {
     let kind = match residual {
         ResidualArg::Explicit => ResidualKind::Explicit,
         ResidualArg::Implicit => ResidualKind::Implicit,
     };
-    let options = CalibrationOptions::default().robust(robust).residual(kind);
-    let cal = calibrate(measurements, &leg_parameters(geometry), &options)
+    let model = match model {
+        ModelArg::Classical => LegModel::Classical,
+        ModelArg::Twist => LegModel::Twist,
+        ModelArg::Auto => LegModel::Auto,
+    };
+    let options = CalibrationOptions::default()
+        .robust(robust)
+        .residual(kind)
+        .model(model);
+    let cal = calibrate(measurements, geometry, &options)
         .map_err(|err| calib_failure(meas_path, &err))?;
     let report = CalibrateOut {
         poses: cal.poses,
@@ -330,6 +319,7 @@ pub(crate) fn calibrate_files(
             ResidualArg::Implicit => "implicit",
         },
         robust,
+        model: model.name(),
         suspect_poses: cal.suspect_poses(4),
         legs: cal
             .legs
@@ -337,11 +327,13 @@ pub(crate) fn calibrate_files(
             .enumerate()
             .map(|(i, l)| {
                 let o = l.identifiability.indices;
+                let lead = l.lead();
+                let twist = l.leg.twist;
                 LegOut {
                     leg: i + 1,
-                    offset: l.parameters.offset,
-                    base_joint: l.parameters.base_joint.coords.into(),
-                    platform_joint: l.parameters.platform_joint.coords.into(),
+                    offset: l.leg.offset,
+                    base_joint: l.leg.base_joint.into(),
+                    platform_joint: l.leg.platform_joint.into(),
                     rms_before: l.rms_before,
                     rms_after: l.rms_after,
                     max_after: l.max_after,
@@ -354,11 +346,29 @@ pub(crate) fn calibrate_files(
                         _ => "nominal",
                     },
                     iterations: l.iterations,
+                    model: l.model.name(),
+                    lead: lead.map(|(p, _)| p),
+                    lead_std: lead.map(|(_, s)| s),
+                    base_axis: twist.map(|t| t.base_axis.into()),
+                    platform_axis: twist.map(|t| t.platform_axis.into()),
+                    axes_identified: l.twist.filter(|_| twist.is_some()).map(|t| t.axes_identified),
+                    cv_rms: CvOut {
+                        classical: l.cv_rms.classical,
+                        twist: l.cv_rms.twist,
+                    },
+                    note: l.note.clone(),
+                    residuals: l.residuals.clone(),
                 }
             })
             .collect(),
     };
     Ok((cal, report))
+}
+
+/// The calibrated geometry, or the numerical failure saying why it is not valid.
+pub(crate) fn calibrated_geometry(nominal: &Geometry, cal: &Calibration) -> Result<Geometry, Failure> {
+    cal.geometry(nominal)
+        .map_err(|err| Failure::numerical(format!("the calibrated geometry is not valid: {err}")))
 }
 
 /// Runs `hexapod calibrate`.
@@ -371,6 +381,7 @@ pub(crate) fn run(args: &CalibrateArgs) -> Result<(), Failure> {
         &args.measurements,
         args.robust,
         args.residual,
+        args.model,
     )?;
     let mut outputs = Outputs::default();
     if let Some(path) = &args.out {
@@ -383,7 +394,7 @@ pub(crate) fn run(args: &CalibrateArgs) -> Result<(), Failure> {
             args.measurements.display(),
             args.geometry.display()
         );
-        outputs.add(path, residual_svg(&cal, &title).into_bytes());
+        outputs.add(path, residual_svg(&cal, &measurements, &title).into_bytes());
     }
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)

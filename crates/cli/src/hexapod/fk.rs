@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::input::{csv_rows, load_geometry, parse_pose, parse_six};
+use crate::hexapod::input::{csv_rows, load_geometry, model_failure, parse_pose, parse_six};
 use crate::hexapod::report::pose_text;
 use crate::printer::{self, Report, Table, num};
 
@@ -129,11 +129,12 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
     if let Some(path) = &args.legs_file {
         let (table, rows) = csv_rows(path, &["q1", "q2", "q3", "q4", "q5", "q6"], "leg readings")?;
-        let lengths: Vec<[f64; 6]> = rows
-            .iter()
-            .map(|q| geometry.lengths_of_readings(q))
-            .collect();
-        let solved = geometry.forward_batch(&lengths, 64);
+        for (k, q) in rows.iter().enumerate() {
+            geometry.check_readings(q).map_err(|err| {
+                Failure::input(format!("{}:{}: {err}", table.name(), table.line_of(k)))
+            })?;
+        }
+        let solved = geometry.forward_batch(&rows, 64);
         let mut results = Vec::with_capacity(solved.len());
         for (k, s) in solved.into_iter().enumerate() {
             let s = s.map_err(|err| {
@@ -144,17 +145,12 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
         return printer::print_stdout(&BatchOut { results }, args.output.json);
     }
     let q = parse_six("--legs", args.legs.as_deref().unwrap_or_default())?;
-    let lengths = geometry.lengths_of_readings(&q);
-    if let Some((i, rho)) = lengths.iter().enumerate().find(|(_, r)| **r <= 0.0) {
-        return Err(Failure::input(format!(
-            "--legs: leg {} has length q + L = {} ≤ 0; expected positive leg lengths",
-            i + 1,
-            num(*rho, 6)
-        )));
-    }
+    geometry
+        .check_readings(&q)
+        .map_err(|err| Failure::input(format!("--legs: {err}")))?;
     if args.all {
         let start = Instant::now();
-        let modes = geometry.assembly_modes(&lengths, AssemblyOptions::default());
+        let modes = geometry.assembly_modes(&q, AssemblyOptions::default());
         let seconds = start.elapsed().as_secs_f64();
         if modes.is_empty() {
             return Err(Failure::numerical(
@@ -175,7 +171,7 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
         None => geometry.home(),
     };
     let solution = geometry
-        .forward(&lengths, &guess.to_isometry())
-        .map_err(|err| Failure::numerical(err.to_string()))?;
+        .forward(&q, &guess.to_isometry())
+        .map_err(|err| model_failure(&err))?;
     printer::print_stdout(&SolutionOut::new(&solution, None), args.output.json)
 }

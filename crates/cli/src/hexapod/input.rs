@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use hexapod_model::{Geometry, Pose};
+use hexapod_model::{Geometry, ModelError, Pose};
 
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
@@ -33,10 +33,21 @@ pub(crate) fn geometry_to_ron(geometry: &Geometry) -> Result<String, Failure> {
     Ok(text)
 }
 
-/// A pose option `tx,ty,tz,rx,ry,rz` (degrees).
+/// A pose option `tx,ty,tz,rx,ry,rz` (degrees), checked by [`Pose::checked`].
 pub(crate) fn parse_pose(option: &str, text: &str) -> Result<Pose, Failure> {
     let v = load::number_list(option, text, 6)?;
-    Ok(Pose::new(v[0], v[1], v[2], v[3], v[4], v[5]))
+    Pose::new(v[0], v[1], v[2], v[3], v[4], v[5])
+        .checked()
+        .map_err(|err| Failure::input(format!("{option}: {err}")))
+}
+
+/// A model failure as a CLI failure: bad input (exit 2) or numerical (exit 1).
+pub(crate) fn model_failure(err: &ModelError) -> Failure {
+    if err.is_bad_input() {
+        Failure::input(err.to_string())
+    } else {
+        Failure::numerical(err.to_string())
+    }
 }
 
 /// Six numbers for option `option` (`--legs q1,…,q6`).

@@ -17,7 +17,8 @@ use clap::Subcommand;
 use crate::failure::Failure;
 
 pub(crate) use calibrate::{
-    ResidualArg, calibrate_files, calibrated_geometry, measurements_from_table, residual_svg,
+    ModelArg, ResidualArg, calibrate_files, calibrated_geometry, measurements_from_table,
+    residual_svg,
 };
 pub(crate) use input::{geometry_from_ron, geometry_to_ron};
 pub(crate) use workspace::workspace_svg;

@@ -14,7 +14,6 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::calibrate::leg_parameters;
 use crate::hexapod::input::load_geometry;
 use crate::outputs::Outputs;
 use crate::printer::{self, Report, Table, num};
@@ -162,7 +161,7 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
         }
     }
     let design = design_poses(
-        &leg_parameters(&geometry),
+        &geometry,
         &candidates,
         args.count,
         args.seed,

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::calibrate::{calib_failure, leg_parameters, load_measurements};
+use crate::hexapod::calibrate::{calib_failure, load_measurements};
 use crate::hexapod::input::load_geometry;
 use crate::printer::{self, Report, Table, num};
 
@@ -60,7 +60,7 @@ impl Report for ValidateOut {
 pub(crate) fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
     let measurements = load_measurements(&args.measurements)?;
-    let v = validate(&measurements, &leg_parameters(&geometry))
+    let v = validate(&measurements, &geometry)
         .map_err(|err| calib_failure(&args.measurements, &err))?;
     let report = ValidateOut {
         poses: measurements.len(),
