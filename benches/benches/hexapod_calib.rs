@@ -3,24 +3,17 @@
 #![allow(missing_docs, clippy::expect_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hexapod_calib::{CalibrationOptions, LegParameters, Measurement, calibrate, design_poses};
+use hexapod_calib::{CalibrationOptions, LegModel, Measurement, calibrate, design_poses};
+use hexapod_model::{Geometry, ScrewTwist, SymmetricLayout};
 use microkin_benches::SplitMix64;
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use std::hint::black_box;
 
-/// Symmetric BORA-like geometry (mm): base radius 80, platform radius 50, home at 144.
-fn geometry() -> [LegParameters; 6] {
-    std::array::from_fn(|i| {
-        let k = (i / 2) as f64;
-        let side = if i % 2 == 0 { -1.0 } else { 1.0 };
-        let ab = (120.0 * k + side * 10.0_f64).to_radians();
-        let ap = (120.0 * k + side * 50.0_f64).to_radians();
-        LegParameters::new(
-            30.0,
-            Point3::new(80.0 * ab.cos(), 80.0 * ab.sin(), 0.0),
-            Point3::new(50.0 * ap.cos(), 50.0 * ap.sin(), 0.0),
-        )
-    })
+/// The nominal BORA-class geometry (mm): base radius 80, platform radius 50, home at 144.
+fn geometry() -> Geometry {
+    SymmetricLayout::bora_nominal()
+        .build()
+        .expect("valid layout")
 }
 
 fn random_pose(rng: &mut SplitMix64) -> Isometry3<f64> {
@@ -38,21 +31,24 @@ fn random_pose(rng: &mut SplitMix64) -> Isometry3<f64> {
     )
 }
 
-fn measurements(count: usize) -> (Vec<Measurement>, [LegParameters; 6]) {
+/// `count` poses measured on the nominal geometry with 0.3 mm errors, 1 µm reading noise
+/// and, with `lead`, a strut twist on tangential axes.
+fn measurements(count: usize, lead: Option<f64>) -> (Vec<Measurement>, Geometry) {
     let mut rng = SplitMix64::new(6);
     let nominal = geometry();
-    let truth = nominal.map(|mut l| {
+    let legs = nominal.legs().map(|mut l| {
         l.offset += rng.uniform(-0.3, 0.3);
         l.base_joint.x += rng.uniform(-0.3, 0.3);
         l.platform_joint.y += rng.uniform(-0.3, 0.3);
+        l.twist = lead.map(|p| ScrewTwist::tangential(p, &l.base_joint, &l.platform_joint));
         l
     });
+    let truth = nominal.with_leg_models(&legs).expect("valid truth");
     let m = (0..count)
         .map(|_| {
             let pose = random_pose(&mut rng);
-            let readings = std::array::from_fn(|i| {
-                truth[i].length(&pose) - truth[i].offset + rng.uniform(-1e-3, 1e-3)
-            });
+            let exact = truth.readings(&pose);
+            let readings = std::array::from_fn(|i| exact[i] + rng.uniform(-1e-3, 1e-3));
             Measurement::new(pose, readings)
         })
         .collect();
@@ -60,21 +56,22 @@ fn measurements(count: usize) -> (Vec<Measurement>, [LegParameters; 6]) {
 }
 
 fn calibration(c: &mut Criterion) {
-    let (m, nominal) = measurements(40);
+    let (m, nominal) = measurements(40, None);
+    let classical = CalibrationOptions::default().model(LegModel::Classical);
     c.bench_function("hexapod_calib/calibrate_40_poses", |b| {
-        b.iter(|| {
-            calibrate(black_box(&m), &nominal, &CalibrationOptions::default()).expect("calibrates")
-        })
+        b.iter(|| calibrate(black_box(&m), &nominal, &classical).expect("calibrates"))
     });
     c.bench_function("hexapod_calib/calibrate_40_poses_robust", |b| {
-        b.iter(|| {
-            calibrate(
-                black_box(&m),
-                &nominal,
-                &CalibrationOptions::default().robust(true),
-            )
-            .expect("calibrates")
-        })
+        b.iter(|| calibrate(black_box(&m), &nominal, &classical.robust(true)).expect("calibrates"))
+    });
+    let (twisted, _) = measurements(40, Some(1.0));
+    let twist = CalibrationOptions::default().model(LegModel::Twist);
+    c.bench_function("hexapod_calib/calibrate_40_poses_twist", |b| {
+        b.iter(|| calibrate(black_box(&twisted), &nominal, &twist).expect("calibrates"))
+    });
+    let auto = CalibrationOptions::default().robust(true);
+    c.bench_function("hexapod_calib/calibrate_40_poses_auto_robust", |b| {
+        b.iter(|| calibrate(black_box(&twisted), &nominal, &auto).expect("calibrates"))
     });
     let mut rng = SplitMix64::new(9);
     let candidates: Vec<Isometry3<f64>> = (0..500).map(|_| random_pose(&mut rng)).collect();

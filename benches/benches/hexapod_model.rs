@@ -39,7 +39,7 @@ fn models(c: &mut Criterion) {
     let g = SymmetricLayout::bora_like().build().unwrap();
     let mut rng = SplitMix64::new(11);
     let targets = poses(&g, 256, &mut rng);
-    let lengths: Vec<[f64; 6]> = targets.iter().map(|p| g.leg_lengths(p)).collect();
+    let lengths: Vec<[f64; 6]> = targets.iter().map(|p| g.readings(p)).collect();
     let nearby: Vec<Isometry3<f64>> = targets
         .iter()
         .map(|p| {
@@ -82,7 +82,7 @@ fn models(c: &mut Criterion) {
     });
 
     let h = h811();
-    let rho = h.lengths_of_readings(&[2.0, 1.0, 0.5, -1.0, 0.0, 1.0]);
+    let rho = [2.0, 1.0, 0.5, -1.0, 0.0, 1.0];
     let mut group = c.benchmark_group("hexapod_model");
     group.sample_size(10);
     group.bench_function("fk_all_assembly_modes_h811", |b| {

@@ -343,7 +343,12 @@ pub fn calibrate(
     }
     let mut legs = Vec::with_capacity(LEGS);
     for leg in 0..LEGS {
-        legs.push(calibrate_leg(measurements, leg, &nominal.leg(leg), options)?);
+        legs.push(calibrate_leg(
+            measurements,
+            leg,
+            &nominal.leg(leg),
+            options,
+        )?);
     }
     let total = |f: &dyn Fn(&LegCalibration) -> (f64, usize)| {
         let (ss, n) = legs
@@ -564,11 +569,10 @@ fn finish(
         // A pose set that identifies the nominal leg: the fit, not the poses, went wrong.
         let at_nominal = problem.identifiability(&problem.nominal, &kept);
         if at_nominal.is_identifiable() {
-            let (worst, r) = residuals
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| kept[*k])
-                .fold((0, 0.0_f64), |a, (k, r)| if r.abs() > a.1.abs() { (k, *r) } else { a });
+            let (worst, r) = residuals.iter().enumerate().filter(|(k, _)| kept[*k]).fold(
+                (0, 0.0_f64),
+                |a, (k, r)| if r.abs() > a.1.abs() { (k, *r) } else { a },
+            );
             return Err(CalibError::Implausible {
                 leg: leg + 1,
                 pose: worst + 1,
@@ -583,7 +587,11 @@ fn finish(
                 .iter()
                 .map(|d| describe_direction(d))
                 .collect(),
-            rcond: if s[0] > 0.0 { s[s.len() - 1] / s[0] } else { 0.0 },
+            rcond: if s[0] > 0.0 {
+                s[s.len() - 1] / s[0]
+            } else {
+                0.0
+            },
             advice: pose_advice(problem.observations, &kept),
         });
     }
@@ -621,4 +629,3 @@ fn rms(values: impl Iterator<Item = f64>, count: usize) -> f64 {
     }
     (values.map(|r| r * r).sum::<f64>() / count as f64).sqrt()
 }
-

@@ -91,9 +91,18 @@ impl Rows {
                     platform_axis: t.platform_axis,
                 });
                 let params: [[f64; 8]; LEGS] = std::array::from_fn(|i| {
-                    std::array::from_fn(|j| if j < 7 { classical[i][j] } else { twist[i].lead })
+                    std::array::from_fn(|j| {
+                        if j < 7 {
+                            classical[i][j]
+                        } else {
+                            twist[i].lead
+                        }
+                    })
                 });
-                Self::Twist(scaled_rows(|i, o| models[i].explicit(o, &params[i]).1, candidates))
+                Self::Twist(scaled_rows(
+                    |i, o| models[i].explicit(o, &params[i]).1,
+                    candidates,
+                ))
             }
         }
     }
@@ -122,14 +131,22 @@ pub fn design_indices(
     candidates: &[Isometry3<f64>],
     set: &[usize],
 ) -> ObservabilityIndices {
-    let set: Vec<usize> = set.iter().copied().filter(|&k| k < candidates.len()).collect();
+    let set: Vec<usize> = set
+        .iter()
+        .copied()
+        .filter(|&k| k < candidates.len())
+        .collect();
     match Rows::new(nominal, candidates) {
         Rows::Classical(rows) => stacked_indices(&rows, &set),
         Rows::Twist(rows) => stacked_indices(&rows, &set),
     }
 }
 
-fn information<const N: usize>(rows: &[[Row<N>; LEGS]], set: &[usize], ridge: f64) -> [Info<N>; LEGS] {
+fn information<const N: usize>(
+    rows: &[[Row<N>; LEGS]],
+    set: &[usize],
+    ridge: f64,
+) -> [Info<N>; LEGS] {
     std::array::from_fn(|i| {
         let mut m = Info::identity() * ridge;
         for &s in set {

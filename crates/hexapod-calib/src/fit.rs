@@ -161,7 +161,8 @@ impl LegProblem<'_> {
         // Axis angles only for a lead clearly present: with a zero lead they are unobservable.
         let fixed = self.identifiability(&best.params, mask);
         let std = fixed.parameter_std[7];
-        if !self.identify_axes || !(best.params[7].abs() >= AXES_SIGNIFICANCE * std) {
+        let significant = best.params[7].abs() >= AXES_SIGNIFICANCE * std;
+        if !self.identify_axes || !significant {
             return best;
         }
         let mut starts: Vec<Vec<f64>> = best_axis_angles(self, &classical.params, mask)

@@ -97,9 +97,11 @@ impl Identifiability {
 
     /// Whether any of the parameters `indices` takes part in an unidentifiable direction.
     pub fn involves_any(&self, indices: &[usize]) -> bool {
-        self.null_directions
-            .iter()
-            .any(|d| indices.iter().any(|&i| d.get(i).is_some_and(|v| v.abs() >= 0.2)))
+        self.null_directions.iter().any(|d| {
+            indices
+                .iter()
+                .any(|&i| d.get(i).is_some_and(|v| v.abs() >= 0.2))
+        })
     }
 }
 
@@ -119,7 +121,11 @@ pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiab
     // Ĵ = Q·R (faer), then the SVD of the n × n factor R = U·Σ·Vᵀ: Ĵ and R share Σ and V.
     let rows = m.max(n);
     let scaled = Mat::<f64>::from_fn(rows, n, |k, j| {
-        if k < m { jacobian[(k, j)] / scale[j] } else { 0.0 }
+        if k < m {
+            jacobian[(k, j)] / scale[j]
+        } else {
+            0.0
+        }
     });
     let qr = scaled.qr();
     let r_factor = qr.R();

@@ -108,9 +108,16 @@ pub(crate) fn linear_start(observations: &[Observation], active: &[bool]) -> Opt
     for (ca, cb) in candidates {
         let mut p = [0.0, ca.x, ca.y, ca.z, cb.x, cb.y, cb.z];
         // With L = 0 the explicit residual is ρ − q: its mean is the best offset.
-        let offset = rows.iter().map(|o| Classical.explicit(o, &p).0).sum::<f64>() / n as f64;
+        let offset = rows
+            .iter()
+            .map(|o| Classical.explicit(o, &p).0)
+            .sum::<f64>()
+            / n as f64;
         p[0] = offset;
-        let rss: f64 = rows.iter().map(|o| Classical.explicit(o, &p).0.powi(2)).sum();
+        let rss: f64 = rows
+            .iter()
+            .map(|o| Classical.explicit(o, &p).0.powi(2))
+            .sum();
         if rss.is_finite() && best.is_none_or(|(_, r)| rss < r) {
             best = Some((p, rss));
         }

@@ -104,9 +104,7 @@ fn evaluate<const N: usize, M: LegModel<N>>(
     let mut cost = 0.0;
     for (k, (o, &w)) in observations.iter().zip(sqrt_weights).enumerate() {
         let (r, g) = match kind {
-            ResidualKind::Implicit => model
-                .implicit(o, p)
-                .unwrap_or_else(|| model.explicit(o, p)),
+            ResidualKind::Implicit => model.implicit(o, p).unwrap_or_else(|| model.explicit(o, p)),
             ResidualKind::Explicit => model.explicit(o, p),
         };
         residuals[k] = w * r;
@@ -193,11 +191,14 @@ pub(crate) fn minimise<const N: usize, M: LegModel<N>>(
         ws.qr.factor(ws.scaled.as_ref(), &ws.rhs);
         // Inner loop: increase λ until the step reduces the cost.
         loop {
-            let Some(step) = ws.qr.solve(lambda).filter(|s| s.iter().all(|v| v.is_finite()))
+            let Some(step) = ws
+                .qr
+                .solve(lambda)
+                .filter(|s| s.iter().all(|v| v.is_finite()))
             else {
                 // A singular or non-finite factor (e.g. a NaN Jacobian row): damp harder,
                 // and give up where no damping helps.
-                if !(lambda < 1e20) {
+                if lambda.is_nan() || lambda >= 1e20 {
                     outcome.converged = false;
                     break;
                 }
@@ -302,7 +303,15 @@ mod tests {
         let start = [0.0, 72.0, 28.0, 0.0, 41.0, 23.0, 0.0];
         for kind in [ResidualKind::Explicit, ResidualKind::Implicit] {
             let mut ws = LmWorkspace::<N>::new(obs.len());
-            let out = minimise(&mut ws, &Classical, &obs, &w, kind, &start, &LmSettings::default());
+            let out = minimise(
+                &mut ws,
+                &Classical,
+                &obs,
+                &w,
+                kind,
+                &start,
+                &LmSettings::default(),
+            );
             assert!(out.converged, "{kind:?}");
             for (got, want) in out.params.iter().zip(truth) {
                 assert!((got - want).abs() < 1e-9, "{kind:?}: {:?}", out.params);

@@ -116,7 +116,7 @@ impl<const N: usize> DampedQr<N> {
                 }
             }
         }
-        if (0..N).any(|i| !(s[(i, i)].abs() > 0.0)) {
+        if (0..N).any(|i| s[(i, i)].is_nan() || s[(i, i)] == 0.0) {
             return None;
         }
         s.solve_upper_triangular(&z)

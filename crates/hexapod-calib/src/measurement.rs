@@ -84,4 +84,3 @@ pub(crate) fn observations(measurements: &[Measurement], leg: usize) -> Vec<Obse
         .map(|m| Observation::new(&m.pose, m.readings[leg]))
         .collect()
 }
-

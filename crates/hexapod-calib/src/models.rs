@@ -136,7 +136,9 @@ impl LegModel<8> for TwistFixed {
 impl TwistAxes {
     /// The axes at angles `(φ_a, φ_c)` (radians).
     pub(crate) fn axes(&self, base_angle: f64, platform_angle: f64) -> TwistFixed {
-        let turn = |v: &Vector3<f64>, angle: f64| Rotation3::from_axis_angle(&Vector3::z_axis(), angle) * v;
+        let turn = |v: &Vector3<f64>, angle: f64| {
+            Rotation3::from_axis_angle(&Vector3::z_axis(), angle) * v
+        };
         TwistFixed {
             base_axis: turn(&self.start.base_axis, base_angle),
             platform_axis: turn(&self.start.platform_axis, platform_angle),
@@ -154,15 +156,12 @@ impl LegModel<10> for TwistAxes {
     fn explicit(&self, o: &Observation, p: &[f64; 10]) -> (f64, [f64; 10]) {
         let leg = self.leg(p);
         let (r, g, state) = twisted(o, &leg);
-        let twist = leg.twist.map_or(
-            (Vector3::zeros(), Vector3::zeros()),
-            |t| (t.base_axis, t.platform_axis),
-        );
+        let twist = leg.twist.map_or((Vector3::zeros(), Vector3::zeros()), |t| {
+            (t.base_axis, t.platform_axis)
+        });
         let ez_cross = |v: Vector3<f64>| Vector3::new(-v.y, v.x, 0.0);
         let d_base = state.d_base_axis.dot(&ez_cross(twist.0));
-        let d_platform = state
-            .d_platform_axis
-            .dot(&(o.rotation * ez_cross(twist.1)));
+        let d_platform = state.d_platform_axis.dot(&(o.rotation * ez_cross(twist.1)));
         let mut out = [0.0; 10];
         out[..8].copy_from_slice(&g);
         out[8] = d_base;
@@ -235,7 +234,9 @@ mod tests {
             o.translation.into(),
             UnitQuaternion::from_matrix(&o.rotation),
         );
-        assert!((leg.residual(&pose, o.reading) - Classical.explicit(&o, &CLASSICAL).0).abs() < 1e-9);
+        assert!(
+            (leg.residual(&pose, o.reading) - Classical.explicit(&o, &CLASSICAL).0).abs() < 1e-9
+        );
         // Implicit ≈ −r·(s + ρ).
         let (r, _) = Classical.explicit(&o, &CLASSICAL);
         let (f, _) = Classical.implicit(&o, &CLASSICAL).unwrap_or_default();

@@ -191,7 +191,7 @@ fn flag(
 ) -> Vec<bool> {
     let n = residuals.len();
     let mut flagged: Vec<usize> = (0..n)
-        .filter(|&k| !(residuals[k].abs() < threshold))
+        .filter(|&k| residuals[k].is_nan() || residuals[k].abs() >= threshold)
         .collect();
     flagged.sort_by(|&a, &b| residuals[b].abs().total_cmp(&residuals[a].abs()));
     let fraction_cap = (max_fraction.clamp(0.0, 1.0) * n as f64).floor() as usize;

@@ -95,7 +95,7 @@ pub(crate) fn best_axis_angles(
                 b += g.component_div(&scale) * t;
             }
             let schur = tt - b.dot(&chol.solve(&b));
-            if !finite || !(schur > 1e-12 * tt.max(1e-300)) {
+            if !finite || schur.is_nan() || schur <= 1e-12 * tt.max(1e-300) {
                 continue;
             }
             let num = tr - b.dot(&y);

@@ -44,7 +44,10 @@ pub struct Validation {
 /// assert!((v.legs[5].max - 0.5).abs() < 1e-12 && v.legs[0].max < 1e-12);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn validate(measurements: &[Measurement], geometry: &Geometry) -> Result<Validation, CalibError> {
+pub fn validate(
+    measurements: &[Measurement],
+    geometry: &Geometry,
+) -> Result<Validation, CalibError> {
     check_finite(measurements)?;
     let n = measurements.len();
     let per_leg: Vec<LegResiduals> = geometry

@@ -37,7 +37,12 @@ fn bora_twist_calibration_explains_the_real_data() {
     }
     for (i, leg) in cal.legs.iter().enumerate() {
         assert_eq!(leg.model, LegModel::Twist, "leg {}", i + 1);
-        assert!(leg.rms_after <= 1e-3, "leg {}: fit {:.3} µm", i + 1, leg.rms_after * 1e3);
+        assert!(
+            leg.rms_after <= 1e-3,
+            "leg {}: fit {:.3} µm",
+            i + 1,
+            leg.rms_after * 1e3
+        );
         let cv = leg.cv_rms.twist.unwrap();
         assert!(cv <= 1.5e-3, "leg {}: cv {:.3} µm", i + 1, cv * 1e3);
         let expected: Vec<usize> = if i == 5 { vec![2] } else { vec![] };
@@ -75,7 +80,11 @@ fn bora_classical_calibration_shows_the_rz_signature() {
     // MODELS §6b: fit 10.2–12.0 µm per leg (pose 2 left out on leg 6), cross-validated
     // 12.8–16.0 µm. Here pose 2 is kept on leg 6, so only legs 1–5 compare.
     for leg in &cal.legs[..5] {
-        assert!((10.0e-3..12.5e-3).contains(&leg.rms_after), "{}", leg.rms_after);
+        assert!(
+            (10.0e-3..12.5e-3).contains(&leg.rms_after),
+            "{}",
+            leg.rms_after
+        );
         let cv = leg.cv_rms.classical.unwrap();
         assert!((12.5e-3..16.5e-3).contains(&cv), "{cv}");
     }
@@ -86,4 +95,3 @@ fn bora_classical_calibration_shows_the_rz_signature() {
         assert!(leg.residuals[11].signum() == cal.legs[0].residuals[11].signum());
     }
 }
-

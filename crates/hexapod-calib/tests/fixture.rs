@@ -9,7 +9,7 @@
 
 mod common;
 
-use common::{Rng, pose, symmetric_geometry, true_geometry, params};
+use common::{Rng, params, pose, symmetric_geometry, true_geometry};
 use hexapod_calib::{CalibrationOptions, Measurement, calibrate};
 use hexapod_model::{Geometry, Leg};
 use std::fmt::Write;
@@ -24,9 +24,7 @@ fn fixtures() -> PathBuf {
 fn geometry_ron(geometry: &Geometry, comment: &str) -> String {
     let legs = geometry.legs();
     let point = |p: nalgebra::Vector3<f64>| format!("({:.4}, {:.4}, {:.4})", p.x, p.y, p.z);
-    let join = |f: &dyn Fn(&Leg) -> String| {
-        legs.iter().map(f).collect::<Vec<_>>().join(",\n    ")
-    };
+    let join = |f: &dyn Fn(&Leg) -> String| legs.iter().map(f).collect::<Vec<_>>().join(",\n    ");
     format!(
         "// {comment}\n(\n  base_joints: [\n    {}\n  ],\n  platform_joints: [\n    {}\n  ],\n  \
          leg_offsets: [{}],\n  stroke: (min: 100.0, max: 130.0),\n  \
@@ -43,9 +41,9 @@ fn geometry_ron(geometry: &Geometry, comment: &str) -> String {
 /// The rounded geometry a RON file with 4 decimals describes.
 fn rounded(geometry: &Geometry) -> Geometry {
     let r = |v: f64| (v * 1e4).round() / 1e4;
-    let legs = geometry.legs().map(|l| {
-        Leg::new(r(l.offset), l.base_joint.map(r), l.platform_joint.map(r))
-    });
+    let legs = geometry
+        .legs()
+        .map(|l| Leg::new(r(l.offset), l.base_joint.map(r), l.platform_joint.map(r)));
     geometry.with_leg_models(&legs).unwrap()
 }
 

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{measure, random_poses, symmetric_geometry, true_geometry, params};
+use common::{measure, params, random_poses, symmetric_geometry, true_geometry};
 use hexapod_calib::{
     CalibrationOptions, PARAMETER_NAMES, ResidualKind, Start, calibrate, validate,
 };
@@ -173,7 +173,11 @@ fn validate_reports_the_calibration_residuals() {
         0.5e-3,
         SEED + 34,
     );
-    let v = validate(&fresh, &cal.geometry(&symmetric_geometry(80.0, 50.0)).unwrap()).unwrap();
+    let v = validate(
+        &fresh,
+        &cal.geometry(&symmetric_geometry(80.0, 50.0)).unwrap(),
+    )
+    .unwrap();
     assert!(v.rms < 5e-3, "{}", v.rms);
     let before = validate(&fresh, &symmetric_geometry(80.0, 50.0)).unwrap();
     assert!(before.rms > 10.0 * v.rms);

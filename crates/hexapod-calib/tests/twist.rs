@@ -12,7 +12,14 @@ const SEED: u64 = 4242;
 fn known_leads_and_axes_are_recovered_within_four_sigma() {
     // Lead 1 mm, axes 25° and −35° away from the tangential start.
     let truth = with_twist(&true_geometry(SEED), 1.0, 25.0, -35.0);
-    let m = measure(&truth, &random_poses(60, SEED + 1), 0.0, 0.0, 0.5e-3, SEED + 2);
+    let m = measure(
+        &truth,
+        &random_poses(60, SEED + 1),
+        0.0,
+        0.0,
+        0.5e-3,
+        SEED + 2,
+    );
     let options = CalibrationOptions::default().model(LegModel::Twist);
     let cal = calibrate(&m, &symmetric_geometry(80.0, 50.0), &options).unwrap();
     for (i, leg) in cal.legs.iter().enumerate() {
@@ -28,7 +35,11 @@ fn known_leads_and_axes_are_recovered_within_four_sigma() {
             .zip(params(&want))
             .zip(leg.parameter_std())
         {
-            assert!((g - w).abs() <= 4.0 * s, "leg {}: {g} vs {w} (σ {s})", i + 1);
+            assert!(
+                (g - w).abs() <= 4.0 * s,
+                "leg {}: {g} vs {w} (σ {s})",
+                i + 1
+            );
         }
         // Axis angles: the identified axes against the true ones.
         let std = t.axis_angle_std.unwrap();
@@ -41,19 +52,41 @@ fn known_leads_and_axes_are_recovered_within_four_sigma() {
         assert!(leg.cv_rms.twist.unwrap() < 1e-3);
     }
     // auto keeps the twist model on every leg.
-    let auto = calibrate(&m, &symmetric_geometry(80.0, 50.0), &CalibrationOptions::default()).unwrap();
+    let auto = calibrate(
+        &m,
+        &symmetric_geometry(80.0, 50.0),
+        &CalibrationOptions::default(),
+    )
+    .unwrap();
     assert!(auto.legs.iter().all(|l| l.model == LegModel::Twist));
 }
 
 #[test]
 fn classical_data_give_a_zero_lead_and_auto_keeps_the_classical_model() {
     let truth = true_geometry(SEED + 3);
-    let m = measure(&truth, &random_poses(50, SEED + 4), 2e-3, 20e-6, 0.5e-3, SEED + 5);
-    let cal = calibrate(&m, &symmetric_geometry(80.0, 50.0), &CalibrationOptions::default()).unwrap();
+    let m = measure(
+        &truth,
+        &random_poses(50, SEED + 4),
+        2e-3,
+        20e-6,
+        0.5e-3,
+        SEED + 5,
+    );
+    let cal = calibrate(
+        &m,
+        &symmetric_geometry(80.0, 50.0),
+        &CalibrationOptions::default(),
+    )
+    .unwrap();
     for (i, leg) in cal.legs.iter().enumerate() {
         let t = leg.twist.unwrap();
         let lead = t.leg.twist.unwrap().lead;
-        assert!(lead.abs() <= 3.0 * t.lead_std, "leg {}: lead {lead} ± {}", i + 1, t.lead_std);
+        assert!(
+            lead.abs() <= 3.0 * t.lead_std,
+            "leg {}: lead {lead} ± {}",
+            i + 1,
+            t.lead_std
+        );
         assert_eq!(leg.model, LegModel::Classical, "leg {}", i + 1);
         assert!(leg.lead().is_none());
         assert!(leg.note.is_some());
@@ -65,13 +98,30 @@ fn classical_data_give_a_zero_lead_and_auto_keeps_the_classical_model() {
 fn a_typo_is_flagged_and_the_refit_without_it_is_right() {
     // Issue 20: 1122.10 typed for 112.210 was flagged, yet leg 1 came back with offset 1484.
     let truth = true_geometry(SEED + 6);
-    let mut m = measure(&truth, &random_poses(40, SEED + 7), 2e-3, 20e-6, 0.5e-3, SEED + 8);
+    let mut m = measure(
+        &truth,
+        &random_poses(40, SEED + 7),
+        2e-3,
+        20e-6,
+        0.5e-3,
+        SEED + 8,
+    );
     m[9].readings[0] *= 10.0;
     let options = CalibrationOptions::default().robust(true);
     let cal = calibrate(&m, &symmetric_geometry(80.0, 50.0), &options).unwrap();
     assert_eq!(cal.legs[0].outlier_poses(), vec![10]);
-    let clean: Vec<_> = m.iter().enumerate().filter(|(k, _)| *k != 9).map(|(_, x)| *x).collect();
-    let refit = calibrate(&clean, &symmetric_geometry(80.0, 50.0), &CalibrationOptions::default()).unwrap();
+    let clean: Vec<_> = m
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != 9)
+        .map(|(_, x)| *x)
+        .collect();
+    let refit = calibrate(
+        &clean,
+        &symmetric_geometry(80.0, 50.0),
+        &CalibrationOptions::default(),
+    )
+    .unwrap();
     let (a, b) = (params(&cal.legs[0].leg), params(&refit.legs[0].leg));
     for (x, y) in a.iter().zip(b) {
         assert!((x - y).abs() < 1e-6, "{a:?} vs {b:?}");
@@ -85,23 +135,45 @@ fn a_reading_of_1e308_is_bad_input() {
     let truth = true_geometry(SEED + 9);
     let mut m = measure(&truth, &random_poses(30, SEED + 10), 0.0, 0.0, 0.0, 0);
     m[4].readings[2] = 1e308;
-    let err = calibrate(&m, &symmetric_geometry(80.0, 50.0), &CalibrationOptions::default()).unwrap_err();
+    let err = calibrate(
+        &m,
+        &symmetric_geometry(80.0, 50.0),
+        &CalibrationOptions::default(),
+    )
+    .unwrap_err();
     assert!(err.is_bad_input());
     let msg = err.to_string();
-    assert!(msg.contains("pose 5") && msg.contains("q3") && msg.contains("1e308"), "{msg}");
+    assert!(
+        msg.contains("pose 5") && msg.contains("q3") && msg.contains("1e308"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn one_gross_outlier_is_not_called_unobservable() {
     let truth = true_geometry(SEED + 11);
-    let mut m = measure(&truth, &random_poses(30, SEED + 12), 0.0, 0.0, 0.5e-3, SEED + 13);
+    let mut m = measure(
+        &truth,
+        &random_poses(30, SEED + 12),
+        0.0,
+        0.0,
+        0.5e-3,
+        SEED + 13,
+    );
     m[3].readings[1] += 5000.0;
-    match calibrate(&m, &symmetric_geometry(80.0, 50.0), &CalibrationOptions::default()) {
+    match calibrate(
+        &m,
+        &symmetric_geometry(80.0, 50.0),
+        &CalibrationOptions::default(),
+    ) {
         Ok(cal) => assert!(cal.legs[1].rms_after > 1.0, "the error shows in the fit"),
         Err(err) => {
             let msg = err.to_string();
             assert!(!msg.contains("unobservable"), "{msg}");
-            assert!(matches!(err, CalibError::Implausible { leg: 2, .. }), "{msg}");
+            assert!(
+                matches!(err, CalibError::Implausible { leg: 2, .. }),
+                "{msg}"
+            );
             assert!(msg.contains("pose 4") && msg.contains("--robust"), "{msg}");
         }
     }

@@ -262,7 +262,7 @@ impl Geometry {
                 ("platform_axes", r * t.platform_axis),
             ] {
                 let sin = axis.cross(&u).norm();
-                if !(sin > 1e-3) {
+                if sin.is_nan() || sin <= 1e-3 {
                     return Err(ModelError::Twist {
                         field: format!("{field}[{i}]"),
                         reason: format!(
@@ -538,7 +538,9 @@ impl From<Geometry> for GeometryFile {
             platform_joint_max_angle: g.platform_max_angle,
             home: g.home_given.then_some(g.home),
             screw_leads: g.twist.map(|t| t.iter().map(|x| x.lead).collect()),
-            base_axes: g.twist.map(|t| t.iter().map(|x| x.base_axis.into()).collect()),
+            base_axes: g
+                .twist
+                .map(|t| t.iter().map(|x| x.base_axis.into()).collect()),
             platform_axes: g
                 .twist
                 .map(|t| t.iter().map(|x| x.platform_axis.into()).collect()),

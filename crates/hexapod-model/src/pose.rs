@@ -92,7 +92,10 @@ impl Pose {
     /// The pose if every coordinate is finite and within [`crate::MAX_MAGNITUDE`] (beyond
     /// it leg lengths overflow), else the error naming the coordinate.
     pub fn checked(self) -> Result<Self, crate::ModelError> {
-        for (name, v) in ["tx", "ty", "tz", "rx", "ry", "rz"].iter().zip(self.to_array()) {
+        for (name, v) in ["tx", "ty", "tz", "rx", "ry", "rz"]
+            .iter()
+            .zip(self.to_array())
+        {
             crate::geometry::finite(name, v)?;
         }
         Ok(self)

@@ -90,6 +90,7 @@ fn the_correction_differs_from_the_classical_jacobian() {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)]
 fn a_spin_about_the_strut_changes_the_reading_by_the_lead_fraction() {
     // Closed form: turn the platform axis about the strut by φ; the reading grows by p·φ/2π.
     let g = bora_twisted();
@@ -103,7 +104,10 @@ fn a_spin_about_the_strut_changes_the_reading_by_the_lead_fraction() {
         let phi = 10f64.to_radians();
         twist.platform_axis = UnitQuaternion::from_scaled_axis(u * phi) * twist.platform_axis;
         leg.twist = Some(twist);
-        let spin0 = g.leg(i).state(&nalgebra::Matrix3::identity(), &home.translation.vector).spin;
+        let spin0 = g
+            .leg(i)
+            .state(&nalgebra::Matrix3::identity(), &home.translation.vector)
+            .spin;
         let state = leg.state(&nalgebra::Matrix3::identity(), &home.translation.vector);
         assert!(((state.spin - spin0).abs() - phi).abs() < 1e-12, "leg {i}");
         let dq = state.reading - base[i];
@@ -171,20 +175,34 @@ fn the_three_fields_go_together_and_are_checked() {
     let g = parse(&ok).unwrap();
     assert!(g.twist().is_some());
     let t = g.twist().unwrap();
-    assert!((t[2].base_axis.norm() - 1.0).abs() < 1e-12, "axes are normalised");
-    let missing = with_fields(&format!("screw_leads: [1, 1, 1, 1, 1, 1], base_axes: {AXES},"));
+    assert!(
+        (t[2].base_axis.norm() - 1.0).abs() < 1e-12,
+        "axes are normalised"
+    );
+    let missing = with_fields(&format!(
+        "screw_leads: [1, 1, 1, 1, 1, 1], base_axes: {AXES},"
+    ));
     let msg = parse(&missing).unwrap_err().to_string();
-    assert!(msg.contains("platform_axes") && msg.contains("all three"), "{msg}");
+    assert!(
+        msg.contains("platform_axes") && msg.contains("all three"),
+        "{msg}"
+    );
     let short = with_fields(&format!(
         "screw_leads: [1, 1, 1, 1, 1], base_axes: {AXES}, platform_axes: {AXES},"
     ));
     let msg = parse(&short).unwrap_err().to_string();
-    assert!(msg.contains("screw_leads") && msg.contains("found 5"), "{msg}");
+    assert!(
+        msg.contains("screw_leads") && msg.contains("found 5"),
+        "{msg}"
+    );
     let zero = with_fields(&format!(
         "screw_leads: [1, 1, 1, 1, 1, 1], base_axes: [(0,0,0),(0,1,0),(1,1,0),(1,0,0),(0,1,0),(1,-1,0)], platform_axes: {AXES},"
     ));
     let msg = parse(&zero).unwrap_err().to_string();
-    assert!(msg.contains("base_axes[0]") && msg.contains("non-zero"), "{msg}");
+    assert!(
+        msg.contains("base_axes[0]") && msg.contains("non-zero"),
+        "{msg}"
+    );
     let nan = with_fields(&format!(
         "screw_leads: [1, NaN, 1, 1, 1, 1], base_axes: {AXES}, platform_axes: {AXES},"
     ));
@@ -197,7 +215,8 @@ fn an_axis_along_its_leg_is_refused() {
     // Leg 1 of the H-811 at home, as a base axis: the spin about the strut is undefined.
     let g = common::h811();
     let home = g.home().to_isometry();
-    let d = home * nalgebra::Point3::from(g.platform_joints()[0]) - nalgebra::Point3::from(g.base_joints()[0]);
+    let d = home * nalgebra::Point3::from(g.platform_joints()[0])
+        - nalgebra::Point3::from(g.base_joints()[0]);
     let mut twist = std::array::from_fn(|i| {
         ScrewTwist::tangential(1.0, &g.base_joints()[i], &g.platform_joints()[i])
     });
@@ -205,7 +224,10 @@ fn an_axis_along_its_leg_is_refused() {
     let err = g.with_twist(Some(twist)).unwrap_err();
     assert!(err.is_bad_input());
     let msg = err.to_string();
-    assert!(msg.contains("base_axes[0]") && msg.contains("leg 1"), "{msg}");
+    assert!(
+        msg.contains("base_axes[0]") && msg.contains("leg 1"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -214,7 +236,10 @@ fn a_joint_at_1e308_is_too_large_not_coincident() {
     let far = H811.replacen("55.773843, 12.801635", "1e308, 12.801635", 1);
     let msg = parse(&far).unwrap_err().to_string();
     assert!(!msg.contains("coincide"), "{msg}");
-    assert!(msg.contains("base_joints[0].x") && msg.contains("1e100"), "{msg}");
+    assert!(
+        msg.contains("base_joints[0].x") && msg.contains("1e100"),
+        "{msg}"
+    );
     // One far joint (within range) does not make the others coincide either.
     let distant = H811.replacen("55.773843, 12.801635", "1e60, 12.801635", 1);
     assert!(parse(&distant).is_ok());

@@ -164,7 +164,13 @@ impl Report for CalibrateOut {
         ));
         let opt = |v: Option<f64>, d: usize| v.map_or("—".to_owned(), |v| num(v, d));
         let mut models = Table::new(&[
-            "leg", "model", "fit rms", "cv classical", "cv twist", "lead", "σ lead",
+            "leg",
+            "model",
+            "fit rms",
+            "cv classical",
+            "cv twist",
+            "lead",
+            "σ lead",
         ]);
         for l in &self.legs {
             models.row(vec![
@@ -253,9 +259,17 @@ pub(crate) fn residual_svg(cal: &Calibration, measurements: &[Measurement], titl
     let mut figure = Figure::new(title, 3, 330.0, 240.0);
     for (when, pick) in [("before (nominal)", true), ("after", false)] {
         for (c, name) in NAMES.iter().enumerate() {
-            let mut panel = Panel::new(&format!("{when}: residual vs {name}"), name, "residual (µm)");
+            let mut panel = Panel::new(
+                &format!("{when}: residual vs {name}"),
+                name,
+                "residual (µm)",
+            );
             for (i, leg) in cal.legs.iter().enumerate() {
-                let values = if pick { &leg.residuals_before } else { &leg.residuals };
+                let values = if pick {
+                    &leg.residuals_before
+                } else {
+                    &leg.residuals
+                };
                 let kept: Vec<[f64; 2]> = values
                     .iter()
                     .enumerate()
@@ -351,7 +365,10 @@ pub(crate) fn calibrate_files(
                     lead_std: lead.map(|(_, s)| s),
                     base_axis: twist.map(|t| t.base_axis.into()),
                     platform_axis: twist.map(|t| t.platform_axis.into()),
-                    axes_identified: l.twist.filter(|_| twist.is_some()).map(|t| t.axes_identified),
+                    axes_identified: l
+                        .twist
+                        .filter(|_| twist.is_some())
+                        .map(|t| t.axes_identified),
                     cv_rms: CvOut {
                         classical: l.cv_rms.classical,
                         twist: l.cv_rms.twist,
@@ -366,7 +383,10 @@ pub(crate) fn calibrate_files(
 }
 
 /// The calibrated geometry, or the numerical failure saying why it is not valid.
-pub(crate) fn calibrated_geometry(nominal: &Geometry, cal: &Calibration) -> Result<Geometry, Failure> {
+pub(crate) fn calibrated_geometry(
+    nominal: &Geometry,
+    cal: &Calibration,
+) -> Result<Geometry, Failure> {
     cal.geometry(nominal)
         .map_err(|err| Failure::numerical(format!("the calibrated geometry is not valid: {err}")))
 }

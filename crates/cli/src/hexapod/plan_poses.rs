@@ -160,13 +160,7 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
             candidates.push(pose);
         }
     }
-    let design = design_poses(
-        &geometry,
-        &candidates,
-        args.count,
-        args.seed,
-    )
-    .map_err(|err| {
+    let design = design_poses(&geometry, &candidates, args.count, args.seed).map_err(|err| {
         Failure::numerical(format!(
             "{err} (found {} feasible poses in {attempts} random tries; try smaller \
                  --translation/--rotation)",

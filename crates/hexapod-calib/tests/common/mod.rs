@@ -73,7 +73,8 @@ pub fn true_geometry(seed: u64) -> Geometry {
 /// `geometry` with a screw twist of lead `lead` (mm per turn) on every leg, on its
 /// tangential joint axes turned by `base_turn` and `platform_turn` degrees about z.
 pub fn with_twist(geometry: &Geometry, lead: f64, base_turn: f64, platform_turn: f64) -> Geometry {
-    let turn = |deg: f64| nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), deg.to_radians());
+    let turn =
+        |deg: f64| nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), deg.to_radians());
     let legs = geometry.legs().map(|leg| {
         let t = ScrewTwist::tangential(lead, &leg.base_joint, &leg.platform_joint);
         leg.with_twist(Some(ScrewTwist {
