@@ -221,8 +221,103 @@ fn unidentifiable_pose_sets_exit_1_naming_the_direction() {
         "few.csv",
         "tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6\n0,0,144,0,0,0,115,115,115,115,115,115\n",
     );
+    // Issue 20: too few poses is bad input, refused before any computation (was exit 1).
     env.run(&["hexapod", "calibrate", &nominal(), few.to_str().unwrap()])
-        .assert_error(1, &["1 poses", "add at least 6"]);
+        .assert_error(2, &["1 poses", "add at least 6"]);
+}
+
+#[test]
+fn bora_real_set_cli_twist_model_and_outputs() {
+    // Issue 13 end to end on ../shared (skipped when absent).
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/bora-hexapod/measurements.csv");
+    if !data.exists() {
+        eprintln!("skipped: {} not found", data.display());
+        return;
+    }
+    let env = TestEnv::new();
+    let out = env.path("cal.ron");
+    let svg = env.path("cal.svg");
+    let run = env.run(&[
+        "hexapod",
+        "calibrate",
+        &nominal(),
+        data.to_str().unwrap(),
+        "--robust",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let json: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    let legs = json["legs"].as_array().unwrap();
+    let leads: Vec<f64> = legs.iter().map(|l| l["lead"].as_f64().unwrap()).collect();
+    let mean = leads.iter().sum::<f64>() / 6.0;
+    for (i, l) in legs.iter().enumerate() {
+        assert_eq!(l["model"], "twist");
+        assert!(l["rms_after"].as_f64().unwrap() <= 1e-3);
+        assert!(l["cv_rms"]["twist"].as_f64().unwrap() <= 1.5e-3);
+        assert!(l["cv_rms"]["classical"].as_f64().unwrap() > 1e-2);
+        assert!(l["lead_std"].as_f64().unwrap() > 0.0);
+        assert!((leads[i] - mean).abs() <= 0.05 * mean.abs());
+        assert_eq!(l["residuals"].as_array().unwrap().len(), 40);
+        let expected: Vec<u64> = if i == 5 { vec![2] } else { vec![] };
+        let got: Vec<u64> = l["outliers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert_eq!(got, expected, "leg {}", i + 1);
+    }
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.contains("screw_leads")
+            && text.contains("base_axes")
+            && text.contains("platform_axes")
+    );
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("rz"));
+    // Every hexapod command loads the calibrated file; validate reproduces the fit.
+    let v = env.run(&[
+        "hexapod",
+        "validate",
+        out.to_str().unwrap(),
+        data.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v.status, 0, "{}", v.stderr);
+    let vj: serde_json::Value = serde_json::from_str(&v.stdout).unwrap();
+    assert!(vj["legs"][0]["rms"].as_f64().unwrap() <= 1e-3);
+    assert!(vj["legs"][0]["max"].as_f64().unwrap() <= 1e-3);
+    let ik = env.run(&[
+        "hexapod",
+        "ik",
+        out.to_str().unwrap(),
+        "--pose",
+        "0,0,144,0,0,10",
+        "--json",
+    ]);
+    assert_eq!(ik.status, 0, "{}", ik.stderr);
+    let q: serde_json::Value = serde_json::from_str(&ik.stdout).unwrap();
+    let legs_q: Vec<String> = q["legs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.to_string())
+        .collect();
+    let fk = env.run(&[
+        "hexapod",
+        "fk",
+        out.to_str().unwrap(),
+        "--legs",
+        &legs_q.join(","),
+        "--json",
+    ]);
+    assert_eq!(fk.status, 0, "{}", fk.stderr);
+    let pose: serde_json::Value = serde_json::from_str(&fk.stdout).unwrap();
+    assert!((pose["pose"][5].as_f64().unwrap() - 10.0).abs() < 1e-6);
 }
 
 #[test]

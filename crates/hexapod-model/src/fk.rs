@@ -89,7 +89,7 @@ impl Geometry {
     /// giving positive leg lengths q_i + L_i (the correction of a twist term aside).
     pub fn check_readings(&self, readings: &[f64; 6]) -> Result<(), ModelError> {
         for (i, &q) in readings.iter().enumerate() {
-            let field = format!("q{}", i + 1);
+            let field = format!("q{} (leg {})", i + 1, i + 1);
             crate::geometry::finite(&field, q)?;
             if q + self.offsets[i] <= 0.0 {
                 return Err(ModelError::BadValue {
