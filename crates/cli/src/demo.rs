@@ -7,7 +7,7 @@ use clap::Args;
 
 use crate::failure::Failure;
 use crate::fixtures;
-use crate::outputs::write_atomically;
+use crate::outputs::Outputs;
 use crate::{ctr, fit, printer::num};
 
 /// Arguments of `demo`.
@@ -18,17 +18,18 @@ pub(crate) struct DemoArgs {
     pub(crate) out: PathBuf,
 }
 
-/// What the demo has done so far: summary lines and files written.
+/// What the demo has done so far: summary lines and files to write (all at the end).
 struct Demo {
     dir: PathBuf,
     lines: Vec<String>,
     files: Vec<PathBuf>,
+    outputs: Outputs,
 }
 
 impl Demo {
     fn write(&mut self, name: &str, contents: &[u8]) -> Result<(), Failure> {
         let path = self.dir.join(name);
-        write_atomically(&path, contents)?;
+        self.outputs.add(&path, contents.to_vec());
         self.files.push(path);
         Ok(())
     }
@@ -36,16 +37,11 @@ impl Demo {
 
 /// Runs the demo.
 pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
-    std::fs::create_dir_all(&args.out).map_err(|err| {
-        Failure::input(format!(
-            "{}: cannot create the demo folder: {err}",
-            args.out.display()
-        ))
-    })?;
     let mut demo = Demo {
         dir: args.out.clone(),
         lines: Vec::new(),
         files: Vec::new(),
+        outputs: Outputs::default(),
     };
     arcs(&mut demo)?;
     ctr_mechanics(&mut demo)?;
@@ -56,6 +52,13 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     fit_image(&mut demo)?;
     hexapod(&mut demo)?;
     hexapod_calibration(&mut demo)?;
+    std::fs::create_dir_all(&args.out).map_err(|err| {
+        Failure::input(format!(
+            "{}: cannot create the demo folder: {err}",
+            args.out.display()
+        ))
+    })?;
+    std::mem::take(&mut demo.outputs).commit()?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
         println!("  {line}");

@@ -1,29 +1,123 @@
-//! Reading inputs, in one place for every command: RON configurations (with RON's
-//! `implicit_some`, unknown fields rejected by the types) and CSV tables matched by header
-//! name. Every failure is a [`Failure::Input`] naming the file and the line and column
-//! (RON) or the file line and column name (CSV; the header is line 1).
+//! Reading inputs, in one place for every command: files (each one read is remembered, so
+//! that no output can replace an input), RON configurations (with RON's `implicit_some`,
+//! unknown fields rejected by the types), CSV tables matched by header name ([`csv`]) and
+//! images. Every failure is a [`Failure::Input`] naming the file and the line and column
+//! (RON, from the [`spans`] index: the field's own position) or the file line and column
+//! name (CSV, lines counted as a text editor counts them).
 
+mod csv;
+pub(crate) mod spans;
+
+use std::fmt;
 use std::path::Path;
+use std::sync::{Mutex, PoisonError};
 
 use serde::de::DeserializeOwned;
 
+pub(crate) use self::csv::CsvTable;
+use self::csv::parse_finite;
+use self::spans::{Position, SpanIndex};
 use crate::failure::Failure;
+
+/// The files read so far by this process (see [`is_input`]).
+static INPUTS: Mutex<Vec<FileId>> = Mutex::new(Vec::new());
+
+/// A file's identity: device and inode, so that a symlink or a hard link to an input is
+/// recognised as that input.
+#[cfg(unix)]
+type FileId = (u64, u64);
+#[cfg(not(unix))]
+type FileId = std::path::PathBuf;
+
+#[cfg(unix)]
+fn file_id(path: &Path) -> Option<FileId> {
+    use std::os::unix::fs::MetadataExt;
+    std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
+}
+
+#[cfg(not(unix))]
+fn file_id(path: &Path) -> Option<FileId> {
+    std::fs::canonicalize(path).ok()
+}
+
+/// Whether `path` names a file this process has read as an input.
+pub(crate) fn is_input(path: &Path) -> bool {
+    file_id(path).is_some_and(|id| {
+        INPUTS
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .contains(&id)
+    })
+}
+
+/// Reads a whole file; `what` says what the file should contain.
+pub(crate) fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
+    let bytes = std::fs::read(path)
+        .map_err(|err| Failure::input(format!("{}: cannot read {what}: {err}", path.display())))?;
+    if let Some(id) = file_id(path) {
+        INPUTS
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .push(id);
+    }
+    Ok(bytes)
+}
 
 /// Reads a whole file as UTF-8 text; `what` says what the file should contain.
 pub(crate) fn read_text(path: &Path, what: &str) -> Result<String, Failure> {
-    let bytes = std::fs::read(path)
-        .map_err(|err| Failure::input(format!("{}: cannot read {what}: {err}", path.display())))?;
+    text_from_bytes(&path.display().to_string(), read_bytes(path, what)?, what)
+}
+
+/// `bytes` (from the file called `name`) as UTF-8 text.
+pub(crate) fn text_from_bytes(name: &str, bytes: Vec<u8>, what: &str) -> Result<String, Failure> {
     String::from_utf8(bytes).map_err(|err| {
         let at = err.utf8_error().valid_up_to();
         let line = 1 + err.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
         Failure::input(format!(
-            "{}:{line}: not UTF-8 text (byte {at}); expected {what}",
-            path.display()
+            "{name}:{line}: not UTF-8 text (byte {at}); expected {what}"
         ))
     })
 }
 
-/// Parses RON `text` (from the file or fixture called `name`) into `T`.
+/// An input error of a library that names the field it is about, as a path into the file
+/// (`tubes[1].inner_diameter`); see [`located`].
+pub(crate) trait FieldError: fmt::Display {
+    /// The field path, or `None` when the error is not about one field.
+    fn field_path(&self) -> Option<String>;
+}
+
+impl FieldError for ctr_mechanics::MechanicsError {
+    fn field_path(&self) -> Option<String> {
+        self.field_path()
+    }
+}
+
+impl FieldError for ctr_kinematics::KinematicsError {
+    fn field_path(&self) -> Option<String> {
+        self.field_path()
+    }
+}
+
+impl FieldError for hexapod_model::ModelError {
+    fn field_path(&self) -> Option<String> {
+        self.field_path()
+    }
+}
+
+/// `name:LINE:COLUMN: message`, at the field `err` names in the RON `text`, or
+/// `name: message` when it names none.
+pub(crate) fn located(name: &str, text: &str, err: &impl FieldError) -> String {
+    let position = err
+        .field_path()
+        .and_then(|path| SpanIndex::new(text).locate(&path));
+    match position {
+        Some(Position { line, col }) => format!("{name}:{line}:{col}: {err}"),
+        None => format!("{name}: {err}"),
+    }
+}
+
+/// Parses RON `text` (from the file or fixture called `name`) into `T`. A syntax or type
+/// error names the line, the column and the innermost field there.
 pub(crate) fn ron_str<T: DeserializeOwned>(
     name: &str,
     text: &str,
@@ -38,136 +132,65 @@ pub(crate) fn ron_str<T: DeserializeOwned>(
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
         .from_str::<T>(text)
         .map_err(|err| {
-            Failure::input(format!(
-                "{name}:{}:{}: {}",
-                err.span.start.line, err.span.start.col, err.code
-            ))
-        })
-}
-
-/// A CSV table with a header row, read whole; cells are trimmed.
-#[derive(Debug, Clone)]
-pub(crate) struct CsvTable {
-    name: String,
-    headers: Vec<String>,
-    /// (file line, cells) of each data row.
-    rows: Vec<(u64, Vec<String>)>,
-}
-
-impl CsvTable {
-    /// Reads the CSV file at `path`; `what` names the expected content for messages.
-    pub(crate) fn read(path: &Path, what: &str) -> Result<Self, Failure> {
-        let text = read_text(path, what)?;
-        Self::parse(&path.display().to_string(), &text, what)
-    }
-
-    /// Parses CSV `text` from the file or fixture called `name`.
-    pub(crate) fn parse(name: &str, text: &str, what: &str) -> Result<Self, Failure> {
-        if text.trim().is_empty() {
-            return Err(Failure::input(format!(
-                "{name}: the file is empty; expected {what} with a header row"
-            )));
-        }
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .from_reader(text.as_bytes());
-        let headers = reader
-            .headers()
-            .map_err(|err| csv_failure(name, &err))?
-            .iter()
-            .map(str::to_owned)
-            .collect::<Vec<_>>();
-        let mut rows = Vec::new();
-        for record in reader.records() {
-            let record = record.map_err(|err| csv_failure(name, &err))?;
-            let line = record.position().map_or(0, csv::Position::line);
-            if record.iter().all(str::is_empty) {
-                continue;
+            let position = Position {
+                line: err.span.start.line,
+                col: err.span.start.col,
+            };
+            let index = SpanIndex::new(text);
+            let (line, col) = (position.line, position.col);
+            match index.path_at(position).filter(|path| !path.is_empty()) {
+                Some(path) => Failure::input(format!("{name}:{line}:{col}: {path}: {}", err.code)),
+                None => Failure::input(format!("{name}:{line}:{col}: {}", err.code)),
             }
-            rows.push((line, record.iter().map(str::to_owned).collect()));
-        }
-        Ok(Self {
-            name: name.to_owned(),
-            headers,
-            rows,
         })
-    }
-
-    /// The file or fixture name, for messages.
-    pub(crate) fn name(&self) -> &str {
-        &self.name
-    }
-
-    /// Number of data rows.
-    pub(crate) fn len(&self) -> usize {
-        self.rows.len()
-    }
-
-    /// Whether the table has a column called `column`.
-    pub(crate) fn has(&self, column: &str) -> bool {
-        self.headers.iter().any(|h| h == column)
-    }
-
-    /// The numeric values of `columns` for every row, row by row, in the order asked.
-    /// Missing columns, non-numeric and non-finite cells are errors naming the line and column.
-    pub(crate) fn numeric(&self, columns: &[&str]) -> Result<Vec<Vec<f64>>, Failure> {
-        let indices = columns
-            .iter()
-            .map(|&column| {
-                self.headers.iter().position(|h| h == column).ok_or_else(|| {
-                    Failure::input(format!(
-                        "{}:1: missing column `{column}`; the header has [{}], expected columns {}",
-                        self.name,
-                        self.headers.join(","),
-                        columns.join(",")
-                    ))
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        self.rows
-            .iter()
-            .map(|(line, cells)| {
-                indices
-                    .iter()
-                    .zip(columns)
-                    .map(|(&index, column)| {
-                        let cell = cells.get(index).map_or("", String::as_str);
-                        parse_finite(cell).ok_or_else(|| {
-                            Failure::input(format!(
-                                "{}:{line}: column `{column}`: expected a finite number, got `{cell}`",
-                                self.name
-                            ))
-                        })
-                    })
-                    .collect()
-            })
-            .collect()
-    }
-
-    /// The file line of data row `row` (0-based), for messages.
-    pub(crate) fn line_of(&self, row: usize) -> u64 {
-        self.rows.get(row).map_or(0, |(line, _)| *line)
-    }
 }
 
-fn parse_finite(cell: &str) -> Option<f64> {
-    cell.parse::<f64>().ok().filter(|v| v.is_finite())
+/// Parses RON `text` into its file form `F`, then checks it into `T` with `check`, whose
+/// error is located at the field it names.
+pub(crate) fn ron_checked<F, T, E>(
+    name: &str,
+    text: &str,
+    what: &str,
+    check: impl FnOnce(F) -> Result<T, E>,
+) -> Result<T, Failure>
+where
+    F: DeserializeOwned,
+    E: FieldError,
+{
+    let file: F = ron_str(name, text, what)?;
+    check(file).map_err(|err| Failure::input(located(name, text, &err)))
 }
 
-fn csv_failure(name: &str, err: &csv::Error) -> Failure {
-    match err.kind() {
-        csv::ErrorKind::UnequalLengths {
-            pos,
-            expected_len,
-            len,
-        } => Failure::input(format!(
-            "{name}:{}: expected {expected_len} fields as in the header, found {len}",
-            pos.as_ref().map_or(0, csv::Position::line)
-        )),
-        _ => Failure::input(format!("{name}: {err}")),
+/// Reads and decodes the image at `path` as 8-bit RGB (PNG, JPEG or BMP).
+pub(crate) fn image(path: &Path) -> Result<image::RgbImage, Failure> {
+    let bytes = read_bytes(path, "an image")?;
+    image_from_bytes(&path.display().to_string(), &bytes)
+}
+
+/// Decodes image `bytes` from the file called `name` as 8-bit RGB; at least 8×8 pixels.
+pub(crate) fn image_from_bytes(name: &str, bytes: &[u8]) -> Result<image::RgbImage, Failure> {
+    let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|err| Failure::input(format!("{name}: cannot read the image: {err}")))?;
+    if reader.format().is_none() {
+        return Err(Failure::input(format!(
+            "{name}: not a PNG, JPEG or BMP image (unrecognised content)"
+        )));
     }
+    let decoded = reader.decode().map_err(|err| {
+        Failure::input(format!(
+            "{name}: cannot decode the image ({err}); expected PNG, JPEG or BMP"
+        ))
+    })?;
+    let rgb = decoded.to_rgb8();
+    if rgb.width() < 8 || rgb.height() < 8 {
+        return Err(Failure::input(format!(
+            "{name}: the image is {}×{} pixels; at least 8×8 is needed",
+            rgb.width(),
+            rgb.height()
+        )));
+    }
+    Ok(rgb)
 }
 
 /// Parses a comma-separated list of exactly `n` finite numbers given for option `option`,

@@ -19,6 +19,16 @@ pub enum KinematicsError {
     },
 }
 
+impl KinematicsError {
+    /// The input field the error is about, as a path into the arc list file
+    /// (`arcs[2].length`); the CLI maps it to the field's line and column.
+    pub fn field_path(&self) -> Option<String> {
+        match self {
+            Self::InvalidArc { index, field, .. } => Some(format!("arcs[{index}].{field}")),
+        }
+    }
+}
+
 impl fmt::Display for KinematicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

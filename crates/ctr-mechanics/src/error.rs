@@ -199,6 +199,26 @@ pub enum MechanicsError {
     },
 }
 
+impl MechanicsError {
+    /// The input field the error is about, as a path into the configuration file
+    /// (`tubes[1].inner_diameter`, `translations[2]`, `tubes[0]`), or `None` for a
+    /// numerical failure. The CLI maps it to the field's line and column.
+    pub fn field_path(&self) -> Option<String> {
+        match self {
+            Self::NoTubes | Self::TooManyTubes { .. } => Some("tubes".to_owned()),
+            Self::InvalidTube { index, field, .. } => Some(format!("tubes[{index}].{field}")),
+            Self::TubeDoesNotFit { inner, .. } => Some(format!("tubes[{inner}].outer_diameter")),
+            Self::CountMismatch { field, .. } => Some((*field).to_owned()),
+            Self::InvalidActuation { field, index, .. } => Some(format!("{field}[{index}]")),
+            Self::BaseInFront { inner, .. } | Self::TipBehind { inner, .. } => {
+                Some(format!("translations[{inner}]"))
+            }
+            Self::MissingDensity { index } => Some(format!("tubes[{index}]")),
+            _ => None,
+        }
+    }
+}
+
 impl fmt::Display for MechanicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

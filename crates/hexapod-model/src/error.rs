@@ -70,6 +70,21 @@ pub enum ModelError {
     },
 }
 
+impl ModelError {
+    /// The geometry field the error is about, as a path into the geometry file
+    /// (`base_joints[2].z`, `leg_offsets`, `stroke`), or `None` for a numerical failure.
+    /// The CLI maps it to the field's line and column.
+    pub fn field_path(&self) -> Option<String> {
+        match self {
+            Self::WrongCount { field, .. } => Some((*field).to_owned()),
+            Self::NonFinite { field, .. } | Self::OutOfRange { field, .. } => Some(field.clone()),
+            Self::CoincidentJoints { field, second, .. } => Some(format!("{field}[{second}]")),
+            Self::StrokeOrder { .. } => Some("stroke".to_owned()),
+            _ => None,
+        }
+    }
+}
+
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -309,10 +309,13 @@ pub(crate) fn finite(field: &str, value: f64) -> Result<f64, ModelError> {
     }
 }
 
-/// The RON file form of a geometry (SPEC.md, Files).
+/// The RON file form of a geometry (SPEC.md, Files), before its checks:
+/// `Geometry::try_from(file)` validates it and returns the typed [`ModelError`] (whose
+/// [`ModelError::field_path`] names the field), where deserializing a [`Geometry`]
+/// directly can only report the error as text.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Geometry")]
-struct GeometryFile {
+pub struct GeometryFile {
     base_joints: Vec<[f64; 3]>,
     platform_joints: Vec<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]

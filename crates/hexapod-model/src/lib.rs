@@ -29,7 +29,7 @@ mod workspace;
 pub use crate::assembly::AssemblyOptions;
 pub use crate::error::ModelError;
 pub use crate::fk::{FkOptions, FkSolution};
-pub use crate::geometry::{Geometry, Stroke};
+pub use crate::geometry::{Geometry, GeometryFile, Stroke};
 pub use crate::ik::{LegSolution, LimitKind, Violation};
 pub use crate::jacobian::JacobianReport;
 pub use crate::pose::Pose;

@@ -187,12 +187,15 @@ impl Report for ArcsReport {
 pub(crate) fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure> {
     let file: ArcsFile = load::ron_str(name, text, "an arc list `( arcs: [...] )`")?;
     if file.arcs.is_empty() {
+        let at = load::spans::SpanIndex::new(text)
+            .locate("arcs")
+            .map_or(String::new(), |p| format!("{}:{}:", p.line, p.col));
         return Err(Failure::input(format!(
-            "{name}: arcs: expected at least one arc, got an empty list"
+            "{name}:{at} arcs: expected at least one arc, got an empty list"
         )));
     }
     ArcChain::new(&file.arcs, Directions::Relative)
-        .map_err(|err| Failure::input(format!("{name}: {err}")))
+        .map_err(|err| Failure::input(load::located(name, text, &err)))
 }
 
 /// Everything `ctr arcs` computes for a chain: the report, the SVG text and the backbone

@@ -9,14 +9,14 @@
 //! millimetres. Each section's σ is the fitter's σ multiplied by the correlation inflation
 //! √τ of the residuals in path order (neighbouring points share pixels).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 use geometry_fit::{
     ArcsFit, ColorImage, Polarity, TraceError, TraceOptions, contrast_map, correlation_inflation,
     find_tube, fit_arcs, fit_arcs_auto, ridge_map, ridge_scales, trace_centreline,
 };
-use image::{ImageEncoder, ImageReader};
+use image::ImageEncoder;
 use nalgebra::Point2;
 use serde::Serialize;
 
@@ -209,7 +209,7 @@ impl Report for ImageReport {
 /// Runs `fit image`.
 pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
-    let rgb = load_image(&args.file)?;
+    let rgb = load::image(&args.file)?;
     let (report, fit, trace, points) = analyse(&name, &rgb, args)?;
     let mut outputs = Outputs::default();
     if let Some(path) = &args.points_out {
@@ -330,34 +330,6 @@ fn demo_image() -> (image::RgbImage, [f64; 2], [f64; 2]) {
         px.0 = px.0.map(|v| (i16::from(v) + n).clamp(0, 255) as u8);
     }
     (img, start, p)
-}
-
-/// Reads and decodes the image, as 8-bit RGB.
-fn load_image(path: &Path) -> Result<image::RgbImage, Failure> {
-    let name = path.display();
-    let reader = ImageReader::open(path)
-        .map_err(|err| Failure::input(format!("{name}: cannot read the image: {err}")))?
-        .with_guessed_format()
-        .map_err(|err| Failure::input(format!("{name}: cannot read the image: {err}")))?;
-    if reader.format().is_none() {
-        return Err(Failure::input(format!(
-            "{name}: not a PNG, JPEG or BMP image (unrecognised content)"
-        )));
-    }
-    let decoded = reader.decode().map_err(|err| {
-        Failure::input(format!(
-            "{name}: cannot decode the image ({err}); expected PNG, JPEG or BMP"
-        ))
-    })?;
-    let rgb = decoded.to_rgb8();
-    if rgb.width() < 8 || rgb.height() < 8 {
-        return Err(Failure::input(format!(
-            "{name}: the image is {}×{} pixels; at least 8×8 is needed",
-            rgb.width(),
-            rgb.height()
-        )));
-    }
-    Ok(rgb)
 }
 
 /// A pixel point from an option, inside the image.

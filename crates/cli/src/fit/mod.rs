@@ -13,7 +13,7 @@ use crate::failure::Failure;
 pub(crate) use arcs::{ArcsArgs, Sections, fit_arcs_text};
 pub(crate) use circle::{CircleArgs, fit_circle_text};
 pub(crate) use image::demo as fit_image_demo;
-pub(crate) use points::ScaleArgs;
+pub(crate) use points::{ScaleArgs, parse as parse_points};
 
 /// The `fit` subcommands.
 #[derive(Debug, Subcommand)]

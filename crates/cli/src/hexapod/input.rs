@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use hexapod_model::{Geometry, Pose};
+use hexapod_model::{Geometry, GeometryFile, Pose};
 
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
@@ -19,7 +19,9 @@ pub(crate) fn load_geometry(path: &Path) -> Result<Geometry, Failure> {
 
 /// Parses and validates geometry RON text from the file or fixture `name`.
 pub(crate) fn geometry_from_ron(name: &str, text: &str) -> Result<Geometry, Failure> {
-    load::ron_str(name, text, WHAT)
+    load::ron_checked(name, text, WHAT, |file: GeometryFile| {
+        Geometry::try_from(file)
+    })
 }
 
 /// The geometry as RON text in the input format (loadable by every hexapod command).

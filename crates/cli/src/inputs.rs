@@ -1,0 +1,104 @@
+//! Every file loader of the command line, callable on bytes: the entry points of the fuzz
+//! targets (`fuzz/`) and of the "garbage in, exit 2 or 1" tests. Each loader parses and
+//! validates exactly as the commands do and returns the same message and exit status.
+//!
+//! ```
+//! use microkin_cli::inputs::Loader;
+//! let rejection = Loader::Robot.load(b"( tubes: [] )").unwrap_err();
+//! assert_eq!(rejection.status, 2);
+//! assert!(rejection.message.starts_with("input.ron:1:"));
+//! ```
+
+use crate::failure::Failure;
+use crate::load::{self, CsvTable};
+use crate::{ctr, fit, hexapod};
+
+/// A file loader of the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Loader {
+    /// A CTR configuration (`ctr shape`, `stability`, `jacobian`, `ik`, `workspace`).
+    Robot,
+    /// An arc list (`ctr arcs`).
+    Arcs,
+    /// A hexapod geometry (every `hexapod` command).
+    HexapodGeometry,
+    /// A point CSV (`fit circle`, `fit arcs`).
+    Points,
+    /// A calibration measurement CSV (`hexapod calibrate`, `validate`).
+    Measurements,
+    /// A Wavefront OBJ obstacle mesh (`--obstacles`).
+    Obj,
+    /// A PNG, JPEG or BMP image (`fit image`).
+    Image,
+}
+
+/// Why a loader rejected its input: the exit status the command would give (2 bad input,
+/// 1 numerical failure) and the message it would print after `error: `.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rejection {
+    /// The exit status.
+    pub status: u8,
+    /// The message.
+    pub message: String,
+}
+
+impl Loader {
+    /// Every loader.
+    pub const ALL: [Self; 7] = [
+        Self::Robot,
+        Self::Arcs,
+        Self::HexapodGeometry,
+        Self::Points,
+        Self::Measurements,
+        Self::Obj,
+        Self::Image,
+    ];
+
+    /// The file name messages use for the input.
+    pub fn file_name(self) -> &'static str {
+        match self {
+            Self::Robot | Self::Arcs | Self::HexapodGeometry => "input.ron",
+            Self::Points | Self::Measurements => "input.csv",
+            Self::Obj => "input.obj",
+            Self::Image => "input.png",
+        }
+    }
+
+    /// Loads and validates `bytes` as the commands do.
+    pub fn load(self, bytes: &[u8]) -> Result<(), Rejection> {
+        self.run(bytes).map_err(|failure| Rejection {
+            status: match failure {
+                Failure::Input(_) => 2,
+                Failure::Numerical(_) => 1,
+            },
+            message: failure.to_string(),
+        })
+    }
+
+    fn run(self, bytes: &[u8]) -> Result<(), Failure> {
+        let name = self.file_name();
+        if self == Self::Image {
+            return load::image_from_bytes(name, bytes).map(drop);
+        }
+        let text = load::text_from_bytes(name, bytes.to_vec(), "text")?;
+        match self {
+            Self::Robot => ctr::robot_from_ron(name, &text).map(drop),
+            Self::Arcs => ctr::arcs_from_ron(name, &text).map(drop),
+            Self::HexapodGeometry => hexapod::geometry_from_ron(name, &text).map(drop),
+            Self::Points => {
+                let scale = fit::ScaleArgs {
+                    scale: None,
+                    reference: None,
+                    flip_y: false,
+                };
+                fit::parse_points(name, &text, &scale, 0).map(drop)
+            }
+            Self::Measurements => {
+                let table = CsvTable::parse(name, &text, "calibration measurements")?;
+                hexapod::measurements_from_table(&table).map(drop)
+            }
+            Self::Obj => ctr::parse_obj(name, &text).map(drop),
+            Self::Image => Ok(()),
+        }
+    }
+}

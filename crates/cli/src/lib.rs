@@ -1,0 +1,58 @@
+//! `microkin`: modelling of micro-robots from the command line, as a library.
+//!
+//! The binary (`src/main.rs`) calls [`main`]. [`inputs`] exposes every file loader of the
+//! command line (RON configurations, CSV tables, OBJ meshes, images) to fuzz targets and
+//! tests, with the same messages and exit statuses as the commands.
+
+mod cli;
+mod ctr;
+mod demo;
+mod failure;
+mod fit;
+mod fixtures;
+mod hexapod;
+pub mod inputs;
+mod load;
+mod outputs;
+mod plot;
+mod printer;
+mod progress;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use crate::cli::{Cli, Command};
+use crate::failure::Failure;
+
+/// Parses the process arguments, runs the command, prints any failure once on stderr and
+/// maps it to the exit status of SPEC.md: 0 success, 1 numerical failure, 2 bad input.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            // clap prints help/version to stdout and usage errors to stderr itself.
+            let code = if err.use_stderr() { 2 } else { 0 };
+            let _ = err.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli) {
+        Ok(code) => code,
+        Err(failure) => {
+            eprintln!("error: {failure}");
+            failure.exit_code()
+        }
+    }
+}
+
+/// Runs one command to completion: computes, writes the requested files, then prints.
+fn run(cli: Cli) -> Result<ExitCode, Failure> {
+    match cli.command {
+        Command::Ctr(args) => ctr::run(args)?,
+        Command::Fit(args) => fit::run(args)?,
+        Command::Hexapod(args) => hexapod::run(args)?,
+        Command::Demo(args) => demo::run(args)?,
+    }
+    Ok(ExitCode::SUCCESS)
+}
