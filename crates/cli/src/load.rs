@@ -136,9 +136,14 @@ pub(crate) fn ron_str<T: DeserializeOwned>(
                 line: err.span.start.line,
                 col: err.span.start.col,
             };
+            // Inside a field, the field's own position (a type error is reported by the
+            // parser just past the field's colon, a missing field at the closing bracket).
             let index = SpanIndex::new(text);
-            let (line, col) = (position.line, position.col);
-            match index.path_at(position).filter(|path| !path.is_empty()) {
+            let field = index.path_at(position).filter(|path| !path.is_empty());
+            let Position { line, col } = field
+                .and_then(|path| index.locate(path))
+                .unwrap_or(position);
+            match field {
                 Some(path) => Failure::input(format!("{name}:{line}:{col}: {path}: {}", err.code)),
                 None => Failure::input(format!("{name}:{line}:{col}: {}", err.code)),
             }

@@ -133,6 +133,41 @@ impl MeshFormat {
 const RADIAL_SEGMENTS: usize = 24;
 
 /// Checks the tube radii given on the command line.
+/// Backbone points `ctr arcs` holds at most: each costs about 130 bytes in memory (sample,
+/// report, SVG) and 60 in the JSON, so the limit is about 0.4 GB.
+const MAX_BACKBONE_POINTS: u64 = 2_000_000;
+
+/// Triangles of a `--mesh` at most: 5·10⁶ is 250 MB of binary STL (and twice that in
+/// memory while it is encoded).
+const MAX_MESH_TRIANGLES: u64 = 5_000_000;
+
+/// Refuses, before any work, a backbone or mesh too large to hold in memory.
+fn check_size(arcs: usize, per_arc: u32, mesh: bool, hollow: bool) -> Result<(), Failure> {
+    let arcs = arcs as u64;
+    let points = arcs * u64::from(per_arc) + 1;
+    if points > MAX_BACKBONE_POINTS {
+        return Err(Failure::input(format!(
+            "--samples {per_arc}: {arcs} arcs × {per_arc} samples = {points} backbone points, \
+             more than the {MAX_BACKBONE_POINTS} ctr arcs holds in memory (about 200 bytes \
+             each); use --samples {} or fewer",
+            ((MAX_BACKBONE_POINTS - 1) / arcs).max(1)
+        )));
+    }
+    // Per ring interval: the outer wall (and the bore) in 2 triangles per segment; caps.
+    let walls = if hollow { 2 } else { 1 };
+    let triangles = (points * walls + 2) * 2 * RADIAL_SEGMENTS as u64;
+    if mesh && triangles > MAX_MESH_TRIANGLES {
+        let most = MAX_MESH_TRIANGLES / (2 * RADIAL_SEGMENTS as u64 * walls) / arcs;
+        return Err(Failure::input(format!(
+            "--mesh: {points} backbone points give a mesh of about {triangles} triangles, more \
+             than the {MAX_MESH_TRIANGLES} (250 MB of STL) microkin writes; use --samples {} \
+             or fewer",
+            most.max(1)
+        )));
+    }
+    Ok(())
+}
+
 fn check_radii(radius: f64, inner: f64) -> Result<(), Failure> {
     if !(radius.is_finite() && radius > 0.0) {
         return Err(Failure::input(format!(
@@ -298,6 +333,12 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
     let chain = arcs_from_ron(
         &args.file.display().to_string(),
         &load::read_text(&args.file, "an arc list")?,
+    )?;
+    check_size(
+        chain.len(),
+        args.samples,
+        args.mesh.is_some(),
+        args.inner_radius > 0.0,
     )?;
     let title = format!("ctr arcs: {}", args.file.display());
     let Evaluation {

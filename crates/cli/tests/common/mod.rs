@@ -79,9 +79,14 @@ impl TestEnv {
         self.dir.join(name)
     }
 
-    /// Runs `microkin` with `args` in the folder.
+    /// Runs `microkin` with `args` in the folder (the binary named by `MICROKIN_BIN` when
+    /// set, to reproduce a failure with an older build).
     pub fn run<S: AsRef<std::ffi::OsStr>>(&self, args: &[S]) -> Outcome {
-        let output = Command::new(env!("CARGO_BIN_EXE_microkin"))
+        let binary = std::env::var_os("MICROKIN_BIN").map_or_else(
+            || PathBuf::from(env!("CARGO_BIN_EXE_microkin")),
+            PathBuf::from,
+        );
+        let output = Command::new(binary)
             .args(args)
             .current_dir(&self.dir)
             .output()
