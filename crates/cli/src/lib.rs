@@ -8,6 +8,7 @@ mod cli;
 mod ctr;
 mod demo;
 mod failure;
+mod finite;
 mod fit;
 mod fixtures;
 mod hexapod;
@@ -46,13 +47,15 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// Runs one command to completion: computes, writes the requested files, then prints.
+/// Runs one command to completion: computes, stages the requested files, prints, then
+/// writes the files only if all of it succeeded (see [`outputs`]).
 fn run(cli: Cli) -> Result<ExitCode, Failure> {
-    match cli.command {
-        Command::Ctr(args) => ctr::run(args)?,
-        Command::Fit(args) => fit::run(args)?,
-        Command::Hexapod(args) => hexapod::run(args)?,
-        Command::Demo(args) => demo::run(args)?,
-    }
-    Ok(ExitCode::SUCCESS)
+    let result = match cli.command {
+        Command::Ctr(args) => ctr::run(args),
+        Command::Fit(args) => fit::run(args),
+        Command::Hexapod(args) => hexapod::run(args),
+        Command::Demo(args) => demo::run(args),
+    };
+    outputs::finish(result.is_ok())?;
+    result.map(|()| ExitCode::SUCCESS)
 }

@@ -4,15 +4,18 @@
 //! [`Outputs::commit`] first checks every target: a symlink is followed to the file it
 //! names (the file is replaced, the link kept); a target that exists must be a regular file
 //! (a device, FIFO, socket or folder is refused, so `--svg /dev/full` leaves the device
-//! alone); a target may not be any file the command read (see [`crate::load::is_input`]),
+//! alone); a text output may not contain `NaN` or `inf` (a result that overflowed is a
+//! numerical failure, not a file); a target may not be any file the command read (see [`crate::load::is_input`]),
 //! nor the target of another output. Then it writes every file to a temporary file beside
-//! its target (`.mk-PID-K.tmp`, short whatever the target's name), and only when all of
-//! them are written and synced renames each over its target. When anything fails, every
-//! temporary file is removed and no target has changed.
+//! its target (`.mk-PID-K.tmp`, short whatever the target's name), synced, and stages it.
+//! When the command has returned successfully (its report printed and checked, see
+//! [`crate::finite`]), [`finish`] renames every staged file over its target; when anything
+//! failed, it removes every temporary file and no target has changed.
 
 use std::fs::{self, File};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, PoisonError};
 
 use crate::failure::Failure;
 use crate::load;
@@ -20,17 +23,14 @@ use crate::load;
 /// Symbolic links followed before giving up (as Linux's `MAXSYMLINKS`).
 const MAX_LINKS: usize = 40;
 
+/// Temporary files written and waiting for the command to succeed: (temporary, target,
+/// path given).
+static STAGED: Mutex<Vec<(PathBuf, PathBuf, PathBuf)>> = Mutex::new(Vec::new());
+
 /// The files a command will write when it succeeds.
 #[derive(Debug, Default)]
 pub(crate) struct Outputs {
     files: Vec<(PathBuf, Vec<u8>)>,
-}
-
-/// One output on its way: the path given, the file it will replace, its temporary file.
-struct Pending<'a> {
-    given: &'a Path,
-    target: PathBuf,
-    temp: Option<PathBuf>,
 }
 
 impl Outputs {
@@ -39,52 +39,82 @@ impl Outputs {
         self.files.push((path.to_owned(), contents));
     }
 
-    /// Writes every queued file, all or none.
+    /// Checks every queued file's target and writes it to a temporary file beside it, all or
+    /// none; [`finish`] renames them once the command has succeeded.
     pub(crate) fn commit(self) -> Result<(), Failure> {
-        let mut pending = Vec::with_capacity(self.files.len());
-        for (given, _) in &self.files {
+        let mut staged = STAGED.lock().unwrap_or_else(PoisonError::into_inner);
+        let mut targets: Vec<(PathBuf, &Path)> = Vec::with_capacity(self.files.len());
+        for (given, contents) in &self.files {
+            if let Some(token) = non_finite_token(contents) {
+                return Err(Failure::numerical(format!(
+                    "{}: the output would contain a non-finite number (`{token}`): the result \
+                     overflowed or is undefined for this input; nothing was written (check the \
+                     input's magnitudes and units)",
+                    given.display()
+                )));
+            }
             let target = checked_target(given)?;
-            if let Some(other) = pending
-                .iter()
-                .find(|p: &&Pending<'_>| same_file(&p.target, &target))
-            {
+            let earlier = staged.iter().map(|(_, t, g)| (t.as_path(), g.as_path()));
+            let mine = targets.iter().map(|(t, g)| (t.as_path(), *g));
+            if let Some((_, other)) = earlier.chain(mine).find(|(t, _)| same_file(t, &target)) {
                 return Err(Failure::input(format!(
                     "{}: the same file as the output {}; give each output its own path",
                     given.display(),
-                    other.given.display()
+                    other.display()
                 )));
             }
-            pending.push(Pending {
-                given,
-                target,
-                temp: None,
-            });
+            targets.push((target, given));
         }
-        let written = pending
-            .iter_mut()
-            .zip(&self.files)
-            .try_for_each(|(p, (_, contents))| {
-                p.temp = Some(
-                    write_temp(&p.target, contents).map_err(|err| cannot_write(p.given, &err))?,
-                );
-                Ok(())
-            });
-        let result = written.and_then(|()| {
-            pending.iter_mut().try_for_each(|p| match p.temp.take() {
-                Some(temp) => fs::rename(&temp, &p.target).map_err(|err| {
-                    p.temp = Some(temp);
-                    cannot_write(p.given, &err)
-                }),
-                None => Ok(()),
-            })
-        });
-        if result.is_err() {
-            for temp in pending.iter().filter_map(|p| p.temp.as_ref()) {
-                let _ = fs::remove_file(temp);
+        let mut temps = Vec::with_capacity(targets.len());
+        for ((target, given), (_, contents)) in targets.iter().zip(&self.files) {
+            match write_temp(target, contents) {
+                Ok(temp) => temps.push(temp),
+                Err(err) => {
+                    for temp in &temps {
+                        let _ = fs::remove_file(temp);
+                    }
+                    return Err(cannot_write(given, &err));
+                }
             }
         }
-        result
+        for (temp, (target, given)) in temps.into_iter().zip(targets) {
+            staged.push((temp, target, given.to_owned()));
+        }
+        Ok(())
     }
+}
+
+/// Ends a command: when it `succeeded`, renames every staged file over its target;
+/// otherwise (or when a rename fails) removes every temporary file left.
+pub(crate) fn finish(succeeded: bool) -> Result<(), Failure> {
+    let staged = std::mem::take(&mut *STAGED.lock().unwrap_or_else(PoisonError::into_inner));
+    let mut result = Ok(());
+    for (temp, target, given) in &staged {
+        if succeeded && result.is_ok() {
+            if let Err(err) = fs::rename(temp, target) {
+                result = Err(cannot_write(given, &err));
+            } else {
+                continue;
+            }
+        }
+        let _ = fs::remove_file(temp);
+    }
+    result
+}
+
+/// The first `NaN` or `inf` written as a number in a text output (SVG, OBJ, CSV, PLY, RON:
+/// Rust prints non-finite floats so), or `None`; binary outputs are not scanned.
+fn non_finite_token(contents: &[u8]) -> Option<&'static str> {
+    let text = std::str::from_utf8(contents).ok()?;
+    let word = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
+    let bytes = text.as_bytes();
+    ["NaN", "inf"].into_iter().find(|token| {
+        text.match_indices(token).any(|(at, _)| {
+            let before = at.checked_sub(1).map(|k| bytes[k]);
+            let after = bytes.get(at + token.len()).copied();
+            !before.is_some_and(word) && !after.is_some_and(word)
+        })
+    })
 }
 
 fn cannot_write(path: &Path, err: &io::Error) -> Failure {
@@ -211,5 +241,18 @@ fn write_temp(target: &Path, contents: &[u8]) -> io::Result<PathBuf> {
             let _ = fs::remove_file(&temp);
             Err(err)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::non_finite_token;
+
+    #[test]
+    fn non_finite_numbers_are_found_in_text_outputs_only() {
+        assert_eq!(non_finite_token(b"<path d=\"M NaN 1\"/>"), Some("NaN"));
+        assert_eq!(non_finite_token(b"v 1 -inf 0\n"), Some("inf"));
+        assert_eq!(non_finite_token(b"info,infinite,NaNo\n1e308,2\n"), None);
+        assert_eq!(non_finite_token(&[0xff, b'N', b'a', b'N']), None);
     }
 }

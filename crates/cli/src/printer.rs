@@ -21,6 +21,7 @@ pub(crate) fn print<R: Report>(
     json: bool,
     out: &mut impl Write,
 ) -> Result<(), Failure> {
+    crate::finite::check(report)?;
     let text = if json {
         let mut text = serde_json::to_string(report).map_err(|err| {
             Failure::numerical(format!("cannot encode the report as JSON: {err}"))

@@ -1,5 +1,6 @@
 //! Issue 20, costs bounded: `ctr arcs` refuses, before any work, a backbone or a mesh too
-//! large to hold in memory (100 000 arcs × 10 000 samples used to allocate 88 GB and abort),
+//! large to hold in memory (100 000 arcs × 10 000 samples used to allocate 88 GB and abort;
+//! 20 000 arcs here),
 //! saying the limit and what to use instead. Skipped with `MICROKIN_BIN` (an older build
 //! would fill the machine's memory).
 
@@ -18,7 +19,7 @@ fn a_backbone_too_large_to_hold_is_refused() {
         return;
     }
     let env = TestEnv::new();
-    env.write("many.ron", arc_list(100_000));
+    env.write("many.ron", arc_list(20_000));
     env.run(&[
         "ctr",
         "arcs",
@@ -29,9 +30,9 @@ fn a_backbone_too_large_to_hold_is_refused() {
         "b.svg",
     ])
     .assert_input_error(&[
-        "100000 arcs × 10000 samples = 1000000001 backbone points",
+        "20000 arcs × 10000 samples = 200000001 backbone points",
         "more than the 2000000",
-        "use --samples 19 or fewer",
+        "use --samples 99 or fewer",
     ]);
     assert!(!env.path("b.svg").exists());
 }

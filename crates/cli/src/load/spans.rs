@@ -419,7 +419,7 @@ mod tests {
         Some(Position { line, col })
     }
 
-    const ROBOT: &str = "// a robot\n(\n  tubes: [\n    (od: 1.0, density: 6450),\n    (od: 2.0),\n    (od: 3.0, \"s\": r#\"x)\"#, id: 4),\n  ],\n  rotations: [0.5, /* c ( */ 1e3],\n)\n";
+    const ROBOT: &str = "// a robot\n(\n  tubes: [\n    (od: 1.0, density: 6450),\n    (od: 2.0),\n    (od: 3.0, s: r#\"x)\"#, id: 4),\n  ],\n  rotations: [0.5, /* c ( */ 1e3],\n)\n";
 
     #[test]
     fn fields_are_located_at_their_name() {

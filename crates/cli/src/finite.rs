@@ -1,0 +1,354 @@
+//! The last check before a result is reported: every number of a report is finite.
+//!
+//! JSON has no NaN or infinity (serde_json prints them as `null`, indistinguishable from an
+//! absent value), and a table would print `NaN`: either way garbage would be reported as
+//! success. [`check`] walks any `Serialize` report with a serializer that only looks at the
+//! numbers and returns the path of the first non-finite one (`legs[2].rms`), which the CLI
+//! reports as a numerical failure (exit 1).
+
+use std::fmt;
+
+use serde::ser::{self, Serialize};
+
+use crate::failure::Failure;
+
+/// Fails (exit 1) when any number in `report` is NaN or infinite, naming its path.
+pub(crate) fn check<T: Serialize + ?Sized>(report: &T) -> Result<(), Failure> {
+    let mut walker = Walker { path: Vec::new() };
+    match report.serialize(&mut walker) {
+        Ok(()) => Ok(()),
+        Err(Found::NonFinite { path, value }) => Err(Failure::numerical(format!(
+            "the result has a non-finite value ({value}) at `{path}`: the computation \
+             overflowed or is undefined for this input; nothing was written (check the \
+             input's magnitudes and units)"
+        ))),
+        // Serializing a report cannot fail otherwise: there is nothing to report.
+        Err(Found::Other(_)) => Ok(()),
+    }
+}
+
+/// Why the walk stopped.
+#[derive(Debug)]
+enum Found {
+    NonFinite { path: String, value: f64 },
+    Other(String),
+}
+
+impl fmt::Display for Found {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NonFinite { path, value } => write!(f, "{path}: {value}"),
+            Self::Other(message) => f.write_str(message),
+        }
+    }
+}
+
+impl std::error::Error for Found {}
+
+impl ser::Error for Found {
+    fn custom<T: fmt::Display>(msg: T) -> Self {
+        Self::Other(msg.to_string())
+    }
+}
+
+/// Where the walk is: field names and element indices.
+struct Walker {
+    path: Vec<Segment>,
+}
+
+enum Segment {
+    Field(&'static str),
+    Index(usize),
+}
+
+impl Walker {
+    fn number(&self, value: f64) -> Result<(), Found> {
+        if value.is_finite() {
+            return Ok(());
+        }
+        let mut path = String::new();
+        for segment in &self.path {
+            match segment {
+                Segment::Field(name) if path.is_empty() => path.push_str(name),
+                Segment::Field(name) => {
+                    path.push('.');
+                    path.push_str(name);
+                }
+                Segment::Index(i) => path.push_str(&format!("[{i}]")),
+            }
+        }
+        Err(Found::NonFinite { path, value })
+    }
+
+    fn element<T: Serialize + ?Sized>(&mut self, segment: Segment, value: &T) -> Result<(), Found> {
+        self.path.push(segment);
+        let result = value.serialize(&mut *self);
+        self.path.pop();
+        result
+    }
+}
+
+/// A sequence, tuple, map or struct being walked: the walker and the next index.
+struct Compound<'a> {
+    walker: &'a mut Walker,
+    index: usize,
+}
+
+impl Compound<'_> {
+    fn next<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
+        let index = self.index;
+        self.index += 1;
+        self.walker.element(Segment::Index(index), value)
+    }
+}
+
+macro_rules! ignore {
+    ($($method:ident($type:ty)),* $(,)?) => {
+        $(fn $method(self, _: $type) -> Result<(), Found> { Ok(()) })*
+    };
+}
+
+impl<'a> ser::Serializer for &'a mut Walker {
+    type Ok = ();
+    type Error = Found;
+    type SerializeSeq = Compound<'a>;
+    type SerializeTuple = Compound<'a>;
+    type SerializeTupleStruct = Compound<'a>;
+    type SerializeTupleVariant = Compound<'a>;
+    type SerializeMap = Compound<'a>;
+    type SerializeStruct = Compound<'a>;
+    type SerializeStructVariant = Compound<'a>;
+
+    ignore!(
+        serialize_bool(bool),
+        serialize_i8(i8),
+        serialize_i16(i16),
+        serialize_i32(i32),
+        serialize_i64(i64),
+        serialize_u8(u8),
+        serialize_u16(u16),
+        serialize_u32(u32),
+        serialize_u64(u64),
+        serialize_char(char),
+        serialize_str(&str),
+        serialize_bytes(&[u8]),
+        serialize_unit_struct(&'static str),
+    );
+
+    fn serialize_f32(self, v: f32) -> Result<(), Found> {
+        self.number(f64::from(v))
+    }
+
+    fn serialize_f64(self, v: f64) -> Result<(), Found> {
+        self.number(v)
+    }
+
+    fn serialize_none(self) -> Result<(), Found> {
+        Ok(())
+    }
+
+    fn serialize_some<T: Serialize + ?Sized>(self, value: &T) -> Result<(), Found> {
+        value.serialize(self)
+    }
+
+    fn serialize_unit(self) -> Result<(), Found> {
+        Ok(())
+    }
+
+    fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> Result<(), Found> {
+        Ok(())
+    }
+
+    fn serialize_newtype_struct<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        value: &T,
+    ) -> Result<(), Found> {
+        value.serialize(self)
+    }
+
+    fn serialize_newtype_variant<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+        value: &T,
+    ) -> Result<(), Found> {
+        self.element(Segment::Field(variant), value)
+    }
+
+    fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Found> {
+        Ok(Compound {
+            walker: self,
+            index: 0,
+        })
+    }
+
+    fn serialize_tuple(self, _: usize) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+
+    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+
+    fn serialize_tuple_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+
+    fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+
+    fn serialize_struct_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+}
+
+impl ser::SerializeSeq for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
+        self.next(value)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeTuple for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
+        self.next(value)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeTupleStruct for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
+        self.next(value)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeTupleVariant for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
+        self.next(value)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeMap for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_key<T: Serialize + ?Sized>(&mut self, _: &T) -> Result<(), Found> {
+        Ok(())
+    }
+    fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
+        self.next(value)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeStruct for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Found> {
+        self.walker.element(Segment::Field(key), value)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeStructVariant for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Found> {
+        self.walker.element(Segment::Field(key), value)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Serialize)]
+    struct Leg {
+        rms: f64,
+        offset: Option<f64>,
+    }
+
+    #[derive(serde::Serialize)]
+    struct Report {
+        legs: Vec<Leg>,
+        centre: [f64; 2],
+    }
+
+    fn report(rms: f64, centre: f64) -> Report {
+        Report {
+            legs: vec![
+                Leg {
+                    rms: 1.0,
+                    offset: None,
+                },
+                Leg {
+                    rms,
+                    offset: Some(2.0),
+                },
+            ],
+            centre: [0.0, centre],
+        }
+    }
+
+    #[test]
+    fn finite_reports_pass_and_the_first_non_finite_number_is_named() {
+        assert!(check(&report(1.0, 2.0)).is_ok());
+        let msg = check(&report(f64::INFINITY, f64::NAN))
+            .expect_err("non-finite")
+            .to_string();
+        assert!(msg.contains("(inf) at `legs[1].rms`"), "{msg}");
+        let msg = check(&report(1.0, f64::NAN)).expect_err("NaN").to_string();
+        assert!(msg.contains("(NaN) at `centre[1]`"), "{msg}");
+    }
+}
