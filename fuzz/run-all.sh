@@ -11,9 +11,18 @@ if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(cargo +nightly fuzz list)
 fi
 mkdir -p logs
+dictionary() {
+  case "$1" in
+    robot | arcs | hexapod_geometry) echo "-dict=dict/ron.dict" ;;
+    points | measurements) echo "-dict=dict/csv.dict" ;;
+    obj) echo "-dict=dict/obj.dict" ;;
+  esac
+}
 for target in "${targets[@]}"; do
+  # shellcheck disable=SC2046 # the dictionary option is one word or none
   cargo +nightly fuzz run -O "$target" -- -max_total_time="$seconds" -rss_limit_mb=2048 \
-    -timeout=10 -max_len=65536 -print_final_stats=1 >"logs/$target.log" 2>&1 || true
+    -timeout=10 -max_len=65536 -print_final_stats=1 $(dictionary "$target") \
+    >"logs/$target.log" 2>&1 || true
   grep -E "^#[0-9]+ +DONE|stat::number_of_executed_units|Done [0-9]+ runs|ERROR|panicked" \
     "logs/$target.log" || true
   cargo +nightly fuzz cmin -O "$target" >"logs/$target.cmin.log" 2>&1 || true

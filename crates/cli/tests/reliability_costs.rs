@@ -1,8 +1,8 @@
 //! Issue 20, costs bounded: `ctr arcs` refuses, before any work, a backbone or a mesh too
 //! large to hold in memory (100 000 arcs × 10 000 samples used to allocate 88 GB and abort;
-//! 20 000 arcs here),
-//! saying the limit and what to use instead. Skipped with `MICROKIN_BIN` (an older build
-//! would fill the machine's memory).
+//! 20 000 arcs here), saying the limit and what to use instead. Skipped with `MICROKIN_BIN`
+//! (an older build would fill the machine's memory).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
 

@@ -2,6 +2,7 @@
 //! each loader from its fixture (tokens inserted, spans cut or replaced, truncation, bytes
 //! flipped) and loaded in-process through `inputs::Loader` (many cases), then a few through
 //! the binary's commands (exit status and `error:` message checked).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
 

@@ -3,6 +3,7 @@
 //! together (a failing second output leaves no first one), temporary names stay short.
 //! `MICROKIN_BIN=<older build>` reproduces the failures (the device and size cases are
 //! skipped then: the old build would replace `/dev/full`).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
 

@@ -1,6 +1,7 @@
 //! Issues 20 and 15, positions: every RON error names the field's own line and column (from
 //! the span index, not a text search), type errors name the field, and CSV lines are counted
 //! as a text editor counts them (CRLF, comment lines, blank lines).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
 
