@@ -250,3 +250,21 @@ fn a_replaced_output_keeps_its_permissions() {
         .mode();
     assert_eq!(mode & 0o777, 0o600);
 }
+
+#[test]
+fn non_finite_results_are_neither_written_nor_reported() {
+    // A 1e308 straight length: the bending model's backbone overflows; the SVG used to
+    // receive `inf`/`NaN` coordinates with exit 0.
+    let env = TestEnv::new();
+    let robot = std::fs::read_to_string(fixture("ctr-two-tube.ron")).expect("fixture");
+    env.write(
+        "r.ron",
+        robot.replace("straight_length: 0.15", "straight_length: 1e308"),
+    );
+    let out = env.run(&[
+        "ctr", "shape", "r.ron", "--model", "bending", "--svg", "s.svg", "--mesh", "s.stl",
+    ]);
+    assert!(matches!(out.status, 1 | 2), "{out:?}");
+    assert!(out.stderr.starts_with("error:"), "{out:?}");
+    assert_eq!(listing(env.dir()), ["r.ron"]);
+}
