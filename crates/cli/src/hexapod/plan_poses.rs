@@ -14,7 +14,6 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::calibrate::leg_parameters;
 use crate::hexapod::input::load_geometry;
 use crate::outputs::Outputs;
 use crate::printer::{self, Report, Table, num};
@@ -161,13 +160,7 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
             candidates.push(pose);
         }
     }
-    let design = design_poses(
-        &leg_parameters(&geometry),
-        &candidates,
-        args.count,
-        args.seed,
-    )
-    .map_err(|err| {
+    let design = design_poses(&geometry, &candidates, args.count, args.seed).map_err(|err| {
         Failure::numerical(format!(
             "{err} (found {} feasible poses in {attempts} random tries; try smaller \
                  --translation/--rotation)",
