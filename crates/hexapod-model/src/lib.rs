@@ -32,7 +32,7 @@ mod workspace;
 pub use crate::assembly::AssemblyOptions;
 pub use crate::error::ModelError;
 pub use crate::fk::{FkOptions, FkSolution};
-pub use crate::geometry::{Geometry, MAX_MAGNITUDE, Stroke};
+pub use crate::geometry::{Geometry, GeometryFile, MAX_MAGNITUDE, Stroke};
 pub use crate::ik::{LegSolution, LimitKind, Violation};
 pub use crate::jacobian::JacobianReport;
 pub use crate::leg::{Leg, LegState, ScrewTwist};
