@@ -9,7 +9,7 @@ use nalgebra::Isometry3;
 use crate::{Actuation, BackbonePoint, MAX_SECTIONS, MechanicsError, Robot, Sections};
 
 /// The arcs of the sections, in a fixed-size array, and how many there are.
-pub fn section_arcs(sections: &Sections) -> ([Arc; MAX_SECTIONS], usize) {
+pub(crate) fn section_arcs(sections: &Sections) -> ([Arc; MAX_SECTIONS], usize) {
     let mut arcs = [Arc::new(0.0, 0.0, 0.0); MAX_SECTIONS];
     for (arc, section) in arcs.iter_mut().zip(sections.as_slice()) {
         *arc = Arc::new(

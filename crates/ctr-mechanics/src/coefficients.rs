@@ -66,3 +66,17 @@ pub(crate) fn section_coefficients(
     }
     coefficients
 }
+
+/// The relative frame's rate in the tip-form IVPs of both models: with u = (u_x, u_y, 0) in
+/// the backbone frame, Q' = Q [u]× and q' = Q e_z, for Q (row-major) at `y[at..at + 9]`
+/// and q at `y[at + 9..at + 12]`, written into `dy` at the same places.
+#[inline(always)]
+pub(crate) fn relative_frame_rate(y: &[f64], dy: &mut [f64], at: usize, ux: f64, uy: f64) {
+    for r in 0..3 {
+        let (q0, q1, q2) = (y[at + 3 * r], y[at + 3 * r + 1], y[at + 3 * r + 2]);
+        dy[at + 3 * r] = -q2 * uy;
+        dy[at + 3 * r + 1] = q2 * ux;
+        dy[at + 3 * r + 2] = q0 * uy - q1 * ux;
+        dy[at + 9 + r] = q2;
+    }
+}

@@ -33,6 +33,7 @@ mod low_discrepancy;
 mod ode;
 mod robot;
 mod sections;
+mod shooting;
 mod stability;
 mod torsion;
 mod torsion_jacobian;
@@ -40,24 +41,40 @@ mod translation_box;
 mod tube;
 mod workspace;
 
-pub use crate::backbone::*;
-pub use crate::bending::*;
-pub use crate::clearance::*;
-pub use crate::error::*;
-pub use crate::ik::*;
-pub use crate::jacobian::*;
-pub use crate::loaded::*;
-pub use crate::loaded_jacobian::*;
-pub use crate::low_discrepancy::*;
-pub use crate::ode::*;
-pub use crate::robot::*;
-pub use crate::sections::*;
-pub use crate::stability::*;
-pub use crate::torsion::*;
-pub use crate::torsion_jacobian::*;
-pub use crate::translation_box::*;
-pub use crate::tube::*;
-pub use crate::workspace::*;
+pub use crate::backbone::BackbonePoint;
+pub use crate::bending::{BendingShape, bending_tip};
+pub use crate::clearance::{Clearance, Obstacles, outer_tube_at};
+pub use crate::error::MechanicsError;
+pub use crate::ik::{
+    CLEARANCE_SAMPLES, IkModel, IkOptions, IkSolution, IkTarget, InverseKinematics,
+};
+pub use crate::jacobian::{
+    ActuationMatrix, MAX_ACTUATIONS, PrecurvatureMatrix, TipJacobian, bending_jacobian,
+};
+pub use crate::loaded::{
+    Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
+};
+pub use crate::loaded_jacobian::{LoadedJacobian, loaded_jacobian};
+pub use crate::low_discrepancy::{MAX_DIMENSION, PointSequence, Sequence};
+pub use crate::robot::{Actuation, Configuration, Robot};
+pub use crate::sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
+pub use crate::stability::{
+    PairStability, SCurvePoint, anti_aligned_stability, coupling, has_fold, lambda_critical,
+    pair_stability, s_curve,
+};
+pub use crate::torsion::{
+    Equilibrium, TipAngleEvaluation, TorsionModel, TorsionOptions, TorsionSample, TorsionSolution,
+    TubeMatrix, TubeVector,
+};
+pub use crate::torsion_jacobian::torsion_jacobian;
+pub use crate::translation_box::TranslationBox;
+pub use crate::tube::Tube;
+pub use crate::workspace::{
+    ActuationSpace, Excluded, Extent, TipSample, VoxelVolume, Workspace, WorkspaceModel,
+    default_voxel_size,
+};
+
+pub(crate) use crate::ode::{DormandPrince, System};
 
 /// The most tubes the fixed-size solvers hold.
 pub const MAX_TUBES: usize = 6;

@@ -13,7 +13,7 @@
 use crate::MechanicsError;
 
 /// A system of ODEs y' = f(s, y) on the first `dim()` entries of a `[f64; N]` state.
-pub trait System<const N: usize> {
+pub(crate) trait System<const N: usize> {
     /// Number of active state components (≤ N).
     fn dim(&self) -> usize;
     /// Writes f(s, y) into the first `dim()` entries of `dy`.
@@ -66,31 +66,31 @@ const E: [f64; 7] = [
 
 /// Counters of the work done.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct OdeStats {
+pub(crate) struct OdeStats {
     /// Accepted steps.
-    pub accepted: usize,
+    pub(crate) accepted: usize,
     /// Rejected steps.
-    pub rejected: usize,
+    pub(crate) rejected: usize,
 }
 
 /// A Dormand–Prince 5(4) integrator with its step-size memory.
 #[derive(Debug, Clone, Copy)]
-pub struct DormandPrince {
+pub(crate) struct DormandPrince {
     /// Relative and (weighted) absolute tolerance per step.
-    pub tolerance: f64,
+    pub(crate) tolerance: f64,
     /// The step size to try next (m, magnitude); 0 lets the integrator choose.
-    pub step: f64,
+    pub(crate) step: f64,
     /// Work counters.
-    pub stats: OdeStats,
+    pub(crate) stats: OdeStats,
     /// Most steps allowed in one call of [`Self::integrate`].
-    pub max_steps: usize,
+    pub(crate) max_steps: usize,
     /// Largest step size (m); ∞ by default.
-    pub max_step: f64,
+    pub(crate) max_step: f64,
 }
 
 impl DormandPrince {
     /// An integrator with tolerance `tolerance` and initial step `step` (magnitude).
-    pub fn new(tolerance: f64, step: f64) -> Self {
+    pub(crate) fn new(tolerance: f64, step: f64) -> Self {
         Self {
             tolerance,
             step,
@@ -101,7 +101,7 @@ impl DormandPrince {
     }
 
     /// Integrates `y` from `from` to `to` (either direction) in place.
-    pub fn integrate<const N: usize, S: System<N>>(
+    pub(crate) fn integrate<const N: usize, S: System<N>>(
         &mut self,
         system: &S,
         y: &mut [f64; N],

@@ -29,6 +29,7 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use crate::breakpoints::{Content, boundaries, content_at, owners};
+use crate::coefficients::relative_frame_rate;
 use crate::{
     Actuation, DormandPrince, MAX_TUBES, MechanicsError, Robot, Sections, System, TipJacobian,
     TubeMatrix, TubeVector,
@@ -38,7 +39,7 @@ use crate::{
 const BASE_CAPACITY: usize = 2 * MAX_TUBES + 12;
 
 /// State entries: the base state and one sensitivity block per parameter (ψ_L, β, κ).
-pub const VARIATIONAL_CAPACITY: usize = BASE_CAPACITY * (1 + 3 * MAX_TUBES);
+pub(crate) const VARIATIONAL_CAPACITY: usize = BASE_CAPACITY * (1 + 3 * MAX_TUBES);
 
 /// The field coefficients of one tube content.
 #[derive(Debug, Clone, Copy, Default)]
@@ -130,13 +131,7 @@ impl Variational<'_> {
         let ux = -cy * f.inverse_stiffness;
         let uy = cx * f.inverse_stiffness;
         let o = 2 * n;
-        for r in 0..3 {
-            let (q0, q1, q2) = (y[o + 3 * r], y[o + 3 * r + 1], y[o + 3 * r + 2]);
-            dy[o + 3 * r] = -q2 * uy;
-            dy[o + 3 * r + 1] = q2 * ux;
-            dy[o + 3 * r + 2] = q0 * uy - q1 * ux;
-            dy[o + 9 + r] = q2;
-        }
+        relative_frame_rate(y, dy, o, ux, uy);
         (cx, cy)
     }
 }

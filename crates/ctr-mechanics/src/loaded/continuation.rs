@@ -1,0 +1,74 @@
+//! Load continuation: from an unloaded torsion equilibrium to the full load, in steps where
+//! the direct solve fails or jumps to another branch.
+
+use nalgebra::Rotation3;
+
+use super::state::rotation_vector;
+use super::{LoadedEquilibrium, LoadedModel};
+use crate::{Equilibrium, MechanicsError, TubeVector};
+
+/// The most a load step's solution may differ from its prediction (rad, in any tip angle or
+/// tip rotation component) before the step is taken as a jump to another branch.
+const MAX_JUMP: f64 = 0.25;
+
+impl LoadedModel {
+    /// Newton at the full load from an unloaded torsion equilibrium, splitting the load
+    /// into steps (halved on failure, doubled on success, secant predictor) when the direct
+    /// solve fails or lands more than 0.25 rad from its prediction (a jump to another branch
+    /// of equilibria: the continuation follows the branch it starts on). Errors with [`MechanicsError::LoadNotReached`] when a step would fall
+    /// below [`LoadedOptions::min_load_step`].
+    pub fn solve_from(
+        &self,
+        rotations: &[f64],
+        unloaded: &Equilibrium,
+    ) -> Result<LoadedEquilibrium, MechanicsError> {
+        let target = self.padded(rotations);
+        let iterations = self.options.max_iterations;
+        let mut current = (unloaded.tip_angles, Self::tip_rotation(&unloaded.tip));
+        let mut previous: Option<(f64, TubeVector, Rotation3<f64>)> = None;
+        let mut t = 0.0;
+        let mut step: f64 = 1.0;
+        let mut steps = 0;
+        loop {
+            let next = (t + step).min(1.0);
+            // Secant predictor from the last two converged load levels.
+            let (mut psi, mut rot) = current;
+            if let Some((t_prev, psi_prev, rot_prev)) = previous {
+                let ratio = (next - t) / (t - t_prev);
+                psi += (current.0 - psi_prev) * ratio;
+                rot = Rotation3::new(rotation_vector(&(current.1 * rot_prev.inverse())) * ratio)
+                    * current.1;
+            }
+            let converged = self
+                .newton(&target, psi, rot, next, iterations)
+                .ok()
+                .filter(|eq| {
+                    // A converged step that lands far from the prediction has jumped to
+                    // another branch of equilibria: follow the path with smaller steps.
+                    let moved = (eq.tip_angles - psi).amax().max(
+                        rotation_vector(&(Self::tip_rotation(&eq.tip) * rot.inverse())).amax(),
+                    );
+                    moved <= MAX_JUMP
+                });
+            match converged {
+                Some(mut eq) => {
+                    steps += 1;
+                    previous = Some((t, current.0, current.1));
+                    current = (eq.tip_angles, Self::tip_rotation(&eq.tip));
+                    t = next;
+                    if t >= 1.0 {
+                        eq.load_steps = steps;
+                        return Ok(eq);
+                    }
+                    step *= 2.0;
+                }
+                None => {
+                    step *= 0.5;
+                    if step < self.options.min_load_step {
+                        return Err(MechanicsError::LoadNotReached { fraction: t, step });
+                    }
+                }
+            }
+        }
+    }
+}
