@@ -25,21 +25,16 @@ fn actuations(robot: &Robot, rng: &mut SplitMix64, count: usize) -> Vec<Actuatio
                 *v = rng.uniform(0.0, 1.0);
             }
             let beta = bounds.translations(&bounds.at_fractions(&t));
-            Actuation {
-                rotations: (0..3)
-                    .map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI))
-                    .collect(),
-                translations: beta[..3].to_vec(),
-            }
+            let rotations: Vec<f64> = (0..3)
+                .map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI))
+                .collect();
+            Actuation::new(&rotations, &beta[..3]).unwrap()
         })
         .collect()
 }
 
 fn home() -> Actuation {
-    Actuation {
-        rotations: vec![0.0, 2.0, 4.0],
-        translations: vec![-0.05, -0.07, -0.09],
-    }
+    Actuation::new(&[0.0, 2.0, 4.0], &[-0.05, -0.07, -0.09]).unwrap()
 }
 
 fn jacobians(c: &mut Criterion) {
@@ -57,7 +52,7 @@ fn jacobians(c: &mut Criterion) {
         .filter_map(|a| {
             let model = TorsionModel::new(&robot, a, TorsionOptions::default());
             model
-                .solve(&a.rotations)
+                .solve(a.rotations())
                 .ok()
                 .map(|s| (a.clone(), s.equilibrium))
         })

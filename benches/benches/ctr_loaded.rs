@@ -6,7 +6,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{Actuation, Load, LoadedModel, LoadedOptions};
-use microkin_benches::{SplitMix64, loaded_robot, nudged};
+use microkin_benches::{SplitMix64, loaded_robot, nudged, random_actuation};
 use nalgebra::Vector3;
 use std::hint::black_box;
 
@@ -22,23 +22,15 @@ fn loaded(c: &mut Criterion) {
     let robot = loaded_robot().0;
     let mut rng = SplitMix64::new(2);
     let acts: Vec<Actuation> = (0..64)
-        .map(|_| {
-            let b0 = -rng.uniform(0.03, 0.06);
-            let b1 = b0 - rng.uniform(0.01, 0.03);
-            let b2 = b1 - rng.uniform(0.01, 0.03);
-            Actuation {
-                rotations: (0..3).map(|_| rng.uniform(-3.0, 3.0)).collect(),
-                translations: vec![b0, b1, b2],
-            }
-        })
+        .map(|_| random_actuation(&mut rng))
         .filter(|a| robot.check(a).is_ok())
         .collect();
     let solved: Vec<_> = acts
         .iter()
         .filter_map(|a| {
             let model = LoadedModel::new(&robot, a, &load(), LoadedOptions::default()).unwrap();
-            let unloaded = model.torsion().solve_zero_twist(&a.rotations).ok()?;
-            let eq = model.solve_from(&a.rotations, &unloaded).ok()?;
+            let unloaded = model.torsion().solve_zero_twist(a.rotations()).ok()?;
+            let eq = model.solve_from(a.rotations(), &unloaded).ok()?;
             Some((model, a, eq))
         })
         .collect();
@@ -46,7 +38,7 @@ fn loaded(c: &mut Criterion) {
     // The targets are computed outside the timed loop.
     let targets: Vec<Vec<f64>> = solved
         .iter()
-        .map(|(_, a, _)| nudged(&a.rotations))
+        .map(|(_, a, _)| nudged(a.rotations()))
         .collect();
     c.bench_function("ctr_loaded/warm_3_tubes", |b| {
         b.iter(|| {
@@ -61,9 +53,9 @@ fn loaded(c: &mut Criterion) {
             let (m, a, _) = &solved[k];
             let unloaded = m
                 .torsion()
-                .solve_zero_twist(black_box(&a.rotations))
+                .solve_zero_twist(black_box(a.rotations()))
                 .unwrap();
-            m.solve_from(&a.rotations, &unloaded)
+            m.solve_from(a.rotations(), &unloaded)
         })
     });
     c.bench_function("ctr_loaded/compliance_3_tubes", |b| {
@@ -79,7 +71,7 @@ fn loaded(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % solved.len();
             let (m, a, _) = &solved[k];
-            m.solve(black_box(&a.rotations))
+            m.solve(black_box(a.rotations()))
         })
     });
     group.finish();

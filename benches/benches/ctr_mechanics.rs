@@ -5,21 +5,11 @@
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{Actuation, TorsionModel, TorsionOptions, bending_tip};
-use microkin_benches::{SplitMix64, nudged, three_tube_robot};
+use microkin_benches::{SplitMix64, nudged, random_actuation, three_tube_robot};
 use std::hint::black_box;
 
 fn actuations(rng: &mut SplitMix64, count: usize) -> Vec<Actuation> {
-    (0..count)
-        .map(|_| {
-            let b0 = -rng.uniform(0.03, 0.06);
-            let b1 = b0 - rng.uniform(0.01, 0.03);
-            let b2 = b1 - rng.uniform(0.01, 0.03);
-            Actuation {
-                rotations: (0..3).map(|_| rng.uniform(-3.0, 3.0)).collect(),
-                translations: vec![b0, b1, b2],
-            }
-        })
-        .collect()
+    (0..count).map(|_| random_actuation(rng)).collect()
 }
 
 fn bending(c: &mut Criterion) {
@@ -47,7 +37,7 @@ fn torsion(c: &mut Criterion) {
     let solved: Vec<_> = models
         .iter()
         .zip(&acts)
-        .filter_map(|(m, a)| m.solve_zero_twist(&a.rotations).ok().map(|e| (m, a, e)))
+        .filter_map(|(m, a)| m.solve_zero_twist(a.rotations()).ok().map(|e| (m, a, e)))
         .collect();
     let mut k = 0;
     c.bench_function("ctr_mechanics/torsion_ivp_3_tubes", |b| {
@@ -61,14 +51,14 @@ fn torsion(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % solved.len();
             let (m, a, _) = &solved[k];
-            m.solve_zero_twist(black_box(&a.rotations))
+            m.solve_zero_twist(black_box(a.rotations()))
         })
     });
     // Warm: the previous solution at rotations 0.02 rad away (a control-loop step).
     // The targets are computed outside the timed loop.
     let targets: Vec<Vec<f64>> = solved
         .iter()
-        .map(|(_, a, _)| nudged(&a.rotations))
+        .map(|(_, a, _)| nudged(a.rotations()))
         .collect();
     c.bench_function("ctr_mechanics/torsion_warm_3_tubes", |b| {
         b.iter(|| {
@@ -83,7 +73,7 @@ fn torsion(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % solved.len();
             let (m, a, _) = &solved[k];
-            m.solve(black_box(&a.rotations))
+            m.solve(black_box(a.rotations()))
         })
     });
     // Batch: 100 rows along a rotation trajectory, warm-started row to row (one core).

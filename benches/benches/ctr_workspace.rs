@@ -10,7 +10,7 @@ use ctr_mechanics::{
     Actuation, ActuationSpace, BendingShape, Obstacles, PointSequence, Sequence, TorsionOptions,
     VoxelVolume, Workspace, WorkspaceModel,
 };
-use microkin_benches::{SplitMix64, three_tube_robot, two_tube_robot};
+use microkin_benches::{SplitMix64, random_actuation, three_tube_robot, two_tube_robot};
 use nalgebra::Point3;
 use std::hint::black_box;
 
@@ -83,13 +83,7 @@ fn clearance(c: &mut Criterion) {
     let mut rng = SplitMix64::new(5);
     let cases: Vec<(Actuation, Vec<ctr_mechanics::BackbonePoint>)> = (0..32)
         .map(|_| {
-            let b0 = -rng.uniform(0.03, 0.06);
-            let b1 = b0 - rng.uniform(0.01, 0.03);
-            let b2 = b1 - rng.uniform(0.01, 0.03);
-            let act = Actuation {
-                rotations: (0..3).map(|_| rng.uniform(-3.0, 3.0)).collect(),
-                translations: vec![b0, b1, b2],
-            };
+            let act = random_actuation(&mut rng);
             let backbone = BendingShape::new(&robot, &act).unwrap().backbone(10);
             (act, backbone)
         })

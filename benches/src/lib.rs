@@ -31,6 +31,17 @@ pub fn nudged(rotations: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// A seeded actuation of the three-tube fixtures, bases 3–6 cm, then 1–3 cm apart, behind
+/// the plate and rotations in (−3, 3) rad (not necessarily feasible: check it).
+#[allow(clippy::expect_used)]
+pub fn random_actuation(rng: &mut SplitMix64) -> Actuation {
+    let b0 = -rng.uniform(0.03, 0.06);
+    let b1 = b0 - rng.uniform(0.01, 0.03);
+    let b2 = b1 - rng.uniform(0.01, 0.03);
+    let rotations: Vec<f64> = (0..3).map(|_| rng.uniform(-3.0, 3.0)).collect();
+    Actuation::new(&rotations, &[b0, b1, b2]).expect("three rotations and translations")
+}
+
 /// A bundled fixture, parsed and validated. The fixtures are fixed text checked by the
 /// CLI's tests, so a failure here is a broken checkout.
 #[allow(clippy::expect_used)]

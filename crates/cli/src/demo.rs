@@ -100,10 +100,7 @@ fn ctr_ik(demo: &mut Demo) -> Result<(), Failure> {
     let fixture = fixtures::CTR_THREE_TUBE;
     let (robot, start) = ctr::robot_from_ron(fixture.name, fixture.text)?;
     // A reachable target: the tip of another actuation (bending-only model).
-    let goal = Actuation {
-        rotations: vec![0.5, -1.0, 2.5],
-        translations: vec![-0.04, -0.06, -0.1],
-    };
+    let goal = Actuation::new(&[0.5, -1.0, 2.5], &[-0.04, -0.06, -0.1]).unwrap();
     let position = bending_tip(&robot, &goal).translation.vector;
     let target = IkTarget {
         position,

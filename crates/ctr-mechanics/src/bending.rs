@@ -30,7 +30,7 @@ pub(crate) fn section_arcs(sections: &Sections) -> ([Arc; MAX_SECTIONS], usize) 
 ///     poisson_ratio: 0.3, straight_length: 0.1, curved_length: 0.1, curvature: 10.0,
 ///     density: None };
 /// let robot = Robot::new(vec![tube]).unwrap();
-/// let actuation = Actuation { rotations: vec![0.0], translations: vec![-0.1] };
+/// let actuation = Actuation::new(&[0.0], &[-0.1]).unwrap();
 /// let tip = bending_tip(&robot, &actuation);
 /// // One arc of κ = 10 1/m over 0.1 m: p = (1 − cos 1, 0, sin 1)/10.
 /// assert!((tip.translation.vector.x - (1.0 - 1f64.cos()) / 10.0).abs() < 1e-15);

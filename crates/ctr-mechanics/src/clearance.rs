@@ -32,7 +32,7 @@
 //!     poisson_ratio: 0.3, straight_length: 0.1, curved_length: 0.0, curvature: 0.0,
 //!     density: None };
 //! let robot = Robot::new(vec![tube]).unwrap();
-//! let actuation = Actuation { rotations: vec![0.0], translations: vec![-0.05] };
+//! let actuation = Actuation::new(&[0.0], &[-0.05]).unwrap();
 //! let backbone = BendingShape::new(&robot, &actuation).unwrap().backbone(4);
 //! // A wall x = 0.01 beside the straight robot (0 ≤ z ≤ 0.05).
 //! let wall = Obstacles::new(
@@ -100,7 +100,7 @@ pub fn outer_tube_at(robot: &Robot, actuation: &Actuation, s: f64) -> Option<(us
     robot
         .tubes()
         .iter()
-        .zip(&actuation.translations)
+        .zip(actuation.translations())
         .position(|(tube, &beta)| beta <= s && s < beta + tube.length())
         .and_then(|i| {
             robot

@@ -230,10 +230,10 @@ impl<'a> InverseKinematics<'a> {
     ///     inner_diameter: id, youngs_modulus: 60e9, poisson_ratio: 0.33, straight_length: ls,
     ///     curved_length: 0.05, curvature: kappa, density: None };
     /// let robot = Robot::new(vec![tube(2e-3, 1.6e-3, 0.1, 8.0), tube(1.4e-3, 1e-3, 0.15, 12.0)]).unwrap();
-    /// let goal = Actuation { rotations: vec![0.5, -1.0], translations: vec![-0.06, -0.09] };
+    /// let goal = Actuation::new(&[0.5, -1.0], &[-0.06, -0.09]).unwrap();
     /// let target = IkTarget { position: bending_tip(&robot, &goal).translation.vector, direction: None };
     /// let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
-    /// let start = Actuation { rotations: vec![0.0, 0.0], translations: vec![-0.05, -0.07] };
+    /// let start = Actuation::new(&[0.0, 0.0], &[-0.05, -0.07]).unwrap();
     /// let solution = ik.solve(&target, &start).unwrap();
     /// assert!(solution.reached && solution.residual <= 1e-6);
     /// ```
@@ -267,9 +267,9 @@ impl<'a> InverseKinematics<'a> {
         let n = self.bounds.len();
         let mut z = [0.0; MAX_ACTUATIONS];
         for (i, slot) in z.iter_mut().enumerate().take(n) {
-            *slot = wrap(start.rotations.get(i).copied().unwrap_or(0.0));
+            *slot = wrap(start.rotations().get(i).copied().unwrap_or(0.0));
         }
-        let x = self.bounds.coordinates(&start.translations);
+        let x = self.bounds.coordinates(start.translations());
         z[n..2 * n].copy_from_slice(&x[..n]);
         let mut rng = SplitMix64(self.options.seed);
         let mut best: Option<IkSolution> = None;
@@ -382,8 +382,8 @@ impl<'a> InverseKinematics<'a> {
         let mut x = [0.0; MAX_TUBES];
         x[..n].copy_from_slice(&z[n..2 * n]);
         let beta = self.bounds.translations(&x);
-        actuation.rotations.copy_from_slice(&z[..n]);
-        actuation.translations.copy_from_slice(&beta[..n]);
+        actuation.rotations_mut().copy_from_slice(&z[..n]);
+        actuation.translations_mut().copy_from_slice(&beta[..n]);
     }
 
     fn residual(&self, target: &IkTarget, tip: &Isometry3<f64>) -> SVector<f64, 6> {
@@ -409,8 +409,10 @@ impl<'a> InverseKinematics<'a> {
             IkModel::Torsion(options) => {
                 let model = TorsionModel::new(self.robot, actuation, options);
                 let eq = match warm {
-                    Some(Twisted::Torsion(prev)) => model.solve_near(&actuation.rotations, prev)?,
-                    _ => model.solve(&actuation.rotations)?.equilibrium,
+                    Some(Twisted::Torsion(prev)) => {
+                        model.solve_near(actuation.rotations(), prev)?
+                    }
+                    _ => model.solve(actuation.rotations())?.equilibrium,
                 };
                 if !eq.is_stable() {
                     return Err(MechanicsError::NoStableEquilibrium { found: 1 });
@@ -421,8 +423,8 @@ impl<'a> InverseKinematics<'a> {
             IkModel::Loaded(load, options) => {
                 let model = LoadedModel::new(self.robot, actuation, &load, options)?;
                 let eq = match warm {
-                    Some(Twisted::Loaded(prev)) => model.solve_near(&actuation.rotations, prev)?,
-                    _ => model.solve(&actuation.rotations)?.equilibrium,
+                    Some(Twisted::Loaded(prev)) => model.solve_near(actuation.rotations(), prev)?,
+                    _ => model.solve(actuation.rotations())?.equilibrium,
                 };
                 if !eq.is_stable() {
                     return Err(MechanicsError::NoStableLoadedEquilibrium { found: 1 });
@@ -557,10 +559,7 @@ impl<'a> InverseKinematics<'a> {
     ) -> Result<(IkSolution, usize), MechanicsError> {
         let n = self.bounds.len();
         let m = 2 * n;
-        let mut actuation = Actuation {
-            rotations: vec![0.0; n],
-            translations: vec![0.0; n],
-        };
+        let mut actuation = Actuation::zeros(n);
         self.write_actuation(&z, &mut actuation);
         let mut current = self.evaluate(target, &actuation, warm)?;
         let mut lambda = 1e-3;
@@ -643,12 +642,12 @@ impl<'a> InverseKinematics<'a> {
             IkModel::Bending => None,
             IkModel::Torsion(options) => {
                 let model = TorsionModel::new(self.robot, &actuation, options);
-                let eq = model.solve(&actuation.rotations)?.equilibrium;
+                let eq = model.solve(actuation.rotations())?.equilibrium;
                 Some((eq.tip, Twisted::Torsion(eq)))
             }
             IkModel::Loaded(load, options) => {
                 let model = LoadedModel::new(self.robot, &actuation, &load, options)?;
-                let eq = model.solve(&actuation.rotations)?.equilibrium;
+                let eq = model.solve(actuation.rotations())?.equilibrium;
                 Some((eq.tip, Twisted::Loaded(eq)))
             }
         };

@@ -193,7 +193,7 @@ impl ArcIntegrals {
 ///     poisson_ratio: 0.3, straight_length: 0.1, curved_length: 0.1, curvature: 10.0,
 ///     density: None };
 /// let robot = Robot::new(vec![tube]).unwrap();
-/// let actuation = Actuation { rotations: vec![0.0], translations: vec![-0.15] };
+/// let actuation = Actuation::new(&[0.0], &[-0.15]).unwrap();
 /// let j = bending_jacobian(&robot, &actuation);
 /// // Rotating the only tube turns the shape about the base z axis: δp = e_z × p, and
 /// // the twist-free tip frame R becomes Rz(δ)·R·Rz(−δ), so ω = e_z − R·e_z.
@@ -205,8 +205,8 @@ impl ArcIntegrals {
 /// ```
 pub fn bending_jacobian(robot: &Robot, actuation: &Actuation) -> TipJacobian {
     let n = robot.len().min(MAX_TUBES);
-    let alpha = &actuation.rotations;
-    let beta = &actuation.translations;
+    let alpha = actuation.rotations();
+    let beta = actuation.translations();
     let sections = Sections::new(robot, actuation);
     let list = sections.as_slice();
     // Section start frames F_j, curvature vectors u_j and the tip.

@@ -55,13 +55,13 @@ fn perturbed_tip(
     let mut a = actuation.clone();
     let mut tubes = robot.tubes().to_vec();
     match parameter {
-        Parameter::Rotation(i) => a.rotations[i] += delta,
-        Parameter::Translation(i) => a.translations[i] += delta,
+        Parameter::Rotation(i) => a.rotations_mut()[i] += delta,
+        Parameter::Translation(i) => a.translations_mut()[i] += delta,
         Parameter::Curvature(i) => tubes[i].curvature += delta,
     }
     let robot = Robot::new(tubes)?;
     let model = LoadedModel::new(&robot, &a, load, options)?;
-    Ok(model.solve_near(&a.rotations, eq)?.tip)
+    Ok(model.solve_near(a.rotations(), eq)?.tip)
 }
 
 /// Column k of the 3n (rotations, translations, precurvatures) and its step h_k.

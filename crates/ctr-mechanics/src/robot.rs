@@ -59,14 +59,23 @@ impl Robot {
         self.tubes.is_empty()
     }
 
-    /// Checks an actuation against this robot: one finite rotation and one translation
-    /// β_i ≤ 0 per tube, bases and tips in order.
-    pub fn check(&self, actuation: &Actuation) -> Result<(), MechanicsError> {
+    /// The actuation of these rotations and translations, checked against this robot
+    /// (as [`Robot::check`]).
+    pub fn actuation(
+        &self,
+        rotations: &[f64],
+        translations: &[f64],
+    ) -> Result<Actuation, MechanicsError> {
+        self.check_counts(rotations, translations)?;
+        let actuation = Actuation::new(rotations, translations)?;
+        self.check(&actuation)?;
+        Ok(actuation)
+    }
+
+    /// One rotation and one translation per tube.
+    fn check_counts(&self, rotations: &[f64], translations: &[f64]) -> Result<(), MechanicsError> {
         let n = self.tubes.len();
-        for (field, values) in [
-            ("rotations", &actuation.rotations),
-            ("translations", &actuation.translations),
-        ] {
+        for (field, values) in [("rotations", rotations), ("translations", translations)] {
             if values.len() != n {
                 return Err(MechanicsError::CountMismatch {
                     field,
@@ -75,7 +84,15 @@ impl Robot {
                 });
             }
         }
-        for (index, &value) in actuation.rotations.iter().enumerate() {
+        Ok(())
+    }
+
+    /// Checks an actuation against this robot: one finite rotation and one translation
+    /// β_i ≤ 0 per tube, bases and tips in order.
+    pub fn check(&self, actuation: &Actuation) -> Result<(), MechanicsError> {
+        self.check_counts(actuation.rotations(), actuation.translations())?;
+        let n = self.tubes.len();
+        for (index, &value) in actuation.rotations().iter().enumerate() {
             if !value.is_finite() {
                 return Err(MechanicsError::InvalidActuation {
                     field: "rotations",
@@ -85,7 +102,7 @@ impl Robot {
                 });
             }
         }
-        for (index, &value) in actuation.translations.iter().enumerate() {
+        for (index, &value) in actuation.translations().iter().enumerate() {
             if !(value.is_finite() && value <= 0.0) {
                 return Err(MechanicsError::InvalidActuation {
                     field: "translations",
@@ -97,8 +114,8 @@ impl Robot {
         }
         for inner in 1..n {
             let (b_in, b_out) = (
-                actuation.translations[inner],
-                actuation.translations[inner - 1],
+                actuation.translations()[inner],
+                actuation.translations()[inner - 1],
             );
             if b_in > b_out + MERGE_TOLERANCE {
                 return Err(MechanicsError::BaseInFront {
@@ -121,13 +138,87 @@ impl Robot {
     }
 }
 
-/// Base rotations α_i (rad) and translations β_i (m, ≤ 0), one per tube.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Base rotations α_i (rad) and translations β_i (m, ≤ 0), one per tube, held inline (at
+/// most [`MAX_TUBES`] tubes): building, copying or changing an actuation never allocates,
+/// so a workspace sample or an inverse-kinematics iterate costs no heap traffic.
+///
+/// ```
+/// use ctr_mechanics::Actuation;
+/// let mut actuation = Actuation::new(&[0.0, 1.5], &[-0.02, -0.03]).unwrap();
+/// actuation.rotations_mut()[1] += 0.1;
+/// assert_eq!(actuation.rotations(), &[0.0, 1.6]);
+/// assert_eq!(actuation.len(), 2);
+/// assert!(Actuation::new(&[0.0], &[-0.02, -0.03]).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuation {
-    /// Rotation α_i of each tube's base (rad); at 0 the tube bends toward +x.
-    pub rotations: Vec<f64>,
-    /// Position β_i ≤ 0 of each tube's base along s (m).
-    pub translations: Vec<f64>,
+    len: usize,
+    rotations: [f64; MAX_TUBES],
+    translations: [f64; MAX_TUBES],
+}
+
+impl Actuation {
+    /// One rotation α_i (rad) and one translation β_i (m) per tube. Errors: more than
+    /// [`MAX_TUBES`] values, or not as many translations as rotations (the values
+    /// themselves are checked against a robot by [`Robot::check`]).
+    pub fn new(rotations: &[f64], translations: &[f64]) -> Result<Self, MechanicsError> {
+        if rotations.len() > MAX_TUBES {
+            return Err(MechanicsError::TooManyTubes {
+                count: rotations.len(),
+                max: MAX_TUBES,
+            });
+        }
+        if translations.len() != rotations.len() {
+            return Err(MechanicsError::CountMismatch {
+                field: "translations",
+                expected: rotations.len(),
+                found: translations.len(),
+            });
+        }
+        let mut actuation = Self::zeros(rotations.len());
+        actuation.rotations_mut().copy_from_slice(rotations);
+        actuation.translations_mut().copy_from_slice(translations);
+        Ok(actuation)
+    }
+
+    /// Every rotation and translation 0 for `tubes` tubes (at most [`MAX_TUBES`]).
+    pub(crate) fn zeros(tubes: usize) -> Self {
+        Self {
+            len: tubes.min(MAX_TUBES),
+            rotations: [0.0; MAX_TUBES],
+            translations: [0.0; MAX_TUBES],
+        }
+    }
+
+    /// The rotations α_i (rad); at 0 a tube bends toward +x.
+    pub fn rotations(&self) -> &[f64] {
+        &self.rotations[..self.len]
+    }
+
+    /// The translations β_i ≤ 0 (m): tube i's base sits at s = β_i.
+    pub fn translations(&self) -> &[f64] {
+        &self.translations[..self.len]
+    }
+
+    /// The rotations, to change in place.
+    pub fn rotations_mut(&mut self) -> &mut [f64] {
+        &mut self.rotations[..self.len]
+    }
+
+    /// The translations, to change in place.
+    pub fn translations_mut(&mut self) -> &mut [f64] {
+        &mut self.translations[..self.len]
+    }
+
+    /// Number of tubes actuated.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether no tube is actuated.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
 }
 
 /// A configuration file: the tubes and one actuation at top level (SPEC.md's CTR format).
@@ -156,11 +247,7 @@ impl Configuration {
     /// ```
     pub fn validate(&self) -> Result<(Robot, Actuation), MechanicsError> {
         let robot = Robot::new(self.tubes.clone())?;
-        let actuation = Actuation {
-            rotations: self.rotations.clone(),
-            translations: self.translations.clone(),
-        };
-        robot.check(&actuation)?;
+        let actuation = robot.actuation(&self.rotations, &self.translations)?;
         Ok((robot, actuation))
     }
 }

@@ -117,8 +117,8 @@ impl Sections {
     pub fn new(robot: &Robot, actuation: &Actuation) -> Self {
         let tubes = robot.tubes();
         let n = tubes.len();
-        let beta = |i: usize| actuation.translations.get(i).copied().unwrap_or(0.0);
-        let alpha = |i: usize| actuation.rotations.get(i).copied().unwrap_or(0.0);
+        let beta = |i: usize| actuation.translations().get(i).copied().unwrap_or(0.0);
+        let alpha = |i: usize| actuation.rotations().get(i).copied().unwrap_or(0.0);
         // Breakpoints: 0, curved-part starts and tips in front of the plate.
         let mut points = [0.0; MAX_SECTIONS + 1];
         let mut count = 1;

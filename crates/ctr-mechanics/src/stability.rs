@@ -82,7 +82,7 @@ pub fn coupling(outer: &Tube, inner: &Tube) -> f64 {
 /// plate at these translations. The actuation must have passed [`Robot::check`].
 pub fn pair_stability(robot: &Robot, actuation: &Actuation) -> Vec<PairStability> {
     let tubes = robot.tubes();
-    let beta = |i: usize| actuation.translations.get(i).copied().unwrap_or(0.0);
+    let beta = |i: usize| actuation.translations().get(i).copied().unwrap_or(0.0);
     let mut pairs = Vec::new();
     for i in 0..tubes.len() {
         for j in i + 1..tubes.len() {

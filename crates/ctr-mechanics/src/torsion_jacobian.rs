@@ -222,9 +222,9 @@ impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
 ///     inner_diameter: id, youngs_modulus: 60e9, poisson_ratio: 0.33, straight_length: ls,
 ///     curved_length: 0.05, curvature: kappa, density: None };
 /// let robot = Robot::new(vec![tube(2e-3, 1.6e-3, 0.1, 8.0), tube(1.4e-3, 1e-3, 0.15, 12.0)]).unwrap();
-/// let actuation = Actuation { rotations: vec![0.0, 1.0], translations: vec![-0.05, -0.08] };
+/// let actuation = Actuation::new(&[0.0, 1.0], &[-0.05, -0.08]).unwrap();
 /// let model = TorsionModel::new(&robot, &actuation, TorsionOptions::default());
-/// let eq = model.solve(&actuation.rotations).unwrap().equilibrium;
+/// let eq = model.solve(actuation.rotations()).unwrap().equilibrium;
 /// let j = torsion_jacobian(&robot, &actuation, &eq.tip_angles, 1e-10).unwrap();
 /// // Rotating every tube together turns the robot about the base z axis (δp = e_z × p;
 /// // the twist-free tip frame turns by ω = e_z − R·e_z).
@@ -242,7 +242,7 @@ pub fn torsion_jacobian(
 ) -> Result<TipJacobian, MechanicsError> {
     let n = robot.len().min(MAX_TUBES);
     let d = 2 * n + 12;
-    let beta = &actuation.translations;
+    let beta = actuation.translations();
     let sections = Sections::new(robot, actuation);
     let list = sections.as_slice();
     let length = sections.total_length().max(1e-3);

@@ -140,12 +140,9 @@ mod tests {
             let t = [0, 1, 2].map(|k| f64::from((corner >> k) & 1));
             let x = b.at_fractions(&[t[0], t[1], t[2], 0.0, 0.0, 0.0]);
             let beta = b.translations(&x);
-            let a = Actuation {
-                rotations: vec![0.0; 3],
-                translations: beta[..3].to_vec(),
-            };
+            let a = Actuation::new(&[0.0; 3], &beta[..3]).unwrap();
             robot.check(&a).unwrap();
-            let back = b.coordinates(&a.translations);
+            let back = b.coordinates(a.translations());
             assert!((0..3).all(|k| (back[k] - x[k]).abs() < 1e-15));
         }
     }

@@ -35,8 +35,10 @@ use crate::{
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActuationSpace {
     translation_box: TranslationBox,
-    rotations: Option<Vec<f64>>,
-    translations: Option<Vec<f64>>,
+    /// The values of the held coordinates.
+    fixed: Actuation,
+    hold_rotations: bool,
+    hold_translations: bool,
 }
 
 impl ActuationSpace {
@@ -45,22 +47,29 @@ impl ActuationSpace {
     pub fn new(robot: &Robot) -> Result<Self, MechanicsError> {
         Ok(Self {
             translation_box: TranslationBox::new(robot)?,
-            rotations: None,
-            translations: None,
+            fixed: Actuation::zeros(robot.len()),
+            hold_rotations: false,
+            hold_translations: false,
         })
     }
 
     /// Holds the rotations at `actuation`'s (which must have passed [`Robot::check`]).
     #[must_use]
     pub fn with_fixed_rotations(mut self, actuation: &Actuation) -> Self {
-        self.rotations = Some(actuation.rotations.clone());
+        self.fixed
+            .rotations_mut()
+            .copy_from_slice(actuation.rotations());
+        self.hold_rotations = true;
         self
     }
 
     /// Holds the translations at `actuation`'s (which must have passed [`Robot::check`]).
     #[must_use]
     pub fn with_fixed_translations(mut self, actuation: &Actuation) -> Self {
-        self.translations = Some(actuation.translations.clone());
+        self.fixed
+            .translations_mut()
+            .copy_from_slice(actuation.translations());
+        self.hold_translations = true;
         self
     }
 
@@ -72,48 +81,49 @@ impl ActuationSpace {
     /// Number of free unit coordinates: n per free set (rotations, translations).
     pub fn dimension(&self) -> usize {
         let n = self.translation_box.len();
-        n * usize::from(self.rotations.is_none()) + n * usize::from(self.translations.is_none())
+        n * usize::from(!self.hold_rotations) + n * usize::from(!self.hold_translations)
     }
 
     /// The actuation at the unit-cube point `unit` (its first [`Self::dimension`]
-    /// coordinates, each in [0, 1]; missing coordinates count as 0).
+    /// coordinates, each in [0, 1]; missing coordinates count as 0). No allocation.
     pub fn actuation(&self, unit: &[f64]) -> Actuation {
         let n = self.translation_box.len();
         let mut coords = unit.iter().copied();
-        let rotations = match &self.rotations {
-            Some(fixed) => fixed.clone(),
-            None => (0..n)
-                .map(|_| std::f64::consts::TAU * coords.next().unwrap_or(0.0))
-                .collect(),
-        };
-        let translations = match &self.translations {
-            Some(fixed) => fixed.clone(),
-            None => {
-                let u: Vec<f64> = (0..n).map(|_| coords.next().unwrap_or(0.0)).collect();
-                self.translations_at(&u)
+        let mut actuation = self.fixed;
+        if !self.hold_rotations {
+            for rotation in actuation.rotations_mut() {
+                *rotation = std::f64::consts::TAU * coords.next().unwrap_or(0.0);
             }
-        };
-        Actuation {
-            rotations,
-            translations,
         }
+        if !self.hold_translations {
+            let mut u = [0.0; MAX_TUBES];
+            for slot in u.iter_mut().take(n) {
+                *slot = coords.next().unwrap_or(0.0);
+            }
+            let beta = self.translations_at(&u[..n]);
+            actuation.translations_mut().copy_from_slice(&beta[..n]);
+        }
+        actuation
     }
 
     /// The translations β at the unit translation coordinates `u` (one per tube, in
-    /// [0, 1]): t_0 = u_0 L_0, t_i = t_{i−1} + u_i (L_i − L_{i−1}), β_i = t_i − L_i, i.e.
-    /// the point of the [`TranslationBox`] at fractions (u_0, 1 − u_1, …), clamped to β ≤ 0
-    /// against rounding.
-    pub fn translations_at(&self, u: &[f64]) -> Vec<f64> {
+    /// [0, 1]; the first n entries of the result): t_0 = u_0 L_0,
+    /// t_i = t_{i−1} + u_i (L_i − L_{i−1}), β_i = t_i − L_i, i.e. the point of the
+    /// [`TranslationBox`] at fractions (u_0, 1 − u_1, …), clamped to β ≤ 0 against rounding.
+    pub fn translations_at(&self, u: &[f64]) -> [f64; MAX_TUBES] {
         let n = self.translation_box.len();
         let mut fractions = [0.0; MAX_TUBES];
         for (k, f) in fractions.iter_mut().enumerate().take(n) {
             let u_k = u.get(k).copied().unwrap_or(0.0).clamp(0.0, 1.0);
             *f = if k == 0 { u_k } else { 1.0 - u_k };
         }
-        let beta = self
+        let mut beta = self
             .translation_box
             .translations(&self.translation_box.at_fractions(&fractions));
-        beta[..n].iter().map(|b| b.min(0.0)).collect()
+        for b in beta.iter_mut().take(n) {
+            *b = b.min(0.0);
+        }
+        beta
     }
 }
 
@@ -248,7 +258,7 @@ impl<'a> Workspace<'a> {
             }
             WorkspaceModel::Torsion(options) => {
                 let model = TorsionModel::new(robot, &actuation, options);
-                let eq = match model.solve(&actuation.rotations) {
+                let eq = match model.solve(actuation.rotations()) {
                     Ok(solution) => solution.equilibrium,
                     Err(MechanicsError::NoStableEquilibrium { .. }) => {
                         return Err(Excluded::Unstable);
@@ -282,7 +292,7 @@ impl<'a> Workspace<'a> {
             WorkspaceModel::Loaded(load, options) => {
                 let model = LoadedModel::new(robot, &actuation, &load, options)
                     .map_err(Excluded::Failed)?;
-                let eq = match model.solve(&actuation.rotations) {
+                let eq = match model.solve(actuation.rotations()) {
                     Ok(solution) => solution.equilibrium,
                     Err(
                         MechanicsError::NoStableEquilibrium { .. }

@@ -21,7 +21,7 @@ struct RefSection {
 fn reference_sections(robot: &Robot, act: &Actuation) -> Vec<RefSection> {
     let mut points = vec![0.0];
     for (i, t) in robot.tubes().iter().enumerate() {
-        let b = act.translations[i];
+        let b = act.translations()[i];
         points.push(b + t.straight_length);
         points.push(b + t.straight_length + t.curved_length);
     }
@@ -34,7 +34,7 @@ fn reference_sections(robot: &Robot, act: &Actuation) -> Vec<RefSection> {
         let (mut num_x, mut num_y, mut den) = (0.0, 0.0, 0.0);
         let mut tubes = Vec::new();
         for (i, t) in robot.tubes().iter().enumerate() {
-            let b = act.translations[i];
+            let b = act.translations()[i];
             if mid > b + t.straight_length + t.curved_length {
                 continue;
             }
@@ -43,8 +43,8 @@ fn reference_sections(robot: &Robot, act: &Actuation) -> Vec<RefSection> {
                 * (t.outer_diameter.powi(4) - t.inner_diameter.powi(4));
             den += ei;
             if mid > b + t.straight_length {
-                num_x += ei * t.curvature * act.rotations[i].cos();
-                num_y += ei * t.curvature * act.rotations[i].sin();
+                num_x += ei * t.curvature * act.rotations()[i].cos();
+                num_y += ei * t.curvature * act.rotations()[i].sin();
             }
         }
         out.push(RefSection {
@@ -148,10 +148,7 @@ fn curved_part_behind_the_plate_and_retracted_tubes() {
     let t1 = common::tube(1.7e-3, 1.4e-3, 0.05, 0.02, 15.0);
     let t2 = common::tube(1.2e-3, 0.9e-3, 0.2, 0.05, 20.0);
     let robot = Robot::new(vec![t0, t1, t2]).unwrap();
-    let act = Actuation {
-        rotations: vec![0.3, -1.0, 2.0],
-        translations: vec![-0.06, -0.07, -0.08],
-    };
+    let act = Actuation::new(&[0.3, -1.0, 2.0], &[-0.06, -0.07, -0.08]).unwrap();
     // Tube 1 tip at 0.0: is it allowed? tips must be nondecreasing: tube 0 tip 0.05, tube 1
     // tip 0.0 < 0.05 is an error — so make tube 1 long enough and check the error too.
     assert!(robot.check(&act).is_err());
@@ -163,10 +160,7 @@ fn curved_part_behind_the_plate_and_retracted_tubes() {
     assert!(sections.as_slice()[0].is_curved(0));
     assert!((sections.as_slice()[0].start).abs() < 1e-15);
     // Every tube retracted: no sections, tip at the base.
-    let act = Actuation {
-        rotations: vec![0.0; 3],
-        translations: vec![-0.11, -0.12, -0.25],
-    };
+    let act = Actuation::new(&[0.0; 3], &[-0.11, -0.12, -0.25]).unwrap();
     robot.check(&act).unwrap();
     assert!(Sections::new(&robot, &act).is_empty());
     assert!(bending_tip(&robot, &act).translation.vector.norm() < 1e-15);
@@ -177,10 +171,7 @@ fn coincident_breakpoints_are_merged() {
     let t0 = common::tube(2.2e-3, 1.9e-3, 0.05, 0.05, 10.0);
     let t1 = common::tube(1.7e-3, 1.4e-3, 0.05, 0.05, 12.0);
     let robot = Robot::new(vec![t0, t1]).unwrap();
-    let act = Actuation {
-        rotations: vec![0.0, 1.0],
-        translations: vec![-0.02, -0.02 - 1e-13],
-    };
+    let act = Actuation::new(&[0.0, 1.0], &[-0.02, -0.02 - 1e-13]).unwrap();
     // The inner tip 1e-13 m behind the outer one is the same tip (merged), not an error.
     robot.check(&act).unwrap();
     let sections = Sections::new(&robot, &act);

@@ -23,10 +23,7 @@ fn straight_two() -> (Robot, Actuation) {
         tube(1e-3, 0.5e-3, 0.2, 0.0, 0.0),
     ])
     .unwrap();
-    let actuation = Actuation {
-        rotations: vec![0.0, 0.0],
-        translations: vec![-0.06, -0.1],
-    };
+    let actuation = Actuation::new(&[0.0, 0.0], &[-0.06, -0.1]).unwrap();
     (robot, actuation)
 }
 
@@ -165,10 +162,7 @@ fn curved_robot_against_a_plane_over_its_apex() {
         (0.0, Vector3::x()),
         (std::f64::consts::FRAC_PI_2, Vector3::y()),
     ] {
-        let act = Actuation {
-            rotations: vec![alpha],
-            translations: vec![-0.05],
-        };
+        let act = Actuation::new(&[alpha], &[-0.05]).unwrap();
         let h = 0.15;
         let plane = square(Point3::new(0.0, 0.0, h), Vector3::x(), Vector3::y());
         let c = clearance_of(&robot, &act, &plane);
@@ -201,10 +195,11 @@ fn matches_dense_point_sampling_on_random_meshes() {
     .unwrap();
     let mut positive = 0;
     for _ in 0..20 {
-        let act = Actuation {
-            rotations: vec![rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)],
-            translations: vec![-rng.uniform(0.02, 0.08), -rng.uniform(0.08, 0.1)],
-        };
+        let act = Actuation::new(
+            &[rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)],
+            &[-rng.uniform(0.02, 0.08), -rng.uniform(0.08, 0.1)],
+        )
+        .unwrap();
         if robot.check(&act).is_err() {
             continue;
         }
@@ -260,10 +255,7 @@ fn matches_dense_point_sampling_on_random_meshes() {
 #[test]
 fn nothing_in_front_of_the_plate_has_no_clearance() {
     let (robot, _) = straight_two();
-    let act = Actuation {
-        rotations: vec![0.0, 0.0],
-        translations: vec![-0.1, -0.2],
-    };
+    let act = Actuation::new(&[0.0, 0.0], &[-0.1, -0.2]).unwrap();
     let wall = square(Point3::new(0.01, 0.0, 0.0), Vector3::y(), Vector3::z());
     let backbone = BendingShape::new(&robot, &act).unwrap().backbone(4);
     assert!(wall.clearance(&robot, &act, &backbone).is_none());
@@ -339,10 +331,7 @@ mod invariance {
                 tube(1e-3, 0.5e-3, 0.15, 0.06, rng.uniform(2.0, 15.0)),
             ])
             .unwrap();
-            let act = Actuation {
-                rotations: vec![rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)],
-                translations: vec![-rng.uniform(0.0, 0.05), -0.1 + rng.uniform(0.0, 0.03)],
-            };
+            let act = Actuation::new(&[rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)], &[-rng.uniform(0.0, 0.05), -0.1 + rng.uniform(0.0, 0.03)]).unwrap();
             prop_assume!(robot.check(&act).is_ok());
             let mut vertices = Vec::new();
             for _ in 0..12 {
@@ -361,10 +350,8 @@ mod invariance {
             ) else {
                 return Err(TestCaseError::reject("degenerate random triangle"));
             };
-            let turned_act = Actuation {
-                rotations: act.rotations.iter().map(|a| a + c).collect(),
-                translations: act.translations.clone(),
-            };
+            let turned: Vec<f64> = act.rotations().iter().map(|a| a + c).collect();
+            let turned_act = Actuation::new(&turned, act.translations()).unwrap();
             let a = clearance_of(&robot, &act, &mesh);
             let b = clearance_of(&robot, &turned_act, &turned_mesh);
             prop_assert!((a.distance - b.distance).abs() < 1e-12, "{} vs {}", a.distance, b.distance);

@@ -22,19 +22,14 @@ fn random_actuation(robot: &Robot, rng: &mut Rng) -> Actuation {
         *v = rng.next_f64();
     }
     let beta = bounds.translations(&bounds.at_fractions(&t));
-    Actuation {
-        rotations: (0..n)
-            .map(|_| std::f64::consts::PI * (2.0 * rng.next_f64() - 1.0))
-            .collect(),
-        translations: beta[..n].to_vec(),
-    }
+    let rotations: Vec<f64> = (0..n)
+        .map(|_| std::f64::consts::PI * (2.0 * rng.next_f64() - 1.0))
+        .collect();
+    Actuation::new(&rotations, &beta[..n]).unwrap()
 }
 
 fn home() -> Actuation {
-    Actuation {
-        rotations: vec![0.0, 2.0, 4.0],
-        translations: vec![-0.05, -0.07, -0.09],
-    }
+    Actuation::new(&[0.0, 2.0, 4.0], &[-0.05, -0.07, -0.09]).unwrap()
 }
 
 #[test]
@@ -128,10 +123,11 @@ fn path_following_is_warm_started_and_reaches_every_row() {
     let targets: Vec<IkTarget> = (0..20)
         .map(|k| {
             let s = f64::from(k) / 19.0;
-            let a = Actuation {
-                rotations: vec![0.3 * s, 1.0 + s, -1.0 + 0.5 * s],
-                translations: vec![-0.05 + 0.01 * s, -0.07 + 0.01 * s, -0.1 + 0.02 * s],
-            };
+            let a = Actuation::new(
+                &[0.3 * s, 1.0 + s, -1.0 + 0.5 * s],
+                &[-0.05 + 0.01 * s, -0.07 + 0.01 * s, -0.1 + 0.02 * s],
+            )
+            .unwrap();
             IkTarget {
                 position: bending_tip(&robot, &a).translation.vector,
                 direction: None,
@@ -223,7 +219,7 @@ fn torsion_ik_reaches_stable_reachable_targets() {
     while trials < 12 {
         let goal = random_actuation(&robot, &mut rng);
         let model = TorsionModel::new(&robot, &goal, options);
-        let solution = model.solve(&goal.rotations).unwrap();
+        let solution = model.solve(goal.rotations()).unwrap();
         trials += 1;
         let target = IkTarget {
             position: solution.equilibrium.tip.translation.vector,
@@ -236,7 +232,7 @@ fn torsion_ik_reaches_stable_reachable_targets() {
         // The result is what `ctr shape` would return at that actuation.
         let model = TorsionModel::new(&robot, &result.actuation, options);
         let least = model
-            .solve(&result.actuation.rotations)
+            .solve(&result.actuation.rotations())
             .unwrap()
             .equilibrium;
         assert!((least.tip.translation.vector - result.tip.translation.vector).norm() < 1e-8);
@@ -274,7 +270,7 @@ fn loaded_ik_reaches_targets_under_gravity_and_a_tip_force() {
     while trials < 6 {
         let goal = random_actuation(&robot, &mut rng);
         let model = LoadedModel::new(&robot, &goal, &load, options).unwrap();
-        let solution = model.solve(&goal.rotations).unwrap();
+        let solution = model.solve(goal.rotations()).unwrap();
         trials += 1;
         let target = IkTarget {
             position: solution.equilibrium.tip.translation.vector,
@@ -286,14 +282,14 @@ fn loaded_ik_reaches_targets_under_gravity_and_a_tip_force() {
         assert!(eq.is_stable() && result.equilibrium.is_none());
         let model = LoadedModel::new(&robot, &result.actuation, &load, options).unwrap();
         let least = model
-            .solve(&result.actuation.rotations)
+            .solve(&result.actuation.rotations())
             .unwrap()
             .equilibrium;
         assert!((least.tip.translation.vector - result.tip.translation.vector).norm() < 1e-8);
         if result.reached {
             reached += 1;
             let unloaded = TorsionModel::new(&robot, &result.actuation, TorsionOptions::default())
-                .solve(&result.actuation.rotations)
+                .solve(&result.actuation.rotations())
                 .unwrap()
                 .equilibrium;
             let sag = (unloaded.tip.translation.vector - target.position).norm();

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Rng, three_tubes, tube};
+use common::{Rng, random_actuation, three_tubes, tube};
 use ctr_mechanics::{
     Actuation, Robot, TipJacobian, TorsionModel, TorsionOptions, bending_jacobian, bending_tip,
     torsion_jacobian,
@@ -15,20 +15,14 @@ use nalgebra::{Isometry3, SMatrix, Vector6};
 /// the plate.
 fn actuation(robot: &Robot, rng: &mut Rng, gap: f64) -> Actuation {
     loop {
-        let b0 = -rng.uniform(0.0, 0.09);
-        let b1 = b0 - rng.uniform(0.0, 0.06);
-        let b2 = b1 - rng.uniform(0.0, 0.08);
-        let a = Actuation {
-            rotations: (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect(),
-            translations: vec![b0, b1, b2],
-        };
+        let a = random_actuation(rng, [0.09, 0.06, 0.08]);
         if robot.check(&a).is_err() {
             continue;
         }
         let mut features: Vec<f64> = robot
             .tubes()
             .iter()
-            .zip(&a.translations)
+            .zip(a.translations())
             .flat_map(|(t, b)| [b + t.straight_length, b + t.length()])
             .collect();
         features.push(0.0);
@@ -61,11 +55,11 @@ fn fd_actuation(
         let mut plus = base.clone();
         let mut minus = base.clone();
         if k < n {
-            plus.rotations[k] += h;
-            minus.rotations[k] -= h;
+            plus.rotations_mut()[k] += h;
+            minus.rotations_mut()[k] -= h;
         } else {
-            plus.translations[k - n] += h;
-            minus.translations[k - n] -= h;
+            plus.translations_mut()[k - n] += h;
+            minus.translations_mut()[k - n] -= h;
         }
         fd.set_column(k, &pose_difference(&tip(&plus), &tip(&minus), h));
     }
@@ -108,10 +102,7 @@ fn bending_jacobian_of_straight_single_tube_is_closed_form() {
     // A straight tube (κ = 0): translating it moves the tip along z at unit rate, and the
     // precurvature column is the arc's first-order bending: δp = (ℓ²/2, 0, 0)·cos…
     let robot = Robot::new(vec![tube(1e-3, 0.8e-3, 0.1, 0.05, 0.0)]).unwrap();
-    let a = Actuation {
-        rotations: vec![0.3],
-        translations: vec![-0.08],
-    };
+    let a = Actuation::new(&[0.3], &[-0.08]).unwrap();
     let j = bending_jacobian(&robot, &a);
     let t = j.translation_column(0);
     assert!((t - Vector6::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)).norm() < 1e-14);
@@ -134,7 +125,7 @@ fn tight() -> TorsionOptions {
 
 fn torsion_tip(robot: &Robot, a: &Actuation, guess: &ctr_mechanics::TubeVector) -> Isometry3<f64> {
     let model = TorsionModel::new(robot, a, tight());
-    model.solve_from(&a.rotations, guess).unwrap().tip
+    model.solve_from(a.rotations(), guess).unwrap().tip
 }
 
 fn torsion_case(
@@ -142,7 +133,7 @@ fn torsion_case(
     a: &Actuation,
 ) -> Option<(TipJacobian, SMatrix<f64, 6, 12>, SMatrix<f64, 6, 6>)> {
     let model = TorsionModel::new(robot, a, tight());
-    let eq = model.solve(&a.rotations).ok()?.equilibrium;
+    let eq = model.solve(a.rotations()).ok()?.equilibrium;
     // Stay away from folds, where the equilibrium is ill-conditioned.
     if eq.stability < 0.05 {
         return None;
@@ -190,7 +181,7 @@ fn stiff_torsion_recovers_the_bending_jacobian() {
     for _ in 0..5 {
         let a = actuation(&robot, &mut rng, 1e-3);
         let model = TorsionModel::new(&robot, &a, tight());
-        let eq = model.solve(&a.rotations).unwrap().equilibrium;
+        let eq = model.solve(a.rotations()).unwrap().equilibrium;
         let jt = torsion_jacobian(&robot, &a, &eq.tip_angles, 1e-12).unwrap();
         let jb = bending_jacobian(&robot, &a);
         let e = relative_error(&jb.actuation, &jt.actuation);
@@ -202,19 +193,16 @@ fn stiff_torsion_recovers_the_bending_jacobian() {
 fn at_a_breakpoint_kink_the_translation_columns_are_one_sided_for_extension() {
     // The fixture's actuation: tube 0's tip and tube 2's curved start coincide at s = 0.11.
     let robot = three_tubes();
-    let a = Actuation {
-        rotations: vec![0.0, 2.0, 4.0],
-        translations: vec![-0.05, -0.07, -0.09],
-    };
+    let a = Actuation::new(&[0.0, 2.0, 4.0], &[-0.05, -0.07, -0.09]).unwrap();
     let j = bending_jacobian(&robot, &a);
     let tip = bending_tip(&robot, &a);
     let h = 1e-8;
     let (mut forward_err, mut backward_err): (f64, f64) = (0.0, 0.0);
     for i in 0..3 {
         let mut plus = a.clone();
-        plus.translations[i] += h;
+        plus.translations_mut()[i] += h;
         let mut minus = a.clone();
-        minus.translations[i] -= h;
+        minus.translations_mut()[i] -= h;
         let forward = pose_difference(&bending_tip(&robot, &plus), &tip, 0.5 * h);
         let backward = pose_difference(&tip, &bending_tip(&robot, &minus), 0.5 * h);
         let column = j.translation_column(i);

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{Rng, random_three, three_tubes, tube};
+use common::{Rng, random_actuation, random_three, three_tubes, tube};
 use ctr_mechanics::{
     Actuation, Load, LoadedModel, LoadedOptions, MechanicsError, Robot, TorsionModel,
     TorsionOptions,
@@ -37,9 +37,9 @@ fn zero_load_reproduces_the_torsion_model() {
                 ..TorsionOptions::default()
             },
         );
-        let sol = torsion.solve(&act.rotations).unwrap();
+        let sol = torsion.solve(act.rotations()).unwrap();
         let model = LoadedModel::new(&robot, &act, &Load::default(), options(1e-12)).unwrap();
-        let loaded = model.solve(&act.rotations).unwrap();
+        let loaded = model.solve(act.rotations()).unwrap();
         let eq = loaded.equilibrium;
         let d = (eq.tip.translation.vector - sol.equilibrium.tip.translation.vector).norm();
         assert!(d < 1e-10, "tip differs by {d} m");
@@ -69,16 +69,13 @@ fn zero_load_reproduces_the_torsion_model() {
 fn cantilever(exposed: f64) -> (Robot, Actuation) {
     let t = tube(1.2e-3, 0.9e-3, 0.3, 0.0, 0.0);
     let robot = Robot::new(vec![t]).unwrap();
-    let act = Actuation {
-        rotations: vec![0.0],
-        translations: vec![exposed - 0.3],
-    };
+    let act = Actuation::new(&[0.0], &[exposed - 0.3]).unwrap();
     (robot, act)
 }
 
 fn solve_with(robot: &Robot, act: &Actuation, load: Load) -> ctr_mechanics::LoadedEquilibrium {
     let model = LoadedModel::new(robot, act, &load, options(1e-11)).unwrap();
-    model.solve(&act.rotations).unwrap().equilibrium
+    model.solve(act.rotations()).unwrap().equilibrium
 }
 
 #[test]
@@ -210,11 +207,11 @@ fn global_equilibrium_with_gravity_and_a_tip_wrench() {
         distributed_force: Vector3::zeros(),
     };
     let model = LoadedModel::new(&robot, &act, &load, options(1e-10)).unwrap();
-    let eq = model.solve(&act.rotations).unwrap().equilibrium;
+    let eq = model.solve(act.rotations()).unwrap().equilibrium;
     // ∫ f ds = g Σ ρ_i A_i × (exposed length of tube i).
     let mut weight = Vector3::zeros();
     for (i, t) in robot.tubes().iter().enumerate() {
-        let exposed = (act.translations[i] + t.length()).max(0.0);
+        let exposed = (act.translations()[i] + t.length()).max(0.0);
         let area =
             std::f64::consts::PI * (t.outer_diameter.powi(2) - t.inner_diameter.powi(2)) / 4.0;
         weight += load.gravity * (t.density.unwrap() * area * exposed);
@@ -264,7 +261,7 @@ fn compliance_by_differences(
     h: [f64; 2],
 ) -> Matrix6<f64> {
     let base = LoadedModel::new(robot, act, &load, options(1e-11)).unwrap();
-    let eq = base.solve(&act.rotations).unwrap().equilibrium;
+    let eq = base.solve(act.rotations()).unwrap().equilibrium;
     let mut c = Matrix6::zeros();
     for col in 0..6 {
         let mut tips = Vec::new();
@@ -276,7 +273,7 @@ fn compliance_by_differences(
                 l.tip_moment[col - 3] += sign * h[1];
             }
             let m = LoadedModel::new(robot, act, &l, options(1e-11)).unwrap();
-            let e = m.solve_near(&act.rotations, &eq).unwrap();
+            let e = m.solve_near(act.rotations(), &eq).unwrap();
             tips.push(e.tool_frame());
         }
         let step = if col < 3 { h[0] } else { h[1] };
@@ -313,7 +310,7 @@ fn compliance_matches_central_differences_and_is_symmetric_without_tip_moment() 
         ),
     ] {
         let model = LoadedModel::new(&robot, &act, &load, options(1e-11)).unwrap();
-        let eq = model.solve(&act.rotations).unwrap().equilibrium;
+        let eq = model.solve(act.rotations()).unwrap().equilibrium;
         let c = model.compliance(&eq).unwrap();
         let fd = compliance_by_differences(&robot, &act, load, [1e-4, 1e-6]);
         let scale = c.amax();
@@ -354,8 +351,8 @@ fn axial_compression_loses_stability_at_the_euler_load() {
             ..Load::default()
         };
         let model = LoadedModel::new(&robot, &act, &load, options(1e-10)).unwrap();
-        let torsion = model.torsion().solve(&act.rotations).unwrap().equilibrium;
-        let eq = model.solve_from(&act.rotations, &torsion).unwrap();
+        let torsion = model.torsion().solve(act.rotations()).unwrap().equilibrium;
+        let eq = model.solve_from(act.rotations(), &torsion).unwrap();
         // Straight: cos(L √(P/EI)) per bending plane (linearised rod), 1 for the twist.
         let lambda = length * (fraction * critical / ei).sqrt();
         assert!(
@@ -413,7 +410,7 @@ fn a_load_beyond_reach_reports_the_fraction_reached() {
         },
     )
     .unwrap();
-    let err = model.solve(&act.rotations).unwrap_err();
+    let err = model.solve(act.rotations()).unwrap_err();
     let MechanicsError::LoadNotReached { fraction, .. } = err else {
         panic!("expected LoadNotReached, got {err}");
     };
@@ -430,10 +427,10 @@ fn warm_starts_along_a_trajectory_agree_with_cold_solves() {
         ..Load::default()
     };
     let model = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap();
-    let mut previous = model.solve(&act.rotations).unwrap().equilibrium;
+    let mut previous = model.solve(act.rotations()).unwrap().equilibrium;
     for step in 1..=10 {
         let rotations: Vec<f64> = act
-            .rotations
+            .rotations()
             .iter()
             .enumerate()
             .map(|(i, r)| r + 0.02 * step as f64 * (i as f64 - 1.0))
@@ -463,10 +460,7 @@ fn continuation_follows_the_branch_instead_of_jumping() {
     // continuation must stay on the branch it starts on, which bends further and is stable.
     let t = tube(1.2e-3, 0.9e-3, 0.10, 0.06, 16.0);
     let robot = Robot::new(vec![t]).unwrap();
-    let act = Actuation {
-        rotations: vec![0.5],
-        translations: vec![-0.05],
-    };
+    let act = Actuation::new(&[0.5], &[-0.05]).unwrap();
     let mut last: Option<Vector3<f64>> = None;
     for force in [1.3, 1.4, 1.5] {
         let load = Load {
@@ -510,7 +504,7 @@ fn forward_loaded(
     let tubes = robot.tubes();
     let n = tubes.len();
     let tip: Vec<f64> = (0..n)
-        .map(|i| act.translations[i] + tubes[i].length())
+        .map(|i| act.translations()[i] + tubes[i].length())
         .collect();
     let end = tip.iter().cloned().fold(0.0, f64::max);
     let k: Vec<f64> = tubes.iter().map(|t| t.bending_stiffness()).collect();
@@ -526,7 +520,7 @@ fn forward_loaded(
         .collect();
     let mut cuts = vec![0.0, end];
     for i in 0..n {
-        cuts.push(act.translations[i] + tubes[i].straight_length);
+        cuts.push(act.translations()[i] + tubes[i].straight_length);
         cuts.push(tip[i]);
     }
     cuts.retain(|&s| s >= 0.0 && s <= end);
@@ -544,13 +538,13 @@ fn forward_loaded(
     }
     for i in 0..n {
         y[18 + n + i] = u0[i];
-        y[18 + i] = act.rotations[i] - act.translations[i] * u0[i];
+        y[18 + i] = act.rotations()[i] - act.translations()[i] * u0[i];
     }
     let rhs = |mid: f64, y: &[f64]| -> Vec<f64> {
         let present: Vec<bool> = (0..n).map(|i| tip[i] > mid).collect();
         let kappa: Vec<f64> = (0..n)
             .map(|i| {
-                if present[i] && act.translations[i] + tubes[i].straight_length < mid {
+                if present[i] && act.translations()[i] + tubes[i].straight_length < mid {
                     tubes[i].curvature
                 } else {
                     0.0
@@ -638,7 +632,7 @@ fn forward_integration_from_the_base_meets_the_distal_conditions() {
         distributed_force: Vector3::zeros(),
     };
     let model = LoadedModel::new(&robot, &act, &load, options(1e-12)).unwrap();
-    let eq = model.solve(&act.rotations).unwrap().equilibrium;
+    let eq = model.solve(act.rotations()).unwrap().equilibrium;
     let u0: Vec<f64> = (0..n).map(|i| eq.base_twist_rates[i]).collect();
     let (p, r, force, moment, tip_u) = forward_loaded(
         &robot,
@@ -686,23 +680,17 @@ fn every_random_actuation_solves_under_gravity_and_a_tip_force() {
     let mut rng = Rng::new(23);
     let mut solved = 0;
     while solved < 40 {
-        let b0 = -rng.uniform(0.0, 0.16);
-        let b1 = b0 - rng.uniform(0.0, 0.04);
-        let b2 = b1 - rng.uniform(0.0, 0.06);
-        let act = Actuation {
-            rotations: (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect(),
-            translations: vec![b0, b1, b2],
-        };
+        let act = random_actuation(&mut rng, [0.16, 0.04, 0.06]);
         if robot.check(&act).is_err() {
             continue;
         }
         let model = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap();
         let eq = model
-            .solve(&act.rotations)
+            .solve(act.rotations())
             .unwrap_or_else(|e| panic!("{act:?}: {e}"))
             .equilibrium;
         let fine = LoadedModel::new(&robot, &act, &load, options(1e-10)).unwrap();
-        let eq_fine = fine.solve(&act.rotations).unwrap().equilibrium;
+        let eq_fine = fine.solve(act.rotations()).unwrap().equilibrium;
         let d = (eq.tip.translation.vector - eq_fine.tip.translation.vector).norm();
         assert!(
             d < 1e-8,

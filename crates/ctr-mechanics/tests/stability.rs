@@ -19,10 +19,7 @@ fn ideal_pair(kappa: f64, overlap: f64, transmission: f64) -> (Robot, Actuation)
     outer.poisson_ratio = 0.3;
     inner.poisson_ratio = 0.3;
     let robot = Robot::new(vec![outer, inner]).unwrap();
-    let act = Actuation {
-        rotations: vec![0.0, 0.0],
-        translations: vec![-transmission, -transmission],
-    };
+    let act = Actuation::new(&[0.0, 0.0], &[-transmission, -transmission]).unwrap();
     robot.check(&act).unwrap();
     (robot, act)
 }

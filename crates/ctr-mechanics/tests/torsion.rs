@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{Rng, random_three, spec_two_tube, three_tubes, tube};
+use common::{Rng, random_actuation, random_three, spec_two_tube, three_tubes, tube};
 use ctr_mechanics::{Actuation, Robot, TorsionModel, TorsionOptions, TubeVector, bending_tip};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
@@ -23,9 +23,9 @@ fn tip_is_self_convergent() {
     for _ in 0..12 {
         let (robot, act) = random_three(&mut rng);
         let coarse = TorsionModel::new(&robot, &act, TorsionOptions::default());
-        let eq = coarse.solve(&act.rotations).unwrap().equilibrium;
+        let eq = coarse.solve(act.rotations()).unwrap().equilibrium;
         let fine = TorsionModel::new(&robot, &act, options(1e-2 * coarse.options().tolerance));
-        let eq_fine = fine.solve_from(&act.rotations, &eq.tip_angles).unwrap();
+        let eq_fine = fine.solve_from(act.rotations(), &eq.tip_angles).unwrap();
         let d = (eq.tip.translation.vector - eq_fine.tip.translation.vector).norm();
         assert!(
             d < 1e-9,
@@ -50,18 +50,9 @@ fn tip_is_self_convergent() {
 fn every_random_actuation_of_the_fixture_robot_solves() {
     let robot = three_tubes();
     let mut rng = Rng::new(17);
-    let mut cases = vec![Actuation {
-        rotations: vec![1.0, -0.5, 2.5],
-        translations: vec![-0.04, -0.06, -0.1],
-    }];
+    let mut cases = vec![Actuation::new(&[1.0, -0.5, 2.5], &[-0.04, -0.06, -0.1]).unwrap()];
     while cases.len() < 150 {
-        let b0 = -rng.uniform(0.0, 0.16);
-        let b1 = b0 - rng.uniform(0.0, 0.04);
-        let b2 = b1 - rng.uniform(0.0, 0.06);
-        let act = Actuation {
-            rotations: (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect(),
-            translations: vec![b0, b1, b2],
-        };
+        let act = random_actuation(&mut rng, [0.16, 0.04, 0.06]);
         if robot.check(&act).is_ok() {
             cases.push(act);
         }
@@ -69,11 +60,11 @@ fn every_random_actuation_of_the_fixture_robot_solves() {
     for act in &cases {
         let model = TorsionModel::new(&robot, act, TorsionOptions::default());
         let eq = model
-            .solve(&act.rotations)
+            .solve(act.rotations())
             .unwrap_or_else(|e| panic!("{act:?}: {e}"))
             .equilibrium;
         let fine = TorsionModel::new(&robot, act, options(1e-10));
-        let eq_fine = fine.solve_from(&act.rotations, &eq.tip_angles).unwrap();
+        let eq_fine = fine.solve_from(act.rotations(), &eq.tip_angles).unwrap();
         let d = (eq.tip.translation.vector - eq_fine.tip.translation.vector).norm();
         assert!(
             d < 1e-8,
@@ -88,7 +79,7 @@ fn forward(robot: &Robot, act: &Actuation, psi0: &[f64], u0: &[f64]) -> (Vec<f64
     let tubes = robot.tubes();
     let n = tubes.len();
     let tip: Vec<f64> = (0..n)
-        .map(|i| act.translations[i] + tubes[i].length())
+        .map(|i| act.translations()[i] + tubes[i].length())
         .collect();
     let end = tip.iter().cloned().fold(0.0, f64::max);
     let mut psi = psi0.to_vec();
@@ -99,7 +90,7 @@ fn forward(robot: &Robot, act: &Actuation, psi0: &[f64], u0: &[f64]) -> (Vec<f64
     // Breakpoints so that RK4 never steps across a discontinuity.
     let mut cuts = vec![0.0, end];
     for i in 0..n {
-        cuts.push(act.translations[i] + tubes[i].straight_length);
+        cuts.push(act.translations()[i] + tubes[i].straight_length);
         cuts.push(tip[i]);
     }
     cuts.retain(|&s| s >= 0.0 && s <= end);
@@ -109,7 +100,7 @@ fn forward(robot: &Robot, act: &Actuation, psi0: &[f64], u0: &[f64]) -> (Vec<f64
         let present: Vec<bool> = (0..n).map(|i| tip[i] > s_mid).collect();
         let kappa: Vec<f64> = (0..n)
             .map(|i| {
-                if present[i] && act.translations[i] + tubes[i].straight_length < s_mid {
+                if present[i] && act.translations()[i] + tubes[i].straight_length < s_mid {
                     tubes[i].curvature
                 } else {
                     0.0
@@ -185,12 +176,12 @@ fn forward_integration_from_the_base_is_torque_free_at_every_tip() {
     for _ in 0..6 {
         let (robot, act) = random_three(&mut rng);
         let model = TorsionModel::new(&robot, &act, options(1e-11));
-        let sol = model.solve(&act.rotations).unwrap();
+        let sol = model.solve(act.rotations()).unwrap();
         let eq = sol.equilibrium;
         let n = robot.len();
         let u0: Vec<f64> = (0..n).map(|i| eq.base_twist_rates[i]).collect();
         let psi0: Vec<f64> = (0..n)
-            .map(|i| act.rotations[i] - act.translations[i] * u0[i])
+            .map(|i| act.rotations()[i] - act.translations()[i] * u0[i])
             .collect();
         let (tip_u, tip_p) = forward(&robot, &act, &psi0, &u0);
         for (i, u) in tip_u.iter().enumerate() {
@@ -214,10 +205,7 @@ fn spread_robot() -> (Robot, Actuation) {
         tube(1.2e-3, 0.9e-3, lt + 0.02, 0.08, 20.0),
     ])
     .unwrap();
-    let act = Actuation {
-        rotations: vec![0.3, 2.9, 5.5],
-        translations: vec![-lt, -lt - 0.01, -lt - 0.02],
-    };
+    let act = Actuation::new(&[0.3, 2.9, 5.5], &[-lt, -lt - 0.01, -lt - 0.02]).unwrap();
     robot.check(&act).unwrap();
     (robot, act)
 }
@@ -226,7 +214,7 @@ fn spread_robot() -> (Robot, Actuation) {
 fn several_equilibria_least_energy_stable_one_is_returned() {
     let (robot, act) = spread_robot();
     let model = TorsionModel::new(&robot, &act, TorsionOptions::default());
-    let sol = model.solve(&act.rotations).unwrap();
+    let sol = model.solve(act.rotations()).unwrap();
     assert!(sol.equilibria.len() >= 3, "found {}", sol.equilibria.len());
     let best = sol.equilibrium;
     assert!(best.is_stable());
@@ -236,7 +224,7 @@ fn several_equilibria_least_energy_stable_one_is_returned() {
     }
     assert!(sol.equilibria.iter().any(|e| !e.is_stable()));
     // Newton from zero twist alone lands on a worse (higher-energy) or unstable one.
-    let zero = model.solve_zero_twist(&act.rotations).unwrap();
+    let zero = model.solve_zero_twist(act.rotations()).unwrap();
     assert!(
         !zero.is_stable() || zero.energy > best.energy * 1.5,
         "zero twist found E = {} (S = {}), the search E = {}",
@@ -251,7 +239,7 @@ fn several_equilibria_least_energy_stable_one_is_returned() {
 fn spec_example_has_one_stable_equilibrium() {
     let (robot, act) = spec_two_tube();
     let model = TorsionModel::new(&robot, &act, TorsionOptions::default());
-    let sol = model.solve(&act.rotations).unwrap();
+    let sol = model.solve(act.rotations()).unwrap();
     assert_eq!(sol.equilibria.len(), 1);
     assert!(sol.equilibrium.stability > 0.0);
     // Equal rotations: no twist, the bending-only tip.
@@ -270,7 +258,7 @@ proptest! {
     #[test]
     fn torque_balance_holds_along_the_robot((robot, act) in robot_strategy()) {
         let model = TorsionModel::new(&robot, &act, TorsionOptions::default());
-        let Ok(eq) = model.solve_zero_twist(&act.rotations) else { return Ok(()); };
+        let Ok(eq) = model.solve_zero_twist(act.rotations()) else { return Ok(()); };
         let gj: Vec<f64> = robot.tubes().iter().map(|t| t.torsional_stiffness()).collect();
         let scale = gj.iter().sum::<f64>() * 10.0;
         for sample in model.profile(&eq.tip_angles, 9).unwrap() {
@@ -283,10 +271,10 @@ proptest! {
     fn equal_rotations_give_no_twist_and_the_bending_shape(
         (robot, act) in robot_strategy(), alpha in -3.0..3.0f64
     ) {
-        let act = Actuation { rotations: vec![alpha; 3], ..act };
+        let act = Actuation::new(&[alpha; 3], act.translations()).unwrap();
         // At a tolerance of 1e-10 the integration error of the tip is ~1e-11 m.
         let model = TorsionModel::new(&robot, &act, options(1e-10));
-        let eq = model.solve(&act.rotations).unwrap().equilibrium;
+        let eq = model.solve(act.rotations()).unwrap().equilibrium;
         prop_assert!(eq.twist().amax() < 1e-12);
         let b = bending_tip(&robot, &act);
         let d = (b.translation.vector - eq.tip.translation.vector).norm();
@@ -299,8 +287,8 @@ proptest! {
         (robot, act) in robot_strategy(), c in -3.0..3.0f64
     ) {
         let model = TorsionModel::new(&robot, &act, options(1e-10));
-        let Ok(eq) = model.solve_zero_twist(&act.rotations) else { return Ok(()); };
-        let shifted: Vec<f64> = act.rotations.iter().map(|a| a + c).collect();
+        let Ok(eq) = model.solve_zero_twist(act.rotations()) else { return Ok(()); };
+        let shifted: Vec<f64> = act.rotations().iter().map(|a| a + c).collect();
         let mut guess = eq.tip_angles;
         for i in 0..robot.len() { guess[i] += c; }
         let eq2 = model.solve_from(&shifted, &guess).unwrap();
@@ -327,7 +315,7 @@ proptest! {
             }).collect();
             let stiff = Robot::new(tubes).unwrap();
             let model = TorsionModel::new(&stiff, &act, options(1e-10));
-            let eq = model.solve_zero_twist(&act.rotations).unwrap();
+            let eq = model.solve_zero_twist(act.rotations()).unwrap();
             let b = bending_tip(&stiff, &act);
             diffs.push((b.translation.vector - eq.tip.translation.vector).norm());
         }

@@ -90,8 +90,11 @@ fn the_unit_cube_covers_exactly_the_feasible_translations() {
     assert_eq!(space.dimension(), 6);
     // Corners: fully retracted, fully extended, inner tubes flush with the outer tip.
     let b = space.translations_at(&[0.0, 0.0, 0.0]);
-    assert_eq!(b, lengths.iter().map(|l| -l).collect::<Vec<_>>());
-    assert_eq!(space.translations_at(&[1.0, 1.0, 1.0]), vec![0.0, 0.0, 0.0]);
+    assert_eq!(b[..3], lengths.iter().map(|l| -l).collect::<Vec<_>>());
+    assert_eq!(
+        space.translations_at(&[1.0, 1.0, 1.0])[..3],
+        [0.0, 0.0, 0.0]
+    );
     let flush = space.translations_at(&[1.0, 0.0, 0.0]);
     for i in 0..3 {
         assert!((flush[i] + lengths[i] - lengths[0]).abs() < 1e-15);
@@ -102,20 +105,14 @@ fn the_unit_cube_covers_exactly_the_feasible_translations() {
     for _ in 0..1000 {
         let u: Vec<f64> = (0..3).map(|_| rng.next_f64()).collect();
         let translations = space.translations_at(&u);
-        let act = Actuation {
-            rotations: rotations.clone(),
-            translations,
-        };
+        let act = Actuation::new(&rotations, &translations[..3]).unwrap();
         robot.check(&act).unwrap();
     }
     // … and every feasible actuation (outer tip in front of the plate) is a cube point.
     let mut hits = 0;
     while hits < 500 {
         let beta: Vec<f64> = (0..3).map(|i| -rng.uniform(0.0, lengths[i])).collect();
-        let act = Actuation {
-            rotations: rotations.clone(),
-            translations: beta.clone(),
-        };
+        let act = Actuation::new(&rotations, &beta).unwrap();
         if robot.check(&act).is_err() || beta[0] + lengths[0] < 0.0 {
             continue;
         }
@@ -153,10 +150,7 @@ fn an_inner_tube_shorter_than_its_outer_has_no_feasible_translation() {
 fn two_tube_cloud_at_fixed_rotations_matches_the_arc_formulas() {
     let robot = two_tube();
     for (alpha, signs) in [(0.0, [1.0, 1.0]), (std::f64::consts::PI, [1.0, -1.0])] {
-        let fixed = Actuation {
-            rotations: vec![0.0, alpha],
-            translations: vec![0.0, 0.0],
-        };
+        let fixed = Actuation::new(&[0.0, alpha], &[0.0, 0.0]).unwrap();
         let space = ActuationSpace::new(&robot)
             .unwrap()
             .with_fixed_rotations(&fixed);
@@ -169,7 +163,7 @@ fn two_tube_cloud_at_fixed_rotations_matches_the_arc_formulas() {
         );
         let samples: Vec<_> = (0..512).map(|i| workspace.evaluate(i).unwrap()).collect();
         for s in &samples {
-            let expected = expected_tip(&robot, signs, &s.actuation.translations);
+            let expected = expected_tip(&robot, signs, &s.actuation.translations());
             assert!((s.tip - expected).norm() < 1e-12, "{:?}", s.actuation);
         }
         // Sobol point 0 is the fully retracted corner: the tip at the plate.
@@ -177,12 +171,9 @@ fn two_tube_cloud_at_fixed_rotations_matches_the_arc_formulas() {
         assert!(samples[0].depth.abs() < 1e-15);
         // The corners evaluated directly: fully extended, and inner tube flush.
         for u in [[1.0, 1.0], [1.0, 0.0]] {
-            let act = Actuation {
-                rotations: fixed.rotations.clone(),
-                translations: space.translations_at(&u),
-            };
-            let tip = workspace.evaluate_actuation(0, act.clone()).unwrap();
-            let expected = expected_tip(&robot, signs, &act.translations);
+            let act = Actuation::new(fixed.rotations(), &space.translations_at(&u)[..2]).unwrap();
+            let tip = workspace.evaluate_actuation(0, act).unwrap();
+            let expected = expected_tip(&robot, signs, act.translations());
             assert!((tip.tip - expected).norm() < 1e-12);
         }
         // The deepest sample lies near the fully extended corner.
@@ -257,10 +248,7 @@ fn torsion_cloud_holds_only_stable_equilibria() {
     .unwrap();
     let space = ActuationSpace::new(&robot)
         .unwrap()
-        .with_fixed_translations(&Actuation {
-            rotations: vec![0.0, 0.0],
-            translations: vec![0.0, 0.0],
-        });
+        .with_fixed_translations(&Actuation::new(&[0.0, 0.0], &[0.0, 0.0]).unwrap());
     let workspace = Workspace::new(
         &robot,
         space,

@@ -100,8 +100,8 @@ impl SolutionReport {
         Self {
             target: target.position.into(),
             direction: target.direction.map(|d| d.normalize().into()),
-            rotations: solution.actuation.rotations.clone(),
-            translations: solution.actuation.translations.clone(),
+            rotations: solution.actuation.rotations().to_vec(),
+            translations: solution.actuation.translations().to_vec(),
             tip: FrameReport::from_isometry(&solution.tip),
             residual: solution.residual,
             direction_error: solution.direction_error,

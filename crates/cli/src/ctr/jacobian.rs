@@ -164,7 +164,7 @@ pub(crate) fn jacobian_of(
             };
             let model = LoadedModel::new(robot, actuation, load, options).map_err(numerical)?;
             let eq = model
-                .solve(&actuation.rotations)
+                .solve(actuation.rotations())
                 .map_err(numerical)?
                 .equilibrium;
             let result =
@@ -185,7 +185,7 @@ pub(crate) fn jacobian_of(
             // Polished where Newton gets there at the tighter tolerance; otherwise the
             // search's equilibrium (good to its own 1e-10 rad) is used as it is.
             let polished = TorsionModel::new(robot, actuation, tight)
-                .solve_from(&actuation.rotations, &solution.equilibrium.tip_angles)
+                .solve_from(actuation.rotations(), &solution.equilibrium.tip_angles)
                 .unwrap_or(solution.equilibrium);
             let jacobian =
                 torsion_jacobian(robot, actuation, &polished.tip_angles, JACOBIAN_TOLERANCE)

@@ -320,7 +320,7 @@ pub(crate) fn solve_torsion(
 ) -> Result<(TorsionModel, TorsionSolution), Failure> {
     let model = TorsionModel::new(robot, actuation, TorsionOptions::default());
     let solution = model
-        .solve(&actuation.rotations)
+        .solve(actuation.rotations())
         .map_err(|err| Failure::numerical(err.to_string()))?;
     Ok((model, solution))
 }
@@ -460,7 +460,7 @@ pub(crate) fn loaded_report(
     samples: usize,
 ) -> Result<ShapeReport, Failure> {
     let numerical = |err: MechanicsError| Failure::numerical(err.to_string());
-    let solution = model.solve(&actuation.rotations).map_err(numerical)?;
+    let solution = model.solve(actuation.rotations()).map_err(numerical)?;
     let eq = &solution.equilibrium;
     let profile = model.profile(eq, samples).map_err(numerical)?;
     let unloaded = model
@@ -628,7 +628,7 @@ const RADIAL_SEGMENTS: usize = 24;
 pub(crate) fn tubes_mesh(report: &ShapeReport, robot: &Robot, actuation: &Actuation) -> TriMesh {
     let mut mesh = TriMesh::new();
     for (i, tube) in robot.tubes().iter().enumerate() {
-        let tip = actuation.translations.get(i).copied().unwrap_or(0.0) + tube.length();
+        let tip = actuation.translations().get(i).copied().unwrap_or(0.0) + tube.length();
         let frames: Vec<Isometry3<f64>> = report
             .frames
             .iter()
@@ -705,14 +705,9 @@ fn read_actuations(table: &CsvTable, robot: &Robot) -> Result<Vec<Actuation>, Fa
     rows.into_iter()
         .enumerate()
         .map(|(k, row)| {
-            let actuation = Actuation {
-                rotations: row[..n].to_vec(),
-                translations: row[n..].to_vec(),
-            };
-            robot.check(&actuation).map_err(|err| {
+            robot.actuation(&row[..n], &row[n..]).map_err(|err| {
                 Failure::input(format!("{}:{}: {err}", table.name(), table.line_of(k)))
-            })?;
-            Ok(actuation)
+            })
         })
         .collect()
 }
@@ -730,12 +725,12 @@ fn torsion_row(
         previous,
         |prev| {
             model
-                .solve_near(&actuation.rotations, prev)
+                .solve_near(actuation.rotations(), prev)
                 .ok()
                 .filter(Equilibrium::is_stable)
         },
         || {
-            let solution = model.solve(&actuation.rotations)?;
+            let solution = model.solve(actuation.rotations())?;
             Ok((solution.equilibrium, solution.equilibria.len()))
         },
     )
@@ -754,12 +749,12 @@ fn loaded_row(
         previous,
         |prev| {
             model
-                .solve_near(&actuation.rotations, prev)
+                .solve_near(actuation.rotations(), prev)
                 .ok()
                 .filter(LoadedEquilibrium::is_stable)
         },
         || {
-            let solution = model.solve(&actuation.rotations)?;
+            let solution = model.solve(actuation.rotations())?;
             Ok((solution.equilibrium, solution.equilibria.len()))
         },
     )

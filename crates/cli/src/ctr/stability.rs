@@ -224,7 +224,7 @@ pub(crate) fn sweep_svg(
         &mut stable_label,
         &mut unstable_label,
     );
-    if let (Some(a0), Some(a1)) = (actuation.rotations.first(), actuation.rotations.get(1)) {
+    if let (Some(a0), Some(a1)) = (actuation.rotations().first(), actuation.rotations().get(1)) {
         let rel = (a1 - a0).rem_euclid(2.0 * PI);
         let (lo, hi) = (
             curve.first().map_or(0.0, |p| p.base),

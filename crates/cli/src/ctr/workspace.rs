@@ -292,8 +292,8 @@ fn cloud_csv(cloud: &[TipSample], n: usize, torsion: bool, obstacles: bool) -> S
             format!("{:e}", s.tip.z),
             format!("{:e}", s.depth),
         ];
-        row.extend(s.actuation.rotations.iter().map(|v| format!("{v:e}")));
-        row.extend(s.actuation.translations.iter().map(|v| format!("{v:e}")));
+        row.extend(s.actuation.rotations().iter().map(|v| format!("{v:e}")));
+        row.extend(s.actuation.translations().iter().map(|v| format!("{v:e}")));
         if torsion {
             row.push(s.stability.map_or_else(String::new, |v| format!("{v:e}")));
         }

@@ -116,10 +116,10 @@ use crate::{
 ///     poisson_ratio: 0.3, straight_length: 0.2, curved_length: 0.0, curvature: 0.0,
 ///     density: None };
 /// let robot = Robot::new(vec![wire]).unwrap();
-/// let actuation = Actuation { rotations: vec![0.0], translations: vec![-0.1] };
+/// let actuation = Actuation::new(&[0.0], &[-0.1]).unwrap();
 /// let load = Load { tip_force: Vector3::new(1e-3, 0.0, 0.0), ..Load::default() };
 /// let model = LoadedModel::new(&robot, &actuation, &load, LoadedOptions::default()).unwrap();
-/// let eq = model.solve(&actuation.rotations).unwrap().equilibrium;
+/// let eq = model.solve(actuation.rotations()).unwrap().equilibrium;
 /// let ei = wire.bending_stiffness();
 /// let beam = 1e-3 * 0.1_f64.powi(3) / (3.0 * ei);
 /// assert!((eq.tip.translation.vector.x - beam).abs() < 1e-3 * beam);
@@ -185,7 +185,7 @@ impl LoadedModel {
         }
         let mut translations = [0.0; MAX_TUBES];
         for (i, t) in translations.iter_mut().enumerate().take(n) {
-            *t = actuation.translations.get(i).copied().unwrap_or(0.0);
+            *t = actuation.translations().get(i).copied().unwrap_or(0.0);
         }
         let length = sections.total_length().max(1e-3);
         let stiffness = sections

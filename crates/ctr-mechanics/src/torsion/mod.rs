@@ -63,7 +63,7 @@ impl TorsionModel {
         let torsional = torsional_stiffnesses(robot, n);
         let mut translations = [0.0; MAX_TUBES];
         for (i, t) in translations.iter_mut().enumerate().take(n) {
-            *t = actuation.translations.get(i).copied().unwrap_or(0.0);
+            *t = actuation.translations().get(i).copied().unwrap_or(0.0);
         }
         let coefficients = section_coefficients(robot, &sections, n);
         Self {

@@ -67,12 +67,9 @@ pub fn random_three(rng: &mut Rng) -> (Robot, Actuation) {
         for i in 1..3 {
             beta[i] = beta[i - 1] - rng.uniform(0.0, 0.05);
         }
-        let rotations = (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect();
+        let rotations: Vec<f64> = (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect();
         let robot = Robot::new(tubes).unwrap();
-        let actuation = Actuation {
-            rotations,
-            translations: beta.to_vec(),
-        };
+        let actuation = Actuation::new(&rotations, &beta).unwrap();
         if robot.check(&actuation).is_ok() {
             return (robot, actuation);
         }
@@ -89,9 +86,17 @@ pub fn spec_two_tube() -> (Robot, Actuation) {
     b.poisson_ratio = 0.3;
     (
         Robot::new(vec![a, b]).unwrap(),
-        Actuation {
-            rotations: vec![1.5708, 1.5708],
-            translations: vec![-0.02, -0.025],
-        },
+        Actuation::new(&[1.5708, 1.5708], &[-0.02, -0.025]).unwrap(),
     )
+}
+
+/// A seeded three-tube actuation, not necessarily feasible (check it): β_0 up to
+/// `steps[0]` behind the plate, each further base up to `steps[i]` behind the one before,
+/// rotations in (−3.2, 3.2) rad.
+pub fn random_actuation(rng: &mut Rng, steps: [f64; 3]) -> Actuation {
+    let b0 = -rng.uniform(0.0, steps[0]);
+    let b1 = b0 - rng.uniform(0.0, steps[1]);
+    let b2 = b1 - rng.uniform(0.0, steps[2]);
+    let rotations: Vec<f64> = (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect();
+    Actuation::new(&rotations, &[b0, b1, b2]).unwrap()
 }
