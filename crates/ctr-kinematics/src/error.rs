@@ -32,4 +32,13 @@ impl fmt::Display for KinematicsError {
     }
 }
 
+impl KinematicsError {
+    /// Whether the error is bad input (always, today: every variant rejects an arc).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Self::InvalidArc { .. } => true,
+        }
+    }
+}
+
 impl std::error::Error for KinematicsError {}

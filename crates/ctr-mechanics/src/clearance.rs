@@ -51,6 +51,10 @@ use parry3d::shape::TriMesh;
 
 use crate::{Actuation, BackbonePoint, MechanicsError, Robot};
 
+/// The largest obstacle coordinate accepted (m): a mesh beyond ±1000 km is not in the
+/// robot's frame (and squared distances of coordinates near f64's range overflow).
+pub const MAX_COORDINATE: f64 = 1e6;
+
 /// A triangle is degenerate when twice its area is below this fraction of its longest
 /// edge squared (its height is below ~1e-12 of its longest edge).
 const DEGENERATE_RATIO: f64 = 1e-12;
@@ -111,8 +115,9 @@ pub fn outer_tube_at(robot: &Robot, actuation: &Actuation, s: f64) -> Option<(us
 }
 
 impl Obstacles {
-    /// Validates the mesh (at least one triangle, finite vertices, indices in range,
-    /// non-degenerate triangles) and builds its bounding-volume hierarchy.
+    /// Validates the mesh (at least one triangle, finite vertices within
+    /// ±[`MAX_COORDINATE`] m, indices in range, non-degenerate triangles) and builds its
+    /// bounding-volume hierarchy.
     pub fn new(
         vertices: Vec<Point3<f64>>,
         triangles: Vec<[u32; 3]>,
@@ -123,8 +128,10 @@ impl Obstacles {
             });
         }
         for (vertex, p) in vertices.iter().enumerate() {
-            if let Some(axis) = (0..3).find(|&k| !p[k].is_finite()) {
-                return Err(MechanicsError::NonFiniteVertex {
+            if let Some(axis) =
+                (0..3).find(|&k| !(p[k].is_finite() && p[k].abs() <= MAX_COORDINATE))
+            {
+                return Err(MechanicsError::InvalidVertex {
                     vertex,
                     axis,
                     value: p[axis],

@@ -4,6 +4,8 @@ use std::fmt;
 
 use ctr_kinematics::KinematicsError;
 
+use crate::ObjProblem;
+
 /// Why a robot, an actuation or a solve was rejected.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -116,14 +118,22 @@ pub enum MechanicsError {
         /// Vertices it had.
         vertices: usize,
     },
-    /// An obstacle vertex has a non-finite coordinate.
-    NonFiniteVertex {
+    /// An obstacle vertex has a coordinate that is not finite or beyond
+    /// ±[`crate::MAX_COORDINATE`] m.
+    InvalidVertex {
         /// 0-based vertex index.
         vertex: usize,
         /// The coordinate: 0 = x, 1 = y, 2 = z.
         axis: usize,
         /// The value found.
         value: f64,
+    },
+    /// An obstacle file (Wavefront OBJ) could not be read.
+    Obj {
+        /// The file line (1-based) where known.
+        line: Option<usize>,
+        /// What is wrong there.
+        problem: ObjProblem,
     },
     /// An obstacle triangle refers to a vertex that does not exist.
     VertexIndexOutOfRange {
@@ -189,6 +199,15 @@ pub enum MechanicsError {
     NoStableLoadedEquilibrium {
         /// How many (unstable) loaded equilibria were reached.
         found: usize,
+    },
+    /// No workspace sample reached a stable equilibrium.
+    EmptyWorkspace {
+        /// Samples whose every equilibrium was unstable.
+        unstable: usize,
+        /// Samples whose model failed.
+        failed: usize,
+        /// The first failure, in sequence order.
+        first_failure: Option<Box<MechanicsError>>,
     },
     /// Load continuation stalled before the full load.
     LoadNotReached {
@@ -303,15 +322,25 @@ impl fmt::Display for MechanicsError {
                 f,
                 "obstacles: expected at least one triangle, got none ({vertices} vertices)"
             ),
-            Self::NonFiniteVertex {
+            Self::InvalidVertex {
                 vertex,
                 axis,
                 value,
             } => write!(
                 f,
-                "obstacles: vertex {vertex}: expected a finite {} coordinate, got {value}",
-                ["x", "y", "z"].get(*axis).copied().unwrap_or("?")
+                "obstacles: vertex {vertex}: expected a finite {} coordinate within ±{:e} m, \
+                 got {value}",
+                ["x", "y", "z"].get(*axis).copied().unwrap_or("?"),
+                crate::MAX_COORDINATE
             ),
+            Self::Obj {
+                line: Some(line),
+                problem,
+            } => write!(f, "line {line}: {problem}"),
+            Self::Obj {
+                line: None,
+                problem,
+            } => write!(f, "{problem}"),
             Self::VertexIndexOutOfRange {
                 triangle,
                 index,
@@ -372,6 +401,20 @@ impl fmt::Display for MechanicsError {
                  buckles or snaps under it; try a smaller load or another actuation",
                 if *found == 1 { "um" } else { "a" }
             ),
+            Self::EmptyWorkspace {
+                unstable,
+                failed,
+                first_failure,
+            } => {
+                write!(
+                    f,
+                    "no sample reached an equilibrium ({unstable} unstable, {failed} not converged"
+                )?;
+                if let Some(err) = first_failure {
+                    write!(f, "; first failure: {err}")?;
+                }
+                write!(f, "); try the bending model or more samples")
+            }
             Self::LoadNotReached { fraction, step } => write!(
                 f,
                 "the loaded model converged only up to {:.1} % of the load (load continuation \
@@ -380,6 +423,45 @@ impl fmt::Display for MechanicsError {
                 100.0 * fraction,
                 step
             ),
+        }
+    }
+}
+
+impl MechanicsError {
+    /// Whether the error is bad input (the robot, the actuation, a load, a target or an
+    /// obstacle mesh is invalid: exit status 2 in the CLI) rather than a numerical failure
+    /// of valid input (no convergence, no stable equilibrium, a bifurcation: exit 1).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Self::NoTubes
+            | Self::TooManyTubes { .. }
+            | Self::InvalidTube { .. }
+            | Self::TubeDoesNotFit { .. }
+            | Self::CountMismatch { .. }
+            | Self::InvalidActuation { .. }
+            | Self::BaseInFront { .. }
+            | Self::TipBehind { .. }
+            | Self::SweepNeedsTwoTubes { .. }
+            | Self::EmptyObstacles { .. }
+            | Self::InvalidVertex { .. }
+            | Self::VertexIndexOutOfRange { .. }
+            | Self::DegenerateTriangle { .. }
+            | Self::Obj { .. }
+            | Self::NoFeasibleTranslation { .. }
+            | Self::InvalidTarget { .. }
+            | Self::InvalidLoad { .. }
+            | Self::MissingDensity { .. } => true,
+            Self::Kinematics(err) => err.is_bad_input(),
+            Self::IntegrationFailed { .. }
+            | Self::NonFinite { .. }
+            | Self::NotConverged { .. }
+            | Self::NoStableEquilibrium { .. }
+            | Self::SingularEquilibrium { .. }
+            | Self::ClearanceBelowMinimum { .. }
+            | Self::NoAdmissibleStart { .. }
+            | Self::NoStableLoadedEquilibrium { .. }
+            | Self::EmptyWorkspace { .. }
+            | Self::LoadNotReached { .. } => false,
         }
     }
 }

@@ -19,7 +19,9 @@
 //! assert_eq!(shape.sections().len(), 2); // 0.05 m straight, then 0.05 m curved
 //! ```
 
+mod accuracy;
 mod backbone;
+mod batch;
 mod bending;
 mod breakpoints;
 mod clearance;
@@ -30,9 +32,12 @@ mod jacobian;
 mod loaded;
 mod loaded_jacobian;
 mod low_discrepancy;
+mod model;
+mod obj;
 mod ode;
 mod robot;
 mod sections;
+mod shape;
 mod shooting;
 mod stability;
 mod torsion;
@@ -41,13 +46,15 @@ mod translation_box;
 mod tube;
 mod workspace;
 
-pub use crate::backbone::BackbonePoint;
-pub use crate::bending::{BendingShape, bending_tip};
-pub use crate::clearance::{Clearance, Obstacles, outer_tube_at};
-pub use crate::error::MechanicsError;
-pub use crate::ik::{
-    CLEARANCE_SAMPLES, IkModel, IkOptions, IkSolution, IkTarget, InverseKinematics,
+pub use crate::accuracy::{
+    ACCURATE_LOADED_TOLERANCE, ACCURATE_TORSION_TOLERANCE, Accuracy, ModelJacobian, tip_jacobian,
 };
+pub use crate::backbone::BackbonePoint;
+pub use crate::batch::{BatchResult, BatchSolver, MAX_RUN, RUNS};
+pub use crate::bending::{BendingShape, bending_tip};
+pub use crate::clearance::{Clearance, MAX_COORDINATE, Obstacles, outer_tube_at};
+pub use crate::error::MechanicsError;
+pub use crate::ik::{CLEARANCE_SAMPLES, IkOptions, IkSolution, IkTarget, InverseKinematics};
 pub use crate::jacobian::{
     ActuationMatrix, MAX_ACTUATIONS, PrecurvatureMatrix, TipJacobian, bending_jacobian,
 };
@@ -56,8 +63,11 @@ pub use crate::loaded::{
 };
 pub use crate::loaded_jacobian::{LoadedJacobian, loaded_jacobian};
 pub use crate::low_discrepancy::{MAX_DIMENSION, PointSequence, Sequence};
+pub use crate::model::{ModelKind, Options};
+pub use crate::obj::ObjProblem;
 pub use crate::robot::{Actuation, Configuration, Robot};
 pub use crate::sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
+pub use crate::shape::{EquilibriumSummary, LoadedShape, Shape, ShapeSection, solve_shape};
 pub use crate::stability::{
     PairStability, SCurvePoint, anti_aligned_stability, coupling, has_fold, lambda_critical,
     pair_stability, s_curve,
@@ -70,8 +80,8 @@ pub use crate::torsion_jacobian::torsion_jacobian;
 pub use crate::translation_box::TranslationBox;
 pub use crate::tube::Tube;
 pub use crate::workspace::{
-    ActuationSpace, Excluded, Extent, TipSample, VoxelVolume, Workspace, WorkspaceModel,
-    default_voxel_size,
+    ActuationSpace, CloudClearance, Excluded, Extent, TipSample, VoxelVolume, Workspace,
+    WorkspaceSummary, default_voxel_size,
 };
 
 pub(crate) use crate::ode::{DormandPrince, System};

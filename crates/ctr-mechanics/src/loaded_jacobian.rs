@@ -15,8 +15,8 @@
 use nalgebra::{Isometry3, Vector6};
 
 use crate::{
-    Actuation, Load, LoadedEquilibrium, LoadedModel, LoadedOptions, MAX_TUBES, MechanicsError,
-    Robot, TipJacobian,
+    Actuation, Load, LoadedEquilibrium, LoadedModel, MAX_TUBES, MechanicsError, Options, Robot,
+    TipJacobian,
 };
 
 /// The loaded Jacobian and its estimated relative error.
@@ -47,12 +47,12 @@ fn perturbed_tip(
     robot: &Robot,
     actuation: &Actuation,
     load: &Load,
-    options: LoadedOptions,
+    options: &Options,
     eq: &LoadedEquilibrium,
     parameter: Parameter,
     delta: f64,
 ) -> Result<Isometry3<f64>, MechanicsError> {
-    let mut a = actuation.clone();
+    let mut a = *actuation;
     let mut tubes = robot.tubes().to_vec();
     match parameter {
         Parameter::Rotation(i) => a.rotations_mut()[i] += delta,
@@ -84,7 +84,7 @@ fn central_difference(
     robot: &Robot,
     actuation: &Actuation,
     load: &Load,
-    options: LoadedOptions,
+    options: &Options,
     eq: &LoadedEquilibrium,
     (parameter, h): (Parameter, f64),
 ) -> Result<Vector6<f64>, MechanicsError> {
@@ -100,7 +100,7 @@ pub fn loaded_jacobian(
     actuation: &Actuation,
     load: &Load,
     eq: &LoadedEquilibrium,
-    options: LoadedOptions,
+    options: &Options,
 ) -> Result<LoadedJacobian, MechanicsError> {
     let n = robot.len().min(MAX_TUBES);
     let mut fine = TipJacobian::zero(n, eq.tip);
@@ -136,7 +136,7 @@ pub(crate) fn loaded_actuation_jacobian(
     actuation: &Actuation,
     load: &Load,
     eq: &LoadedEquilibrium,
-    options: LoadedOptions,
+    options: &Options,
 ) -> Result<TipJacobian, MechanicsError> {
     let n = robot.len().min(MAX_TUBES);
     let mut jacobian = TipJacobian::zero(n, eq.tip);

@@ -276,7 +276,7 @@ fn invalid_meshes_are_rejected_with_the_numbers() {
     let mut bad = tri.clone();
     bad[1].y = f64::NAN;
     match Obstacles::new(bad, vec![[0, 1, 2]]).unwrap_err() {
-        MechanicsError::NonFiniteVertex {
+        MechanicsError::InvalidVertex {
             vertex: 1,
             axis: 1,
             value,

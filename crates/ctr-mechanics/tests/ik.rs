@@ -6,8 +6,8 @@ mod common;
 
 use common::{Rng, three_tubes};
 use ctr_mechanics::{
-    Actuation, BendingShape, CLEARANCE_SAMPLES, IkModel, IkOptions, IkTarget, InverseKinematics,
-    Load, LoadedModel, LoadedOptions, Obstacles, Robot, TorsionModel, TorsionOptions,
+    Actuation, BendingShape, CLEARANCE_SAMPLES, IkOptions, IkTarget, InverseKinematics, Load,
+    LoadedModel, ModelKind, Obstacles, Options, Robot, TorsionModel, TorsionOptions,
     TranslationBox, bending_tip,
 };
 use nalgebra::{Point3, Vector3};
@@ -35,7 +35,13 @@ fn home() -> Actuation {
 #[test]
 fn bending_ik_reaches_random_reachable_targets() {
     let robot = three_tubes();
-    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let ik = InverseKinematics::new(
+        &robot,
+        &ModelKind::Bending,
+        &Options::default(),
+        IkOptions::default(),
+    )
+    .unwrap();
     let mut rng = Rng::new(2024);
     let trials = 200;
     let mut reached = 0;
@@ -64,7 +70,13 @@ fn bending_ik_reaches_random_reachable_targets() {
 #[test]
 fn bending_ik_with_direction_reaches_position_and_tangent() {
     let robot = three_tubes();
-    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let ik = InverseKinematics::new(
+        &robot,
+        &ModelKind::Bending,
+        &Options::default(),
+        IkOptions::default(),
+    )
+    .unwrap();
     let mut rng = Rng::new(99);
     let trials = 40;
     let mut reached = 0;
@@ -90,7 +102,13 @@ fn bending_ik_with_direction_reaches_position_and_tangent() {
 #[test]
 fn unreachable_target_returns_the_closest_point() {
     let robot = three_tubes();
-    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let ik = InverseKinematics::new(
+        &robot,
+        &ModelKind::Bending,
+        &Options::default(),
+        IkOptions::default(),
+    )
+    .unwrap();
     // 40 mm off the axis at the plate: out of reach (the exposed tubes curve away from
     // the plate, never back to it this far out).
     let target = IkTarget {
@@ -118,7 +136,13 @@ fn unreachable_target_returns_the_closest_point() {
 #[test]
 fn path_following_is_warm_started_and_reaches_every_row() {
     let robot = three_tubes();
-    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let ik = InverseKinematics::new(
+        &robot,
+        &ModelKind::Bending,
+        &Options::default(),
+        IkOptions::default(),
+    )
+    .unwrap();
     // Targets along the tip path of a smooth actuation sweep.
     let targets: Vec<IkTarget> = (0..20)
         .map(|k| {
@@ -175,9 +199,14 @@ fn ik_keeps_the_minimum_clearance() {
         }
         tested += 1;
         let minimum = 0.5 * c_goal;
-        let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default())
-            .unwrap()
-            .with_clearance(&obstacles, minimum);
+        let ik = InverseKinematics::new(
+            &robot,
+            &ModelKind::Bending,
+            &Options::default(),
+            IkOptions::default(),
+        )
+        .unwrap()
+        .with_clearance(&obstacles, minimum);
         let target = IkTarget {
             position: bending_tip(&robot, &goal).translation.vector,
             direction: None,
@@ -191,9 +220,14 @@ fn ik_keeps_the_minimum_clearance() {
     }
     // A target 1 mm from the wall cannot be reached with 5 mm clearance: the closest
     // admissible point is returned instead, not an error.
-    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default())
-        .unwrap()
-        .with_clearance(&obstacles, 5e-3);
+    let ik = InverseKinematics::new(
+        &robot,
+        &ModelKind::Bending,
+        &Options::default(),
+        IkOptions::default(),
+    )
+    .unwrap()
+    .with_clearance(&obstacles, 5e-3);
     let target = IkTarget {
         position: Vector3::new(0.0, -0.029, 0.12),
         direction: None,
@@ -213,7 +247,8 @@ fn torsion_ik_reaches_stable_reachable_targets() {
         restarts: 4,
         ..IkOptions::default()
     };
-    let ik = InverseKinematics::new(&robot, IkModel::Torsion(options), ik_options).unwrap();
+    let ik = InverseKinematics::new(&robot, &ModelKind::Torsion, &Options::default(), ik_options)
+        .unwrap();
     let mut rng = Rng::new(77);
     let (mut trials, mut reached) = (0, 0);
     while trials < 12 {
@@ -232,7 +267,7 @@ fn torsion_ik_reaches_stable_reachable_targets() {
         // The result is what `ctr shape` would return at that actuation.
         let model = TorsionModel::new(&robot, &result.actuation, options);
         let least = model
-            .solve(&result.actuation.rotations())
+            .solve(result.actuation.rotations())
             .unwrap()
             .equilibrium;
         assert!((least.tip.translation.vector - result.tip.translation.vector).norm() < 1e-8);
@@ -259,17 +294,18 @@ fn loaded_ik_reaches_targets_under_gravity_and_a_tip_force() {
         gravity: Vector3::new(0.0, -9.81, 0.0),
         ..Load::default()
     };
-    let options = LoadedOptions::default();
+    let options = Options::default();
     let ik_options = IkOptions {
         restarts: 3,
         ..IkOptions::default()
     };
-    let ik = InverseKinematics::new(&robot, IkModel::Loaded(load, options), ik_options).unwrap();
+    let ik =
+        InverseKinematics::new(&robot, &ModelKind::Loaded(load), &options, ik_options).unwrap();
     let mut rng = Rng::new(41);
     let (mut trials, mut reached) = (0, 0);
     while trials < 6 {
         let goal = random_actuation(&robot, &mut rng);
-        let model = LoadedModel::new(&robot, &goal, &load, options).unwrap();
+        let model = LoadedModel::new(&robot, &goal, &load, &options).unwrap();
         let solution = model.solve(goal.rotations()).unwrap();
         trials += 1;
         let target = IkTarget {
@@ -280,16 +316,16 @@ fn loaded_ik_reaches_targets_under_gravity_and_a_tip_force() {
         robot.check(&result.actuation).unwrap();
         let eq = result.loaded.unwrap();
         assert!(eq.is_stable() && result.equilibrium.is_none());
-        let model = LoadedModel::new(&robot, &result.actuation, &load, options).unwrap();
+        let model = LoadedModel::new(&robot, &result.actuation, &load, &options).unwrap();
         let least = model
-            .solve(&result.actuation.rotations())
+            .solve(result.actuation.rotations())
             .unwrap()
             .equilibrium;
         assert!((least.tip.translation.vector - result.tip.translation.vector).norm() < 1e-8);
         if result.reached {
             reached += 1;
             let unloaded = TorsionModel::new(&robot, &result.actuation, TorsionOptions::default())
-                .solve(&result.actuation.rotations())
+                .solve(result.actuation.rotations())
                 .unwrap()
                 .equilibrium;
             let sag = (unloaded.tip.translation.vector - target.position).norm();

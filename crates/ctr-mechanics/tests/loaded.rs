@@ -8,19 +8,22 @@ mod common;
 
 use common::{Rng, random_actuation, random_three, three_tubes, tube};
 use ctr_mechanics::{
-    Actuation, Load, LoadedModel, LoadedOptions, MechanicsError, Robot, TorsionModel,
+    Actuation, Load, LoadedModel, LoadedOptions, MechanicsError, Options, Robot, TorsionModel,
     TorsionOptions,
 };
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-fn options(tolerance: f64) -> LoadedOptions {
-    LoadedOptions {
-        tolerance,
+fn options(tolerance: f64) -> Options {
+    Options {
         torsion: TorsionOptions {
             tolerance,
             ..TorsionOptions::default()
         },
-        ..LoadedOptions::default()
+        loaded: LoadedOptions {
+            tolerance,
+            ..LoadedOptions::default()
+        },
+        ..Options::default()
     }
 }
 
@@ -38,7 +41,7 @@ fn zero_load_reproduces_the_torsion_model() {
             },
         );
         let sol = torsion.solve(act.rotations()).unwrap();
-        let model = LoadedModel::new(&robot, &act, &Load::default(), options(1e-12)).unwrap();
+        let model = LoadedModel::new(&robot, &act, &Load::default(), &options(1e-12)).unwrap();
         let loaded = model.solve(act.rotations()).unwrap();
         let eq = loaded.equilibrium;
         let d = (eq.tip.translation.vector - sol.equilibrium.tip.translation.vector).norm();
@@ -74,7 +77,7 @@ fn cantilever(exposed: f64) -> (Robot, Actuation) {
 }
 
 fn solve_with(robot: &Robot, act: &Actuation, load: Load) -> ctr_mechanics::LoadedEquilibrium {
-    let model = LoadedModel::new(robot, act, &load, options(1e-11)).unwrap();
+    let model = LoadedModel::new(robot, act, &load, &options(1e-11)).unwrap();
     model.solve(act.rotations()).unwrap().equilibrium
 }
 
@@ -206,7 +209,7 @@ fn global_equilibrium_with_gravity_and_a_tip_wrench() {
         gravity: Vector3::new(0.0, -9.81, 0.0),
         distributed_force: Vector3::zeros(),
     };
-    let model = LoadedModel::new(&robot, &act, &load, options(1e-10)).unwrap();
+    let model = LoadedModel::new(&robot, &act, &load, &options(1e-10)).unwrap();
     let eq = model.solve(act.rotations()).unwrap().equilibrium;
     // ∫ f ds = g Σ ρ_i A_i × (exposed length of tube i).
     let mut weight = Vector3::zeros();
@@ -260,7 +263,7 @@ fn compliance_by_differences(
     load: Load,
     h: [f64; 2],
 ) -> Matrix6<f64> {
-    let base = LoadedModel::new(robot, act, &load, options(1e-11)).unwrap();
+    let base = LoadedModel::new(robot, act, &load, &options(1e-11)).unwrap();
     let eq = base.solve(act.rotations()).unwrap().equilibrium;
     let mut c = Matrix6::zeros();
     for col in 0..6 {
@@ -272,7 +275,7 @@ fn compliance_by_differences(
             } else {
                 l.tip_moment[col - 3] += sign * h[1];
             }
-            let m = LoadedModel::new(robot, act, &l, options(1e-11)).unwrap();
+            let m = LoadedModel::new(robot, act, &l, &options(1e-11)).unwrap();
             let e = m.solve_near(act.rotations(), &eq).unwrap();
             tips.push(e.tool_frame());
         }
@@ -309,7 +312,7 @@ fn compliance_matches_central_differences_and_is_symmetric_without_tip_moment() 
             false,
         ),
     ] {
-        let model = LoadedModel::new(&robot, &act, &load, options(1e-11)).unwrap();
+        let model = LoadedModel::new(&robot, &act, &load, &options(1e-11)).unwrap();
         let eq = model.solve(act.rotations()).unwrap().equilibrium;
         let c = model.compliance(&eq).unwrap();
         let fd = compliance_by_differences(&robot, &act, load, [1e-4, 1e-6]);
@@ -350,7 +353,7 @@ fn axial_compression_loses_stability_at_the_euler_load() {
             tip_force: Vector3::new(0.0, 0.0, -fraction * critical),
             ..Load::default()
         };
-        let model = LoadedModel::new(&robot, &act, &load, options(1e-10)).unwrap();
+        let model = LoadedModel::new(&robot, &act, &load, &options(1e-10)).unwrap();
         let torsion = model.torsion().solve(act.rotations()).unwrap().equilibrium;
         let eq = model.solve_from(act.rotations(), &torsion).unwrap();
         // Straight: cos(L √(P/EI)) per bending plane (linearised rod), 1 for the twist.
@@ -372,7 +375,7 @@ fn bad_loads_are_rejected_by_name() {
         tip_force: Vector3::new(f64::NAN, 0.0, 0.0),
         ..Load::default()
     };
-    let err = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap_err();
+    let err = LoadedModel::new(&robot, &act, &load, &Options::default()).unwrap_err();
     assert!(matches!(
         err,
         MechanicsError::InvalidLoad {
@@ -385,7 +388,7 @@ fn bad_loads_are_rejected_by_name() {
         gravity: Vector3::new(0.0, 0.0, -9.81),
         ..Load::default()
     };
-    let err = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap_err();
+    let err = LoadedModel::new(&robot, &act, &load, &Options::default()).unwrap_err();
     assert_eq!(err, MechanicsError::MissingDensity { index: 0 });
     assert!(err.to_string().starts_with("tubes[0].density"));
 }
@@ -403,10 +406,13 @@ fn a_load_beyond_reach_reports_the_fraction_reached() {
         &robot,
         &act,
         &load,
-        LoadedOptions {
-            min_load_step: 0.25,
-            max_iterations: 2,
-            ..LoadedOptions::default()
+        &Options {
+            loaded: LoadedOptions {
+                min_load_step: 0.25,
+                max_iterations: 2,
+                ..LoadedOptions::default()
+            },
+            ..Options::default()
         },
     )
     .unwrap();
@@ -426,7 +432,7 @@ fn warm_starts_along_a_trajectory_agree_with_cold_solves() {
         gravity: Vector3::new(0.0, -9.81, 0.0),
         ..Load::default()
     };
-    let model = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap();
+    let model = LoadedModel::new(&robot, &act, &load, &Options::default()).unwrap();
     let mut previous = model.solve(act.rotations()).unwrap().equilibrium;
     for step in 1..=10 {
         let rotations: Vec<f64> = act
@@ -631,7 +637,7 @@ fn forward_integration_from_the_base_meets_the_distal_conditions() {
         gravity: Vector3::new(0.0, -9.81, 0.0),
         distributed_force: Vector3::zeros(),
     };
-    let model = LoadedModel::new(&robot, &act, &load, options(1e-12)).unwrap();
+    let model = LoadedModel::new(&robot, &act, &load, &options(1e-12)).unwrap();
     let eq = model.solve(act.rotations()).unwrap().equilibrium;
     let u0: Vec<f64> = (0..n).map(|i| eq.base_twist_rates[i]).collect();
     let (p, r, force, moment, tip_u) = forward_loaded(
@@ -684,12 +690,12 @@ fn every_random_actuation_solves_under_gravity_and_a_tip_force() {
         if robot.check(&act).is_err() {
             continue;
         }
-        let model = LoadedModel::new(&robot, &act, &load, LoadedOptions::default()).unwrap();
+        let model = LoadedModel::new(&robot, &act, &load, &Options::default()).unwrap();
         let eq = model
             .solve(act.rotations())
             .unwrap_or_else(|e| panic!("{act:?}: {e}"))
             .equilibrium;
-        let fine = LoadedModel::new(&robot, &act, &load, options(1e-10)).unwrap();
+        let fine = LoadedModel::new(&robot, &act, &load, &options(1e-10)).unwrap();
         let eq_fine = fine.solve(act.rotations()).unwrap().equilibrium;
         let d = (eq.tip.translation.vector - eq_fine.tip.translation.vector).norm();
         assert!(

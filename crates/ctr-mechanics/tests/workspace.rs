@@ -8,8 +8,8 @@ mod common;
 
 use common::{Rng, tube};
 use ctr_mechanics::{
-    Actuation, ActuationSpace, Excluded, Extent, Load, LoadedOptions, MechanicsError,
-    PointSequence, Robot, Sequence, TorsionOptions, VoxelVolume, Workspace, WorkspaceModel,
+    Actuation, ActuationSpace, Excluded, Extent, Load, MechanicsError, ModelKind, Options,
+    PointSequence, Robot, Sequence, VoxelVolume, Workspace,
 };
 use nalgebra::{Point3, Vector3};
 
@@ -159,7 +159,8 @@ fn two_tube_cloud_at_fixed_rotations_matches_the_arc_formulas() {
             &robot,
             space.clone(),
             PointSequence::new(Sequence::Sobol, 2),
-            WorkspaceModel::Bending,
+            &ModelKind::Bending,
+            &Options::default(),
         );
         let samples: Vec<_> = (0..512).map(|i| workspace.evaluate(i).unwrap()).collect();
         for s in &samples {
@@ -189,7 +190,8 @@ fn bending_volume(robot: &Robot, count: u64, h: f64) -> f64 {
         robot,
         space,
         PointSequence::new(Sequence::Sobol, dim),
-        WorkspaceModel::Bending,
+        &ModelKind::Bending,
+        &Options::default(),
     );
     let tips: Vec<Point3<f64>> = (0..count)
         .map(|i| workspace.evaluate(i).unwrap().tip)
@@ -253,7 +255,8 @@ fn torsion_cloud_holds_only_stable_equilibria() {
         &robot,
         space,
         PointSequence::new(Sequence::Halton, 2),
-        WorkspaceModel::Torsion(TorsionOptions::default()),
+        &ModelKind::Torsion,
+        &Options::default(),
     );
     let mut stable = 0;
     let mut unstable = 0;
@@ -293,26 +296,26 @@ fn loaded_workspace_reduces_to_torsion_and_yields_to_a_tip_force() {
         &robot,
         space(),
         sequence(),
-        WorkspaceModel::Torsion(TorsionOptions::default()),
+        &ModelKind::Torsion,
+        &Options::default(),
     );
     let zero = Workspace::new(
         &robot,
         space(),
         sequence(),
-        WorkspaceModel::Loaded(Load::default(), LoadedOptions::default()),
+        &ModelKind::Loaded(Load::default()),
+        &Options::default(),
     );
     let force = Vector3::new(0.02, -0.01, 0.005);
     let pushed = Workspace::new(
         &robot,
         space(),
         sequence(),
-        WorkspaceModel::Loaded(
-            Load {
-                tip_force: force,
-                ..Load::default()
-            },
-            LoadedOptions::default(),
-        ),
+        &ModelKind::Loaded(Load {
+            tip_force: force,
+            ..Load::default()
+        }),
+        &Options::default(),
     );
     let mut compared = 0;
     for i in 1..48 {

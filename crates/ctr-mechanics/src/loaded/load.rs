@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use crate::MechanicsError;
+use crate::{MAX_TUBES, MechanicsError, Robot};
 
 /// External loads, all in the base frame (SI).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -18,8 +18,31 @@ pub struct Load {
 }
 
 impl Load {
-    /// Checks that every component is finite.
-    pub fn validate(&self) -> Result<(), MechanicsError> {
+    /// Checks the load against `robot`: every component finite, and a density for every
+    /// tube when there is gravity. Errors are bad input ([`MechanicsError::InvalidLoad`]
+    /// naming the field, [`MechanicsError::MissingDensity`] naming the tube).
+    ///
+    /// ```
+    /// use ctr_mechanics::{Load, MechanicsError, Robot, Tube};
+    /// let tube = Tube { outer_diameter: 1e-3, inner_diameter: 0.8e-3, youngs_modulus: 60e9,
+    ///     poisson_ratio: 0.3, straight_length: 0.1, curved_length: 0.05, curvature: 10.0,
+    ///     density: None };
+    /// let robot = Robot::new(vec![tube]).unwrap();
+    /// let push = Load { tip_force: [0.0, 0.01, 0.0].into(), ..Load::default() };
+    /// assert!(push.check(&robot).is_ok());
+    /// let sag = Load { gravity: [0.0, -9.81, 0.0].into(), ..Load::default() };
+    /// assert_eq!(sag.check(&robot), Err(MechanicsError::MissingDensity { index: 0 }));
+    /// ```
+    pub fn check(&self, robot: &Robot) -> Result<(), MechanicsError> {
+        self.masses_per_length(robot).map(|_| ())
+    }
+
+    /// Each tube's mass per length ρ_i A_i (kg/m, 0 without a density), after
+    /// [`Load::check`]'s tests.
+    pub(crate) fn masses_per_length(
+        &self,
+        robot: &Robot,
+    ) -> Result<[f64; MAX_TUBES], MechanicsError> {
         for (field, v) in [
             ("tip_force", &self.tip_force),
             ("tip_moment", &self.tip_moment),
@@ -30,7 +53,21 @@ impl Load {
                 return Err(MechanicsError::InvalidLoad { field, value });
             }
         }
-        Ok(())
+        let gravity = self.gravity.iter().any(|g| *g != 0.0);
+        let mut mass = [0.0; MAX_TUBES];
+        for (i, tube) in robot.tubes().iter().enumerate().take(MAX_TUBES) {
+            match tube.density {
+                Some(rho) => {
+                    let area = std::f64::consts::PI
+                        * (tube.outer_diameter.powi(2) - tube.inner_diameter.powi(2))
+                        / 4.0;
+                    mass[i] = rho * area;
+                }
+                None if gravity => return Err(MechanicsError::MissingDensity { index: i }),
+                None => {}
+            }
+        }
+        Ok(mass)
     }
 
     /// Whether every component is zero.

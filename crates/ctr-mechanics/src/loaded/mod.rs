@@ -103,13 +103,14 @@ use nalgebra::Vector3;
 
 use crate::coefficients::{Coefficients, section_coefficients, torsional_stiffnesses};
 use crate::{
-    Actuation, MAX_SECTIONS, MAX_TUBES, MechanicsError, Robot, Sections, TorsionModel, TubeVector,
+    Actuation, MAX_SECTIONS, MAX_TUBES, MechanicsError, Options, Robot, Sections, TorsionModel,
+    TubeVector,
 };
 
 /// The loaded model of one robot at one set of translations under one load.
 ///
 /// ```
-/// use ctr_mechanics::{Actuation, Load, LoadedModel, LoadedOptions, Robot, Tube};
+/// use ctr_mechanics::{Actuation, Load, LoadedModel, Options, Robot, Tube};
 /// use nalgebra::Vector3;
 /// // A straight wire, 0.1 m exposed, with a small sideways tip force: δ ≈ F L³ / (3 EI).
 /// let wire = Tube { outer_diameter: 1e-3, inner_diameter: 0.0, youngs_modulus: 60e9,
@@ -118,7 +119,7 @@ use crate::{
 /// let robot = Robot::new(vec![wire]).unwrap();
 /// let actuation = Actuation::new(&[0.0], &[-0.1]).unwrap();
 /// let load = Load { tip_force: Vector3::new(1e-3, 0.0, 0.0), ..Load::default() };
-/// let model = LoadedModel::new(&robot, &actuation, &load, LoadedOptions::default()).unwrap();
+/// let model = LoadedModel::new(&robot, &actuation, &load, &Options::default()).unwrap();
 /// let eq = model.solve(actuation.rotations()).unwrap().equilibrium;
 /// let ei = wire.bending_stiffness();
 /// let beam = 1e-3 * 0.1_f64.powi(3) / (3.0 * ei);
@@ -145,32 +146,17 @@ pub struct LoadedModel {
 }
 
 impl LoadedModel {
-    /// The model of `robot` at the translations of `actuation` under `load`. The actuation
-    /// must have passed [`Robot::check`]. Errors: a non-finite load component, or gravity
-    /// with a tube that has no `density`.
+    /// The model of `robot` at the translations of `actuation` under `load`, solved with
+    /// `options.loaded` (its unloaded starts with `options.torsion`). The actuation must
+    /// have passed [`Robot::check`]. Errors: those of [`Load::check`].
     pub fn new(
         robot: &Robot,
         actuation: &Actuation,
         load: &Load,
-        options: LoadedOptions,
+        options: &Options,
     ) -> Result<Self, MechanicsError> {
-        load.validate()?;
-        let tubes = robot.tubes();
-        let n = tubes.len().min(MAX_TUBES);
-        let gravity = load.gravity.iter().any(|g| *g != 0.0);
-        let mut mass = [0.0; MAX_TUBES];
-        for (i, tube) in tubes.iter().enumerate().take(n) {
-            match tube.density {
-                Some(rho) => {
-                    let area = std::f64::consts::PI
-                        * (tube.outer_diameter.powi(2) - tube.inner_diameter.powi(2))
-                        / 4.0;
-                    mass[i] = rho * area;
-                }
-                None if gravity => return Err(MechanicsError::MissingDensity { index: i }),
-                None => {}
-            }
-        }
+        let mass = load.masses_per_length(robot)?;
+        let n = robot.len().min(MAX_TUBES);
         let sections = Sections::new(robot, actuation);
         let coefficients = section_coefficients(robot, &sections, n);
         let mut distributed = [Vector3::zeros(); MAX_SECTIONS];
@@ -204,7 +190,7 @@ impl LoadedModel {
             moment_scale: stiffness / length,
             force_scale: stiffness / (length * length),
             load: *load,
-            options,
+            options: options.loaded,
             torsion: TorsionModel::new(robot, actuation, options.torsion),
             sections,
         })

@@ -3,12 +3,12 @@
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use super::state::UnknownMatrix;
-use crate::{Equilibrium, TorsionOptions, TubeVector};
+use crate::{Equilibrium, TubeVector};
 
 /// Accuracy and effort of the loaded solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoadedOptions {
-    /// Integration tolerance per step (as [`TorsionOptions::tolerance`]).
+    /// Integration tolerance per step (as [`crate::TorsionOptions::tolerance`]).
     pub tolerance: f64,
     /// Newton stops when every residual (rad) is below this.
     pub newton_tolerance: f64,
@@ -16,8 +16,6 @@ pub struct LoadedOptions {
     pub max_iterations: usize,
     /// Continuation gives up below this fraction of the load per step.
     pub min_load_step: f64,
-    /// Options of the unloaded torsion model that provides the starts.
-    pub torsion: TorsionOptions,
 }
 
 impl Default for LoadedOptions {
@@ -27,7 +25,6 @@ impl Default for LoadedOptions {
             newton_tolerance: 1e-10,
             max_iterations: 25,
             min_load_step: 1.0 / 1024.0,
-            torsion: TorsionOptions::default(),
         }
     }
 }

@@ -1,0 +1,291 @@
+//! One damped least-squares descent of inverse kinematics (module docs of [`super`]): the
+//! model and its Jacobian at each iterate, the clearance rule, the step in the solver's
+//! coordinates (rotations, then the translation box), and the least-energy check of the
+//! result.
+
+use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
+
+use super::{ClearanceConstraint, IkSolution, IkTarget, InverseKinematics, wrap};
+use crate::accuracy::state_jacobian;
+use crate::model::{self, State};
+use crate::{
+    Actuation, Clearance, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, ModelKind, TipJacobian,
+};
+
+/// A model evaluation at one point.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Evaluation {
+    jacobian: TipJacobian,
+    equilibrium: State,
+    clearance: Option<Clearance>,
+    residual: SVector<f64, 6>,
+    cost: f64,
+}
+
+impl InverseKinematics<'_> {
+    /// Writes the actuation of point `z` into `actuation` (sized already: no allocation).
+    fn write_actuation(&self, z: &[f64; MAX_ACTUATIONS], actuation: &mut Actuation) {
+        let n = self.bounds.len();
+        let mut x = [0.0; MAX_TUBES];
+        x[..n].copy_from_slice(&z[n..2 * n]);
+        let beta = self.bounds.translations(&x);
+        actuation.rotations_mut().copy_from_slice(&z[..n]);
+        actuation.translations_mut().copy_from_slice(&beta[..n]);
+    }
+
+    fn residual(&self, target: &IkTarget, tip: &Isometry3<f64>) -> SVector<f64, 6> {
+        let mut r = SVector::<f64, 6>::zeros();
+        let p = tip.translation.vector;
+        r.fixed_rows_mut::<3>(0).copy_from(&(target.position - p));
+        if let Some(d) = target.direction {
+            let t = tip.rotation * Vector3::z();
+            r.fixed_rows_mut::<3>(3)
+                .copy_from(&(self.options.direction_weight * (d - t)));
+        }
+        r
+    }
+
+    /// The model at `actuation` (warm-started from `warm` where given), its Jacobian at
+    /// the solver's tolerance and, under a clearance constraint, its clearance; an error
+    /// where the equilibrium is unstable or the clearance too small.
+    pub(super) fn evaluate(
+        &self,
+        target: &IkTarget,
+        actuation: &Actuation,
+        warm: Option<&State>,
+    ) -> Result<Evaluation, MechanicsError> {
+        let solved = match warm {
+            Some(previous) => {
+                model::solve_near(self.robot, actuation, &self.model, &self.solver, previous)?
+            }
+            None => model::solve(self.robot, actuation, &self.model, &self.solver)?,
+        };
+        let state = solved.state;
+        match state {
+            State::Torsion(eq) if !eq.is_stable() => {
+                return Err(MechanicsError::NoStableEquilibrium { found: 1 });
+            }
+            State::Loaded(eq) if !eq.is_stable() => {
+                return Err(MechanicsError::NoStableLoadedEquilibrium { found: 1 });
+            }
+            _ => {}
+        }
+        let jacobian = state_jacobian(self.robot, actuation, &self.model, &self.solver, &state)?;
+        let clearance = match &self.clearance {
+            None => None,
+            Some(constraint) => Some(self.clearance_of(constraint, actuation, &state)?),
+        };
+        let residual = self.residual(target, &jacobian.tip);
+        Ok(Evaluation {
+            jacobian,
+            equilibrium: state,
+            clearance,
+            residual,
+            cost: residual.norm_squared(),
+        })
+    }
+
+    /// The clearance at `actuation`, an error if below the minimum.
+    fn clearance_of(
+        &self,
+        constraint: &ClearanceConstraint<'_>,
+        actuation: &Actuation,
+        state: &State,
+    ) -> Result<Clearance, MechanicsError> {
+        let backbone = model::backbone(
+            self.robot,
+            actuation,
+            &self.model,
+            &self.solver,
+            state,
+            self.options.clearance_samples,
+        )?;
+        match constraint
+            .obstacles
+            .clearance(self.robot, actuation, &backbone)
+        {
+            Some(c) if c.distance >= constraint.minimum => Ok(c),
+            other => Err(MechanicsError::ClearanceBelowMinimum {
+                clearance: other.map_or(f64::NAN, |c| c.distance),
+                minimum: constraint.minimum,
+            }),
+        }
+    }
+
+    /// ∂(p, w·t)/∂z in the solver's coordinates (α, then the box coordinates).
+    fn model_jacobian(&self, target: &IkTarget, e: &Evaluation) -> SMatrix<f64, 6, MAX_ACTUATIONS> {
+        let n = self.bounds.len();
+        let j = &e.jacobian.actuation;
+        let mut a = SMatrix::<f64, 6, MAX_ACTUATIONS>::zeros();
+        for c in 0..n {
+            a.set_column(c, &j.column(c).into_owned());
+        }
+        // β_i = x_0 − Σ_{1≤k≤i} d_k.
+        let mut tail = SVector::<f64, 6>::zeros();
+        for i in (0..n).rev() {
+            tail += j.column(n + i);
+            if i == 0 {
+                a.set_column(n, &tail);
+            } else {
+                a.set_column(n + i, &(-tail));
+            }
+        }
+        if target.direction.is_some() {
+            // Rows 3..6: w·∂t = w·(ω × t) = −w·[t]× ω.
+            let t = e.jacobian.tip.rotation * Vector3::z();
+            let w = self.options.direction_weight;
+            for c in 0..2 * n {
+                let omega = Vector3::new(a[(3, c)], a[(4, c)], a[(5, c)]);
+                let dt = w * omega.cross(&t);
+                a[(3, c)] = dt.x;
+                a[(4, c)] = dt.y;
+                a[(5, c)] = dt.z;
+            }
+        } else {
+            for c in 0..2 * n {
+                for r in 3..6 {
+                    a[(r, c)] = 0.0;
+                }
+            }
+        }
+        a
+    }
+
+    fn within(&self, target: &IkTarget, tip: &Isometry3<f64>, fraction: f64) -> bool {
+        let (residual, direction, _) = self.reached(target, tip);
+        residual <= fraction * self.options.tolerance
+            && direction.is_none_or(|e| e <= fraction * self.options.direction_tolerance)
+    }
+
+    fn reached(&self, target: &IkTarget, tip: &Isometry3<f64>) -> (f64, Option<f64>, bool) {
+        let residual = (target.position - tip.translation.vector).norm();
+        let direction = target.direction.map(|d| {
+            let t = tip.rotation * Vector3::z();
+            t.cross(&d).norm().atan2(t.dot(&d))
+        });
+        let reached = residual <= self.options.tolerance
+            && direction.is_none_or(|e| e <= self.options.direction_tolerance);
+        (residual, direction, reached)
+    }
+
+    /// One damped least-squares descent from `z`.
+    pub(super) fn descend(
+        &self,
+        target: &IkTarget,
+        mut z: [f64; MAX_ACTUATIONS],
+        warm: Option<&State>,
+    ) -> Result<(IkSolution, usize), MechanicsError> {
+        let n = self.bounds.len();
+        let m = 2 * n;
+        let mut actuation = Actuation::zeros(n);
+        self.write_actuation(&z, &mut actuation);
+        let mut current = self.evaluate(target, &actuation, warm)?;
+        let mut lambda = 1e-3;
+        let mut iterations = 0;
+        let mut stalls = 0;
+        while iterations < self.options.max_iterations {
+            // Polish to 1 % of the tolerances while it is cheap (quadratic convergence).
+            if self.within(target, &current.jacobian.tip, 0.01) {
+                break;
+            }
+            iterations += 1;
+            let a = self.model_jacobian(target, &current);
+            let mut normal = a.transpose() * a;
+            let g = a.transpose() * current.residual;
+            let scale = (0..m)
+                .map(|k| normal[(k, k)])
+                .fold(0.0, f64::max)
+                .max(1e-300);
+            for k in 0..MAX_ACTUATIONS {
+                if k < m {
+                    normal[(k, k)] += lambda * (normal[(k, k)] + 1e-9 * scale);
+                } else {
+                    normal[(k, k)] = 1.0;
+                }
+            }
+            let Some(step) = normal.cholesky().map(|c| c.solve(&g)) else {
+                lambda *= 4.0;
+                continue;
+            };
+            let mut trial = z;
+            for k in 0..m {
+                trial[k] += step[k];
+            }
+            let mut x = [0.0; MAX_TUBES];
+            x[..n].copy_from_slice(&trial[n..m]);
+            self.bounds.clamp(&mut x);
+            trial[n..m].copy_from_slice(&x[..n]);
+            self.write_actuation(&trial, &mut actuation);
+            let evaluation = self
+                .evaluate(target, &actuation, Some(&current.equilibrium))
+                .ok();
+            match evaluation {
+                Some(e) if e.cost < current.cost => {
+                    let decrease = current.cost - e.cost;
+                    stalls = if decrease <= 1e-12 * current.cost {
+                        stalls + 1
+                    } else {
+                        0
+                    };
+                    current = e;
+                    z = trial;
+                    // Wrap the rotations (and the tip angles with them).
+                    for (i, angle) in z.iter_mut().enumerate().take(n) {
+                        let wrapped = wrap(*angle);
+                        let shift = wrapped - *angle;
+                        *angle = wrapped;
+                        current.equilibrium.shift_rotation(i, shift);
+                    }
+                    lambda = (lambda / 3.0).max(1e-12);
+                    if stalls >= 3 {
+                        break;
+                    }
+                }
+                _ => {
+                    lambda *= 4.0;
+                    if lambda > 1e12 {
+                        break;
+                    }
+                }
+            }
+        }
+        self.write_actuation(&z, &mut actuation);
+        let mut tip = current.jacobian.tip;
+        let mut equilibrium = current.equilibrium;
+        let mut clearance = current.clearance;
+        // The result is the least-energy stable equilibrium, as `ctr shape` returns.
+        if self.model != ModelKind::Bending {
+            let least = model::solve(self.robot, &actuation, &self.model, &self.solver)?;
+            if (least.tip.translation.vector - tip.translation.vector).norm() > 1e-8 {
+                tip = least.tip;
+                equilibrium = least.state;
+                clearance = match &self.clearance {
+                    Some(c) => self.clearance_of(c, &actuation, &least.state).ok(),
+                    None => None,
+                };
+            }
+        }
+        let (residual, direction_error, reached) = self.reached(target, &tip);
+        Ok((
+            IkSolution {
+                actuation,
+                tip,
+                residual,
+                direction_error,
+                reached,
+                iterations,
+                starts: 1,
+                equilibrium: match equilibrium {
+                    State::Torsion(eq) => Some(eq),
+                    _ => None,
+                },
+                loaded: match equilibrium {
+                    State::Loaded(eq) => Some(eq),
+                    _ => None,
+                },
+                clearance,
+            },
+            iterations,
+        ))
+    }
+}

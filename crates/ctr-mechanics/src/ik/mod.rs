@@ -1,0 +1,356 @@
+//! Inverse kinematics: the actuation (α, β) that puts the tip at a target position, and
+//! optionally points the tip's z axis along a target direction.
+//!
+//! Damped least squares (Levenberg–Marquardt with Marquardt's diagonal scaling and
+//! adaptive damping λ: ÷3 after a step that lowers the cost, ×4 after one that does not)
+//! on the residual r = (p* − p, w·(d* − t)), t = R·e_z the tip tangent and w a length
+//! (m/rad) that weighs direction against position. The Jacobian is
+//! [`crate::bending_jacobian`], [`crate::torsion_jacobian`] or, under a load,
+//! the actuation columns of [`crate::loaded_jacobian`] (central differences of
+//! warm-started solves, without its error estimate), with the direction rows
+//! ∂t = ω × t. Translations move in the box coordinates of [`TranslationBox`] and every
+//! trial point is clamped into the box, so each iterate satisfies SPEC's constraints
+//! (β ≤ 0, bases and tips in order, every tube reaching the plate). Rotations are wrapped
+//! into (−π, π] after each accepted step (the models are 2π-periodic in every α).
+//!
+//! Several starts: the given actuation first, then `restarts` seeded random feasible
+//! actuations, stopping at the first that reaches the target; otherwise the closest point
+//! found is returned with `reached: false` (an unreachable target is not an error).
+//!
+//! Torsion model: every iterate must be a stable equilibrium (S > 0), warm-started from the
+//! previous iterate; a step into an unstable or unsolvable configuration is rejected like
+//! one that raises the cost, so the path the solver follows never crosses a fold (where
+//! the robot would snap). The final actuation is re-solved with the full equilibrium
+//! search, and its least-energy stable equilibrium (the one `ctr shape` returns) is the
+//! result: if the solver had followed another branch, the tip reported is that
+//! least-energy one and the target counts as not reached from this start. The loaded
+//! model ([`crate::ModelKind::Loaded`]: one fixed load, e.g. gravity or a tip force from
+//! tissue) follows the same rules with its own stability test and least-energy equilibrium.
+//!
+//! An optional minimum clearance to obstacles ([`InverseKinematics::with_clearance`],
+//! [`Obstacles::clearance`] of the backbone sampled at [`CLEARANCE_SAMPLES`] points per
+//! section) is a further rejection rule: every accepted point keeps the robot at least
+//! that far from the mesh, and starts that violate it are skipped.
+
+use nalgebra::{Isometry3, Vector3};
+
+use crate::low_discrepancy::{SPLIT_MIX_GAMMA, split_mix_unit};
+use crate::model::State;
+use crate::{
+    Actuation, Clearance, Equilibrium, LoadedEquilibrium, MAX_ACTUATIONS, MAX_TUBES,
+    MechanicsError, ModelKind, Obstacles, Options, Robot, TranslationBox,
+};
+
+mod descent;
+
+/// Backbone points per section where the clearance constraint is evaluated (default of
+/// [`IkOptions::clearance_samples`]).
+pub const CLEARANCE_SAMPLES: usize = 8;
+
+/// A target: a tip position (m, base frame) and optionally a tip direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkTarget {
+    /// Desired tip position (m).
+    pub position: Vector3<f64>,
+    /// Desired tip z axis (any non-zero length; normalised).
+    pub direction: Option<Vector3<f64>>,
+}
+
+/// Tolerances and effort of the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkOptions {
+    /// The target is reached when the position error is at most this (m).
+    pub tolerance: f64,
+    /// … and the direction error at most this (rad), when a direction is asked for.
+    pub direction_tolerance: f64,
+    /// Length weighing direction against position in the residual (m per rad).
+    pub direction_weight: f64,
+    /// Most Levenberg–Marquardt iterations per start.
+    pub max_iterations: usize,
+    /// Random starts tried after the given one.
+    pub restarts: usize,
+    /// Seed of the random starts.
+    pub seed: u64,
+    /// Backbone points per section where a minimum clearance is checked.
+    pub clearance_samples: usize,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-6,
+            direction_tolerance: 1e-6,
+            direction_weight: 0.05,
+            max_iterations: 100,
+            restarts: 8,
+            seed: 1,
+            clearance_samples: CLEARANCE_SAMPLES,
+        }
+    }
+}
+
+/// The result of one inverse-kinematics solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkSolution {
+    /// The actuation found (feasible; rotations in (−π, π]).
+    pub actuation: Actuation,
+    /// The tip frame there.
+    pub tip: Isometry3<f64>,
+    /// Distance from the tip to the target position (m).
+    pub residual: f64,
+    /// Angle between the tip z axis and the target direction (rad), if one was asked for.
+    pub direction_error: Option<f64>,
+    /// Whether both errors are within tolerance.
+    pub reached: bool,
+    /// Iterations spent over all starts.
+    pub iterations: usize,
+    /// Starts tried (the given one, then the random restarts used).
+    pub starts: usize,
+    /// The equilibrium (torsion model).
+    pub equilibrium: Option<Equilibrium>,
+    /// The equilibrium (loaded model).
+    pub loaded: Option<LoadedEquilibrium>,
+    /// The clearance to the obstacles at the solution, when a minimum was asked for.
+    pub clearance: Option<Clearance>,
+}
+
+impl IkSolution {
+    /// S of the equilibrium (None for the bending model).
+    pub fn stability(&self) -> Option<f64> {
+        self.equilibrium
+            .map(|e| e.stability)
+            .or(self.loaded.map(|e| e.stability))
+    }
+}
+
+/// A minimum clearance to obstacles.
+#[derive(Debug, Clone, Copy)]
+struct ClearanceConstraint<'a> {
+    obstacles: &'a Obstacles,
+    minimum: f64,
+}
+
+/// An inverse-kinematics solver for one robot and model.
+#[derive(Debug, Clone)]
+pub struct InverseKinematics<'a> {
+    robot: &'a Robot,
+    model: ModelKind,
+    solver: Options,
+    options: IkOptions,
+    bounds: TranslationBox,
+    clearance: Option<ClearanceConstraint<'a>>,
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014) for the seeded starts.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_f64(&mut self) -> f64 {
+        let u = split_mix_unit(self.0);
+        self.0 = self.0.wrapping_add(SPLIT_MIX_GAMMA);
+        u
+    }
+}
+
+/// α wrapped into (−π, π].
+fn wrap(angle: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let w = angle - tau * (angle / tau).round();
+    if w <= -std::f64::consts::PI {
+        w + tau
+    } else {
+        w
+    }
+}
+
+impl<'a> InverseKinematics<'a> {
+    /// A solver of `model` solved with `solver`; bad input errors: the robot has no
+    /// feasible translation (an inner tube shorter than the tube around it), or the model's
+    /// load does not fit the robot ([`ModelKind::check`]).
+    pub fn new(
+        robot: &'a Robot,
+        model: &ModelKind,
+        solver: &Options,
+        options: IkOptions,
+    ) -> Result<Self, MechanicsError> {
+        model.check(robot)?;
+        Ok(Self {
+            robot,
+            model: *model,
+            solver: *solver,
+            options,
+            bounds: TranslationBox::new(robot)?,
+            clearance: None,
+        })
+    }
+
+    /// Requires every solution (and every iterate) to keep at least `minimum` (m) between
+    /// the robot's outer surface and `obstacles`.
+    #[must_use]
+    pub fn with_clearance(mut self, obstacles: &'a Obstacles, minimum: f64) -> Self {
+        self.clearance = Some(ClearanceConstraint { obstacles, minimum });
+        self
+    }
+
+    /// The options in use.
+    pub fn options(&self) -> &IkOptions {
+        &self.options
+    }
+
+    /// Solves for `target` starting from `start` (any actuation with one value per tube;
+    /// it is projected onto the feasible set).
+    ///
+    /// ```
+    /// use ctr_mechanics::{Actuation, IkOptions, IkTarget, InverseKinematics, ModelKind,
+    ///     Options, Robot, Tube, bending_tip};
+    /// let tube = |od: f64, id: f64, ls: f64, kappa: f64| Tube { outer_diameter: od,
+    ///     inner_diameter: id, youngs_modulus: 60e9, poisson_ratio: 0.33, straight_length: ls,
+    ///     curved_length: 0.05, curvature: kappa, density: None };
+    /// let robot = Robot::new(vec![tube(2e-3, 1.6e-3, 0.1, 8.0), tube(1.4e-3, 1e-3, 0.15, 12.0)]).unwrap();
+    /// let goal = Actuation::new(&[0.5, -1.0], &[-0.06, -0.09]).unwrap();
+    /// let target = IkTarget { position: bending_tip(&robot, &goal).translation.vector, direction: None };
+    /// let ik = InverseKinematics::new(&robot, &ModelKind::Bending, &Options::default(),
+    ///     IkOptions::default()).unwrap();
+    /// let start = Actuation::new(&[0.0, 0.0], &[-0.05, -0.07]).unwrap();
+    /// let solution = ik.solve(&target, &start).unwrap();
+    /// assert!(solution.reached && solution.residual <= 1e-6);
+    /// ```
+    pub fn solve(
+        &self,
+        target: &IkTarget,
+        start: &Actuation,
+    ) -> Result<IkSolution, MechanicsError> {
+        self.solve_with(target, start, None)
+    }
+
+    /// [`Self::solve`] with a warm start for the torsion model (`previous`, an equilibrium
+    /// at `start`).
+    pub fn solve_with(
+        &self,
+        target: &IkTarget,
+        start: &Actuation,
+        previous: Option<&Equilibrium>,
+    ) -> Result<IkSolution, MechanicsError> {
+        self.solve_from_state(target, start, previous.copied().map(State::Torsion))
+    }
+
+    /// [`Self::solve_with`] for any model's warm start.
+    fn solve_from_state(
+        &self,
+        target: &IkTarget,
+        start: &Actuation,
+        previous: Option<State>,
+    ) -> Result<IkSolution, MechanicsError> {
+        let target = self.checked_target(target)?;
+        let n = self.bounds.len();
+        let mut z = [0.0; MAX_ACTUATIONS];
+        for (i, slot) in z.iter_mut().enumerate().take(n) {
+            *slot = wrap(start.rotations().get(i).copied().unwrap_or(0.0));
+        }
+        let x = self.bounds.coordinates(start.translations());
+        z[n..2 * n].copy_from_slice(&x[..n]);
+        let mut rng = SplitMix64(self.options.seed);
+        let mut best: Option<IkSolution> = None;
+        let mut iterations = 0;
+        let mut last_error = None;
+        let mut tried = 0;
+        for attempt in 0..=self.options.restarts {
+            tried = attempt + 1;
+            if attempt > 0 {
+                let mut t = [0.0; MAX_TUBES];
+                for i in 0..n {
+                    z[i] = std::f64::consts::PI * (2.0 * rng.next_f64() - 1.0);
+                    t[i] = rng.next_f64();
+                }
+                let x = self.bounds.at_fractions(&t);
+                z[n..2 * n].copy_from_slice(&x[..n]);
+            }
+            let warm = if attempt == 0 {
+                previous.as_ref()
+            } else {
+                None
+            };
+            match self.descend(&target, z, warm) {
+                Ok((solution, used)) => {
+                    iterations += used;
+                    let better = best.as_ref().is_none_or(|b| {
+                        solution.reached && !b.reached
+                            || solution.reached == b.reached && solution.residual < b.residual
+                    });
+                    if better {
+                        best = Some(solution);
+                    }
+                    if best.as_ref().is_some_and(|b| b.reached) {
+                        break;
+                    }
+                }
+                Err(err) => last_error = Some(err),
+            }
+        }
+        match best {
+            Some(mut solution) => {
+                solution.iterations = iterations;
+                solution.starts = tried;
+                Ok(solution)
+            }
+            None => Err(match last_error {
+                Some(MechanicsError::ClearanceBelowMinimum { .. }) | None => {
+                    MechanicsError::NoAdmissibleStart {
+                        starts: self.options.restarts + 1,
+                    }
+                }
+                Some(err) => err,
+            }),
+        }
+    }
+
+    /// Follows `targets` in order, each solve warm-started from the previous solution
+    /// (the first from `start`); random restarts are used only where the warm start does
+    /// not reach its target.
+    pub fn follow(
+        &self,
+        targets: &[IkTarget],
+        start: &Actuation,
+    ) -> Result<Vec<IkSolution>, MechanicsError> {
+        let mut results: Vec<IkSolution> = Vec::with_capacity(targets.len());
+        let mut current = *start;
+        let mut previous: Option<State> = None;
+        for target in targets {
+            let solution = self.solve_from_state(target, &current, previous)?;
+            current = solution.actuation;
+            previous = solution
+                .equilibrium
+                .map(State::Torsion)
+                .or(solution.loaded.map(State::Loaded));
+            results.push(solution);
+        }
+        Ok(results)
+    }
+
+    fn checked_target(&self, target: &IkTarget) -> Result<IkTarget, MechanicsError> {
+        let p = target.position;
+        if let Some(bad) = p.iter().find(|v| !v.is_finite()) {
+            return Err(MechanicsError::InvalidTarget {
+                field: "position",
+                value: *bad,
+            });
+        }
+        let direction = match target.direction {
+            None => None,
+            Some(d) => {
+                let norm = d.norm();
+                if !(norm.is_finite() && norm > 0.0) {
+                    return Err(MechanicsError::InvalidTarget {
+                        field: "direction",
+                        value: norm,
+                    });
+                }
+                Some(d / norm)
+            }
+        };
+        Ok(IkTarget {
+            position: p,
+            direction,
+        })
+    }
+}
