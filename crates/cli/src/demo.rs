@@ -96,34 +96,24 @@ fn arcs(demo: &mut Demo) -> Result<(), Failure> {
 }
 
 fn ctr_ik(demo: &mut Demo) -> Result<(), Failure> {
-    use ctr_mechanics::{Actuation, IkOptions, IkTarget, bending_tip};
+    use ctr_mechanics::{Actuation, IkOptions, IkTarget, ModelKind, bending_tip};
     let fixture = fixtures::CTR_THREE_TUBE;
-    let (robot, start) = ctr::robot_from_ron(fixture.name, fixture.text)?;
+    let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
     // A reachable target: the tip of another actuation (bending-only model).
-    let goal = Actuation::new(&[0.5, -1.0, 2.5], &[-0.04, -0.06, -0.1]).unwrap();
-    let position = bending_tip(&robot, &goal).translation.vector;
+    let goal = Actuation::new(&[0.5, -1.0, 2.5], &[-0.04, -0.06, -0.1])
+        .map_err(|err| input.failure(&err))?;
+    let position = bending_tip(&input.robot, &goal).translation.vector;
     let target = IkTarget {
         position,
         direction: None,
     };
-    for model in [ctr::Model::Bending, ctr::Model::Torsion] {
-        let report = ctr::ik_solve(
-            &robot,
-            &start,
-            (model, None),
-            IkOptions::default(),
-            &target,
-            None,
-        )?;
+    for model in [ModelKind::Bending, ModelKind::Torsion] {
+        let report = ctr::ik_solve(&input, &model, IkOptions::default(), &target, None)?;
         demo.lines.push(format!(
             "ctr ik       {}: {} model, {}",
             fixture.name,
-            if model == ctr::Model::Bending {
-                "bending-only"
-            } else {
-                "torsion"
-            },
-            report.summary()
+            model.description(),
+            report.solution.summary()
         ));
     }
     // A short straight path of 5 targets, 2 mm apart, warm-started row to row.
@@ -134,9 +124,8 @@ fn ctr_ik(demo: &mut Demo) -> Result<(), Failure> {
         })
         .collect();
     let path = ctr::ik_follow(
-        &robot,
-        &start,
-        (ctr::Model::Bending, None),
+        &input,
+        &ModelKind::Bending,
         IkOptions::default(),
         &targets,
         None,
@@ -144,7 +133,7 @@ fn ctr_ik(demo: &mut Demo) -> Result<(), Failure> {
     demo.lines.push(format!(
         "ctr ik --targets {}: {}/{} targets of a 8 mm line reached (bending-only)",
         fixture.name,
-        path.reached_count(),
+        path.reached,
         targets.len()
     ));
     Ok(())
@@ -311,15 +300,13 @@ fn ctr_workspace(demo: &mut Demo) -> Result<(), Failure> {
 
 fn ctr_loaded(demo: &mut Demo) -> Result<(), Failure> {
     let fixture = fixtures::CTR_LOADED;
-    let samples = 30;
-    let (robot, actuation) = ctr::robot_from_ron(fixture.name, fixture.text)?;
+    let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
     let load = ctr_mechanics::Load {
         tip_force: nalgebra::Vector3::new(0.05, 0.0, 0.0),
         gravity: nalgebra::Vector3::new(0.0, -9.81, 0.0),
         ..ctr_mechanics::Load::default()
     };
-    let model = ctr::loaded_model(fixture.name, fixture.text, &robot, &actuation, &load)?;
-    let report = ctr::loaded_report(&model, &robot, &actuation, samples)?;
+    let (shape, report) = shape(&input, &ctr_mechanics::ModelKind::Loaded(load))?;
     let tip = report.tip.position;
     demo.lines.push(format!(
         "ctr shape    {}: loaded model (tip force 0.05 N along x, gravity along −y), tip at \
@@ -329,42 +316,49 @@ fn ctr_loaded(demo: &mut Demo) -> Result<(), Failure> {
         num(tip[1] * 1e3, 5),
         num(tip[2] * 1e3, 5),
     ));
-    let svg = ctr::shape_svg(
-        &report,
-        &format!("ctr shape --model loaded: {}", fixture.name),
-        samples,
-    );
-    demo.write("ctr-shape-loaded.svg", svg.as_bytes())
+    let title = format!("ctr shape --model loaded: {}", fixture.name);
+    demo.write(
+        "ctr-shape-loaded.svg",
+        ctr::shape_svg(&shape, &report, &title).as_bytes(),
+    )
+}
+
+/// The shape of `input` with `model` at 30 backbone points per section, and its report.
+fn shape(
+    input: &ctr::RobotInput,
+    model: &ctr_mechanics::ModelKind,
+) -> Result<(ctr_mechanics::Shape, ctr::ShapeReport), Failure> {
+    let options = ctr_mechanics::Options {
+        backbone_samples: 30,
+        ..ctr_mechanics::Options::default()
+    };
+    let shape = ctr_mechanics::solve_shape(&input.robot, &input.actuation, model, &options)
+        .map_err(|err| input.failure(&err))?;
+    let report = ctr::ShapeReport::new(&shape, None);
+    Ok((shape, report))
 }
 
 fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {
-    let samples = 30;
+    use ctr_mechanics::ModelKind;
     for (fixture, model, file) in [
         (
             fixtures::CTR_TWO_TUBE,
-            ctr::Model::Bending,
+            ModelKind::Bending,
             "ctr-shape-bending.svg",
         ),
         (
             fixtures::CTR_THREE_TUBE,
-            ctr::Model::Torsion,
+            ModelKind::Torsion,
             "ctr-shape-torsion.svg",
         ),
     ] {
-        let (robot, actuation) = ctr::robot_from_ron(fixture.name, fixture.text)?;
-        let report = match model {
-            ctr::Model::Bending => ctr::bending_report(&robot, &actuation, samples)?,
-            _ => ctr::torsion_report(&robot, &actuation, samples)?,
-        };
+        let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
+        let (shape, report) = shape(&input, &model)?;
         let tip = report.tip.position;
         demo.lines.push(format!(
             "ctr shape    {}: {} model, tip at ({}, {}, {}) mm{}",
             fixture.name,
-            if model == ctr::Model::Bending {
-                "bending-only"
-            } else {
-                "torsion"
-            },
+            model.description(),
             num(tip[0] * 1e3, 5),
             num(tip[1] * 1e3, 5),
             num(tip[2] * 1e3, 5),
@@ -372,10 +366,10 @@ fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {
                 .stability
                 .map_or_else(String::new, |s| format!(", S = {}", num(s, 4)))
         ));
-        let svg = ctr::shape_svg(&report, &format!("ctr shape: {}", fixture.name), samples);
-        demo.write(file, svg.as_bytes())?;
-        if model == ctr::Model::Torsion {
-            let mesh = ctr::shape_mesh(&report, &robot, &actuation);
+        let title = format!("ctr shape: {}", fixture.name);
+        demo.write(file, ctr::shape_svg(&shape, &report, &title).as_bytes())?;
+        if model == ModelKind::Torsion {
+            let mesh = shape.tube_mesh(&input.robot, ctr::RADIAL_SEGMENTS);
             demo.write(
                 "ctr-shape-torsion.obj",
                 &ctr::MeshFormat::Obj.encode(&mesh)?,
@@ -383,26 +377,26 @@ fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {
         }
     }
     let fixture = fixtures::CTR_SNAPPING;
-    let (robot, actuation) = ctr::robot_from_ron(fixture.name, fixture.text)?;
-    let (report, curve) = ctr::stability_report(&robot, &actuation, Some(360))?;
-    if let Some(curve) = curve {
-        let svg = ctr::sweep_svg(
-            &curve,
-            &report,
-            &actuation,
-            &format!("ctr stability: {}", fixture.name),
-        );
+    let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
+    let options = ctr_mechanics::Options::default();
+    let analysis =
+        ctr_mechanics::analyse_stability(&input.robot, &input.actuation, &options, Some(360))
+            .map_err(|err| input.failure(&err))?;
+    let report = ctr::StabilityReport::new(&analysis);
+    if let Some(curve) = &analysis.curve {
+        let title = format!("ctr stability: {}", fixture.name);
+        let svg = ctr::sweep_svg(curve, &report, &input.actuation, &title);
         demo.write("ctr-stability-sweep.svg", svg.as_bytes())?;
     }
     demo.lines.push(format!(
         "ctr stability {}: snap-free {}, {} equilibria at its rotations",
         fixture.name,
-        if report.snap_free {
+        if analysis.snap_free {
             "yes"
         } else {
             "no (the S-curve folds)"
         },
-        report.equilibria
+        analysis.equilibria
     ));
     Ok(())
 }

@@ -253,7 +253,9 @@ fn ik_with_direction_reaches_position_and_tangent() {
 }
 
 #[test]
-fn unreachable_target_reports_the_closest_point() {
+/// An unreachable target used to exit 0 (issue 20): the closest point is still printed,
+/// with `reached: false`, and the command exits 1 saying how close it got.
+fn an_unreachable_target_exits_1_reporting_the_closest_point() {
     let env = TestEnv::new();
     env.write("robot.ron", ROBOT);
     let out = env.run(&[
@@ -266,7 +268,7 @@ fn unreachable_target_reports_the_closest_point() {
         "0,0.25,0.3",
         "--json",
     ]);
-    let json = out.json();
+    let json = out.json_after_error(1, "target not reached: the closest point found is");
     assert_eq!(json["reached"], false);
     let residual = json["residual"].as_f64().unwrap();
     let tip = f64s(&json["tip"]["position"]);
@@ -282,8 +284,9 @@ fn unreachable_target_reports_the_closest_point() {
         "--target",
         "0,0.25,0.3",
     ]);
-    assert_eq!(human.status, 0);
+    assert_eq!(human.status, 1);
     assert!(human.stdout.contains("NOT reached"));
+    assert!(human.stderr.contains("try more --restarts"), "{human:?}");
 }
 
 #[test]
@@ -314,7 +317,7 @@ fn targets_csv_follows_a_path_row_by_row() {
             "path.csv",
             "--json",
         ])
-        .json();
+        .json_after_error(1, "1 of 5 targets not reached (rows 5)");
     let results = json["results"].as_array().unwrap();
     assert_eq!(results.len(), 5);
     for r in &results[..4] {
@@ -466,7 +469,7 @@ fn ik_keeps_the_minimum_clearance_to_obstacles() {
             "0.005",
             "--json",
         ])
-        .json();
+        .json_after_error(1, "target not reached");
     assert_eq!(json["reached"], false);
     assert!(json["clearance"]["distance"].as_f64().unwrap() >= 0.005);
 }

@@ -69,8 +69,8 @@ pub use crate::robot::{Actuation, Configuration, Robot};
 pub use crate::sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
 pub use crate::shape::{EquilibriumSummary, LoadedShape, Shape, ShapeSection, solve_shape};
 pub use crate::stability::{
-    PairStability, SCurvePoint, anti_aligned_stability, coupling, has_fold, lambda_critical,
-    pair_stability, s_curve,
+    PairStability, SCurvePoint, StabilityAnalysis, analyse_stability, anti_aligned_stability,
+    coupling, has_fold, lambda_critical, pair_stability, s_curve,
 };
 pub use crate::torsion::{
     Equilibrium, TipAngleEvaluation, TorsionModel, TorsionOptions, TorsionSample, TorsionSolution,
@@ -81,7 +81,7 @@ pub use crate::translation_box::TranslationBox;
 pub use crate::tube::Tube;
 pub use crate::workspace::{
     ActuationSpace, CloudClearance, Excluded, Extent, TipSample, VoxelVolume, Workspace,
-    WorkspaceSummary, default_voxel_size,
+    WorkspaceSummary, default_voxel_size, write_cloud_csv, write_cloud_ply,
 };
 
 pub(crate) use crate::ode::{DormandPrince, System};

@@ -12,8 +12,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use crate::{Actuation, Tube};
-use crate::{MERGE_TOLERANCE, MechanicsError, Robot, TorsionModel, TubeVector};
+use crate::{
+    Actuation, MERGE_TOLERANCE, MechanicsError, Options, Robot, TorsionModel, Tube, TubeVector,
+};
 
 /// The design test for one pair of tubes whose curved parts overlap.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -162,4 +163,72 @@ pub fn s_curve(model: &TorsionModel, points: usize) -> Result<Vec<SCurvePoint>, 
 /// Whether an S-curve folds back (S ≤ 0 somewhere): then some base rotation snaps.
 pub fn has_fold(curve: &[SCurvePoint]) -> bool {
     curve.iter().any(|p| p.stability <= 0.0) || curve.windows(2).any(|w| w[1].base < w[0].base)
+}
+
+/// The snapping analysis of a robot at one actuation ([`analyse_stability`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StabilityAnalysis {
+    /// The design test of every pair of tubes whose curved parts overlap.
+    pub pairs: Vec<PairStability>,
+    /// Whether no base rotation can make the robot snap at these translations: every
+    /// pair has λ < λ*.
+    pub snap_free: bool,
+    /// S of the equilibrium the torsion model returns at the actuation's rotations.
+    pub stability: f64,
+    /// How many equilibria the torsion model's search found there.
+    pub equilibria: usize,
+    /// The S-curve, when asked for (two tubes).
+    pub curve: Option<Vec<SCurvePoint>>,
+}
+
+impl StabilityAnalysis {
+    /// Whether the S-curve folds (then some base rotation snaps), when it was traced.
+    pub fn fold(&self) -> Option<bool> {
+        self.curve.as_deref().map(has_fold)
+    }
+
+    /// The least S along the S-curve, when it was traced.
+    pub fn min_stability(&self) -> Option<f64> {
+        self.curve
+            .as_ref()
+            .map(|c| c.iter().map(|p| p.stability).fold(f64::INFINITY, f64::min))
+    }
+}
+
+/// The design test of every overlapping pair, S of the torsion model's equilibrium at the
+/// actuation (which must have passed [`Robot::check`]), and with `sweep` about that many
+/// points of the S-curve of a two-tube robot ([`s_curve`]; more tubes are bad input).
+///
+/// ```
+/// use ctr_mechanics::{Configuration, Options, analyse_stability};
+/// // fixtures/ctr-snapping.ron, the README's `ctr stability` example: it snaps.
+/// let text = include_str!("../../../fixtures/ctr-snapping.ron");
+/// let config: Configuration = ron::Options::default()
+///     .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+///     .from_str(text).unwrap();
+/// let (robot, actuation) = config.validate().unwrap();
+/// let analysis = analyse_stability(&robot, &actuation, &Options::default(), Some(360)).unwrap();
+/// assert!(!analysis.snap_free && analysis.fold() == Some(true));
+/// assert!((analysis.pairs[0].lambda - 2.2233).abs() < 5e-5); // λ* = 1.1925
+/// ```
+pub fn analyse_stability(
+    robot: &Robot,
+    actuation: &Actuation,
+    options: &Options,
+    sweep: Option<usize>,
+) -> Result<StabilityAnalysis, MechanicsError> {
+    let model = TorsionModel::new(robot, actuation, options.torsion);
+    if sweep.is_some() && model.len() != 2 {
+        return Err(MechanicsError::SweepNeedsTwoTubes { tubes: model.len() });
+    }
+    let pairs = pair_stability(robot, actuation);
+    let solution = model.solve(actuation.rotations())?;
+    let curve = sweep.map(|points| s_curve(&model, points)).transpose()?;
+    Ok(StabilityAnalysis {
+        snap_free: pairs.iter().all(PairStability::snap_free),
+        pairs,
+        stability: solution.equilibrium.stability,
+        equilibria: solution.equilibria.len(),
+        curve,
+    })
 }

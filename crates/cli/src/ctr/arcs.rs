@@ -11,6 +11,7 @@ use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
 use crate::cli::OutputArgs;
+use crate::ctr::report::FrameReport;
 use crate::ctr::views::three_views;
 use crate::failure::Failure;
 use crate::load;
@@ -49,24 +50,6 @@ pub(crate) struct ArcsArgs {
 #[serde(deny_unknown_fields)]
 pub(crate) struct ArcsFile {
     arcs: Vec<Arc>,
-}
-
-/// A frame in JSON: position and row-major rotation.
-#[derive(Debug, Serialize)]
-pub(crate) struct FrameReport {
-    pub(crate) position: [f64; 3],
-    pub(crate) rotation: [[f64; 3]; 3],
-}
-
-impl FrameReport {
-    pub(crate) fn from_isometry(frame: &Isometry3<f64>) -> Self {
-        let m = frame.rotation.to_rotation_matrix();
-        let m = m.matrix();
-        Self {
-            position: frame.translation.vector.into(),
-            rotation: [0, 1, 2].map(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)]]),
-        }
-    }
 }
 
 /// What `ctr arcs` prints.
@@ -166,11 +149,10 @@ impl Report for ArcsReport {
             ]);
         }
         table.render(out);
-        let r = &self.tip.rotation;
         out.push_str(&format!(
             "\ntip position {} m\ntip tangent  {}\nbackbone     {} points ({} per arc)\n",
             vec3(&self.tip.position, 6),
-            vec3(&[r[0][2], r[1][2], r[2][2]], 6),
+            vec3(&self.tip.tangent(), 6),
             self.backbone.len(),
             self.samples_per_arc
         ));

@@ -10,22 +10,18 @@
 //! the backbone) keeps at least `--min-clearance D` (m; default 0: no contact) from the
 //! mesh at every accepted iterate and at the solution; the clearance is reported.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 use ctr_mechanics::{
-    Actuation, IkModel, IkOptions, IkSolution, IkTarget, InverseKinematics, Load, LoadedOptions,
-    Obstacles, Robot, TorsionOptions,
+    IkOptions, IkSolution, IkTarget, InverseKinematics, ModelKind, Obstacles, Options,
 };
 use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
-use crate::ctr::arcs::FrameReport;
-use crate::ctr::load_args::LoadArgs;
-use crate::ctr::obstacles::{ClearanceReport, read_obstacles};
-use crate::ctr::robot_file;
-use crate::ctr::shape::{Model, loaded_model};
+use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, read_obstacles};
+use crate::ctr::report::{ClearanceReport, FrameReport};
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
 use crate::printer::{self, Report, Table, num, vec3};
@@ -46,8 +42,8 @@ pub(crate) struct IkArgs {
     #[arg(long, conflicts_with = "target")]
     pub(crate) targets: Option<PathBuf>,
     /// The mechanics model.
-    #[arg(long, value_enum, default_value_t = Model::Torsion)]
-    pub(crate) model: Model,
+    #[arg(long, value_enum, default_value_t = ModelArg::Torsion)]
+    pub(crate) model: ModelArg,
     /// Random starts tried after the file's actuation when it does not reach the target.
     #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(0..=10_000))]
     pub(crate) restarts: u32,
@@ -108,10 +104,7 @@ impl SolutionReport {
             reached: solution.reached,
             iterations: solution.iterations,
             starts: solution.starts,
-            stability: solution
-                .equilibrium
-                .map(|e| e.stability)
-                .or(solution.loaded.map(|e| e.stability)),
+            stability: solution.stability(),
             clearance: solution.clearance.as_ref().map(ClearanceReport::from),
         }
     }
@@ -139,9 +132,11 @@ impl SolutionReport {
 /// What `ctr ik --target` prints.
 #[derive(Debug, Serialize)]
 pub(crate) struct IkReport {
-    model: Model,
+    model: &'static str,
+    #[serde(skip)]
+    description: &'static str,
     #[serde(flatten)]
-    solution: SolutionReport,
+    pub(crate) solution: SolutionReport,
 }
 
 impl Report for IkReport {
@@ -149,7 +144,7 @@ impl Report for IkReport {
         let s = &self.solution;
         out.push_str(&format!(
             "inverse kinematics, {} model: target {} m {}\n\n",
-            model_name(self.model),
+            self.description,
             vec3(&s.target, 6),
             if s.reached {
                 "reached"
@@ -191,17 +186,12 @@ impl Report for IkReport {
 /// What `ctr ik --targets` prints.
 #[derive(Debug, Serialize)]
 pub(crate) struct PathReport {
-    model: Model,
+    model: &'static str,
+    #[serde(skip)]
+    description: &'static str,
     /// How many rows were reached.
-    reached: usize,
+    pub(crate) reached: usize,
     results: Vec<SolutionReport>,
-}
-
-impl PathReport {
-    /// How many rows were reached.
-    pub(crate) fn reached_count(&self) -> usize {
-        self.reached
-    }
 }
 
 impl Report for PathReport {
@@ -209,7 +199,7 @@ impl Report for PathReport {
         out.push_str(&format!(
             "inverse kinematics along {} targets, {} model: {} reached\n\n",
             self.results.len(),
-            model_name(self.model),
+            self.description,
             self.reached
         ));
         let mut headers = vec!["row", "target (m)", "residual (m)", "reached"];
@@ -236,25 +226,6 @@ impl Report for PathReport {
             table.row(cells);
         }
         table.render(out);
-    }
-}
-
-fn model_name(model: Model) -> &'static str {
-    match model {
-        Model::Bending => "bending-only",
-        Model::Torsion => "torsion",
-        Model::Loaded => "loaded",
-    }
-}
-
-/// The library's model for the CLI's (`load`: that of `--model loaded`, zero if absent).
-fn ik_model(model: Model, load: Option<&Load>) -> IkModel {
-    match model {
-        Model::Bending => IkModel::Bending,
-        Model::Torsion => IkModel::Torsion(TorsionOptions::default()),
-        Model::Loaded => {
-            IkModel::Loaded(load.copied().unwrap_or_default(), LoadedOptions::default())
-        }
     }
 }
 
@@ -317,59 +288,62 @@ pub(crate) fn read_targets(table: &CsvTable) -> Result<Vec<IkTarget>, Failure> {
         .collect()
 }
 
-fn numerical(err: &ctr_mechanics::MechanicsError) -> Failure {
-    Failure::numerical(format!("ctr ik: {err}"))
-}
-
 /// A minimum clearance to obstacles.
 pub(crate) type ClearanceLimit<'a> = Option<(&'a Obstacles, f64)>;
 
 fn solver<'a>(
-    robot: &'a Robot,
-    (model, load): (Model, Option<&Load>),
+    input: &'a RobotInput,
+    model: &ModelKind,
     options: IkOptions,
     limit: ClearanceLimit<'a>,
 ) -> Result<InverseKinematics<'a>, Failure> {
-    let ik = InverseKinematics::new(robot, ik_model(model, load), options)
-        .map_err(|err| Failure::input(format!("tubes: {err}")))?;
+    let ik = InverseKinematics::new(&input.robot, model, &Options::default(), options)
+        .map_err(|err| input.failure(&err))?;
     Ok(match limit {
         Some((obstacles, minimum)) => ik.with_clearance(obstacles, minimum),
         None => ik,
     })
 }
 
-/// Solves one target.
+/// Solves one target from the file's actuation.
 pub(crate) fn solve_one(
-    robot: &Robot,
-    start: &Actuation,
-    model: (Model, Option<&Load>),
+    input: &RobotInput,
+    model: &ModelKind,
     options: IkOptions,
     target: &IkTarget,
     limit: ClearanceLimit<'_>,
-) -> Result<SolutionReport, Failure> {
-    let ik = solver(robot, model, options, limit)?;
-    let solution = ik.solve(target, start).map_err(|err| numerical(&err))?;
-    Ok(SolutionReport::new(target, &solution))
+) -> Result<IkReport, Failure> {
+    let ik = solver(input, model, options, limit)?;
+    let solution = ik
+        .solve(target, &input.actuation)
+        .map_err(|err| input.failure(&err))?;
+    Ok(IkReport {
+        model: model.name(),
+        description: model.description(),
+        solution: SolutionReport::new(target, &solution),
+    })
 }
 
-/// Follows a list of targets.
+/// Follows a list of targets from the file's actuation.
 pub(crate) fn follow(
-    robot: &Robot,
-    start: &Actuation,
-    model: (Model, Option<&Load>),
+    input: &RobotInput,
+    model: &ModelKind,
     options: IkOptions,
     targets: &[IkTarget],
     limit: ClearanceLimit<'_>,
 ) -> Result<PathReport, Failure> {
-    let ik = solver(robot, model, options, limit)?;
-    let solutions = ik.follow(targets, start).map_err(|err| numerical(&err))?;
+    let ik = solver(input, model, options, limit)?;
+    let solutions = ik
+        .follow(targets, &input.actuation)
+        .map_err(|err| input.failure(&err))?;
     let results: Vec<SolutionReport> = targets
         .iter()
         .zip(&solutions)
         .map(|(t, s)| SolutionReport::new(t, s))
         .collect();
     Ok(PathReport {
-        model: model.0,
+        model: model.name(),
+        description: model.description(),
         reached: results.iter().filter(|r| r.reached).count(),
         results,
     })
@@ -388,19 +362,6 @@ fn options(args: &IkArgs) -> Result<IkOptions, Failure> {
         seed: args.seed,
         ..IkOptions::default()
     })
-}
-
-/// The robot of `path` and, for `--model loaded`, the load (checked against the tubes:
-/// gravity needs every tube's density, named by file and line).
-fn load_robot(path: &Path, args: &IkArgs) -> Result<(Robot, Actuation, Option<Load>), Failure> {
-    let name = path.display().to_string();
-    let text = load::read_text(path, robot_file::WHAT)?;
-    let (robot, actuation) = robot_file::robot_from_ron(&name, &text)?;
-    let load = args.load.load(args.model)?;
-    if let Some(load) = &load {
-        loaded_model(&name, &text, &robot, &actuation, load)?;
-    }
-    Ok((robot, actuation, load))
 }
 
 /// Runs `ctr ik`.
@@ -430,23 +391,49 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     }
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
     let limit = obstacles.as_ref().map(|o| (o, minimum));
-    let (robot, start, load) = load_robot(&args.file, args)?;
-    let model = (args.model, load.as_ref());
+    let input = RobotInput::read(&args.file)?;
+    let model = input.checked(args.load.model(args.model)?)?;
     if let Some(targets) = path_targets {
-        let report = follow(&robot, &start, model, options, &targets, limit)?;
-        return printer::print_stdout(&report, args.output.json);
+        let report = follow(&input, &model, options, &targets, limit)?;
+        printer::print_stdout(&report, args.output.json)?;
+        let missed: Vec<String> = report
+            .results
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| !r.reached)
+            .map(|(k, _)| (k + 1).to_string())
+            .collect();
+        if missed.is_empty() {
+            return Ok(());
+        }
+        return Err(Failure::numerical(format!(
+            "ctr ik: {} of {} targets not reached (rows {}); the closest points found are \
+             reported: try more --restarts, a larger --tolerance, or targets inside the workspace",
+            missed.len(),
+            report.results.len(),
+            missed.join(", ")
+        )));
     }
     let Some(target) = single else {
         return Err(Failure::input(
             "--target: expected x,y,z (or --targets T.csv)",
         ));
     };
-    let solution = solve_one(&robot, &start, model, options, &target, limit)?;
-    printer::print_stdout(
-        &IkReport {
-            model: args.model,
-            solution,
-        },
-        args.output.json,
-    )
+    let report = solve_one(&input, &model, options, &target, limit)?;
+    printer::print_stdout(&report, args.output.json)?;
+    let s = &report.solution;
+    if s.reached {
+        return Ok(());
+    }
+    Err(Failure::numerical(format!(
+        "ctr ik: target not reached: the closest point found is {} m away (tolerance {} m{}); \
+         try more --restarts or another --seed, or a target inside the workspace \
+         (`ctr workspace`)",
+        num(s.residual, 3),
+        num(options.tolerance, 3),
+        s.direction_error.map_or_else(String::new, |e| format!(
+            ", direction error {} rad",
+            num(e, 3)
+        ))
+    )))
 }

@@ -2,11 +2,12 @@
 
 mod arcs;
 mod ik;
+mod input;
 mod jacobian;
-mod load_args;
-mod obstacles;
+mod report;
 mod robot_file;
 mod shape;
+mod shape_report;
 mod stability;
 mod views;
 mod workspace;
@@ -53,12 +54,8 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
 
 pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
 pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
-#[allow(unused_imports)] // for `ctr ik --obstacles`
-pub(crate) use obstacles::{ClearanceReport, parse_obj, read_obstacles, report_clearance};
-pub(crate) use robot_file::robot_from_ron;
-pub(crate) use shape::{
-    Model, bending_report, loaded_model, loaded_report, shape_svg, torsion_report,
-    tubes_mesh as shape_mesh,
-};
-pub(crate) use stability::{evaluate as stability_report, sweep_svg};
+pub(crate) use input::RobotInput;
+pub(crate) use shape::RADIAL_SEGMENTS;
+pub(crate) use shape_report::{ShapeReport, shape_svg};
+pub(crate) use stability::{StabilityReport, sweep_svg};
 pub(crate) use workspace::demo as workspace_demo;

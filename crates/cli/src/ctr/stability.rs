@@ -1,22 +1,18 @@
 //! `microkin ctr stability FILE.ron`: the snapping design test of Gilbert, Hendrick &
 //! Webster (TRO 2016) for every pair of tubes whose curved parts overlap, the stability
 //! measure S of the equilibrium at the file's rotations, and for two tubes the S-curve
-//! (`--sweep`, `--sweep-csv`).
+//! (`--sweep`, `--sweep-csv`): [`ctr_mechanics::analyse_stability`].
 
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_mechanics::{
-    Actuation, Robot, SCurvePoint, TorsionModel, TorsionOptions, has_fold, pair_stability, s_curve,
-};
+use ctr_mechanics::{Actuation, Options, SCurvePoint, StabilityAnalysis, analyse_stability};
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
-use crate::ctr::robot_file;
-use crate::ctr::shape::solve_torsion;
+use crate::ctr::input::RobotInput;
 use crate::failure::Failure;
-use crate::load;
 use crate::outputs::Outputs;
 use crate::plot::{Figure, Panel, Stroke, colour};
 use crate::printer::{self, Report, Table, num};
@@ -128,44 +124,33 @@ impl Report for StabilityReport {
     }
 }
 
-/// The design test, S at the file's rotations, and the S-curve when asked.
-pub(crate) fn evaluate(
-    robot: &Robot,
-    actuation: &Actuation,
-    points: Option<usize>,
-) -> Result<(StabilityReport, Option<Vec<SCurvePoint>>), Failure> {
-    let pairs: Vec<PairReport> = pair_stability(robot, actuation)
-        .into_iter()
-        .map(|p| PairReport {
-            tubes: p.tubes,
-            lambda: p.lambda,
-            lambda_critical: p.lambda_critical,
-            overlap: p.overlap,
-            transmission: p.transmission,
-            coupling: p.coupling,
-            snap_free: p.snap_free(),
-        })
-        .collect();
-    let (_, solution) = solve_torsion(robot, actuation)?;
-    let curve = match points {
-        Some(points) => {
-            let model = TorsionModel::new(robot, actuation, TorsionOptions::default());
-            Some(s_curve(&model, points).map_err(|err| Failure::input(err.to_string()))?)
+impl StabilityReport {
+    /// The report of an analysis.
+    pub(crate) fn new(analysis: &StabilityAnalysis) -> Self {
+        Self {
+            snap_free: analysis.snap_free,
+            pairs: analysis
+                .pairs
+                .iter()
+                .map(|p| PairReport {
+                    tubes: p.tubes,
+                    lambda: p.lambda,
+                    lambda_critical: p.lambda_critical,
+                    overlap: p.overlap,
+                    transmission: p.transmission,
+                    coupling: p.coupling,
+                    snap_free: p.snap_free(),
+                })
+                .collect(),
+            stability: analysis.stability,
+            equilibria: analysis.equilibria,
+            sweep: analysis.curve.as_ref().map(|c| SweepReport {
+                points: c.len(),
+                fold: analysis.fold().unwrap_or(false),
+                min_stability: analysis.min_stability().unwrap_or(f64::NAN),
+            }),
         }
-        None => None,
-    };
-    let report = StabilityReport {
-        snap_free: pairs.iter().all(|p| p.snap_free),
-        pairs,
-        stability: solution.equilibrium.stability,
-        equilibria: solution.equilibria.len(),
-        sweep: curve.as_ref().map(|c| SweepReport {
-            points: c.len(),
-            fold: has_fold(c),
-            min_stability: c.iter().map(|p| p.stability).fold(f64::INFINITY, f64::min),
-        }),
-    };
-    Ok((report, curve))
+    }
 }
 
 /// The S-curve plot: relative tip angle against relative base rotation, unstable branch
@@ -279,30 +264,21 @@ fn sweep_csv(curve: &[SCurvePoint]) -> String {
 
 /// Runs `ctr stability`.
 pub(crate) fn run(args: &StabilityArgs) -> Result<(), Failure> {
-    let name = args.file.display().to_string();
-    let text = load::read_text(&args.file, robot_file::WHAT)?;
-    let (robot, actuation) = robot_file::robot_from_ron(&name, &text)?;
+    let input = RobotInput::read(&args.file)?;
     let wants_sweep = args.sweep.is_some() || args.sweep_csv.is_some();
-    if wants_sweep && robot.len() != 2 {
-        return Err(Failure::input(format!(
-            "{name}: --sweep plots the S-curve of a two-tube robot; this one has {} tubes",
-            robot.len()
-        )));
-    }
-    let (report, curve) = evaluate(
-        &robot,
-        &actuation,
+    let analysis = analyse_stability(
+        &input.robot,
+        &input.actuation,
+        &Options::default(),
         wants_sweep.then_some(args.points as usize),
-    )?;
+    )
+    .map_err(|err| input.failure(&err))?;
+    let report = StabilityReport::new(&analysis);
     let mut outputs = Outputs::default();
-    if let Some(curve) = &curve {
+    if let Some(curve) = &analysis.curve {
         if let Some(path) = &args.sweep {
-            let svg = sweep_svg(
-                curve,
-                &report,
-                &actuation,
-                &format!("ctr stability: {name}"),
-            );
+            let title = format!("ctr stability: {}", input.name);
+            let svg = sweep_svg(curve, &report, &input.actuation, &title);
             outputs.add(path, svg.into_bytes());
         }
         if let Some(path) = &args.sweep_csv {

@@ -29,6 +29,15 @@ impl Outcome {
             .unwrap_or_else(|err| panic!("not JSON ({err}): {self:?}"))
     }
 
+    /// The stdout parsed as one JSON object of a command that printed its result and then
+    /// failed with exit status `status` and an `error:` message containing `needle` (as
+    /// `ctr ik` does for a target it does not reach).
+    pub fn json_after_error(&self, status: i32, needle: &str) -> serde_json::Value {
+        self.assert_error(status, &[needle]);
+        serde_json::from_str(&self.stdout)
+            .unwrap_or_else(|err| panic!("not JSON ({err}): {self:?}"))
+    }
+
     /// Asserts a bad-input failure (exit 2, `error:` message, no panic) whose message
     /// contains every one of `needles`.
     pub fn assert_input_error(&self, needles: &[&str]) {

@@ -1,0 +1,151 @@
+//! What the `ctr` commands read: the robot file, the model (`--model` and the loaded
+//! model's `--tip-force`, `--tip-moment`, `--gravity`: base frame, SI; MODELS.md §3b) and
+//! obstacle meshes; and the one mapping of the library's errors to failures — bad input
+//! (exit 2) names the file's line or the flag, anything else is a numerical failure
+//! (exit 1) that says what failed and what to try.
+
+use std::path::Path;
+
+use clap::{Args, ValueEnum};
+use ctr_mechanics::{Actuation, Load, MechanicsError, ModelKind, Obstacles, Robot};
+use nalgebra::Vector3;
+
+use crate::ctr::robot_file;
+use crate::failure::Failure;
+use crate::load;
+
+/// `--model`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum ModelArg {
+    /// Torsionally rigid tubes: each section a circular arc (f_specific).
+    Bending,
+    /// Torsionally compliant tubes (Dupont et al. 2010), every equilibrium searched.
+    Torsion,
+    /// Torsionally compliant tubes under a tip force and moment and gravity (Rucker,
+    /// Jones & Webster 2010).
+    Loaded,
+}
+
+/// `--tip-force`, `--tip-moment` and `--gravity`.
+#[derive(Debug, Default, Args)]
+pub(crate) struct LoadArgs {
+    /// Loaded model: force on the distal end, base frame (N), `fx,fy,fz`.
+    #[arg(long, value_name = "FX,FY,FZ", allow_hyphen_values = true)]
+    pub(crate) tip_force: Option<String>,
+    /// Loaded model: moment on the distal end, base frame (N·m), `mx,my,mz`.
+    #[arg(long, value_name = "MX,MY,MZ", allow_hyphen_values = true)]
+    pub(crate) tip_moment: Option<String>,
+    /// Loaded model: gravitational acceleration, base frame (m/s²), `gx,gy,gz`; needs
+    /// every tube's `density`.
+    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
+    pub(crate) gravity: Option<String>,
+}
+
+impl LoadArgs {
+    /// The model `--model` names, with the load of `--model loaded` (each flag 3 finite
+    /// numbers, absent flags zero); load flags with another model are an input error.
+    pub(crate) fn model(&self, model: ModelArg) -> Result<ModelKind, Failure> {
+        let given = self.tip_force.is_some() || self.tip_moment.is_some() || self.gravity.is_some();
+        let parse = |flag: &str, value: &Option<String>| -> Result<Vector3<f64>, Failure> {
+            match value {
+                Some(text) => Ok(Vector3::from_column_slice(&load::number_list(
+                    flag, text, 3,
+                )?)),
+                None => Ok(Vector3::zeros()),
+            }
+        };
+        match model {
+            ModelArg::Loaded => Ok(ModelKind::Loaded(Load {
+                tip_force: parse("--tip-force", &self.tip_force)?,
+                tip_moment: parse("--tip-moment", &self.tip_moment)?,
+                gravity: parse("--gravity", &self.gravity)?,
+                ..Load::default()
+            })),
+            _ if given => Err(Failure::input(format!(
+                "--tip-force, --tip-moment and --gravity need `--model loaded` (got `--model {}`)",
+                if model == ModelArg::Bending {
+                    "bending"
+                } else {
+                    "torsion"
+                }
+            ))),
+            ModelArg::Bending => Ok(ModelKind::Bending),
+            ModelArg::Torsion => Ok(ModelKind::Torsion),
+        }
+    }
+}
+
+/// A robot file read and validated: its name and text (for messages), the robot and the
+/// file's actuation.
+#[derive(Debug, Clone)]
+pub(crate) struct RobotInput {
+    pub(crate) name: String,
+    text: String,
+    pub(crate) robot: Robot,
+    pub(crate) actuation: Actuation,
+}
+
+impl RobotInput {
+    /// Reads the robot file at `path`.
+    pub(crate) fn read(path: &Path) -> Result<Self, Failure> {
+        let text = load::read_text(path, robot_file::WHAT)?;
+        Self::parse(&path.display().to_string(), &text)
+    }
+
+    /// Parses the robot file called `name`.
+    pub(crate) fn parse(name: &str, text: &str) -> Result<Self, Failure> {
+        let (robot, actuation) = robot_file::robot_from_ron(name, text)?;
+        Ok(Self {
+            name: name.to_owned(),
+            text: text.to_owned(),
+            robot,
+            actuation,
+        })
+    }
+
+    /// `model` checked against the robot before anything is solved.
+    pub(crate) fn checked(&self, model: ModelKind) -> Result<ModelKind, Failure> {
+        model.check(&self.robot).map_err(|err| self.failure(&err))?;
+        Ok(model)
+    }
+
+    /// The failure of a library error on this robot: bad input names the flag of a load
+    /// or the file's line of a tube; a numerical failure says what failed.
+    pub(crate) fn failure(&self, err: &MechanicsError) -> Failure {
+        if !err.is_bad_input() {
+            return Failure::numerical(err.to_string());
+        }
+        match err {
+            MechanicsError::InvalidLoad { field, .. } => {
+                Failure::input(format!("--{}: {err}", field.replace('_', "-")))
+            }
+            _ => Failure::input(robot_file::located(&self.name, &self.text, err)),
+        }
+    }
+}
+
+/// What an obstacle file is, for messages.
+const OBSTACLES: &str = "a triangle mesh in Wavefront OBJ format (`v x y z` and `f a b c` records)";
+
+/// Reads and validates the obstacle mesh at `path` (`--obstacles`).
+pub(crate) fn read_obstacles(path: &Path) -> Result<Obstacles, Failure> {
+    let text = load::read_text(path, OBSTACLES)?;
+    parse_obstacles(&path.display().to_string(), &text)
+}
+
+/// Parses the obstacle mesh called `name`; errors name the file and the line.
+pub(crate) fn parse_obstacles(name: &str, text: &str) -> Result<Obstacles, Failure> {
+    Obstacles::from_obj(text.as_bytes()).map_err(|err| {
+        Failure::input(match &err {
+            MechanicsError::Obj {
+                line: Some(line),
+                problem,
+            } => format!("{name}:{line}: {problem}"),
+            MechanicsError::Obj {
+                line: None,
+                problem,
+            } => format!("{name}: {problem}"),
+            _ => format!("{name}: {err}"),
+        })
+    })
+}

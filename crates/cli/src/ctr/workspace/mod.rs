@@ -1,0 +1,270 @@
+//! `microkin ctr workspace FILE.ron --samples N`: the reachable tip workspace of a
+//! concentric-tube robot. Actuations are drawn from a Sobol, Halton or seeded random
+//! sequence over every rotation in [0, 2π) and every feasible translation (the unit-cube
+//! map of `ctr_mechanics::ActuationSpace`), optionally holding the file's rotations or
+//! translations; tips are computed in parallel with the bending-only or the torsion model
+//! (unstable and failed torsion solves are excluded and counted). Reports the extent, the
+//! volume by voxel count and, with `--obstacles`, each sample's clearance.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, ValueEnum};
+use ctr_mechanics::{
+    ActuationSpace, ModelKind, Obstacles, Options, PointSequence, Sequence, Workspace,
+    WorkspaceSummary, write_cloud_csv, write_cloud_ply,
+};
+use serde::Serialize;
+
+use crate::cli::OutputArgs;
+use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, parse_obstacles, read_obstacles};
+use crate::failure::Failure;
+use crate::load;
+use crate::outputs::Outputs;
+use crate::printer::{self, num};
+use crate::progress::progress_bar;
+
+mod report;
+
+use report::{WorkspaceReport, cloud_svg};
+
+/// The point sequence of the actuation samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum Sampler {
+    /// Sobol low-discrepancy sequence (Joe–Kuo direction numbers).
+    Sobol,
+    /// Halton low-discrepancy sequence (prime bases).
+    Halton,
+    /// Independent uniform samples from `--seed`.
+    Random,
+}
+
+/// Arguments of `ctr workspace`.
+#[derive(Debug, Args)]
+pub(crate) struct WorkspaceArgs {
+    /// RON file with `tubes`, `rotations` and `translations` (SI units); the actuation is
+    /// used only where `--fixed-rotations`/`--fixed-translations` hold it.
+    pub(crate) file: PathBuf,
+    /// Number of actuation samples, 1 to 10 000 000.
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    pub(crate) samples: u32,
+    /// The mechanics model (bending is about 1000× faster).
+    #[arg(long, value_enum, default_value_t = ModelArg::Bending)]
+    pub(crate) model: ModelArg,
+    /// The sample sequence.
+    #[arg(long, value_enum, default_value_t = Sampler::Sobol)]
+    pub(crate) sampler: Sampler,
+    /// Seed of `--sampler random`.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Voxel edge of the volume estimate (m); default: the cloud's longest side divided by
+    /// ∛N/2 (8 to 100 voxels per side).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) resolution: Option<String>,
+    /// Hold every tube's rotation at the file's value (sample translations only).
+    #[arg(long)]
+    pub(crate) fixed_rotations: bool,
+    /// Hold every tube's translation at the file's value (sample rotations only).
+    #[arg(long)]
+    pub(crate) fixed_translations: bool,
+    /// Write the tip cloud to this file: `.csv` (x,y,z,depth, the actuation, …) or `.ply`
+    /// (ASCII, x y z depth).
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+    /// Write the cloud in three views, coloured by insertion depth, to this SVG file.
+    #[arg(long)]
+    pub(crate) svg: Option<PathBuf>,
+    /// Triangle mesh (OBJ, metres) to compute every sample's clearance to.
+    #[arg(long)]
+    pub(crate) obstacles: Option<PathBuf>,
+    /// Backbone points per section for the clearance.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub(crate) clearance_samples: u32,
+    /// The load of `--model loaded`, the same for every sample.
+    #[command(flatten)]
+    pub(crate) load: LoadArgs,
+    #[command(flatten)]
+    pub(crate) output: OutputArgs,
+}
+
+/// Cloud file formats, chosen by the extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum CloudFormat {
+    Csv,
+    Ply,
+}
+
+impl CloudFormat {
+    fn from_path(path: &Path) -> Result<Self, Failure> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("csv") => Ok(Self::Csv),
+            Some("ply") => Ok(Self::Ply),
+            _ => Err(Failure::input(format!(
+                "--out {}: expected a file ending in .csv or .ply",
+                path.display()
+            ))),
+        }
+    }
+}
+
+fn parse_resolution(text: &str) -> Result<f64, Failure> {
+    let value: f64 = load::number_list("--resolution", text, 1)?
+        .first()
+        .copied()
+        .unwrap_or(0.0);
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Failure::input(format!(
+            "--resolution: expected a voxel edge > 0 (m), got {value}"
+        )))
+    }
+}
+
+/// What a run samples: the sequence, the held coordinates, the voxel edge.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Settings {
+    samples: u64,
+    sampler: Sampler,
+    seed: u64,
+    resolution: Option<f64>,
+    fixed_rotations: bool,
+    fixed_translations: bool,
+    clearance_samples: usize,
+}
+
+/// Runs the workspace of `input` with `model`; `progress` per sample.
+fn compute(
+    input: &RobotInput,
+    model: &ModelKind,
+    settings: &Settings,
+    obstacles: Option<&Obstacles>,
+) -> Result<(WorkspaceReport, WorkspaceSummary), Failure> {
+    let mut space = ActuationSpace::new(&input.robot).map_err(|err| input.failure(&err))?;
+    if settings.fixed_rotations {
+        space = space.with_fixed_rotations(&input.actuation);
+    }
+    if settings.fixed_translations {
+        space = space.with_fixed_translations(&input.actuation);
+    }
+    let dimension = space.dimension();
+    let sequence = match settings.sampler {
+        Sampler::Sobol => Sequence::Sobol,
+        Sampler::Halton => Sequence::Halton,
+        Sampler::Random => Sequence::Random {
+            seed: settings.seed,
+        },
+    };
+    let options = Options {
+        backbone_samples: settings.clearance_samples,
+        ..Options::default()
+    };
+    let sequence = PointSequence::new(sequence, dimension);
+    let mut workspace = Workspace::new(&input.robot, space, sequence, model, &options);
+    if let Some(obstacles) = obstacles {
+        workspace = workspace.with_obstacles(obstacles);
+    }
+    let bar = progress_bar(settings.samples, "samples");
+    let summary = workspace
+        .compute(settings.samples, settings.resolution, &|| bar.inc(1))
+        .map_err(|err| input.failure(&err))?;
+    bar.finish_and_clear();
+    Ok((
+        WorkspaceReport::new(settings, model, &summary, dimension),
+        summary,
+    ))
+}
+
+/// Runs `ctr workspace`.
+pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
+    let input = RobotInput::read(&args.file)?;
+    let format = args
+        .out
+        .as_deref()
+        .map(CloudFormat::from_path)
+        .transpose()?;
+    let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
+    let model = input.checked(args.load.model(args.model)?)?;
+    let settings = Settings {
+        samples: u64::from(args.samples),
+        sampler: args.sampler,
+        seed: args.seed,
+        resolution: args
+            .resolution
+            .as_deref()
+            .map(parse_resolution)
+            .transpose()?,
+        fixed_rotations: args.fixed_rotations,
+        fixed_translations: args.fixed_translations,
+        clearance_samples: args.clearance_samples as usize,
+    };
+    let (report, summary) = compute(&input, &model, &settings, obstacles.as_ref())?;
+    let mut outputs = Outputs::default();
+    if let (Some(path), Some(format)) = (&args.out, format) {
+        let (cloud, mut bytes) = (&summary.cloud, Vec::new());
+        let twisting = model != ModelKind::Bending;
+        match format {
+            CloudFormat::Csv => write_cloud_csv(
+                cloud,
+                input.robot.len(),
+                twisting,
+                obstacles.is_some(),
+                &mut bytes,
+            ),
+            CloudFormat::Ply => write_cloud_ply(cloud, &mut bytes),
+        }
+        .map_err(|err| Failure::numerical(format!("cannot encode the cloud: {err}")))?;
+        outputs.add(path, bytes);
+    }
+    if let Some(path) = &args.svg {
+        let title = format!("ctr workspace: {}", input.name);
+        outputs.add(
+            path,
+            cloud_svg(&summary.cloud, &title, &report).into_bytes(),
+        );
+    }
+    outputs.commit()?;
+    printer::print_stdout(&report, args.output.json)
+}
+
+/// What `demo` shows: the workspace of the robot in `robot` (file name, RON text) with
+/// `samples` Sobol samples of the bending model, and the clearance to the obstacle mesh
+/// `obstacles` (file name, OBJ text). Returns a summary line, the SVG and the PLY cloud.
+pub(crate) fn demo(
+    robot: (&str, &str),
+    obstacles: (&str, &str),
+    samples: u32,
+) -> Result<(String, String, String), Failure> {
+    let input = RobotInput::parse(robot.0, robot.1)?;
+    let mesh = parse_obstacles(obstacles.0, obstacles.1)?;
+    let settings = Settings {
+        samples: u64::from(samples),
+        sampler: Sampler::Sobol,
+        seed: 1,
+        resolution: None,
+        fixed_rotations: false,
+        fixed_translations: false,
+        clearance_samples: 10,
+    };
+    let (report, summary) = compute(&input, &ModelKind::Bending, &settings, Some(&mesh))?;
+    let line = format!(
+        "ctr workspace {}: {} samples, volume {} cm³ ({} mm voxels), {} colliding with {}",
+        input.name,
+        report.samples,
+        num(report.volume * 1e6, 4),
+        num(report.voxel_size * 1e3, 3),
+        report.clearance.as_ref().map_or(0, |c| c.colliding),
+        obstacles.0
+    );
+    let title = format!("ctr workspace: {}", input.name);
+    let svg = cloud_svg(&summary.cloud, &title, &report);
+    let mut ply = Vec::new();
+    write_cloud_ply(&summary.cloud, &mut ply)
+        .map_err(|err| Failure::numerical(format!("cannot encode the cloud: {err}")))?;
+    Ok((line, svg, String::from_utf8_lossy(&ply).into_owned()))
+}
