@@ -7,7 +7,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{
-    Actuation, Equilibrium, IkModel, IkOptions, IkTarget, InverseKinematics, Load, LoadedOptions,
+    Actuation, Equilibrium, IkOptions, IkTarget, InverseKinematics, Load, ModelKind, Options,
     Robot, TorsionModel, TorsionOptions, TranslationBox, bending_jacobian, bending_tip,
     torsion_jacobian,
 };
@@ -76,7 +76,13 @@ fn inverse(c: &mut Criterion) {
         })
         .collect();
     let start = home();
-    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let ik = InverseKinematics::new(
+        &robot,
+        &ModelKind::Bending,
+        &Options::default(),
+        IkOptions::default(),
+    )
+    .unwrap();
     let mut k = 0;
     c.bench_function("ctr_ik/ik_bending_3_tubes", |b| {
         b.iter(|| {
@@ -86,7 +92,8 @@ fn inverse(c: &mut Criterion) {
     });
     let torsion = InverseKinematics::new(
         &robot,
-        IkModel::Torsion(TorsionOptions::default()),
+        &ModelKind::Torsion,
+        &Options::default(),
         IkOptions::default(),
     )
     .unwrap();
@@ -106,7 +113,8 @@ fn inverse(c: &mut Criterion) {
     };
     let loaded = InverseKinematics::new(
         &loaded_robot,
-        IkModel::Loaded(gravity, LoadedOptions::default()),
+        &ModelKind::Loaded(gravity),
+        &Options::default(),
         IkOptions::default(),
     )
     .unwrap();

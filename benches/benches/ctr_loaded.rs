@@ -5,7 +5,7 @@
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ctr_mechanics::{Actuation, Load, LoadedModel, LoadedOptions};
+use ctr_mechanics::{Actuation, Load, LoadedModel, Options};
 use microkin_benches::{SplitMix64, loaded_robot, nudged, random_actuation};
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -28,7 +28,7 @@ fn loaded(c: &mut Criterion) {
     let solved: Vec<_> = acts
         .iter()
         .filter_map(|a| {
-            let model = LoadedModel::new(&robot, a, &load(), LoadedOptions::default()).unwrap();
+            let model = LoadedModel::new(&robot, a, &load(), &Options::default()).unwrap();
             let unloaded = model.torsion().solve_zero_twist(a.rotations()).ok()?;
             let eq = model.solve_from(a.rotations(), &unloaded).ok()?;
             Some((model, a, eq))

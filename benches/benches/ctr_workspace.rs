@@ -7,8 +7,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{
-    Actuation, ActuationSpace, BendingShape, Obstacles, PointSequence, Sequence, TorsionOptions,
-    VoxelVolume, Workspace, WorkspaceModel,
+    Actuation, ActuationSpace, BendingShape, ModelKind, Obstacles, Options, PointSequence,
+    Sequence, VoxelVolume, Workspace,
 };
 use microkin_benches::{SplitMix64, random_actuation, three_tube_robot, two_tube_robot};
 use nalgebra::Point3;
@@ -48,7 +48,8 @@ fn workspace(c: &mut Criterion) {
         &robot,
         space,
         PointSequence::new(Sequence::Sobol, dim),
-        WorkspaceModel::Bending,
+        &ModelKind::Bending,
+        &Options::default(),
     );
     let mut i = 0u64;
     c.bench_function("ctr_workspace/bending_sample_3_tubes", |b| {
@@ -64,7 +65,8 @@ fn workspace(c: &mut Criterion) {
         &two,
         space,
         PointSequence::new(Sequence::Sobol, dim),
-        WorkspaceModel::Torsion(TorsionOptions::default()),
+        &ModelKind::Torsion,
+        &Options::default(),
     );
     let mut group = c.benchmark_group("ctr_workspace");
     group.sample_size(20);

@@ -1,10 +1,10 @@
 //! Criterion benchmarks of microkin's hot paths live in `benches/`; this library holds what
-//! they share: the seeded generator (geometry-fit's SplitMix64) and the bundled CTR
+//! they share: the seeded generator (microkin-rng's SplitMix64) and the bundled CTR
 //! fixtures, read from the same RON files the CLI and the README use.
 
 use ctr_mechanics::{Actuation, Configuration, Robot};
 
-pub use geometry_fit::SplitMix64;
+pub use microkin_rng::SplitMix64;
 
 /// The three-tube nitinol robot of `fixtures/ctr-three-tube.ron` and its actuation.
 pub fn three_tube_robot() -> (Robot, Actuation) {

@@ -371,13 +371,8 @@ fn reference_tip(arcs: &[(f64, f64, f64)]) -> [[f64; 4]; 4] {
 #[test]
 fn cli_matches_independent_evaluation_on_random_chains() {
     let env = TestEnv::new();
-    let mut state = 42_u64;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = microkin_rng::SplitMix64::new(42);
+    let mut next = || rng.next_f64();
     for case in 0..20 {
         let n = 1 + (next() * 6.0) as usize;
         let arcs: Vec<(f64, f64, f64)> = (0..n)

@@ -6,22 +6,8 @@ mod common;
 
 use common::{TestEnv, shared_data};
 
-/// SplitMix64 with Box–Muller normals (seeded noise for the synthetic images).
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let u = self.uniform().max(1e-300);
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * self.uniform()).cos()
-    }
-}
+/// Seeded noise for the synthetic images.
+use microkin_rng::SplitMix64 as Rng;
 
 /// A constant-curvature section in image coordinates (x right, y down).
 struct Section {
@@ -91,7 +77,7 @@ fn two_section_tube() -> (Vec<Section>, image::RgbImage) {
     };
     let sections = vec![first, second];
     let (w, h) = (512_u32, 512_u32);
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     let img = image::RgbImage::from_fn(w, h, |x, y| {
         let mut acc = [0.0; 3];
         for sy in 0..3 {

@@ -156,13 +156,8 @@ mod tests {
         ];
         let chain = ArcChain::new(&arcs, Directions::Relative).unwrap();
         let dense = chain.sample(20_000);
-        let mut state = 1_u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rng = microkin_rng::SplitMix64::new(1);
+        let mut next = || rng.next_f64() - 0.5;
         for _ in 0..200 {
             let q = Point3::new(0.2 * next(), 0.2 * next(), 0.1 + 0.2 * next());
             let found = chain.project(&q).unwrap();

@@ -56,12 +56,9 @@ mod tests {
     #[test]
     fn agrees_with_libm() {
         let mut worst: f64 = 0.0;
-        let mut state = 3_u64;
+        let mut rng = microkin_rng::SplitMix64::new(3);
         for i in 0..400_000 {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1);
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            let u = rng.next_f64() - 0.5;
             let x = match i % 4 {
                 0 => u * 8.0,
                 1 => u * 200.0,

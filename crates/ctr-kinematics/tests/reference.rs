@@ -69,30 +69,17 @@ fn assert_close(m: &M4, iso: &Isometry3<f64>, tol: f64, what: &str) {
     }
 }
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
+use microkin_rng::SplitMix64 as Rng;
 
 /// A random arc: a quarter each straight, |κ| < 1e-8, moderate and strongly curved.
 fn random_arc(rng: &mut Rng) -> Arc {
-    let kappa = match (rng.next() * 4.0) as u32 {
+    let kappa = match (rng.next_f64() * 4.0) as u32 {
         0 => 0.0,
         1 => rng.uniform(-1e-8, 1e-8),
         2 => rng.uniform(-5.0, 5.0),
         _ => rng.uniform(-60.0, 60.0),
     };
-    let length = if rng.next() < 0.05 {
+    let length = if rng.next_f64() < 0.05 {
         0.0
     } else {
         rng.uniform(0.0, 0.1)
@@ -114,9 +101,9 @@ fn models_test_value() {
 
 #[test]
 fn chained_transforms_match_plain_matrices() {
-    let mut rng = Rng(2026);
+    let mut rng = Rng::new(2026);
     for case in 0..2000 {
-        let n = 1 + (rng.next() * 8.0) as usize;
+        let n = 1 + (rng.next_f64() * 8.0) as usize;
         let arcs: Vec<Arc> = (0..n).map(|_| random_arc(&mut rng)).collect();
         let chain = ArcChain::new(&arcs, Directions::Relative).unwrap();
         let mut reference = identity();
@@ -147,9 +134,9 @@ fn chained_transforms_match_plain_matrices() {
 /// the relative product times Rz(−Φ_last) (MODELS §1).
 #[test]
 fn bishop_form_differs_by_the_accumulated_direction() {
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     for case in 0..500 {
-        let n = 1 + (rng.next() * 6.0) as usize;
+        let n = 1 + (rng.next_f64() * 6.0) as usize;
         let arcs: Vec<Arc> = (0..n).map(|_| random_arc(&mut rng)).collect();
         let mut reference = identity();
         let mut total = 0.0;

@@ -424,13 +424,8 @@ mod tests {
     /// pairs, near and crossing ones included.
     #[test]
     fn segment_triangle_matches_gjk() {
-        let mut state = 11u64;
-        let mut uniform = |lo: f64, hi: f64| {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1);
-            lo + (hi - lo) * ((state >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut rng = microkin_rng::SplitMix64::new(11);
+        let mut uniform = |lo: f64, hi: f64| rng.uniform(lo, hi);
         let mut crossing = 0;
         for _ in 0..5000 {
             let mut point =

@@ -9,8 +9,10 @@
 //!   Gray code g = i ⊕ (i >> 1), so point i is the i-th point of the Antonov–Saleev order.
 //!   The first 2^m points put exactly one point in each interval [l/2^m, (l+1)/2^m) of every
 //!   coordinate.
-//! - Random: SplitMix64 (Steele, Lea & Flood 2014) of (seed, index, coordinate), uniform
-//!   and independent, reproducible for a seed.
+//! - Random: SplitMix64 (Steele, Lea & Flood 2014; [`microkin_rng`]) keyed by (seed, index,
+//!   coordinate), uniform and independent, reproducible for a seed.
+
+use microkin_rng::SplitMix64;
 
 /// The most coordinates a sequence provides.
 pub const MAX_DIMENSION: usize = 12;
@@ -127,7 +129,7 @@ impl PointSequence {
                     let key = seed
                         ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03)
                         ^ (k as u64).wrapping_mul(0x8CB9_2BA7_2F3D_8DD7);
-                    *x = split_mix_unit(key);
+                    *x = SplitMix64::unit(key);
                 }
             }
         }
@@ -144,17 +146,6 @@ fn radical_inverse(mut index: u64, base: u64) -> f64 {
         scale *= inverse;
     }
     value
-}
-
-/// SplitMix64's state increment (Steele, Lea & Flood 2014).
-pub(crate) const SPLIT_MIX_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
-
-/// The SplitMix64 output that follows state `x`, as a double in [0, 1) (53 bits).
-pub(crate) fn split_mix_unit(x: u64) -> f64 {
-    let mut z = x.wrapping_add(SPLIT_MIX_GAMMA);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// The direction numbers of Sobol coordinate `k` (0-based), scaled by 2^32.

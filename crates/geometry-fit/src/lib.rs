@@ -30,7 +30,6 @@ mod fit;
 mod frame;
 mod geometric;
 mod plane;
-mod rng;
 mod robust;
 
 pub use crate::arcs::*;
@@ -38,8 +37,8 @@ pub use crate::circle::*;
 pub use crate::error::*;
 pub use crate::fit::*;
 pub use crate::plane::*;
-pub use crate::rng::*;
 pub use crate::robust::*;
+pub use microkin_rng::SplitMix64;
 
 mod trace;
 pub use trace::*;

@@ -16,6 +16,7 @@ use crate::error::CalibError;
 use crate::identifiability::ObservabilityIndices;
 use crate::measurement::{LEG_UNKNOWNS, LEGS, LegParameters, Observation};
 use faer::Mat;
+use microkin_rng::SplitMix64;
 use nalgebra::{Cholesky, Isometry3, SMatrix, SVector};
 
 type Row = SVector<f64, LEG_UNKNOWNS>;
@@ -217,19 +218,12 @@ fn invert_all(info: &[Info; LEGS]) -> Option<[Info; LEGS]> {
 /// Mean indices of random `count`-subsets of the candidates (partial Fisher–Yates with a
 /// SplitMix64 generator).
 fn random_baseline(rows: &[[Row; LEGS]], count: usize, seed: u64) -> ObservabilityIndices {
-    let mut state = seed;
-    let mut next = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    };
+    let mut rng = SplitMix64::new(seed);
     let mut sum = ObservabilityIndices::default();
     let mut order: Vec<usize> = (0..rows.len()).collect();
     for _ in 0..BASELINE_TRIALS {
         for k in 0..count {
-            let j = k + (next() % (order.len() - k) as u64) as usize;
+            let j = k + (rng.next_u64() % (order.len() - k) as u64) as usize;
             order.swap(k, j);
         }
         let o = stacked_indices(rows, &order[..count]);

@@ -320,13 +320,9 @@ fn demo_image() -> (image::RgbImage, [f64; 2], [f64; 2]) {
         }
     }
     // seeded noise, ±6 grey levels (SplitMix64)
-    let mut state = 7_u64;
+    let mut rng = microkin_rng::SplitMix64::new(7);
     for px in img.pixels_mut() {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        let n = ((z ^ (z >> 31)) % 13) as i16 - 6;
+        let n = (rng.next_u64() % 13) as i16 - 6;
         px.0 = px.0.map(|v| (i16::from(v) + n).clamp(0, 255) as u8);
     }
     (img, start, p)

@@ -4,6 +4,7 @@
 //! seeded random candidates around home that respect the geometry's limits (stroke, joint
 //! angles).
 
+use microkin_rng::SplitMix64;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -109,20 +110,6 @@ impl Report for PlanOut {
     }
 }
 
-/// SplitMix64 uniform numbers in [lo, hi).
-struct Uniform(u64);
-
-impl Uniform {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
 /// Runs `hexapod plan-poses`.
 pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
@@ -140,7 +127,7 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
         ));
     }
     let home = geometry.home().to_array();
-    let mut rng = Uniform(args.seed);
+    let mut rng = SplitMix64::new(args.seed);
     let mut candidates: Vec<Isometry3<f64>> = Vec::with_capacity(args.candidates);
     let attempts = 200 * args.candidates;
     for _ in 0..attempts {
@@ -149,12 +136,12 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
         }
         let a = args.rotation;
         let pose = Pose::new(
-            home[0] + rng.next(-span, span),
-            home[1] + rng.next(-span, span),
-            home[2] + rng.next(-0.5 * span, 0.5 * span),
-            home[3] + rng.next(-a, a),
-            home[4] + rng.next(-a, a),
-            home[5] + rng.next(-1.5 * a, 1.5 * a),
+            home[0] + rng.uniform(-span, span),
+            home[1] + rng.uniform(-span, span),
+            home[2] + rng.uniform(-0.5 * span, 0.5 * span),
+            home[3] + rng.uniform(-a, a),
+            home[4] + rng.uniform(-a, a),
+            home[5] + rng.uniform(-1.5 * a, 1.5 * a),
         )
         .to_isometry();
         if geometry.within_limits(&pose) {

@@ -34,7 +34,8 @@
 
 use nalgebra::{Isometry3, Vector3};
 
-use crate::low_discrepancy::{SPLIT_MIX_GAMMA, split_mix_unit};
+use microkin_rng::SplitMix64;
+
 use crate::model::State;
 use crate::{
     Actuation, Clearance, Equilibrium, LoadedEquilibrium, MAX_ACTUATIONS, MAX_TUBES,
@@ -141,17 +142,6 @@ pub struct InverseKinematics<'a> {
     clearance: Option<ClearanceConstraint<'a>>,
 }
 
-/// SplitMix64 (Steele, Lea & Flood 2014) for the seeded starts.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_f64(&mut self) -> f64 {
-        let u = split_mix_unit(self.0);
-        self.0 = self.0.wrapping_add(SPLIT_MIX_GAMMA);
-        u
-    }
-}
-
 /// α wrapped into (−π, π].
 fn wrap(angle: f64) -> f64 {
     let tau = std::f64::consts::TAU;
@@ -249,7 +239,7 @@ impl<'a> InverseKinematics<'a> {
         }
         let x = self.bounds.coordinates(start.translations());
         z[n..2 * n].copy_from_slice(&x[..n]);
-        let mut rng = SplitMix64(self.options.seed);
+        let mut rng = SplitMix64::new(self.options.seed);
         let mut best: Option<IkSolution> = None;
         let mut iterations = 0;
         let mut last_error = None;

@@ -4,26 +4,7 @@
 
 use super::*;
 
-/// SplitMix64 (Steele et al. 2014) with Box–Muller normals.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let u = self.uniform().max(1e-300);
-        let v = self.uniform();
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-    }
-}
+use microkin_rng::SplitMix64 as Rng;
 
 /// A synthetic scene.
 struct Scene {
@@ -136,7 +117,7 @@ fn circle_fit(points: &[[f64; 2]]) -> (f64, f64, f64) {
 
 /// Traces a scene from slightly off the arc's ends and fits a circle.
 fn trace_scene(scene: &Scene, seed: u64) -> (Trace, (f64, f64, f64)) {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let img = scene.render(&mut rng);
     let feature = contrast_map(&ColorImage::from_gray(&img), Polarity::Bright, 12.0);
     let ridge = ridge_map(&feature, &ridge_scales(3.0, 10.0));
@@ -245,7 +226,7 @@ fn reported_sigma_matches_the_scatter_over_seeded_trials() {
 #[test]
 fn automatic_mode_finds_the_arc_and_not_the_grid() {
     let s = scene(250.0, 60.0, 5.0, 0.05);
-    let img = s.render(&mut Rng(3));
+    let img = s.render(&mut Rng::new(3));
     let feature = contrast_map(&ColorImage::from_gray(&img), Polarity::Bright, 12.0);
     let ridge = ridge_map(&feature, &ridge_scales(3.0, 10.0));
     let ends = find_tube(&ridge, 30.0).unwrap();
@@ -265,7 +246,7 @@ fn automatic_mode_finds_the_arc_and_not_the_grid() {
 #[test]
 fn dark_polarity_traces_a_dark_arc() {
     let s = scene(300.0, 50.0, 4.0, 0.03);
-    let mut img = s.render(&mut Rng(5));
+    let mut img = s.render(&mut Rng::new(5));
     for v in img.data_mut() {
         *v = 1.0 - *v;
     }
@@ -322,7 +303,7 @@ fn degenerate_images_do_not_panic() {
 #[test]
 fn odd_spacings_fall_back_to_the_minimum() {
     let s = scene(300.0, 50.0, 4.0, 0.03);
-    let img = s.render(&mut Rng(9));
+    let img = s.render(&mut Rng::new(9));
     let ridge = ridge_map(
         &contrast_map(&ColorImage::from_gray(&img), Polarity::Bright, 12.0),
         &[2.0],
