@@ -26,6 +26,7 @@ mod bending;
 mod breakpoints;
 mod clearance;
 mod coefficients;
+mod equilibria;
 mod error;
 mod ik;
 mod jacobian;
@@ -53,6 +54,7 @@ pub use crate::backbone::BackbonePoint;
 pub use crate::batch::{BatchResult, BatchSolver, MAX_RUN, RUNS};
 pub use crate::bending::{BendingShape, bending_tip};
 pub use crate::clearance::{Clearance, MAX_COORDINATE, Obstacles, outer_tube_at};
+pub use crate::equilibria::{Equilibria, MAX_EQUILIBRIA};
 pub use crate::error::MechanicsError;
 pub use crate::ik::{CLEARANCE_SAMPLES, IkOptions, IkSolution, IkTarget, InverseKinematics};
 pub use crate::jacobian::{

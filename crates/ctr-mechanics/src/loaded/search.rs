@@ -2,33 +2,27 @@
 //! multi-start search continued to the full load.
 
 use super::{LoadedEquilibrium, LoadedModel, LoadedSolution};
-use crate::{Equilibrium, MechanicsError};
+use crate::{Equilibria, Equilibrium, MechanicsError};
 
 impl LoadedModel {
+    /// Every equilibrium of the unloaded torsion model's multi-start search continued to
     /// the full load; returns the least-energy stable one and all that were reached.
     pub fn solve(&self, rotations: &[f64]) -> Result<LoadedSolution, MechanicsError> {
         let unloaded = self.torsion.solve(rotations)?;
-        let mut equilibria: Vec<(LoadedEquilibrium, Equilibrium)> = Vec::new();
+        let mut equilibria: Equilibria<(LoadedEquilibrium, Equilibrium)> = Equilibria::default();
         let mut first_error = None;
         // The returned unloaded equilibrium first: its continuation's failure is reported.
-        let mut starts = vec![unloaded.equilibrium];
-        starts.extend(
-            unloaded
-                .equilibria
-                .iter()
-                .filter(|e| **e != unloaded.equilibrium)
-                .copied(),
-        );
-        for start in starts {
-            match self.solve_from(rotations, &start) {
-                Ok(eq) => {
-                    if !equilibria
-                        .iter()
-                        .any(|(e, _)| (e.tip_angles - eq.tip_angles).amax() < 1e-7)
-                    {
-                        equilibria.push((eq, start));
-                    }
-                }
+        let others = unloaded
+            .equilibria
+            .iter()
+            .filter(|e| **e != unloaded.equilibrium);
+        for start in std::iter::once(&unloaded.equilibrium).chain(others) {
+            match self.solve_from(rotations, start) {
+                Ok(eq) => equilibria.insert(
+                    (eq, *start),
+                    |(e, _)| (e.tip_angles - eq.tip_angles).amax() < 1e-7,
+                    |(e, _)| e.energy,
+                ),
                 Err(err) => {
                     if first_error.is_none() {
                         first_error = Some(err);
@@ -36,13 +30,19 @@ impl LoadedModel {
                 }
             }
         }
-        equilibria.sort_by(|a, b| a.0.energy.total_cmp(&b.0.energy));
+        equilibria.sort_by_energy(|(e, _)| e.energy);
         match equilibria.iter().find(|(e, _)| e.is_stable()) {
-            Some((best, start)) => Ok(LoadedSolution {
-                equilibrium: *best,
-                unloaded: *start,
-                equilibria: equilibria.iter().map(|(e, _)| *e).collect(),
-            }),
+            Some((best, start)) => {
+                let mut all = Equilibria::default();
+                for (e, _) in equilibria.iter() {
+                    all.insert(*e, |_| false, |_| 0.0);
+                }
+                Ok(LoadedSolution {
+                    equilibrium: *best,
+                    unloaded: *start,
+                    equilibria: all,
+                })
+            }
             None if !equilibria.is_empty() && first_error.is_none() => {
                 Err(MechanicsError::NoStableLoadedEquilibrium {
                     found: equilibria.len(),

@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use super::state::UnknownMatrix;
-use crate::{Equilibrium, TubeVector};
+use crate::{Equilibria, Equilibrium, TubeVector};
 
 /// Accuracy and effort of the loaded solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,7 +30,7 @@ impl Default for LoadedOptions {
 }
 
 /// An equilibrium of the loaded model.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LoadedEquilibrium {
     pub(crate) tubes: usize,
     /// Tip angles ψ_i(ℓ_i) in the Bishop frame (rad).
@@ -98,7 +98,7 @@ pub struct LoadedSolution {
     /// The least-energy stable equilibrium.
     pub equilibrium: LoadedEquilibrium,
     /// Every distinct equilibrium reached (stable or not), by increasing energy.
-    pub equilibria: Vec<LoadedEquilibrium>,
+    pub equilibria: Equilibria<LoadedEquilibrium>,
     /// The unloaded equilibrium the returned one was continued from.
     pub unloaded: Equilibrium,
 }

@@ -8,7 +8,7 @@ use super::{
     Equilibrium, TipAngleEvaluation, TorsionModel, TorsionSolution, TubeMatrix, TubeVector,
 };
 use crate::shooting::{self, Detail, FINISH_STEP, Settings, Shooting};
-use crate::{MAX_TUBES, MechanicsError};
+use crate::{Equilibria, MAX_TUBES, MechanicsError};
 
 /// Newton iterations allowed per start of the multi-start search.
 const SEARCH_ITERATIONS: usize = 15;
@@ -177,7 +177,10 @@ impl TorsionModel {
         };
         let free = self.n.saturating_sub(1);
         let total = per_tube.pow(free as u32);
-        let mut roots: Vec<TubeVector> = Vec::new();
+        // Roots of the loose first pass (each polished when first found) and the distinct
+        // polished equilibria.
+        let mut roots: Equilibria<TubeVector> = Equilibria::default();
+        let mut equilibria: Equilibria<Equilibrium> = Equilibria::default();
         let mut last_error = None;
         for index in 0..total {
             let mut start = target;
@@ -195,17 +198,17 @@ impl TorsionModel {
             }
             // Starts that have not converged after a few damped steps are abandoned: the
             // roots they would reach are reached from nearer starts.
-            match self.newton(&target, start, 1e-7, false, SEARCH_ITERATIONS) {
-                Ok(eq) => {
-                    if !roots.iter().any(|r| (r - eq.tip_angles).amax() < 1e-5) {
-                        roots.push(eq.tip_angles);
-                    }
+            let root = match self.newton(&target, start, 1e-7, false, SEARCH_ITERATIONS) {
+                Ok(eq) => eq.tip_angles,
+                Err(err) => {
+                    last_error = Some(err);
+                    continue;
                 }
-                Err(err) => last_error = Some(err),
+            };
+            if roots.iter().any(|r| (r - root).amax() < 1e-5) {
+                continue;
             }
-        }
-        let mut equilibria: Vec<Equilibrium> = Vec::with_capacity(roots.len());
-        for root in roots {
+            roots.insert(root, |_| false, |_| 0.0);
             match self.newton(
                 &target,
                 root,
@@ -213,18 +216,15 @@ impl TorsionModel {
                 true,
                 self.options.max_iterations,
             ) {
-                Ok(eq) => {
-                    if !equilibria
-                        .iter()
-                        .any(|e| (e.tip_angles - eq.tip_angles).amax() < 1e-7)
-                    {
-                        equilibria.push(eq);
-                    }
-                }
+                Ok(eq) => equilibria.insert(
+                    eq,
+                    |e| (e.tip_angles - eq.tip_angles).amax() < 1e-7,
+                    |e| e.energy,
+                ),
                 Err(err) => last_error = Some(err),
             }
         }
-        equilibria.sort_by(|a, b| a.energy.total_cmp(&b.energy));
+        equilibria.sort_by_energy(|e| e.energy);
         match equilibria.iter().find(|e| e.is_stable()) {
             Some(best) => Ok(TorsionSolution {
                 equilibrium: *best,

@@ -2,7 +2,7 @@
 
 use nalgebra::{Isometry3, SMatrix, SVector};
 
-use crate::MAX_TUBES;
+use crate::{Equilibria, MAX_TUBES};
 
 /// A square matrix over the tubes; rows and columns beyond the tube count are identity.
 pub type TubeMatrix = SMatrix<f64, MAX_TUBES, MAX_TUBES>;
@@ -66,7 +66,7 @@ pub struct TorsionSample {
 }
 
 /// An equilibrium of the torsion model at commanded rotations.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Equilibrium {
     pub(crate) tubes: usize,
     /// Tip angles ψ_i(ℓ_i) in the Bishop frame (rad).
@@ -117,5 +117,5 @@ pub struct TorsionSolution {
     /// The least-energy stable equilibrium.
     pub equilibrium: Equilibrium,
     /// Every distinct equilibrium found (stable or not), by increasing energy.
-    pub equilibria: Vec<Equilibrium>,
+    pub equilibria: Equilibria<Equilibrium>,
 }
