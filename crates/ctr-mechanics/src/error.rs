@@ -286,12 +286,13 @@ impl fmt::Display for MechanicsError {
             Self::IntegrationFailed { s, step } => write!(
                 f,
                 "the torsion ODE could not be integrated past s = {s} m (step shrank to \
-                 {step:.3e} m); the equations are too stiff at this tolerance: loosen it"
+                 {step:.3e} m): the tubes are too stiff or too curved for the torsion model \
+                 here; try the bending model (--model bending)"
             ),
             Self::NonFinite { quantity } => write!(
                 f,
-                "the torsion model produced a non-finite {quantity}: the tube parameters are \
-                 outside the range it can integrate (curvatures or stiffness ratios too large)"
+                "the model produced a non-finite {quantity}: the tube parameters are outside \
+                 the range it can represent (lengths, curvatures or stiffness ratios too large)"
             ),
             Self::NotConverged {
                 residual,
@@ -299,8 +300,8 @@ impl fmt::Display for MechanicsError {
             } => write!(
                 f,
                 "the torsion model did not converge: rotation error {residual:.3e} rad after \
-                 {iterations} Newton iterations; try the bending model, or a looser integration \
-                 tolerance"
+                 {iterations} Newton iterations (near a fold, where the robot snaps); try \
+                 rotations a little away from these, or the bending model (--model bending)"
             ),
             Self::Kinematics(err) => write!(f, "sections: {err}"),
             Self::SweepNeedsTwoTubes { tubes } => write!(
@@ -471,5 +472,31 @@ impl std::error::Error for MechanicsError {}
 impl From<KinematicsError> for MechanicsError {
     fn from(err: KinematicsError) -> Self {
         Self::Kinematics(err)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Torsion failures used to advise a looser integration tolerance, which no flag sets
+    /// (issue 20): they advise what a user can change.
+    #[test]
+    fn torsion_failures_advise_what_a_user_can_do() {
+        for err in [
+            MechanicsError::NotConverged {
+                residual: 1e-3,
+                iterations: 40,
+            },
+            MechanicsError::IntegrationFailed {
+                s: 0.1,
+                step: 1e-14,
+            },
+        ] {
+            let message = err.to_string();
+            assert!(!message.contains("tolerance"), "{message}");
+            assert!(message.contains("--model bending"), "{message}");
+            assert!(!err.is_bad_input());
+        }
     }
 }

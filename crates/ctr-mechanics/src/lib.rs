@@ -80,7 +80,7 @@ pub use crate::torsion::{
 };
 pub use crate::torsion_jacobian::torsion_jacobian;
 pub use crate::translation_box::TranslationBox;
-pub use crate::tube::Tube;
+pub use crate::tube::{MAX_LENGTH, Tube};
 pub use crate::workspace::{
     ActuationSpace, CloudClearance, Excluded, Extent, TipSample, VoxelVolume, Workspace,
     WorkspaceSummary, default_voxel_size, write_cloud_csv, write_cloud_ply,

@@ -227,6 +227,12 @@ pub fn solve_shape(
             });
         }
     }
+    let finite = |frame: &Isometry3<f64>| frame.translation.vector.iter().all(|x| x.is_finite());
+    if !(finite(&shape.tip) && shape.backbone.iter().all(|p| finite(&p.frame))) {
+        return Err(MechanicsError::NonFinite {
+            quantity: "backbone position",
+        });
+    }
     Ok(shape)
 }
 

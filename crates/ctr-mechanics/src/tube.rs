@@ -10,6 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::MechanicsError;
 
+/// The longest tube section accepted (m): beyond, backbones and meshes overflow their
+/// output units (a straight length of 1e308 m used to write NaN into plots and meshes).
+pub const MAX_LENGTH: f64 = 1e3;
+
 /// A precurved superelastic tube.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -101,14 +105,14 @@ impl Tube {
         check(
             "straight_length",
             self.straight_length,
-            self.straight_length >= 0.0,
-            "a finite length ≥ 0 (m)",
+            (0.0..=MAX_LENGTH).contains(&self.straight_length),
+            "a finite length from 0 to 1000 m",
         )?;
         check(
             "curved_length",
             self.curved_length,
-            self.curved_length >= 0.0,
-            "a finite length ≥ 0 (m)",
+            (0.0..=MAX_LENGTH).contains(&self.curved_length),
+            "a finite length from 0 to 1000 m",
         )?;
         check(
             "curved_length",

@@ -15,8 +15,11 @@ impl LoadedModel {
     /// Newton at the full load from an unloaded torsion equilibrium, splitting the load
     /// into steps (halved on failure, doubled on success, secant predictor) when the direct
     /// solve fails or lands more than 0.25 rad from its prediction (a jump to another branch
-    /// of equilibria: the continuation follows the branch it starts on). Errors with [`MechanicsError::LoadNotReached`] when a step would fall
-    /// below [`LoadedOptions::min_load_step`].
+    /// of equilibria: the continuation follows the branch it starts on). Errors with
+    /// [`MechanicsError::LoadNotReached`], saying the fraction reached, when a step would
+    /// fall below [`crate::LoadedOptions::min_load_step`] or after
+    /// [`crate::LoadedOptions::max_load_steps`] attempted steps (a budget: a load far
+    /// beyond what the robot carries used to be continued for minutes).
     pub fn solve_from(
         &self,
         rotations: &[f64],
@@ -29,7 +32,7 @@ impl LoadedModel {
         let mut t = 0.0;
         let mut step: f64 = 1.0;
         let mut steps = 0;
-        loop {
+        for _ in 0..self.options.max_load_steps {
             let next = (t + step).min(1.0);
             // Secant predictor from the last two converged load levels.
             let (mut psi, mut rot) = current;
@@ -70,5 +73,6 @@ impl LoadedModel {
                 }
             }
         }
+        Err(MechanicsError::LoadNotReached { fraction: t, step })
     }
 }

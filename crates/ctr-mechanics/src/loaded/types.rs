@@ -16,6 +16,8 @@ pub struct LoadedOptions {
     pub max_iterations: usize,
     /// Continuation gives up below this fraction of the load per step.
     pub min_load_step: f64,
+    /// Continuation gives up after this many attempted load steps (converged or not).
+    pub max_load_steps: usize,
 }
 
 impl Default for LoadedOptions {
@@ -25,6 +27,7 @@ impl Default for LoadedOptions {
             newton_tolerance: 1e-10,
             max_iterations: 25,
             min_load_step: 1.0 / 1024.0,
+            max_load_steps: 48,
         }
     }
 }

@@ -80,6 +80,9 @@ pub(crate) struct WorkspaceArgs {
     /// Backbone points per section for the clearance.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub(crate) clearance_samples: u32,
+    /// Refuse a run estimated (from its first samples) to take longer than this (minutes).
+    #[arg(long, default_value_t = 60.0, value_parser = positive_minutes)]
+    pub(crate) max_minutes: f64,
     /// The load of `--model loaded`, the same for every sample.
     #[command(flatten)]
     pub(crate) load: LoadArgs,
@@ -112,6 +115,13 @@ impl CloudFormat {
     }
 }
 
+fn positive_minutes(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v > 0.0 => Ok(v),
+        _ => Err(format!("expected a duration > 0 (minutes), got `{text}`")),
+    }
+}
+
 fn parse_resolution(text: &str) -> Result<f64, Failure> {
     let value: f64 = load::number_list("--resolution", text, 1)?
         .first()
@@ -136,6 +146,18 @@ pub(super) struct Settings {
     fixed_rotations: bool,
     fixed_translations: bool,
     clearance_samples: usize,
+    max_minutes: f64,
+}
+
+/// A duration for people: seconds, minutes or hours.
+fn duration(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{} s", num(seconds, 2))
+    } else if seconds < 7200.0 {
+        format!("{} min", num(seconds / 60.0, 2))
+    } else {
+        format!("{} h", num(seconds / 3600.0, 2))
+    }
 }
 
 /// Runs the workspace of `input` with `model`; `progress` per sample.
@@ -168,6 +190,25 @@ fn compute(
     let mut workspace = Workspace::new(&input.robot, space, sequence, model, &options);
     if let Some(obstacles) = obstacles {
         workspace = workspace.with_obstacles(obstacles);
+    }
+    let estimate = workspace.estimate(settings.samples).as_secs_f64();
+    if estimate > 60.0 * settings.max_minutes {
+        return Err(Failure::input(format!(
+            "--samples {}: about {} for the {} model on this machine (estimated from its first \
+             samples), beyond --max-minutes {}: use fewer samples, the bending model, or a \
+             larger --max-minutes",
+            settings.samples,
+            duration(estimate),
+            model.description(),
+            settings.max_minutes
+        )));
+    }
+    if estimate > 10.0 {
+        eprintln!(
+            "ctr workspace: {} samples, about {} on this machine (estimated from its first samples)",
+            settings.samples,
+            duration(estimate)
+        );
     }
     let bar = progress_bar(settings.samples, "samples");
     let summary = workspace
@@ -202,6 +243,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         fixed_rotations: args.fixed_rotations,
         fixed_translations: args.fixed_translations,
         clearance_samples: args.clearance_samples as usize,
+        max_minutes: args.max_minutes,
     };
     let (report, summary) = compute(&input, &model, &settings, obstacles.as_ref())?;
     let mut outputs = Outputs::default();
@@ -250,6 +292,7 @@ pub(crate) fn demo(
         fixed_rotations: false,
         fixed_translations: false,
         clearance_samples: 10,
+        max_minutes: f64::INFINITY,
     };
     let (report, summary) = compute(&input, &ModelKind::Bending, &settings, Some(&mesh))?;
     let line = format!(
