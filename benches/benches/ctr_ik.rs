@@ -51,10 +51,7 @@ fn jacobians(c: &mut Criterion) {
         .iter()
         .filter_map(|a| {
             let model = TorsionModel::new(&robot, a, TorsionOptions::default());
-            model
-                .solve(a.rotations())
-                .ok()
-                .map(|s| (a.clone(), s.equilibrium))
+            model.solve(a.rotations()).ok().map(|s| (*a, s.equilibrium))
         })
         .collect();
     c.bench_function("ctr_ik/torsion_jacobian_3_tubes", |b| {

@@ -38,14 +38,14 @@ fn certificate(c: &mut Criterion) {
             b.iter(|| {
                 k = (k + 1) % acts.len();
                 let a = &acts[k];
-                UniquenessTest::new(black_box(&robot), black_box(a)).at(&a.rotations())
+                UniquenessTest::new(black_box(&robot), black_box(a)).at(a.rotations())
             })
         });
         c.bench_function(&format!("ctr_uniqueness/certificate_{label}"), |b| {
             b.iter(|| {
                 k = (k + 1) % acts.len();
                 let a = &acts[k];
-                UniquenessTest::new(black_box(&robot), black_box(a)).certificate(&a.rotations())
+                UniquenessTest::new(black_box(&robot), black_box(a)).certificate(a.rotations())
             })
         });
     }

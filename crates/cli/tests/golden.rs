@@ -218,7 +218,8 @@ fn compare(path: &str, want: &Value, got: &Value, scale: f64, out: &mut Vec<Stri
             );
             let size = a.abs().max(b.abs()).max(scale);
             let difference = (a - b).abs();
-            if !(difference <= RELATIVE * size) {
+            // NaN differences (a NaN on either side) count as differences.
+            if difference.is_nan() || difference > RELATIVE * size {
                 out.push(format!(
                     "{path}: recorded {a:e}, now {b:e} (relative difference {:.2e})",
                     difference / size.max(f64::MIN_POSITIVE)

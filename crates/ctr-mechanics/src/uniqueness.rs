@@ -302,7 +302,7 @@ impl UniquenessTest {
 
 /// The certificate at `actuation` (which must have passed [`Robot::check`]).
 pub fn uniqueness_certificate(robot: &Robot, actuation: &Actuation) -> Certificate {
-    UniquenessTest::new(robot, actuation).certificate(&actuation.rotations())
+    UniquenessTest::new(robot, actuation).certificate(actuation.rotations())
 }
 
 /// γ = −1 everywhere: the bound for every rotation.

@@ -52,8 +52,8 @@ fn fd_actuation(
 ) -> SMatrix<f64, 6, 12> {
     let mut fd = SMatrix::<f64, 6, 12>::zeros();
     for k in 0..2 * n {
-        let mut plus = base.clone();
-        let mut minus = base.clone();
+        let mut plus = *base;
+        let mut minus = *base;
         if k < n {
             plus.rotations_mut()[k] += h;
             minus.rotations_mut()[k] -= h;
@@ -199,9 +199,9 @@ fn at_a_breakpoint_kink_the_translation_columns_are_one_sided_for_extension() {
     let h = 1e-8;
     let (mut forward_err, mut backward_err): (f64, f64) = (0.0, 0.0);
     for i in 0..3 {
-        let mut plus = a.clone();
+        let mut plus = a;
         plus.translations_mut()[i] += h;
-        let mut minus = a.clone();
+        let mut minus = a;
         minus.translations_mut()[i] -= h;
         let forward = pose_difference(&bending_tip(&robot, &plus), &tip, 0.5 * h);
         let backward = pose_difference(&tip, &bending_tip(&robot, &minus), 0.5 * h);

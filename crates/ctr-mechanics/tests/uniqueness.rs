@@ -215,7 +215,7 @@ fn conjugate_point_test_matches_closed_forms() {
 fn finite_element_margin(robot: &Robot, act: &Actuation, per_interval: usize) -> f64 {
     let tubes = robot.tubes();
     let n = tubes.len();
-    let beta = &act.translations();
+    let beta = act.translations();
     let tips: Vec<f64> = (0..n).map(|i| beta[i] + tubes[i].length()).collect();
     let mut breaks: Vec<f64> = vec![0.0];
     for i in 0..n {
@@ -352,7 +352,7 @@ fn straight_exposure_before_the_overlap_is_transmission() {
     // Near anti-alignment the full search finds several equilibria.
     act.rotations_mut().copy_from_slice(&[0.0, PI]);
     let model = TorsionModel::new(&robot, &act, TorsionOptions::default());
-    let found = model.solve(&act.rotations()).unwrap().equilibria.len();
+    let found = model.solve(act.rotations()).unwrap().equilibria.len();
     assert!(found >= 3, "{found}");
     assert!(!test.at(act.rotations()));
 }
@@ -364,7 +364,7 @@ fn rotation_aware_test_certifies_more_and_margins_are_ordered() {
     for _ in 0..300 {
         let (robot, act) = common::random_three(&mut rng);
         let test = UniquenessTest::new(&robot, &act);
-        let cert = test.certificate(&act.rotations());
+        let cert = test.certificate(act.rotations());
         assert!(cert.margin >= cert.every_rotation_margin && cert.margin <= 1.0);
         assert_eq!(test.every_rotation(), cert.unique_for_every_rotation());
         assert_eq!(test.at(act.rotations()), cert.unique);
@@ -415,7 +415,7 @@ fn never_wrong(name: &str, robot: &Robot, samples: usize, search_all: bool) -> [
             continue;
         }
         let model = TorsionModel::new(robot, &act, TorsionOptions::default());
-        let solution = model.solve(&act.rotations());
+        let solution = model.solve(act.rotations());
         counts[3] += 1;
         let found = solution.as_ref().map_or(0, |s| s.equilibria.len());
         counts[2] += usize::from(found == 1);
@@ -425,7 +425,7 @@ fn never_wrong(name: &str, robot: &Robot, samples: usize, search_all: bool) -> [
                 1,
                 "{name} #{sample}: certified unique (margin {:?}) but the search found \
                  {found}: {act:?}",
-                test.certificate(&act.rotations())
+                test.certificate(act.rotations())
             );
         }
     }

@@ -164,7 +164,7 @@ fn two_tube_cloud_at_fixed_rotations_matches_the_arc_formulas() {
         );
         let samples: Vec<_> = (0..512).map(|i| workspace.evaluate(i).unwrap()).collect();
         for s in &samples {
-            let expected = expected_tip(&robot, signs, &s.actuation.translations());
+            let expected = expected_tip(&robot, signs, s.actuation.translations());
             assert!((s.tip - expected).norm() < 1e-12, "{:?}", s.actuation);
         }
         // Sobol point 0 is the fully retracted corner: the tip at the plate.
