@@ -194,7 +194,7 @@ impl UniquenessTest {
         for (i, tube) in robot.tubes().iter().enumerate().take(n) {
             test.torsional[i] = tube.torsional_stiffness();
             test.inverse_root_torsional[i] = 1.0 / test.torsional[i].sqrt();
-            test.transmission[i] = -actuation.translations.get(i).copied().unwrap_or(0.0);
+            test.transmission[i] = -actuation.translations().get(i).copied().unwrap_or(0.0);
         }
         for (j, (section, c)) in sections.as_slice().iter().zip(&coefficients).enumerate() {
             test.length[j] = section.length();
@@ -302,7 +302,7 @@ impl UniquenessTest {
 
 /// The certificate at `actuation` (which must have passed [`Robot::check`]).
 pub fn uniqueness_certificate(robot: &Robot, actuation: &Actuation) -> Certificate {
-    UniquenessTest::new(robot, actuation).certificate(&actuation.rotations)
+    UniquenessTest::new(robot, actuation).certificate(actuation.rotations())
 }
 
 /// γ = −1 everywhere: the bound for every rotation.

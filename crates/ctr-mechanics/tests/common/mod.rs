@@ -3,25 +3,8 @@
 
 use ctr_mechanics::{Actuation, Robot, Tube};
 
-/// A small deterministic generator (SplitMix64).
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
+/// The workspace's one seeded generator.
+pub use microkin_rng::SplitMix64 as Rng;
 
 pub fn tube(od: f64, id: f64, straight: f64, curved: f64, curvature: f64) -> Tube {
     Tube {
@@ -67,12 +50,9 @@ pub fn random_three(rng: &mut Rng) -> (Robot, Actuation) {
         for i in 1..3 {
             beta[i] = beta[i - 1] - rng.uniform(0.0, 0.05);
         }
-        let rotations = (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect();
+        let rotations: Vec<f64> = (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect();
         let robot = Robot::new(tubes).unwrap();
-        let actuation = Actuation {
-            rotations,
-            translations: beta.to_vec(),
-        };
+        let actuation = Actuation::new(&rotations, &beta).unwrap();
         if robot.check(&actuation).is_ok() {
             return (robot, actuation);
         }
@@ -89,9 +69,17 @@ pub fn spec_two_tube() -> (Robot, Actuation) {
     b.poisson_ratio = 0.3;
     (
         Robot::new(vec![a, b]).unwrap(),
-        Actuation {
-            rotations: vec![1.5708, 1.5708],
-            translations: vec![-0.02, -0.025],
-        },
+        Actuation::new(&[1.5708, 1.5708], &[-0.02, -0.025]).unwrap(),
     )
+}
+
+/// A seeded three-tube actuation, not necessarily feasible (check it): β_0 up to
+/// `steps[0]` behind the plate, each further base up to `steps[i]` behind the one before,
+/// rotations in (−3.2, 3.2) rad.
+pub fn random_actuation(rng: &mut Rng, steps: [f64; 3]) -> Actuation {
+    let b0 = -rng.uniform(0.0, steps[0]);
+    let b1 = b0 - rng.uniform(0.0, steps[1]);
+    let b2 = b1 - rng.uniform(0.0, steps[2]);
+    let rotations: Vec<f64> = (0..3).map(|_| rng.uniform(-3.2, 3.2)).collect();
+    Actuation::new(&rotations, &[b0, b1, b2]).unwrap()
 }
