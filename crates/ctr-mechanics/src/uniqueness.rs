@@ -93,11 +93,11 @@
 //!     youngs_modulus: 60e9, poisson_ratio: 0.3, straight_length: 0.05,
 //!     curved_length: 0.05, curvature, density: None };
 //! let robot = Robot::new(vec![tube(2.0e-3, 1.6e-3, 5.0), tube(1.5e-3, 1.1e-3, 5.0)]).unwrap();
-//! let actuation = Actuation { rotations: vec![0.0, 3.0], translations: vec![-0.02, -0.02] };
+//! let actuation = Actuation::new(&[0.0, 3.0], &[-0.02, -0.02]).unwrap();
 //! let test = UniquenessTest::new(&robot, &actuation);
 //! // λ ≈ 0.29 < λ* ≈ 0.86 (transmission 0.02 m + 0.03 m straight in front): snap-free
 //! assert!(test.every_rotation());
-//! assert!(test.certificate(&actuation.rotations).margin > 0.8);
+//! assert!(test.certificate(actuation.rotations()).margin > 0.8);
 //! ```
 
 mod enclosure;
