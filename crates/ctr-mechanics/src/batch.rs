@@ -2,15 +2,17 @@
 //!
 //! The rows are split into runs of consecutive rows, [`RUNS`] of them but at most
 //! [`MAX_RUN`] rows each, which run in parallel (rayon); the split depends on the row count
-//! only, so results do not depend on the machine. Within a run each row is warm-started
-//! from the equilibrium of the row before (a first-order predictor, then Newton) where the
-//! design test says the robot cannot snap at that row's translations (every overlapping
-//! pair has λ < λ*: the equilibrium is unique, so the warm start finds the one the search
-//! would) and the warm start lands on a stable equilibrium; every other row gets the
-//! model's full equilibrium search. The bending model has nothing to warm-start.
+//! only, so results do not depend on the machine. Each row is decided by the cheapest
+//! rule that returns the full search's equilibrium ([`crate::Rule`]): where the uniqueness
+//! certificate holds at the row (torsion model), one Newton solve warm-started from the
+//! equilibrium of the row before (a first-order predictor; from zero twist if that fails)
+//! is the answer (`certified`); the loaded model warm-starts where the pairwise design test
+//! passes (`continued`); every other row gets the model's full equilibrium search
+//! (`searched`). Each result says which rule decided it. The bending model has nothing to
+//! decide.
 //!
 //! ```
-//! use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, Tube};
+//! use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, Rule, Tube};
 //! let tube = |od: f64, id: f64, ls: f64, kappa: f64| Tube { outer_diameter: od,
 //!     inner_diameter: id, youngs_modulus: 60e9, poisson_ratio: 0.33, straight_length: ls,
 //!     curved_length: 0.05, curvature: kappa, density: None };
@@ -21,13 +23,15 @@
 //! let batch = BatchSolver::new(&robot, &ModelKind::Torsion, &Options::default()).unwrap();
 //! let results = batch.solve(&rows, &|| {});
 //! assert!(results.iter().all(|r| r.as_ref().is_ok_and(|r| r.stability.unwrap() > 0.0)));
+//! // This robot is snap-free at these translations: every row is certified.
+//! assert!(results.iter().all(|r| r.as_ref().unwrap().rule == Some(Rule::Certified)));
 //! ```
 
 use nalgebra::Isometry3;
 use rayon::prelude::*;
 
 use crate::model::{self, State};
-use crate::{Actuation, MechanicsError, ModelKind, Options, Robot, pair_stability};
+use crate::{Actuation, MechanicsError, ModelKind, Options, Robot, Rule};
 
 /// Runs of consecutive rows a batch is split into (fewer rows: one run per row).
 pub const RUNS: usize = 8;
@@ -42,8 +46,11 @@ pub struct BatchResult {
     pub tip: Isometry3<f64>,
     /// S of the equilibrium (twisting models).
     pub stability: Option<f64>,
-    /// Equilibria found: the search's count, or 1 for a warm-started row (twisting models).
+    /// Equilibria found: the search's count, or 1 for a certified or continued row
+    /// (twisting models).
     pub equilibria: Option<usize>,
+    /// Which rule decided the row (twisting models).
+    pub rule: Option<Rule>,
 }
 
 /// Solves many actuations of one robot with one model (module docs).
@@ -93,38 +100,23 @@ impl<'a> BatchSolver<'a> {
             .collect()
     }
 
-    /// One row, warm-started from `previous` where the equilibrium is unique.
+    /// One row, from `previous` where a rule allows (module docs).
     fn row(
         &self,
         actuation: &Actuation,
         previous: Option<&State>,
     ) -> Result<(State, BatchResult), MechanicsError> {
-        let result = |solved: model::Solved| {
-            let twisting = self.model != ModelKind::Bending;
-            (
-                solved.state,
-                BatchResult {
-                    tip: solved.tip,
-                    stability: solved.state.stability(),
-                    equilibria: twisting.then_some(solved.equilibria),
-                },
-            )
-        };
-        if let Some(previous) = previous.filter(|_| self.unique(actuation)) {
-            let warm =
-                model::solve_near(self.robot, actuation, &self.model, &self.options, previous);
-            if let Some(solved) = warm.ok().filter(|s| s.state.is_stable()) {
-                return Ok(result(solved));
-            }
-        }
-        model::solve(self.robot, actuation, &self.model, &self.options).map(result)
-    }
-
-    /// Whether the design test says the robot cannot snap at these translations.
-    fn unique(&self, actuation: &Actuation) -> bool {
-        self.model != ModelKind::Bending
-            && pair_stability(self.robot, actuation)
-                .iter()
-                .all(|p| p.snap_free())
+        let solved =
+            model::solve_decided(self.robot, actuation, &self.model, &self.options, previous)?;
+        let twisting = self.model != ModelKind::Bending;
+        Ok((
+            solved.state,
+            BatchResult {
+                tip: solved.tip,
+                stability: solved.state.stability(),
+                equilibria: twisting.then_some(solved.equilibria),
+                rule: solved.rule,
+            },
+        ))
     }
 }

@@ -37,6 +37,7 @@ mod model;
 mod obj;
 mod ode;
 mod robot;
+mod rule;
 mod sections;
 mod shape;
 mod shooting;
@@ -69,6 +70,7 @@ pub use crate::low_discrepancy::{MAX_DIMENSION, PointSequence, Sequence};
 pub use crate::model::{ModelKind, Options};
 pub use crate::obj::ObjProblem;
 pub use crate::robot::{Actuation, Configuration, Robot};
+pub use crate::rule::{Rule, RuleCounts};
 pub use crate::sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
 pub use crate::shape::{EquilibriumSummary, LoadedShape, Shape, ShapeSection, solve_shape};
 pub use crate::stability::{

@@ -26,7 +26,8 @@ use nalgebra::Isometry3;
 
 use crate::{
     Actuation, BackbonePoint, BendingShape, Equilibrium, Load, LoadedEquilibrium, LoadedModel,
-    LoadedOptions, MechanicsError, Robot, TorsionModel, TorsionOptions, bending_tip,
+    LoadedOptions, MechanicsError, Robot, Rule, TorsionModel, TorsionOptions, UniquenessTest,
+    bending_tip, pair_stability,
 };
 
 /// Which mechanics model answers.
@@ -140,13 +141,15 @@ impl State {
     }
 }
 
-/// An actuation solved by a model: its equilibrium, tip, and how many equilibria the
-/// search found (1 for the bending model and for warm starts).
+/// An actuation solved by a model: its equilibrium, tip, how many equilibria the search
+/// found (1 for the bending model, warm starts and certified solves) and which rule
+/// decided it (None for the bending model).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Solved {
     pub(crate) state: State,
     pub(crate) tip: Isometry3<f64>,
     pub(crate) equilibria: usize,
+    pub(crate) rule: Option<Rule>,
 }
 
 /// The equilibrium `kind` returns at `actuation` (which must have passed
@@ -163,6 +166,7 @@ pub(crate) fn solve(
             state: State::Bending,
             tip: bending_tip(robot, actuation),
             equilibria: 1,
+            rule: None,
         }),
         ModelKind::Torsion => {
             let model = TorsionModel::new(robot, actuation, options.torsion);
@@ -171,6 +175,7 @@ pub(crate) fn solve(
                 state: State::Torsion(solution.equilibrium),
                 tip: solution.equilibrium.tip,
                 equilibria: solution.equilibria.len(),
+                rule: Some(Rule::Searched),
             })
         }
         ModelKind::Loaded(load) => {
@@ -180,6 +185,7 @@ pub(crate) fn solve(
                 state: State::Loaded(solution.equilibrium),
                 tip: solution.equilibrium.tip,
                 equilibria: solution.equilibria.len(),
+                rule: Some(Rule::Searched),
             })
         }
     }
@@ -214,7 +220,58 @@ pub(crate) fn solve_near(
         state,
         tip,
         equilibria: 1,
+        rule: Some(Rule::Continued),
     })
+}
+
+/// The equilibrium `kind` returns at `actuation` (which must have passed
+/// [`Robot::check`]), decided by the cheapest rule that gives the full search's answer
+/// ([`crate::rule`]): certified (one Newton solve, from `neighbour`'s predictor when
+/// given), continued (loaded model only: `neighbour` warm-started where the design test
+/// passes) or searched. No allocation.
+pub(crate) fn solve_decided(
+    robot: &Robot,
+    actuation: &Actuation,
+    kind: &ModelKind,
+    options: &Options,
+    neighbour: Option<&State>,
+) -> Result<Solved, MechanicsError> {
+    match (kind, neighbour) {
+        (ModelKind::Torsion, _) => {
+            if UniquenessTest::new(robot, actuation).at(actuation.rotations()) {
+                let model = TorsionModel::new(robot, actuation, options.torsion);
+                let rotations = actuation.rotations();
+                let warm = match neighbour {
+                    Some(State::Torsion(previous)) => model.solve_near(rotations, previous).ok(),
+                    _ => None,
+                };
+                let solved = warm
+                    .filter(Equilibrium::is_stable)
+                    .or_else(|| model.solve_zero_twist(rotations).ok())
+                    .filter(Equilibrium::is_stable);
+                if let Some(eq) = solved {
+                    return Ok(Solved {
+                        state: State::Torsion(eq),
+                        tip: eq.tip,
+                        equilibria: 1,
+                        rule: Some(Rule::Certified),
+                    });
+                }
+            }
+            solve(robot, actuation, kind, options)
+        }
+        (ModelKind::Loaded(_), Some(previous))
+            if pair_stability(robot, actuation)
+                .iter()
+                .all(|p| p.snap_free()) =>
+        {
+            match solve_near(robot, actuation, kind, options, previous) {
+                Ok(solved) if solved.state.is_stable() => Ok(solved),
+                _ => solve(robot, actuation, kind, options),
+            }
+        }
+        _ => solve(robot, actuation, kind, options),
+    }
 }
 
 /// The backbone of `state` at `actuation`: the base point, then `per_section` points per

@@ -61,6 +61,9 @@ pub(crate) struct Settings {
     pub(crate) stall_tolerance: f64,
     /// Most iterations.
     pub(crate) max_iterations: usize,
+    /// Most evaluations (the first, then every trial of every iteration): a budget that
+    /// stops a start wandering between backtracks (a search's first pass).
+    pub(crate) max_evaluations: usize,
     /// Whether the result needs the extras.
     pub(crate) extras: bool,
 }
@@ -173,6 +176,7 @@ where
     let mut chord = true;
     let mut norm = problem.residual(&eval).norm();
     let mut iterations = 0;
+    let mut evaluations = 1;
     loop {
         let r = problem.residual(&eval);
         let residual = r.amax();
@@ -197,7 +201,7 @@ where
                 iterations,
             });
         }
-        if iterations >= settings.max_iterations {
+        if iterations >= settings.max_iterations || evaluations >= settings.max_evaluations {
             return Err(MechanicsError::NotConverged {
                 residual,
                 iterations,
@@ -208,6 +212,10 @@ where
         let mut detail = problem.trial_detail(size, chord, settings);
         let mut accepted = false;
         for _ in 0..BACKTRACKS {
+            if evaluations >= settings.max_evaluations {
+                break;
+            }
+            evaluations += 1;
             let trial_point = problem.advance(&point, &delta);
             let trial = problem.evaluate(&trial_point, detail)?;
             let trial_r = problem.residual(&trial);

@@ -86,6 +86,9 @@ pub(crate) struct SolutionReport {
     /// S of the equilibrium (torsion model).
     #[serde(skip_serializing_if = "Option::is_none")]
     stability: Option<f64>,
+    /// Which rule decided the equilibrium (twisting models).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rule: Option<ctr_mechanics::Rule>,
     /// Clearance to the obstacles at the solution (with `--obstacles`).
     #[serde(skip_serializing_if = "Option::is_none")]
     clearance: Option<ClearanceReport>,
@@ -105,6 +108,7 @@ impl SolutionReport {
             iterations: solution.iterations,
             starts: solution.starts,
             stability: solution.stability(),
+            rule: solution.rule,
             clearance: solution.clearance.as_ref().map(ClearanceReport::from),
         }
     }

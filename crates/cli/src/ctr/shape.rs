@@ -6,7 +6,9 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, solve_shape};
+use ctr_mechanics::{
+    Actuation, BatchSolver, ModelKind, Options, Robot, Rule, RuleCounts, solve_shape,
+};
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
@@ -62,6 +64,9 @@ struct RowReport {
     stability: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     equilibria: Option<usize>,
+    /// Which rule decided the equilibrium (twisting models).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rule: Option<Rule>,
 }
 
 /// What `ctr shape --actuations` prints.
@@ -70,6 +75,9 @@ struct BatchReport {
     model: &'static str,
     #[serde(skip)]
     description: &'static str,
+    /// How many rows each rule decided (twisting models).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rules: Option<RuleCounts>,
     results: Vec<RowReport>,
 }
 
@@ -80,6 +88,12 @@ impl Report for BatchReport {
             self.results.len(),
             self.description
         ));
+        if let Some(r) = &self.rules {
+            out.push_str(&format!(
+                "rows decided: {} certified, {} continued, {} searched\n\n",
+                r.certified, r.continued, r.searched
+            ));
+        }
         let mut table = Table::new(&["row", "tip x (m)", "tip y (m)", "tip z (m)", "S"]);
         for (k, r) in self.results.iter().enumerate() {
             let p = r.tip.position;
@@ -147,12 +161,15 @@ fn run_batch(
                 tip: FrameReport::from_isometry(&row.tip),
                 stability: row.stability,
                 equilibria: row.equilibria,
+                rule: row.rule,
             })
         })
         .collect::<Result<Vec<_>, Failure>>()?;
+    let twisting = *model != ModelKind::Bending;
     let report = BatchReport {
         model: model.name(),
         description: model.description(),
+        rules: twisting.then(|| RuleCounts::of(results.iter().map(|r| r.rule))),
         results,
     };
     printer::print_stdout(&report, args.output.json)

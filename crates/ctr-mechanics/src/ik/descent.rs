@@ -9,7 +9,8 @@ use super::{ClearanceConstraint, IkSolution, IkTarget, InverseKinematics, wrap};
 use crate::accuracy::state_jacobian;
 use crate::model::{self, State};
 use crate::{
-    Actuation, Clearance, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, ModelKind, TipJacobian,
+    Actuation, Clearance, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, ModelKind, Rule, TipJacobian,
+    UniquenessTest,
 };
 
 /// A model evaluation at one point.
@@ -58,7 +59,7 @@ impl InverseKinematics<'_> {
             Some(previous) => {
                 model::solve_near(self.robot, actuation, &self.model, &self.solver, previous)?
             }
-            None => model::solve(self.robot, actuation, &self.model, &self.solver)?,
+            None => model::solve_decided(self.robot, actuation, &self.model, &self.solver, None)?,
         };
         let state = solved.state;
         match state {
@@ -253,8 +254,15 @@ impl InverseKinematics<'_> {
         let mut tip = current.jacobian.tip;
         let mut equilibrium = current.equilibrium;
         let mut clearance = current.clearance;
-        // The result is the least-energy stable equilibrium, as `ctr shape` returns.
-        if self.model != ModelKind::Bending {
+        // The result is the least-energy stable equilibrium, as `ctr shape` returns: the
+        // one followed where the certificate proves it unique, else the search's.
+        let mut rule = None;
+        let certified = self.model == ModelKind::Torsion
+            && UniquenessTest::new(self.robot, &actuation).at(actuation.rotations());
+        if certified {
+            rule = Some(Rule::Certified);
+        } else if self.model != ModelKind::Bending {
+            rule = Some(Rule::Searched);
             let least = model::solve(self.robot, &actuation, &self.model, &self.solver)?;
             if (least.tip.translation.vector - tip.translation.vector).norm() > 1e-8 {
                 tip = least.tip;
@@ -284,6 +292,7 @@ impl InverseKinematics<'_> {
                     _ => None,
                 },
                 clearance,
+                rule,
             },
             iterations,
         ))

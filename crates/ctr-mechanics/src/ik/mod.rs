@@ -21,8 +21,9 @@
 //! previous iterate; a step into an unstable or unsolvable configuration is rejected like
 //! one that raises the cost, so the path the solver follows never crosses a fold (where
 //! the robot would snap). The final actuation is re-solved with the full equilibrium
-//! search, and its least-energy stable equilibrium (the one `ctr shape` returns) is the
-//! result: if the solver had followed another branch, the tip reported is that
+//! search (unless the uniqueness certificate holds there: then the equilibrium followed is
+//! the only one), and its least-energy stable equilibrium (the one `ctr shape` returns) is
+//! the result: if the solver had followed another branch, the tip reported is that
 //! least-energy one and the target counts as not reached from this start. The loaded
 //! model ([`crate::ModelKind::Loaded`]: one fixed load, e.g. gravity or a tip force from
 //! tissue) follows the same rules with its own stability test and least-energy equilibrium.
@@ -39,7 +40,7 @@ use microkin_rng::SplitMix64;
 use crate::model::State;
 use crate::{
     Actuation, Clearance, Equilibrium, LoadedEquilibrium, MAX_ACTUATIONS, MAX_TUBES,
-    MechanicsError, ModelKind, Obstacles, Options, Robot, TranslationBox,
+    MechanicsError, ModelKind, Obstacles, Options, Robot, Rule, TranslationBox,
 };
 
 mod descent;
@@ -113,6 +114,9 @@ pub struct IkSolution {
     pub loaded: Option<LoadedEquilibrium>,
     /// The clearance to the obstacles at the solution, when a minimum was asked for.
     pub clearance: Option<Clearance>,
+    /// Which rule decided the solution's equilibrium (None for the bending model):
+    /// `certified` (the equilibrium followed is provably the only one) or `searched`.
+    pub rule: Option<Rule>,
 }
 
 impl IkSolution {

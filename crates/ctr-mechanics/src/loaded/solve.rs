@@ -101,6 +101,7 @@ impl LoadedModel {
         max_iterations: usize,
     ) -> Result<LoadedEquilibrium, MechanicsError> {
         let settings = Settings {
+            max_evaluations: usize::MAX,
             tolerance: self.options.newton_tolerance,
             stall_tolerance: self.options.tolerance,
             max_iterations,

@@ -138,24 +138,26 @@ impl TorsionModel {
         }
     }
 
-    pub(super) fn integrator(&self) -> DormandPrince {
-        DormandPrince::new(self.options.tolerance, 0.1 * self.length)
+    pub(super) fn integrator(&self, tolerance: f64) -> DormandPrince {
+        DormandPrince::new(tolerance, 0.1 * self.length)
     }
 
     /// Solves the tip-angle initial-value problem from the distal end to the plate:
     /// α(ψ_L), ∂α/∂ψ_L, the base twist rates, the energy and the tip frame. No allocation.
     pub fn evaluate(&self, tip_angles: &TubeVector) -> Result<TipAngleEvaluation, MechanicsError> {
-        self.evaluate_with(tip_angles, true)
+        self.evaluate_with(tip_angles, true, self.options.tolerance)
     }
 
-    /// [`Self::evaluate`]; without `frames` the tip frame is the identity and the energy 0.
+    /// [`Self::evaluate`] at integration tolerance `tolerance`; without `frames` the tip
+    /// frame is the identity and the energy 0.
     pub(super) fn evaluate_with(
         &self,
         tip_angles: &TubeVector,
         frames: bool,
+        tolerance: f64,
     ) -> Result<TipAngleEvaluation, MechanicsError> {
         let mut y = self.initial_state(tip_angles);
-        let mut ode = self.integrator();
+        let mut ode = self.integrator(tolerance);
         for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
             ode.integrate(&self.ivp(j, frames), &mut y, section.end, section.start)?;
         }

@@ -17,7 +17,7 @@ impl TorsionModel {
         let n = self.n;
         let per_section = per_section.max(1);
         let mut y = self.initial_state(tip_angles);
-        let mut ode = self.integrator();
+        let mut ode = self.integrator(self.options.tolerance);
         // Samples from the tip back to the plate, in the frame of the tip.
         let mut raw = Vec::with_capacity(1 + per_section * self.sections.len());
         let record = |s: f64, y: &[f64; STATE_CAPACITY], raw: &mut Vec<_>| {

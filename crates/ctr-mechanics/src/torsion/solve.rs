@@ -1,6 +1,9 @@
 //! Solving the torsion model: Newton on α(ψ_L) = α from a guess, a nearby equilibrium or
 //! zero twist (the shared shooting-Newton, [`crate::shooting`]), and the multi-start
-//! equilibrium search.
+//! equilibrium search (roots located at the looser [`TorsionOptions::search_tolerance`],
+//! each distinct one polished at the model's tolerance).
+//!
+//! [`TorsionOptions::search_tolerance`]: super::TorsionOptions::search_tolerance
 
 use nalgebra::SVector;
 
@@ -13,11 +16,16 @@ use crate::{Equilibria, MAX_TUBES, MechanicsError};
 /// Newton iterations allowed per start of the multi-start search.
 const SEARCH_ITERATIONS: usize = 15;
 
-/// α(ψ_L) = α as a shooting problem; an evaluation is the IVP's and whether it
-/// integrated the tip frame and energy.
+/// The search's first pass stops at max|α(ψ_L) − α| below this (rad), or at the noise of
+/// its integration tolerance.
+const ROOT_TOLERANCE: f64 = 1e-7;
+
+/// α(ψ_L) = α as a shooting problem, integrated at `tolerance`; an evaluation is the
+/// IVP's and whether it integrated the tip frame and energy.
 struct TipAngles<'a> {
     model: &'a TorsionModel,
     target: &'a TubeVector,
+    tolerance: f64,
 }
 
 impl Shooting<MAX_TUBES> for TipAngles<'_> {
@@ -25,7 +33,11 @@ impl Shooting<MAX_TUBES> for TipAngles<'_> {
     type Eval = (TipAngleEvaluation, bool);
 
     fn evaluate(&self, psi: &TubeVector, detail: Detail) -> Result<Self::Eval, MechanicsError> {
-        Ok((self.model.evaluate_with(psi, detail.extras)?, detail.extras))
+        Ok((
+            self.model
+                .evaluate_with(psi, detail.extras, self.tolerance)?,
+            detail.extras,
+        ))
     }
 
     fn residual(&self, eval: &Self::Eval) -> SVector<f64, MAX_TUBES> {
@@ -74,13 +86,7 @@ impl TorsionModel {
         rotations: &[f64],
         guess: &TubeVector,
     ) -> Result<Equilibrium, MechanicsError> {
-        self.newton(
-            &self.padded(rotations),
-            *guess,
-            self.options.newton_tolerance,
-            true,
-            self.options.max_iterations,
-        )
+        self.newton(&self.padded(rotations), *guess)
     }
 
     /// Newton's method warm-started from a nearby equilibrium `previous` (for example the
@@ -94,25 +100,13 @@ impl TorsionModel {
         let target = self.padded(rotations);
         let change = target - previous.rotations;
         let step = previous.jacobian.lu().solve(&change).unwrap_or(change);
-        self.newton(
-            &target,
-            previous.tip_angles + step,
-            self.options.newton_tolerance,
-            true,
-            self.options.max_iterations,
-        )
+        self.newton(&target, previous.tip_angles + step)
     }
 
     /// Newton's method started from zero twist (ψ_L = α): the classic single solve.
     pub fn solve_zero_twist(&self, rotations: &[f64]) -> Result<Equilibrium, MechanicsError> {
         let target = self.padded(rotations);
-        self.newton(
-            &target,
-            target,
-            self.options.newton_tolerance,
-            true,
-            self.options.max_iterations,
-        )
+        self.newton(&target, target)
     }
 
     /// The equilibrium at tip angles `psi` whose evaluation `eval` meets `target`.
@@ -137,33 +131,54 @@ impl TorsionModel {
         }
     }
 
-    /// Newton on α(ψ_L) = `target` from `start` to `tolerance`; `with_frames`: the tip
-    /// frame and energy are wanted (the search's first pass goes without).
+    /// Newton on α(ψ_L) = `target` from `start`, polished: the model's Newton and
+    /// integration tolerances, with the tip frame and energy.
     fn newton(
         &self,
         target: &TubeVector,
         start: TubeVector,
-        tolerance: f64,
-        with_frames: bool,
-        max_iterations: usize,
     ) -> Result<Equilibrium, MechanicsError> {
-        let settings = Settings {
-            tolerance,
-            stall_tolerance: self.options.tolerance,
-            max_iterations,
-            extras: with_frames,
-        };
+        self.newton_with(
+            target,
+            start,
+            &Settings {
+                tolerance: self.options.newton_tolerance,
+                stall_tolerance: self.options.tolerance,
+                max_iterations: self.options.max_iterations,
+                max_evaluations: usize::MAX,
+                extras: true,
+            },
+            self.options.tolerance,
+        )
+    }
+
+    /// Newton on α(ψ_L) = `target` from `start` with `settings`, integrated at
+    /// `integration` (the search's first pass goes without frames, at its own tolerance).
+    fn newton_with(
+        &self,
+        target: &TubeVector,
+        start: TubeVector,
+        settings: &Settings,
+        integration: f64,
+    ) -> Result<Equilibrium, MechanicsError> {
         let problem = TipAngles {
             model: self,
             target,
+            tolerance: integration,
         };
-        let solved = shooting::solve(&problem, start, &settings)?;
+        let solved = shooting::solve(&problem, start, settings)?;
         Ok(self.equilibrium(solved.point, target, &solved.eval.0, solved.iterations))
+    }
+
+    /// The integration tolerance of the search's first pass.
+    fn search_tolerance(&self) -> f64 {
+        self.options.search_tolerance.max(self.options.tolerance)
     }
 
     /// The multi-start equilibrium search: Newton from a grid of tip angles ψ_L = α + δ
     /// (δ_0 = 0, δ_i for the other tubes on an even grid over [−π, π), zero twist
-    /// included), to a loose tolerance, then each distinct root polished. Returns the
+    /// included), to a loose tolerance at the search's integration tolerance, then each
+    /// distinct root polished at the model's. Returns the
     /// least-energy stable equilibrium and every equilibrium found.
     pub fn solve(&self, rotations: &[f64]) -> Result<TorsionSolution, MechanicsError> {
         let target = self.padded(rotations);
@@ -182,6 +197,16 @@ impl TorsionModel {
         let mut roots: Equilibria<TubeVector> = Equilibria::default();
         let mut equilibria: Equilibria<Equilibrium> = Equilibria::default();
         let mut last_error = None;
+        let first_pass = Settings {
+            tolerance: ROOT_TOLERANCE,
+            stall_tolerance: self.search_tolerance(),
+            max_iterations: SEARCH_ITERATIONS,
+            max_evaluations: match self.options.search_evaluations {
+                0 => usize::MAX,
+                m => m,
+            },
+            extras: false,
+        };
         for index in 0..total {
             let mut start = target;
             let mut rest = index;
@@ -198,7 +223,8 @@ impl TorsionModel {
             }
             // Starts that have not converged after a few damped steps are abandoned: the
             // roots they would reach are reached from nearer starts.
-            let root = match self.newton(&target, start, 1e-7, false, SEARCH_ITERATIONS) {
+            let root = match self.newton_with(&target, start, &first_pass, self.search_tolerance())
+            {
                 Ok(eq) => eq.tip_angles,
                 Err(err) => {
                     last_error = Some(err);
@@ -209,13 +235,7 @@ impl TorsionModel {
                 continue;
             }
             roots.insert(root, |_| false, |_| 0.0);
-            match self.newton(
-                &target,
-                root,
-                self.options.newton_tolerance,
-                true,
-                self.options.max_iterations,
-            ) {
+            match self.newton(&target, root) {
                 Ok(eq) => equilibria.insert(
                     eq,
                     |e| (e.tip_angles - eq.tip_angles).amax() < 1e-7,

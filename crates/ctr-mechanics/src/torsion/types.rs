@@ -22,6 +22,14 @@ pub struct TorsionOptions {
     pub max_iterations: usize,
     /// Starts per tube of the multi-start equilibrium search (0: by tube count).
     pub starts_per_tube: usize,
+    /// Integration tolerance of the search's first pass, which only locates the roots
+    /// (each distinct root is then polished at `tolerance`); never tighter than
+    /// `tolerance`, so 0 runs the whole search at `tolerance`.
+    pub search_tolerance: f64,
+    /// IVP evaluations (backtracking trials included) one start of the search's first
+    /// pass may spend before it is abandoned (0: no limit but the iterations). A start
+    /// that converges takes 4–10; one that wanders between backtracks can take 180.
+    pub search_evaluations: usize,
 }
 
 impl Default for TorsionOptions {
@@ -31,6 +39,8 @@ impl Default for TorsionOptions {
             newton_tolerance: 1e-10,
             max_iterations: 40,
             starts_per_tube: 0,
+            search_tolerance: 1e-6,
+            search_evaluations: 20,
         }
     }
 }

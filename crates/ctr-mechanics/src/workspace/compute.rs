@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use super::{Excluded, Extent, TipSample, VoxelVolume, Workspace, default_voxel_size};
-use crate::{Clearance, MechanicsError};
+use crate::{Clearance, MechanicsError, RuleCounts};
 
 /// Samples timed by [`Workspace::estimate`].
 const PROBE_SAMPLES: u64 = 32;
@@ -48,6 +48,9 @@ pub struct WorkspaceSummary {
     pub voxel_size_given: bool,
     /// With obstacles: the clearance over the cloud.
     pub clearance: Option<CloudClearance>,
+    /// How many of the cloud's equilibria each rule decided (all zero for the bending
+    /// model; an excluded sample was searched).
+    pub rules: RuleCounts,
 }
 
 impl Workspace<'_> {
@@ -116,6 +119,7 @@ impl Workspace<'_> {
                 [d[0].min(s.depth), d[1].max(s.depth)]
             });
         let clearance = self.obstacles.and_then(|_| cloud_clearance(&cloud));
+        let rules = RuleCounts::of(cloud.iter().map(|s| s.rule));
         Ok(WorkspaceSummary {
             cloud,
             samples,
@@ -127,6 +131,7 @@ impl Workspace<'_> {
             volume,
             voxel_size_given,
             clearance,
+            rules,
         })
     }
 

@@ -39,7 +39,7 @@ use nalgebra::Point3;
 use crate::model::{self, State};
 use crate::{
     Actuation, Clearance, MechanicsError, ModelKind, Obstacles, Options, PointSequence, Robot,
-    Sections,
+    Rule, Sections,
 };
 
 /// One evaluated sample.
@@ -58,6 +58,9 @@ pub struct TipSample {
     /// The clearance to the obstacles, if any were given (None also when nothing is in
     /// front of the plate).
     pub clearance: Option<Clearance>,
+    /// Which rule decided the equilibrium (None for the bending model): `certified`
+    /// (one Newton solve) or `searched`.
+    pub rule: Option<Rule>,
 }
 
 /// Why a sample is not in the cloud.
@@ -157,7 +160,8 @@ impl<'a> Workspace<'a> {
     ) -> Result<TipSample, Excluded> {
         let robot = self.robot;
         let depth = Sections::new(robot, &actuation).total_length();
-        let solved = match model::solve(robot, &actuation, &self.model, &self.options) {
+        let solved = match model::solve_decided(robot, &actuation, &self.model, &self.options, None)
+        {
             Ok(solved) if solved.state.is_stable() => solved,
             Ok(_)
             | Err(
@@ -186,6 +190,7 @@ impl<'a> Workspace<'a> {
             depth,
             stability,
             clearance,
+            rule: solved.rule,
         })
     }
 

@@ -2,7 +2,7 @@
 //! [`ctr_mechanics::WorkspaceSummary`] as JSON and tables, and the tip cloud in three views
 //! coloured by insertion depth.
 
-use ctr_mechanics::{ModelKind, TipSample, WorkspaceSummary};
+use ctr_mechanics::{ModelKind, RuleCounts, TipSample, WorkspaceSummary};
 use serde::Serialize;
 
 use super::{Sampler, Settings};
@@ -46,6 +46,9 @@ pub(crate) struct WorkspaceReport {
     /// Samples in the cloud (for the bending model every sample).
     stable: usize,
     excluded: ExcludedReport,
+    /// How many of the cloud's equilibria each rule decided (twisting models).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rules: Option<RuleCounts>,
     /// Reachable volume estimate (m³): occupied voxels × voxel_size³.
     pub(super) volume: f64,
     /// Voxel edge (m).
@@ -88,6 +91,12 @@ impl Report for WorkspaceReport {
             self.excluded.unstable,
             self.excluded.not_converged
         ));
+        if let Some(r) = &self.rules {
+            out.push_str(&format!(
+                "equilibria decided: {} certified, {} continued, {} searched\n\n",
+                r.certified, r.continued, r.searched
+            ));
+        }
         let mut table = Table::new(&["axis", "min (mm)", "max (mm)"]);
         for (axis, range) in [
             ("x", self.extent.x),
@@ -142,6 +151,7 @@ impl WorkspaceReport {
                 unstable: summary.unstable,
                 not_converged: summary.failed,
             },
+            rules: (*model != ModelKind::Bending).then_some(summary.rules),
             volume: summary.volume.volume,
             voxel_size: summary.volume.voxel_size,
             voxels: summary.volume.voxels,
