@@ -1,10 +1,12 @@
 //! Benchmarks of the mechanics models on seeded three-tube robots: the bending-only tip,
 //! one tip-angle IVP of the torsion model, a cold and a warm Newton solve, the full
-//! multi-start equilibrium search, and a warm-started batch along a trajectory.
+//! multi-start equilibrium search (and the search as it was before issue 19), the
+//! certified path (certificate, then one Newton solve), and a warm-started batch along a
+//! trajectory.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use ctr_mechanics::{Actuation, TorsionModel, TorsionOptions, bending_tip};
+use ctr_mechanics::{Actuation, TorsionModel, TorsionOptions, UniquenessTest, bending_tip};
 use microkin_benches::{SplitMix64, nudged, random_actuation, three_tube_robot};
 use std::hint::black_box;
 
@@ -74,6 +76,38 @@ fn torsion(c: &mut Criterion) {
             k = (k + 1) % solved.len();
             let (m, a, _) = &solved[k];
             m.solve(black_box(a.rotations()))
+        })
+    });
+    // The search as it was before issue 19 (one integration tolerance, no budget per start).
+    let reference = TorsionOptions {
+        search_tolerance: 0.0,
+        search_evaluations: 0,
+        ..TorsionOptions::default()
+    };
+    let old: Vec<TorsionModel> = acts
+        .iter()
+        .map(|a| TorsionModel::new(&robot, a, reference))
+        .collect();
+    group.bench_function("torsion_search_3_tubes_reference", |b| {
+        b.iter(|| {
+            k = (k + 1) % old.len();
+            old[k].solve(black_box(acts[k].rotations()))
+        })
+    });
+    // The certified path: the certificate at the rotations, then one Newton solve from
+    // zero twist (on the actuations where it certifies).
+    let certified: Vec<(&TorsionModel, &Actuation)> = models
+        .iter()
+        .zip(&acts)
+        .filter(|(_, a)| UniquenessTest::new(&robot, a).at(a.rotations()))
+        .collect();
+    group.bench_function("torsion_certified_3_tubes", |b| {
+        b.iter(|| {
+            k = (k + 1) % certified.len();
+            let (m, a) = certified[k];
+            let test = UniquenessTest::new(&robot, black_box(a));
+            test.at(a.rotations())
+                .then(|| m.solve_zero_twist(a.rotations()))
         })
     });
     // Batch: 100 rows along a rotation trajectory, warm-started row to row (one core).

@@ -92,6 +92,11 @@ pub(crate) trait Shooting<const D: usize> {
     /// What a trial after a step of largest component `size` integrates; `chord`: whether
     /// the last chord step contracted well (or none was taken).
     fn trial_detail(&self, size: f64, chord: bool, settings: &Settings) -> Detail;
+    /// Whether the solve may stop at `point` before the tolerance: it is so close to a
+    /// root found before that it would converge there (a search's later starts).
+    fn settled(&self, _point: &Self::Point) -> bool {
+        false
+    }
 }
 
 /// A converged solve.
@@ -194,6 +199,14 @@ where
             continue;
         }
         if residual <= tolerance {
+            return Ok(Solved {
+                point,
+                eval,
+                jacobian,
+                iterations,
+            });
+        }
+        if problem.settled(&point) {
             return Ok(Solved {
                 point,
                 eval,

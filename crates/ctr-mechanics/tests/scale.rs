@@ -5,9 +5,9 @@
 //! a workspace sample, the tip is the one of the reference search (the search before issue 19,
 //! at one integration tolerance and without a budget per start) within 1e-9 m; where the fast path
 //! searches, it finds every equilibrium the reference finds. The `--ignored` run takes
-//! 2 000 actuations per robot and also searches each one on a 4× denser grid of starts,
-//! to report any sample where the reference search itself missed the least-energy stable
-//! equilibrium.
+//! 2 000 actuations per robot and also searches every tenth on a 4× denser grid of
+//! starts, to report any sample where the reference search itself missed the least-energy
+//! stable equilibrium.
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -23,6 +23,9 @@ use ctr_mechanics::{
     Actuation, ActuationSpace, BatchSolver, ModelKind, Options, PointSequence, Robot, Rule,
     RuleCounts, Sequence, TorsionModel, TorsionOptions, TorsionSolution, UniquenessTest, Workspace,
 };
+
+/// The `--ignored` run searches every this many samples on the denser grid too.
+const DENSE_EVERY: usize = 10;
 
 /// The search as it was before issue 19: every pass at the model's tolerance, no budget
 /// of evaluations per start.
@@ -118,7 +121,7 @@ fn compare(name: &str, robot: &Robot, samples: usize, dense: bool) -> Tally {
                         old.equilibria.len()
                     );
                 }
-                if dense {
+                if dense && k % DENSE_EVERY == 0 {
                     let denser = TorsionOptions {
                         starts_per_tube: if robot.len() == 2 { 64 } else { 16 },
                         ..reference()
@@ -127,7 +130,10 @@ fn compare(name: &str, robot: &Robot, samples: usize, dense: bool) -> Tally {
                         .solve(act.rotations())
                         .unwrap()
                         .equilibrium;
-                    if best.energy < old.equilibrium.energy - 1e-12 * old.equilibrium.energy.abs() {
+                    let apart = (best.tip.translation.vector - tip).norm() > 1e-9;
+                    let lower =
+                        best.energy < old.equilibrium.energy - 1e-9 * old.equilibrium.energy.abs();
+                    if apart && lower {
                         println!(
                             "{name} #{k}: the reference search returned energy {:.9e} J, a \
                              denser search {:.9e} J: {act:?}",

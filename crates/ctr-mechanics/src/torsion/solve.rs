@@ -20,12 +20,19 @@ const SEARCH_ITERATIONS: usize = 15;
 /// its integration tolerance.
 const ROOT_TOLERANCE: f64 = 1e-7;
 
+/// A start of the search whose iterate comes this close (rad, every tip angle) to a root
+/// found before stops there: Newton converges quadratically from there to that root.
+const SETTLE_RADIUS: f64 = 3e-3;
+
 /// α(ψ_L) = α as a shooting problem, integrated at `tolerance`; an evaluation is the
 /// IVP's and whether it integrated the tip frame and energy.
 struct TipAngles<'a> {
     model: &'a TorsionModel,
     target: &'a TubeVector,
     tolerance: f64,
+    /// Roots found before (a search's first pass): an iterate within [`SETTLE_RADIUS`]
+    /// of one stops there.
+    known: &'a [TubeVector],
 }
 
 impl Shooting<MAX_TUBES> for TipAngles<'_> {
@@ -68,6 +75,10 @@ impl Shooting<MAX_TUBES> for TipAngles<'_> {
 
     fn advance(&self, psi: &TubeVector, step: &TubeVector) -> TubeVector {
         psi + step
+    }
+
+    fn settled(&self, psi: &TubeVector) -> bool {
+        self.known.iter().any(|r| (r - psi).amax() < SETTLE_RADIUS)
     }
 
     fn trial_detail(&self, size: f64, _chord: bool, settings: &Settings) -> Detail {
@@ -149,22 +160,26 @@ impl TorsionModel {
                 extras: true,
             },
             self.options.tolerance,
+            &[],
         )
     }
 
     /// Newton on α(ψ_L) = `target` from `start` with `settings`, integrated at
-    /// `integration` (the search's first pass goes without frames, at its own tolerance).
+    /// `integration` (the search's first pass goes without frames, at its own tolerance,
+    /// and stops near the roots `known`).
     fn newton_with(
         &self,
         target: &TubeVector,
         start: TubeVector,
         settings: &Settings,
         integration: f64,
+        known: &[TubeVector],
     ) -> Result<Equilibrium, MechanicsError> {
         let problem = TipAngles {
             model: self,
             target,
             tolerance: integration,
+            known,
         };
         let solved = shooting::solve(&problem, start, settings)?;
         Ok(self.equilibrium(solved.point, target, &solved.eval.0, solved.iterations))
@@ -223,15 +238,19 @@ impl TorsionModel {
             }
             // Starts that have not converged after a few damped steps are abandoned: the
             // roots they would reach are reached from nearer starts.
-            let root = match self.newton_with(&target, start, &first_pass, self.search_tolerance())
-            {
-                Ok(eq) => eq.tip_angles,
-                Err(err) => {
-                    last_error = Some(err);
-                    continue;
-                }
-            };
-            if roots.iter().any(|r| (r - root).amax() < 1e-5) {
+            let tolerance = self.search_tolerance();
+            let (root, converged) =
+                match self.newton_with(&target, start, &first_pass, tolerance, &roots) {
+                    Ok(eq) => (eq.tip_angles, eq.residual <= ROOT_TOLERANCE),
+                    Err(err) => {
+                        last_error = Some(err);
+                        continue;
+                    }
+                };
+            // A converged root is new unless within 1e-5 of one found; a start that settled
+            // near one (or stalled there) is that one.
+            let radius = if converged { 1e-5 } else { SETTLE_RADIUS };
+            if roots.iter().any(|r| (r - root).amax() < radius) {
                 continue;
             }
             roots.insert(root, |_| false, |_| 0.0);
