@@ -20,7 +20,7 @@ fn seed(loader: Loader) -> Vec<u8> {
         Loader::Points => read("arc-points.csv"),
         Loader::Measurements => read("hexapod-calib-measurements.csv"),
         Loader::Obj => read("ctr-obstacle.obj"),
-        Loader::Image => include_bytes!("../../../fuzz/corpus/image/grad.png").to_vec(),
+        Loader::Image => include_bytes!("common/seeds/grad.png").to_vec(),
     }
 }
 
