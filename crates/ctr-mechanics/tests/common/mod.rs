@@ -1,5 +1,11 @@
 //! Robots shared by the integration tests.
-#![allow(dead_code, unreachable_pub, missing_docs, clippy::approx_constant)]
+#![allow(
+    dead_code,
+    unreachable_pub,
+    missing_docs,
+    clippy::approx_constant,
+    clippy::panic
+)]
 
 use std::path::PathBuf;
 
