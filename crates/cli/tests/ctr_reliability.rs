@@ -10,25 +10,31 @@ fn path(name: &str) -> String {
     fixture(name).display().to_string()
 }
 
-/// `--model torsion --samples 1e7` used to be accepted without a word (about 38 h); the
-/// run is estimated from its first samples and refused beyond `--max-minutes`.
+/// `--model torsion --samples 1e7` used to be accepted without a word (about 38 h; since
+/// issue 19's certified samples it is minutes, so the loaded model stands in); the run is
+/// estimated from its first samples and refused beyond `--max-minutes`.
 #[test]
 fn a_workspace_run_of_hours_is_refused_with_its_estimate() {
     let env = TestEnv::new();
     let robot = path("ctr-two-tube.ron");
+    // The loaded model searches every sample (the torsion model's certified samples are
+    // one Newton solve each, so 10⁷ of them are minutes, not hours).
+    let loaded = path("ctr-loaded.ron");
     let args = [
         "ctr",
         "workspace",
-        &robot,
+        &loaded,
         "--model",
-        "torsion",
+        "loaded",
+        "--gravity",
+        "0,-9.81,0",
         "--samples",
         "10000000",
     ];
     env.run(&args).assert_input_error(&[
         "--samples 10000000",
         "about",
-        "h for the torsion model",
+        "h for the loaded model",
         "--max-minutes",
     ]);
     // A short run under a small budget goes through.
