@@ -180,8 +180,12 @@ fn fits(demo: &mut Demo) -> Result<(), Failure> {
         reference: None,
         flip_y: false,
     };
-    let (report, svg, _) =
-        fit::fit_arcs_text(fixture.name, fixture.text, fit::Sections::Auto, &unscaled)?;
+    let (report, svg, _) = fit::fit_arcs_text(
+        fixture.name,
+        fixture.text,
+        fit::ArcsRequest::auto(),
+        &unscaled,
+    )?;
     demo.lines.push(format!(
         "fit arcs     {}: {}",
         fixture.name,

@@ -28,23 +28,16 @@ pub(crate) struct Moments {
 
 impl Moments {
     pub(crate) fn of(points: &[Point2<f64>], frame: &Frame) -> Self {
-        // The ten distinct sums of the symmetric moment matrix of (Z, x, y, 1).
-        let (mut zz, mut zx, mut zy, mut z) = (0.0, 0.0, 0.0, 0.0);
-        let (mut xx, mut xy, mut yy, mut x, mut y) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut sums = [0.0; 9];
         for p in points {
-            let q = frame.local(p);
-            let qz = q.x * q.x + q.y * q.y;
-            zz += qz * qz;
-            zx += qz * q.x;
-            zy += qz * q.y;
-            z += qz;
-            xx += q.x * q.x;
-            xy += q.x * q.y;
-            yy += q.y * q.y;
-            x += q.x;
-            y += q.y;
+            add_terms(&mut sums, &frame.local(p));
         }
-        let n = points.len() as f64;
+        Self::from_sums(&sums, points.len() as f64)
+    }
+
+    /// The moments of `n` points from their raw sums (see [`add_terms`]).
+    pub(crate) fn from_sums(sums: &[f64; 9], n: f64) -> Self {
+        let [zz, zx, zy, z, xx, xy, yy, x, y] = *sums;
         #[rustfmt::skip]
         let m = Matrix4::new(
             zz, zx, zy, z,
@@ -58,6 +51,22 @@ impl Moments {
     fn mean_z(&self) -> f64 {
         self.m[(0, 3)]
     }
+}
+
+/// Adds the point `q`'s terms to the nine raw sums of the moment matrix of (Z, x, y, 1),
+/// `Z = x² + y²`: `ZZ, Zx, Zy, Z, xx, xy, yy, x, y` (the count is the tenth).
+#[inline]
+pub(crate) fn add_terms(sums: &mut [f64; 9], q: &Point2<f64>) {
+    let z = q.x * q.x + q.y * q.y;
+    sums[0] += z * z;
+    sums[1] += z * q.x;
+    sums[2] += z * q.y;
+    sums[3] += z;
+    sums[4] += q.x * q.x;
+    sums[5] += q.x * q.y;
+    sums[6] += q.y * q.y;
+    sums[7] += q.x;
+    sums[8] += q.y;
 }
 
 /// Kåsa's fit: `Z + Bx + Cy + D = 0` by linear least squares. `None` when the normal
@@ -108,8 +117,10 @@ impl Constraint {
     }
 }
 
-/// The constrained algebraic fit: coefficients (A, B, C, D) in the local frame.
-pub(crate) fn constrained(moments: &Moments, constraint: Constraint) -> Option<[f64; 4]> {
+/// The smallest non-negative generalised eigenvalue η of `MA = ηNA`: Newton's method on
+/// `det(M − ηN) = 0` from η = 0. Under the Pratt constraint it is the mean squared
+/// algebraic distance of the best circle, ≈ the mean squared orthogonal distance.
+pub(crate) fn smallest_eta(moments: &Moments, constraint: Constraint) -> f64 {
     let m = moments.m;
     let n = constraint.matrix(moments.mean_z());
     let mut eta = 0.0_f64;
@@ -129,6 +140,14 @@ pub(crate) fn constrained(moments: &Moments, constraint: Constraint) -> Option<[
         }
         eta = next;
     }
+    eta
+}
+
+/// The constrained algebraic fit: coefficients (A, B, C, D) in the local frame.
+pub(crate) fn constrained(moments: &Moments, constraint: Constraint) -> Option<[f64; 4]> {
+    let m = moments.m;
+    let n = constraint.matrix(moments.mean_z());
+    let eta = smallest_eta(moments, constraint);
     // The null vector of K = M − ηN: two steps of inverse iteration from the dominant
     // column of K⁻¹ (whose columns all lean toward it), or the SVD when K is singular.
     let k = m - eta * n;

@@ -1,8 +1,12 @@
-//! Errors of the fitting crate.
+//! The crate's one error type: why a fit, a trace or a grid could not be computed.
+//!
+//! [`FitError::is_bad_input`] sorts the variants into what the caller gave wrongly (bad
+//! input: fix the data or the options) and what the numerics could not do with valid input
+//! (a numerical failure: try other options).
 
 use std::fmt;
 
-/// Why a fit could not be computed.
+/// Why a fit, a trace or a grid measurement could not be computed.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum FitError {
@@ -37,6 +41,111 @@ pub enum FitError {
         /// RMS residual reached.
         rms: f64,
     },
+    /// An option is outside its valid range.
+    InvalidOption {
+        /// The option's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is valid.
+        expected: &'static str,
+    },
+    /// A pixel buffer does not hold width × height values.
+    BufferSize {
+        /// Image width (pixels).
+        width: usize,
+        /// Image height (pixels).
+        height: usize,
+        /// Values in the buffer.
+        len: usize,
+    },
+    /// The image has no pixels.
+    EmptyImage,
+    /// A waypoint lies outside the image.
+    PointOutside {
+        /// The point's x (pixels).
+        x: f64,
+        /// The point's y (pixels).
+        y: f64,
+        /// Image width (pixels).
+        width: usize,
+        /// Image height (pixels).
+        height: usize,
+    },
+    /// Fewer than two waypoints were given.
+    TooFewWaypoints {
+        /// How many were given.
+        given: usize,
+    },
+    /// Two consecutive waypoints are the same pixel: the trace between them has no length.
+    CoincidentWaypoints {
+        /// 0-based index of the second of the two waypoints.
+        index: usize,
+        /// The point (pixels).
+        point: [f64; 2],
+    },
+    /// No path joins two waypoints.
+    NoPath {
+        /// Start of the leg.
+        from: [f64; 2],
+        /// End of the leg.
+        to: [f64; 2],
+    },
+    /// Too few traced points lie on a clear ridge.
+    WeakRidge {
+        /// Points kept.
+        kept: usize,
+        /// Points traced before filtering.
+        traced: usize,
+    },
+    /// No long curved ridge was found for the automatic mode.
+    NoTubeFound {
+        /// Ridge pieces examined.
+        chains: usize,
+        /// Length of the longest piece (pixels).
+        longest: f64,
+    },
+    /// No background grid was found.
+    NoGrid {
+        /// Grid lines found along x (vertical lines) and along y (horizontal lines).
+        lines: [usize; 2],
+    },
+}
+
+impl FitError {
+    /// Whether the error is the caller's input (exit status 2 in the CLI): data that do not
+    /// determine the model, invalid options, points outside the image, no grid where one
+    /// was asked for. `false` for numerical failures on valid input (status 1): no
+    /// convergence, no path, a ridge too weak to trace, no tube found.
+    ///
+    /// ```
+    /// use geometry_fit::{fit_circle, FitError, Method};
+    /// use nalgebra::Point2;
+    /// let same = [Point2::new(1.1, 2.2); 20];
+    /// let err = fit_circle(&same, Method::Kasa).unwrap_err();
+    /// assert!(err.is_bad_input());
+    /// assert!(err.to_string().contains("all points are equal"));
+    /// assert!(!FitError::NoPath { from: [0.0, 0.0], to: [5.0, 5.0] }.is_bad_input());
+    /// ```
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Self::TooFewPoints { .. }
+            | Self::NonFinite { .. }
+            | Self::Degenerate { .. }
+            | Self::InvalidOption { .. }
+            | Self::BufferSize { .. }
+            | Self::EmptyImage
+            | Self::PointOutside { .. }
+            | Self::TooFewWaypoints { .. }
+            | Self::CoincidentWaypoints { .. }
+            | Self::NoGrid { .. } => true,
+            Self::Collinear { .. }
+            | Self::NotConverged { .. }
+            | Self::NoPath { .. }
+            | Self::WeakRidge { .. }
+            | Self::NoTubeFound { .. } => false,
+        }
+    }
 }
 
 impl fmt::Display for FitError {
@@ -64,6 +173,65 @@ impl fmt::Display for FitError {
             } => write!(
                 f,
                 "the {what} did not converge in {iterations} iterations (RMS residual {rms:e})"
+            ),
+            Self::InvalidOption {
+                name,
+                value,
+                expected,
+            } => write!(f, "{name}: expected {expected}, got {value}"),
+            Self::BufferSize { width, height, len } => write!(
+                f,
+                "pixel buffer holds {len} values, a {width}×{height} image needs {}",
+                width * height
+            ),
+            Self::EmptyImage => write!(f, "the image has no pixels"),
+            Self::PointOutside {
+                x,
+                y,
+                width,
+                height,
+            } => write!(
+                f,
+                "point ({x}, {y}) lies outside the {width}×{height} image \
+                 (x in 0..{}, y in 0..{})",
+                width.saturating_sub(1),
+                height.saturating_sub(1)
+            ),
+            Self::TooFewWaypoints { given } => {
+                write!(
+                    f,
+                    "{given} waypoint(s) given, a trace needs a start and an end"
+                )
+            }
+            Self::CoincidentWaypoints { index, point } => write!(
+                f,
+                "waypoints {} and {index} are the same point ({}, {}): a trace needs a start \
+                 and an end at different places",
+                index - 1,
+                point[0],
+                point[1]
+            ),
+            Self::NoPath { from, to } => write!(
+                f,
+                "no path along the image from ({}, {}) to ({}, {})",
+                from[0], from[1], to[0], to[1]
+            ),
+            Self::WeakRidge { kept, traced } => write!(
+                f,
+                "only {kept} of {traced} traced points lie on a clear ridge; \
+                 check the end points, or try --dark"
+            ),
+            Self::NoTubeFound { chains, longest } => write!(
+                f,
+                "no long curved ridge found ({chains} ridge pieces, the longest {longest:.0} px); \
+                 give the end points with --from and --to"
+            ),
+            Self::NoGrid { lines } => write!(
+                f,
+                "no background grid found ({} vertical and {} horizontal lines, at least 2 \
+                 of each needed); give the scale with --reference x1,y1,x2,y2,D instead, or \
+                 leave out --grid-pitch for results in pixels",
+                lines[0], lines[1]
             ),
         }
     }

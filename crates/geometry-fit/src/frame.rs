@@ -43,7 +43,10 @@ impl Frame {
                 reason: "the coordinates are too large to fit (their spread overflows)",
             });
         }
-        if largest <= 0.0 {
+        // Equal points: the centroid's own rounding (a few ulps of the coordinates) is all
+        // the spread there is, and a "circle" through it would be rounding noise.
+        let magnitude = lo.abs().sup(&hi.abs()).max();
+        if largest <= 0.0 || hi == lo || largest <= 16.0 * f64::EPSILON * magnitude {
             return Err(FitError::Degenerate {
                 reason: "all points are equal",
             });

@@ -1,16 +1,22 @@
 //! Circle and arc fitting: Kåsa, Pratt, Taubin, Hyper and geometric (orthogonal
-//! distance) fits in 2-D and 3-D, their uncertainties, robust fitting and piecewise
-//! constant-curvature arcs. See MODELS.md §4 (Chernov 2010; Al-Sharadqah & Chernov 2009).
+//! distance) fits in 2-D and 3-D, their uncertainties, robust fitting, piecewise
+//! constant-curvature arcs, and tubes measured in camera images. See MODELS.md §4
+//! (Chernov 2010; Al-Sharadqah & Chernov 2009).
 //!
 //! - [`fit_circle`] (2-D, any [`Method`]) → [`CircleFit`]: centre, radius, curvature,
 //!   residuals, angular span and σ; near-straight points give a line (curvature 0).
 //! - [`fit_circle_3d`]: plane by SVD ([`Plane`]), circle in the plane.
 //! - [`fit_circle_robust`]: LMedS on 3-point circles, MAD threshold, geometric refit.
-//! - [`fit_arcs`], [`fit_arcs_auto`]: tangent-continuous chains of constant-curvature
+//! - [`fit_arcs`], [`fit_arcs_with`]: tangent-continuous chains of constant-curvature
 //!   sections fitted to ordered points → [`ArcsFit`].
+//! - [`fit_sections`]: how many sections ordered, correlated points support, with
+//!   outlier removal, significance and breakpoint σ → [`SectionFit`].
+//! - Tube images: [`contrast_map`], [`ridge_map`], [`trace_centreline`], [`find_tube`].
 //!
 //! Curves are [`Circle`]s: anchor point, heading and signed curvature, smooth through κ = 0.
-//! Lengths are in the caller's unit, curvatures in its inverse, angles in radians.
+//! Lengths are in the caller's unit, curvatures in its inverse, angles in radians. Every
+//! failure is a [`FitError`]; [`FitError::is_bad_input`] tells bad input from numerical
+//! failure.
 //!
 //! ```
 //! use geometry_fit::{fit_circle, Method};
@@ -25,6 +31,7 @@
 mod algebraic;
 mod arcs;
 mod circle;
+mod correlation;
 mod error;
 mod fit;
 mod frame;
@@ -32,14 +39,18 @@ mod geometric;
 mod plane;
 mod rng;
 mod robust;
-
-pub use crate::arcs::*;
-pub use crate::circle::*;
-pub use crate::error::*;
-pub use crate::fit::*;
-pub use crate::plane::*;
-pub use crate::rng::*;
-pub use crate::robust::*;
-
+mod sections;
 mod trace;
+
+pub use crate::arcs::{ArcSection, ArcsFit, ArcsOptions, FixedBreak, fit_arcs, fit_arcs_with};
+pub use crate::circle::Circle;
+pub use crate::correlation::correlation_inflation;
+pub use crate::error::FitError;
+pub use crate::fit::{CircleFit, Method, Uncertainty, fit_circle};
+pub use crate::plane::{Plane, SpaceCircleFit, fit_circle_3d};
+pub use crate::rng::SplitMix64;
+pub use crate::robust::{RobustFit, RobustOptions, fit_circle_robust};
+pub use crate::sections::{
+    Candidate, Rejection, SectionCount, SectionFit, SectionOptions, fit_sections,
+};
 pub use trace::*;

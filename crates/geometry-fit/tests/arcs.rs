@@ -2,8 +2,17 @@
 //! first-order curvature σ against seeded Monte-Carlo spread.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
-use geometry_fit::{SplitMix64, fit_arcs, fit_arcs_auto};
+use geometry_fit::{ArcsFit, SectionCount, SectionOptions, SplitMix64, fit_arcs, fit_sections};
 use nalgebra::{Point2, Rotation2, Vector2};
+
+/// The sections `fit_sections` chooses, at most `max`.
+fn auto(points: &[Point2<f64>], max: usize) -> ArcsFit {
+    let options = SectionOptions {
+        count: SectionCount::Auto { max },
+        ..SectionOptions::default()
+    };
+    fit_sections(points, &options).unwrap().fit
+}
 
 /// Points every `step` along a chain of (curvature, length) sections starting at `start`
 /// with heading `heading`, plus isotropic Gaussian noise σ.
@@ -54,7 +63,7 @@ fn straight_then_curved_tube_is_recovered() {
         "{a:?} {b:?}"
     );
     assert!(fit.rms_residual < 0.012);
-    let auto = fit_arcs_auto(&points, 4).unwrap();
+    let auto = auto(&points, 4);
     assert_eq!(auto.sections.len(), 2);
 }
 
@@ -67,7 +76,7 @@ fn opposite_curvatures_and_automatic_count() {
         0.01,
         &mut rng,
     );
-    let fit = fit_arcs_auto(&points, 5).unwrap();
+    let fit = auto(&points, 5);
     assert_eq!(fit.sections.len(), 3, "{fit:?}");
     for (section, (k, l)) in fit
         .sections
@@ -86,12 +95,15 @@ fn opposite_curvatures_and_automatic_count() {
 fn one_circle_is_one_section() {
     let mut rng = SplitMix64::new(3);
     let points = trace(&[(0.02, 60.0)], 1.0, 0.02, &mut rng);
-    let fit = fit_arcs_auto(&points, 4).unwrap();
+    let fit = auto(&points, 4);
     assert_eq!(fit.sections.len(), 1);
     let one = fit_arcs(&points, 1).unwrap();
     let circle = geometry_fit::fit_circle(&points, geometry_fit::Method::Geometric).unwrap();
     assert!((one.sections[0].curvature.abs() - circle.curvature).abs() < 1e-8);
-    assert!((one.rms_residual - circle.rms_residual).abs() < 1e-10);
+    // the same optimum: the chain stops once a step gains less than 1 % of σ² (≈ 0.1 σ
+    // in the parameters), which leaves the RMS within ≈ 1e-8 of its minimum, relatively
+    let gap = (one.rms_residual - circle.rms_residual).abs();
+    assert!(gap < 1e-7 * circle.rms_residual, "{gap:e}");
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use geometry_fit::{ArcsFit, Plane, fit_arcs, fit_arcs_auto};
+use geometry_fit::{Plane, SectionCount, SectionFit, SectionOptions, fit_sections};
 use nalgebra::Point2;
 use serde::Serialize;
 
@@ -24,9 +24,21 @@ const AUTO_MAX: usize = 6;
 pub(crate) struct ArcsArgs {
     /// CSV with columns x,y (or x,y,z), rows in order along the tube.
     pub(crate) file: PathBuf,
-    /// Number of sections, or `auto` to choose 1–6 by the Bayesian information criterion.
+    /// Number of sections, or `auto` to choose 1–6: the least correlation-aware BIC among
+    /// the counts whose neighbouring curvatures differ significantly.
     #[arg(long, default_value = "auto", value_parser = parse_sections)]
     pub(crate) sections: Sections,
+    /// Remove points more than 4 robust σ off the fit first (listed in `outliers`).
+    #[arg(long)]
+    pub(crate) robust: bool,
+    /// The shortest section `auto` may report (input units after scaling).
+    #[arg(
+        long,
+        value_name = "L",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub(crate) min_length: f64,
     #[command(flatten)]
     pub(crate) scale: ScaleArgs,
     /// Write the points, the fitted sections and the residuals to this SVG file.
@@ -41,6 +53,16 @@ pub(crate) struct ArcsArgs {
 pub(crate) enum Sections {
     Fixed(usize),
     Auto,
+}
+
+impl Sections {
+    /// The library's count, `auto` trying up to `max`.
+    pub(crate) fn count(self, max: usize) -> SectionCount {
+        match self {
+            Self::Fixed(k) => SectionCount::Fixed(k),
+            Self::Auto => SectionCount::Auto { max },
+        }
+    }
 }
 
 pub(crate) fn parse_sections(text: &str) -> Result<Sections, String> {
@@ -66,6 +88,9 @@ pub(crate) struct SectionReport {
     length: f64,
     start: [f64; 2],
     heading: f64,
+    /// Arc length from the first point's foot to the section's start, and its σ.
+    start_arc_length: f64,
+    start_std: Option<f64>,
 }
 
 /// What `fit arcs` prints.
@@ -79,6 +104,10 @@ pub(crate) struct ArcsReport {
     bic: f64,
     /// `auto` or `fixed`.
     chosen: &'static str,
+    /// √τ, the factor applied to every σ for correlated neighbouring points.
+    sigma_inflation: f64,
+    /// 0-based rows removed by `--robust`.
+    outliers: Vec<usize>,
     scale: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     normal: Option<[f64; 3]>,
@@ -90,14 +119,22 @@ impl Report for ArcsReport {
             "fit arcs: {} sections ({}) through {} points, length {}\n\n",
             self.sections.len(),
             if self.chosen == "auto" {
-                "chosen by BIC"
+                "chosen: significant and least BIC"
             } else {
                 "as asked"
             },
             self.points,
             num(self.length, 6)
         ));
-        let mut table = Table::new(&["section", "rows", "curvature", "± σ", "length"]);
+        let mut table = Table::new(&[
+            "section",
+            "rows",
+            "curvature",
+            "± σ",
+            "length",
+            "start",
+            "± σ",
+        ]);
         for (j, s) in self.sections.iter().enumerate() {
             table.row(vec![
                 j.to_string(),
@@ -105,13 +142,21 @@ impl Report for ArcsReport {
                 num(s.curvature, 5),
                 s.curvature_std.map_or("–".to_owned(), |v| num(v, 2)),
                 num(s.length, 5),
+                num(s.start_arc_length, 5),
+                s.start_std.map_or("–".to_owned(), |v| num(v, 2)),
             ]);
         }
         table.render(out);
         out.push_str(&format!(
-            "\nresidual RMS {}, max {}\n",
+            "\nresidual RMS {}, max {}; σ includes ×{} for correlated neighbours{}\n",
             num(self.rms_residual, 4),
-            num(self.max_residual, 4)
+            num(self.max_residual, 4),
+            num(self.sigma_inflation, 3),
+            if self.outliers.is_empty() {
+                String::new()
+            } else {
+                format!("; {} outlier rows removed", self.outliers.len())
+            }
         ));
     }
 }
@@ -124,23 +169,38 @@ impl ArcsReport {
             .iter()
             .map(|s| format!("κ {} over {}", num(s.curvature, 3), num(s.length, 4)))
             .collect();
-        format!(
-            "{} sections by BIC ({})",
-            self.sections.len(),
-            parts.join(", ")
-        )
+        format!("{} sections ({})", self.sections.len(), parts.join(", "))
     }
 }
 
-/// Fits the points of CSV `text`; returns the report and the SVG.
+/// What `fit arcs` asks of the library.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ArcsRequest {
+    pub(crate) sections: Sections,
+    pub(crate) robust: bool,
+    pub(crate) min_length: f64,
+}
+
+impl ArcsRequest {
+    /// `--sections auto` with the defaults.
+    pub(crate) fn auto() -> Self {
+        Self {
+            sections: Sections::Auto,
+            robust: false,
+            min_length: 0.0,
+        }
+    }
+}
+
+/// Fits the points of CSV `text`; returns the report, the SVG and warnings.
 pub(crate) fn fit_arcs_text(
     name: &str,
     text: &str,
-    sections: Sections,
+    request: ArcsRequest,
     scale: &ScaleArgs,
 ) -> Result<(ArcsReport, String, Vec<String>), Failure> {
     let factor = scale.factor()?;
-    let minimum = match sections {
+    let minimum = match request.sections {
         Sections::Fixed(k) => (3 * k).max(2 * k + 2),
         Sections::Auto => 4,
     };
@@ -159,11 +219,14 @@ pub(crate) fn fit_arcs_text(
             (p.iter().map(|q| plane.project(q)).collect(), Some(plane))
         }
     };
-    let fit: ArcsFit = match sections {
-        Sections::Fixed(k) => fit_arcs(&flat, k),
-        Sections::Auto => fit_arcs_auto(&flat, AUTO_MAX),
-    }
-    .map_err(fail)?;
+    let options = SectionOptions {
+        count: request.sections.count(AUTO_MAX),
+        min_length: request.min_length,
+        outlier_threshold: request.robust.then_some(4.0),
+        ..SectionOptions::default()
+    };
+    let found: SectionFit = fit_sections(&flat, &options).map_err(fail)?;
+    let fit = &found.fit;
     let report = ArcsReport {
         points: fit.points,
         sections: fit
@@ -177,21 +240,30 @@ pub(crate) fn fit_arcs_text(
                 length: s.length,
                 start: [s.start.x, s.start.y],
                 heading: s.heading,
+                start_arc_length: s.start_arc_length,
+                start_std: s.start_std,
             })
             .collect(),
         rms_residual: fit.rms_residual,
         max_residual: fit.max_residual,
         length: fit.length(),
         bic: fit.bic,
-        chosen: if sections == Sections::Auto {
+        chosen: if request.sections == Sections::Auto {
             "auto"
         } else {
             "fixed"
         },
+        sigma_inflation: found.inflation,
+        outliers: found.outliers.clone(),
         scale: factor,
         normal: plane.map(|p| p.normal.into()),
     };
-    let svg = plot::arcs_figure(&format!("fit arcs: {name}"), &flat, &fit, plane.is_some());
+    let svg = plot::arcs_figure(
+        &format!("fit arcs: {name}"),
+        &found.points,
+        fit,
+        plane.is_some(),
+    );
     Ok((report, svg, warnings))
 }
 
@@ -199,7 +271,18 @@ pub(crate) fn fit_arcs_text(
 pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
     let text = load::read_text(&args.file, "points with columns x,y (or x,y,z)")?;
-    let (report, svg, warnings) = fit_arcs_text(&name, &text, args.sections, &args.scale)?;
+    if !(args.min_length.is_finite() && args.min_length >= 0.0) {
+        return Err(Failure::input(format!(
+            "--min-length: expected a length ≥ 0, got {}",
+            args.min_length
+        )));
+    }
+    let request = ArcsRequest {
+        sections: args.sections,
+        robust: args.robust,
+        min_length: args.min_length,
+    };
+    let (report, svg, warnings) = fit_arcs_text(&name, &text, request, &args.scale)?;
     for warning in &warnings {
         eprintln!("warning: {warning}");
     }

@@ -13,8 +13,8 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use geometry_fit::{
-    ArcsFit, ColorImage, Polarity, TraceError, TraceOptions, contrast_map, correlation_inflation,
-    find_tube, fit_arcs, fit_arcs_auto, ridge_map, ridge_scales, trace_centreline,
+    ArcsFit, ColorImage, FitError, Polarity, SectionOptions, TraceOptions, contrast_map, find_tube,
+    fit_sections, ridge_map, ridge_scales, trace_centreline,
 };
 use image::{ImageEncoder, ImageReader};
 use nalgebra::Point2;
@@ -379,14 +379,8 @@ fn waypoint(option: &str, text: &str, width: usize, height: usize) -> Result<[f6
 }
 
 /// A tracing error as a CLI failure.
-fn trace_failure(name: &str, err: &TraceError) -> Failure {
-    match err {
-        TraceError::PointOutside { .. }
-        | TraceError::TooFewWaypoints { .. }
-        | TraceError::BufferSize { .. }
-        | TraceError::EmptyImage => Failure::input(format!("{name}: {err}")),
-        _ => Failure::numerical(format!("{name}: {err}")),
-    }
+fn trace_failure(name: &str, err: &FitError) -> Failure {
+    super::failure(name, err)
 }
 
 /// The traced and fitted tube.
@@ -449,14 +443,22 @@ fn analyse(name: &str, rgb: &image::RgbImage, args: &ImageArgs) -> Result<Analys
             }
         )));
     }
-    let (fit, points, outliers) =
-        fit_robust(&traced, args.sections).map_err(|err| super::failure(name, &err))?;
-    let inflation = correlation_inflation(&residuals(&fit, &points));
+    let options = SectionOptions {
+        count: args.sections.count(AUTO_MAX),
+        min_length: 5.0 * 2.0 * trace.scale,
+        outlier_threshold: Some(4.0),
+        outlier_floor: 0.25,
+        ..SectionOptions::default()
+    };
+    let found = fit_sections(&traced, &options).map_err(|err| super::failure(name, &err))?;
+    let inflation = found.inflation;
+    let outliers: Vec<Point2<f64>> = found.outliers.iter().map(|&i| traced[i]).collect();
+    let (fit, points) = (found.fit, found.points);
     let sections = fit
         .sections
         .iter()
         .map(|s| {
-            let std_px = s.curvature_std.map(|v| v * inflation);
+            let std_px = s.curvature_std;
             SectionReport {
                 first: s.first,
                 last: s.last,
@@ -500,125 +502,6 @@ fn analyse(name: &str, rgb: &image::RgbImage, args: &ImageArgs) -> Result<Analys
     let mut trace = trace;
     trace.dropped.extend(outliers.iter().map(|p| [p.x, p.y]));
     Ok((report, fit, trace, points))
-}
-
-/// A fit, the points it used and the outliers removed.
-type RobustFit = (ArcsFit, Vec<Point2<f64>>, Vec<Point2<f64>>);
-
-/// Removes points more than 4 robust σ (1.4826·MAD of the residuals, at least 0.25 px) off a
-/// fit of the asked number of sections (two for `auto`, the usual concentric-tube case; a
-/// more flexible chain would absorb the very stretches to be removed) and refits, up to
-/// three times, so that a stretch of trace pulled off the tube by a crossing edge bends no
-/// section; then fits the asked sections (or chooses them) on the points left. Returns the
-/// fit, the points it used and the outliers.
-fn fit_robust(
-    traced: &[Point2<f64>],
-    sections: Sections,
-) -> Result<RobustFit, geometry_fit::FitError> {
-    let flexible = |points: &[Point2<f64>]| {
-        let k = match sections {
-            Sections::Fixed(k) => k,
-            Sections::Auto => {
-                if points.len() >= 6 {
-                    2
-                } else {
-                    1
-                }
-            }
-        };
-        fit_arcs(points, k)
-    };
-    let mut points = traced.to_vec();
-    let mut outliers = Vec::new();
-    let mut fit = flexible(&points)?;
-    for _ in 0..3 {
-        let r = residuals(&fit, &points);
-        let mut abs: Vec<f64> = r.iter().map(|v| v.abs()).collect();
-        abs.sort_by(f64::total_cmp);
-        let sigma = 1.4826 * abs.get(abs.len() / 2).copied().unwrap_or(0.0);
-        let limit = (4.0 * sigma).max(0.25);
-        if r.len() != points.len() || r.iter().all(|v| v.abs() <= limit) {
-            break;
-        }
-        let (keep, out): (Vec<_>, Vec<_>) =
-            points.iter().zip(&r).partition(|(_, v)| v.abs() <= limit);
-        let keep: Vec<Point2<f64>> = keep.into_iter().map(|(p, _)| *p).collect();
-        match flexible(&keep) {
-            Ok(refit) => {
-                outliers.extend(out.into_iter().map(|(p, _)| *p));
-                points = keep;
-                fit = refit;
-            }
-            Err(_) => break,
-        }
-    }
-    if sections == Sections::Auto {
-        fit = fit_sections_auto(&points)?;
-    }
-    Ok((fit, points, outliers))
-}
-
-/// Orthogonal residuals of every point to its section, in path order.
-fn residuals(fit: &ArcsFit, points: &[Point2<f64>]) -> Vec<f64> {
-    fit.sections
-        .iter()
-        .flat_map(|s| {
-            let circle = s.circle();
-            points
-                .get(s.first..=s.last)
-                .unwrap_or(&[])
-                .iter()
-                .map(move |p| circle.signed_distance(p))
-        })
-        .collect()
-}
-
-/// 1 to `AUTO_MAX` sections, chosen by a BIC on the effective number of points.
-///
-/// `fit_arcs_auto`'s BIC counts every point as independent; traced points are correlated
-/// (τ ≈ 4–10 on camera images), which makes every extra section look significant. Here
-/// n_eff = n/τ, with τ (the integrated autocorrelation time, `correlation_inflation`²)
-/// from the residuals of the most flexible fit, and
-/// BIC_K = n_eff·ln(RSS_K/n) + (2K + 1)·ln(n_eff), 2K + 1 parameters for K sections
-/// (start point and heading, K curvatures, K − 1 break points). Fits with a section on
-/// fewer than max(6, n/10) points are not chosen (one section always qualifies).
-fn fit_sections_auto(points: &[Point2<f64>]) -> Result<ArcsFit, geometry_fit::FitError> {
-    let mut fits = Vec::new();
-    let mut first_error = None;
-    for k in 1..=AUTO_MAX {
-        if points.len() < (3 * k).max(2 * k + 2) {
-            break;
-        }
-        match fit_arcs(points, k) {
-            Ok(fit) => fits.push(fit),
-            Err(err) => {
-                first_error.get_or_insert(err);
-            }
-        }
-    }
-    let Some(flexible) = fits.last() else {
-        return match first_error {
-            Some(err) => Err(err),
-            None => fit_arcs_auto(points, AUTO_MAX),
-        };
-    };
-    let n = points.len() as f64;
-    let tau = correlation_inflation(&residuals(flexible, points)).powi(2);
-    let n_eff = (n / tau).max(2.0);
-    let bic = |fit: &ArcsFit| {
-        let rss = (fit.rms_residual.powi(2) * n).max(f64::MIN_POSITIVE);
-        n_eff * (rss / n).ln() + (2.0 * fit.sections.len() as f64 + 1.0) * n_eff.ln()
-    };
-    // a section must rest on at least max(6, n/10) points
-    let support = 6.max(points.len() / 10);
-    let supported = |fit: &ArcsFit| fit.sections.iter().all(|s| s.last + 1 >= s.first + support);
-    let mut best = 0;
-    for (i, fit) in fits.iter().enumerate() {
-        if supported(fit) && bic(fit) < bic(&fits[best]) {
-            best = i;
-        }
-    }
-    Ok(fits.swap_remove(best))
 }
 
 /// The image with the trace and the fit.

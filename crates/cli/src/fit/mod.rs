@@ -10,7 +10,7 @@ use clap::Subcommand;
 
 use crate::failure::Failure;
 
-pub(crate) use arcs::{ArcsArgs, Sections, fit_arcs_text};
+pub(crate) use arcs::{ArcsArgs, ArcsRequest, fit_arcs_text};
 pub(crate) use circle::{CircleArgs, fit_circle_text};
 pub(crate) use image::demo as fit_image_demo;
 pub(crate) use points::ScaleArgs;
@@ -35,13 +35,11 @@ pub(crate) fn run(command: FitCommand) -> Result<(), Failure> {
     }
 }
 
-/// A library error as a CLI failure: bad data exit 2, numerical failures exit 1.
+/// A library error as a CLI failure: bad input exit 2, numerical failures exit 1.
 pub(crate) fn failure(name: &str, err: &geometry_fit::FitError) -> Failure {
-    use geometry_fit::FitError;
-    match err {
-        FitError::TooFewPoints { .. }
-        | FitError::NonFinite { .. }
-        | FitError::Degenerate { .. } => Failure::input(format!("{name}: {err}")),
-        _ => Failure::numerical(format!("{name}: {err}")),
+    if err.is_bad_input() {
+        Failure::input(format!("{name}: {err}"))
+    } else {
+        Failure::numerical(format!("{name}: {err}"))
     }
 }

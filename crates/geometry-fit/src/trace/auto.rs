@@ -13,8 +13,9 @@
 //!    grid) are skipped. Its extremities become the end points, the thicker end (larger
 //!    ridge scale) first, since concentric tubes thin toward the tip.
 
+use super::RidgeMap;
 use super::path::percentile;
-use super::{RidgeMap, TraceError};
+use crate::FitError;
 
 /// End points found by [`find_tube`].
 #[derive(Debug, Clone, PartialEq)]
@@ -36,7 +37,7 @@ const COS_45: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
 /// The tube's end points: see the module docs. `max_gap` (pixels) is the widest
 /// interruption bridged, e.g. a crossing line's width plus four ridge scales.
-pub fn find_tube(ridge: &RidgeMap, max_gap: f64) -> Result<TubeEnds, TraceError> {
+pub fn find_tube(ridge: &RidgeMap, max_gap: f64) -> Result<TubeEnds, FitError> {
     let (w, h) = (ridge.width(), ridge.height());
     let resp = ridge.response();
     let r_ref = percentile(resp, 0.999);
@@ -113,7 +114,7 @@ pub fn find_tube(ridge: &RidgeMap, max_gap: f64) -> Result<TubeEnds, TraceError>
     let chains = pieces.len();
     let longest = pieces.iter().map(|p| path_length(p, w)).fold(0.0, f64::max);
     let Some((length, a, b, scales)) = best else {
-        return Err(TraceError::NoTubeFound { chains, longest });
+        return Err(FitError::NoTubeFound { chains, longest });
     };
     let (from, to) = if scales[0] >= scales[1] {
         (a, b)

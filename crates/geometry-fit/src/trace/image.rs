@@ -1,6 +1,6 @@
 //! Pixel buffers: row-major `f32` images, filled by the caller (the library reads no files).
 
-use super::TraceError;
+use crate::FitError;
 
 /// A single-channel image: `width × height` values, row-major (index `y·width + x`).
 #[derive(Debug, Clone, PartialEq)]
@@ -28,9 +28,9 @@ impl GrayImage {
     /// assert_eq!(img.get(1, 0), 1.0);
     /// assert!(GrayImage::from_vec(2, 2, vec![0.0]).is_err());
     /// ```
-    pub fn from_vec(width: usize, height: usize, data: Vec<f32>) -> Result<Self, TraceError> {
+    pub fn from_vec(width: usize, height: usize, data: Vec<f32>) -> Result<Self, FitError> {
         if data.len() != width * height {
-            return Err(TraceError::BufferSize {
+            return Err(FitError::BufferSize {
                 width,
                 height,
                 len: data.len(),
@@ -116,9 +116,9 @@ pub struct ColorImage {
 
 impl ColorImage {
     /// Wraps row-major RGB values (any range; [0, 1] is the convention).
-    pub fn from_vec(width: usize, height: usize, data: Vec<[f32; 3]>) -> Result<Self, TraceError> {
+    pub fn from_vec(width: usize, height: usize, data: Vec<[f32; 3]>) -> Result<Self, FitError> {
         if data.len() != width * height {
-            return Err(TraceError::BufferSize {
+            return Err(FitError::BufferSize {
                 width,
                 height,
                 len: data.len(),
@@ -138,9 +138,9 @@ impl ColorImage {
     /// let img = ColorImage::from_rgb8(1, 1, &[255, 0, 51]).unwrap();
     /// assert_eq!(img.data()[0], [1.0, 0.0, 0.2]);
     /// ```
-    pub fn from_rgb8(width: usize, height: usize, bytes: &[u8]) -> Result<Self, TraceError> {
+    pub fn from_rgb8(width: usize, height: usize, bytes: &[u8]) -> Result<Self, FitError> {
         if bytes.len() != 3 * width * height {
-            return Err(TraceError::BufferSize {
+            return Err(FitError::BufferSize {
                 width,
                 height,
                 len: bytes.len() / 3,

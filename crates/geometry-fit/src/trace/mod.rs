@@ -20,16 +20,12 @@
 //!    points where the ridge is weak or ambiguous (crossing lines, a normal at odds with the
 //!    path) are dropped, and the kept runs are resampled at equal arc-length spacing.
 //! 5. [`find_tube`] (`auto.rs`): without waypoints, the longest coherent curved ridge.
-//! 6. [`correlation_inflation`] (`correlation.rs`): the σ correction for neighbouring
-//!    points whose errors are correlated.
 //!
 //! Image coordinates are pixels: x to the right, y down, pixel centres at integer
 //! coordinates.
 
 mod auto;
 mod contrast;
-mod correlation;
-mod error;
 mod image;
 mod morph;
 mod path;
@@ -38,8 +34,6 @@ mod ridge;
 
 pub use auto::*;
 pub use contrast::*;
-pub use correlation::*;
-pub use error::*;
 pub use image::*;
 pub use path::*;
 pub use refine::*;

@@ -9,7 +9,8 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use super::{RidgeMap, TraceError};
+use super::RidgeMap;
+use crate::FitError;
 
 /// ε of the cost 1/(ε + r/r_ref).
 const EPSILON: f32 = 0.02;
@@ -68,7 +69,7 @@ impl MinimalPath {
 
     /// The cheapest 8-connected pixel path from `from` to `to` (pixel coordinates, rounded),
     /// both ends included.
-    pub fn find(&mut self, from: [f64; 2], to: [f64; 2]) -> Result<Vec<[usize; 2]>, TraceError> {
+    pub fn find(&mut self, from: [f64; 2], to: [f64; 2]) -> Result<Vec<[usize; 2]>, FitError> {
         let start = self.pixel(from)?;
         let goal = self.pixel(to)?;
         self.dist.fill(f32::INFINITY);
@@ -119,7 +120,7 @@ impl MinimalPath {
             }
         }
         if !reached {
-            return Err(TraceError::NoPath { from, to });
+            return Err(FitError::NoPath { from, to });
         }
         let mut path = vec![[goal % w, goal / w]];
         let mut i = goal;
@@ -131,11 +132,11 @@ impl MinimalPath {
         Ok(path)
     }
 
-    fn pixel(&self, p: [f64; 2]) -> Result<usize, TraceError> {
+    fn pixel(&self, p: [f64; 2]) -> Result<usize, FitError> {
         let (x, y) = (p[0].round(), p[1].round());
         let inside = x >= 0.0 && y >= 0.0 && x < self.width as f64 && y < self.height as f64;
         if !inside {
-            return Err(TraceError::PointOutside {
+            return Err(FitError::PointOutside {
                 x: p[0],
                 y: p[1],
                 width: self.width,

@@ -16,8 +16,9 @@
 //!   a bin's points are averaged into one output point (the averaging bias on an arc of
 //!   curvature κ is ≈ κΔ²/12 px, 10⁻⁵ of the radius at Δ = 5 px, κ = 1/500 px⁻¹).
 
+use super::RidgeMap;
 use super::path::MinimalPath;
-use super::{RidgeMap, TraceError};
+use crate::FitError;
 
 /// Settings of [`trace_centreline`].
 #[derive(Debug, Clone, PartialEq)]
@@ -74,15 +75,15 @@ pub fn trace_centreline(
     ridge: &RidgeMap,
     waypoints: &[[f64; 2]],
     options: &TraceOptions,
-) -> Result<Trace, TraceError> {
+) -> Result<Trace, FitError> {
     if waypoints.len() < 2 {
-        return Err(TraceError::TooFewWaypoints {
+        return Err(FitError::TooFewWaypoints {
             given: waypoints.len(),
         });
     }
     for p in waypoints {
         if !ridge.contains(p[0].round(), p[1].round()) {
-            return Err(TraceError::PointOutside {
+            return Err(FitError::PointOutside {
                 x: p[0],
                 y: p[1],
                 width: ridge.width(),
@@ -120,7 +121,7 @@ pub fn trace_centreline(
         .map(|(p, _)| *p)
         .collect();
     if points.len() < 3 {
-        return Err(TraceError::TooFewPoints {
+        return Err(FitError::WeakRidge {
             kept: points.len(),
             traced: centreline.len(),
         });

@@ -3,6 +3,7 @@
 //! reported σ must describe the scatter over seeded trials.
 
 use super::*;
+use crate::{FitError, correlation_inflation};
 
 /// SplitMix64 (Steele et al. 2014) with Box–Muller normals.
 struct Rng(u64);
@@ -287,24 +288,24 @@ fn bad_waypoints_are_errors() {
     let opts = TraceOptions::default();
     assert!(matches!(
         trace_centreline(&ridge, &[[1.0, 1.0]], &opts),
-        Err(TraceError::TooFewWaypoints { given: 1 })
+        Err(FitError::TooFewWaypoints { given: 1 })
     ));
     assert!(matches!(
         trace_centreline(&ridge, &[[1.0, 1.0], [25.0, 3.0]], &opts),
-        Err(TraceError::PointOutside { .. })
+        Err(FitError::PointOutside { .. })
     ));
     assert!(matches!(
         trace_centreline(&ridge, &[[1.0, 1.0], [f64::NAN, 3.0]], &opts),
-        Err(TraceError::PointOutside { .. })
+        Err(FitError::PointOutside { .. })
     ));
     // a blank image has no ridge to keep
     assert!(matches!(
         trace_centreline(&ridge, &[[1.0, 1.0], [18.0, 8.0]], &opts),
-        Err(TraceError::TooFewPoints { .. })
+        Err(FitError::WeakRidge { .. })
     ));
     assert!(matches!(
         find_tube(&ridge, 10.0),
-        Err(TraceError::NoTubeFound { .. })
+        Err(FitError::NoTubeFound { .. })
     ));
 }
 

@@ -8,6 +8,9 @@
 //! (1992) initial positive sequence rule: pairs ρ_{2m−1} + ρ_{2m} are added while positive.
 //! The same factor applied to a fitted parameter's σ is the usual approximation (Box &
 //! Jenkins); it is exact for a mean and conservative-to-fair for slowly varying regressors.
+//! The sum is also truncated at lag `2√n + 10`, so that the cost stays O(n^{3/2}) when a
+//! misfit model leaves residuals positively correlated over the whole series (Geyer's rule
+//! alone would then sum n/2 lags, O(n²)).
 
 /// √τ ≥ 1 for residuals in path order (1 when fewer than 8).
 ///
@@ -37,7 +40,8 @@ pub fn correlation_inflation(residuals: &[f64]) -> f64 {
     };
     let mut tau = 1.0;
     let mut k = 1;
-    while k + 1 < n / 2 {
+    let max_lag = (n / 2).min(2 * (n as f64).sqrt() as usize + 10);
+    while k + 1 < max_lag {
         let pair = rho(k) + rho(k + 1);
         if pair <= 0.0 {
             break;

@@ -1,0 +1,506 @@
+//! Piecewise constant-curvature curves: a tangent-continuous chain of K planar arcs fitted
+//! to points ordered along it (a tube traced in an image: straight then curved, or two
+//! curvatures).
+//!
+//! **Parameterisation** (2K + 1 numbers): the start heading θ₀, the offset `s₀` of the
+//! start point `P₀ = q₀ + s₀·n(θ₀)` along the normal from the first data point `q₀` (so
+//! `P₀` is the foot of `q₀`), the curvatures κ₁…κ_K and the breakpoints b₁ < … < b_{K−1},
+//! the arc lengths from `P₀` at which each section but the last ends. Section j starts
+//! where section j − 1 ends,
+//!
+//! ```text
+//! P_{j+1} = P_j + (sin κℓ / κ) t_j + ((1 − cos κℓ)/κ) n_j,    θ_{j+1} = θ_j + κ_j ℓ_j,
+//! ```
+//!
+//! with `ℓ_j = b_j − b_{j−1}` (exact through κ = 0); the first section extends backward
+//! and the last forward without end, and the last one's reported length runs to the foot
+//! of the last point. A breakpoint can be held at a given arc length ([`FixedBreak`]: a
+//! junction seen in the image); it is then no parameter.
+//!
+//! **Fit**: every point is assigned to the section whose arc holds its foot (the nearest
+//! one otherwise) and its residual is its signed orthogonal distance from that section's
+//! circle ([`crate::Circle`]); Levenberg–Marquardt minimises the sum of squares over the
+//! free parameters, re-assigning the points at every step, on the conditioned local frame.
+//! The Jacobian is by forward differences with the assignment held, accumulated straight
+//! into the normal equations: memory O(n + K²), no n × (2K + 1) matrix. Breakpoints
+//! start from a coarse-to-fine dynamic-programming search over contiguous point ranges,
+//! each costed in O(1) by prefix sums of the algebraic fit's moments (`split.rs`).
+//!
+//! **Uncertainty**: `σ²(JᵀJ)⁻¹` over the m free parameters, `σ² = RSS/(N − m)`, which
+//! gives every curvature's σ and every free breakpoint's σ along the tube. **Number of
+//! sections**: see [`crate::fit_sections`], which chooses K for correlated points; the
+//! [`ArcsFit::bic`] here, `N ln(RSS/N) + m ln N`, counts every point as independent.
+
+mod chain;
+mod solve;
+mod split;
+
+use nalgebra::{DMatrix, Point2};
+
+use crate::frame::Frame;
+use crate::{Circle, FitError};
+use chain::{Chain, MAX_PARAMETERS, Start, break_index, kappa_index};
+use split::{Prefix, best_cuts};
+
+/// The fewest points a fitted section may hold (three determine a circle).
+const MIN_SECTION_POINTS: usize = 3;
+
+/// One fitted section of an arc chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArcSection {
+    /// Signed curvature (positive turning counter-clockwise).
+    pub curvature: f64,
+    /// Standard deviation of the curvature (`None` when not determined).
+    pub curvature_std: Option<f64>,
+    /// Arc length of the section.
+    pub length: f64,
+    /// Start point of the section.
+    pub start: Point2<f64>,
+    /// Tangent heading at the start (rad).
+    pub heading: f64,
+    /// Arc length from the chain's start (the first point's foot) to this section's start.
+    pub start_arc_length: f64,
+    /// Standard deviation of `start_arc_length`: the breakpoint's uncertainty along the
+    /// curve; the given σ for a held breakpoint, `None` for the first section.
+    pub start_std: Option<f64>,
+    /// The section starts at a held breakpoint ([`FixedBreak`]).
+    pub fixed_start: bool,
+    /// First 0-based point index assigned to the section.
+    pub first: usize,
+    /// Last 0-based point index assigned to the section.
+    pub last: usize,
+}
+
+impl ArcSection {
+    /// The section's circle (or line), anchored at its start.
+    pub fn circle(&self) -> Circle {
+        Circle {
+            anchor: self.start,
+            heading: self.heading,
+            curvature: self.curvature,
+        }
+    }
+}
+
+/// A fitted arc chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArcsFit {
+    /// The sections from the first point to the last.
+    pub sections: Vec<ArcSection>,
+    /// Number of points.
+    pub points: usize,
+    /// Signed orthogonal residual of every point to its section, in input order.
+    pub residuals: Vec<f64>,
+    /// RMS orthogonal residual.
+    pub rms_residual: f64,
+    /// Largest absolute orthogonal residual.
+    pub max_residual: f64,
+    /// Number of free parameters (2K + 1 less the held breakpoints).
+    pub parameters: usize,
+    /// Bayesian information criterion for independent points, `N ln(RSS/N) + m ln N`.
+    pub bic: f64,
+    /// Levenberg–Marquardt iterations.
+    pub iterations: usize,
+    /// Covariance of (θ₀, s₀, κ₁, b₁, κ₂, …, b_{K−1}, κ_K) in the caller's units (rows and
+    /// columns of held breakpoints are zero); `None` when not determined.
+    pub covariance: Option<DMatrix<f64>>,
+}
+
+impl ArcsFit {
+    /// Total length from the first point's foot to the last point's foot.
+    pub fn length(&self) -> f64 {
+        self.sections.iter().map(|s| s.length).sum()
+    }
+
+    /// The point at arc length `s` from the start (clamped to the chain's sections; the
+    /// ends extend).
+    pub fn point_at(&self, s: f64) -> Point2<f64> {
+        let mut start = 0.0;
+        for (j, section) in self.sections.iter().enumerate() {
+            if s <= start + section.length || j + 1 == self.sections.len() {
+                return section.circle().point_at(s - start);
+            }
+            start += section.length;
+        }
+        Point2::origin()
+    }
+
+    /// Standard deviation of `κ_j − κ_{j+1}`, with their covariance.
+    pub fn curvature_difference_std(&self, j: usize) -> Option<f64> {
+        let c = self.covariance.as_ref()?;
+        let (a, b) = (kappa_index(j), kappa_index(j + 1));
+        if b >= c.nrows() {
+            return None;
+        }
+        let v = c[(a, a)] + c[(b, b)] - 2.0 * c[(a, b)];
+        (v.is_finite() && v >= 0.0).then(|| v.sqrt())
+    }
+
+    /// Multiplies every standard deviation of the fit by `factor` (and the covariance by
+    /// its square), e.g. the correlation inflation √τ of serially correlated points.
+    /// Held breakpoints keep their given σ.
+    pub fn inflate_uncertainty(&mut self, factor: f64) {
+        for s in &mut self.sections {
+            s.curvature_std = s.curvature_std.map(|v| v * factor);
+            if !s.fixed_start {
+                s.start_std = s.start_std.map(|v| v * factor);
+            }
+        }
+        if let Some(c) = &mut self.covariance {
+            *c *= factor * factor;
+        }
+    }
+}
+
+/// A breakpoint held at a given arc length from the first point's foot (e.g. a junction
+/// between two tubes seen in the image).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedBreak {
+    /// Arc length from the first point's foot (the caller's unit).
+    pub arc_length: f64,
+    /// Its standard deviation, reported as the section start's σ.
+    pub std: f64,
+}
+
+/// What [`fit_arcs_with`] fits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArcsOptions {
+    /// Number of sections K (1–20).
+    pub sections: usize,
+    /// Breakpoints held at given arc lengths, increasing (at most K − 1); the others are
+    /// fitted.
+    pub fixed_breaks: Vec<FixedBreak>,
+    /// The fewest points a section may hold (at least 3).
+    pub min_points: usize,
+}
+
+impl ArcsOptions {
+    /// `sections` sections, every breakpoint fitted, at least three points per section.
+    pub fn new(sections: usize) -> Self {
+        Self {
+            sections,
+            fixed_breaks: Vec::new(),
+            min_points: MIN_SECTION_POINTS,
+        }
+    }
+}
+
+/// Fits a chain of `sections` constant-curvature arcs to `points` ordered along it.
+///
+/// ```
+/// use geometry_fit::fit_arcs;
+/// use nalgebra::Point2;
+/// // 10 units straight along x, then a quarter turn of radius 5.
+/// let mut points: Vec<_> = (0..=10).map(|i| Point2::new(i as f64, 0.0)).collect();
+/// points.extend((1..=10).map(|i| {
+///     let a = std::f64::consts::FRAC_PI_2 * i as f64 / 10.0;
+///     Point2::new(10.0 + 5.0 * a.sin(), 5.0 - 5.0 * a.cos())
+/// }));
+/// let fit = fit_arcs(&points, 2).unwrap();
+/// assert!(fit.sections[0].curvature.abs() < 1e-6);
+/// assert!((fit.sections[1].curvature - 0.2).abs() < 1e-6);
+/// assert!((fit.sections[0].length - 10.0).abs() < 1e-6);
+/// assert!((fit.sections[1].start_arc_length - 10.0).abs() < 1e-6);
+/// ```
+pub fn fit_arcs(points: &[Point2<f64>], sections: usize) -> Result<ArcsFit, FitError> {
+    fit_arcs_with(points, &ArcsOptions::new(sections))
+}
+
+/// Fits a chain with the given options: `options.sections` sections, some breakpoints
+/// possibly held.
+///
+/// ```
+/// use geometry_fit::{fit_arcs_with, ArcsOptions, FixedBreak};
+/// use nalgebra::Point2;
+/// // the same tube as `fit_arcs`' example, the break held at 10 ± 0.5
+/// let mut points: Vec<_> = (0..=10).map(|i| Point2::new(i as f64, 0.0)).collect();
+/// points.extend((1..=10).map(|i| {
+///     let a = std::f64::consts::FRAC_PI_2 * i as f64 / 10.0;
+///     Point2::new(10.0 + 5.0 * a.sin(), 5.0 - 5.0 * a.cos())
+/// }));
+/// let options = ArcsOptions {
+///     fixed_breaks: vec![FixedBreak { arc_length: 10.0, std: 0.5 }],
+///     ..ArcsOptions::new(2)
+/// };
+/// let fit = fit_arcs_with(&points, &options).unwrap();
+/// assert!((fit.sections[1].curvature - 0.2).abs() < 1e-6);
+/// assert_eq!(fit.sections[1].start_std, Some(0.5));
+/// assert_eq!(fit.parameters, 4);
+/// ```
+pub fn fit_arcs_with(points: &[Point2<f64>], options: &ArcsOptions) -> Result<ArcsFit, FitError> {
+    let k = options.sections;
+    if k == 0 || 2 * k + 1 > MAX_PARAMETERS {
+        return Err(FitError::InvalidOption {
+            name: "sections",
+            value: k as f64,
+            expected: "1 to 20 sections",
+        });
+    }
+    if options.fixed_breaks.len() >= k {
+        return Err(FitError::InvalidOption {
+            name: "held breakpoints",
+            value: options.fixed_breaks.len() as f64,
+            expected: "fewer than the number of sections",
+        });
+    }
+    let min_points = options.min_points.max(MIN_SECTION_POINTS);
+    let needed = (min_points * k).max(2 * k + 2);
+    let frame = Frame::of(points, needed)?;
+    let local: Vec<Point2<f64>> = points.iter().map(|p| frame.local(p)).collect();
+    let chain = Chain { local: &local, k };
+    let fixed = held_breaks(&local, &frame, &options.fixed_breaks)?;
+    let prefix = Prefix::of(&local);
+    let forced: Vec<usize> = fixed.iter().map(|f| f.1).collect();
+    let held: Vec<usize> = fixed.iter().map(|f| break_index(f.2)).collect();
+    let free: Vec<usize> = (0..chain.parameters())
+        .filter(|i| !held.contains(i))
+        .collect();
+    // Two starts: the best split, and the best with every range at least n/(4K) points
+    // long. The split's ranges are independent circles, so a short end range that one
+    // circle fits closely can win the split and leave the tangent-continuous chain in a
+    // poor local minimum; the longer ranges guard against it. The better fit is kept.
+    let floor = (local.len() / (4 * k)).max(min_points);
+    let mut starts = vec![best_cuts(&prefix, local.len(), k, &forced, min_points)];
+    if floor > min_points {
+        starts.push(best_cuts(&prefix, local.len(), k, &forced, floor));
+    }
+    starts.dedup();
+    let mut solution: Option<solve::Solution> = None;
+    for cuts in starts.into_iter().flatten() {
+        let p = initial(&local, &cuts, &fixed)?;
+        let candidate = solve::levenberg_marquardt(&chain, p, &free, min_points);
+        if solution.as_ref().is_none_or(|s| candidate.rss < s.rss) {
+            solution = Some(candidate);
+        }
+    }
+    let solution = solution.ok_or(FitError::Degenerate {
+        reason: "no split of the points into sections has a circle fit",
+    })?;
+    Ok(summarise(
+        &chain,
+        &frame,
+        &solution,
+        &free,
+        &options.fixed_breaks,
+        &fixed,
+    ))
+}
+
+/// The held breakpoints in local units: (arc length, first point index after it, index
+/// of the section it ends), checked to be increasing and inside the points' extent.
+fn held_breaks(
+    local: &[Point2<f64>],
+    frame: &Frame,
+    breaks: &[FixedBreak],
+) -> Result<Vec<(f64, usize, usize)>, FitError> {
+    let mut arc = 0.0;
+    let mut cumulative = Vec::with_capacity(local.len());
+    for (i, q) in local.iter().enumerate() {
+        if i > 0 {
+            arc += (q - local[i - 1]).norm();
+        }
+        cumulative.push(arc);
+    }
+    let mut out = Vec::with_capacity(breaks.len());
+    let mut previous = 0.0;
+    for (j, b) in breaks.iter().enumerate() {
+        let s = b.arc_length / frame.scale;
+        let valid = b.arc_length.is_finite() && b.std.is_finite() && b.std >= 0.0;
+        if !valid || s <= previous || s >= arc {
+            return Err(FitError::InvalidOption {
+                name: "held breakpoint",
+                value: b.arc_length,
+                expected: "increasing arc lengths inside the points' extent with a finite σ",
+            });
+        }
+        let index = cumulative.partition_point(|&c| c < s);
+        out.push((s, index, j));
+        previous = s;
+    }
+    Ok(out)
+}
+
+/// Starting parameters from the split `cuts`, with held breakpoints at their arc length.
+fn initial(
+    local: &[Point2<f64>],
+    cuts: &[usize],
+    fixed: &[(f64, usize, usize)],
+) -> Result<Vec<f64>, FitError> {
+    let k = cuts.len() + 1;
+    let n = local.len();
+    let bounds: Vec<(usize, usize)> = (0..k)
+        .map(|j| {
+            let a = if j == 0 { 0 } else { cuts[j - 1] };
+            let b = cuts.get(j).copied().unwrap_or(n);
+            (a, b)
+        })
+        .collect();
+    // oriented circles of each range, anchored at the range's first point
+    let mut circles = Vec::with_capacity(k);
+    for &(a, b) in &bounds {
+        let c = range_circle(&local[a..b], &local[a]).ok_or(FitError::Degenerate {
+            reason: "a section's points do not determine a circle",
+        })?;
+        let forward = c.arc_coordinate(&local[b - 1]) >= 0.0;
+        circles.push(if forward {
+            c
+        } else {
+            Circle {
+                anchor: c.anchor,
+                heading: c.heading + std::f64::consts::PI,
+                curvature: -c.curvature,
+            }
+        });
+    }
+    let mut p = vec![0.0; 2 * k + 1];
+    let first = &circles[0];
+    p[0] = first.heading;
+    p[1] = (first.anchor - local[0]).dot(&first.normal());
+    p[kappa_index(0)] = first.curvature;
+    let mut start = first.anchor;
+    let mut along = 0.0;
+    for j in 1..k {
+        let (_, b) = bounds[j - 1];
+        let joint = Point2::from(0.5 * (local[b - 1].coords + local[b.min(n - 1)].coords));
+        let own = &circles[j - 1];
+        let c = Circle {
+            anchor: start,
+            heading: own.heading + own.curvature * own.arc_coordinate(&start),
+            curvature: own.curvature,
+        };
+        let length = match fixed.iter().find(|f| f.2 == j - 1) {
+            Some(f) => (f.0 - along).max(1e-6),
+            None => c.arc_coordinate(&joint).max(1e-3),
+        };
+        along += length;
+        p[break_index(j - 1)] = along;
+        p[kappa_index(j)] = circles[j].curvature;
+        start = c.point_at(length);
+    }
+    Ok(p)
+}
+
+/// The Hyper circle of `points`, anchored at the foot of `reference`.
+fn range_circle(points: &[Point2<f64>], reference: &Point2<f64>) -> Option<Circle> {
+    use crate::algebraic::{Constraint, Moments, constrained};
+    let frame = Frame::of(points, 3).ok()?;
+    let coefficients = constrained(&Moments::of(points, &frame), Constraint::Hyper)?;
+    let local = Circle::from_algebraic(coefficients, &frame.local(reference))?;
+    Some(Circle {
+        anchor: frame.global(&local.anchor),
+        heading: local.heading,
+        curvature: local.curvature / frame.scale,
+    })
+}
+
+/// The result in the caller's units.
+fn summarise(
+    chain: &Chain<'_>,
+    frame: &Frame,
+    solution: &solve::Solution,
+    free: &[usize],
+    breaks: &[FixedBreak],
+    fixed: &[(f64, usize, usize)],
+) -> ArcsFit {
+    let (k, n) = (chain.k, chain.local.len());
+    let scale = frame.scale;
+    let p = &solution.p;
+    let m = free.len();
+    let dof = n.saturating_sub(m);
+    // covariance in the caller's units: θ₀ unitless, s₀ and b_j lengths, κ_j inverse
+    let unit = |i: usize| {
+        if i == 0 {
+            1.0
+        } else if i == 1 || i % 2 == 1 {
+            scale
+        } else {
+            1.0 / scale
+        }
+    };
+    let covariance = (dof > 0)
+        .then(|| solve::inverse(&solution.jtj, m))
+        .flatten()
+        .map(|inverse| {
+            let sigma2 = solution.rss / dof as f64;
+            let size = chain.parameters();
+            let mut c = DMatrix::zeros(size, size);
+            for (a, &ia) in free.iter().enumerate() {
+                for (b, &ib) in free.iter().enumerate() {
+                    c[(ia, ib)] = inverse[a * m + b] * sigma2 * unit(ia) * unit(ib);
+                }
+            }
+            c
+        });
+    let variance = |i: usize| {
+        covariance
+            .as_ref()
+            .map(|c| c[(i, i)])
+            .filter(|v| v.is_finite() && *v >= 0.0)
+            .map(f64::sqrt)
+    };
+    let last_local = chain.local[n - 1];
+    let mut first_rows = vec![usize::MAX; k];
+    let mut last_rows = vec![0; k];
+    for (i, &j) in solution.assignment.iter().enumerate() {
+        first_rows[j] = first_rows[j].min(i);
+        last_rows[j] = last_rows[j].max(i);
+    }
+    let sections = (0..k)
+        .map(|j| {
+            let s: &Start = &solution.starts[j];
+            let length = if j + 1 < k {
+                chain.length(p, j)
+            } else {
+                s.circle().arc_coordinate(&last_local).max(0.0)
+            };
+            let held = j > 0 && fixed.iter().any(|f| f.2 == j - 1);
+            let start_std = if j == 0 {
+                None
+            } else if held {
+                fixed
+                    .iter()
+                    .position(|f| f.2 == j - 1)
+                    .map(|i| breaks[i].std)
+            } else {
+                variance(break_index(j - 1))
+            };
+            ArcSection {
+                curvature: s.curvature / scale,
+                curvature_std: variance(kappa_index(j)),
+                length: length * scale,
+                start: frame.global(&s.point),
+                heading: s.heading,
+                start_arc_length: if j == 0 {
+                    0.0
+                } else {
+                    p[break_index(j - 1)] * scale
+                },
+                start_std,
+                fixed_start: held,
+                first: if first_rows[j] == usize::MAX {
+                    0
+                } else {
+                    first_rows[j]
+                },
+                last: last_rows[j],
+            }
+        })
+        .collect();
+    let residuals: Vec<f64> = solution.residuals.iter().map(|r| r * scale).collect();
+    let rss_local = solution.rss;
+    let max = residuals.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let nf = n as f64;
+    // On the local residuals: the same constant shift N ln(scale²) for every K.
+    let bic = nf * (rss_local / nf).max(1e-300).ln() + m as f64 * nf.ln();
+    ArcsFit {
+        sections,
+        points: n,
+        rms_residual: (rss_local / nf).sqrt() * scale,
+        max_residual: max,
+        residuals,
+        parameters: m,
+        bic,
+        iterations: solution.iterations,
+        covariance,
+    }
+}

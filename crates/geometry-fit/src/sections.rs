@@ -1,0 +1,472 @@
+//! Sections a person can trust: how many constant-curvature sections ordered points
+//! support, where they break and how well each is known, for points whose errors are
+//! correlated along the curve (a traced centreline: neighbouring points share pixels).
+//!
+//! 1. **Outliers** (optional): points more than `t` robust σ (1.4826·MAD of the residuals,
+//!    at least `outlier_floor`) off a fit of the asked sections (for `Auto`, the held
+//!    breakpoints plus one free one: a more flexible chain would absorb the very stretches
+//!    to be removed) are removed and the fit redone, up to three times.
+//! 2. **Correlation.** τ, the integrated autocorrelation time of the residuals in order
+//!    ([`correlation_inflation`]²) of the most flexible fit tried, gives the effective
+//!    number of points `n_eff = n/τ`; every σ is multiplied by √τ.
+//! 3. **Count.** For K = K₀, K₀ + 1, … (K₀ = held breakpoints + 1) the chain is fitted
+//!    ([`fit_arcs_with`]) and scored by `BIC = n_eff ln(RSS/n) + m ln n_eff`, m the free
+//!    parameters. A candidate is admissible when every section is at least `min_length`
+//!    long and every free breakpoint separates curvatures that differ significantly:
+//!    `|κ_j − κ_{j+1}| ≥ z·√τ·σ(κ_j − κ_{j+1})`, the σ of the difference from the fit's
+//!    covariance. The admissible candidate of least BIC wins; the search stops after two
+//!    K in a row that do not improve on it. K = K₀ is always admissible.
+//! 4. **Held breakpoints** ([`FixedBreak`], junctions seen in the image) are kept only
+//!    when the curvatures on their two sides also differ significantly; otherwise the
+//!    least significant is released (its sections merge) and the count chosen again.
+//!
+//! With a fixed count the chain is fitted as asked (the first K − 1 held breakpoints
+//! held, the others dropped); only step 1 and the √τ inflation apply.
+//!
+//! The minimum length also bounds the breakpoint search, so that no split puts a sliver
+//! of three points (which a circle fits exactly) at an end. Correlated-residual BIC:
+//! the usual large-sample argument with n replaced by the effective sample size (Jones
+//! 2011, "Bayesian information criterion for longitudinal and clustered data").
+
+use nalgebra::Point2;
+
+use crate::{ArcsFit, ArcsOptions, FitError, FixedBreak, correlation_inflation, fit_arcs_with};
+
+/// How many sections to fit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SectionCount {
+    /// Exactly this many.
+    Fixed(usize),
+    /// As many as the points support, at most `max`.
+    Auto {
+        /// The most sections tried.
+        max: usize,
+    },
+}
+
+/// Options of [`fit_sections`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionOptions {
+    /// How many sections.
+    pub count: SectionCount,
+    /// The shortest section (the points' unit): e.g. a few tube widths.
+    pub min_length: f64,
+    /// z: how many σ apart neighbouring curvatures must be for their breakpoint to stand.
+    pub significance: f64,
+    /// Remove points more than this many robust σ off the fit (`None`: keep every point).
+    pub outlier_threshold: Option<f64>,
+    /// The smallest distance called an outlier (the points' unit).
+    pub outlier_floor: f64,
+    /// Breakpoints to hold where the curvature agrees, most important first.
+    pub breaks: Vec<FixedBreak>,
+}
+
+impl Default for SectionOptions {
+    fn default() -> Self {
+        Self {
+            count: SectionCount::Auto { max: 6 },
+            min_length: 0.0,
+            significance: 3.0,
+            outlier_threshold: None,
+            outlier_floor: 0.0,
+            breaks: Vec::new(),
+        }
+    }
+}
+
+/// Why a candidate count was not chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rejection {
+    /// A section is shorter than the minimum length.
+    Short {
+        /// 0-based section.
+        section: usize,
+        /// Its length.
+        length: f64,
+    },
+    /// A free breakpoint separates curvatures that do not differ significantly.
+    NotSignificant {
+        /// 0-based section after the breakpoint.
+        section: usize,
+        /// `|Δκ|/σ(Δκ)`, with σ inflated by √τ.
+        z: f64,
+    },
+    /// The fit did not determine a curvature's σ.
+    Undetermined,
+    /// The chain could not be fitted.
+    Failed,
+}
+
+/// One candidate count and its score.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// Number of sections.
+    pub sections: usize,
+    /// Correlation-aware BIC (`NaN` when the fit failed).
+    pub bic: f64,
+    /// Why it was not admissible; `None` when it was.
+    pub rejected: Option<Rejection>,
+}
+
+/// The chosen sections.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionFit {
+    /// The fit, every σ inflated by `inflation`.
+    pub fit: ArcsFit,
+    /// The points fitted (the input without the outliers), in order.
+    pub points: Vec<Point2<f64>>,
+    /// 0-based input indices of the points removed as outliers.
+    pub outliers: Vec<usize>,
+    /// √τ, the factor applied to every σ.
+    pub inflation: f64,
+    /// For each of the options' breakpoints, whether it was held.
+    pub held: Vec<bool>,
+    /// The counts tried (empty for a fixed count).
+    pub candidates: Vec<Candidate>,
+}
+
+/// Fits the sections the points support: see the module docs.
+///
+/// ```
+/// use geometry_fit::{fit_sections, SectionOptions};
+/// use nalgebra::Point2;
+/// // 30 units straight, then 40 at curvature 0.03, points every 0.5 with ±0.01 wiggle
+/// let points: Vec<_> = (0..=140)
+///     .map(|i| {
+///         let s = 0.5 * i as f64;
+///         let wiggle = 0.01 * (1.7 * i as f64).sin();
+///         if s <= 30.0 {
+///             Point2::new(s, wiggle)
+///         } else {
+///             let a = 0.03 * (s - 30.0);
+///             Point2::new(30.0 + a.sin() / 0.03, (1.0 - a.cos()) / 0.03 + wiggle)
+///         }
+///     })
+///     .collect();
+/// let found = fit_sections(&points, &SectionOptions::default()).unwrap();
+/// let sections = &found.fit.sections;
+/// assert_eq!(sections.len(), 2);
+/// assert!((sections[1].curvature - 0.03).abs() < 3.0 * sections[1].curvature_std.unwrap());
+/// assert!((sections[1].start_arc_length - 30.0).abs() < 0.5);
+/// ```
+pub fn fit_sections(
+    points: &[Point2<f64>],
+    options: &SectionOptions,
+) -> Result<SectionFit, FitError> {
+    check(options)?;
+    let min_points = min_points(points, options.min_length);
+    let (points, outliers) = remove_outliers(points, options, min_points)?;
+    let mut held = vec![true; options.breaks.len()];
+    match options.count {
+        SectionCount::Fixed(k) => {
+            let used = k.saturating_sub(1).min(options.breaks.len());
+            held.iter_mut().skip(used).for_each(|h| *h = false);
+            let breaks = &options.breaks[..used];
+            let mut fit = fit_arcs_with(&points, &arcs_options(k, breaks, min_points))?;
+            let inflation = correlation_inflation(&fit.residuals);
+            fit.inflate_uncertainty(inflation);
+            Ok(SectionFit {
+                fit,
+                points,
+                outliers,
+                inflation,
+                held,
+                candidates: Vec::new(),
+            })
+        }
+        SectionCount::Auto { max } => loop {
+            let breaks: Vec<FixedBreak> = options
+                .breaks
+                .iter()
+                .zip(&held)
+                .filter(|(_, h)| **h)
+                .map(|(b, _)| *b)
+                .collect();
+            let (mut fit, candidates, inflation) = choose(
+                &points,
+                &breaks,
+                max.max(breaks.len() + 1),
+                options,
+                min_points,
+            )?;
+            // a held breakpoint stands only where the curvature agrees
+            let weakest = held_significance(&fit, inflation)
+                .into_iter()
+                .filter(|&(_, z)| z < options.significance)
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            if let Some((rank, _)) = weakest {
+                let index = held
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, h)| **h)
+                    .nth(rank)
+                    .map_or(0, |(i, _)| i);
+                held[index] = false;
+                continue;
+            }
+            fit.inflate_uncertainty(inflation);
+            break Ok(SectionFit {
+                fit,
+                points,
+                outliers,
+                inflation,
+                held,
+                candidates,
+            });
+        },
+    }
+}
+
+fn check(options: &SectionOptions) -> Result<(), FitError> {
+    let invalid = |name, value: f64, expected| {
+        Err(FitError::InvalidOption {
+            name,
+            value,
+            expected,
+        })
+    };
+    let max = match options.count {
+        SectionCount::Fixed(k) | SectionCount::Auto { max: k } => k,
+    };
+    if !(1..=20).contains(&max) {
+        return invalid("sections", max as f64, "1 to 20 sections");
+    }
+    if !(options.min_length.is_finite() && options.min_length >= 0.0) {
+        return invalid("minimum section length", options.min_length, "a length ≥ 0");
+    }
+    if !(options.significance.is_finite() && options.significance >= 0.0) {
+        return invalid("significance", options.significance, "a number of σ ≥ 0");
+    }
+    if let Some(t) = options.outlier_threshold {
+        if !(t.is_finite() && t > 0.0) {
+            return invalid("outlier threshold", t, "a positive number of robust σ");
+        }
+    }
+    if !(options.outlier_floor.is_finite() && options.outlier_floor >= 0.0) {
+        return invalid("outlier floor", options.outlier_floor, "a distance ≥ 0");
+    }
+    Ok(())
+}
+
+/// The fewest points in `min_length` of curve (at the median spacing), at least 3.
+fn min_points(points: &[Point2<f64>], min_length: f64) -> usize {
+    if min_length <= 0.0 || points.len() < 2 {
+        return 3;
+    }
+    let mut gaps: Vec<f64> = points.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    let k = gaps.len() / 2;
+    let (_, spacing, _) = gaps.select_nth_unstable_by(k, f64::total_cmp);
+    if *spacing > 0.0 {
+        ((min_length / *spacing).ceil() as usize).clamp(3, points.len())
+    } else {
+        3
+    }
+}
+
+fn arcs_options(k: usize, breaks: &[FixedBreak], min_points: usize) -> ArcsOptions {
+    ArcsOptions {
+        sections: k,
+        fixed_breaks: breaks.to_vec(),
+        min_points,
+    }
+}
+
+/// Step 1: the points without outliers, and the input indices removed.
+fn remove_outliers(
+    points: &[Point2<f64>],
+    options: &SectionOptions,
+    min_points: usize,
+) -> Result<(Vec<Point2<f64>>, Vec<usize>), FitError> {
+    let mut index: Vec<usize> = (0..points.len()).collect();
+    let mut kept = points.to_vec();
+    let Some(threshold) = options.outlier_threshold else {
+        return Ok((kept, Vec::new()));
+    };
+    let k = match options.count {
+        SectionCount::Fixed(k) => k,
+        SectionCount::Auto { max } => (options.breaks.len() + 2).min(max),
+    };
+    let breaks = &options.breaks[..k.saturating_sub(1).min(options.breaks.len())];
+    let flexible = |p: &[Point2<f64>]| fit_arcs_with(p, &arcs_options(k, breaks, min_points));
+    let mut outliers = Vec::new();
+    let mut fit = match flexible(&kept) {
+        Ok(fit) => fit,
+        // too few points for the flexible chain: nothing to compare against
+        Err(FitError::TooFewPoints { .. }) => return Ok((kept, outliers)),
+        Err(err) => return Err(err),
+    };
+    for _ in 0..3 {
+        let mut abs: Vec<f64> = fit.residuals.iter().map(|v| v.abs()).collect();
+        let mid = abs.len() / 2;
+        let (_, median, _) = abs.select_nth_unstable_by(mid, f64::total_cmp);
+        let limit = (threshold * 1.4826 * *median).max(options.outlier_floor);
+        if fit.residuals.iter().all(|v| v.abs() <= limit) {
+            break;
+        }
+        let keep: Vec<bool> = fit.residuals.iter().map(|v| v.abs() <= limit).collect();
+        let next: Vec<Point2<f64>> = kept
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(p, _)| *p)
+            .collect();
+        let Ok(refit) = flexible(&next) else {
+            break;
+        };
+        outliers.extend(
+            index
+                .iter()
+                .zip(&keep)
+                .filter(|(_, k)| !**k)
+                .map(|(i, _)| *i),
+        );
+        index = index
+            .into_iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(i, _)| i)
+            .collect();
+        kept = next;
+        fit = refit;
+    }
+    outliers.sort_unstable();
+    Ok((kept, outliers))
+}
+
+/// Step 3: the admissible count of least BIC, the candidates, √τ.
+fn choose(
+    points: &[Point2<f64>],
+    breaks: &[FixedBreak],
+    max: usize,
+    options: &SectionOptions,
+    min_points: usize,
+) -> Result<(ArcsFit, Vec<Candidate>, f64), FitError> {
+    let first = breaks.len() + 1;
+    let mut fits: Vec<(usize, Result<ArcsFit, FitError>)> = Vec::new();
+    let mut inflation = 1.0;
+    let mut best: Option<f64> = None;
+    let mut misses = 0;
+    for k in first..=max {
+        let result = fit_arcs_with(points, &arcs_options(k, breaks, min_points));
+        if let Ok(fit) = &result {
+            inflation = correlation_inflation(&fit.residuals);
+        }
+        let score = result
+            .as_ref()
+            .ok()
+            .filter(|fit| k == first || admissible(fit, inflation, options).is_none())
+            .map(|fit| bic(fit, inflation));
+        let failed = result.is_err() && k == first;
+        fits.push((k, result));
+        if failed {
+            break;
+        }
+        match (score, best) {
+            (Some(s), Some(b)) if s >= b => misses += 1,
+            (None, _) => misses += 1,
+            (Some(s), _) => {
+                best = Some(s);
+                misses = 0;
+            }
+        }
+        if misses >= 2 {
+            break;
+        }
+    }
+    // the final τ is that of the most flexible fit; score every candidate with it
+    let candidates: Vec<Candidate> = fits
+        .iter()
+        .map(|(k, result)| match result {
+            Ok(fit) => Candidate {
+                sections: *k,
+                bic: bic(fit, inflation),
+                rejected: if *k == first {
+                    None
+                } else {
+                    admissible(fit, inflation, options)
+                },
+            },
+            Err(_) => Candidate {
+                sections: *k,
+                bic: f64::NAN,
+                rejected: Some(Rejection::Failed),
+            },
+        })
+        .collect();
+    let chosen = candidates
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.rejected.is_none())
+        .min_by(|a, b| a.1.bic.total_cmp(&b.1.bic))
+        .map(|(i, _)| i);
+    let Some(chosen) = chosen else {
+        // the first count failed: report why
+        return Err(match fits.swap_remove(0).1 {
+            Err(err) => err,
+            Ok(_) => FitError::Degenerate {
+                reason: "no section count could be fitted",
+            },
+        });
+    };
+    match fits.swap_remove(chosen).1 {
+        Ok(fit) => Ok((fit, candidates, inflation)),
+        Err(err) => Err(err),
+    }
+}
+
+/// `n_eff ln(RSS/n) + m ln n_eff`, `n_eff = n/τ`.
+fn bic(fit: &ArcsFit, inflation: f64) -> f64 {
+    let n = fit.points as f64;
+    let n_eff = (n / (inflation * inflation)).max(2.0);
+    let mean_square = (fit.rms_residual * fit.rms_residual).max(f64::MIN_POSITIVE);
+    n_eff * mean_square.ln() + fit.parameters as f64 * n_eff.ln()
+}
+
+/// Why `fit` is not admissible (`None` when it is).
+fn admissible(fit: &ArcsFit, inflation: f64, options: &SectionOptions) -> Option<Rejection> {
+    for (j, s) in fit.sections.iter().enumerate() {
+        if s.length < options.min_length {
+            return Some(Rejection::Short {
+                section: j,
+                length: s.length,
+            });
+        }
+    }
+    for j in 1..fit.sections.len() {
+        if fit.sections[j].fixed_start {
+            continue;
+        }
+        let z = difference_z(fit, j - 1, inflation);
+        if !z.is_finite() {
+            return Some(Rejection::Undetermined);
+        }
+        if z < options.significance {
+            return Some(Rejection::NotSignificant { section: j, z });
+        }
+    }
+    None
+}
+
+/// `|κ_j − κ_{j+1}| / (√τ·σ)`, `NaN` when σ is not determined.
+fn difference_z(fit: &ArcsFit, j: usize, inflation: f64) -> f64 {
+    let gap = (fit.sections[j].curvature - fit.sections[j + 1].curvature).abs();
+    match fit.curvature_difference_std(j) {
+        Some(sigma) if sigma > 0.0 => gap / (inflation * sigma),
+        _ => f64::NAN,
+    }
+}
+
+/// The z of every held breakpoint in `fit`, with its rank among the held ones.
+fn held_significance(fit: &ArcsFit, inflation: f64) -> Vec<(usize, f64)> {
+    fit.sections
+        .iter()
+        .enumerate()
+        .skip(1)
+        .filter(|(_, s)| s.fixed_start)
+        .enumerate()
+        .map(|(rank, (j, _))| {
+            let z = difference_z(fit, j - 1, inflation);
+            (rank, if z.is_nan() { 0.0 } else { z })
+        })
+        .collect()
+}
