@@ -7,7 +7,8 @@
 //!    breakpoints plus one free one: a more flexible chain would absorb the very stretches
 //!    to be removed) are removed and the fit redone, up to three times.
 //! 2. **Correlation.** τ, the integrated autocorrelation time of the residuals in order
-//!    ([`correlation_inflation`]²) of the most flexible fit tried, gives the effective
+//!    ([`correlation_inflation`]²) of the closest fit tried (the least RMS residual:
+//!    normally the most flexible, but not one stuck in a poor local minimum), gives the effective
 //!    number of points `n_eff = n/τ`; every σ is multiplied by √τ.
 //! 3. **Count.** For K = K₀, K₀ + 1, … (K₀ = held breakpoints + 1) the chain is fitted
 //!    ([`fit_arcs_with`]) and scored by `BIC = n_eff ln(RSS/n) + m ln n_eff`, m the free
@@ -57,8 +58,11 @@ pub struct SectionOptions {
     pub outlier_threshold: Option<f64>,
     /// The smallest distance called an outlier (the points' unit).
     pub outlier_floor: f64,
-    /// Breakpoints to hold where the curvature agrees, most important first.
+    /// Breakpoints to hold where the curvature agrees, most important first; arc
+    /// lengths along the polyline of the input points from the first.
     pub breaks: Vec<FixedBreak>,
+    /// Whether `Auto` may add breakpoints of its own besides the held ones.
+    pub free_breaks: bool,
 }
 
 impl Default for SectionOptions {
@@ -70,6 +74,7 @@ impl Default for SectionOptions {
             outlier_threshold: None,
             outlier_floor: 0.0,
             breaks: Vec::new(),
+            free_breaks: true,
         }
     }
 }
@@ -155,7 +160,13 @@ pub fn fit_sections(
 ) -> Result<SectionFit, FitError> {
     check(options)?;
     let min_points = min_points(points, options.min_length);
-    let (points, outliers) = remove_outliers(points, options, min_points)?;
+    let (kept, outliers) = remove_outliers(points, options, min_points)?;
+    let breaks = rebase(points, &kept, &options.breaks);
+    let options = &SectionOptions {
+        breaks,
+        ..options.clone()
+    };
+    let points = kept;
     let mut held = vec![true; options.breaks.len()];
     match options.count {
         SectionCount::Fixed(k) => {
@@ -194,15 +205,16 @@ pub fn fit_sections(
                 .into_iter()
                 .filter(|&(_, z)| z < options.significance)
                 .min_by(|a, b| a.1.total_cmp(&b.1));
-            if let Some((rank, _)) = weakest {
-                let index = held
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, h)| **h)
-                    .nth(rank)
-                    .map_or(0, |(i, _)| i);
-                held[index] = false;
-                continue;
+            if let Some((at, _)) = weakest {
+                // the held breakpoint at that arc length
+                let index = (0..held.len()).filter(|&i| held[i]).min_by(|&a, &b| {
+                    let d = |i: usize| (options.breaks[i].arc_length - at).abs();
+                    d(a).total_cmp(&d(b))
+                });
+                if let Some(i) = index {
+                    held[i] = false;
+                    continue;
+                }
             }
             fit.inflate_uncertainty(inflation);
             break Ok(SectionFit {
@@ -264,11 +276,61 @@ fn min_points(points: &[Point2<f64>], min_length: f64) -> usize {
 }
 
 fn arcs_options(k: usize, breaks: &[FixedBreak], min_points: usize) -> ArcsOptions {
+    let mut fixed_breaks = breaks.to_vec();
+    fixed_breaks.sort_by(|a, b| a.arc_length.total_cmp(&b.arc_length));
     ArcsOptions {
         sections: k,
-        fixed_breaks: breaks.to_vec(),
+        fixed_breaks,
         min_points,
     }
+}
+
+/// The breakpoints' arc lengths along the `kept` points' polyline, for arc lengths along
+/// `original`'s: each at the same place, projected on the nearest kept segment.
+fn rebase(
+    original: &[Point2<f64>],
+    kept: &[Point2<f64>],
+    breaks: &[FixedBreak],
+) -> Vec<FixedBreak> {
+    if kept.len() == original.len() || kept.len() < 2 {
+        return breaks.to_vec();
+    }
+    let place = |s: f64| {
+        let mut along = 0.0;
+        for w in original.windows(2) {
+            let d = (w[1] - w[0]).norm();
+            if along + d >= s && d > 0.0 {
+                return w[0] + (w[1] - w[0]) * ((s - along) / d);
+            }
+            along += d;
+        }
+        original[original.len() - 1]
+    };
+    breaks
+        .iter()
+        .map(|b| {
+            let p = place(b.arc_length);
+            let (mut best, mut along) = ((f64::INFINITY, 0.0), 0.0);
+            for w in kept.windows(2) {
+                let v = w[1] - w[0];
+                let d2 = v.norm_squared();
+                let f = if d2 > 0.0 {
+                    ((p - w[0]).dot(&v) / d2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let distance = (p - (w[0] + v * f)).norm();
+                if distance < best.0 {
+                    best = (distance, along + f * d2.sqrt());
+                }
+                along += d2.sqrt();
+            }
+            FixedBreak {
+                arc_length: best.1,
+                std: b.std,
+            }
+        })
+        .collect()
 }
 
 /// Step 1: the points without outliers, and the input indices removed.
@@ -344,12 +406,18 @@ fn choose(
     let first = breaks.len() + 1;
     let mut fits: Vec<(usize, Result<ArcsFit, FitError>)> = Vec::new();
     let mut inflation = 1.0;
+    let mut closest = f64::INFINITY;
     let mut best: Option<f64> = None;
     let mut misses = 0;
     for k in first..=max {
         let result = fit_arcs_with(points, &arcs_options(k, breaks, min_points));
         if let Ok(fit) = &result {
-            inflation = correlation_inflation(&fit.residuals);
+            // τ of the closest fit so far (normally the most flexible; not a flexible fit
+            // stuck in a poor local minimum)
+            if fit.rms_residual <= closest {
+                closest = fit.rms_residual;
+                inflation = correlation_inflation(&fit.residuals);
+            }
         }
         let score = result
             .as_ref()
@@ -373,7 +441,7 @@ fn choose(
             break;
         }
     }
-    // the final τ is that of the most flexible fit; score every candidate with it
+    // the final τ is that of the closest fit; score every candidate with it
     let candidates: Vec<Candidate> = fits
         .iter()
         .map(|(k, result)| match result {
@@ -456,17 +524,16 @@ fn difference_z(fit: &ArcsFit, j: usize, inflation: f64) -> f64 {
     }
 }
 
-/// The z of every held breakpoint in `fit`, with its rank among the held ones.
-fn held_significance(fit: &ArcsFit, inflation: f64) -> Vec<(usize, f64)> {
+/// The z of every held breakpoint in `fit`, with its arc length.
+fn held_significance(fit: &ArcsFit, inflation: f64) -> Vec<(f64, f64)> {
     fit.sections
         .iter()
         .enumerate()
         .skip(1)
         .filter(|(_, s)| s.fixed_start)
-        .enumerate()
-        .map(|(rank, (j, _))| {
+        .map(|(j, s)| {
             let z = difference_z(fit, j - 1, inflation);
-            (rank, if z.is_nan() { 0.0 } else { z })
+            (s.start_arc_length, if z.is_nan() { 0.0 } else { z })
         })
         .collect()
 }

@@ -268,7 +268,9 @@ pub fn fit_arcs_with(points: &[Point2<f64>], options: &ArcsOptions) -> Result<Ar
     let mut solution: Option<solve::Solution> = None;
     for cuts in starts.into_iter().flatten() {
         let p = initial(&local, &cuts, &fixed)?;
-        let candidate = solve::levenberg_marquardt(&chain, p, &free, min_points);
+        // the optimiser only keeps sections from collapsing (three points); the caller's
+        // minimum shapes the start and is checked on the result
+        let candidate = solve::levenberg_marquardt(&chain, p, &free, MIN_SECTION_POINTS);
         if solution.as_ref().is_none_or(|s| candidate.rss < s.rss) {
             solution = Some(candidate);
         }

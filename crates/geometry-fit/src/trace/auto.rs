@@ -10,10 +10,15 @@
 //!    more than 20° within 20 px (a junction followed into another line).
 //! 3. The tube: the longest piece whose sagitta (largest distance of its pixels from the
 //!    chord between its extremities) exceeds 2 % of the chord and 3 px: straight lines (a
-//!    grid) are skipped. Its extremities become the end points, the thicker end (larger
-//!    ridge scale) first, since concentric tubes thin toward the tip.
+//!    grid) are skipped.
+//!    Its extremities become the end points, the thicker end (larger ridge scale over
+//!    the end quarter) first, since concentric tubes thin toward the tip.
+//! 4. [`follow_tube`]: the points traced between those ends, followed beyond both ends to
+//!    the whole visible tube (`follow.rs`): a piece stops where the background changes
+//!    or something crosses the tube.
 
 use super::RidgeMap;
+use super::follow::extend;
 use super::path::percentile;
 use crate::FitError;
 
@@ -24,7 +29,7 @@ pub struct TubeEnds {
     pub from: [f64; 2],
     /// The thinner end (pixels).
     pub to: [f64; 2],
-    /// Length of the tracked piece (pixels).
+    /// Length of the piece (pixels).
     pub length: f64,
     /// Pieces examined.
     pub chains: usize,
@@ -88,7 +93,7 @@ pub fn find_tube(ridge: &RidgeMap, max_gap: f64) -> Result<TubeEnds, FitError> {
         }
     }
     // 3. the longest curved piece
-    let mut best: Option<(f64, usize, usize, [f64; 2])> = None; // length, ends, end scales
+    let mut best: Option<(f64, &Vec<usize>)> = None; // length, pixels
     for piece in &pieces {
         let (Some(&first), Some(&last)) = (piece.first(), piece.last()) else {
             continue;
@@ -108,25 +113,45 @@ pub fn find_tube(ridge: &RidgeMap, max_gap: f64) -> Result<TubeEnds, FitError> {
         let length = path_length(piece, w);
         let curved = sagitta > (0.02 * chord).max(3.0);
         if curved && best.is_none_or(|b| length > b.0) {
-            best = Some((length, first, last, end_scales(ridge, piece)));
+            best = Some((length, piece));
         }
     }
     let chains = pieces.len();
     let longest = pieces.iter().map(|p| path_length(p, w)).fold(0.0, f64::max);
-    let Some((length, a, b, scales)) = best else {
+    let Some((_, piece)) = best else {
         return Err(FitError::NoTubeFound { chains, longest });
     };
+    let path: Vec<[f64; 2]> = piece.iter().map(|&i| pos(i)).collect();
+    let scales = end_scales(ridge, &path);
+    let (a, b) = (path[0], path[path.len() - 1]);
     let (from, to) = if scales[0] >= scales[1] {
         (a, b)
     } else {
         (b, a)
     };
     Ok(TubeEnds {
-        from: pos(from),
-        to: pos(to),
-        length,
+        from,
+        to,
+        length: polyline_length(&path),
         chains,
     })
+}
+
+/// The ends of the whole visible tube: the traced points `points` (ordered, as from
+/// [`super::trace_centreline`] between the ends of a piece) followed beyond both ends
+/// along their predicted course, across changes of background and through gaps up to
+/// `max_gap` pixels (`follow.rs`). Returns the new first and last points.
+pub fn follow_tube(ridge: &RidgeMap, points: &[[f64; 2]], max_gap: f64) -> ([f64; 2], [f64; 2]) {
+    let mut path = points.to_vec();
+    if path.is_empty() {
+        return ([0.0; 2], [0.0; 2]);
+    }
+    let forward = extend(ridge, &path, max_gap);
+    path.extend(forward);
+    path.reverse();
+    let backward = extend(ridge, &path, max_gap);
+    path.extend(backward);
+    (path[path.len() - 1], path[0])
 }
 
 /// Follows one ridge curve.
@@ -253,19 +278,23 @@ impl Tracker<'_> {
     }
 }
 
-/// Mean ridge scale over the first and the last quarter of a piece.
-fn end_scales(ridge: &RidgeMap, piece: &[usize]) -> [f64; 2] {
-    let q = (piece.len() / 4).max(1);
-    let mean = |px: &[usize]| {
-        px.iter()
-            .map(|&i| {
-                let (x, y) = ((i % ridge.width()) as f64, (i / ridge.width()) as f64);
-                ridge.sample(x, y).map_or(0.0, |s| s.scale)
-            })
+/// Mean ridge scale over the first and the last quarter of a path.
+fn end_scales(ridge: &RidgeMap, path: &[[f64; 2]]) -> [f64; 2] {
+    let q = (path.len() / 4).max(1);
+    let mean = |points: &[[f64; 2]]| {
+        points
+            .iter()
+            .map(|p| ridge.sample(p[0], p[1]).map_or(0.0, |s| s.scale))
             .sum::<f64>()
-            / px.len().max(1) as f64
+            / points.len().max(1) as f64
     };
-    [mean(&piece[..q]), mean(&piece[piece.len() - q..])]
+    [mean(&path[..q]), mean(&path[path.len() - q..])]
+}
+
+fn polyline_length(path: &[[f64; 2]]) -> f64 {
+    path.windows(2)
+        .map(|p| (p[1][0] - p[0][0]).hypot(p[1][1] - p[0][1]))
+        .sum()
 }
 
 /// Length of an ordered pixel path (pixels).

@@ -157,6 +157,38 @@ impl ColorImage {
         })
     }
 
+    /// A buffer the library built with the right length.
+    pub(super) fn from_parts(width: usize, height: usize, data: Vec<[f32; 3]>) -> Self {
+        debug_assert_eq!(data.len(), width * height);
+        Self {
+            width,
+            height,
+            data,
+        }
+    }
+
+    /// Bilinear interpolation of the three channels at (x, y); `None` outside the
+    /// pixel-centre hull.
+    pub fn sample(&self, x: f64, y: f64) -> Option<[f32; 3]> {
+        let (w, h) = (self.width, self.height);
+        if !(x >= 0.0 && y >= 0.0 && x <= (w as f64 - 1.0) && y <= (h as f64 - 1.0)) {
+            return None;
+        }
+        let x0 = (x.floor() as usize).min(w.saturating_sub(2));
+        let y0 = (y.floor() as usize).min(h.saturating_sub(2));
+        let x1 = (x0 + 1).min(w - 1);
+        let y1 = (y0 + 1).min(h - 1);
+        let fx = (x - x0 as f64) as f32;
+        let fy = (y - y0 as f64) as f32;
+        let at = |xx: usize, yy: usize| self.data[yy * w + xx];
+        let (a, b, c, d) = (at(x0, y0), at(x1, y0), at(x0, y1), at(x1, y1));
+        Some([0, 1, 2].map(|k| {
+            let top = a[k] * (1.0 - fx) + b[k] * fx;
+            let bottom = c[k] * (1.0 - fx) + d[k] * fx;
+            top * (1.0 - fy) + bottom * fy
+        }))
+    }
+
     /// A grey image seen as colour (all three channels equal).
     pub fn from_gray(gray: &GrayImage) -> Self {
         Self {

@@ -24,20 +24,29 @@
 //! Image coordinates are pixels: x to the right, y down, pixel centres at integer
 //! coordinates.
 
+mod appearance;
 mod auto;
 mod contrast;
+mod follow;
+mod grid;
 mod image;
+mod measure;
 mod morph;
 mod path;
 mod refine;
 mod ridge;
+mod synthetic;
 
+pub use appearance::*;
 pub use auto::*;
 pub use contrast::*;
+pub use grid::*;
 pub use image::*;
+pub use measure::*;
 pub use path::*;
 pub use refine::*;
 pub use ridge::*;
+pub use synthetic::*;
 
 #[cfg(test)]
 mod tests;

@@ -91,6 +91,16 @@ pub fn trace_centreline(
             });
         }
     }
+    // the same pixel twice in a row: a leg of no length
+    let same = |a: f64, b: f64| (a.round() - b.round()).abs() < 0.5;
+    for (index, w) in waypoints.windows(2).enumerate() {
+        if same(w[0][0], w[1][0]) && same(w[0][1], w[1][1]) {
+            return Err(FitError::CoincidentWaypoints {
+                index: index + 1,
+                point: w[1],
+            });
+        }
+    }
     let mut search = MinimalPath::new(ridge);
     let mut pixels: Vec<[usize; 2]> = Vec::new();
     for leg in waypoints.windows(2) {

@@ -175,7 +175,7 @@ pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
 }
 
 /// The sampled Gaussian of standard deviation σ, radius ⌈3.5σ⌉, normalised to sum 1.
-fn gaussian(sigma: f64) -> Vec<f32> {
+pub(super) fn gaussian(sigma: f64) -> Vec<f32> {
     let r = (3.5 * sigma).ceil().max(1.0) as i64;
     let g: Vec<f64> = (-r..=r)
         .map(|j| (-(j * j) as f64 / (2.0 * sigma * sigma)).exp())
@@ -223,7 +223,7 @@ fn hessian(s: &[f32], w: usize, h: usize, out: &mut [Vec<f32>; 3]) {
 }
 
 /// out(x, y) = Σ_j k(j)·f(x − j, y), borders replicated; k has odd length 2r+1.
-fn convolve_rows(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
+pub(super) fn convolve_rows(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
     let r = k.len() / 2;
     for y in 0..h {
         let row = &src[y * w..(y + 1) * w];
@@ -254,7 +254,7 @@ fn convolve_rows(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
 }
 
 /// out(x, y) = Σ_j k(j)·f(x, y − j), borders replicated, as row-wise axpy.
-fn convolve_cols(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
+pub(super) fn convolve_cols(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
     let r = k.len() / 2;
     for y in 0..h {
         let dst = &mut out[y * w..(y + 1) * w];
