@@ -1,229 +1,86 @@
-//! `microkin fit image`: synthetic two-section tubes drawn over a noisy grid, agreement with
-//! `fit arcs` on the exported points, errors, and the real camera images when present.
+//! `microkin fit image`: synthetic tubes (geometry-fit's `TubeScene`) written as PNG,
+//! agreement with `fit arcs` on the exported points, the grid as a scale bar, the tube
+//! entries read back by `ctr shape`, bad input, and the five real camera images when
+//! ../shared is present.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 mod common;
 
 use common::{TestEnv, shared_data};
+use geometry_fit::{SceneGrid, SceneSection, TubeScene};
+use serde_json::Value;
 
-/// SplitMix64 with Box–Muller normals (seeded noise for the synthetic images).
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let u = self.uniform().max(1e-300);
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * self.uniform()).cos()
-    }
-}
-
-/// A constant-curvature section in image coordinates (x right, y down).
-struct Section {
-    start: [f64; 2],
-    heading: f64,
-    curvature: f64,
-    length: f64,
-    width: f64,
-    colour: [f64; 3],
-}
-
-impl Section {
-    fn centre(&self) -> [f64; 2] {
-        let r = 1.0 / self.curvature;
-        [
-            self.start[0] - r * self.heading.sin(),
-            self.start[1] + r * self.heading.cos(),
-        ]
-    }
-    fn point_at(&self, s: f64) -> [f64; 2] {
-        let (k, t) = (self.curvature, self.heading);
-        [
-            self.start[0] + ((t + k * s).sin() - t.sin()) / k,
-            self.start[1] + (t.cos() - (t + k * s).cos()) / k,
-        ]
-    }
-    /// Whether p lies on the drawn band (within width/2 of the arc, foot inside it).
-    fn covers(&self, p: [f64; 2]) -> bool {
-        let c = self.centre();
-        let r = 1.0 / self.curvature.abs();
-        let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
-        if ((dx.hypot(dy)) - r).abs() > self.width / 2.0 {
-            return false;
-        }
-        let sign = self.curvature.signum();
-        let a0 = self.heading - sign * std::f64::consts::FRAC_PI_2;
-        let mut da = dy.atan2(dx) - a0;
-        while da > std::f64::consts::PI {
-            da -= 2.0 * std::f64::consts::PI;
-        }
-        while da < -std::f64::consts::PI {
-            da += 2.0 * std::f64::consts::PI;
-        }
-        let s = da / self.curvature;
-        (0.0..=self.length).contains(&s)
-    }
-}
-
-/// A thick gold section then a thin pinkish one, tangent-continuous, over a dark noisy
-/// background with a bright grid (pitch 150 px, 4 px lines), 3×3 supersampled.
-fn two_section_tube() -> (Vec<Section>, image::RgbImage) {
-    let first = Section {
+/// A gold 8-px section then a pink 4.5-px one over a dark background with a grey grid of
+/// pitch 150 px.
+fn scene(grid: bool) -> TubeScene {
+    TubeScene {
+        width: 560,
+        height: 500,
+        background: [0.2, 0.17, 0.16],
+        bands: Vec::new(),
+        grid: grid.then_some(SceneGrid {
+            pitch: [150.0, 150.0],
+            line_width: 4.0,
+            colour: [0.7, 0.7, 0.7],
+            origin: [100.0, 145.0],
+            angle: 0.0,
+        }),
         start: [40.0, 470.0],
         heading: -10_f64.to_radians(),
-        curvature: -1.0 / 350.0,
-        length: 220.0,
-        width: 8.0,
-        colour: [0.9, 0.75, 0.3],
-    };
-    let second = Section {
-        start: first.point_at(first.length),
-        heading: first.heading + first.curvature * first.length,
-        curvature: -1.0 / 300.0,
-        length: 220.0,
-        width: 4.0,
-        colour: [0.75, 0.62, 0.62],
-    };
-    let sections = vec![first, second];
-    let (w, h) = (512_u32, 512_u32);
-    let mut rng = Rng(42);
-    let img = image::RgbImage::from_fn(w, h, |x, y| {
-        let mut acc = [0.0; 3];
-        for sy in 0..3 {
-            for sx in 0..3 {
-                let p = [
-                    f64::from(x) + (f64::from(sx) - 1.0) / 3.0,
-                    f64::from(y) + (f64::from(sy) - 1.0) / 3.0,
-                ];
-                let on_grid = |v: f64| {
-                    let m = (v - 100.0).rem_euclid(150.0);
-                    m.min(150.0 - m) <= 2.0
-                };
-                let colour = if let Some(s) = sections.iter().find(|s| s.covers(p)) {
-                    s.colour
-                } else if on_grid(p[0]) || on_grid(p[1] - 145.0) {
-                    [0.7, 0.7, 0.7]
-                } else {
-                    [0.2, 0.17, 0.16]
-                };
-                for c in 0..3 {
-                    acc[c] += colour[c] / 9.0;
-                }
-            }
-        }
-        let noise = 0.03 * rng.normal();
-        image::Rgb(acc.map(|v| ((v + noise).clamp(0.0, 1.0) * 255.0).round() as u8))
-    });
-    (sections, img)
+        sections: vec![
+            SceneSection {
+                curvature: -1.0 / 350.0,
+                length: 220.0,
+                width: 8.0,
+                colour: [0.9, 0.75, 0.3],
+            },
+            SceneSection {
+                curvature: -1.0 / 300.0,
+                length: 220.0,
+                width: 4.5,
+                colour: [0.75, 0.55, 0.55],
+            },
+        ],
+        occluders: Vec::new(),
+        blur: 0.8,
+        noise: 0.03,
+        seed: 42,
+    }
 }
 
-fn write_tube(env: &TestEnv) -> (Vec<Section>, String) {
-    let (sections, img) = two_section_tube();
+/// Writes the scene as `tube.png`.
+fn write_png(env: &TestEnv, scene: &TubeScene) -> String {
+    let image = scene.render();
+    let bytes: Vec<u8> = image
+        .data()
+        .iter()
+        .flat_map(|p| p.map(|v| (v * 255.0).round() as u8))
+        .collect();
     let path = env.path("tube.png");
-    img.save(&path).unwrap();
-    (sections, path.display().to_string())
+    image::RgbImage::from_raw(image.width() as u32, image.height() as u32, bytes)
+        .unwrap()
+        .save(&path)
+        .unwrap();
+    path.display().to_string()
 }
 
-fn ends(sections: &[Section]) -> (String, String) {
-    let a = sections[0].start;
-    let last = &sections[sections.len() - 1];
-    let b = last.point_at(last.length);
+fn ends(scene: &TubeScene) -> (String, String) {
+    let (a, b) = (scene.point_at(0.0), scene.point_at(scene.length()));
     (format!("{},{}", a[0], a[1]), format!("{},{}", b[0], b[1]))
+}
+
+fn f(v: &Value, key: &str) -> f64 {
+    v[key].as_f64().unwrap_or_else(|| panic!("{key} in {v}"))
 }
 
 #[test]
 fn two_sections_come_back_within_one_percent_and_agree_with_fit_arcs() {
     let env = TestEnv::new();
-    let (sections, image) = write_tube(&env);
-    let (from, to) = ends(&sections);
+    let s = scene(true);
+    let image = write_png(&env, &s);
+    let (from, to) = ends(&s);
     let points = env.path("points.csv");
     let svg = env.path("tube.svg");
-    let out = env.run(&[
-        "fit",
-        "image",
-        &image,
-        "--from",
-        &from,
-        "--to",
-        &to,
-        "--sections",
-        "2",
-        "--points-out",
-        points.to_str().unwrap(),
-        "--svg",
-        svg.to_str().unwrap(),
-        "--json",
-    ]);
-    let json = out.json();
-    assert_eq!(json["unit"], "px");
-    assert_eq!(json["automatic"], false);
-    let found = json["sections"].as_array().unwrap();
-    assert_eq!(found.len(), 2);
-    for (s, truth) in found.iter().zip(&sections) {
-        let kappa = s["curvature"].as_f64().unwrap();
-        let sigma = s["curvature_std"].as_f64().unwrap();
-        let err = kappa / truth.curvature - 1.0;
-        assert!(
-            err.abs() < 0.01,
-            "κ = {kappa} ± {sigma}, truth {}: error {:.2} %",
-            truth.curvature,
-            100.0 * err
-        );
-        assert!(sigma > 0.0 && sigma < 0.01 * truth.curvature.abs());
-    }
-    // the exported points through `fit arcs` give the same sections (σ there lacks the
-    // correlation inflation, which `fit image` reports)
-    let arcs = env
-        .run(&[
-            "fit",
-            "arcs",
-            points.to_str().unwrap(),
-            "--sections",
-            "2",
-            "--json",
-        ])
-        .json();
-    assert_eq!(arcs["points"], json["points"]);
-    let inflation = json["sigma_inflation"].as_f64().unwrap();
-    for (a, b) in arcs["sections"].as_array().unwrap().iter().zip(found) {
-        let (ka, kb) = (
-            a["curvature"].as_f64().unwrap(),
-            b["curvature_px"].as_f64().unwrap(),
-        );
-        assert!(
-            (ka - kb).abs() <= 1e-9 * kb.abs(),
-            "fit arcs κ {ka} vs fit image κ {kb}"
-        );
-        let (la, lb) = (
-            a["length"].as_f64().unwrap(),
-            b["length_px"].as_f64().unwrap(),
-        );
-        assert!((la - lb).abs() <= 1e-6 * lb);
-        let (sa, sb) = (
-            a["curvature_std"].as_f64().unwrap(),
-            b["curvature_std_px"].as_f64().unwrap(),
-        );
-        assert!((sa * inflation - sb).abs() <= 1e-9 * sb);
-    }
-    let text = std::fs::read_to_string(&svg).unwrap();
-    assert!(
-        text.contains("data:image/png;base64,"),
-        "SVG embeds the image"
-    );
-    assert!(text.contains("section 1: κ ="), "SVG labels the sections");
-}
-
-#[test]
-fn reference_gives_millimetres_and_metres() {
-    let env = TestEnv::new();
-    let (sections, image) = write_tube(&env);
-    let (from, to) = ends(&sections);
-    // 150 px grid pitch = 5 mm
     let json = env
         .run(&[
             "fit",
@@ -233,73 +90,218 @@ fn reference_gives_millimetres_and_metres() {
             &from,
             "--to",
             &to,
+            "--points-out",
+            points.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+            "--json",
+        ])
+        .json();
+    assert_eq!(json["unit"], "px");
+    assert_eq!(json["automatic"], false);
+    let found = json["sections"].as_array().unwrap();
+    assert_eq!(found.len(), 2, "{json}");
+    for (section, truth) in found.iter().zip(&s.sections) {
+        let error = f(section, "curvature") / truth.curvature - 1.0;
+        assert!(
+            error.abs() < 0.01,
+            "κ error {:.2} %: {section}",
+            100.0 * error
+        );
+        assert!(f(section, "curvature_std") < 0.01 * truth.curvature.abs());
+    }
+    // the junction, and the second section starting there with its σ
+    let junctions = json["junctions"].as_array().unwrap();
+    assert_eq!(junctions.len(), 1, "{json}");
+    let p = &junctions[0]["point"];
+    let truth = s.point_at(220.0);
+    let off = (p[0].as_f64().unwrap() - truth[0]).hypot(p[1].as_f64().unwrap() - truth[1]);
+    assert!(off < 16.0, "junction {off:.1} px off");
+    assert!(f(&junctions[0], "width_before") > f(&junctions[0], "width_after"));
+    assert_eq!(found[1]["start_at_junction"], true);
+    assert!(f(&found[1], "start_std") > 0.0 && found[0]["start_std"].is_null());
+    // the exported points through `fit arcs` with the same count and shortest section,
+    // breaking where the curvature says: `fit image --break-at curvature` gives the same
+    let curvature = env
+        .run(&[
+            "fit",
+            "image",
+            &image,
+            "--from",
+            &from,
+            "--to",
+            &to,
+            "--break-at",
+            "curvature",
             "--sections",
             "2",
+            "--points-out",
+            points.to_str().unwrap(),
+            "--json",
+        ])
+        .json();
+    let min_length = 5.0 * f(&curvature, "tube_width");
+    let arcs = env
+        .run(&[
+            "fit",
+            "arcs",
+            points.to_str().unwrap(),
+            "--sections",
+            "2",
+            "--min-length",
+            &min_length.to_string(),
+            "--json",
+        ])
+        .json();
+    assert_eq!(arcs["points"], curvature["points"]);
+    let pairs = arcs["sections"].as_array().unwrap().iter();
+    for (a, b) in pairs.zip(curvature["sections"].as_array().unwrap()) {
+        let (ka, kb) = (f(a, "curvature"), f(b, "curvature_px"));
+        assert!(
+            (ka - kb).abs() <= 1e-9 * kb.abs(),
+            "fit arcs κ {ka} vs fit image κ {kb}"
+        );
+        assert!((f(a, "length") - f(b, "length_px")).abs() <= 1e-6 * f(b, "length_px"));
+        let (sa, sb) = (f(a, "curvature_std"), f(b, "curvature_std_px"));
+        assert!((sa - sb).abs() <= 1e-9 * sb, "σ {sa} vs {sb}");
+    }
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("data:image/png;base64,"),
+        "SVG embeds the image"
+    );
+    assert!(text.contains("section 1: κ ="), "SVG labels the sections");
+    assert!(text.contains("junctions (1)"), "SVG marks the junction");
+}
+
+#[test]
+fn the_grid_gives_millimetres_and_the_tube_entries_round_trip_through_ctr_shape() {
+    let env = TestEnv::new();
+    let s = scene(true);
+    let image = write_png(&env, &s);
+    let (from, to) = ends(&s);
+    let ron = env.path("tube.ron");
+    let json = env
+        .run(&[
+            "fit",
+            "image",
+            &image,
+            "--from",
+            &from,
+            "--to",
+            &to,
+            "--grid-pitch",
+            "5mm",
+            "--tube-ron",
+            ron.to_str().unwrap(),
+            "--json",
+        ])
+        .json();
+    assert_eq!(json["unit"], "mm");
+    let grid = &json["grid"];
+    for k in 0..2 {
+        let pitch = grid["pitch_px"][k].as_f64().unwrap();
+        assert!((pitch / 150.0 - 1.0).abs() < 0.005, "pitch {pitch}");
+    }
+    let scale = f(&json, "scale");
+    assert!((scale * 150.0 / 5.0 - 1.0).abs() < 0.005);
+    assert_eq!(grid["perspective"]["corrected"], false);
+    let sections = json["sections"].as_array().unwrap();
+    for s in sections {
+        assert!(
+            (f(s, "curvature") - f(s, "curvature_px") / scale).abs()
+                <= 1e-9 * f(s, "curvature").abs()
+        );
+        assert!(
+            (f(s, "curvature_per_m") - 1e3 * f(s, "curvature")).abs()
+                <= 1e-9 * f(s, "curvature_per_m").abs()
+        );
+        assert!((f(s, "length") - f(s, "length_px") * scale).abs() <= 1e-9 * f(s, "length"));
+    }
+    // `ctr shape` reads the entries and reproduces the measured sections (bending model)
+    let shape = env
+        .run(&[
+            "ctr",
+            "shape",
+            ron.to_str().unwrap(),
+            "--model",
+            "bending",
+            "--json",
+        ])
+        .json();
+    let model = shape["sections"].as_array().unwrap();
+    assert_eq!(model.len(), sections.len(), "{shape}");
+    for (m, s) in model.iter().zip(sections) {
+        let (km, ks) = (f(m, "curvature"), f(s, "curvature_per_m").abs());
+        assert!(
+            (km - ks).abs() <= 1e-6 * ks,
+            "ctr shape κ {km} vs measured {ks}"
+        );
+        let length = f(m, "end") - f(m, "start");
+        assert!((length - 1e-3 * f(s, "length")).abs() <= 1e-9, "{length} m");
+    }
+    let text = std::fs::read_to_string(&ron).unwrap();
+    assert!(
+        text.contains("± ") && text.contains("tube.png"),
+        "σ and the image as comments"
+    );
+}
+
+#[test]
+fn reference_gives_millimetres_and_metres() {
+    let env = TestEnv::new();
+    let s = scene(true);
+    let image = write_png(&env, &s);
+    let (from, to) = ends(&s);
+    let json = env
+        .run(&[
+            "fit",
+            "image",
+            &image,
+            "--from",
+            &from,
+            "--to",
+            &to,
             "--reference",
             "100,100,250,100,5",
             "--json",
         ])
         .json();
     assert_eq!(json["unit"], "mm");
-    let scale = json["scale"].as_f64().unwrap();
-    assert!((scale - 5.0 / 150.0).abs() < 1e-12);
-    for s in json["sections"].as_array().unwrap() {
-        let (k, kpx, km) = (
-            s["curvature"].as_f64().unwrap(),
-            s["curvature_px"].as_f64().unwrap(),
-            s["curvature_per_m"].as_f64().unwrap(),
-        );
-        assert!((k - kpx / scale).abs() <= 1e-12 * k.abs());
-        assert!((km - 1e3 * k).abs() <= 1e-9 * km.abs());
-        let (l, lpx) = (
-            s["length"].as_f64().unwrap(),
-            s["length_px"].as_f64().unwrap(),
-        );
-        assert!((l - lpx * scale).abs() <= 1e-9 * l);
-    }
+    assert!((f(&json, "scale") - 5.0 / 150.0).abs() < 1e-12);
+    assert!(json.get("grid").is_none());
 }
 
 #[test]
-fn automatic_mode_finds_the_tube_and_says_so() {
+fn automatic_mode_follows_the_whole_tube_and_says_so() {
     let env = TestEnv::new();
-    let (sections, image) = write_tube(&env);
-    let out = env.run(&["fit", "image", &image, "--sections", "2"]);
+    let s = scene(true);
+    let image = write_png(&env, &s);
+    let out = env.run(&["fit", "image", &image]);
     assert_eq!(out.status, 0, "{out:?}");
     assert!(out.stdout.contains("automatic"), "{}", out.stdout);
-    let json = env
-        .run(&["fit", "image", &image, "--sections", "2", "--json"])
-        .json();
+    let json = env.run(&["fit", "image", &image, "--json"]).json();
     assert_eq!(json["automatic"], true);
-    let a = sections[0].start;
-    let last = &sections[1];
-    let b = last.point_at(last.length);
-    let from: Vec<f64> = json["from"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
-    let to: Vec<f64> = json["to"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
-    // thick end first
-    assert!(
-        (from[0] - a[0]).hypot(from[1] - a[1]) < 15.0,
-        "from {from:?} vs {a:?}"
-    );
-    assert!(
-        (to[0] - b[0]).hypot(to[1] - b[1]) < 15.0,
-        "to {to:?} vs {b:?}"
-    );
+    let at = |key: &str| {
+        [
+            json[key][0].as_f64().unwrap(),
+            json[key][1].as_f64().unwrap(),
+        ]
+    };
+    for (point, truth) in [
+        (at("from"), s.point_at(0.0)),
+        (at("to"), s.point_at(s.length())),
+    ] {
+        let d = (point[0] - truth[0]).hypot(point[1] - truth[1]);
+        assert!(d < 16.0, "{point:?} vs {truth:?}");
+    }
+    assert_eq!(json["sections"].as_array().unwrap().len(), 2, "{json}");
 }
 
 #[test]
-fn bad_images_and_points_are_input_errors() {
+fn bad_images_points_and_scales_are_input_errors() {
     let env = TestEnv::new();
-    let (_, image) = write_tube(&env);
+    let image = write_png(&env, &scene(false));
     env.run(&["fit", "image", "missing.png"])
         .assert_input_error(&["missing.png", "cannot read"]);
     let garbage = env.write(
@@ -315,10 +317,16 @@ fn bad_images_and_points_are_input_errors() {
     });
     env.run(&["fit", "image", truncated.to_str().unwrap()])
         .assert_input_error(&["truncated.png", "cannot decode"]);
+    let tiny = env.path("tiny.png");
+    image::RgbImage::from_pixel(1, 1, image::Rgb([9, 9, 9]))
+        .save(&tiny)
+        .unwrap();
+    env.run(&["fit", "image", tiny.to_str().unwrap()])
+        .assert_input_error(&["tiny.png", "1×1", "8×8"]);
     env.run(&[
         "fit", "image", &image, "--from", "600,10", "--to", "300,200",
     ])
-    .assert_input_error(&["--from", "outside", "512×512"]);
+    .assert_input_error(&["--from", "outside", "560×500"]);
     env.run(&["fit", "image", &image, "--from", "10,10", "--to", "300,nan"])
         .assert_input_error(&["--to", "finite number"]);
     env.run(&["fit", "image", &image, "--from", "10,10", "--to", "3"])
@@ -327,10 +335,31 @@ fn bad_images_and_points_are_input_errors() {
         "fit", "image", &image, "--from", "10,10", "--to", "300,200", "--via", "-5,3",
     ])
     .assert_input_error(&["--via", "outside"]);
+    // regression: identical clicks used to say "only 0 of 1 traced points lie on a clear ridge"
+    env.run(&[
+        "fit", "image", &image, "--from", "120,300", "--to", "120,300",
+    ])
+    .assert_input_error(&["--from and --to are the same point (120, 300)"]);
     env.run(&["fit", "image", &image, "--reference", "1,1,1,1,5"])
         .assert_input_error(&["--reference", "same point"]);
     env.run(&["fit", "image", &image, "--max-width", "0"])
         .assert_input_error(&["--max-width"]);
+    // no grid in the picture: exit 2 naming the alternatives
+    env.run(&["fit", "image", &image, "--grid-pitch", "5mm"])
+        .assert_input_error(&[
+            "tube.png",
+            "no background grid",
+            "--reference",
+            "--grid-pitch",
+        ]);
+    for pitch in ["5", "-5mm", "fivemm", "0mm", "infmm"] {
+        env.run(&["fit", "image", &image, "--grid-pitch", pitch])
+            .assert_input_error(&["--grid-pitch", "unit"]);
+    }
+    let ron = env.path("never.ron");
+    env.run(&["fit", "image", &image, "--tube-ron", ron.to_str().unwrap()])
+        .assert_input_error(&["--tube-ron", "--grid-pitch", "--reference"]);
+    assert!(!ron.exists());
     // --to without --from is refused by the argument parser (exit 2)
     let out = env.run(&["fit", "image", &image, "--to", "3,3"]);
     assert_eq!(out.status, 2, "{out:?}");
@@ -374,85 +403,67 @@ const REAL: [(&str, &str, &str); 5] = [
     ("tube5.png", "298,641", "816,0"),
 ];
 
-#[test]
-fn real_images_trace_on_the_tube_and_give_two_sections() {
-    check_real(&REAL, true);
-}
+/// The grid's pitch measured by hand on the real images (pixels, along x and along y):
+/// the centroids of the line profiles (luminance averaged over bands across the lines,
+/// background subtracted). Vertical lines at x = 587.2–590.1 and 816.2–819.5 over the
+/// height (spacing 228.9, 228.9, 229.1, 229.4 in four bands: 229.1); horizontal lines
+/// at y ≈ 181.9/411.0/635.7 (x = 600–700), 180.6/409.9/634.6 (830–900),
+/// 180.0/409.3/633.7 (950–1020): (y₃ − y₁)/2 = 226.9, the same in the three bands and
+/// in all five images.
+const HAND_PITCH: [f64; 2] = [229.1, 226.9];
 
-/// Regression: on tube5 the two-section fit used to collapse its first section onto one
-/// point (0.001 px long), because the breakpoint search split off a three-point sliver
-/// that a circle fits exactly. It must give two supported, distinct sections.
+/// Every section's σ ≤ 10 % of |κ|, the tip section's curvature within 3 % across the
+/// five images, the grid pitch within 1 % of the hand measurement; with only --from/--to
+/// and with no clicks at all.
 #[test]
-fn tube5_two_section_fit_is_not_degenerate() {
-    check_real(&REAL[4..], true);
-}
-
-/// Every kept point on a high ridge response; with `sections`, two distinct sections.
-fn check_real(cases: &[(&str, &str, &str)], sections: bool) {
-    use geometry_fit::{ColorImage, Polarity, contrast_map, ridge_map, ridge_scales};
-    for &(file, from, to) in cases {
-        let Some(path) = shared_data(&format!("tube-images/{file}")) else {
-            eprintln!("skipped: ../shared/data/tube-images/{file} absent");
-            return;
-        };
-        let env = TestEnv::new();
-        let points = env.path("points.csv");
-        let json = env
-            .run(&[
-                "fit",
-                "image",
-                path.to_str().unwrap(),
-                "--from",
-                from,
-                "--to",
-                to,
-                "--sections",
-                "2",
-                "--points-out",
-                points.to_str().unwrap(),
-                "--json",
-            ])
-            .json();
-        let found = json["sections"].as_array().unwrap();
-        assert_eq!(found.len(), 2, "{file}");
-        for s in found.iter().filter(|_| sections) {
-            assert!(
-                s["last"].as_u64().unwrap() >= s["first"].as_u64().unwrap() + 5,
-                "{file}: a section on fewer than 6 points: {s}"
-            );
+fn real_images_sections_are_trusted_and_the_tip_agrees_across_the_five() {
+    for clicks in [true, false] {
+        let mut tips = Vec::new();
+        for &(file, from, to) in &REAL {
+            let Some(path) = shared_data(&format!("tube-images/{file}")) else {
+                eprintln!("skipped: ../shared/data/tube-images/{file} absent");
+                return;
+            };
+            let env = TestEnv::new();
+            let path = path.to_str().unwrap().to_owned();
+            let mut args = vec!["fit", "image", &path, "--grid-pitch", "5mm", "--json"];
+            if clicks {
+                args.extend(["--from", from, "--to", to]);
+            }
+            let json = env.run(&args).json();
+            let sections = json["sections"].as_array().unwrap();
+            assert!(sections.len() >= 2, "{file}: {json}");
+            for s in sections {
+                let (k, sigma) = (f(s, "curvature"), f(s, "curvature_std"));
+                assert!(
+                    sigma <= 0.1 * k.abs(),
+                    "{file} (clicks {clicks}): κ {k} ± {sigma}"
+                );
+            }
+            assert!(json["junctions"].as_array().is_some_and(|j| !j.is_empty()));
+            tips.push(f(&sections[sections.len() - 1], "curvature"));
+            for (k, hand) in HAND_PITCH.iter().enumerate() {
+                let pitch = json["grid"]["pitch_px"][k].as_f64().unwrap();
+                assert!(
+                    (pitch / hand - 1.0).abs() < 0.01,
+                    "{file}: pitch {pitch} vs {hand}"
+                );
+            }
+            if !clicks {
+                assert_eq!(json["automatic"], true);
+                // from the visible base (x ≈ 290 px on every image)
+                let x = json["from"][0].as_f64().unwrap();
+                assert!(x < 305.0, "{file}: from {}", json["from"]);
+            }
         }
-        // and the two sections differ: the gold outer tube bends less than the inner one
-        let k = |j: usize, key: &str| found[j][key].as_f64().unwrap();
-        let gap = (k(0, "curvature") - k(1, "curvature")).abs();
-        let sigma = k(0, "curvature_std") + k(1, "curvature_std");
+        let lo = tips.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = tips.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mean = tips.iter().sum::<f64>() / tips.len() as f64;
+        let spread = (hi - lo) / mean.abs();
         assert!(
-            !sections || gap > 3.0 * sigma,
-            "{file}: sections not distinct: {found:?}"
+            spread < 0.03,
+            "clicks {clicks}: tip curvatures {tips:?}, spread {:.2} %",
+            100.0 * spread
         );
-        // every kept point on a high ridge response (the same ridge map, recomputed here)
-        let rgb = image::open(&path).unwrap().to_rgb8();
-        let (w, h) = (rgb.width() as usize, rgb.height() as usize);
-        let color = ColorImage::from_rgb8(w, h, rgb.as_raw()).unwrap();
-        let ridge = ridge_map(
-            &contrast_map(&color, Polarity::Bright, 12.0),
-            &ridge_scales(3.0, 12.0),
-        );
-        let mut sorted = ridge.response().to_vec();
-        sorted.sort_by(f32::total_cmp);
-        let p999 = f64::from(sorted[sorted.len() * 999 / 1000]);
-        let csv = std::fs::read_to_string(&points).unwrap();
-        let mut kept = 0;
-        for line in csv.lines().skip(1) {
-            let v: Vec<f64> = line.split(',').map(|t| t.parse().unwrap()).collect();
-            let r = ridge.sample(v[0], v[1]).unwrap().response;
-            assert!(
-                r > 0.2 * p999,
-                "{file}: kept point ({}, {}) has response {r:.3} < 0.2 × {p999:.3}",
-                v[0],
-                v[1]
-            );
-            kept += 1;
-        }
-        assert_eq!(kept, json["points"].as_u64().unwrap());
     }
 }

@@ -1,48 +1,59 @@
-//! `microkin fit image IMAGE`: trace a tube in a camera image and fit its sections.
+//! `microkin fit image IMAGE`: a tube measured in a camera image — the arguments, one call
+//! to `geometry_fit::measure_tube`, and the outputs.
 //!
-//! The image (PNG, JPEG or BMP) becomes a ridge map (geometry-fit's `contrast_map` and
-//! `ridge_map`), the centreline is traced between the end points (or found automatically)
-//! and refined to sub-pixel points, crossings and weak stretches are dropped, and the kept
-//! points are fitted by the same arc-chain fitter as `fit arcs`. Points, lengths and
-//! curvatures are in the image frame (x right, y down, pixel centres at integers), so the
-//! signed curvature is positive for a clockwise turn on screen; `--reference` converts to
-//! millimetres. Each section's σ is the fitter's σ multiplied by the correlation inflation
-//! √τ of the residuals in path order (neighbouring points share pixels).
+//! Coordinates are image pixels (x right, y down, pixel centres at integers), so the
+//! signed curvature is positive for a clockwise turn on screen. `--grid-pitch` (the
+//! background grid as a scale bar) or `--reference` (two points a known distance apart)
+//! give lengths and curvatures in a length unit.
 
 use std::path::{Path, PathBuf};
 
-use clap::Args;
-use geometry_fit::{
-    ArcsFit, ColorImage, FitError, Polarity, SectionOptions, TraceOptions, contrast_map, find_tube,
-    fit_sections, ridge_map, ridge_scales, trace_centreline,
-};
-use image::{ImageEncoder, ImageReader};
-use nalgebra::Point2;
-use serde::Serialize;
+use clap::{Args, ValueEnum};
+use geometry_fit::{BreakAt, ColorImage, GridOptions, Polarity, TubeOptions, measure_tube};
+use image::ImageReader;
 
 use super::arcs::{Sections, parse_sections};
+use super::image_plot::figure;
+use super::image_report::{ImageReport, Scale};
 use super::points::reference_scale;
+use super::tube_ron::tube_ron;
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::load;
 use crate::outputs::Outputs;
-use crate::plot::{Figure, Item, Panel, Shape, Stroke, colour};
-use crate::printer::{self, Report, Table, num};
+use crate::printer;
 
 /// Most sections `--sections auto` tries.
 const AUTO_MAX: usize = 4;
-/// Narrowest tube section looked for (pixels).
-const MIN_WIDTH: f64 = 3.0;
-/// Width of the picture embedded in the SVG (pixels, at most).
-const SVG_IMAGE_WIDTH: u32 = 800;
+
+/// `--break-at`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum BreakAtArg {
+    /// Only at junctions seen in the image, where the curvature agrees.
+    Junctions,
+    /// Only where the curvature says so.
+    Curvature,
+    /// At junctions where the curvature agrees, and where the curvature alone says so.
+    Both,
+}
+
+impl From<BreakAtArg> for BreakAt {
+    fn from(b: BreakAtArg) -> Self {
+        match b {
+            BreakAtArg::Junctions => Self::Junctions,
+            BreakAtArg::Curvature => Self::Curvature,
+            BreakAtArg::Both => Self::Both,
+        }
+    }
+}
 
 /// Arguments of `fit image`.
 #[derive(Debug, Args)]
 pub(crate) struct ImageArgs {
     /// PNG, JPEG or BMP image of the tube.
     pub(crate) file: PathBuf,
-    /// Start of the tube (its base) in pixels; without --from/--to the tube is found
-    /// automatically.
+    /// Start of the tube (its base) in pixels; without --from/--to the whole visible tube
+    /// is found automatically.
     #[arg(long, value_name = "x,y", requires = "to", allow_hyphen_values = true)]
     pub(crate) from: Option<String>,
     /// End of the tube (its tip) in pixels.
@@ -62,274 +73,252 @@ pub(crate) struct ImageArgs {
     )]
     pub(crate) via: Vec<String>,
     /// Two image points a known distance D (millimetres) apart: results in mm and m.
-    #[arg(long, value_name = "x1,y1,x2,y2,D", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "x1,y1,x2,y2,D",
+        allow_hyphen_values = true,
+        conflicts_with = "grid_pitch"
+    )]
     pub(crate) reference: Option<String>,
-    /// Number of sections, or `auto` to choose 1–4 by the Bayesian information criterion.
+    /// The background grid's pitch with its unit (e.g. `5mm`, `0.5cm`, `200um`): the
+    /// grid's lines are the scale bar; results in that unit.
+    #[arg(long, value_name = "LENGTH", allow_hyphen_values = true)]
+    pub(crate) grid_pitch: Option<String>,
+    /// Number of sections, or `auto` to choose 1–4 (significant and least BIC).
     #[arg(long, default_value = "auto", value_parser = parse_sections)]
     pub(crate) sections: Sections,
+    /// Where sections may break.
+    #[arg(long, value_enum, default_value_t = BreakAtArg::Both)]
+    pub(crate) break_at: BreakAtArg,
     /// The tube is darker than its background (default: brighter or differently coloured).
     #[arg(long)]
     pub(crate) dark: bool,
     /// Widest tube section (pixels); wider structures are treated as background.
     #[arg(long, value_name = "W", default_value_t = 12.0)]
     pub(crate) max_width: f64,
-    /// Write the image with the trace, the dropped points and the fitted sections to this
-    /// SVG file.
+    /// Write the image with the trace, junctions, grid and fitted sections to this SVG file.
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
     /// Write the kept points as CSV `x,y` (pixels), readable by `fit arcs`.
     #[arg(long, value_name = "P.csv")]
     pub(crate) points_out: Option<PathBuf>,
+    /// Write the sections as tube entries of a CTR configuration `ctr shape` reads
+    /// (curvature in 1/m, lengths in m; needs --grid-pitch or --reference).
+    #[arg(long, value_name = "OUT.ron")]
+    pub(crate) tube_ron: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
-}
-
-/// One section in JSON.
-#[derive(Debug, Serialize)]
-struct SectionReport {
-    /// First and last kept point (0-based rows of `--points-out`).
-    first: usize,
-    last: usize,
-    /// In `unit`⁻¹, signed in the image frame.
-    curvature: f64,
-    curvature_std: Option<f64>,
-    /// In `unit`.
-    length: f64,
-    curvature_px: f64,
-    curvature_std_px: Option<f64>,
-    length_px: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    curvature_per_m: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    curvature_std_per_m: Option<f64>,
-}
-
-/// What `fit image` prints.
-#[derive(Debug, Serialize)]
-pub(crate) struct ImageReport {
-    image: String,
-    width: usize,
-    height: usize,
-    /// The end points were found automatically (no --from/--to).
-    automatic: bool,
-    from: [f64; 2],
-    to: [f64; 2],
-    via: Vec<[f64; 2]>,
-    /// Kept points (the fitted ones).
-    points: usize,
-    /// Refined centreline points before the weak/ambiguous filter.
-    traced: usize,
-    /// Refined points dropped as weak or ambiguous.
-    dropped: usize,
-    /// Resampled points removed as outliers of the fit (more than 4 robust σ off).
-    outliers: usize,
-    /// Spacing of the kept points (px).
-    spacing: f64,
-    /// Tube width estimated from the ridge scale, 2σ (px).
-    tube_width: f64,
-    sections: Vec<SectionReport>,
-    /// `auto` or `fixed`.
-    chosen: &'static str,
-    /// `px`, or `mm` with --reference.
-    unit: &'static str,
-    /// Length of one pixel in `unit`.
-    scale: f64,
-    /// Orthogonal residuals of the kept points (px).
-    rms_residual: f64,
-    max_residual: f64,
-    /// √τ, the factor applied to the fitter's σ for correlated neighbouring points.
-    sigma_inflation: f64,
-}
-
-impl Report for ImageReport {
-    fn human(&self, out: &mut String) {
-        if self.automatic {
-            out.push_str(&format!(
-                "automatic: no --from/--to, so the tube was taken as the longest curved ridge, \
-                 from ({}, {}) to ({}, {})\n",
-                num(self.from[0], 4),
-                num(self.from[1], 4),
-                num(self.to[0], 4),
-                num(self.to[1], 4)
-            ));
-        }
-        out.push_str(&format!(
-            "fit image {}: {} sections ({}) through {} kept points of {} traced \
-             ({} dropped), tube ≈ {} px wide\n\n",
-            self.image,
-            self.sections.len(),
-            if self.chosen == "auto" {
-                "chosen by BIC"
-            } else {
-                "as asked"
-            },
-            self.points,
-            self.traced,
-            self.dropped,
-            num(self.tube_width, 2)
-        ));
-        let unit = self.unit;
-        let mut headers = vec![
-            "section".to_owned(),
-            "points".to_owned(),
-            format!("curvature (1/{unit})"),
-            "± σ".to_owned(),
-            format!("length ({unit})"),
-        ];
-        if unit != "px" {
-            headers.push("curvature (1/px)".to_owned());
-            headers.push("curvature (1/m)".to_owned());
-        }
-        let refs: Vec<&str> = headers.iter().map(String::as_str).collect();
-        let mut table = Table::new(&refs);
-        for (j, s) in self.sections.iter().enumerate() {
-            let mut row = vec![
-                j.to_string(),
-                format!("{}–{}", s.first, s.last),
-                num(s.curvature, 5),
-                s.curvature_std.map_or("–".to_owned(), |v| num(v, 2)),
-                num(s.length, 5),
-            ];
-            if unit != "px" {
-                row.push(num(s.curvature_px, 5));
-                row.push(s.curvature_per_m.map_or("–".to_owned(), |v| num(v, 5)));
-            }
-            table.row(row);
-        }
-        table.render(out);
-        out.push_str(&format!(
-            "\nresidual RMS {} px, max {} px; σ includes ×{} for correlated neighbours\n",
-            num(self.rms_residual, 3),
-            num(self.max_residual, 3),
-            num(self.sigma_inflation, 3)
-        ));
-    }
 }
 
 /// Runs `fit image`.
 pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
     let rgb = load_image(&args.file)?;
-    let (report, fit, trace, points) = analyse(&name, &rgb, args)?;
+    let scale = scale_of(args)?;
+    if args.tube_ron.is_some() && scale.is_none() {
+        return Err(Failure::input(
+            "--tube-ron: tube entries are in metres; give the scale with --grid-pitch LENGTH \
+             or --reference x1,y1,x2,y2,D",
+        ));
+    }
+    let (w, h) = (rgb.width() as usize, rgb.height() as usize);
+    let options = tube_options(args, w, h, scale.as_ref())?;
+    let color = ColorImage::from_rgb8(w, h, rgb.as_raw()).map_err(|e| super::failure(&name, &e))?;
+    let tube = measure_tube(&color, &options).map_err(|e| super::failure(&name, &e))?;
+    let report = ImageReport::new(
+        &name,
+        w,
+        h,
+        &tube,
+        scale.as_ref(),
+        args.sections,
+        args.break_at,
+    );
     let mut outputs = Outputs::default();
     if let Some(path) = &args.points_out {
         let mut csv = String::from("x,y\n");
-        for p in &points {
+        for p in &tube.sections.points {
             csv.push_str(&format!("{},{}\n", p.x, p.y));
         }
         outputs.add(path, csv.into_bytes());
     }
     if let Some(path) = &args.svg {
-        let svg = figure(&name, &rgb, &report, &fit, &trace, &points)?;
-        outputs.add(path, svg.into_bytes());
+        outputs.add(path, figure(&name, &rgb, &report, &tube)?.into_bytes());
+    }
+    if let Some(path) = &args.tube_ron {
+        outputs.add(path, tube_ron(&name, &report, &tube)?.into_bytes());
     }
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)
 }
 
-/// The demo: a synthetic 640×480 camera image of a two-section tube (gold, 8 px wide,
-/// κ = −1/700 px⁻¹ for 300 px, then pink, 4 px, κ = −1/450 px⁻¹ for 330 px) over a dark
-/// background with a bright 160-px grid and seeded noise, traced from its two ends. Returns
-/// the summary line and the SVG.
-pub(crate) fn demo() -> Result<(String, String), Failure> {
-    let (rgb, from, to) = demo_image();
-    let args = ImageArgs {
-        file: PathBuf::from("synthetic-tube.png"),
-        from: Some(format!("{},{}", from[0], from[1])),
-        to: Some(format!("{},{}", to[0], to[1])),
-        via: Vec::new(),
-        reference: None,
-        sections: Sections::Fixed(2),
-        dark: false,
-        max_width: 12.0,
-        svg: None,
-        points_out: None,
-        output: OutputArgs { json: false },
-    };
-    let name = "synthetic tube (κ = −0.001429, −0.002222 /px)";
-    let (report, fit, trace, points) = analyse(name, &rgb, &args)?;
-    let svg = figure(name, &rgb, &report, &fit, &trace, &points)?;
-    let parts: Vec<String> = report
-        .sections
-        .iter()
-        .map(|s| {
-            format!(
-                "κ {} ± {} over {} px",
-                num(s.curvature, 4),
-                s.curvature_std.map_or("–".to_owned(), |v| num(v, 2)),
-                num(s.length, 3)
-            )
-        })
-        .collect();
-    Ok((
-        format!(
-            "{} of {} traced points kept, {}",
-            report.points,
-            report.traced,
-            parts.join(", ")
-        ),
-        svg,
-    ))
+/// `--grid-pitch` or `--reference` as a scale; `None` for pixels.
+fn scale_of(args: &ImageArgs) -> Result<Option<Scale>, Failure> {
+    if let Some(text) = &args.grid_pitch {
+        let (pitch, unit) = parse_length(text)?;
+        return Ok(Some(Scale::Grid { pitch, unit }));
+    }
+    match &args.reference {
+        Some(text) => Ok(Some(Scale::Reference {
+            mm_per_px: reference_scale(text)?,
+        })),
+        None => Ok(None),
+    }
 }
 
-fn demo_image() -> (image::RgbImage, [f64; 2], [f64; 2]) {
-    let (w, h) = (640_u32, 480_u32);
-    let sections = [(-1.0 / 700.0, 300.0, 4.0), (-1.0 / 450.0, 330.0, 2.0)];
-    let start = [60.0, 430.0];
-    let mut heading = -15_f64.to_radians();
-    let mut p = start;
-    let mut discs = Vec::new();
-    for &(k, length, radius) in &sections {
-        let mut s = 0.0;
-        while s <= length {
-            discs.push((
-                [
-                    p[0] + ((heading + k * s).sin() - heading.sin()) / k,
-                    p[1] + (heading.cos() - (heading + k * s).cos()) / k,
-                ],
-                radius,
-            ));
-            s += 0.5;
-        }
-        p = [
-            p[0] + ((heading + k * length).sin() - heading.sin()) / k,
-            p[1] + (heading.cos() - (heading + k * length).cos()) / k,
-        ];
-        heading += k * length;
+/// A length with its unit, `5mm`, `0.5 cm`, `200um`: the value and the unit's name and
+/// size in metres.
+pub(crate) fn parse_length(text: &str) -> Result<(f64, (&'static str, f64)), Failure> {
+    const UNITS: [(&str, &str, f64); 6] = [
+        ("mm", "mm", 1e-3),
+        ("cm", "cm", 1e-2),
+        ("um", "µm", 1e-6),
+        ("µm", "µm", 1e-6),
+        ("in", "in", 0.0254),
+        ("m", "m", 1.0),
+    ];
+    let trimmed = text.trim();
+    let bad = || {
+        Failure::input(format!(
+            "--grid-pitch: expected a positive length with a unit (mm, cm, µm/um, in, m), \
+             e.g. `5mm`, got `{text}`"
+        ))
+    };
+    let (unit, name, metres) = UNITS
+        .iter()
+        .find(|(suffix, _, _)| trimmed.ends_with(suffix))
+        .copied()
+        .ok_or_else(bad)?;
+    let number = trimmed[..trimmed.len() - unit.len()].trim();
+    let value: f64 = number.parse().map_err(|_| bad())?;
+    if !(value.is_finite() && value > 0.0) {
+        return Err(bad());
     }
-    let mut img = image::RgbImage::from_fn(w, h, |x, y| {
-        if (x + 40) % 160 < 4 || (y + 20) % 160 < 4 {
-            image::Rgb([190, 190, 190])
-        } else {
-            image::Rgb([50, 43, 40])
+    Ok((value, (name, metres)))
+}
+
+/// The library's options from the arguments.
+fn tube_options(
+    args: &ImageArgs,
+    width: usize,
+    height: usize,
+    scale: Option<&Scale>,
+) -> Result<TubeOptions, Failure> {
+    if !(args.max_width.is_finite() && (3.0..=200.0).contains(&args.max_width)) {
+        return Err(Failure::input(format!(
+            "--max-width: expected a width of 3–200 pixels, got {}",
+            args.max_width
+        )));
+    }
+    let mut waypoints = Vec::new();
+    if let (Some(from), Some(to)) = (&args.from, &args.to) {
+        let mut named = vec![("--from", waypoint("--from", from, width, height)?)];
+        for via in &args.via {
+            named.push(("--via", waypoint("--via", via, width, height)?));
         }
-    });
-    for (c, r) in &discs {
-        let colour = if *r > 3.0 {
-            [230, 190, 80]
-        } else {
-            [190, 160, 160]
-        };
-        for y in (c[1] - r).floor() as i64..=(c[1] + r).ceil() as i64 {
-            for x in (c[0] - r).floor() as i64..=(c[0] + r).ceil() as i64 {
-                let inside = (x as f64 - c[0]).hypot(y as f64 - c[1]) <= *r;
-                if inside && x >= 0 && y >= 0 && x < i64::from(w) && y < i64::from(h) {
-                    img.put_pixel(x as u32, y as u32, image::Rgb(colour));
-                }
+        named.push(("--to", waypoint("--to", to, width, height)?));
+        for pair in named.windows(2) {
+            let ((a, p), (b, q)) = (pair[0], pair[1]);
+            if p[0].round() as i64 == q[0].round() as i64
+                && p[1].round() as i64 == q[1].round() as i64
+            {
+                return Err(Failure::input(format!(
+                    "{a} and {b} are the same point ({}, {}): give the tube's base and tip \
+                     (or drop both to find the tube automatically)",
+                    q[0],
+                    q[1]
+                )));
             }
         }
+        waypoints = named.into_iter().map(|(_, p)| p).collect();
     }
-    // seeded noise, ±6 grey levels (SplitMix64)
-    let mut state = 7_u64;
-    for px in img.pixels_mut() {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        let n = ((z ^ (z >> 31)) % 13) as i16 - 6;
-        px.0 = px.0.map(|v| (i16::from(v) + n).clamp(0, 255) as u8);
+    Ok(TubeOptions {
+        polarity: if args.dark {
+            Polarity::Dark
+        } else {
+            Polarity::Bright
+        },
+        max_width: args.max_width,
+        waypoints,
+        sections: args.sections.count(AUTO_MAX),
+        break_at: args.break_at.into(),
+        grid: matches!(scale, Some(Scale::Grid { .. })).then(GridOptions::default),
+        ..TubeOptions::default()
+    })
+}
+
+/// The demo: a synthetic 640×480 camera image of a two-section tube over a dark background
+/// with a bright grid of pitch 160 px = 5 mm, traced from its two ends. Returns the
+/// summary line and the SVG.
+pub(crate) fn demo() -> Result<(String, String), Failure> {
+    let scene = demo_scene();
+    let image = scene.render();
+    let options = TubeOptions {
+        waypoints: vec![scene.point_at(0.0), scene.point_at(scene.length())],
+        grid: Some(GridOptions::default()),
+        ..TubeOptions::default()
+    };
+    let name = "synthetic tube (κ = −0.001429, −0.002222 /px)";
+    let tube = measure_tube(&image, &options).map_err(|e| super::failure(name, &e))?;
+    let scale = Scale::Grid {
+        pitch: 5.0,
+        unit: ("mm", 1e-3),
+    };
+    let report = ImageReport::new(
+        name,
+        image.width(),
+        image.height(),
+        &tube,
+        Some(&scale),
+        Sections::Auto,
+        BreakAtArg::Both,
+    );
+    let bytes: Vec<u8> = image
+        .data()
+        .iter()
+        .flat_map(|p| p.map(|v| (v * 255.0).round() as u8))
+        .collect();
+    let rgb = image::RgbImage::from_raw(image.width() as u32, image.height() as u32, bytes)
+        .ok_or_else(|| Failure::numerical("the demo image has the wrong size"))?;
+    let svg = figure(name, &rgb, &report, &tube)?;
+    Ok((report.summary(), svg))
+}
+
+fn demo_scene() -> geometry_fit::TubeScene {
+    use geometry_fit::{SceneGrid, SceneSection, TubeScene};
+    TubeScene {
+        width: 640,
+        height: 480,
+        background: [0.2, 0.17, 0.16],
+        bands: Vec::new(),
+        grid: Some(SceneGrid {
+            pitch: [160.0, 160.0],
+            line_width: 4.0,
+            colour: [0.75, 0.75, 0.75],
+            origin: [120.0, 140.0],
+            angle: 0.0,
+        }),
+        start: [60.0, 430.0],
+        heading: -15_f64.to_radians(),
+        sections: vec![
+            SceneSection {
+                curvature: -1.0 / 700.0,
+                length: 300.0,
+                width: 8.0,
+                colour: [0.9, 0.75, 0.31],
+            },
+            SceneSection {
+                curvature: -1.0 / 450.0,
+                length: 330.0,
+                width: 4.0,
+                colour: [0.75, 0.63, 0.63],
+            },
+        ],
+        occluders: Vec::new(),
+        blur: 0.8,
+        noise: 0.02,
+        seed: 7,
     }
-    (img, start, p)
 }
 
 /// Reads and decodes the image, as 8-bit RGB.
@@ -376,306 +365,4 @@ fn waypoint(option: &str, text: &str, width: usize, height: usize) -> Result<[f6
         )));
     }
     Ok([v[0], v[1]])
-}
-
-/// A tracing error as a CLI failure.
-fn trace_failure(name: &str, err: &FitError) -> Failure {
-    super::failure(name, err)
-}
-
-/// The traced and fitted tube.
-type Analysis = (ImageReport, ArcsFit, geometry_fit::Trace, Vec<Point2<f64>>);
-
-fn analyse(name: &str, rgb: &image::RgbImage, args: &ImageArgs) -> Result<Analysis, Failure> {
-    let (w, h) = (rgb.width() as usize, rgb.height() as usize);
-    if !(args.max_width.is_finite() && (MIN_WIDTH..=200.0).contains(&args.max_width)) {
-        return Err(Failure::input(format!(
-            "--max-width: expected a width of {MIN_WIDTH}–200 pixels, got {}",
-            args.max_width
-        )));
-    }
-    let scale = match &args.reference {
-        None => 1.0,
-        Some(text) => reference_scale(text)?,
-    };
-    let unit = if args.reference.is_some() { "mm" } else { "px" };
-    let mut waypoints = Vec::new();
-    if let (Some(from), Some(to)) = (&args.from, &args.to) {
-        waypoints.push(waypoint("--from", from, w, h)?);
-        for via in &args.via {
-            waypoints.push(waypoint("--via", via, w, h)?);
-        }
-        waypoints.push(waypoint("--to", to, w, h)?);
-    }
-    let color = ColorImage::from_rgb8(w, h, rgb.as_raw()).map_err(|e| trace_failure(name, &e))?;
-    let polarity = if args.dark {
-        Polarity::Dark
-    } else {
-        Polarity::Bright
-    };
-    let feature = contrast_map(&color, polarity, args.max_width);
-    let ridge = ridge_map(&feature, &ridge_scales(MIN_WIDTH, args.max_width));
-    let automatic = waypoints.is_empty();
-    if automatic {
-        let ends =
-            find_tube(&ridge, 3.0 * args.max_width + 4.0).map_err(|e| trace_failure(name, &e))?;
-        waypoints = vec![ends.from, ends.to];
-    }
-    let trace = trace_centreline(&ridge, &waypoints, &TraceOptions::default())
-        .map_err(|e| trace_failure(name, &e))?;
-    let traced: Vec<Point2<f64>> = trace
-        .points
-        .iter()
-        .map(|p| Point2::new(p[0], p[1]))
-        .collect();
-    let minimum = match args.sections {
-        Sections::Fixed(k) => (3 * k).max(2 * k + 2),
-        Sections::Auto => 4,
-    };
-    if traced.len() < minimum {
-        return Err(Failure::numerical(format!(
-            "{name}: only {} points kept along the tube, {minimum} needed for {}; \
-             give end points further apart or fewer --sections",
-            traced.len(),
-            match args.sections {
-                Sections::Fixed(k) => format!("{k} sections"),
-                Sections::Auto => "a fit".to_owned(),
-            }
-        )));
-    }
-    let options = SectionOptions {
-        count: args.sections.count(AUTO_MAX),
-        min_length: 5.0 * 2.0 * trace.scale,
-        outlier_threshold: Some(4.0),
-        outlier_floor: 0.25,
-        ..SectionOptions::default()
-    };
-    let found = fit_sections(&traced, &options).map_err(|err| super::failure(name, &err))?;
-    let inflation = found.inflation;
-    let outliers: Vec<Point2<f64>> = found.outliers.iter().map(|&i| traced[i]).collect();
-    let (fit, points) = (found.fit, found.points);
-    let sections = fit
-        .sections
-        .iter()
-        .map(|s| {
-            let std_px = s.curvature_std;
-            SectionReport {
-                first: s.first,
-                last: s.last,
-                curvature: s.curvature / scale,
-                curvature_std: std_px.map(|v| v / scale),
-                length: s.length * scale,
-                curvature_px: s.curvature,
-                curvature_std_px: std_px,
-                length_px: s.length,
-                curvature_per_m: args.reference.as_ref().map(|_| 1e3 * s.curvature / scale),
-                curvature_std_per_m: args.reference.as_ref().and(std_px).map(|v| 1e3 * v / scale),
-            }
-        })
-        .collect();
-    let report = ImageReport {
-        image: name.to_owned(),
-        width: w,
-        height: h,
-        automatic,
-        from: waypoints[0],
-        to: waypoints[waypoints.len() - 1],
-        via: waypoints[1..waypoints.len() - 1].to_vec(),
-        points: points.len(),
-        traced: trace.centreline.len(),
-        dropped: trace.dropped.len(),
-        outliers: outliers.len(),
-        spacing: trace.spacing,
-        tube_width: 2.0 * trace.scale,
-        sections,
-        chosen: if args.sections == Sections::Auto {
-            "auto"
-        } else {
-            "fixed"
-        },
-        unit,
-        scale,
-        rms_residual: fit.rms_residual,
-        max_residual: fit.max_residual,
-        sigma_inflation: inflation,
-    };
-    let mut trace = trace;
-    trace.dropped.extend(outliers.iter().map(|p| [p.x, p.y]));
-    Ok((report, fit, trace, points))
-}
-
-/// The image with the trace and the fit.
-fn figure(
-    name: &str,
-    rgb: &image::RgbImage,
-    report: &ImageReport,
-    fit: &ArcsFit,
-    trace: &geometry_fit::Trace,
-    points: &[Point2<f64>],
-) -> Result<String, Failure> {
-    let (w, h) = (f64::from(rgb.width()), f64::from(rgb.height()));
-    let panel_w = 900.0;
-    let mut panel = Panel::new(
-        "traced centreline and fitted sections",
-        "x (px)",
-        "y (px, down)",
-    )
-    .equal_aspect()
-    .y_down();
-    panel.push(Item::Image {
-        href: png_data_uri(rgb)?,
-        lo: [-0.5, -0.5],
-        hi: [w - 0.5, h - 0.5],
-    });
-    panel.push(Item::Polyline {
-        points: trace.centreline.clone(),
-        stroke: Stroke::solid("#00e5ff", 0.8),
-        label: Some("traced centreline".to_owned()),
-    });
-    panel.push(Item::Markers {
-        points: trace.dropped.clone(),
-        shape: Shape::Cross,
-        colour: "#ff1744",
-        size: 1.5,
-        label: Some(format!("dropped ({})", trace.dropped.len())),
-    });
-    panel.push(Item::Markers {
-        points: points.iter().map(|p| [p.x, p.y]).collect(),
-        shape: Shape::Dot,
-        colour: "#e040fb",
-        size: 1.2,
-        label: Some(format!("kept ({})", points.len())),
-    });
-    let unit = report.unit;
-    for (j, (s, r)) in fit.sections.iter().zip(&report.sections).enumerate() {
-        let circle = s.circle();
-        let n = 60;
-        let curve: Vec<[f64; 2]> = (0..=n)
-            .map(|k| {
-                let p = circle.point_at(s.length * k as f64 / n as f64);
-                [p.x, p.y]
-            })
-            .collect();
-        let mid = curve[n / 2];
-        let sigma = r
-            .curvature_std
-            .map_or(String::new(), |v| format!(" ± {}", num(v, 2)));
-        panel.push(Item::Polyline {
-            points: curve,
-            stroke: Stroke::solid(colour(j + 1), 2.0),
-            label: Some(format!(
-                "section {j}: κ = {}{sigma} /{unit}",
-                num(r.curvature, 4)
-            )),
-        });
-        panel.push(Item::Label {
-            at: [mid[0] + 8.0, mid[1]],
-            text: format!("κ{j} = {} /{unit}", num(r.curvature, 4)),
-            colour: "#ffeb3b",
-        });
-    }
-    panel.push(Item::Markers {
-        points: vec![report.from, report.to],
-        shape: Shape::Ring,
-        colour: "#76ff03",
-        size: 5.0,
-        label: Some(if report.automatic {
-            "end points (found automatically)".to_owned()
-        } else {
-            "end points".to_owned()
-        }),
-    });
-    let mut figure = Figure::new(&format!("fit image: {name}"), 1, panel_w, panel_w * h / w);
-    figure.panel(panel);
-    for (j, r) in report.sections.iter().enumerate() {
-        figure.caption(format!(
-            "section {j}: points {}–{}, κ = {}{} /{unit}, length {} {unit}",
-            r.first,
-            r.last,
-            num(r.curvature, 5),
-            r.curvature_std
-                .map_or(String::new(), |v| format!(" ± {}", num(v, 2))),
-            num(r.length, 5)
-        ));
-    }
-    figure.caption(format!(
-        "{} kept of {} traced points, {} dropped (weak or crossing), {} fit outliers, \
-         residual RMS {} px; image frame: y down, κ > 0 turns clockwise on screen",
-        report.points,
-        report.traced,
-        report.dropped,
-        report.outliers,
-        num(report.rms_residual, 3)
-    ));
-    Ok(figure.render())
-}
-
-/// The image, downscaled to at most `SVG_IMAGE_WIDTH` wide, as a PNG data URI.
-fn png_data_uri(rgb: &image::RgbImage) -> Result<String, Failure> {
-    let small;
-    let picture = if rgb.width() > SVG_IMAGE_WIDTH {
-        let height = (u64::from(rgb.height()) * u64::from(SVG_IMAGE_WIDTH) / u64::from(rgb.width()))
-            .max(1) as u32;
-        small = image::imageops::resize(
-            rgb,
-            SVG_IMAGE_WIDTH,
-            height,
-            image::imageops::FilterType::Triangle,
-        );
-        &small
-    } else {
-        rgb
-    };
-    let mut bytes = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut bytes)
-        .write_image(
-            picture.as_raw(),
-            picture.width(),
-            picture.height(),
-            image::ExtendedColorType::Rgb8,
-        )
-        .map_err(|err| Failure::numerical(format!("encoding the SVG's picture: {err}")))?;
-    Ok(format!("data:image/png;base64,{}", base64(&bytes)))
-}
-
-/// Standard base64 (RFC 4648, with padding).
-fn base64(bytes: &[u8]) -> String {
-    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let b = [
-            chunk[0],
-            chunk.get(1).copied().unwrap_or(0),
-            chunk.get(2).copied().unwrap_or(0),
-        ];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for k in 0..4 {
-            if k <= chunk.len() {
-                out.push(char::from(ALPHABET[((n >> (18 - 6 * k)) & 63) as usize]));
-            } else {
-                out.push('=');
-            }
-        }
-    }
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::base64;
-
-    #[test]
-    fn base64_matches_rfc_4648_vectors() {
-        for (input, expected) in [
-            ("", ""),
-            ("f", "Zg=="),
-            ("fo", "Zm8="),
-            ("foo", "Zm9v"),
-            ("foob", "Zm9vYg=="),
-            ("fooba", "Zm9vYmE="),
-            ("foobar", "Zm9vYmFy"),
-        ] {
-            assert_eq!(base64(input.as_bytes()), expected);
-        }
-    }
 }

@@ -3,8 +3,11 @@
 mod arcs;
 mod circle;
 mod image;
+mod image_plot;
+mod image_report;
 mod plot;
 mod points;
+mod tube_ron;
 
 use clap::Subcommand;
 

@@ -108,6 +108,44 @@ impl TubeMeasurement {
     pub fn scale(&self, pitch: f64) -> Option<f64> {
         self.grid.as_ref().map(|g| pitch / g.mean_pitch().0)
     }
+
+    /// The median width of the tube over each section (pixels; NaN where none was
+    /// measured), from the appearance samples between the section's start and the next's.
+    pub fn section_widths(&self) -> Vec<f64> {
+        let nearest = |p: [f64; 2]| {
+            (0..self.appearance.len())
+                .min_by(|&a, &b| {
+                    let d = |i: usize| {
+                        let q = self.appearance[i].point;
+                        (q[0] - p[0]).hypot(q[1] - p[1])
+                    };
+                    d(a).total_cmp(&d(b))
+                })
+                .unwrap_or(0)
+        };
+        let sections = &self.sections.fit.sections;
+        let bounds: Vec<usize> = sections
+            .iter()
+            .skip(1)
+            .map(|s| nearest([s.start.x, s.start.y]))
+            .collect();
+        (0..sections.len())
+            .map(|j| {
+                let lo = if j == 0 { 0 } else { bounds[j - 1] };
+                let hi = bounds.get(j).copied().unwrap_or(self.appearance.len());
+                let mut widths: Vec<f64> = self.appearance[lo..hi.max(lo)]
+                    .iter()
+                    .filter(|a| a.valid)
+                    .map(|a| a.width)
+                    .collect();
+                if widths.is_empty() {
+                    return f64::NAN;
+                }
+                let k = widths.len() / 2;
+                *widths.select_nth_unstable_by(k, f64::total_cmp).1
+            })
+            .collect()
+    }
 }
 
 /// Measures the tube in `image`: see the module docs.
