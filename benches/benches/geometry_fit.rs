@@ -1,8 +1,12 @@
-//! Benchmarks of circle and arc fitting on seeded noisy arcs of 100 points.
+//! Benchmarks of circle and arc fitting on seeded noisy arcs of 100 points, and the large
+//! inputs of issue 20: Kåsa on 10⁶ points (one streaming pass) and the section rule on
+//! 10⁵ ordered points (prefix-sum breakpoint search, normal equations without a Jacobian).
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use geometry_fit::{Method, RobustOptions, fit_arcs, fit_circle, fit_circle_robust};
+use geometry_fit::{
+    Method, RobustOptions, SectionOptions, fit_arcs, fit_circle, fit_circle_robust, fit_sections,
+};
 use microkin_benches::SplitMix64;
 use nalgebra::Point2;
 use std::hint::black_box;
@@ -57,5 +61,47 @@ fn arcs(c: &mut Criterion) {
     });
 }
 
+/// 30 straight then 70 curved units with `n` points, σ = 0.02.
+fn tube(n: usize, rng: &mut SplitMix64) -> Vec<Point2<f64>> {
+    (0..n)
+        .map(|i| {
+            let s = 60.0 * i as f64 / (n - 1) as f64;
+            let (x, y) = if s <= 20.0 {
+                (s, 0.0)
+            } else {
+                let u = s - 20.0;
+                (
+                    20.0 + (0.04 * u).sin() / 0.04,
+                    (1.0 - (0.04 * u).cos()) / 0.04,
+                )
+            };
+            Point2::new(x + 0.02 * rng.normal(), y + 0.02 * rng.normal())
+        })
+        .collect()
+}
+
+fn large(c: &mut Criterion) {
+    let mut rng = SplitMix64::new(6);
+    let million: Vec<Point2<f64>> = (0..1_000_000)
+        .map(|i| {
+            let a = 1.5 * i as f64 / 999_999.0;
+            let r = 50.0 + 0.05 * rng.normal();
+            Point2::new(r * a.cos(), r * a.sin())
+        })
+        .collect();
+    c.bench_function("geometry_fit/kasa_1m_points", |b| {
+        b.iter(|| fit_circle(black_box(&million), Method::Kasa).unwrap())
+    });
+    let points = tube(100_000, &mut rng);
+    c.bench_function("geometry_fit/sections_auto_100k_points", |b| {
+        b.iter(|| fit_sections(black_box(&points), &SectionOptions::default()).unwrap())
+    });
+}
+
+criterion_group! {
+    name = large_inputs;
+    config = Criterion::default().sample_size(10);
+    targets = large
+}
 criterion_group!(benches, circles, arcs);
-criterion_main!(benches);
+criterion_main!(benches, large_inputs);

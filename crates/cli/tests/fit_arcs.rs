@@ -69,3 +69,69 @@ fn svg_is_written() {
             .contains("breakpoints")
     );
 }
+
+/// Runs microkin with `args`, sampling the child's peak resident set (`VmHWM`, Linux)
+/// until it exits: (exit status, stdout, the last peak read in bytes, `None` without /proc).
+fn run_with_peak(args: &[&str]) -> (i32, String, Option<u64>) {
+    use std::io::Read;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_microkin"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let status_file = format!("/proc/{}/status", child.id());
+    let mut peak = None;
+    let status = loop {
+        if let Ok(text) = std::fs::read_to_string(&status_file) {
+            let kb = text
+                .lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<u64>().ok());
+            if let Some(kb) = kb {
+                peak = Some(kb * 1024);
+            }
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    };
+    let mut stdout = String::new();
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut stdout)
+        .unwrap();
+    (status.code().unwrap_or(-1), stdout, peak)
+}
+
+/// Regression: `fit arcs` on 100 000 points allocated n² (80 GB) and aborted (and 1 000
+/// points took 32 s). Now within 100 MB; the time is in the README's benchmark table.
+#[test]
+fn a_hundred_thousand_points_fit_within_100_mb() {
+    let env = TestEnv::new();
+    let mut csv = String::from("x,y\n");
+    let n = 100_000;
+    for i in 0..n {
+        let s = 60.0 * f64::from(i) / f64::from(n - 1);
+        let wiggle = 0.01 * (0.37 * f64::from(i)).sin();
+        let (x, y) = if s <= 20.0 {
+            (s, wiggle)
+        } else {
+            let u = 0.04 * (s - 20.0);
+            (20.0 + u.sin() / 0.04, (1.0 - u.cos()) / 0.04 + wiggle)
+        };
+        csv.push_str(&format!("{x},{y}\n"));
+    }
+    let file = env.write("big.csv", csv);
+    let (status, stdout, peak) = run_with_peak(&["fit", "arcs", file.to_str().unwrap(), "--json"]);
+    assert_eq!(status, 0);
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let sections = json["sections"].as_array().unwrap();
+    assert_eq!(sections.len(), 2, "{json}");
+    assert!((sections[1]["curvature"].as_f64().unwrap() - 0.04).abs() < 1e-4);
+    if let Some(peak) = peak {
+        assert!(peak < 100 << 20, "peak resident {} MB", peak >> 20);
+    }
+}

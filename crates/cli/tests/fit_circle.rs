@@ -260,3 +260,21 @@ fn robust_with_an_algebraic_method_is_refused() {
     ])
     .assert_input_error(&["--robust", "kasa"]);
 }
+
+/// Regression: 20 identical 2-D points gave radius 3e-16 (exit 0), and Kåsa on identical
+/// points said "collinear"; both must be exit 2 "all points are equal", for every method.
+#[test]
+fn twenty_identical_points_are_all_equal_for_every_method() {
+    let env = TestEnv::new();
+    let text = format!("x,y\n{}", "1.1,2.2\n".repeat(20));
+    let same = env.write("same20.csv", text);
+    for method in ["kasa", "pratt", "taubin", "hyper", "geometric"] {
+        let out = env.run(&["fit", "circle", same.to_str().unwrap(), "--method", method]);
+        out.assert_input_error(&["same20.csv", "all points are equal"]);
+        assert!(!out.stderr.contains("collinear"), "{method}: {out:?}");
+    }
+    env.run(&["fit", "circle", same.to_str().unwrap(), "--robust"])
+        .assert_input_error(&["all points are equal"]);
+    env.run(&["fit", "arcs", same.to_str().unwrap()])
+        .assert_input_error(&["all points are equal"]);
+}

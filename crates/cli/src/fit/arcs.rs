@@ -199,6 +199,17 @@ pub(crate) fn fit_arcs_text(
     request: ArcsRequest,
     scale: &ScaleArgs,
 ) -> Result<(ArcsReport, String, Vec<String>), Failure> {
+    fit_arcs_points(name, text, request, scale, true)
+}
+
+/// Fits the points; the SVG (empty unless `plot`) costs more than the fit on large files.
+fn fit_arcs_points(
+    name: &str,
+    text: &str,
+    request: ArcsRequest,
+    scale: &ScaleArgs,
+    plot: bool,
+) -> Result<(ArcsReport, String, Vec<String>), Failure> {
     let factor = scale.factor()?;
     let minimum = match request.sections {
         Sections::Fixed(k) => (3 * k).max(2 * k + 2),
@@ -258,12 +269,16 @@ pub(crate) fn fit_arcs_text(
         scale: factor,
         normal: plane.map(|p| p.normal.into()),
     };
-    let svg = plot::arcs_figure(
-        &format!("fit arcs: {name}"),
-        &found.points,
-        fit,
-        plane.is_some(),
-    );
+    let svg = if plot {
+        plot::arcs_figure(
+            &format!("fit arcs: {name}"),
+            &found.points,
+            fit,
+            plane.is_some(),
+        )
+    } else {
+        String::new()
+    };
     Ok((report, svg, warnings))
 }
 
@@ -282,7 +297,8 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
         robust: args.robust,
         min_length: args.min_length,
     };
-    let (report, svg, warnings) = fit_arcs_text(&name, &text, request, &args.scale)?;
+    let (report, svg, warnings) =
+        fit_arcs_points(&name, &text, request, &args.scale, args.svg.is_some())?;
     for warning in &warnings {
         eprintln!("warning: {warning}");
     }

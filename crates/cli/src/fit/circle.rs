@@ -188,13 +188,25 @@ pub(crate) struct CircleOutcome {
     pub(crate) warnings: Vec<String>,
 }
 
-/// Fits the points of CSV `text` (file or fixture `name`).
+/// Fits the points of CSV `text` (file or fixture `name`), with the SVG.
 pub(crate) fn fit_circle_text(
     name: &str,
     text: &str,
     method: Method,
     scale: &ScaleArgs,
     robust: bool,
+) -> Result<CircleOutcome, Failure> {
+    fit_circle_points(name, text, method, scale, robust, true)
+}
+
+/// Fits the points; the SVG (empty unless `plot`) costs more than the fit on large files.
+fn fit_circle_points(
+    name: &str,
+    text: &str,
+    method: Method,
+    scale: &ScaleArgs,
+    robust: bool,
+    plot: bool,
 ) -> Result<CircleOutcome, Failure> {
     let factor = scale.factor()?;
     let points = points::parse(name, text, scale, 3)?;
@@ -250,13 +262,17 @@ pub(crate) fn fit_circle_text(
     }
     let report = report(&fit, plane.as_ref(), factor, outliers.clone());
     let title = format!("fit circle ({}): {name}", fit.method.name());
-    let svg = plot::circle_figure(
-        &title,
-        &flat,
-        &fit,
-        outliers.as_deref().unwrap_or(&[]),
-        plane.is_some(),
-    );
+    let svg = if plot {
+        plot::circle_figure(
+            &title,
+            &flat,
+            &fit,
+            outliers.as_deref().unwrap_or(&[]),
+            plane.is_some(),
+        )
+    } else {
+        String::new()
+    };
     Ok(CircleOutcome {
         report,
         svg,
@@ -327,7 +343,8 @@ pub(crate) fn run(args: &CircleArgs) -> Result<(), Failure> {
             method.name()
         )));
     }
-    let outcome = fit_circle_text(&name, &text, method, &args.scale, args.robust)?;
+    let plot = args.svg.is_some();
+    let outcome = fit_circle_points(&name, &text, method, &args.scale, args.robust, plot)?;
     for warning in &outcome.warnings {
         eprintln!("warning: {warning}");
     }

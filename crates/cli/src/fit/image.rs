@@ -225,8 +225,7 @@ fn tube_options(
                 return Err(Failure::input(format!(
                     "{a} and {b} are the same point ({}, {}): give the tube's base and tip \
                      (or drop both to find the tube automatically)",
-                    q[0],
-                    q[1]
+                    q[0], q[1]
                 )));
             }
         }

@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use super::arcs::Sections;
 use super::image::BreakAtArg;
-use crate::printer::{Report, Table, num};
+use crate::printer::num;
 
 /// Where lengths come from.
 #[derive(Debug, Clone, Copy)]
@@ -21,134 +21,134 @@ pub(crate) enum Scale {
 
 /// One section in JSON: in `unit`, and in pixels.
 #[derive(Debug, Serialize)]
-struct SectionReport {
+pub(super) struct SectionReport {
     /// First and last kept point (0-based rows of `--points-out`).
-    first: usize,
-    last: usize,
+    pub(super) first: usize,
+    pub(super) last: usize,
     /// In `unit`⁻¹, signed in the image frame (positive turning clockwise on screen).
-    curvature: f64,
-    curvature_std: Option<f64>,
+    pub(super) curvature: f64,
+    pub(super) curvature_std: Option<f64>,
     /// In `unit`.
-    length: f64,
+    pub(super) length: f64,
     /// Arc length of the section's start from the first kept point, and its σ: the
     /// breakpoint's uncertainty along the tube (`null` for the first section).
-    start: f64,
-    start_std: Option<f64>,
+    pub(super) start: f64,
+    pub(super) start_std: Option<f64>,
     /// The section starts at a junction seen in the image.
-    start_at_junction: bool,
+    pub(super) start_at_junction: bool,
     /// Median tube width over the section.
-    width: f64,
-    curvature_px: f64,
-    curvature_std_px: Option<f64>,
-    length_px: f64,
-    start_px: f64,
-    start_std_px: Option<f64>,
-    width_px: f64,
+    pub(super) width: f64,
+    pub(super) curvature_px: f64,
+    pub(super) curvature_std_px: Option<f64>,
+    pub(super) length_px: f64,
+    pub(super) start_px: f64,
+    pub(super) start_std_px: Option<f64>,
+    pub(super) width_px: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
-    curvature_per_m: Option<f64>,
+    pub(super) curvature_per_m: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    curvature_std_per_m: Option<f64>,
+    pub(super) curvature_std_per_m: Option<f64>,
 }
 
 /// One junction in JSON.
 #[derive(Debug, Serialize)]
-struct JunctionReport {
+pub(super) struct JunctionReport {
     /// Arc length from the first kept point (`unit`) and its σ.
-    arc_length: f64,
-    arc_length_std: f64,
+    pub(super) arc_length: f64,
+    pub(super) arc_length_std: f64,
     /// Pixels.
-    point: [f64; 2],
+    pub(super) point: [f64; 2],
     /// Median widths before and after (`unit`).
-    width_before: f64,
-    width_after: f64,
-    arc_length_px: f64,
-    width_before_px: f64,
-    width_after_px: f64,
+    pub(super) width_before: f64,
+    pub(super) width_after: f64,
+    pub(super) arc_length_px: f64,
+    pub(super) width_before_px: f64,
+    pub(super) width_after_px: f64,
     /// Significance of the appearance step.
-    z: f64,
+    pub(super) z: f64,
     /// A section breaks here (the curvature agrees).
-    sections_break: bool,
+    pub(super) sections_break: bool,
 }
 
 #[derive(Debug, Serialize)]
-struct PerspectiveReport {
+pub(super) struct PerspectiveReport {
     /// Relative change of each pitch across the grid, along the other axis.
-    pitch_change: [f64; 2],
+    pub(super) pitch_change: [f64; 2],
     /// Relative change of each pitch from one cell to the next (≥ 3 lines).
-    cell_change: [Option<f64>; 2],
+    pub(super) cell_change: [Option<f64>; 2],
     /// The largest relative change of the largest curvature that the perspective can
     /// cause; the points are not corrected.
-    curvature_effect: f64,
-    corrected: bool,
+    pub(super) curvature_effect: f64,
+    pub(super) corrected: bool,
 }
 
 /// The grid in JSON.
 #[derive(Debug, Serialize)]
-struct GridReport {
+pub(super) struct GridReport {
     /// Along x (vertical lines) and along y (horizontal lines), pixels.
-    pitch_px: [f64; 2],
-    pitch_px_std: [f64; 2],
+    pub(super) pitch_px: [f64; 2],
+    pub(super) pitch_px_std: [f64; 2],
     /// The pitch given, in `unit`.
-    pitch: f64,
+    pub(super) pitch: f64,
     /// `unit` per pixel (from the inverse-variance mean of the two pitches).
-    scale: f64,
-    unit: &'static str,
-    lines: [usize; 2],
+    pub(super) scale: f64,
+    pub(super) unit: &'static str,
+    pub(super) lines: [usize; 2],
     /// `(p_x − p_y)/p̄` and its σ.
-    anisotropy: f64,
-    anisotropy_std: f64,
-    perspective: PerspectiveReport,
+    pub(super) anisotropy: f64,
+    pub(super) anisotropy_std: f64,
+    pub(super) perspective: PerspectiveReport,
 }
 
 #[derive(Debug, Serialize)]
-struct CandidateReport {
-    sections: usize,
-    bic: Option<f64>,
-    rejected: Option<String>,
+pub(super) struct CandidateReport {
+    pub(super) sections: usize,
+    pub(super) bic: Option<f64>,
+    pub(super) rejected: Option<String>,
 }
 
 /// What `fit image` prints.
 #[derive(Debug, Serialize)]
 pub(crate) struct ImageReport {
-    image: String,
-    width: usize,
-    height: usize,
+    pub(super) image: String,
+    pub(super) width: usize,
+    pub(super) height: usize,
     /// The end points were found automatically (no --from/--to).
-    automatic: bool,
-    from: [f64; 2],
-    to: [f64; 2],
-    via: Vec<[f64; 2]>,
+    pub(super) automatic: bool,
+    pub(super) from: [f64; 2],
+    pub(super) to: [f64; 2],
+    pub(super) via: Vec<[f64; 2]>,
     /// Kept points (the fitted ones).
-    points: usize,
+    pub(super) points: usize,
     /// Refined centreline points before the weak/ambiguous filter.
-    traced: usize,
+    pub(super) traced: usize,
     /// Refined points dropped as weak or ambiguous.
-    dropped: usize,
+    pub(super) dropped: usize,
     /// Resampled points removed as outliers of the fit (more than 4 robust σ off).
-    outliers: usize,
+    pub(super) outliers: usize,
     /// Spacing of the kept points (px).
-    spacing: f64,
+    pub(super) spacing: f64,
     /// Tube width estimated from the ridge scale, 2σ (px).
-    tube_width: f64,
-    sections: Vec<SectionReport>,
-    junctions: Vec<JunctionReport>,
+    pub(super) tube_width: f64,
+    pub(super) sections: Vec<SectionReport>,
+    pub(super) junctions: Vec<JunctionReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    grid: Option<GridReport>,
+    pub(super) grid: Option<GridReport>,
     /// `auto` or `fixed`.
-    chosen: &'static str,
-    break_at: &'static str,
-    candidates: Vec<CandidateReport>,
+    pub(super) chosen: &'static str,
+    pub(super) break_at: &'static str,
+    pub(super) candidates: Vec<CandidateReport>,
     /// `px`, or the grid's or the reference's unit.
-    unit: &'static str,
+    pub(super) unit: &'static str,
     /// Length of one pixel in `unit`.
-    scale: f64,
+    pub(super) scale: f64,
     /// Metres per `unit` (`null` for pixels).
-    metres_per_unit: Option<f64>,
+    pub(super) metres_per_unit: Option<f64>,
     /// Orthogonal residuals of the kept points (px).
-    rms_residual: f64,
-    max_residual: f64,
+    pub(super) rms_residual: f64,
+    pub(super) max_residual: f64,
     /// √τ, the factor applied to the fitter's σ for correlated neighbouring points.
-    sigma_inflation: f64,
+    pub(super) sigma_inflation: f64,
 }
 
 impl ImageReport {
@@ -359,123 +359,5 @@ fn grid_report(g: &Grid, pitch: f64, unit: &'static str, scale: f64, largest: f6
             },
             corrected: false,
         },
-    }
-}
-
-impl Report for ImageReport {
-    fn human(&self, out: &mut String) {
-        if self.automatic {
-            out.push_str(&format!(
-                "automatic: no --from/--to, so the whole visible tube was followed, \
-                 from ({}, {}) to ({}, {})\n",
-                num(self.from[0], 4),
-                num(self.from[1], 4),
-                num(self.to[0], 4),
-                num(self.to[1], 4)
-            ));
-        }
-        out.push_str(&format!(
-            "fit image {}: {} sections ({}) through {} kept points of {} traced \
-             ({} dropped, {} outliers), tube ≈ {} px wide\n\n",
-            self.image,
-            self.sections.len(),
-            if self.chosen == "auto" {
-                "the significant ones of least BIC"
-            } else {
-                "as asked"
-            },
-            self.points,
-            self.traced,
-            self.dropped,
-            self.outliers,
-            num(self.tube_width, 2)
-        ));
-        let u = self.unit;
-        let headers = [
-            "section".to_owned(),
-            "points".to_owned(),
-            format!("curvature (1/{u})"),
-            "± σ".to_owned(),
-            format!("length ({u})"),
-            format!("start ({u})"),
-            "± σ".to_owned(),
-            format!("width ({u})"),
-        ];
-        let refs: Vec<&str> = headers.iter().map(String::as_str).collect();
-        let mut table = Table::new(&refs);
-        for (j, s) in self.sections.iter().enumerate() {
-            table.row(vec![
-                j.to_string(),
-                format!("{}–{}", s.first, s.last),
-                num(s.curvature, 5),
-                s.curvature_std.map_or("–".to_owned(), |v| num(v, 2)),
-                num(s.length, 5),
-                num(s.start, 5),
-                s.start_std.map_or("–".to_owned(), |v| num(v, 2)),
-                num(s.width, 3),
-            ]);
-        }
-        table.render(out);
-        if self.metres_per_unit.is_some() {
-            let per_m: Vec<String> = self
-                .sections
-                .iter()
-                .filter_map(|s| s.curvature_per_m.map(|v| num(v, 4)))
-                .collect();
-            out.push_str(&format!("curvature (1/m): {}\n", per_m.join(", ")));
-        }
-        out.push_str(&format!(
-            "\njunctions (width or colour steps along the tube): {}\n",
-            self.junctions.len()
-        ));
-        for j in &self.junctions {
-            out.push_str(&format!(
-                "  at {} ± {} {u} ({}, {}): width {} → {} {u}, z = {}, {}\n",
-                num(j.arc_length, 5),
-                num(j.arc_length_std, 2),
-                num(j.point[0], 4),
-                num(j.point[1], 4),
-                num(j.width_before, 3),
-                num(j.width_after, 3),
-                num(j.z, 3),
-                if j.sections_break {
-                    "sections break here"
-                } else {
-                    "no break (the curvature does not differ, or too near an end)"
-                }
-            ));
-        }
-        if let Some(g) = &self.grid {
-            out.push_str(&format!(
-                "\ngrid: pitch {} ± {} px along x, {} ± {} px along y ({} and {} lines); \
-                 {} {} = {} px, scale {} {}/px; pixels square within {} ± {} %\n",
-                num(g.pitch_px[0], 5),
-                num(g.pitch_px_std[0], 2),
-                num(g.pitch_px[1], 5),
-                num(g.pitch_px_std[1], 2),
-                g.lines[0],
-                g.lines[1],
-                num(g.pitch, 4),
-                g.unit,
-                num(g.pitch / g.scale, 5),
-                num(g.scale, 4),
-                g.unit,
-                num(100.0 * g.anisotropy, 2),
-                num(100.0 * g.anisotropy_std, 2)
-            ));
-            out.push_str(&format!(
-                "perspective: the pitch changes by {} % (x) and {} % (y) across the grid; \
-                 not corrected: it changes the curvature by at most {} %\n",
-                num(100.0 * g.perspective.pitch_change[0], 2),
-                num(100.0 * g.perspective.pitch_change[1], 2),
-                num(100.0 * g.perspective.curvature_effect, 2)
-            ));
-        }
-        out.push_str(&format!(
-            "\nresidual RMS {} px, max {} px; σ includes ×{} for correlated neighbours\n",
-            num(self.rms_residual, 3),
-            num(self.max_residual, 3),
-            num(self.sigma_inflation, 3)
-        ));
     }
 }

@@ -3,6 +3,7 @@
 mod arcs;
 mod circle;
 mod image;
+mod image_human;
 mod image_plot;
 mod image_report;
 mod plot;
