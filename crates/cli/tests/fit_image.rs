@@ -70,7 +70,7 @@ fn ends(scene: &TubeScene) -> (String, String) {
 }
 
 fn f(v: &Value, key: &str) -> f64 {
-    v[key].as_f64().unwrap_or_else(|| panic!("{key} in {v}"))
+    v[key].as_f64().expect(key)
 }
 
 #[test]

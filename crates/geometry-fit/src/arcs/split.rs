@@ -98,8 +98,8 @@ pub(super) fn best_cuts(
     // best[j][i]: least cost of j + 1 ranges covering points[..candidates[i]]
     let mut best = vec![f64::INFINITY; k * m];
     let mut from = vec![0_usize; k * m];
-    for i in 1..m {
-        best[i] = cost(0, i);
+    for (i, b) in best.iter_mut().enumerate().take(m).skip(1) {
+        *b = cost(0, i);
     }
     for j in 1..k {
         for i in 1..m {

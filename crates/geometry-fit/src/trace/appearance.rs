@@ -341,8 +341,7 @@ fn step_test(
     let mut aty = [Vector3::zeros(); 4];
     let mut yy = [0.0_f64; 4];
     let mut count = [0_usize; 2];
-    for i in j - window..j + window {
-        let s = &samples[i];
+    for (i, s) in samples.iter().enumerate().take(j + window).skip(j - window) {
         let u = i as f64 - j as f64 + 0.5;
         if !s.valid || u.abs() <= GUARD as f64 {
             continue;
