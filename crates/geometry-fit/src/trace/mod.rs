@@ -1,5 +1,5 @@
-//! Tracing a thin tube in a camera image: the centreline as ordered sub-pixel points, ready
-//! for the arc fitter.
+//! Measuring a thin tube in a camera image: the centreline as ordered sub-pixel points, its
+//! appearance and junctions, the background grid, and the sections.
 //!
 //! The pipeline, one file per stage:
 //!
@@ -19,7 +19,16 @@
 //!    response maximum (parabola through the logarithm of three samples along the normal),
 //!    points where the ridge is weak or ambiguous (crossing lines, a normal at odds with the
 //!    path) are dropped, and the kept runs are resampled at equal arc-length spacing.
-//! 5. [`find_tube`] (`auto.rs`): without waypoints, the longest coherent curved ridge.
+//! 5. [`find_tube`] (`auto.rs`): without waypoints, the longest coherent curved ridge;
+//!    [`follow_tube`] (`follow.rs`) follows it to the whole visible tube.
+//! 6. [`sample_appearance`] and [`find_junctions`] (`appearance.rs`): the tube's width and
+//!    colour along the centreline, and the steps where one tube ends and the next emerges.
+//! 7. [`detect_grid`] (`grid.rs`): the background grid's lines and pitch, the scale bar.
+//! 8. [`measure_tube`] (`measure.rs`): all of the above and the sections
+//!    ([`crate::fit_sections`]) in one call.
+//!
+//! [`TubeScene`] (`synthetic.rs`) renders synthetic images of known tubes for tests,
+//! benchmarks and the demo.
 //!
 //! Image coordinates are pixels: x to the right, y down, pixel centres at integer
 //! coordinates.
