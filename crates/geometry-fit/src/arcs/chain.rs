@@ -70,17 +70,6 @@ pub(super) const fn break_index(j: usize) -> usize {
     3 + 2 * j
 }
 
-/// The first section a parameter moves (the chain is built from its start).
-const fn first_moved(parameter: usize) -> usize {
-    if parameter < 2 {
-        0
-    } else if parameter % 2 == 0 {
-        (parameter - 2) / 2
-    } else {
-        (parameter - 3) / 2 + 1
-    }
-}
-
 impl Chain<'_> {
     /// Number of parameters, `2K + 1`.
     pub(super) fn parameters(&self) -> usize {
@@ -177,48 +166,73 @@ impl Chain<'_> {
     }
 
     /// The normal equations `JᵀJ` (row-major, `free.len()`²) and `Jᵀr` over the free
-    /// parameters at `p`, with the assignment held, by forward differences, into `normal`;
-    /// nothing is allocated.
+    /// parameters at `p` (whose starts are `starts`), with the assignment held, into
+    /// `normal`; nothing is allocated. The chain's part is by forward differences, on the
+    /// K section starts only: `D_j = ∂(P_j, θ_j, κ_j)/∂p`. The point's part is analytic:
+    /// with `w = x − P`, `F = κ|w|²/2 − n·w`, `Q = √(1 + 2κF)` (so `dδ/dF = 1/Q`),
+    ///
+    /// ```text
+    /// ∂δ/∂P = (n − κw)/Q,   ∂δ/∂θ = (t·w)/Q,   ∂δ/∂κ = (|w|² − δ²)/(2Q),
+    /// ```
+    ///
+    /// and each row is `∂δ/∂(P, θ, κ) · D_j`: one square root per point, whatever the
+    /// number of parameters.
     pub(super) fn normal_equations(
         &self,
         p: &mut [f64],
         free: &[usize],
-        assignment: &[usize],
-        residuals: &[f64],
+        starts: &[Start],
+        fit: (&[usize], &[f64]),
         normal: &mut Normal,
     ) {
+        let (assignment, residuals) = fit;
         let (k, m) = (self.k, free.len());
         let Normal {
             perturbed,
+            chain,
             jtj,
             jtr,
         } = normal;
-        let mut steps = [0.0_f64; MAX_PARAMETERS];
         for (c, &index) in free.iter().enumerate() {
             let h = 1e-7 * (1.0 + p[index].abs());
             let saved = p[index];
             p[index] = saved + h;
             // the exact step representable in floating point
-            steps[c] = p[index] - saved;
+            let step = p[index] - saved;
             self.starts(p, &mut perturbed[c * k..(c + 1) * k]);
             p[index] = saved;
+            for j in 0..k {
+                let (a, b) = (&perturbed[c * k + j], &starts[j]);
+                chain[j * m + c] = [
+                    (a.point.x - b.point.x) / step,
+                    (a.point.y - b.point.y) / step,
+                    (a.heading - b.heading) / step,
+                    (a.curvature - b.curvature) / step,
+                ];
+            }
         }
         jtj.fill(0.0);
         jtr.fill(0.0);
         let mut row = [0.0_f64; MAX_PARAMETERS];
         for ((x, &j), &r) in self.local.iter().zip(assignment).zip(residuals) {
-            for (c, &index) in free.iter().enumerate() {
-                row[c] = if first_moved(index) <= j {
-                    (perturbed[c * k + j].distance(x) - r) / steps[c]
-                } else {
-                    0.0
-                };
+            let s = &starts[j];
+            let kappa = s.curvature;
+            let w = x - s.point;
+            let (w2, wn, wt) = (w.norm_squared(), w.dot(&s.normal), w.dot(&s.tangent));
+            let f = 0.5 * kappa * w2 - wn;
+            let inv_q = 1.0 / (1.0 + 2.0 * kappa * f).max(1e-24).sqrt();
+            let g = [
+                (s.normal.x - kappa * w.x) * inv_q,
+                (s.normal.y - kappa * w.y) * inv_q,
+                wt * inv_q,
+                0.5 * (w2 - r * r) * inv_q,
+            ];
+            let d = &chain[j * m..(j + 1) * m];
+            for (slot, dc) in row[..m].iter_mut().zip(d) {
+                *slot = g[0] * dc[0] + g[1] * dc[1] + g[2] * dc[2] + g[3] * dc[3];
             }
             for a in 0..m {
                 let ra = row[a];
-                if ra == 0.0 {
-                    continue;
-                }
                 jtr[a] += ra * r;
                 let line = &mut jtj[a * m..(a + 1) * m];
                 for (slot, &rb) in line[a..].iter_mut().zip(&row[a..m]) {
@@ -238,6 +252,8 @@ impl Chain<'_> {
 pub(super) struct Normal {
     /// The section starts of each perturbed parameter vector (`free × K`).
     pub(super) perturbed: Vec<Start>,
+    /// `∂(P_x, P_y, θ, κ)` of each section's start per free parameter (`K × free`).
+    pub(super) chain: Vec<[f64; 4]>,
     /// `JᵀJ`, row-major.
     pub(super) jtj: Vec<f64>,
     /// `Jᵀr`.
@@ -248,6 +264,7 @@ impl Normal {
     pub(super) fn new(free: usize, k: usize) -> Self {
         Self {
             perturbed: vec![Start::default(); free * k],
+            chain: vec![[0.0; 4]; free * k],
             jtj: vec![0.0; free * free],
             jtr: vec![0.0; free],
         }

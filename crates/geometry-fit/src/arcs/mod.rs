@@ -259,12 +259,20 @@ pub fn fit_arcs_with(points: &[Point2<f64>], options: &ArcsOptions) -> Result<Ar
     // long. The split's ranges are independent circles, so a short end range that one
     // circle fits closely can win the split and leave the tangent-continuous chain in a
     // poor local minimum; the longer ranges guard against it. The better fit is kept.
-    let floor = (local.len() / (4 * k)).max(min_points);
-    let mut starts = vec![best_cuts(&prefix, local.len(), k, &forced, min_points)];
-    if floor > min_points {
-        starts.push(best_cuts(&prefix, local.len(), k, &forced, floor));
+    let n = local.len();
+    let floor = (n / (4 * k)).max(min_points);
+    let first = best_cuts(&prefix, n, k, &forced, min_points);
+    // (when every range of the best split is that long already, it is the best of those)
+    let short = first.as_ref().is_some_and(|cuts| {
+        let mut bounds = vec![0];
+        bounds.extend_from_slice(cuts);
+        bounds.push(n);
+        bounds.windows(2).any(|w| w[1] - w[0] < floor)
+    });
+    let mut starts = vec![first];
+    if short {
+        starts.push(best_cuts(&prefix, n, k, &forced, floor));
     }
-    starts.dedup();
     let mut solution: Option<solve::Solution> = None;
     for cuts in starts.into_iter().flatten() {
         let p = initial(&local, &cuts, &fixed)?;

@@ -48,7 +48,7 @@ pub(super) fn levenberg_marquardt(
     let mut iterations = 0;
     for iteration in 1..=MAX_ITERATIONS {
         iterations = iteration;
-        chain.normal_equations(&mut p, free, &assignment, &r, &mut normal);
+        chain.normal_equations(&mut p, free, &starts, (&assignment, &r), &mut normal);
         let (jtj, jtr) = (&normal.jtj, &normal.jtr);
         let gradient = jtr.iter().fold(0.0_f64, |g, v| g.max(v.abs()));
         if gradient <= 1e-14 * (1.0 + rss.sqrt()) {
@@ -121,7 +121,7 @@ pub(super) fn levenberg_marquardt(
         }
     }
     // the normal matrix at the solution, for the covariance
-    chain.normal_equations(&mut p, free, &assignment, &r, &mut normal);
+    chain.normal_equations(&mut p, free, &starts, (&assignment, &r), &mut normal);
     Solution {
         p,
         starts,
