@@ -6,11 +6,10 @@
 //! background grid as a scale bar) or `--reference` (two points a known distance apart)
 //! give lengths and curvatures in a length unit.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use geometry_fit::{BreakAt, ColorImage, GridOptions, Polarity, TubeOptions, measure_tube};
-use image::ImageReader;
 
 use super::arcs::{Sections, parse_sections};
 use super::image_plot::figure;
@@ -113,7 +112,7 @@ pub(crate) struct ImageArgs {
 /// Runs `fit image`.
 pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
-    let rgb = load_image(&args.file)?;
+    let rgb = load::image(&args.file)?;
     let scale = scale_of(args)?;
     if args.tube_ron.is_some() && scale.is_none() {
         return Err(Failure::input(
@@ -318,34 +317,6 @@ fn demo_scene() -> geometry_fit::TubeScene {
         noise: 0.02,
         seed: 7,
     }
-}
-
-/// Reads and decodes the image, as 8-bit RGB.
-fn load_image(path: &Path) -> Result<image::RgbImage, Failure> {
-    let name = path.display();
-    let reader = ImageReader::open(path)
-        .map_err(|err| Failure::input(format!("{name}: cannot read the image: {err}")))?
-        .with_guessed_format()
-        .map_err(|err| Failure::input(format!("{name}: cannot read the image: {err}")))?;
-    if reader.format().is_none() {
-        return Err(Failure::input(format!(
-            "{name}: not a PNG, JPEG or BMP image (unrecognised content)"
-        )));
-    }
-    let decoded = reader.decode().map_err(|err| {
-        Failure::input(format!(
-            "{name}: cannot decode the image ({err}); expected PNG, JPEG or BMP"
-        ))
-    })?;
-    let rgb = decoded.to_rgb8();
-    if rgb.width() < 8 || rgb.height() < 8 {
-        return Err(Failure::input(format!(
-            "{name}: the image is {}×{} pixels; at least 8×8 is needed",
-            rgb.width(),
-            rgb.height()
-        )));
-    }
-    Ok(rgb)
 }
 
 /// A pixel point from an option, inside the image.

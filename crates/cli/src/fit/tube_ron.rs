@@ -83,7 +83,7 @@ pub(crate) fn tube_ron(
              the first kept point{}; width {} m; precurvature = |κ| × {} (the stiffness of \
              the tubes present over their own)\n",
             num(curvature, 5),
-            num(curvature_std, 2),
+            finite(curvature_std, 2),
             num(length, 5),
             num(s.length * scale, 5),
             num(start, 5),
@@ -91,7 +91,7 @@ pub(crate) fn tube_ron(
                 " (± {} {unit})",
                 num(v * scale, 2)
             )),
-            num(width, 3),
+            finite(width, 3),
             num(share, 4)
         ));
         text.push_str(&format!(
@@ -118,4 +118,13 @@ pub(crate) fn tube_ron(
         ))
     })?;
     Ok(text)
+}
+
+/// `num`, or `–` for a value that was not determined (the output writer refuses NaN).
+fn finite(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        num(v, digits)
+    } else {
+        "–".to_owned()
+    }
 }
