@@ -2,13 +2,17 @@
 //! section, a pink 4-px one, a grid of pitch 230 px, blur and noise; geometry-fit's
 //! `TubeScene`): the measurement from two clicks (contrast map, 5-scale ridge, minimal
 //! path, refinement, appearance and junctions, the section rule; target ≤ 200 ms), the
-//! same without clicks (the tube found and followed), and the grid alone.
+//! same without clicks (the tube found and followed), and the grid alone. The `_cpu` row
+//! times the measurement from clicks in this thread's CPU time (Linux
+//! `/proc/thread-self/schedstat`), which other processes sharing the cores inflate far less
+//! than wall time.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use geometry_fit::{
     GridOptions, SceneGrid, SceneSection, TubeOptions, TubeScene, detect_grid, measure_tube,
 };
+use std::time::{Duration, Instant};
 
 fn scene() -> TubeScene {
     TubeScene {
@@ -56,12 +60,31 @@ fn bench(c: &mut Criterion) {
     c.bench_function("fit_image/trace_and_fit_1024x768", |b| {
         b.iter(|| measure_tube(&image, &clicks).unwrap());
     });
+    c.bench_function("fit_image/trace_and_fit_1024x768_cpu", |b| {
+        b.iter_custom(|iterations| {
+            let (cpu, wall) = (thread_cpu(), Instant::now());
+            for _ in 0..iterations {
+                std::hint::black_box(measure_tube(&image, &clicks).unwrap());
+            }
+            match (cpu, thread_cpu()) {
+                (Some(start), Some(end)) => end.saturating_sub(start),
+                _ => wall.elapsed(),
+            }
+        });
+    });
     c.bench_function("fit_image/automatic_1024x768", |b| {
         b.iter(|| measure_tube(&image, &TubeOptions::default()).unwrap());
     });
     c.bench_function("fit_image/grid_1024x768", |b| {
         b.iter(|| detect_grid(&image, &GridOptions::default()).unwrap());
     });
+}
+
+/// CPU time of the calling thread so far (the first field of its schedstat, ns).
+fn thread_cpu() -> Option<Duration> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let nanos = text.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(nanos))
 }
 
 criterion_group! {

@@ -11,7 +11,10 @@
 //!   sections fitted to ordered points → [`ArcsFit`].
 //! - [`fit_sections`]: how many sections ordered, correlated points support, with
 //!   outlier removal, significance and breakpoint σ → [`SectionFit`].
-//! - Tube images: [`contrast_map`], [`ridge_map`], [`trace_centreline`], [`find_tube`].
+//! - Tube images: [`measure_tube`] (one call: trace, appearance, junctions, grid, sections →
+//!   [`TubeMeasurement`]), built from [`contrast_map`], [`ridge_map`], [`trace_centreline`],
+//!   [`find_tube`], [`follow_tube`], [`sample_appearance`], [`find_junctions`] and
+//!   [`detect_grid`]; [`TubeScene`] renders synthetic test images.
 //!
 //! Curves are [`Circle`]s: anchor point, heading and signed curvature, smooth through κ = 0.
 //! Lengths are in the caller's unit, curvatures in its inverse, angles in radians. Every

@@ -271,6 +271,25 @@ fn measure_profile(
 }
 
 /// The junctions along `samples` (from [`sample_appearance`]): see the module docs.
+///
+/// ```
+/// use geometry_fit::{find_junctions, sample_appearance, JunctionOptions, SceneSection, TubeScene};
+/// // a gold 8-px tube for 150 px, then a thinner pink one
+/// let gold = SceneSection { curvature: 0.0, length: 150.0, width: 8.0, colour: [0.9, 0.75, 0.3] };
+/// let pink = SceneSection { curvature: 0.0, length: 150.0, width: 4.5, colour: [0.8, 0.55, 0.55] };
+/// let scene = TubeScene {
+///     width: 320, height: 60, background: [0.2, 0.17, 0.16], bands: Vec::new(), grid: None,
+///     start: [10.0, 30.0], heading: 0.0, sections: vec![gold, pink],
+///     occluders: Vec::new(), blur: 1.0, noise: 0.02, seed: 3,
+/// };
+/// let points: Vec<[f64; 2]> = (0..=75).map(|i| scene.point_at(4.0 * i as f64)).collect();
+/// let samples = sample_appearance(&scene.render(), &points, 4.0, 12.0);
+/// let junctions = find_junctions(&samples, &JunctionOptions::default());
+/// assert_eq!(junctions.len(), 1);
+/// let j = &junctions[0];
+/// assert!((j.arc_length - 150.0).abs() < 2.0 * 8.0);
+/// assert!(j.width_before > 1.2 * j.width_after);
+/// ```
 pub fn find_junctions(samples: &[AppearanceSample], options: &JunctionOptions) -> Vec<Junction> {
     let valid: Vec<&AppearanceSample> = samples.iter().filter(|s| s.valid).collect();
     if valid.len() < 20 {
