@@ -82,7 +82,7 @@ impl Loader {
         }
         let text = load::text_from_bytes(name, bytes.to_vec(), "text")?;
         match self {
-            Self::Robot => ctr::robot_from_ron(name, &text).map(drop),
+            Self::Robot => ctr::RobotInput::parse(name, &text).map(drop),
             Self::Arcs => ctr::arcs_from_ron(name, &text).map(drop),
             Self::HexapodGeometry => hexapod::geometry_from_ron(name, &text).map(drop),
             Self::Points => {
@@ -97,7 +97,7 @@ impl Loader {
                 let table = CsvTable::parse(name, &text, "calibration measurements")?;
                 hexapod::measurements_from_table(&table).map(drop)
             }
-            Self::Obj => ctr::parse_obj(name, &text).map(drop),
+            Self::Obj => ctr::parse_obstacles(name, &text).map(drop),
             Self::Image => Ok(()),
         }
     }

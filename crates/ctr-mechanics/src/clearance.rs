@@ -32,7 +32,7 @@
 //!     poisson_ratio: 0.3, straight_length: 0.1, curved_length: 0.0, curvature: 0.0,
 //!     density: None };
 //! let robot = Robot::new(vec![tube]).unwrap();
-//! let actuation = Actuation { rotations: vec![0.0], translations: vec![-0.05] };
+//! let actuation = Actuation::new(&[0.0], &[-0.05]).unwrap();
 //! let backbone = BendingShape::new(&robot, &actuation).unwrap().backbone(4);
 //! // A wall x = 0.01 beside the straight robot (0 ≤ z ≤ 0.05).
 //! let wall = Obstacles::new(
@@ -50,6 +50,10 @@ use parry3d::partitioning::BvhNode;
 use parry3d::shape::TriMesh;
 
 use crate::{Actuation, BackbonePoint, MechanicsError, Robot};
+
+/// The largest obstacle coordinate accepted (m): a mesh beyond ±1000 km is not in the
+/// robot's frame (and squared distances of coordinates near f64's range overflow).
+pub const MAX_COORDINATE: f64 = 1e6;
 
 /// A triangle is degenerate when twice its area is below this fraction of its longest
 /// edge squared (its height is below ~1e-12 of its longest edge).
@@ -100,7 +104,7 @@ pub fn outer_tube_at(robot: &Robot, actuation: &Actuation, s: f64) -> Option<(us
     robot
         .tubes()
         .iter()
-        .zip(&actuation.translations)
+        .zip(actuation.translations())
         .position(|(tube, &beta)| beta <= s && s < beta + tube.length())
         .and_then(|i| {
             robot
@@ -111,8 +115,9 @@ pub fn outer_tube_at(robot: &Robot, actuation: &Actuation, s: f64) -> Option<(us
 }
 
 impl Obstacles {
-    /// Validates the mesh (at least one triangle, finite vertices, indices in range,
-    /// non-degenerate triangles) and builds its bounding-volume hierarchy.
+    /// Validates the mesh (at least one triangle, finite vertices within
+    /// ±[`MAX_COORDINATE`] m, indices in range, non-degenerate triangles) and builds its
+    /// bounding-volume hierarchy.
     pub fn new(
         vertices: Vec<Point3<f64>>,
         triangles: Vec<[u32; 3]>,
@@ -123,8 +128,10 @@ impl Obstacles {
             });
         }
         for (vertex, p) in vertices.iter().enumerate() {
-            if let Some(axis) = (0..3).find(|&k| !p[k].is_finite()) {
-                return Err(MechanicsError::NonFiniteVertex {
+            if let Some(axis) =
+                (0..3).find(|&k| !(p[k].is_finite() && p[k].abs() <= MAX_COORDINATE))
+            {
+                return Err(MechanicsError::InvalidVertex {
                     vertex,
                     axis,
                     value: p[axis],
@@ -417,13 +424,8 @@ mod tests {
     /// pairs, near and crossing ones included.
     #[test]
     fn segment_triangle_matches_gjk() {
-        let mut state = 11u64;
-        let mut uniform = |lo: f64, hi: f64| {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1);
-            lo + (hi - lo) * ((state >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut rng = microkin_rng::SplitMix64::new(11);
+        let mut uniform = |lo: f64, hi: f64| rng.uniform(lo, hi);
         let mut crossing = 0;
         for _ in 0..5000 {
             let mut point =

@@ -19,20 +19,27 @@
 //! assert_eq!(shape.sections().len(), 2); // 0.05 m straight, then 0.05 m curved
 //! ```
 
+mod accuracy;
 mod backbone;
+mod batch;
 mod bending;
 mod breakpoints;
 mod clearance;
 mod coefficients;
+mod equilibria;
 mod error;
 mod ik;
 mod jacobian;
 mod loaded;
 mod loaded_jacobian;
 mod low_discrepancy;
+mod model;
+mod obj;
 mod ode;
 mod robot;
 mod sections;
+mod shape;
+mod shooting;
 mod stability;
 mod torsion;
 mod torsion_jacobian;
@@ -41,27 +48,49 @@ mod tube;
 mod uniqueness;
 mod workspace;
 
-pub use crate::backbone::*;
-pub use crate::bending::*;
-pub use crate::clearance::*;
-pub use crate::error::*;
-pub use crate::ik::*;
-pub use crate::jacobian::*;
-pub use crate::loaded::*;
-pub use crate::loaded_jacobian::*;
-pub use crate::low_discrepancy::*;
-pub use crate::ode::*;
-pub use crate::robot::*;
-pub use crate::sections::*;
-pub use crate::stability::*;
-pub use crate::torsion::*;
-pub use crate::torsion_jacobian::*;
-pub use crate::translation_box::*;
-pub use crate::tube::*;
+pub use crate::accuracy::{
+    ACCURATE_LOADED_TOLERANCE, ACCURATE_TORSION_TOLERANCE, Accuracy, ModelJacobian, tip_jacobian,
+};
+pub use crate::backbone::BackbonePoint;
+pub use crate::batch::{BatchResult, BatchSolver, MAX_RUN, RUNS};
+pub use crate::bending::{BendingShape, bending_tip};
+pub use crate::clearance::{Clearance, MAX_COORDINATE, Obstacles, outer_tube_at};
+pub use crate::equilibria::{Equilibria, MAX_EQUILIBRIA};
+pub use crate::error::MechanicsError;
+pub use crate::ik::{CLEARANCE_SAMPLES, IkOptions, IkSolution, IkTarget, InverseKinematics};
+pub use crate::jacobian::{
+    ActuationMatrix, MAX_ACTUATIONS, PrecurvatureMatrix, TipJacobian, bending_jacobian,
+};
+pub use crate::loaded::{
+    Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
+};
+pub use crate::loaded_jacobian::{LoadedJacobian, loaded_jacobian};
+pub use crate::low_discrepancy::{MAX_DIMENSION, PointSequence, Sequence};
+pub use crate::model::{ModelKind, Options};
+pub use crate::obj::ObjProblem;
+pub use crate::robot::{Actuation, Configuration, Robot};
+pub use crate::sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
+pub use crate::shape::{EquilibriumSummary, LoadedShape, Shape, ShapeSection, solve_shape};
+pub use crate::stability::{
+    PairStability, SCurvePoint, StabilityAnalysis, analyse_stability, anti_aligned_stability,
+    coupling, has_fold, lambda_critical, pair_stability, s_curve,
+};
+pub use crate::torsion::{
+    Equilibrium, TipAngleEvaluation, TorsionModel, TorsionOptions, TorsionSample, TorsionSolution,
+    TubeMatrix, TubeVector,
+};
+pub use crate::torsion_jacobian::torsion_jacobian;
+pub use crate::translation_box::TranslationBox;
+pub use crate::tube::{MAX_LENGTH, Tube};
 pub use crate::uniqueness::{
     CERTIFICATE_MARGIN_FLOOR, Certificate, UniquenessTest, uniqueness_certificate,
 };
-pub use crate::workspace::*;
+pub use crate::workspace::{
+    ActuationSpace, CloudClearance, Excluded, Extent, TipSample, VoxelVolume, Workspace,
+    WorkspaceSummary, default_voxel_size, write_cloud_csv, write_cloud_ply,
+};
+
+pub(crate) use crate::ode::{DormandPrince, System};
 
 /// The most tubes the fixed-size solvers hold.
 pub const MAX_TUBES: usize = 6;

@@ -93,11 +93,11 @@
 //!     youngs_modulus: 60e9, poisson_ratio: 0.3, straight_length: 0.05,
 //!     curved_length: 0.05, curvature, density: None };
 //! let robot = Robot::new(vec![tube(2.0e-3, 1.6e-3, 5.0), tube(1.5e-3, 1.1e-3, 5.0)]).unwrap();
-//! let actuation = Actuation { rotations: vec![0.0, 3.0], translations: vec![-0.02, -0.02] };
+//! let actuation = Actuation::new(&[0.0, 3.0], &[-0.02, -0.02]).unwrap();
 //! let test = UniquenessTest::new(&robot, &actuation);
 //! // λ ≈ 0.29 < λ* ≈ 0.86 (transmission 0.02 m + 0.03 m straight in front): snap-free
 //! assert!(test.every_rotation());
-//! assert!(test.certificate(&actuation.rotations).margin > 0.8);
+//! assert!(test.certificate(actuation.rotations()).margin > 0.8);
 //! ```
 
 mod enclosure;
@@ -194,7 +194,7 @@ impl UniquenessTest {
         for (i, tube) in robot.tubes().iter().enumerate().take(n) {
             test.torsional[i] = tube.torsional_stiffness();
             test.inverse_root_torsional[i] = 1.0 / test.torsional[i].sqrt();
-            test.transmission[i] = -actuation.translations.get(i).copied().unwrap_or(0.0);
+            test.transmission[i] = -actuation.translations().get(i).copied().unwrap_or(0.0);
         }
         for (j, (section, c)) in sections.as_slice().iter().zip(&coefficients).enumerate() {
             test.length[j] = section.length();
@@ -302,7 +302,7 @@ impl UniquenessTest {
 
 /// The certificate at `actuation` (which must have passed [`Robot::check`]).
 pub fn uniqueness_certificate(robot: &Robot, actuation: &Actuation) -> Certificate {
-    UniquenessTest::new(robot, actuation).certificate(&actuation.rotations)
+    UniquenessTest::new(robot, actuation).certificate(actuation.rotations())
 }
 
 /// γ = −1 everywhere: the bound for every rotation.

@@ -40,7 +40,6 @@ mod fit;
 mod frame;
 mod geometric;
 mod plane;
-mod rng;
 mod robust;
 mod sections;
 mod trace;
@@ -51,7 +50,7 @@ pub use crate::correlation::correlation_inflation;
 pub use crate::error::FitError;
 pub use crate::fit::{CircleFit, Method, Uncertainty, fit_circle};
 pub use crate::plane::{Plane, SpaceCircleFit, fit_circle_3d};
-pub use crate::rng::SplitMix64;
+pub use microkin_rng::SplitMix64;
 pub use crate::robust::{RobustFit, RobustOptions, fit_circle_robust};
 pub use crate::sections::{
     Candidate, Rejection, SectionCount, SectionFit, SectionOptions, fit_sections,

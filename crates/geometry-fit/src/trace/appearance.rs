@@ -12,7 +12,8 @@
 //!
 //! **Junctions.** The signals are the core colour (three channels) and ln(width). Around
 //! each sample s, over a window of ±`window` (a few tube widths) less a guard of ±2 px, each
-//! signal is fitted by least squares with a line plus a step at s, `y = a + b·u + Δ·H(u)`;
+//! signal is fitted by least squares with a line plus a step at s, `y = a + b·u + Δ·H(u)`
+//! (on the valid samples there, at least a quarter window on each side);
 //! the line absorbs gradual changes (a highlight sliding along the tube, a slow change of
 //! focus), so that only an abrupt change counts. Each channel's `z_c = Δ_c/SE(Δ_c)`; the
 //! step's significance is `z = √(Σ z_c²)/√τ`, τ the correlation time of the signals along
@@ -94,6 +95,8 @@ impl Default for JunctionOptions {
 
 /// Half-window of the guard around a step (px): the blurred transition.
 const GUARD: usize = 2;
+/// The fewest valid samples on either side of a step test.
+const MIN_SIDE: usize = 4;
 /// Profile step (px).
 const STEP: f64 = 0.5;
 /// A gap of the trace longer than this many point spacings may leave the tube (an
@@ -344,7 +347,6 @@ pub fn find_junctions(samples: &[AppearanceSample], options: &JunctionOptions) -
             continue;
         }
         out.push(junction(samples, &z, j, window));
-        let _ = 0;
     }
     out
 }
@@ -373,7 +375,9 @@ fn step_test(
             yy[c] += y * y;
         }
     }
-    if count[0] < window / 2 || count[1] < window / 2 {
+    // a quarter window a side: a junction just before a crossing of the trace (its
+    // samples not valid) is still tested, on the samples there are
+    if count[0] < MIN_SIDE.max(window / 4) || count[1] < MIN_SIDE.max(window / 4) {
         return None;
     }
     let inverse = ata.try_inverse()?;
