@@ -50,9 +50,9 @@ pub use crate::correlation::correlation_inflation;
 pub use crate::error::FitError;
 pub use crate::fit::{CircleFit, Method, Uncertainty, fit_circle};
 pub use crate::plane::{Plane, SpaceCircleFit, fit_circle_3d};
-pub use microkin_rng::SplitMix64;
 pub use crate::robust::{RobustFit, RobustOptions, fit_circle_robust};
 pub use crate::sections::{
     Candidate, Rejection, SectionCount, SectionFit, SectionOptions, fit_sections,
 };
+pub use microkin_rng::SplitMix64;
 pub use trace::*;
