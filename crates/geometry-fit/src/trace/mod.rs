@@ -23,7 +23,8 @@
 //!    [`follow_tube`] (`follow.rs`) follows it to the whole visible tube.
 //! 6. [`sample_appearance`] and [`find_junctions`] (`appearance.rs`): the tube's width and
 //!    colour along the centreline, and the steps where one tube ends and the next emerges.
-//! 7. [`detect_grid`] (`grid.rs`): the background grid's lines and pitch, the scale bar.
+//! 7. [`detect_grid`] (`grid/`: the lines in `mod.rs`, the pitch combs and perspective in
+//!    `comb.rs`): the background grid, the scale bar.
 //! 8. [`measure_tube`] (`measure.rs`): all of the above and the sections
 //!    ([`crate::fit_sections`]) in one call.
 //!
