@@ -45,6 +45,7 @@ mod torsion;
 mod torsion_jacobian;
 mod translation_box;
 mod tube;
+mod uniqueness;
 mod workspace;
 
 pub use crate::accuracy::{
@@ -81,6 +82,9 @@ pub use crate::torsion::{
 pub use crate::torsion_jacobian::torsion_jacobian;
 pub use crate::translation_box::TranslationBox;
 pub use crate::tube::Tube;
+pub use crate::uniqueness::{
+    CERTIFICATE_MARGIN_FLOOR, Certificate, UniquenessTest, uniqueness_certificate,
+};
 pub use crate::workspace::{
     ActuationSpace, CloudClearance, Excluded, Extent, TipSample, VoxelVolume, Workspace,
     WorkspaceSummary, default_voxel_size, write_cloud_csv, write_cloud_ply,
