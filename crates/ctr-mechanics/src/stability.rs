@@ -4,8 +4,12 @@
 //!
 //! Two tubes curved over an overlap L, θ = ψ₂ − ψ₁, obey θ'' = c·sin θ with
 //! c = κ₁κ₂ · k₁k₂/(k₁ + k₂) · (1/G₁J₁ + 1/G₂J₂) (one material: c = (1 + ν)κ₁κ₂), and
-//! λ = L√c. With straight transmissions L_ti = −β_i, the effective transmission is
-//! L_t = (L_t1 G₂J₂ + L_t2 G₁J₁)/(G₁J₁ + G₂J₂). Linearising about anti-aligned tips gives
+//! λ = L√c. Every uncoupled length of tube i in front of the overlap twists freely and so
+//! transmits: its straight transmission −β_i behind the plate and, in front of it, whatever
+//! of the tube lies before the overlap starts at s_o (straight, or curved where the other
+//! tube is straight), L_ti = s_o − β_i. The effective transmission is
+//! L_t = (L_t1 G₂J₂ + L_t2 G₁J₁)/(G₁J₁ + G₂J₂) (for two tubes exact: it is the every-rotation
+//! margin μ = 1 − (λ/λ*)² of [`crate::UniquenessTest`]). Linearising about anti-aligned tips gives
 //! S = cos λ − (L_t/L)·λ·sin λ, so the design snaps for some rotation iff S ≤ 0 there:
 //! λ ≥ λ* with λ*·tan λ* = L/L_t (λ* = π/2 without transmission). The S-curve (relative
 //! tip angle against relative base rotation) of a two-tube robot folds exactly then.
@@ -27,7 +31,8 @@ pub struct PairStability {
     pub coupling: f64,
     /// λ = L√c.
     pub lambda: f64,
-    /// Effective transmission length L_t (m).
+    /// Effective transmission length L_t (m): each tube's length from its base to the
+    /// overlap's start, weighted as in the module docs.
     pub transmission: f64,
     /// λ*, the largest snap-free λ for this L_t/L.
     pub lambda_critical: f64,
@@ -37,6 +42,12 @@ impl PairStability {
     /// Whether this pair cannot snap for any rotation: λ < λ*.
     pub fn snap_free(&self) -> bool {
         self.lambda < self.lambda_critical
+    }
+
+    /// The design margin μ = 1 − (λ/λ*)²: positive when snap-free, 1 without coupling
+    /// (the uniqueness certificate's every-rotation margin for two tubes).
+    pub fn margin(&self) -> f64 {
+        1.0 - (self.lambda / self.lambda_critical).powi(2)
     }
 }
 
@@ -98,7 +109,7 @@ pub fn pair_stability(robot: &Robot, actuation: &Actuation) -> Vec<PairStability
             }
             let c = coupling(a, b);
             let (gj1, gj2) = (a.torsional_stiffness(), b.torsional_stiffness());
-            let transmission = (-beta(i) * gj2 - beta(j) * gj1) / (gj1 + gj2);
+            let transmission = ((start - beta(i)) * gj2 + (start - beta(j)) * gj1) / (gj1 + gj2);
             let lambda = overlap * c.sqrt();
             pairs.push(PairStability {
                 tubes: [i, j],

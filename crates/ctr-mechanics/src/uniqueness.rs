@@ -216,6 +216,12 @@ impl UniquenessTest {
         self.certifies(&anti_aligned())
     }
 
+    /// The margin μ of the test for every rotation alone (a bisection of about 35 sweeps;
+    /// [`Certificate::every_rotation_margin`] without the enclosure at given rotations).
+    pub fn every_rotation_margin(&self) -> f64 {
+        self.margin(&anti_aligned())
+    }
+
     /// The cheap form at `rotations` (one per tube, rad): whether the equilibrium there
     /// is certified unique. The test for every rotation first; failing that, the
     /// enclosure, with a sweep at a few checkpoints and when its bounds have settled.

@@ -128,3 +128,37 @@ fn snapping_design_has_several_equilibria_near_anti_aligned() {
     assert!(!zero.is_stable());
     assert!(sol.equilibrium.is_stable());
 }
+
+/// Regression (engineer E's finding): the straight length in front of the plate before
+/// the curved overlap starts twists freely, so it transmits like the part behind the
+/// plate. The old design test counted only −β_i and called this snapping pair snap-free.
+#[test]
+fn straight_exposure_before_the_overlap_is_transmission_in_the_design_test() {
+    // Curved parts 0.08 m, starting 0.06 m in front of the plate; bases at −0.01 m.
+    let (overlap, exposed, behind) = (0.08, 0.06, 0.01);
+    let old_ratio = behind / overlap;
+    let new_ratio = (behind + exposed) / overlap;
+    // λ between the two critical values: snap-free by the old test, snapping in truth.
+    let lambda = 0.5 * (lambda_critical(old_ratio) + lambda_critical(new_ratio));
+    let kappa = lambda / overlap / 1.3f64.sqrt();
+    let mut outer = tube(2.0e-3, 1.6e-3, behind + exposed, overlap, kappa);
+    let mut inner = tube(1.5e-3, 1.1e-3, behind + exposed, overlap, kappa);
+    outer.poisson_ratio = 0.3;
+    inner.poisson_ratio = 0.3;
+    let robot = Robot::new(vec![outer, inner]).unwrap();
+    let act = Actuation::new(&[0.0, 0.0], &[-behind, -behind]).unwrap();
+    let pair = pair_stability(&robot, &act)[0];
+    assert!((pair.transmission - (behind + exposed)).abs() < 1e-15, "{pair:?}");
+    assert!((pair.lambda - lambda).abs() < 1e-9);
+    assert!(lambda < lambda_critical(old_ratio) && !pair.snap_free());
+    assert!(pair.margin() < 0.0);
+    // Independently: the S-curve folds, and the certificate's exact two-tube margin agrees.
+    let model = TorsionModel::new(&robot, &act, TorsionOptions::default());
+    assert!(has_fold(&s_curve(&model, 400).unwrap()));
+    let certificate = ctr_mechanics::uniqueness_certificate(&robot, &act);
+    assert!(
+        (certificate.every_rotation_margin - pair.margin()).abs() < 1e-8,
+        "{certificate:?} {}",
+        pair.margin()
+    );
+}

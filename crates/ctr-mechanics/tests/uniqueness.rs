@@ -80,9 +80,9 @@ fn fixture_robots() -> Vec<(String, Robot)> {
     robots
 }
 
-/// The effective transmission of the pair's difference mode: every uncoupled length in
-/// front of the overlap counts (each tube's −β plus the straight exposure up to the
-/// overlap's start).
+/// λ and λ* of the pair's design test, whose transmission counts every uncoupled length
+/// in front of the overlap (each tube's −β plus the straight exposure up to the overlap's
+/// start), and that start.
 fn effective_lambda_critical(robot: &Robot, act: &Actuation) -> Option<(f64, f64, f64)> {
     let pairs = pair_stability(robot, act);
     let p = pairs.first()?;
@@ -90,8 +90,9 @@ fn effective_lambda_critical(robot: &Robot, act: &Actuation) -> Option<(f64, f64
     let start = (0..2)
         .map(|i| act.translations()[i] + tubes[i].straight_length)
         .fold(0.0, f64::max);
-    let transmission = p.transmission + start;
-    Some((p.lambda, lambda_critical(transmission / p.overlap), start))
+    // The design test counts the exposure itself (it once counted only −β).
+    assert!((p.lambda_critical - lambda_critical(p.transmission / p.overlap)).abs() < 1e-15);
+    Some((p.lambda, p.lambda_critical, start))
 }
 
 #[test]
@@ -134,8 +135,8 @@ fn two_tubes_certificate_is_lambda_below_lambda_star_with_transmission() {
                     assert_eq!(cert.unique_for_every_rotation(), lambda < critical);
                 }
                 certified += usize::from(cert.unique_for_every_rotation());
-                if start == 0.0 {
-                    flush += 1;
+                flush += usize::from(start == 0.0);
+                if (lambda / critical - 1.0).abs() > 1e-6 {
                     let snap_free = pair_stability(&robot, &act)[0].snap_free();
                     assert_eq!(cert.unique_for_every_rotation(), snap_free);
                 }
@@ -347,6 +348,7 @@ fn straight_exposure_before_the_overlap_is_transmission() {
     let (robot, mut act) = pair(kappa, straight, overlap, transmission);
     let p = pair_stability(&robot, &act)[0];
     assert!((p.lambda - lambda).abs() < 1e-9 && (p.overlap - overlap).abs() < 1e-12);
+    assert!(!p.snap_free(), "{p:?}");
     let test = UniquenessTest::new(&robot, &act);
     assert!(!test.every_rotation());
     // Near anti-alignment the full search finds several equilibria.
