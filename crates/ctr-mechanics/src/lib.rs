@@ -26,6 +26,7 @@ mod bending;
 mod breakpoints;
 mod clearance;
 mod coefficients;
+pub mod design;
 mod equilibria;
 mod error;
 mod ik;

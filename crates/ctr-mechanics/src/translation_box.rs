@@ -14,6 +14,11 @@
 //! non-empty iff no inner tube is shorter than the tube around it. Projection onto the
 //! feasible set is then a clamp, and β = M·(x_0, d) with M lower triangular
 //! (∂β_i/∂x_0 = 1, ∂β_i/∂d_k = −1 for 1 ≤ k ≤ i).
+//!
+//! An actuator stroke b⁻ ≤ β_i ≤ b⁺ for every tube ([`TranslationBox::with_stroke`]) narrows
+//! x_0 to [max(−L_0, b⁻), min(0, b⁺)] and adds one constraint, x_0 − Σ d_k ≥ b⁻ (the
+//! innermost base, the lowest); the clamp then scales the d_k down by a common factor
+//! where it is violated, which keeps every other constraint.
 
 use crate::{MAX_TUBES, MERGE_TOLERANCE, MechanicsError, Robot};
 
@@ -23,6 +28,8 @@ pub struct TranslationBox {
     n: usize,
     lower: [f64; MAX_TUBES],
     upper: [f64; MAX_TUBES],
+    /// The stroke's lower bound b⁻ on every β_i (−∞ without a stroke).
+    stroke_lower: f64,
 }
 
 impl TranslationBox {
@@ -44,7 +51,41 @@ impl TranslationBox {
             }
             upper[i] = spare.max(0.0);
         }
-        Ok(Self { n, lower, upper })
+        Ok(Self {
+            n,
+            lower,
+            upper,
+            stroke_lower: f64::NEG_INFINITY,
+        })
+    }
+
+    /// The box within an actuator stroke `lower` ≤ β_i ≤ `upper` (m) for every tube (module
+    /// docs). Where the stroke leaves no room for the outermost base (its tip would stay
+    /// behind the plate, `upper` < −L_0, or `lower` > 0), x_0 is pinned to the nearest
+    /// end of its range, so the box is never empty: check the stroke against the robot
+    /// first where that matters.
+    ///
+    /// ```
+    /// use ctr_mechanics::{Robot, TranslationBox, Tube};
+    /// let tube = |od: f64, id: f64, ls: f64| Tube { outer_diameter: od, inner_diameter: id,
+    ///     youngs_modulus: 60e9, poisson_ratio: 0.3, straight_length: ls, curved_length: 0.05,
+    ///     curvature: 5.0, density: None };
+    /// let robot = Robot::new(vec![tube(2e-3, 1.6e-3, 0.2), tube(1.4e-3, 1e-3, 0.3)]).unwrap();
+    /// let limited = TranslationBox::new(&robot).unwrap().with_stroke(-0.1, 0.0);
+    /// assert_eq!(limited.bounds(0), (-0.1, 0.0));
+    /// let mut x = [-0.05, 0.08, 0.0, 0.0, 0.0, 0.0]; // innermost base at −0.13: beyond the stroke
+    /// limited.clamp(&mut x);
+    /// let beta = limited.translations(&x);
+    /// assert!((beta[1] + 0.1).abs() < 1e-15 && beta[0] == -0.05);
+    /// ```
+    #[must_use]
+    pub fn with_stroke(mut self, lower: f64, upper: f64) -> Self {
+        let hi = self.upper[0].min(upper).max(self.lower[0]);
+        let lo = self.lower[0].max(lower).min(hi);
+        self.lower[0] = lo;
+        self.upper[0] = hi;
+        self.stroke_lower = lower.min(hi);
+        self
     }
 
     /// Number of tubes.
@@ -77,10 +118,19 @@ impl TranslationBox {
         x
     }
 
-    /// Clamps coordinates into the box (a NaN goes to the lower bound).
+    /// Clamps coordinates into the box (a NaN goes to the lower bound), then into the
+    /// stroke (module docs).
     pub fn clamp(&self, x: &mut [f64; MAX_TUBES]) {
         for ((v, lo), hi) in x.iter_mut().zip(&self.lower).zip(&self.upper).take(self.n) {
             *v = if *v >= *lo { v.min(*hi) } else { *lo };
+        }
+        let spread: f64 = x[1..self.n.max(1)].iter().sum();
+        let room = x[0] - self.stroke_lower;
+        if spread > room {
+            let scale = (room / spread).clamp(0.0, 1.0);
+            for v in &mut x[1..self.n.max(1)] {
+                *v *= scale;
+            }
         }
     }
 
@@ -97,11 +147,15 @@ impl TranslationBox {
         beta
     }
 
-    /// A point of the box at fractions `t` ∈ [0, 1] of each coordinate's range.
+    /// A point of the box at fractions `t` ∈ [0, 1] of each coordinate's range (clamped
+    /// into the stroke).
     pub fn at_fractions(&self, t: &[f64; MAX_TUBES]) -> [f64; MAX_TUBES] {
         let mut x = [0.0; MAX_TUBES];
         for k in 0..self.n {
             x[k] = self.lower[k] + t[k] * (self.upper[k] - self.lower[k]);
+        }
+        if self.stroke_lower > f64::NEG_INFINITY {
+            self.clamp(&mut x);
         }
         x
     }

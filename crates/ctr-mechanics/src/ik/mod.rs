@@ -182,6 +182,14 @@ impl<'a> InverseKinematics<'a> {
         self
     }
 
+    /// Keeps every translation within an actuator stroke `lower` ≤ β_i ≤ `upper` (m), at
+    /// every iterate and start ([`TranslationBox::with_stroke`]).
+    #[must_use]
+    pub fn with_stroke(mut self, lower: f64, upper: f64) -> Self {
+        self.bounds = self.bounds.with_stroke(lower, upper);
+        self
+    }
+
     /// The options in use.
     pub fn options(&self) -> &IkOptions {
         &self.options
