@@ -52,6 +52,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     ctr_ik(&mut demo)?;
     ctr_workspace(&mut demo)?;
     ctr_loaded(&mut demo)?;
+    ctr_design(&mut demo)?;
     fits(&mut demo)?;
     fit_image(&mut demo)?;
     hexapod(&mut demo)?;
@@ -302,6 +303,12 @@ fn ctr_workspace(demo: &mut Demo) -> Result<(), Failure> {
     demo.lines.push(line);
     demo.write("ctr-workspace.svg", svg.as_bytes())?;
     demo.write("ctr-workspace.ply", ply.as_bytes())
+}
+
+fn ctr_design(demo: &mut Demo) -> Result<(), Failure> {
+    let (line, svg) = ctr::design_demo(&fixtures::CTR_DESIGN_TWO_TUBE)?;
+    demo.lines.push(line);
+    demo.write("ctr-design.svg", svg.as_bytes())
 }
 
 fn ctr_loaded(demo: &mut Demo) -> Result<(), Failure> {

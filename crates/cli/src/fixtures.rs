@@ -28,5 +28,6 @@ fixture!(CTR_THREE_TUBE, "ctr-three-tube.ron");
 fixture!(CTR_SNAPPING, "ctr-snapping.ron");
 fixture!(CTR_OBSTACLE, "ctr-obstacle.obj");
 fixture!(CTR_LOADED, "ctr-loaded.ron");
+fixture!(CTR_DESIGN_TWO_TUBE, "ctr-design-two-tube.ron");
 fixture!(HEXAPOD_CALIB_NOMINAL, "hexapod-calib-nominal.ron");
 fixture!(HEXAPOD_CALIB_MEASUREMENTS, "hexapod-calib-measurements.csv");

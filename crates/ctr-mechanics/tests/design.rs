@@ -98,3 +98,30 @@ fn explore_two_tube() {
     for t in &report.targets { println!("  {} err {:.2e} S {:?}", t.reached, t.error, t.stability); }
     for t in report.robot.tubes() { println!("  {t:?}"); }
 }
+
+fn run_explore(name: &str, robot: &Robot, model: &str, kind: ModelKind, count: usize, options: DesignOptions) {
+    let stroke = (-0.2, 0.0);
+    let snap = snap_check(robot, stroke, &SnapOptions::default());
+    println!("{name}: known snap {:.3} {:?}", snap.margin, snap.method);
+    let t = targets(robot, &kind, stroke, count, 11);
+    let task = task(robot.len(), model, t, stroke);
+    let start = std::time::Instant::now();
+    let report = design(&task, &options, &|_| {}).unwrap();
+    let secs = start.elapsed().as_secs_f64();
+    println!("{name}: {secs:.1} s, {} evaluations ({:.1}/s), {} generations, feasible {}", report.evaluations, report.evaluations as f64 / secs, report.generations, report.feasible);
+    println!("{:?} {:?} sizes {:?}", report.margins, report.snap.method, report.sizes);
+    for t in &report.targets { println!("  {} err {:.2e} S {:?}", t.reached, t.error, t.stability); }
+}
+
+#[test]
+fn explore_bending_ten() {
+    let robot = known(&[0, 1], &[(8.0, 0.05, 0.1), (10.0, 0.05, 0.15)]);
+    run_explore("bending10", &robot, "bending", ModelKind::Bending, 10, DesignOptions::default());
+}
+
+#[test]
+fn explore_three() {
+    let robot = known(&[0, 1, 2], &[(4.0, 0.05, 0.08), (6.0, 0.05, 0.13), (8.0, 0.04, 0.19)]);
+    let options = DesignOptions { search: SearchOptions { population: 16, screening: 2, generations: 20, ..SearchOptions::default() }, ..DesignOptions::default() };
+    run_explore("three", &robot, "torsion", ModelKind::Torsion, 4, options);
+}

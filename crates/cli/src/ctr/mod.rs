@@ -1,6 +1,8 @@
 //! `microkin ctr …`: concentric-tube robots.
 
 mod arcs;
+mod design;
+mod design_report;
 mod ik;
 mod input;
 mod jacobian;
@@ -17,6 +19,7 @@ use clap::Subcommand;
 use crate::failure::Failure;
 
 pub(crate) use arcs::ArcsArgs;
+pub(crate) use design::DesignArgs;
 pub(crate) use ik::IkArgs;
 pub(crate) use jacobian::JacobianArgs;
 pub(crate) use shape::ShapeArgs;
@@ -38,6 +41,9 @@ pub(crate) enum CtrCommand {
     Ik(IkArgs),
     /// Reachable workspace: sampled actuations, tip cloud, volume, optional clearance.
     Workspace(WorkspaceArgs),
+    /// Design a robot for a task: stock, precurvatures and lengths that reach every
+    /// target, snap-free, within strain, clear of obstacles.
+    Design(DesignArgs),
 }
 
 /// Runs one `ctr` subcommand.
@@ -49,9 +55,11 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
         CtrCommand::Jacobian(args) => jacobian::run(&args),
         CtrCommand::Ik(args) => ik::run(&args),
         CtrCommand::Workspace(args) => workspace::run(&args),
+        CtrCommand::Design(args) => design::run(&args),
     }
 }
 
+pub(crate) use design::demo as design_demo;
 pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
 pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
 pub(crate) use input::RobotInput;

@@ -1,0 +1,280 @@
+//! `microkin ctr design TASK.ron [--out DESIGN.ron] [--actuations A.csv] [--svg F]
+//! [--seed N] [--population N] [--generations N] [--json]`: a concentric-tube robot
+//! designed for a task ([`ctr_mechanics::design::design`]): stock sizes, precurvatures,
+//! curved and straight lengths that reach every target with the task's model, snap-free
+//! over every rotation and the whole stroke, within the strain limit, nested, clear of the
+//! obstacles. Obstacle paths are relative to the task file.
+//!
+//! The best design is printed whether or not it is feasible; an infeasible one exits 1
+//! naming the targets it misses, and nothing is written. A feasible one writes the robot
+//! file (`--out`, loadable by every `ctr` command, actuated as for the first target), the
+//! actuations of every target (`--actuations`, the CSV `ctr shape --actuations` reads) and
+//! the SVG of every target's shape with the obstacles (`--svg`).
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use ctr_mechanics::Obstacles;
+use ctr_mechanics::design::{
+    DesignOptions, DesignReport, DesignTask, SearchOptions, TaskError, TaskFile, design,
+};
+
+use crate::cli::OutputArgs;
+use crate::ctr::design_report::{DesignJson, design_svg};
+use crate::ctr::input::read_obstacles;
+use crate::failure::Failure;
+use crate::load;
+use crate::outputs::Outputs;
+use crate::printer;
+use crate::progress::progress_bar;
+
+/// What a task file is, for messages.
+const WHAT: &str = "a CTR design task `( tubes: N, stock: [...], material: (...), bounds: (...), \
+                    model: \"bending\", targets: [...] )`";
+
+/// Arguments of `ctr design`.
+#[derive(Debug, Args)]
+pub(crate) struct DesignArgs {
+    /// RON design task (SPEC.md): tubes, stock, material, bounds, targets, obstacles.
+    pub(crate) file: PathBuf,
+    /// Write the design as a robot file (RON), actuated as for the first target.
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+    /// Write every target's actuation (CSV: target, rotation_i, translation_i, x, y, z).
+    #[arg(long)]
+    pub(crate) actuations: Option<PathBuf>,
+    /// Write every target's shape with the obstacles (SVG, three views).
+    #[arg(long)]
+    pub(crate) svg: Option<PathBuf>,
+    /// Seed of the search (same seed, same design).
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Designs per generation of the search.
+    #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u32).range(4..=10_000))]
+    pub(crate) population: u32,
+    /// Most generations of the main search (each stock set is screened for a sixth of it).
+    #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub(crate) generations: u32,
+    #[command(flatten)]
+    pub(crate) output: OutputArgs,
+}
+
+/// The search options of these arguments.
+pub(crate) fn options(seed: u64, population: u32, generations: u32) -> DesignOptions {
+    let generations = generations as usize;
+    DesignOptions {
+        search: SearchOptions {
+            seed,
+            population: population as usize,
+            screening: generations.div_ceil(6).max(2),
+            generations,
+            ..SearchOptions::default()
+        },
+        ..DesignOptions::default()
+    }
+}
+
+/// Parses and validates the task in `text` (from `name`), its obstacles read through
+/// `obstacle`; errors name the file, line and field.
+pub(crate) fn task_from_ron(
+    name: &str,
+    text: &str,
+    obstacle: impl Fn(&str) -> Result<Obstacles, Failure>,
+) -> Result<DesignTask, Failure> {
+    let file: TaskFile = load::ron_str(name, text, WHAT)?;
+    let meshes = file
+        .obstacles
+        .iter()
+        .map(|path| obstacle(path))
+        .collect::<Result<Vec<_>, _>>()?;
+    let obstacles = merge(meshes).map_err(|err| Failure::input(format!("{name}: obstacles: {err}")))?;
+    DesignTask::new(file, obstacles).map_err(|err| Failure::input(located(name, text, &err)))
+}
+
+/// One obstacle set of several meshes.
+fn merge(meshes: Vec<Obstacles>) -> Result<Option<Obstacles>, ctr_mechanics::MechanicsError> {
+    if meshes.len() <= 1 {
+        return Ok(meshes.into_iter().next());
+    }
+    let (mut vertices, mut triangles) = (Vec::new(), Vec::new());
+    for mesh in &meshes {
+        let offset = u32::try_from(vertices.len()).unwrap_or(u32::MAX);
+        vertices.extend_from_slice(mesh.vertices());
+        triangles.extend(mesh.triangles().iter().map(|t| t.map(|v| v.saturating_add(offset))));
+    }
+    Obstacles::new(vertices, triangles).map(Some)
+}
+
+/// `name:LINE:COLUMN: message` at the field `err` names. A stop-gap locator of field paths
+/// (`targets[1].tolerance`, `bounds.curvature`, `stock[0].outer_diameter`) until the CLI's
+/// RON span index takes over: each `name` is found after the previous one, each `[i]` as
+/// the i-th element of the list or tuple there.
+fn located(name: &str, text: &str, err: &TaskError) -> String {
+    match err.field_path().and_then(|path| locate(text, &path)) {
+        Some((line, col)) => format!("{name}:{line}:{col}: {err}"),
+        None => format!("{name}: {err}"),
+    }
+}
+
+/// Line and column (1-based) of the field at `path` in `text` (module docs of [`located`]).
+fn locate(text: &str, path: &str) -> Option<(usize, usize)> {
+    let code: Vec<char> = strip_comments(text).chars().collect();
+    let mut at = 0;
+    for part in path.split('.') {
+        let (field, indices) = match part.find('[') {
+            Some(k) => (&part[..k], &part[k..]),
+            None => (part, ""),
+        };
+        let field = match field {
+            "x" => "[0]",
+            "y" => "[1]",
+            "z" => "[2]",
+            f => f,
+        };
+        if field.starts_with('[') {
+            at = element(&code, at, field.trim_matches(['[', ']']).parse().ok()?)?;
+        } else if !field.is_empty() {
+            at = find_field(&code, at, field)?;
+        }
+        for index in indices.split(']').filter(|s| !s.is_empty()) {
+            at = element(&code, at, index.trim_start_matches('[').parse().ok()?)?;
+        }
+    }
+    let line = 1 + code[..at].iter().filter(|&&c| c == '\n').count();
+    let col = 1 + code[..at].iter().rev().take_while(|&&c| c != '\n').count();
+    Some((line, col))
+}
+
+/// `text` with every `//` comment blanked (same positions).
+fn strip_comments(text: &str) -> String {
+    text.lines()
+        .map(|line| match line.find("//") {
+            Some(k) => format!("{}{}", &line[..k], " ".repeat(line[k..].chars().count())),
+            None => line.to_owned(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The position of `field:` at or after `from` (a whole word).
+fn find_field(code: &[char], from: usize, field: &str) -> Option<usize> {
+    let f: Vec<char> = field.chars().collect();
+    (from..code.len().saturating_sub(f.len())).find(|&k| {
+        code[k..k + f.len()] == f[..]
+            && (k == 0 || !(code[k - 1].is_alphanumeric() || code[k - 1] == '_'))
+            && code[k + f.len()..]
+                .iter()
+                .find(|c| !c.is_whitespace())
+                .is_some_and(|&c| c == ':')
+    })
+}
+
+/// The start of element `index` of the first list or tuple opened at or after `from`.
+fn element(code: &[char], from: usize, index: usize) -> Option<usize> {
+    let open = (from..code.len()).find(|&k| code[k] == '[' || code[k] == '(')?;
+    let (mut depth, mut seen, mut k) = (0usize, 0usize, open + 1);
+    let mut start = None;
+    while k < code.len() {
+        let c = code[k];
+        match c {
+            '(' | '[' => depth += 1,
+            ')' | ']' if depth == 0 => return start.filter(|_| seen == index),
+            ')' | ']' => depth -= 1,
+            ',' if depth == 0 => {
+                if seen == index {
+                    return start;
+                }
+                seen += 1;
+                start = None;
+            }
+            _ => {}
+        }
+        if start.is_none() && !c.is_whitespace() && c != ',' && seen == index {
+            start = Some(k);
+        }
+        k += 1;
+    }
+    None
+}
+
+/// The numerical failure of an infeasible design, naming what it misses.
+pub(crate) fn infeasible(report: &DesignReport) -> Failure {
+    let missed = report.missed();
+    let m = &report.margins;
+    let mut what = Vec::new();
+    if !missed.is_empty() {
+        let list: Vec<String> = missed.iter().map(usize::to_string).collect();
+        what.push(format!(
+            "{} of {} targets missed (targets {})",
+            missed.len(),
+            report.targets.len(),
+            list.join(", ")
+        ));
+    }
+    if !report.snap.snap_free() {
+        what.push(format!("it can snap (snap margin {:.3})", m.snap));
+    }
+    if m.strain.is_some_and(|s| s < 0.0) {
+        what.push("a tube is overstrained".to_owned());
+    }
+    Failure::numerical(format!(
+        "ctr design: no feasible design found: the best one is reported ({}); try more \
+         --generations or another --seed, wider bounds, or targets inside the reach of the stock",
+        what.join("; ")
+    ))
+}
+
+/// Runs `ctr design`.
+pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
+    let name = args.file.display().to_string();
+    let text = load::read_text(&args.file, WHAT)?;
+    let base = args.file.parent().unwrap_or(Path::new(".")).to_owned();
+    let task = task_from_ron(&name, &text, |path| read_obstacles(&base.join(path)))?;
+    let options = options(args.seed, args.population, args.generations);
+    let budget = options.search.budget(task.stock_sets().len());
+    let bar = progress_bar(budget as u64, "designs");
+    let report = design(&task, &options, &|_| bar.inc(1)).map_err(|err| {
+        Failure::numerical(format!("ctr design: the search failed: {err}"))
+    })?;
+    bar.finish_and_clear();
+    let json = DesignJson::new(&task, &report);
+    if !report.feasible {
+        printer::print_stdout(&json, args.output.json)?;
+        return Err(infeasible(&report));
+    }
+    let mut outputs = Outputs::default();
+    if let Some(path) = &args.out {
+        outputs.add(path, json.robot_ron()?.into_bytes());
+    }
+    if let Some(path) = &args.actuations {
+        outputs.add(path, json.actuations_csv().into_bytes());
+    }
+    if let Some(path) = &args.svg {
+        let title = format!("ctr design: {name}");
+        outputs.add(path, design_svg(&task, &report, &title).into_bytes());
+    }
+    outputs.commit()?;
+    printer::print_stdout(&json, args.output.json)
+}
+
+/// The demo's design: the bundled two-tube task with a small budget; one summary line
+/// and the SVG.
+pub(crate) fn demo(fixture: &crate::fixtures::Fixture) -> Result<(String, String), Failure> {
+    let task = task_from_ron(fixture.name, fixture.text, |path| {
+        Err(Failure::input(format!("{}: obstacles: {path}: not bundled", fixture.name)))
+    })?;
+    let report = design(&task, &options(1, 12, 12), &|_| {})
+        .map_err(|err| Failure::numerical(format!("ctr design: {err}")))?;
+    let reached = report.targets.iter().filter(|t| t.reached).count();
+    let line = format!(
+        "ctr design   {}: {} ({}/{} targets, snap margin {:.3}) after {} evaluations",
+        fixture.name,
+        if report.feasible { "feasible" } else { "NOT feasible" },
+        reached,
+        report.targets.len(),
+        report.margins.snap,
+        report.evaluations
+    );
+    let svg = design_svg(&task, &report, &format!("ctr design: {}", fixture.name));
+    Ok((line, svg))
+}
