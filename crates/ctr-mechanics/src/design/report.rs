@@ -133,7 +133,10 @@ pub fn verify(
                 actuation = better.actuation;
             }
         }
-        targets.push(check_target(task, robot, target, &actuation, solver)?);
+        targets.push(
+            check_target(task, robot, target, &actuation, solver)
+                .unwrap_or_else(|_| unsolved(target, &actuation)),
+        );
     }
     let snap = snap_check(robot, task.stroke(), &options.snap);
     let clearance = task.obstacles.as_ref().map(|_| {
@@ -204,6 +207,22 @@ fn retry(
         stability: solution.stability(),
         excess: 0.0,
     })
+}
+
+/// A target the design cannot even be actuated for (an infeasible design: no
+/// translation fits its tubes) or whose shape cannot be solved: missed.
+fn unsolved(target: &DesignTarget, actuation: &Actuation) -> TargetResult {
+    TargetResult {
+        target: *target,
+        reached: false,
+        error: f64::INFINITY,
+        direction_error: None,
+        actuation: *actuation,
+        tip: Isometry3::identity(),
+        clearance: None,
+        stability: None,
+        backbone: Vec::new(),
+    }
 }
 
 /// A target re-solved at `actuation` with the full search of the task's model.
