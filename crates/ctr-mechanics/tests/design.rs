@@ -10,8 +10,8 @@ use ctr_mechanics::design::{
     strain_curvature_limit,
 };
 use ctr_mechanics::{
-    MAX_TUBES, ModelKind, Obstacles, Options, Robot, TorsionModel, TorsionOptions,
-    TranslationBox, Tube, UniquenessTest, pair_stability, solve_shape,
+    MAX_TUBES, ModelKind, Obstacles, Options, Robot, TorsionModel, TorsionOptions, TranslationBox,
+    Tube, UniquenessTest, pair_stability, solve_shape,
 };
 use microkin_rng::SplitMix64;
 use nalgebra::Point3;
@@ -125,8 +125,13 @@ fn verify_independently(task: &DesignTask, report: &DesignReport) {
     assert!(report.feasible, "{report:#?}");
     for (k, t) in report.targets.iter().enumerate() {
         report.robot.check(&t.actuation).unwrap();
-        let shape = solve_shape(&report.robot, &t.actuation, &task.model, &Options::default())
-            .unwrap();
+        let shape = solve_shape(
+            &report.robot,
+            &t.actuation,
+            &task.model,
+            &Options::default(),
+        )
+        .unwrap();
         let error = (shape.tip.translation.vector - task.targets[k].position).norm();
         assert!(error <= 5e-4, "target {k}: {error}");
         let torsion = TorsionModel::new(&report.robot, &t.actuation, TorsionOptions::default())
@@ -273,12 +278,19 @@ fn a_target_inside_an_obstacle_is_reported_missed() {
 #[test]
 fn the_strain_bound_rejects_an_overbent_tube() {
     let limit = strain_curvature_limit(2.3e-3, 0.06);
-    let task = DesignTask::new(task_file(2, "bending", fk_targets(
-        &known(&[0, 2], &[(8.0, 0.05, 0.1), (10.0, 0.05, 0.15)]),
-        &ModelKind::Bending,
-        1,
-        3,
-    )), None)
+    let task = DesignTask::new(
+        task_file(
+            2,
+            "bending",
+            fk_targets(
+                &known(&[0, 2], &[(8.0, 0.05, 0.1), (10.0, 0.05, 0.15)]),
+                &ModelKind::Bending,
+                1,
+                3,
+            ),
+        ),
+        None,
+    )
     .unwrap();
     let overbent = known(&[0, 2], &[(1.1 * limit, 0.05, 0.1), (5.0, 0.05, 0.15)]);
     let e = evaluate(&task, overbent, &[0, 2], 0.0, &[], &Default::default());
@@ -301,13 +313,22 @@ fn a_known_snapping_pair_is_rejected_with_a_negative_margin() {
     assert!((check.margin - pairs[0].margin()).abs() < 1e-12);
     // The S-curve folds there: an independent witness.
     let model = TorsionModel::new(&snapping, &check.worst, TorsionOptions::default());
-    assert!(ctr_mechanics::has_fold(&ctr_mechanics::s_curve(&model, 200).unwrap()));
-    let task = DesignTask::new(task_file(2, "bending", Vec::from([TargetFile {
-        position: [0.0, 0.0, 0.1],
-        tolerance: 5e-4,
-        direction: None,
-        angle_tolerance: None,
-    }])), None)
+    assert!(ctr_mechanics::has_fold(
+        &ctr_mechanics::s_curve(&model, 200).unwrap()
+    ));
+    let task = DesignTask::new(
+        task_file(
+            2,
+            "bending",
+            Vec::from([TargetFile {
+                position: [0.0, 0.0, 0.1],
+                tolerance: 5e-4,
+                direction: None,
+                angle_tolerance: None,
+            }]),
+        ),
+        None,
+    )
     .unwrap();
     let e = evaluate(&task, snapping, &[0, 2], 0.0, &[], &Default::default());
     assert!((e.score.constraints + check.margin).abs() < 1e-9 && e.targets.is_empty());
@@ -332,7 +353,11 @@ fn the_snap_margin_over_the_stroke_is_the_least_at_any_translation() {
             .iter()
             .map(|p| p.margin())
             .fold(1.0, f64::min);
-        assert!(check.margin <= m + 2e-3, "{} > {m} at {beta:?}", check.margin);
+        assert!(
+            check.margin <= m + 2e-3,
+            "{} > {m} at {beta:?}",
+            check.margin
+        );
     }
 }
 
@@ -388,21 +413,45 @@ fn task_errors_name_the_field_path() {
     );
     let cases: Vec<(&str, Box<dyn Fn(&mut TaskFile)>)> = vec![
         ("tubes", Box::new(|f| f.tubes = 0)),
-        ("stock[1].inner_diameter", Box::new(|f| f.stock[1].inner_diameter = 2e-3)),
-        ("material.poisson_ratio", Box::new(|f| f.material.poisson_ratio = 0.5)),
+        (
+            "stock[1].inner_diameter",
+            Box::new(|f| f.stock[1].inner_diameter = 2e-3),
+        ),
+        (
+            "material.poisson_ratio",
+            Box::new(|f| f.material.poisson_ratio = 0.5),
+        ),
         ("nesting_gap", Box::new(|f| f.nesting_gap = Some(f64::NAN))),
-        ("bounds.curvature", Box::new(|f| f.bounds.curvature = (5.0, 1.0))),
-        ("bounds.translation", Box::new(|f| f.bounds.translation = (-0.1, 0.05))),
+        (
+            "bounds.curvature",
+            Box::new(|f| f.bounds.curvature = (5.0, 1.0)),
+        ),
+        (
+            "bounds.translation",
+            Box::new(|f| f.bounds.translation = (-0.1, 0.05)),
+        ),
         ("strain_limit", Box::new(|f| f.strain_limit = Some(1.5))),
         ("model", Box::new(|f| f.model = "loaded".to_owned())),
         ("targets", Box::new(|f| f.targets.clear())),
-        ("targets[1].tolerance", Box::new(|f| f.targets[1].tolerance = 0.0)),
-        ("targets[0].position.y", Box::new(|f| f.targets[0].position[1] = f64::INFINITY)),
-        ("targets[1].direction", Box::new(|f| {
-            f.targets[1].direction = Some([0.0; 3]);
-            f.targets[1].angle_tolerance = Some(0.1);
-        })),
-        ("targets[0].angle_tolerance", Box::new(|f| f.targets[0].direction = Some([0.0, 0.0, 1.0]))),
+        (
+            "targets[1].tolerance",
+            Box::new(|f| f.targets[1].tolerance = 0.0),
+        ),
+        (
+            "targets[0].position.y",
+            Box::new(|f| f.targets[0].position[1] = f64::INFINITY),
+        ),
+        (
+            "targets[1].direction",
+            Box::new(|f| {
+                f.targets[1].direction = Some([0.0; 3]);
+                f.targets[1].angle_tolerance = Some(0.1);
+            }),
+        ),
+        (
+            "targets[0].angle_tolerance",
+            Box::new(|f| f.targets[0].direction = Some([0.0, 0.0, 1.0])),
+        ),
         ("min_clearance", Box::new(|f| f.min_clearance = Some(1e-3))),
     ];
     for (path, spoil) in cases {

@@ -148,7 +148,10 @@ fn straight_exposure_before_the_overlap_is_transmission_in_the_design_test() {
     let robot = Robot::new(vec![outer, inner]).unwrap();
     let act = Actuation::new(&[0.0, 0.0], &[-behind, -behind]).unwrap();
     let pair = pair_stability(&robot, &act)[0];
-    assert!((pair.transmission - (behind + exposed)).abs() < 1e-15, "{pair:?}");
+    assert!(
+        (pair.transmission - (behind + exposed)).abs() < 1e-15,
+        "{pair:?}"
+    );
     assert!((pair.lambda - lambda).abs() < 1e-9);
     assert!(lambda < lambda_critical(old_ratio) && !pair.snap_free());
     assert!(pair.margin() < 0.0);

@@ -389,7 +389,8 @@ fn degenerate_inputs_are_certified_or_refused_without_panic() {
     assert!(uniqueness_certificate(&robot, &act).unique);
     // Non-finite rotations fall back to the every-rotation bound.
     let (robot, mut act) = pair(20.0, 0.0, 0.15, 0.05);
-    act.rotations_mut().copy_from_slice(&[f64::NAN, f64::INFINITY]);
+    act.rotations_mut()
+        .copy_from_slice(&[f64::NAN, f64::INFINITY]);
     let test = UniquenessTest::new(&robot, &act);
     assert_eq!(test.at(act.rotations()), test.every_rotation());
 }

@@ -87,7 +87,8 @@ pub(crate) fn task_from_ron(
         .iter()
         .map(|path| obstacle(path))
         .collect::<Result<Vec<_>, _>>()?;
-    let obstacles = merge(meshes).map_err(|err| Failure::input(format!("{name}: obstacles: {err}")))?;
+    let obstacles =
+        merge(meshes).map_err(|err| Failure::input(format!("{name}: obstacles: {err}")))?;
     DesignTask::new(file, obstacles).map_err(|err| Failure::input(located(name, text, &err)))
 }
 
@@ -100,7 +101,11 @@ fn merge(meshes: Vec<Obstacles>) -> Result<Option<Obstacles>, ctr_mechanics::Mec
     for mesh in &meshes {
         let offset = u32::try_from(vertices.len()).unwrap_or(u32::MAX);
         vertices.extend_from_slice(mesh.vertices());
-        triangles.extend(mesh.triangles().iter().map(|t| t.map(|v| v.saturating_add(offset))));
+        triangles.extend(
+            mesh.triangles()
+                .iter()
+                .map(|t| t.map(|v| v.saturating_add(offset))),
+        );
     }
     Obstacles::new(vertices, triangles).map(Some)
 }
@@ -233,9 +238,8 @@ pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
     let options = options(args.seed, args.population, args.generations);
     let budget = options.search.budget(task.stock_sets().len());
     let bar = progress_bar(budget as u64, "designs");
-    let report = design(&task, &options, &|_| bar.inc(1)).map_err(|err| {
-        Failure::numerical(format!("ctr design: the search failed: {err}"))
-    })?;
+    let report = design(&task, &options, &|_| bar.inc(1))
+        .map_err(|err| Failure::numerical(format!("ctr design: the search failed: {err}")))?;
     bar.finish_and_clear();
     let json = DesignJson::new(&task, &report);
     if !report.feasible {
@@ -261,7 +265,10 @@ pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
 /// and the SVG.
 pub(crate) fn demo(fixture: &crate::fixtures::Fixture) -> Result<(String, String), Failure> {
     let task = task_from_ron(fixture.name, fixture.text, |path| {
-        Err(Failure::input(format!("{}: obstacles: {path}: not bundled", fixture.name)))
+        Err(Failure::input(format!(
+            "{}: obstacles: {path}: not bundled",
+            fixture.name
+        )))
     })?;
     let report = design(&task, &options(1, 12, 12), &|_| {})
         .map_err(|err| Failure::numerical(format!("ctr design: {err}")))?;
@@ -269,7 +276,11 @@ pub(crate) fn demo(fixture: &crate::fixtures::Fixture) -> Result<(String, String
     let line = format!(
         "ctr design   {}: {} ({}/{} targets, snap margin {:.3}) after {} evaluations",
         fixture.name,
-        if report.feasible { "feasible" } else { "NOT feasible" },
+        if report.feasible {
+            "feasible"
+        } else {
+            "NOT feasible"
+        },
         reached,
         report.targets.len(),
         report.margins.snap,

@@ -161,7 +161,12 @@ impl Report for DesignJson {
             self.stock
         );
         let mut tubes = Table::new(&[
-            "tube", "OD (mm)", "ID (mm)", "straight (mm)", "curved (mm)", "κ (1/m)",
+            "tube",
+            "OD (mm)",
+            "ID (mm)",
+            "straight (mm)",
+            "curved (mm)",
+            "κ (1/m)",
         ]);
         for (i, t) in self.design.tubes.iter().enumerate() {
             tubes.row(vec![
@@ -227,7 +232,11 @@ pub(crate) fn design_svg(task: &DesignTask, design: &DesignReport, title: &str) 
     let mut figure = three_views(title, |panel, mm| {
         for (k, edge) in edges.iter().enumerate() {
             let label = (k == 0).then_some("obstacles");
-            panel.line(edge.iter().map(mm).collect(), Stroke::solid("#bbbbbb", 0.5), label);
+            panel.line(
+                edge.iter().map(mm).collect(),
+                Stroke::solid("#bbbbbb", 0.5),
+                label,
+            );
         }
         for (k, t) in design.targets.iter().enumerate() {
             let c = colour(k);
@@ -255,7 +264,10 @@ pub(crate) fn design_svg(task: &DesignTask, design: &DesignReport, title: &str) 
         "margins: snap {}, strain {}, nesting {} mm",
         num(design.margins.snap, 3),
         design.margins.strain.map_or("—".to_owned(), |v| num(v, 3)),
-        design.margins.nesting.map_or("—".to_owned(), |v| num(v * 1e3, 3))
+        design
+            .margins
+            .nesting
+            .map_or("—".to_owned(), |v| num(v * 1e3, 3))
     ));
     figure.render()
 }

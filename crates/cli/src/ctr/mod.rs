@@ -59,8 +59,8 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
     }
 }
 
-pub(crate) use design::demo as design_demo;
 pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
+pub(crate) use design::demo as design_demo;
 pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
 pub(crate) use input::RobotInput;
 pub(crate) use shape::RADIAL_SEGMENTS;

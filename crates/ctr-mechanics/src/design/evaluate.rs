@@ -314,16 +314,24 @@ fn reach_targets(
                 .get(k)
                 .filter(|s| s.len() == robot.len())
                 .unwrap_or(&fallback);
-            reach_one(task, robot, target.position, target.direction, start, ik_options, options)
-                .unwrap_or(TargetReach {
-                    actuation: *start,
-                    error: f64::INFINITY,
-                    direction_error: None,
-                    reached: false,
-                    clearance: None,
-                    stability: None,
-                    excess: UNREACHABLE,
-                })
+            reach_one(
+                task,
+                robot,
+                target.position,
+                target.direction,
+                start,
+                ik_options,
+                options,
+            )
+            .unwrap_or(TargetReach {
+                actuation: *start,
+                error: f64::INFINITY,
+                direction_error: None,
+                reached: false,
+                clearance: None,
+                stability: None,
+                excess: UNREACHABLE,
+            })
         })
         .collect()
 }
@@ -343,7 +351,13 @@ fn reach_one(
     if let Some(obstacles) = &task.obstacles {
         ik = ik.with_clearance(obstacles, task.min_clearance);
     }
-    let solution = ik.solve(&IkTarget { position, direction }, start)?;
+    let solution = ik.solve(
+        &IkTarget {
+            position,
+            direction,
+        },
+        start,
+    )?;
     let tolerance = 2.0 * ik_options.tolerance;
     let angle_tolerance = 2.0 * ik_options.direction_tolerance;
     let mut excess = (solution.residual / tolerance - 1.0).max(0.0);

@@ -240,7 +240,13 @@ pub fn search(
     let (chosen, pool) = if sets.len() > 1 {
         let mut screened: Option<(usize, Run)> = None;
         for (k, sizes) in sets.iter().enumerate() {
-            let r = run(objective(sizes), options, seed_of(k, 0), options.screening, None);
+            let r = run(
+                objective(sizes),
+                options,
+                seed_of(k, 0),
+                options.screening,
+                None,
+            );
             generations += r.generations;
             let better = screened
                 .as_ref()

@@ -150,10 +150,8 @@ pub fn stability_sweep(robot: &Robot, actuation: &Actuation, points: usize) -> f
 pub fn snap_check(robot: &Robot, stroke: (f64, f64), options: &SnapOptions) -> SnapCheck {
     let grid = samples(robot, stroke, options.resolution);
     let fallback = Actuation::zeros(robot.len());
-    let mut ranked: Vec<(f64, Actuation)> = grid
-        .iter()
-        .map(|a| (pair_margin(robot, a), *a))
-        .collect();
+    let mut ranked: Vec<(f64, Actuation)> =
+        grid.iter().map(|a| (pair_margin(robot, a), *a)).collect();
     ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
     let samples = ranked.len();
     let Some(&(worst_pair, worst)) = ranked.first() else {

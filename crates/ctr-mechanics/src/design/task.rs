@@ -145,7 +145,11 @@ pub struct TaskError {
 }
 
 impl TaskError {
-    fn new(field: impl Into<String>, found: impl fmt::Display, expected: impl Into<String>) -> Self {
+    fn new(
+        field: impl Into<String>,
+        found: impl fmt::Display,
+        expected: impl Into<String>,
+    ) -> Self {
         Self {
             field: field.into(),
             found: found.to_string(),
@@ -202,7 +206,12 @@ fn range(
 
 fn vector(field: &str, v: [f64; 3]) -> Result<Vector3<f64>, TaskError> {
     for (axis, value) in ["x", "y", "z"].iter().zip(v) {
-        check(&format!("{field}.{axis}"), value, true, "a finite coordinate (m)")?;
+        check(
+            &format!("{field}.{axis}"),
+            value,
+            true,
+            "a finite coordinate (m)",
+        )?;
     }
     Ok(Vector3::from(v))
 }
