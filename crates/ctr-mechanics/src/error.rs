@@ -286,12 +286,13 @@ impl fmt::Display for MechanicsError {
             Self::IntegrationFailed { s, step } => write!(
                 f,
                 "the torsion ODE could not be integrated past s = {s} m (step shrank to \
-                 {step:.3e} m); the equations are too stiff at this tolerance: loosen it"
+                 {step:.3e} m): the tubes are too stiff or too curved for the torsion model \
+                 here; try the bending model (--model bending)"
             ),
             Self::NonFinite { quantity } => write!(
                 f,
-                "the torsion model produced a non-finite {quantity}: the tube parameters are \
-                 outside the range it can integrate (curvatures or stiffness ratios too large)"
+                "the model produced a non-finite {quantity}: the tube parameters are outside \
+                 the range it can represent (lengths, curvatures or stiffness ratios too large)"
             ),
             Self::NotConverged {
                 residual,
@@ -299,8 +300,8 @@ impl fmt::Display for MechanicsError {
             } => write!(
                 f,
                 "the torsion model did not converge: rotation error {residual:.3e} rad after \
-                 {iterations} Newton iterations; try the bending model, or a looser integration \
-                 tolerance"
+                 {iterations} Newton iterations (near a fold, where the robot snaps); try \
+                 rotations a little away from these, or the bending model (--model bending)"
             ),
             Self::Kinematics(err) => write!(f, "sections: {err}"),
             Self::SweepNeedsTwoTubes { tubes } => write!(

@@ -82,7 +82,7 @@ pub use crate::torsion::{
 };
 pub use crate::torsion_jacobian::torsion_jacobian;
 pub use crate::translation_box::TranslationBox;
-pub use crate::tube::Tube;
+pub use crate::tube::{MAX_LENGTH, Tube};
 pub use crate::uniqueness::{
     CERTIFICATE_MARGIN_FLOOR, Certificate, UniquenessTest, uniqueness_certificate,
 };
