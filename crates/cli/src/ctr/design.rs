@@ -89,7 +89,7 @@ pub(crate) fn task_from_ron(
         .collect::<Result<Vec<_>, _>>()?;
     let obstacles =
         merge(meshes).map_err(|err| Failure::input(format!("{name}: obstacles: {err}")))?;
-    DesignTask::new(file, obstacles).map_err(|err| Failure::input(located(name, text, &err)))
+    DesignTask::new(file, obstacles).map_err(|err| Failure::input(load::located(name, text, &err)))
 }
 
 /// One obstacle set of several meshes.
@@ -110,96 +110,10 @@ fn merge(meshes: Vec<Obstacles>) -> Result<Option<Obstacles>, ctr_mechanics::Mec
     Obstacles::new(vertices, triangles).map(Some)
 }
 
-/// `name:LINE:COLUMN: message` at the field `err` names. A stop-gap locator of field paths
-/// (`targets[1].tolerance`, `bounds.curvature`, `stock[0].outer_diameter`) until the CLI's
-/// RON span index takes over: each `name` is found after the previous one, each `[i]` as
-/// the i-th element of the list or tuple there.
-fn located(name: &str, text: &str, err: &TaskError) -> String {
-    match err.field_path().and_then(|path| locate(text, &path)) {
-        Some((line, col)) => format!("{name}:{line}:{col}: {err}"),
-        None => format!("{name}: {err}"),
+impl load::FieldError for TaskError {
+    fn field_path(&self) -> Option<String> {
+        self.field_path()
     }
-}
-
-/// Line and column (1-based) of the field at `path` in `text` (module docs of [`located`]).
-fn locate(text: &str, path: &str) -> Option<(usize, usize)> {
-    let code: Vec<char> = strip_comments(text).chars().collect();
-    let mut at = 0;
-    for part in path.split('.') {
-        let (field, indices) = match part.find('[') {
-            Some(k) => (&part[..k], &part[k..]),
-            None => (part, ""),
-        };
-        let field = match field {
-            "x" => "[0]",
-            "y" => "[1]",
-            "z" => "[2]",
-            f => f,
-        };
-        if field.starts_with('[') {
-            at = element(&code, at, field.trim_matches(['[', ']']).parse().ok()?)?;
-        } else if !field.is_empty() {
-            at = find_field(&code, at, field)?;
-        }
-        for index in indices.split(']').filter(|s| !s.is_empty()) {
-            at = element(&code, at, index.trim_start_matches('[').parse().ok()?)?;
-        }
-    }
-    let line = 1 + code[..at].iter().filter(|&&c| c == '\n').count();
-    let col = 1 + code[..at].iter().rev().take_while(|&&c| c != '\n').count();
-    Some((line, col))
-}
-
-/// `text` with every `//` comment blanked (same positions).
-fn strip_comments(text: &str) -> String {
-    text.lines()
-        .map(|line| match line.find("//") {
-            Some(k) => format!("{}{}", &line[..k], " ".repeat(line[k..].chars().count())),
-            None => line.to_owned(),
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-/// The position of `field:` at or after `from` (a whole word).
-fn find_field(code: &[char], from: usize, field: &str) -> Option<usize> {
-    let f: Vec<char> = field.chars().collect();
-    (from..code.len().saturating_sub(f.len())).find(|&k| {
-        code[k..k + f.len()] == f[..]
-            && (k == 0 || !(code[k - 1].is_alphanumeric() || code[k - 1] == '_'))
-            && code[k + f.len()..]
-                .iter()
-                .find(|c| !c.is_whitespace())
-                .is_some_and(|&c| c == ':')
-    })
-}
-
-/// The start of element `index` of the first list or tuple opened at or after `from`.
-fn element(code: &[char], from: usize, index: usize) -> Option<usize> {
-    let open = (from..code.len()).find(|&k| code[k] == '[' || code[k] == '(')?;
-    let (mut depth, mut seen, mut k) = (0usize, 0usize, open + 1);
-    let mut start = None;
-    while k < code.len() {
-        let c = code[k];
-        match c {
-            '(' | '[' => depth += 1,
-            ')' | ']' if depth == 0 => return start.filter(|_| seen == index),
-            ')' | ']' => depth -= 1,
-            ',' if depth == 0 => {
-                if seen == index {
-                    return start;
-                }
-                seen += 1;
-                start = None;
-            }
-            _ => {}
-        }
-        if start.is_none() && !c.is_whitespace() && c != ',' && seen == index {
-            start = Some(k);
-        }
-        k += 1;
-    }
-    None
 }
 
 /// The numerical failure of an infeasible design, naming what it misses.
