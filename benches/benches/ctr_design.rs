@@ -1,0 +1,58 @@
+//! Benchmarks of one CTR design evaluation (`ctr_mechanics::design::evaluate`): the
+//! bundled two-tube, four-target task (`fixtures/ctr-design-two-tube.ron`) at a design in
+//! the middle of its bounds (stock sizes 0 and 2): constraints (nesting, strain, snap over
+//! the stroke), then inverse kinematics for every target with the task's model. Cold:
+//! every target's IK from the middle of the stroke (a first generation); warm: from the
+//! actuations the same design reached (the search's warm starts between generations).
+//! Bending (the task's model) and torsion (the same task).
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use ctr_mechanics::design::{DesignSpace, DesignTask, EvaluationOptions, TaskFile, evaluate};
+
+fn task(model: &str) -> DesignTask {
+    let text = include_str!("../../fixtures/ctr-design-two-tube.ron")
+        .replace("model: \"bending\"", &format!("model: \"{model}\""));
+    let file: TaskFile = ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str(&text)
+        .unwrap();
+    DesignTask::new(file, None).unwrap()
+}
+
+fn evaluation(c: &mut Criterion) {
+    let mut group = c.benchmark_group("ctr_design");
+    group
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(5));
+    for model in ["bending", "torsion"] {
+        let task = task(model);
+        let sizes = [0, 2];
+        let space = DesignSpace::new(&task, &sizes);
+        let x: Vec<f64> = space.bounds().iter().map(|[lo, hi]| 0.5 * (lo + hi)).collect();
+        let (robot, shortfall) = space.robot(&x).unwrap();
+        let options = EvaluationOptions::default();
+        let first = evaluate(&task, robot.clone(), &sizes, shortfall, &[], &options);
+        let warm: Vec<_> = first.targets.iter().map(|t| t.actuation).collect();
+        group.bench_function(format!("evaluate_cold_{model}_2_tubes_4_targets"), |b| {
+            b.iter(|| {
+                evaluate(&task, black_box(robot.clone()), &sizes, shortfall, &[], &options)
+                    .score
+            })
+        });
+        group.bench_function(format!("evaluate_warm_{model}_2_tubes_4_targets"), |b| {
+            b.iter(|| {
+                evaluate(&task, black_box(robot.clone()), &sizes, shortfall, &warm, &options)
+                    .score
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, evaluation);
+criterion_main!(benches);
