@@ -1,7 +1,8 @@
 //! Benchmarks of one CTR design evaluation (`ctr_mechanics::design::evaluate`): the
-//! bundled two-tube, four-target task (`fixtures/ctr-design-two-tube.ron`) at a design in
-//! the middle of its bounds (stock sizes 0 and 2): constraints (nesting, strain, snap over
-//! the stroke), then inverse kinematics for every target with the task's model. Cold:
+//! bundled two-tube, four-target task (`fixtures/ctr-design-two-tube.ron`) at a feasible
+//! design (stock sizes 0 and 2, κ 8 and 10 1/m, curved 50 mm, straight 100 and 150 mm):
+//! constraints (nesting, strain, snap over the stroke), then inverse kinematics for every
+//! target with the task's model. Cold:
 //! every target's IK from the middle of the stroke (a first generation); warm: from the
 //! actuations the same design reached (the search's warm starts between generations).
 //! Bending (the task's model) and torsion (the same task).
@@ -33,21 +34,36 @@ fn evaluation(c: &mut Criterion) {
         let task = task(model);
         let sizes = [0, 2];
         let space = DesignSpace::new(&task, &sizes);
-        let x: Vec<f64> = space.bounds().iter().map(|[lo, hi]| 0.5 * (lo + hi)).collect();
-        let (robot, shortfall) = space.robot(&x).unwrap();
+        let (robot, shortfall) = space.robot(&[8.0, 0.05, 0.1, 10.0, 0.05, 0.15]).unwrap();
         let options = EvaluationOptions::default();
         let first = evaluate(&task, robot.clone(), &sizes, shortfall, &[], &options);
+        // The whole evaluation: the constraints hold, so every target's IK runs.
+        assert!(first.score.constraints == 0.0 && first.targets.len() == 4);
         let warm: Vec<_> = first.targets.iter().map(|t| t.actuation).collect();
         group.bench_function(format!("evaluate_cold_{model}_2_tubes_4_targets"), |b| {
             b.iter(|| {
-                evaluate(&task, black_box(robot.clone()), &sizes, shortfall, &[], &options)
-                    .score
+                evaluate(
+                    &task,
+                    black_box(robot.clone()),
+                    &sizes,
+                    shortfall,
+                    &[],
+                    &options,
+                )
+                .score
             })
         });
         group.bench_function(format!("evaluate_warm_{model}_2_tubes_4_targets"), |b| {
             b.iter(|| {
-                evaluate(&task, black_box(robot.clone()), &sizes, shortfall, &warm, &options)
-                    .score
+                evaluate(
+                    &task,
+                    black_box(robot.clone()),
+                    &sizes,
+                    shortfall,
+                    &warm,
+                    &options,
+                )
+                .score
             })
         });
     }
