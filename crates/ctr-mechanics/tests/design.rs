@@ -399,6 +399,9 @@ fn the_same_seed_gives_the_same_design_on_any_number_of_threads() {
     }
 }
 
+/// One change to a task file.
+type Edit = Box<dyn Fn(&mut TaskFile)>;
+
 #[test]
 fn task_errors_name_the_field_path() {
     let base = task_file(
@@ -411,7 +414,7 @@ fn task_errors_name_the_field_path() {
             1,
         ),
     );
-    let cases: Vec<(&str, Box<dyn Fn(&mut TaskFile)>)> = vec![
+    let cases: Vec<(&str, Edit)> = vec![
         ("tubes", Box::new(|f| f.tubes = 0)),
         (
             "stock[1].inner_diameter",
