@@ -58,14 +58,16 @@ fn khadem() -> Robot {
     .unwrap()
 }
 
-/// Every bundled robot fixture (fixtures/ctr-*.ron), by file name.
+/// Every bundled robot fixture (fixtures/ctr-*.ron but the design tasks), by file name.
 fn fixture_robots() -> Vec<(String, Robot)> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
     let mut robots = Vec::new();
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        if !(name.starts_with("ctr-") && name.ends_with(".ron")) {
+        // Design tasks (ctr-design-*.ron) are not robots.
+        if !(name.starts_with("ctr-") && name.ends_with(".ron")) || name.starts_with("ctr-design-")
+        {
             continue;
         }
         let text = std::fs::read_to_string(&path).unwrap();
