@@ -40,32 +40,21 @@ fn evaluation(c: &mut Criterion) {
         // The whole evaluation: the constraints hold, so every target's IK runs.
         assert!(first.score.constraints == 0.0 && first.targets.len() == 4);
         let warm: Vec<_> = first.targets.iter().map(|t| t.actuation).collect();
-        group.bench_function(format!("evaluate_cold_{model}_2_tubes_4_targets"), |b| {
-            b.iter(|| {
-                evaluate(
-                    &task,
-                    black_box(robot.clone()),
-                    &sizes,
-                    shortfall,
-                    &[],
-                    &options,
-                )
-                .score
-            })
-        });
-        group.bench_function(format!("evaluate_warm_{model}_2_tubes_4_targets"), |b| {
-            b.iter(|| {
-                evaluate(
-                    &task,
-                    black_box(robot.clone()),
-                    &sizes,
-                    shortfall,
-                    &warm,
-                    &options,
-                )
-                .score
-            })
-        });
+        for (start, starts) in [("cold", &[][..]), ("warm", &warm[..])] {
+            group.bench_function(format!("evaluate_{start}_{model}_2_tubes_4_targets"), |b| {
+                b.iter(|| {
+                    evaluate(
+                        &task,
+                        black_box(robot.clone()),
+                        &sizes,
+                        shortfall,
+                        starts,
+                        &options,
+                    )
+                    .score
+                })
+            });
+        }
     }
     group.finish();
 }

@@ -181,62 +181,66 @@ fn an_impossible_task_exits_1_with_the_best_design_and_the_targets_it_misses() {
 fn bad_task_files_exit_2_naming_the_field_and_line() {
     let env = TestEnv::new();
     let valid = std::fs::read_to_string(fixture("ctr-design-two-tube.ron")).unwrap();
-    let line_of =
-        |text: &str, needle: &str| 1 + text.lines().position(|l| l.contains(needle)).unwrap();
-    // A semantic error: the second target's tolerance.
-    let text = valid.replacen(
-        "(position: (-0.00283, 0.01645, 0.13722), tolerance: 5e-4)",
-        "(position: (-0.00283, 0.01645, 0.13722), tolerance: -5e-4)",
-        1,
+    // The fixture with `from` replaced by `to`, written to `name`: its path and the line of
+    // `to` (1-based).
+    let edited = |name: &str, from: &str, to: &str| {
+        let text = valid.replacen(from, to, 1);
+        assert_ne!(text, valid, "{from} not in the fixture");
+        let line = 1 + text.lines().position(|l| l.contains(to)).unwrap();
+        (env.write(name, &text), line)
+    };
+    let design = |path: &std::path::Path| env.run(&["ctr", "design", path.to_str().unwrap()]);
+    // Semantic errors, each at its field's line: the second target's tolerance, bounds out
+    // of order, a stock size with its bore wider than itself, an unsupported model.
+    let target = "(position: (-0.00283, 0.01645, 0.13722), tolerance: ";
+    for (name, from, to, field) in [
+        (
+            "tolerance.ron",
+            format!("{target}5e-4)"),
+            format!("{target}-5e-4)"),
+            "targets[1].tolerance",
+        ),
+        (
+            "bounds.ron",
+            "curvature: (0.0, 20.0)".into(),
+            "curvature: (20.0, 0.0)".into(),
+            "bounds.curvature",
+        ),
+        (
+            "stock.ron",
+            "inner_diameter: 1.4e-3".into(),
+            "inner_diameter: 1.8e-3".into(),
+            "stock[1].inner_diameter",
+        ),
+        (
+            "model.ron",
+            "model: \"bending\"".into(),
+            "model: \"loaded\"".into(),
+            "model",
+        ),
+    ] {
+        let (path, line) = edited(name, &from, &to);
+        design(&path).assert_input_error(&[&format!("{name}:{line}:"), field]);
+    }
+    // An unknown field, a syntax error, a missing obstacle mesh (named relative to the
+    // task's folder), garbage, an empty file, a missing file.
+    let (path, _) = edited(
+        "unknown.ron",
+        "strain_limit: 0.06,",
+        "strain_limit: 0.06, colour: 3,",
     );
-    assert_ne!(text, valid);
-    let path = env.write("tolerance.ron", &text);
-    let line = line_of(&text, "tolerance: -5e-4");
-    env.run(&["ctr", "design", path.to_str().unwrap()])
-        .assert_input_error(&[&format!("tolerance.ron:{line}:"), "targets[1].tolerance"]);
-    // Bounds out of order.
-    let text = valid.replacen("curvature: (0.0, 20.0)", "curvature: (20.0, 0.0)", 1);
-    let path = env.write("bounds.ron", &text);
-    let line = line_of(&text, "curvature: (20.0, 0.0)");
-    env.run(&["ctr", "design", path.to_str().unwrap()])
-        .assert_input_error(&[&format!("bounds.ron:{line}:"), "bounds.curvature"]);
-    // A stock size with its bore wider than itself.
-    let text = valid.replacen("inner_diameter: 1.4e-3", "inner_diameter: 1.8e-3", 1);
-    let path = env.write("stock.ron", &text);
-    let line = line_of(&text, "inner_diameter: 1.8e-3");
-    env.run(&["ctr", "design", path.to_str().unwrap()])
-        .assert_input_error(&[&format!("stock.ron:{line}:"), "stock[1].inner_diameter"]);
-    // An unsupported model, an unknown field, a syntax error, garbage, an empty file.
-    let text = valid.replacen("model: \"bending\"", "model: \"loaded\"", 1);
-    let path = env.write("model.ron", &text);
-    let line = line_of(&text, "model: \"loaded\"");
-    env.run(&["ctr", "design", path.to_str().unwrap()])
-        .assert_input_error(&[&format!("model.ron:{line}:"), "model"]);
-    let text = valid.replacen("strain_limit: 0.06,", "strain_limit: 0.06, colour: 3,", 1);
-    let path = env.write("unknown.ron", &text);
-    env.run(&["ctr", "design", path.to_str().unwrap()])
-        .assert_input_error(&["unknown.ron:", "colour"]);
-    let text = valid.replacen("tubes: 2,", "tubes: 2", 1);
-    let path = env.write("syntax.ron", &text);
-    env.run(&["ctr", "design", path.to_str().unwrap()])
-        .assert_input_error(&["syntax.ron:"]);
-    let path = env.write("garbage.ron", "\u{1}\u{2}garbage");
-    env.run(&["ctr", "design", path.to_str().unwrap()])
-        .assert_input_error(&["garbage.ron:"]);
-    let path = env.write("empty.ron", "");
-    env.run(&["ctr", "design", path.to_str().unwrap()])
-        .assert_input_error(&["empty.ron", "empty"]);
-    // A missing obstacle mesh is named relative to the task's folder.
-    let text = valid.replacen(
+    design(&path).assert_input_error(&["unknown.ron:", "colour"]);
+    let (path, _) = edited("syntax.ron", "tubes: 2,", "tubes: 2");
+    design(&path).assert_input_error(&["syntax.ron:"]);
+    let (path, _) = edited(
+        "mesh.ron",
         "strain_limit: 0.06,",
         "strain_limit: 0.06, obstacles: [\"nowhere.obj\"],",
-        1,
     );
-    let path = env.write("mesh.ron", &text);
-    env.run(&["ctr", "design", path.to_str().unwrap()])
-        .assert_input_error(&["nowhere.obj"]);
-    env.run(&["ctr", "design", "missing.ron"])
-        .assert_input_error(&["missing.ron"]);
+    design(&path).assert_input_error(&["nowhere.obj"]);
+    design(&env.write("garbage.ron", "\u{1}\u{2}garbage")).assert_input_error(&["garbage.ron:"]);
+    design(&env.write("empty.ron", "")).assert_input_error(&["empty.ron", "empty"]);
+    design(std::path::Path::new("missing.ron")).assert_input_error(&["missing.ron"]);
 }
 
 #[test]
