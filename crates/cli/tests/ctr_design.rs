@@ -16,6 +16,32 @@ fn f64s(v: &serde_json::Value) -> Vec<f64> {
         .collect()
 }
 
+/// `ctr shape design.ron --actuations a.csv --model MODEL` puts every tip within 0.5 mm
+/// of its target.
+fn assert_tips_on_targets(env: &TestEnv, model: &str, targets: &[Vec<f64>]) {
+    let args = [
+        "ctr",
+        "shape",
+        "design.ron",
+        "--actuations",
+        "a.csv",
+        "--model",
+        model,
+        "--json",
+    ];
+    let shapes = env.run(&args).json();
+    let results = shapes["results"].as_array().unwrap();
+    assert_eq!(results.len(), targets.len());
+    for (want, r) in targets.iter().zip(results) {
+        let tip = f64s(&r["tip"]["position"]);
+        let error = (0..3)
+            .map(|k| (tip[k] - want[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(error <= 5e-4, "tip {tip:?} target {want:?}: {error}");
+    }
+}
+
 const FAST: [&str; 4] = ["--population", "12", "--generations", "15"];
 
 #[test]
@@ -63,29 +89,8 @@ fn the_bundled_task_is_designed_and_its_outputs_verify_independently() {
         }
     }
     // Reload the design and its actuations with `ctr shape` (bending, the task's model).
-    let shapes = env
-        .run(&[
-            "ctr",
-            "shape",
-            "design.ron",
-            "--actuations",
-            "a.csv",
-            "--model",
-            "bending",
-            "--json",
-        ])
-        .json();
-    let results = shapes["results"].as_array().unwrap();
-    assert_eq!(results.len(), targets.len());
-    for (t, r) in targets.iter().zip(results) {
-        let want = f64s(&t["target"]);
-        let tip = f64s(&r["tip"]["position"]);
-        let error = (0..3)
-            .map(|k| (tip[k] - want[k]).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        assert!(error <= 5e-4, "tip {tip:?} target {want:?}");
-    }
+    let wanted: Vec<Vec<f64>> = targets.iter().map(|t| f64s(&t["target"])).collect();
+    assert_tips_on_targets(&env, "bending", &wanted);
     // Snap-free at the design file's translations, by `ctr stability`.
     let stability = env
         .run(&["ctr", "stability", "design.ron", "--json"])
@@ -417,28 +422,7 @@ fn recover(
     let report = env.run(&args).json();
     assert_eq!(report["feasible"], true, "{report}");
     // Tips re-solved from the written files alone.
-    let shapes = env
-        .run(&[
-            "ctr",
-            "shape",
-            "design.ron",
-            "--actuations",
-            "a.csv",
-            "--model",
-            model,
-            "--json",
-        ])
-        .json();
-    let results = shapes["results"].as_array().unwrap();
-    assert_eq!(results.len(), targets.len());
-    for (want, r) in targets.iter().zip(results) {
-        let tip = f64s(&r["tip"]["position"]);
-        let error = (0..3)
-            .map(|k| (tip[k] - want[k]).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        assert!(error <= 5e-4, "tip {tip:?} target {want:?}: {error}");
-    }
+    assert_tips_on_targets(&env, model, &targets);
     // Snap-free by `ctr stability` at every target's actuation.
     let design = std::fs::read_to_string(env.path("design.ron")).unwrap();
     let tubes_part = &design[..design.find("rotations:").unwrap()];
