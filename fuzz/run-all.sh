@@ -13,7 +13,7 @@ fi
 mkdir -p logs
 dictionary() {
   case "$1" in
-    robot | arcs | hexapod_geometry) echo "-dict=dict/ron.dict" ;;
+    robot | arcs | hexapod_geometry | design_task) echo "-dict=dict/ron.dict" ;;
     points | measurements) echo "-dict=dict/csv.dict" ;;
     obj) echo "-dict=dict/obj.dict" ;;
   esac

@@ -30,6 +30,9 @@ pub enum Loader {
     Obj,
     /// A PNG, JPEG or BMP image (`fit image`).
     Image,
+    /// A CTR design task (`ctr design`); the obstacle files it names are reported as
+    /// unreadable, as a missing file would be.
+    DesignTask,
 }
 
 /// Why a loader rejected its input: the exit status the command would give (2 bad input,
@@ -44,7 +47,7 @@ pub struct Rejection {
 
 impl Loader {
     /// Every loader.
-    pub const ALL: [Self; 7] = [
+    pub const ALL: [Self; 8] = [
         Self::Robot,
         Self::Arcs,
         Self::HexapodGeometry,
@@ -52,12 +55,13 @@ impl Loader {
         Self::Measurements,
         Self::Obj,
         Self::Image,
+        Self::DesignTask,
     ];
 
     /// The file name messages use for the input.
     pub fn file_name(self) -> &'static str {
         match self {
-            Self::Robot | Self::Arcs | Self::HexapodGeometry => "input.ron",
+            Self::Robot | Self::Arcs | Self::HexapodGeometry | Self::DesignTask => "input.ron",
             Self::Points | Self::Measurements => "input.csv",
             Self::Obj => "input.obj",
             Self::Image => "input.png",
@@ -98,6 +102,12 @@ impl Loader {
                 hexapod::measurements_from_table(&table).map(drop)
             }
             Self::Obj => ctr::parse_obstacles(name, &text).map(drop),
+            Self::DesignTask => ctr::task_from_ron(name, &text, |path| {
+                Err(Failure::input(format!(
+                    "{path}: cannot read the obstacle file"
+                )))
+            })
+            .map(drop),
             Self::Image => Ok(()),
         }
     }

@@ -21,6 +21,7 @@ fn seed(loader: Loader) -> Vec<u8> {
         Loader::Measurements => read("hexapod-calib-measurements.csv"),
         Loader::Obj => read("ctr-obstacle.obj"),
         Loader::Image => include_bytes!("common/seeds/grad.png").to_vec(),
+        Loader::DesignTask => read("ctr-design-two-tube.ron"),
     }
 }
 
@@ -175,6 +176,18 @@ fn command(loader: Loader, path: &str) -> Vec<String> {
                 .collect()
         }
         Loader::Image => vec!["fit".into(), "image".into(), path.into()],
+        Loader::DesignTask => [
+            "ctr",
+            "design",
+            path,
+            "--population",
+            "8",
+            "--generations",
+            "1",
+        ]
+        .into_iter()
+        .map(str::to_owned)
+        .collect(),
     };
     args
 }

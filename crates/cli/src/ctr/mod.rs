@@ -19,7 +19,7 @@ use clap::Subcommand;
 use crate::failure::Failure;
 
 pub(crate) use arcs::ArcsArgs;
-pub(crate) use design::DesignArgs;
+pub(crate) use design::{DesignArgs, task_from_ron};
 pub(crate) use ik::IkArgs;
 pub(crate) use jacobian::JacobianArgs;
 pub(crate) use shape::ShapeArgs;
