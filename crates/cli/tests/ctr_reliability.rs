@@ -11,7 +11,8 @@ fn path(name: &str) -> String {
 }
 
 /// `--model torsion --samples 1e7` used to be accepted without a word (about 38 h); the
-/// run is estimated from its first samples and refused beyond `--max-minutes`.
+/// run is estimated from its first samples and refused beyond `--max-minutes` (here 1 min,
+/// so that neither the load nor a faster solver changes the outcome).
 #[test]
 fn a_workspace_run_of_hours_is_refused_with_its_estimate() {
     let env = TestEnv::new();
@@ -24,12 +25,16 @@ fn a_workspace_run_of_hours_is_refused_with_its_estimate() {
         "torsion",
         "--samples",
         "10000000",
+        "--max-minutes",
+        "1",
     ];
+    // Far beyond a minute on any machine (≥ 10 µs a torsion sample), whatever the load: the
+    // assertion does not depend on how long the estimate says.
     env.run(&args).assert_input_error(&[
         "--samples 10000000",
         "about",
-        "h for the torsion model",
-        "--max-minutes",
+        "for the torsion model",
+        "--max-minutes 1",
     ]);
     // A short run under a small budget goes through.
     let out = env.run(&[
