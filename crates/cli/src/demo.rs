@@ -229,6 +229,7 @@ fn hexapod(demo: &mut Demo) -> Result<(), Failure> {
         orientation: bora.home().to_isometry().rotation,
         angular_step: 4.0,
         leg_diameter: Some(8.0),
+        load: None,
     };
     let ws = bora.workspace(&options).map_err(numerical)?;
     demo.lines.push(format!(

@@ -75,6 +75,28 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
+    /// A limit in the geometry (travel, …) that is not a valid range.
+    Limit {
+        /// The field, e.g. `travel.tz`.
+        field: String,
+        /// What is wrong and what is expected.
+        reason: String,
+    },
+    /// The pose is at (or numerically at) a singularity: the legs cannot balance every
+    /// load, and the platform is not stiff in some direction.
+    Singularity {
+        /// Smallest singular value of the pivot Jacobian.
+        smallest_singular_value: f64,
+        /// Largest singular value of the pivot Jacobian.
+        largest_singular_value: f64,
+    },
+    /// Path validation needed more samples than its budget: the path runs along a limit.
+    PathBudget {
+        /// Limit evaluations made.
+        samples: usize,
+        /// How far along the path (fraction) validation got.
+        fraction: f64,
+    },
     /// A pose, reading or option value the model cannot use (e.g. infinite legs).
     BadValue {
         /// What the value is, e.g. `pose` or `--resolution`.
@@ -98,8 +120,13 @@ impl ModelError {
             | Self::StrokeOrder { .. }
             | Self::OutOfRange { .. }
             | Self::Twist { .. }
+            | Self::Limit { .. }
             | Self::BadValue { .. } => true,
-            Self::NoAssembly { .. } | Self::Singular { .. } | Self::Workspace { .. } => false,
+            Self::NoAssembly { .. }
+            | Self::Singular { .. }
+            | Self::Workspace { .. }
+            | Self::Singularity { .. }
+            | Self::PathBudget { .. } => false,
         }
     }
 }
@@ -155,7 +182,20 @@ impl fmt::Display for ModelError {
                  residual {residual:.3e}); try another --guess or --all"
             ),
             Self::Workspace { reason } => write!(f, "workspace: {reason}"),
-            Self::Twist { field, reason } => write!(f, "{field}: {reason}"),
+            Self::Twist { field, reason } | Self::Limit { field, reason } => {
+                write!(f, "{field}: {reason}")
+            }
+            Self::Singularity {
+                smallest_singular_value,
+                largest_singular_value,
+            } => write!(
+                f,
+                "the pose is singular (pivot Jacobian singular values {smallest_singular_value:.3e}                  to {largest_singular_value:.3e}): the legs cannot balance every load there;                  move away from the singularity"
+            ),
+            Self::PathBudget { samples, fraction } => write!(
+                f,
+                "path validation stopped after {samples} limit evaluations at fraction                  {fraction:.6} of the path: the path runs along a limit; move it away from the                  limit or split it"
+            ),
             Self::BadValue {
                 field,
                 value,

@@ -5,6 +5,10 @@
 //! home pose (initial guess of the direct model and centre of the workspace), and
 //! optionally the strut twist through the screw of every leg (MODELS.md §6b, see
 //! [`crate::Leg`]): `screw_leads`, `base_axes`, `platform_axes`, all three or none.
+//! Optional vendor-controller settings: the user and object frames ([`crate::Frame`]),
+//! per-axis `travel` from home and a leg diameter for leg–leg clearance
+//! ([`crate::Travel`], [`Geometry::check`]), and a `force_limit` and `leg_stiffness`
+//! for statics ([`Geometry::statics`]).
 //!
 //! The serde form is the RON file format itself (`base_joints: [(x, y, z), …]`, …), in
 //! both directions: a [`Geometry`] deserializes with every check of [`Geometry::new`]
@@ -17,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ModelError;
 use crate::leg::{Leg, ScrewTwist};
+use crate::limits::Travel;
 use crate::pose::Pose;
 
 /// Limits on the actuator readings q_i (length units).
@@ -63,7 +68,10 @@ impl Stroke {
 /// # Ok::<(), hexapod_model::ModelError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "GeometryFile", into = "GeometryFile")]
+#[serde(
+    try_from = "crate::geometry_file::GeometryFile",
+    into = "crate::geometry_file::GeometryFile"
+)]
 pub struct Geometry {
     pub(crate) base: [Vector3<f64>; 6],
     pub(crate) platform: [Vector3<f64>; 6],
@@ -74,6 +82,12 @@ pub struct Geometry {
     pub(crate) home: Pose,
     pub(crate) home_given: bool,
     pub(crate) twist: Option<[ScrewTwist; 6]>,
+    pub(crate) user_frame: Option<Pose>,
+    pub(crate) object_frame: Option<Pose>,
+    pub(crate) travel: Option<Travel>,
+    pub(crate) leg_diameter: Option<f64>,
+    pub(crate) force_limit: Option<f64>,
+    pub(crate) leg_stiffness: Option<f64>,
 }
 
 impl Geometry {
@@ -128,6 +142,12 @@ impl Geometry {
             home: Pose::default(),
             home_given: false,
             twist: None,
+            user_frame: None,
+            object_frame: None,
+            travel: None,
+            leg_diameter: None,
+            force_limit: None,
+            leg_stiffness: None,
         };
         geometry.home = geometry.default_home();
         Ok(geometry)
@@ -182,23 +202,22 @@ impl Geometry {
         Ok(self)
     }
 
-    /// The same geometry with other joints and offsets (limits and home kept), validated
-    /// as in [`Geometry::new`]; for calibration results.
+    /// The same geometry with other joints and offsets (limits, frames and home kept),
+    /// validated as in [`Geometry::new`]; for calibration results.
     pub fn with_legs(
         &self,
         base_joints: [Vector3<f64>; 6],
         platform_joints: [Vector3<f64>; 6],
         leg_offsets: [f64; 6],
     ) -> Result<Self, ModelError> {
-        let mut g = Self::new(base_joints, platform_joints, leg_offsets)?;
-        g.twist = self.twist;
-        g.stroke = self.stroke;
-        g.base_max_angle = self.base_max_angle;
-        g.platform_max_angle = self.platform_max_angle;
-        if self.home_given {
-            g.home = self.home;
-            g.home_given = true;
-        } else {
+        let fresh = Self::new(base_joints, platform_joints, leg_offsets)?;
+        let mut g = Self {
+            base: fresh.base,
+            platform: fresh.platform,
+            offsets: fresh.offsets,
+            ..self.clone()
+        };
+        if !self.home_given {
             g.home = g.default_home();
         }
         g.check_twist()?;
@@ -419,7 +438,7 @@ pub(crate) fn finite(field: &str, value: f64) -> Result<f64, ModelError> {
 }
 
 /// A unit vector along `v`, or an error naming `field` when it is not finite or zero.
-fn unit_axis(field: &str, v: &Vector3<f64>) -> Result<Vector3<f64>, ModelError> {
+pub(crate) fn unit_axis(field: &str, v: &Vector3<f64>) -> Result<Vector3<f64>, ModelError> {
     for (axis, c) in ["x", "y", "z"].iter().zip(v.iter()) {
         finite(&format!("{field}.{axis}"), *c)?;
     }
@@ -433,117 +452,3 @@ fn unit_axis(field: &str, v: &Vector3<f64>) -> Result<Vector3<f64>, ModelError> 
     Ok(v / n)
 }
 
-/// The RON file form of a geometry (SPEC.md, Files).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename = "Geometry")]
-struct GeometryFile {
-    base_joints: Vec<[f64; 3]>,
-    platform_joints: Vec<[f64; 3]>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    leg_offsets: Option<Vec<f64>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    stroke: Option<Stroke>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    base_joint_max_angle: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    platform_joint_max_angle: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    home: Option<Pose>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    screw_leads: Option<Vec<f64>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    base_axes: Option<Vec<[f64; 3]>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    platform_axes: Option<Vec<[f64; 3]>>,
-}
-
-fn six(field: &'static str, list: &[[f64; 3]]) -> Result<[Vector3<f64>; 6], ModelError> {
-    let array: &[[f64; 3]; 6] = list.try_into().map_err(|_| ModelError::WrongCount {
-        field,
-        expected: 6,
-        found: list.len(),
-    })?;
-    Ok(array.map(Vector3::from))
-}
-
-impl TryFrom<GeometryFile> for Geometry {
-    type Error = ModelError;
-
-    fn try_from(file: GeometryFile) -> Result<Self, ModelError> {
-        let base = six("base_joints", &file.base_joints)?;
-        let platform = six("platform_joints", &file.platform_joints)?;
-        let offsets = match &file.leg_offsets {
-            None => [0.0; 6],
-            Some(list) => six_numbers("leg_offsets", list)?,
-        };
-        let mut geometry = Self::new(base, platform, offsets)?;
-        if let Some(stroke) = file.stroke {
-            geometry = geometry.with_stroke(stroke)?;
-        }
-        geometry = geometry
-            .with_joint_max_angles(file.base_joint_max_angle, file.platform_joint_max_angle)?;
-        if let Some(home) = file.home {
-            geometry = geometry.with_home(home)?;
-        }
-        let twist = match (&file.screw_leads, &file.base_axes, &file.platform_axes) {
-            (None, None, None) => None,
-            (Some(leads), Some(base), Some(platform)) => {
-                let leads = six_numbers("screw_leads", leads)?;
-                let base = six("base_axes", base)?;
-                let platform = six("platform_axes", platform)?;
-                Some(std::array::from_fn(|i| ScrewTwist {
-                    lead: leads[i],
-                    base_axis: base[i],
-                    platform_axis: platform[i],
-                }))
-            }
-            (leads, base, platform) => {
-                let name = |present: bool, n: &'static str| (!present).then_some(n);
-                let missing: Vec<&str> = [
-                    name(leads.is_some(), "screw_leads"),
-                    name(base.is_some(), "base_axes"),
-                    name(platform.is_some(), "platform_axes"),
-                ]
-                .into_iter()
-                .flatten()
-                .collect();
-                return Err(ModelError::Twist {
-                    field: missing.join(", "),
-                    reason: "missing: screw_leads, base_axes and platform_axes model the strut \
-                             twist together; give all three or none"
-                        .to_owned(),
-                });
-            }
-        };
-        geometry.with_twist(twist)
-    }
-}
-
-fn six_numbers(field: &'static str, list: &[f64]) -> Result<[f64; 6], ModelError> {
-    <[f64; 6]>::try_from(list).map_err(|_| ModelError::WrongCount {
-        field,
-        expected: 6,
-        found: list.len(),
-    })
-}
-
-impl From<Geometry> for GeometryFile {
-    fn from(g: Geometry) -> Self {
-        Self {
-            base_joints: g.base.iter().map(|&a| a.into()).collect(),
-            platform_joints: g.platform.iter().map(|&b| b.into()).collect(),
-            leg_offsets: Some(g.offsets.to_vec()),
-            stroke: g.stroke,
-            base_joint_max_angle: g.base_max_angle,
-            platform_joint_max_angle: g.platform_max_angle,
-            home: g.home_given.then_some(g.home),
-            screw_leads: g.twist.map(|t| t.iter().map(|x| x.lead).collect()),
-            base_axes: g
-                .twist
-                .map(|t| t.iter().map(|x| x.base_axis.into()).collect()),
-            platform_axes: g
-                .twist
-                .map(|t| t.iter().map(|x| x.platform_axis.into()).collect()),
-        }
-    }
-}

@@ -1,5 +1,9 @@
 //! Gough–Stewart (6-UPS) hexapod micromanipulators: geometry, poses, the inverse and
-//! direct geometric models, the Jacobian and the workspace. See MODELS.md §5 and §7.
+//! direct geometric models, the Jacobian and the workspace (MODELS.md §5 and §7); and
+//! motion as vendor controllers do it: user and object frames ([`Frame`]), limits
+//! ([`Geometry::check`]), straight moves validated along their length and the reach along
+//! a direction ([`StraightMove`], [`Geometry::validate_move`], [`Geometry::reach`]),
+//! trapezoidal profiles ([`Trapezoid`]), statics and stiffness ([`Geometry::statics`]).
 //!
 //! Conventions (SPEC.md): a pose `(tx, ty, tz, rx, ry, rz)` places the platform frame in
 //! the base frame with R = Rz(rz)·Ry(ry)·Rx(rx), angles in degrees; a platform point B
@@ -21,11 +25,17 @@
 mod assembly;
 mod error;
 mod fk;
+mod frames;
 mod geometry;
+mod geometry_file;
 mod ik;
 mod jacobian;
 mod leg;
+mod limits;
+mod path;
 mod pose;
+mod profile;
+mod statics;
 mod symmetric;
 mod workspace;
 
@@ -33,7 +43,12 @@ pub use crate::assembly::AssemblyOptions;
 pub use crate::error::ModelError;
 pub use crate::fk::{FkOptions, FkSolution};
 pub use crate::geometry::{Geometry, MAX_MAGNITUDE, Stroke};
-pub use crate::ik::{LegSolution, LimitKind, Violation};
+pub use crate::frames::Frame;
+pub use crate::ik::LegSolution;
+pub use crate::limits::{AXES, LimitKind, Subject, Travel, Violation};
+pub use crate::path::{MAX_PATH_SAMPLES, PathCheck, PathViolation, Reach, StraightMove};
+pub use crate::profile::{MotionLimits, TrajectorySample, Trapezoid};
+pub use crate::statics::{Load, Payload, Statics};
 pub use crate::jacobian::JacobianReport;
 pub use crate::leg::{Leg, LegState, ScrewTwist};
 pub use crate::pose::Pose;

@@ -1,8 +1,7 @@
 //! The constant-orientation workspace: every platform position reachable at a fixed
-//! orientation under the stroke and joint-angle limits of [`Geometry::within_limits`]
-//! (MODELS.md §5) and, when a leg diameter d is given, leg-to-leg clearance: the legs,
-//! modelled as parry3d capsules of radius d/2 around the joint-to-joint segments, must not
-//! touch.
+//! orientation under the limits of [`Geometry::check`] (stroke, joint cones, travel and,
+//! with a leg diameter d, leg–leg clearance: the axes of any two legs at least d apart)
+//! and, under a load, the actuator force limit ([`Geometry::statics`]).
 //!
 //! Method: boundary search along rays from the centre (the home position). Ray
 //! directions are a Fibonacci lattice on the sphere with about `4π/δ²` points for an
@@ -17,14 +16,13 @@
 //! each direction (the same 1-D search). Two slices through the centre (x–y and x–z
 //! planes) use 360 rays each.
 
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use parry3d::query;
-use parry3d::shape::Capsule;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::error::ModelError;
 use crate::geometry::Geometry;
 use crate::pose::Pose;
+use crate::statics::Load;
 
 /// Settings of the workspace computation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,8 +32,11 @@ pub struct WorkspaceOptions {
     /// Angular spacing of the rays, degrees, in [0.25, 90] (sets their number, ≈ 4π/δ²:
     /// 1651 rays at 5°, 660 000 at 0.25°).
     pub angular_step: f64,
-    /// Leg diameter for the clearance check (`None`: legs may cross).
+    /// Leg diameter for the clearance check (`None`: the geometry's, if any).
     pub leg_diameter: Option<f64>,
+    /// A load the actuator forces must carry within the geometry's `force_limit`
+    /// (`None`: forces are not checked).
+    pub load: Option<Load>,
 }
 
 /// A planar section of the workspace through its centre: the boundary polygon, in the
@@ -66,28 +67,20 @@ pub struct Workspace {
 }
 
 impl Geometry {
-    /// Whether the legs, as capsules of diameter `diameter`, keep clear of each other.
+    /// Whether the legs, as cylinders of diameter `diameter` around their axes, keep
+    /// clear of each other (the clearance limit of [`Geometry::check`]).
     pub fn legs_clear(&self, pose: &Isometry3<f64>, diameter: f64) -> bool {
-        let legs = self.leg_vectors(pose);
-        let radius = 0.5 * diameter;
-        let capsules: [Capsule; 6] = std::array::from_fn(|i| {
-            let a = self.base[i];
-            let p = a + legs[i];
-            Capsule::new(Point3::from(a), Point3::from(p), radius)
-        });
-        let id = Isometry3::identity();
-        (0..6).all(|i| {
-            (i + 1..6).all(|j| {
-                query::distance(&id, &capsules[i], &id, &capsules[j]).is_ok_and(|d| d > 0.0)
-            })
-        })
+        self.limit_state(pose, Some(diameter))
+            .clearance
+            .is_some_and(|(distance, _, _)| distance >= diameter)
     }
 
     fn feasible(&self, pose: &Isometry3<f64>, options: &WorkspaceOptions) -> bool {
-        self.within_limits(pose)
+        self.is_valid_with(pose, options.leg_diameter.or(self.leg_diameter))
             && options
-                .leg_diameter
-                .is_none_or(|d| self.legs_clear(pose, d))
+                .load
+                .as_ref()
+                .is_none_or(|load| self.forces_allowed(pose, load))
     }
 
     /// The constant-orientation workspace at `options.orientation` around home.
@@ -106,6 +99,16 @@ impl Geometry {
                     field: "leg diameter".to_owned(),
                     value: d,
                     expected: "> 0",
+                });
+            }
+        }
+        if let Some(load) = &options.load {
+            load.checked()?;
+            if self.force_limit.is_none() {
+                return Err(ModelError::Limit {
+                    field: "force_limit".to_owned(),
+                    reason: "a workspace under a payload needs the geometry's force_limit"
+                        .to_owned(),
                 });
             }
         }
@@ -182,7 +185,7 @@ impl Geometry {
         };
         let xy_slice = slice(0, 1)?;
         let xz_slice = slice(0, 2)?;
-        let axis_limits = self.axis_limits_with(options.leg_diameter)?;
+        let axis_limits = self.axis_limits_under(options.leg_diameter, options.load)?;
         Ok(Workspace {
             volume,
             extent,
@@ -198,11 +201,21 @@ impl Geometry {
     /// when moved alone from home under the limits (and leg clearance for `leg_diameter`).
     /// Rotations are searched up to ±180°; a rotation that never meets a limit reports ±180.
     pub fn axis_limits_with(&self, leg_diameter: Option<f64>) -> Result<[[f64; 2]; 6], ModelError> {
+        self.axis_limits_under(leg_diameter, None)
+    }
+
+    /// [`Geometry::axis_limits_with`] where the forces under `load` must also be allowed.
+    pub fn axis_limits_under(
+        &self,
+        leg_diameter: Option<f64>,
+        load: Option<Load>,
+    ) -> Result<[[f64; 2]; 6], ModelError> {
         let home = self.home;
         let options = WorkspaceOptions {
             orientation: home.to_isometry().rotation,
             angular_step: 5.0,
             leg_diameter,
+            load,
         };
         if !self.feasible(&home.to_isometry(), &options) {
             return Err(ModelError::Workspace {

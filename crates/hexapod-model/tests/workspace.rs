@@ -49,6 +49,7 @@ fn volume_and_extent_agree_with_monte_carlo() {
             orientation: orientation.to_isometry().rotation,
             angular_step: 3.0,
             leg_diameter: None,
+            load: None,
         };
         let ws = g.workspace(&options).unwrap();
         // Sample a box 10 % larger than the extent found.
@@ -120,6 +121,7 @@ fn clearance_shrinks_the_workspace_and_is_checked_against_segments() {
         orientation: home.rotation,
         angular_step: 8.0,
         leg_diameter: d,
+        load: None,
     };
     let free = g.workspace(&options(None)).unwrap().volume;
     let thick = g.workspace(&options(Some(0.98 * d_home))).unwrap().volume;
