@@ -70,7 +70,10 @@ impl Geometry {
     ) -> Result<Self, ModelError> {
         for (field, frame) in [("user_frame", user_frame), ("object_frame", object_frame)] {
             if let Some(p) = frame {
-                for (name, v) in ["tx", "ty", "tz", "rx", "ry", "rz"].iter().zip(p.to_array()) {
+                for (name, v) in ["tx", "ty", "tz", "rx", "ry", "rz"]
+                    .iter()
+                    .zip(p.to_array())
+                {
                     finite(&format!("{field}.{name}"), v)?;
                 }
             }
@@ -137,7 +140,8 @@ impl Geometry {
         let j = self.jacobian(platform);
         let arm = platform.rotation * self.pivot(); // p − o, base frame
         let mut t = Matrix6::identity();
-        t.fixed_view_mut::<3, 3>(0, 3).copy_from(&arm.cross_matrix());
+        t.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&arm.cross_matrix());
         let r = self.frame_axes(frame).into_inner();
         let mut b = Matrix6::zeros();
         b.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);

@@ -451,4 +451,3 @@ pub(crate) fn unit_axis(field: &str, v: &Vector3<f64>) -> Result<Vector3<f64>, M
     }
     Ok(v / n)
 }
-

@@ -240,8 +240,7 @@ impl Geometry {
         let n_b = r.column(2).into_owned();
         let unit = |i: usize| legs[i].leg_vector / legs[i].length;
         let base_angles = std::array::from_fn(|i| unit(i).z.clamp(-1.0, 1.0).acos());
-        let platform_angles =
-            std::array::from_fn(|i| unit(i).dot(&n_b).clamp(-1.0, 1.0).acos());
+        let platform_angles = std::array::from_fn(|i| unit(i).dot(&n_b).clamp(-1.0, 1.0).acos());
         let ry = (-r[(2, 0)]).atan2(r[(0, 0)].hypot(r[(1, 0)]));
         let mut travel = [0.0; 6];
         if self.travel.is_some() {
@@ -307,9 +306,19 @@ impl Geometry {
         for (i, leg) in state.legs.iter().enumerate() {
             if let Some(s) = self.stroke {
                 if leg.reading < s.min || leg.reading.is_nan() {
-                    report(LimitKind::StrokeMin, Subject::Leg(i + 1), leg.reading, s.min);
+                    report(
+                        LimitKind::StrokeMin,
+                        Subject::Leg(i + 1),
+                        leg.reading,
+                        s.min,
+                    );
                 } else {
-                    report(LimitKind::StrokeMax, Subject::Leg(i + 1), leg.reading, s.max);
+                    report(
+                        LimitKind::StrokeMax,
+                        Subject::Leg(i + 1),
+                        leg.reading,
+                        s.max,
+                    );
                 }
             }
             if let Some(max) = self.base_max_angle {

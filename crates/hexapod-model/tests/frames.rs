@@ -15,11 +15,17 @@ fn distance(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
         - b.rotation.to_rotation_matrix().into_inner())
     .abs()
     .max();
-    (a.translation.vector - b.translation.vector).abs().max().max(dr)
+    (a.translation.vector - b.translation.vector)
+        .abs()
+        .max()
+        .max(dr)
 }
 
 fn lengths_close(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]

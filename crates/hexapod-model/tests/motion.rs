@@ -7,8 +7,8 @@
 mod common;
 
 use hexapod_model::{
-    Frame, Geometry, LimitKind, MotionLimits, Pose, StraightMove, Subject, SymmetricLayout, Travel,
-    Trapezoid,
+    Frame, Geometry, LimitKind, MotionLimits, Pose, StraightMove, Subject, SymmetricLayout,
+    Trapezoid, Travel,
 };
 use nalgebra::{Isometry3, UnitQuaternion, Vector3, Vector6};
 
@@ -76,8 +76,12 @@ fn refused_at_the_dense_scan(g: &Geometry) {
     let path = g.straight_move(Frame::Base, &from, &to);
     let check = g.validate_move(&path).unwrap();
     let first = check.first_violation.expect("the middle is invalid");
-    assert!(first.violations.iter().any(|v| v.kind == LimitKind::StrokeMin
-        && v.subject == Subject::Leg(1)));
+    assert!(
+        first
+            .violations
+            .iter()
+            .any(|v| v.kind == LimitKind::StrokeMin && v.subject == Subject::Leg(1))
+    );
     let n = 1 << 21;
     let dense = dense_first_violation(g, &path, n).expect("the dense scan sees it too");
     // The dense scan's first invalid sample lies at most one spacing after the crossing.
@@ -127,11 +131,7 @@ fn a_typical_move_is_validated_far_cheaper_than_a_dense_scan() {
         .fold(0.0, f64::max);
     let dense = (fastest / 1e-3).ceil() as usize;
     assert!(dense_first_violation(&g, &path, dense).is_none());
-    assert!(
-        10 * check.samples <= dense,
-        "{} vs {dense}",
-        check.samples
-    );
+    assert!(10 * check.samples <= dense, "{} vs {dense}", check.samples);
     eprintln!(
         "typical 10 mm / 5° move: {} limit evaluations, dense 1 µm scan {dense} ({}× fewer)",
         check.samples,
@@ -187,7 +187,10 @@ fn no_violation_between_samples_is_missed_on_random_paths() {
             (v, d) => panic!("validation {v:?} disagrees with the dense scan {d:?}"),
         }
     }
-    assert!(refused > 5 && accepted > 5, "{refused} refused, {accepted} accepted");
+    assert!(
+        refused > 5 && accepted > 5,
+        "{refused} refused, {accepted} accepted"
+    );
 }
 
 #[test]
@@ -225,7 +228,11 @@ fn reach_names_the_travel_limit_and_rotates_about_the_pivot() {
         .with_frames(None, Some(Pose::new(0.0, 0.0, 30.0, 0.0, 0.0, 0.0)))
         .unwrap();
     let r = g
-        .reach(Frame::Base, &g.home().to_isometry(), &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0])
+        .reach(
+            Frame::Base,
+            &g.home().to_isometry(),
+            &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        )
         .unwrap();
     assert!((r.step - 10.0).abs() < 1e-9, "{}", r.step);
     assert_eq!(r.limiting[0].kind, LimitKind::TravelMax);
@@ -264,7 +271,10 @@ fn trapezoid_respects_both_speeds_and_the_leg_velocities_are_derivatives() {
         for i in 0..6 {
             let fd = (w[1].readings[i] - w[0].readings[i]) / dt;
             let mid = 0.5 * (w[0].velocities[i] + w[1].velocities[i]);
-            assert!((fd - mid).abs() < 1e-3 * (1.0 + fd.abs()), "leg {i}: {fd} vs {mid}");
+            assert!(
+                (fd - mid).abs() < 1e-3 * (1.0 + fd.abs()),
+                "leg {i}: {fd} vs {mid}"
+            );
         }
     }
     // The rotation is the slower axis: the cruise runs at the angular speed.
@@ -299,8 +309,11 @@ fn reading_rates_match_finite_differences_along_a_path_with_a_pivot() {
         );
         for i in 0..6 {
             let fd = (b[i] - a[i]) / (2.0 * h);
-            assert!((fd - rates[i]).abs() < 1e-6, "s {s} leg {i}: {fd} vs {}", rates[i]);
+            assert!(
+                (fd - rates[i]).abs() < 1e-6,
+                "s {s} leg {i}: {fd} vs {}",
+                rates[i]
+            );
         }
     }
 }
-
