@@ -6,12 +6,12 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use hexapod_model::{AssemblyOptions, FkSolution, Pose};
+use hexapod_model::{AssemblyOptions, FkSolution, Geometry};
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::input::{csv_rows, load_geometry, model_failure, parse_pose, parse_six};
+use crate::hexapod::input::{FrameArgs, csv_rows, load_geometry, model_failure, parse_six};
 use crate::hexapod::report::pose_text;
 use crate::printer::{self, Report, Table, num};
 
@@ -28,7 +28,8 @@ pub(crate) struct FkArgs {
         conflicts_with = "legs_file"
     )]
     pub(crate) legs: Option<String>,
-    /// Starting pose tx,ty,tz,rx,ry,rz for Newton (default: the geometry's home).
+    /// Starting pose tx,ty,tz,rx,ry,rz for Newton, in the --frame (default: the
+    /// geometry's home).
     #[arg(long, allow_hyphen_values = true, conflicts_with = "all")]
     pub(crate) guess: Option<String>,
     /// Find every real assembly mode.
@@ -38,6 +39,8 @@ pub(crate) struct FkArgs {
     /// each row warm-started from the previous one).
     #[arg(long, conflicts_with = "all")]
     pub(crate) legs_file: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) frame: FrameArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -53,10 +56,11 @@ struct SolutionOut {
 }
 
 impl SolutionOut {
-    fn new(s: &FkSolution, row: Option<usize>) -> Self {
+    /// The solution with its pose in `frame` of `geometry`.
+    fn new(s: &FkSolution, row: Option<usize>, geometry: &Geometry, frame: &FrameArgs) -> Self {
         Self {
             row,
-            pose: Pose::from_isometry(&s.pose).to_array(),
+            pose: frame.coordinates(geometry, &s.pose),
             iterations: s.iterations,
             residual: s.residual,
         }
@@ -140,7 +144,7 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
             let s = s.map_err(|err| {
                 Failure::numerical(format!("{}:{}: {err}", table.name(), table.line_of(k)))
             })?;
-            results.push(SolutionOut::new(&s, Some(k + 1)));
+            results.push(SolutionOut::new(&s, Some(k + 1), &geometry, &args.frame));
         }
         return printer::print_stdout(&BatchOut { results }, args.output.json);
     }
@@ -158,7 +162,10 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
                  (check the readings and the leg_offsets)",
             ));
         }
-        let solutions: Vec<SolutionOut> = modes.iter().map(|s| SolutionOut::new(s, None)).collect();
+        let solutions: Vec<SolutionOut> = modes
+            .iter()
+            .map(|s| SolutionOut::new(s, None, &geometry, &args.frame))
+            .collect();
         let report = AllOut {
             count: solutions.len(),
             solutions,
@@ -167,11 +174,14 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
         return printer::print_stdout(&report, args.output.json);
     }
     let guess = match &args.guess {
-        Some(text) => parse_pose("--guess", text)?,
-        None => geometry.home(),
+        Some(text) => args.frame.platform_pose(&geometry, "--guess", text)?,
+        None => geometry.home().to_isometry(),
     };
     let solution = geometry
-        .forward(&q, &guess.to_isometry())
+        .forward(&q, &guess)
         .map_err(|err| model_failure(&err))?;
-    printer::print_stdout(&SolutionOut::new(&solution, None), args.output.json)
+    printer::print_stdout(
+        &SolutionOut::new(&solution, None, &geometry, &args.frame),
+        args.output.json,
+    )
 }

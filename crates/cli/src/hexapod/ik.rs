@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::input::{csv_rows, load_geometry, parse_pose};
+use crate::hexapod::input::{FrameArgs, load_geometry, pose_rows};
 use crate::hexapod::report::LegsReport;
 use crate::printer::{self, Report, Table, num};
 
@@ -17,7 +17,7 @@ use crate::printer::{self, Report, Table, num};
 pub(crate) struct IkArgs {
     /// Hexapod geometry (RON).
     pub(crate) geometry: PathBuf,
-    /// Pose `tx,ty,tz,rx,ry,rz` (length units, degrees).
+    /// Pose `tx,ty,tz,rx,ry,rz` (length units, degrees) in the --frame.
     #[arg(
         long,
         allow_hyphen_values = true,
@@ -28,6 +28,8 @@ pub(crate) struct IkArgs {
     /// CSV of poses with columns tx,ty,tz,rx,ry,rz (one result per row).
     #[arg(long)]
     pub(crate) poses: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) frame: FrameArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -72,19 +74,18 @@ impl Report for BatchReport {
 pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
     if let Some(path) = &args.poses {
-        let (_, rows) = csv_rows(path, &["tx", "ty", "tz", "rx", "ry", "rz"], "poses")?;
-        let results = rows
+        let results = pose_rows(path)?
             .iter()
             .enumerate()
-            .map(|(k, row)| {
-                let pose = hexapod_model::Pose::from_array(*row).to_isometry();
-                LegsReport::new(&geometry.inverse(&pose), Some(k + 1))
+            .map(|(k, pose)| {
+                let platform = geometry.platform_pose(args.frame.get(), &pose.to_isometry());
+                LegsReport::new(&geometry.inverse(&platform), Some(k + 1))
             })
             .collect();
         return printer::print_stdout(&BatchReport { results }, args.output.json);
     }
     let text = args.pose.as_deref().unwrap_or_default();
-    let pose = parse_pose("--pose", text)?.to_isometry();
+    let pose = args.frame.platform_pose(&geometry, "--pose", text)?;
     let report = LegsReport::new(&geometry.inverse(&pose), None);
     printer::print_stdout(&report, args.output.json)
 }

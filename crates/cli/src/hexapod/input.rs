@@ -4,7 +4,8 @@
 
 use std::path::Path;
 
-use hexapod_model::{Geometry, ModelError, Pose};
+use hexapod_model::{Frame, Geometry, Load, ModelError, Payload, Pose};
+use nalgebra::{Isometry3, Vector3, Vector6};
 
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
@@ -76,4 +77,102 @@ pub(crate) fn csv_rows(
         .map(|r| [r[0], r[1], r[2], r[3], r[4], r[5]])
         .collect();
     Ok((table, rows))
+}
+
+/// The frame poses are given in (`--frame base|user`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub(crate) enum FrameArg {
+    /// The platform frame in the base frame.
+    #[default]
+    Base,
+    /// The object frame in the user frame (X = U⁻¹·P·O, see the README).
+    User,
+}
+
+/// `--frame`, flattened into every pose-taking command.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub(crate) struct FrameArgs {
+    /// Frame of the poses: `base` (the platform in the base frame) or `user` (the object
+    /// frame in the geometry's user frame: X = U⁻¹·P·O).
+    #[arg(long, value_enum, default_value_t = FrameArg::Base)]
+    pub(crate) frame: FrameArg,
+}
+
+impl FrameArgs {
+    /// The model's frame.
+    pub(crate) fn get(&self) -> Frame {
+        match self.frame {
+            FrameArg::Base => Frame::Base,
+            FrameArg::User => Frame::User,
+        }
+    }
+
+    /// The platform pose of option `option`'s pose, given in this frame.
+    pub(crate) fn platform_pose(
+        &self,
+        geometry: &Geometry,
+        option: &str,
+        text: &str,
+    ) -> Result<Isometry3<f64>, Failure> {
+        let pose = parse_pose(option, text)?.to_isometry();
+        Ok(geometry.platform_pose(self.get(), &pose))
+    }
+
+    /// The coordinates of platform pose `platform` in this frame.
+    pub(crate) fn coordinates(&self, geometry: &Geometry, platform: &Isometry3<f64>) -> [f64; 6] {
+        Pose::from_isometry(&geometry.frame_pose(self.get(), platform)).to_array()
+    }
+}
+
+/// The poses of a CSV file (columns tx,ty,tz,rx,ry,rz), each checked by [`Pose::checked`]
+/// with its file line named.
+pub(crate) fn pose_rows(path: &Path) -> Result<Vec<Pose>, Failure> {
+    let (table, rows) = csv_rows(path, &["tx", "ty", "tz", "rx", "ry", "rz"], "poses")?;
+    rows.iter()
+        .enumerate()
+        .map(|(k, row)| {
+            Pose::from_array(*row).checked().map_err(|err| {
+                Failure::input(format!("{}:{}: {err}", table.name(), table.line_of(k)))
+            })
+        })
+        .collect()
+}
+
+/// `--leg-diameter D` (positive) or the geometry's leg diameter.
+pub(crate) fn leg_diameter(
+    geometry: &Geometry,
+    option: Option<f64>,
+) -> Result<Option<f64>, Failure> {
+    match option {
+        None => Ok(geometry.leg_diameter()),
+        Some(d) if d.is_finite() && d > 0.0 && d <= hexapod_model::MAX_MAGNITUDE => Ok(Some(d)),
+        Some(d) => Err(Failure::input(format!(
+            "--leg-diameter: expected a positive finite number, got {d}"
+        ))),
+    }
+}
+
+/// A load from `--payload m,cx,cy,cz`, `--gravity gx,gy,gz` and `--wrench fx,fy,fz,mx,my,mz`.
+pub(crate) fn parse_load(
+    payload: Option<&str>,
+    gravity: Option<&str>,
+    wrench: Option<&str>,
+) -> Result<Load, Failure> {
+    let mut load = Load::default();
+    if let Some(text) = payload {
+        let v = load::number_list("--payload", text, 4)?;
+        load.payload = Some(Payload {
+            mass: v[0],
+            centre_of_mass: Vector3::new(v[1], v[2], v[3]),
+        });
+    }
+    if let Some(text) = gravity {
+        let v = load::number_list("--gravity", text, 3)?;
+        load.gravity = Vector3::new(v[0], v[1], v[2]);
+    }
+    if let Some(text) = wrench {
+        load.wrench = Vector6::from_column_slice(&load::number_list("--wrench", text, 6)?);
+    }
+    load.checked()
+        .map_err(|err| Failure::input(format!("--payload/--gravity/--wrench: {err}")))
 }

@@ -1,7 +1,9 @@
 //! `microkin hexapod jacobian GEOM.ron --pose …`: the inverse Jacobian, rows
 //! [u_iᵀ, ((R·B_i) × u_i)ᵀ] (ρ̇ = J·[v; ω], ω in the base frame), its condition number
 //! with the rotation columns scaled by the platform radius, its determinant (unscaled)
-//! and the smallest singular value (scaled).
+//! and the smallest singular value (scaled). With `--frame user` the pose is the object
+//! frame in the user frame and the Jacobian is with respect to the pivot's twist in user
+//! axes (J·T·B, `hexapod_model::Geometry::pivot_jacobian`).
 
 use std::path::PathBuf;
 
@@ -10,7 +12,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::input::{load_geometry, parse_pose};
+use crate::hexapod::input::{FrameArgs, load_geometry};
 use crate::printer::{self, Report, Table, num};
 
 /// Arguments of `hexapod jacobian`.
@@ -21,6 +23,8 @@ pub(crate) struct JacobianArgs {
     /// Pose `tx,ty,tz,rx,ry,rz` (length units, degrees).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) pose: String,
+    #[command(flatten)]
+    pub(crate) frame: FrameArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -60,8 +64,14 @@ impl Report for JacobianOut {
 /// Runs `hexapod jacobian`.
 pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
-    let pose = parse_pose("--pose", &args.pose)?.to_isometry();
-    let r = geometry.jacobian_report(&pose);
+    let pose = args.frame.platform_pose(&geometry, "--pose", &args.pose)?;
+    let mut r = geometry.jacobian_report(&pose);
+    if args.frame.get() == hexapod_model::Frame::User {
+        // With respect to the pivot's twist in user axes; the conditioning is unchanged
+        // only for a pivot at the platform origin, so report the matrix and determinant.
+        r.jacobian = geometry.pivot_jacobian(hexapod_model::Frame::User, &pose);
+        r.determinant = r.jacobian.determinant();
+    }
     let report = JacobianOut {
         jacobian: (0..6)
             .map(|i| std::array::from_fn(|k| r.jacobian[(i, k)]))

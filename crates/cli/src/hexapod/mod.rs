@@ -3,12 +3,16 @@
 //! pieces in `report.rs`, for sibling commands (`calibrate`, `validate`, `plan-poses`).
 
 mod calibrate;
+mod check;
 mod fk;
 mod ik;
 mod input;
 mod jacobian;
+mod moves;
 mod plan_poses;
+mod reach;
 mod report;
+mod statics;
 mod validate;
 mod workspace;
 
@@ -41,6 +45,16 @@ pub(crate) enum HexapodCommand {
     Validate(validate::ValidateArgs),
     /// Choose a calibration pose set maximising the observability index O1.
     PlanPoses(plan_poses::PlanPosesArgs),
+    /// Whether a pose is valid, or every limit it violates (stroke, joints, travel,
+    /// clearance).
+    Check(check::CheckArgs),
+    /// A straight move validated along its whole length; with --speed, a trapezoidal
+    /// profile in time with leg readings and velocities.
+    Move(moves::MoveArgs),
+    /// The largest valid step along a direction.
+    Reach(reach::ReachArgs),
+    /// Actuator forces under a payload and wrench; stiffness, compliance and deflection.
+    Statics(statics::StaticsArgs),
 }
 
 /// Runs one `hexapod` subcommand.
@@ -53,5 +67,9 @@ pub(crate) fn run(command: HexapodCommand) -> Result<(), Failure> {
         HexapodCommand::Calibrate(args) => calibrate::run(&args),
         HexapodCommand::Validate(args) => validate::run(&args),
         HexapodCommand::PlanPoses(args) => plan_poses::run(&args),
+        HexapodCommand::Check(args) => check::run(&args),
+        HexapodCommand::Move(args) => moves::run(&args),
+        HexapodCommand::Reach(args) => reach::run(&args),
+        HexapodCommand::Statics(args) => statics::run(&args),
     }
 }

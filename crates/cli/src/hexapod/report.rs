@@ -1,6 +1,6 @@
 //! JSON pieces shared by the hexapod reports.
 
-use hexapod_model::LegSolution;
+use hexapod_model::{AXES, LegSolution, Subject, Violation};
 use serde::Serialize;
 
 use crate::printer::num;
@@ -18,13 +18,70 @@ pub(crate) fn pose_text(p: &[f64; 6]) -> String {
     )
 }
 
-/// One violated limit in JSON.
+/// One violated limit in JSON: `{kind, leg | axis | legs, value, limit}`.
 #[derive(Debug, Serialize)]
 pub(crate) struct ViolationReport {
-    leg: usize,
-    limit: &'static str,
+    kind: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    leg: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    axis: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    legs: Option<[usize; 2]>,
     value: f64,
-    bound: f64,
+    limit: f64,
+}
+
+impl ViolationReport {
+    pub(crate) fn new(v: &Violation) -> Self {
+        let (leg, axis, legs) = match v.subject {
+            Subject::Leg(i) => (Some(i), None, None),
+            Subject::Axis(k) => (None, Some(AXES[k]), None),
+            Subject::Legs(i, j) => (None, None, Some([i, j])),
+        };
+        Self {
+            kind: v.kind.name(),
+            leg,
+            axis,
+            legs,
+            value: v.value,
+            limit: v.limit,
+        }
+    }
+
+    pub(crate) fn list(violations: &[Violation]) -> Vec<Self> {
+        violations.iter().map(Self::new).collect()
+    }
+
+    /// `leg 2 stroke_max (16.2 > 15)`.
+    pub(crate) fn text(&self) -> String {
+        let subject = match (self.leg, self.axis, self.legs) {
+            (Some(i), _, _) => format!("leg {i}"),
+            (_, Some(a), _) => format!("axis {a}"),
+            (_, _, Some([i, j])) => format!("legs {i}–{j}"),
+            _ => String::new(),
+        };
+        let op = if matches!(self.kind, "stroke_min" | "travel_min" | "leg_clearance") {
+            "<"
+        } else {
+            ">"
+        };
+        format!(
+            "{subject} {} ({} {op} {})",
+            self.kind,
+            num(self.value, 6),
+            num(self.limit, 6)
+        )
+    }
+}
+
+/// Violations for people: `OUTSIDE LIMITS: …`, or `within limits`.
+pub(crate) fn limits_text(violations: &[ViolationReport]) -> String {
+    if violations.is_empty() {
+        return "within limits".to_owned();
+    }
+    let parts: Vec<String> = violations.iter().map(ViolationReport::text).collect();
+    format!("OUTSIDE LIMITS: {}", parts.join("; "))
 }
 
 /// The inverse model at one pose.
@@ -47,16 +104,7 @@ impl LegsReport {
             legs: solution.legs,
             lengths: solution.lengths,
             within_limits: solution.within_limits(),
-            violations: solution
-                .violations
-                .iter()
-                .map(|v| ViolationReport {
-                    leg: v.leg,
-                    limit: v.limit.name(),
-                    value: v.value,
-                    bound: v.bound,
-                })
-                .collect(),
+            violations: ViolationReport::list(&solution.violations),
             base_joint_angles: solution.base_joint_angles,
             platform_joint_angles: solution.platform_joint_angles,
         }
@@ -64,23 +112,6 @@ impl LegsReport {
 
     /// The violations for people, `leg 2 stroke_max (16.2 > 15)`, or `within limits`.
     pub(crate) fn limits_text(&self) -> String {
-        if self.violations.is_empty() {
-            return "within limits".to_owned();
-        }
-        let parts: Vec<String> = self
-            .violations
-            .iter()
-            .map(|v| {
-                let op = if v.limit == "stroke_min" { "<" } else { ">" };
-                format!(
-                    "leg {} {} ({} {op} {})",
-                    v.leg,
-                    v.limit,
-                    num(v.value, 6),
-                    num(v.bound, 6)
-                )
-            })
-            .collect();
-        format!("OUTSIDE LIMITS: {}", parts.join("; "))
+        limits_text(&self.violations)
     }
 }

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::input::load_geometry;
+use crate::hexapod::input::{load_geometry, parse_load};
 use crate::load;
 use crate::outputs::Outputs;
 use crate::plot::{Figure, Panel, Shape, Stroke, colour};
@@ -32,6 +32,13 @@ pub(crate) struct WorkspaceArgs {
     /// Leg diameter: also require the legs (capsules) to keep clear of each other.
     #[arg(long)]
     pub(crate) leg_diameter: Option<f64>,
+    /// Payload m,cx,cy,cz (centre of mass in the object frame): keep only poses where the
+    /// actuator forces carrying it are within the geometry's `force_limit`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) payload: Option<String>,
+    /// Gravity in the base frame for --payload (default 0,0,-9.81).
+    #[arg(long, allow_hyphen_values = true, requires = "payload")]
+    pub(crate) gravity: Option<String>,
     /// Write x–y and x–z slices of the workspace through home to this SVG file.
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
@@ -67,6 +74,8 @@ struct WorkspaceOut {
     rays: usize,
     resolution: f64,
     leg_diameter: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    payload: Option<[f64; 4]>,
 }
 
 impl Report for WorkspaceOut {
@@ -113,6 +122,15 @@ impl Report for WorkspaceOut {
         }
         table.render(out);
         out.push_str("\n`alone`: each coordinate moved from home with the other five held.\n");
+        if let Some(p) = self.payload {
+            out.push_str(&format!(
+                "actuator forces within the force limit under a payload of {} at ({}, {}, {})\n",
+                num(p[0], 6),
+                num(p[1], 6),
+                num(p[2], 6),
+                num(p[3], 6)
+            ));
+        }
     }
 }
 
@@ -209,10 +227,23 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
     )
     .to_isometry()
     .rotation;
+    let load = match &args.payload {
+        None => None,
+        Some(text) => {
+            if geometry.force_limit().is_none() {
+                return Err(Failure::input(format!(
+                    "--payload: {} has no force_limit; add `force_limit: …` to the geometry",
+                    args.geometry.display()
+                )));
+            }
+            Some(parse_load(Some(text), args.gravity.as_deref(), None)?)
+        }
+    };
     let options = WorkspaceOptions {
         orientation: rotation,
         angular_step: args.resolution,
         leg_diameter: args.leg_diameter,
+        load,
     };
     let ws = compute(&geometry, &options)?;
     let mut outputs = Outputs::default();
@@ -241,7 +272,15 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         orientation,
         rays: ws.rays,
         resolution: args.resolution,
-        leg_diameter: args.leg_diameter,
+        leg_diameter: args.leg_diameter.or(geometry.leg_diameter()),
+        payload: load.and_then(|l| l.payload).map(|p| {
+            [
+                p.mass,
+                p.centre_of_mass.x,
+                p.centre_of_mass.y,
+                p.centre_of_mass.z,
+            ]
+        }),
     };
     printer::print_stdout(&report, args.output.json)
 }
