@@ -38,7 +38,8 @@ fn ik_reports_which_leg_and_limit_fail() {
     assert_eq!(json["within_limits"], false);
     let v = json["violations"].as_array().unwrap();
     assert_eq!(v.len(), 6);
-    assert_eq!(v[0]["limit"], "stroke_max");
+    assert_eq!(v[0]["kind"], "stroke_max");
+    assert!((f(&v[0]["limit"]) - 15.0).abs() < 1e-12);
     assert_eq!(v[0]["leg"], 1);
     let text = env.run(&["hexapod", "ik", &h811(), "--pose", "0,0,-20,0,0,0"]);
     assert!(text.stdout.contains("leg 1 stroke_min"), "{}", text.stdout);

@@ -143,7 +143,7 @@ impl fmt::Display for ModelError {
                 "{field}: expected exactly {expected} entries (one per leg), found {found}"
             ),
             Self::NonFinite { field, value } => {
-                write!(f, "{field}: expected a finite number, got {value}")
+                write!(f, "{field}: expected a finite number, got {}", show(*value))
             }
             Self::CoincidentJoints {
                 field,
@@ -163,7 +163,7 @@ impl fmt::Display for ModelError {
                 field,
                 value,
                 expected,
-            } => write!(f, "{field}: expected a value {expected}, got {value}"),
+            } => write!(f, "{field}: expected a value {expected}, got {}", show(*value)),
             Self::NoAssembly {
                 iterations,
                 residual,
@@ -200,9 +200,19 @@ impl fmt::Display for ModelError {
                 field,
                 value,
                 expected,
-            } => write!(f, "{field}: expected {expected}, got {value}"),
+            } => write!(f, "{field}: expected {expected}, got {}", show(*value)),
         }
     }
 }
 
 impl std::error::Error for ModelError {}
+
+/// A value as people read it: `1e308` rather than its 309 digits.
+fn show(value: f64) -> String {
+    let a = value.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e6).contains(&a) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}

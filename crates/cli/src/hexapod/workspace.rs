@@ -206,7 +206,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
     };
     if !(0.25..=90.0).contains(&args.resolution) {
         return Err(Failure::input(format!(
-            "--resolution: expected an angular spacing in [0.25, 90] degrees, got {}",
+            "--resolution: expected an angular spacing in [0.25, 90] degrees, got {:e}",
             args.resolution
         )));
     }
