@@ -363,8 +363,44 @@ fn plan_poses_beats_random_sets_and_writes_the_poses() {
             .iter()
             .all(|r| r["within_limits"] == true)
     );
-    env.run(&["hexapod", "plan-poses", &nominal(), "--count", "5"])
-        .assert_error(1, &["add at least 2"]);
+}
+
+#[test]
+fn plan_poses_refuses_too_few_poses_and_too_many_candidates_before_computing() {
+    // Issue 20: --count 0 and 6 used to exit 1 after computing; --candidates 1e7 ran for hours.
+    let env = TestEnv::new();
+    for count in ["0", "5", "6"] {
+        let out = env.path("plan.csv");
+        env.run(&[
+            "hexapod",
+            "plan-poses",
+            &nominal(),
+            "--count",
+            count,
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .assert_input_error(&["--count", count, "at least 7"]);
+        assert!(!out.exists());
+    }
+    // Refused before the geometry is even read: the limit and why.
+    env.run(&[
+        "hexapod",
+        "plan-poses",
+        "missing.ron",
+        "--count",
+        "20",
+        "--candidates",
+        "1e7",
+    ])
+    .assert_input_error(&[
+        "--candidates",
+        "10000000",
+        "limit of 100000",
+        "exchange sweep",
+    ]);
+    env.run(&["hexapod", "plan-poses", &nominal(), "--count", "2.5"])
+        .assert_input_error(&["--count", "whole number"]);
 }
 
 #[test]

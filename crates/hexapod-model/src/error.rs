@@ -163,7 +163,11 @@ impl fmt::Display for ModelError {
                 field,
                 value,
                 expected,
-            } => write!(f, "{field}: expected a value {expected}, got {}", show(*value)),
+            } => write!(
+                f,
+                "{field}: expected a value {expected}, got {}",
+                show(*value)
+            ),
             Self::NoAssembly {
                 iterations,
                 residual,

@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use hexapod_calib::{ObservabilityIndices, design_poses};
+use hexapod_calib::{LEG_UNKNOWNS, ObservabilityIndices, design_poses};
 use hexapod_model::Pose;
 use nalgebra::Isometry3;
 use serde::Serialize;
@@ -24,10 +24,10 @@ pub(crate) struct PlanPosesArgs {
     /// Nominal hexapod geometry (RON).
     pub(crate) geometry: PathBuf,
     /// Number of poses to choose (≥ 7; 20–50 recommended).
-    #[arg(long)]
+    #[arg(long, value_parser = whole_number)]
     pub(crate) count: usize,
-    /// Number of random feasible candidates to choose from.
-    #[arg(long, default_value_t = 1000)]
+    /// Number of random feasible candidates to choose from (at most 100000).
+    #[arg(long, default_value_t = 1000, value_parser = whole_number)]
     pub(crate) candidates: usize,
     /// Largest translation from home along x and y (length units; default 0.4 × the
     /// platform radius; z uses half of it).
@@ -122,8 +122,40 @@ impl Uniform {
     }
 }
 
+/// Most candidates: each keeps six identification rows and every exchange sweep visits
+/// all of them (100 000 candidates take 5–10 s on 2 cores).
+const MAX_CANDIDATES: usize = 100_000;
+
+/// A count given as a whole number, also in scientific notation (`1e4`).
+fn whole_number(text: &str) -> Result<usize, String> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("expected a whole number, got `{text}`"))?;
+    if v >= 0.0 && v.fract() == 0.0 && v <= 1e15 {
+        Ok(v as usize)
+    } else {
+        Err(format!("expected a whole number ≥ 0, got `{text}`"))
+    }
+}
+
 /// Runs `hexapod plan-poses`.
 pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
+    if args.count < LEG_UNKNOWNS {
+        return Err(Failure::input(format!(
+            "--count: {} poses cannot identify the {LEG_UNKNOWNS} parameters of each leg \
+             (offset, base joint, platform joint); give at least {LEG_UNKNOWNS}, 20–50 recommended",
+            args.count
+        )));
+    }
+    if args.candidates > MAX_CANDIDATES {
+        return Err(Failure::input(format!(
+            "--candidates: {} is more than the limit of {MAX_CANDIDATES}: every candidate keeps \
+             six identification rows and each exchange sweep visits all of them, so the time \
+             grows with the candidates (about 5–10 s at the limit on 2 cores); 1000–10000 are plenty",
+            args.candidates
+        )));
+    }
     let geometry = load_geometry(&args.geometry)?;
     if args.candidates < args.count.max(7) {
         return Err(Failure::input(format!(
