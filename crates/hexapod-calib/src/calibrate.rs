@@ -378,6 +378,32 @@ pub fn calibrate(
 /// Significance (in standard deviations) a lead needs for `auto` to keep the twist model.
 const LEAD_SIGNIFICANCE: f64 = 3.0;
 
+/// Smallest spread (radians) of the strut spin over the kept poses, on the nominal joints
+/// and starting axes, for the lead to be identifiable: below it a lead of 1 length unit
+/// changes the readings by less than 1.6e-7 of a unit over the whole pose set, and its
+/// column is a constant (the offset's).
+const MIN_SPIN_SPREAD: f64 = 1e-6;
+
+/// max − min over the kept observations of the strut spin of the `nominal` leg on the
+/// starting joint axes: whether the poses turn the strut about its own axis at all.
+fn spin_spread(problem: &LegProblem<'_>, nominal: &Leg, kept: &[bool]) -> f64 {
+    let leg = nominal.with_twist(Some(ScrewTwist {
+        lead: 1.0,
+        base_axis: problem.axes.base_axis,
+        platform_axis: problem.axes.platform_axis,
+    }));
+    let spins = problem
+        .observations
+        .iter()
+        .zip(kept)
+        .filter(|(_, k)| **k)
+        .map(|(o, _)| leg.state(&o.rotation, &o.translation).spin);
+    let (lo, hi) = spins.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+        (lo.min(s), hi.max(s))
+    });
+    hi - lo
+}
+
 /// One model's result on a leg.
 struct Tried {
     fitted: Fitted,
@@ -449,12 +475,13 @@ pub fn calibrate_leg(
         LegModel::Classical => None,
         _ => {
             let t = attempt(Kind::Twist);
-            if t.identifiability.involves(7) {
-                note = Some(
+            let spread = spin_spread(&problem, nominal, &t.kept);
+            if t.identifiability.involves(7) || !(spread >= MIN_SPIN_SPREAD) {
+                note = Some(format!(
                     "the poses cannot identify the screw lead (they hardly turn the strut about \
-                     its own axis): classical model kept"
-                        .to_string(),
-                );
+                     its own axis: its spin varies by {spread:.1e} rad over the poses): \
+                     classical model kept"
+                ));
                 None
             } else {
                 Some(t)

@@ -178,3 +178,75 @@ fn one_gross_outlier_is_not_called_unobservable() {
         }
     }
 }
+
+/// The symmetric geometry with a screw of lead `lead` on joint axes that make the strut
+/// never spin under rotations about the home position c₀: each base axis points from
+/// its joint at c₀ and each platform axis is radial (along B). Then
+/// u ∝ (c₀ − A) + R·B = |c₀ − A|·a + |B|·R·c lies in the plane of a and R·c at every
+/// rotation about c₀, so n̂_b ⟂ n̂_p and the spin is 0: the lead's column vanishes.
+fn spin_free(lead: f64) -> hexapod_model::Geometry {
+    let g = symmetric_geometry(80.0, 50.0);
+    let centre = g.home().translation();
+    let twist = std::array::from_fn(|i| hexapod_model::ScrewTwist {
+        lead,
+        base_axis: (centre - g.base_joints()[i]).normalize(),
+        platform_axis: g.platform_joints()[i].normalize(),
+    });
+    g.with_twist(Some(twist)).unwrap()
+}
+
+#[test]
+fn poses_that_never_spin_the_struts_cannot_identify_the_lead() {
+    // Pure rotations about the home position (about x, y and z together, up to 8°, 8°,
+    // 12°): rich enough for the 7 classical parameters of every leg (rotations about
+    // several axes through one centre), but the struts never spin on these joint axes, so
+    // a true lead of 1 mm leaves no trace in the readings.
+    let truth = spin_free(1.0);
+    let home = truth.home().translation();
+    let mut rng = common::Rng::new(SEED);
+    let poses: Vec<_> = (0..40)
+        .map(|_| {
+            common::pose(
+                [home.x, home.y, home.z],
+                [
+                    rng.uniform(-8.0, 8.0),
+                    rng.uniform(-8.0, 8.0),
+                    rng.uniform(-12.0, 12.0),
+                ],
+            )
+        })
+        .collect();
+    for (k, p) in poses.iter().enumerate() {
+        for i in 0..6 {
+            let spin = truth
+                .leg(i)
+                .state(
+                    &p.rotation.to_rotation_matrix().into_inner(),
+                    &p.translation.vector,
+                )
+                .spin;
+            assert!(spin.abs() < 1e-12, "pose {k} leg {i}: spin {spin}");
+        }
+    }
+    let m = measure(&truth, &poses, 0.0, 0.0, 0.5e-3, SEED + 3);
+    let mut options = CalibrationOptions::default().model(LegModel::Twist);
+    options.identify_axes = false;
+    let cal = calibrate(&m, &spin_free(0.0), &options).unwrap();
+    for (i, leg) in cal.legs.iter().enumerate() {
+        assert_eq!(leg.model, LegModel::Classical, "leg {}", i + 1);
+        assert!(leg.lead().is_none());
+        let note = leg.note.as_deref().unwrap_or_default();
+        assert!(
+            note.contains("cannot identify the screw lead"),
+            "leg {}: {note}",
+            i + 1
+        );
+        // The classical model explains the readings to their noise.
+        assert!(leg.rms_after < 0.8e-3, "leg {}: {}", i + 1, leg.rms_after);
+    }
+    // With the axes free as well, `auto` keeps the classical model on every leg.
+    let auto = calibrate(&m, &spin_free(0.0), &CalibrationOptions::default()).unwrap();
+    for leg in &auto.legs {
+        assert_eq!(leg.model, LegModel::Classical, "{:?}", leg.note);
+    }
+}
