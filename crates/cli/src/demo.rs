@@ -55,6 +55,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     fits(&mut demo)?;
     fit_image(&mut demo)?;
     hexapod(&mut demo)?;
+    hexapod_motion(&mut demo)?;
     hexapod_calibration(&mut demo)?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
@@ -250,6 +251,49 @@ fn hexapod(demo: &mut Demo) -> Result<(), Failure> {
         "hexapod-bora-layout.ron",
         crate::hexapod::geometry_to_ron(&layout)?.as_bytes(),
     )
+}
+
+fn hexapod_motion(demo: &mut Demo) -> Result<(), Failure> {
+    use crate::hexapod::{FrameArg, FrameArgs, plan_move};
+    use hexapod_model::{Frame, MotionLimits, Pose};
+    let fixture = fixtures::HEXAPOD_BORA_CONTROLLER;
+    let bora = crate::hexapod::geometry_from_ron(fixture.name, fixture.text)?;
+    let frame = FrameArgs {
+        frame: FrameArg::User,
+    };
+    let path = bora.straight_move(
+        Frame::User,
+        &Pose::new(-5.0, 0.0, 0.0, 0.0, 0.0, 0.0).to_isometry(),
+        &Pose::new(3.0, 6.0, 2.0, 0.0, 4.0, 5.0).to_isometry(),
+    );
+    let limits = MotionLimits {
+        speed: 5.0,
+        angular_speed: 2.0,
+        acceleration: Some(20.0),
+        angular_acceleration: Some(10.0),
+    };
+    let title = format!("hexapod move: {}", fixture.name);
+    let planned = plan_move(
+        &bora,
+        &frame,
+        &path,
+        bora.leg_diameter(),
+        Some((limits, None)),
+        &title,
+    )?;
+    let report = &planned.report;
+    demo.lines.push(format!(
+        "hexapod move {}: (-5,0,0,0,0,0) -> (3,6,2,0,4,5) in the user frame, {} ({} limit \
+         evaluations), {} s at 5 mm/s and 2°/s",
+        fixture.name,
+        if report.is_valid() { "valid" } else { "refused" },
+        report.limit_evaluations(),
+        num(report.duration_or_zero(), 4)
+    ));
+    if let Some(svg) = &planned.svg {
+        demo.write("hexapod-move.svg", svg.as_bytes())?;
+    }
+    Ok(())
 }
 
 fn hexapod_calibration(demo: &mut Demo) -> Result<(), Failure> {

@@ -23,6 +23,7 @@ fixture!(ARC_POINTS, "arc-points.csv");
 fixture!(TUBE_POINTS, "tube-points.csv");
 fixture!(HEXAPOD_H811, "hexapod-h811.ron");
 fixture!(HEXAPOD_BORA, "hexapod-bora.ron");
+fixture!(HEXAPOD_BORA_CONTROLLER, "hexapod-bora-controller.ron");
 fixture!(CTR_TWO_TUBE, "ctr-two-tube.ron");
 fixture!(CTR_THREE_TUBE, "ctr-three-tube.ron");
 fixture!(CTR_SNAPPING, "ctr-snapping.ron");

@@ -476,7 +476,7 @@ pub fn calibrate_leg(
         _ => {
             let t = attempt(Kind::Twist);
             let spread = spin_spread(&problem, nominal, &t.kept);
-            if t.identifiability.involves(7) || !(spread >= MIN_SPIN_SPREAD) {
+            if t.identifiability.involves(7) || spread.is_nan() || spread < MIN_SPIN_SPREAD {
                 note = Some(format!(
                     "the poses cannot identify the screw lead (they hardly turn the strut about \
                      its own axis: its spin varies by {spread:.1e} rad over the poses): \

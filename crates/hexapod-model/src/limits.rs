@@ -289,11 +289,12 @@ impl Geometry {
         mut found: impl FnMut(Violation),
     ) {
         let mut report = |kind, subject, value: f64, limit: f64| {
-            let violated = if LimitKind::is_minimum(&kind) {
-                !(value >= limit)
-            } else {
-                !(value <= limit)
-            };
+            let violated = value.is_nan()
+                || if LimitKind::is_minimum(&kind) {
+                    value < limit
+                } else {
+                    value > limit
+                };
             if violated {
                 found(Violation {
                     kind,

@@ -24,7 +24,8 @@ pub(crate) use calibrate::{
     ModelArg, ResidualArg, calibrate_files, calibrated_geometry, measurements_from_table,
     residual_svg,
 };
-pub(crate) use input::{geometry_from_ron, geometry_to_ron};
+pub(crate) use input::{FrameArg, FrameArgs, geometry_from_ron, geometry_to_ron};
+pub(crate) use moves::plan as plan_move;
 pub(crate) use workspace::workspace_svg;
 
 /// The `hexapod` subcommands.

@@ -117,6 +117,23 @@ impl Report for MoveOut {
     }
 }
 
+impl MoveOut {
+    /// Whether the whole move is valid.
+    pub(crate) fn is_valid(&self) -> bool {
+        self.valid
+    }
+
+    /// Limit evaluations of the validation.
+    pub(crate) fn limit_evaluations(&self) -> usize {
+        self.samples
+    }
+
+    /// The profile's duration, 0 without speeds.
+    pub(crate) fn duration_or_zero(&self) -> f64 {
+        self.duration.unwrap_or(0.0)
+    }
+}
+
 /// The pieces `demo` shows: the report, the trajectory CSV and its SVG.
 pub(crate) struct MoveResult {
     pub(crate) report: MoveOut,
