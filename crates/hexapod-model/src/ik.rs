@@ -70,8 +70,8 @@ impl Geometry {
         LegSolution {
             legs: state.legs.map(|l| l.reading),
             lengths: state.legs.map(|l| l.length),
-            base_joint_angles: state.base_angles.map(f64::to_degrees),
-            platform_joint_angles: state.platform_angles.map(f64::to_degrees),
+            base_joint_angles: state.base_cosines.map(|c| c.acos().to_degrees()),
+            platform_joint_angles: state.platform_cosines.map(|c| c.acos().to_degrees()),
             violations,
         }
     }

@@ -133,10 +133,10 @@ pub struct Violation {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct LimitState {
     pub(crate) legs: [LegState; 6],
-    /// Base joint angles, radians.
-    pub(crate) base_angles: [f64; 6],
-    /// Platform joint angles, radians.
-    pub(crate) platform_angles: [f64; 6],
+    /// Cosines of the base joint angles, u_i·e_z.
+    pub(crate) base_cosines: [f64; 6],
+    /// Cosines of the platform joint angles, u_i·R·e_z.
+    pub(crate) platform_cosines: [f64; 6],
     /// Pose coordinates minus home (length, degrees); zeros without travel limits.
     pub(crate) travel: [f64; 6],
     /// ry of the pose, radians (bounds the Euler-angle rates).
@@ -254,8 +254,8 @@ impl Geometry {
         let clearance = leg_diameter.map(|_| self.closest_legs(&legs));
         LimitState {
             legs,
-            base_angles,
-            platform_angles,
+            base_cosines,
+            platform_cosines,
             travel,
             ry,
             clearance,
@@ -304,6 +304,8 @@ impl Geometry {
                 });
             }
         };
+        let cone = |max: Option<f64>| max.map(|m| (m, m.to_radians().cos()));
+        let (base_cone, platform_cone) = (cone(self.base_max_angle), cone(self.platform_max_angle));
         for (i, leg) in state.legs.iter().enumerate() {
             if let Some(s) = self.stroke {
                 if leg.reading < s.min || leg.reading.is_nan() {
@@ -322,12 +324,15 @@ impl Geometry {
                     );
                 }
             }
-            if let Some(max) = self.base_max_angle {
-                let a = state.base_angles[i].to_degrees();
+            // Compared as cosines; the angle is computed only for a violation.
+            if let Some((max, _)) = base_cone.filter(|(_, c)| outside(state.base_cosines[i], *c)) {
+                let a = state.base_cosines[i].acos().to_degrees();
                 report(LimitKind::BaseJointAngle, Subject::Leg(i + 1), a, max);
             }
-            if let Some(max) = self.platform_max_angle {
-                let a = state.platform_angles[i].to_degrees();
+            if let Some((max, _)) =
+                platform_cone.filter(|(_, c)| outside(state.platform_cosines[i], *c))
+            {
+                let a = state.platform_cosines[i].acos().to_degrees();
                 report(LimitKind::PlatformJointAngle, Subject::Leg(i + 1), a, max);
             }
         }
@@ -361,6 +366,11 @@ impl Geometry {
         }
         Pose::from_array(p).to_isometry()
     }
+}
+
+/// Whether a joint's angle cosine `cos` is outside the cone of cosine `limit` (or NaN).
+fn outside(cos: f64, limit: f64) -> bool {
+    cos.is_nan() || cos < limit
 }
 
 /// Rejects a value that is not finite and positive, naming the field.

@@ -352,10 +352,10 @@ impl Geometry {
                 limit((leg.reading - s.min).min(s.max - leg.reading), reading_rate);
             }
             if let Some(max) = self.base_max_angle {
-                limit(max.to_radians() - state.base_angles[i], du);
+                limit(max.to_radians() - state.base_cosines[i].acos(), du);
             }
             if let Some(max) = self.platform_max_angle {
-                limit(max.to_radians() - state.platform_angles[i], du + theta);
+                limit(max.to_radians() - state.platform_cosines[i].acos(), du + theta);
             }
         }
         if let Some(travel) = self.travel {
