@@ -10,10 +10,13 @@ use crate::leg::ScrewTwist;
 use crate::limits::Travel;
 use crate::pose::Pose;
 
-/// The RON file form of a geometry (SPEC.md, Files).
+/// The RON file form of a geometry (SPEC.md, Files), before its checks:
+/// `Geometry::try_from(file)` validates it and returns the typed [`ModelError`] (whose
+/// [`ModelError::field_path`] names the field), where deserializing a [`Geometry`]
+/// directly can only report the error as text.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Geometry")]
-pub(crate) struct GeometryFile {
+pub struct GeometryFile {
     base_joints: Vec<[f64; 3]>,
     platform_joints: Vec<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -44,6 +44,7 @@ pub use crate::error::ModelError;
 pub use crate::fk::{FkOptions, FkSolution};
 pub use crate::frames::Frame;
 pub use crate::geometry::{Geometry, MAX_MAGNITUDE, Stroke};
+pub use crate::geometry_file::GeometryFile;
 pub use crate::ik::LegSolution;
 pub use crate::jacobian::JacobianReport;
 pub use crate::leg::{Leg, LegState, ScrewTwist};

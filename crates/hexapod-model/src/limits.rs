@@ -239,8 +239,8 @@ impl Geometry {
         let legs: [LegState; 6] = std::array::from_fn(|i| self.leg(i).state(&r, &t));
         let n_b = r.column(2).into_owned();
         let unit = |i: usize| legs[i].leg_vector / legs[i].length;
-        let base_angles = std::array::from_fn(|i| unit(i).z.clamp(-1.0, 1.0).acos());
-        let platform_angles = std::array::from_fn(|i| unit(i).dot(&n_b).clamp(-1.0, 1.0).acos());
+        let base_cosines = std::array::from_fn(|i| unit(i).z.clamp(-1.0, 1.0));
+        let platform_cosines = std::array::from_fn(|i| unit(i).dot(&n_b).clamp(-1.0, 1.0));
         let ry = (-r[(2, 0)]).atan2(r[(0, 0)].hypot(r[(1, 0)]));
         let mut travel = [0.0; 6];
         if self.travel.is_some() {
