@@ -2,7 +2,11 @@
 //! ≤ 2 ms), plain and robust, and the pose-set design.
 #![allow(missing_docs, clippy::expect_used)]
 
-use criterion::{Criterion, criterion_group, criterion_main};
+#[macro_use]
+mod common;
+
+use criterion::Criterion;
+use criterion::measurement::Measurement as Clock;
 use hexapod_calib::{CalibrationOptions, LegModel, Measurement, calibrate, design_poses};
 use hexapod_model::{Geometry, ScrewTwist, SymmetricLayout};
 use microkin_benches::SplitMix64;
@@ -55,7 +59,7 @@ fn measurements(count: usize, lead: Option<f64>) -> (Vec<Measurement>, Geometry)
     (m, nominal)
 }
 
-fn calibration(c: &mut Criterion) {
+fn calibration<M: Clock + 'static>(c: &mut Criterion<M>) {
     let (m, nominal) = measurements(40, None);
     let classical = CalibrationOptions::default().model(LegModel::Classical);
     c.bench_function("hexapod_calib/calibrate_40_poses", |b| {
@@ -80,5 +84,4 @@ fn calibration(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, calibration);
-criterion_main!(benches);
+bench_main!(calibration);

@@ -4,9 +4,13 @@
 //! reach along a direction from home.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
+#[macro_use]
+mod common;
+
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::Criterion;
+use criterion::measurement::Measurement as Clock;
 use hexapod_model::{Frame, Geometry, Pose};
 use microkin_benches::SplitMix64;
 use nalgebra::{Isometry3, Vector3};
@@ -18,7 +22,7 @@ fn bora() -> Geometry {
         .unwrap()
 }
 
-fn motion(c: &mut Criterion) {
+fn motion<M: Clock + 'static>(c: &mut Criterion<M>) {
     let g = bora();
     let no_clearance = g.clone().with_leg_diameter(None).unwrap();
     let mut rng = SplitMix64::new(17);
@@ -77,5 +81,4 @@ fn motion(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, motion);
-criterion_main!(benches);
+bench_main!(motion);

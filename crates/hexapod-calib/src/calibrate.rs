@@ -9,7 +9,8 @@
 //!    determine them, the in-plane angles of the joint axes.
 //! 2. With `robust`, gross errors are flagged and the leg refitted without them, in each
 //!    model (`robust.rs`): the twist term is not mistaken for outliers.
-//! 3. k-fold cross-validation (`crossval.rs`) of every model tried, on the same readings
+//! 3. k-fold cross-validation (`crossval.rs`, folds warm-started from step 1) of every
+//!    model tried, on the same readings
 //!    (those the most general model kept). [`LegModel::Auto`] keeps the twist model only
 //!    where it predicts held-out poses better and its lead is significant (|p| ≥ 3σ).
 //!    A lead the poses cannot identify falls back to the classical leg, with the reason.
@@ -498,12 +499,12 @@ pub fn calibrate_leg(
         .or(classical.as_ref())
         .map_or(all.clone(), |t| t.kept.clone());
     let cv_rms = CrossValidation {
-        classical: classical
-            .as_ref()
-            .and_then(|_| cross_validated_rms(&problem, Kind::Classical, &mask, options.folds)),
-        twist: twist
-            .as_ref()
-            .and_then(|_| cross_validated_rms(&problem, Kind::Twist, &mask, options.folds)),
+        classical: classical.as_ref().and_then(|c| {
+            cross_validated_rms(&problem, &c.fitted.params, &mask, options.folds)
+        }),
+        twist: twist.as_ref().and_then(|t| {
+            cross_validated_rms(&problem, &t.fitted.params, &mask, options.folds)
+        }),
     };
     let twist_estimate = twist.as_ref().map(|t| estimate(&problem, t));
     let keep_twist = match (&twist, &classical) {

@@ -60,7 +60,8 @@ pub(crate) struct LegProblem<'a> {
 /// identified.
 const AXES_SIGNIFICANCE: f64 = 5.0;
 
-fn weights(mask: &[bool]) -> Vec<f64> {
+/// LM weights of a mask: 1 for a reading used, 0 for one left out.
+pub(crate) fn weights(mask: &[bool]) -> Vec<f64> {
     mask.iter().map(|&k| if k { 1.0 } else { 0.0 }).collect()
 }
 

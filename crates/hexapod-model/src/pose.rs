@@ -130,6 +130,10 @@ pub(crate) fn angles_of(r: &Matrix3<f64>) -> [f64; 3] {
 
 /// `a` in degrees mapped to (−180, 180].
 pub(crate) fn wrap_degrees(a: f64) -> f64 {
+    // The common case (already in range) skips the remainder, a libm call.
+    if a > -180.0 && a <= 180.0 {
+        return a;
+    }
     let mut w = a % 360.0;
     if w <= -180.0 {
         w += 360.0;

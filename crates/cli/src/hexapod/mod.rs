@@ -12,6 +12,7 @@ mod moves;
 mod plan_poses;
 mod reach;
 mod report;
+mod residual_plot;
 mod statics;
 mod validate;
 mod workspace;
@@ -22,8 +23,8 @@ use crate::failure::Failure;
 
 pub(crate) use calibrate::{
     ModelArg, ResidualArg, calibrate_files, calibrated_geometry, measurements_from_table,
-    residual_svg,
 };
+pub(crate) use residual_plot::residual_svg;
 pub(crate) use input::{FrameArg, FrameArgs, geometry_from_ron, geometry_to_ron};
 pub(crate) use moves::plan as plan_move;
 pub(crate) use workspace::workspace_svg;
