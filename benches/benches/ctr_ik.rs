@@ -7,7 +7,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{
-    Actuation, Equilibrium, IkModel, IkOptions, IkTarget, InverseKinematics, Load, LoadedOptions,
+    Actuation, Equilibrium, IkOptions, IkTarget, InverseKinematics, Load, ModelKind, Options,
     Robot, TorsionModel, TorsionOptions, TranslationBox, bending_jacobian, bending_tip,
     torsion_jacobian,
 };
@@ -25,21 +25,16 @@ fn actuations(robot: &Robot, rng: &mut SplitMix64, count: usize) -> Vec<Actuatio
                 *v = rng.uniform(0.0, 1.0);
             }
             let beta = bounds.translations(&bounds.at_fractions(&t));
-            Actuation {
-                rotations: (0..3)
-                    .map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI))
-                    .collect(),
-                translations: beta[..3].to_vec(),
-            }
+            let rotations: Vec<f64> = (0..3)
+                .map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI))
+                .collect();
+            Actuation::new(&rotations, &beta[..3]).unwrap()
         })
         .collect()
 }
 
 fn home() -> Actuation {
-    Actuation {
-        rotations: vec![0.0, 2.0, 4.0],
-        translations: vec![-0.05, -0.07, -0.09],
-    }
+    Actuation::new(&[0.0, 2.0, 4.0], &[-0.05, -0.07, -0.09]).unwrap()
 }
 
 fn jacobians(c: &mut Criterion) {
@@ -56,10 +51,7 @@ fn jacobians(c: &mut Criterion) {
         .iter()
         .filter_map(|a| {
             let model = TorsionModel::new(&robot, a, TorsionOptions::default());
-            model
-                .solve(&a.rotations)
-                .ok()
-                .map(|s| (a.clone(), s.equilibrium))
+            model.solve(a.rotations()).ok().map(|s| (*a, s.equilibrium))
         })
         .collect();
     c.bench_function("ctr_ik/torsion_jacobian_3_tubes", |b| {
@@ -81,7 +73,13 @@ fn inverse(c: &mut Criterion) {
         })
         .collect();
     let start = home();
-    let ik = InverseKinematics::new(&robot, IkModel::Bending, IkOptions::default()).unwrap();
+    let ik = InverseKinematics::new(
+        &robot,
+        &ModelKind::Bending,
+        &Options::default(),
+        IkOptions::default(),
+    )
+    .unwrap();
     let mut k = 0;
     c.bench_function("ctr_ik/ik_bending_3_tubes", |b| {
         b.iter(|| {
@@ -91,7 +89,8 @@ fn inverse(c: &mut Criterion) {
     });
     let torsion = InverseKinematics::new(
         &robot,
-        IkModel::Torsion(TorsionOptions::default()),
+        &ModelKind::Torsion,
+        &Options::default(),
         IkOptions::default(),
     )
     .unwrap();
@@ -111,7 +110,8 @@ fn inverse(c: &mut Criterion) {
     };
     let loaded = InverseKinematics::new(
         &loaded_robot,
-        IkModel::Loaded(gravity, LoadedOptions::default()),
+        &ModelKind::Loaded(gravity),
+        &Options::default(),
         IkOptions::default(),
     )
     .unwrap();

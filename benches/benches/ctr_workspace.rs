@@ -7,10 +7,10 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ctr_mechanics::{
-    Actuation, ActuationSpace, BendingShape, Obstacles, PointSequence, Sequence, TorsionOptions,
-    VoxelVolume, Workspace, WorkspaceModel,
+    Actuation, ActuationSpace, BendingShape, ModelKind, Obstacles, Options, PointSequence,
+    Sequence, VoxelVolume, Workspace,
 };
-use microkin_benches::{SplitMix64, three_tube_robot, two_tube_robot};
+use microkin_benches::{SplitMix64, random_actuation, three_tube_robot, two_tube_robot};
 use nalgebra::Point3;
 use std::hint::black_box;
 
@@ -48,7 +48,8 @@ fn workspace(c: &mut Criterion) {
         &robot,
         space,
         PointSequence::new(Sequence::Sobol, dim),
-        WorkspaceModel::Bending,
+        &ModelKind::Bending,
+        &Options::default(),
     );
     let mut i = 0u64;
     c.bench_function("ctr_workspace/bending_sample_3_tubes", |b| {
@@ -64,7 +65,8 @@ fn workspace(c: &mut Criterion) {
         &two,
         space,
         PointSequence::new(Sequence::Sobol, dim),
-        WorkspaceModel::Torsion(TorsionOptions::default()),
+        &ModelKind::Torsion,
+        &Options::default(),
     );
     let mut group = c.benchmark_group("ctr_workspace");
     group.sample_size(20);
@@ -83,13 +85,7 @@ fn clearance(c: &mut Criterion) {
     let mut rng = SplitMix64::new(5);
     let cases: Vec<(Actuation, Vec<ctr_mechanics::BackbonePoint>)> = (0..32)
         .map(|_| {
-            let b0 = -rng.uniform(0.03, 0.06);
-            let b1 = b0 - rng.uniform(0.01, 0.03);
-            let b2 = b1 - rng.uniform(0.01, 0.03);
-            let act = Actuation {
-                rotations: (0..3).map(|_| rng.uniform(-3.0, 3.0)).collect(),
-                translations: vec![b0, b1, b2],
-            };
+            let act = random_actuation(&mut rng);
             let backbone = BendingShape::new(&robot, &act).unwrap().backbone(10);
             (act, backbone)
         })

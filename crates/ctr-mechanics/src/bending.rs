@@ -9,7 +9,7 @@ use nalgebra::Isometry3;
 use crate::{Actuation, BackbonePoint, MAX_SECTIONS, MechanicsError, Robot, Sections};
 
 /// The arcs of the sections, in a fixed-size array, and how many there are.
-pub fn section_arcs(sections: &Sections) -> ([Arc; MAX_SECTIONS], usize) {
+pub(crate) fn section_arcs(sections: &Sections) -> ([Arc; MAX_SECTIONS], usize) {
     let mut arcs = [Arc::new(0.0, 0.0, 0.0); MAX_SECTIONS];
     for (arc, section) in arcs.iter_mut().zip(sections.as_slice()) {
         *arc = Arc::new(
@@ -30,7 +30,7 @@ pub fn section_arcs(sections: &Sections) -> ([Arc; MAX_SECTIONS], usize) {
 ///     poisson_ratio: 0.3, straight_length: 0.1, curved_length: 0.1, curvature: 10.0,
 ///     density: None };
 /// let robot = Robot::new(vec![tube]).unwrap();
-/// let actuation = Actuation { rotations: vec![0.0], translations: vec![-0.1] };
+/// let actuation = Actuation::new(&[0.0], &[-0.1]).unwrap();
 /// let tip = bending_tip(&robot, &actuation);
 /// // One arc of κ = 10 1/m over 0.1 m: p = (1 − cos 1, 0, sin 1)/10.
 /// assert!((tip.translation.vector.x - (1.0 - 1f64.cos()) / 10.0).abs() < 1e-15);

@@ -29,6 +29,7 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use crate::breakpoints::{Content, boundaries, content_at, owners};
+use crate::coefficients::relative_frame_rate;
 use crate::{
     Actuation, DormandPrince, MAX_TUBES, MechanicsError, Robot, Sections, System, TipJacobian,
     TubeMatrix, TubeVector,
@@ -38,7 +39,7 @@ use crate::{
 const BASE_CAPACITY: usize = 2 * MAX_TUBES + 12;
 
 /// State entries: the base state and one sensitivity block per parameter (ψ_L, β, κ).
-pub const VARIATIONAL_CAPACITY: usize = BASE_CAPACITY * (1 + 3 * MAX_TUBES);
+pub(crate) const VARIATIONAL_CAPACITY: usize = BASE_CAPACITY * (1 + 3 * MAX_TUBES);
 
 /// The field coefficients of one tube content.
 #[derive(Debug, Clone, Copy, Default)]
@@ -130,13 +131,7 @@ impl Variational<'_> {
         let ux = -cy * f.inverse_stiffness;
         let uy = cx * f.inverse_stiffness;
         let o = 2 * n;
-        for r in 0..3 {
-            let (q0, q1, q2) = (y[o + 3 * r], y[o + 3 * r + 1], y[o + 3 * r + 2]);
-            dy[o + 3 * r] = -q2 * uy;
-            dy[o + 3 * r + 1] = q2 * ux;
-            dy[o + 3 * r + 2] = q0 * uy - q1 * ux;
-            dy[o + 9 + r] = q2;
-        }
+        relative_frame_rate(y, dy, o, ux, uy);
         (cx, cy)
     }
 }
@@ -227,9 +222,9 @@ impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
 ///     inner_diameter: id, youngs_modulus: 60e9, poisson_ratio: 0.33, straight_length: ls,
 ///     curved_length: 0.05, curvature: kappa, density: None };
 /// let robot = Robot::new(vec![tube(2e-3, 1.6e-3, 0.1, 8.0), tube(1.4e-3, 1e-3, 0.15, 12.0)]).unwrap();
-/// let actuation = Actuation { rotations: vec![0.0, 1.0], translations: vec![-0.05, -0.08] };
+/// let actuation = Actuation::new(&[0.0, 1.0], &[-0.05, -0.08]).unwrap();
 /// let model = TorsionModel::new(&robot, &actuation, TorsionOptions::default());
-/// let eq = model.solve(&actuation.rotations).unwrap().equilibrium;
+/// let eq = model.solve(actuation.rotations()).unwrap().equilibrium;
 /// let j = torsion_jacobian(&robot, &actuation, &eq.tip_angles, 1e-10).unwrap();
 /// // Rotating every tube together turns the robot about the base z axis (δp = e_z × p;
 /// // the twist-free tip frame turns by ω = e_z − R·e_z).
@@ -247,7 +242,7 @@ pub fn torsion_jacobian(
 ) -> Result<TipJacobian, MechanicsError> {
     let n = robot.len().min(MAX_TUBES);
     let d = 2 * n + 12;
-    let beta = &actuation.translations;
+    let beta = actuation.translations();
     let sections = Sections::new(robot, actuation);
     let list = sections.as_slice();
     let length = sections.total_length().max(1e-3);

@@ -28,10 +28,7 @@ fn pair(kappa: f64, straight: f64, curved: f64, transmission: f64) -> (Robot, Ac
     let outer = tube(2.0e-3, 1.6e-3, straight, curved, kappa);
     let inner = tube(1.5e-3, 1.1e-3, straight, curved, kappa);
     let robot = Robot::new(vec![outer, inner]).unwrap();
-    let act = Actuation {
-        rotations: vec![0.0, 0.0],
-        translations: vec![-transmission, -transmission],
-    };
+    let act = Actuation::new(&[0.0, 0.0], &[-transmission, -transmission]).unwrap();
     robot.check(&act).unwrap();
     (robot, act)
 }
@@ -61,14 +58,16 @@ fn khadem() -> Robot {
     .unwrap()
 }
 
-/// Every bundled robot fixture (fixtures/ctr-*.ron), by file name.
+/// Every bundled robot fixture (fixtures/ctr-*.ron but the design tasks), by file name.
 fn fixture_robots() -> Vec<(String, Robot)> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
     let mut robots = Vec::new();
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        if !(name.starts_with("ctr-") && name.ends_with(".ron")) {
+        // Design tasks (ctr-design-*.ron) are not robots.
+        if !(name.starts_with("ctr-") && name.ends_with(".ron")) || name.starts_with("ctr-design-")
+        {
             continue;
         }
         let text = std::fs::read_to_string(&path).unwrap();
@@ -83,18 +82,19 @@ fn fixture_robots() -> Vec<(String, Robot)> {
     robots
 }
 
-/// The effective transmission of the pair's difference mode: every uncoupled length in
-/// front of the overlap counts (each tube's −β plus the straight exposure up to the
-/// overlap's start).
+/// λ and λ* of the pair's design test, whose transmission counts every uncoupled length
+/// in front of the overlap (each tube's −β plus the straight exposure up to the overlap's
+/// start), and that start.
 fn effective_lambda_critical(robot: &Robot, act: &Actuation) -> Option<(f64, f64, f64)> {
     let pairs = pair_stability(robot, act);
     let p = pairs.first()?;
     let tubes = robot.tubes();
     let start = (0..2)
-        .map(|i| act.translations[i] + tubes[i].straight_length)
+        .map(|i| act.translations()[i] + tubes[i].straight_length)
         .fold(0.0, f64::max);
-    let transmission = p.transmission + start;
-    Some((p.lambda, lambda_critical(transmission / p.overlap), start))
+    // The design test counts the exposure itself (it once counted only −β).
+    assert!((p.lambda_critical - lambda_critical(p.transmission / p.overlap)).abs() < 1e-15);
+    Some((p.lambda, p.lambda_critical, start))
 }
 
 #[test]
@@ -137,8 +137,8 @@ fn two_tubes_certificate_is_lambda_below_lambda_star_with_transmission() {
                     assert_eq!(cert.unique_for_every_rotation(), lambda < critical);
                 }
                 certified += usize::from(cert.unique_for_every_rotation());
-                if start == 0.0 {
-                    flush += 1;
+                flush += usize::from(start == 0.0);
+                if (lambda / critical - 1.0).abs() > 1e-6 {
                     let snap_free = pair_stability(&robot, &act)[0].snap_free();
                     assert_eq!(cert.unique_for_every_rotation(), snap_free);
                 }
@@ -197,10 +197,7 @@ fn conjugate_point_test_matches_closed_forms() {
             equal(1.2e-3, 0.9e-3, transmission, length),
         ])
         .unwrap();
-        let act = Actuation {
-            rotations: vec![0.0; 3],
-            translations: vec![-transmission; 3],
-        };
+        let act = Actuation::new(&[0.0; 3], &[-transmission; 3]).unwrap();
         robot.check(&act).unwrap();
         let (g, m, big_k) = (k / 1.3, k * 8.0, 3.0 * k);
         let omega_l = (3.0 * m * m / (g * big_k)).sqrt() * length;
@@ -221,7 +218,7 @@ fn conjugate_point_test_matches_closed_forms() {
 fn finite_element_margin(robot: &Robot, act: &Actuation, per_interval: usize) -> f64 {
     let tubes = robot.tubes();
     let n = tubes.len();
-    let beta = &act.translations;
+    let beta = act.translations();
     let tips: Vec<f64> = (0..n).map(|i| beta[i] + tubes[i].length()).collect();
     let mut breaks: Vec<f64> = vec![0.0];
     for i in 0..n {
@@ -353,14 +350,15 @@ fn straight_exposure_before_the_overlap_is_transmission() {
     let (robot, mut act) = pair(kappa, straight, overlap, transmission);
     let p = pair_stability(&robot, &act)[0];
     assert!((p.lambda - lambda).abs() < 1e-9 && (p.overlap - overlap).abs() < 1e-12);
+    assert!(!p.snap_free(), "{p:?}");
     let test = UniquenessTest::new(&robot, &act);
     assert!(!test.every_rotation());
     // Near anti-alignment the full search finds several equilibria.
-    act.rotations = vec![0.0, PI];
+    act.rotations_mut().copy_from_slice(&[0.0, PI]);
     let model = TorsionModel::new(&robot, &act, TorsionOptions::default());
-    let found = model.solve(&act.rotations).unwrap().equilibria.len();
+    let found = model.solve(act.rotations()).unwrap().equilibria.len();
     assert!(found >= 3, "{found}");
-    assert!(!test.at(&act.rotations));
+    assert!(!test.at(act.rotations()));
 }
 
 #[test]
@@ -370,10 +368,10 @@ fn rotation_aware_test_certifies_more_and_margins_are_ordered() {
     for _ in 0..300 {
         let (robot, act) = common::random_three(&mut rng);
         let test = UniquenessTest::new(&robot, &act);
-        let cert = test.certificate(&act.rotations);
+        let cert = test.certificate(act.rotations());
         assert!(cert.margin >= cert.every_rotation_margin && cert.margin <= 1.0);
         assert_eq!(test.every_rotation(), cert.unique_for_every_rotation());
-        assert_eq!(test.at(&act.rotations), cert.unique);
+        assert_eq!(test.at(act.rotations()), cert.unique);
         assert!(!cert.unique_for_every_rotation() || cert.unique);
         every += usize::from(cert.unique_for_every_rotation());
         these += usize::from(cert.unique);
@@ -384,21 +382,19 @@ fn rotation_aware_test_certifies_more_and_margins_are_ordered() {
 #[test]
 fn degenerate_inputs_are_certified_or_refused_without_panic() {
     let one = Robot::new(vec![tube(1e-3, 0.5e-3, 0.05, 0.05, 10.0)]).unwrap();
-    let act = Actuation {
-        rotations: vec![1.0],
-        translations: vec![-0.02],
-    };
+    let act = Actuation::new(&[1.0], &[-0.02]).unwrap();
     let cert = uniqueness_certificate(&one, &act);
     assert!(cert.unique && cert.margin == 1.0);
     // Every tube behind the plate: nothing to couple.
     let (robot, mut act) = pair(10.0, 0.05, 0.1, 0.0);
-    act.translations = vec![-0.15, -0.15];
+    act.translations_mut().copy_from_slice(&[-0.15, -0.15]);
     assert!(uniqueness_certificate(&robot, &act).unique);
     // Non-finite rotations fall back to the every-rotation bound.
     let (robot, mut act) = pair(20.0, 0.0, 0.15, 0.05);
-    act.rotations = vec![f64::NAN, f64::INFINITY];
+    act.rotations_mut()
+        .copy_from_slice(&[f64::NAN, f64::INFINITY]);
     let test = UniquenessTest::new(&robot, &act);
-    assert_eq!(test.at(&act.rotations), test.every_rotation());
+    assert_eq!(test.at(act.rotations()), test.every_rotation());
 }
 
 /// How often each test certifies on `samples` random actuations of `robot` (uniform over
@@ -415,7 +411,7 @@ fn never_wrong(name: &str, robot: &Robot, samples: usize, search_all: bool) -> [
         let act = space.actuation(&unit);
         robot.check(&act).unwrap();
         let test = UniquenessTest::new(robot, &act);
-        let (every, these) = (test.every_rotation(), test.at(&act.rotations));
+        let (every, these) = (test.every_rotation(), test.at(act.rotations()));
         assert!(!every || these, "{name} #{sample}");
         counts[0] += usize::from(every);
         counts[1] += usize::from(these);
@@ -423,7 +419,7 @@ fn never_wrong(name: &str, robot: &Robot, samples: usize, search_all: bool) -> [
             continue;
         }
         let model = TorsionModel::new(robot, &act, TorsionOptions::default());
-        let solution = model.solve(&act.rotations);
+        let solution = model.solve(act.rotations());
         counts[3] += 1;
         let found = solution.as_ref().map_or(0, |s| s.equilibria.len());
         counts[2] += usize::from(found == 1);
@@ -433,7 +429,7 @@ fn never_wrong(name: &str, robot: &Robot, samples: usize, search_all: bool) -> [
                 1,
                 "{name} #{sample}: certified unique (margin {:?}) but the search found \
                  {found}: {act:?}",
-                test.certificate(&act.rotations)
+                test.certificate(act.rotations())
             );
         }
     }
