@@ -276,7 +276,11 @@ fn hexapod_motion(demo: &mut Demo) -> Result<(), Failure> {
         "hexapod move {}: (-5,0,0,0,0,0) -> (3,6,2,0,4,5) in the user frame, {} ({} limit \
          evaluations), {} s at 5 mm/s and 2°/s",
         fixture.name,
-        if report.is_valid() { "valid" } else { "refused" },
+        if report.is_valid() {
+            "valid"
+        } else {
+            "refused"
+        },
         report.limit_evaluations(),
         num(report.duration_or_zero(), 4)
     ));

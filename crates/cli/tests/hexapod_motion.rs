@@ -53,7 +53,7 @@ fn check_names_each_violated_limit_with_its_axis_or_leg() {
     let find = |axis: &str| v.iter().find(|x| x["axis"] == axis).unwrap();
     assert_eq!(find("rx")["kind"], "travel_max");
     assert!((f(&find("rx")["value"]) - 12.0).abs() < 1e-9);
-    assert_eq!(f(&find("rx")["limit"]), 10.0);
+    assert!((f(&find("rx")["limit"]) - 10.0).abs() < 1e-12);
     // The pivot is 30 above the platform: tilting about it moves the platform in y.
     assert_eq!(find("tx")["kind"], "travel_max");
     assert!((f(&find("tx")["value"]) - 25.0).abs() < 1e-9);

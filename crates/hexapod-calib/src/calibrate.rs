@@ -499,12 +499,12 @@ pub fn calibrate_leg(
         .or(classical.as_ref())
         .map_or(all.clone(), |t| t.kept.clone());
     let cv_rms = CrossValidation {
-        classical: classical.as_ref().and_then(|c| {
-            cross_validated_rms(&problem, &c.fitted.params, &mask, options.folds)
-        }),
-        twist: twist.as_ref().and_then(|t| {
-            cross_validated_rms(&problem, &t.fitted.params, &mask, options.folds)
-        }),
+        classical: classical
+            .as_ref()
+            .and_then(|c| cross_validated_rms(&problem, &c.fitted.params, &mask, options.folds)),
+        twist: twist
+            .as_ref()
+            .and_then(|t| cross_validated_rms(&problem, &t.fitted.params, &mask, options.folds)),
     };
     let twist_estimate = twist.as_ref().map(|t| estimate(&problem, t));
     let keep_twist = match (&twist, &classical) {

@@ -355,7 +355,10 @@ impl Geometry {
                 limit(max.to_radians() - state.base_cosines[i].acos(), du);
             }
             if let Some(max) = self.platform_max_angle {
-                limit(max.to_radians() - state.platform_cosines[i].acos(), du + theta);
+                limit(
+                    max.to_radians() - state.platform_cosines[i].acos(),
+                    du + theta,
+                );
             }
         }
         if let Some(travel) = self.travel {

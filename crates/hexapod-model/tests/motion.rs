@@ -37,7 +37,7 @@ fn moved(pose: &Isometry3<f64>, dx: &Vector6<f64>) -> Isometry3<f64> {
 /// at their home reading, through J⁻¹) and whose ends, symmetric about it, move the other
 /// legs while leg 1 stays still to first order and lengthens to second order: both ends
 /// valid, the middle not.
-fn dip_through_the_stroke(g: &Geometry) -> (Isometry3<f64>, Isometry3<f64>) {
+fn dip_through_the_stroke(g: &Geometry) -> Option<(Isometry3<f64>, Isometry3<f64>)> {
     let home = g.home().to_isometry();
     let q = g.readings(&home);
     let min = g.stroke().unwrap().min;
@@ -64,15 +64,15 @@ fn dip_through_the_stroke(g: &Geometry) -> (Isometry3<f64>, Isometry3<f64>) {
             let dx = j.solve(&(e * scale)).unwrap();
             let (a, b) = (moved(&middle, &-dx), moved(&middle, &dx));
             if g.within_limits(&a) && g.within_limits(&b) {
-                return (a, b);
+                return Some((a, b));
             }
         }
     }
-    panic!("no direction found for the test path");
+    None
 }
 
 fn refused_at_the_dense_scan(g: &Geometry) {
-    let (from, to) = dip_through_the_stroke(g);
+    let (from, to) = dip_through_the_stroke(g).expect("a direction with valid ends");
     let path = g.straight_move(Frame::Base, &from, &to);
     let check = g.validate_move(&path).unwrap();
     let first = check.first_violation.expect("the middle is invalid");

@@ -17,8 +17,8 @@ use serde::Serialize;
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::hexapod::input::{geometry_to_ron, load_geometry};
-use crate::load::CsvTable;
 use crate::hexapod::residual_plot::residual_svg;
+use crate::load::CsvTable;
 use crate::outputs::Outputs;
 use crate::printer::{self, Report, Table, num};
 

@@ -24,9 +24,9 @@ use crate::failure::Failure;
 pub(crate) use calibrate::{
     ModelArg, ResidualArg, calibrate_files, calibrated_geometry, measurements_from_table,
 };
-pub(crate) use residual_plot::residual_svg;
 pub(crate) use input::{FrameArg, FrameArgs, geometry_from_ron, geometry_to_ron};
 pub(crate) use moves::plan as plan_move;
+pub(crate) use residual_plot::residual_svg;
 pub(crate) use workspace::workspace_svg;
 
 /// The `hexapod` subcommands.
