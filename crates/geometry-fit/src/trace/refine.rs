@@ -16,8 +16,9 @@
 //!   a bin's points are averaged into one output point (the averaging bias on an arc of
 //!   curvature κ is ≈ κΔ²/12 px, 10⁻⁵ of the radius at Δ = 5 px, κ = 1/500 px⁻¹).
 
+use super::RidgeMap;
 use super::path::MinimalPath;
-use super::{RidgeMap, TraceError};
+use crate::FitError;
 
 /// Settings of [`trace_centreline`].
 #[derive(Debug, Clone, PartialEq)]
@@ -74,19 +75,29 @@ pub fn trace_centreline(
     ridge: &RidgeMap,
     waypoints: &[[f64; 2]],
     options: &TraceOptions,
-) -> Result<Trace, TraceError> {
+) -> Result<Trace, FitError> {
     if waypoints.len() < 2 {
-        return Err(TraceError::TooFewWaypoints {
+        return Err(FitError::TooFewWaypoints {
             given: waypoints.len(),
         });
     }
     for p in waypoints {
         if !ridge.contains(p[0].round(), p[1].round()) {
-            return Err(TraceError::PointOutside {
+            return Err(FitError::PointOutside {
                 x: p[0],
                 y: p[1],
                 width: ridge.width(),
                 height: ridge.height(),
+            });
+        }
+    }
+    // the same pixel twice in a row: a leg of no length
+    let same = |a: f64, b: f64| (a.round() - b.round()).abs() < 0.5;
+    for (index, w) in waypoints.windows(2).enumerate() {
+        if same(w[0][0], w[1][0]) && same(w[0][1], w[1][1]) {
+            return Err(FitError::CoincidentWaypoints {
+                index: index + 1,
+                point: w[1],
             });
         }
     }
@@ -120,7 +131,7 @@ pub fn trace_centreline(
         .map(|(p, _)| *p)
         .collect();
     if points.len() < 3 {
-        return Err(TraceError::TooFewPoints {
+        return Err(FitError::WeakRidge {
             kept: points.len(),
             traced: centreline.len(),
         });
