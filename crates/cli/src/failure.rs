@@ -33,6 +33,12 @@ impl Failure {
     }
 }
 
+impl From<microkin_io::InputError> for Failure {
+    fn from(err: microkin_io::InputError) -> Self {
+        Self::Input(err.to_string())
+    }
+}
+
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

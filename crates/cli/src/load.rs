@@ -1,22 +1,17 @@
 //! Reading inputs, in one place for every command: files (each one read is remembered, so
-//! that no output can replace an input), RON configurations (with RON's `implicit_some`,
-//! unknown fields rejected by the types), CSV tables matched by header name ([`csv`]) and
-//! images. Every failure is a [`Failure::Input`] naming the file and the line and column
-//! (RON, from the [`spans`] index: the field's own position) or the file line and column
-//! name (CSV, lines counted as a text editor counts them).
-
-mod csv;
-pub(crate) mod spans;
+//! that no output can replace an input), and through the file formats of [`microkin_io`]:
+//! RON configurations (errors at the field's own line and column) and CSV tables matched
+//! by header name (errors at the file line and column name). Images are decoded here.
+//! Every failure is a [`Failure::Input`].
 
 use std::fmt;
+use std::ops::Deref;
 use std::path::Path;
 use std::sync::{Mutex, PoisonError};
 
+use microkin_io::parse_finite;
 use serde::de::DeserializeOwned;
 
-pub(crate) use self::csv::CsvTable;
-use self::csv::parse_finite;
-use self::spans::{Position, SpanIndex};
 use crate::failure::Failure;
 
 /// The files read so far by this process (see [`is_input`]).
@@ -52,8 +47,7 @@ pub(crate) fn is_input(path: &Path) -> bool {
 
 /// Reads a whole file; `what` says what the file should contain.
 pub(crate) fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
-    let bytes = std::fs::read(path)
-        .map_err(|err| Failure::input(format!("{}: cannot read {what}: {err}", path.display())))?;
+    let bytes = microkin_io::text::read_bytes(path, what)?;
     if let Some(id) = file_id(path) {
         INPUTS
             .lock()
@@ -70,13 +64,7 @@ pub(crate) fn read_text(path: &Path, what: &str) -> Result<String, Failure> {
 
 /// `bytes` (from the file called `name`) as UTF-8 text.
 pub(crate) fn text_from_bytes(name: &str, bytes: Vec<u8>, what: &str) -> Result<String, Failure> {
-    String::from_utf8(bytes).map_err(|err| {
-        let at = err.utf8_error().valid_up_to();
-        let line = 1 + err.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
-        Failure::input(format!(
-            "{name}:{line}: not UTF-8 text (byte {at}); expected {what}"
-        ))
-    })
+    Ok(microkin_io::text::from_bytes(name, bytes, what)?)
 }
 
 /// An input error of a library that names the field it is about, as a path into the file
@@ -107,13 +95,7 @@ impl FieldError for hexapod_model::ModelError {
 /// `name:LINE:COLUMN: message`, at the field `err` names in the RON `text`, or
 /// `name: message` when it names none.
 pub(crate) fn located(name: &str, text: &str, err: &impl FieldError) -> String {
-    let position = err
-        .field_path()
-        .and_then(|path| SpanIndex::new(text).locate(&path));
-    match position {
-        Some(Position { line, col }) => format!("{name}:{line}:{col}: {err}"),
-        None => format!("{name}: {err}"),
-    }
+    microkin_io::ron::at_field(name, text, err.field_path().as_deref(), err).to_string()
 }
 
 /// Parses RON `text` (from the file or fixture called `name`) into `T`. A syntax or type
@@ -123,31 +105,7 @@ pub(crate) fn ron_str<T: DeserializeOwned>(
     text: &str,
     what: &str,
 ) -> Result<T, Failure> {
-    if text.trim().is_empty() {
-        return Err(Failure::input(format!(
-            "{name}: the file is empty; expected {what}"
-        )));
-    }
-    ron::Options::default()
-        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-        .from_str::<T>(text)
-        .map_err(|err| {
-            let position = Position {
-                line: err.span.start.line,
-                col: err.span.start.col,
-            };
-            // Inside a field, the field's own position (a type error is reported by the
-            // parser just past the field's colon, a missing field at the closing bracket).
-            let index = SpanIndex::new(text);
-            let field = index.path_at(position).filter(|path| !path.is_empty());
-            let Position { line, col } = field
-                .and_then(|path| index.locate(path))
-                .unwrap_or(position);
-            match field {
-                Some(path) => Failure::input(format!("{name}:{line}:{col}: {path}: {}", err.code)),
-                None => Failure::input(format!("{name}:{line}:{col}: {}", err.code)),
-            }
-        })
+    Ok(microkin_io::ron::parse(name, text, what)?)
 }
 
 /// Parses RON `text` into its file form `F`, then checks it into `T` with `check`, whose
@@ -164,6 +122,36 @@ where
 {
     let file: F = ron_str(name, text, what)?;
     check(file).map_err(|err| Failure::input(located(name, text, &err)))
+}
+
+/// A CSV table read by the CLI: [`microkin_io::CsvTable`], with its file remembered as an
+/// input (see [`is_input`]).
+#[derive(Debug, Clone)]
+pub(crate) struct CsvTable(microkin_io::CsvTable);
+
+impl CsvTable {
+    /// Reads the CSV file at `path`; `what` names the expected content for messages.
+    pub(crate) fn read(path: &Path, what: &str) -> Result<Self, Failure> {
+        let text = read_text(path, what)?;
+        Ok(Self(microkin_io::CsvTable::from_text(
+            path.display().to_string(),
+            text,
+            what,
+        )?))
+    }
+
+    /// Parses CSV `text` from the file or fixture called `name`.
+    pub(crate) fn parse(name: &str, text: &str, what: &str) -> Result<Self, Failure> {
+        Ok(Self(microkin_io::CsvTable::parse(name, text, what)?))
+    }
+}
+
+impl Deref for CsvTable {
+    type Target = microkin_io::CsvTable;
+
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
 }
 
 /// Reads and decodes the image at `path` as 8-bit RGB (PNG, JPEG or BMP).

@@ -204,12 +204,8 @@ impl Report for ArcsReport {
 pub(crate) fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure> {
     let file: ArcsFile = load::ron_str(name, text, "an arc list `( arcs: [...] )`")?;
     if file.arcs.is_empty() {
-        let at = load::spans::SpanIndex::new(text)
-            .locate("arcs")
-            .map_or(String::new(), |p| format!("{}:{}:", p.line, p.col));
-        return Err(Failure::input(format!(
-            "{name}:{at} arcs: expected at least one arc, got an empty list"
-        )));
+        let message = "arcs: expected at least one arc, got an empty list";
+        return Err(microkin_io::ron::at_field(name, text, Some("arcs"), message).into());
     }
     ArcChain::new(&file.arcs, Directions::Relative)
         .map_err(|err| Failure::input(load::located(name, text, &err)))

@@ -1,5 +1,12 @@
 //! A span index over RON text: where each value sits, by its field path.
 //!
+//! ```
+//! use microkin_io::{Position, SpanIndex};
+//! let index = SpanIndex::new("(\n  tubes: [\n    (od: 1.0, density: 6450),\n  ],\n)");
+//! assert_eq!(index.locate("tubes[0].density"), Some(Position { line: 3, col: 15 }));
+//! assert_eq!(index.path_at(Position { line: 3, col: 25 }), Some("tubes[0].density"));
+//! ```
+//!
 //! The libraries name the field an error is about as a path into the file
 //! (`tubes[1].inner_diameter`, `arcs[2].length`, `base_joints[3].z`); [`SpanIndex::locate`]
 //! maps such a path to the field's own line and column, and [`SpanIndex::path_at`] maps a
@@ -17,13 +24,15 @@
 //! error itself). Nesting deeper than [`MAX_DEPTH`] is not indexed.
 
 /// Deepest nesting indexed (the RON parser rejects deeper files anyway).
-pub(crate) const MAX_DEPTH: usize = 128;
+pub const MAX_DEPTH: usize = 128;
 
 /// A position in the text: 1-based line and column (in characters).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub(crate) struct Position {
-    pub(crate) line: usize,
-    pub(crate) col: usize,
+pub struct Position {
+    /// The line, from 1.
+    pub line: usize,
+    /// The column in characters, from 1.
+    pub col: usize,
 }
 
 /// One indexed value: its path, where it is named (or starts) and where it ends.
@@ -36,13 +45,13 @@ struct Entry {
 
 /// Every value of a RON text, by field path.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct SpanIndex {
+pub struct SpanIndex {
     entries: Vec<Entry>,
 }
 
 impl SpanIndex {
     /// Indexes `text`.
-    pub(crate) fn new(text: &str) -> Self {
+    pub fn new(text: &str) -> Self {
         let mut scanner = Scanner {
             chars: text.chars().collect(),
             at: 0,
@@ -58,7 +67,7 @@ impl SpanIndex {
     /// Where the value at `path` is, or the nearest enclosing value found (the path is
     /// shortened one segment at a time). `x`, `y`, `z` address the elements of a
     /// positional tuple `(x, y, z)`.
-    pub(crate) fn locate(&self, path: &str) -> Option<Position> {
+    pub fn locate(&self, path: &str) -> Option<Position> {
         let mut path = path.to_owned();
         loop {
             if let Some(entry) = self.find(&path) {
@@ -76,7 +85,7 @@ impl SpanIndex {
 
     /// The path of the innermost value whose span holds `position` (a span ends before the
     /// character that follows the value).
-    pub(crate) fn path_at(&self, position: Position) -> Option<&str> {
+    pub fn path_at(&self, position: Position) -> Option<&str> {
         self.entries
             .iter()
             .filter(|e| e.start <= position && position < e.end)

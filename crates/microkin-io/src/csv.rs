@@ -1,5 +1,13 @@
 //! CSV tables with a header row, matched by column name (SPEC.md, Files).
 //!
+//! ```
+//! use microkin_io::CsvTable;
+//! let table = CsvTable::parse("p.csv", "# points\nx,y\n1,2\n3,oops\n", "points").unwrap();
+//! let err = table.numeric(&["x", "y"]).unwrap_err();
+//! assert_eq!(err.to_string(), "p.csv:4: column `y`: expected a finite number, got `oops`");
+//! assert_eq!((err.line, err.field.as_deref()), (Some(4), Some("y")));
+//! ```
+//!
 //! Lines are counted as a text editor counts them: a line ends at `\n`, `\r\n` or a lone
 //! `\r`, and every line counts, blank lines and comment lines (`#` first) included, so the
 //! line a message names is the line the user sees. Blank lines, comment lines and rows whose
@@ -13,11 +21,11 @@
 
 use std::borrow::Cow;
 
-use crate::failure::Failure;
+use crate::InputError;
 
 /// A CSV table with a header row.
 #[derive(Debug, Clone)]
-pub(crate) struct CsvTable {
+pub struct CsvTable {
     name: String,
     text: String,
     headers: Vec<String>,
@@ -34,17 +42,28 @@ struct Row {
 
 impl CsvTable {
     /// Reads the CSV file at `path`; `what` names the expected content for messages.
-    pub(crate) fn read(path: &std::path::Path, what: &str) -> Result<Self, Failure> {
-        let text = super::read_text(path, what)?;
+    ///
+    /// # Errors
+    /// The file cannot be read, is not UTF-8 text, or is not a table (see [`Self::parse`]).
+    pub fn read(path: &std::path::Path, what: &str) -> Result<Self, InputError> {
+        let text = crate::text::read(path, what)?;
         Self::from_text(path.display().to_string(), text, what)
     }
 
     /// Parses CSV `text` from the file or fixture called `name`.
-    pub(crate) fn parse(name: &str, text: &str, what: &str) -> Result<Self, Failure> {
+    ///
+    /// # Errors
+    /// The file is empty, a quote is not closed on its line, or a row does not have as
+    /// many fields as the header.
+    pub fn parse(name: &str, text: &str, what: &str) -> Result<Self, InputError> {
         Self::from_text(name.to_owned(), text.to_owned(), what)
     }
 
-    fn from_text(name: String, text: String, what: &str) -> Result<Self, Failure> {
+    /// [`Self::parse`], keeping `text` without a copy.
+    ///
+    /// # Errors
+    /// As [`Self::parse`].
+    pub fn from_text(name: String, text: String, what: &str) -> Result<Self, InputError> {
         let body_start = if text.starts_with('\u{feff}') { 3 } else { 0 };
         let mut headers: Option<Vec<String>> = None;
         let mut rows = Vec::new();
@@ -55,9 +74,11 @@ impl CsvTable {
                 continue;
             }
             split_cells(&text[start..end], &mut cells).map_err(|at| {
-                Failure::input(format!(
-                    "{name}:{line}: the quote opened at column {at} is not closed on its line"
-                ))
+                InputError::new(
+                    &name,
+                    format!("the quote opened at column {at} is not closed on its line"),
+                )
+                .at_line(line)
             })?;
             match &headers {
                 None => headers = Some(cells.iter().map(|c| unquote(c).into_owned()).collect()),
@@ -66,20 +87,25 @@ impl CsvTable {
                         continue;
                     }
                     if cells.len() != names.len() {
-                        return Err(Failure::input(format!(
-                            "{name}:{line}: expected {} fields as in the header, found {}",
-                            names.len(),
-                            cells.len()
-                        )));
+                        return Err(InputError::new(
+                            &name,
+                            format!(
+                                "expected {} fields as in the header, found {}",
+                                names.len(),
+                                cells.len()
+                            ),
+                        )
+                        .at_line(line));
                     }
                     rows.push(Row { line, start, end });
                 }
             }
         }
         let Some(headers) = headers else {
-            return Err(Failure::input(format!(
-                "{name}: the file is empty; expected {what} with a header row"
-            )));
+            return Err(InputError::new(
+                name,
+                format!("the file is empty; expected {what} with a header row"),
+            ));
         };
         Ok(Self {
             name,
@@ -90,34 +116,45 @@ impl CsvTable {
     }
 
     /// The file or fixture name, for messages.
-    pub(crate) fn name(&self) -> &str {
+    pub fn name(&self) -> &str {
         &self.name
     }
 
     /// Number of data rows.
-    pub(crate) fn len(&self) -> usize {
+    pub fn len(&self) -> usize {
         self.rows.len()
     }
 
+    /// Whether the table has no data rows.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
     /// Whether the table has a column called `column`.
-    pub(crate) fn has(&self, column: &str) -> bool {
+    pub fn has(&self, column: &str) -> bool {
         self.headers.iter().any(|h| h == column)
     }
 
     /// The numeric values of `columns` for every row, row by row, in the order asked.
-    /// Missing columns, non-numeric and non-finite cells are errors naming the line and column.
-    pub(crate) fn numeric(&self, columns: &[&str]) -> Result<Vec<Vec<f64>>, Failure> {
+    ///
+    /// # Errors
+    /// A column is missing (the error names the header line), or a cell is not a finite
+    /// number (the error names its line and column).
+    pub fn numeric(&self, columns: &[&str]) -> Result<Vec<Vec<f64>>, InputError> {
         let indices = columns
             .iter()
             .map(|&column| {
                 self.headers.iter().position(|h| h == column).ok_or_else(|| {
-                    Failure::input(format!(
-                        "{}:{}: missing column `{column}`; the header has [{}], expected columns {}",
-                        self.name,
-                        self.header_line(),
-                        self.headers.join(","),
-                        columns.join(",")
-                    ))
+                    InputError::new(
+                        &self.name,
+                        format!(
+                            "missing column `{column}`; the header has [{}], expected columns {}",
+                            self.headers.join(","),
+                            columns.join(",")
+                        ),
+                    )
+                    .at_line(self.header_line())
+                    .about(column)
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -133,10 +170,12 @@ impl CsvTable {
                     .map(|(&index, column)| {
                         let cell = cells.get(index).map_or("", |c| c);
                         parse_finite(&unquote(cell)).ok_or_else(|| {
-                            Failure::input(format!(
-                                "{}:{}: column `{column}`: expected a finite number, got `{cell}`",
-                                self.name, row.line
-                            ))
+                            InputError::new(
+                                &self.name,
+                                format!("column `{column}`: expected a finite number, got `{cell}`"),
+                            )
+                            .at_line(row.line)
+                            .about(*column)
                         })
                     })
                     .collect()
@@ -145,7 +184,7 @@ impl CsvTable {
     }
 
     /// The file line of data row `row` (0-based), for messages.
-    pub(crate) fn line_of(&self, row: usize) -> u64 {
+    pub fn line_of(&self, row: usize) -> u64 {
         self.rows.get(row).map_or(0, |r| r.line)
     }
 
@@ -166,7 +205,7 @@ impl CsvTable {
 }
 
 /// A finite number, or `None`.
-pub(crate) fn parse_finite(cell: &str) -> Option<f64> {
+pub fn parse_finite(cell: &str) -> Option<f64> {
     cell.parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
@@ -236,14 +275,14 @@ fn unquote(cell: &str) -> Cow<'_, str> {
 mod tests {
     use super::*;
 
-    fn table(text: &str) -> Result<CsvTable, Failure> {
+    fn table(text: &str) -> Result<CsvTable, InputError> {
         CsvTable::parse("t.csv", text, "points")
     }
 
-    fn message(result: Result<impl std::fmt::Debug, Failure>) -> String {
+    fn message(result: Result<impl std::fmt::Debug, InputError>) -> String {
         match result {
             Ok(value) => panic!("expected an error, got {value:?}"),
-            Err(failure) => failure.to_string(),
+            Err(err) => err.to_string(),
         }
     }
 
