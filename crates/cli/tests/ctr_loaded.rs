@@ -1,7 +1,7 @@
 //! End-to-end tests of `microkin ctr shape --model loaded`: JSON keys, the load echoed and
 //! the compliance, zero load against the torsion model, `--actuations`, the SVG, and the
 //! errors (bad loads and missing densities exit 2 naming the field; an unreachable load
-//! exits 1 saying how far it got).
+//! exits 1 saying how far it got, within the continuation's budget).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
@@ -254,4 +254,36 @@ fn an_unreachable_load_exits_1_saying_how_far_it_got() {
         "50,0,0",
     ])
     .assert_error(1, &["% of the load", "try a smaller load"]);
+}
+
+/// Issue 20: gravity 10¹² m/s² ran 562 s before failing; the integration-step budget of
+/// load continuation stops it after about a second (release), saying how far it got.
+#[test]
+fn an_absurd_load_spends_its_budget_and_exits_1() {
+    let env = TestEnv::new();
+    let file = fixture("ctr-loaded.ron");
+    let started = std::time::Instant::now();
+    env.run(&[
+        "ctr",
+        "shape",
+        file.to_str().unwrap(),
+        "--model",
+        "loaded",
+        "--gravity",
+        "0,-1e12,0",
+    ])
+    .assert_error(
+        1,
+        &[
+            "% of the load",
+            "budget of",
+            "integration steps",
+            "try a smaller load",
+        ],
+    );
+    // Not a timing assertion: the message names the budget; the time is for the reader.
+    eprintln!(
+        "gravity 1e12 failed after {:.2} s",
+        started.elapsed().as_secs_f64()
+    );
 }

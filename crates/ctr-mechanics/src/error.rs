@@ -215,6 +215,8 @@ pub enum MechanicsError {
         fraction: f64,
         /// The smallest load step it tried.
         step: f64,
+        /// The integration-step budget, when it was spent (`LoadedOptions::max_integration_steps`).
+        budget: Option<usize>,
     },
 }
 
@@ -436,14 +438,26 @@ impl fmt::Display for MechanicsError {
                 }
                 write!(f, "); try the bending model or more samples")
             }
-            Self::LoadNotReached { fraction, step } => write!(
-                f,
-                "the loaded model converged only up to {:.1} % of the load (load continuation \
-                 stalled at steps of {:.2e} of the load); the robot may buckle or snap under it: \
-                 try a smaller load, or a load closer to the robot's tangent",
-                100.0 * fraction,
-                step
-            ),
+            Self::LoadNotReached {
+                fraction,
+                step,
+                budget,
+            } => {
+                let reached = 100.0 * fraction;
+                write!(
+                    f,
+                    "the loaded model converged only up to {reached:.1} % of the load "
+                )?;
+                match budget {
+                    Some(steps) => write!(f, "within its budget of {steps} integration steps"),
+                    None => write!(f, "(load continuation stalled at steps of {step:.2e})"),
+                }?;
+                write!(
+                    f,
+                    "; the robot may buckle or snap under it: try a smaller load (check \
+                    its units: N, N·m, m/s²), or a load closer to the robot's tangent"
+                )
+            }
         }
     }
 }

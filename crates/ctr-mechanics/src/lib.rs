@@ -63,6 +63,7 @@ pub use crate::jacobian::{
 };
 pub use crate::loaded::{
     Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
+    MAX_INTEGRATION_STEPS,
 };
 pub use crate::loaded_jacobian::{LoadedJacobian, loaded_jacobian};
 pub use crate::low_discrepancy::{MAX_DIMENSION, PointSequence, Sequence};

@@ -8,8 +8,8 @@ mod common;
 
 use common::{Rng, random_actuation, random_three, three_tubes, tube};
 use ctr_mechanics::{
-    Actuation, Load, LoadedModel, LoadedOptions, MechanicsError, Options, Robot, TorsionModel,
-    TorsionOptions,
+    Actuation, Load, LoadedModel, LoadedOptions, MAX_INTEGRATION_STEPS, MechanicsError, Options,
+    Robot, TorsionModel, TorsionOptions,
 };
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
@@ -422,6 +422,65 @@ fn a_load_beyond_reach_reports_the_fraction_reached() {
     };
     assert!((0.0..1.0).contains(&fraction));
     assert!(err.to_string().contains("% of the load"));
+}
+
+/// Issue 20: an absurd load (gravity 10¹² m/s²) is continued only until the budget of
+/// integration steps is spent, and the error says how far it got; the budget is far above
+/// what a feasible loaded solve spends.
+#[test]
+fn load_continuation_stops_at_its_integration_budget() {
+    let (robot, act) = dense_robot();
+    let solve = |gravity: f64, budget: usize| {
+        let load = Load {
+            gravity: Vector3::new(0.0, gravity, 0.0),
+            ..Load::default()
+        };
+        let loaded = LoadedOptions {
+            max_integration_steps: budget,
+            ..LoadedOptions::default()
+        };
+        let options = Options {
+            loaded,
+            ..Options::default()
+        };
+        let model = LoadedModel::new(&robot, &act, &load, &options).unwrap();
+        model.solve(act.rotations())
+    };
+    let feasible = solve(-9.81, MAX_INTEGRATION_STEPS).unwrap().equilibrium;
+    assert!(feasible.integration_steps > 0);
+    assert!(
+        feasible.integration_steps * 20 < MAX_INTEGRATION_STEPS,
+        "a feasible solve spent {} steps",
+        feasible.integration_steps
+    );
+    // A budget below what the feasible solve needs fails it the same way.
+    let err = solve(-9.81, feasible.integration_steps / 2).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            MechanicsError::LoadNotReached {
+                budget: Some(_),
+                ..
+            }
+        ),
+        "{err}"
+    );
+    let err = solve(-1e12, 20_000).unwrap_err();
+    let MechanicsError::LoadNotReached {
+        fraction,
+        budget: Some(20_000),
+        ..
+    } = err
+    else {
+        panic!("expected the budget to stop continuation, got {err}");
+    };
+    assert!((0.0..1.0).contains(&fraction));
+    let message = err.to_string();
+    assert!(
+        message.contains("budget of 20000 integration steps"),
+        "{message}"
+    );
+    assert!(message.contains("try a smaller load"), "{message}");
 }
 
 #[test]

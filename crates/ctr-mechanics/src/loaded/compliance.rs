@@ -2,6 +2,7 @@
 
 use nalgebra::{Matrix6, Vector3};
 
+use super::continuation::Budget;
 use super::state::Columns;
 use super::{LoadedEquilibrium, LoadedModel};
 use crate::MechanicsError;
@@ -17,6 +18,7 @@ impl LoadedModel {
             &Self::tip_rotation(&eq.tip),
             1.0,
             Columns::Wrench,
+            &Budget::unlimited(),
         )?;
         let Some(dx) = eval.jacobian.lu().solve(&(-eval.load_jacobian)) else {
             return Err(MechanicsError::NonFinite {

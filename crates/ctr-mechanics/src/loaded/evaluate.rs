@@ -5,6 +5,7 @@
 use nalgebra::{Rotation3, SMatrix, SVector, Vector3};
 
 use super::LoadedModel;
+use super::continuation::Budget;
 use super::ivp::Ivp;
 use super::state::{
     Columns, ENERGY, FIXED, M0, MAX_COLUMNS, MAX_UNKNOWNS, N0, P0, R0, UnknownMatrix, WORK,
@@ -115,6 +116,7 @@ impl LoadedModel {
         tip_rotation: &Rotation3<f64>,
         fraction: f64,
         columns: Columns,
+        budget: &Budget,
     ) -> Result<Evaluation, MechanicsError> {
         macro_rules! with_tubes {
             ($t:literal) => {
@@ -124,6 +126,7 @@ impl LoadedModel {
                         tip_angles,
                         tip_rotation,
                         fraction,
+                        budget,
                     ),
                     Columns::Unknowns => self
                         .evaluate_n::<$t, { $t + 3 }, { state_size($t, $t + 3) }>(
@@ -131,6 +134,7 @@ impl LoadedModel {
                             tip_angles,
                             tip_rotation,
                             fraction,
+                            budget,
                         ),
                     Columns::Wrench => self
                         .evaluate_n::<$t, { $t + 9 }, { state_size($t, $t + 9) }>(
@@ -138,6 +142,7 @@ impl LoadedModel {
                             tip_angles,
                             tip_rotation,
                             fraction,
+                            budget,
                         ),
                 }
             };
@@ -152,24 +157,31 @@ impl LoadedModel {
         }
     }
 
-    /// One IVP from the distal end to the plate, for `T` tubes on an `N`-entry state.
+    /// One IVP from the distal end to the plate, for `T` tubes on an `N`-entry state, its
+    /// steps spent from `budget` (an integration that would exceed it fails).
     pub(super) fn evaluate_n<const T: usize, const C: usize, const N: usize>(
         &self,
         rotations: &TubeVector,
         tip_angles: &TubeVector,
         tip_rotation: &Rotation3<f64>,
         fraction: f64,
+        budget: &Budget,
     ) -> Result<Evaluation, MechanicsError> {
         let mut dn = [[0.0; MAX_COLUMNS]; 3];
         let mut y: [f64; N] = self.initial_state(tip_angles, tip_rotation, fraction, C, &mut dn);
         let mut ode = self.integrator();
+        let per_call = ode.max_steps;
         for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
-            ode.integrate(
+            let before = ode.stats.accepted + ode.stats.rejected;
+            ode.max_steps = per_call.min(budget.left());
+            let integrated = ode.integrate(
                 &self.ivp::<T, C>(j, fraction, &dn),
                 &mut y,
                 section.end,
                 section.start,
-            )?;
+            );
+            budget.spend(ode.stats.accepted + ode.stats.rejected - before);
+            integrated?;
         }
         Ok(self.read_base(&y, rotations, C))
     }

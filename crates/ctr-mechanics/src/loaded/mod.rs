@@ -97,7 +97,9 @@ mod state;
 mod types;
 
 pub use load::Load;
-pub use types::{LoadedEquilibrium, LoadedOptions, LoadedSample, LoadedSolution};
+pub use types::{
+    LoadedEquilibrium, LoadedOptions, LoadedSample, LoadedSolution, MAX_INTEGRATION_STEPS,
+};
 
 use nalgebra::Vector3;
 

@@ -1,14 +1,17 @@
 //! The loaded model's equilibrium search: every equilibrium of the torsion model's
 //! multi-start search continued to the full load.
 
+use super::continuation::Budget;
 use super::{LoadedEquilibrium, LoadedModel, LoadedSolution};
 use crate::{Equilibria, Equilibrium, MechanicsError};
 
 impl LoadedModel {
     /// Every equilibrium of the unloaded torsion model's multi-start search continued to
-    /// the full load; returns the least-energy stable one and all that were reached.
+    /// the full load; returns the least-energy stable one and all that were reached. The
+    /// continuations share one budget of [`crate::LoadedOptions::max_integration_steps`].
     pub fn solve(&self, rotations: &[f64]) -> Result<LoadedSolution, MechanicsError> {
         let unloaded = self.torsion.solve(rotations)?;
+        let budget = Budget::new(self.options.max_integration_steps);
         let mut equilibria: Equilibria<(LoadedEquilibrium, Equilibrium)> = Equilibria::default();
         let mut first_error = None;
         // The returned unloaded equilibrium first: its continuation's failure is reported.
@@ -17,7 +20,7 @@ impl LoadedModel {
             .iter()
             .filter(|e| **e != unloaded.equilibrium);
         for start in std::iter::once(&unloaded.equilibrium).chain(others) {
-            match self.solve_from(rotations, start) {
+            match self.continue_from(rotations, start, &budget) {
                 Ok(eq) => equilibria.insert(
                     (eq, *start),
                     |(e, _)| (e.tip_angles - eq.tip_angles).amax() < 1e-7,

@@ -4,6 +4,7 @@
 
 use nalgebra::{Isometry3, Rotation3, SVector, Translation3, UnitQuaternion, Vector3};
 
+use super::continuation::Budget;
 use super::evaluate::Evaluation;
 use super::state::{Columns, MAX_UNKNOWNS, UnknownMatrix, rotation_vector};
 use super::{LoadedEquilibrium, LoadedModel};
@@ -18,6 +19,7 @@ struct Residuals<'a> {
     model: &'a LoadedModel,
     rotations: &'a TubeVector,
     fraction: f64,
+    budget: &'a Budget,
 }
 
 impl Shooting<MAX_UNKNOWNS> for Residuals<'_> {
@@ -34,9 +36,14 @@ impl Shooting<MAX_UNKNOWNS> for Residuals<'_> {
         } else {
             Columns::None
         };
-        let eval = self
-            .model
-            .evaluate(self.rotations, psi, rotation, self.fraction, columns)?;
+        let eval = self.model.evaluate(
+            self.rotations,
+            psi,
+            rotation,
+            self.fraction,
+            columns,
+            self.budget,
+        )?;
         Ok((eval, columns))
     }
 
@@ -91,7 +98,7 @@ impl LoadedModel {
     /// last Jacobian (chord steps), until a chord step reduces the residual less than 10×:
     /// the equilibrium's J and S are then those of an iterate within about 1e-3 rad of the
     /// solution (S to a relative error of that order; the compliance is always evaluated
-    /// afresh at the solution).
+    /// afresh at the solution). Every integration step is spent from `budget`.
     pub(super) fn newton(
         &self,
         rotations: &TubeVector,
@@ -99,6 +106,7 @@ impl LoadedModel {
         rotation: Rotation3<f64>,
         fraction: f64,
         max_iterations: usize,
+        budget: &Budget,
     ) -> Result<LoadedEquilibrium, MechanicsError> {
         let settings = Settings {
             tolerance: self.options.newton_tolerance,
@@ -110,6 +118,7 @@ impl LoadedModel {
             model: self,
             rotations,
             fraction,
+            budget,
         };
         let solved = shooting::solve(&problem, (psi, rotation), &settings)?;
         let (psi, rotation) = solved.point;
@@ -157,6 +166,7 @@ impl LoadedModel {
             residual: eval.residual.amax(),
             iterations,
             load_steps: 1,
+            integration_steps: 0,
         }
     }
 
@@ -185,6 +195,8 @@ impl LoadedModel {
         }
         let rotation = Rotation3::new(Vector3::new(step[n], step[n + 1], step[n + 2]))
             * Self::tip_rotation(&previous.tip);
-        self.newton(&target, psi, rotation, 1.0, self.options.max_iterations)
+        let budget = Budget::new(self.options.max_integration_steps);
+        let iterations = self.options.max_iterations;
+        self.newton(&target, psi, rotation, 1.0, iterations, &budget)
     }
 }

@@ -5,6 +5,13 @@ use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use super::state::UnknownMatrix;
 use crate::{Equilibria, Equilibrium, TubeVector};
 
+/// The default of [`LoadedOptions::max_integration_steps`]: integration steps (accepted and
+/// rejected, over every IVP of every Newton iteration of every load step) one solve may
+/// spend on load continuation. The fixtures' loaded solves spend at most a few thousand;
+/// a load far beyond what the robot carries (gravity 10¹² m/s²) used to be continued for
+/// about ten minutes, and now fails within about a second.
+pub const MAX_INTEGRATION_STEPS: usize = 200_000;
+
 /// Accuracy and effort of the loaded solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoadedOptions {
@@ -18,6 +25,9 @@ pub struct LoadedOptions {
     pub min_load_step: f64,
     /// Continuation gives up after this many attempted load steps (converged or not).
     pub max_load_steps: usize,
+    /// Continuation gives up after this many integration steps in all (every start of
+    /// [`crate::LoadedModel::solve`] together); see [`MAX_INTEGRATION_STEPS`].
+    pub max_integration_steps: usize,
 }
 
 impl Default for LoadedOptions {
@@ -28,6 +38,7 @@ impl Default for LoadedOptions {
             max_iterations: 25,
             min_load_step: 1.0 / 1024.0,
             max_load_steps: 48,
+            max_integration_steps: MAX_INTEGRATION_STEPS,
         }
     }
 }
@@ -64,6 +75,9 @@ pub struct LoadedEquilibrium {
     pub iterations: usize,
     /// Load steps the continuation took (1: the full load directly).
     pub load_steps: usize,
+    /// Integration steps the solve spent on continuation, up to this equilibrium (of
+    /// [`LoadedOptions::max_integration_steps`]; 0 for a warm start).
+    pub integration_steps: usize,
 }
 
 impl LoadedEquilibrium {
