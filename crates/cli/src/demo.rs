@@ -78,20 +78,23 @@ fn display(path: &Path) -> String {
     path.display().to_string()
 }
 
+/// A frame's origin in millimetres: `(x, y, z)`.
+fn millimetres(frame: &nalgebra::Isometry3<f64>) -> String {
+    let p = frame.translation.vector * 1e3;
+    format!("({}, {}, {})", num(p.x, 5), num(p.y, 5), num(p.z, 5))
+}
+
 fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     let fixture = fixtures::ARCS_THREE;
     let chain = ctr::arcs_from_ron(fixture.name, fixture.text)?;
     let evaluation = ctr::evaluate_arcs(&chain, 40, &format!("ctr arcs: {}", fixture.name));
-    let tip = chain.tip().translation.vector;
     // A 1 mm rod with a 0.6 mm bore, swept along the backbone.
     let mesh = ctr::tube_mesh(&evaluation.samples, 0.5e-3, 0.3e-3);
     demo.lines.push(format!(
-        "ctr arcs     {}: {} arcs, tip at ({}, {}, {}) mm; tube mesh of {} triangles",
+        "ctr arcs     {}: {} arcs, tip at {} mm; tube mesh of {} triangles",
         fixture.name,
         chain.len(),
-        num(tip.x * 1e3, 5),
-        num(tip.y * 1e3, 5),
-        num(tip.z * 1e3, 5),
+        millimetres(&chain.tip()),
         mesh.triangles.len()
     ));
     demo.write("ctr-arcs.svg", evaluation.svg.as_bytes())?;
@@ -315,68 +318,53 @@ fn ctr_loaded(demo: &mut Demo) -> Result<(), Failure> {
         gravity: nalgebra::Vector3::new(0.0, -9.81, 0.0),
         ..ctr_mechanics::Load::default()
     };
-    let (shape, report) = shape(&input, &ctr_mechanics::ModelKind::Loaded(load))?;
-    let tip = report.tip.position;
+    let shape = shape(&input, &ctr_mechanics::ModelKind::Loaded(load))?;
     demo.lines.push(format!(
         "ctr shape    {}: loaded model (tip force 0.05 N along x, gravity along −y), tip at \
-         ({}, {}, {}) mm",
+         {} mm",
         fixture.name,
-        num(tip[0] * 1e3, 5),
-        num(tip[1] * 1e3, 5),
-        num(tip[2] * 1e3, 5),
+        millimetres(&shape.tip),
     ));
     let title = format!("ctr shape --model loaded: {}", fixture.name);
-    demo.write(
-        "ctr-shape-loaded.svg",
-        ctr::shape_svg(&shape, &report, &title).as_bytes(),
-    )
+    let svg = ctr::shape_svg(&ctr::ShapeReport::new(&shape, None), &title);
+    demo.write("ctr-shape-loaded.svg", svg.as_bytes())
 }
 
-/// The shape of `input` with `model` at 30 backbone points per section, and its report.
+/// The shape of `input` with `model` at 30 backbone points per section.
 fn shape(
     input: &ctr::RobotInput,
     model: &ctr_mechanics::ModelKind,
-) -> Result<(ctr_mechanics::Shape, ctr::ShapeReport), Failure> {
+) -> Result<ctr_mechanics::Shape, Failure> {
     let options = ctr_mechanics::Options {
         backbone_samples: 30,
         ..ctr_mechanics::Options::default()
     };
-    let shape = ctr_mechanics::solve_shape(&input.robot, &input.actuation, model, &options)
-        .map_err(|err| input.failure(&err))?;
-    let report = ctr::ShapeReport::new(&shape, None);
-    Ok((shape, report))
+    ctr_mechanics::solve_shape(&input.robot, &input.actuation, model, &options)
+        .map_err(|err| input.failure(&err))
 }
 
 fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {
     use ctr_mechanics::ModelKind;
+    use fixtures::{CTR_THREE_TUBE, CTR_TWO_TUBE};
     for (fixture, model, file) in [
-        (
-            fixtures::CTR_TWO_TUBE,
-            ModelKind::Bending,
-            "ctr-shape-bending.svg",
-        ),
-        (
-            fixtures::CTR_THREE_TUBE,
-            ModelKind::Torsion,
-            "ctr-shape-torsion.svg",
-        ),
+        (CTR_TWO_TUBE, ModelKind::Bending, "ctr-shape-bending.svg"),
+        (CTR_THREE_TUBE, ModelKind::Torsion, "ctr-shape-torsion.svg"),
     ] {
         let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
-        let (shape, report) = shape(&input, &model)?;
-        let tip = report.tip.position;
+        let shape = shape(&input, &model)?;
         demo.lines.push(format!(
-            "ctr shape    {}: {} model, tip at ({}, {}, {}) mm{}",
+            "ctr shape    {}: {} model, tip at {} mm{}",
             fixture.name,
             model.description(),
-            num(tip[0] * 1e3, 5),
-            num(tip[1] * 1e3, 5),
-            num(tip[2] * 1e3, 5),
-            report
-                .stability
-                .map_or_else(String::new, |s| format!(", S = {}", num(s, 4)))
+            millimetres(&shape.tip),
+            shape
+                .equilibrium
+                .as_ref()
+                .map_or_else(String::new, |e| format!(", S = {}", num(e.stability, 4)))
         ));
         let title = format!("ctr shape: {}", fixture.name);
-        demo.write(file, ctr::shape_svg(&shape, &report, &title).as_bytes())?;
+        let svg = ctr::shape_svg(&ctr::ShapeReport::new(&shape, None), &title);
+        demo.write(file, svg.as_bytes())?;
         if model == ModelKind::Torsion {
             let mesh = shape.tube_mesh(&input.robot, ctr::RADIAL_SEGMENTS);
             demo.write(
@@ -391,7 +379,7 @@ fn ctr_mechanics(demo: &mut Demo) -> Result<(), Failure> {
     let analysis =
         ctr_mechanics::analyse_stability(&input.robot, &input.actuation, &options, Some(360))
             .map_err(|err| input.failure(&err))?;
-    let report = ctr::StabilityReport::new(&analysis);
+    let report = ctr::StabilityReport(&analysis);
     if let Some(curve) = &analysis.curve {
         let title = format!("ctr stability: {}", fixture.name);
         let svg = ctr::sweep_svg(curve, &report, &input.actuation, &title);

@@ -29,6 +29,7 @@ mod coefficients;
 mod equilibria;
 mod error;
 mod ik;
+mod json;
 mod jacobian;
 mod loaded;
 mod loaded_jacobian;

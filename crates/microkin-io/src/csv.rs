@@ -144,8 +144,11 @@ impl CsvTable {
         let indices = columns
             .iter()
             .map(|&column| {
-                self.headers.iter().position(|h| h == column).ok_or_else(|| {
-                    InputError::new(
+                self.headers
+                    .iter()
+                    .position(|h| h == column)
+                    .ok_or_else(|| {
+                        InputError::new(
                         &self.name,
                         format!(
                             "missing column `{column}`; the header has [{}], expected columns {}",
@@ -155,7 +158,7 @@ impl CsvTable {
                     )
                     .at_line(self.header_line())
                     .about(column)
-                })
+                    })
             })
             .collect::<Result<Vec<_>, _>>()?;
         let mut cells = Vec::new();
@@ -172,7 +175,9 @@ impl CsvTable {
                         parse_finite(&unquote(cell)).ok_or_else(|| {
                             InputError::new(
                                 &self.name,
-                                format!("column `{column}`: expected a finite number, got `{cell}`"),
+                                format!(
+                                    "column `{column}`: expected a finite number, got `{cell}`"
+                                ),
                             )
                             .at_line(row.line)
                             .about(*column)

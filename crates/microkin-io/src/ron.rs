@@ -34,9 +34,8 @@ pub fn parse<T: DeserializeOwned>(name: &str, text: &str, what: &str) -> Result<
             let Position { line, col } = field
                 .and_then(|path| index.locate(path))
                 .unwrap_or(position);
-            let located = |message: String| {
-                InputError::new(name, message).at(line as u64, col as u64)
-            };
+            let located =
+                |message: String| InputError::new(name, message).at(line as u64, col as u64);
             match field {
                 Some(path) => located(format!("{path}: {}", err.code)).about(path),
                 None => located(err.code.to_string()),

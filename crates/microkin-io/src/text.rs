@@ -10,7 +10,10 @@ use crate::InputError;
 /// The file cannot be read.
 pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, InputError> {
     std::fs::read(path).map_err(|err| {
-        InputError::new(path.display().to_string(), format!("cannot read {what}: {err}"))
+        InputError::new(
+            path.display().to_string(),
+            format!("cannot read {what}: {err}"),
+        )
     })
 }
 

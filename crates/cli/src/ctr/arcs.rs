@@ -11,7 +11,7 @@ use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
 use crate::cli::OutputArgs;
-use crate::ctr::report::FrameReport;
+use ctr_kinematics::Frame;
 use crate::ctr::views::three_views;
 use crate::failure::Failure;
 use crate::load;
@@ -55,8 +55,8 @@ pub(crate) struct ArcsFile {
 /// What `ctr arcs` prints.
 #[derive(Debug, Serialize)]
 pub(crate) struct ArcsReport {
-    tip: FrameReport,
-    frames: Vec<FrameReport>,
+    tip: Frame,
+    frames: Vec<Frame>,
     backbone: Vec<[f64; 3]>,
     total_length: f64,
     samples_per_arc: usize,
@@ -174,7 +174,7 @@ impl Report for ArcsReport {
         ));
         let mut table = Table::new(&["arc", "end s (m)", "end x (m)", "end y (m)", "end z (m)"]);
         for (j, frame) in self.frames.iter().enumerate() {
-            let p = frame.position;
+            let p = frame.position();
             table.row(vec![
                 j.to_string(),
                 num(self.arc_ends[j], 6),
@@ -186,7 +186,7 @@ impl Report for ArcsReport {
         table.render(out);
         out.push_str(&format!(
             "\ntip position {} m\ntip tangent  {}\nbackbone     {} points ({} per arc)\n",
-            vec3(&self.tip.position, 6),
+            vec3(&self.tip.position(), 6),
             vec3(&self.tip.tangent(), 6),
             self.backbone.len(),
             self.samples_per_arc
@@ -224,10 +224,10 @@ pub(crate) fn evaluate(chain: &ArcChain, per_arc: usize, title: &str) -> Evaluat
     let mut samples = Vec::new();
     chain.sample_into(per_arc, &mut samples);
     let report = ArcsReport {
-        tip: FrameReport::from_isometry(&chain.tip()),
+        tip: Frame(chain.tip()),
         frames: chain
             .end_frames()
-            .map(|f| FrameReport::from_isometry(&f))
+            .map(Frame)
             .collect(),
         backbone: samples.iter().map(|p| p.position.coords.into()).collect(),
         total_length: chain.total_length(),
@@ -257,12 +257,12 @@ fn arcs_svg(report: &ArcsReport, title: &str) -> String {
             Some("backbone"),
         );
         panel.markers(
-            vec![mm(&report.tip.position)],
+            vec![mm(&report.tip.position())],
             Shape::Cross,
             colour(2),
             Some("tip"),
         );
-        let ends: Vec<[f64; 2]> = report.frames.iter().map(|f| mm(&f.position)).collect();
+        let ends: Vec<[f64; 2]> = report.frames.iter().map(|f| mm(&f.position())).collect();
         panel.markers(ends.clone(), Shape::Dot, colour(1), Some("arc ends"));
         for (j, at) in ends.iter().enumerate() {
             panel.push(Item::Label {
@@ -272,17 +272,16 @@ fn arcs_svg(report: &ArcsReport, title: &str) -> String {
             });
         }
         // The tip tangent, drawn a tenth of the total length long.
-        let tip = report.tip.position;
-        let r = &report.tip.rotation;
+        let (tip, tangent) = (report.tip.position(), report.tip.tangent());
         let reach = 0.1 * report.total_length;
-        let ahead = [0, 1, 2].map(|k| tip[k] + reach * r[k][2]);
+        let ahead = [0, 1, 2].map(|k| tip[k] + reach * tangent[k]);
         panel.push(Item::Arrow {
             from: mm(&tip),
             to: mm(&ahead),
             colour: colour(2),
         });
     });
-    let tip = report.tip.position;
+    let tip = report.tip.position();
     figure.caption(format!(
         "{} arcs, length {} mm; tip at ({}, {}, {}) mm; green arrow: tip tangent",
         report.frames.len(),

@@ -13,17 +13,19 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use ctr_kinematics::Frame;
 use ctr_mechanics::{
     IkOptions, IkSolution, IkTarget, InverseKinematics, ModelKind, Obstacles, Options,
 };
-use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
-use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, read_obstacles};
-use crate::ctr::report::{ClearanceReport, FrameReport};
+use crate::ctr::input::{
+    LoadArgs, ModelArg, RobotInput, parse_direction, parse_vector, read_obstacles, read_targets,
+};
+use crate::ctr::report::clearance_line;
 use crate::failure::Failure;
-use crate::load::{self, CsvTable};
+use crate::load::CsvTable;
 use crate::printer::{self, Report, Table, num, vec3};
 
 /// Arguments of `ctr ik`.
@@ -66,65 +68,32 @@ pub(crate) struct IkArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// One solve in JSON.
+/// One solve in JSON: the target and the library's solution (SPEC's keys).
 #[derive(Debug, Serialize)]
 pub(crate) struct SolutionReport {
-    target: [f64; 3],
-    #[serde(skip_serializing_if = "Option::is_none")]
-    direction: Option<[f64; 3]>,
-    rotations: Vec<f64>,
-    translations: Vec<f64>,
-    tip: FrameReport,
-    /// Distance from the tip to the target (m).
-    residual: f64,
-    /// Angle between the tip z axis and the target direction (rad).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    direction_error: Option<f64>,
-    reached: bool,
-    iterations: usize,
-    starts: usize,
-    /// S of the equilibrium (torsion model).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    stability: Option<f64>,
-    /// Clearance to the obstacles at the solution (with `--obstacles`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    clearance: Option<ClearanceReport>,
+    #[serde(flatten)]
+    target: IkTarget,
+    #[serde(flatten)]
+    solution: IkSolution,
 }
 
 impl SolutionReport {
-    fn new(target: &IkTarget, solution: &IkSolution) -> Self {
-        Self {
-            target: target.position.into(),
-            direction: target.direction.map(|d| d.normalize().into()),
-            rotations: solution.actuation.rotations().to_vec(),
-            translations: solution.actuation.translations().to_vec(),
-            tip: FrameReport::from_isometry(&solution.tip),
-            residual: solution.residual,
-            direction_error: solution.direction_error,
-            reached: solution.reached,
-            iterations: solution.iterations,
-            starts: solution.starts,
-            stability: solution.stability(),
-            clearance: solution.clearance.as_ref().map(ClearanceReport::from),
-        }
-    }
-
     /// One line for the demo.
     pub(crate) fn summary(&self) -> String {
         format!(
             "target ({}, {}, {}) mm {} (residual {} m after {} iterations, {} start{})",
-            num(self.target[0] * 1e3, 5),
-            num(self.target[1] * 1e3, 5),
-            num(self.target[2] * 1e3, 5),
-            if self.reached {
+            num(self.target.position.x * 1e3, 5),
+            num(self.target.position.y * 1e3, 5),
+            num(self.target.position.z * 1e3, 5),
+            if self.solution.reached {
                 "reached"
             } else {
                 "NOT reached"
             },
-            num(self.residual, 2),
-            self.iterations,
-            self.starts,
-            if self.starts == 1 { "" } else { "s" }
+            num(self.solution.residual, 2),
+            self.solution.iterations,
+            self.solution.starts,
+            if self.solution.starts == 1 { "" } else { "s" }
         )
     }
 }
@@ -141,11 +110,11 @@ pub(crate) struct IkReport {
 
 impl Report for IkReport {
     fn human(&self, out: &mut String) {
-        let s = &self.solution;
+        let s = &self.solution.solution;
         out.push_str(&format!(
             "inverse kinematics, {} model: target {} m {}\n\n",
             self.description,
-            vec3(&s.target, 6),
+            vec3(&self.solution.target.position.into(), 6),
             if s.reached {
                 "reached"
             } else {
@@ -153,15 +122,15 @@ impl Report for IkReport {
             }
         ));
         let mut table = Table::new(&["tube", "rotation (rad)", "translation (m)"]);
-        for (i, (a, b)) in s.rotations.iter().zip(&s.translations).enumerate() {
+        let (rotations, translations) = (s.actuation.rotations(), s.actuation.translations());
+        for (i, (a, b)) in rotations.iter().zip(translations).enumerate() {
             table.row(vec![i.to_string(), num(*a, 8), num(*b, 8)]);
         }
         table.render(out);
-        let r = &s.tip.rotation;
         out.push_str(&format!(
             "\ntip position {} m\ntip tangent  {}\nresidual {} m",
-            vec3(&s.tip.position, 8),
-            vec3(&[r[0][2], r[1][2], r[2][2]], 6),
+            vec3(&Frame(s.tip).position(), 8),
+            vec3(&Frame(s.tip).tangent(), 6),
             num(s.residual, 3)
         ));
         if let Some(e) = s.direction_error {
@@ -173,11 +142,11 @@ impl Report for IkReport {
             s.starts,
             if s.starts == 1 { "" } else { "s" }
         ));
-        if let Some(st) = s.stability {
+        if let Some(st) = s.stability() {
             out.push_str(&format!("stability S = {}\n", num(st, 5)));
         }
         if let Some(c) = &s.clearance {
-            out.push_str(&c.human());
+            out.push_str(&clearance_line(c));
             out.push('\n');
         }
     }
@@ -203,89 +172,27 @@ impl Report for PathReport {
             self.reached
         ));
         let mut headers = vec!["row", "target (m)", "residual (m)", "reached"];
-        let n = self.results.first().map_or(0, |r| r.rotations.len());
+        let n = self.results.first().map_or(0, |r| r.solution.actuation.len());
         let names: Vec<String> = (0..n)
             .map(|i| format!("α{i}"))
             .chain((0..n).map(|i| format!("β{i}")))
             .collect();
         headers.extend(names.iter().map(String::as_str));
         let mut table = Table::new(&headers);
-        for (k, r) in self.results.iter().enumerate() {
+        for (k, SolutionReport { target, solution }) in self.results.iter().enumerate() {
             let mut cells = vec![
                 (k + 1).to_string(),
-                vec3(&r.target, 5),
-                num(r.residual, 2),
-                if r.reached { "yes" } else { "no" }.to_string(),
+                vec3(&target.position.into(), 5),
+                num(solution.residual, 2),
+                if solution.reached { "yes" } else { "no" }.to_string(),
             ];
-            cells.extend(
-                r.rotations
-                    .iter()
-                    .chain(&r.translations)
-                    .map(|v| num(*v, 5)),
-            );
+            let actuation = &solution.actuation;
+            let values = actuation.rotations().iter().chain(actuation.translations());
+            cells.extend(values.map(|v| num(*v, 5)));
             table.row(cells);
         }
         table.render(out);
     }
-}
-
-fn parse_vector(option: &str, text: &str) -> Result<Vector3<f64>, Failure> {
-    let v = load::number_list(option, text, 3)?;
-    Ok(Vector3::new(v[0], v[1], v[2]))
-}
-
-fn parse_direction(option: &str, text: &str) -> Result<Vector3<f64>, Failure> {
-    let d = parse_vector(option, text)?;
-    if d.norm() > 0.0 && d.norm().is_finite() {
-        Ok(d)
-    } else {
-        Err(Failure::input(format!(
-            "{option}: expected a non-zero direction, got ({text})"
-        )))
-    }
-}
-
-/// Reads `--targets`: columns x, y, z, and dx, dy, dz when any of them is present.
-pub(crate) fn read_targets(table: &CsvTable) -> Result<Vec<IkTarget>, Failure> {
-    let positions = table.numeric(&["x", "y", "z"])?;
-    if positions.is_empty() {
-        return Err(Failure::input(format!(
-            "{}: no data rows; expected one target per row with columns x,y,z (and optionally \
-             dx,dy,dz)",
-            table.name()
-        )));
-    }
-    let directions = if ["dx", "dy", "dz"].iter().any(|c| table.has(c)) {
-        Some(table.numeric(&["dx", "dy", "dz"])?)
-    } else {
-        None
-    };
-    positions
-        .iter()
-        .enumerate()
-        .map(|(k, p)| {
-            let direction = match &directions {
-                None => None,
-                Some(rows) => {
-                    let d = rows.get(k).map_or(Vector3::zeros(), |d| {
-                        Vector3::new(d[0], d[1], d[2])
-                    });
-                    if d.norm() <= 0.0 {
-                        return Err(Failure::input(format!(
-                            "{}:{}: columns `dx,dy,dz`: expected a non-zero direction, got (0, 0, 0)",
-                            table.name(),
-                            table.line_of(k)
-                        )));
-                    }
-                    Some(d)
-                }
-            };
-            Ok(IkTarget {
-                position: Vector3::new(p[0], p[1], p[2]),
-                direction,
-            })
-        })
-        .collect()
 }
 
 /// A minimum clearance to obstacles.
@@ -320,7 +227,10 @@ pub(crate) fn solve_one(
     Ok(IkReport {
         model: model.name(),
         description: model.description(),
-        solution: SolutionReport::new(target, &solution),
+        solution: SolutionReport {
+            target: *target,
+            solution,
+        },
     })
 }
 
@@ -338,13 +248,13 @@ pub(crate) fn follow(
         .map_err(|err| input.failure(&err))?;
     let results: Vec<SolutionReport> = targets
         .iter()
-        .zip(&solutions)
-        .map(|(t, s)| SolutionReport::new(t, s))
+        .zip(solutions)
+        .map(|(&target, solution)| SolutionReport { target, solution })
         .collect();
     Ok(PathReport {
         model: model.name(),
         description: model.description(),
-        reached: results.iter().filter(|r| r.reached).count(),
+        reached: results.iter().filter(|r| r.solution.reached).count(),
         results,
     })
 }
@@ -400,7 +310,7 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
             .results
             .iter()
             .enumerate()
-            .filter(|(_, r)| !r.reached)
+            .filter(|(_, r)| !r.solution.reached)
             .map(|(k, _)| (k + 1).to_string())
             .collect();
         if missed.is_empty() {
@@ -421,7 +331,7 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     };
     let report = solve_one(&input, &model, options, &target, limit)?;
     printer::print_stdout(&report, args.output.json)?;
-    let s = &report.solution;
+    let s = &report.solution.solution;
     if s.reached {
         return Ok(());
     }

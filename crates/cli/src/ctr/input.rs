@@ -1,18 +1,19 @@
 //! What the `ctr` commands read: the robot file, the model (`--model` and the loaded
-//! model's `--tip-force`, `--tip-moment`, `--gravity`: base frame, SI; MODELS.md §3b) and
-//! obstacle meshes; and the one mapping of the library's errors to failures — bad input
-//! (exit 2) names the file's line or the flag, anything else is a numerical failure
-//! (exit 1) that says what failed and what to try.
+//! model's `--tip-force`, `--tip-moment`, `--gravity`: base frame, SI; MODELS.md §3b),
+//! obstacle meshes and inverse-kinematics targets (`--target`, `--direction`, `--targets`);
+//! and the one mapping of the library's errors to failures — bad input (exit 2) names the
+//! file's line or the flag, anything else is a numerical failure (exit 1) that says what
+//! failed and what to try.
 
 use std::path::Path;
 
 use clap::{Args, ValueEnum};
-use ctr_mechanics::{Actuation, Load, MechanicsError, ModelKind, Obstacles, Robot};
+use ctr_mechanics::{Actuation, IkTarget, Load, MechanicsError, ModelKind, Obstacles, Robot};
 use nalgebra::Vector3;
 
 use crate::ctr::robot_file;
 use crate::failure::Failure;
-use crate::load;
+use crate::load::{self, CsvTable};
 
 /// `--model`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -148,4 +149,65 @@ pub(crate) fn parse_obstacles(name: &str, text: &str) -> Result<Obstacles, Failu
             _ => format!("{name}: {err}"),
         })
     })
+}
+
+/// `--target`-like options: three finite numbers.
+pub(crate) fn parse_vector(option: &str, text: &str) -> Result<Vector3<f64>, Failure> {
+    let v = load::number_list(option, text, 3)?;
+    Ok(Vector3::new(v[0], v[1], v[2]))
+}
+
+/// `--direction`: three finite numbers, not all zero.
+pub(crate) fn parse_direction(option: &str, text: &str) -> Result<Vector3<f64>, Failure> {
+    let d = parse_vector(option, text)?;
+    if d.norm() > 0.0 && d.norm().is_finite() {
+        Ok(d)
+    } else {
+        Err(Failure::input(format!(
+            "{option}: expected a non-zero direction, got ({text})"
+        )))
+    }
+}
+
+/// Reads `--targets`: columns x, y, z, and dx, dy, dz when any of them is present.
+pub(crate) fn read_targets(table: &CsvTable) -> Result<Vec<IkTarget>, Failure> {
+    let positions = table.numeric(&["x", "y", "z"])?;
+    if positions.is_empty() {
+        return Err(Failure::input(format!(
+            "{}: no data rows; expected one target per row with columns x,y,z (and optionally \
+             dx,dy,dz)",
+            table.name()
+        )));
+    }
+    let directions = if ["dx", "dy", "dz"].iter().any(|c| table.has(c)) {
+        Some(table.numeric(&["dx", "dy", "dz"])?)
+    } else {
+        None
+    };
+    positions
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let direction = match &directions {
+                None => None,
+                Some(rows) => {
+                    let d = rows.get(k).map_or(Vector3::zeros(), |d| {
+                        Vector3::new(d[0], d[1], d[2])
+                    });
+                    if d.norm() <= 0.0 {
+                        return Err(Failure::input(format!(
+                            "{}:{}: columns `dx,dy,dz`: expected a non-zero direction, got (0, 0, 0)",
+                            table.name(),
+                            table.line_of(k)
+                        )));
+                    }
+                    Some(d)
+                }
+            };
+            Ok(IkTarget {
+                position: Vector3::new(p[0], p[1], p[2]),
+                direction,
+            })
+        })
+        .collect()
 }

@@ -15,7 +15,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::ctr::input::{LoadArgs, ModelArg, RobotInput};
-use crate::ctr::report::FrameReport;
+use ctr_kinematics::Frame;
 use crate::failure::Failure;
 use crate::printer::{self, Report, Table, num, vec3};
 
@@ -37,7 +37,7 @@ pub(crate) struct JacobianArgs {
 #[derive(Debug, Serialize)]
 pub(crate) struct JacobianReport {
     model: &'static str,
-    tip: FrameReport,
+    tip: Frame,
     /// 6 rows (x, y, z, ω_x, ω_y, ω_z) × 2n columns (α_0…, β_0…).
     jacobian: Vec<Vec<f64>>,
     /// 6 rows × n columns (κ_0…).
@@ -61,7 +61,7 @@ impl JacobianReport {
     fn new(model: &ModelKind, j: &ModelJacobian) -> Self {
         Self {
             model: model.name(),
-            tip: FrameReport::from_isometry(&j.jacobian.tip),
+            tip: Frame(j.jacobian.tip),
             jacobian: j.jacobian.actuation_rows(),
             precurvature_jacobian: j.jacobian.precurvature_rows(),
             singular_values: j.singular_values.clone(),
@@ -83,7 +83,7 @@ impl Report for JacobianReport {
                 "torsion" => "torsion",
                 _ => "loaded (differenced)",
             },
-            vec3(&self.tip.position, 6)
+            vec3(&self.tip.position(), 6)
         ));
         let names: Vec<String> = (0..n)
             .map(|i| format!("∂/∂α{i}"))

@@ -6,13 +6,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, solve_shape};
+use ctr_mechanics::{Actuation, BatchResult, BatchSolver, ModelKind, Options, Robot, solve_shape};
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::ctr::arcs::MeshFormat;
 use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, read_obstacles};
-use crate::ctr::report::{ClearanceReport, FrameReport};
 use crate::ctr::shape_report::{ShapeReport, shape_svg};
 use crate::failure::Failure;
 use crate::load::CsvTable;
@@ -54,23 +53,13 @@ pub(crate) struct ShapeArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// One row of `--actuations`.
-#[derive(Debug, Serialize)]
-struct RowReport {
-    tip: FrameReport,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    stability: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    equilibria: Option<usize>,
-}
-
 /// What `ctr shape --actuations` prints.
 #[derive(Debug, Serialize)]
 struct BatchReport {
     model: &'static str,
     #[serde(skip)]
     description: &'static str,
-    results: Vec<RowReport>,
+    results: Vec<BatchResult>,
 }
 
 impl Report for BatchReport {
@@ -82,7 +71,7 @@ impl Report for BatchReport {
         ));
         let mut table = Table::new(&["row", "tip x (m)", "tip y (m)", "tip z (m)", "S"]);
         for (k, r) in self.results.iter().enumerate() {
-            let p = r.tip.position;
+            let p = r.tip.translation.vector;
             table.row(vec![
                 (k + 1).to_string(),
                 num(p[0], 6),
@@ -143,11 +132,7 @@ fn run_batch(
                 let failure = input.failure(&err);
                 Failure::numerical(format!("{}:{}: {failure}", table.name(), table.line_of(k)))
             })?;
-            Ok(RowReport {
-                tip: FrameReport::from_isometry(&row.tip),
-                stability: row.stability,
-                equilibria: row.equilibria,
-            })
+            Ok(row)
         })
         .collect::<Result<Vec<_>, Failure>>()?;
     let report = BatchReport {
@@ -179,14 +164,12 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
         .map_err(|err| input.failure(&err))?;
     let clearance = obstacles
         .as_ref()
-        .and_then(|o| shape.clearance(&input.robot, o))
-        .as_ref()
-        .map(ClearanceReport::from);
+        .and_then(|o| shape.clearance(&input.robot, o));
     let report = ShapeReport::new(&shape, clearance);
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
         let title = format!("ctr shape: {}", input.name);
-        outputs.add(path, shape_svg(&shape, &report, &title).into_bytes());
+        outputs.add(path, shape_svg(&report, &title).into_bytes());
     }
     if let (Some(path), Some(format)) = (&args.mesh, mesh_format) {
         let mesh = shape.tube_mesh(&input.robot, RADIAL_SEGMENTS);

@@ -36,40 +36,15 @@ pub(crate) struct StabilityArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// One pair in JSON.
+/// What `ctr stability` prints: the library's analysis (SPEC's keys).
 #[derive(Debug, Serialize)]
-pub(crate) struct PairReport {
-    tubes: [usize; 2],
-    lambda: f64,
-    lambda_critical: f64,
-    overlap: f64,
-    transmission: f64,
-    coupling: f64,
-    snap_free: bool,
-}
+#[serde(transparent)]
+pub(crate) struct StabilityReport<'a>(pub(crate) &'a StabilityAnalysis);
 
-/// The S-curve summary in JSON.
-#[derive(Debug, Serialize)]
-pub(crate) struct SweepReport {
-    points: usize,
-    fold: bool,
-    min_stability: f64,
-}
-
-/// What `ctr stability` prints.
-#[derive(Debug, Serialize)]
-pub(crate) struct StabilityReport {
-    pub(crate) snap_free: bool,
-    pairs: Vec<PairReport>,
-    stability: f64,
-    pub(crate) equilibria: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    sweep: Option<SweepReport>,
-}
-
-impl Report for StabilityReport {
+impl Report for StabilityReport<'_> {
     fn human(&self, out: &mut String) {
-        if self.pairs.is_empty() {
+        let analysis = self.0;
+        if analysis.pairs.is_empty() {
             out.push_str("no two tubes have overlapping curved parts in front of the plate\n");
         } else {
             let mut table = Table::new(&[
@@ -80,14 +55,14 @@ impl Report for StabilityReport {
                 "lambda*",
                 "snap-free",
             ]);
-            for p in &self.pairs {
+            for p in &analysis.pairs {
                 table.row(vec![
                     format!("{},{}", p.tubes[0], p.tubes[1]),
                     num(p.overlap, 5),
                     num(p.transmission, 5),
                     num(p.lambda, 5),
                     num(p.lambda_critical, 5),
-                    if p.snap_free { "yes" } else { "NO" }.to_owned(),
+                    if p.snap_free() { "yes" } else { "NO" }.to_owned(),
                 ]);
             }
             table.render(out);
@@ -95,26 +70,26 @@ impl Report for StabilityReport {
         out.push_str(&format!(
             "\nsnap-free at these translations: {}\n\
              stability S at these rotations: {} ({}; {} equilibri{} found)\n",
-            if self.snap_free {
+            if analysis.snap_free {
                 "yes"
             } else {
                 "no (some base rotation makes the robot snap)"
             },
-            num(self.stability, 5),
-            if self.stability > 0.0 {
+            num(analysis.stability, 5),
+            if analysis.stability > 0.0 {
                 "stable"
             } else {
                 "unstable"
             },
-            self.equilibria,
-            if self.equilibria == 1 { "um" } else { "a" }
+            analysis.equilibria,
+            if analysis.equilibria == 1 { "um" } else { "a" }
         ));
-        if let Some(sweep) = &self.sweep {
+        if let Some(curve) = &analysis.curve {
             out.push_str(&format!(
                 "S-curve: {} points, min S {}, {}\n",
-                sweep.points,
-                num(sweep.min_stability, 4),
-                if sweep.fold {
+                curve.len(),
+                num(analysis.min_stability().unwrap_or(f64::NAN), 4),
+                if analysis.fold().unwrap_or(false) {
                     "folds (snaps)"
                 } else {
                     "no fold"
@@ -124,40 +99,11 @@ impl Report for StabilityReport {
     }
 }
 
-impl StabilityReport {
-    /// The report of an analysis.
-    pub(crate) fn new(analysis: &StabilityAnalysis) -> Self {
-        Self {
-            snap_free: analysis.snap_free,
-            pairs: analysis
-                .pairs
-                .iter()
-                .map(|p| PairReport {
-                    tubes: p.tubes,
-                    lambda: p.lambda,
-                    lambda_critical: p.lambda_critical,
-                    overlap: p.overlap,
-                    transmission: p.transmission,
-                    coupling: p.coupling,
-                    snap_free: p.snap_free(),
-                })
-                .collect(),
-            stability: analysis.stability,
-            equilibria: analysis.equilibria,
-            sweep: analysis.curve.as_ref().map(|c| SweepReport {
-                points: c.len(),
-                fold: analysis.fold().unwrap_or(false),
-                min_stability: analysis.min_stability().unwrap_or(f64::NAN),
-            }),
-        }
-    }
-}
-
 /// The S-curve plot: relative tip angle against relative base rotation, unstable branch
 /// dashed, and the file's actuation marked.
 pub(crate) fn sweep_svg(
     curve: &[SCurvePoint],
-    report: &StabilityReport,
+    report: &StabilityReport<'_>,
     actuation: &Actuation,
     title: &str,
 ) -> String {
@@ -230,25 +176,26 @@ pub(crate) fn sweep_svg(
     }
     let mut figure = Figure::new(title, 1, 520.0, 420.0);
     figure.panel(panel);
-    if let Some(sweep) = &report.sweep {
+    let analysis = report.0;
+    if let (Some(fold), Some(least)) = (analysis.fold(), analysis.min_stability()) {
         figure.caption(format!(
             "{}: min S = {} over a full turn of the tip angle",
-            if sweep.fold {
+            if fold {
                 "the curve folds, so the robot snaps"
             } else {
                 "no fold: the robot cannot snap"
             },
-            num(sweep.min_stability, 4)
+            num(least, 4)
         ));
     }
-    for p in &report.pairs {
+    for p in &analysis.pairs {
         figure.caption(format!(
             "tubes {},{}: λ = {}, λ* = {} → {}",
             p.tubes[0],
             p.tubes[1],
             num(p.lambda, 4),
             num(p.lambda_critical, 4),
-            if p.snap_free { "snap-free" } else { "snaps" }
+            if p.snap_free() { "snap-free" } else { "snaps" }
         ));
     }
     figure.render()
@@ -273,7 +220,7 @@ pub(crate) fn run(args: &StabilityArgs) -> Result<(), Failure> {
         wants_sweep.then_some(args.points as usize),
     )
     .map_err(|err| input.failure(&err))?;
-    let report = StabilityReport::new(&analysis);
+    let report = StabilityReport(&analysis);
     let mut outputs = Outputs::default();
     if let Some(curve) = &analysis.curve {
         if let Some(path) = &args.sweep {

@@ -2,11 +2,11 @@
 //! [`ctr_mechanics::WorkspaceSummary`] as JSON and tables, and the tip cloud in three views
 //! coloured by insertion depth.
 
-use ctr_mechanics::{ModelKind, TipSample, WorkspaceSummary};
+use ctr_mechanics::{Clearance, ModelKind, TipSample, WorkspaceSummary};
 use serde::Serialize;
 
 use super::{Sampler, Settings};
-use crate::ctr::report::ClearanceReport;
+use crate::ctr::report::{clearance_line, draw_clearance};
 use crate::ctr::views::three_views_with_key;
 use crate::plot::{Item, Panel, Shape, Stroke, colour};
 use crate::printer::{Report, Table, num};
@@ -29,7 +29,7 @@ pub(crate) struct WorkspaceClearance {
     evaluated: usize,
     /// The sample of least clearance (its index in the sequence) and that clearance.
     sample: u64,
-    min: ClearanceReport,
+    min: Clearance,
 }
 
 /// What `ctr workspace` prints.
@@ -115,7 +115,7 @@ impl Report for WorkspaceReport {
                 "obstacles: {} of {} samples colliding; least {} (sample {})\n",
                 c.colliding,
                 c.evaluated,
-                c.min.human(),
+                clearance_line(&c.min),
                 c.sample
             ));
         }
@@ -162,7 +162,7 @@ impl WorkspaceReport {
                 colliding: c.colliding,
                 evaluated: c.evaluated,
                 sample: c.sample,
-                min: ClearanceReport::from(&c.min),
+                min: c.min,
             }),
         }
     }
@@ -227,7 +227,7 @@ pub(super) fn cloud_svg(cloud: &[TipSample], title: &str, report: &WorkspaceRepo
             });
         }
         if let Some(c) = &report.clearance {
-            c.min.draw(panel, mm);
+            draw_clearance(&c.min, panel, mm);
         }
         first = false;
     });

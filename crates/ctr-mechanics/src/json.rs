@@ -1,0 +1,230 @@
+//! The JSON form of the results (SPEC.md: `ctr shape` with its batch rows, `ctr ik`,
+//! `ctr stability`, and the clearance of every `ctr` command): [`Shape`], [`BatchResult`],
+//! [`IkTarget`], [`IkSolution`], [`StabilityAnalysis`] and [`Clearance`] serialize with
+//! SPEC's keys, so that the command line, the Python package and any other serde user print
+//! the same objects.
+//!
+//! Frames are [`ctr_kinematics::Frame`]s (`{ position, rotation }`); vectors and points
+//! `[x, y, z]`; tube sets lists of 0-based indices; matrices lists of rows. Units SI (m,
+//! rad, 1/m, J, N, N·m), base frame.
+//!
+//! ```
+//! use ctr_mechanics::{Configuration, ModelKind, Options, solve_shape};
+//! let text = include_str!("../../../fixtures/ctr-two-tube.ron");
+//! let config: Configuration = ron::Options::default()
+//!     .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+//!     .from_str(text).unwrap();
+//! let (robot, actuation) = config.validate().unwrap();
+//! let shape = solve_shape(&robot, &actuation, &ModelKind::Torsion, &Options::default()).unwrap();
+//! let json = ron::to_string(&shape).unwrap(); // any serde format
+//! assert!(json.contains("stability:") && json.contains("all_equilibria:"));
+//! ```
+
+use ctr_kinematics::Frame;
+use nalgebra::{Point3, Vector3};
+use serde::ser::{Serialize, SerializeStruct, Serializer};
+
+use crate::{
+    BatchResult, Clearance, EquilibriumSummary, IkSolution, IkTarget, Load, PairStability, Shape,
+    ShapeSection, StabilityAnalysis, TubeSet,
+};
+
+fn xyz(v: &Vector3<f64>) -> [f64; 3] {
+    (*v).into()
+}
+
+fn point(p: &Point3<f64>) -> [f64; 3] {
+    p.coords.into()
+}
+
+impl Serialize for TubeSet {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(self.iter())
+    }
+}
+
+impl Serialize for ShapeSection {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("ShapeSection", 5)?;
+        s.serialize_field("start", &self.start)?;
+        s.serialize_field("end", &self.end)?;
+        s.serialize_field("curvature", &self.curvature)?;
+        s.serialize_field("bending_direction", &self.bending_direction)?;
+        s.serialize_field("tubes", &self.tubes)?;
+        s.end()
+    }
+}
+
+/// One equilibrium in `all_equilibria`.
+impl Serialize for EquilibriumSummary {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("Equilibrium", 3)?;
+        s.serialize_field("energy", &self.energy)?;
+        s.serialize_field("stability", &self.stability)?;
+        s.serialize_field("twist", &self.twist)?;
+        s.end()
+    }
+}
+
+/// The load as SPEC echoes it: tip force, tip moment and gravity.
+impl Serialize for Load {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("Load", 3)?;
+        s.serialize_field("tip_force", &xyz(&self.tip_force))?;
+        s.serialize_field("tip_moment", &xyz(&self.tip_moment))?;
+        s.serialize_field("gravity", &xyz(&self.gravity))?;
+        s.end()
+    }
+}
+
+/// `model`, `tip`, `sections`, `backbone` (points), `length`; the twisting models add
+/// `twist`, `tip_angles`, `stability`, `equilibria` (how many), `energy` and
+/// `all_equilibria`; the loaded model `compliance` (6 rows), `load`, `base_force` and
+/// `base_moment`.
+impl Serialize for Shape {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("Shape", 15)?;
+        s.serialize_field("model", self.model.name())?;
+        s.serialize_field("tip", &Frame(self.tip))?;
+        s.serialize_field("sections", &self.sections)?;
+        let backbone: Vec<[f64; 3]> = self.backbone.iter().map(|p| point(&p.position())).collect();
+        s.serialize_field("backbone", &backbone)?;
+        s.serialize_field("length", &self.length)?;
+        if let Some(eq) = &self.equilibrium {
+            s.serialize_field("twist", &eq.twist)?;
+            s.serialize_field("tip_angles", &eq.tip_angles)?;
+            s.serialize_field("stability", &eq.stability)?;
+            s.serialize_field("equilibria", &self.equilibria.len())?;
+            s.serialize_field("energy", &eq.energy)?;
+            s.serialize_field("all_equilibria", &self.equilibria)?;
+        }
+        if let Some(loaded) = &self.loaded {
+            let c = &loaded.compliance;
+            let rows: Vec<[f64; 6]> = (0..6).map(|r| std::array::from_fn(|k| c[(r, k)])).collect();
+            s.serialize_field("compliance", &rows)?;
+            s.serialize_field("load", &loaded.load)?;
+            s.serialize_field("base_force", &xyz(&loaded.base_force))?;
+            s.serialize_field("base_moment", &xyz(&loaded.base_moment))?;
+        }
+        s.end()
+    }
+}
+
+/// `distance`, `s`, `point` (on the robot's surface), `obstacle_point`, `backbone_point`,
+/// `tube`, `radius`, `triangle` and `colliding` (distance ≤ 0).
+impl Serialize for Clearance {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("Clearance", 9)?;
+        s.serialize_field("distance", &self.distance)?;
+        s.serialize_field("s", &self.s)?;
+        s.serialize_field("point", &point(&self.robot_point))?;
+        s.serialize_field("obstacle_point", &point(&self.obstacle_point))?;
+        s.serialize_field("backbone_point", &point(&self.backbone_point))?;
+        s.serialize_field("tube", &self.tube)?;
+        s.serialize_field("radius", &self.radius)?;
+        s.serialize_field("triangle", &self.triangle)?;
+        s.serialize_field("colliding", &(self.distance <= 0.0))?;
+        s.end()
+    }
+}
+
+/// One row of a batch: `tip`, and for the twisting models `stability` and `equilibria`.
+impl Serialize for BatchResult {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("BatchResult", 3)?;
+        s.serialize_field("tip", &Frame(self.tip))?;
+        if let Some(stability) = self.stability {
+            s.serialize_field("stability", &stability)?;
+        }
+        if let Some(equilibria) = self.equilibria {
+            s.serialize_field("equilibria", &equilibria)?;
+        }
+        s.end()
+    }
+}
+
+/// `target` and, when given, `direction` (normalised).
+impl Serialize for IkTarget {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("IkTarget", 2)?;
+        s.serialize_field("target", &xyz(&self.position))?;
+        if let Some(direction) = self.direction {
+            s.serialize_field("direction", &xyz(&direction.normalize()))?;
+        }
+        s.end()
+    }
+}
+
+/// `rotations`, `translations`, `tip`, `residual`, `direction_error` (when a direction was
+/// asked for), `reached`, `iterations`, `starts`, `stability` (twisting models) and
+/// `clearance` (with obstacles).
+impl Serialize for IkSolution {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("IkSolution", 10)?;
+        s.serialize_field("rotations", self.actuation.rotations())?;
+        s.serialize_field("translations", self.actuation.translations())?;
+        s.serialize_field("tip", &Frame(self.tip))?;
+        s.serialize_field("residual", &self.residual)?;
+        if let Some(error) = self.direction_error {
+            s.serialize_field("direction_error", &error)?;
+        }
+        s.serialize_field("reached", &self.reached)?;
+        s.serialize_field("iterations", &self.iterations)?;
+        s.serialize_field("starts", &self.starts)?;
+        if let Some(stability) = self.stability() {
+            s.serialize_field("stability", &stability)?;
+        }
+        if let Some(clearance) = &self.clearance {
+            s.serialize_field("clearance", clearance)?;
+        }
+        s.end()
+    }
+}
+
+/// `tubes`, `lambda`, `lambda_critical`, `overlap`, `transmission`, `coupling`, `snap_free`.
+impl Serialize for PairStability {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("PairStability", 7)?;
+        s.serialize_field("tubes", &self.tubes)?;
+        s.serialize_field("lambda", &self.lambda)?;
+        s.serialize_field("lambda_critical", &self.lambda_critical)?;
+        s.serialize_field("overlap", &self.overlap)?;
+        s.serialize_field("transmission", &self.transmission)?;
+        s.serialize_field("coupling", &self.coupling)?;
+        s.serialize_field("snap_free", &self.snap_free())?;
+        s.end()
+    }
+}
+
+/// `snap_free`, `pairs`, `stability`, `equilibria` and, when the S-curve was traced,
+/// `sweep` (`points`, `fold`, `min_stability`).
+impl Serialize for StabilityAnalysis {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("StabilityAnalysis", 5)?;
+        s.serialize_field("snap_free", &self.snap_free)?;
+        s.serialize_field("pairs", &self.pairs)?;
+        s.serialize_field("stability", &self.stability)?;
+        s.serialize_field("equilibria", &self.equilibria)?;
+        if let Some(curve) = &self.curve {
+            s.serialize_field("sweep", &Sweep { points: curve.len(), analysis: self })?;
+        }
+        s.end()
+    }
+}
+
+/// The summary of a traced S-curve.
+struct Sweep<'a> {
+    points: usize,
+    analysis: &'a StabilityAnalysis,
+}
+
+impl Serialize for Sweep<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("Sweep", 3)?;
+        s.serialize_field("points", &self.points)?;
+        s.serialize_field("fold", &self.analysis.fold().unwrap_or(false))?;
+        let least = self.analysis.min_stability().unwrap_or(f64::NAN);
+        s.serialize_field("min_stability", &least)?;
+        s.end()
+    }
+}
