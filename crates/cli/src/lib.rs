@@ -8,7 +8,6 @@ mod cli;
 mod ctr;
 mod demo;
 mod failure;
-mod finite;
 mod fit;
 mod fixtures;
 mod hexapod;

@@ -15,13 +15,21 @@ pub(crate) trait Report: Serialize {
     fn human(&self, out: &mut String);
 }
 
-/// Prints `report` on `out` as JSON (one object and a newline) or as text.
+/// Prints `report` on `out` as JSON (one object and a newline) or as text, after checking
+/// that every number in it is finite ([`microkin_io::first_non_finite`]; exit 1 if not).
 pub(crate) fn print<R: Report>(
     report: &R,
     json: bool,
     out: &mut impl Write,
 ) -> Result<(), Failure> {
-    crate::finite::check(report)?;
+    if let Some(found) = microkin_io::first_non_finite(report) {
+        return Err(Failure::numerical(format!(
+            "the result has a non-finite value ({}) at `{}`: the computation overflowed or is \
+             undefined for this input; nothing was written (check the input's magnitudes and \
+             units)",
+            found.value, found.path
+        )));
+    }
     let text = if json {
         let mut text = serde_json::to_string(report).map_err(|err| {
             Failure::numerical(format!("cannot encode the report as JSON: {err}"))

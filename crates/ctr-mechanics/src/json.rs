@@ -1,8 +1,8 @@
 //! The JSON form of the results (SPEC.md: `ctr shape` with its batch rows, `ctr ik`,
-//! `ctr stability`, and the clearance of every `ctr` command): [`Shape`], [`BatchResult`],
-//! [`IkTarget`], [`IkSolution`], [`StabilityAnalysis`] and [`Clearance`] serialize with
-//! SPEC's keys, so that the command line, the Python package and any other serde user print
-//! the same objects.
+//! `ctr stability`, `ctr jacobian`, and the clearance of every `ctr` command): [`Shape`],
+//! [`BatchResult`], [`IkTarget`], [`IkSolution`], [`StabilityAnalysis`], [`ModelJacobian`]
+//! and [`Clearance`] serialize with SPEC's keys, so that the command line, the Python
+//! package and any other serde user print the same objects.
 //!
 //! Frames are [`ctr_kinematics::Frame`]s (`{ position, rotation }`); vectors and points
 //! `[x, y, z]`; tube sets lists of 0-based indices; matrices lists of rows. Units SI (m,
@@ -25,8 +25,8 @@ use nalgebra::{Point3, Vector3};
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 
 use crate::{
-    BatchResult, Clearance, EquilibriumSummary, IkSolution, IkTarget, Load, PairStability, Shape,
-    ShapeSection, StabilityAnalysis, TubeSet,
+    BatchResult, Clearance, EquilibriumSummary, IkSolution, IkTarget, Load, ModelJacobian,
+    PairStability, Shape, ShapeSection, StabilityAnalysis, TubeSet,
 };
 
 fn xyz(v: &Vector3<f64>) -> [f64; 3] {
@@ -206,7 +206,13 @@ impl Serialize for StabilityAnalysis {
         s.serialize_field("stability", &self.stability)?;
         s.serialize_field("equilibria", &self.equilibria)?;
         if let Some(curve) = &self.curve {
-            s.serialize_field("sweep", &Sweep { points: curve.len(), analysis: self })?;
+            s.serialize_field(
+                "sweep",
+                &Sweep {
+                    points: curve.len(),
+                    analysis: self,
+                },
+            )?;
         }
         s.end()
     }
@@ -225,6 +231,28 @@ impl Serialize for Sweep<'_> {
         s.serialize_field("fold", &self.analysis.fold().unwrap_or(false))?;
         let least = self.analysis.min_stability().unwrap_or(f64::NAN);
         s.serialize_field("min_stability", &least)?;
+        s.end()
+    }
+}
+
+/// `tip`, `jacobian` (6 rows: x, y, z, ω_x, ω_y, ω_z; 2n columns: α…, β…),
+/// `precurvature_jacobian` (6 rows × n), `singular_values`, `condition_number`,
+/// `scale_length`, and when known `stability` and `error_estimate`.
+impl Serialize for ModelJacobian {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("ModelJacobian", 8)?;
+        s.serialize_field("tip", &Frame(self.jacobian.tip))?;
+        s.serialize_field("jacobian", &self.jacobian.actuation_rows())?;
+        s.serialize_field("precurvature_jacobian", &self.jacobian.precurvature_rows())?;
+        s.serialize_field("singular_values", &self.singular_values)?;
+        s.serialize_field("condition_number", &self.condition_number)?;
+        s.serialize_field("scale_length", &self.scale_length)?;
+        if let Some(stability) = self.stability {
+            s.serialize_field("stability", &stability)?;
+        }
+        if let Some(error) = self.error_estimate {
+            s.serialize_field("error_estimate", &error)?;
+        }
         s.end()
     }
 }

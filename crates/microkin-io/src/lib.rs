@@ -8,6 +8,8 @@
 //! - [`csv`]: CSV tables with a header row, matched by column name; errors name the file
 //!   line (counted as a text editor counts them) and the column.
 //! - [`text`]: whole files as UTF-8 text.
+//! - [`first_non_finite`]: the check before any result is reported (or written): the
+//!   path of its first NaN or infinite number.
 //!
 //! Every failure is an [`InputError`]: the file, the position when there is one, and a
 //! message that says what was expected.
@@ -27,10 +29,12 @@
 
 pub mod csv;
 mod error;
+mod finite;
 pub mod ron;
 mod spans;
 pub mod text;
 
 pub use crate::csv::{CsvTable, parse_finite};
 pub use crate::error::InputError;
+pub use crate::finite::{NonFinite, first_non_finite};
 pub use crate::spans::{MAX_DEPTH, Position, SpanIndex};

@@ -11,13 +11,13 @@ use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
 use crate::cli::OutputArgs;
-use ctr_kinematics::Frame;
 use crate::ctr::views::three_views;
 use crate::failure::Failure;
 use crate::load;
 use crate::outputs::Outputs;
 use crate::plot::{Item, Shape, Stroke, colour};
 use crate::printer::{self, Report, Table, num, vec3};
+use ctr_kinematics::Frame;
 
 /// Arguments of `ctr arcs`.
 #[derive(Debug, Args)]
@@ -225,10 +225,7 @@ pub(crate) fn evaluate(chain: &ArcChain, per_arc: usize, title: &str) -> Evaluat
     chain.sample_into(per_arc, &mut samples);
     let report = ArcsReport {
         tip: Frame(chain.tip()),
-        frames: chain
-            .end_frames()
-            .map(Frame)
-            .collect(),
+        frames: chain.end_frames().map(Frame).collect(),
         backbone: samples.iter().map(|p| p.position.coords.into()).collect(),
         total_length: chain.total_length(),
         samples_per_arc: per_arc,

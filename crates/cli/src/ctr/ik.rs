@@ -172,7 +172,10 @@ impl Report for PathReport {
             self.reached
         ));
         let mut headers = vec!["row", "target (m)", "residual (m)", "reached"];
-        let n = self.results.first().map_or(0, |r| r.solution.actuation.len());
+        let n = self
+            .results
+            .first()
+            .map_or(0, |r| r.solution.actuation.len());
         let names: Vec<String> = (0..n)
             .map(|i| format!("α{i}"))
             .chain((0..n).map(|i| format!("β{i}")))

@@ -10,12 +10,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_mechanics::{Accuracy, ModelJacobian, ModelKind, Options, tip_jacobian};
+use ctr_kinematics::Frame;
+use ctr_mechanics::{Accuracy, ModelJacobian, Options, tip_jacobian};
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::ctr::input::{LoadArgs, ModelArg, RobotInput};
-use ctr_kinematics::Frame;
 use crate::failure::Failure;
 use crate::printer::{self, Report, Table, num, vec3};
 
@@ -33,49 +33,20 @@ pub(crate) struct JacobianArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// What `ctr jacobian` prints.
+/// What `ctr jacobian` prints: the model and the library's Jacobian (SPEC's keys).
 #[derive(Debug, Serialize)]
-pub(crate) struct JacobianReport {
+pub(crate) struct JacobianReport<'a> {
     model: &'static str,
-    tip: Frame,
-    /// 6 rows (x, y, z, ω_x, ω_y, ω_z) × 2n columns (α_0…, β_0…).
-    jacobian: Vec<Vec<f64>>,
-    /// 6 rows × n columns (κ_0…).
-    precurvature_jacobian: Vec<Vec<f64>>,
-    /// Singular values of diag(1,1,1,L,L,L)·J·diag(1…1, L…L), in m: rotation rows and
-    /// translation columns scaled by `scale_length` so that every entry is a length.
-    singular_values: Vec<f64>,
-    /// Largest over smallest singular value of the scaled Jacobian.
-    condition_number: f64,
-    /// The characteristic length L (m): the exposed backbone length.
-    scale_length: f64,
-    /// S = det ∂α/∂ψ_L of the equilibrium (torsion model; the loaded model's S).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    stability: Option<f64>,
-    /// Loaded model: estimated relative error of the differenced Jacobian.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error_estimate: Option<f64>,
+    #[serde(flatten)]
+    jacobian: &'a ModelJacobian,
 }
 
-impl JacobianReport {
-    fn new(model: &ModelKind, j: &ModelJacobian) -> Self {
-        Self {
-            model: model.name(),
-            tip: Frame(j.jacobian.tip),
-            jacobian: j.jacobian.actuation_rows(),
-            precurvature_jacobian: j.jacobian.precurvature_rows(),
-            singular_values: j.singular_values.clone(),
-            condition_number: j.condition_number,
-            scale_length: j.scale_length,
-            stability: j.stability,
-            error_estimate: j.error_estimate,
-        }
-    }
-}
-
-impl Report for JacobianReport {
+impl Report for JacobianReport<'_> {
     fn human(&self, out: &mut String) {
-        let n = self.precurvature_jacobian.first().map_or(0, Vec::len);
+        let j = self.jacobian;
+        let (actuation, precurvature) =
+            (j.jacobian.actuation_rows(), j.jacobian.precurvature_rows());
+        let n = precurvature.first().map_or(0, Vec::len);
         out.push_str(&format!(
             "tip-pose Jacobian, {} model, {n} tubes; tip at {} m\n\n",
             match self.model {
@@ -83,7 +54,7 @@ impl Report for JacobianReport {
                 "torsion" => "torsion",
                 _ => "loaded (differenced)",
             },
-            vec3(&self.tip.position(), 6)
+            vec3(&Frame(j.jacobian.tip).position(), 6)
         ));
         let names: Vec<String> = (0..n)
             .map(|i| format!("∂/∂α{i}"))
@@ -100,7 +71,7 @@ impl Report for JacobianReport {
             "ωy (rad)",
             "ωz (rad)",
         ];
-        for (label, row) in rows.iter().zip(&self.jacobian) {
+        for (label, row) in rows.iter().zip(&actuation) {
             let mut cells = vec![(*label).to_string()];
             cells.extend(row.iter().map(|v| num(*v, 5)));
             table.row(cells);
@@ -111,24 +82,24 @@ impl Report for JacobianReport {
         let mut headers = vec!["row"];
         headers.extend(names.iter().map(String::as_str));
         let mut table = Table::new(&headers);
-        for (label, row) in rows.iter().zip(&self.precurvature_jacobian) {
+        for (label, row) in rows.iter().zip(&precurvature) {
             let mut cells = vec![(*label).to_string()];
             cells.extend(row.iter().map(|v| num(*v, 5)));
             table.row(cells);
         }
         table.render(out);
-        let sv: Vec<String> = self.singular_values.iter().map(|v| num(*v, 4)).collect();
+        let sv: Vec<String> = j.singular_values.iter().map(|v| num(*v, 4)).collect();
         out.push_str(&format!(
             "\nsingular values (rotation rows and translation columns scaled by L = {} m): [{}] m\n\
              condition number {}\n",
-            num(self.scale_length, 4),
+            num(j.scale_length, 4),
             sv.join(", "),
-            num(self.condition_number, 4)
+            num(j.condition_number, 4)
         ));
-        if let Some(s) = self.stability {
+        if let Some(s) = j.stability {
             out.push_str(&format!("stability S = {}\n", num(s, 5)));
         }
-        if let Some(e) = self.error_estimate {
+        if let Some(e) = j.error_estimate {
             out.push_str(&format!(
                 "estimated relative error of the differences {}\n",
                 num(e, 2)
@@ -149,5 +120,9 @@ pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
         Accuracy::Accurate,
     )
     .map_err(|err| input.failure(&err))?;
-    printer::print_stdout(&JacobianReport::new(&model, &jacobian), args.output.json)
+    let report = JacobianReport {
+        model: model.name(),
+        jacobian: &jacobian,
+    };
+    printer::print_stdout(&report, args.output.json)
 }

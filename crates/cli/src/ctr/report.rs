@@ -20,7 +20,11 @@ pub(crate) fn clearance_line(c: &Clearance) -> String {
     format!(
         "clearance {} mm{} at s = {} m (tube {}): robot {} m, obstacle {} m",
         num(c.distance * 1e3, 5),
-        if c.distance <= 0.0 { " (colliding)" } else { "" },
+        if c.distance <= 0.0 {
+            " (colliding)"
+        } else {
+            ""
+        },
         num(c.s, 5),
         c.tube,
         vec3(&c.robot_point.coords.into(), 5),

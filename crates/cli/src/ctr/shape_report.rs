@@ -101,7 +101,10 @@ impl Report for ShapeReport<'_> {
                 vec3(&loaded.base_moment.into(), 5)
             ));
             let mut table = Table::new(&["", "F_x", "F_y", "F_z", "M_x", "M_y", "M_z"]);
-            for (r, name) in ["p_x", "p_y", "p_z", "φ_x", "φ_y", "φ_z"].iter().enumerate() {
+            for (r, name) in ["p_x", "p_y", "p_z", "φ_x", "φ_y", "φ_z"]
+                .iter()
+                .enumerate()
+            {
                 let mut cells = vec![(*name).to_string()];
                 cells.extend((0..6).map(|c| num(loaded.compliance[(r, c)], 4)));
                 table.row(cells);

@@ -1,29 +1,45 @@
-//! The last check before a result is reported: every number of a report is finite.
+//! The last check before a result is reported: every number of it is finite.
 //!
 //! JSON has no NaN or infinity (serde_json prints them as `null`, indistinguishable from an
 //! absent value), and a table would print `NaN`: either way garbage would be reported as
-//! success. [`check`] walks any `Serialize` report with a serializer that only looks at the
-//! numbers and returns the path of the first non-finite one (`legs[2].rms`), which the CLI
+//! success. [`first_non_finite`] walks any `Serialize` value with a serializer that only
+//! looks at the numbers and returns the path of the first non-finite one (`legs[2].rms`;
+//! struct fields and string map keys by name, elements by index), which the command line
 //! reports as a numerical failure (exit 1).
+//!
+//! ```
+//! #[derive(serde::Serialize)]
+//! struct Leg { rms: f64 }
+//! let legs = vec![Leg { rms: 1.0 }, Leg { rms: f64::NAN }];
+//! let found = microkin_io::first_non_finite(&legs).unwrap();
+//! assert_eq!(found.path, "[1].rms");
+//! assert!(found.value.is_nan());
+//! ```
 
 use std::fmt;
 
 use serde::ser::{self, Serialize};
 
-use crate::failure::Failure;
+/// A non-finite number found in a value: where (the path) and what it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonFinite {
+    /// The path of the number (`legs[1].rms`; empty for a bare number).
+    pub path: String,
+    /// The number (NaN or ±∞).
+    pub value: f64,
+}
 
-/// Fails (exit 1) when any number in `report` is NaN or infinite, naming its path.
-pub(crate) fn check<T: Serialize + ?Sized>(report: &T) -> Result<(), Failure> {
-    let mut walker = Walker { path: Vec::new() };
-    match report.serialize(&mut walker) {
-        Ok(()) => Ok(()),
-        Err(Found::NonFinite { path, value }) => Err(Failure::numerical(format!(
-            "the result has a non-finite value ({value}) at `{path}`: the computation \
-             overflowed or is undefined for this input; nothing was written (check the \
-             input's magnitudes and units)"
-        ))),
-        // Serializing a report cannot fail otherwise: there is nothing to report.
-        Err(Found::Other(_)) => Ok(()),
+/// The first NaN or infinite number in `value` (in serialization order), or `None` when
+/// every number is finite.
+pub fn first_non_finite<T: Serialize + ?Sized>(value: &T) -> Option<NonFinite> {
+    let mut walker = Walker {
+        path: Vec::new(),
+        last_str: None,
+    };
+    match value.serialize(&mut walker) {
+        Err(Found::NonFinite { path, value }) => Some(NonFinite { path, value }),
+        // Serializing cannot fail otherwise: there is nothing to report.
+        Ok(()) | Err(Found::Other(_)) => None,
     }
 }
 
@@ -51,13 +67,15 @@ impl ser::Error for Found {
     }
 }
 
-/// Where the walk is: field names and element indices.
+/// Where the walk is: field names and element indices; the last string seen (a map key).
 struct Walker {
     path: Vec<Segment>,
+    last_str: Option<String>,
 }
 
 enum Segment {
     Field(&'static str),
+    Key(String),
     Index(usize),
 }
 
@@ -70,7 +88,12 @@ impl Walker {
         for segment in &self.path {
             match segment {
                 Segment::Field(name) if path.is_empty() => path.push_str(name),
+                Segment::Key(name) if path.is_empty() => path.push_str(name),
                 Segment::Field(name) => {
+                    path.push('.');
+                    path.push_str(name);
+                }
+                Segment::Key(name) => {
                     path.push('.');
                     path.push_str(name);
                 }
@@ -130,10 +153,14 @@ impl<'a> ser::Serializer for &'a mut Walker {
         serialize_u32(u32),
         serialize_u64(u64),
         serialize_char(char),
-        serialize_str(&str),
         serialize_bytes(&[u8]),
         serialize_unit_struct(&'static str),
     );
+
+    fn serialize_str(self, v: &str) -> Result<(), Found> {
+        self.last_str = Some(v.to_owned());
+        Ok(())
+    }
 
     fn serialize_f32(self, v: f32) -> Result<(), Found> {
         self.number(f64::from(v))
@@ -260,11 +287,20 @@ compound!(
 impl ser::SerializeMap for Compound<'_> {
     type Ok = ();
     type Error = Found;
-    fn serialize_key<T: Serialize + ?Sized>(&mut self, _: &T) -> Result<(), Found> {
-        Ok(())
+    /// A string key names the value that follows (a flattened struct's fields are map
+    /// entries); any other key leaves it indexed.
+    fn serialize_key<T: Serialize + ?Sized>(&mut self, key: &T) -> Result<(), Found> {
+        self.walker.last_str = None;
+        key.serialize(&mut *self.walker)
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
-        self.next(value)
+        match self.walker.last_str.take() {
+            Some(key) => {
+                self.index += 1;
+                self.walker.element(Segment::Key(key), value)
+            }
+            None => self.next(value),
+        }
     }
     fn end(self) -> Result<(), Found> {
         Ok(())
@@ -303,14 +339,42 @@ mod tests {
         }
     }
 
+    fn found(value: &impl Serialize) -> Option<(String, String)> {
+        first_non_finite(value).map(|f| (f.path, f.value.to_string()))
+    }
+
+    fn named(path: &str, value: &str) -> Option<(String, String)> {
+        Some((path.to_owned(), value.to_owned()))
+    }
+
     #[test]
     fn finite_reports_pass_and_the_first_non_finite_number_is_named() {
-        assert!(check(&report(1.0, 2.0)).is_ok());
-        let msg = check(&report(f64::INFINITY, f64::NAN))
-            .expect_err("non-finite")
-            .to_string();
-        assert!(msg.contains("(inf) at `legs[1].rms`"), "{msg}");
-        let msg = check(&report(1.0, f64::NAN)).expect_err("NaN").to_string();
-        assert!(msg.contains("(NaN) at `centre[1]`"), "{msg}");
+        assert_eq!(found(&report(1.0, 2.0)), None);
+        assert_eq!(
+            found(&report(f64::INFINITY, f64::NAN)),
+            named("legs[1].rms", "inf")
+        );
+        assert_eq!(found(&report(1.0, f64::NAN)), named("centre[1]", "NaN"));
+    }
+
+    #[test]
+    fn flattened_fields_and_string_keys_are_named() {
+        #[derive(serde::Serialize)]
+        struct Outer {
+            model: &'static str,
+            #[serde(flatten)]
+            report: Report,
+        }
+        let outer = Outer {
+            model: "torsion",
+            report: report(1.0, f64::NEG_INFINITY),
+        };
+        assert_eq!(found(&outer), named("centre[1]", "-inf"));
+        let mut map = std::collections::BTreeMap::new();
+        map.insert("a", vec![1.0, f64::NAN]);
+        assert_eq!(found(&map), named("a[1]", "NaN"));
+        let mut by_number = std::collections::BTreeMap::new();
+        by_number.insert(7_u32, f64::NAN);
+        assert_eq!(found(&by_number), named("[0]", "NaN"));
     }
 }
