@@ -215,7 +215,7 @@ pub enum MechanicsError {
         fraction: f64,
         /// The smallest load step it tried.
         step: f64,
-        /// The integration-step budget, when it was spent (`LoadedOptions::max_integration_steps`).
+        /// The budget of integration steps, when it was spent.
         budget: Option<usize>,
     },
 }
@@ -236,6 +236,43 @@ impl MechanicsError {
             }
             Self::MissingDensity { index } => Some(format!("tubes[{index}]")),
             _ => None,
+        }
+    }
+
+    /// Whether the error is bad input (the robot, the actuation, a load, a target or an
+    /// obstacle mesh is invalid: exit status 2 in the CLI) rather than a numerical failure
+    /// of valid input (no convergence, no stable equilibrium, a bifurcation: exit 1).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Self::NoTubes
+            | Self::TooManyTubes { .. }
+            | Self::InvalidTube { .. }
+            | Self::TubeDoesNotFit { .. }
+            | Self::CountMismatch { .. }
+            | Self::InvalidActuation { .. }
+            | Self::BaseInFront { .. }
+            | Self::TipBehind { .. }
+            | Self::SweepNeedsTwoTubes { .. }
+            | Self::EmptyObstacles { .. }
+            | Self::InvalidVertex { .. }
+            | Self::VertexIndexOutOfRange { .. }
+            | Self::DegenerateTriangle { .. }
+            | Self::Obj { .. }
+            | Self::NoFeasibleTranslation { .. }
+            | Self::InvalidTarget { .. }
+            | Self::InvalidLoad { .. }
+            | Self::MissingDensity { .. } => true,
+            Self::Kinematics(err) => err.is_bad_input(),
+            Self::IntegrationFailed { .. }
+            | Self::NonFinite { .. }
+            | Self::NotConverged { .. }
+            | Self::NoStableEquilibrium { .. }
+            | Self::SingularEquilibrium { .. }
+            | Self::ClearanceBelowMinimum { .. }
+            | Self::NoAdmissibleStart { .. }
+            | Self::NoStableLoadedEquilibrium { .. }
+            | Self::EmptyWorkspace { .. }
+            | Self::LoadNotReached { .. } => false,
         }
     }
 }
@@ -442,61 +479,14 @@ impl fmt::Display for MechanicsError {
                 fraction,
                 step,
                 budget,
-            } => {
-                let reached = 100.0 * fraction;
-                write!(
-                    f,
-                    "the loaded model converged only up to {reached:.1} % of the load "
-                )?;
-                match budget {
-                    Some(steps) => write!(f, "within its budget of {steps} integration steps"),
-                    None => write!(f, "(load continuation stalled at steps of {step:.2e})"),
-                }?;
-                write!(
-                    f,
-                    "; the robot may buckle or snap under it: try a smaller load (check \
-                    its units: N, N·m, m/s²), or a load closer to the robot's tangent"
-                )
-            }
-        }
-    }
-}
-
-impl MechanicsError {
-    /// Whether the error is bad input (the robot, the actuation, a load, a target or an
-    /// obstacle mesh is invalid: exit status 2 in the CLI) rather than a numerical failure
-    /// of valid input (no convergence, no stable equilibrium, a bifurcation: exit 1).
-    pub fn is_bad_input(&self) -> bool {
-        match self {
-            Self::NoTubes
-            | Self::TooManyTubes { .. }
-            | Self::InvalidTube { .. }
-            | Self::TubeDoesNotFit { .. }
-            | Self::CountMismatch { .. }
-            | Self::InvalidActuation { .. }
-            | Self::BaseInFront { .. }
-            | Self::TipBehind { .. }
-            | Self::SweepNeedsTwoTubes { .. }
-            | Self::EmptyObstacles { .. }
-            | Self::InvalidVertex { .. }
-            | Self::VertexIndexOutOfRange { .. }
-            | Self::DegenerateTriangle { .. }
-            | Self::Obj { .. }
-            | Self::NoFeasibleTranslation { .. }
-            | Self::InvalidTarget { .. }
-            | Self::InvalidLoad { .. }
-            | Self::MissingDensity { .. } => true,
-            Self::Kinematics(err) => err.is_bad_input(),
-            Self::IntegrationFailed { .. }
-            | Self::NonFinite { .. }
-            | Self::NotConverged { .. }
-            | Self::NoStableEquilibrium { .. }
-            | Self::SingularEquilibrium { .. }
-            | Self::ClearanceBelowMinimum { .. }
-            | Self::NoAdmissibleStart { .. }
-            | Self::NoStableLoadedEquilibrium { .. }
-            | Self::EmptyWorkspace { .. }
-            | Self::LoadNotReached { .. } => false,
+            } => write!(
+                f,
+                "the loaded model converged only up to {:.1} % of the load {}; the robot may \
+                 buckle or snap under it: try a smaller load (check its units: N, N·m, m/s²), \
+                 or a load closer to the robot's tangent",
+                100.0 * fraction,
+                crate::loaded::stop_reason(*step, *budget)
+            ),
         }
     }
 }

@@ -87,6 +87,7 @@
 
 mod compliance;
 mod continuation;
+pub(crate) use continuation::stop_reason;
 mod evaluate;
 mod ivp;
 mod load;
