@@ -120,14 +120,11 @@ impl CsvTable {
         &self.name
     }
 
-    /// Number of data rows.
+    /// Number of data rows (a table with a header and no rows is valid: callers say
+    /// whether they need rows, and which).
+    #[allow(clippy::len_without_is_empty)]
     pub fn len(&self) -> usize {
         self.rows.len()
-    }
-
-    /// Whether the table has no data rows.
-    pub fn is_empty(&self) -> bool {
-        self.rows.is_empty()
     }
 
     /// Whether the table has a column called `column`.
