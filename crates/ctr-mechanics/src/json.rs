@@ -1,7 +1,8 @@
 //! The JSON form of the results (SPEC.md: `ctr shape` with its batch rows, `ctr ik`,
-//! `ctr stability`, `ctr jacobian`, and the clearance of every `ctr` command): [`Shape`],
-//! [`BatchResult`], [`IkTarget`], [`IkSolution`], [`StabilityAnalysis`], [`ModelJacobian`]
-//! and [`Clearance`] serialize with SPEC's keys, so that the command line, the Python
+//! `ctr stability`, `ctr jacobian`, `ctr workspace`, and the clearance of every `ctr`
+//! command): [`Shape`], [`BatchResult`], [`IkTarget`], [`IkSolution`],
+//! [`StabilityAnalysis`], [`ModelJacobian`], [`WorkspaceSummary`] and [`Clearance`]
+//! serialize with SPEC's keys, so that the command line, the Python
 //! package and any other serde user print the same objects.
 //!
 //! Frames are [`ctr_kinematics::Frame`]s (`{ position, rotation }`); vectors and points
@@ -25,8 +26,9 @@ use nalgebra::{Point3, Vector3};
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 
 use crate::{
-    BatchResult, Clearance, EquilibriumSummary, IkSolution, IkTarget, Load, ModelJacobian,
-    PairStability, Shape, ShapeSection, StabilityAnalysis, TubeSet,
+    BatchResult, Clearance, CloudClearance, EquilibriumSummary, Extent, IkSolution, IkTarget, Load,
+    ModelJacobian, PairStability, Shape, ShapeSection, StabilityAnalysis, TubeSet,
+    WorkspaceSummary,
 };
 
 fn xyz(v: &Vector3<f64>) -> [f64; 3] {
@@ -253,6 +255,65 @@ impl Serialize for ModelJacobian {
         if let Some(error) = self.error_estimate {
             s.serialize_field("error_estimate", &error)?;
         }
+        s.end()
+    }
+}
+
+/// `colliding`, `evaluated`, `sample` (the sample of least clearance) and `min` (that
+/// clearance).
+impl Serialize for CloudClearance {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("CloudClearance", 4)?;
+        s.serialize_field("colliding", &self.colliding)?;
+        s.serialize_field("evaluated", &self.evaluated)?;
+        s.serialize_field("sample", &self.sample)?;
+        s.serialize_field("min", &self.min)?;
+        s.end()
+    }
+}
+
+/// `samples`, `stable` (samples in the cloud), `excluded` (`unstable`, `not_converged`),
+/// `volume`, `voxel_size`, `voxels`, `extent` (`x`, `y`, `z`: [min, max], −0 written as 0),
+/// `depth` and, with obstacles, `clearance`. The cloud itself is not part of it (the CLI
+/// writes it as CSV or PLY).
+impl Serialize for WorkspaceSummary {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("WorkspaceSummary", 9)?;
+        s.serialize_field("samples", &self.samples)?;
+        s.serialize_field("stable", &self.cloud.len())?;
+        s.serialize_field("excluded", &ExcludedCounts(self))?;
+        s.serialize_field("volume", &self.volume.volume)?;
+        s.serialize_field("voxel_size", &self.volume.voxel_size)?;
+        s.serialize_field("voxels", &self.volume.voxels)?;
+        s.serialize_field("extent", &self.extent)?;
+        s.serialize_field("depth", &self.depth)?;
+        if let Some(clearance) = &self.clearance {
+            s.serialize_field("clearance", clearance)?;
+        }
+        s.end()
+    }
+}
+
+/// The samples a workspace summary leaves out of its cloud.
+struct ExcludedCounts<'a>(&'a WorkspaceSummary);
+
+impl Serialize for ExcludedCounts<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("Excluded", 2)?;
+        s.serialize_field("unstable", &self.0.unstable)?;
+        s.serialize_field("not_converged", &self.0.failed)?;
+        s.end()
+    }
+}
+
+impl Serialize for Extent {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        // + 0.0 turns the −0 of tips on an axis into 0.
+        let range = |r: [f64; 2]| r.map(|v| v + 0.0);
+        let mut s = serializer.serialize_struct("Extent", 3)?;
+        s.serialize_field("x", &range(self.x))?;
+        s.serialize_field("y", &range(self.y))?;
+        s.serialize_field("z", &range(self.z))?;
         s.end()
     }
 }

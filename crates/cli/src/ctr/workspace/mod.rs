@@ -166,7 +166,7 @@ fn compute(
     model: &ModelKind,
     settings: &Settings,
     obstacles: Option<&Obstacles>,
-) -> Result<(WorkspaceReport, WorkspaceSummary), Failure> {
+) -> Result<(WorkspaceSummary, usize), Failure> {
     let mut space = ActuationSpace::new(&input.robot).map_err(|err| input.failure(&err))?;
     if settings.fixed_rotations {
         space = space.with_fixed_rotations(&input.actuation);
@@ -215,10 +215,7 @@ fn compute(
         .compute(settings.samples, settings.resolution, &|| bar.inc(1))
         .map_err(|err| input.failure(&err))?;
     bar.finish_and_clear();
-    Ok((
-        WorkspaceReport::new(settings, model, &summary, dimension),
-        summary,
-    ))
+    Ok((summary, dimension))
 }
 
 /// Runs `ctr workspace`.
@@ -245,7 +242,8 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         clearance_samples: args.clearance_samples as usize,
         max_minutes: args.max_minutes,
     };
-    let (report, summary) = compute(&input, &model, &settings, obstacles.as_ref())?;
+    let (summary, dimension) = compute(&input, &model, &settings, obstacles.as_ref())?;
+    let report = WorkspaceReport::new(&settings, &model, &summary, dimension);
     let mut outputs = Outputs::default();
     if let (Some(path), Some(format)) = (&args.out, format) {
         let (cloud, mut bytes) = (&summary.cloud, Vec::new());
@@ -294,14 +292,15 @@ pub(crate) fn demo(
         clearance_samples: 10,
         max_minutes: f64::INFINITY,
     };
-    let (report, summary) = compute(&input, &ModelKind::Bending, &settings, Some(&mesh))?;
+    let (summary, dimension) = compute(&input, &ModelKind::Bending, &settings, Some(&mesh))?;
+    let report = WorkspaceReport::new(&settings, &ModelKind::Bending, &summary, dimension);
     let line = format!(
         "ctr workspace {}: {} samples, volume {} cm³ ({} mm voxels), {} colliding with {}",
         input.name,
-        report.samples,
-        num(report.volume * 1e6, 4),
-        num(report.voxel_size * 1e3, 3),
-        report.clearance.as_ref().map_or(0, |c| c.colliding),
+        summary.samples,
+        num(summary.volume.volume * 1e6, 4),
+        num(summary.volume.voxel_size * 1e3, 3),
+        summary.clearance.as_ref().map_or(0, |c| c.colliding),
         obstacles.0
     );
     let title = format!("ctr workspace: {}", input.name);

@@ -2,7 +2,7 @@
 //! [`ctr_mechanics::WorkspaceSummary`] as JSON and tables, and the tip cloud in three views
 //! coloured by insertion depth.
 
-use ctr_mechanics::{Clearance, ModelKind, TipSample, WorkspaceSummary};
+use ctr_mechanics::{ModelKind, TipSample, WorkspaceSummary};
 use serde::Serialize;
 
 use super::{Sampler, Settings};
@@ -11,72 +11,30 @@ use crate::ctr::views::three_views_with_key;
 use crate::plot::{Item, Panel, Shape, Stroke, colour};
 use crate::printer::{Report, Table, num};
 
-/// Samples left out of the cloud.
-#[derive(Debug, Default, Serialize)]
-pub(crate) struct ExcludedReport {
-    /// Every equilibrium found was unstable (the robot snaps there).
-    unstable: usize,
-    /// The model failed to converge.
-    not_converged: usize,
-}
-
-/// Clearance over the samples.
+/// What `ctr workspace` prints: how it sampled, and the library's summary (SPEC's keys).
 #[derive(Debug, Serialize)]
-pub(crate) struct WorkspaceClearance {
-    /// Samples that touch or penetrate the mesh.
-    pub(super) colliding: usize,
-    /// Samples with a clearance (some tube in front of the plate).
-    evaluated: usize,
-    /// The sample of least clearance (its index in the sequence) and that clearance.
-    sample: u64,
-    min: Clearance,
-}
-
-/// What `ctr workspace` prints.
-#[derive(Debug, Serialize)]
-pub(crate) struct WorkspaceReport {
+pub(crate) struct WorkspaceReport<'a> {
     model: &'static str,
     #[serde(skip)]
     description: &'static str,
     sampler: Sampler,
     #[serde(skip_serializing_if = "Option::is_none")]
     seed: Option<u64>,
-    /// Samples drawn.
-    pub(super) samples: usize,
-    /// Samples in the cloud (for the bending model every sample).
-    stable: usize,
-    excluded: ExcludedReport,
-    /// Reachable volume estimate (m³): occupied voxels × voxel_size³.
-    pub(super) volume: f64,
-    /// Voxel edge (m).
-    pub(super) voxel_size: f64,
-    voxels: usize,
     /// Where the voxel size came from.
-    resolution: String,
-    /// [min, max] of the tips per axis (m).
-    extent: ExtentReport,
-    /// [min, max] insertion depth (backbone length in front of the plate) over the cloud (m).
-    depth: [f64; 2],
+    resolution: &'static str,
     /// Free coordinates sampled (2 per tube unless held).
     dimension: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub(super) clearance: Option<WorkspaceClearance>,
+    #[serde(flatten)]
+    pub(super) summary: &'a WorkspaceSummary,
 }
 
-/// An extent in JSON.
-#[derive(Debug, Serialize)]
-pub(crate) struct ExtentReport {
-    x: [f64; 2],
-    y: [f64; 2],
-    z: [f64; 2],
-}
-
-impl Report for WorkspaceReport {
+impl Report for WorkspaceReport<'_> {
     fn human(&self, out: &mut String) {
+        let summary = self.summary;
         out.push_str(&format!(
             "workspace: {} {} samples over {} free coordinates, {} model\n\
              in the cloud: {} (excluded: {} unstable, {} not converged)\n\n",
-            self.samples,
+            summary.samples,
             match self.sampler {
                 Sampler::Sobol => "Sobol",
                 Sampler::Halton => "Halton",
@@ -84,33 +42,33 @@ impl Report for WorkspaceReport {
             },
             self.dimension,
             self.description,
-            self.stable,
-            self.excluded.unstable,
-            self.excluded.not_converged
+            summary.cloud.len(),
+            summary.unstable,
+            summary.failed
         ));
         let mut table = Table::new(&["axis", "min (mm)", "max (mm)"]);
         for (axis, range) in [
-            ("x", self.extent.x),
-            ("y", self.extent.y),
-            ("z", self.extent.z),
+            ("x", summary.extent.x),
+            ("y", summary.extent.y),
+            ("z", summary.extent.z),
         ] {
             table.row(vec![
                 axis.to_owned(),
-                num(range[0] * 1e3, 5),
-                num(range[1] * 1e3, 5),
+                num((range[0] + 0.0) * 1e3, 5),
+                num((range[1] + 0.0) * 1e3, 5),
             ]);
         }
         table.render(out);
         out.push_str(&format!(
             "\nvolume {} cm³ ({} voxels of {} mm, {})\ninsertion depth {}–{} mm\n",
-            num(self.volume * 1e6, 5),
-            self.voxels,
-            num(self.voxel_size * 1e3, 4),
+            num(summary.volume.volume * 1e6, 5),
+            summary.volume.voxels,
+            num(summary.volume.voxel_size * 1e3, 4),
             self.resolution,
-            num(self.depth[0] * 1e3, 5),
-            num(self.depth[1] * 1e3, 5)
+            num(summary.depth[0] * 1e3, 5),
+            num(summary.depth[1] * 1e3, 5)
         ));
-        if let Some(c) = &self.clearance {
+        if let Some(c) = &summary.clearance {
             out.push_str(&format!(
                 "obstacles: {} of {} samples colliding; least {} (sample {})\n",
                 c.colliding,
@@ -122,48 +80,26 @@ impl Report for WorkspaceReport {
     }
 }
 
-impl WorkspaceReport {
-    /// The report of a run of `samples` over `dimension` free coordinates.
+impl<'a> WorkspaceReport<'a> {
+    /// The report of `summary`, sampled over `dimension` free coordinates.
     pub(super) fn new(
         args: &Settings,
         model: &ModelKind,
-        summary: &WorkspaceSummary,
+        summary: &'a WorkspaceSummary,
         dimension: usize,
     ) -> Self {
-        let extent = summary.extent;
         Self {
             model: model.name(),
             description: model.description(),
             sampler: args.sampler,
             seed: (args.sampler == Sampler::Random).then_some(args.seed),
-            samples: summary.samples as usize,
-            stable: summary.cloud.len(),
-            excluded: ExcludedReport {
-                unstable: summary.unstable,
-                not_converged: summary.failed,
-            },
-            volume: summary.volume.volume,
-            voxel_size: summary.volume.voxel_size,
-            voxels: summary.volume.voxels,
             resolution: if summary.voxel_size_given {
-                "--resolution".to_owned()
+                "--resolution"
             } else {
-                "default: longest side / clamp(∛N/2, 8, 100)".to_owned()
+                "default: longest side / clamp(∛N/2, 8, 100)"
             },
-            // + 0.0 turns the −0 of tips on an axis into 0.
-            extent: ExtentReport {
-                x: extent.x.map(|v| v + 0.0),
-                y: extent.y.map(|v| v + 0.0),
-                z: extent.z.map(|v| v + 0.0),
-            },
-            depth: summary.depth,
             dimension,
-            clearance: summary.clearance.as_ref().map(|c| WorkspaceClearance {
-                colliding: c.colliding,
-                evaluated: c.evaluated,
-                sample: c.sample,
-                min: c.min,
-            }),
+            summary,
         }
     }
 }
@@ -176,11 +112,12 @@ const DEPTH_COLOURS: [&str; 8] = [
 /// Most points drawn per view (the first ones of the sequence).
 const MAX_PLOTTED: usize = 6000;
 
-pub(super) fn cloud_svg(cloud: &[TipSample], title: &str, report: &WorkspaceReport) -> String {
+pub(super) fn cloud_svg(cloud: &[TipSample], title: &str, report: &WorkspaceReport<'_>) -> String {
+    let summary = report.summary;
     // The first samples, not every k-th: a prefix of a low-discrepancy sequence is evenly
     // spread, a stride of it is not (every 4th Sobol point has u_0 < 1/2).
     let shown: Vec<&TipSample> = cloud.iter().take(MAX_PLOTTED).collect();
-    let [lo, hi] = report.depth;
+    let [lo, hi] = summary.depth;
     let span = (hi - lo).max(f64::MIN_POSITIVE);
     let bins = DEPTH_COLOURS.len();
     let bin_of = |d: f64| (((d - lo) / span * bins as f64) as usize).min(bins - 1);
@@ -226,27 +163,27 @@ pub(super) fn cloud_svg(cloud: &[TipSample], title: &str, report: &WorkspaceRepo
                 label: first.then(|| "colliding".to_owned()),
             });
         }
-        if let Some(c) = &report.clearance {
+        if let Some(c) = &summary.clearance {
             draw_clearance(&c.min, panel, mm);
         }
         first = false;
     });
     figure.caption(format!(
         "{} of {} tips in the cloud ({} shown), coloured by insertion depth {}–{} mm",
-        report.stable,
-        report.samples,
+        summary.cloud.len(),
+        summary.samples,
         shown.len(),
         num(lo * 1e3, 4),
         num(hi * 1e3, 4)
     ));
     figure.caption(format!(
         "volume {} cm³ by {} voxels of {} mm ({})",
-        num(report.volume * 1e6, 4),
-        report.voxels,
-        num(report.voxel_size * 1e3, 3),
+        num(summary.volume.volume * 1e6, 4),
+        summary.volume.voxels,
+        num(summary.volume.voxel_size * 1e3, 3),
         report.resolution
     ));
-    if let Some(c) = &report.clearance {
+    if let Some(c) = &summary.clearance {
         figure.caption(format!(
             "{} of {} samples collide with the obstacles; least clearance {} mm (dashed)",
             c.colliding,
