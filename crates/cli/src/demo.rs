@@ -48,6 +48,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     ctr_ik(&mut demo)?;
     ctr_workspace(&mut demo)?;
     ctr_loaded(&mut demo)?;
+    ctr_design(&mut demo)?;
     fits(&mut demo)?;
     fit_image(&mut demo)?;
     hexapod(&mut demo)?;
@@ -172,8 +173,12 @@ fn fits(demo: &mut Demo) -> Result<(), Failure> {
         reference: None,
         flip_y: false,
     };
-    let (report, svg, _) =
-        fit::fit_arcs_text(fixture.name, fixture.text, fit::Sections::Auto, &unscaled)?;
+    let (report, svg, _) = fit::fit_arcs_text(
+        fixture.name,
+        fixture.text,
+        fit::ArcsRequest::auto(),
+        &unscaled,
+    )?;
     demo.lines.push(format!(
         "fit arcs     {}: {}",
         fixture.name,
@@ -308,6 +313,12 @@ fn ctr_workspace(demo: &mut Demo) -> Result<(), Failure> {
     demo.lines.push(line);
     demo.write("ctr-workspace.svg", svg.as_bytes())?;
     demo.write("ctr-workspace.ply", ply.as_bytes())
+}
+
+fn ctr_design(demo: &mut Demo) -> Result<(), Failure> {
+    let (line, svg) = ctr::design_demo(&fixtures::CTR_DESIGN_TWO_TUBE)?;
+    demo.lines.push(line);
+    demo.write("ctr-design.svg", svg.as_bytes())
 }
 
 fn ctr_loaded(demo: &mut Demo) -> Result<(), Failure> {

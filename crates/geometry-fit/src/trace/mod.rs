@@ -1,5 +1,5 @@
-//! Tracing a thin tube in a camera image: the centreline as ordered sub-pixel points, ready
-//! for the arc fitter.
+//! Measuring a thin tube in a camera image: the centreline as ordered sub-pixel points, its
+//! appearance and junctions, the background grid, and the sections.
 //!
 //! The pipeline, one file per stage:
 //!
@@ -19,31 +19,44 @@
 //!    response maximum (parabola through the logarithm of three samples along the normal),
 //!    points where the ridge is weak or ambiguous (crossing lines, a normal at odds with the
 //!    path) are dropped, and the kept runs are resampled at equal arc-length spacing.
-//! 5. [`find_tube`] (`auto.rs`): without waypoints, the longest coherent curved ridge.
-//! 6. [`correlation_inflation`] (`correlation.rs`): the σ correction for neighbouring
-//!    points whose errors are correlated.
+//! 5. [`find_tube`] (`auto.rs`): without waypoints, the longest coherent curved ridge;
+//!    [`follow_tube`] (`follow.rs`) follows it to the whole visible tube.
+//! 6. [`sample_appearance`] and [`find_junctions`] (`appearance.rs`): the tube's width and
+//!    colour along the centreline, and the steps where one tube ends and the next emerges.
+//! 7. [`detect_grid`] (`grid/`: the lines in `mod.rs`, the pitch combs and perspective in
+//!    `comb.rs`): the background grid, the scale bar.
+//! 8. [`measure_tube`] (`measure.rs`): all of the above and the sections
+//!    ([`crate::fit_sections`]) in one call.
+//!
+//! [`TubeScene`] (`synthetic.rs`) renders synthetic images of known tubes for tests,
+//! benchmarks and the demo.
 //!
 //! Image coordinates are pixels: x to the right, y down, pixel centres at integer
 //! coordinates.
 
+mod appearance;
 mod auto;
 mod contrast;
-mod correlation;
-mod error;
+mod follow;
+mod grid;
 mod image;
+mod measure;
 mod morph;
 mod path;
 mod refine;
 mod ridge;
+mod synthetic;
 
+pub use appearance::*;
 pub use auto::*;
 pub use contrast::*;
-pub use correlation::*;
-pub use error::*;
+pub use grid::*;
 pub use image::*;
+pub use measure::*;
 pub use path::*;
 pub use refine::*;
 pub use ridge::*;
+pub use synthetic::*;
 
 #[cfg(test)]
 mod tests;
