@@ -8,11 +8,11 @@ use ctr_mechanics::design::{DesignReport, DesignTask, SnapMethod};
 use ctr_mechanics::{Configuration, Tube};
 use serde::Serialize;
 
-use crate::ctr::report::FrameReport;
 use crate::ctr::views::three_views;
 use crate::failure::Failure;
 use crate::plot::{Shape as Marker, Stroke, colour};
 use crate::printer::{Report, Table, num, vec3};
+use ctr_kinematics::Frame;
 
 /// One target in JSON.
 #[derive(Debug, Serialize)]
@@ -27,7 +27,7 @@ pub(crate) struct TargetJson {
     direction_error: Option<f64>,
     rotations: Vec<f64>,
     translations: Vec<f64>,
-    tip: FrameReport,
+    tip: Frame,
     /// Clearance to the obstacles (m), with obstacles.
     clearance: Option<f64>,
     /// S of the torsion model's equilibrium at the actuation.
@@ -88,7 +88,7 @@ impl DesignJson {
                     direction_error: t.direction_error,
                     rotations: t.actuation.rotations().to_vec(),
                     translations: t.actuation.translations().to_vec(),
-                    tip: FrameReport::from_isometry(&t.tip),
+                    tip: Frame(t.tip),
                     clearance: t.clearance,
                     stability: t.stability,
                 })
