@@ -1,7 +1,7 @@
 //! `microkin demo [--out DIR]`: runs every capability on the bundled fixtures, prints a
 //! short summary and writes the plots and meshes into DIR (default `microkin-demo/`).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 
@@ -53,30 +53,19 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     fit_image(&mut demo)?;
     hexapod(&mut demo)?;
     hexapod_calibration(&mut demo)?;
-    std::fs::create_dir_all(&args.out).map_err(|err| {
-        Failure::input(format!(
-            "{}: cannot create the demo folder: {err}",
-            args.out.display()
-        ))
-    })?;
+    let dir = args.out.display();
+    std::fs::create_dir_all(&args.out)
+        .map_err(|err| Failure::input(format!("{dir}: cannot create the demo folder: {err}")))?;
     std::mem::take(&mut demo.outputs).commit()?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
         println!("  {line}");
     }
-    println!(
-        "\nwrote {} files into {}:",
-        demo.files.len(),
-        display(&demo.dir)
-    );
+    println!("\nwrote {} files into {dir}:", demo.files.len());
     for file in &demo.files {
-        println!("  {}", display(file));
+        println!("  {}", file.display());
     }
     Ok(())
-}
-
-fn display(path: &Path) -> String {
-    path.display().to_string()
 }
 
 /// A frame's origin in millimetres: `(x, y, z)`.
