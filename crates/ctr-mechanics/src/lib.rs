@@ -31,6 +31,7 @@ mod equilibria;
 mod error;
 mod ik;
 mod jacobian;
+mod json;
 mod loaded;
 mod loaded_jacobian;
 mod low_discrepancy;
@@ -65,6 +66,7 @@ pub use crate::jacobian::{
 };
 pub use crate::loaded::{
     Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
+    MAX_INTEGRATION_STEPS,
 };
 pub use crate::loaded_jacobian::{LoadedJacobian, loaded_jacobian};
 pub use crate::low_discrepancy::{MAX_DIMENSION, PointSequence, Sequence};

@@ -87,6 +87,7 @@
 
 mod compliance;
 mod continuation;
+pub(crate) use continuation::stop_reason;
 mod evaluate;
 mod ivp;
 mod load;
@@ -97,7 +98,9 @@ mod state;
 mod types;
 
 pub use load::Load;
-pub use types::{LoadedEquilibrium, LoadedOptions, LoadedSample, LoadedSolution};
+pub use types::{
+    LoadedEquilibrium, LoadedOptions, LoadedSample, LoadedSolution, MAX_INTEGRATION_STEPS,
+};
 
 use nalgebra::Vector3;
 
