@@ -102,3 +102,64 @@ impl Loader {
         }
     }
 }
+
+/// The rejection of a failure: its exit status and message.
+fn rejection(failure: Failure) -> Rejection {
+    Rejection {
+        status: match failure {
+            Failure::Input(_) => 2,
+            Failure::Numerical(_) => 1,
+        },
+        message: failure.to_string(),
+    }
+}
+
+/// A CTR configuration parsed and validated as the `ctr` commands do, kept with its text
+/// so that a later library error on the robot is located in the file as the commands
+/// locate it (the Python package's `Robot.from_ron`).
+#[derive(Debug, Clone)]
+pub struct RobotFile(ctr::RobotInput);
+
+impl RobotFile {
+    /// Reads and validates the configuration at `path`; messages name the path as given.
+    pub fn read(path: &std::path::Path) -> Result<Self, Rejection> {
+        ctr::RobotInput::read(path).map(Self).map_err(rejection)
+    }
+
+    /// Parses and validates configuration `text` from the file called `name`.
+    pub fn parse(name: &str, text: &str) -> Result<Self, Rejection> {
+        ctr::RobotInput::parse(name, text)
+            .map(Self)
+            .map_err(rejection)
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &ctr_mechanics::Robot {
+        &self.0.robot
+    }
+
+    /// The file's actuation.
+    pub fn actuation(&self) -> &ctr_mechanics::Actuation {
+        &self.0.actuation
+    }
+
+    /// What the commands print for a library error on this robot: bad input located at the
+    /// file's line (or naming the load's flag), a numerical failure saying what failed.
+    pub fn rejection(&self, err: &ctr_mechanics::MechanicsError) -> Rejection {
+        rejection(self.0.failure(err))
+    }
+}
+
+/// Reads and validates the hexapod geometry at `path`, as every `hexapod` command does.
+pub fn hexapod_geometry(path: &std::path::Path) -> Result<hexapod_model::Geometry, Rejection> {
+    let text = load::read_text(path, "a hexapod geometry").map_err(rejection)?;
+    hexapod::geometry_from_ron(&path.display().to_string(), &text).map_err(rejection)
+}
+
+/// Reads the calibration measurements at `path` (`hexapod calibrate`, `validate`).
+pub fn measurements(
+    path: &std::path::Path,
+) -> Result<Vec<hexapod_calib::Measurement>, Rejection> {
+    let table = CsvTable::read(path, "calibration measurements").map_err(rejection)?;
+    hexapod::measurements_from_table(&table).map_err(rejection)
+}

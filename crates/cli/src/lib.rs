@@ -2,7 +2,9 @@
 //!
 //! The binary (`src/main.rs`) calls [`main`]. [`inputs`] exposes every file loader of the
 //! command line (RON configurations, CSV tables, OBJ meshes, images) to fuzz targets and
-//! tests, with the same messages and exit statuses as the commands.
+//! tests, with the same messages and exit statuses as the commands. [`reports`] computes
+//! the JSON reports of the commands whose report building still lives here, on in-memory
+//! inputs, for the Python package.
 
 mod cli;
 mod ctr;
@@ -18,6 +20,7 @@ mod outputs;
 mod plot;
 mod printer;
 mod progress;
+pub mod reports;
 
 use std::process::ExitCode;
 

@@ -145,9 +145,19 @@ pub(crate) fn fit_arcs_text(
         Sections::Auto => 4,
     };
     let points = points::parse(name, text, scale, minimum)?;
+    fit_arcs_points(name, &points, sections, factor)
+}
+
+/// Fits `points` (already scaled by `factor`) from the file or array called `name`.
+pub(crate) fn fit_arcs_points(
+    name: &str,
+    points: &Points,
+    sections: Sections,
+    factor: f64,
+) -> Result<(ArcsReport, String, Vec<String>), Failure> {
     let fail = |err: geometry_fit::FitError| super::failure(name, &err);
     let mut warnings = Vec::new();
-    let (flat, plane): (Vec<Point2<f64>>, Option<Plane>) = match &points {
+    let (flat, plane): (Vec<Point2<f64>>, Option<Plane>) = match points {
         Points::Plane(p) => (p.clone(), None),
         Points::Space(p) => {
             let plane = Plane::fit(p).map_err(fail)?;

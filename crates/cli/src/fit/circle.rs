@@ -198,9 +198,20 @@ pub(crate) fn fit_circle_text(
 ) -> Result<CircleOutcome, Failure> {
     let factor = scale.factor()?;
     let points = points::parse(name, text, scale, 3)?;
+    fit_circle_points(name, &points, factor, method, robust)
+}
+
+/// Fits `points` (already scaled by `factor`) from the file or array called `name`.
+pub(crate) fn fit_circle_points(
+    name: &str,
+    points: &Points,
+    factor: f64,
+    method: Method,
+    robust: bool,
+) -> Result<CircleOutcome, Failure> {
     let fail = |err: geometry_fit::FitError| super::failure(name, &err);
     let mut warnings = Vec::new();
-    let (flat, plane) = match &points {
+    let (flat, plane) = match points {
         Points::Plane(p) => (p.clone(), None),
         Points::Space(p) => {
             let plane = Plane::fit(p).map_err(fail)?;
@@ -217,7 +228,7 @@ pub(crate) fn fit_circle_text(
         (fit_circle(&flat, method).map_err(fail)?, None)
     };
     // In space, refit the plane and circle on the inliers.
-    let (fit, plane, flat) = match (&points, plane, &outliers) {
+    let (fit, plane, flat) = match (points, plane, &outliers) {
         (Points::Space(p), Some(_), Some(out)) if !out.is_empty() => {
             let kept: Vec<Point3<f64>> = p
                 .iter()

@@ -10,10 +10,10 @@ use clap::Subcommand;
 
 use crate::failure::Failure;
 
-pub(crate) use arcs::{ArcsArgs, Sections, fit_arcs_text};
-pub(crate) use circle::{CircleArgs, fit_circle_text};
-pub(crate) use image::demo as fit_image_demo;
-pub(crate) use points::{ScaleArgs, parse as parse_points};
+pub(crate) use arcs::{ArcsArgs, Sections, fit_arcs_points, fit_arcs_text};
+pub(crate) use circle::{CircleArgs, fit_circle_points, fit_circle_text};
+pub(crate) use image::{ImageArgs, analyse as analyse_image, demo as fit_image_demo};
+pub(crate) use points::{Points, ScaleArgs, parse as parse_points};
 
 /// The `fit` subcommands.
 #[derive(Debug, Subcommand)]

@@ -21,6 +21,7 @@ pub(crate) use calibrate::{
     residual_svg,
 };
 pub(crate) use input::{geometry_from_ron, geometry_to_ron};
+pub(crate) use validate::validate_report;
 pub(crate) use workspace::workspace_svg;
 
 /// The `hexapod` subcommands.

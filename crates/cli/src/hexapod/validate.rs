@@ -2,10 +2,11 @@
 //! `‖R·B_i + t − A_i‖ − (q_i + L_i)` of a geometry on a measurement set, e.g. a calibrated
 //! geometry on poses not used to calibrate it (cross-validation).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
-use hexapod_calib::validate;
+use hexapod_calib::{Measurement, validate};
+use hexapod_model::Geometry;
 use serde::Serialize;
 
 use crate::cli::OutputArgs;
@@ -33,7 +34,7 @@ struct LegOut {
 }
 
 #[derive(Debug, Serialize)]
-struct ValidateOut {
+pub(crate) struct ValidateOut {
     poses: usize,
     rms: f64,
     max: f64,
@@ -60,9 +61,18 @@ impl Report for ValidateOut {
 pub(crate) fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
     let measurements = load_measurements(&args.measurements)?;
-    let v = validate(&measurements, &geometry)
-        .map_err(|err| calib_failure(&args.measurements, &err))?;
-    let report = ValidateOut {
+    let report = validate_report(&geometry, &measurements, &args.measurements)?;
+    printer::print_stdout(&report, args.output.json)
+}
+
+/// The report of `geometry` on `measurements` (read from `path`).
+pub(crate) fn validate_report(
+    geometry: &Geometry,
+    measurements: &[Measurement],
+    path: &Path,
+) -> Result<ValidateOut, Failure> {
+    let v = validate(measurements, geometry).map_err(|err| calib_failure(path, &err))?;
+    Ok(ValidateOut {
         poses: measurements.len(),
         rms: v.rms,
         max: v.max,
@@ -76,6 +86,5 @@ pub(crate) fn run(args: &ValidateArgs) -> Result<(), Failure> {
                 max: l.max,
             })
             .collect(),
-    };
-    printer::print_stdout(&report, args.output.json)
+    })
 }

@@ -1,0 +1,306 @@
+//! The JSON reports of the commands whose report building still lives in this crate, on
+//! in-memory inputs: what the Python package (`crates/python`) returns for `fit_circle`,
+//! `fit_arcs`, `fit_image`, `calibrate` and `validate`. Each function runs the code the
+//! command runs and returns the [`serde_json::Value`] the command prints with `--json`
+//! (numbers bit for bit), or the command's [`Rejection`].
+
+use std::path::{Path, PathBuf};
+
+use geometry_fit::Method;
+use hexapod_calib::Measurement;
+use hexapod_model::Geometry;
+use nalgebra::{Point2, Point3};
+
+use crate::cli::OutputArgs;
+use crate::failure::Failure;
+use crate::fit::{self, Points, ScaleArgs, Sections};
+use crate::hexapod::{self, ModelArg, ResidualArg};
+use crate::inputs::Rejection;
+use crate::load;
+
+/// A command's JSON report and the warnings it prints on stderr.
+#[derive(Debug, Clone)]
+pub struct Report {
+    /// What `--json` prints.
+    pub json: serde_json::Value,
+    /// Each `warning: …` line, without the prefix.
+    pub warnings: Vec<String>,
+}
+
+/// Points to fit: a CSV file (columns x, y and optionally z; `scale` and `flip_y` as the
+/// commands' `--scale` and `--flip-y`) or rows of 2 or 3 coordinates named `name`.
+#[derive(Debug, Clone, Copy)]
+pub enum PointsInput<'a> {
+    /// A CSV file.
+    File {
+        /// The path.
+        path: &'a Path,
+        /// `--scale`.
+        scale: Option<f64>,
+        /// `--flip-y`.
+        flip_y: bool,
+    },
+    /// In-memory rows (2 or 3 coordinates each).
+    Rows {
+        /// The name messages use.
+        name: &'a str,
+        /// The rows.
+        rows: &'a [Vec<f64>],
+    },
+}
+
+fn rejection(failure: Failure) -> Rejection {
+    Rejection {
+        status: match failure {
+            Failure::Input(_) => 2,
+            Failure::Numerical(_) => 1,
+        },
+        message: failure.to_string(),
+    }
+}
+
+fn json(value: &impl serde::Serialize) -> Result<serde_json::Value, Failure> {
+    serde_json::to_value(value)
+        .map_err(|err| Failure::numerical(format!("cannot encode the report: {err}")))
+}
+
+/// The points, their scale factor and name; `minimum` points at least.
+fn points(input: PointsInput<'_>, minimum: usize) -> Result<(String, Points, f64), Failure> {
+    match input {
+        PointsInput::File {
+            path,
+            scale,
+            flip_y,
+        } => {
+            let name = path.display().to_string();
+            let text = load::read_text(path, "points with columns x,y (or x,y,z)")?;
+            let args = ScaleArgs {
+                scale,
+                reference: None,
+                flip_y,
+            };
+            let factor = args.factor()?;
+            Ok((name.clone(), fit::parse_points(&name, &text, &args, minimum)?, factor))
+        }
+        PointsInput::Rows { name, rows } => {
+            let columns = rows.first().map_or(2, Vec::len);
+            if !(columns == 2 || columns == 3) {
+                return Err(Failure::input(format!(
+                    "{name}: expected rows of 2 (x, y) or 3 (x, y, z) coordinates, got {columns}"
+                )));
+            }
+            if let Some((k, _)) = rows
+                .iter()
+                .enumerate()
+                .find(|(_, r)| r.iter().any(|v| !v.is_finite()))
+            {
+                return Err(Failure::input(format!(
+                    "{name}[{k}]: expected finite coordinates"
+                )));
+            }
+            if rows.len() < minimum {
+                return Err(Failure::input(format!(
+                    "{name}: {} points, at least {minimum} points needed",
+                    rows.len()
+                )));
+            }
+            let points = if columns == 3 {
+                Points::Space(rows.iter().map(|r| Point3::new(r[0], r[1], r[2])).collect())
+            } else {
+                Points::Plane(rows.iter().map(|r| Point2::new(r[0], r[1])).collect())
+            };
+            Ok((name.to_owned(), points, 1.0))
+        }
+    }
+}
+
+/// `fit circle --method M [--robust] --json`.
+pub fn fit_circle(points: PointsInput<'_>, method: &str, robust: bool) -> Result<Report, Rejection> {
+    let method = match method {
+        "kasa" => Method::Kasa,
+        "pratt" => Method::Pratt,
+        "taubin" => Method::Taubin,
+        "hyper" => Method::Hyper,
+        "geometric" => Method::Geometric,
+        other => {
+            return Err(rejection(Failure::input(format!(
+                "method: expected \"kasa\", \"pratt\", \"taubin\", \"hyper\" or \"geometric\", \
+                 got {other:?}"
+            ))));
+        }
+    };
+    if robust && method != Method::Geometric {
+        return Err(rejection(Failure::input(format!(
+            "robust refits the inliers geometrically; it cannot be combined with method {:?}",
+            method.name()
+        ))));
+    }
+    let run = || -> Result<Report, Failure> {
+        let (name, points, factor) = points(points, 3)?;
+        let outcome = fit::fit_circle_points(&name, &points, factor, method, robust)?;
+        Ok(Report {
+            json: json(&outcome.report)?,
+            warnings: outcome.warnings,
+        })
+    };
+    run().map_err(rejection)
+}
+
+/// `fit arcs --sections K|auto --json` (`sections` None: auto).
+pub fn fit_arcs(points: PointsInput<'_>, sections: Option<usize>) -> Result<Report, Rejection> {
+    let sections = match sections {
+        None => Sections::Auto,
+        Some(k) if (1..=20).contains(&k) => Sections::Fixed(k),
+        Some(k) => {
+            return Err(rejection(Failure::input(format!(
+                "sections: expected None (automatic) or a number of sections 1–20, got {k}"
+            ))));
+        }
+    };
+    let minimum = match sections {
+        Sections::Fixed(k) => (3 * k).max(2 * k + 2),
+        Sections::Auto => 4,
+    };
+    let run = || -> Result<Report, Failure> {
+        let (name, points, factor) = points(points, minimum)?;
+        let (report, _svg, warnings) = fit::fit_arcs_points(&name, &points, sections, factor)?;
+        Ok(Report {
+            json: json(&report)?,
+            warnings,
+        })
+    };
+    run().map_err(rejection)
+}
+
+/// What `fit image` is given besides the file.
+#[derive(Debug, Clone, Default)]
+pub struct ImageOptions {
+    /// `--from x,y` and `--to x,y` (pixels), with `--via` points between.
+    pub from: Option<[f64; 2]>,
+    /// `--to`.
+    pub to: Option<[f64; 2]>,
+    /// `--via`, in order.
+    pub via: Vec<[f64; 2]>,
+    /// `--reference x1,y1,x2,y2,D`.
+    pub reference: Option<[f64; 5]>,
+    /// `--sections K` (None: auto).
+    pub sections: Option<usize>,
+    /// `--dark`.
+    pub dark: bool,
+    /// `--max-width W` (pixels).
+    pub max_width: f64,
+}
+
+/// `fit image FILE --json`.
+pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report, Rejection> {
+    let pair = |p: [f64; 2]| format!("{},{}", p[0], p[1]);
+    let sections = match options.sections {
+        None => Sections::Auto,
+        Some(k) if (1..=20).contains(&k) => Sections::Fixed(k),
+        Some(k) => {
+            return Err(rejection(Failure::input(format!(
+                "sections: expected None (automatic) or a number of sections 1–20, got {k}"
+            ))));
+        }
+    };
+    if options.from.is_some() != options.to.is_some()
+        || (!options.via.is_empty() && options.from.is_none())
+    {
+        return Err(rejection(Failure::input(
+            "from, to: give both ends of the tube (and via points only with them)",
+        )));
+    }
+    let args = fit::ImageArgs {
+        file: PathBuf::from(path),
+        from: options.from.map(pair),
+        to: options.to.map(pair),
+        via: options.via.iter().map(|p| pair(*p)).collect(),
+        reference: options.reference.map(|r| {
+            r.iter()
+                .map(f64::to_string)
+                .collect::<Vec<_>>()
+                .join(",")
+        }),
+        sections,
+        dark: options.dark,
+        max_width: options.max_width,
+        svg: None,
+        points_out: None,
+        output: OutputArgs { json: true },
+    };
+    let run = || -> Result<Report, Failure> {
+        let name = path.display().to_string();
+        let rgb = load::image(path)?;
+        let (report, ..) = fit::analyse_image(&name, &rgb, &args)?;
+        Ok(Report {
+            json: json(&report)?,
+            warnings: Vec::new(),
+        })
+    };
+    run().map_err(rejection)
+}
+
+/// `hexapod calibrate GEOM MEAS [--robust] [--model M] [--residual R] --json`, with the
+/// calibrated geometry (`--out`). `name` is the measurements' file name for messages.
+pub fn calibrate(
+    geometry: &Geometry,
+    measurements: &[Measurement],
+    name: &str,
+    robust: bool,
+    model: &str,
+    residual: &str,
+) -> Result<(Report, Geometry), Rejection> {
+    let model = match model {
+        "classical" => ModelArg::Classical,
+        "twist" => ModelArg::Twist,
+        "auto" => ModelArg::Auto,
+        other => {
+            return Err(rejection(Failure::input(format!(
+                "model: expected \"classical\", \"twist\" or \"auto\", got {other:?}"
+            ))));
+        }
+    };
+    let residual = match residual {
+        "explicit" => ResidualArg::Explicit,
+        "implicit" => ResidualArg::Implicit,
+        other => {
+            return Err(rejection(Failure::input(format!(
+                "residual: expected \"explicit\" or \"implicit\", got {other:?}"
+            ))));
+        }
+    };
+    let run = || -> Result<(Report, Geometry), Failure> {
+        let (cal, report) = hexapod::calibrate_files(
+            geometry,
+            measurements,
+            Path::new(name),
+            robust,
+            residual,
+            model,
+        )?;
+        let calibrated = hexapod::calibrated_geometry(geometry, &cal)?;
+        Ok((
+            Report {
+                json: json(&report)?,
+                warnings: Vec::new(),
+            },
+            calibrated,
+        ))
+    };
+    run().map_err(rejection)
+}
+
+/// `hexapod validate GEOM MEAS --json`.
+pub fn validate(
+    geometry: &Geometry,
+    measurements: &[Measurement],
+    name: &str,
+) -> Result<Report, Rejection> {
+    hexapod::validate_report(geometry, measurements, Path::new(name))
+        .and_then(|report| json(&report))
+        .map(|json| Report {
+            json,
+            warnings: Vec::new(),
+        })
+        .map_err(rejection)
+}

@@ -1,0 +1,429 @@
+//! `microkin.Robot`: a concentric-tube robot (from a RON configuration or from tube
+//! dicts) and its models: one shape ([`ctr_mechanics::solve_shape`]) and many shapes in
+//! parallel with the GIL released ([`ctr_mechanics::BatchSolver`]).
+
+use std::path::PathBuf;
+
+use ctr_mechanics::{
+    Actuation, BatchSolver, IkOptions, Load, MechanicsError, ModelKind, Options, Robot as Tubes, Tube,
+    solve_shape,
+};
+use microkin_cli::inputs::RobotFile;
+use nalgebra::Vector3;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::analysis;
+use crate::arrays::{array1, rows, vector, vector3};
+use crate::errors::{bad_input, classified, rejected};
+use crate::shape::{Shape, Shapes};
+
+/// A concentric-tube robot: its tubes (outermost first) and, when read from a file, the
+/// file's actuation.
+#[pyclass(module = "microkin", frozen)]
+pub(crate) struct Robot {
+    tubes: Tubes,
+    /// The configuration file, for messages located in it and its actuation.
+    file: Option<RobotFile>,
+    /// The actuation given with the tubes (or the file's).
+    actuation: Option<Actuation>,
+}
+
+/// The tube fields of SPEC.md, in order; `density` is optional.
+const TUBE_FIELDS: [&str; 8] = [
+    "outer_diameter",
+    "inner_diameter",
+    "youngs_modulus",
+    "poisson_ratio",
+    "straight_length",
+    "curved_length",
+    "curvature",
+    "density",
+];
+
+/// One tube from a dict with SPEC.md's field names.
+fn tube_from_dict(index: usize, item: &Bound<'_, PyAny>) -> PyResult<Tube> {
+    let dict = item
+        .cast::<PyDict>()
+        .map_err(|_| bad_input(format!("tubes[{index}]: expected a dict of tube fields")))?;
+    for key in dict.keys() {
+        let key: String = key.extract().unwrap_or_default();
+        if !TUBE_FIELDS.contains(&key.as_str()) {
+            return Err(bad_input(format!(
+                "tubes[{index}].{key}: unknown field; expected one of {}",
+                TUBE_FIELDS.join(", ")
+            )));
+        }
+    }
+    let number = |field: &str| -> PyResult<Option<f64>> {
+        match dict.get_item(field)? {
+            None => Ok(None),
+            Some(value) if value.is_none() => Ok(None),
+            Some(value) => value.extract::<f64>().map(Some).map_err(|_| {
+                bad_input(format!("tubes[{index}].{field}: expected a number"))
+            }),
+        }
+    };
+    let required = |field: &str| -> PyResult<f64> {
+        number(field)?
+            .ok_or_else(|| bad_input(format!("tubes[{index}].{field}: missing field")))
+    };
+    Ok(Tube {
+        outer_diameter: required("outer_diameter")?,
+        inner_diameter: required("inner_diameter")?,
+        youngs_modulus: required("youngs_modulus")?,
+        poisson_ratio: required("poisson_ratio")?,
+        straight_length: required("straight_length")?,
+        curved_length: required("curved_length")?,
+        curvature: required("curvature")?,
+        density: number("density")?,
+    })
+}
+
+/// The model named `model`, with `load` (a dict of `tip_force`, `tip_moment`, `gravity`)
+/// for the loaded model.
+pub(crate) fn model_kind(model: &str, load: Option<&Bound<'_, PyDict>>) -> PyResult<ModelKind> {
+    let kind = match model {
+        "bending" => ModelKind::Bending,
+        "torsion" => ModelKind::Torsion,
+        "loaded" => {
+            let mut value = Load::default();
+            if let Some(load) = load {
+                for (key, item) in load.iter() {
+                    let key: String = key.extract().unwrap_or_default();
+                    let name = format!("load[{key:?}]");
+                    let v = Vector3::from(vector3(&item, &name)?);
+                    match key.as_str() {
+                        "tip_force" => value.tip_force = v,
+                        "tip_moment" => value.tip_moment = v,
+                        "gravity" => value.gravity = v,
+                        _ => {
+                            return Err(bad_input(format!(
+                                "{name}: unknown load; expected tip_force (N), tip_moment \
+                                 (N·m) or gravity (m/s²), each 3 numbers in the base frame"
+                            )));
+                        }
+                    }
+                }
+            }
+            ModelKind::Loaded(value)
+        }
+        other => {
+            return Err(bad_input(format!(
+                "model: expected \"bending\", \"torsion\" or \"loaded\", got {other:?}"
+            )));
+        }
+    };
+    if load.is_some() && model != "loaded" {
+        return Err(bad_input(format!(
+            "load: a tip force, tip moment or gravity needs model=\"loaded\" (got model={model:?})"
+        )));
+    }
+    Ok(kind)
+}
+
+impl Robot {
+    /// The tubes.
+    pub(crate) fn tubes(&self) -> &Tubes {
+        &self.tubes
+    }
+
+    /// The Python error of a library error on this robot: located in its file as the
+    /// command line locates it, or the library's message (which names the field).
+    pub(crate) fn error(&self, err: &MechanicsError) -> PyErr {
+        match (&self.file, err) {
+            (_, MechanicsError::InvalidLoad { .. }) | (None, _) => {
+                classified(err.is_bad_input(), err.to_string())
+            }
+            (Some(file), _) => rejected(file.rejection(err)),
+        }
+    }
+
+    /// The actuation of `rotations` and `translations` (each defaulting to the file's).
+    pub(crate) fn actuation(
+        &self,
+        rotations: Option<&Bound<'_, PyAny>>,
+        translations: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Actuation> {
+        let n = self.tubes.len();
+        let given = |value: Option<&Bound<'_, PyAny>>, name: &str, file: Option<&[f64]>| {
+            match (value, file) {
+                (Some(value), _) => vector(value, name, Some(n)),
+                (None, Some(file)) => Ok(file.to_vec()),
+                (None, None) => Err(bad_input(format!(
+                    "{name}: required (the robot was built without an actuation)"
+                ))),
+            }
+        };
+        let file = self.actuation.as_ref();
+        let alpha = given(rotations, "rotations", file.map(Actuation::rotations))?;
+        let beta = given(translations, "translations", file.map(Actuation::translations))?;
+        self.tubes
+            .actuation(&alpha, &beta)
+            .map_err(|err| classified(err.is_bad_input(), err.to_string()))
+    }
+
+    /// The checked model.
+    pub(crate) fn model(&self, model: &str, load: Option<&Bound<'_, PyDict>>) -> PyResult<ModelKind> {
+        let kind = model_kind(model, load)?;
+        kind.check(&self.tubes).map_err(|err| self.error(&err))?;
+        Ok(kind)
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// A robot from tube dicts (SPEC.md's fields), with an optional actuation.
+    #[new]
+    #[pyo3(signature = (tubes, rotations=None, translations=None))]
+    fn new(
+        tubes: &Bound<'_, PyAny>,
+        rotations: Option<&Bound<'_, PyAny>>,
+        translations: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let list = tubes
+            .cast::<PyList>()
+            .map_err(|_| bad_input("tubes: expected a list of tube dicts, outermost first"))?;
+        let tubes = list
+            .iter()
+            .enumerate()
+            .map(|(i, item)| tube_from_dict(i, &item))
+            .collect::<PyResult<Vec<_>>>()?;
+        let tubes =
+            Tubes::new(tubes).map_err(|err| classified(err.is_bad_input(), err.to_string()))?;
+        let mut robot = Self {
+            tubes,
+            file: None,
+            actuation: None,
+        };
+        if rotations.is_some() || translations.is_some() {
+            robot.actuation = Some(robot.actuation(rotations, translations)?);
+        }
+        Ok(robot)
+    }
+
+    /// A robot read from a RON configuration (`tubes`, `rotations`, `translations`).
+    #[staticmethod]
+    fn from_ron(path: PathBuf) -> PyResult<Self> {
+        let file = RobotFile::read(&path).map_err(rejected)?;
+        Ok(Self {
+            tubes: file.robot().clone(),
+            actuation: Some(*file.actuation()),
+            file: Some(file),
+        })
+    }
+
+    /// Number of tubes.
+    fn __len__(&self) -> usize {
+        self.tubes.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Robot({} tubes)", self.tubes.len())
+    }
+
+    /// The tubes as dicts, outermost first.
+    #[getter]
+    fn tube_dicts<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.tubes
+            .tubes()
+            .iter()
+            .map(|t| {
+                let d = PyDict::new(py);
+                d.set_item("outer_diameter", t.outer_diameter)?;
+                d.set_item("inner_diameter", t.inner_diameter)?;
+                d.set_item("youngs_modulus", t.youngs_modulus)?;
+                d.set_item("poisson_ratio", t.poisson_ratio)?;
+                d.set_item("straight_length", t.straight_length)?;
+                d.set_item("curved_length", t.curved_length)?;
+                d.set_item("curvature", t.curvature)?;
+                d.set_item("density", t.density)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// The actuation given with the robot (or the file's): rotations (rad).
+    #[getter]
+    fn rotations<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray1<f64>>> {
+        self.actuation.map(|a| array1(py, a.rotations().to_vec()))
+    }
+
+    /// The actuation given with the robot (or the file's): translations (m).
+    #[getter]
+    fn translations<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray1<f64>>> {
+        self.actuation.map(|a| array1(py, a.translations().to_vec()))
+    }
+
+    /// The shape at one actuation.
+    #[pyo3(signature = (rotations=None, translations=None, model="torsion", load=None, samples=20))]
+    fn shape(
+        &self,
+        py: Python<'_>,
+        rotations: Option<&Bound<'_, PyAny>>,
+        translations: Option<&Bound<'_, PyAny>>,
+        model: &str,
+        load: Option<&Bound<'_, PyDict>>,
+        samples: usize,
+    ) -> PyResult<Shape> {
+        if !(1..=100_000).contains(&samples) {
+            return Err(bad_input(format!(
+                "samples: expected 1 to 100000 backbone points per section, got {samples}"
+            )));
+        }
+        let actuation = self.actuation(rotations, translations)?;
+        let model = self.model(model, load)?;
+        let options = Options {
+            backbone_samples: samples,
+            ..Options::default()
+        };
+        let tubes = &self.tubes;
+        py.detach(|| solve_shape(tubes, &actuation, &model, &options))
+            .map(Shape::from)
+            .map_err(|err| self.error(&err))
+    }
+
+    /// Many shapes (tip frames, S, equilibrium counts), rows in parallel, GIL released.
+    #[pyo3(signature = (rotations, translations, model="torsion", load=None))]
+    fn shapes(
+        &self,
+        py: Python<'_>,
+        rotations: &Bound<'_, PyAny>,
+        translations: &Bound<'_, PyAny>,
+        model: &str,
+        load: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Shapes> {
+        let n = self.tubes.len();
+        let alpha = rows(rotations, "rotations", Some(n))?;
+        let beta = rows(translations, "translations", Some(n))?;
+        let count = alpha.len().max(beta.len());
+        for (name, r) in [("rotations", &alpha), ("translations", &beta)] {
+            if r.len() != count && r.len() != 1 {
+                return Err(bad_input(format!(
+                    "{name}: expected {count} rows (or one, for every row), got {}",
+                    r.len()
+                )));
+            }
+        }
+        let row = |r: &Vec<Vec<f64>>, k: usize| r[if r.len() == 1 { 0 } else { k }].clone();
+        let actuations = (0..count)
+            .map(|k| {
+                self.tubes
+                    .actuation(&row(&alpha, k), &row(&beta, k))
+                    .map_err(|err| bad_input(format!("row {k}: {err}")))
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let model = self.model(model, load)?;
+        let solver =
+            BatchSolver::new(&self.tubes, &model, &Options::default()).map_err(|err| self.error(&err))?;
+        let results = py.detach(|| solver.solve(&actuations, &|| {}));
+        let results = results
+            .into_iter()
+            .enumerate()
+            .map(|(k, r)| {
+                r.map_err(|err| {
+                    let inner = self.error(&err);
+                    let message = inner.value(py).to_string();
+                    classified(err.is_bad_input(), format!("row {k}: {message}"))
+                })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(Shapes::new(model.name(), results))
+    }
+
+    /// The tip-pose Jacobian at one actuation (`ctr jacobian --json`).
+    #[pyo3(signature = (rotations=None, translations=None, model="torsion", load=None))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        rotations: Option<&Bound<'_, PyAny>>,
+        translations: Option<&Bound<'_, PyAny>>,
+        model: &str,
+        load: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let actuation = self.actuation(rotations, translations)?;
+        let model = self.model(model, load)?;
+        analysis::jacobian(py, self, &actuation, &model)
+    }
+
+    /// The snapping analysis at one actuation (`ctr stability --json`); `sweep` points of
+    /// the S-curve of a two-tube robot.
+    #[pyo3(signature = (rotations=None, translations=None, sweep=None))]
+    fn stability<'py>(
+        &self,
+        py: Python<'py>,
+        rotations: Option<&Bound<'_, PyAny>>,
+        translations: Option<&Bound<'_, PyAny>>,
+        sweep: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let actuation = self.actuation(rotations, translations)?;
+        analysis::stability(py, self, &actuation, sweep)
+    }
+
+    /// Inverse kinematics to one target (3,) or along targets (N, 3) (`ctr ik --json`).
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (target, direction=None, rotations=None, translations=None, model="torsion", load=None, restarts=8, seed=1, tolerance=1e-6))]
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        target: &Bound<'_, PyAny>,
+        direction: Option<&Bound<'_, PyAny>>,
+        rotations: Option<&Bound<'_, PyAny>>,
+        translations: Option<&Bound<'_, PyAny>>,
+        model: &str,
+        load: Option<&Bound<'_, PyDict>>,
+        restarts: usize,
+        seed: u64,
+        tolerance: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let targets = analysis::ik_targets(target, direction)?;
+        let start = self.actuation(rotations, translations)?;
+        let model = self.model(model, load)?;
+        let options = IkOptions {
+            tolerance,
+            restarts,
+            seed,
+            ..IkOptions::default()
+        };
+        analysis::ik(py, self, &start, &model, targets, options)
+    }
+
+    /// The sampled reachable workspace (`ctr workspace --json`) with its tip cloud.
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (samples, model="bending", load=None, sampler="sobol", seed=1, resolution=None, fixed_rotations=false, fixed_translations=false))]
+    fn workspace<'py>(
+        &self,
+        py: Python<'py>,
+        samples: u64,
+        model: &str,
+        load: Option<&Bound<'_, PyDict>>,
+        sampler: &str,
+        seed: u64,
+        resolution: Option<f64>,
+        fixed_rotations: bool,
+        fixed_translations: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = self.model(model, load)?;
+        let held = fixed_rotations || fixed_translations;
+        let actuation = match self.actuation {
+            Some(a) => a,
+            None if held => {
+                return Err(bad_input(
+                    "fixed_rotations, fixed_translations: hold the robot's actuation, and it \
+                     was built without one",
+                ));
+            }
+            None => Actuation::new(&vec![0.0; self.tubes.len()], &vec![0.0; self.tubes.len()])
+                .map_err(|err| self.error(&err))?,
+        };
+        let settings = analysis::WorkspaceSettings {
+            samples,
+            sampler,
+            seed,
+            resolution,
+            fixed_rotations,
+            fixed_translations,
+        };
+        analysis::workspace(py, self, &actuation, &model, &settings)
+    }
+}
