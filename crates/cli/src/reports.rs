@@ -65,7 +65,7 @@ fn json(value: &impl serde::Serialize) -> Result<serde_json::Value, Failure> {
 }
 
 /// The points, their scale factor and name; `minimum` points at least.
-fn points(input: PointsInput<'_>, minimum: usize) -> Result<(String, Points, f64), Failure> {
+fn load_points(input: PointsInput<'_>, minimum: usize) -> Result<(String, Points, f64), Failure> {
     match input {
         PointsInput::File {
             path,
@@ -136,7 +136,7 @@ pub fn fit_circle(points: PointsInput<'_>, method: &str, robust: bool) -> Result
         ))));
     }
     let run = || -> Result<Report, Failure> {
-        let (name, points, factor) = points(points, 3)?;
+        let (name, points, factor) = load_points(points, 3)?;
         let outcome = fit::fit_circle_points(&name, &points, factor, method, robust)?;
         Ok(Report {
             json: json(&outcome.report)?,
@@ -162,7 +162,7 @@ pub fn fit_arcs(points: PointsInput<'_>, sections: Option<usize>) -> Result<Repo
         Sections::Auto => 4,
     };
     let run = || -> Result<Report, Failure> {
-        let (name, points, factor) = points(points, minimum)?;
+        let (name, points, factor) = load_points(points, minimum)?;
         let (report, _svg, warnings) = fit::fit_arcs_points(&name, &points, sections, factor)?;
         Ok(Report {
             json: json(&report)?,
