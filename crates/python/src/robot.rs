@@ -91,7 +91,7 @@ pub(crate) fn model_kind(model: &str, load: Option<&Bound<'_, PyDict>>) -> PyRes
             if let Some(load) = load {
                 for (key, item) in load.iter() {
                     let key: String = key.extract().unwrap_or_default();
-                    let name = format!("load[{key:?}]");
+                    let name = format!("load['{key}']");
                     let v = Vector3::from(vector3(&item, &name)?);
                     match key.as_str() {
                         "tip_force" => value.tip_force = v,
