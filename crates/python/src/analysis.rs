@@ -33,13 +33,24 @@ pub(crate) fn jacobian<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let tubes = robot.tubes();
     let j = py
-        .detach(|| tip_jacobian(tubes, actuation, model, &Options::default(), Accuracy::Accurate))
+        .detach(|| {
+            tip_jacobian(
+                tubes,
+                actuation,
+                model,
+                &Options::default(),
+                Accuracy::Accurate,
+            )
+        })
         .map_err(|err| robot.error(&err))?;
     let n = tubes.len();
     let d = PyDict::new(py);
     d.set_item("model", model.name())?;
     d.set_item("tip", frame_dict(py, &j.jacobian.tip)?)?;
-    d.set_item("jacobian", array2(py, 6, 2 * n, rows_flat(&j.jacobian.actuation_rows()))?)?;
+    d.set_item(
+        "jacobian",
+        array2(py, 6, 2 * n, rows_flat(&j.jacobian.actuation_rows()))?,
+    )?;
     d.set_item(
         "precurvature_jacobian",
         array2(py, 6, n, rows_flat(&j.jacobian.precurvature_rows()))?,
@@ -67,7 +78,9 @@ pub(crate) fn stability<'py>(
     if let Some(p) = points
         && !(8..=100_000).contains(&p)
     {
-        return Err(bad_input(format!("sweep: expected 8 to 100000 points, got {p}")));
+        return Err(bad_input(format!(
+            "sweep: expected 8 to 100000 points, got {p}"
+        )));
     }
     let tubes = robot.tubes();
     let analysis = py
@@ -101,7 +114,10 @@ pub(crate) fn stability<'py>(
         sweep.set_item("fold", fold)?;
         sweep.set_item("min_stability", min)?;
         d.set_item("sweep", sweep)?;
-        let values = curve.iter().flat_map(|p| [p.tip, p.base, p.stability]).collect();
+        let values = curve
+            .iter()
+            .flat_map(|p| [p.tip, p.base, p.stability])
+            .collect();
         d.set_item("curve", array2(py, curve.len(), 3, values)?)?;
     }
     Ok(d)
@@ -115,7 +131,9 @@ pub(crate) fn ik_targets(
 ) -> PyResult<(Vec<IkTarget>, bool)> {
     let single = target.extract::<Vec<f64>>().is_ok();
     let positions = rows(target, "target", Some(3))?;
-    let directions = direction.map(|d| rows(d, "direction", Some(3))).transpose()?;
+    let directions = direction
+        .map(|d| rows(d, "direction", Some(3)))
+        .transpose()?;
     if let Some(d) = &directions
         && d.len() != positions.len()
     {
@@ -141,7 +159,9 @@ pub(crate) fn ik_targets(
                 )));
             }
             if !p.iter().all(|c| c.is_finite()) {
-                return Err(bad_input(format!("target[{k}]: expected finite numbers (m)")));
+                return Err(bad_input(format!(
+                    "target[{k}]: expected finite numbers (m)"
+                )));
             }
             Ok(IkTarget {
                 position: Vector3::new(p[0], p[1], p[2]),
@@ -158,12 +178,24 @@ fn solution_dict<'py>(
     solution: &IkSolution,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("target", array1(py, target.position.iter().copied().collect()))?;
+    d.set_item(
+        "target",
+        array1(py, target.position.iter().copied().collect()),
+    )?;
     if let Some(dir) = target.direction {
-        d.set_item("direction", array1(py, dir.normalize().iter().copied().collect()))?;
+        d.set_item(
+            "direction",
+            array1(py, dir.normalize().iter().copied().collect()),
+        )?;
     }
-    d.set_item("rotations", array1(py, solution.actuation.rotations().to_vec()))?;
-    d.set_item("translations", array1(py, solution.actuation.translations().to_vec()))?;
+    d.set_item(
+        "rotations",
+        array1(py, solution.actuation.rotations().to_vec()),
+    )?;
+    d.set_item(
+        "translations",
+        array1(py, solution.actuation.translations().to_vec()),
+    )?;
     d.set_item("tip", frame_dict(py, &solution.tip)?)?;
     d.set_item("residual", solution.residual)?;
     if let Some(e) = solution.direction_error {
@@ -278,7 +310,13 @@ pub(crate) fn workspace<'py>(
         backbone_samples: 10,
         ..Options::default()
     };
-    let workspace = Workspace::new(tubes, space, PointSequence::new(sequence, dimension), model, &options);
+    let workspace = Workspace::new(
+        tubes,
+        space,
+        PointSequence::new(sequence, dimension),
+        model,
+        &options,
+    );
     let summary = py
         .detach(|| workspace.compute(settings.samples, settings.resolution, &|| {}))
         .map_err(|err| robot.error(&err))?;
@@ -307,11 +345,26 @@ pub(crate) fn workspace<'py>(
     d.set_item("dimension", dimension)?;
     let m = summary.cloud.len();
     let n = tubes.len();
-    let tips = summary.cloud.iter().flat_map(|s| s.tip.coords.iter().copied().collect::<Vec<_>>()).collect();
+    let tips = summary
+        .cloud
+        .iter()
+        .flat_map(|s| s.tip.coords.iter().copied().collect::<Vec<_>>())
+        .collect();
     d.set_item("tips", array2(py, m, 3, tips)?)?;
-    d.set_item("depths", array1(py, summary.cloud.iter().map(|s| s.depth).collect()))?;
-    let alpha = summary.cloud.iter().flat_map(|s| s.actuation.rotations().to_vec()).collect();
-    let beta = summary.cloud.iter().flat_map(|s| s.actuation.translations().to_vec()).collect();
+    d.set_item(
+        "depths",
+        array1(py, summary.cloud.iter().map(|s| s.depth).collect()),
+    )?;
+    let alpha = summary
+        .cloud
+        .iter()
+        .flat_map(|s| s.actuation.rotations().to_vec())
+        .collect();
+    let beta = summary
+        .cloud
+        .iter()
+        .flat_map(|s| s.actuation.translations().to_vec())
+        .collect();
     d.set_item("rotations", array2(py, m, n, alpha)?)?;
     d.set_item("translations", array2(py, m, n, beta)?)?;
     Ok(d)

@@ -3,13 +3,19 @@
 //! outputs are new `float64` (or `int64`) arrays.
 
 use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLike1, PyArrayLike2};
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLike1, PyArrayLike2,
+};
 use pyo3::prelude::*;
 
 use crate::errors::bad_input;
 
 /// A 1-D array-like as numbers; `len` fixes its length when given.
-pub(crate) fn vector(value: &Bound<'_, PyAny>, name: &str, len: Option<usize>) -> PyResult<Vec<f64>> {
+pub(crate) fn vector(
+    value: &Bound<'_, PyAny>,
+    name: &str,
+    len: Option<usize>,
+) -> PyResult<Vec<f64>> {
     let array: PyArrayLike1<'_, f64, AllowTypeChange> = value.extract().map_err(|_| {
         bad_input(format!(
             "{name}: expected a 1-D array of numbers{}",
@@ -46,7 +52,9 @@ pub(crate) fn rows(
         Ok(array) => array,
         Err(_) => {
             let row = vector(value, name, columns).map_err(|_| {
-                bad_input(format!("{name}: expected an array of numbers of shape {expected}"))
+                bad_input(format!(
+                    "{name}: expected an array of numbers of shape {expected}"
+                ))
             })?;
             return Ok(vec![row]);
         }

@@ -50,7 +50,9 @@ fn batch_seconds(
     let alpha = rows(rotations, "rotations", Some(n))?;
     let beta = rows(translations, "translations", Some(n))?;
     if alpha.len() != beta.len() {
-        return Err(bad_input("rotations and translations: expected as many rows"));
+        return Err(bad_input(
+            "rotations and translations: expected as many rows",
+        ));
     }
     let actuations = alpha
         .iter()

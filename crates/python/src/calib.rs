@@ -58,7 +58,12 @@ pub(crate) fn calibrate<'py>(
         .detach(|| reports::calibrate(nominal, &m, &name, robust, model, residual))
         .map_err(rejected)?;
     let dict = to_python(py, &report.json)?.cast_into::<PyDict>()?;
-    Ok((dict, Hexapod { geometry: calibrated }))
+    Ok((
+        dict,
+        Hexapod {
+            geometry: calibrated,
+        },
+    ))
 }
 
 /// `hexapod validate --json`: the explicit residuals of `geometry` on `measurements`.

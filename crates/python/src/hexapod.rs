@@ -65,7 +65,10 @@ impl Hexapod {
 
     fn __repr__(&self) -> String {
         let h = self.geometry.home().to_array();
-        format!("Hexapod(home=[{}, {}, {}, {}, {}, {}])", h[0], h[1], h[2], h[3], h[4], h[5])
+        format!(
+            "Hexapod(home=[{}, {}, {}, {}, {}, {}])",
+            h[0], h[1], h[2], h[3], h[4], h[5]
+        )
     }
 
     /// The home pose, (6,).
@@ -88,14 +91,15 @@ impl Hexapod {
         let geometry = &self.geometry;
         let solutions: Vec<_> = py.detach(|| poses.iter().map(|p| geometry.inverse(p)).collect());
         let n = solutions.len();
-        let pick = |f: &dyn Fn(&hexapod_model::LegSolution) -> [f64; 6]| -> PyResult<Bound<'py, PyAny>> {
-            let values: Vec<[f64; 6]> = solutions.iter().map(f).collect();
-            if single {
-                Ok(array1(py, values[0].to_vec()).into_any())
-            } else {
-                Ok(array2(py, n, 6, flat(&values))?.into_any())
-            }
-        };
+        let pick =
+            |f: &dyn Fn(&hexapod_model::LegSolution) -> [f64; 6]| -> PyResult<Bound<'py, PyAny>> {
+                let values: Vec<[f64; 6]> = solutions.iter().map(f).collect();
+                if single {
+                    Ok(array1(py, values[0].to_vec()).into_any())
+                } else {
+                    Ok(array2(py, n, 6, flat(&values))?.into_any())
+                }
+            };
         let d = PyDict::new(py);
         d.set_item("legs", pick(&|s| s.legs)?)?;
         d.set_item("lengths", pick(&|s| s.lengths)?)?;
@@ -120,9 +124,15 @@ impl Hexapod {
             .collect::<PyResult<Vec<_>>>()?;
         if single {
             d.set_item("within_limits", within[0])?;
-            d.set_item("violations", violations.into_iter().next().unwrap_or_default())?;
+            d.set_item(
+                "violations",
+                violations.into_iter().next().unwrap_or_default(),
+            )?;
         } else {
-            d.set_item("within_limits", numpy::ndarray::Array1::from_vec(within).into_pyarray(py))?;
+            d.set_item(
+                "within_limits",
+                numpy::ndarray::Array1::from_vec(within).into_pyarray(py),
+            )?;
             d.set_item("violations", violations)?;
         }
         Ok(d)
@@ -159,7 +169,10 @@ impl Hexapod {
             let s = py
                 .detach(|| geometry.forward(&q, &guess.to_isometry()))
                 .map_err(|err| model_error(&err))?;
-            d.set_item("pose", array1(py, Pose::from_isometry(&s.pose).to_array().to_vec()))?;
+            d.set_item(
+                "pose",
+                array1(py, Pose::from_isometry(&s.pose).to_array().to_vec()),
+            )?;
             d.set_item("iterations", s.iterations)?;
             d.set_item("residual", s.residual)?;
             return Ok(d);
@@ -180,7 +193,10 @@ impl Hexapod {
             residuals.push(s.residual);
         }
         d.set_item("pose", array2(py, poses.len(), 6, flat(&poses))?)?;
-        d.set_item("iterations", numpy::ndarray::Array1::from_vec(iterations).into_pyarray(py))?;
+        d.set_item(
+            "iterations",
+            numpy::ndarray::Array1::from_vec(iterations).into_pyarray(py),
+        )?;
         d.set_item("residual", array1(py, residuals))?;
         Ok(d)
     }
@@ -188,7 +204,11 @@ impl Hexapod {
     /// Every assembly mode of one reading (`hexapod fk --all --json`, without its
     /// timing): `poses` (M, 6) nearest to home first, `iterations` (M,), `residual` (M,),
     /// `count`.
-    fn fk_all<'py>(&self, py: Python<'py>, legs: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    fn fk_all<'py>(
+        &self,
+        py: Python<'py>,
+        legs: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let (rows, single) = six_rows(legs, "legs")?;
         if !single {
             return Err(bad_input("legs: expected one reading of 6 numbers"));
@@ -205,7 +225,10 @@ impl Hexapod {
                  geometry (check the readings and the leg_offsets)",
             ));
         }
-        let poses: Vec<[f64; 6]> = modes.iter().map(|s| Pose::from_isometry(&s.pose).to_array()).collect();
+        let poses: Vec<[f64; 6]> = modes
+            .iter()
+            .map(|s| Pose::from_isometry(&s.pose).to_array())
+            .collect();
         let d = PyDict::new(py);
         d.set_item("poses", array2(py, poses.len(), 6, flat(&poses))?)?;
         d.set_item(
@@ -213,7 +236,10 @@ impl Hexapod {
             numpy::ndarray::Array1::from_vec(modes.iter().map(|s| s.iterations as i64).collect())
                 .into_pyarray(py),
         )?;
-        d.set_item("residual", array1(py, modes.iter().map(|s| s.residual).collect()))?;
+        d.set_item(
+            "residual",
+            array1(py, modes.iter().map(|s| s.residual).collect()),
+        )?;
         d.set_item("count", modes.len())?;
         Ok(d)
     }
@@ -221,7 +247,11 @@ impl Hexapod {
     /// The inverse Jacobian at a pose (`hexapod jacobian --json`): `jacobian` (6, 6) with
     /// rows [u_iᵀ, ((R·B_i) × u_i)ᵀ], `condition_number` (None when singular),
     /// `determinant`, `smallest_singular_value`, `characteristic_length`.
-    fn jacobian<'py>(&self, py: Python<'py>, pose: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let (rows, single) = six_rows(pose, "pose")?;
         if !single {
             return Err(bad_input("pose: expected one pose of 6 numbers"));
@@ -229,7 +259,10 @@ impl Hexapod {
         let pose = checked_pose(&rows[0], "pose")?.to_isometry();
         let r = self.geometry.jacobian_report(&pose);
         let d = PyDict::new(py);
-        let j: Vec<f64> = (0..6).flat_map(|i| (0..6).map(move |k| (i, k))).map(|(i, k)| r.jacobian[(i, k)]).collect();
+        let j: Vec<f64> = (0..6)
+            .flat_map(|i| (0..6).map(move |k| (i, k)))
+            .map(|(i, k)| r.jacobian[(i, k)])
+            .collect();
         d.set_item("jacobian", array2(py, 6, 6, j)?)?;
         d.set_item(
             "condition_number",
@@ -268,9 +301,16 @@ impl Hexapod {
                 "leg_diameter: expected a positive number, got {d}"
             )));
         }
-        let rotation = Pose::new(0.0, 0.0, 0.0, orientation[0], orientation[1], orientation[2])
-            .to_isometry()
-            .rotation;
+        let rotation = Pose::new(
+            0.0,
+            0.0,
+            0.0,
+            orientation[0],
+            orientation[1],
+            orientation[2],
+        )
+        .to_isometry()
+        .rotation;
         let options = WorkspaceOptions {
             orientation: rotation,
             angular_step: resolution,
@@ -288,7 +328,10 @@ impl Hexapod {
         }
         d.set_item("extent", extent)?;
         let limits = PyDict::new(py);
-        for (axis, range) in ["tx", "ty", "tz", "rx", "ry", "rz"].iter().zip(ws.axis_limits) {
+        for (axis, range) in ["tx", "ty", "tz", "rx", "ry", "rz"]
+            .iter()
+            .zip(ws.axis_limits)
+        {
             limits.set_item(*axis, range.to_vec())?;
         }
         d.set_item("axis_limits", limits)?;
@@ -297,8 +340,24 @@ impl Hexapod {
         d.set_item("rays", ws.rays)?;
         d.set_item("resolution", resolution)?;
         d.set_item("leg_diameter", leg_diameter)?;
-        d.set_item("xy_slice", array2(py, ws.xy_slice.boundary.len(), 2, flat(&ws.xy_slice.boundary))?)?;
-        d.set_item("xz_slice", array2(py, ws.xz_slice.boundary.len(), 2, flat(&ws.xz_slice.boundary))?)?;
+        d.set_item(
+            "xy_slice",
+            array2(
+                py,
+                ws.xy_slice.boundary.len(),
+                2,
+                flat(&ws.xy_slice.boundary),
+            )?,
+        )?;
+        d.set_item(
+            "xz_slice",
+            array2(
+                py,
+                ws.xz_slice.boundary.len(),
+                2,
+                flat(&ws.xz_slice.boundary),
+            )?,
+        )?;
         Ok(d)
     }
 }

@@ -2,8 +2,8 @@
 //! `float64` arrays, rectangular lists of such lists 2-D arrays; integers, booleans,
 //! strings, null and other lists stay Python values.
 
-use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
+use numpy::ndarray::Array2;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::Value;
@@ -43,7 +43,9 @@ pub(crate) fn to_python<'py>(py: Python<'py>, value: &Value) -> PyResult<Bound<'
                 .collect();
             if let Some(rows) = rows.filter(|r| !r.is_empty())
                 && rows.iter().all(|r| r.len() == rows[0].len())
-                && items.iter().any(|row| row.as_array().is_some_and(|r| r.iter().any(Value::is_f64)))
+                && items
+                    .iter()
+                    .any(|row| row.as_array().is_some_and(|r| r.iter().any(Value::is_f64)))
             {
                 let (n, m) = (rows.len(), rows[0].len());
                 let flat = rows.into_iter().flatten().collect();

@@ -26,7 +26,10 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _microkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
-    m.add("ConvergenceError", py.get_type::<errors::ConvergenceError>())?;
+    m.add(
+        "ConvergenceError",
+        py.get_type::<errors::ConvergenceError>(),
+    )?;
     m.add_class::<robot::Robot>()?;
     m.add_class::<shape::Shape>()?;
     m.add_class::<shape::Shapes>()?;

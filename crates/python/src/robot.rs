@@ -5,8 +5,8 @@
 use std::path::PathBuf;
 
 use ctr_mechanics::{
-    Actuation, BatchSolver, IkOptions, Load, MechanicsError, ModelKind, Options, Robot as Tubes, Tube,
-    solve_shape,
+    Actuation, BatchSolver, IkOptions, Load, MechanicsError, ModelKind, Options, Robot as Tubes,
+    Tube, solve_shape,
 };
 use microkin_cli::inputs::RobotFile;
 use nalgebra::Vector3;
@@ -59,14 +59,14 @@ fn tube_from_dict(index: usize, item: &Bound<'_, PyAny>) -> PyResult<Tube> {
         match dict.get_item(field)? {
             None => Ok(None),
             Some(value) if value.is_none() => Ok(None),
-            Some(value) => value.extract::<f64>().map(Some).map_err(|_| {
-                bad_input(format!("tubes[{index}].{field}: expected a number"))
-            }),
+            Some(value) => value
+                .extract::<f64>()
+                .map(Some)
+                .map_err(|_| bad_input(format!("tubes[{index}].{field}: expected a number"))),
         }
     };
     let required = |field: &str| -> PyResult<f64> {
-        number(field)?
-            .ok_or_else(|| bad_input(format!("tubes[{index}].{field}: missing field")))
+        number(field)?.ok_or_else(|| bad_input(format!("tubes[{index}].{field}: missing field")))
     };
     Ok(Tube {
         outer_diameter: required("outer_diameter")?,
@@ -146,25 +146,33 @@ impl Robot {
         translations: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Actuation> {
         let n = self.tubes.len();
-        let given = |value: Option<&Bound<'_, PyAny>>, name: &str, file: Option<&[f64]>| {
-            match (value, file) {
-                (Some(value), _) => vector(value, name, Some(n)),
-                (None, Some(file)) => Ok(file.to_vec()),
-                (None, None) => Err(bad_input(format!(
-                    "{name}: required (the robot was built without an actuation)"
-                ))),
-            }
+        let given = |value: Option<&Bound<'_, PyAny>>, name: &str, file: Option<&[f64]>| match (
+            value, file,
+        ) {
+            (Some(value), _) => vector(value, name, Some(n)),
+            (None, Some(file)) => Ok(file.to_vec()),
+            (None, None) => Err(bad_input(format!(
+                "{name}: required (the robot was built without an actuation)"
+            ))),
         };
         let file = self.actuation.as_ref();
         let alpha = given(rotations, "rotations", file.map(Actuation::rotations))?;
-        let beta = given(translations, "translations", file.map(Actuation::translations))?;
+        let beta = given(
+            translations,
+            "translations",
+            file.map(Actuation::translations),
+        )?;
         self.tubes
             .actuation(&alpha, &beta)
             .map_err(|err| classified(err.is_bad_input(), err.to_string()))
     }
 
     /// The checked model.
-    pub(crate) fn model(&self, model: &str, load: Option<&Bound<'_, PyDict>>) -> PyResult<ModelKind> {
+    pub(crate) fn model(
+        &self,
+        model: &str,
+        load: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<ModelKind> {
         let kind = model_kind(model, load)?;
         kind.check(&self.tubes).map_err(|err| self.error(&err))?;
         Ok(kind)
@@ -252,7 +260,8 @@ impl Robot {
     /// The actuation given with the robot (or the file's): translations (m).
     #[getter]
     fn translations<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray1<f64>>> {
-        self.actuation.map(|a| array1(py, a.translations().to_vec()))
+        self.actuation
+            .map(|a| array1(py, a.translations().to_vec()))
     }
 
     /// The shape at one actuation.
@@ -314,8 +323,8 @@ impl Robot {
             })
             .collect::<PyResult<Vec<_>>>()?;
         let model = self.model(model, load)?;
-        let solver =
-            BatchSolver::new(&self.tubes, &model, &Options::default()).map_err(|err| self.error(&err))?;
+        let solver = BatchSolver::new(&self.tubes, &model, &Options::default())
+            .map_err(|err| self.error(&err))?;
         let results = py.detach(|| solver.solve(&actuations, &|| {}));
         let results = results
             .into_iter()

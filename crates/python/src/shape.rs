@@ -22,7 +22,10 @@ pub(crate) fn frame_rows(frame: &Isometry3<f64>) -> ([f64; 3], [[f64; 3]; 3]) {
 }
 
 /// A frame as a dict `{position, rotation}` (the command line's JSON).
-pub(crate) fn frame_dict<'py>(py: Python<'py>, frame: &Isometry3<f64>) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn frame_dict<'py>(
+    py: Python<'py>,
+    frame: &Isometry3<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
     let (position, rotation) = frame_rows(frame);
     let d = PyDict::new(py);
     d.set_item("position", array1(py, position.to_vec()))?;
@@ -33,7 +36,14 @@ pub(crate) fn frame_dict<'py>(py: Python<'py>, frame: &Isometry3<f64>) -> PyResu
 fn points<'py>(py: Python<'py>, backbone: &[BackbonePoint]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let values = backbone
         .iter()
-        .flat_map(|p| p.frame.translation.vector.iter().copied().collect::<Vec<_>>())
+        .flat_map(|p| {
+            p.frame
+                .translation
+                .vector
+                .iter()
+                .copied()
+                .collect::<Vec<_>>()
+        })
         .collect();
     array2(py, backbone.len(), 3, values)
 }
@@ -148,7 +158,10 @@ impl Shape {
     /// How many distinct equilibria the search found; None for the bending model.
     #[getter]
     fn equilibria(&self) -> Option<usize> {
-        self.shape.equilibrium.as_ref().map(|_| self.shape.equilibria.len())
+        self.shape
+            .equilibrium
+            .as_ref()
+            .map(|_| self.shape.equilibria.len())
     }
 
     /// Energy of the returned equilibrium (J); None for the bending model.
@@ -160,13 +173,19 @@ impl Shape {
     /// ψ_i(ℓ_i) − α_i, each tube's twist from base to tip (rad), (n,); None for bending.
     #[getter]
     fn twist<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        self.shape.equilibrium.as_ref().map(|e| array1(py, e.twist.clone()))
+        self.shape
+            .equilibrium
+            .as_ref()
+            .map(|e| array1(py, e.twist.clone()))
     }
 
     /// ψ_i(ℓ_i), each tube's angle at its tip in the Bishop frame (rad), (n,).
     #[getter]
     fn tip_angles<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        self.shape.equilibrium.as_ref().map(|e| array1(py, e.tip_angles.clone()))
+        self.shape
+            .equilibrium
+            .as_ref()
+            .map(|e| array1(py, e.tip_angles.clone()))
     }
 
     /// Every equilibrium found, least energy first: dicts of `energy`, `stability`, `twist`.
@@ -196,19 +215,32 @@ impl Shape {
     /// Loaded model: internal force n(0) at the front plate (N, base frame), (3,).
     #[getter]
     fn base_force<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        self.shape.loaded.as_ref().map(|l| array1(py, l.base_force.iter().copied().collect()))
+        self.shape
+            .loaded
+            .as_ref()
+            .map(|l| array1(py, l.base_force.iter().copied().collect()))
     }
 
     /// Loaded model: internal moment m(0) at the front plate (N·m, base frame), (3,).
     #[getter]
     fn base_moment<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        self.shape.loaded.as_ref().map(|l| array1(py, l.base_moment.iter().copied().collect()))
+        self.shape
+            .loaded
+            .as_ref()
+            .map(|l| array1(py, l.base_moment.iter().copied().collect()))
     }
 
     /// Loaded model: the unloaded (torsion) backbone the load was continued from, (N, 3).
     #[getter]
-    fn unloaded_backbone<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
-        self.shape.loaded.as_ref().map(|l| points(py, &l.unloaded)).transpose()
+    fn unloaded_backbone<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        self.shape
+            .loaded
+            .as_ref()
+            .map(|l| points(py, &l.unloaded))
+            .transpose()
     }
 
     /// The keys and values of `microkin ctr shape --json` (arrays as NumPy arrays).
@@ -230,9 +262,18 @@ impl Shape {
         if let Some(l) = &self.shape.loaded {
             d.set_item("compliance", self.compliance(py)?)?;
             let load = PyDict::new(py);
-            load.set_item("tip_force", array1(py, l.load.tip_force.iter().copied().collect()))?;
-            load.set_item("tip_moment", array1(py, l.load.tip_moment.iter().copied().collect()))?;
-            load.set_item("gravity", array1(py, l.load.gravity.iter().copied().collect()))?;
+            load.set_item(
+                "tip_force",
+                array1(py, l.load.tip_force.iter().copied().collect()),
+            )?;
+            load.set_item(
+                "tip_moment",
+                array1(py, l.load.tip_moment.iter().copied().collect()),
+            )?;
+            load.set_item(
+                "gravity",
+                array1(py, l.load.gravity.iter().copied().collect()),
+            )?;
             d.set_item("load", load)?;
             d.set_item("base_force", self.base_force(py))?;
             d.set_item("base_moment", self.base_moment(py))?;
@@ -282,7 +323,11 @@ impl Shapes {
     /// Tip positions (m, base frame), (N, 3).
     #[getter]
     fn tip<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let values = self.rows.iter().flat_map(|r| frame_rows(&r.tip).0).collect();
+        let values = self
+            .rows
+            .iter()
+            .flat_map(|r| frame_rows(&r.tip).0)
+            .collect();
         array2(py, self.rows.len(), 3, values)
     }
 
