@@ -283,14 +283,16 @@ impl Shape {
 
     fn __repr__(&self) -> String {
         let p = self.shape.tip.translation.vector;
+        let stability = self
+            .stability()
+            .map_or_else(|| "None".to_owned(), |s| format!("{s:.6}"));
         format!(
-            "Shape(model={:?}, tip=[{:.6}, {:.6}, {:.6}] m, sections={}, stability={:?})",
+            "Shape(model={:?}, tip=[{:.6}, {:.6}, {:.6}] m, sections={}, stability={stability})",
             self.model(),
             p.x,
             p.y,
             p.z,
             self.shape.sections.len(),
-            self.stability()
         )
     }
 }
