@@ -157,9 +157,7 @@ pub fn hexapod_geometry(path: &std::path::Path) -> Result<hexapod_model::Geometr
 }
 
 /// Reads the calibration measurements at `path` (`hexapod calibrate`, `validate`).
-pub fn measurements(
-    path: &std::path::Path,
-) -> Result<Vec<hexapod_calib::Measurement>, Rejection> {
+pub fn measurements(path: &std::path::Path) -> Result<Vec<hexapod_calib::Measurement>, Rejection> {
     let table = CsvTable::read(path, "calibration measurements").map_err(rejection)?;
     hexapod::measurements_from_table(&table).map_err(rejection)
 }

@@ -80,7 +80,11 @@ fn load_points(input: PointsInput<'_>, minimum: usize) -> Result<(String, Points
                 flip_y,
             };
             let factor = args.factor()?;
-            Ok((name.clone(), fit::parse_points(&name, &text, &args, minimum)?, factor))
+            Ok((
+                name.clone(),
+                fit::parse_points(&name, &text, &args, minimum)?,
+                factor,
+            ))
         }
         PointsInput::Rows { name, rows } => {
             let columns = rows.first().map_or(2, Vec::len);
@@ -115,7 +119,11 @@ fn load_points(input: PointsInput<'_>, minimum: usize) -> Result<(String, Points
 }
 
 /// `fit circle --method M [--robust] --json`.
-pub fn fit_circle(points: PointsInput<'_>, method: &str, robust: bool) -> Result<Report, Rejection> {
+pub fn fit_circle(
+    points: PointsInput<'_>,
+    method: &str,
+    robust: bool,
+) -> Result<Report, Rejection> {
     let method = match method {
         "kasa" => Method::Kasa,
         "pratt" => Method::Pratt,
@@ -215,12 +223,9 @@ pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report, Rejectio
         from: options.from.map(pair),
         to: options.to.map(pair),
         via: options.via.iter().map(|p| pair(*p)).collect(),
-        reference: options.reference.map(|r| {
-            r.iter()
-                .map(f64::to_string)
-                .collect::<Vec<_>>()
-                .join(",")
-        }),
+        reference: options
+            .reference
+            .map(|r| r.iter().map(f64::to_string).collect::<Vec<_>>().join(",")),
         sections,
         dark: options.dark,
         max_width: options.max_width,

@@ -360,7 +360,11 @@ fn trace_failure(name: &str, err: &TraceError) -> Failure {
 /// The traced and fitted tube.
 pub(crate) type Analysis = (ImageReport, ArcsFit, geometry_fit::Trace, Vec<Point2<f64>>);
 
-pub(crate) fn analyse(name: &str, rgb: &image::RgbImage, args: &ImageArgs) -> Result<Analysis, Failure> {
+pub(crate) fn analyse(
+    name: &str,
+    rgb: &image::RgbImage,
+    args: &ImageArgs,
+) -> Result<Analysis, Failure> {
     let (w, h) = (rgb.width() as usize, rgb.height() as usize);
     if !(args.max_width.is_finite() && (MIN_WIDTH..=200.0).contains(&args.max_width)) {
         return Err(Failure::input(format!(
