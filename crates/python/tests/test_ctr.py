@@ -96,10 +96,9 @@ def test_batch_of_10000_equals_single_calls():
     says the equilibrium is unique) against 10 000 single calls (each a full equilibrium
     search), the single calls spread over two Python threads (shape() releases the GIL).
 
-    The two-tube fixture, whose design test (λ < λ*) guarantees one equilibrium. For three
-    tubes the pairwise test does not: with ctr-three-tube.ron at random rotations about 1
-    row in 1400 has two stable equilibria and a warm start can keep the higher-energy one
-    (README, Python: batches)."""
+    The two-tube fixture: snap-free (λ < λ*), so rows are warm-started and the comparison
+    is warm start against full search (ctr-three-tube.ron is not snap-free since main's
+    pair-test fix, so its rows all get the full search)."""
     robot = microkin.Robot.from_ron(fixture("ctr-two-tube.ron"))
     assert robot.stability()["snap_free"]
     rng = np.random.default_rng(16)
