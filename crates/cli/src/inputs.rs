@@ -70,13 +70,7 @@ impl Loader {
 
     /// Loads and validates `bytes` as the commands do.
     pub fn load(self, bytes: &[u8]) -> Result<(), Rejection> {
-        self.run(bytes).map_err(|failure| Rejection {
-            status: match failure {
-                Failure::Input(_) => 2,
-                Failure::Numerical(_) => 1,
-            },
-            message: failure.to_string(),
-        })
+        self.run(bytes).map_err(rejection)
     }
 
     fn run(self, bytes: &[u8]) -> Result<(), Failure> {
@@ -114,7 +108,7 @@ impl Loader {
 }
 
 /// The rejection of a failure: its exit status and message.
-fn rejection(failure: Failure) -> Rejection {
+pub(crate) fn rejection(failure: Failure) -> Rejection {
     Rejection {
         status: match failure {
             Failure::Input(_) => 2,

@@ -15,7 +15,7 @@ use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::fit::{self, Points, ScaleArgs, Sections};
 use crate::hexapod::{self, ModelArg, ResidualArg};
-use crate::inputs::Rejection;
+use crate::inputs::{Rejection, rejection};
 use crate::load;
 
 /// A command's JSON report and the warnings it prints on stderr.
@@ -47,16 +47,6 @@ pub enum PointsInput<'a> {
         /// The rows.
         rows: &'a [Vec<f64>],
     },
-}
-
-fn rejection(failure: Failure) -> Rejection {
-    Rejection {
-        status: match failure {
-            Failure::Input(_) => 2,
-            Failure::Numerical(_) => 1,
-        },
-        message: failure.to_string(),
-    }
 }
 
 fn json(value: &impl serde::Serialize) -> Result<serde_json::Value, Failure> {
