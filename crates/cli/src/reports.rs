@@ -13,7 +13,7 @@ use nalgebra::{Point2, Point3};
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::fit::{self, Points, ScaleArgs, Sections};
+use crate::fit::{self, ArcsRequest, BreakAtArg, Points, ScaleArgs, Sections};
 use crate::hexapod::{self, ModelArg, ResidualArg};
 use crate::inputs::{Rejection, rejection};
 use crate::load;
@@ -135,7 +135,7 @@ pub fn fit_circle(
     }
     let run = || -> Result<Report, Failure> {
         let (name, points, factor) = load_points(points, 3)?;
-        let outcome = fit::fit_circle_points(&name, &points, factor, method, robust)?;
+        let outcome = fit::fit_circle_parsed(&name, &points, factor, method, robust, false)?;
         Ok(Report {
             json: json(&outcome.report)?,
             warnings: outcome.warnings,
@@ -144,24 +144,32 @@ pub fn fit_circle(
     run().map_err(rejection)
 }
 
-/// `fit arcs --sections K|auto --json` (`sections` None: auto).
-pub fn fit_arcs(points: PointsInput<'_>, sections: Option<usize>) -> Result<Report, Rejection> {
-    let sections = match sections {
-        None => Sections::Auto,
-        Some(k) if (1..=20).contains(&k) => Sections::Fixed(k),
-        Some(k) => {
-            return Err(rejection(Failure::input(format!(
-                "sections: expected None (automatic) or a number of sections 1–20, got {k}"
-            ))));
-        }
-    };
+/// `fit arcs --sections K|auto [--robust] [--min-length L] --json` (`sections` None: auto).
+pub fn fit_arcs(
+    points: PointsInput<'_>,
+    sections: Option<usize>,
+    robust: bool,
+    min_length: f64,
+) -> Result<Report, Rejection> {
+    let sections = sections_of(sections).map_err(rejection)?;
+    if !(min_length.is_finite() && min_length >= 0.0) {
+        return Err(rejection(Failure::input(format!(
+            "min_length: expected a length ≥ 0, got {min_length}"
+        ))));
+    }
     let minimum = match sections {
         Sections::Fixed(k) => (3 * k).max(2 * k + 2),
         Sections::Auto => 4,
     };
+    let request = ArcsRequest {
+        sections,
+        robust,
+        min_length,
+    };
     let run = || -> Result<Report, Failure> {
         let (name, points, factor) = load_points(points, minimum)?;
-        let (report, _svg, warnings) = fit::fit_arcs_points(&name, &points, sections, factor)?;
+        let (report, _svg, warnings) =
+            fit::fit_arcs_parsed(&name, &points, request, factor, false)?;
         Ok(Report {
             json: json(&report)?,
             warnings,
@@ -170,19 +178,34 @@ pub fn fit_arcs(points: PointsInput<'_>, sections: Option<usize>) -> Result<Repo
     run().map_err(rejection)
 }
 
+/// `--sections`: None for automatic, else 1 to 20.
+fn sections_of(sections: Option<usize>) -> Result<Sections, Failure> {
+    match sections {
+        None => Ok(Sections::Auto),
+        Some(k) if (1..=20).contains(&k) => Ok(Sections::Fixed(k)),
+        Some(k) => Err(Failure::input(format!(
+            "sections: expected None (automatic) or a number of sections 1–20, got {k}"
+        ))),
+    }
+}
+
 /// What `fit image` is given besides the file.
 #[derive(Debug, Clone, Default)]
 pub struct ImageOptions {
-    /// `--from x,y` and `--to x,y` (pixels), with `--via` points between.
+    /// `--from x,y` (pixels).
     pub from: Option<[f64; 2]>,
-    /// `--to`.
+    /// `--to x,y`.
     pub to: Option<[f64; 2]>,
-    /// `--via`, in order.
+    /// `--via x,y`, in order.
     pub via: Vec<[f64; 2]>,
     /// `--reference x1,y1,x2,y2,D`.
     pub reference: Option<[f64; 5]>,
+    /// `--grid-pitch LENGTH` (`5mm`, `0.5cm`, `200um`).
+    pub grid_pitch: Option<String>,
     /// `--sections K` (None: auto).
     pub sections: Option<usize>,
+    /// `--break-at junctions|curvature|both` (None: both).
+    pub break_at: Option<String>,
     /// `--dark`.
     pub dark: bool,
     /// `--max-width W` (pixels).
@@ -191,42 +214,49 @@ pub struct ImageOptions {
 
 /// `fit image FILE --json`.
 pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report, Rejection> {
-    let pair = |p: [f64; 2]| format!("{},{}", p[0], p[1]);
-    let sections = match options.sections {
-        None => Sections::Auto,
-        Some(k) if (1..=20).contains(&k) => Sections::Fixed(k),
-        Some(k) => {
-            return Err(rejection(Failure::input(format!(
-                "sections: expected None (automatic) or a number of sections 1–20, got {k}"
-            ))));
-        }
-    };
-    if options.from.is_some() != options.to.is_some()
-        || (!options.via.is_empty() && options.from.is_none())
-    {
-        return Err(rejection(Failure::input(
-            "from, to: give both ends of the tube (and via points only with them)",
-        )));
-    }
-    let args = fit::ImageArgs {
-        file: PathBuf::from(path),
-        from: options.from.map(pair),
-        to: options.to.map(pair),
-        via: options.via.iter().map(|p| pair(*p)).collect(),
-        reference: options
-            .reference
-            .map(|r| r.iter().map(f64::to_string).collect::<Vec<_>>().join(",")),
-        sections,
-        dark: options.dark,
-        max_width: options.max_width,
-        svg: None,
-        points_out: None,
-        output: OutputArgs { json: true },
-    };
     let run = || -> Result<Report, Failure> {
-        let name = path.display().to_string();
-        let rgb = load::image(path)?;
-        let (report, ..) = fit::analyse_image(&name, &rgb, &args)?;
+        let pair = |p: [f64; 2]| format!("{},{}", p[0], p[1]);
+        if options.from.is_some() != options.to.is_some()
+            || (!options.via.is_empty() && options.from.is_none())
+        {
+            return Err(Failure::input(
+                "start, end: give both ends of the tube (and via points only with them)",
+            ));
+        }
+        if options.reference.is_some() && options.grid_pitch.is_some() {
+            return Err(Failure::input(
+                "reference, grid_pitch: give one scale, not both",
+            ));
+        }
+        let break_at = match options.break_at.as_deref() {
+            None | Some("both") => BreakAtArg::Both,
+            Some("junctions") => BreakAtArg::Junctions,
+            Some("curvature") => BreakAtArg::Curvature,
+            Some(other) => {
+                return Err(Failure::input(format!(
+                    "break_at: expected \"junctions\", \"curvature\" or \"both\", got {other:?}"
+                )));
+            }
+        };
+        let args = fit::ImageArgs {
+            file: PathBuf::from(path),
+            from: options.from.map(pair),
+            to: options.to.map(pair),
+            via: options.via.iter().map(|p| pair(*p)).collect(),
+            reference: options
+                .reference
+                .map(|r| r.iter().map(f64::to_string).collect::<Vec<_>>().join(",")),
+            grid_pitch: options.grid_pitch.clone(),
+            sections: sections_of(options.sections)?,
+            break_at,
+            dark: options.dark,
+            max_width: options.max_width,
+            svg: None,
+            points_out: None,
+            tube_ron: None,
+            output: OutputArgs { json: true },
+        };
+        let (report, ..) = fit::measure_image(&args)?;
         Ok(Report {
             json: json(&report)?,
             warnings: Vec::new(),

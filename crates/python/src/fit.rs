@@ -76,18 +76,20 @@ pub(crate) fn fit_circle<'py>(
 
 /// `fit arcs --json`: a tangent-continuous chain of constant-curvature sections.
 #[pyfunction]
-#[pyo3(signature = (points, sections=None, scale=None, flip_y=false))]
+#[pyo3(signature = (points, sections=None, robust=false, min_length=0.0, scale=None, flip_y=false))]
 pub(crate) fn fit_arcs<'py>(
     py: Python<'py>,
     points: &Bound<'_, PyAny>,
     sections: Option<usize>,
+    robust: bool,
+    min_length: f64,
     scale: Option<f64>,
     flip_y: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let source = source(points)?;
     let input = input(&source, scale, flip_y)?;
     let report = py
-        .detach(|| reports::fit_arcs(input, sections))
+        .detach(|| reports::fit_arcs(input, sections, robust, min_length))
         .map_err(rejected)?;
     finish(py, &report)
 }
@@ -95,7 +97,7 @@ pub(crate) fn fit_arcs<'py>(
 /// `fit image --json`: trace a tube in a camera image and fit its sections.
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (path, start=None, end=None, via=None, reference=None, sections=None, dark=false, max_width=12.0))]
+#[pyo3(signature = (path, start=None, end=None, via=None, reference=None, grid_pitch=None, sections=None, break_at=None, dark=false, max_width=12.0))]
 pub(crate) fn fit_image<'py>(
     py: Python<'py>,
     path: PathBuf,
@@ -103,7 +105,9 @@ pub(crate) fn fit_image<'py>(
     end: Option<[f64; 2]>,
     via: Option<Vec<[f64; 2]>>,
     reference: Option<[f64; 5]>,
+    grid_pitch: Option<String>,
     sections: Option<usize>,
+    break_at: Option<String>,
     dark: bool,
     max_width: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -112,7 +116,9 @@ pub(crate) fn fit_image<'py>(
         to: end,
         via: via.unwrap_or_default(),
         reference,
+        grid_pitch,
         sections,
+        break_at,
         dark,
         max_width,
     };

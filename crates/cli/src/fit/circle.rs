@@ -188,7 +188,7 @@ pub(crate) struct CircleOutcome {
     pub(crate) warnings: Vec<String>,
 }
 
-/// Fits the points of CSV `text` (file or fixture `name`).
+/// Fits the points of CSV `text` (file or fixture `name`), with the SVG.
 pub(crate) fn fit_circle_text(
     name: &str,
     text: &str,
@@ -196,18 +196,31 @@ pub(crate) fn fit_circle_text(
     scale: &ScaleArgs,
     robust: bool,
 ) -> Result<CircleOutcome, Failure> {
+    fit_circle_points(name, text, method, scale, robust, true)
+}
+
+/// Fits the points; the SVG (empty unless `plot`) costs more than the fit on large files.
+fn fit_circle_points(
+    name: &str,
+    text: &str,
+    method: Method,
+    scale: &ScaleArgs,
+    robust: bool,
+    plot: bool,
+) -> Result<CircleOutcome, Failure> {
     let factor = scale.factor()?;
     let points = points::parse(name, text, scale, 3)?;
-    fit_circle_points(name, &points, factor, method, robust)
+    fit_circle_parsed(name, &points, factor, method, robust, plot)
 }
 
 /// Fits `points` (already scaled by `factor`) from the file or array called `name`.
-pub(crate) fn fit_circle_points(
+pub(crate) fn fit_circle_parsed(
     name: &str,
     points: &Points,
     factor: f64,
     method: Method,
     robust: bool,
+    plot: bool,
 ) -> Result<CircleOutcome, Failure> {
     let fail = |err: geometry_fit::FitError| super::failure(name, &err);
     let mut warnings = Vec::new();
@@ -261,13 +274,17 @@ pub(crate) fn fit_circle_points(
     }
     let report = report(&fit, plane.as_ref(), factor, outliers.clone());
     let title = format!("fit circle ({}): {name}", fit.method.name());
-    let svg = plot::circle_figure(
-        &title,
-        &flat,
-        &fit,
-        outliers.as_deref().unwrap_or(&[]),
-        plane.is_some(),
-    );
+    let svg = if plot {
+        plot::circle_figure(
+            &title,
+            &flat,
+            &fit,
+            outliers.as_deref().unwrap_or(&[]),
+            plane.is_some(),
+        )
+    } else {
+        String::new()
+    };
     Ok(CircleOutcome {
         report,
         svg,
@@ -338,7 +355,8 @@ pub(crate) fn run(args: &CircleArgs) -> Result<(), Failure> {
             method.name()
         )));
     }
-    let outcome = fit_circle_text(&name, &text, method, &args.scale, args.robust)?;
+    let plot = args.svg.is_some();
+    let outcome = fit_circle_points(&name, &text, method, &args.scale, args.robust, plot)?;
     for warning in &outcome.warnings {
         eprintln!("warning: {warning}");
     }

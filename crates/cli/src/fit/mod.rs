@@ -3,16 +3,20 @@
 mod arcs;
 mod circle;
 mod image;
+mod image_human;
+mod image_plot;
+mod image_report;
 mod plot;
 mod points;
+mod tube_ron;
 
 use clap::Subcommand;
 
 use crate::failure::Failure;
 
-pub(crate) use arcs::{ArcsArgs, Sections, fit_arcs_points, fit_arcs_text};
-pub(crate) use circle::{CircleArgs, fit_circle_points, fit_circle_text};
-pub(crate) use image::{ImageArgs, analyse as analyse_image, demo as fit_image_demo};
+pub(crate) use arcs::{ArcsArgs, ArcsRequest, Sections, fit_arcs_parsed, fit_arcs_text};
+pub(crate) use circle::{CircleArgs, fit_circle_parsed, fit_circle_text};
+pub(crate) use image::{BreakAtArg, ImageArgs, demo as fit_image_demo, measure as measure_image};
 pub(crate) use points::{Points, ScaleArgs, parse as parse_points};
 
 /// The `fit` subcommands.
@@ -35,13 +39,11 @@ pub(crate) fn run(command: FitCommand) -> Result<(), Failure> {
     }
 }
 
-/// A library error as a CLI failure: bad data exit 2, numerical failures exit 1.
+/// A library error as a CLI failure: bad input exit 2, numerical failures exit 1.
 pub(crate) fn failure(name: &str, err: &geometry_fit::FitError) -> Failure {
-    use geometry_fit::FitError;
-    match err {
-        FitError::TooFewPoints { .. }
-        | FitError::NonFinite { .. }
-        | FitError::Degenerate { .. } => Failure::input(format!("{name}: {err}")),
-        _ => Failure::numerical(format!("{name}: {err}")),
+    if err.is_bad_input() {
+        Failure::input(format!("{name}: {err}"))
+    } else {
+        Failure::numerical(format!("{name}: {err}"))
     }
 }

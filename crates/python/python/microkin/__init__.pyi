@@ -305,11 +305,15 @@ def fit_circle(
 def fit_arcs(
     points: Points,
     sections: Optional[int] = None,
+    robust: bool = False,
+    min_length: float = 0.0,
     scale: Optional[float] = None,
     flip_y: bool = False,
 ) -> dict[str, Any]:
     """A tangent-continuous chain of constant-curvature sections through ordered points
-    (``fit arcs --json``); ``sections`` None chooses 1–4 by BIC."""
+    (``fit arcs --json``); ``sections`` None chooses 1–4 (significant, least BIC);
+    ``robust`` drops points more than 4 robust σ off the fit (``outliers``);
+    ``min_length`` is the shortest section (the points' unit)."""
 
 def fit_image(
     path: Path,
@@ -317,14 +321,18 @@ def fit_image(
     end: Optional[Tuple[float, float]] = None,
     via: Optional[Sequence[Tuple[float, float]]] = None,
     reference: Optional[Tuple[float, float, float, float, float]] = None,
+    grid_pitch: Optional[str] = None,
     sections: Optional[int] = None,
+    break_at: Optional[Literal["junctions", "curvature", "both"]] = None,
     dark: bool = False,
     max_width: float = 12.0,
 ) -> dict[str, Any]:
     """Trace a tube in a camera image (PNG, JPEG, BMP) and fit its sections (``fit image
-    --json``): ``start``/``end``/``via`` as ``--from``/``--to``/``--via`` (pixels, y
-    down), ``reference`` as ``--reference x1,y1,x2,y2,D`` (curvatures then also in 1/mm
-    per the reference's unit)."""
+    --json``, ``geometry_fit::measure_tube``): ``start``/``end``/``via`` as
+    ``--from``/``--to``/``--via`` (pixels, y down; without them the whole visible tube is
+    found), the scale from ``reference`` (``--reference x1,y1,x2,y2,D``, D in mm) or
+    ``grid_pitch`` (``"5mm"``: the background grid as scale bar), ``sections`` None for 1–4,
+    ``break_at`` where sections may break (default both)."""
 
 __all__ = [
     "ConvergenceError",
