@@ -65,3 +65,11 @@ def test_fit_image_matches_cli():
     assert_same(result, cli)
     scaled = cli_json("fit", "image", image, "--reference", "588.1,300,817.55,300,5")
     assert_same(microkin.fit_image(image, reference=(588.1, 300, 817.55, 300, 5)), scaled)
+
+
+def test_fit_arcs_robust_matches_cli():
+    cli = cli_json("fit", "arcs", ARC, "--robust", "--scale", "0.1", "--flip-y", "--sections", "2")
+    result = microkin.fit_arcs(ARC, sections=2, robust=True, scale=0.1, flip_y=True)
+    assert_same(result, cli)
+    with pytest.raises(ValueError, match="^min_length"):
+        microkin.fit_arcs(ARC, min_length=-1.0)
