@@ -3,12 +3,17 @@
 //! pieces in `report.rs`, for sibling commands (`calibrate`, `validate`, `plan-poses`).
 
 mod calibrate;
+mod check;
 mod fk;
 mod ik;
 mod input;
 mod jacobian;
+mod moves;
 mod plan_poses;
+mod reach;
 mod report;
+mod residual_plot;
+mod statics;
 mod validate;
 mod workspace;
 
@@ -18,9 +23,10 @@ use crate::failure::Failure;
 
 pub(crate) use calibrate::{
     ModelArg, ResidualArg, calibrate_files, calibrated_geometry, measurements_from_table,
-    residual_svg,
 };
-pub(crate) use input::{geometry_from_ron, geometry_to_ron};
+pub(crate) use input::{FrameArg, FrameArgs, geometry_from_ron, geometry_to_ron};
+pub(crate) use moves::plan as plan_move;
+pub(crate) use residual_plot::residual_svg;
 pub(crate) use validate::validate_report;
 pub(crate) use workspace::workspace_svg;
 
@@ -42,6 +48,16 @@ pub(crate) enum HexapodCommand {
     Validate(validate::ValidateArgs),
     /// Choose a calibration pose set maximising the observability index O1.
     PlanPoses(plan_poses::PlanPosesArgs),
+    /// Whether a pose is valid, or every limit it violates (stroke, joints, travel,
+    /// clearance).
+    Check(check::CheckArgs),
+    /// A straight move validated along its whole length; with --speed, a trapezoidal
+    /// profile in time with leg readings and velocities.
+    Move(moves::MoveArgs),
+    /// The largest valid step along a direction.
+    Reach(reach::ReachArgs),
+    /// Actuator forces under a payload and wrench; stiffness, compliance and deflection.
+    Statics(statics::StaticsArgs),
 }
 
 /// Runs one `hexapod` subcommand.
@@ -54,5 +70,9 @@ pub(crate) fn run(command: HexapodCommand) -> Result<(), Failure> {
         HexapodCommand::Calibrate(args) => calibrate::run(&args),
         HexapodCommand::Validate(args) => validate::run(&args),
         HexapodCommand::PlanPoses(args) => plan_poses::run(&args),
+        HexapodCommand::Check(args) => check::run(&args),
+        HexapodCommand::Move(args) => moves::run(&args),
+        HexapodCommand::Reach(args) => reach::run(&args),
+        HexapodCommand::Statics(args) => statics::run(&args),
     }
 }
