@@ -8,7 +8,7 @@
 
 use std::path::PathBuf;
 
-use hexapod_model::{AssemblyOptions, Geometry, ModelError, Pose, WorkspaceOptions};
+use hexapod_model::{AXES, AssemblyOptions, Geometry, ModelError, Pose, Subject, WorkspaceOptions};
 use microkin_cli::inputs;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -113,10 +113,14 @@ impl Hexapod {
                     .iter()
                     .map(|v| {
                         let d = PyDict::new(py);
-                        d.set_item("leg", v.leg)?;
-                        d.set_item("limit", v.limit.name())?;
+                        d.set_item("kind", v.kind.name())?;
+                        match v.subject {
+                            Subject::Leg(i) => d.set_item("leg", i)?,
+                            Subject::Axis(k) => d.set_item("axis", AXES[k])?,
+                            Subject::Legs(i, j) => d.set_item("legs", vec![i, j])?,
+                        }
                         d.set_item("value", v.value)?;
-                        d.set_item("bound", v.bound)?;
+                        d.set_item("limit", v.limit)?;
                         Ok(d)
                     })
                     .collect::<PyResult<Vec<_>>>()
@@ -315,6 +319,8 @@ impl Hexapod {
             orientation: rotation,
             angular_step: resolution,
             leg_diameter,
+            // The load limits of `--load`/`--force` (hexapod statics) are not exposed yet.
+            load: None,
         };
         let geometry = &self.geometry;
         let ws = py

@@ -242,7 +242,8 @@ class Hexapod:
         """The inverse model at a pose (6,) or at (N, 6) poses (``hexapod ik --json``):
         ``legs`` (readings q), ``lengths`` (ρ), ``base_joint_angles`` and
         ``platform_joint_angles`` (degrees), each (6,) or (N, 6); ``within_limits`` (bool
-        or (N,) bool array) and ``violations`` (dicts of leg, limit, value, bound)."""
+        or (N,) bool array) and ``violations`` (dicts of ``kind``, ``leg`` / ``axis`` / ``legs``,
+        ``value``, ``limit``)."""
     def fk(self, legs: ArrayLike, guess: Optional[ArrayLike] = None) -> dict[str, Any]:
         """The direct model (``hexapod fk --json``): for one reading (6,), Newton on SE(3)
         from ``guess`` (default home): ``pose`` (6,), ``iterations``, ``residual``; for
