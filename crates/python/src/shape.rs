@@ -362,6 +362,17 @@ impl Shapes {
         values.map(|v| numpy::ndarray::Array1::from_vec(v).into_pyarray(py))
     }
 
+    /// How each row was solved (twisting models): `"certified"` (the uniqueness
+    /// certificate holds, one Newton solve), `"continued"` (a warm start) or `"searched"`
+    /// (the full equilibrium search); None for bending.
+    #[getter]
+    fn rule(&self) -> Option<Vec<&'static str>> {
+        self.rows
+            .iter()
+            .map(|r| r.rule.map(|rule| rule.name()))
+            .collect()
+    }
+
     fn __repr__(&self) -> String {
         format!("Shapes(model={:?}, rows={})", self.model, self.rows.len())
     }

@@ -82,8 +82,10 @@ def test_batch_matches_cli_actuations(model):
     python = {"model": batch.model, "results": [
         {"tip": {"position": batch.tip[k], "rotation": batch.tip_rotation[k]},
          **({} if batch.stability is None else
-            {"stability": batch.stability[k], "equilibria": int(batch.equilibria[k])})}
+            {"stability": batch.stability[k], "equilibria": int(batch.equilibria[k]),
+             "rule": batch.rule[k]})}
         for k in range(len(rows))]}
+    cli.pop("rules", None)  # the per-rule counts of the run
     assert_same(python, cli)
     if model == "bending":
         assert batch.stability is None and batch.equilibria is None

@@ -120,6 +120,10 @@ class Shapes:
     @property
     def equilibria(self) -> Optional[npt.NDArray[np.int64]]:
         """Equilibria found per row (1 for a warm-started row), (N,); None for bending."""
+    @property
+    def rule(self) -> Optional[list[str]]:
+        """How each row was solved: ``"certified"`` (uniqueness certificate, one Newton
+        solve), ``"continued"`` (warm start) or ``"searched"`` (full search); None for bending."""
 
 class Robot:
     """A concentric-tube robot: tubes outermost first, with an optional actuation."""
