@@ -216,9 +216,20 @@ fn fit_arcs_points(
         Sections::Auto => 4,
     };
     let points = points::parse(name, text, scale, minimum)?;
+    fit_arcs_parsed(name, &points, request, factor, plot)
+}
+
+/// Fits `points` (already scaled by `factor`) from the file or array called `name`.
+pub(crate) fn fit_arcs_parsed(
+    name: &str,
+    points: &Points,
+    request: ArcsRequest,
+    factor: f64,
+    plot: bool,
+) -> Result<(ArcsReport, String, Vec<String>), Failure> {
     let fail = |err: geometry_fit::FitError| super::failure(name, &err);
     let mut warnings = Vec::new();
-    let (flat, plane): (Vec<Point2<f64>>, Option<Plane>) = match &points {
+    let (flat, plane): (Vec<Point2<f64>>, Option<Plane>) = match points {
         Points::Plane(p) => (p.clone(), None),
         Points::Space(p) => {
             let plane = Plane::fit(p).map_err(fail)?;

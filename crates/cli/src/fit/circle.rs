@@ -210,9 +210,21 @@ fn fit_circle_points(
 ) -> Result<CircleOutcome, Failure> {
     let factor = scale.factor()?;
     let points = points::parse(name, text, scale, 3)?;
+    fit_circle_parsed(name, &points, factor, method, robust, plot)
+}
+
+/// Fits `points` (already scaled by `factor`) from the file or array called `name`.
+pub(crate) fn fit_circle_parsed(
+    name: &str,
+    points: &Points,
+    factor: f64,
+    method: Method,
+    robust: bool,
+    plot: bool,
+) -> Result<CircleOutcome, Failure> {
     let fail = |err: geometry_fit::FitError| super::failure(name, &err);
     let mut warnings = Vec::new();
-    let (flat, plane) = match &points {
+    let (flat, plane) = match points {
         Points::Plane(p) => (p.clone(), None),
         Points::Space(p) => {
             let plane = Plane::fit(p).map_err(fail)?;
@@ -229,7 +241,7 @@ fn fit_circle_points(
         (fit_circle(&flat, method).map_err(fail)?, None)
     };
     // In space, refit the plane and circle on the inliers.
-    let (fit, plane, flat) = match (&points, plane, &outliers) {
+    let (fit, plane, flat) = match (points, plane, &outliers) {
         (Points::Space(p), Some(_), Some(out)) if !out.is_empty() => {
             let kept: Vec<Point3<f64>> = p
                 .iter()

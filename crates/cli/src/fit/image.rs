@@ -109,8 +109,11 @@ pub(crate) struct ImageArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// Runs `fit image`.
-pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
+/// A tube measured in an image: its report, the image and the library's measurement.
+pub(crate) type Measured = (ImageReport, image::RgbImage, geometry_fit::TubeMeasurement);
+
+/// Reads the image of `args` and measures the tube as `fit image` does.
+pub(crate) fn measure(args: &ImageArgs) -> Result<Measured, Failure> {
     let name = args.file.display().to_string();
     let rgb = load::image(&args.file)?;
     let scale = scale_of(args)?;
@@ -133,6 +136,13 @@ pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
         args.sections,
         args.break_at,
     );
+    Ok((report, rgb, tube))
+}
+
+/// Runs `fit image`.
+pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
+    let name = args.file.display().to_string();
+    let (report, rgb, tube) = measure(args)?;
     let mut outputs = Outputs::default();
     if let Some(path) = &args.points_out {
         let mut csv = String::from("x,y\n");

@@ -14,10 +14,10 @@ use clap::Subcommand;
 
 use crate::failure::Failure;
 
-pub(crate) use arcs::{ArcsArgs, ArcsRequest, fit_arcs_text};
-pub(crate) use circle::{CircleArgs, fit_circle_text};
-pub(crate) use image::demo as fit_image_demo;
-pub(crate) use points::{ScaleArgs, parse as parse_points};
+pub(crate) use arcs::{ArcsArgs, ArcsRequest, Sections, fit_arcs_parsed, fit_arcs_text};
+pub(crate) use circle::{CircleArgs, fit_circle_parsed, fit_circle_text};
+pub(crate) use image::{BreakAtArg, ImageArgs, demo as fit_image_demo, measure as measure_image};
+pub(crate) use points::{Points, ScaleArgs, parse as parse_points};
 
 /// The `fit` subcommands.
 #[derive(Debug, Subcommand)]

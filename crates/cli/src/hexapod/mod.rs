@@ -27,6 +27,7 @@ pub(crate) use calibrate::{
 pub(crate) use input::{FrameArg, FrameArgs, geometry_from_ron, geometry_to_ron};
 pub(crate) use moves::plan as plan_move;
 pub(crate) use residual_plot::residual_svg;
+pub(crate) use validate::validate_report;
 pub(crate) use workspace::workspace_svg;
 
 /// The `hexapod` subcommands.
