@@ -57,8 +57,10 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// `../shared` beside the project, or the folder `MICROKIN_SHARED` names (a missing folder
+/// there shows the real-data sections being skipped).
 fn shared_dir() -> PathBuf {
-    repo().join("../shared")
+    std::env::var_os("MICROKIN_SHARED").map_or_else(|| repo().join("../shared"), PathBuf::from)
 }
 
 fn guide() -> String {
@@ -495,6 +497,22 @@ fn pictures_are_plain_svg_and_every_figure_exists() {
                 "docs/img/{name}: font family `{family}` does not end with a generic family"
             );
         }
+    }
+    // the README's gallery: pictures the guide writes without ../shared, so CI checks them
+    let steps = steps(&guide());
+    let own = pictures(&steps.iter().filter(|s| !s.shared).collect::<Vec<_>>());
+    let readme = std::fs::read_to_string(repo().join("README.md")).unwrap();
+    let gallery: Vec<&str> = readme
+        .split("](docs/img/")
+        .skip(1)
+        .map(|rest| &rest[..rest.find(')').unwrap()])
+        .collect();
+    assert!(gallery.len() >= 5, "the README's gallery has {} pictures", gallery.len());
+    for name in gallery {
+        assert!(
+            own.iter().any(|n| n == name),
+            "README.md shows docs/img/{name}, which no guide command writes without ../shared"
+        );
     }
     for (file, prefix) in [("docs/course.md", "img/"), ("README.md", "docs/img/")] {
         let text = std::fs::read_to_string(repo().join(file)).unwrap();
