@@ -23,7 +23,7 @@
 //! `guide_runs_with_shared_data` runs the whole guide when `../shared` is present (and says
 //! it skipped otherwise). `MICROKIN_BLESS_GALLERY=1` (what `scripts/gallery.sh` sets) copies
 //! the regenerated pictures into `docs/img/` instead of comparing them.
-#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -93,7 +93,10 @@ fn fences(markdown: &str) -> Vec<Fence> {
             section.push('\n');
         }
     }
-    assert!(open.is_none(), "docs/course.md: a fenced block is not closed");
+    assert!(
+        open.is_none(),
+        "docs/course.md: a fenced block is not closed"
+    );
     fences
 }
 
@@ -161,10 +164,8 @@ struct Sandbox {
 
 impl Sandbox {
     fn new(name: &str, with_shared: bool) -> Self {
-        let root = std::env::temp_dir().join(format!(
-            "microkin-guide-{name}-{}",
-            std::process::id()
-        ));
+        let root =
+            std::env::temp_dir().join(format!("microkin-guide-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
         std::fs::create_dir_all(root.join("repo/docs/img")).unwrap();
         symlink(&repo().join("fixtures"), &root.join("repo/fixtures"));
@@ -365,7 +366,8 @@ fn json_subset(e: &serde_json::Value, a: &serde_json::Value, path: String) -> Re
     match (e, a) {
         (Value::Object(e), Value::Object(a)) => e.iter().try_for_each(|(k, v)| {
             let path = format!("{path}.{k}");
-            a.get(k).map_or(Err(path.clone()), |w| json_subset(v, w, path))
+            a.get(k)
+                .map_or(Err(path.clone()), |w| json_subset(v, w, path))
         }),
         (Value::Array(e), Value::Array(a)) if e.len() == a.len() => e
             .iter()
@@ -507,7 +509,11 @@ fn pictures_are_plain_svg_and_every_figure_exists() {
         .skip(1)
         .map(|rest| &rest[..rest.find(')').unwrap()])
         .collect();
-    assert!(gallery.len() >= 5, "the README's gallery has {} pictures", gallery.len());
+    assert!(
+        gallery.len() >= 5,
+        "the README's gallery has {} pictures",
+        gallery.len()
+    );
     for name in gallery {
         assert!(
             own.iter().any(|n| n == name),
@@ -530,25 +536,38 @@ fn pictures_are_plain_svg_and_every_figure_exists() {
 
 #[test]
 fn excerpt_numbers_match_to_the_digits_shown() {
-    assert!(line_matches("tip (0.01415, -0.0004448)", "tip (0.0141545, -0.000444822)"));
-    assert!(!line_matches("tip (0.01416, -0.0004448)", "tip (0.0141545, -0.000444822)"));
+    assert!(line_matches(
+        "tip (0.01415, -0.0004448)",
+        "tip (0.0141545, -0.000444822)"
+    ));
+    assert!(!line_matches(
+        "tip (0.01416, -0.0004448)",
+        "tip (0.0141545, -0.000444822)"
+    ));
     assert!(!line_matches("tip (0.01415)", "tip [0.01415]"));
     assert!(line_matches("κ −1.2e-3 /px", "κ -0.0012 /px"));
     assert!(line_matches("1.5e-5", "1.46e-5"));
     assert!(!line_matches("1.5e-5", "1.56e-5"));
-    assert!(line_matches("  0 0–35   -0.00083825", "0    0–35 -0.00083825"));
+    assert!(line_matches(
+        "  0 0–35   -0.00083825",
+        "0    0–35 -0.00083825"
+    ));
     assert!(!line_matches("leg 1", "leg 2"));
-    assert_eq!(half_unit("0.0012"), 0.5e-4);
-    assert!(json_subset(
-        &serde_json::json!({"a": [1.25, 2.0]}),
-        &serde_json::json!({"a": [1.2549, 2.0], "b": 3}),
-        String::new()
-    )
-    .is_ok());
-    assert!(json_subset(
-        &serde_json::json!({"a": [1.25]}),
-        &serde_json::json!({"a": [1.256]}),
-        String::new()
-    )
-    .is_err());
+    assert!((half_unit("0.0012") - 0.5e-4).abs() < 1e-18);
+    assert!(
+        json_subset(
+            &serde_json::json!({"a": [1.25, 2.0]}),
+            &serde_json::json!({"a": [1.2549, 2.0], "b": 3}),
+            String::new()
+        )
+        .is_ok()
+    );
+    assert!(
+        json_subset(
+            &serde_json::json!({"a": [1.25]}),
+            &serde_json::json!({"a": [1.256]}),
+            String::new()
+        )
+        .is_err()
+    );
 }
