@@ -500,8 +500,17 @@ fn pictures_are_plain_svg_and_every_figure_exists() {
             );
         }
     }
-    // the README's gallery: pictures the guide writes without ../shared, so CI checks them
+    // no stale picture: every committed one is written by a command of the guide
     let steps = steps(&guide());
+    let written = pictures(&steps.iter().collect::<Vec<_>>());
+    for entry in std::fs::read_dir(&committed).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(
+            written.contains(&name),
+            "docs/img/{name} is written by no command of docs/course.md: remove it"
+        );
+    }
+    // the README's gallery: pictures the guide writes without ../shared, so CI checks them
     let own = pictures(&steps.iter().filter(|s| !s.shared).collect::<Vec<_>>());
     let readme = std::fs::read_to_string(repo().join("README.md")).unwrap();
     let gallery: Vec<&str> = readme
