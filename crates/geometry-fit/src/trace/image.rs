@@ -1,6 +1,6 @@
 //! Pixel buffers: row-major `f32` images, filled by the caller (the library reads no files).
 
-use super::TraceError;
+use crate::FitError;
 
 /// A single-channel image: `width × height` values, row-major (index `y·width + x`).
 #[derive(Debug, Clone, PartialEq)]
@@ -28,9 +28,9 @@ impl GrayImage {
     /// assert_eq!(img.get(1, 0), 1.0);
     /// assert!(GrayImage::from_vec(2, 2, vec![0.0]).is_err());
     /// ```
-    pub fn from_vec(width: usize, height: usize, data: Vec<f32>) -> Result<Self, TraceError> {
+    pub fn from_vec(width: usize, height: usize, data: Vec<f32>) -> Result<Self, FitError> {
         if data.len() != width * height {
-            return Err(TraceError::BufferSize {
+            return Err(FitError::BufferSize {
                 width,
                 height,
                 len: data.len(),
@@ -116,9 +116,9 @@ pub struct ColorImage {
 
 impl ColorImage {
     /// Wraps row-major RGB values (any range; [0, 1] is the convention).
-    pub fn from_vec(width: usize, height: usize, data: Vec<[f32; 3]>) -> Result<Self, TraceError> {
+    pub fn from_vec(width: usize, height: usize, data: Vec<[f32; 3]>) -> Result<Self, FitError> {
         if data.len() != width * height {
-            return Err(TraceError::BufferSize {
+            return Err(FitError::BufferSize {
                 width,
                 height,
                 len: data.len(),
@@ -138,9 +138,9 @@ impl ColorImage {
     /// let img = ColorImage::from_rgb8(1, 1, &[255, 0, 51]).unwrap();
     /// assert_eq!(img.data()[0], [1.0, 0.0, 0.2]);
     /// ```
-    pub fn from_rgb8(width: usize, height: usize, bytes: &[u8]) -> Result<Self, TraceError> {
+    pub fn from_rgb8(width: usize, height: usize, bytes: &[u8]) -> Result<Self, FitError> {
         if bytes.len() != 3 * width * height {
-            return Err(TraceError::BufferSize {
+            return Err(FitError::BufferSize {
                 width,
                 height,
                 len: bytes.len() / 3,
@@ -155,6 +155,38 @@ impl ColorImage {
             height,
             data,
         })
+    }
+
+    /// A buffer the library built with the right length.
+    pub(super) fn from_parts(width: usize, height: usize, data: Vec<[f32; 3]>) -> Self {
+        debug_assert_eq!(data.len(), width * height);
+        Self {
+            width,
+            height,
+            data,
+        }
+    }
+
+    /// Bilinear interpolation of the three channels at (x, y); `None` outside the
+    /// pixel-centre hull.
+    pub fn sample(&self, x: f64, y: f64) -> Option<[f32; 3]> {
+        let (w, h) = (self.width, self.height);
+        if !(x >= 0.0 && y >= 0.0 && x <= (w as f64 - 1.0) && y <= (h as f64 - 1.0)) {
+            return None;
+        }
+        let x0 = (x.floor() as usize).min(w.saturating_sub(2));
+        let y0 = (y.floor() as usize).min(h.saturating_sub(2));
+        let x1 = (x0 + 1).min(w - 1);
+        let y1 = (y0 + 1).min(h - 1);
+        let fx = (x - x0 as f64) as f32;
+        let fy = (y - y0 as f64) as f32;
+        let at = |xx: usize, yy: usize| self.data[yy * w + xx];
+        let (a, b, c, d) = (at(x0, y0), at(x1, y0), at(x0, y1), at(x1, y1));
+        Some([0, 1, 2].map(|k| {
+            let top = a[k] * (1.0 - fx) + b[k] * fx;
+            let bottom = c[k] * (1.0 - fx) + d[k] * fx;
+            top * (1.0 - fy) + bottom * fy
+        }))
     }
 
     /// A grey image seen as colour (all three channels equal).
