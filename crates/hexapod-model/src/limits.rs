@@ -30,6 +30,11 @@ use crate::pose::{Pose, angles_of, wrap_degrees};
 /// The names of the six pose coordinates, in order.
 pub const AXES: [&str; 6] = ["tx", "ty", "tz", "rx", "ry", "rz"];
 
+/// Rounding allowed at a travel limit (length units or degrees): a pose commanded exactly
+/// at a limit comes back from its rotation matrix up to ~1e-13 beyond it (15° reads as
+/// 15.000000000000002), far inside any stage's resolution.
+pub(crate) const TRAVEL_ROUNDING: f64 = 1e-9;
+
 /// Per-axis travel from home, `[min, max]` of each pose coordinate minus home's (length
 /// units, degrees); an absent axis is not limited.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -340,9 +345,9 @@ impl Geometry {
             for (k, range) in travel.axes().iter().enumerate() {
                 let Some((min, max)) = *range else { continue };
                 let v = state.travel[k];
-                if v < min {
+                if v.is_nan() || v < min - TRAVEL_ROUNDING {
                     report(LimitKind::TravelMin, Subject::Axis(k), v, min);
-                } else {
+                } else if v > max + TRAVEL_ROUNDING {
                     report(LimitKind::TravelMax, Subject::Axis(k), v, max);
                 }
             }

@@ -317,3 +317,34 @@ fn reading_rates_match_finite_differences_along_a_path_with_a_pivot() {
         }
     }
 }
+
+/// A pose commanded exactly at every travel limit is valid: the angles recovered from its
+/// rotation matrix (15° as 15.000000000000002) are not called beyond the limit.
+#[test]
+fn a_pose_exactly_at_its_travel_limits_is_valid() {
+    let geometry = SymmetricLayout::bora_like()
+        .build()
+        .unwrap()
+        .with_travel(Some(Travel {
+            rx: Some((-10.0, 10.0)),
+            ry: Some((-10.0, 10.0)),
+            rz: Some((-15.0, 15.0)),
+            ..Travel::default()
+        }))
+        .unwrap();
+    let home = geometry.home();
+    for rz in [-15.0, 15.0] {
+        let pose = Pose::new(home.tx, home.ty, home.tz, home.rx, home.ry, home.rz + rz);
+        let violations = geometry.check_with(&pose.to_isometry(), None);
+        assert!(violations.is_empty(), "rz {rz}: {violations:?}");
+    }
+    let beyond = Pose::new(
+        home.tx,
+        home.ty,
+        home.tz,
+        home.rx,
+        home.ry,
+        home.rz + 15.001,
+    );
+    assert!(!geometry.check_with(&beyond.to_isometry(), None).is_empty());
+}
