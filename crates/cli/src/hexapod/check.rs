@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::input::{FrameArgs, leg_diameter, load_geometry, pose_rows};
+use crate::hexapod::input::{PoseArgs, leg_diameter, load_geometry};
 use crate::hexapod::report::{ViolationReport, limits_text, pose_text};
 use crate::printer::{self, Report, Table};
 
@@ -21,19 +21,8 @@ use crate::printer::{self, Report, Table};
 pub(crate) struct CheckArgs {
     /// Hexapod geometry (RON).
     pub(crate) geometry: PathBuf,
-    /// Pose `tx,ty,tz,rx,ry,rz` (length units, degrees) in the --frame.
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        required_unless_present = "poses",
-        conflicts_with = "poses"
-    )]
-    pub(crate) pose: Option<String>,
-    /// CSV of poses with columns tx,ty,tz,rx,ry,rz (one result per row).
-    #[arg(long)]
-    pub(crate) poses: Option<PathBuf>,
     #[command(flatten)]
-    pub(crate) frame: FrameArgs,
+    pub(crate) input: PoseArgs,
     /// Leg diameter for the clearance check (default: the geometry's `leg_diameter`).
     #[arg(long)]
     pub(crate) leg_diameter: Option<f64>,
@@ -111,22 +100,20 @@ impl Report for BatchOut {
 pub(crate) fn run(args: &CheckArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
     let d = leg_diameter(&geometry, args.leg_diameter)?;
-    if let Some(path) = &args.poses {
-        let results: Vec<CheckOut> = pose_rows(path)?
-            .iter()
-            .enumerate()
-            .map(|(k, pose)| {
-                let platform = geometry.platform_pose(args.frame.get(), &pose.to_isometry());
-                CheckOut::new(&geometry, &platform, d, Some(k + 1))
-            })
-            .collect();
-        let valid = results.iter().filter(|r| r.valid).count();
-        return printer::print_stdout(&BatchOut { valid, results }, args.output.json);
+    let mut results: Vec<CheckOut> = args
+        .input
+        .platforms(&geometry)?
+        .iter()
+        .map(|(platform, row)| CheckOut::new(&geometry, platform, d, *row))
+        .collect();
+    match results.pop() {
+        Some(report) if args.input.poses.is_none() => {
+            printer::print_stdout(&report, args.output.json)
+        }
+        last => {
+            results.extend(last);
+            let valid = results.iter().filter(|r| r.valid).count();
+            printer::print_stdout(&BatchOut { valid, results }, args.output.json)
+        }
     }
-    let text = args.pose.as_deref().unwrap_or_default();
-    let platform = args.frame.platform_pose(&geometry, "--pose", text)?;
-    printer::print_stdout(
-        &CheckOut::new(&geometry, &platform, d, None),
-        args.output.json,
-    )
 }

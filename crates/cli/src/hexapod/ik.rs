@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::input::{FrameArgs, load_geometry, pose_rows};
+use crate::hexapod::input::{PoseArgs, load_geometry};
 use crate::hexapod::report::LegsReport;
 use crate::printer::{self, Report, Table, num};
 
@@ -17,19 +17,8 @@ use crate::printer::{self, Report, Table, num};
 pub(crate) struct IkArgs {
     /// Hexapod geometry (RON).
     pub(crate) geometry: PathBuf,
-    /// Pose `tx,ty,tz,rx,ry,rz` (length units, degrees) in the --frame.
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        required_unless_present = "poses",
-        conflicts_with = "poses"
-    )]
-    pub(crate) pose: Option<String>,
-    /// CSV of poses with columns tx,ty,tz,rx,ry,rz (one result per row).
-    #[arg(long)]
-    pub(crate) poses: Option<PathBuf>,
     #[command(flatten)]
-    pub(crate) frame: FrameArgs,
+    pub(crate) input: PoseArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -73,19 +62,19 @@ impl Report for BatchReport {
 /// Runs `hexapod ik`.
 pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
-    if let Some(path) = &args.poses {
-        let results = pose_rows(path)?
-            .iter()
-            .enumerate()
-            .map(|(k, pose)| {
-                let platform = geometry.platform_pose(args.frame.get(), &pose.to_isometry());
-                LegsReport::new(&geometry.inverse(&platform), Some(k + 1))
-            })
-            .collect();
-        return printer::print_stdout(&BatchReport { results }, args.output.json);
+    let mut results: Vec<LegsReport> = args
+        .input
+        .platforms(&geometry)?
+        .iter()
+        .map(|(platform, row)| LegsReport::new(&geometry.inverse(platform), *row))
+        .collect();
+    match results.pop() {
+        Some(report) if args.input.poses.is_none() => {
+            printer::print_stdout(&report, args.output.json)
+        }
+        last => {
+            results.extend(last);
+            printer::print_stdout(&BatchReport { results }, args.output.json)
+        }
     }
-    let text = args.pose.as_deref().unwrap_or_default();
-    let pose = args.frame.platform_pose(&geometry, "--pose", text)?;
-    let report = LegsReport::new(&geometry.inverse(&pose), None);
-    printer::print_stdout(&report, args.output.json)
 }

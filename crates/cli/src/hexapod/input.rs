@@ -2,7 +2,7 @@
 //! with every check of `hexapod_model::Geometry` and written back in the same format,
 //! and the `--pose`/`--legs` options and CSV columns.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use hexapod_model::{Frame, Geometry, GeometryFile, Load, ModelError, Payload, Pose};
 use nalgebra::{Isometry3, Vector3, Vector6};
@@ -123,6 +123,51 @@ impl FrameArgs {
     /// The coordinates of platform pose `platform` in this frame.
     pub(crate) fn coordinates(&self, geometry: &Geometry, platform: &Isometry3<f64>) -> [f64; 6] {
         Pose::from_isometry(&geometry.frame_pose(self.get(), platform)).to_array()
+    }
+}
+
+/// `--pose` or `--poses`, with `--frame`: the poses of `hexapod ik` and `hexapod check`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct PoseArgs {
+    /// Pose `tx,ty,tz,rx,ry,rz` (length units, degrees) in the --frame.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        required_unless_present = "poses",
+        conflicts_with = "poses"
+    )]
+    pub(crate) pose: Option<String>,
+    /// CSV of poses with columns tx,ty,tz,rx,ry,rz (one result per row).
+    #[arg(long)]
+    pub(crate) poses: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) frame: FrameArgs,
+}
+
+/// A platform pose (base frame) with its 1-based CSV row (`None` for `--pose`).
+pub(crate) type NumberedPose = (Isometry3<f64>, Option<usize>);
+
+impl PoseArgs {
+    /// The platform poses asked for, each with its CSV row.
+    pub(crate) fn platforms(&self, geometry: &Geometry) -> Result<Vec<NumberedPose>, Failure> {
+        if let Some(path) = &self.poses {
+            let frame = self.frame.get();
+            return Ok(pose_rows(path)?
+                .iter()
+                .enumerate()
+                .map(|(k, pose)| {
+                    (
+                        geometry.platform_pose(frame, &pose.to_isometry()),
+                        Some(k + 1),
+                    )
+                })
+                .collect());
+        }
+        let text = self.pose.as_deref().unwrap_or_default();
+        Ok(vec![(
+            self.frame.platform_pose(geometry, "--pose", text)?,
+            None,
+        )])
     }
 }
 
