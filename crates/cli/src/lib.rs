@@ -16,12 +16,14 @@ mod hexapod;
 pub mod inputs;
 mod load;
 mod outputs;
-mod plot;
 mod printer;
 mod progress;
 pub mod reports;
 
 use std::process::ExitCode;
+
+/// The figure layer, shared with the Python package.
+pub(crate) use microkin_report::figure as plot;
 
 use clap::Parser;
 

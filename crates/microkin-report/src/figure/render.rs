@@ -18,7 +18,7 @@ const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
 
 impl Figure {
     /// The SVG document as text.
-    pub(crate) fn render(&self) -> String {
+    pub fn render(&self) -> String {
         let rows = self.panels.len().div_ceil(self.columns).max(1);
         let cell_w = MARGIN_LEFT + self.panel_width + MARGIN_RIGHT;
         let cell_h = MARGIN_TOP + self.panel_height + MARGIN_BOTTOM;

@@ -6,26 +6,29 @@
 mod render;
 
 /// Colours of a categorical palette (Okabe–Ito, readable by colour-blind readers).
-pub(crate) const PALETTE: [&str; 8] = [
+pub const PALETTE: [&str; 8] = [
     "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000",
 ];
 
 /// The colour of series `i` of the palette.
-pub(crate) fn colour(i: usize) -> &'static str {
+pub fn colour(i: usize) -> &'static str {
     PALETTE[i % PALETTE.len()]
 }
 
 /// How a polyline is stroked.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Stroke {
-    pub(crate) colour: &'static str,
-    pub(crate) width: f64,
-    pub(crate) dashed: bool,
+pub struct Stroke {
+    /// The colour (any SVG colour).
+    pub colour: &'static str,
+    /// The width in pixels.
+    pub width: f64,
+    /// Whether the line is dashed.
+    pub dashed: bool,
 }
 
 impl Stroke {
     /// A solid line of `width` pixels.
-    pub(crate) fn solid(colour: &'static str, width: f64) -> Self {
+    pub fn solid(colour: &'static str, width: f64) -> Self {
         Self {
             colour,
             width,
@@ -34,7 +37,7 @@ impl Stroke {
     }
 
     /// A dashed line of `width` pixels.
-    pub(crate) fn dashed(colour: &'static str, width: f64) -> Self {
+    pub fn dashed(colour: &'static str, width: f64) -> Self {
         Self {
             colour,
             width,
@@ -45,7 +48,7 @@ impl Stroke {
 
 /// The shape drawn at a marker point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Shape {
+pub enum Shape {
     /// A filled disc.
     Dot,
     /// An open ring.
@@ -56,45 +59,62 @@ pub(crate) enum Shape {
 
 /// One thing drawn in a panel, in data coordinates.
 #[derive(Debug, Clone)]
-pub(crate) enum Item {
+pub enum Item {
     /// A connected line through the points.
     Polyline {
+        /// The vertices.
         points: Vec<[f64; 2]>,
+        /// How it is stroked.
         stroke: Stroke,
+        /// Its legend entry, if any.
         label: Option<String>,
     },
     /// A marker at every point.
     Markers {
+        /// Where the markers are.
         points: Vec<[f64; 2]>,
+        /// Their shape.
         shape: Shape,
+        /// Their colour.
         colour: &'static str,
+        /// Their radius in pixels.
         size: f64,
+        /// Their legend entry, if any.
         label: Option<String>,
     },
     /// An arrow from `from` to `to`.
     Arrow {
+        /// The tail.
         from: [f64; 2],
+        /// The head.
         to: [f64; 2],
+        /// The colour.
         colour: &'static str,
     },
     /// Text anchored at a point.
     Label {
+        /// The anchor.
         at: [f64; 2],
+        /// The text.
         text: String,
+        /// The colour.
         colour: &'static str,
     },
     /// A raster picture (`href`, e.g. a `data:image/png;base64,…` URI) stretched over the
     /// data rectangle from `lo` to `hi`.
     Image {
+        /// The picture's URI.
         href: String,
+        /// The data corner at the lowest coordinates.
         lo: [f64; 2],
+        /// The opposite corner.
         hi: [f64; 2],
     },
 }
 
 /// One set of 2-D axes.
 #[derive(Debug, Clone)]
-pub(crate) struct Panel {
+pub struct Panel {
     title: String,
     x_label: String,
     y_label: String,
@@ -106,7 +126,7 @@ pub(crate) struct Panel {
 
 impl Panel {
     /// An empty panel with a title and axis labels.
-    pub(crate) fn new(title: &str, x_label: &str, y_label: &str) -> Self {
+    pub fn new(title: &str, x_label: &str, y_label: &str) -> Self {
         Self {
             title: title.to_owned(),
             x_label: x_label.to_owned(),
@@ -119,32 +139,32 @@ impl Panel {
     }
 
     /// Makes one data unit the same length on both axes.
-    pub(crate) fn equal_aspect(mut self) -> Self {
+    pub fn equal_aspect(mut self) -> Self {
         self.equal_aspect = true;
         self
     }
 
     /// Makes y grow downward (image rows), x still to the right.
-    pub(crate) fn y_down(mut self) -> Self {
+    pub fn y_down(mut self) -> Self {
         self.y_down = true;
         self
     }
 
     /// Draws no x ticks, labels or grid (for a panel whose x has no meaning, e.g. a
     /// colour bar).
-    pub(crate) fn without_x_ticks(mut self) -> Self {
+    pub fn without_x_ticks(mut self) -> Self {
         self.hide_x_ticks = true;
         self
     }
 
     /// Adds an item.
-    pub(crate) fn push(&mut self, item: Item) -> &mut Self {
+    pub fn push(&mut self, item: Item) -> &mut Self {
         self.items.push(item);
         self
     }
 
     /// Adds a polyline.
-    pub(crate) fn line(
+    pub fn line(
         &mut self,
         points: Vec<[f64; 2]>,
         stroke: Stroke,
@@ -158,7 +178,7 @@ impl Panel {
     }
 
     /// Adds markers.
-    pub(crate) fn markers(
+    pub fn markers(
         &mut self,
         points: Vec<[f64; 2]>,
         shape: Shape,
@@ -207,7 +227,7 @@ impl Panel {
 
 /// A titled figure of panels laid out in a grid.
 #[derive(Debug, Clone)]
-pub(crate) struct Figure {
+pub struct Figure {
     title: String,
     panels: Vec<Panel>,
     columns: usize,
@@ -218,7 +238,7 @@ pub(crate) struct Figure {
 
 impl Figure {
     /// An empty figure whose panels are `panel_width × panel_height` pixels each.
-    pub(crate) fn new(title: &str, columns: usize, panel_width: f64, panel_height: f64) -> Self {
+    pub fn new(title: &str, columns: usize, panel_width: f64, panel_height: f64) -> Self {
         Self {
             title: title.to_owned(),
             panels: Vec::new(),
@@ -230,13 +250,13 @@ impl Figure {
     }
 
     /// Adds a panel.
-    pub(crate) fn panel(&mut self, panel: Panel) -> &mut Self {
+    pub fn panel(&mut self, panel: Panel) -> &mut Self {
         self.panels.push(panel);
         self
     }
 
     /// Adds a caption line below the panels.
-    pub(crate) fn caption(&mut self, line: impl Into<String>) -> &mut Self {
+    pub fn caption(&mut self, line: impl Into<String>) -> &mut Self {
         self.caption.push(line.into());
         self
     }
