@@ -1,31 +1,16 @@
-//! The JSON reports of the commands whose report building still lives in this crate, on
-//! in-memory inputs: what the Python package (`crates/python`) returns for `fit_circle`,
-//! `fit_arcs`, `fit_image`, `calibrate` and `validate`. Each function runs the code the
-//! command runs and returns the [`serde_json::Value`] the command prints with `--json`
-//! (numbers bit for bit), or the command's [`Rejection`].
+//! The fit commands' reports on in-memory inputs (`fit circle`, `fit arcs`, `fit image`).
 
 use std::path::{Path, PathBuf};
 
 use geometry_fit::Method;
-use hexapod_calib::Measurement;
-use hexapod_model::Geometry;
 use nalgebra::{Point2, Point3};
 
+use super::{Report, json};
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::fit::{self, ArcsRequest, BreakAtArg, Points, ScaleArgs, Sections};
-use crate::hexapod::{self, ModelArg, ResidualArg};
 use crate::inputs::{Rejection, rejection};
 use crate::load;
-
-/// A command's JSON report and the warnings it prints on stderr.
-#[derive(Debug, Clone)]
-pub struct Report {
-    /// What `--json` prints.
-    pub json: serde_json::Value,
-    /// Each `warning: …` line, without the prefix.
-    pub warnings: Vec<String>,
-}
 
 /// Points to fit: a CSV file (columns x, y and optionally z; `scale` and `flip_y` as the
 /// commands' `--scale` and `--flip-y`) or rows of 2 or 3 coordinates named `name`.
@@ -47,11 +32,6 @@ pub enum PointsInput<'a> {
         /// The rows.
         rows: &'a [Vec<f64>],
     },
-}
-
-fn json(value: &impl serde::Serialize) -> Result<serde_json::Value, Failure> {
-    serde_json::to_value(value)
-        .map_err(|err| Failure::numerical(format!("cannot encode the report: {err}")))
 }
 
 /// The points, their scale factor and name; `minimum` points at least.
@@ -263,69 +243,4 @@ pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report, Rejectio
         })
     };
     run().map_err(rejection)
-}
-
-/// `hexapod calibrate GEOM MEAS [--robust] [--model M] [--residual R] --json`, with the
-/// calibrated geometry (`--out`). `name` is the measurements' file name for messages.
-pub fn calibrate(
-    geometry: &Geometry,
-    measurements: &[Measurement],
-    name: &str,
-    robust: bool,
-    model: &str,
-    residual: &str,
-) -> Result<(Report, Geometry), Rejection> {
-    let model = match model {
-        "classical" => ModelArg::Classical,
-        "twist" => ModelArg::Twist,
-        "auto" => ModelArg::Auto,
-        other => {
-            return Err(rejection(Failure::input(format!(
-                "model: expected \"classical\", \"twist\" or \"auto\", got {other:?}"
-            ))));
-        }
-    };
-    let residual = match residual {
-        "explicit" => ResidualArg::Explicit,
-        "implicit" => ResidualArg::Implicit,
-        other => {
-            return Err(rejection(Failure::input(format!(
-                "residual: expected \"explicit\" or \"implicit\", got {other:?}"
-            ))));
-        }
-    };
-    let run = || -> Result<(Report, Geometry), Failure> {
-        let (cal, report) = hexapod::calibrate_files(
-            geometry,
-            measurements,
-            Path::new(name),
-            robust,
-            residual,
-            model,
-        )?;
-        let calibrated = hexapod::calibrated_geometry(geometry, &cal)?;
-        Ok((
-            Report {
-                json: json(&report)?,
-                warnings: Vec::new(),
-            },
-            calibrated,
-        ))
-    };
-    run().map_err(rejection)
-}
-
-/// `hexapod validate GEOM MEAS --json`.
-pub fn validate(
-    geometry: &Geometry,
-    measurements: &[Measurement],
-    name: &str,
-) -> Result<Report, Rejection> {
-    hexapod::validate_report(geometry, measurements, Path::new(name))
-        .and_then(|report| json(&report))
-        .map(|json| Report {
-            json,
-            warnings: Vec::new(),
-        })
-        .map_err(rejection)
 }
