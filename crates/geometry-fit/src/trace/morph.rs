@@ -1,12 +1,28 @@
-//! Flat grey-scale morphology with a square structuring element, separable, by the van Herk
-//! (1992) / Gil–Werman (1993) algorithm: three comparisons per pixel whatever the size.
+//! Flat grey-scale morphology with a square structuring element of side k = 2r+1,
+//! separable: a 1-D window minimum (erosion) or maximum (dilation) along the rows, then
+//! along the columns, outside the image the identity (+∞ or −∞), so that the window is
+//! clipped to the image.
+//!
+//! Each 1-D window uses the logarithmic decomposition of a line segment (van den Boomgaard
+//! & van Balen 1992): with p the largest power of two ≤ k, the windows of 2, 4, …, p
+//! values come from pairs of half-size windows, and the window of k is the pair of the
+//! p-windows starting at i and at i + k − p. That is ⌊log₂ k⌋ + 1 comparisons per pixel
+//! (4 for k = 15), each a pass of `out[i] = op(a[i], a[i + shift])` over contiguous memory
+//! that the compiler vectorises, for rows and columns alike (the column pass shifts by
+//! whole rows and runs in blocks of rows that stay in cache). The result is exact: only
+//! comparisons, no arithmetic.
 
-/// Reusable line buffers for [`Morphology`].
+/// Reusable buffers for [`Morphology`].
 #[derive(Debug, Default)]
 pub(super) struct Morphology {
+    /// The row pass's output between r identity rows above and below.
+    padded: Vec<f32>,
+    /// One row between r identity values on each side.
     line: Vec<f32>,
-    prefix: Vec<f32>,
-    suffix: Vec<f32>,
+    /// The intermediate windows of the decomposition (ping-pong).
+    levels: [Vec<f32>; 2],
+    /// The first filter's result in an opening or closing.
+    half: Vec<f32>,
 }
 
 /// Erosion (minimum) or dilation (maximum).
@@ -17,13 +33,6 @@ pub(super) enum Op {
 }
 
 impl Op {
-    fn apply(self, a: f32, b: f32) -> f32 {
-        match self {
-            Self::Min => a.min(b),
-            Self::Max => a.max(b),
-        }
-    }
-
     fn identity(self) -> f32 {
         match self {
             Self::Min => f32::INFINITY,
@@ -32,120 +41,125 @@ impl Op {
     }
 }
 
+/// Output rows per block of the column pass: with the 2r rows around them they stay in
+/// the L2 cache for image widths of a few thousand pixels.
+const BLOCK_ROWS: usize = 32;
+
 impl Morphology {
     /// Opening (bright structures narrower than 2r+1 removed) of `img` into `out`.
     pub(super) fn open(&mut self, img: &[f32], w: usize, h: usize, r: usize, out: &mut [f32]) {
-        out.copy_from_slice(img);
-        self.filter2d(out, w, h, r, Op::Min);
-        self.filter2d(out, w, h, r, Op::Max);
+        self.twice(img, w, h, r, [Op::Min, Op::Max], out);
     }
 
     /// Closing (dark structures narrower than 2r+1 filled) of `img` into `out`.
     pub(super) fn close(&mut self, img: &[f32], w: usize, h: usize, r: usize, out: &mut [f32]) {
-        out.copy_from_slice(img);
-        self.filter2d(out, w, h, r, Op::Max);
-        self.filter2d(out, w, h, r, Op::Min);
+        self.twice(img, w, h, r, [Op::Max, Op::Min], out);
     }
 
-    fn filter2d(&mut self, data: &mut [f32], w: usize, h: usize, r: usize, op: Op) {
-        for row in data.chunks_exact_mut(w) {
-            self.load(row.iter().copied(), r, op);
-            self.run(r, op);
-            row.copy_from_slice(&self.line[..w]);
-        }
-        self.columns(data, w, h, r, op);
+    fn twice(&mut self, img: &[f32], w: usize, h: usize, r: usize, ops: [Op; 2], out: &mut [f32]) {
+        let mut half = std::mem::take(&mut self.half);
+        half.resize(img.len(), 0.0);
+        self.filter2d(img, w, h, r, ops[0], &mut half);
+        self.filter2d(&half, w, h, r, ops[1], out);
+        self.half = half;
     }
 
-    /// The column pass of van Herk's algorithm done a whole row at a time (contiguous,
-    /// vectorisable): padded row j is image row j − r, identity outside.
-    fn columns(&mut self, data: &mut [f32], w: usize, h: usize, r: usize, op: Op) {
-        let k = 2 * r + 1;
-        let m = (h + 2 * r).div_ceil(k) * k;
-        self.prefix.resize(m * w, 0.0);
-        self.suffix.resize(m * w, 0.0);
-        let id = op.identity();
-        let source = |j: usize, x: usize| {
-            if j >= r && j - r < h {
-                data[(j - r) * w + x]
-            } else {
-                id
-            }
-        };
-        for j in 0..m {
-            let (done, rest) = self.prefix.split_at_mut(j * w);
-            let row = &mut rest[..w];
-            if j % k == 0 {
-                for (x, v) in row.iter_mut().enumerate() {
-                    *v = source(j, x);
-                }
-            } else {
-                let prev = &done[(j - 1) * w..];
-                for (x, (v, &p)) in row.iter_mut().zip(prev).enumerate() {
-                    *v = op.apply(p, source(j, x));
-                }
-            }
+    /// The (2r+1)² window minimum or maximum of `src` into `out`.
+    fn filter2d(&mut self, src: &[f32], w: usize, h: usize, r: usize, op: Op, out: &mut [f32]) {
+        if w == 0 || h == 0 {
+            return;
         }
-        for j in (0..m).rev() {
-            let (head, tail) = self.suffix.split_at_mut((j + 1) * w);
-            let row = &mut head[j * w..];
-            if j % k == k - 1 {
-                for (x, v) in row.iter_mut().enumerate() {
-                    *v = source(j, x);
-                }
-            } else {
-                for (x, (v, &p)) in row.iter_mut().zip(&tail[..w]).enumerate() {
-                    *v = op.apply(p, source(j, x));
-                }
-            }
+        let (k, identity) = (2 * r + 1, op.identity());
+        self.padded.resize((h + 2 * r) * w, identity);
+        self.padded[..r * w].fill(identity);
+        self.padded[(h + r) * w..].fill(identity);
+        self.line.resize(w + 2 * r, identity);
+        self.line[..r].fill(identity);
+        self.line[r + w..].fill(identity);
+        for (row, dst) in src
+            .chunks_exact(w)
+            .zip(self.padded[r * w..(h + r) * w].chunks_exact_mut(w))
+        {
+            self.line[r..r + w].copy_from_slice(row);
+            window(&self.line, k, 1, op, &mut self.levels, dst);
         }
-        for (i, out) in data.chunks_exact_mut(w).enumerate() {
-            let s = &self.suffix[i * w..(i + 1) * w];
-            let p = &self.prefix[(i + 2 * r) * w..(i + 2 * r + 1) * w];
-            for ((o, &a), &b) in out.iter_mut().zip(s).zip(p) {
-                *o = op.apply(a, b);
-            }
+        for (b, dst) in out.chunks_mut(BLOCK_ROWS * w).enumerate() {
+            let first = b * BLOCK_ROWS * w;
+            let rows = &self.padded[first..first + dst.len() + 2 * r * w];
+            window(rows, k, w, op, &mut self.levels, dst);
         }
     }
+}
 
-    /// Pads the line with r identity values on each side, rounded up to whole blocks.
-    fn load(&mut self, values: impl ExactSizeIterator<Item = f32>, r: usize, op: Op) {
-        let k = 2 * r + 1;
-        let m = (values.len() + 2 * r).div_ceil(k) * k;
-        self.line.clear();
-        self.line.resize(r, op.identity());
-        self.line.extend(values);
-        self.line.resize(m, op.identity());
-        self.prefix.resize(m, 0.0);
-        self.suffix.resize(m, 0.0);
+/// [`window_by`] with the minimum or the maximum.
+fn window(
+    src: &[f32],
+    k: usize,
+    stride: usize,
+    op: Op,
+    levels: &mut [Vec<f32>; 2],
+    out: &mut [f32],
+) {
+    match op {
+        Op::Min => window_by(src, k, stride, f32::min, levels, out),
+        Op::Max => window_by(src, k, stride, f32::max, levels, out),
     }
+}
 
-    /// Window [i, i+2r] of the padded line → line[i] (the original pixel i's window).
-    fn run(&mut self, r: usize, op: Op) {
-        let k = 2 * r + 1;
-        let m = self.line.len();
-        for j in 0..m {
-            self.prefix[j] = if j % k == 0 {
-                self.line[j]
-            } else {
-                op.apply(self.prefix[j - 1], self.line[j])
-            };
+/// `out[i] = op over src[i + m·stride], m = 0 … k−1`, for every `i < out.len()`
+/// (`src.len() ≥ out.len() + (k − 1)·stride`), by the logarithmic decomposition.
+fn window_by(
+    src: &[f32],
+    k: usize,
+    stride: usize,
+    op: impl Fn(f32, f32) -> f32 + Copy,
+    levels: &mut [Vec<f32>; 2],
+    out: &mut [f32],
+) {
+    let n = out.len();
+    let [a, b] = levels;
+    // `width`: the window size held in `a` (1: still `src`)
+    let mut width = 1;
+    while 2 * width <= k {
+        let len = n + (k - 2 * width) * stride;
+        let shift = width * stride;
+        if a.len() < len + shift {
+            a.resize(len + shift, 0.0);
         }
-        for j in (0..m).rev() {
-            self.suffix[j] = if j % k == k - 1 {
-                self.line[j]
-            } else {
-                op.apply(self.suffix[j + 1], self.line[j])
-            };
+        if b.len() < len + shift {
+            b.resize(len + shift, 0.0);
         }
-        for i in 0..m - 2 * r {
-            self.line[i] = op.apply(self.suffix[i], self.prefix[i + 2 * r]);
+        if width == 1 {
+            pairs(&src[..len + shift], shift, op, &mut a[..len]);
+        } else {
+            pairs(&a[..len + shift], shift, op, &mut b[..len]);
+            std::mem::swap(a, b);
         }
+        width *= 2;
+    }
+    let shift = (k - width) * stride;
+    let last = if width == 1 { src } else { &a[..] };
+    pairs(&last[..n + shift], shift, op, out);
+}
+
+/// `out[i] = op(src[i], src[i + shift])`.
+#[inline]
+fn pairs(src: &[f32], shift: usize, op: impl Fn(f32, f32) -> f32, out: &mut [f32]) {
+    for ((o, &x), &y) in out.iter_mut().zip(src).zip(&src[shift..]) {
+        *o = op(x, y);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn apply(op: Op, a: f32, b: f32) -> f32 {
+        match op {
+            Op::Min => a.min(b),
+            Op::Max => a.max(b),
+        }
+    }
 
     fn brute(img: &[f32], w: usize, h: usize, r: usize, op: Op) -> Vec<f32> {
         let mut out = vec![0.0; w * h];
@@ -154,7 +168,7 @@ mod tests {
                 let mut acc = op.identity();
                 for yy in y.saturating_sub(r)..(y + r + 1).min(h) {
                     for xx in x.saturating_sub(r)..(x + r + 1).min(w) {
-                        acc = op.apply(acc, img[yy * w + xx]);
+                        acc = apply(op, acc, img[yy * w + xx]);
                     }
                 }
                 out[y * w + x] = acc;
@@ -165,23 +179,49 @@ mod tests {
 
     #[test]
     fn separable_filter_matches_brute_force() {
-        let (w, h) = (13, 9);
+        // sizes around the column blocks and elements wider than the image
         let mut s = 12345_u64;
-        let img: Vec<f32> = (0..w * h)
-            .map(|_| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (s >> 40) as f32
-            })
-            .collect();
         let mut m = Morphology::default();
-        for r in [1, 2, 4, 7] {
-            for op in [Op::Min, Op::Max] {
-                let mut data = img.clone();
-                m.filter2d(&mut data, w, h, r, op);
-                assert_eq!(data, brute(&img, w, h, r, op), "r = {r}, {op:?}");
+        for (w, h) in [(13, 9), (7, 70), (40, 33), (1, 5), (5, 1)] {
+            let img: Vec<f32> = (0..w * h)
+                .map(|_| {
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    (s >> 40) as f32
+                })
+                .collect();
+            for r in [1, 2, 3, 4, 7, 12] {
+                for op in [Op::Min, Op::Max] {
+                    let mut out = vec![0.0; w * h];
+                    m.filter2d(&img, w, h, r, op, &mut out);
+                    assert_eq!(out, brute(&img, w, h, r, op), "{w}×{h}, r = {r}, {op:?}");
+                }
             }
         }
+    }
+
+    #[test]
+    fn opening_removes_narrow_bright_bars_and_keeps_wide_ones() {
+        // a 3-px and a 9-px bright vertical bar; a 7×7 element (r = 3)
+        let (w, h) = (30, 12);
+        let img: Vec<f32> = (0..w * h)
+            .map(|i| match i % w {
+                4..=6 | 15..=23 => 1.0,
+                _ => 0.0,
+            })
+            .collect();
+        let mut out = vec![0.0; w * h];
+        Morphology::default().open(&img, w, h, 3, &mut out);
+        for y in 0..h {
+            let row = &out[y * w..(y + 1) * w];
+            assert!(row[..12].iter().all(|&v| v == 0.0), "{row:?}");
+            assert_eq!(&row[15..=23], &[1.0; 9]);
+        }
+        let mut closed = vec![0.0; w * h];
+        let inverse: Vec<f32> = img.iter().map(|v| 1.0 - v).collect();
+        Morphology::default().close(&inverse, w, h, 3, &mut closed);
+        // closing is the dual of opening
+        assert!(closed.iter().zip(&out).all(|(c, o)| *c == 1.0 - o));
     }
 }
