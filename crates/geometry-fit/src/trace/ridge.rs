@@ -123,18 +123,14 @@ pub fn ridge_scales(min_width: f64, max_width: f64) -> Vec<f64> {
 pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
     let (w, h) = (feature.width(), feature.height());
     let n = w * h;
-    let mut map = RidgeMap {
-        width: w,
-        height: h,
-        response: vec![0.0; n],
-        normal: vec![[0.0, 1.0]; n],
-        anisotropy: vec![1.0; n],
-        scale: vec![scales.first().copied().unwrap_or(1.0) as f32; n],
-    };
+    let mut response = vec![0.0_f32; n];
+    // the Hessian [Lxx, Lxy, Lyy] and the scale of each pixel's largest response
+    let mut best = vec![[0.0_f32; 3]; n];
+    let mut scale = vec![scales.first().copied().unwrap_or(1.0) as f32; n];
     // the scales as a cascade: L_σ = G_√(σ² − σ′²) * L_σ′ (the Gaussian semigroup)
     let mut smooth = feature.data().to_vec();
     let mut rows = vec![0.0_f32; n];
-    let mut hess = [vec![0.0_f32; n], vec![0.0_f32; n], vec![0.0_f32; n]];
+    let mut row = RowHessian::new(w);
     let mut reached = 0.0_f64;
     for &sigma in scales {
         let step = (sigma * sigma - reached * reached).max(0.0).sqrt();
@@ -144,34 +140,93 @@ pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
             convolve_cols(&rows, w, h, &g, &mut smooth);
             reached = reached.max(sigma);
         }
-        hessian(&smooth, w, h, &mut hess);
         let norm = (sigma * sigma) as f32;
-        let [hxx, hxy, hyy] = &hess;
-        for (i, ((&a, &b), &c)) in hxx.iter().zip(hxy).zip(hyy).enumerate() {
-            let mean = 0.5 * (a + c);
-            let rad = (0.25 * (a - c) * (a - c) + b * b).sqrt();
-            let (l1, l2) = (mean - rad, mean + rad);
-            let r = norm * (-l1).max(0.0);
-            if r > map.response[i] {
-                map.response[i] = r;
-                // eigenvector of l1: (b, l1 − a) or (l1 − c, b), the better conditioned
-                let (u, v) = if (l1 - a).abs() > (l1 - c).abs() {
-                    (b, l1 - a)
-                } else {
-                    (l1 - c, b)
-                };
-                let len = (u * u + v * v).sqrt();
-                map.normal[i] = if len > 0.0 {
-                    [u / len, v / len]
-                } else {
-                    [0.0, 1.0]
-                };
-                map.anisotropy[i] = (l2.abs() / l1.abs()).min(1.0);
-                map.scale[i] = sigma as f32;
+        for y in 0..h {
+            row.compute(&smooth, w, h, y, norm);
+            let at = y * w..(y + 1) * w;
+            for (x, ((r, b), s)) in response[at.clone()]
+                .iter_mut()
+                .zip(&mut best[at.clone()])
+                .zip(&mut scale[at])
+                .enumerate()
+            {
+                if row.response[x] > *r {
+                    *r = row.response[x];
+                    *b = [row.xx[x], row.xy[x], row.yy[x]];
+                    *s = sigma as f32;
+                }
             }
         }
     }
-    map
+    // the normal and anisotropy at the selected scale; none where nothing responded
+    let mut normal = vec![[0.0, 1.0]; n];
+    let mut anisotropy = vec![1.0; n];
+    for (i, &[a, b, c]) in best.iter().enumerate().filter(|(i, _)| response[*i] > 0.0) {
+        let (l1, l2) = eigenvalues(a, b, c);
+        // eigenvector of l1: (b, l1 − a) or (l1 − c, b), the better conditioned
+        let (u, v) = if (l1 - a).abs() > (l1 - c).abs() {
+            (b, l1 - a)
+        } else {
+            (l1 - c, b)
+        };
+        let len = (u * u + v * v).sqrt();
+        normal[i] = if len > 0.0 {
+            [u / len, v / len]
+        } else {
+            [0.0, 1.0]
+        };
+        anisotropy[i] = (l2.abs() / l1.abs()).min(1.0);
+    }
+    RidgeMap {
+        width: w,
+        height: h,
+        response,
+        normal,
+        anisotropy,
+        scale,
+    }
+}
+
+/// The eigenvalues λ₁ ≤ λ₂ of [[a, b], [b, c]].
+#[inline]
+fn eigenvalues(a: f32, b: f32, c: f32) -> (f32, f32) {
+    let mean = 0.5 * (a + c);
+    let rad = (0.25 * (a - c) * (a - c) + b * b).sqrt();
+    (mean - rad, mean + rad)
+}
+
+/// One row's Hessian and response at one scale.
+struct RowHessian {
+    xx: Vec<f32>,
+    xy: Vec<f32>,
+    yy: Vec<f32>,
+    response: Vec<f32>,
+}
+
+impl RowHessian {
+    fn new(w: usize) -> Self {
+        Self {
+            xx: vec![0.0; w],
+            xy: vec![0.0; w],
+            yy: vec![0.0; w],
+            response: vec![0.0; w],
+        }
+    }
+
+    /// Row `y` of the smoothed image `s`: its Hessian ([`hessian_row`]) and the response
+    /// `norm·max(0, −λ₁)`.
+    fn compute(&mut self, s: &[f32], w: usize, h: usize, y: usize, norm: f32) {
+        hessian_row(s, w, h, y, [&mut self.xx, &mut self.xy, &mut self.yy]);
+        for (((r, &a), &b), &c) in self
+            .response
+            .iter_mut()
+            .zip(&self.xx)
+            .zip(&self.xy)
+            .zip(&self.yy)
+        {
+            *r = norm * (-eigenvalues(a, b, c).0).max(0.0);
+        }
+    }
 }
 
 /// The sampled Gaussian of standard deviation σ, radius ⌈3.5σ⌉, normalised to sum 1.
@@ -184,68 +239,68 @@ pub(super) fn gaussian(sigma: f64) -> Vec<f32> {
     g.iter().map(|v| (v / total) as f32).collect()
 }
 
-/// Central second differences of a smoothed image (replicated borders): Lxx, Lxy, Lyy.
-/// Exact for quadratics; on an image smoothed at σ they differ from the Gaussian-derivative
-/// Hessian by O(1/σ²) (≈ ∂⁴/12), the same in every direction up to that order.
-fn hessian(s: &[f32], w: usize, h: usize, out: &mut [Vec<f32>; 3]) {
-    let [hxx, hxy, hyy] = out;
+/// Row `y` of the central second differences of a smoothed image (replicated borders):
+/// Lxx, Lxy, Lyy. Exact for quadratics; on an image smoothed at σ they differ from the
+/// Gaussian-derivative Hessian by O(1/σ²) (≈ ∂⁴/12), the same in every direction up to
+/// that order.
+fn hessian_row(s: &[f32], w: usize, h: usize, y: usize, out: [&mut [f32]; 3]) {
+    let [dxx, dxy, dyy] = out;
     if w == 0 {
         return;
     }
-    for y in 0..h {
-        let (ym, yp) = (y.saturating_sub(1), (y + 1).min(h - 1));
-        let (rm, r0, rp) = (
-            &s[ym * w..ym * w + w],
-            &s[y * w..y * w + w],
-            &s[yp * w..yp * w + w],
-        );
-        let (dxx, dxy, dyy) = (
-            &mut hxx[y * w..y * w + w],
-            &mut hxy[y * w..y * w + w],
-            &mut hyy[y * w..y * w + w],
-        );
-        for x in 0..w {
-            dyy[x] = rp[x] - 2.0 * r0[x] + rm[x];
+    let (ym, yp) = (y.saturating_sub(1), (y + 1).min(h - 1));
+    let (rm, r0, rp) = (
+        &s[ym * w..ym * w + w],
+        &s[y * w..y * w + w],
+        &s[yp * w..yp * w + w],
+    );
+    for (((d, &p), &c), &m) in dyy.iter_mut().zip(rp).zip(r0).zip(rm) {
+        *d = p - 2.0 * c + m;
+    }
+    if w >= 3 {
+        // interior columns, vectorisable
+        for (x, (o, q)) in dxx[1..w - 1].iter_mut().zip(&mut dxy[1..w - 1]).enumerate() {
+            *o = r0[x + 2] - 2.0 * r0[x + 1] + r0[x];
+            *q = 0.25 * (rp[x + 2] - rp[x] - rm[x + 2] + rm[x]);
         }
-        if w >= 3 {
-            // interior columns, vectorisable
-            for (x, (o, q)) in dxx[1..w - 1].iter_mut().zip(&mut dxy[1..w - 1]).enumerate() {
-                *o = r0[x + 2] - 2.0 * r0[x + 1] + r0[x];
-                *q = 0.25 * (rp[x + 2] - rp[x] - rm[x + 2] + rm[x]);
-            }
-        }
-        for x in [0, w - 1] {
-            let (xm, xp) = (x.saturating_sub(1), (x + 1).min(w - 1));
-            dxx[x] = r0[xp] - 2.0 * r0[x] + r0[xm];
-            dxy[x] = 0.25 * (rp[xp] - rp[xm] - rm[xp] + rm[xm]);
-        }
+    }
+    for x in [0, w - 1] {
+        let (xm, xp) = (x.saturating_sub(1), (x + 1).min(w - 1));
+        dxx[x] = r0[xp] - 2.0 * r0[x] + r0[xm];
+        dxy[x] = 0.25 * (rp[xp] - rp[xm] - rm[xp] + rm[xm]);
     }
 }
 
-/// out(x, y) = Σ_j k(j)·f(x − j, y), borders replicated; k has odd length 2r+1.
+/// Pixels per block of the convolutions: the block's sums stay in registers over all the
+/// taps (four SSE registers), and each tap adds in the same order as a plain loop would.
+const LANES: usize = 16;
+
+/// out(x, y) = Σ_j k(j)·f(x − j, y), borders replicated; k has odd length 2r+1. The sum
+/// runs over j = r … −r (k's index 0 … 2r) in that order.
 pub(super) fn convolve_rows(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
     let r = k.len() / 2;
-    for y in 0..h {
-        let row = &src[y * w..(y + 1) * w];
-        let dst = &mut out[y * w..(y + 1) * w];
-        dst.fill(0.0);
-        if w > 2 * r {
-            // interior: dst[x] += k[j]·row[x − (j − r)], vectorisable over x
+    if w == 0 {
+        return;
+    }
+    for (row, dst) in src.chunks_exact(w).zip(out.chunks_exact_mut(w)).take(h) {
+        // interior blocks: out[x] = Σ_jj k[jj]·row[x + r − jj]
+        let mut x = r;
+        while x + LANES + r <= w {
+            let mut acc = [0.0_f32; LANES];
             for (jj, &kj) in k.iter().enumerate() {
-                let shift = jj as isize - r as isize;
-                let lo = r;
-                let hi = w - r;
-                let s0 = (lo as isize - shift) as usize;
-                for (d, &s) in dst[lo..hi].iter_mut().zip(&row[s0..s0 + (hi - lo)]) {
-                    *d += kj * s;
+                let s = &row[x + r - jj..x + r - jj + LANES];
+                for (a, &v) in acc.iter_mut().zip(s) {
+                    *a += kj * v;
                 }
             }
+            dst[x..x + LANES].copy_from_slice(&acc);
+            x += LANES;
         }
-        let border = |x: usize| x < r || x + r >= w;
-        for x in (0..w).filter(|&x| border(x) || w <= 2 * r) {
+        // the borders and the interior's last pixels
+        for x in (0..r.min(w)).chain(x.max(r.min(w))..w) {
             let mut acc = 0.0;
             for (jj, &kj) in k.iter().enumerate() {
-                let xs = (x as isize - (jj as isize - r as isize)).clamp(0, w as isize - 1);
+                let xs = (x as isize + r as isize - jj as isize).clamp(0, w as isize - 1);
                 acc += kj * row[xs as usize];
             }
             dst[x] = acc;
@@ -253,17 +308,35 @@ pub(super) fn convolve_rows(src: &[f32], w: usize, h: usize, k: &[f32], out: &mu
     }
 }
 
-/// out(x, y) = Σ_j k(j)·f(x, y − j), borders replicated, as row-wise axpy.
+/// out(x, y) = Σ_j k(j)·f(x, y − j), borders replicated; the sum in the order of
+/// [`convolve_rows`], over blocks of a row.
 pub(super) fn convolve_cols(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
     let r = k.len() / 2;
-    for y in 0..h {
-        let dst = &mut out[y * w..(y + 1) * w];
-        dst.fill(0.0);
-        for (jj, &kj) in k.iter().enumerate() {
-            let ys = (y as isize - (jj as isize - r as isize)).clamp(0, h as isize - 1) as usize;
-            for (d, &s) in dst.iter_mut().zip(&src[ys * w..(ys + 1) * w]) {
-                *d += kj * s;
+    let mut taps: Vec<&[f32]> = Vec::with_capacity(k.len());
+    for (y, dst) in out.chunks_exact_mut(w.max(1)).enumerate().take(h) {
+        // the source row of each tap
+        taps.clear();
+        taps.extend((0..k.len()).map(|jj| {
+            let ys = (y as isize + r as isize - jj as isize).clamp(0, h as isize - 1) as usize;
+            &src[ys * w..(ys + 1) * w]
+        }));
+        let mut x = 0;
+        while x + LANES <= w {
+            let mut acc = [0.0_f32; LANES];
+            for (&kj, row) in k.iter().zip(&taps) {
+                for (a, &v) in acc.iter_mut().zip(&row[x..x + LANES]) {
+                    *a += kj * v;
+                }
             }
+            dst[x..x + LANES].copy_from_slice(&acc);
+            x += LANES;
+        }
+        for (x, d) in dst.iter_mut().enumerate().skip(x) {
+            let mut acc = 0.0;
+            for (&kj, row) in k.iter().zip(&taps) {
+                acc += kj * row[x];
+            }
+            *d = acc;
         }
     }
 }
@@ -288,12 +361,12 @@ mod tests {
         let (mut rows, mut smooth) = (vec![0.0; w * h], vec![0.0; w * h]);
         convolve_rows(&f, w, h, &g, &mut rows);
         convolve_cols(&rows, w, h, &g, &mut smooth);
-        let mut hess = [vec![0.0; w * h], vec![0.0; w * h], vec![0.0; w * h]];
-        hessian(&smooth, w, h, &mut hess);
-        let c = 20 * w + 20;
-        assert!((hess[0][c] - 0.6).abs() < 1e-3, "{}", hess[0][c]);
-        assert!((hess[1][c] + 2.0).abs() < 1e-3, "{}", hess[1][c]);
-        assert!((hess[2][c] - 1.4).abs() < 1e-3, "{}", hess[2][c]);
+        let mut row = RowHessian::new(w);
+        row.compute(&smooth, w, h, 20, 1.0);
+        let c = 20;
+        assert!((row.xx[c] - 0.6).abs() < 1e-3, "{}", row.xx[c]);
+        assert!((row.xy[c] + 2.0).abs() < 1e-3, "{}", row.xy[c]);
+        assert!((row.yy[c] - 1.4).abs() < 1e-3, "{}", row.yy[c]);
     }
 
     #[test]
