@@ -1,10 +1,18 @@
-//! Minimal-cost path over the ridge response (Dijkstra 1959 on the 8-connected pixel grid).
+//! Minimal-cost path over the ridge response on the 8-connected pixel grid: Dijkstra (1959)
+//! guided toward the goal, i.e. A* (Hart, Nilsson & Raphael 1968).
 //!
 //! Each pixel costs c = 1/(ε + r/r_ref) per unit length, with r the ridge response and
 //! r_ref its 99.9th percentile over the image (so the cost does not depend on contrast);
 //! a step between neighbours p, q costs |p − q|·(c_p + c_q)/2. Along a clear ridge the cost
-//! is ≈ 1 per pixel, across background ≈ 1/ε. All buffers are allocated once per
-//! [`MinimalPath`] and reused for every leg.
+//! is ≈ 1 per pixel, across background ≈ 1/ε.
+//!
+//! The search orders pixels by g + h, g the cost so far and h = c_min·|q − goal|, c_min the
+//! smallest pixel cost: no step costs less than c_min per unit length, so h never
+//! overestimates what is left and never drops by more than a step costs (admissible and
+//! consistent), and the path found is a minimal one, as Dijkstra's, after visiting only the
+//! pixels whose g + h is below the path's cost instead of all those whose g is. All
+//! buffers are allocated once per [`MinimalPath`] and reused for every leg; only the pixels
+//! a leg reached are reset for the next.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -21,13 +29,20 @@ pub struct MinimalPath {
     width: usize,
     height: usize,
     cost: Vec<f32>,
+    /// The smallest pixel cost: the heuristic's cost per unit length.
+    min_cost: f32,
     dist: Vec<f32>,
     prev: Vec<u32>,
+    /// The pixels whose `dist` a leg set, to reset before the next.
+    touched: Vec<u32>,
     heap: BinaryHeap<Node>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Node {
+    /// g + h.
+    key: f32,
+    /// g.
     dist: f32,
     index: u32,
 }
@@ -36,8 +51,8 @@ impl Eq for Node {}
 
 impl Ord for Node {
     fn cmp(&self, other: &Self) -> Ordering {
-        // min-heap on distance
-        other.dist.total_cmp(&self.dist)
+        // min-heap on g + h
+        other.key.total_cmp(&self.key)
     }
 }
 
@@ -57,12 +72,15 @@ impl MinimalPath {
             .map(|&r| 1.0 / (EPSILON + r / r_ref))
             .collect::<Vec<_>>();
         let n = cost.len();
+        let min_cost = cost.iter().copied().fold(f32::INFINITY, f32::min);
         Self {
             width: ridge.width(),
             height: ridge.height(),
             cost,
+            min_cost: if min_cost.is_finite() { min_cost } else { 0.0 },
             dist: vec![f32::INFINITY; n],
             prev: vec![u32::MAX; n],
+            touched: Vec::with_capacity(1 << 14),
             heap: BinaryHeap::with_capacity(1 << 14),
         }
     }
@@ -72,12 +90,23 @@ impl MinimalPath {
     pub fn find(&mut self, from: [f64; 2], to: [f64; 2]) -> Result<Vec<[usize; 2]>, FitError> {
         let start = self.pixel(from)?;
         let goal = self.pixel(to)?;
-        self.dist.fill(f32::INFINITY);
-        self.prev.fill(u32::MAX);
+        for &i in &self.touched {
+            self.dist[i as usize] = f32::INFINITY;
+            self.prev[i as usize] = u32::MAX;
+        }
+        self.touched.clear();
         self.heap.clear();
         let (w, h) = (self.width, self.height);
+        let (gx, gy) = ((goal % w) as f32, (goal / w) as f32);
+        let min_cost = self.min_cost;
+        let remaining = |x: isize, y: isize| {
+            let (dx, dy) = (x as f32 - gx, y as f32 - gy);
+            min_cost * (dx * dx + dy * dy).sqrt()
+        };
         self.dist[start] = 0.0;
+        self.touched.push(start as u32);
         self.heap.push(Node {
+            key: remaining((start % w) as isize, (start / w) as isize),
             dist: 0.0,
             index: start as u32,
         });
@@ -92,7 +121,7 @@ impl MinimalPath {
             (-1, -1, std::f32::consts::SQRT_2),
         ];
         let mut reached = false;
-        while let Some(Node { dist, index }) = self.heap.pop() {
+        while let Some(Node { dist, index, .. }) = self.heap.pop() {
             let i = index as usize;
             if i == goal {
                 reached = true;
@@ -110,9 +139,13 @@ impl MinimalPath {
                 let j = ny as usize * w + nx as usize;
                 let d = dist + len * 0.5 * (self.cost[i] + self.cost[j]);
                 if d < self.dist[j] {
+                    if self.dist[j] == f32::INFINITY {
+                        self.touched.push(j as u32);
+                    }
                     self.dist[j] = d;
                     self.prev[j] = index;
                     self.heap.push(Node {
+                        key: d + remaining(nx, ny),
                         dist: d,
                         index: j as u32,
                     });
