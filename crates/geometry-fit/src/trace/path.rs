@@ -180,13 +180,78 @@ impl MinimalPath {
     }
 }
 
-/// The q-quantile (0 ≤ q ≤ 1) of finite values, by selection; 0 for an empty slice.
+/// The q-quantile (0 ≤ q ≤ 1) of the finite values (the value of rank ⌊(n−1)·q⌉ in
+/// ascending order), by selection; 0 for an empty slice.
+///
+/// For a high q on a large image only the values at or above a threshold are selected
+/// among: the threshold is a lower quantile of every 16th value, and it is checked to
+/// leave the wanted rank above it (else all values are selected among), so the result is
+/// exactly the full selection's.
 pub(super) fn percentile(values: &[f32], q: f64) -> f32 {
+    let q = q.clamp(0.0, 1.0);
+    let rank = |n: usize| ((n - 1) as f64 * q).round() as usize;
+    if values.len() >= 1 << 16 && q >= 0.9 {
+        let mut sample: Vec<f32> = values
+            .iter()
+            .step_by(16)
+            .copied()
+            .filter(|x| x.is_finite())
+            .collect();
+        // 4 times as many values above the threshold as above the quantile, and more
+        let below = (q - 4.0 * (1.0 - q) - 0.002).max(0.0);
+        if !sample.is_empty() {
+            let j = ((sample.len() - 1) as f64 * below).round() as usize;
+            let threshold = *sample.select_nth_unstable_by(j, f32::total_cmp).1;
+            let (mut n, mut under) = (0, 0);
+            let mut top = Vec::with_capacity(values.len() / 64);
+            for &x in values.iter().filter(|x| x.is_finite()) {
+                n += 1;
+                if x.total_cmp(&threshold).is_lt() {
+                    under += 1;
+                } else {
+                    top.push(x);
+                }
+            }
+            if under <= rank(n) {
+                return *top.select_nth_unstable_by(rank(n) - under, f32::total_cmp).1;
+            }
+        }
+    }
     let mut v: Vec<f32> = values.iter().copied().filter(|x| x.is_finite()).collect();
     if v.is_empty() {
         return 0.0;
     }
-    let k = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
-    let (_, kth, _) = v.select_nth_unstable_by(k, f32::total_cmp);
-    *kth
+    let k = rank(v.len());
+    *v.select_nth_unstable_by(k, f32::total_cmp).1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentile_is_the_full_selection() {
+        // large and small, with ties and non-finite values, every branch
+        let mut s = 99_u64;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 41) as f32 / 8.0e6
+        };
+        let mut values: Vec<f32> = (0..200_000).map(|_| next().powi(3)).collect();
+        values[7] = f32::NAN;
+        values[8] = f32::INFINITY;
+        values[1000..60_000].fill(0.0);
+        for q in [0.0, 0.5, 0.9, 0.99, 0.999, 0.9999, 1.0] {
+            for v in [&values[..], &values[..5000], &values[..1], &values[1000..70_000]] {
+                let mut all: Vec<f32> = v.iter().copied().filter(|x| x.is_finite()).collect();
+                all.sort_by(f32::total_cmp);
+                let k = ((all.len() - 1) as f64 * q).round() as usize;
+                assert_eq!(percentile(v, q), all[k], "q = {q}, n = {}", v.len());
+            }
+        }
+        assert_eq!(percentile(&[], 0.5), 0.0);
+        assert_eq!(percentile(&[f32::NAN], 0.5), 0.0);
+    }
 }
