@@ -10,7 +10,9 @@
 //! (4 for k = 15), each a pass of `out[i] = op(a[i], a[i + shift])` over contiguous memory
 //! that the compiler vectorises, for rows and columns alike (the column pass shifts by
 //! whole rows and runs in blocks of rows that stay in cache). The result is exact: only
-//! comparisons, no arithmetic.
+//! comparisons, no arithmetic. On input without NaN (checked once per opening or closing)
+//! the comparisons are plain `<` and `>`, one instruction per four pixels, which give
+//! `f32::min` and `f32::max`'s results there; with NaN, those (a NaN is ignored).
 
 /// Reusable buffers for [`Morphology`].
 #[derive(Debug, Default)]
@@ -23,6 +25,8 @@ pub(super) struct Morphology {
     levels: [Vec<f32>; 2],
     /// The first filter's result in an opening or closing.
     half: Vec<f32>,
+    /// The input of the current opening or closing holds no NaN.
+    nan_free: bool,
 }
 
 /// Erosion (minimum) or dilation (maximum).
@@ -59,6 +63,8 @@ impl Morphology {
     fn twice(&mut self, img: &[f32], w: usize, h: usize, r: usize, ops: [Op; 2], out: &mut [f32]) {
         let mut half = std::mem::take(&mut self.half);
         half.resize(img.len(), 0.0);
+        // no early exit, so that it vectorises; min and max keep NaN out of the second filter
+        self.nan_free = !img.iter().fold(false, |nan, v| nan | v.is_nan());
         self.filter2d(img, w, h, r, ops[0], &mut half);
         self.filter2d(&half, w, h, r, ops[1], out);
         self.half = half;
@@ -81,28 +87,45 @@ impl Morphology {
             .zip(self.padded[r * w..(h + r) * w].chunks_exact_mut(w))
         {
             self.line[r..r + w].copy_from_slice(row);
-            window(&self.line, k, 1, op, &mut self.levels, dst);
+            window(&self.line, k, 1, op, self.nan_free, &mut self.levels, dst);
         }
         for (b, dst) in out.chunks_mut(BLOCK_ROWS * w).enumerate() {
             let first = b * BLOCK_ROWS * w;
             let rows = &self.padded[first..first + dst.len() + 2 * r * w];
-            window(rows, k, w, op, &mut self.levels, dst);
+            window(rows, k, w, op, self.nan_free, &mut self.levels, dst);
         }
     }
 }
 
-/// [`window_by`] with the minimum or the maximum.
+/// [`window_by`] with the minimum or the maximum: plain comparisons on input without NaN.
 fn window(
     src: &[f32],
     k: usize,
     stride: usize,
     op: Op,
+    nan_free: bool,
     levels: &mut [Vec<f32>; 2],
     out: &mut [f32],
 ) {
-    match op {
-        Op::Min => window_by(src, k, stride, f32::min, levels, out),
-        Op::Max => window_by(src, k, stride, f32::max, levels, out),
+    match (op, nan_free) {
+        (Op::Min, true) => window_by(
+            src,
+            k,
+            stride,
+            |a, b| if b < a { b } else { a },
+            levels,
+            out,
+        ),
+        (Op::Max, true) => window_by(
+            src,
+            k,
+            stride,
+            |a, b| if b > a { b } else { a },
+            levels,
+            out,
+        ),
+        (Op::Min, false) => window_by(src, k, stride, f32::min, levels, out),
+        (Op::Max, false) => window_by(src, k, stride, f32::max, levels, out),
     }
 }
 
@@ -191,11 +214,22 @@ mod tests {
                     (s >> 40) as f32
                 })
                 .collect();
+            let mut with_nan = img.clone();
+            with_nan[(w * h) / 2] = f32::NAN;
             for r in [1, 2, 3, 4, 7, 12] {
                 for op in [Op::Min, Op::Max] {
-                    let mut out = vec![0.0; w * h];
-                    m.filter2d(&img, w, h, r, op, &mut out);
-                    assert_eq!(out, brute(&img, w, h, r, op), "{w}×{h}, r = {r}, {op:?}");
+                    for (input, nan_free) in [(&img, true), (&img, false), (&with_nan, false)] {
+                        m.nan_free = nan_free;
+                        let mut out = vec![0.0; w * h];
+                        m.filter2d(input, w, h, r, op, &mut out);
+                        let expected = brute(input, w, h, r, op);
+                        // NaN only where the whole window is NaN (a 1×1 image)
+                        let same = out
+                            .iter()
+                            .zip(&expected)
+                            .all(|(a, b)| a == b || a.is_nan() && b.is_nan());
+                        assert!(same, "{w}×{h}, r = {r}, {op:?}, NaN-free {nan_free}");
+                    }
                 }
             }
         }

@@ -213,7 +213,9 @@ pub(super) fn percentile(values: &[f32], q: f64) -> f32 {
                 }
             }
             if under <= rank(n) {
-                return *top.select_nth_unstable_by(rank(n) - under, f32::total_cmp).1;
+                return *top
+                    .select_nth_unstable_by(rank(n) - under, f32::total_cmp)
+                    .1;
             }
         }
     }
@@ -244,7 +246,12 @@ mod tests {
         values[8] = f32::INFINITY;
         values[1000..60_000].fill(0.0);
         for q in [0.0, 0.5, 0.9, 0.99, 0.999, 0.9999, 1.0] {
-            for v in [&values[..], &values[..5000], &values[..1], &values[1000..70_000]] {
+            for v in [
+                &values[..],
+                &values[..5000],
+                &values[..1],
+                &values[1000..70_000],
+            ] {
                 let mut all: Vec<f32> = v.iter().copied().filter(|x| x.is_finite()).collect();
                 all.sort_by(f32::total_cmp);
                 let k = ((all.len() - 1) as f64 * q).round() as usize;
