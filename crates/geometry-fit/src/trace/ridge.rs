@@ -12,6 +12,7 @@
 //! anisotropy |λ₂|/|λ₁| (≈ 0 on a line, ≈ 1 on a blob or where two lines cross).
 
 use super::GrayImage;
+use super::blur::{Blur, gaussian};
 use super::image::bilinear;
 
 /// The ridge response of every pixel, with its normal, anisotropy and scale.
@@ -129,15 +130,14 @@ pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
     let mut scale = vec![scales.first().copied().unwrap_or(1.0) as f32; n];
     // the scales as a cascade: L_σ = G_√(σ² − σ′²) * L_σ′ (the Gaussian semigroup)
     let mut smooth = feature.data().to_vec();
-    let mut rows = vec![0.0_f32; n];
+    let mut blur = Blur::default();
     let mut row = RowHessian::new(w);
     let mut reached = 0.0_f64;
     for &sigma in scales {
         let step = (sigma * sigma - reached * reached).max(0.0).sqrt();
         if step > 0.0 {
             let g = gaussian(step);
-            convolve_rows(&smooth, w, h, &g, &mut rows);
-            convolve_cols(&rows, w, h, &g, &mut smooth);
+            blur.apply(&mut smooth, w, h, &g);
             reached = reached.max(sigma);
         }
         let norm = (sigma * sigma) as f32;
@@ -229,16 +229,6 @@ impl RowHessian {
     }
 }
 
-/// The sampled Gaussian of standard deviation σ, radius ⌈3.5σ⌉, normalised to sum 1.
-pub(super) fn gaussian(sigma: f64) -> Vec<f32> {
-    let r = (3.5 * sigma).ceil().max(1.0) as i64;
-    let g: Vec<f64> = (-r..=r)
-        .map(|j| (-(j * j) as f64 / (2.0 * sigma * sigma)).exp())
-        .collect();
-    let total: f64 = g.iter().sum();
-    g.iter().map(|v| (v / total) as f32).collect()
-}
-
 /// Row `y` of the central second differences of a smoothed image (replicated borders):
 /// Lxx, Lxy, Lyy. Exact for quadratics; on an image smoothed at σ they differ from the
 /// Gaussian-derivative Hessian by O(1/σ²) (≈ ∂⁴/12), the same in every direction up to
@@ -271,76 +261,6 @@ fn hessian_row(s: &[f32], w: usize, h: usize, y: usize, out: [&mut [f32]; 3]) {
     }
 }
 
-/// Pixels per block of the convolutions: the block's sums stay in registers over all the
-/// taps (four SSE registers), and each tap adds in the same order as a plain loop would.
-const LANES: usize = 16;
-
-/// out(x, y) = Σ_j k(j)·f(x − j, y), borders replicated; k has odd length 2r+1. The sum
-/// runs over j = r … −r (k's index 0 … 2r) in that order.
-pub(super) fn convolve_rows(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
-    let r = k.len() / 2;
-    if w == 0 {
-        return;
-    }
-    for (row, dst) in src.chunks_exact(w).zip(out.chunks_exact_mut(w)).take(h) {
-        // interior blocks: out[x] = Σ_jj k[jj]·row[x + r − jj]
-        let mut x = r;
-        while x + LANES + r <= w {
-            let mut acc = [0.0_f32; LANES];
-            for (jj, &kj) in k.iter().enumerate() {
-                let s = &row[x + r - jj..x + r - jj + LANES];
-                for (a, &v) in acc.iter_mut().zip(s) {
-                    *a += kj * v;
-                }
-            }
-            dst[x..x + LANES].copy_from_slice(&acc);
-            x += LANES;
-        }
-        // the borders and the interior's last pixels
-        for x in (0..r.min(w)).chain(x.max(r.min(w))..w) {
-            let mut acc = 0.0;
-            for (jj, &kj) in k.iter().enumerate() {
-                let xs = (x as isize + r as isize - jj as isize).clamp(0, w as isize - 1);
-                acc += kj * row[xs as usize];
-            }
-            dst[x] = acc;
-        }
-    }
-}
-
-/// out(x, y) = Σ_j k(j)·f(x, y − j), borders replicated; the sum in the order of
-/// [`convolve_rows`], over blocks of a row.
-pub(super) fn convolve_cols(src: &[f32], w: usize, h: usize, k: &[f32], out: &mut [f32]) {
-    let r = k.len() / 2;
-    let mut taps: Vec<&[f32]> = Vec::with_capacity(k.len());
-    for (y, dst) in out.chunks_exact_mut(w.max(1)).enumerate().take(h) {
-        // the source row of each tap
-        taps.clear();
-        taps.extend((0..k.len()).map(|jj| {
-            let ys = (y as isize + r as isize - jj as isize).clamp(0, h as isize - 1) as usize;
-            &src[ys * w..(ys + 1) * w]
-        }));
-        let mut x = 0;
-        while x + LANES <= w {
-            let mut acc = [0.0_f32; LANES];
-            for (&kj, row) in k.iter().zip(&taps) {
-                for (a, &v) in acc.iter_mut().zip(&row[x..x + LANES]) {
-                    *a += kj * v;
-                }
-            }
-            dst[x..x + LANES].copy_from_slice(&acc);
-            x += LANES;
-        }
-        for (x, d) in dst.iter_mut().enumerate().skip(x) {
-            let mut acc = 0.0;
-            for (&kj, row) in k.iter().zip(&taps) {
-                acc += kj * row[x];
-            }
-            *d = acc;
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -357,10 +277,8 @@ mod tests {
                 f[y * w + x] = 0.3 * xf * xf - 2.0 * xf * yf + 0.7 * yf * yf + xf;
             }
         }
-        let g = gaussian(2.0);
-        let (mut rows, mut smooth) = (vec![0.0; w * h], vec![0.0; w * h]);
-        convolve_rows(&f, w, h, &g, &mut rows);
-        convolve_cols(&rows, w, h, &g, &mut smooth);
+        let mut smooth = f;
+        Blur::default().apply(&mut smooth, w, h, &gaussian(2.0));
         let mut row = RowHessian::new(w);
         row.compute(&smooth, w, h, 20, 1.0);
         let c = 20;

@@ -9,8 +9,8 @@
 //! x right, y down, pixel centres at integers; a section of curvature κ > 0 turns
 //! clockwise on screen (toward +y from +x).
 
-use super::ridge::{convolve_cols, convolve_rows, gaussian};
-use super::{ColorImage, GrayImage};
+use super::blur::{Blur, gaussian};
+use super::ColorImage;
 use crate::{Circle, SplitMix64};
 use nalgebra::Point2;
 
@@ -262,16 +262,14 @@ fn on_bar(o: &Occluder, p: [f64; 2]) -> bool {
 /// Separable Gaussian blur of each channel, borders replicated.
 fn blur(data: &mut [[f32; 3]], w: usize, h: usize, sigma: f64) {
     let kernel = gaussian(sigma);
-    let mut channel = GrayImage::new(w, h);
-    let mut rows = vec![0.0_f32; w * h];
-    let mut out = vec![0.0_f32; w * h];
+    let mut channel = vec![0.0_f32; w * h];
+    let mut blur = Blur::default();
     for c in 0..3 {
-        for (dst, px) in channel.data_mut().iter_mut().zip(data.iter()) {
+        for (dst, px) in channel.iter_mut().zip(data.iter()) {
             *dst = px[c];
         }
-        convolve_rows(channel.data(), w, h, &kernel, &mut rows);
-        convolve_cols(&rows, w, h, &kernel, &mut out);
-        for (px, v) in data.iter_mut().zip(&out) {
+        blur.apply(&mut channel, w, h, &kernel);
+        for (px, v) in data.iter_mut().zip(&channel) {
             px[c] = *v;
         }
     }
