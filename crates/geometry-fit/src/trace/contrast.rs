@@ -12,7 +12,11 @@
 //! vanish; the colour terms keep a coloured tube visible where it is no brighter than its
 //! background (a gold tube over a white plate). For a grey image the colour terms are zero
 //! and F is the plain top-hat of the chosen polarity.
+//!
+//! Large images are done in horizontal bands in parallel (`bands.rs`), each with the 2r
+//! rows an opening reaches above and below: the same F, bit for bit.
 
+use super::bands::in_bands;
 use super::morph::Morphology;
 use super::{ColorImage, GrayImage};
 
@@ -45,10 +49,27 @@ pub enum Polarity {
 pub fn contrast_map(image: &ColorImage, polarity: Polarity, max_width: f64) -> GrayImage {
     let (w, h) = (image.width(), image.height());
     let r = (max_width.max(1.0) / 2.0).floor() as usize + 1;
-    let n = w * h;
-    if n == 0 {
+    if w * h == 0 {
         return GrayImage::new(w, h);
     }
+    // an opening or closing reaches r rows for each of its two filters
+    let mut bands = in_bands(image.data(), w, h, 2 * r, |pixels, rows| {
+        contrast(pixels, w, rows, polarity, r)
+    });
+    let data = match bands.len() {
+        1 => bands.swap_remove(0).0,
+        _ => bands
+            .iter()
+            .flat_map(|(band, rows)| &band[rows.start * w..rows.end * w])
+            .copied()
+            .collect(),
+    };
+    GrayImage::from_parts(w, h, data)
+}
+
+/// F of `pixels` (`w` a row, `h` rows) with the (2r+1)² element.
+fn contrast(pixels: &[[f32; 3]], w: usize, h: usize, polarity: Polarity, r: usize) -> Vec<f32> {
+    let n = w * h;
     let mut morph = Morphology::default();
     let mut channel = vec![0.0_f32; n];
     let mut filtered = vec![0.0_f32; n];
@@ -59,7 +80,7 @@ pub fn contrast_map(image: &ColorImage, polarity: Polarity, max_width: f64) -> G
         |p| (p[0] + p[1]) / 4.0 - p[2] / 2.0,
     ];
     for (c, f) in extract.iter().enumerate() {
-        for (dst, &p) in channel.iter_mut().zip(image.data()) {
+        for (dst, &p) in channel.iter_mut().zip(pixels) {
             *dst = f(p);
         }
         let bright = c > 0 || polarity == Polarity::Bright;
@@ -80,5 +101,5 @@ pub fn contrast_map(image: &ColorImage, polarity: Polarity, max_width: f64) -> G
     for s in &mut sum {
         *s = s.sqrt();
     }
-    GrayImage::from_parts(w, h, sum)
+    sum
 }

@@ -36,6 +36,7 @@
 
 mod appearance;
 mod auto;
+mod bands;
 mod blur;
 mod contrast;
 mod follow;

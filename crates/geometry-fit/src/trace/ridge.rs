@@ -10,8 +10,12 @@
 //! ≈ 1/(4σ²), 6 % at σ = 2, the same for every line at that scale). Each pixel keeps the scale of its
 //! largest response, the unit normal (eigenvector of λ₁, across the line) and the
 //! anisotropy |λ₂|/|λ₁| (≈ 0 on a line, ≈ 1 on a blob or where two lines cross).
+//!
+//! Large images are done in horizontal bands in parallel (`bands.rs`), each with the rows
+//! that the smoothings and differences reach above and below: the same map, bit for bit.
 
 use super::GrayImage;
+use super::bands::in_bands;
 use super::blur::{Blur, gaussian};
 use super::image::bilinear;
 
@@ -123,22 +127,69 @@ pub fn ridge_scales(min_width: f64, max_width: f64) -> Vec<f64> {
 /// ```
 pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
     let (w, h) = (feature.width(), feature.height());
+    let steps = cascade(scales);
+    // the smoothings' reach, and a row for the second differences
+    let halo = 1 + steps.iter().flatten().map(|k| k.len() / 2).sum::<usize>();
+    let mut bands = in_bands(feature.data(), w, h, halo, |rows, height| {
+        ridge_rows(rows, w, height, scales, &steps)
+    });
+    if bands.len() == 1 {
+        return bands.swap_remove(0).0;
+    }
+    let mut map = RidgeMap {
+        width: w,
+        height: h,
+        response: Vec::with_capacity(w * h),
+        normal: Vec::with_capacity(w * h),
+        anisotropy: Vec::with_capacity(w * h),
+        scale: Vec::with_capacity(w * h),
+    };
+    for (band, rows) in &bands {
+        let at = rows.start * w..rows.end * w;
+        map.response.extend_from_slice(&band.response[at.clone()]);
+        map.normal.extend_from_slice(&band.normal[at.clone()]);
+        map.anisotropy.extend_from_slice(&band.anisotropy[at.clone()]);
+        map.scale.extend_from_slice(&band.scale[at]);
+    }
+    map
+}
+
+/// The kernel that smooths from the previous scale to each of `scales` (none where the
+/// scale is not above the largest reached), by the Gaussian semigroup:
+/// L_σ = G_√(σ² − σ′²) * L_σ′.
+fn cascade(scales: &[f64]) -> Vec<Option<Vec<f32>>> {
+    let mut reached = 0.0_f64;
+    scales
+        .iter()
+        .map(|&sigma| {
+            let step = (sigma * sigma - reached * reached).max(0.0).sqrt();
+            (step > 0.0).then(|| {
+                reached = reached.max(sigma);
+                gaussian(step)
+            })
+        })
+        .collect()
+}
+
+/// The ridge map of `data` (`w` a row, `h` rows), smoothed by the `steps` of [`cascade`].
+fn ridge_rows(
+    data: &[f32],
+    w: usize,
+    h: usize,
+    scales: &[f64],
+    steps: &[Option<Vec<f32>>],
+) -> RidgeMap {
     let n = w * h;
     let mut response = vec![0.0_f32; n];
     // the Hessian [Lxx, Lxy, Lyy] and the scale of each pixel's largest response
     let mut best = vec![[0.0_f32; 3]; n];
     let mut scale = vec![scales.first().copied().unwrap_or(1.0) as f32; n];
-    // the scales as a cascade: L_σ = G_√(σ² − σ′²) * L_σ′ (the Gaussian semigroup)
-    let mut smooth = feature.data().to_vec();
+    let mut smooth = data.to_vec();
     let mut blur = Blur::default();
     let mut row = RowHessian::new(w);
-    let mut reached = 0.0_f64;
-    for &sigma in scales {
-        let step = (sigma * sigma - reached * reached).max(0.0).sqrt();
-        if step > 0.0 {
-            let g = gaussian(step);
-            blur.apply(&mut smooth, w, h, &g);
-            reached = reached.max(sigma);
+    for (&sigma, step) in scales.iter().zip(steps) {
+        if let Some(g) = step {
+            blur.apply(&mut smooth, w, h, g);
         }
         let norm = (sigma * sigma) as f32;
         for y in 0..h {
