@@ -37,3 +37,60 @@ pub(super) fn in_bands<I: Sync, B: Send>(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{
+        MIN_TUBE_WIDTH, Polarity, SceneGrid, SceneSection, TubeScene, contrast_map, ridge_map,
+        ridge_scales,
+    };
+
+    #[test]
+    fn bands_give_the_whole_image_maps_bit_for_bit() {
+        // a tube crossing a grid and a band edge, large enough for bands
+        let scene = TubeScene {
+            width: 640,
+            height: 420,
+            background: [0.2, 0.17, 0.16],
+            bands: vec![([0.0, 200.0], [0.95, 0.95, 0.95])],
+            grid: Some(SceneGrid {
+                pitch: [90.0, 90.0],
+                line_width: 4.0,
+                colour: [0.75, 0.75, 0.75],
+                origin: [20.0, 35.0],
+                angle: 0.01,
+            }),
+            start: [40.0, 380.0],
+            heading: -0.5,
+            sections: vec![SceneSection {
+                curvature: -1.0 / 500.0,
+                length: 600.0,
+                width: 7.0,
+                colour: [0.9, 0.75, 0.3],
+            }],
+            occluders: Vec::new(),
+            blur: 1.0,
+            noise: 0.03,
+            seed: 11,
+        };
+        let image = scene.render();
+        let maps = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool");
+            pool.install(|| {
+                let feature = contrast_map(&image, Polarity::Bright, 12.0);
+                let ridge = ridge_map(&feature, &ridge_scales(MIN_TUBE_WIDTH, 12.0));
+                (feature, ridge)
+            })
+        };
+        let (whole, whole_ridge) = maps(1);
+        for threads in [2, 3, 5] {
+            let (feature, ridge) = maps(threads);
+            // no assert_eq: a failure would print a million pixels
+            assert!(feature == whole, "{threads} bands: contrast map");
+            assert!(ridge == whole_ridge, "{threads} bands: ridge map");
+        }
+    }
+}

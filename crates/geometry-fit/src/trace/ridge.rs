@@ -20,7 +20,7 @@ use super::blur::{Blur, gaussian};
 use super::image::bilinear;
 
 /// The ridge response of every pixel, with its normal, anisotropy and scale.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RidgeMap {
     width: usize,
     height: usize,

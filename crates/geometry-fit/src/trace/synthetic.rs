@@ -9,8 +9,8 @@
 //! x right, y down, pixel centres at integers; a section of curvature κ > 0 turns
 //! clockwise on screen (toward +y from +x).
 
-use super::blur::{Blur, gaussian};
 use super::ColorImage;
+use super::blur::{Blur, gaussian};
 use crate::{Circle, SplitMix64};
 use nalgebra::Point2;
 
