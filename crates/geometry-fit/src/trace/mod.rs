@@ -21,8 +21,9 @@
 //!    path) are dropped, and the kept runs are resampled at equal arc-length spacing.
 //! 5. [`find_tube`] (`auto.rs`): without waypoints, the longest coherent curved ridge;
 //!    [`follow_tube`] (`follow.rs`) follows it to the whole visible tube.
-//! 6. [`sample_appearance`] and [`find_junctions`] (`appearance.rs`): the tube's width and
-//!    colour along the centreline, and the steps where one tube ends and the next emerges.
+//! 6. [`sample_appearance`] (`appearance.rs`): the tube's width and colour along the
+//!    centreline; [`find_junctions`] (`junctions.rs`): the steps where one tube ends and
+//!    the next emerges.
 //! 7. [`detect_grid`] (`grid/`: the lines in `mod.rs`, the pitch combs and perspective in
 //!    `comb.rs`): the background grid, the scale bar.
 //! 8. [`measure_tube`] (`measure.rs`): all of the above and the sections
@@ -42,6 +43,7 @@ mod contrast;
 mod follow;
 mod grid;
 mod image;
+mod junctions;
 mod measure;
 mod morph;
 mod path;
@@ -54,6 +56,7 @@ pub use auto::*;
 pub use contrast::*;
 pub use grid::*;
 pub use image::*;
+pub use junctions::*;
 pub use measure::*;
 pub use path::*;
 pub use refine::*;

@@ -148,7 +148,8 @@ pub fn ridge_map(feature: &GrayImage, scales: &[f64]) -> RidgeMap {
         let at = rows.start * w..rows.end * w;
         map.response.extend_from_slice(&band.response[at.clone()]);
         map.normal.extend_from_slice(&band.normal[at.clone()]);
-        map.anisotropy.extend_from_slice(&band.anisotropy[at.clone()]);
+        map.anisotropy
+            .extend_from_slice(&band.anisotropy[at.clone()]);
         map.scale.extend_from_slice(&band.scale[at]);
     }
     map
