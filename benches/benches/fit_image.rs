@@ -3,9 +3,10 @@
 //! `TubeScene`): the measurement from two clicks (contrast map, 5-scale ridge, minimal
 //! path, refinement, appearance and junctions, the section rule; target ≤ 200 ms), the
 //! same without clicks (the tube found and followed), and the grid alone. The `_cpu` row
-//! times the measurement from clicks in this thread's CPU time (Linux
-//! `/proc/thread-self/schedstat`), which other processes sharing the cores inflate far less
-//! than wall time.
+//! times the measurement from clicks in the CPU time of all the process's threads (Linux
+//! `/proc/self/task/*/schedstat`: the contrast and ridge maps run in bands on rayon's
+//! threads), which other processes sharing the cores inflate far less than wall time.
+//! `RAYON_NUM_THREADS=1` gives the single-thread numbers (everything on the calling thread).
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -62,11 +63,11 @@ fn bench(c: &mut Criterion) {
     });
     c.bench_function("fit_image/trace_and_fit_1024x768_cpu", |b| {
         b.iter_custom(|iterations| {
-            let (cpu, wall) = (thread_cpu(), Instant::now());
+            let (cpu, wall) = (process_cpu(), Instant::now());
             for _ in 0..iterations {
                 std::hint::black_box(measure_tube(&image, &clicks).unwrap());
             }
-            match (cpu, thread_cpu()) {
+            match (cpu, process_cpu()) {
                 (Some(start), Some(end)) => end.saturating_sub(start),
                 _ => wall.elapsed(),
             }
@@ -80,10 +81,14 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-/// CPU time of the calling thread so far (the first field of its schedstat, ns).
-fn thread_cpu() -> Option<Duration> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let nanos = text.split_whitespace().next()?.parse().ok()?;
+/// CPU time of the process's threads so far (the first field of each one's schedstat, ns;
+/// rayon's threads live as long as the process, so none is missed between two readings).
+fn process_cpu() -> Option<Duration> {
+    let mut nanos = 0;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let text = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        nanos += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
     Some(Duration::from_nanos(nanos))
 }
 
