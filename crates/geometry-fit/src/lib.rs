@@ -7,6 +7,8 @@
 //!   residuals, angular span and σ; near-straight points give a line (curvature 0).
 //! - [`fit_circle_3d`]: plane by SVD ([`Plane`]), circle in the plane.
 //! - [`fit_circle_robust`]: LMedS on 3-point circles, MAD threshold, geometric refit.
+//! - [`fit_circle_points`], [`fit_sections_points`]: the same on [`Points`] in the plane or
+//!   in space (a robust space fit refits the plane on the inliers; σ lifted to 3-D).
 //! - [`fit_arcs`], [`fit_arcs_with`]: tangent-continuous chains of constant-curvature
 //!   sections fitted to ordered points → [`ArcsFit`].
 //! - [`fit_sections`]: how many sections ordered, correlated points support, with
@@ -14,7 +16,9 @@
 //! - Tube images: [`measure_tube`] (one call: trace, appearance, junctions, grid, sections →
 //!   [`TubeMeasurement`]), built from [`contrast_map`], [`ridge_map`], [`trace_centreline`],
 //!   [`find_tube`], [`follow_tube`], [`sample_appearance`], [`find_junctions`] and
-//!   [`detect_grid`]; [`TubeScene`] renders synthetic test images.
+//!   [`detect_grid`]; [`TubeScene`] renders synthetic test images. [`LengthScale`] and
+//!   [`Units`] put it in a length unit; [`TubeMeasurement::tube_entries`] makes its
+//!   sections the tubes of a CTR configuration.
 //!
 //! Curves are [`Circle`]s: anchor point, heading and signed curvature, smooth through κ = 0.
 //! Lengths are in the caller's unit, curvatures in its inverse, angles in radians. Every
@@ -40,9 +44,11 @@ mod fit;
 mod frame;
 mod geometric;
 mod plane;
+mod points;
 mod robust;
 mod sections;
 mod trace;
+mod tube_units;
 
 pub use crate::arcs::{ArcSection, ArcsFit, ArcsOptions, FixedBreak, fit_arcs, fit_arcs_with};
 pub use crate::circle::Circle;
@@ -50,9 +56,13 @@ pub use crate::correlation::correlation_inflation;
 pub use crate::error::FitError;
 pub use crate::fit::{CircleFit, Method, Uncertainty, fit_circle};
 pub use crate::plane::{Plane, SpaceCircleFit, fit_circle_3d};
+pub use crate::points::{
+    CircleRecipe, Points, PointsCircleFit, PointsSectionFit, fit_circle_points, fit_sections_points,
+};
 pub use crate::robust::{RobustFit, RobustOptions, fit_circle_robust};
 pub use crate::sections::{
     Candidate, Rejection, SectionCount, SectionFit, SectionOptions, fit_sections,
 };
 pub use microkin_rng::SplitMix64;
 pub use trace::*;
+pub use tube_units::{LengthScale, PLACEHOLDER_BORE, TubeEntry, Units};

@@ -4,17 +4,15 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use geometry_fit::{Plane, SectionCount, SectionFit, SectionOptions, fit_sections};
-use nalgebra::Point2;
-use serde::Serialize;
+use geometry_fit::{Points, SectionCount, SectionOptions, fit_sections_points};
+use microkin_report::fit::{ArcsReport, arcs_figure, arcs_plane_warning};
 
-use super::plot;
-use super::points::{self, Points, ScaleArgs};
+use super::points::{self, ScaleArgs};
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::load;
 use crate::outputs::Outputs;
-use crate::printer::{self, Report, Table, num};
+use crate::printer;
 
 /// Most sections `--sections auto` tries.
 const AUTO_MAX: usize = 6;
@@ -77,102 +75,6 @@ pub(crate) fn parse_sections(text: &str) -> Result<Sections, String> {
     }
 }
 
-/// One section in JSON.
-#[derive(Debug, Serialize)]
-pub(crate) struct SectionReport {
-    first: usize,
-    last: usize,
-    /// Signed: positive turning counter-clockwise in the x–y (or plane u–v) frame.
-    curvature: f64,
-    curvature_std: Option<f64>,
-    length: f64,
-    start: [f64; 2],
-    heading: f64,
-    /// Arc length from the first point's foot to the section's start, and its σ.
-    start_arc_length: f64,
-    start_std: Option<f64>,
-}
-
-/// What `fit arcs` prints.
-#[derive(Debug, Serialize)]
-pub(crate) struct ArcsReport {
-    points: usize,
-    sections: Vec<SectionReport>,
-    rms_residual: f64,
-    max_residual: f64,
-    length: f64,
-    bic: f64,
-    /// `auto` or `fixed`.
-    chosen: &'static str,
-    /// √τ, the factor applied to every σ for correlated neighbouring points.
-    sigma_inflation: f64,
-    /// 0-based rows removed by `--robust`.
-    outliers: Vec<usize>,
-    scale: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    normal: Option<[f64; 3]>,
-}
-
-impl Report for ArcsReport {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "fit arcs: {} sections ({}) through {} points, length {}\n\n",
-            self.sections.len(),
-            if self.chosen == "auto" {
-                "chosen: significant and least BIC"
-            } else {
-                "as asked"
-            },
-            self.points,
-            num(self.length, 6)
-        ));
-        let mut table = Table::new(&[
-            "section",
-            "rows",
-            "curvature",
-            "± σ",
-            "length",
-            "start",
-            "± σ",
-        ]);
-        for (j, s) in self.sections.iter().enumerate() {
-            table.row(vec![
-                j.to_string(),
-                format!("{}–{}", s.first, s.last),
-                num(s.curvature, 5),
-                s.curvature_std.map_or("–".to_owned(), |v| num(v, 2)),
-                num(s.length, 5),
-                num(s.start_arc_length, 5),
-                s.start_std.map_or("–".to_owned(), |v| num(v, 2)),
-            ]);
-        }
-        table.render(out);
-        out.push_str(&format!(
-            "\nresidual RMS {}, max {}; σ includes ×{} for correlated neighbours{}\n",
-            num(self.rms_residual, 4),
-            num(self.max_residual, 4),
-            num(self.sigma_inflation, 3),
-            if self.outliers.is_empty() {
-                String::new()
-            } else {
-                format!("; {} outlier rows removed", self.outliers.len())
-            }
-        ));
-    }
-}
-
-impl ArcsReport {
-    /// One line for the demo summary.
-    pub(crate) fn summary(&self) -> String {
-        let parts: Vec<String> = self
-            .sections
-            .iter()
-            .map(|s| format!("κ {} over {}", num(s.curvature, 3), num(s.length, 4)))
-            .collect();
-        format!("{} sections ({})", self.sections.len(), parts.join(", "))
-    }
-}
-
 /// What `fit arcs` asks of the library.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ArcsRequest {
@@ -227,69 +129,20 @@ pub(crate) fn fit_arcs_parsed(
     factor: f64,
     plot: bool,
 ) -> Result<(ArcsReport, String, Vec<String>), Failure> {
-    let fail = |err: geometry_fit::FitError| super::failure(name, &err);
-    let mut warnings = Vec::new();
-    let (flat, plane): (Vec<Point2<f64>>, Option<Plane>) = match points {
-        Points::Plane(p) => (p.clone(), None),
-        Points::Space(p) => {
-            let plane = Plane::fit(p).map_err(fail)?;
-            if plane.is_ill_defined() {
-                warnings.push(format!(
-                    "{name}: the plane of the points is ill-defined (nearly straight or not planar)"
-                ));
-            }
-            (p.iter().map(|q| plane.project(q)).collect(), Some(plane))
-        }
-    };
     let options = SectionOptions {
         count: request.sections.count(AUTO_MAX),
         min_length: request.min_length,
         outlier_threshold: request.robust.then_some(4.0),
         ..SectionOptions::default()
     };
-    let found: SectionFit = fit_sections(&flat, &options).map_err(fail)?;
-    let fit = &found.fit;
-    let report = ArcsReport {
-        points: fit.points,
-        sections: fit
-            .sections
-            .iter()
-            .map(|s| SectionReport {
-                first: s.first,
-                last: s.last,
-                curvature: s.curvature,
-                curvature_std: s.curvature_std,
-                length: s.length,
-                start: [s.start.x, s.start.y],
-                heading: s.heading,
-                start_arc_length: s.start_arc_length,
-                start_std: s.start_std,
-            })
-            .collect(),
-        rms_residual: fit.rms_residual,
-        max_residual: fit.max_residual,
-        length: fit.length(),
-        bic: fit.bic,
-        chosen: if request.sections == Sections::Auto {
-            "auto"
-        } else {
-            "fixed"
-        },
-        sigma_inflation: found.inflation,
-        outliers: found.outliers.clone(),
-        scale: factor,
-        normal: plane.map(|p| p.normal.into()),
-    };
+    let chain = fit_sections_points(points, &options).map_err(|err| super::failure(name, &err))?;
+    let report = ArcsReport::new(&chain, request.sections == Sections::Auto, factor);
     let svg = if plot {
-        plot::arcs_figure(
-            &format!("fit arcs: {name}"),
-            &found.points,
-            fit,
-            plane.is_some(),
-        )
+        arcs_figure(name, &chain)
     } else {
         String::new()
     };
+    let warnings = arcs_plane_warning(name, &chain).into_iter().collect();
     Ok((report, svg, warnings))
 }
 

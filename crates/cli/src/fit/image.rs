@@ -9,13 +9,15 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use geometry_fit::{BreakAt, ColorImage, GridOptions, Polarity, TubeOptions, measure_tube};
+use geometry_fit::{
+    BreakAt, ColorImage, GridOptions, LengthScale, Polarity, TubeMeasurement, TubeOptions,
+    measure_tube,
+};
+use microkin_report::fit::{ImageReport, image_figure, tube_ron};
 
 use super::arcs::{Sections, parse_sections};
-use super::image_plot::figure;
-use super::image_report::{ImageReport, Scale};
+use super::picture::png_data_uri;
 use super::points::reference_scale;
-use super::tube_ron::tube_ron;
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::load;
@@ -24,6 +26,9 @@ use crate::printer;
 
 /// Most sections `--sections auto` tries.
 const AUTO_MAX: usize = 4;
+
+/// Width of the picture embedded in the SVG (pixels, at most).
+const SVG_IMAGE_WIDTH: u32 = 800;
 
 /// `--break-at`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -110,31 +115,30 @@ pub(crate) struct ImageArgs {
 }
 
 /// A tube measured in an image: its report, the image and the library's measurement.
-pub(crate) type Measured = (ImageReport, image::RgbImage, geometry_fit::TubeMeasurement);
+pub(crate) type Measured = (ImageReport, image::RgbImage, TubeMeasurement);
 
 /// Reads the image of `args` and measures the tube as `fit image` does.
 pub(crate) fn measure(args: &ImageArgs) -> Result<Measured, Failure> {
     let name = args.file.display().to_string();
     let rgb = load::image(&args.file)?;
     let scale = scale_of(args)?;
-    if args.tube_ron.is_some() && scale.is_none() {
+    if args.tube_ron.is_some() && scale == LengthScale::Pixels {
         return Err(Failure::input(
             "--tube-ron: tube entries are in metres; give the scale with --grid-pitch LENGTH \
              or --reference x1,y1,x2,y2,D",
         ));
     }
     let (w, h) = (rgb.width() as usize, rgb.height() as usize);
-    let options = tube_options(args, w, h, scale.as_ref())?;
+    let options = tube_options(args, w, h, &scale)?;
     let color = ColorImage::from_rgb8(w, h, rgb.as_raw()).map_err(|e| super::failure(&name, &e))?;
     let tube = measure_tube(&color, &options).map_err(|e| super::failure(&name, &e))?;
     let report = ImageReport::new(
         &name,
-        w,
-        h,
+        (w, h),
         &tube,
-        scale.as_ref(),
-        args.sections,
-        args.break_at,
+        &scale,
+        options.sections,
+        options.break_at,
     );
     Ok((report, rgb, tube))
 }
@@ -152,26 +156,47 @@ pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
         outputs.add(path, csv.into_bytes());
     }
     if let Some(path) = &args.svg {
-        outputs.add(path, figure(&name, &rgb, &report, &tube)?.into_bytes());
+        outputs.add(path, svg(&name, &rgb, &report, &tube)?.into_bytes());
     }
     if let Some(path) = &args.tube_ron {
-        outputs.add(path, tube_ron(&name, &report, &tube)?.into_bytes());
+        outputs.add(path, tube_ron_checked(&name, &report, &tube)?.into_bytes());
     }
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)
 }
 
-/// `--grid-pitch` or `--reference` as a scale; `None` for pixels.
-fn scale_of(args: &ImageArgs) -> Result<Option<Scale>, Failure> {
+/// `--tube-ron`: the configuration text, checked with `ctr shape`'s own loader.
+fn tube_ron_checked(
+    name: &str,
+    report: &ImageReport,
+    tube: &TubeMeasurement,
+) -> Result<String, Failure> {
+    let units = report.units();
+    let entries = tube.tube_entries(&units).ok_or_else(|| {
+        Failure::input("--tube-ron: needs --grid-pitch or --reference for lengths in metres")
+    })?;
+    let text = tube_ron(name, &units, &entries, tube);
+    let config: ctr_mechanics::Configuration =
+        load::ron_str("--tube-ron", &text, "a CTR configuration")?;
+    config.validate().map_err(|err| {
+        Failure::numerical(format!(
+            "--tube-ron: the measured sections do not make a valid CTR configuration ({err})"
+        ))
+    })?;
+    Ok(text)
+}
+
+/// `--grid-pitch` or `--reference` as a scale; pixels without either.
+fn scale_of(args: &ImageArgs) -> Result<LengthScale, Failure> {
     if let Some(text) = &args.grid_pitch {
         let (pitch, unit) = parse_length(text)?;
-        return Ok(Some(Scale::Grid { pitch, unit }));
+        return Ok(LengthScale::Grid { pitch, unit });
     }
     match &args.reference {
-        Some(text) => Ok(Some(Scale::Reference {
+        Some(text) => Ok(LengthScale::Reference {
             mm_per_px: reference_scale(text)?,
-        })),
-        None => Ok(None),
+        }),
+        None => Ok(LengthScale::Pixels),
     }
 }
 
@@ -211,7 +236,7 @@ fn tube_options(
     args: &ImageArgs,
     width: usize,
     height: usize,
-    scale: Option<&Scale>,
+    scale: &LengthScale,
 ) -> Result<TubeOptions, Failure> {
     if !(args.max_width.is_finite() && (3.0..=200.0).contains(&args.max_width)) {
         return Err(Failure::input(format!(
@@ -250,7 +275,7 @@ fn tube_options(
         waypoints,
         sections: args.sections.count(AUTO_MAX),
         break_at: args.break_at.into(),
-        grid: matches!(scale, Some(Scale::Grid { .. })).then(GridOptions::default),
+        grid: matches!(scale, LengthScale::Grid { .. }).then(GridOptions::default),
         ..TubeOptions::default()
     })
 }
@@ -268,18 +293,17 @@ pub(crate) fn demo() -> Result<(String, String), Failure> {
     };
     let name = "synthetic tube (κ = −0.001429, −0.002222 /px)";
     let tube = measure_tube(&image, &options).map_err(|e| super::failure(name, &e))?;
-    let scale = Scale::Grid {
+    let scale = LengthScale::Grid {
         pitch: 5.0,
         unit: ("mm", 1e-3),
     };
     let report = ImageReport::new(
         name,
-        image.width(),
-        image.height(),
+        (image.width(), image.height()),
         &tube,
-        Some(&scale),
-        Sections::Auto,
-        BreakAtArg::Both,
+        &scale,
+        options.sections,
+        options.break_at,
     );
     let bytes: Vec<u8> = image
         .data()
@@ -288,7 +312,7 @@ pub(crate) fn demo() -> Result<(String, String), Failure> {
         .collect();
     let rgb = image::RgbImage::from_raw(image.width() as u32, image.height() as u32, bytes)
         .ok_or_else(|| Failure::numerical("the demo image has the wrong size"))?;
-    let svg = figure(name, &rgb, &report, &tube)?;
+    let svg = svg(name, &rgb, &report, &tube)?;
     Ok((report.summary(), svg))
 }
 
@@ -345,4 +369,16 @@ fn waypoint(option: &str, text: &str, width: usize, height: usize) -> Result<[f6
         )));
     }
     Ok([v[0], v[1]])
+}
+
+/// The SVG: the image as a PNG data URI with the trace, the junctions, the grid and the fit.
+fn svg(
+    name: &str,
+    rgb: &image::RgbImage,
+    report: &ImageReport,
+    tube: &TubeMeasurement,
+) -> Result<String, Failure> {
+    let size = (rgb.width() as usize, rgb.height() as usize);
+    let href = png_data_uri(rgb, SVG_IMAGE_WIDTH)?;
+    Ok(image_figure(name, href, size, &report.units(), tube))
 }

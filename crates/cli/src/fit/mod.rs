@@ -3,12 +3,8 @@
 mod arcs;
 mod circle;
 mod image;
-mod image_human;
-mod image_plot;
-mod image_report;
-mod plot;
+mod picture;
 mod points;
-mod tube_ron;
 
 use clap::Subcommand;
 
@@ -17,7 +13,7 @@ use crate::failure::Failure;
 pub(crate) use arcs::{ArcsArgs, ArcsRequest, Sections, fit_arcs_parsed, fit_arcs_text};
 pub(crate) use circle::{CircleArgs, fit_circle_parsed, fit_circle_text};
 pub(crate) use image::{BreakAtArg, ImageArgs, demo as fit_image_demo, measure as measure_image};
-pub(crate) use points::{Points, ScaleArgs, parse as parse_points};
+pub(crate) use points::{ScaleArgs, parse as parse_points};
 
 /// The `fit` subcommands.
 #[derive(Debug, Subcommand)]

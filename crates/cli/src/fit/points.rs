@@ -2,6 +2,7 @@
 //! ignored), and the pixel scaling options shared by the fit commands.
 
 use clap::Args;
+use geometry_fit::Points;
 use nalgebra::{Point2, Point3};
 
 use crate::failure::Failure;
@@ -60,22 +61,6 @@ pub(crate) fn reference_scale(text: &str) -> Result<f64, Failure> {
         )));
     }
     Ok(v[4] / pixels)
-}
-
-/// The points of a file, in output units.
-#[derive(Debug, Clone)]
-pub(crate) enum Points {
-    Plane(Vec<Point2<f64>>),
-    Space(Vec<Point3<f64>>),
-}
-
-impl Points {
-    pub(crate) fn len(&self) -> usize {
-        match self {
-            Self::Plane(p) => p.len(),
-            Self::Space(p) => p.len(),
-        }
-    }
 }
 
 /// Reads `x,y[,z]` points from CSV text, scales them and flips y when asked.

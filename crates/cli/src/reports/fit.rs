@@ -2,13 +2,13 @@
 
 use std::path::{Path, PathBuf};
 
-use geometry_fit::Method;
+use geometry_fit::{Method, Points};
 use nalgebra::{Point2, Point3};
 
 use super::{Report, json};
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::fit::{self, ArcsRequest, BreakAtArg, Points, ScaleArgs, Sections};
+use crate::fit::{self, ArcsRequest, BreakAtArg, ScaleArgs, Sections};
 use crate::inputs::{Rejection, rejection};
 use crate::load;
 
@@ -94,18 +94,11 @@ pub fn fit_circle(
     method: &str,
     robust: bool,
 ) -> Result<Report, Rejection> {
-    let method = match method {
-        "kasa" => Method::Kasa,
-        "pratt" => Method::Pratt,
-        "taubin" => Method::Taubin,
-        "hyper" => Method::Hyper,
-        "geometric" => Method::Geometric,
-        other => {
-            return Err(rejection(Failure::input(format!(
-                "method: expected \"kasa\", \"pratt\", \"taubin\", \"hyper\" or \"geometric\", \
-                 got {other:?}"
-            ))));
-        }
+    let Some(method) = Method::ALL.into_iter().find(|m| m.name() == method) else {
+        return Err(rejection(Failure::input(format!(
+            "method: expected \"kasa\", \"pratt\", \"taubin\", \"hyper\" or \"geometric\", \
+             got {method:?}"
+        ))));
     };
     if robust && method != Method::Geometric {
         return Err(rejection(Failure::input(format!(

@@ -1,7 +1,7 @@
 //! The human-readable form of `fit image`'s report.
 
-use super::image_report::ImageReport;
-use crate::printer::{Report, Table, num};
+use super::ImageReport;
+use crate::text::{Report, Table, num};
 
 impl Report for ImageReport {
     fn human(&self, out: &mut String) {

@@ -1,25 +1,23 @@
 //! The SVG of `fit image`: the picture with the trace, the dropped points, the grid lines
 //! found, the junctions and the fitted sections.
 
-use geometry_fit::TubeMeasurement;
-use image::ImageEncoder;
+use geometry_fit::{TubeMeasurement, Units};
 
-use super::image_report::ImageReport;
-use crate::failure::Failure;
-use crate::plot::{Figure, Item, Panel, Shape, Stroke, colour};
-use crate::printer::num;
+use crate::figure::{Figure, Item, Panel, Shape, Stroke, colour};
+use crate::text::num;
 
-/// Width of the picture embedded in the SVG (pixels, at most).
-const SVG_IMAGE_WIDTH: u32 = 800;
-
-/// The image with the trace, the junctions, the grid and the fit.
-pub(crate) fn figure(
+/// The SVG of `tube` measured in the image `name` of `width` × `height` pixels, shown
+/// from `picture` (an image URL, e.g. a PNG data URI), lengths in `units`: the picture
+/// with the grid lines found, the traced centreline, the dropped and kept points, the
+/// fitted sections, the junctions and the ends.
+pub fn image_figure(
     name: &str,
-    rgb: &image::RgbImage,
-    report: &ImageReport,
+    picture: String,
+    (width, height): (usize, usize),
+    units: &Units,
     tube: &TubeMeasurement,
-) -> Result<String, Failure> {
-    let (w, h) = (f64::from(rgb.width()), f64::from(rgb.height()));
+) -> String {
+    let (w, h) = (width as f64, height as f64);
     let mut panel = Panel::new(
         "traced centreline, junctions and sections",
         "x (px)",
@@ -28,7 +26,7 @@ pub(crate) fn figure(
     .equal_aspect()
     .y_down();
     panel.push(Item::Image {
-        href: png_data_uri(rgb)?,
+        href: picture,
         lo: [-0.5, -0.5],
         hi: [w - 0.5, h - 0.5],
     });
@@ -81,7 +79,7 @@ pub(crate) fn figure(
         size: 1.2,
         label: Some(format!("kept ({})", tube.sections.points.len())),
     });
-    let (unit, scale) = report.unit();
+    let (unit, scale) = (units.unit, units.per_px);
     let fit = &tube.sections.fit;
     for (j, s) in fit.sections.iter().enumerate() {
         let circle = s.circle();
@@ -170,75 +168,5 @@ pub(crate) fn figure(
         tube.trace.dropped.len(),
         num(fit.rms_residual, 3)
     ));
-    Ok(figure.render())
-}
-
-/// The image, downscaled to at most `SVG_IMAGE_WIDTH` wide, as a PNG data URI.
-fn png_data_uri(rgb: &image::RgbImage) -> Result<String, Failure> {
-    let small;
-    let picture = if rgb.width() > SVG_IMAGE_WIDTH {
-        let height = (u64::from(rgb.height()) * u64::from(SVG_IMAGE_WIDTH) / u64::from(rgb.width()))
-            .max(1) as u32;
-        small = image::imageops::resize(
-            rgb,
-            SVG_IMAGE_WIDTH,
-            height,
-            image::imageops::FilterType::Triangle,
-        );
-        &small
-    } else {
-        rgb
-    };
-    let mut bytes = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut bytes)
-        .write_image(
-            picture.as_raw(),
-            picture.width(),
-            picture.height(),
-            image::ExtendedColorType::Rgb8,
-        )
-        .map_err(|err| Failure::numerical(format!("encoding the SVG's picture: {err}")))?;
-    Ok(format!("data:image/png;base64,{}", base64(&bytes)))
-}
-
-/// Standard base64 (RFC 4648, with padding).
-fn base64(bytes: &[u8]) -> String {
-    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let b = [
-            chunk[0],
-            chunk.get(1).copied().unwrap_or(0),
-            chunk.get(2).copied().unwrap_or(0),
-        ];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for k in 0..4 {
-            if k <= chunk.len() {
-                out.push(char::from(ALPHABET[((n >> (18 - 6 * k)) & 63) as usize]));
-            } else {
-                out.push('=');
-            }
-        }
-    }
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::base64;
-
-    #[test]
-    fn base64_matches_rfc_4648_vectors() {
-        for (input, expected) in [
-            ("", ""),
-            ("f", "Zg=="),
-            ("fo", "Zm8="),
-            ("foo", "Zm9v"),
-            ("foob", "Zm9vYg=="),
-            ("fooba", "Zm9vYmE="),
-            ("foobar", "Zm9vYmFy"),
-        ] {
-            assert_eq!(base64(input.as_bytes()), expected);
-        }
-    }
+    figure.render()
 }

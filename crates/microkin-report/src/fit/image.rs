@@ -1,23 +1,11 @@
-//! What `fit image` prints: the measured tube in pixels and in the scale's unit.
+//! `fit image`: the report of a tube measured in a camera image
+//! ([`geometry_fit::measure_tube`]) in pixels and in the scale's unit
+//! ([`geometry_fit::Units`]): sections, junctions, grid and the section counts tried.
 
-use geometry_fit::{Grid, Rejection, TubeMeasurement};
+use geometry_fit::{BreakAt, Grid, LengthScale, Rejection, SectionCount, TubeMeasurement, Units};
 use serde::Serialize;
 
-use super::arcs::Sections;
-use super::image::BreakAtArg;
-use crate::printer::num;
-
-/// Where lengths come from.
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Scale {
-    /// The background grid of this pitch, in a unit (name, metres per unit).
-    Grid {
-        pitch: f64,
-        unit: (&'static str, f64),
-    },
-    /// Two points a known distance apart (`--reference`), millimetres per pixel.
-    Reference { mm_per_px: f64 },
-}
+use crate::text::num;
 
 /// One section in JSON: in `unit`, and in pixels.
 #[derive(Debug, Serialize)]
@@ -109,7 +97,7 @@ pub(super) struct CandidateReport {
 
 /// What `fit image` prints.
 #[derive(Debug, Serialize)]
-pub(crate) struct ImageReport {
+pub struct ImageReport {
     pub(super) image: String,
     pub(super) width: usize,
     pub(super) height: usize,
@@ -152,23 +140,17 @@ pub(crate) struct ImageReport {
 }
 
 impl ImageReport {
-    /// The report of a measured tube, in the scale's unit.
-    pub(crate) fn new(
+    /// The report of `tube`, measured in the image `name` of `width` × `height` pixels,
+    /// in the units of `scale`, with the count and the breaks it was asked for.
+    pub fn new(
         name: &str,
-        width: usize,
-        height: usize,
+        (width, height): (usize, usize),
         tube: &TubeMeasurement,
-        scale: Option<&Scale>,
-        sections: Sections,
-        break_at: BreakAtArg,
+        scale: &LengthScale,
+        count: SectionCount,
+        break_at: BreakAt,
     ) -> Self {
-        let (unit, per_px, metres) = match scale {
-            None => ("px", 1.0, None),
-            Some(Scale::Grid { pitch, unit }) => {
-                (unit.0, tube.scale(*pitch).unwrap_or(1.0), Some(unit.1))
-            }
-            Some(Scale::Reference { mm_per_px }) => ("mm", *mm_per_px, Some(1e-3)),
-        };
+        let units = tube.units(scale);
         let fit = &tube.sections.fit;
         let widths = tube.section_widths();
         let section_reports = fit
@@ -178,21 +160,21 @@ impl ImageReport {
             .map(|(s, &w)| SectionReport {
                 first: s.first,
                 last: s.last,
-                curvature: s.curvature / per_px,
-                curvature_std: s.curvature_std.map(|v| v / per_px),
-                length: s.length * per_px,
-                start: s.start_arc_length * per_px,
-                start_std: s.start_std.map(|v| v * per_px),
+                curvature: units.curvature(s.curvature),
+                curvature_std: s.curvature_std.map(|v| units.curvature(v)),
+                length: units.length(s.length),
+                start: units.length(s.start_arc_length),
+                start_std: s.start_std.map(|v| units.length(v)),
                 start_at_junction: s.fixed_start,
-                width: w * per_px,
+                width: units.length(w),
                 curvature_px: s.curvature,
                 curvature_std_px: s.curvature_std,
                 length_px: s.length,
                 start_px: s.start_arc_length,
                 start_std_px: s.start_std,
                 width_px: w,
-                curvature_per_m: metres.map(|m| s.curvature / per_px / m),
-                curvature_std_per_m: metres.and_then(|m| s.curvature_std.map(|v| v / per_px / m)),
+                curvature_per_m: units.curvature_per_m(s.curvature),
+                curvature_std_per_m: s.curvature_std.and_then(|v| units.curvature_per_m(v)),
             })
             .collect();
         let junctions = tube
@@ -200,11 +182,11 @@ impl ImageReport {
             .iter()
             .zip(&tube.junction_breaks)
             .map(|(j, &b)| JunctionReport {
-                arc_length: j.arc_length * per_px,
-                arc_length_std: j.arc_length_std * per_px,
+                arc_length: units.length(j.arc_length),
+                arc_length_std: units.length(j.arc_length_std),
                 point: j.point,
-                width_before: j.width_before * per_px,
-                width_after: j.width_after * per_px,
+                width_before: units.length(j.width_before),
+                width_after: units.length(j.width_after),
                 arc_length_px: j.arc_length,
                 width_before_px: j.width_before,
                 width_after_px: j.width_after,
@@ -212,14 +194,9 @@ impl ImageReport {
                 sections_break: b,
             })
             .collect();
-        let largest = fit
-            .sections
-            .iter()
-            .map(|s| s.curvature.abs())
-            .fold(0.0, f64::max);
-        let grid = match (scale, &tube.grid) {
-            (Some(Scale::Grid { pitch, unit }), Some(g)) => {
-                Some(grid_report(g, *pitch, unit.0, per_px, largest))
+        let grid = match (scale, &tube.grid, tube.perspective_curvature_effect()) {
+            (LengthScale::Grid { pitch, unit }, Some(g), Some(effect)) => {
+                Some(grid_report(g, *pitch, unit.0, units.per_px, effect))
             }
             _ => None,
         };
@@ -241,15 +218,14 @@ impl ImageReport {
             sections: section_reports,
             junctions,
             grid,
-            chosen: if sections == Sections::Auto {
-                "auto"
-            } else {
-                "fixed"
+            chosen: match count {
+                SectionCount::Auto { .. } => "auto",
+                SectionCount::Fixed(_) => "fixed",
             },
             break_at: match break_at {
-                BreakAtArg::Junctions => "junctions",
-                BreakAtArg::Curvature => "curvature",
-                BreakAtArg::Both => "both",
+                BreakAt::Junctions => "junctions",
+                BreakAt::Curvature => "curvature",
+                BreakAt::Both => "both",
             },
             candidates: tube
                 .sections
@@ -261,9 +237,9 @@ impl ImageReport {
                     rejected: c.rejected.map(rejection),
                 })
                 .collect(),
-            unit,
-            scale: per_px,
-            metres_per_unit: metres,
+            unit: units.unit,
+            scale: units.per_px,
+            metres_per_unit: units.metres_per_unit,
             rms_residual: fit.rms_residual,
             max_residual: fit.max_residual,
             sigma_inflation: tube.sections.inflation,
@@ -271,7 +247,7 @@ impl ImageReport {
     }
 
     /// One line for the demo summary.
-    pub(crate) fn summary(&self) -> String {
+    pub fn summary(&self) -> String {
         let parts: Vec<String> = self
             .sections
             .iter()
@@ -295,29 +271,13 @@ impl ImageReport {
         )
     }
 
-    /// The unit and the unit per pixel.
-    pub(crate) fn unit(&self) -> (&'static str, f64) {
-        (self.unit, self.scale)
-    }
-
-    /// Each section's curvature, its σ (1/m), length, start and width (m), for
-    /// `--tube-ron`; `None` in pixels.
-    pub(crate) fn sections_in_metres(&self) -> Option<Vec<[f64; 5]>> {
-        let m = self.metres_per_unit?;
-        Some(
-            self.sections
-                .iter()
-                .map(|s| {
-                    [
-                        s.curvature / m,
-                        s.curvature_std.map_or(f64::NAN, |v| v / m),
-                        s.length * m,
-                        s.start * m,
-                        s.width * m,
-                    ]
-                })
-                .collect(),
-        )
+    /// The units of the report's lengths.
+    pub fn units(&self) -> Units {
+        Units {
+            unit: self.unit,
+            per_px: self.scale,
+            metres_per_unit: self.metres_per_unit,
+        }
     }
 }
 
@@ -338,7 +298,7 @@ fn rejection(r: Rejection) -> String {
     }
 }
 
-fn grid_report(g: &Grid, pitch: f64, unit: &'static str, scale: f64, largest: f64) -> GridReport {
+fn grid_report(g: &Grid, pitch: f64, unit: &'static str, scale: f64, effect: f64) -> GridReport {
     let (anisotropy, anisotropy_std) = g.anisotropy();
     GridReport {
         pitch_px: [g.x.pitch, g.y.pitch],
@@ -352,11 +312,7 @@ fn grid_report(g: &Grid, pitch: f64, unit: &'static str, scale: f64, largest: f6
         perspective: PerspectiveReport {
             pitch_change: [g.x.pitch_change, g.y.pitch_change],
             cell_change: [g.x.cell_change, g.y.cell_change],
-            curvature_effect: if largest > 0.0 {
-                g.perspective_curvature_bound() / largest
-            } else {
-                0.0
-            },
+            curvature_effect: effect,
             corrected: false,
         },
     }
