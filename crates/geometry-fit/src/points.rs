@@ -124,17 +124,19 @@ impl PointsCircleFit {
 /// ```
 /// use geometry_fit::{CircleRecipe, Points, RobustOptions, fit_circle_points};
 /// use nalgebra::Point3;
-/// // radius 2 about (0, 5, 1) in the plane y = 5, one bad point off the plane
-/// let mut points: Vec<_> = (0..12)
-///     .map(|i| { let a = 0.25 * i as f64; Point3::new(2.0 * a.cos(), 5.0, 1.0 + 2.0 * a.sin()) })
+/// // radius 2 about (0, 5, 1) in the plane y = 5, one bad click 1 unit outward
+/// let mut points: Vec<_> = (0..16)
+///     .map(|i| { let a = 0.2 * i as f64; Point3::new(2.0 * a.cos(), 5.0, 1.0 + 2.0 * a.sin()) })
 ///     .collect();
-/// points[4].y += 1.5;
+/// let outward = 0.5 * (points[4] - Point3::new(0.0, 5.0, 1.0));
+/// points[4] += outward;
 /// let recipe = CircleRecipe::Robust(RobustOptions::default());
 /// let found = fit_circle_points(&Points::Space(points), &recipe).unwrap();
 /// assert_eq!(found.outliers, Some(vec![4]));
 /// assert!((found.fit.radius.unwrap() - 2.0).abs() < 1e-9);
+/// assert!((found.plane.unwrap().normal.y - 1.0).abs() < 1e-9);
 /// let c = found.center().unwrap();
-/// assert!((c[0]).abs() < 1e-9 && (c[1] - 5.0).abs() < 1e-9 && (c[2] - 1.0).abs() < 1e-9);
+/// assert!(c[0].abs() < 1e-9 && (c[1] - 5.0).abs() < 1e-9 && (c[2] - 1.0).abs() < 1e-9);
 /// ```
 pub fn fit_circle_points(
     points: &Points,
@@ -216,7 +218,7 @@ mod tests {
     use nalgebra::Vector3;
 
     /// `n` points on a circle of radius `r` about `c` in the plane spanned by `a`, `b`
-    /// (orthonormal), over `span` rad, with seeded radial noise of ±0.01.
+    /// (orthonormal), over 2 rad, with seeded radial noise of ±0.01.
     fn space_arc(
         c: Point3<f64>,
         a: Vector3<f64>,
