@@ -287,9 +287,9 @@ mod tests {
         // lifted σ: the in-plane σ along the plane's axes, per space axis
         let [su, sv] = found.fit.std.unwrap().center.unwrap();
         let lifted = found.center_std().unwrap();
-        for k in 0..3 {
+        for (k, sigma) in lifted.iter().enumerate() {
             let expected = ((plane.u[k] * su).powi(2) + (plane.v[k] * sv).powi(2)).sqrt();
-            assert!((lifted[k] - expected).abs() <= 1e-12 * expected.max(1e-300));
+            assert!((sigma - expected).abs() <= 1e-12 * expected.max(1e-300));
         }
     }
 

@@ -281,8 +281,8 @@ mod tests {
                 (e.curvature - sections[j].curvature / units.per_px / 1e-3).abs()
                     <= 1e-9 * e.curvature.abs()
             );
-            assert_eq!(e.inner_diameter, PLACEHOLDER_BORE * e.outer_diameter);
-            assert_eq!(e.rotation, 0.0); // both turn the same way
+            assert!((e.inner_diameter - PLACEHOLDER_BORE * e.outer_diameter).abs() <= 1e-15);
+            assert!(e.rotation.abs() < 1e-15); // both turn the same way
             if j > 0 {
                 assert!(e.outer_diameter <= entries[j - 1].inner_diameter); // nested
                 let before = entries[j - 1].straight_length + entries[j - 1].curved_length;
@@ -295,7 +295,7 @@ mod tests {
             "{}",
             entries[0].outer_diameter
         );
-        assert_eq!(entries.last().unwrap().stiffness_share, 1.0);
+        assert!((entries.last().unwrap().stiffness_share - 1.0).abs() < 1e-15);
         let effect = tube.perspective_curvature_effect().unwrap();
         assert!(effect.is_finite() && effect >= 0.0);
     }
