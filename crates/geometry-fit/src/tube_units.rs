@@ -40,6 +40,45 @@ pub enum LengthScale {
     },
 }
 
+/// The length units a grid pitch may be given in: suffix, name, metres.
+const LENGTH_UNITS: [(&str, &str, f64); 6] = [
+    ("mm", "mm", 1e-3),
+    ("cm", "cm", 1e-2),
+    ("um", "µm", 1e-6),
+    ("µm", "µm", 1e-6),
+    ("in", "in", 0.0254),
+    ("m", "m", 1.0),
+];
+
+impl LengthScale {
+    /// The grid scale of a pitch written with its unit, `5mm`, `0.5 cm`, `200um`
+    /// (mm, cm, µm or um, in, m); `None` unless it is a positive finite length with one.
+    ///
+    /// ```
+    /// use geometry_fit::LengthScale;
+    /// assert_eq!(
+    ///     LengthScale::grid("200 um"),
+    ///     Some(LengthScale::Grid { pitch: 200.0, unit: ("µm", 1e-6) })
+    /// );
+    /// assert_eq!(LengthScale::grid("5"), None);
+    /// ```
+    pub fn grid(text: &str) -> Option<Self> {
+        let trimmed = text.trim();
+        let (suffix, name, metres) = LENGTH_UNITS
+            .iter()
+            .find(|(suffix, _, _)| trimmed.ends_with(suffix))
+            .copied()?;
+        let pitch: f64 = trimmed[..trimmed.len() - suffix.len()]
+            .trim()
+            .parse()
+            .ok()?;
+        (pitch.is_finite() && pitch > 0.0).then_some(Self::Grid {
+            pitch,
+            unit: (name, metres),
+        })
+    }
+}
+
 /// A length unit and the size of a pixel in it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Units {
@@ -228,6 +267,26 @@ mod tests {
             ..TubeOptions::default()
         };
         measure_tube(&scene.render(), &options).unwrap()
+    }
+
+    #[test]
+    fn grid_pitches_parse_with_their_unit() {
+        let grid = |pitch: f64, name: &'static str, metres: f64| {
+            Some(LengthScale::Grid {
+                pitch,
+                unit: (name, metres),
+            })
+        };
+        assert_eq!(LengthScale::grid("5mm"), grid(5.0, "mm", 1e-3));
+        assert_eq!(LengthScale::grid(" 0.5 cm "), grid(0.5, "cm", 1e-2));
+        assert_eq!(LengthScale::grid("200µm"), grid(200.0, "µm", 1e-6));
+        assert_eq!(LengthScale::grid("0.25in"), grid(0.25, "in", 0.0254));
+        assert_eq!(LengthScale::grid("1e-3m"), grid(1e-3, "m", 1.0));
+        for bad in [
+            "", "5", "mm", "-5mm", "0mm", "nanmm", "infmm", "5 km", "5mmx", "1e999mm",
+        ] {
+            assert_eq!(LengthScale::grid(bad), None, "{bad}");
+        }
     }
 
     #[test]

@@ -189,8 +189,12 @@ fn tube_ron_checked(
 /// `--grid-pitch` or `--reference` as a scale; pixels without either.
 fn scale_of(args: &ImageArgs) -> Result<LengthScale, Failure> {
     if let Some(text) = &args.grid_pitch {
-        let (pitch, unit) = parse_length(text)?;
-        return Ok(LengthScale::Grid { pitch, unit });
+        return LengthScale::grid(text).ok_or_else(|| {
+            Failure::input(format!(
+                "--grid-pitch: expected a positive length with a unit (mm, cm, µm/um, in, m), \
+                 e.g. `5mm`, got `{text}`"
+            ))
+        });
     }
     match &args.reference {
         Some(text) => Ok(LengthScale::Reference {
@@ -198,37 +202,6 @@ fn scale_of(args: &ImageArgs) -> Result<LengthScale, Failure> {
         }),
         None => Ok(LengthScale::Pixels),
     }
-}
-
-/// A length with its unit, `5mm`, `0.5 cm`, `200um`: the value and the unit's name and
-/// size in metres.
-pub(crate) fn parse_length(text: &str) -> Result<(f64, (&'static str, f64)), Failure> {
-    const UNITS: [(&str, &str, f64); 6] = [
-        ("mm", "mm", 1e-3),
-        ("cm", "cm", 1e-2),
-        ("um", "µm", 1e-6),
-        ("µm", "µm", 1e-6),
-        ("in", "in", 0.0254),
-        ("m", "m", 1.0),
-    ];
-    let trimmed = text.trim();
-    let bad = || {
-        Failure::input(format!(
-            "--grid-pitch: expected a positive length with a unit (mm, cm, µm/um, in, m), \
-             e.g. `5mm`, got `{text}`"
-        ))
-    };
-    let (unit, name, metres) = UNITS
-        .iter()
-        .find(|(suffix, _, _)| trimmed.ends_with(suffix))
-        .copied()
-        .ok_or_else(bad)?;
-    let number = trimmed[..trimmed.len() - unit.len()].trim();
-    let value: f64 = number.parse().map_err(|_| bad())?;
-    if !(value.is_finite() && value > 0.0) {
-        return Err(bad());
-    }
-    Ok((value, (name, metres)))
 }
 
 /// The library's options from the arguments.
