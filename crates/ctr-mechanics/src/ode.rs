@@ -108,15 +108,29 @@ impl DormandPrince {
         from: f64,
         to: f64,
     ) -> Result<(), MechanicsError> {
+        self.integrate_in(system, y, from, to, &mut Stages::default())
+    }
+
+    /// [`Self::integrate`] in the storage `stages`, which the pieces of one integration
+    /// (the sections of a backbone) share: only the first `dim()` entries are touched,
+    /// so that no piece clears a whole `[f64; N]` state seven times over.
+    pub(crate) fn integrate_in<const N: usize, S: System<N>>(
+        &mut self,
+        system: &S,
+        y: &mut [f64; N],
+        from: f64,
+        to: f64,
+        stages: &mut Stages<N>,
+    ) -> Result<(), MechanicsError> {
         let span = to - from;
         if span == 0.0 {
             return Ok(());
         }
         let dim = system.dim().min(N);
         let direction = span.signum();
-        let mut weights = [f64::INFINITY; N];
-        for (k, w) in weights.iter_mut().enumerate().take(dim) {
-            *w = system.weight(k);
+        let Stages { k, stage, weights } = stages;
+        for (c, w) in weights.iter_mut().enumerate().take(dim) {
+            *w = system.weight(c);
         }
         let mut h = if self.step > 0.0 {
             self.step
@@ -125,8 +139,6 @@ impl DormandPrince {
         }
         .min(self.max_step);
         let mut s = from;
-        let mut k = [[0.0; N]; 7];
-        let mut stage = [0.0; N];
         system.derivative(s, y, &mut k[0]);
         let mut steps = 0;
         loop {
@@ -135,9 +147,9 @@ impl DormandPrince {
             let h_try = if last { remaining } else { h };
             let hs = h_try * direction;
             for i in 1..7 {
-                combine(&mut stage, y, &k, &A[i], i, hs, dim);
+                combine(stage, y, k, &A[i], i, hs, dim);
                 let (_, rest) = k.split_at_mut(i);
-                system.derivative(s + C[i] * hs, &stage, &mut rest[0]);
+                system.derivative(s + C[i] * hs, stage, &mut rest[0]);
             }
             // `stage` holds the 5th-order solution (row 7 of A) and k[6] = f there (FSAL).
             let mut err = 0.0_f64;
@@ -161,7 +173,8 @@ impl DormandPrince {
             };
             if err <= 1.0 {
                 y[..dim].copy_from_slice(&stage[..dim]);
-                k[0] = k[6];
+                let (first, rest) = k.split_at_mut(6);
+                first[0][..dim].copy_from_slice(&rest[0][..dim]);
                 self.stats.accepted += 1;
                 if last {
                     // A step cut short by the interval end keeps the size it had.
@@ -179,6 +192,25 @@ impl DormandPrince {
             if steps > self.max_steps || h < 1e-13 * span.abs() {
                 return Err(MechanicsError::IntegrationFailed { s, step: h });
             }
+        }
+    }
+}
+
+/// The stage storage of [`DormandPrince::integrate_in`]: the seven slopes (k_1…k_7, FSAL),
+/// the stage state and the error weights.
+pub(crate) struct Stages<const N: usize> {
+    k: [[f64; N]; 7],
+    stage: [f64; N],
+    weights: [f64; N],
+}
+
+impl<const N: usize> Default for Stages<N> {
+    /// Cleared storage.
+    fn default() -> Self {
+        Self {
+            k: [[0.0; N]; 7],
+            stage: [0.0; N],
+            weights: [f64::INFINITY; N],
         }
     }
 }

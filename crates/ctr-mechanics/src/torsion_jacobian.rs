@@ -30,6 +30,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 
 use crate::breakpoints::{Content, boundaries, content_at, owners};
 use crate::coefficients::relative_frame_rate;
+use crate::ode::Stages;
 use crate::{
     Actuation, DormandPrince, MAX_TUBES, MechanicsError, Robot, Sections, System, TipJacobian,
     TubeMatrix, TubeVector,
@@ -93,6 +94,8 @@ struct Variational<'a> {
     n: usize,
     field: &'a Field,
     length: f64,
+    /// Sensitivity columns integrated: ψ_L and β (2n), then κ (3n) when asked for.
+    columns: usize,
 }
 
 impl Variational<'_> {
@@ -138,7 +141,7 @@ impl Variational<'_> {
 
 impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
     fn dim(&self) -> usize {
-        self.base() * (1 + 3 * self.n)
+        self.base() * (1 + self.columns)
     }
 
     fn derivative(
@@ -160,7 +163,7 @@ impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
         let k = f.inverse_stiffness;
         let (ux, uy) = (-cy * k, cx * k);
         let o = 2 * n;
-        for col in 0..3 * n {
+        for col in 0..self.columns {
             let b = d * (1 + col);
             // Precurvature columns force the field through m_l and a_l.
             let forced = col.checked_sub(2 * n);
@@ -240,7 +243,32 @@ pub fn torsion_jacobian(
     tip_angles: &TubeVector,
     tolerance: f64,
 ) -> Result<TipJacobian, MechanicsError> {
+    jacobian_with(robot, actuation, tip_angles, tolerance, true)
+}
+
+/// [`torsion_jacobian`] without the precurvature block (left zero): the actuation
+/// columns alone, a third fewer sensitivities to integrate (what inverse kinematics
+/// uses). The error control sees only the base state, so the steps, and with them the
+/// actuation columns, are exactly those of [`torsion_jacobian`].
+pub(crate) fn torsion_actuation_jacobian(
+    robot: &Robot,
+    actuation: &Actuation,
+    tip_angles: &TubeVector,
+    tolerance: f64,
+) -> Result<TipJacobian, MechanicsError> {
+    jacobian_with(robot, actuation, tip_angles, tolerance, false)
+}
+
+/// The tip pose and its Jacobian, with the precurvature block when `precurvature`.
+fn jacobian_with(
+    robot: &Robot,
+    actuation: &Actuation,
+    tip_angles: &TubeVector,
+    tolerance: f64,
+    precurvature: bool,
+) -> Result<TipJacobian, MechanicsError> {
     let n = robot.len().min(MAX_TUBES);
+    let columns = if precurvature { 3 * n } else { 2 * n };
     let d = 2 * n + 12;
     let beta = actuation.translations();
     let sections = Sections::new(robot, actuation);
@@ -255,6 +283,7 @@ pub fn torsion_jacobian(
         y[2 * n + 4 * r] = 1.0;
     }
     let mut ode = DormandPrince::new(tolerance, 0.1 * length);
+    let mut stages = Stages::default();
     let mut scratch = [0.0; BASE_CAPACITY];
     let mut ahead_dy = [0.0; BASE_CAPACITY];
     let mut sin = [0.0; MAX_TUBES];
@@ -277,6 +306,7 @@ pub fn torsion_jacobian(
                 n,
                 field: &ahead,
                 length,
+                columns,
             };
             system.base_field(&y[..d], &mut ahead_dy, &mut sin, &mut cos);
             for l in tubes.iter().filter(|&l| l < n) {
@@ -285,6 +315,7 @@ pub fn torsion_jacobian(
                     n,
                     field: &new,
                     length,
+                    columns,
                 };
                 system.base_field(&y[..d], &mut scratch, &mut sin, &mut cos);
                 let b = d * (1 + n + l);
@@ -306,11 +337,12 @@ pub fn torsion_jacobian(
                 n,
                 field: &field,
                 length,
+                columns,
             };
-            ode.integrate(&system, &mut y, section.end, section.start)?;
+            ode.integrate_in(&system, &mut y, section.end, section.start, &mut stages)?;
         }
     }
-    if y[..d * (1 + 3 * n)].iter().any(|v| !v.is_finite()) {
+    if y[..d * (1 + columns)].iter().any(|v| !v.is_finite()) {
         return Err(MechanicsError::NonFinite {
             quantity: "tip-pose sensitivity",
         });
@@ -331,7 +363,7 @@ pub fn torsion_jacobian(
     // Sensitivities of α and of the tip pose, per parameter column.
     let mut dalpha = [TubeVector::zeros(); 3 * MAX_TUBES];
     let mut dpose = [nalgebra::Vector6::zeros(); 3 * MAX_TUBES];
-    for col in 0..3 * n {
+    for col in 0..columns {
         let b = d * (1 + col);
         for i in 0..n {
             dalpha[col][i] = y[b + i] + beta.get(i).copied().unwrap_or(0.0) * y[b + n + i];
@@ -377,6 +409,9 @@ pub fn torsion_jacobian(
         jac.actuation.set_column(k, &column);
     }
     for (offset, target_cols) in [(n, 0usize), (2 * n, 1)] {
+        if offset >= columns {
+            break;
+        }
         for l in 0..n {
             // dψ_L = −A⁻¹ ∂α/∂x_l.
             let dpsi = -(inv * dalpha[offset + l]);

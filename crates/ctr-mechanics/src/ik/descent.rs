@@ -7,11 +7,19 @@ use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 
 use super::{ClearanceConstraint, IkSolution, IkTarget, InverseKinematics, wrap};
 use crate::accuracy::state_jacobian;
+use crate::torsion_jacobian::torsion_actuation_jacobian;
 use crate::model::{self, State};
 use crate::{
     Actuation, Clearance, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, ModelKind, Rule, TipJacobian,
     UniquenessTest,
 };
+
+/// How much farther from the target (m) a trial's solve may put the tip than the current
+/// point's before it is rejected without its Jacobian: far above the difference between
+/// the tips of the solve and of the Jacobian's integration (both at the solver's
+/// tolerance), so that only trials that the completed evaluation would reject too are
+/// screened out.
+const SCREEN_SLACK: f64 = 1e-8;
 
 /// A model evaluation at one point.
 #[derive(Debug, Clone, Copy)]
@@ -55,23 +63,52 @@ impl InverseKinematics<'_> {
         actuation: &Actuation,
         warm: Option<&State>,
     ) -> Result<Evaluation, MechanicsError> {
+        let (state, _) = self.equilibrium(actuation, warm)?;
+        self.complete(target, actuation, state)
+    }
+
+    /// The equilibrium at `actuation` (warm-started from `warm` where given) and the tip
+    /// its solve returned; an error where it is unstable.
+    fn equilibrium(
+        &self,
+        actuation: &Actuation,
+        warm: Option<&State>,
+    ) -> Result<(State, Isometry3<f64>), MechanicsError> {
         let solved = match warm {
             Some(previous) => {
                 model::solve_near(self.robot, actuation, &self.model, &self.solver, previous)?
             }
             None => model::solve_decided(self.robot, actuation, &self.model, &self.solver, None)?,
         };
-        let state = solved.state;
-        match state {
+        match solved.state {
             State::Torsion(eq) if !eq.is_stable() => {
-                return Err(MechanicsError::NoStableEquilibrium { found: 1 });
+                Err(MechanicsError::NoStableEquilibrium { found: 1 })
             }
             State::Loaded(eq) if !eq.is_stable() => {
-                return Err(MechanicsError::NoStableLoadedEquilibrium { found: 1 });
+                Err(MechanicsError::NoStableLoadedEquilibrium { found: 1 })
             }
-            _ => {}
+            state => Ok((state, solved.tip)),
         }
-        let jacobian = state_jacobian(self.robot, actuation, &self.model, &self.solver, &state)?;
+    }
+
+    /// The evaluation at the equilibrium `state` of `actuation`: its Jacobian (the
+    /// actuation columns alone for the torsion model, which is all the step needs), the
+    /// clearance under a constraint, the residual and the cost.
+    fn complete(
+        &self,
+        target: &IkTarget,
+        actuation: &Actuation,
+        state: State,
+    ) -> Result<Evaluation, MechanicsError> {
+        let jacobian = match (&self.model, &state) {
+            (ModelKind::Torsion, State::Torsion(eq)) => torsion_actuation_jacobian(
+                self.robot,
+                actuation,
+                &eq.tip_angles,
+                self.solver.torsion.tolerance,
+            )?,
+            _ => state_jacobian(self.robot, actuation, &self.model, &self.solver, &state)?,
+        };
         let clearance = match &self.clearance {
             None => None,
             Some(constraint) => Some(self.clearance_of(constraint, actuation, &state)?),
@@ -84,6 +121,24 @@ impl InverseKinematics<'_> {
             residual,
             cost: residual.norm_squared(),
         })
+    }
+
+    /// A trial step's evaluation, or None where it is rejected: unsolvable, unstable, or
+    /// (judged from the tip of its solve, before the Jacobian is computed) farther from
+    /// the target than `current` by more than [`SCREEN_SLACK`]. Within the slack the
+    /// decision is taken on the completed evaluation's tip, as for every accepted step.
+    fn trial(
+        &self,
+        target: &IkTarget,
+        actuation: &Actuation,
+        current: &Evaluation,
+    ) -> Option<Evaluation> {
+        let (state, tip) = self.equilibrium(actuation, Some(&current.equilibrium)).ok()?;
+        let screened = self.residual(target, &tip).norm();
+        if screened >= current.cost.sqrt() + SCREEN_SLACK {
+            return None;
+        }
+        self.complete(target, actuation, state).ok()
     }
 
     /// The clearance at `actuation`, an error if below the minimum.
@@ -217,10 +272,7 @@ impl InverseKinematics<'_> {
             self.bounds.clamp(&mut x);
             trial[n..m].copy_from_slice(&x[..n]);
             self.write_actuation(&trial, &mut actuation);
-            let evaluation = self
-                .evaluate(target, &actuation, Some(&current.equilibrium))
-                .ok();
-            match evaluation {
+            match self.trial(target, &actuation, &current) {
                 Some(e) if e.cost < current.cost => {
                     let decrease = current.cost - e.cost;
                     stalls = if decrease <= 1e-12 * current.cost {

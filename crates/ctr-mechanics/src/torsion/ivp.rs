@@ -6,6 +6,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 
 use super::{TipAngleEvaluation, TorsionModel, TubeMatrix, TubeVector};
 use crate::coefficients::{Coefficients, relative_frame_rate};
+use crate::ode::Stages;
 use crate::{DormandPrince, MAX_TUBES, MechanicsError, System};
 
 /// State entries: ψ and u_z per tube, their derivatives with respect to the tip angles
@@ -158,8 +159,10 @@ impl TorsionModel {
     ) -> Result<TipAngleEvaluation, MechanicsError> {
         let mut y = self.initial_state(tip_angles);
         let mut ode = self.integrator(tolerance);
+        let mut stages = Stages::default();
         for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
-            ode.integrate(&self.ivp(j, frames), &mut y, section.end, section.start)?;
+            let ivp = self.ivp(j, frames);
+            ode.integrate_in(&ivp, &mut y, section.end, section.start, &mut stages)?;
         }
         let mut eval = self.read_base(&y);
         eval.steps = (ode.stats.accepted, ode.stats.rejected);
