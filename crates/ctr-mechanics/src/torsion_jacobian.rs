@@ -103,20 +103,20 @@ impl Variational<'_> {
         2 * self.n + 12
     }
 
-    /// The base field f(y) into `dy[..base]`; returns (C, S) = Σ m_j (cos ψ_j, sin ψ_j)
-    /// and the sines and cosines.
-    #[inline]
+    /// The base field f(y) of `n` (= `self.n`) tubes into `dy[..base]`; returns
+    /// (C, S) = Σ m_j (cos ψ_j, sin ψ_j) and the sines and cosines.
+    #[inline(always)]
     fn base_field(
         &self,
+        n: usize,
         y: &[f64],
         dy: &mut [f64],
         sin: &mut [f64; MAX_TUBES],
         cos: &mut [f64; MAX_TUBES],
     ) -> (f64, f64) {
-        let n = self.n;
         let f = self.field;
         if !f.present {
-            dy[..self.base()].fill(0.0);
+            dy[..2 * n + 12].fill(0.0);
             return (0.0, 0.0);
         }
         let (mut cx, mut cy) = (0.0, 0.0);
@@ -137,27 +137,22 @@ impl Variational<'_> {
         relative_frame_rate(y, dy, o, ux, uy);
         (cx, cy)
     }
-}
 
-impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
-    fn dim(&self) -> usize {
-        self.base() * (1 + self.columns)
-    }
-
-    fn derivative(
+    /// The base field and its sensitivity columns for `n` (= `self.n`) tubes.
+    #[inline(always)]
+    fn rates(
         &self,
-        _s: f64,
+        n: usize,
         y: &[f64; VARIATIONAL_CAPACITY],
         dy: &mut [f64; VARIATIONAL_CAPACITY],
     ) {
-        let n = self.n;
-        let d = self.base();
+        let d = 2 * n + 12;
         let f = self.field;
         let mut sin = [0.0; MAX_TUBES];
         let mut cos = [0.0; MAX_TUBES];
-        let (cx, cy) = self.base_field(y, dy, &mut sin, &mut cos);
+        let (cx, cy) = self.base_field(n, y, dy, &mut sin, &mut cos);
         if !f.present {
-            dy[..self.dim()].fill(0.0);
+            dy[..d * (1 + self.columns)].fill(0.0);
             return;
         }
         let k = f.inverse_stiffness;
@@ -195,6 +190,27 @@ impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
                 dy[b + o + 3 * r + 2] = e0 * uy + q0 * duy - e1 * ux - q1 * dux;
                 dy[b + o + 9 + r] = e2;
             }
+        }
+    }
+}
+
+impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
+    fn dim(&self) -> usize {
+        self.base() * (1 + self.columns)
+    }
+
+    fn derivative(
+        &self,
+        _s: f64,
+        y: &[f64; VARIATIONAL_CAPACITY],
+        dy: &mut [f64; VARIATIONAL_CAPACITY],
+    ) {
+        // The usual tube counts get their own copy of the field, with the loops unrolled
+        // and the index checks folded (the same operations in the same order).
+        match self.n {
+            2 => self.rates(2, y, dy),
+            3 => self.rates(3, y, dy),
+            n => self.rates(n, y, dy),
         }
     }
 
@@ -308,7 +324,7 @@ fn jacobian_with(
                 length,
                 columns,
             };
-            system.base_field(&y[..d], &mut ahead_dy, &mut sin, &mut cos);
+            system.base_field(n, &y[..d], &mut ahead_dy, &mut sin, &mut cos);
             for l in tubes.iter().filter(|&l| l < n) {
                 let new = Field::new(robot, content_at(robot, beta, s_b, Some(l)));
                 let system = Variational {
@@ -317,7 +333,7 @@ fn jacobian_with(
                     length,
                     columns,
                 };
-                system.base_field(&y[..d], &mut scratch, &mut sin, &mut cos);
+                system.base_field(n, &y[..d], &mut scratch, &mut sin, &mut cos);
                 let b = d * (1 + n + l);
                 for k in 0..d {
                     y[b + k] += ahead_dy[k] - scratch[k];

@@ -35,14 +35,11 @@ pub(super) struct Ivp<'a> {
     frames: bool,
 }
 
-impl System<STATE_CAPACITY> for Ivp<'_> {
-    fn dim(&self) -> usize {
-        frames_offset(self.n) + if self.frames { 13 } else { 0 }
-    }
-
-    #[inline]
-    fn derivative(&self, _s: f64, y: &[f64; STATE_CAPACITY], dy: &mut [f64; STATE_CAPACITY]) {
-        let n = self.n;
+impl Ivp<'_> {
+    /// The right-hand side for `n` tubes (the module docs' equations with their
+    /// variational columns, and the frames and energy when asked for).
+    #[inline(always)]
+    fn field(&self, n: usize, y: &[f64; STATE_CAPACITY], dy: &mut [f64; STATE_CAPACITY]) {
         let c = self.c;
         let mut sin = [0.0; MAX_TUBES];
         let mut cos = [0.0; MAX_TUBES];
@@ -87,6 +84,22 @@ impl System<STATE_CAPACITY> for Ivp<'_> {
         relative_frame_rate(y, dy, f, ux, uy);
         dy[f + 12] =
             0.5 * (twist_energy + c.bending_constant - (cx * cx + cy * cy) * c.inverse_stiffness);
+    }
+}
+
+impl System<STATE_CAPACITY> for Ivp<'_> {
+    fn dim(&self) -> usize {
+        frames_offset(self.n) + if self.frames { 13 } else { 0 }
+    }
+
+    fn derivative(&self, _s: f64, y: &[f64; STATE_CAPACITY], dy: &mut [f64; STATE_CAPACITY]) {
+        // The usual tube counts get their own copy of the field, with the loops unrolled
+        // and the index checks folded (the same operations in the same order).
+        match self.n {
+            2 => self.field(2, y, dy),
+            3 => self.field(3, y, dy),
+            n => self.field(n, y, dy),
+        }
     }
 
     fn weight(&self, k: usize) -> f64 {
