@@ -7,8 +7,8 @@ use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 
 use super::{ClearanceConstraint, IkSolution, IkTarget, InverseKinematics, wrap};
 use crate::accuracy::state_jacobian;
-use crate::torsion_jacobian::torsion_actuation_jacobian;
 use crate::model::{self, State};
+use crate::torsion_jacobian::torsion_actuation_jacobian;
 use crate::{
     Actuation, Clearance, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, ModelKind, Rule, TipJacobian,
     UniquenessTest,
@@ -133,7 +133,9 @@ impl InverseKinematics<'_> {
         actuation: &Actuation,
         current: &Evaluation,
     ) -> Option<Evaluation> {
-        let (state, tip) = self.equilibrium(actuation, Some(&current.equilibrium)).ok()?;
+        let (state, tip) = self
+            .equilibrium(actuation, Some(&current.equilibrium))
+            .ok()?;
         let screened = self.residual(target, &tip).norm();
         if screened >= current.cost.sqrt() + SCREEN_SLACK {
             return None;
