@@ -174,6 +174,7 @@ fn pairs(src: &[f32], shift: usize, op: impl Fn(f32, f32) -> f32, out: &mut [f32
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // the results must be exact, bit for bit
 mod tests {
     use super::*;
 

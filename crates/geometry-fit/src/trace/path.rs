@@ -228,6 +228,7 @@ pub(super) fn percentile(values: &[f32], q: f64) -> f32 {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // the results must be exact, bit for bit
 mod tests {
     use super::*;
 
