@@ -170,6 +170,35 @@ impl Obstacles {
         Ok(Self { mesh })
     }
 
+    /// One obstacle set of several meshes: their vertices and triangles concatenated and
+    /// validated as in [`Obstacles::new`]; `None` for no mesh.
+    ///
+    /// ```
+    /// use ctr_mechanics::Obstacles;
+    /// use nalgebra::Point3;
+    /// let triangle = |z: f64| Obstacles::new(vec![Point3::new(0.0, 0.0, z),
+    ///     Point3::new(1e-3, 0.0, z), Point3::new(0.0, 1e-3, z)], vec![[0, 1, 2]]).unwrap();
+    /// let both = Obstacles::merge(vec![triangle(0.0), triangle(0.01)]).unwrap().unwrap();
+    /// assert_eq!((both.vertices().len(), both.triangles()[1]), (6, [3, 4, 5]));
+    /// assert!(Obstacles::merge(Vec::new()).unwrap().is_none());
+    /// ```
+    pub fn merge(meshes: Vec<Obstacles>) -> Result<Option<Obstacles>, MechanicsError> {
+        if meshes.len() <= 1 {
+            return Ok(meshes.into_iter().next());
+        }
+        let (mut vertices, mut triangles) = (Vec::new(), Vec::new());
+        for mesh in &meshes {
+            let offset = u32::try_from(vertices.len()).unwrap_or(u32::MAX);
+            vertices.extend_from_slice(mesh.vertices());
+            triangles.extend(
+                mesh.triangles()
+                    .iter()
+                    .map(|t| t.map(|v| v.saturating_add(offset))),
+            );
+        }
+        Obstacles::new(vertices, triangles).map(Some)
+    }
+
     /// The vertices.
     pub fn vertices(&self) -> &[Point3<f64>] {
         self.mesh.vertices()

@@ -40,6 +40,7 @@ mod obj;
 mod ode;
 mod robot;
 mod rule;
+mod sampling;
 mod sections;
 mod shape;
 mod shooting;
@@ -74,6 +75,7 @@ pub use crate::model::{ModelKind, Options};
 pub use crate::obj::ObjProblem;
 pub use crate::robot::{Actuation, Configuration, Robot};
 pub use crate::rule::{Rule, RuleCounts};
+pub use crate::sampling::WorkspaceSampling;
 pub use crate::sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
 pub use crate::shape::{EquilibriumSummary, LoadedShape, Shape, ShapeSection, solve_shape};
 pub use crate::stability::{

@@ -15,5 +15,6 @@
 //! assert_eq!(num(0.012345, 3), "0.0123");
 //! //! ```
 
+pub mod ctr;
 pub mod figure;
 pub mod text;

@@ -7,17 +7,15 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use ctr_kinematics::{Arc, ArcChain, BackboneSample, Directions, TriMesh, sweep_tube};
+use microkin_report::ctr::ArcsReport;
 use nalgebra::Isometry3;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use crate::cli::OutputArgs;
-use crate::ctr::views::three_views;
 use crate::failure::Failure;
 use crate::load;
 use crate::outputs::Outputs;
-use crate::plot::{Item, Shape, Stroke, colour};
-use crate::printer::{self, Report, Table, num, vec3};
-use ctr_kinematics::Frame;
+use crate::printer;
 
 /// Arguments of `ctr arcs`.
 #[derive(Debug, Args)]
@@ -50,28 +48,6 @@ pub(crate) struct ArcsArgs {
 #[serde(deny_unknown_fields)]
 pub(crate) struct ArcsFile {
     arcs: Vec<Arc>,
-}
-
-/// What `ctr arcs` prints.
-#[derive(Debug, Serialize)]
-pub(crate) struct ArcsReport {
-    tip: Frame,
-    frames: Vec<Frame>,
-    backbone: Vec<[f64; 3]>,
-    total_length: f64,
-    samples_per_arc: usize,
-    /// Arc length at the end of each arc (m).
-    arc_ends: Vec<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    mesh: Option<MeshReport>,
-}
-
-/// The mesh written with `--mesh`.
-#[derive(Debug, Serialize)]
-pub(crate) struct MeshReport {
-    path: String,
-    vertices: usize,
-    triangles: usize,
 }
 
 /// Mesh file formats, chosen by the file extension.
@@ -115,7 +91,6 @@ impl MeshFormat {
 /// Radial segments of the meshed tube.
 const RADIAL_SEGMENTS: usize = 24;
 
-/// Checks the tube radii given on the command line.
 /// Backbone points `ctr arcs` holds at most: each costs about 130 bytes in memory (sample,
 /// report, SVG) and 60 in the JSON, so the limit is about 0.4 GB.
 const MAX_BACKBONE_POINTS: u64 = 2_000_000;
@@ -151,6 +126,7 @@ fn check_size(arcs: usize, per_arc: u32, mesh: bool, hollow: bool) -> Result<(),
     Ok(())
 }
 
+/// Checks the tube radii given on the command line.
 fn check_radii(radius: f64, inner: f64) -> Result<(), Failure> {
     if !(radius.is_finite() && radius > 0.0) {
         return Err(Failure::input(format!(
@@ -165,41 +141,6 @@ fn check_radii(radius: f64, inner: f64) -> Result<(), Failure> {
     Ok(())
 }
 
-impl Report for ArcsReport {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "{} arcs, total length {} m\n\n",
-            self.frames.len(),
-            num(self.total_length, 6)
-        ));
-        let mut table = Table::new(&["arc", "end s (m)", "end x (m)", "end y (m)", "end z (m)"]);
-        for (j, frame) in self.frames.iter().enumerate() {
-            let p = frame.position();
-            table.row(vec![
-                j.to_string(),
-                num(self.arc_ends[j], 6),
-                num(p[0], 6),
-                num(p[1], 6),
-                num(p[2], 6),
-            ]);
-        }
-        table.render(out);
-        out.push_str(&format!(
-            "\ntip position {} m\ntip tangent  {}\nbackbone     {} points ({} per arc)\n",
-            vec3(&self.tip.position(), 6),
-            vec3(&self.tip.tangent(), 6),
-            self.backbone.len(),
-            self.samples_per_arc
-        ));
-        if let Some(mesh) = &self.mesh {
-            out.push_str(&format!(
-                "mesh         {}: {} vertices, {} triangles\n",
-                mesh.path, mesh.vertices, mesh.triangles
-            ));
-        }
-    }
-}
-
 /// Parses an arc list from RON text.
 pub(crate) fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure> {
     let file: ArcsFile = load::ron_str(name, text, "an arc list `( arcs: [...] )`")?;
@@ -211,87 +152,18 @@ pub(crate) fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure>
         .map_err(|err| Failure::input(load::located(name, text, &err)))
 }
 
-/// Everything `ctr arcs` computes for a chain: the report, the SVG text and the backbone
-/// samples (for a mesh).
-pub(crate) struct Evaluation {
-    pub(crate) report: ArcsReport,
-    pub(crate) svg: String,
-    pub(crate) samples: Vec<BackboneSample>,
-}
-
-/// Evaluates a chain at `per_arc` samples per arc; `title` heads the SVG.
-pub(crate) fn evaluate(chain: &ArcChain, per_arc: usize, title: &str) -> Evaluation {
+/// The report of a chain sampled at `per_arc` samples per arc, and the samples (for a
+/// mesh).
+pub(crate) fn evaluate(chain: &ArcChain, per_arc: usize) -> (ArcsReport, Vec<BackboneSample>) {
     let mut samples = Vec::new();
     chain.sample_into(per_arc, &mut samples);
-    let report = ArcsReport {
-        tip: Frame(chain.tip()),
-        frames: chain.end_frames().map(Frame).collect(),
-        backbone: samples.iter().map(|p| p.position.coords.into()).collect(),
-        total_length: chain.total_length(),
-        samples_per_arc: per_arc,
-        arc_ends: (1..=chain.len()).map(|j| chain.arc_start(j)).collect(),
-        mesh: None,
-    };
-    let svg = arcs_svg(&report, title);
-    Evaluation {
-        report,
-        svg,
-        samples,
-    }
+    (ArcsReport::new(chain, &samples, per_arc), samples)
 }
 
 /// A tube of `radius` (and `inner`, 0 for solid) swept along the sampled backbone.
 pub(crate) fn tube_mesh(samples: &[BackboneSample], radius: f64, inner: f64) -> TriMesh {
     let frames: Vec<Isometry3<f64>> = samples.iter().map(BackboneSample::frame).collect();
     sweep_tube(&frames, radius, inner, RADIAL_SEGMENTS)
-}
-
-fn arcs_svg(report: &ArcsReport, title: &str) -> String {
-    let mut figure = three_views(title, |panel, mm| {
-        panel.line(
-            report.backbone.iter().map(mm).collect(),
-            Stroke::solid(colour(0), 2.5),
-            Some("backbone"),
-        );
-        panel.markers(
-            vec![mm(&report.tip.position())],
-            Shape::Cross,
-            colour(2),
-            Some("tip"),
-        );
-        let ends: Vec<[f64; 2]> = report.frames.iter().map(|f| mm(&f.position())).collect();
-        panel.markers(ends.clone(), Shape::Dot, colour(1), Some("arc ends"));
-        for (j, at) in ends.iter().enumerate() {
-            panel.push(Item::Label {
-                at: *at,
-                text: j.to_string(),
-                colour: colour(1),
-            });
-        }
-        // The tip tangent, drawn a tenth of the total length long.
-        let (tip, tangent) = (report.tip.position(), report.tip.tangent());
-        let reach = 0.1 * report.total_length;
-        let ahead = [0, 1, 2].map(|k| tip[k] + reach * tangent[k]);
-        panel.push(Item::Arrow {
-            from: mm(&tip),
-            to: mm(&ahead),
-            colour: colour(2),
-        });
-    });
-    let tip = report.tip.position();
-    figure.caption(format!(
-        "{} arcs, length {} mm; tip at ({}, {}, {}) mm; green arrow: tip tangent",
-        report.frames.len(),
-        num(report.total_length * 1e3, 5),
-        num(tip[0] * 1e3, 5),
-        num(tip[1] * 1e3, 5),
-        num(tip[2] * 1e3, 5)
-    ));
-    figure.caption(format!(
-        "orange dots: the end of each arc, labelled by its index; {} samples per arc",
-        report.samples_per_arc
-    ));
-    figure.render()
 }
 
 /// Runs `ctr arcs`.
@@ -314,12 +186,7 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
         args.mesh.is_some(),
         args.inner_radius > 0.0,
     )?;
-    let title = format!("ctr arcs: {}", args.file.display());
-    let Evaluation {
-        mut report,
-        svg,
-        samples,
-    } = evaluate(&chain, args.samples as usize, &title);
+    let (mut report, samples) = evaluate(&chain, args.samples as usize);
     if !samples
         .iter()
         .all(|p| p.position.coords.iter().all(|c| c.is_finite()))
@@ -332,16 +199,13 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
     }
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
-        outputs.add(path, svg.into_bytes());
+        let title = format!("ctr arcs: {}", args.file.display());
+        outputs.add(path, report.svg(&title).into_bytes());
     }
     if let (Some(path), Some(format)) = (&args.mesh, mesh_format) {
         let mesh = tube_mesh(&samples, args.radius, args.inner_radius);
         outputs.add(path, format.encode(&mesh)?);
-        report.mesh = Some(MeshReport {
-            path: path.display().to_string(),
-            vertices: mesh.vertices.len(),
-            triangles: mesh.triangles.len(),
-        });
+        report = report.with_mesh(&path.display().to_string(), &mesh);
     }
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)

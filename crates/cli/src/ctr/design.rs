@@ -16,11 +16,11 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use ctr_mechanics::Obstacles;
 use ctr_mechanics::design::{
-    DesignOptions, DesignReport, DesignTask, SearchOptions, TaskError, TaskFile, design,
+    DesignOptions, DesignTask, SearchOptions, TaskError, TaskFile, design,
 };
+use microkin_report::ctr::DesignSummary;
 
 use crate::cli::OutputArgs;
-use crate::ctr::design_report::{DesignJson, design_svg};
 use crate::ctr::input::read_obstacles;
 use crate::failure::Failure;
 use crate::load;
@@ -61,15 +61,8 @@ pub(crate) struct DesignArgs {
 
 /// The search options of these arguments.
 pub(crate) fn options(seed: u64, population: u32, generations: u32) -> DesignOptions {
-    let generations = generations as usize;
     DesignOptions {
-        search: SearchOptions {
-            seed,
-            population: population as usize,
-            screening: generations.div_ceil(6).max(2),
-            generations,
-            ..SearchOptions::default()
-        },
+        search: SearchOptions::with_effort(seed, population as usize, generations as usize),
         ..DesignOptions::default()
     }
 }
@@ -87,27 +80,9 @@ pub(crate) fn task_from_ron(
         .iter()
         .map(|path| obstacle(path))
         .collect::<Result<Vec<_>, _>>()?;
-    let obstacles =
-        merge(meshes).map_err(|err| Failure::input(format!("{name}: obstacles: {err}")))?;
+    let obstacles = Obstacles::merge(meshes)
+        .map_err(|err| Failure::input(format!("{name}: obstacles: {err}")))?;
     DesignTask::new(file, obstacles).map_err(|err| Failure::input(load::located(name, text, &err)))
-}
-
-/// One obstacle set of several meshes.
-fn merge(meshes: Vec<Obstacles>) -> Result<Option<Obstacles>, ctr_mechanics::MechanicsError> {
-    if meshes.len() <= 1 {
-        return Ok(meshes.into_iter().next());
-    }
-    let (mut vertices, mut triangles) = (Vec::new(), Vec::new());
-    for mesh in &meshes {
-        let offset = u32::try_from(vertices.len()).unwrap_or(u32::MAX);
-        vertices.extend_from_slice(mesh.vertices());
-        triangles.extend(
-            mesh.triangles()
-                .iter()
-                .map(|t| t.map(|v| v.saturating_add(offset))),
-        );
-    }
-    Obstacles::new(vertices, triangles).map(Some)
 }
 
 impl load::FieldError for TaskError {
@@ -117,30 +92,23 @@ impl load::FieldError for TaskError {
 }
 
 /// The numerical failure of an infeasible design, naming what it misses.
-pub(crate) fn infeasible(report: &DesignReport) -> Failure {
-    let missed = report.missed();
-    let m = &report.margins;
-    let mut what = Vec::new();
-    if !missed.is_empty() {
-        let list: Vec<String> = missed.iter().map(usize::to_string).collect();
-        what.push(format!(
-            "{} of {} targets missed (targets {})",
-            missed.len(),
-            report.targets.len(),
-            list.join(", ")
-        ));
-    }
-    if !report.snap.snap_free() {
-        what.push(format!("it can snap (snap margin {:.3})", m.snap));
-    }
-    if m.strain.is_some_and(|s| s < 0.0) {
-        what.push("a tube is overstrained".to_owned());
-    }
+fn infeasible(summary: &DesignSummary<'_>) -> Failure {
     Failure::numerical(format!(
         "ctr design: no feasible design found: the best one is reported ({}); try more \
          --generations or another --seed, wider bounds, or targets inside the reach of the stock",
-        what.join("; ")
+        summary.shortfalls()
     ))
+}
+
+/// The design as a robot file (RON), loadable by every `ctr` command.
+fn robot_ron(summary: &DesignSummary<'_>) -> Result<String, Failure> {
+    let pretty = ron::ser::PrettyConfig::new().depth_limit(2);
+    ron::ser::to_string_pretty(&summary.design, pretty)
+        .map(|mut text| {
+            text.push('\n');
+            text
+        })
+        .map_err(|err| Failure::numerical(format!("cannot encode the design as RON: {err}")))
 }
 
 /// Runs `ctr design`.
@@ -155,24 +123,24 @@ pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
     let report = design(&task, &options, &|_| bar.inc(1))
         .map_err(|err| Failure::numerical(format!("ctr design: the search failed: {err}")))?;
     bar.finish_and_clear();
-    let json = DesignJson::new(&task, &report);
+    let summary = DesignSummary::new(&task, &report);
     if !report.feasible {
-        printer::print_stdout(&json, args.output.json)?;
-        return Err(infeasible(&report));
+        printer::print_stdout(&summary, args.output.json)?;
+        return Err(infeasible(&summary));
     }
     let mut outputs = Outputs::default();
     if let Some(path) = &args.out {
-        outputs.add(path, json.robot_ron()?.into_bytes());
+        outputs.add(path, robot_ron(&summary)?.into_bytes());
     }
     if let Some(path) = &args.actuations {
-        outputs.add(path, json.actuations_csv().into_bytes());
+        outputs.add(path, summary.actuations_csv().into_bytes());
     }
     if let Some(path) = &args.svg {
         let title = format!("ctr design: {name}");
-        outputs.add(path, design_svg(&task, &report, &title).into_bytes());
+        outputs.add(path, summary.svg(&title).into_bytes());
     }
     outputs.commit()?;
-    printer::print_stdout(&json, args.output.json)
+    printer::print_stdout(&summary, args.output.json)
 }
 
 /// The demo's design: the bundled two-tube task with a small budget; one summary line
@@ -186,20 +154,8 @@ pub(crate) fn demo(fixture: &crate::fixtures::Fixture) -> Result<(String, String
     })?;
     let report = design(&task, &options(1, 12, 12), &|_| {})
         .map_err(|err| Failure::numerical(format!("ctr design: {err}")))?;
-    let reached = report.targets.iter().filter(|t| t.reached).count();
-    let line = format!(
-        "ctr design   {}: {} ({}/{} targets, snap margin {:.3}) after {} evaluations",
-        fixture.name,
-        if report.feasible {
-            "feasible"
-        } else {
-            "NOT feasible"
-        },
-        reached,
-        report.targets.len(),
-        report.margins.snap,
-        report.evaluations
-    );
-    let svg = design_svg(&task, &report, &format!("ctr design: {}", fixture.name));
+    let summary = DesignSummary::new(&task, &report);
+    let line = format!("ctr design   {}: {}", fixture.name, summary.summary());
+    let svg = summary.svg(&format!("ctr design: {}", fixture.name));
     Ok((line, svg))
 }

@@ -13,20 +13,16 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_kinematics::Frame;
-use ctr_mechanics::{
-    IkOptions, IkSolution, IkTarget, InverseKinematics, ModelKind, Obstacles, Options,
-};
-use serde::Serialize;
+use ctr_mechanics::{IkOptions, IkTarget, InverseKinematics, ModelKind, Obstacles, Options};
+use microkin_report::ctr::{IkReport, PathReport};
 
 use crate::cli::OutputArgs;
 use crate::ctr::input::{
     LoadArgs, ModelArg, RobotInput, parse_direction, parse_vector, read_obstacles, read_targets,
 };
-use crate::ctr::report::clearance_line;
 use crate::failure::Failure;
 use crate::load::CsvTable;
-use crate::printer::{self, Report, Table, num, vec3};
+use crate::printer::{self, num};
 
 /// Arguments of `ctr ik`.
 #[derive(Debug, Args)]
@@ -68,136 +64,6 @@ pub(crate) struct IkArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// One solve in JSON: the target and the library's solution (SPEC's keys).
-#[derive(Debug, Serialize)]
-pub(crate) struct SolutionReport {
-    #[serde(flatten)]
-    target: IkTarget,
-    #[serde(flatten)]
-    solution: IkSolution,
-}
-
-impl SolutionReport {
-    /// One line for the demo.
-    pub(crate) fn summary(&self) -> String {
-        format!(
-            "target ({}, {}, {}) mm {} (residual {} m after {} iterations, {} start{})",
-            num(self.target.position.x * 1e3, 5),
-            num(self.target.position.y * 1e3, 5),
-            num(self.target.position.z * 1e3, 5),
-            if self.solution.reached {
-                "reached"
-            } else {
-                "NOT reached"
-            },
-            num(self.solution.residual, 2),
-            self.solution.iterations,
-            self.solution.starts,
-            if self.solution.starts == 1 { "" } else { "s" }
-        )
-    }
-}
-
-/// What `ctr ik --target` prints.
-#[derive(Debug, Serialize)]
-pub(crate) struct IkReport {
-    model: &'static str,
-    #[serde(skip)]
-    description: &'static str,
-    #[serde(flatten)]
-    pub(crate) solution: SolutionReport,
-}
-
-impl Report for IkReport {
-    fn human(&self, out: &mut String) {
-        let s = &self.solution.solution;
-        out.push_str(&format!(
-            "inverse kinematics, {} model: target {} m {}\n\n",
-            self.description,
-            vec3(&self.solution.target.position.into(), 6),
-            if s.reached {
-                "reached"
-            } else {
-                "NOT reached (closest point found)"
-            }
-        ));
-        let mut table = Table::new(&["tube", "rotation (rad)", "translation (m)"]);
-        let (rotations, translations) = (s.actuation.rotations(), s.actuation.translations());
-        for (i, (a, b)) in rotations.iter().zip(translations).enumerate() {
-            table.row(vec![i.to_string(), num(*a, 8), num(*b, 8)]);
-        }
-        table.render(out);
-        out.push_str(&format!(
-            "\ntip position {} m\ntip tangent  {}\nresidual {} m",
-            vec3(&Frame(s.tip).position(), 8),
-            vec3(&Frame(s.tip).tangent(), 6),
-            num(s.residual, 3)
-        ));
-        if let Some(e) = s.direction_error {
-            out.push_str(&format!(", direction error {} rad", num(e, 3)));
-        }
-        out.push_str(&format!(
-            "\n{} iterations over {} start{}\n",
-            s.iterations,
-            s.starts,
-            if s.starts == 1 { "" } else { "s" }
-        ));
-        if let Some(st) = s.stability() {
-            out.push_str(&format!("stability S = {}\n", num(st, 5)));
-        }
-        if let Some(c) = &s.clearance {
-            out.push_str(&clearance_line(c));
-            out.push('\n');
-        }
-    }
-}
-
-/// What `ctr ik --targets` prints.
-#[derive(Debug, Serialize)]
-pub(crate) struct PathReport {
-    model: &'static str,
-    #[serde(skip)]
-    description: &'static str,
-    /// How many rows were reached.
-    pub(crate) reached: usize,
-    results: Vec<SolutionReport>,
-}
-
-impl Report for PathReport {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "inverse kinematics along {} targets, {} model: {} reached\n\n",
-            self.results.len(),
-            self.description,
-            self.reached
-        ));
-        let mut headers = vec!["row", "target (m)", "residual (m)", "reached"];
-        let n = self
-            .results
-            .first()
-            .map_or(0, |r| r.solution.actuation.len());
-        let names: Vec<String> = (0..n)
-            .map(|i| format!("α{i}"))
-            .chain((0..n).map(|i| format!("β{i}")))
-            .collect();
-        headers.extend(names.iter().map(String::as_str));
-        let mut table = Table::new(&headers);
-        for (k, SolutionReport { target, solution }) in self.results.iter().enumerate() {
-            let mut cells = vec![
-                (k + 1).to_string(),
-                vec3(&target.position.into(), 5),
-                num(solution.residual, 2),
-                if solution.reached { "yes" } else { "no" }.to_string(),
-            ];
-            let actuation = &solution.actuation;
-            let values = actuation.rotations().iter().chain(actuation.translations());
-            cells.extend(values.map(|v| num(*v, 5)));
-            table.row(cells);
-        }
-        table.render(out);
-    }
-}
-
 /// A minimum clearance to obstacles.
 pub(crate) type ClearanceLimit<'a> = Option<(&'a Obstacles, f64)>;
 
@@ -227,14 +93,7 @@ pub(crate) fn solve_one(
     let solution = ik
         .solve(target, &input.actuation)
         .map_err(|err| input.failure(&err))?;
-    Ok(IkReport {
-        model: model.name(),
-        description: model.description(),
-        solution: SolutionReport {
-            target: *target,
-            solution,
-        },
-    })
+    Ok(IkReport::new(model, *target, solution))
 }
 
 /// Follows a list of targets from the file's actuation.
@@ -249,17 +108,7 @@ pub(crate) fn follow(
     let solutions = ik
         .follow(targets, &input.actuation)
         .map_err(|err| input.failure(&err))?;
-    let results: Vec<SolutionReport> = targets
-        .iter()
-        .zip(solutions)
-        .map(|(&target, solution)| SolutionReport { target, solution })
-        .collect();
-    Ok(PathReport {
-        model: model.name(),
-        description: model.description(),
-        reached: results.iter().filter(|r| r.solution.reached).count(),
-        results,
-    })
+    Ok(PathReport::new(model, targets, solutions))
 }
 
 fn options(args: &IkArgs) -> Result<IkOptions, Failure> {
@@ -309,13 +158,7 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     if let Some(targets) = path_targets {
         let report = follow(&input, &model, options, &targets, limit)?;
         printer::print_stdout(&report, args.output.json)?;
-        let missed: Vec<String> = report
-            .results
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| !r.solution.reached)
-            .map(|(k, _)| (k + 1).to_string())
-            .collect();
+        let missed: Vec<String> = report.missed_rows().iter().map(usize::to_string).collect();
         if missed.is_empty() {
             return Ok(());
         }

@@ -10,14 +10,13 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_kinematics::Frame;
-use ctr_mechanics::{Accuracy, ModelJacobian, Options, tip_jacobian};
-use serde::Serialize;
+use ctr_mechanics::{Accuracy, Options, tip_jacobian};
+use microkin_report::ctr::JacobianReport;
 
 use crate::cli::OutputArgs;
 use crate::ctr::input::{LoadArgs, ModelArg, RobotInput};
 use crate::failure::Failure;
-use crate::printer::{self, Report, Table, num, vec3};
+use crate::printer;
 
 /// Arguments of `ctr jacobian`.
 #[derive(Debug, Args)]
@@ -33,81 +32,6 @@ pub(crate) struct JacobianArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// What `ctr jacobian` prints: the model and the library's Jacobian (SPEC's keys).
-#[derive(Debug, Serialize)]
-pub(crate) struct JacobianReport<'a> {
-    model: &'static str,
-    #[serde(flatten)]
-    jacobian: &'a ModelJacobian,
-}
-
-impl Report for JacobianReport<'_> {
-    fn human(&self, out: &mut String) {
-        let j = self.jacobian;
-        let (actuation, precurvature) =
-            (j.jacobian.actuation_rows(), j.jacobian.precurvature_rows());
-        let n = precurvature.first().map_or(0, Vec::len);
-        out.push_str(&format!(
-            "tip-pose Jacobian, {} model, {n} tubes; tip at {} m\n\n",
-            match self.model {
-                "bending" => "bending-only",
-                "torsion" => "torsion",
-                _ => "loaded (differenced)",
-            },
-            vec3(&Frame(j.jacobian.tip).position(), 6)
-        ));
-        let names: Vec<String> = (0..n)
-            .map(|i| format!("∂/∂α{i}"))
-            .chain((0..n).map(|i| format!("∂/∂β{i}")))
-            .collect();
-        let mut headers = vec!["row"];
-        headers.extend(names.iter().map(String::as_str));
-        let mut table = Table::new(&headers);
-        let rows = [
-            "x (m)",
-            "y (m)",
-            "z (m)",
-            "ωx (rad)",
-            "ωy (rad)",
-            "ωz (rad)",
-        ];
-        for (label, row) in rows.iter().zip(&actuation) {
-            let mut cells = vec![(*label).to_string()];
-            cells.extend(row.iter().map(|v| num(*v, 5)));
-            table.row(cells);
-        }
-        table.render(out);
-        out.push_str("\nprecurvature Jacobian (per 1/m)\n");
-        let names: Vec<String> = (0..n).map(|i| format!("∂/∂κ{i}")).collect();
-        let mut headers = vec!["row"];
-        headers.extend(names.iter().map(String::as_str));
-        let mut table = Table::new(&headers);
-        for (label, row) in rows.iter().zip(&precurvature) {
-            let mut cells = vec![(*label).to_string()];
-            cells.extend(row.iter().map(|v| num(*v, 5)));
-            table.row(cells);
-        }
-        table.render(out);
-        let sv: Vec<String> = j.singular_values.iter().map(|v| num(*v, 4)).collect();
-        out.push_str(&format!(
-            "\nsingular values (rotation rows and translation columns scaled by L = {} m): [{}] m\n\
-             condition number {}\n",
-            num(j.scale_length, 4),
-            sv.join(", "),
-            num(j.condition_number, 4)
-        ));
-        if let Some(s) = j.stability {
-            out.push_str(&format!("stability S = {}\n", num(s, 5)));
-        }
-        if let Some(e) = j.error_estimate {
-            out.push_str(&format!(
-                "estimated relative error of the differences {}\n",
-                num(e, 2)
-            ));
-        }
-    }
-}
-
 /// Runs `ctr jacobian`.
 pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
     let input = RobotInput::read(&args.file)?;
@@ -120,9 +44,5 @@ pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
         Accuracy::Accurate,
     )
     .map_err(|err| input.failure(&err))?;
-    let report = JacobianReport {
-        model: model.name(),
-        jacobian: &jacobian,
-    };
-    printer::print_stdout(&report, args.output.json)
+    printer::print_stdout(&JacobianReport::new(&model, &jacobian), args.output.json)
 }

@@ -2,16 +2,12 @@
 
 mod arcs;
 mod design;
-mod design_report;
 mod ik;
 mod input;
 mod jacobian;
-mod report;
 mod robot_file;
 mod shape;
-mod shape_report;
 mod stability;
-mod views;
 mod workspace;
 
 use clap::Subcommand;
@@ -63,7 +59,6 @@ pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube
 pub(crate) use design::demo as design_demo;
 pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
 pub(crate) use input::{RobotInput, parse_obstacles};
-pub(crate) use shape::RADIAL_SEGMENTS;
-pub(crate) use shape_report::{ShapeReport, shape_svg};
-pub(crate) use stability::{StabilityReport, sweep_svg};
+pub(crate) use shape::{RADIAL_SEGMENTS, solve as solve_shape};
+pub(crate) use stability::analyse as analyse_stability;
 pub(crate) use workspace::demo as workspace_demo;

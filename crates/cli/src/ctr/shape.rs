@@ -6,19 +6,16 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_mechanics::{
-    Actuation, BatchResult, BatchSolver, ModelKind, Options, Robot, RuleCounts, solve_shape,
-};
-use serde::Serialize;
+use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, Shape, solve_shape};
+use microkin_report::ctr::{BatchReport, ShapeReport};
 
 use crate::cli::OutputArgs;
 use crate::ctr::arcs::MeshFormat;
 use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, read_obstacles};
-use crate::ctr::shape_report::{ShapeReport, shape_svg};
 use crate::failure::Failure;
 use crate::load::CsvTable;
 use crate::outputs::Outputs;
-use crate::printer::{self, Report, Table, num};
+use crate::printer;
 use crate::progress::progress_bar;
 
 /// Radial segments of each meshed tube.
@@ -53,46 +50,6 @@ pub(crate) struct ShapeArgs {
     pub(crate) load: LoadArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
-}
-
-/// What `ctr shape --actuations` prints.
-#[derive(Debug, Serialize)]
-struct BatchReport {
-    model: &'static str,
-    #[serde(skip)]
-    description: &'static str,
-    /// How many rows each rule decided (twisting models).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    rules: Option<RuleCounts>,
-    results: Vec<BatchResult>,
-}
-
-impl Report for BatchReport {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "{} actuations, {} model\n\n",
-            self.results.len(),
-            self.description
-        ));
-        if let Some(r) = &self.rules {
-            out.push_str(&format!(
-                "rows decided: {} certified, {} continued, {} searched\n\n",
-                r.certified, r.continued, r.searched
-            ));
-        }
-        let mut table = Table::new(&["row", "tip x (m)", "tip y (m)", "tip z (m)", "S"]);
-        for (k, r) in self.results.iter().enumerate() {
-            let p = r.tip.translation.vector;
-            table.row(vec![
-                (k + 1).to_string(),
-                num(p[0], 6),
-                num(p[1], 6),
-                num(p[2], 6),
-                r.stability.map_or_else(String::new, |s| num(s, 4)),
-            ]);
-        }
-        table.render(out);
-    }
 }
 
 /// Reads `--actuations`: one actuation per row, checked against the robot.
@@ -146,14 +103,17 @@ fn run_batch(
             Ok(row)
         })
         .collect::<Result<Vec<_>, Failure>>()?;
-    let twisting = *model != ModelKind::Bending;
-    let report = BatchReport {
-        model: model.name(),
-        description: model.description(),
-        rules: twisting.then(|| RuleCounts::of(results.iter().map(|r| r.rule))),
-        results,
-    };
+    let report = BatchReport::new(model, results);
     printer::print_stdout(&report, args.output.json)
+}
+
+/// The shape of the file's actuation with `model`, `samples` backbone points per section.
+pub(crate) fn solve(input: &RobotInput, model: &ModelKind, samples: usize) -> Result<Shape, Failure> {
+    let options = Options {
+        backbone_samples: samples,
+        ..Options::default()
+    };
+    solve_shape(&input.robot, &input.actuation, model, &options).map_err(|err| input.failure(&err))
 }
 
 /// Runs `ctr shape`.
@@ -169,12 +129,7 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     if let Some(path) = &args.actuations {
         return run_batch(args, &input, &model, path);
     }
-    let options = Options {
-        backbone_samples: args.samples as usize,
-        ..Options::default()
-    };
-    let shape = solve_shape(&input.robot, &input.actuation, &model, &options)
-        .map_err(|err| input.failure(&err))?;
+    let shape = solve(&input, &model, args.samples as usize)?;
     let clearance = obstacles
         .as_ref()
         .and_then(|o| shape.clearance(&input.robot, o));
@@ -182,7 +137,7 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
         let title = format!("ctr shape: {}", input.name);
-        outputs.add(path, shape_svg(&report, &title).into_bytes());
+        outputs.add(path, report.svg(&title).into_bytes());
     }
     if let (Some(path), Some(format)) = (&args.mesh, mesh_format) {
         let mesh = shape.tube_mesh(&input.robot, RADIAL_SEGMENTS);

@@ -37,6 +37,7 @@
 
 mod constraints;
 mod evaluate;
+mod json;
 mod report;
 mod search;
 mod snap;

@@ -73,6 +73,27 @@ impl SearchOptions {
         };
         self.population * (screening + self.generations + 1)
     }
+
+    /// The search of `population` designs per generation for at most `generations`
+    /// generations from `seed` (`ctr design --seed --population --generations`); each stock
+    /// set is screened for a sixth of the main run, at least 2 generations.
+    ///
+    /// ```
+    /// use ctr_mechanics::design::SearchOptions;
+    /// let options = SearchOptions::with_effort(7, 12, 60);
+    /// assert_eq!((options.seed, options.population, options.generations), (7, 12, 60));
+    /// assert_eq!(options.screening, 10);
+    /// assert_eq!(SearchOptions::with_effort(1, 12, 6).screening, 2);
+    /// ```
+    pub fn with_effort(seed: u64, population: usize, generations: usize) -> Self {
+        Self {
+            seed,
+            population,
+            screening: generations.div_ceil(6).max(2),
+            generations,
+            ..Self::default()
+        }
+    }
 }
 
 /// What the search reports as it goes.

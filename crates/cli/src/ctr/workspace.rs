@@ -10,10 +10,10 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use ctr_mechanics::{
-    ActuationSpace, ModelKind, Obstacles, Options, PointSequence, Sequence, Workspace,
-    WorkspaceSummary, write_cloud_csv, write_cloud_ply,
+    ModelKind, Obstacles, Sequence, WorkspaceSampling, WorkspaceSummary, write_cloud_csv,
+    write_cloud_ply,
 };
-use serde::Serialize;
+use microkin_report::ctr::{WorkspaceReport, duration};
 
 use crate::cli::OutputArgs;
 use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, parse_obstacles, read_obstacles};
@@ -23,13 +23,8 @@ use crate::outputs::Outputs;
 use crate::printer::{self, num};
 use crate::progress::progress_bar;
 
-mod report;
-
-use report::{WorkspaceReport, cloud_svg};
-
 /// The point sequence of the actuation samples.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub(crate) enum Sampler {
     /// Sobol low-discrepancy sequence (Joe–Kuo direction numbers).
     Sobol,
@@ -136,86 +131,50 @@ fn parse_resolution(text: &str) -> Result<f64, Failure> {
     }
 }
 
-/// What a run samples: the sequence, the held coordinates, the voxel edge.
+/// How long a run may take, and how large its voxels are.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Settings {
+struct Budget {
     samples: u64,
-    sampler: Sampler,
-    seed: u64,
     resolution: Option<f64>,
-    fixed_rotations: bool,
-    fixed_translations: bool,
-    clearance_samples: usize,
     max_minutes: f64,
 }
 
-/// A duration for people: seconds, minutes or hours.
-fn duration(seconds: f64) -> String {
-    if seconds < 120.0 {
-        format!("{} s", num(seconds, 2))
-    } else if seconds < 7200.0 {
-        format!("{} min", num(seconds / 60.0, 2))
-    } else {
-        format!("{} h", num(seconds / 3600.0, 2))
-    }
-}
-
-/// Runs the workspace of `input` with `model`; `progress` per sample.
+/// Runs the workspace of `input` with `model` sampled by `sampling`; refuses a run
+/// estimated to exceed the budget's minutes. Returns the summary and its free coordinates.
 fn compute(
     input: &RobotInput,
     model: &ModelKind,
-    settings: &Settings,
+    sampling: &WorkspaceSampling,
+    budget: Budget,
     obstacles: Option<&Obstacles>,
 ) -> Result<(WorkspaceSummary, usize), Failure> {
-    let mut space = ActuationSpace::new(&input.robot).map_err(|err| input.failure(&err))?;
-    if settings.fixed_rotations {
-        space = space.with_fixed_rotations(&input.actuation);
-    }
-    if settings.fixed_translations {
-        space = space.with_fixed_translations(&input.actuation);
-    }
-    let dimension = space.dimension();
-    let sequence = match settings.sampler {
-        Sampler::Sobol => Sequence::Sobol,
-        Sampler::Halton => Sequence::Halton,
-        Sampler::Random => Sequence::Random {
-            seed: settings.seed,
-        },
-    };
-    let options = Options {
-        backbone_samples: settings.clearance_samples,
-        ..Options::default()
-    };
-    let sequence = PointSequence::new(sequence, dimension);
-    let mut workspace = Workspace::new(&input.robot, space, sequence, model, &options);
-    if let Some(obstacles) = obstacles {
-        workspace = workspace.with_obstacles(obstacles);
-    }
-    let estimate = workspace.estimate(settings.samples).as_secs_f64();
-    if estimate > 60.0 * settings.max_minutes {
+    let workspace = sampling
+        .workspace(&input.robot, &input.actuation, model, obstacles)
+        .map_err(|err| input.failure(&err))?;
+    let samples = budget.samples;
+    let estimate = workspace.estimate(samples).as_secs_f64();
+    if estimate > 60.0 * budget.max_minutes {
         return Err(Failure::input(format!(
-            "--samples {}: about {} for the {} model on this machine (estimated from its first \
-             samples), beyond --max-minutes {}: use fewer samples, the bending model, or a \
-             larger --max-minutes",
-            settings.samples,
+            "--samples {samples}: about {} for the {} model on this machine (estimated from its \
+             first samples), beyond --max-minutes {}: use fewer samples, the bending model, or \
+             a larger --max-minutes",
             duration(estimate),
             model.description(),
-            settings.max_minutes
+            budget.max_minutes
         )));
     }
     if estimate > 10.0 {
         eprintln!(
-            "ctr workspace: {} samples, about {} on this machine (estimated from its first samples)",
-            settings.samples,
+            "ctr workspace: {samples} samples, about {} on this machine (estimated from its first samples)",
             duration(estimate)
         );
     }
-    let bar = progress_bar(settings.samples, "samples");
+    let bar = progress_bar(samples, "samples");
     let summary = workspace
-        .compute(settings.samples, settings.resolution, &|| bar.inc(1))
+        .compute(samples, budget.resolution, &|| bar.inc(1))
         .map_err(|err| input.failure(&err))?;
     bar.finish_and_clear();
-    Ok((summary, dimension))
+    Ok((summary, workspace.space().dimension()))
 }
 
 /// Runs `ctr workspace`.
@@ -228,22 +187,27 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         .transpose()?;
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
     let model = input.checked(args.load.model(args.model)?)?;
-    let settings = Settings {
+    let sampling = WorkspaceSampling {
+        sequence: match args.sampler {
+            Sampler::Sobol => Sequence::Sobol,
+            Sampler::Halton => Sequence::Halton,
+            Sampler::Random => Sequence::Random { seed: args.seed },
+        },
+        fixed_rotations: args.fixed_rotations,
+        fixed_translations: args.fixed_translations,
+        clearance_samples: args.clearance_samples as usize,
+    };
+    let budget = Budget {
         samples: u64::from(args.samples),
-        sampler: args.sampler,
-        seed: args.seed,
         resolution: args
             .resolution
             .as_deref()
             .map(parse_resolution)
             .transpose()?,
-        fixed_rotations: args.fixed_rotations,
-        fixed_translations: args.fixed_translations,
-        clearance_samples: args.clearance_samples as usize,
         max_minutes: args.max_minutes,
     };
-    let (summary, dimension) = compute(&input, &model, &settings, obstacles.as_ref())?;
-    let report = WorkspaceReport::new(&settings, &model, &summary, dimension);
+    let (summary, dimension) = compute(&input, &model, &sampling, budget, obstacles.as_ref())?;
+    let report = WorkspaceReport::new(sampling.sequence, &model, &summary, dimension);
     let mut outputs = Outputs::default();
     if let (Some(path), Some(format)) = (&args.out, format) {
         let (cloud, mut bytes) = (&summary.cloud, Vec::new());
@@ -263,10 +227,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
     }
     if let Some(path) = &args.svg {
         let title = format!("ctr workspace: {}", input.name);
-        outputs.add(
-            path,
-            cloud_svg(&summary.cloud, &title, &report).into_bytes(),
-        );
+        outputs.add(path, report.cloud_svg(&title).into_bytes());
     }
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)
@@ -282,18 +243,15 @@ pub(crate) fn demo(
 ) -> Result<(String, String, String), Failure> {
     let input = RobotInput::parse(robot.0, robot.1)?;
     let mesh = parse_obstacles(obstacles.0, obstacles.1)?;
-    let settings = Settings {
+    let sampling = WorkspaceSampling::default();
+    let budget = Budget {
         samples: u64::from(samples),
-        sampler: Sampler::Sobol,
-        seed: 1,
         resolution: None,
-        fixed_rotations: false,
-        fixed_translations: false,
-        clearance_samples: 10,
         max_minutes: f64::INFINITY,
     };
-    let (summary, dimension) = compute(&input, &ModelKind::Bending, &settings, Some(&mesh))?;
-    let report = WorkspaceReport::new(&settings, &ModelKind::Bending, &summary, dimension);
+    let model = ModelKind::Bending;
+    let (summary, dimension) = compute(&input, &model, &sampling, budget, Some(&mesh))?;
+    let report = WorkspaceReport::new(sampling.sequence, &model, &summary, dimension);
     let line = format!(
         "ctr workspace {}: {} samples, volume {} cm³ ({} mm voxels), {} colliding with {}",
         input.name,
@@ -303,8 +261,7 @@ pub(crate) fn demo(
         summary.clearance.as_ref().map_or(0, |c| c.colliding),
         obstacles.0
     );
-    let title = format!("ctr workspace: {}", input.name);
-    let svg = cloud_svg(&summary.cloud, &title, &report);
+    let svg = report.cloud_svg(&format!("ctr workspace: {}", input.name));
     let mut ply = Vec::new();
     write_cloud_ply(&summary.cloud, &mut ply)
         .map_err(|err| Failure::numerical(format!("cannot encode the cloud: {err}")))?;
