@@ -51,3 +51,4 @@ pub use crate::error::*;
 pub use crate::frame::Frame;
 pub use crate::lookup::*;
 pub use crate::mesh::*;
+pub use crate::mesh_io::MeshFormat;

@@ -4,10 +4,49 @@
 //! chains): both formats carry no unit.
 
 use std::io::{self, Write};
+use std::path::Path;
 
 use crate::TriMesh;
 
+/// A mesh file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// Wavefront OBJ ([`TriMesh::write_obj`]).
+    Obj,
+    /// Binary STL ([`TriMesh::write_stl_binary`]).
+    Stl,
+}
+
+impl MeshFormat {
+    /// The format a file name's extension names (`.obj` or `.stl`, any case).
+    ///
+    /// ```
+    /// use ctr_kinematics::MeshFormat;
+    /// use std::path::Path;
+    /// assert_eq!(MeshFormat::from_path(Path::new("tube.STL")), Some(MeshFormat::Stl));
+    /// assert_eq!(MeshFormat::from_path(Path::new("tube.ply")), None);
+    /// ```
+    pub fn from_path(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "obj" => Some(Self::Obj),
+            "stl" => Some(Self::Stl),
+            _ => None,
+        }
+    }
+}
+
 impl TriMesh {
+    /// The mesh encoded in `format`.
+    pub fn encode(&self, format: MeshFormat) -> io::Result<Vec<u8>> {
+        let mut bytes = Vec::new();
+        match format {
+            MeshFormat::Obj => self.write_obj(&mut bytes),
+            MeshFormat::Stl => self.write_stl_binary(&mut bytes),
+        }?;
+        Ok(bytes)
+    }
+
     /// Writes the mesh as Wavefront OBJ.
     ///
     /// ```

@@ -6,7 +6,9 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use ctr_kinematics::{Arc, ArcChain, BackboneSample, Directions, TriMesh, sweep_tube};
+use ctr_kinematics::{
+    Arc, ArcChain, BackboneSample, Directions, MeshFormat, TriMesh, sweep_tube,
+};
 use microkin_report::ctr::ArcsReport;
 use nalgebra::Isometry3;
 use serde::Deserialize;
@@ -50,42 +52,20 @@ pub(crate) struct ArcsFile {
     arcs: Vec<Arc>,
 }
 
-/// Mesh file formats, chosen by the file extension.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum MeshFormat {
-    /// Wavefront OBJ.
-    Obj,
-    /// Binary STL.
-    Stl,
+/// The mesh format of `--mesh PATH`, from its extension.
+pub(crate) fn mesh_format(path: &Path) -> Result<MeshFormat, Failure> {
+    MeshFormat::from_path(path).ok_or_else(|| {
+        Failure::input(format!(
+            "--mesh {}: unknown mesh format; expected a file name ending in .obj or .stl",
+            path.display()
+        ))
+    })
 }
 
-impl MeshFormat {
-    /// The format of `path` from its extension (case-insensitive).
-    pub(crate) fn from_path(path: &Path) -> Result<Self, Failure> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        match ext.as_deref() {
-            Some("obj") => Ok(Self::Obj),
-            Some("stl") => Ok(Self::Stl),
-            _ => Err(Failure::input(format!(
-                "--mesh {}: unknown mesh format; expected a file name ending in .obj or .stl",
-                path.display()
-            ))),
-        }
-    }
-
-    /// The mesh encoded in this format.
-    pub(crate) fn encode(self, mesh: &TriMesh) -> Result<Vec<u8>, Failure> {
-        let mut bytes = Vec::new();
-        match self {
-            Self::Obj => mesh.write_obj(&mut bytes),
-            Self::Stl => mesh.write_stl_binary(&mut bytes),
-        }
-        .map_err(|err| Failure::numerical(format!("cannot encode the mesh: {err}")))?;
-        Ok(bytes)
-    }
+/// `mesh` encoded in `format`.
+pub(crate) fn encode(mesh: &TriMesh, format: MeshFormat) -> Result<Vec<u8>, Failure> {
+    mesh.encode(format)
+        .map_err(|err| Failure::numerical(format!("cannot encode the mesh: {err}")))
 }
 
 /// Radial segments of the meshed tube.
@@ -171,7 +151,7 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
     let mesh_format = args
         .mesh
         .as_deref()
-        .map(MeshFormat::from_path)
+        .map(mesh_format)
         .transpose()?;
     if args.mesh.is_some() {
         check_radii(args.radius, args.inner_radius)?;
@@ -204,7 +184,7 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
     }
     if let (Some(path), Some(format)) = (&args.mesh, mesh_format) {
         let mesh = tube_mesh(&samples, args.radius, args.inner_radius);
-        outputs.add(path, format.encode(&mesh)?);
+        outputs.add(path, encode(&mesh, format)?);
         report = report.with_mesh(&path.display().to_string(), &mesh);
     }
     outputs.commit()?;

@@ -8,12 +8,17 @@
 use std::path::Path;
 
 use clap::{Args, ValueEnum};
-use ctr_mechanics::{Actuation, IkTarget, Load, MechanicsError, ModelKind, Obstacles, Robot};
+use ctr_mechanics::{
+    Actuation, Configuration, IkTarget, Load, MechanicsError, ModelKind, Obstacles, Robot,
+};
 use nalgebra::Vector3;
 
-use crate::ctr::robot_file;
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
+
+/// What a CTR configuration file is, for messages.
+const ROBOT_FILE: &str =
+    "a CTR configuration `( tubes: [...], rotations: [...], translations: [...] )`";
 
 /// `--model`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -89,13 +94,17 @@ pub(crate) struct RobotInput {
 impl RobotInput {
     /// Reads the robot file at `path`.
     pub(crate) fn read(path: &Path) -> Result<Self, Failure> {
-        let text = load::read_text(path, robot_file::WHAT)?;
+        let text = load::read_text(path, ROBOT_FILE)?;
         Self::parse(&path.display().to_string(), &text)
     }
 
-    /// Parses the robot file called `name`.
+    /// Parses and validates the robot file called `name`; errors name the file and the
+    /// line and column of the field they are about (RON spans, [`load::located`]).
     pub(crate) fn parse(name: &str, text: &str) -> Result<Self, Failure> {
-        let (robot, actuation) = robot_file::robot_from_ron(name, text)?;
+        let (robot, actuation) =
+            load::ron_checked(name, text, ROBOT_FILE, |config: Configuration| {
+                config.validate()
+            })?;
         Ok(Self {
             name: name.to_owned(),
             text: text.to_owned(),
@@ -120,7 +129,7 @@ impl RobotInput {
             MechanicsError::InvalidLoad { field, .. } => {
                 Failure::input(format!("--{}: {err}", field.replace('_', "-")))
             }
-            _ => Failure::input(robot_file::located(&self.name, &self.text, err)),
+            _ => Failure::input(load::located(&self.name, &self.text, err)),
         }
     }
 }

@@ -5,7 +5,6 @@ mod design;
 mod ik;
 mod input;
 mod jacobian;
-mod robot_file;
 mod shape;
 mod stability;
 mod workspace;
@@ -55,7 +54,7 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
     }
 }
 
-pub(crate) use arcs::{MeshFormat, arcs_from_ron, evaluate as evaluate_arcs, tube_mesh};
+pub(crate) use arcs::{arcs_from_ron, encode as encode_mesh, evaluate as evaluate_arcs, tube_mesh};
 pub(crate) use design::demo as design_demo;
 pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
 pub(crate) use input::{RobotInput, parse_obstacles};

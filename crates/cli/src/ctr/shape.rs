@@ -10,7 +10,7 @@ use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, Shape, so
 use microkin_report::ctr::{BatchReport, ShapeReport};
 
 use crate::cli::OutputArgs;
-use crate::ctr::arcs::MeshFormat;
+use crate::ctr::arcs::{encode, mesh_format};
 use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, read_obstacles};
 use crate::failure::Failure;
 use crate::load::CsvTable;
@@ -122,7 +122,7 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     let mesh_format = args
         .mesh
         .as_deref()
-        .map(MeshFormat::from_path)
+        .map(mesh_format)
         .transpose()?;
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
     let model = input.checked(args.load.model(args.model)?)?;
@@ -141,7 +141,7 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     }
     if let (Some(path), Some(format)) = (&args.mesh, mesh_format) {
         let mesh = shape.tube_mesh(&input.robot, RADIAL_SEGMENTS);
-        outputs.add(path, format.encode(&mesh)?);
+        outputs.add(path, encode(&mesh, format)?);
     }
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)

@@ -20,7 +20,7 @@ use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, parse_obstacles, read_ob
 use crate::failure::Failure;
 use crate::load;
 use crate::outputs::Outputs;
-use crate::printer::{self, num};
+use crate::printer;
 use crate::progress::progress_bar;
 
 /// The point sequence of the actuation samples.
@@ -252,15 +252,7 @@ pub(crate) fn demo(
     let model = ModelKind::Bending;
     let (summary, dimension) = compute(&input, &model, &sampling, budget, Some(&mesh))?;
     let report = WorkspaceReport::new(sampling.sequence, &model, &summary, dimension);
-    let line = format!(
-        "ctr workspace {}: {} samples, volume {} cm³ ({} mm voxels), {} colliding with {}",
-        input.name,
-        summary.samples,
-        num(summary.volume.volume * 1e6, 4),
-        num(summary.volume.voxel_size * 1e3, 3),
-        summary.clearance.as_ref().map_or(0, |c| c.colliding),
-        obstacles.0
-    );
+    let line = format!("ctr workspace {}: {}", input.name, report.summary(obstacles.0));
     let svg = report.cloud_svg(&format!("ctr workspace: {}", input.name));
     let mut ply = Vec::new();
     write_cloud_ply(&summary.cloud, &mut ply)

@@ -2,6 +2,7 @@
 //! shapes with a mesh, the S-curve of a snapping pair, inverse kinematics to a point and
 //! along a line, the workspace with an obstacle, the loaded shape and a design.
 
+use ctr_kinematics::MeshFormat;
 use ctr_mechanics::{Actuation, IkOptions, IkTarget, Load, ModelKind, bending_tip};
 use microkin_report::ctr::{ShapeReport, StabilityReport};
 use nalgebra::{Isometry3, Vector3};
@@ -9,7 +10,7 @@ use nalgebra::{Isometry3, Vector3};
 use super::Demo;
 use crate::failure::Failure;
 use crate::fixtures::{self, CTR_THREE_TUBE, CTR_TWO_TUBE};
-use crate::printer::{num, vec3};
+use crate::printer::vec3;
 use crate::ctr;
 
 /// A frame's origin in millimetres: `(x, y, z)`.
@@ -32,7 +33,7 @@ pub(super) fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     ));
     let svg = report.svg(&format!("ctr arcs: {}", fixture.name));
     demo.write("ctr-arcs.svg", svg.as_bytes())?;
-    demo.write("ctr-arcs.obj", &ctr::MeshFormat::Obj.encode(&mesh)?)
+    demo.write("ctr-arcs.obj", &ctr::encode_mesh(&mesh, MeshFormat::Obj)?)
 }
 
 /// `ctr shape` with the bending and the torsion model (and a mesh), and `ctr stability
@@ -44,41 +45,27 @@ pub(super) fn shapes_and_stability(demo: &mut Demo) -> Result<(), Failure> {
     ] {
         let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
         let shape = ctr::solve_shape(&input, &model, 30)?;
-        demo.lines.push(format!(
-            "ctr shape    {}: {} model, tip at {} mm{}",
-            fixture.name,
-            model.description(),
-            millimetres(&shape.tip),
-            shape
-                .equilibrium
-                .as_ref()
-                .map_or_else(String::new, |e| format!(", S = {}", num(e.stability, 4)))
-        ));
+        let report = ShapeReport::new(&shape, None);
+        demo.lines
+            .push(format!("ctr shape    {}: {}", fixture.name, report.summary()));
         let title = format!("ctr shape: {}", fixture.name);
-        demo.write(file, ShapeReport::new(&shape, None).svg(&title).as_bytes())?;
+        demo.write(file, report.svg(&title).as_bytes())?;
         if model == ModelKind::Torsion {
             let mesh = shape.tube_mesh(&input.robot, ctr::RADIAL_SEGMENTS);
-            let obj = ctr::MeshFormat::Obj.encode(&mesh)?;
+            let obj = ctr::encode_mesh(&mesh, MeshFormat::Obj)?;
             demo.write("ctr-shape-torsion.obj", &obj)?;
         }
     }
     let fixture = fixtures::CTR_SNAPPING;
     let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
     let analysis = ctr::analyse_stability(&input, Some(360))?;
+    let report = StabilityReport(&analysis);
     let title = format!("ctr stability: {}", fixture.name);
-    if let Some(svg) = StabilityReport(&analysis).sweep_svg(&input.actuation, &title) {
+    if let Some(svg) = report.sweep_svg(&input.actuation, &title) {
         demo.write("ctr-stability-sweep.svg", svg.as_bytes())?;
     }
-    demo.lines.push(format!(
-        "ctr stability {}: snap-free {}, {} equilibria at its rotations",
-        fixture.name,
-        if analysis.snap_free {
-            "yes"
-        } else {
-            "no (the S-curve folds)"
-        },
-        analysis.equilibria
-    ));
+    let line = format!("ctr stability {}: {}", fixture.name, report.summary());
+    demo.lines.push(line);
     Ok(())
 }
 

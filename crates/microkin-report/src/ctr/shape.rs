@@ -29,6 +29,20 @@ impl<'a> ShapeReport<'a> {
     pub fn new(shape: &'a Shape, clearance: Option<Clearance>) -> Self {
         Self { shape, clearance }
     }
+
+    /// One line for people: the model, the tip in mm and, for twisting models, S.
+    pub fn summary(&self) -> String {
+        let shape = self.shape;
+        format!(
+            "{} model, tip at {} mm{}",
+            shape.model.description(),
+            vec3(&(shape.tip.translation.vector * 1e3).into(), 5),
+            shape
+                .equilibrium
+                .as_ref()
+                .map_or_else(String::new, |e| format!(", S = {}", num(e.stability, 4)))
+        )
+    }
 }
 
 impl Report for ShapeReport<'_> {

@@ -74,6 +74,19 @@ impl Report for StabilityReport<'_> {
 }
 
 impl StabilityReport<'_> {
+    /// One line for people: snap-free or not, and the equilibria at the rotations.
+    pub fn summary(&self) -> String {
+        format!(
+            "snap-free {}, {} equilibria at its rotations",
+            if self.0.snap_free {
+                "yes"
+            } else {
+                "no (the S-curve folds)"
+            },
+            self.0.equilibria
+        )
+    }
+
     /// The S-curve plot (SVG text), if the analysis has a curve: relative tip angle
     /// against relative base rotation, unstable branch dashed, and `actuation` (the
     /// file's) marked.

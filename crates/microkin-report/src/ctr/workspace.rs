@@ -61,6 +61,21 @@ impl<'a> WorkspaceReport<'a> {
     }
 }
 
+impl WorkspaceReport<'_> {
+    /// One line for people: samples, volume and voxel edge, and the samples colliding
+    /// with the obstacles called `obstacles`.
+    pub fn summary(&self, obstacles: &str) -> String {
+        let summary = self.summary;
+        format!(
+            "{} samples, volume {} cm³ ({} mm voxels), {} colliding with {obstacles}",
+            summary.samples,
+            num(summary.volume.volume * 1e6, 4),
+            num(summary.volume.voxel_size * 1e3, 3),
+            summary.clearance.as_ref().map_or(0, |c| c.colliding),
+        )
+    }
+}
+
 impl Report for WorkspaceReport<'_> {
     fn human(&self, out: &mut String) {
         let summary = self.summary;
