@@ -6,9 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use ctr_kinematics::{
-    Arc, ArcChain, BackboneSample, Directions, MeshFormat, TriMesh, sweep_tube,
-};
+use ctr_kinematics::{Arc, ArcChain, BackboneSample, Directions, MeshFormat, TriMesh, sweep_tube};
 use microkin_report::ctr::ArcsReport;
 use nalgebra::Isometry3;
 use serde::Deserialize;
@@ -148,11 +146,7 @@ pub(crate) fn tube_mesh(samples: &[BackboneSample], radius: f64, inner: f64) -> 
 
 /// Runs `ctr arcs`.
 pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
-    let mesh_format = args
-        .mesh
-        .as_deref()
-        .map(mesh_format)
-        .transpose()?;
+    let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
     if args.mesh.is_some() {
         check_radii(args.radius, args.inner_radius)?;
     }

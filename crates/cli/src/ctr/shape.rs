@@ -108,7 +108,11 @@ fn run_batch(
 }
 
 /// The shape of the file's actuation with `model`, `samples` backbone points per section.
-pub(crate) fn solve(input: &RobotInput, model: &ModelKind, samples: usize) -> Result<Shape, Failure> {
+pub(crate) fn solve(
+    input: &RobotInput,
+    model: &ModelKind,
+    samples: usize,
+) -> Result<Shape, Failure> {
     let options = Options {
         backbone_samples: samples,
         ..Options::default()
@@ -119,11 +123,7 @@ pub(crate) fn solve(input: &RobotInput, model: &ModelKind, samples: usize) -> Re
 /// Runs `ctr shape`.
 pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     let input = RobotInput::read(&args.file)?;
-    let mesh_format = args
-        .mesh
-        .as_deref()
-        .map(mesh_format)
-        .transpose()?;
+    let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
     let model = input.checked(args.load.model(args.model)?)?;
     if let Some(path) = &args.actuations {

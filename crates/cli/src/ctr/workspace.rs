@@ -4,14 +4,15 @@
 //! map of `ctr_mechanics::ActuationSpace`), optionally holding the file's rotations or
 //! translations; tips are computed in parallel with the bending-only or the torsion model
 //! (unstable and failed torsion solves are excluded and counted). Reports the extent, the
-//! volume by voxel count and, with `--obstacles`, each sample's clearance.
+//! volume by voxel count and, with `--obstacles`, each sample's clearance: a
+//! [`ctr_mechanics::WorkspaceSampling`] turned into a [`ctr_mechanics::Workspace`] and
+//! computed, the cloud written as a [`ctr_mechanics::CloudFormat`].
 
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use ctr_mechanics::{
-    ModelKind, Obstacles, Sequence, WorkspaceSampling, WorkspaceSummary, write_cloud_csv,
-    write_cloud_ply,
+    CloudFormat, ModelKind, Obstacles, Sequence, WorkspaceSampling, WorkspaceSummary,
 };
 use microkin_report::ctr::{WorkspaceReport, duration};
 
@@ -85,29 +86,14 @@ pub(crate) struct WorkspaceArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// Cloud file formats, chosen by the extension.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum CloudFormat {
-    Csv,
-    Ply,
-}
-
-impl CloudFormat {
-    fn from_path(path: &Path) -> Result<Self, Failure> {
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
-            Some("csv") => Ok(Self::Csv),
-            Some("ply") => Ok(Self::Ply),
-            _ => Err(Failure::input(format!(
-                "--out {}: expected a file ending in .csv or .ply",
-                path.display()
-            ))),
-        }
-    }
+/// The cloud format of `--out PATH`, from its extension.
+fn cloud_format(path: &Path) -> Result<CloudFormat, Failure> {
+    CloudFormat::from_path(path).ok_or_else(|| {
+        Failure::input(format!(
+            "--out {}: expected a file ending in .csv or .ply",
+            path.display()
+        ))
+    })
 }
 
 fn positive_minutes(text: &str) -> Result<f64, String> {
@@ -180,11 +166,7 @@ fn compute(
 /// Runs `ctr workspace`.
 pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
     let input = RobotInput::read(&args.file)?;
-    let format = args
-        .out
-        .as_deref()
-        .map(CloudFormat::from_path)
-        .transpose()?;
+    let format = args.out.as_deref().map(cloud_format).transpose()?;
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
     let model = input.checked(args.load.model(args.model)?)?;
     let sampling = WorkspaceSampling {
@@ -210,19 +192,10 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
     let report = WorkspaceReport::new(sampling.sequence, &model, &summary, dimension);
     let mut outputs = Outputs::default();
     if let (Some(path), Some(format)) = (&args.out, format) {
-        let (cloud, mut bytes) = (&summary.cloud, Vec::new());
-        let twisting = model != ModelKind::Bending;
-        match format {
-            CloudFormat::Csv => write_cloud_csv(
-                cloud,
-                input.robot.len(),
-                twisting,
-                obstacles.is_some(),
-                &mut bytes,
-            ),
-            CloudFormat::Ply => write_cloud_ply(cloud, &mut bytes),
-        }
-        .map_err(|err| Failure::numerical(format!("cannot encode the cloud: {err}")))?;
+        let (tubes, with_obstacles) = (input.robot.len(), obstacles.is_some());
+        let bytes = format
+            .encode(&summary.cloud, tubes, &model, with_obstacles)
+            .map_err(|err| Failure::numerical(format!("cannot encode the cloud: {err}")))?;
         outputs.add(path, bytes);
     }
     if let Some(path) = &args.svg {
@@ -252,10 +225,14 @@ pub(crate) fn demo(
     let model = ModelKind::Bending;
     let (summary, dimension) = compute(&input, &model, &sampling, budget, Some(&mesh))?;
     let report = WorkspaceReport::new(sampling.sequence, &model, &summary, dimension);
-    let line = format!("ctr workspace {}: {}", input.name, report.summary(obstacles.0));
+    let line = format!(
+        "ctr workspace {}: {}",
+        input.name,
+        report.summary(obstacles.0)
+    );
     let svg = report.cloud_svg(&format!("ctr workspace: {}", input.name));
-    let mut ply = Vec::new();
-    write_cloud_ply(&summary.cloud, &mut ply)
+    let ply = CloudFormat::Ply
+        .encode(&summary.cloud, input.robot.len(), &model, true)
         .map_err(|err| Failure::numerical(format!("cannot encode the cloud: {err}")))?;
     Ok((line, svg, String::from_utf8_lossy(&ply).into_owned()))
 }

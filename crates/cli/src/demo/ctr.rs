@@ -8,10 +8,10 @@ use microkin_report::ctr::{ShapeReport, StabilityReport};
 use nalgebra::{Isometry3, Vector3};
 
 use super::Demo;
+use crate::ctr;
 use crate::failure::Failure;
 use crate::fixtures::{self, CTR_THREE_TUBE, CTR_TWO_TUBE};
 use crate::printer::vec3;
-use crate::ctr;
 
 /// A frame's origin in millimetres: `(x, y, z)`.
 fn millimetres(frame: &Isometry3<f64>) -> String {
@@ -46,8 +46,11 @@ pub(super) fn shapes_and_stability(demo: &mut Demo) -> Result<(), Failure> {
         let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
         let shape = ctr::solve_shape(&input, &model, 30)?;
         let report = ShapeReport::new(&shape, None);
-        demo.lines
-            .push(format!("ctr shape    {}: {}", fixture.name, report.summary()));
+        demo.lines.push(format!(
+            "ctr shape    {}: {}",
+            fixture.name,
+            report.summary()
+        ));
         let title = format!("ctr shape: {}", fixture.name);
         demo.write(file, report.svg(&title).as_bytes())?;
         if model == ModelKind::Torsion {

@@ -54,4 +54,3 @@ pub(super) fn image(demo: &mut Demo) -> Result<(), Failure> {
         .push(format!("fit image    synthetic tube: {summary}"));
     demo.write("fit-image.svg", svg.as_bytes())
 }
-

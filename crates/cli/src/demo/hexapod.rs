@@ -166,4 +166,3 @@ pub(super) fn calibration(demo: &mut Demo) -> Result<(), Failure> {
         crate::hexapod::geometry_to_ron(&calibrated)?.as_bytes(),
     )
 }
-

@@ -84,3 +84,44 @@ impl DesignReport {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Isometry3, Vector3};
+
+    use super::*;
+    use crate::Actuation;
+    use crate::design::DesignTarget;
+
+    fn result(direction_error: Option<f64>) -> TargetResult {
+        TargetResult {
+            target: DesignTarget {
+                position: Vector3::new(0.0, 0.01, 0.1),
+                tolerance: 1e-4,
+                direction: None,
+                angle_tolerance: 0.1,
+            },
+            reached: true,
+            error: 2e-5,
+            direction_error,
+            actuation: Actuation::new(&[0.5], &[-0.02]).unwrap(),
+            tip: Isometry3::translation(0.0, 0.01, 0.1),
+            clearance: None,
+            stability: Some(3.0),
+            backbone: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_target_serializes_with_specs_keys_and_its_direction_error_only_when_asked_for() {
+        let text = ron::to_string(&result(None)).unwrap();
+        assert!(
+            text.starts_with("(target:(0.0,0.01,0.1),reached:true,error:2e-5,tolerance:0.0001,")
+        );
+        assert!(text.contains("rotations:[0.5],translations:[-0.02],tip:("));
+        assert!(text.ends_with("clearance:None,stability:Some(3.0))"));
+        assert!(!text.contains("direction_error"));
+        let with = ron::to_string(&result(Some(0.25))).unwrap();
+        assert!(with.contains("tolerance:0.0001,direction_error:0.25,rotations:"));
+    }
+}

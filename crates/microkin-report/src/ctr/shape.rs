@@ -136,7 +136,8 @@ impl ShapeReport<'_> {
     /// arrows.
     pub fn svg(&self, title: &str) -> String {
         let shape = self.shape;
-        let position = |p: &ctr_mechanics::BackbonePoint| -> [f64; 3] { p.position().coords.into() };
+        let position =
+            |p: &ctr_mechanics::BackbonePoint| -> [f64; 3] { p.position().coords.into() };
         let mut sets = Vec::new();
         for s in &shape.sections {
             if !sets.contains(&s.tubes) {
