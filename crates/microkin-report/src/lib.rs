@@ -17,4 +17,5 @@
 
 pub mod ctr;
 pub mod figure;
+pub mod fit;
 pub mod text;
