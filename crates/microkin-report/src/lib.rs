@@ -15,6 +15,7 @@
 //! assert_eq!(num(0.012345, 3), "0.0123");
 //! //! ```
 
+pub mod ctr;
 pub mod figure;
 pub mod fit;
 pub mod text;
