@@ -13,7 +13,7 @@
 
 use hexapod_model::Leg;
 
-use crate::calibrate::Start;
+use crate::calibration::Start;
 use crate::identifiability::{Identifiability, analyse};
 use crate::linear_start::{LINEAR_UNKNOWNS, linear_start};
 use crate::lm::{LmSettings, LmWorkspace, ResidualKind, minimise};

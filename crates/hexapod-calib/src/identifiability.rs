@@ -18,7 +18,8 @@ use nalgebra::DMatrix;
 pub const UNIDENTIFIABLE_RCOND: f64 = 1e-8;
 
 /// Observability indices of a pose set (MODELS.md §6); larger is better for all five.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// Serialized as `{o1, o2, o3, o4, o5}` (SPEC.md, `hexapod plan-poses`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct ObservabilityIndices {
     /// `(Π σ_i)^{1/L} / √m` — D-optimality.
     pub o1: f64,

@@ -13,6 +13,8 @@
 
 mod advice;
 mod calibrate;
+mod candidates;
+mod calibration;
 mod crossval;
 mod design;
 mod error;
@@ -23,13 +25,18 @@ mod lm;
 mod lstsq;
 mod measurement;
 mod models;
+mod options;
 mod robust;
 mod scan;
 mod validate;
 
-pub use crate::calibrate::{
-    Calibration, CalibrationOptions, CrossValidation, LegCalibration, LegModel, Start,
-    TwistEstimate, calibrate, calibrate_leg,
+pub use crate::calibrate::{calibrate, calibrate_leg};
+pub use crate::calibration::{
+    Calibration, CrossValidation, LegCalibration, SUSPECT_POSE_LEGS, Start, TwistEstimate,
+};
+pub use crate::options::{CalibrationOptions, LegModel};
+pub use crate::candidates::{
+    ATTEMPTS_PER_CANDIDATE, CandidateBox, Candidates, MAX_CANDIDATES, candidate_poses,
 };
 pub use crate::design::{BASELINE_TRIALS, PoseDesign, design_indices, design_poses};
 pub use crate::error::CalibError;

@@ -33,6 +33,31 @@ pub enum ResidualKind {
     Implicit,
 }
 
+impl ResidualKind {
+    /// `explicit` or `implicit`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Explicit => "explicit",
+            Self::Implicit => "implicit",
+        }
+    }
+}
+
+impl std::str::FromStr for ResidualKind {
+    type Err = String;
+
+    /// The kind of [`ResidualKind::name`]; the error says what was expected.
+    fn from_str(name: &str) -> Result<Self, String> {
+        match name {
+            "explicit" => Ok(Self::Explicit),
+            "implicit" => Ok(Self::Implicit),
+            other => Err(format!(
+                "expected \"explicit\" or \"implicit\", got {other:?}"
+            )),
+        }
+    }
+}
+
 /// Stopping rules of the Levenberg–Marquardt iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct LmSettings {

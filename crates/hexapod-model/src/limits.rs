@@ -119,7 +119,8 @@ pub enum Subject {
     Legs(usize, usize),
 }
 
-/// One violated limit.
+/// One violated limit. Its serde form is SPEC.md's `{kind, leg | axis | legs, value,
+/// limit}` (`leg` 1-based, `axis` one of [`AXES`], `legs` a 1-based pair).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Violation {
     /// Which limit.
@@ -131,6 +132,22 @@ pub struct Violation {
     pub value: f64,
     /// The limit it crosses, in the same unit.
     pub limit: f64,
+}
+
+impl Serialize for Violation {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct as _;
+        let mut s = serializer.serialize_struct("Violation", 4)?;
+        s.serialize_field("kind", self.kind.name())?;
+        match self.subject {
+            Subject::Leg(i) => s.serialize_field("leg", &i)?,
+            Subject::Axis(k) => s.serialize_field("axis", AXES.get(k).unwrap_or(&"?"))?,
+            Subject::Legs(i, j) => s.serialize_field("legs", &[i, j])?,
+        }
+        s.serialize_field("value", &self.value)?;
+        s.serialize_field("limit", &self.limit)?;
+        s.end()
+    }
 }
 
 /// Everything the limits depend on at one pose (internal: the check and the path
