@@ -23,9 +23,7 @@
 use hexapod_model::{Geometry, Leg, ScrewTwist};
 
 use crate::advice::pose_advice;
-use crate::calibration::{
-    Calibration, CrossValidation, LegCalibration, TwistEstimate, start_axes,
-};
+use crate::calibration::{Calibration, CrossValidation, LegCalibration, TwistEstimate, start_axes};
 use crate::crossval::cross_validated_rms;
 use crate::error::CalibError;
 use crate::fit::{Fitted, Kind, LegProblem};

@@ -13,8 +13,8 @@
 
 mod advice;
 mod calibrate;
-mod candidates;
 mod calibration;
+mod candidates;
 mod crossval;
 mod design;
 mod error;
@@ -34,7 +34,6 @@ pub use crate::calibrate::{calibrate, calibrate_leg};
 pub use crate::calibration::{
     Calibration, CrossValidation, LegCalibration, SUSPECT_POSE_LEGS, Start, TwistEstimate,
 };
-pub use crate::options::{CalibrationOptions, LegModel};
 pub use crate::candidates::{
     ATTEMPTS_PER_CANDIDATE, CandidateBox, Candidates, MAX_CANDIDATES, candidate_poses,
 };
@@ -43,5 +42,6 @@ pub use crate::error::CalibError;
 pub use crate::identifiability::{Identifiability, ObservabilityIndices, UNIDENTIFIABLE_RCOND};
 pub use crate::lm::ResidualKind;
 pub use crate::measurement::{LEG_UNKNOWNS, LEGS, Measurement, PARAMETER_NAMES};
+pub use crate::options::{CalibrationOptions, LegModel};
 pub use crate::robust::{MIN_KEPT, RESOLUTION_STEPS, reading_resolution};
 pub use crate::validate::{LegResiduals, Validation, validate};

@@ -24,7 +24,10 @@ fn candidates_are_feasible_inside_the_box_and_repeat_with_the_seed() {
             assert!((x[k] - home[k]).abs() <= half[k] * bounds.translation + 1e-9);
         }
         for (k, scale) in [(3, 1.0), (4, 1.0), (5, 1.5)] {
-            assert!((x[k] - home[k]).abs() <= scale * bounds.rotation + 1e-9, "{x:?}");
+            assert!(
+                (x[k] - home[k]).abs() <= scale * bounds.rotation + 1e-9,
+                "{x:?}"
+            );
         }
     }
     assert_eq!(candidate_poses(&g, &bounds, 200, 7), c);
@@ -78,5 +81,9 @@ fn result_types_serialize_with_the_spec_keys_and_names_parse_back() {
             .unwrap_err()
             .contains("\"twisted\"")
     );
-    assert!("x".parse::<ResidualKind>().unwrap_err().contains("explicit"));
+    assert!(
+        "x".parse::<ResidualKind>()
+            .unwrap_err()
+            .contains("explicit")
+    );
 }

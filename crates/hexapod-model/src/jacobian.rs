@@ -11,6 +11,7 @@
 
 use nalgebra::{Isometry3, Matrix6};
 
+use crate::frames::Frame;
 use crate::geometry::Geometry;
 
 /// The Jacobian at a pose and its conditioning.
@@ -63,5 +64,19 @@ impl Geometry {
             largest_singular_value: max,
             characteristic_length: r,
         }
+    }
+
+    /// The report of `hexapod jacobian --frame`: in [`Frame::Base`], [`Geometry::jacobian_report`];
+    /// in [`Frame::User`], the Jacobian with respect to the pivot's twist in user axes
+    /// ([`Geometry::pivot_jacobian`]) and its determinant, with the conditioning of the
+    /// platform-origin Jacobian (equal only for a pivot at the platform origin, so the
+    /// matrix and determinant are what change).
+    pub fn frame_jacobian_report(&self, frame: Frame, platform: &Isometry3<f64>) -> JacobianReport {
+        let mut r = self.jacobian_report(platform);
+        if frame == Frame::User {
+            r.jacobian = self.pivot_jacobian(Frame::User, platform);
+            r.determinant = r.jacobian.determinant();
+        }
+        r
     }
 }

@@ -51,7 +51,7 @@ pub use crate::leg::{Leg, LegState, ScrewTwist};
 pub use crate::limits::{AXES, LimitKind, Subject, Travel, Violation};
 pub use crate::path::{MAX_PATH_SAMPLES, PathCheck, PathViolation, Reach, StraightMove};
 pub use crate::pose::Pose;
-pub use crate::profile::{MotionLimits, TrajectorySample, Trapezoid};
+pub use crate::profile::{MotionLimits, TrajectorySample, Trapezoid, peak_leg_velocity};
 pub use crate::statics::{Load, Payload, Statics};
 pub use crate::symmetric::SymmetricLayout;
 pub use crate::workspace::{Slice, Workspace, WorkspaceOptions};

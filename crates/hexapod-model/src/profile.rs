@@ -150,6 +150,15 @@ pub struct TrajectorySample {
     pub velocities: [f64; 6],
 }
 
+/// The fastest leg of a sampled trajectory: the largest |q̇_i| over the samples and the
+/// legs (length units per second; 0 without samples).
+pub fn peak_leg_velocity(samples: &[TrajectorySample]) -> f64 {
+    samples
+        .iter()
+        .flat_map(|s| s.velocities.map(f64::abs))
+        .fold(0.0, f64::max)
+}
+
 impl Geometry {
     /// Leg reading rates dq/ds along `path` at fraction `s` (see the module docs).
     pub fn reading_rates(&self, path: &StraightMove, s: f64) -> [f64; 6] {

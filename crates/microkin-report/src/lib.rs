@@ -16,4 +16,5 @@
 //! //! ```
 
 pub mod figure;
+pub mod hexapod;
 pub mod text;

@@ -12,15 +12,14 @@ use hexapod_calib::{
     CalibError, Calibration, CalibrationOptions, LegModel, Measurement, ResidualKind, calibrate,
 };
 use hexapod_model::Geometry;
-use serde::Serialize;
+use microkin_report::hexapod::{CalibrationReport, residual_svg};
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::hexapod::input::{geometry_to_ron, load_geometry};
-use crate::hexapod::residual_plot::residual_svg;
 use crate::load::CsvTable;
 use crate::outputs::Outputs;
-use crate::printer::{self, Report, Table, num};
+use crate::printer;
 
 /// Columns of a calibration measurement CSV, in order.
 pub(crate) const MEASUREMENT_COLUMNS: [&str; 12] = [
@@ -105,148 +104,6 @@ pub(crate) fn calib_failure(path: &Path, err: &CalibError) -> Failure {
     }
 }
 
-#[derive(Debug, Serialize)]
-struct CvOut {
-    classical: Option<f64>,
-    twist: Option<f64>,
-}
-
-#[derive(Debug, Serialize)]
-struct LegOut {
-    leg: usize,
-    offset: f64,
-    base_joint: [f64; 3],
-    platform_joint: [f64; 3],
-    rms_before: f64,
-    rms_after: f64,
-    max_after: f64,
-    outliers: Vec<usize>,
-    parameter_std: [f64; 7],
-    condition_number: f64,
-    observability: [f64; 5],
-    start: &'static str,
-    iterations: usize,
-    model: &'static str,
-    lead: Option<f64>,
-    lead_std: Option<f64>,
-    base_axis: Option<[f64; 3]>,
-    platform_axis: Option<[f64; 3]>,
-    axes_identified: Option<bool>,
-    cv_rms: CvOut,
-    note: Option<String>,
-    residuals: Vec<f64>,
-}
-
-/// What `hexapod calibrate` prints.
-#[derive(Debug, Serialize)]
-pub(crate) struct CalibrateOut {
-    poses: usize,
-    rms_before: f64,
-    rms_after: f64,
-    residual: &'static str,
-    robust: bool,
-    model: &'static str,
-    legs: Vec<LegOut>,
-    /// Poses flagged on at least four legs: likely errors of the measured pose itself.
-    suspect_poses: Vec<usize>,
-}
-
-impl Report for CalibrateOut {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "{} poses, RMS residual {} before, {} after ({} residual, model {}{})\n\n",
-            self.poses,
-            num(self.rms_before, 4),
-            num(self.rms_after, 4),
-            self.residual,
-            self.model,
-            if self.robust { ", robust" } else { "" }
-        ));
-        let opt = |v: Option<f64>, d: usize| v.map_or("—".to_owned(), |v| num(v, d));
-        let mut models = Table::new(&[
-            "leg",
-            "model",
-            "fit rms",
-            "cv classical",
-            "cv twist",
-            "lead",
-            "σ lead",
-        ]);
-        for l in &self.legs {
-            models.row(vec![
-                l.leg.to_string(),
-                l.model.to_owned(),
-                num(l.rms_after, 3),
-                opt(l.cv_rms.classical, 3),
-                opt(l.cv_rms.twist, 3),
-                opt(l.lead, 6),
-                opt(l.lead_std, 2),
-            ]);
-        }
-        models.render(out);
-        for l in &self.legs {
-            if let Some(note) = &l.note {
-                out.push_str(&format!("leg {}: {note}\n", l.leg));
-            }
-        }
-        out.push('\n');
-        let mut table = Table::new(&[
-            "leg",
-            "offset",
-            "base joint",
-            "platform joint",
-            "rms before",
-            "rms after",
-            "max after",
-            "cond",
-            "outlier poses",
-        ]);
-        for l in &self.legs {
-            let p =
-                |v: &[f64; 3]| format!("({}, {}, {})", num(v[0], 7), num(v[1], 7), num(v[2], 7));
-            table.row(vec![
-                l.leg.to_string(),
-                num(l.offset, 7),
-                p(&l.base_joint),
-                p(&l.platform_joint),
-                num(l.rms_before, 3),
-                num(l.rms_after, 3),
-                num(l.max_after, 3),
-                num(l.condition_number, 3),
-                l.outliers
-                    .iter()
-                    .map(ToString::to_string)
-                    .collect::<Vec<_>>()
-                    .join(" "),
-            ]);
-        }
-        table.render(out);
-        let mut std = Table::new(&[
-            "leg",
-            "σ offset",
-            "σ A x",
-            "σ A y",
-            "σ A z",
-            "σ B x",
-            "σ B y",
-            "σ B z",
-        ]);
-        for l in &self.legs {
-            let mut row = vec![l.leg.to_string()];
-            row.extend(l.parameter_std.iter().map(|s| num(*s, 2)));
-            std.row(row);
-        }
-        out.push('\n');
-        std.render(out);
-        if !self.suspect_poses.is_empty() {
-            out.push_str(&format!(
-                "\nposes flagged on four or more legs (check the pose measurement): {:?}\n",
-                self.suspect_poses
-            ));
-        }
-    }
-}
-
 /// Runs the calibration and builds the report (shared with `demo`).
 pub(crate) fn calibrate_files(
     geometry: &Geometry,
@@ -255,7 +112,7 @@ pub(crate) fn calibrate_files(
     robust: bool,
     residual: ResidualArg,
     model: ModelArg,
-) -> Result<(Calibration, CalibrateOut), Failure> {
+) -> Result<(Calibration, CalibrationReport), Failure> {
     let kind = match residual {
         ResidualArg::Explicit => ResidualKind::Explicit,
         ResidualArg::Implicit => ResidualKind::Implicit,
@@ -271,61 +128,7 @@ pub(crate) fn calibrate_files(
         .model(model);
     let cal = calibrate(measurements, geometry, &options)
         .map_err(|err| calib_failure(meas_path, &err))?;
-    let report = CalibrateOut {
-        poses: cal.poses,
-        rms_before: cal.rms_before,
-        rms_after: cal.rms_after,
-        residual: match residual {
-            ResidualArg::Explicit => "explicit",
-            ResidualArg::Implicit => "implicit",
-        },
-        robust,
-        model: model.name(),
-        suspect_poses: cal.suspect_poses(4),
-        legs: cal
-            .legs
-            .iter()
-            .enumerate()
-            .map(|(i, l)| {
-                let o = l.identifiability.indices;
-                let lead = l.lead();
-                let twist = l.leg.twist;
-                LegOut {
-                    leg: i + 1,
-                    offset: l.leg.offset,
-                    base_joint: l.leg.base_joint.into(),
-                    platform_joint: l.leg.platform_joint.into(),
-                    rms_before: l.rms_before,
-                    rms_after: l.rms_after,
-                    max_after: l.max_after,
-                    outliers: l.outlier_poses(),
-                    parameter_std: l.parameter_std(),
-                    condition_number: l.identifiability.condition_number,
-                    observability: [o.o1, o.o2, o.o3, o.o4, o.o5],
-                    start: match l.start {
-                        hexapod_calib::Start::Linear => "linear",
-                        _ => "nominal",
-                    },
-                    iterations: l.iterations,
-                    model: l.model.name(),
-                    lead: lead.map(|(p, _)| p),
-                    lead_std: lead.map(|(_, s)| s),
-                    base_axis: twist.map(|t| t.base_axis.into()),
-                    platform_axis: twist.map(|t| t.platform_axis.into()),
-                    axes_identified: l
-                        .twist
-                        .filter(|_| twist.is_some())
-                        .map(|t| t.axes_identified),
-                    cv_rms: CvOut {
-                        classical: l.cv_rms.classical,
-                        twist: l.cv_rms.twist,
-                    },
-                    note: l.note.clone(),
-                    residuals: l.residuals.clone(),
-                }
-            })
-            .collect(),
-    };
+    let report = CalibrationReport::new(&cal, &options);
     Ok((cal, report))
 }
 

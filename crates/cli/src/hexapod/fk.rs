@@ -6,14 +6,13 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use hexapod_model::{AssemblyOptions, FkSolution, Geometry};
-use serde::Serialize;
+use hexapod_model::AssemblyOptions;
+use microkin_report::hexapod::{AssemblyModesReport, FkBatchReport, FkReport};
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::hexapod::input::{FrameArgs, csv_rows, load_geometry, model_failure, parse_six};
-use crate::hexapod::report::pose_text;
-use crate::printer::{self, Report, Table, num};
+use crate::printer;
 
 /// Arguments of `hexapod fk`.
 #[derive(Debug, Args)]
@@ -45,89 +44,6 @@ pub(crate) struct FkArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// One pose found.
-#[derive(Debug, Serialize)]
-struct SolutionOut {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    row: Option<usize>,
-    pose: [f64; 6],
-    iterations: usize,
-    residual: f64,
-}
-
-impl SolutionOut {
-    /// The solution with its pose in `frame` of `geometry`.
-    fn new(s: &FkSolution, row: Option<usize>, geometry: &Geometry, frame: &FrameArgs) -> Self {
-        Self {
-            row,
-            pose: frame.coordinates(geometry, &s.pose),
-            iterations: s.iterations,
-            residual: s.residual,
-        }
-    }
-}
-
-impl Report for SolutionOut {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "pose {}\n{} Newton iterations, largest leg residual {}\n",
-            pose_text(&self.pose),
-            self.iterations,
-            num(self.residual, 3)
-        ));
-    }
-}
-
-/// What `hexapod fk --all` prints.
-#[derive(Debug, Serialize)]
-struct AllOut {
-    solutions: Vec<SolutionOut>,
-    count: usize,
-    seconds: f64,
-}
-
-impl Report for AllOut {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "{} assembly modes (nearest to home first), found in {} s\n\n",
-            self.count,
-            num(self.seconds, 3)
-        ));
-        let mut table = Table::new(&[
-            "mode", "tx", "ty", "tz", "rx (°)", "ry (°)", "rz (°)", "residual",
-        ]);
-        for (k, s) in self.solutions.iter().enumerate() {
-            let mut row = vec![(k + 1).to_string()];
-            row.extend(s.pose.iter().map(|v| num(*v, 7)));
-            row.push(num(s.residual, 2));
-            table.row(row);
-        }
-        table.render(out);
-    }
-}
-
-/// What `hexapod fk --legs-file` prints.
-#[derive(Debug, Serialize)]
-struct BatchOut {
-    results: Vec<SolutionOut>,
-}
-
-impl Report for BatchOut {
-    fn human(&self, out: &mut String) {
-        let mut table = Table::new(&[
-            "pose", "tx", "ty", "tz", "rx (°)", "ry (°)", "rz (°)", "iter", "residual",
-        ]);
-        for s in &self.results {
-            let mut row = vec![s.row.unwrap_or(0).to_string()];
-            row.extend(s.pose.iter().map(|v| num(*v, 7)));
-            row.push(s.iterations.to_string());
-            row.push(num(s.residual, 2));
-            table.row(row);
-        }
-        table.render(out);
-    }
-}
-
 /// Runs `hexapod fk`.
 pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
@@ -144,9 +60,10 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
             let s = s.map_err(|err| {
                 Failure::numerical(format!("{}:{}: {err}", table.name(), table.line_of(k)))
             })?;
-            results.push(SolutionOut::new(&s, Some(k + 1), &geometry, &args.frame));
+            let pose = args.frame.coordinates(&geometry, &s.pose);
+            results.push(FkReport::new(&s, Some(k + 1), pose));
         }
-        return printer::print_stdout(&BatchOut { results }, args.output.json);
+        return printer::print_stdout(&FkBatchReport { results }, args.output.json);
     }
     let q = parse_six("--legs", args.legs.as_deref().unwrap_or_default())?;
     geometry
@@ -162,11 +79,11 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
                  (check the readings and the leg_offsets)",
             ));
         }
-        let solutions: Vec<SolutionOut> = modes
+        let solutions: Vec<FkReport> = modes
             .iter()
-            .map(|s| SolutionOut::new(s, None, &geometry, &args.frame))
+            .map(|s| FkReport::new(s, None, args.frame.coordinates(&geometry, &s.pose)))
             .collect();
-        let report = AllOut {
+        let report = AssemblyModesReport {
             count: solutions.len(),
             solutions,
             seconds,
@@ -180,8 +97,6 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
     let solution = geometry
         .forward(&q, &guess)
         .map_err(|err| model_failure(&err))?;
-    printer::print_stdout(
-        &SolutionOut::new(&solution, None, &geometry, &args.frame),
-        args.output.json,
-    )
+    let pose = args.frame.coordinates(&geometry, &solution.pose);
+    printer::print_stdout(&FkReport::new(&solution, None, pose), args.output.json)
 }

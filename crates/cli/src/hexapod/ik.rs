@@ -4,13 +4,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use serde::Serialize;
+use microkin_report::hexapod::{IkBatchReport, LegsReport};
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::hexapod::input::{PoseArgs, load_geometry};
-use crate::hexapod::report::LegsReport;
-use crate::printer::{self, Report, Table, num};
+use crate::printer;
 
 /// Arguments of `hexapod ik`.
 #[derive(Debug, Args)]
@@ -21,42 +20,6 @@ pub(crate) struct IkArgs {
     pub(crate) input: PoseArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
-}
-
-impl Report for LegsReport {
-    fn human(&self, out: &mut String) {
-        let mut table = Table::new(&["leg", "q", "ρ", "base angle (°)", "platform angle (°)"]);
-        for i in 0..6 {
-            table.row(vec![
-                (i + 1).to_string(),
-                num(self.legs[i], 9),
-                num(self.lengths[i], 9),
-                num(self.base_joint_angles[i], 4),
-                num(self.platform_joint_angles[i], 4),
-            ]);
-        }
-        table.render(out);
-        out.push_str(&format!("\n{}\n", self.limits_text()));
-    }
-}
-
-/// What `hexapod ik --poses` prints.
-#[derive(Debug, Serialize)]
-struct BatchReport {
-    results: Vec<LegsReport>,
-}
-
-impl Report for BatchReport {
-    fn human(&self, out: &mut String) {
-        let mut table = Table::new(&["pose", "q1", "q2", "q3", "q4", "q5", "q6", "limits"]);
-        for r in &self.results {
-            let mut row = vec![r.pose.unwrap_or(0).to_string()];
-            row.extend(r.legs.iter().map(|q| num(*q, 8)));
-            row.push(r.limits_text());
-            table.row(row);
-        }
-        table.render(out);
-    }
 }
 
 /// Runs `hexapod ik`.
@@ -74,7 +37,7 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
         }
         last => {
             results.extend(last);
-            printer::print_stdout(&BatchReport { results }, args.output.json)
+            printer::print_stdout(&IkBatchReport { results }, args.output.json)
         }
     }
 }

@@ -1,6 +1,6 @@
 //! `microkin hexapod …`: Gough–Stewart hexapods. One file per subcommand; shared
-//! loading (geometry RON both ways, pose options) lives in `input.rs` and the JSON
-//! pieces in `report.rs`, for sibling commands (`calibrate`, `validate`, `plan-poses`).
+//! loading (geometry RON both ways, pose options) lives in `input.rs`; the reports and
+//! figures are `microkin_report::hexapod`'s.
 
 mod calibrate;
 mod check;
@@ -11,8 +11,6 @@ mod jacobian;
 mod moves;
 mod plan_poses;
 mod reach;
-mod report;
-mod residual_plot;
 mod statics;
 mod validate;
 mod workspace;
@@ -25,10 +23,8 @@ pub(crate) use calibrate::{
     ModelArg, ResidualArg, calibrate_files, calibrated_geometry, measurements_from_table,
 };
 pub(crate) use input::{FrameArg, FrameArgs, geometry_from_ron, geometry_to_ron};
+pub(crate) use microkin_report::hexapod::{residual_svg, workspace_svg};
 pub(crate) use moves::plan as plan_move;
-pub(crate) use residual_plot::residual_svg;
-pub(crate) use validate::validate_report;
-pub(crate) use workspace::workspace_svg;
 
 /// The `hexapod` subcommands.
 #[derive(Debug, Subcommand)]

@@ -6,21 +6,18 @@
 //! written as CSV and plotted. A refused move prints its report and exits 1, writing
 //! nothing.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use hexapod_model::{Geometry, MotionLimits, StraightMove, TrajectorySample, Trapezoid};
-use serde::Serialize;
+use hexapod_model::{Geometry, MotionLimits, StraightMove, Trapezoid};
+use microkin_report::hexapod::{MoveReport, trajectory_csv, trajectory_svg, violation_text};
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::hexapod::input::{FrameArgs, leg_diameter, load_geometry, model_failure};
-use crate::hexapod::report::{ViolationReport, pose_text};
 use crate::load;
 use crate::outputs::Outputs;
-use crate::plot::{Figure, Panel, Stroke, colour};
-use crate::printer::{self, Report, num};
+use crate::printer::{self, num};
 
 /// Arguments of `hexapod move`.
 #[derive(Debug, Args)]
@@ -58,85 +55,9 @@ pub(crate) struct MoveArgs {
     pub(crate) output: OutputArgs,
 }
 
-#[derive(Debug, Serialize)]
-struct FirstViolation {
-    fraction: f64,
-    pose: [f64; 6],
-    violations: Vec<ViolationReport>,
-}
-
-/// What `hexapod move` prints.
-#[derive(Debug, Serialize)]
-pub(crate) struct MoveOut {
-    valid: bool,
-    first_violation: Option<FirstViolation>,
-    /// Limit evaluations of the validation.
-    samples: usize,
-    /// The pivot's path length and the rotation angle (degrees).
-    distance: f64,
-    angle: f64,
-    frame: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    duration: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    trajectory_samples: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    peak_leg_velocity: Option<f64>,
-}
-
-impl Report for MoveOut {
-    fn human(&self, out: &mut String) {
-        let _ = writeln!(
-            out,
-            "straight move of {} (length units) and {}° about the pivot: {} ({} limit evaluations)",
-            num(self.distance, 6),
-            num(self.angle, 6),
-            if self.valid { "valid" } else { "REFUSED" },
-            self.samples
-        );
-        if let Some(v) = &self.first_violation {
-            let _ = writeln!(
-                out,
-                "first violation at {} of the path, pose {} ({} frame):",
-                num(v.fraction, 9),
-                pose_text(&v.pose),
-                self.frame
-            );
-            for item in &v.violations {
-                let _ = writeln!(out, "  {}", item.text());
-            }
-        }
-        if let (Some(t), Some(n)) = (self.duration, self.trajectory_samples) {
-            let _ = writeln!(
-                out,
-                "duration {} s, {n} samples, fastest leg {} length units/s",
-                num(t, 6),
-                num(self.peak_leg_velocity.unwrap_or(0.0), 6)
-            );
-        }
-    }
-}
-
-impl MoveOut {
-    /// Whether the whole move is valid.
-    pub(crate) fn is_valid(&self) -> bool {
-        self.valid
-    }
-
-    /// Limit evaluations of the validation.
-    pub(crate) fn limit_evaluations(&self) -> usize {
-        self.samples
-    }
-
-    /// The profile's duration, 0 without speeds.
-    pub(crate) fn duration_or_zero(&self) -> f64 {
-        self.duration.unwrap_or(0.0)
-    }
-}
-
 /// The pieces `demo` shows: the report, the trajectory CSV and its SVG.
 pub(crate) struct MoveResult {
-    pub(crate) report: MoveOut,
+    pub(crate) report: MoveReport,
     pub(crate) csv: Option<String>,
     pub(crate) svg: Option<String>,
 }
@@ -153,21 +74,7 @@ pub(crate) fn plan(
     let check = geometry
         .validate_move_with(path, d, 1e-9 * geometry.size())
         .map_err(|err| model_failure(&err))?;
-    let mut report = MoveOut {
-        valid: check.is_valid(),
-        first_violation: check.first_violation.as_ref().map(|v| FirstViolation {
-            fraction: v.fraction,
-            pose: frame.coordinates(geometry, &v.pose),
-            violations: ViolationReport::list(&v.violations),
-        }),
-        samples: check.samples,
-        distance: path.distance(),
-        angle: path.angle().to_degrees(),
-        frame: frame.get().name(),
-        duration: None,
-        trajectory_samples: None,
-        peak_leg_velocity: None,
-    };
+    let mut report = MoveReport::new(geometry, frame.get(), path, &check);
     let (mut csv, mut svg) = (None, None);
     if let (Some((limits, dt)), true) = (limits, report.valid) {
         let profile = Trapezoid::new(path, &limits).map_err(|err| model_failure(&err))?;
@@ -180,67 +87,11 @@ pub(crate) fn plan(
             )));
         }
         let samples = geometry.sample_move(path, &profile, step);
-        report.duration = Some(profile.duration);
-        report.trajectory_samples = Some(samples.len());
-        report.peak_leg_velocity = Some(
-            samples
-                .iter()
-                .flat_map(|s| s.velocities.map(f64::abs))
-                .fold(0.0, f64::max),
-        );
-        csv = Some(trajectory_csv(geometry, frame, &samples));
+        report = report.with_trajectory(profile.duration, &samples);
+        csv = Some(trajectory_csv(geometry, frame.get(), &samples));
         svg = Some(trajectory_svg(&samples, title));
     }
     Ok(MoveResult { report, csv, svg })
-}
-
-fn trajectory_csv(geometry: &Geometry, frame: &FrameArgs, samples: &[TrajectorySample]) -> String {
-    let mut text = String::from("t,s,tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6,v1,v2,v3,v4,v5,v6\n");
-    for s in samples {
-        let pose = frame.coordinates(geometry, &s.pose);
-        let cells: Vec<String> = [s.time, s.fraction]
-            .iter()
-            .chain(&pose)
-            .chain(&s.readings)
-            .chain(&s.velocities)
-            .map(|v| format!("{v:.9}"))
-            .collect();
-        text.push_str(&cells.join(","));
-        text.push('\n');
-    }
-    text
-}
-
-fn trajectory_svg(samples: &[TrajectorySample], title: &str) -> String {
-    let mut figure = Figure::new(title, 2, 380.0, 300.0);
-    for (name, y_label, pick) in [
-        ("leg readings", "q", 0usize),
-        ("leg velocities", "dq/dt", 1),
-    ] {
-        let mut panel = Panel::new(name, "t (s)", y_label);
-        for leg in 0..6 {
-            let points = samples
-                .iter()
-                .map(|s| {
-                    let v = if pick == 0 {
-                        s.readings[leg]
-                    } else {
-                        s.velocities[leg]
-                    };
-                    [s.time, v]
-                })
-                .collect();
-            let label = format!("leg {}", leg + 1);
-            panel.line(points, Stroke::solid(colour(leg), 1.5), Some(&label));
-        }
-        figure.panel(panel);
-    }
-    figure.caption(format!(
-        "trapezoidal profile, {} samples over {} s",
-        samples.len(),
-        num(samples.last().map_or(0.0, |s| s.time), 4)
-    ));
-    figure.render()
 }
 
 /// `--speed v,w` and `--accel a,alpha` as motion limits.
@@ -314,6 +165,6 @@ pub(crate) fn run(args: &MoveArgs) -> Result<(), Failure> {
         first.map_or("?".to_owned(), |v| num(v.fraction, 9)),
         first
             .and_then(|v| v.violations.first())
-            .map_or_else(String::new, ViolationReport::text)
+            .map_or_else(String::new, violation_text)
     )))
 }

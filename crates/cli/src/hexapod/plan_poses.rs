@@ -4,20 +4,18 @@
 //! seeded random candidates around home that respect the geometry's limits (stroke, joint
 //! angles).
 
-use microkin_rng::SplitMix64;
 use std::path::PathBuf;
 
 use clap::Args;
-use hexapod_calib::{LEG_UNKNOWNS, ObservabilityIndices, design_poses};
+use hexapod_calib::{CandidateBox, LEG_UNKNOWNS, MAX_CANDIDATES, candidate_poses, design_poses};
 use hexapod_model::Pose;
-use nalgebra::Isometry3;
-use serde::Serialize;
+use microkin_report::hexapod::PlanReport;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::hexapod::input::load_geometry;
 use crate::outputs::Outputs;
-use crate::printer::{self, Report, Table, num};
+use crate::printer;
 
 /// Arguments of `hexapod plan-poses`.
 #[derive(Debug, Args)]
@@ -46,72 +44,6 @@ pub(crate) struct PlanPosesArgs {
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
-
-#[derive(Debug, Serialize)]
-struct Indices {
-    o1: f64,
-    o2: f64,
-    o3: f64,
-    o4: f64,
-    o5: f64,
-}
-
-impl From<ObservabilityIndices> for Indices {
-    fn from(o: ObservabilityIndices) -> Self {
-        Self {
-            o1: o.o1,
-            o2: o.o2,
-            o3: o.o3,
-            o4: o.o4,
-            o5: o.o5,
-        }
-    }
-}
-
-#[derive(Debug, Serialize)]
-struct PlanOut {
-    poses: Vec<[f64; 6]>,
-    indices: Indices,
-    random_baseline: Indices,
-    candidates: usize,
-    exchanges: usize,
-}
-
-impl Report for PlanOut {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "{} poses chosen from {} feasible candidates ({} exchanges)\n\n",
-            self.poses.len(),
-            self.candidates,
-            self.exchanges
-        ));
-        let mut idx = Table::new(&["index", "designed", "random sets (mean)"]);
-        let d = &self.indices;
-        let r = &self.random_baseline;
-        for (name, a, b) in [
-            ("O1", d.o1, r.o1),
-            ("O2", d.o2, r.o2),
-            ("O3", d.o3, r.o3),
-            ("O4", d.o4, r.o4),
-            ("O5", d.o5, r.o5),
-        ] {
-            idx.row(vec![name.to_string(), num(a, 4), num(b, 4)]);
-        }
-        idx.render(out);
-        out.push('\n');
-        let mut table = Table::new(&["pose", "tx", "ty", "tz", "rx", "ry", "rz"]);
-        for (k, p) in self.poses.iter().enumerate() {
-            let mut row = vec![(k + 1).to_string()];
-            row.extend(p.iter().map(|v| num(*v, 6)));
-            table.row(row);
-        }
-        table.render(out);
-    }
-}
-
-/// Most candidates: each keeps six identification rows and every exchange sweep visits
-/// all of them (100 000 candidates take 5–10 s on 2 cores).
-const MAX_CANDIDATES: usize = 100_000;
 
 /// A count given as a whole number, also in scientific notation (`1e4`).
 fn whole_number(text: &str) -> Result<usize, String> {
@@ -150,35 +82,20 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
             args.candidates, args.count
         )));
     }
-    let span = args.translation.unwrap_or(0.4 * geometry.platform_radius());
+    let bounds = CandidateBox {
+        translation: args
+            .translation
+            .unwrap_or(CandidateBox::around(&geometry).translation),
+        rotation: args.rotation,
+    };
     let positive = |v: f64| v.is_finite() && v > 0.0;
-    if !(positive(span) && positive(args.rotation)) {
+    if !(positive(bounds.translation) && positive(bounds.rotation)) {
         return Err(Failure::input(
             "--translation and --rotation: expected positive finite numbers".to_string(),
         ));
     }
-    let home = geometry.home().to_array();
-    let mut rng = SplitMix64::new(args.seed);
-    let mut candidates: Vec<Isometry3<f64>> = Vec::with_capacity(args.candidates);
-    let attempts = 200 * args.candidates;
-    for _ in 0..attempts {
-        if candidates.len() == args.candidates {
-            break;
-        }
-        let a = args.rotation;
-        let pose = Pose::new(
-            home[0] + rng.uniform(-span, span),
-            home[1] + rng.uniform(-span, span),
-            home[2] + rng.uniform(-0.5 * span, 0.5 * span),
-            home[3] + rng.uniform(-a, a),
-            home[4] + rng.uniform(-a, a),
-            home[5] + rng.uniform(-1.5 * a, 1.5 * a),
-        )
-        .to_isometry();
-        if geometry.within_limits(&pose) {
-            candidates.push(pose);
-        }
-    }
+    let found = candidate_poses(&geometry, &bounds, args.candidates, args.seed);
+    let (candidates, attempts) = (found.poses, found.attempts);
     let design = design_poses(&geometry, &candidates, args.count, args.seed).map_err(|err| {
         Failure::numerical(format!(
             "{err} (found {} feasible poses in {attempts} random tries; try smaller \
@@ -201,12 +118,6 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
         outputs.add(path, csv.into_bytes());
     }
     outputs.commit()?;
-    let report = PlanOut {
-        poses,
-        indices: design.indices.into(),
-        random_baseline: design.random_baseline.into(),
-        candidates: candidates.len(),
-        exchanges: design.exchanges,
-    };
+    let report = PlanReport::new(&design, poses, candidates.len());
     printer::print_stdout(&report, args.output.json)
 }

@@ -7,13 +7,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use serde::Serialize;
+use microkin_report::hexapod::ReachReport;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::hexapod::input::{FrameArgs, leg_diameter, load_geometry, model_failure, parse_six};
-use crate::hexapod::report::{ViolationReport, pose_text};
-use crate::printer::{self, Report, num};
+use crate::printer;
 
 /// Arguments of `hexapod reach`.
 #[derive(Debug, Args)]
@@ -34,42 +33,6 @@ pub(crate) struct ReachArgs {
     pub(crate) leg_diameter: Option<f64>,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
-}
-
-/// What `hexapod reach` prints.
-#[derive(Debug, Serialize)]
-struct ReachOut {
-    /// The largest valid multiple of the direction.
-    step: f64,
-    /// The pose there, in the --frame.
-    pose: [f64; 6],
-    /// The first limit met just beyond (null: none within 4 machine sizes or 180°).
-    limiting: Option<ViolationReport>,
-    /// Every limit violated just beyond.
-    limits: Vec<ViolationReport>,
-    samples: usize,
-    frame: &'static str,
-}
-
-impl Report for ReachOut {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "largest valid step {} × direction, to {} ({} frame, {} limit evaluations)\n",
-            num(self.step, 9),
-            pose_text(&self.pose),
-            self.frame,
-            self.samples
-        ));
-        match &self.limiting {
-            None => out.push_str("no limit met within 4 machine sizes or 180°\n"),
-            Some(_) => {
-                out.push_str("limited by:\n");
-                for v in &self.limits {
-                    out.push_str(&format!("  {}\n", v.text()));
-                }
-            }
-        }
-    }
 }
 
 /// Runs `hexapod reach`.
@@ -93,14 +56,7 @@ pub(crate) fn run(args: &ReachArgs) -> Result<(), Failure> {
     let reach = geometry
         .reach(args.frame.get(), &frame_pose, &direction)
         .map_err(|err| model_failure(&err))?;
-    let limits = ViolationReport::list(&reach.limiting);
-    let report = ReachOut {
-        step: reach.step,
-        pose: args.frame.coordinates(&geometry, &reach.pose),
-        limiting: reach.limiting.first().map(ViolationReport::new),
-        limits,
-        samples: reach.samples,
-        frame: args.frame.get().name(),
-    };
+    let pose = args.frame.coordinates(&geometry, &reach.pose);
+    let report = ReachReport::new(&reach, pose, args.frame.get());
     printer::print_stdout(&report, args.output.json)
 }

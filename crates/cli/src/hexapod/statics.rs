@@ -7,13 +7,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use nalgebra::Matrix6;
-use serde::Serialize;
+use microkin_report::hexapod::StaticsReport;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::hexapod::input::{FrameArgs, load_geometry, model_failure, parse_load};
-use crate::printer::{self, Report, Table, num};
+use crate::printer;
 
 /// Arguments of `hexapod statics`.
 #[derive(Debug, Args)]
@@ -38,73 +37,6 @@ pub(crate) struct StaticsArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// What `hexapod statics` prints.
-#[derive(Debug, Serialize)]
-struct StaticsOut {
-    forces: [f64; 6],
-    within_limits: bool,
-    force_limit: Option<f64>,
-    /// The total load W = [F; M] at the pivot, in the frame's axes.
-    load: [f64; 6],
-    stiffness: Option<Vec<[f64; 6]>>,
-    compliance: Option<Vec<[f64; 6]>>,
-    deflection: Option<[f64; 6]>,
-    frame: &'static str,
-}
-
-fn rows(m: &Matrix6<f64>) -> Vec<[f64; 6]> {
-    (0..6).map(|i| std::array::from_fn(|k| m[(i, k)])).collect()
-}
-
-impl Report for StaticsOut {
-    fn human(&self, out: &mut String) {
-        let mut table = Table::new(&["leg", "force", "limit"]);
-        for (i, f) in self.forces.iter().enumerate() {
-            let limit = self.force_limit.map_or("none".to_owned(), |l| {
-                if f.abs() <= l {
-                    format!("within ±{}", num(l, 6))
-                } else {
-                    format!("EXCEEDS ±{}", num(l, 6))
-                }
-            });
-            table.row(vec![(i + 1).to_string(), num(*f, 7), limit]);
-        }
-        table.render(out);
-        let w = &self.load;
-        out.push_str(&format!(
-            "\nload at the pivot ({} axes): F = ({}, {}, {}), M = ({}, {}, {})\n",
-            self.frame,
-            num(w[0], 6),
-            num(w[1], 6),
-            num(w[2], 6),
-            num(w[3], 6),
-            num(w[4], 6),
-            num(w[5], 6)
-        ));
-        if let (Some(k), Some(d)) = (&self.stiffness, &self.deflection) {
-            out.push_str(&format!(
-                "stiffness diagonal ({} axes, at the pivot): {}\n",
-                self.frame,
-                (0..6)
-                    .map(|i| num(k[i][i], 5))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-            out.push_str(&format!(
-                "deflection: δp = ({}, {}, {}), δθ = ({}, {}, {}) rad\n",
-                num(d[0], 4),
-                num(d[1], 4),
-                num(d[2], 4),
-                num(d[3], 4),
-                num(d[4], 4),
-                num(d[5], 4)
-            ));
-        } else {
-            out.push_str("no leg_stiffness in the geometry: no stiffness or deflection\n");
-        }
-    }
-}
-
 /// Runs `hexapod statics`.
 pub(crate) fn run(args: &StaticsArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
@@ -117,15 +49,6 @@ pub(crate) fn run(args: &StaticsArgs) -> Result<(), Failure> {
     let s = geometry
         .statics(args.frame.get(), &platform, &load)
         .map_err(|err| model_failure(&err))?;
-    let report = StaticsOut {
-        forces: s.forces,
-        within_limits: s.within_limits,
-        force_limit: geometry.force_limit(),
-        load: s.load.into(),
-        stiffness: s.stiffness.as_ref().map(rows),
-        compliance: s.compliance.as_ref().map(rows),
-        deflection: s.deflection.map(Into::into),
-        frame: args.frame.get().name(),
-    };
+    let report = StaticsReport::new(&s, geometry.force_limit(), args.frame.get());
     printer::print_stdout(&report, args.output.json)
 }

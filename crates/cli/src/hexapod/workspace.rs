@@ -7,15 +7,14 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hexapod_model::{Geometry, Pose, Workspace, WorkspaceOptions};
-use serde::Serialize;
+use microkin_report::hexapod::{WorkspaceReport, workspace_svg};
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::hexapod::input::{load_geometry, parse_load};
 use crate::load;
 use crate::outputs::Outputs;
-use crate::plot::{Figure, Panel, Shape, Stroke, colour};
-use crate::printer::{self, Report, Table, num};
+use crate::printer;
 
 /// Arguments of `hexapod workspace`.
 #[derive(Debug, Args)]
@@ -46,94 +45,6 @@ pub(crate) struct WorkspaceArgs {
     pub(crate) output: OutputArgs,
 }
 
-#[derive(Debug, Serialize)]
-struct Extent {
-    x: [f64; 2],
-    y: [f64; 2],
-    z: [f64; 2],
-}
-
-#[derive(Debug, Serialize)]
-struct AxisLimits {
-    tx: [f64; 2],
-    ty: [f64; 2],
-    tz: [f64; 2],
-    rx: [f64; 2],
-    ry: [f64; 2],
-    rz: [f64; 2],
-}
-
-/// What `hexapod workspace` prints.
-#[derive(Debug, Serialize)]
-struct WorkspaceOut {
-    volume: f64,
-    extent: Extent,
-    axis_limits: AxisLimits,
-    centre: [f64; 3],
-    orientation: [f64; 3],
-    rays: usize,
-    resolution: f64,
-    leg_diameter: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    payload: Option<[f64; 4]>,
-}
-
-impl Report for WorkspaceOut {
-    fn human(&self, out: &mut String) {
-        out.push_str(&format!(
-            "constant-orientation workspace at r = ({}, {}, {})° around ({}, {}, {}):\n\
-             volume {} (cubic length units), {} rays at {}° spacing\n\n",
-            num(self.orientation[0], 4),
-            num(self.orientation[1], 4),
-            num(self.orientation[2], 4),
-            num(self.centre[0], 6),
-            num(self.centre[1], 6),
-            num(self.centre[2], 6),
-            num(self.volume, 6),
-            self.rays,
-            num(self.resolution, 3)
-        ));
-        let mut table = Table::new(&["axis", "extent min", "extent max", "alone min", "alone max"]);
-        let e = [self.extent.x, self.extent.y, self.extent.z];
-        let a = &self.axis_limits;
-        for (k, (name, lim)) in [
-            ("tx", a.tx),
-            ("ty", a.ty),
-            ("tz", a.tz),
-            ("rx (°)", a.rx),
-            ("ry (°)", a.ry),
-            ("rz (°)", a.rz),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            let (lo, hi) = if k < 3 {
-                (num(e[k][0], 6), num(e[k][1], 6))
-            } else {
-                (String::new(), String::new())
-            };
-            table.row(vec![
-                name.to_owned(),
-                lo,
-                hi,
-                num(lim[0], 6),
-                num(lim[1], 6),
-            ]);
-        }
-        table.render(out);
-        out.push_str("\n`alone`: each coordinate moved from home with the other five held.\n");
-        if let Some(p) = self.payload {
-            out.push_str(&format!(
-                "actuator forces within the force limit under a payload of {} at ({}, {}, {})\n",
-                num(p[0], 6),
-                num(p[1], 6),
-                num(p[2], 6),
-                num(p[3], 6)
-            ));
-        }
-    }
-}
-
 /// The workspace of `geometry` with `options`, as an error the CLI can print.
 pub(crate) fn compute(
     geometry: &Geometry,
@@ -142,55 +53,6 @@ pub(crate) fn compute(
     geometry
         .workspace(options)
         .map_err(|err| Failure::numerical(err.to_string()))
-}
-
-/// The two slices as an SVG figure.
-pub(crate) fn workspace_svg(geometry: &Geometry, ws: &Workspace, title: &str) -> String {
-    let mut figure = Figure::new(title, 2, 340.0, 340.0);
-    let c = ws.centre;
-    for (name, slice, xl, yl, centre, b) in [
-        (
-            "x–y slice through home",
-            &ws.xy_slice,
-            "x",
-            "y",
-            [c.x, c.y],
-            1,
-        ),
-        (
-            "x–z slice through home",
-            &ws.xz_slice,
-            "x",
-            "z",
-            [c.x, c.z],
-            2,
-        ),
-    ] {
-        let mut panel = Panel::new(name, xl, yl).equal_aspect();
-        panel.line(
-            slice.boundary.clone(),
-            Stroke::solid(colour(0), 2.0),
-            Some("workspace boundary"),
-        );
-        panel.markers(vec![centre], Shape::Cross, colour(1), Some("home"));
-        if b == 1 {
-            let joints: Vec<[f64; 2]> = geometry.base_joints().iter().map(|a| [a.x, a.y]).collect();
-            panel.markers(joints, Shape::Ring, colour(7), Some("base joints"));
-        }
-        figure.panel(panel);
-    }
-    figure.caption(format!(
-        "volume {}; extent x [{}, {}], y [{}, {}], z [{}, {}] ({} rays)",
-        num(ws.volume, 5),
-        num(ws.extent[0][0], 5),
-        num(ws.extent[0][1], 5),
-        num(ws.extent[1][0], 5),
-        num(ws.extent[1][1], 5),
-        num(ws.extent[2][0], 5),
-        num(ws.extent[2][1], 5),
-        ws.rays
-    ));
-    figure.render()
 }
 
 /// Runs `hexapod workspace`.
@@ -252,35 +114,12 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         outputs.add(path, workspace_svg(&geometry, &ws, &title).into_bytes());
     }
     outputs.commit()?;
-    let l = ws.axis_limits;
-    let report = WorkspaceOut {
-        volume: ws.volume,
-        extent: Extent {
-            x: ws.extent[0],
-            y: ws.extent[1],
-            z: ws.extent[2],
-        },
-        axis_limits: AxisLimits {
-            tx: l[0],
-            ty: l[1],
-            tz: l[2],
-            rx: l[3],
-            ry: l[4],
-            rz: l[5],
-        },
-        centre: ws.centre.into(),
+    let report = WorkspaceReport::new(
+        &ws,
         orientation,
-        rays: ws.rays,
-        resolution: args.resolution,
-        leg_diameter: args.leg_diameter.or(geometry.leg_diameter()),
-        payload: load.and_then(|l| l.payload).map(|p| {
-            [
-                p.mass,
-                p.centre_of_mass.x,
-                p.centre_of_mass.y,
-                p.centre_of_mass.z,
-            ]
-        }),
-    };
+        args.resolution,
+        args.leg_diameter.or(geometry.leg_diameter()),
+        load.and_then(|l| l.payload).as_ref(),
+    );
     printer::print_stdout(&report, args.output.json)
 }

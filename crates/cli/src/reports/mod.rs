@@ -1,14 +1,12 @@
 //! The JSON reports of the commands whose report building still lives in this crate, on
 //! in-memory inputs: what the Python package (`crates/python`) returns for `fit_circle`,
-//! `fit_arcs`, `fit_image`, `calibrate` and `validate`. Each function runs the code the
+//! `fit_arcs` and `fit_image`. Each function runs the code the
 //! command runs and returns the [`serde_json::Value`] the command prints with `--json`
 //! (numbers bit for bit), or the command's [`Rejection`].
 
 mod fit;
-mod hexapod;
 
 pub use fit::{ImageOptions, PointsInput, fit_arcs, fit_circle, fit_image};
-pub use hexapod::{calibrate, validate};
 
 use crate::failure::Failure;
 

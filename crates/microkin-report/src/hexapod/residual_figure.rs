@@ -3,13 +3,14 @@
 
 use hexapod_calib::{Calibration, Measurement};
 
-use crate::plot::{Figure, Panel, Shape, colour};
-use crate::printer::num;
+use crate::figure::{Figure, Panel, Shape, colour};
+use crate::text::num;
 
 /// The SVG of residuals against each pose coordinate, before (nominal) and after, all
 /// legs overlaid (one colour per leg, outliers crossed): a missing model term shows as a
 /// trend against one coordinate, common to the legs (the strut twist: against rz).
-pub(crate) fn residual_svg(cal: &Calibration, measurements: &[Measurement], title: &str) -> String {
+/// Residuals are drawn in µm for geometries in millimetres.
+pub fn residual_svg(cal: &Calibration, measurements: &[Measurement], title: &str) -> String {
     const NAMES: [&str; 6] = ["tx", "ty", "tz", "rx (°)", "ry (°)", "rz (°)"];
     let coords: Vec<[f64; 6]> = measurements
         .iter()
