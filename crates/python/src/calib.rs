@@ -2,19 +2,33 @@
 //! residuals of a geometry on measurements: `calibrate` and `validate`. Measurements are a
 //! CSV path (columns tx,ty,tz,rx,ry,rz,q1..q6, as the commands read them) or an (N, 12)
 //! array of the same columns; results are the dicts of `hexapod calibrate --json` and
-//! `hexapod validate --json`, computed by the commands' own code.
+//! `hexapod validate --json`: the library's results (hexapod-calib) in the commands'
+//! reports (`microkin_report::hexapod`).
 
 use std::path::PathBuf;
 
-use hexapod_calib::Measurement;
-use microkin_cli::{inputs, reports};
+use hexapod_calib::{CalibError, CalibrationOptions, LegModel, Measurement, ResidualKind};
+use microkin_cli::inputs;
+use microkin_report::hexapod::{CalibrationReport, ValidationReport};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays::rows;
-use crate::errors::{bad_input, rejected};
+use crate::errors::{bad_input, classified, numerical, rejected};
 use crate::hexapod::Hexapod;
 use crate::json::to_python;
+
+/// A library failure as the command reports it, naming the measurements `name`.
+fn calib_error(name: &str, err: &CalibError) -> PyErr {
+    classified(err.is_bad_input(), format!("{name}: {err}"))
+}
+
+/// A report as a Python dict.
+fn dict<'py>(py: Python<'py>, report: &impl serde::Serialize) -> PyResult<Bound<'py, PyDict>> {
+    let json = serde_json::to_value(report)
+        .map_err(|err| numerical(format!("cannot encode the report: {err}")))?;
+    Ok(to_python(py, &json)?.cast_into::<PyDict>()?)
+}
 
 /// The measurements and the name messages use for them.
 fn measurements(value: &Bound<'_, PyAny>) -> PyResult<(Vec<Measurement>, String)> {
@@ -53,13 +67,25 @@ pub(crate) fn calibrate<'py>(
     residual: &str,
 ) -> PyResult<(Bound<'py, PyDict>, Hexapod)> {
     let (m, name) = self::measurements(measurements)?;
+    let model: LegModel = model
+        .parse()
+        .map_err(|err| bad_input(format!("model: {err}")))?;
+    let residual: ResidualKind = residual
+        .parse()
+        .map_err(|err| bad_input(format!("residual: {err}")))?;
+    let options = CalibrationOptions::default()
+        .robust(robust)
+        .residual(residual)
+        .model(model);
     let nominal = &geometry.geometry;
-    let (report, calibrated) = py
-        .detach(|| reports::calibrate(nominal, &m, &name, robust, model, residual))
-        .map_err(rejected)?;
-    let dict = to_python(py, &report.json)?.cast_into::<PyDict>()?;
+    let cal = py
+        .detach(|| hexapod_calib::calibrate(&m, nominal, &options))
+        .map_err(|err| calib_error(&name, &err))?;
+    let calibrated = cal
+        .geometry(nominal)
+        .map_err(|err| numerical(format!("the calibrated geometry is not valid: {err}")))?;
     Ok((
-        dict,
+        dict(py, &CalibrationReport::new(&cal, &options))?,
         Hexapod {
             geometry: calibrated,
         },
@@ -75,8 +101,8 @@ pub(crate) fn validate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let (m, name) = self::measurements(measurements)?;
     let g = &geometry.geometry;
-    let report = py
-        .detach(|| reports::validate(g, &m, &name))
-        .map_err(rejected)?;
-    Ok(to_python(py, &report.json)?.cast_into::<PyDict>()?)
+    let v = py
+        .detach(|| hexapod_calib::validate(&m, g))
+        .map_err(|err| calib_error(&name, &err))?;
+    dict(py, &ValidationReport::new(&v, m.len()))
 }
