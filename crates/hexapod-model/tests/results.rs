@@ -1,6 +1,7 @@
 //! The serde form of a violated limit, the fastest leg of a trajectory and the Jacobian
 //! report in the user frame.
-#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+// Exact comparisons: a maximum of given values and one computation done twice.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::float_cmp, missing_docs)]
 
 use hexapod_model::{
     Frame, Geometry, LimitKind, Pose, Subject, TrajectorySample, Violation, peak_leg_velocity,
@@ -12,8 +13,10 @@ fn bora() -> Geometry {
         env!("CARGO_MANIFEST_DIR"),
         "/../../fixtures/hexapod-bora-controller.ron"
     );
-    let file: hexapod_model::GeometryFile =
-        ron::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let file: hexapod_model::GeometryFile = ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str(&std::fs::read_to_string(path).unwrap())
+        .unwrap();
     Geometry::try_from(file).unwrap()
 }
 
