@@ -30,6 +30,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 
 use crate::breakpoints::{Content, boundaries, content_at, owners};
 use crate::coefficients::relative_frame_rate;
+use crate::ode::Stages;
 use crate::{
     Actuation, DormandPrince, MAX_TUBES, MechanicsError, Robot, Sections, System, TipJacobian,
     TubeMatrix, TubeVector,
@@ -93,6 +94,8 @@ struct Variational<'a> {
     n: usize,
     field: &'a Field,
     length: f64,
+    /// Sensitivity columns integrated: ψ_L and β (2n), then κ (3n) when asked for.
+    columns: usize,
 }
 
 impl Variational<'_> {
@@ -100,20 +103,20 @@ impl Variational<'_> {
         2 * self.n + 12
     }
 
-    /// The base field f(y) into `dy[..base]`; returns (C, S) = Σ m_j (cos ψ_j, sin ψ_j)
-    /// and the sines and cosines.
-    #[inline]
+    /// The base field f(y) of `n` (= `self.n`) tubes into `dy[..base]`; returns
+    /// (C, S) = Σ m_j (cos ψ_j, sin ψ_j) and the sines and cosines.
+    #[inline(always)]
     fn base_field(
         &self,
+        n: usize,
         y: &[f64],
         dy: &mut [f64],
         sin: &mut [f64; MAX_TUBES],
         cos: &mut [f64; MAX_TUBES],
     ) -> (f64, f64) {
-        let n = self.n;
         let f = self.field;
         if !f.present {
-            dy[..self.base()].fill(0.0);
+            dy[..2 * n + 12].fill(0.0);
             return (0.0, 0.0);
         }
         let (mut cx, mut cy) = (0.0, 0.0);
@@ -134,33 +137,28 @@ impl Variational<'_> {
         relative_frame_rate(y, dy, o, ux, uy);
         (cx, cy)
     }
-}
 
-impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
-    fn dim(&self) -> usize {
-        self.base() * (1 + 3 * self.n)
-    }
-
-    fn derivative(
+    /// The base field and its sensitivity columns for `n` (= `self.n`) tubes.
+    #[inline(always)]
+    fn rates(
         &self,
-        _s: f64,
+        n: usize,
         y: &[f64; VARIATIONAL_CAPACITY],
         dy: &mut [f64; VARIATIONAL_CAPACITY],
     ) {
-        let n = self.n;
-        let d = self.base();
+        let d = 2 * n + 12;
         let f = self.field;
         let mut sin = [0.0; MAX_TUBES];
         let mut cos = [0.0; MAX_TUBES];
-        let (cx, cy) = self.base_field(y, dy, &mut sin, &mut cos);
+        let (cx, cy) = self.base_field(n, y, dy, &mut sin, &mut cos);
         if !f.present {
-            dy[..self.dim()].fill(0.0);
+            dy[..d * (1 + self.columns)].fill(0.0);
             return;
         }
         let k = f.inverse_stiffness;
         let (ux, uy) = (-cy * k, cx * k);
         let o = 2 * n;
-        for col in 0..3 * n {
+        for col in 0..self.columns {
             let b = d * (1 + col);
             // Precurvature columns force the field through m_l and a_l.
             let forced = col.checked_sub(2 * n);
@@ -192,6 +190,27 @@ impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
                 dy[b + o + 3 * r + 2] = e0 * uy + q0 * duy - e1 * ux - q1 * dux;
                 dy[b + o + 9 + r] = e2;
             }
+        }
+    }
+}
+
+impl System<VARIATIONAL_CAPACITY> for Variational<'_> {
+    fn dim(&self) -> usize {
+        self.base() * (1 + self.columns)
+    }
+
+    fn derivative(
+        &self,
+        _s: f64,
+        y: &[f64; VARIATIONAL_CAPACITY],
+        dy: &mut [f64; VARIATIONAL_CAPACITY],
+    ) {
+        // The usual tube counts get their own copy of the field, with the loops unrolled
+        // and the index checks folded (the same operations in the same order).
+        match self.n {
+            2 => self.rates(2, y, dy),
+            3 => self.rates(3, y, dy),
+            n => self.rates(n, y, dy),
         }
     }
 
@@ -240,7 +259,32 @@ pub fn torsion_jacobian(
     tip_angles: &TubeVector,
     tolerance: f64,
 ) -> Result<TipJacobian, MechanicsError> {
+    jacobian_with(robot, actuation, tip_angles, tolerance, true)
+}
+
+/// [`torsion_jacobian`] without the precurvature block (left zero): the actuation
+/// columns alone, a third fewer sensitivities to integrate (what inverse kinematics
+/// uses). The error control sees only the base state, so the steps, and with them the
+/// actuation columns, are exactly those of [`torsion_jacobian`].
+pub(crate) fn torsion_actuation_jacobian(
+    robot: &Robot,
+    actuation: &Actuation,
+    tip_angles: &TubeVector,
+    tolerance: f64,
+) -> Result<TipJacobian, MechanicsError> {
+    jacobian_with(robot, actuation, tip_angles, tolerance, false)
+}
+
+/// The tip pose and its Jacobian, with the precurvature block when `precurvature`.
+fn jacobian_with(
+    robot: &Robot,
+    actuation: &Actuation,
+    tip_angles: &TubeVector,
+    tolerance: f64,
+    precurvature: bool,
+) -> Result<TipJacobian, MechanicsError> {
     let n = robot.len().min(MAX_TUBES);
+    let columns = if precurvature { 3 * n } else { 2 * n };
     let d = 2 * n + 12;
     let beta = actuation.translations();
     let sections = Sections::new(robot, actuation);
@@ -255,6 +299,7 @@ pub fn torsion_jacobian(
         y[2 * n + 4 * r] = 1.0;
     }
     let mut ode = DormandPrince::new(tolerance, 0.1 * length);
+    let mut stages = Stages::default();
     let mut scratch = [0.0; BASE_CAPACITY];
     let mut ahead_dy = [0.0; BASE_CAPACITY];
     let mut sin = [0.0; MAX_TUBES];
@@ -277,16 +322,18 @@ pub fn torsion_jacobian(
                 n,
                 field: &ahead,
                 length,
+                columns,
             };
-            system.base_field(&y[..d], &mut ahead_dy, &mut sin, &mut cos);
+            system.base_field(n, &y[..d], &mut ahead_dy, &mut sin, &mut cos);
             for l in tubes.iter().filter(|&l| l < n) {
                 let new = Field::new(robot, content_at(robot, beta, s_b, Some(l)));
                 let system = Variational {
                     n,
                     field: &new,
                     length,
+                    columns,
                 };
-                system.base_field(&y[..d], &mut scratch, &mut sin, &mut cos);
+                system.base_field(n, &y[..d], &mut scratch, &mut sin, &mut cos);
                 let b = d * (1 + n + l);
                 for k in 0..d {
                     y[b + k] += ahead_dy[k] - scratch[k];
@@ -306,11 +353,12 @@ pub fn torsion_jacobian(
                 n,
                 field: &field,
                 length,
+                columns,
             };
-            ode.integrate(&system, &mut y, section.end, section.start)?;
+            ode.integrate_in(&system, &mut y, section.end, section.start, &mut stages)?;
         }
     }
-    if y[..d * (1 + 3 * n)].iter().any(|v| !v.is_finite()) {
+    if y[..d * (1 + columns)].iter().any(|v| !v.is_finite()) {
         return Err(MechanicsError::NonFinite {
             quantity: "tip-pose sensitivity",
         });
@@ -331,7 +379,7 @@ pub fn torsion_jacobian(
     // Sensitivities of α and of the tip pose, per parameter column.
     let mut dalpha = [TubeVector::zeros(); 3 * MAX_TUBES];
     let mut dpose = [nalgebra::Vector6::zeros(); 3 * MAX_TUBES];
-    for col in 0..3 * n {
+    for col in 0..columns {
         let b = d * (1 + col);
         for i in 0..n {
             dalpha[col][i] = y[b + i] + beta.get(i).copied().unwrap_or(0.0) * y[b + n + i];
@@ -377,6 +425,9 @@ pub fn torsion_jacobian(
         jac.actuation.set_column(k, &column);
     }
     for (offset, target_cols) in [(n, 0usize), (2 * n, 1)] {
+        if offset >= columns {
+            break;
+        }
         for l in 0..n {
             // dψ_L = −A⁻¹ ∂α/∂x_l.
             let dpsi = -(inv * dalpha[offset + l]);
@@ -392,4 +443,64 @@ pub fn torsion_jacobian(
         }
     }
     Ok(jac)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{TorsionModel, TorsionOptions, Tube};
+
+    /// The fixture's three tubes (fixtures/ctr-three-tube.ron).
+    fn robot() -> Robot {
+        let tube = |od: f64, id: f64, ls: f64, lc: f64, kappa: f64| Tube {
+            outer_diameter: od,
+            inner_diameter: id,
+            youngs_modulus: 60e9,
+            poisson_ratio: 0.33,
+            straight_length: ls,
+            curved_length: lc,
+            curvature: kappa,
+            density: None,
+        };
+        Robot::new(vec![
+            tube(2.2e-3, 1.9e-3, 0.10, 0.06, 8.0),
+            tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0),
+            tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0),
+        ])
+        .unwrap()
+    }
+
+    /// Without the precurvature block the actuation columns are bit for bit those of the
+    /// full Jacobian, and its tip agrees with the Newton solve's tip far inside the IK's
+    /// screen slack (both integrate at the solver's tolerance, on different steps).
+    #[test]
+    fn actuation_columns_alone_are_the_full_jacobians_and_the_tip_the_solves() {
+        let robot = robot();
+        let options = TorsionOptions::default();
+        let mut worst: f64 = 0.0;
+        for k in 0..24 {
+            let x = f64::from(k);
+            let rotations = [0.0, (2.3 * x).sin() * 3.0, (1.7 * x + 1.0).cos() * 3.0];
+            let b0 = -0.02 - 0.004 * x;
+            let translations = [b0, b0 - 0.01 - 0.001 * x, b0 - 0.03 - 0.002 * x];
+            let actuation = Actuation::new(&rotations, &translations).unwrap();
+            robot.check(&actuation).unwrap();
+            let model = TorsionModel::new(&robot, &actuation, options);
+            let Ok(eq) = model.solve_zero_twist(&rotations) else {
+                continue;
+            };
+            if !eq.is_stable() {
+                continue;
+            }
+            let full = torsion_jacobian(&robot, &actuation, &eq.tip_angles, options.tolerance);
+            let alone =
+                torsion_actuation_jacobian(&robot, &actuation, &eq.tip_angles, options.tolerance);
+            let (full, alone) = (full.unwrap(), alone.unwrap());
+            assert_eq!(full.actuation, alone.actuation);
+            assert_eq!(full.tip, alone.tip);
+            assert!(alone.precurvature.iter().all(|&v| v == 0.0));
+            worst = worst.max((alone.tip.translation.vector - eq.tip.translation.vector).norm());
+        }
+        assert!(worst < 1e-9, "tips differ by {worst:e} m");
+    }
 }

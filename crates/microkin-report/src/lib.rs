@@ -16,5 +16,6 @@
 //! //! ```
 
 pub mod figure;
+pub mod fit;
 pub mod hexapod;
 pub mod text;
