@@ -1,7 +1,12 @@
 //! The serde form of a violated limit, the fastest leg of a trajectory and the Jacobian
 //! report in the user frame.
 // Exact comparisons: a maximum of given values and one computation done twice.
-#![allow(clippy::unwrap_used, clippy::expect_used, clippy::float_cmp, missing_docs)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::float_cmp,
+    missing_docs
+)]
 
 use hexapod_model::{
     Frame, Geometry, LimitKind, Pose, Subject, TrajectorySample, Violation, peak_leg_velocity,
