@@ -13,6 +13,8 @@
 
 mod advice;
 mod calibrate;
+mod calibration;
+mod candidates;
 mod crossval;
 mod design;
 mod error;
@@ -23,18 +25,23 @@ mod lm;
 mod lstsq;
 mod measurement;
 mod models;
+mod options;
 mod robust;
 mod scan;
 mod validate;
 
-pub use crate::calibrate::{
-    Calibration, CalibrationOptions, CrossValidation, LegCalibration, LegModel, Start,
-    TwistEstimate, calibrate, calibrate_leg,
+pub use crate::calibrate::{calibrate, calibrate_leg};
+pub use crate::calibration::{
+    Calibration, CrossValidation, LegCalibration, SUSPECT_POSE_LEGS, Start, TwistEstimate,
+};
+pub use crate::candidates::{
+    ATTEMPTS_PER_CANDIDATE, CandidateBox, Candidates, MAX_CANDIDATES, candidate_poses,
 };
 pub use crate::design::{BASELINE_TRIALS, PoseDesign, design_indices, design_poses};
 pub use crate::error::CalibError;
 pub use crate::identifiability::{Identifiability, ObservabilityIndices, UNIDENTIFIABLE_RCOND};
 pub use crate::lm::ResidualKind;
 pub use crate::measurement::{LEG_UNKNOWNS, LEGS, Measurement, PARAMETER_NAMES};
+pub use crate::options::{CalibrationOptions, LegModel};
 pub use crate::robust::{MIN_KEPT, RESOLUTION_STEPS, reading_resolution};
 pub use crate::validate::{LegResiduals, Validation, validate};

@@ -18,4 +18,5 @@
 pub mod ctr;
 pub mod figure;
 pub mod fit;
+pub mod hexapod;
 pub mod text;
