@@ -22,9 +22,6 @@ pub mod reports;
 
 use std::process::ExitCode;
 
-/// The figure layer, shared with the Python package.
-pub(crate) use microkin_report::figure as plot;
-
 use clap::Parser;
 
 use crate::cli::{Cli, Command};

@@ -6,7 +6,7 @@ use std::io::Write;
 
 use crate::failure::Failure;
 
-pub(crate) use microkin_report::text::{Report, Table, num, vec3};
+pub(crate) use microkin_report::text::{Report, num, vec3};
 
 /// Prints `report` on `out` as JSON (one object and a newline) or as text, after checking
 /// that every number in it is finite ([`microkin_io::first_non_finite`]; exit 1 if not).

@@ -13,7 +13,7 @@
 //! figure.panel(panel);
 //! assert!(figure.render().contains("<svg"));
 //! assert_eq!(num(0.012345, 3), "0.0123");
-//! //! ```
+//! ```
 
 pub mod ctr;
 pub mod figure;
