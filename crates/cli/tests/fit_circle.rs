@@ -5,13 +5,9 @@
 
 mod common;
 
-use common::{TestEnv, fixture};
+use common::{TestEnv, f64_of as f, fixture};
 
 const GANDER: &str = "x,y\n1,7\n2,6\n5,8\n7,7\n9,5\n3,7\n";
-
-fn f(v: &serde_json::Value) -> f64 {
-    v.as_f64().unwrap()
-}
 
 #[test]
 fn gander_golub_strebel_geometric_and_kasa() {

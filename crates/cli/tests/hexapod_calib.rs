@@ -3,24 +3,14 @@
 
 mod common;
 
-use common::{TestEnv, fixture, shared_data};
+use common::{TestEnv, f64_of as f, fixture_arg, shared_data};
 
 fn nominal() -> String {
-    fixture("hexapod-calib-nominal.ron")
-        .to_str()
-        .unwrap()
-        .to_owned()
+    fixture_arg("hexapod-calib-nominal.ron")
 }
 
 fn measurements() -> String {
-    fixture("hexapod-calib-measurements.csv")
-        .to_str()
-        .unwrap()
-        .to_owned()
-}
-
-fn f(v: &serde_json::Value) -> f64 {
-    v.as_f64().unwrap()
+    fixture_arg("hexapod-calib-measurements.csv")
 }
 
 #[test]

@@ -3,18 +3,14 @@
 
 mod common;
 
-use common::{TestEnv, fixture};
+use common::{TestEnv, f64_of as f, fixture, fixture_arg};
 
 fn h811() -> String {
-    fixture("hexapod-h811.ron").to_str().unwrap().to_owned()
+    fixture_arg("hexapod-h811.ron")
 }
 
 fn bora() -> String {
-    fixture("hexapod-bora.ron").to_str().unwrap().to_owned()
-}
-
-fn f(v: &serde_json::Value) -> f64 {
-    v.as_f64().unwrap()
+    fixture_arg("hexapod-bora.ron")
 }
 
 #[test]

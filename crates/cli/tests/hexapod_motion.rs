@@ -5,17 +5,10 @@
 
 mod common;
 
-use common::{TestEnv, fixture};
+use common::{TestEnv, f64_of as f, fixture, fixture_arg};
 
 fn bora() -> String {
-    fixture("hexapod-bora-controller.ron")
-        .to_str()
-        .unwrap()
-        .to_owned()
-}
-
-fn f(v: &serde_json::Value) -> f64 {
-    v.as_f64().unwrap()
+    fixture_arg("hexapod-bora-controller.ron")
 }
 
 #[test]
@@ -589,7 +582,7 @@ fn bad_frames_limits_and_poses_are_named() {
         "1,2,3",
     ])
     .assert_input_error(&["--wrench", "6"]);
-    let h811 = fixture("hexapod-h811.ron").to_str().unwrap().to_owned();
+    let h811 = fixture_arg("hexapod-h811.ron");
     env.run(&["hexapod", "workspace", &h811, "--payload", "1,0,0,0"])
         .assert_input_error(&["--payload", "force_limit"]);
     env.run(&["hexapod", "workspace", &h811, "--resolution", "1e308"])

@@ -121,6 +121,19 @@ pub fn fixture(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// `fixtures/<name>` as a command-line argument.
+pub fn fixture_arg(name: &str) -> String {
+    fixture(name)
+        .to_str()
+        .expect("fixture paths are UTF-8")
+        .to_owned()
+}
+
+/// A JSON number of a report (panics, failing the test, on anything else).
+pub fn f64_of(v: &serde_json::Value) -> f64 {
+    v.as_f64().expect("a JSON number")
+}
+
 /// `../shared/data/<name>` next to the project, when present (tests on real data skip
 /// when it is absent).
 pub fn shared_data(name: &str) -> Option<PathBuf> {
