@@ -46,11 +46,11 @@ fn tube_state(robot: &Robot, beta: &[f64], i: usize, s: f64, ahead: bool) -> (bo
     (present, curved)
 }
 
-/// The content just ahead of `s`, with tube `behind` (if any) taken just behind it.
-pub(crate) fn content_at(robot: &Robot, beta: &[f64], s: f64, behind: Option<usize>) -> Content {
+/// The content just ahead of `s`, with the tubes `behind` taken just behind it.
+pub(crate) fn content_at(robot: &Robot, beta: &[f64], s: f64, behind: TubeSet) -> Content {
     let mut content = Content::default();
     for i in 0..robot.len() {
-        let (present, curved) = tube_state(robot, beta, i, s, behind != Some(i));
+        let (present, curved) = tube_state(robot, beta, i, s, !behind.contains(i));
         if present {
             content.present = content.present.with(i);
         }

@@ -28,7 +28,7 @@
 use nalgebra::{Isometry3, Matrix3, SMatrix, Vector3, Vector6};
 
 use crate::breakpoints::{Content, boundaries, content_at, owners};
-use crate::{Actuation, MAX_TUBES, Robot, Sections};
+use crate::{Actuation, MAX_TUBES, Robot, Sections, TubeSet};
 use ctr_kinematics::bishop_transform;
 
 /// The most actuation columns: a rotation and a translation per tube.
@@ -263,9 +263,14 @@ pub fn bending_jacobian(robot: &Robot, actuation: &Actuation) -> TipJacobian {
         let frame = frames[b.min(list.len())];
         let r = frame.rotation.to_rotation_matrix().into_inner();
         let p = frame.translation.vector;
-        let (v_ahead, w_ahead) = body_twist(robot, alpha, content_at(robot, beta, s_b, None));
+        let (v_ahead, w_ahead) =
+            body_twist(robot, alpha, content_at(robot, beta, s_b, TubeSet::EMPTY));
         for i in tubes.iter().filter(|&i| i < n) {
-            let (v_new, w_new) = body_twist(robot, alpha, content_at(robot, beta, s_b, Some(i)));
+            let (v_new, w_new) = body_twist(
+                robot,
+                alpha,
+                content_at(robot, beta, s_b, TubeSet::EMPTY.with(i)),
+            );
             let w = r * (w_new - w_ahead);
             let v = r * (v_new - v_ahead) + p.cross(&w);
             let mut column = jac.actuation.column_mut(n + i);

@@ -15,6 +15,14 @@
 //!   breakpoints it follows the linearised equations. This is the one-sided derivative
 //!   for extension where features coincide, as in [`crate::bending_jacobian`].
 //!
+//! Inverse kinematics moves translations in box coordinates ([`crate::TranslationBox`]),
+//! where a coordinate moves a group of tubes together (tubes k…n−1). Where features of
+//! the group coincide (tips aligned at the box's bound), the sum of the per-tube one-sided
+//! columns is not the derivative of the group's motion: the fields are not additive in
+//! the tubes present. [`torsion_group_jacobian`] integrates the group motions instead:
+//! at each breakpoint the column of group k jumps by f_ahead(y) − f_new(y) with every
+//! feature of the group's tubes taken behind at once.
+//!
 //! At the plate α_i = ψ_i(0) + β_i u_iz(0), so A = ∂α/∂ψ_L, B = ∂α/∂β (plus u_iz(0) on the
 //! diagonal) and C = ∂α/∂κ; with G_x the tip-pose sensitivities (δp = −δQᵀq − Qᵀδq,
 //! [ω]× = δQᵀQ), the equilibrium's Jacobian is
@@ -33,7 +41,7 @@ use crate::coefficients::relative_frame_rate;
 use crate::ode::Stages;
 use crate::{
     Actuation, DormandPrince, MAX_TUBES, MechanicsError, Robot, Sections, System, TipJacobian,
-    TubeMatrix, TubeVector,
+    TubeMatrix, TubeSet, TubeVector,
 };
 
 /// Entries of the base state (ψ, u_z, Q, q) at the most tubes.
@@ -259,32 +267,44 @@ pub fn torsion_jacobian(
     tip_angles: &TubeVector,
     tolerance: f64,
 ) -> Result<TipJacobian, MechanicsError> {
-    jacobian_with(robot, actuation, tip_angles, tolerance, true)
+    jacobian_with(robot, actuation, tip_angles, tolerance, Columns::Full)
 }
 
-/// [`torsion_jacobian`] without the precurvature block (left zero): the actuation
-/// columns alone, a third fewer sensitivities to integrate (what inverse kinematics
-/// uses). The error control sees only the base state, so the steps, and with them the
-/// actuation columns, are exactly those of [`torsion_jacobian`].
-pub(crate) fn torsion_actuation_jacobian(
+/// [`torsion_jacobian`] without the precurvature block (left zero), a third fewer
+/// sensitivities to integrate, and with translation columns for groups of tubes: column
+/// n + k is ∂T/∂β for tubes k…n−1 all moving together (one-sided for extension where a
+/// group's features meet another tube's). In the box coordinates x_0 = β_0,
+/// d_k = β_{k−1} − β_k of [`crate::TranslationBox`], ∂T/∂x_0 is group 0's column and
+/// ∂T/∂d_k minus group k's. The error control sees only the base state, so the steps,
+/// and with them the rotation columns, are exactly those of [`torsion_jacobian`].
+pub(crate) fn torsion_group_jacobian(
     robot: &Robot,
     actuation: &Actuation,
     tip_angles: &TubeVector,
     tolerance: f64,
 ) -> Result<TipJacobian, MechanicsError> {
-    jacobian_with(robot, actuation, tip_angles, tolerance, false)
+    jacobian_with(robot, actuation, tip_angles, tolerance, Columns::Groups)
 }
 
-/// The tip pose and its Jacobian, with the precurvature block when `precurvature`.
+/// The columns a Jacobian integrates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Columns {
+    /// α, β per tube and the precurvatures.
+    Full,
+    /// α and β per group of tubes k…n−1.
+    Groups,
+}
+
+/// The tip pose and its Jacobian, with the columns `kind`.
 fn jacobian_with(
     robot: &Robot,
     actuation: &Actuation,
     tip_angles: &TubeVector,
     tolerance: f64,
-    precurvature: bool,
+    kind: Columns,
 ) -> Result<TipJacobian, MechanicsError> {
     let n = robot.len().min(MAX_TUBES);
-    let columns = if precurvature { 3 * n } else { 2 * n };
+    let columns = if kind == Columns::Full { 3 * n } else { 2 * n };
     let d = 2 * n + 12;
     let beta = actuation.translations();
     let sections = Sections::new(robot, actuation);
@@ -317,7 +337,7 @@ fn jacobian_with(
         let s_b = bounds[index];
         let tubes = owners(robot, beta, &sections, s_b);
         if !tubes.is_empty() {
-            let ahead = Field::new(robot, content_at(robot, beta, s_b, None));
+            let ahead = Field::new(robot, content_at(robot, beta, s_b, TubeSet::EMPTY));
             let system = Variational {
                 n,
                 field: &ahead,
@@ -325,8 +345,20 @@ fn jacobian_with(
                 columns,
             };
             system.base_field(n, &y[..d], &mut ahead_dy, &mut sin, &mut cos);
-            for l in tubes.iter().filter(|&l| l < n) {
-                let new = Field::new(robot, content_at(robot, beta, s_b, Some(l)));
+            for l in 0..n {
+                // The tubes that column l moves and that have a feature here.
+                let moving = match kind {
+                    Columns::Groups => tubes
+                        .iter()
+                        .filter(|&i| i >= l)
+                        .fold(TubeSet::EMPTY, TubeSet::with),
+                    _ if tubes.contains(l) => TubeSet::EMPTY.with(l),
+                    _ => TubeSet::EMPTY,
+                };
+                if moving.is_empty() {
+                    continue;
+                }
+                let new = Field::new(robot, content_at(robot, beta, s_b, moving));
                 let system = Variational {
                     n,
                     field: &new,
@@ -396,8 +428,15 @@ fn jacobian_with(
         dpose[col] = nalgebra::Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z);
     }
     for i in 0..n {
-        // The transmission's explicit dependence on β_i.
-        dalpha[n + i][i] += y[n + i];
+        // The transmission's explicit dependence on β_i (moved by group columns 0…i).
+        let groups = if kind == Columns::Groups {
+            0..=i
+        } else {
+            i..=i
+        };
+        for col in groups {
+            dalpha[n + col][i] += y[n + i];
+        }
     }
     let mut a = TubeMatrix::identity();
     for col in 0..n {

@@ -8,10 +8,10 @@ use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 use super::{ClearanceConstraint, IkSolution, IkTarget, InverseKinematics, wrap};
 use crate::accuracy::state_jacobian;
 use crate::model::{self, State};
-use crate::torsion_jacobian::torsion_actuation_jacobian;
+use crate::torsion_jacobian::torsion_group_jacobian;
 use crate::{
     Actuation, Clearance, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, ModelKind, Rule, TipJacobian,
-    UniquenessTest,
+    TorsionModel, UniquenessTest,
 };
 
 /// How much farther from the target (m) a trial's solve may put the tip than the current
@@ -20,6 +20,27 @@ use crate::{
 /// tolerance), so that only trials that the completed evaluation would reject too are
 /// screened out.
 const SCREEN_SLACK: f64 = 1e-8;
+
+/// Most IVP evaluations of a trial step's warm torsion solve. Newton from the
+/// predictor converges in 2–4 where the step is within reach of the linearisation; a
+/// trial that needs more is a step too long (or across a fold), rejected like one that
+/// raises the cost, so the damping shortens it instead of Newton wandering for up to
+/// [`crate::TorsionOptions::max_iterations`] damped iterations.
+const TRIAL_EVALUATIONS: usize = 8;
+
+/// A descent stops when its cost has fallen by less than [`STALL_DECREASE`] over this
+/// many iterations: it is blocked (at a fold, where trials fail, or at a local minimum
+/// of the distance) and the remaining iterations are better spent on another start.
+const STALL_WINDOW: usize = 10;
+
+/// The relative decrease of the cost over [`STALL_WINDOW`] iterations below which a
+/// descent is blocked.
+const STALL_DECREASE: f64 = 0.01;
+
+/// A descent that reaches the target polishes on to this fraction of the tolerances
+/// (one or two more iterations where Gauss–Newton converges quadratically), so that the
+/// tip found does not depend on the path to it beyond a small fraction of the tolerance.
+const POLISH: f64 = 1e-3;
 
 /// A model evaluation at one point.
 #[derive(Debug, Clone, Copy)]
@@ -63,17 +84,48 @@ impl InverseKinematics<'_> {
         actuation: &Actuation,
         warm: Option<&State>,
     ) -> Result<Evaluation, MechanicsError> {
-        let (state, _) = self.equilibrium(actuation, warm)?;
+        let (state, _) = self.equilibrium(actuation, warm, usize::MAX)?;
         self.complete(target, actuation, state)
     }
 
+    /// The evaluation at a random restart `actuation`. Any stable equilibrium will do as
+    /// the branch to follow (the least-energy check comes at the end, [`Self::settle`]),
+    /// so for the torsion model the one from zero twist where it is stable, else the
+    /// decided one (certified, or the search's).
+    pub(super) fn evaluate_restart(
+        &self,
+        target: &IkTarget,
+        actuation: &Actuation,
+    ) -> Result<Evaluation, MechanicsError> {
+        if self.model == ModelKind::Torsion {
+            let model = TorsionModel::new(self.robot, actuation, self.solver.torsion);
+            if let Ok(eq) = model.solve_zero_twist(actuation.rotations()) {
+                if eq.is_stable() {
+                    return self.complete(target, actuation, State::Torsion(eq));
+                }
+            }
+        }
+        self.evaluate(target, actuation, None)
+    }
+
     /// The equilibrium at `actuation` (warm-started from `warm` where given) and the tip
-    /// its solve returned; an error where it is unstable.
+    /// its solve returned; an error where it is unstable. A warm torsion solve that needs
+    /// more than `budget` evaluations fails (see [`TRIAL_EVALUATIONS`]).
     fn equilibrium(
         &self,
         actuation: &Actuation,
         warm: Option<&State>,
+        budget: usize,
     ) -> Result<(State, Isometry3<f64>), MechanicsError> {
+        if let (ModelKind::Torsion, Some(State::Torsion(previous))) = (&self.model, warm) {
+            let eq = TorsionModel::new(self.robot, actuation, self.solver.torsion)
+                .solve_near_within(actuation.rotations(), previous, budget)?;
+            return if eq.is_stable() {
+                Ok((State::Torsion(eq), eq.tip))
+            } else {
+                Err(MechanicsError::NoStableEquilibrium { found: 1 })
+            };
+        }
         let solved = match warm {
             Some(previous) => {
                 model::solve_near(self.robot, actuation, &self.model, &self.solver, previous)?
@@ -101,7 +153,7 @@ impl InverseKinematics<'_> {
         state: State,
     ) -> Result<Evaluation, MechanicsError> {
         let jacobian = match (&self.model, &state) {
-            (ModelKind::Torsion, State::Torsion(eq)) => torsion_actuation_jacobian(
+            (ModelKind::Torsion, State::Torsion(eq)) => torsion_group_jacobian(
                 self.robot,
                 actuation,
                 &eq.tip_angles,
@@ -123,7 +175,8 @@ impl InverseKinematics<'_> {
         })
     }
 
-    /// A trial step's evaluation, or None where it is rejected: unsolvable, unstable, or
+    /// A trial step's evaluation, or None where it is rejected: unsolvable (within
+    /// [`TRIAL_EVALUATIONS`] for the torsion model), unstable, or
     /// (judged from the tip of its solve, before the Jacobian is computed) farther from
     /// the target than `current` by more than [`SCREEN_SLACK`]. Within the slack the
     /// decision is taken on the completed evaluation's tip, as for every accepted step.
@@ -134,7 +187,7 @@ impl InverseKinematics<'_> {
         current: &Evaluation,
     ) -> Option<Evaluation> {
         let (state, tip) = self
-            .equilibrium(actuation, Some(&current.equilibrium))
+            .equilibrium(actuation, Some(&current.equilibrium), TRIAL_EVALUATIONS)
             .ok()?;
         let screened = self.residual(target, &tip).norm();
         if screened >= current.cost.sqrt() + SCREEN_SLACK {
@@ -178,10 +231,14 @@ impl InverseKinematics<'_> {
         for c in 0..n {
             a.set_column(c, &j.column(c).into_owned());
         }
-        // β_i = x_0 − Σ_{1≤k≤i} d_k.
+        // β_i = x_0 − Σ_{1≤k≤i} d_k: x_0 moves every tube, d_k tubes k…n−1 back.
         let mut tail = SVector::<f64, 6>::zeros();
         for i in (0..n).rev() {
-            tail += j.column(n + i);
+            tail = if self.model == ModelKind::Torsion {
+                j.column(n + i).into_owned()
+            } else {
+                tail + j.column(n + i)
+            };
             if i == 0 {
                 a.set_column(n, &tail);
             } else {
@@ -232,30 +289,60 @@ impl InverseKinematics<'_> {
         target: &IkTarget,
         mut z: [f64; MAX_ACTUATIONS],
         warm: Option<&State>,
+        restart: bool,
     ) -> Result<(IkSolution, usize), MechanicsError> {
         let n = self.bounds.len();
         let m = 2 * n;
         let mut actuation = Actuation::zeros(n);
         self.write_actuation(&z, &mut actuation);
-        let mut current = self.evaluate(target, &actuation, warm)?;
+        let mut current = if restart {
+            self.evaluate_restart(target, &actuation)?
+        } else {
+            self.evaluate(target, &actuation, warm)?
+        };
         let mut lambda = 1e-3;
         let mut iterations = 0;
         let mut stalls = 0;
+        // The cost at the last STALL_WINDOW iterations (a ring).
+        let mut history = [f64::INFINITY; STALL_WINDOW];
         while iterations < self.options.max_iterations {
-            // Polish to 1 % of the tolerances while it is cheap (quadratic convergence).
-            if self.within(target, &current.jacobian.tip, 0.01) {
+            let slot = &mut history[iterations % STALL_WINDOW];
+            if self.model != ModelKind::Bending
+                && iterations >= STALL_WINDOW
+                && current.cost > (1.0 - STALL_DECREASE) * *slot
+            {
+                break;
+            }
+            *slot = current.cost;
+            // Polish to POLISH of the tolerances while it is cheap (quadratic convergence).
+            if self.within(target, &current.jacobian.tip, POLISH) {
                 break;
             }
             iterations += 1;
             let a = self.model_jacobian(target, &current);
             let mut normal = a.transpose() * a;
-            let g = a.transpose() * current.residual;
+            let mut g = a.transpose() * current.residual;
+            // Translation coordinates held at a bound that the descent direction pushes
+            // through stay there this step (an active set), so the step of the others is
+            // not spoiled by the clamp.
+            for k in 0..n {
+                let (lo, hi) = self.bounds.bounds(k);
+                let v = z[n + k];
+                let slack = 1e-12 * (hi - lo).abs().max(1e-300);
+                if (v <= lo + slack && g[n + k] < 0.0) || (v >= hi - slack && g[n + k] > 0.0) {
+                    g[n + k] = 0.0;
+                    for c in 0..MAX_ACTUATIONS {
+                        normal[(n + k, c)] = 0.0;
+                        normal[(c, n + k)] = 0.0;
+                    }
+                }
+            }
             let scale = (0..m)
                 .map(|k| normal[(k, k)])
                 .fold(0.0, f64::max)
                 .max(1e-300);
             for k in 0..MAX_ACTUATIONS {
-                if k < m {
+                if k < m && normal[(k, k)] > 0.0 {
                     normal[(k, k)] += lambda * (normal[(k, k)] + 1e-9 * scale);
                 } else {
                     normal[(k, k)] = 1.0;
@@ -305,50 +392,68 @@ impl InverseKinematics<'_> {
             }
         }
         self.write_actuation(&z, &mut actuation);
-        let mut tip = current.jacobian.tip;
-        let mut equilibrium = current.equilibrium;
-        let mut clearance = current.clearance;
-        // The result is the least-energy stable equilibrium, as `ctr shape` returns: the
-        // one followed where the certificate proves it unique, else the search's.
-        let mut rule = None;
-        let certified = self.model == ModelKind::Torsion
-            && UniquenessTest::new(self.robot, &actuation).at(actuation.rotations());
-        if certified {
-            rule = Some(Rule::Certified);
-        } else if self.model != ModelKind::Bending {
-            rule = Some(Rule::Searched);
-            let least = model::solve(self.robot, &actuation, &self.model, &self.solver)?;
-            if (least.tip.translation.vector - tip.translation.vector).norm() > 1e-8 {
-                tip = least.tip;
-                equilibrium = least.state;
-                clearance = match &self.clearance {
-                    Some(c) => self.clearance_of(c, &actuation, &least.state).ok(),
-                    None => None,
-                };
-            }
-        }
-        let (residual, direction_error, reached) = self.reached(target, &tip);
+        let (residual, direction_error, reached) = self.reached(target, &current.jacobian.tip);
         Ok((
             IkSolution {
                 actuation,
-                tip,
+                tip: current.jacobian.tip,
                 residual,
                 direction_error,
                 reached,
                 iterations,
                 starts: 1,
-                equilibrium: match equilibrium {
+                equilibrium: match current.equilibrium {
                     State::Torsion(eq) => Some(eq),
                     _ => None,
                 },
-                loaded: match equilibrium {
+                loaded: match current.equilibrium {
                     State::Loaded(eq) => Some(eq),
                     _ => None,
                 },
-                clearance,
-                rule,
+                clearance: current.clearance,
+                rule: None,
             },
             iterations,
         ))
+    }
+
+    /// The solution a descent ended at, with the equilibrium `ctr shape` returns there:
+    /// the least-energy stable one. The certificate proves the equilibrium followed the
+    /// only one; otherwise the full search decides, and where its tip differs, the tip,
+    /// errors and clearance are the search's (the target may then count as not reached).
+    pub(super) fn settle(
+        &self,
+        target: &IkTarget,
+        mut solution: IkSolution,
+    ) -> Result<IkSolution, MechanicsError> {
+        if self.model == ModelKind::Bending {
+            return Ok(solution);
+        }
+        let actuation = solution.actuation;
+        if self.model == ModelKind::Torsion
+            && UniquenessTest::new(self.robot, &actuation).at(actuation.rotations())
+        {
+            solution.rule = Some(Rule::Certified);
+            return Ok(solution);
+        }
+        solution.rule = Some(Rule::Searched);
+        let least = model::solve(self.robot, &actuation, &self.model, &self.solver)?;
+        if (least.tip.translation.vector - solution.tip.translation.vector).norm() > 1e-8 {
+            solution.tip = least.tip;
+            solution.clearance = match &self.clearance {
+                Some(c) => self.clearance_of(c, &actuation, &least.state).ok(),
+                None => None,
+            };
+            let (residual, direction_error, reached) = self.reached(target, &least.tip);
+            solution.residual = residual;
+            solution.direction_error = direction_error;
+            solution.reached = reached;
+            match least.state {
+                State::Torsion(eq) => solution.equilibrium = Some(eq),
+                State::Loaded(eq) => solution.loaded = Some(eq),
+                State::Bending => {}
+            }
+        }
+        Ok(solution)
     }
 }

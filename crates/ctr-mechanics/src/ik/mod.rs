@@ -252,7 +252,7 @@ impl<'a> InverseKinematics<'a> {
         let x = self.bounds.coordinates(start.translations());
         z[n..2 * n].copy_from_slice(&x[..n]);
         let mut rng = SplitMix64::new(self.options.seed);
-        let mut best: Option<IkSolution> = None;
+        let mut best: Option<(IkSolution, bool)> = None;
         let mut iterations = 0;
         let mut last_error = None;
         let mut tried = 0;
@@ -272,23 +272,38 @@ impl<'a> InverseKinematics<'a> {
             } else {
                 None
             };
-            match self.descend(&target, z, warm) {
-                Ok((solution, used)) => {
-                    iterations += used;
-                    let better = best.as_ref().is_none_or(|b| {
+            let descent =
+                self.descend(&target, z, warm, attempt > 0)
+                    .and_then(|(followed, used)| {
+                        iterations += used;
+                        // Only a start that reached pays for the least-energy check now; the
+                        // best of those that did not is checked once, at the end.
+                        if followed.reached {
+                            self.settle(&target, followed).map(|s| (s, true))
+                        } else {
+                            Ok((followed, false))
+                        }
+                    });
+            match descent {
+                Ok((solution, checked)) => {
+                    let better = best.as_ref().is_none_or(|(b, _)| {
                         solution.reached && !b.reached
                             || solution.reached == b.reached && solution.residual < b.residual
                     });
                     if better {
-                        best = Some(solution);
+                        best = Some((solution, checked));
                     }
-                    if best.as_ref().is_some_and(|b| b.reached) {
+                    if best.as_ref().is_some_and(|(b, _)| b.reached) {
                         break;
                     }
                 }
                 Err(err) => last_error = Some(err),
             }
         }
+        let best = match best {
+            Some((solution, false)) => Some(self.settle(&target, solution)?),
+            other => other.map(|(solution, _)| solution),
+        };
         match best {
             Some(mut solution) => {
                 solution.iterations = iterations;

@@ -108,10 +108,24 @@ impl TorsionModel {
         rotations: &[f64],
         previous: &Equilibrium,
     ) -> Result<Equilibrium, MechanicsError> {
+        self.solve_near_within(rotations, previous, usize::MAX)
+    }
+
+    /// [`Self::solve_near`] within `max_evaluations` IVP evaluations (the first
+    /// included): a change of rotations too large for the predictor's Newton to converge
+    /// in that many is an error, as a failed solve (inverse kinematics' trial steps, which
+    /// take a shorter step instead). Where it converges, the result is that of
+    /// [`Self::solve_near`].
+    pub(crate) fn solve_near_within(
+        &self,
+        rotations: &[f64],
+        previous: &Equilibrium,
+        max_evaluations: usize,
+    ) -> Result<Equilibrium, MechanicsError> {
         let target = self.padded(rotations);
         let change = target - previous.rotations;
         let step = previous.jacobian.lu().solve(&change).unwrap_or(change);
-        self.newton(&target, previous.tip_angles + step)
+        self.newton_within(&target, previous.tip_angles + step, max_evaluations)
     }
 
     /// Newton's method started from zero twist (ψ_L = α): the classic single solve.
@@ -149,6 +163,16 @@ impl TorsionModel {
         target: &TubeVector,
         start: TubeVector,
     ) -> Result<Equilibrium, MechanicsError> {
+        self.newton_within(target, start, usize::MAX)
+    }
+
+    /// [`Self::newton`] within `max_evaluations` IVP evaluations.
+    fn newton_within(
+        &self,
+        target: &TubeVector,
+        start: TubeVector,
+        max_evaluations: usize,
+    ) -> Result<Equilibrium, MechanicsError> {
         self.newton_with(
             target,
             start,
@@ -156,7 +180,7 @@ impl TorsionModel {
                 tolerance: self.options.newton_tolerance,
                 stall_tolerance: self.options.tolerance,
                 max_iterations: self.options.max_iterations,
-                max_evaluations: usize::MAX,
+                max_evaluations,
                 extras: true,
             },
             self.options.tolerance,
