@@ -132,6 +132,12 @@ impl DormandPrince {
         for (c, w) in weights.iter_mut().enumerate().take(dim) {
             *w = system.weight(c);
         }
+        // Components of infinite weight (sensitivities) never set the error: the norm
+        // runs up to the last of finite weight.
+        let error_dim = weights[..dim]
+            .iter()
+            .rposition(|w| w.is_finite())
+            .map_or(0, |last| last + 1);
         let mut h = if self.step > 0.0 {
             self.step
         } else {
@@ -153,7 +159,7 @@ impl DormandPrince {
             }
             // `stage` holds the 5th-order solution (row 7 of A) and k[6] = f there (FSAL).
             let mut err = 0.0_f64;
-            for c in 0..dim {
+            for c in 0..error_dim {
                 let e = E[0] * k[0][c]
                     + E[2] * k[2][c]
                     + E[3] * k[3][c]

@@ -90,8 +90,10 @@ impl InverseKinematics<'_> {
 
     /// The evaluation at a random restart `actuation`. Any stable equilibrium will do as
     /// the branch to follow (the least-energy check comes at the end, [`Self::settle`]),
-    /// so for the torsion model the one from zero twist where it is stable, else the
-    /// decided one (certified, or the search's).
+    /// so for the torsion model the one from zero twist, and where that does not converge
+    /// to a stable equilibrium (near a fold, where the descent could not go far anyway)
+    /// the restart is skipped rather than paying for a search. The loaded model starts
+    /// from its decided equilibrium.
     pub(super) fn evaluate_restart(
         &self,
         target: &IkTarget,
@@ -104,6 +106,10 @@ impl InverseKinematics<'_> {
                     return self.complete(target, actuation, State::Torsion(eq));
                 }
             }
+        }
+        if self.model == ModelKind::Torsion {
+            // Zero twist does not converge or is unstable here: near a fold, a poor start.
+            return Err(MechanicsError::NoStableEquilibrium { found: 0 });
         }
         self.evaluate(target, actuation, None)
     }

@@ -10,21 +10,37 @@
 //! warm-started solves, without its error estimate), with the direction rows
 //! ∂t = ω × t. Translations move in the box coordinates of [`TranslationBox`] and every
 //! trial point is clamped into the box, so each iterate satisfies SPEC's constraints
-//! (β ≤ 0, bases and tips in order, every tube reaching the plate). Rotations are wrapped
-//! into (−π, π] after each accepted step (the models are 2π-periodic in every α).
+//! (β ≤ 0, bases and tips in order, every tube reaching the plate). A box coordinate at
+//! a bound that the gradient pushes through is held there for the step (an active set),
+//! so the clamp does not spoil the other coordinates' step. For the torsion model the
+//! translation columns are those of group motions in box coordinates
+//! ([`crate::torsion_jacobian`]'s module docs): with the tips aligned, at the box's
+//! bound, the sum of per-tube one-sided columns is not the derivative of moving tubes
+//! together. Rotations are wrapped into (−π, π] after each accepted step (the models are
+//! 2π-periodic in every α). A reaching descent polishes to 0.1 % of the tolerances.
 //!
 //! Several starts: the given actuation first, then `restarts` seeded random feasible
 //! actuations, stopping at the first that reaches the target; otherwise the closest point
-//! found is returned with `reached: false` (an unreachable target is not an error).
+//! found is returned with `reached: false` (an unreachable target is not an error). For
+//! the twisting models a restart first runs the bending-only descent from its random
+//! point (microseconds), and the twisting descent starts where that ends: where tubes
+//! twist little the tip there is already near the target. A twisting descent whose cost
+//! falls by less than 1 % over 10 iterations stops (blocked at a fold or at a local
+//! minimum of the distance): an iteration costs tens of microseconds there, against one
+//! for the bending model, whose descents run on.
 //!
 //! Torsion model: every iterate must be a stable equilibrium (S > 0), warm-started from the
-//! previous iterate; a step into an unstable or unsolvable configuration is rejected like
+//! previous iterate (a trial's Newton solve gets 8 evaluations: one that needs more is a
+//! step too long); a step into an unstable or unsolvable configuration is rejected like
 //! one that raises the cost, so the path the solver follows never crosses a fold (where
-//! the robot would snap). The final actuation is re-solved with the full equilibrium
+//! the robot would snap). A random restart starts from the zero-twist equilibrium (any
+//! stable branch will do there) and is skipped where that is not stable. The final
+//! actuation of a start that reaches the target is re-solved with the full equilibrium
 //! search (unless the uniqueness certificate holds there: then the equilibrium followed is
 //! the only one), and its least-energy stable equilibrium (the one `ctr shape` returns) is
 //! the result: if the solver had followed another branch, the tip reported is that
-//! least-energy one and the target counts as not reached from this start. The loaded
+//! least-energy one and the target counts as not reached from this start. Where no start
+//! reaches, only the closest one found gets that check. The loaded
 //! model ([`crate::ModelKind::Loaded`]: one fixed load, e.g. gravity or a tip force from
 //! tissue) follows the same rules with its own stability test and least-energy equilibrium.
 //!
@@ -266,6 +282,7 @@ impl<'a> InverseKinematics<'a> {
                 }
                 let x = self.bounds.at_fractions(&t);
                 z[n..2 * n].copy_from_slice(&x[..n]);
+                z = self.rigid_start(&target, z);
             }
             let warm = if attempt == 0 {
                 previous.as_ref()
@@ -318,6 +335,31 @@ impl<'a> InverseKinematics<'a> {
                 }
                 Some(err) => err,
             }),
+        }
+    }
+
+    /// For a twisting model, the point the bending-only model's descent from `z` ends at
+    /// (it costs microseconds; where tubes twist little, the torsion tip there is near
+    /// the target): a restart's promise. `z` itself for the bending model, or where the
+    /// rigid descent fails.
+    fn rigid_start(&self, target: &IkTarget, z: [f64; MAX_ACTUATIONS]) -> [f64; MAX_ACTUATIONS] {
+        if self.model == ModelKind::Bending {
+            return z;
+        }
+        let rigid = Self {
+            model: ModelKind::Bending,
+            ..self.clone()
+        };
+        match rigid.descend(target, z, None, false) {
+            Ok((solution, _)) => {
+                let n = self.bounds.len();
+                let mut w = z;
+                w[..n].copy_from_slice(solution.actuation.rotations());
+                let x = self.bounds.coordinates(solution.actuation.translations());
+                w[n..2 * n].copy_from_slice(&x[..n]);
+                w
+            }
+            Err(_) => z,
         }
     }
 
