@@ -28,7 +28,9 @@ pub struct TorsionOptions {
     pub search_tolerance: f64,
     /// IVP evaluations (backtracking trials included) one start of the search's first
     /// pass may spend before it is abandoned (0: no limit but the iterations). A start
-    /// that converges takes 4–10; one that wanders between backtracks can take 180.
+    /// that converges takes 4–10; one that wanders between backtracks can take 180. The
+    /// default, 14, keeps the reference search's equilibria on the 8 000 actuations of
+    /// `tests/scale.rs --ignored` (12 does too; 10 misses one).
     pub search_evaluations: usize,
 }
 
@@ -40,7 +42,7 @@ impl Default for TorsionOptions {
             max_iterations: 40,
             starts_per_tube: 0,
             search_tolerance: 1e-6,
-            search_evaluations: 20,
+            search_evaluations: 14,
         }
     }
 }
