@@ -87,14 +87,6 @@ impl Ivp<'_> {
     }
 }
 
-thread_local! {
-    /// The integrator's stage storage, reused by every evaluation on this thread instead of
-    /// clearing seven states per evaluation ([`Stages`] needs no clearing between
-    /// integrations: each writes the entries it reads).
-    static SCRATCH: std::cell::RefCell<Stages<STATE_CAPACITY>> =
-        std::cell::RefCell::new(Stages::default());
-}
-
 impl System<STATE_CAPACITY> for Ivp<'_> {
     fn dim(&self) -> usize {
         frames_offset(self.n) + if self.frames { 13 } else { 0 }
@@ -180,17 +172,11 @@ impl TorsionModel {
     ) -> Result<TipAngleEvaluation, MechanicsError> {
         let mut y = self.initial_state(tip_angles);
         let mut ode = self.integrator(tolerance);
-        let mut integrate = |stages: &mut Stages<STATE_CAPACITY>| {
-            for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
-                let ivp = self.ivp(j, frames);
-                ode.integrate_in(&ivp, &mut y, section.end, section.start, stages)?;
-            }
-            Ok::<(), MechanicsError>(())
-        };
-        SCRATCH.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut stages) => integrate(&mut stages),
-            Err(_) => integrate(&mut Stages::default()),
-        })?;
+        let mut stages = Stages::default();
+        for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
+            let ivp = self.ivp(j, frames);
+            ode.integrate_in(&ivp, &mut y, section.end, section.start, &mut stages)?;
+        }
         let mut eval = self.read_base(&y);
         eval.steps = (ode.stats.accepted, ode.stats.rejected);
         Ok(eval)
