@@ -37,10 +37,15 @@ const STALL_WINDOW: usize = 10;
 /// descent is blocked.
 const STALL_DECREASE: f64 = 0.01;
 
-/// A descent that reaches the target polishes on to this fraction of the tolerances
-/// (one or two more iterations where Gauss–Newton converges quadratically), so that the
-/// tip found does not depend on the path to it beyond a small fraction of the tolerance.
+/// A twisting model's descent that reaches the target polishes on to this fraction of
+/// the tolerances (one or two more iterations where Gauss–Newton converges
+/// quadratically), so that the tip found does not depend on the path to it beyond a small
+/// fraction of the tolerance.
 const POLISH: f64 = 1e-3;
+
+/// The bending model's polish (its rules are those before issue 19, so that its outputs
+/// stay the recorded ones: see [`InverseKinematics::twisting`]).
+const BENDING_POLISH: f64 = 1e-2;
 
 /// A model evaluation at one point.
 #[derive(Debug, Clone, Copy)]
@@ -289,6 +294,13 @@ impl InverseKinematics<'_> {
         (residual, direction, reached)
     }
 
+    /// Whether the model twists (torsion, loaded). Issue 19's descent rules (the active
+    /// set, the stall window, the 0.1 % polish) apply to these; the bending model keeps
+    /// the rules before it, so that its recorded outputs stay unchanged.
+    fn twisting(&self) -> bool {
+        self.model != ModelKind::Bending
+    }
+
     /// One damped least-squares descent from `z`.
     pub(super) fn descend(
         &self,
@@ -313,15 +325,16 @@ impl InverseKinematics<'_> {
         let mut history = [f64::INFINITY; STALL_WINDOW];
         while iterations < self.options.max_iterations {
             let slot = &mut history[iterations % STALL_WINDOW];
-            if self.model != ModelKind::Bending
+            if self.twisting()
                 && iterations >= STALL_WINDOW
                 && current.cost > (1.0 - STALL_DECREASE) * *slot
             {
                 break;
             }
             *slot = current.cost;
-            // Polish to POLISH of the tolerances while it is cheap (quadratic convergence).
-            if self.within(target, &current.jacobian.tip, POLISH) {
+            // Polish while it is cheap (quadratic convergence).
+            let polish = if self.twisting() { POLISH } else { BENDING_POLISH };
+            if self.within(target, &current.jacobian.tip, polish) {
                 break;
             }
             iterations += 1;
@@ -331,7 +344,7 @@ impl InverseKinematics<'_> {
             // Translation coordinates held at a bound that the descent direction pushes
             // through stay there this step (an active set), so the step of the others is
             // not spoiled by the clamp.
-            for k in 0..n {
+            for k in (0..n).filter(|_| self.twisting()) {
                 let (lo, hi) = self.bounds.bounds(k);
                 let v = z[n + k];
                 let slack = 1e-12 * (hi - lo).abs().max(1e-300);
