@@ -333,7 +333,11 @@ impl InverseKinematics<'_> {
             }
             *slot = current.cost;
             // Polish while it is cheap (quadratic convergence).
-            let polish = if self.twisting() { POLISH } else { BENDING_POLISH };
+            let polish = if self.twisting() {
+                POLISH
+            } else {
+                BENDING_POLISH
+            };
             if self.within(target, &current.jacobian.tip, polish) {
                 break;
             }

@@ -10,14 +10,17 @@
 //! warm-started solves, without its error estimate), with the direction rows
 //! ∂t = ω × t. Translations move in the box coordinates of [`TranslationBox`] and every
 //! trial point is clamped into the box, so each iterate satisfies SPEC's constraints
-//! (β ≤ 0, bases and tips in order, every tube reaching the plate). A box coordinate at
-//! a bound that the gradient pushes through is held there for the step (an active set),
-//! so the clamp does not spoil the other coordinates' step. For the torsion model the
+//! (β ≤ 0, bases and tips in order, every tube reaching the plate). For the twisting
+//! models a box coordinate at a bound that the gradient pushes through is held there for
+//! the step (an active set), so the clamp does not spoil the other coordinates' step
+//! (the bending model keeps the plain clamp, so that its recorded outputs stay those of
+//! before; the active set would change its closest points). For the torsion model the
 //! translation columns are those of group motions in box coordinates
 //! ([`crate::torsion_jacobian`]'s module docs): with the tips aligned, at the box's
 //! bound, the sum of per-tube one-sided columns is not the derivative of moving tubes
 //! together. Rotations are wrapped into (−π, π] after each accepted step (the models are
-//! 2π-periodic in every α). A reaching descent polishes to 0.1 % of the tolerances.
+//! 2π-periodic in every α). A reaching descent polishes to 0.1 % of the tolerances (1 %
+//! for the bending model).
 //!
 //! Several starts: the given actuation first, then `restarts` seeded random feasible
 //! actuations, stopping at the first that reaches the target; otherwise the closest point
