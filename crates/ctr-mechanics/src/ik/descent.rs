@@ -37,14 +37,14 @@ const STALL_WINDOW: usize = 10;
 /// descent is blocked.
 const STALL_DECREASE: f64 = 0.01;
 
-/// A twisting model's descent that reaches the target polishes on to this fraction of
+/// A torsion-model descent that reaches the target polishes on to this fraction of
 /// the tolerances (one or two more iterations where Gauss–Newton converges
 /// quadratically), so that the tip found does not depend on the path to it beyond a small
 /// fraction of the tolerance.
 const POLISH: f64 = 1e-3;
 
-/// The bending model's polish (its rules are those before issue 19, so that its outputs
-/// stay the recorded ones: see [`InverseKinematics::twisting`]).
+/// The bending and loaded models' polish (their rules are those before issue 19, so that
+/// their outputs stay the recorded ones: see [`InverseKinematics::twisting`]).
 const BENDING_POLISH: f64 = 1e-2;
 
 /// A model evaluation at one point.
@@ -294,11 +294,13 @@ impl InverseKinematics<'_> {
         (residual, direction, reached)
     }
 
-    /// Whether the model twists (torsion, loaded). Issue 19's descent rules (the active
-    /// set, the stall window, the 0.1 % polish) apply to these; the bending model keeps
-    /// the rules before it, so that its recorded outputs stay unchanged.
+    /// Whether issue 19's descent rules (the active set, the stall window, the 0.1 %
+    /// polish) apply: to the torsion model. The bending and loaded models keep the rules
+    /// before it, so that their recorded outputs stay unchanged (the rules would move the
+    /// closest points of the bending model's unreachable targets, and the loaded model's
+    /// reached tips by its old residual, 1.9e-9 m).
     fn twisting(&self) -> bool {
-        self.model != ModelKind::Bending
+        self.model == ModelKind::Torsion
     }
 
     /// One damped least-squares descent from `z`.

@@ -10,27 +10,26 @@
 //! warm-started solves, without its error estimate), with the direction rows
 //! ∂t = ω × t. Translations move in the box coordinates of [`TranslationBox`] and every
 //! trial point is clamped into the box, so each iterate satisfies SPEC's constraints
-//! (β ≤ 0, bases and tips in order, every tube reaching the plate). For the twisting
-//! models a box coordinate at a bound that the gradient pushes through is held there for
+//! (β ≤ 0, bases and tips in order, every tube reaching the plate). For the torsion
+//! model a box coordinate at a bound that the gradient pushes through is held there for
 //! the step (an active set), so the clamp does not spoil the other coordinates' step
-//! (the bending model keeps the plain clamp, so that its recorded outputs stay those of
-//! before; the active set would change its closest points). For the torsion model the
+//! (the bending and loaded models keep the plain clamp, so that their recorded outputs
+//! stay those of before; the active set would change their paths). For the torsion model the
 //! translation columns are those of group motions in box coordinates
 //! ([`crate::torsion_jacobian`]'s module docs): with the tips aligned, at the box's
 //! bound, the sum of per-tube one-sided columns is not the derivative of moving tubes
 //! together. Rotations are wrapped into (−π, π] after each accepted step (the models are
-//! 2π-periodic in every α). A reaching descent polishes to 0.1 % of the tolerances (1 %
-//! for the bending model).
+//! 2π-periodic in every α). A reaching torsion descent polishes to 0.1 % of the
+//! tolerances (1 % for the other models).
 //!
 //! Several starts: the given actuation first, then `restarts` seeded random feasible
 //! actuations, stopping at the first that reaches the target; otherwise the closest point
 //! found is returned with `reached: false` (an unreachable target is not an error). For
-//! the twisting models a restart first runs the bending-only descent from its random
-//! point (microseconds), and the twisting descent starts where that ends: where tubes
-//! twist little the tip there is already near the target. A twisting descent whose cost
+//! the torsion model a restart first runs the bending-only descent from its random
+//! point (microseconds), and the torsion descent starts where that ends: where tubes
+//! twist little the tip there is already near the target. A torsion descent whose cost
 //! falls by less than 1 % over 10 iterations stops (blocked at a fold or at a local
-//! minimum of the distance): an iteration costs tens of microseconds there, against one
-//! for the bending model, whose descents run on.
+//! minimum of the distance).
 //!
 //! Torsion model: every iterate must be a stable equilibrium (S > 0), warm-started from the
 //! previous iterate (a trial's Newton solve gets 8 evaluations: one that needs more is a
@@ -341,12 +340,12 @@ impl<'a> InverseKinematics<'a> {
         }
     }
 
-    /// For a twisting model, the point the bending-only model's descent from `z` ends at
+    /// For the torsion model, the point the bending-only model's descent from `z` ends at
     /// (it costs microseconds; where tubes twist little, the torsion tip there is near
-    /// the target): a restart's promise. `z` itself for the bending model, or where the
-    /// rigid descent fails.
+    /// the target): a restart's promise. `z` itself for the other models (whose rules are
+    /// those before issue 19), or where the rigid descent fails.
     fn rigid_start(&self, target: &IkTarget, z: [f64; MAX_ACTUATIONS]) -> [f64; MAX_ACTUATIONS] {
-        if self.model == ModelKind::Bending {
+        if self.model != ModelKind::Torsion {
             return z;
         }
         let rigid = Self {
