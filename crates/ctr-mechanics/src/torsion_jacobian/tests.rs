@@ -61,6 +61,15 @@ fn group_jacobian_rotation_columns_are_the_full_jacobians_and_the_tip_the_solves
     assert!(worst < 1e-9, "tips differ by {worst:e} m");
 }
 
+/// Tolerances far below the differences' truncation error.
+fn tight() -> TorsionOptions {
+    TorsionOptions {
+        tolerance: 1e-12,
+        newton_tolerance: 1e-13,
+        ..TorsionOptions::default()
+    }
+}
+
 /// The tip of the torsion equilibrium near `eq` at `actuation` with every tube from
 /// `group` on moved forward by `h` (m).
 fn group_moved_tip(
@@ -70,16 +79,11 @@ fn group_moved_tip(
     group: usize,
     h: f64,
 ) -> nalgebra::Vector3<f64> {
-    let options = TorsionOptions {
-        tolerance: 1e-12,
-        newton_tolerance: 1e-13,
-        ..TorsionOptions::default()
-    };
     let mut moved = *actuation;
     for b in &mut moved.translations_mut()[group..] {
         *b += h;
     }
-    TorsionModel::new(robot, &moved, options)
+    TorsionModel::new(robot, &moved, tight())
         .solve_near(moved.rotations(), eq)
         .unwrap()
         .tip
@@ -94,11 +98,6 @@ fn group_moved_tip(
 #[test]
 fn group_columns_differentiate_the_group_motions_even_with_the_tips_aligned() {
     let robot = robot();
-    let options = TorsionOptions {
-        tolerance: 1e-12,
-        newton_tolerance: 1e-13,
-        ..TorsionOptions::default()
-    };
     let lengths: Vec<f64> = robot.tubes().iter().map(|t| t.length()).collect();
     let aligned = |b0: f64| {
         [
@@ -115,7 +114,7 @@ fn group_columns_differentiate_the_group_motions_even_with_the_tips_aligned() {
     for (rotations, translations) in cases {
         let actuation = Actuation::new(&rotations, &translations).unwrap();
         robot.check(&actuation).unwrap();
-        let eq = TorsionModel::new(&robot, &actuation, options)
+        let eq = TorsionModel::new(&robot, &actuation, tight())
             .solve(&rotations)
             .unwrap()
             .equilibrium;
