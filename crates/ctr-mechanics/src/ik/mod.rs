@@ -263,12 +263,7 @@ impl<'a> InverseKinematics<'a> {
     ) -> Result<IkSolution, MechanicsError> {
         let target = self.checked_target(target)?;
         let n = self.bounds.len();
-        let mut z = [0.0; MAX_ACTUATIONS];
-        for (i, slot) in z.iter_mut().enumerate().take(n) {
-            *slot = wrap(start.rotations().get(i).copied().unwrap_or(0.0));
-        }
-        let x = self.bounds.coordinates(start.translations());
-        z[n..2 * n].copy_from_slice(&x[..n]);
+        let mut z = self.point(start);
         let mut rng = SplitMix64::new(self.options.seed);
         let mut best: Option<(IkSolution, bool)> = None;
         let mut iterations = 0;
@@ -353,16 +348,22 @@ impl<'a> InverseKinematics<'a> {
             ..self.clone()
         };
         match rigid.descend(target, z, None, false) {
-            Ok((solution, _)) => {
-                let n = self.bounds.len();
-                let mut w = z;
-                w[..n].copy_from_slice(solution.actuation.rotations());
-                let x = self.bounds.coordinates(solution.actuation.translations());
-                w[n..2 * n].copy_from_slice(&x[..n]);
-                w
-            }
+            Ok((solution, _)) => self.point(&solution.actuation),
             Err(_) => z,
         }
+    }
+
+    /// The solver's coordinates of `actuation`: rotations wrapped into (−π, π], then the
+    /// translations' box coordinates (projected into the box).
+    fn point(&self, actuation: &Actuation) -> [f64; MAX_ACTUATIONS] {
+        let n = self.bounds.len();
+        let mut z = [0.0; MAX_ACTUATIONS];
+        for (i, slot) in z.iter_mut().enumerate().take(n) {
+            *slot = wrap(actuation.rotations().get(i).copied().unwrap_or(0.0));
+        }
+        let x = self.bounds.coordinates(actuation.translations());
+        z[n..2 * n].copy_from_slice(&x[..n]);
+        z
     }
 
     /// Follows `targets` in order, each solve warm-started from the previous solution
