@@ -104,19 +104,15 @@ impl InverseKinematics<'_> {
         target: &IkTarget,
         actuation: &Actuation,
     ) -> Result<Evaluation, MechanicsError> {
-        if self.model == ModelKind::Torsion {
-            let model = TorsionModel::new(self.robot, actuation, self.solver.torsion);
-            if let Ok(eq) = model.solve_zero_twist(actuation.rotations()) {
-                if eq.is_stable() {
-                    return self.complete(target, actuation, State::Torsion(eq));
-                }
-            }
+        if self.model != ModelKind::Torsion {
+            return self.evaluate(target, actuation, None);
         }
-        if self.model == ModelKind::Torsion {
+        let model = TorsionModel::new(self.robot, actuation, self.solver.torsion);
+        match model.solve_zero_twist(actuation.rotations()) {
+            Ok(eq) if eq.is_stable() => self.complete(target, actuation, State::Torsion(eq)),
             // Zero twist does not converge or is unstable here: near a fold, a poor start.
-            return Err(MechanicsError::NoStableEquilibrium { found: 0 });
+            _ => Err(MechanicsError::NoStableEquilibrium { found: 0 }),
         }
-        self.evaluate(target, actuation, None)
     }
 
     /// The equilibrium at `actuation` (warm-started from `warm` where given) and the tip
