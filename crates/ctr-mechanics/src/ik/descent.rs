@@ -44,7 +44,7 @@ const STALL_DECREASE: f64 = 0.01;
 const POLISH: f64 = 1e-3;
 
 /// The bending and loaded models' polish (their rules are those before issue 19, so that
-/// their outputs stay the recorded ones: see [`InverseKinematics::twisting`]).
+/// their outputs stay the recorded ones: see [`InverseKinematics::torsion_rules`]).
 const BENDING_POLISH: f64 = 1e-2;
 
 /// A model evaluation at one point.
@@ -124,29 +124,31 @@ impl InverseKinematics<'_> {
         warm: Option<&State>,
         budget: usize,
     ) -> Result<(State, Isometry3<f64>), MechanicsError> {
-        if let (ModelKind::Torsion, Some(State::Torsion(previous))) = (&self.model, warm) {
-            let eq = TorsionModel::new(self.robot, actuation, self.solver.torsion)
-                .solve_near_within(actuation.rotations(), previous, budget)?;
-            return if eq.is_stable() {
-                Ok((State::Torsion(eq), eq.tip))
-            } else {
-                Err(MechanicsError::NoStableEquilibrium { found: 1 })
-            };
-        }
-        let solved = match warm {
-            Some(previous) => {
-                model::solve_near(self.robot, actuation, &self.model, &self.solver, previous)?
+        let (state, tip) = match (&self.model, warm) {
+            (ModelKind::Torsion, Some(State::Torsion(previous))) => {
+                let eq = TorsionModel::new(self.robot, actuation, self.solver.torsion)
+                    .solve_near_within(actuation.rotations(), previous, budget)?;
+                (State::Torsion(eq), eq.tip)
             }
-            None => model::solve_decided(self.robot, actuation, &self.model, &self.solver, None)?,
+            (_, Some(previous)) => {
+                let solved =
+                    model::solve_near(self.robot, actuation, &self.model, &self.solver, previous)?;
+                (solved.state, solved.tip)
+            }
+            (_, None) => {
+                let solved =
+                    model::solve_decided(self.robot, actuation, &self.model, &self.solver, None)?;
+                (solved.state, solved.tip)
+            }
         };
-        match solved.state {
+        match state {
             State::Torsion(eq) if !eq.is_stable() => {
                 Err(MechanicsError::NoStableEquilibrium { found: 1 })
             }
             State::Loaded(eq) if !eq.is_stable() => {
                 Err(MechanicsError::NoStableLoadedEquilibrium { found: 1 })
             }
-            state => Ok((state, solved.tip)),
+            state => Ok((state, tip)),
         }
     }
 
@@ -291,11 +293,11 @@ impl InverseKinematics<'_> {
     }
 
     /// Whether issue 19's descent rules (the active set, the stall window, the 0.1 %
-    /// polish) apply: to the torsion model. The bending and loaded models keep the rules
-    /// before it, so that their recorded outputs stay unchanged (the rules would move the
-    /// closest points of the bending model's unreachable targets, and the loaded model's
-    /// reached tips by its old residual, 1.9e-9 m).
-    fn twisting(&self) -> bool {
+    /// polish) apply: to the torsion model only. The bending and loaded models keep the
+    /// rules before it, so that their recorded outputs stay unchanged (the rules would move
+    /// the closest points of the bending model's unreachable targets, and the loaded
+    /// model's reached tips by its old residual, 1.9e-9 m).
+    fn torsion_rules(&self) -> bool {
         self.model == ModelKind::Torsion
     }
 
@@ -319,11 +321,17 @@ impl InverseKinematics<'_> {
         let mut lambda = 1e-3;
         let mut iterations = 0;
         let mut stalls = 0;
+        let torsion_rules = self.torsion_rules();
+        let polish = if torsion_rules {
+            POLISH
+        } else {
+            BENDING_POLISH
+        };
         // The cost at the last STALL_WINDOW iterations (a ring).
         let mut history = [f64::INFINITY; STALL_WINDOW];
         while iterations < self.options.max_iterations {
             let slot = &mut history[iterations % STALL_WINDOW];
-            if self.twisting()
+            if torsion_rules
                 && iterations >= STALL_WINDOW
                 && current.cost > (1.0 - STALL_DECREASE) * *slot
             {
@@ -331,11 +339,6 @@ impl InverseKinematics<'_> {
             }
             *slot = current.cost;
             // Polish while it is cheap (quadratic convergence).
-            let polish = if self.twisting() {
-                POLISH
-            } else {
-                BENDING_POLISH
-            };
             if self.within(target, &current.jacobian.tip, polish) {
                 break;
             }
@@ -346,15 +349,17 @@ impl InverseKinematics<'_> {
             // Translation coordinates held at a bound that the descent direction pushes
             // through stay there this step (an active set), so the step of the others is
             // not spoiled by the clamp.
-            for k in (0..n).filter(|_| self.twisting()) {
-                let (lo, hi) = self.bounds.bounds(k);
-                let v = z[n + k];
-                let slack = 1e-12 * (hi - lo).abs().max(1e-300);
-                if (v <= lo + slack && g[n + k] < 0.0) || (v >= hi - slack && g[n + k] > 0.0) {
-                    g[n + k] = 0.0;
-                    for c in 0..MAX_ACTUATIONS {
-                        normal[(n + k, c)] = 0.0;
-                        normal[(c, n + k)] = 0.0;
+            if torsion_rules {
+                for k in 0..n {
+                    let (lo, hi) = self.bounds.bounds(k);
+                    let v = z[n + k];
+                    let slack = 1e-12 * (hi - lo).abs().max(1e-300);
+                    if (v <= lo + slack && g[n + k] < 0.0) || (v >= hi - slack && g[n + k] > 0.0) {
+                        g[n + k] = 0.0;
+                        for c in 0..MAX_ACTUATIONS {
+                            normal[(n + k, c)] = 0.0;
+                            normal[(c, n + k)] = 0.0;
+                        }
                     }
                 }
             }
