@@ -129,15 +129,15 @@ impl DormandPrince {
         let dim = system.dim().min(N);
         let direction = span.signum();
         let Stages { k, stage, weights } = stages;
-        for (c, w) in weights.iter_mut().enumerate().take(dim) {
-            *w = system.weight(c);
-        }
         // Components of infinite weight (sensitivities) never set the error: the norm
         // runs up to the last of finite weight.
-        let error_dim = weights[..dim]
-            .iter()
-            .rposition(|w| w.is_finite())
-            .map_or(0, |last| last + 1);
+        let mut error_dim = 0;
+        for (c, w) in weights.iter_mut().enumerate().take(dim) {
+            *w = system.weight(c);
+            if w.is_finite() {
+                error_dim = c + 1;
+            }
+        }
         let mut h = if self.step > 0.0 {
             self.step
         } else {
