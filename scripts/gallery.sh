@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Regenerates every picture of docs/img/ (the README's gallery and the guide's figures) by
-# running the `microkin …` commands of docs/course.md with the release binary, in a sandbox,
-# and copying the SVGs they write into docs/img/. The same test, without
+# Regenerates every picture of docs/img/ (the README's gallery and the pages' figures) by
+# running the `microkin …` commands of README.md and docs/*.md with the release binary, in a
+# sandbox, and copying the SVGs they write into docs/img/. The same test, without
 # MICROKIN_BLESS_GALLERY, is what CI runs: it fails when a committed picture is not current.
 # Pictures from real data (sections that need ../shared/data) are regenerated only when
 # ../shared/data is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-MICROKIN_BLESS_GALLERY=1 cargo test --release -p microkin --test course_guide -- guide_runs
+MICROKIN_BLESS_GALLERY=1 cargo test --release -p microkin --test docs -- pages_run
 ls -l docs/img

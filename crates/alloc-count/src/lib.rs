@@ -3,13 +3,22 @@
 //! allocates nothing. It lives in its own crate because implementing `GlobalAlloc` needs
 //! `unsafe`, which every other crate of the workspace forbids.
 //!
-//! ```ignore
+//! ```
 //! #[global_allocator]
 //! static ALLOCATOR: alloc_count::Counting = alloc_count::Counting;
+//!
+//! fn hot_path(buffer: &mut [f64]) {
+//!     buffer.iter_mut().for_each(|x| *x *= 2.0);
+//! }
+//!
+//! let mut buffer = vec![1.0; 8];
 //! let before = alloc_count::allocations();
-//! hot_path();
+//! hot_path(&mut buffer);
 //! assert_eq!(alloc_count::allocations() - before, 0);
+//! let grown: Vec<f64> = buffer.iter().map(|x| x + 1.0).collect();
+//! assert!(alloc_count::allocations() > before && grown.len() == 8);
 //! ```
+#![warn(missing_docs)]
 #![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};

@@ -5,6 +5,15 @@
 //! tests, with the same messages and exit statuses as the commands. [`reports`] computes
 //! the JSON reports of the commands whose report building still lives here, on in-memory
 //! inputs, for the Python package.
+//!
+//! ```
+//! use microkin_cli::inputs::Loader;
+//! // a file the commands would refuse: the same message and exit status, without a process
+//! let rejection = Loader::Robot.load(b"( tubes: [], rotations: [], translations: [] )").unwrap_err();
+//! assert_eq!(rejection.status, 2);
+//! assert!(rejection.message.starts_with("input.ron:1:"));
+//! ```
+#![warn(missing_docs)]
 
 mod cli;
 mod ctr;

@@ -33,6 +33,7 @@
 //! let tip = chain.tip();
 //! assert!((tip.translation.vector.x - (0.0459698 + 0.01 * 0.8414710)).abs() < 1e-6);
 //! ```
+#![warn(missing_docs)]
 
 mod arc;
 mod backbone;

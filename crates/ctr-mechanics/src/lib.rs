@@ -18,6 +18,7 @@
 //! let shape = BendingShape::new(&robot, &actuation).unwrap();
 //! assert_eq!(shape.sections().len(), 2); // 0.05 m straight, then 0.05 m curved
 //! ```
+#![warn(missing_docs)]
 
 mod accuracy;
 mod backbone;

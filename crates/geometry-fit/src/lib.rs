@@ -34,6 +34,7 @@
 //! let fit = fit_circle(&points, Method::Hyper).unwrap();
 //! assert!((fit.curvature - 1.0 / 3.0).abs() < 1e-12);
 //! ```
+#![warn(missing_docs)]
 
 mod algebraic;
 mod arcs;

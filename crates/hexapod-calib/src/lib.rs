@@ -10,6 +10,28 @@
 //! frame the sensor measures in and the six leg readings; base joints `A_i` are identified
 //! in that frame, platform joints `B_i` in the platform frame; `ρ_i = q_i + L_i`. One
 //! length unit throughout (the examples use millimetres).
+//!
+//! ```
+//! use hexapod_calib::{CalibrationOptions, Measurement, calibrate};
+//! use hexapod_model::{Pose, SymmetricLayout};
+//! // 30 poses rotated about every axis, read on the geometry itself: the fit is exact
+//! let truth = SymmetricLayout::bora_like().build()?;
+//! let measurements: Vec<Measurement> = (0..30)
+//!     .map(|k| {
+//!         let a = f64::from(k);
+//!         let pose = Pose::new(
+//!             3.0 * (0.7 * a).sin(), 3.0 * (1.1 * a).cos(), 144.0 + 2.0 * (0.5 * a).sin(),
+//!             4.0 * (0.9 * a).cos(), 4.0 * (1.3 * a).sin(), 5.0 * (0.6 * a).cos(),
+//!         )
+//!         .to_isometry();
+//!         Measurement::new(pose, truth.readings(&pose))
+//!     })
+//!     .collect();
+//! let calibration = calibrate(&measurements, &truth, &CalibrationOptions::default())?;
+//! assert!(calibration.rms_after < 1e-6);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
 
 mod advice;
 mod calibrate;

@@ -21,6 +21,7 @@
 //! assert!(geometry.pose_distance(&back.pose, &pose) < 1e-9);
 //! # Ok::<(), hexapod_model::ModelError>(())
 //! ```
+#![warn(missing_docs)]
 
 mod assembly;
 mod error;

@@ -26,6 +26,7 @@
 //! assert_eq!(err.field.as_deref(), Some("arcs[1].length"));
 //! assert!(err.to_string().starts_with("arcs.ron:3:4: arcs[1].length: "));
 //! ```
+#![warn(missing_docs)]
 
 pub mod csv;
 mod error;

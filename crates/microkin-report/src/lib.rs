@@ -14,6 +14,7 @@
 //! assert!(figure.render().contains("<svg"));
 //! assert_eq!(num(0.012345, 3), "0.0123");
 //! ```
+#![warn(missing_docs)]
 
 pub mod ctr;
 pub mod figure;

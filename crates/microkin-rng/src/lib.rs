@@ -26,6 +26,7 @@
 //! // A keyed draw: the first double of the generator seeded with `key`.
 //! assert_eq!(SplitMix64::unit(7), SplitMix64::new(7).next_f64());
 //! ```
+#![warn(missing_docs)]
 
 /// The increment of SplitMix64's state.
 const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
