@@ -5,12 +5,12 @@ use crate::page::Step;
 
 /// A line split into text and numbers (number tokens keep their text, for the digits).
 #[derive(Debug, PartialEq)]
-pub enum Token {
+pub(crate) enum Token {
     Text(String),
     Number(String),
 }
 
-pub fn tokens(line: &str) -> Vec<Token> {
+pub(crate) fn tokens(line: &str) -> Vec<Token> {
     let chars: Vec<char> = line.chars().collect();
     let mut out = Vec::new();
     let mut text = String::new();
@@ -60,7 +60,7 @@ pub fn tokens(line: &str) -> Vec<Token> {
 }
 
 /// Half a unit of the last digit `shown` has (its rounding interval's half-width).
-pub fn half_unit(shown: &str) -> f64 {
+pub(crate) fn half_unit(shown: &str) -> f64 {
     let (mantissa, exponent) = shown
         .split_once(['e', 'E'])
         .map_or((shown, 0), |(m, e)| (m, e.parse::<i32>().unwrap()));
@@ -69,12 +69,12 @@ pub fn half_unit(shown: &str) -> f64 {
 }
 
 /// Whether the output's number rounds to the number shown.
-pub fn rounds_to(actual: f64, shown: &str) -> bool {
+pub(crate) fn rounds_to(actual: f64, shown: &str) -> bool {
     let value: f64 = shown.parse().unwrap();
     (actual - value).abs() <= half_unit(shown) * (1.0 + 1e-9) + 1e-300
 }
 
-pub fn line_matches(expected: &str, actual: &str) -> bool {
+pub(crate) fn line_matches(expected: &str, actual: &str) -> bool {
     let (e, a) = (tokens(expected), tokens(actual));
     e.len() == a.len()
         && e.iter().zip(&a).all(|pair| match pair {
@@ -85,7 +85,7 @@ pub fn line_matches(expected: &str, actual: &str) -> bool {
 }
 
 /// Every excerpt line found in the output, in order.
-pub fn check_text(step: &Step, excerpt: &str, output: &str) {
+pub(crate) fn check_text(step: &Step, excerpt: &str, output: &str) {
     let lines: Vec<&str> = output.lines().collect();
     let mut at = 0;
     for expected in excerpt.lines() {
@@ -103,7 +103,7 @@ pub fn check_text(step: &Step, excerpt: &str, output: &str) {
     }
 }
 
-pub fn check_json(step: &Step, excerpt: &str, output: &str) {
+pub(crate) fn check_json(step: &Step, excerpt: &str, output: &str) {
     for token in tokens(excerpt) {
         if let Token::Number(n) = token {
             assert!(
@@ -131,7 +131,7 @@ pub fn check_json(step: &Step, excerpt: &str, output: &str) {
     }
 }
 
-pub fn json_subset(
+pub(crate) fn json_subset(
     e: &serde_json::Value,
     a: &serde_json::Value,
     path: String,

@@ -7,7 +7,7 @@ use crate::page::{Page, fences};
 
 /// The targets of every `[text](target)` and `![alt](target)` outside code blocks and
 /// inline code, with their 1-based lines.
-pub fn links(page: &Page) -> Vec<(usize, String)> {
+pub(crate) fn links(page: &Page) -> Vec<(usize, String)> {
     let code_lines: Vec<(usize, usize)> = fences(page)
         .iter()
         .map(|f| (f.line, f.line + f.body.lines().count() + 1))
@@ -37,7 +37,7 @@ pub fn links(page: &Page) -> Vec<(usize, String)> {
 
 /// GitHub's anchor of a heading: lower case, letters, digits, `-` and `_` kept, spaces
 /// to `-`, everything else dropped.
-pub fn slug(heading: &str) -> String {
+pub(crate) fn slug(heading: &str) -> String {
     heading
         .trim()
         .to_lowercase()
@@ -51,7 +51,7 @@ pub fn slug(heading: &str) -> String {
 }
 
 /// The anchors of a page's headings (a repeated one gets `-1`, `-2`, … as on GitHub).
-pub fn anchors(text: &str) -> Vec<String> {
+pub(crate) fn anchors(text: &str) -> Vec<String> {
     let mut seen: Vec<String> = Vec::new();
     let mut in_code = false;
     for line in text.lines() {
@@ -91,7 +91,7 @@ fn normalise(path: &Path) -> Option<PathBuf> {
 }
 
 /// What is wrong with a link of `page` (None when it resolves).
-pub fn problem(repo: &Path, page: &Page, target: &str) -> Option<String> {
+pub(crate) fn problem(repo: &Path, page: &Page, target: &str) -> Option<String> {
     if target.is_empty() {
         return Some("empty link".to_owned());
     }

@@ -3,19 +3,19 @@
 use std::path::{Path, PathBuf};
 
 /// The repository's root.
-pub fn repo() -> PathBuf {
+pub(crate) fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 /// A page of the documentation: `README.md` or `docs/NAME.md`.
-pub struct Page {
+pub(crate) struct Page {
     /// The page's path relative to the repository, e.g. `docs/ctr.md`.
-    pub name: String,
-    pub text: String,
+    pub(crate) name: String,
+    pub(crate) text: String,
 }
 
 /// `README.md` and every `docs/*.md`, in name order.
-pub fn pages() -> Vec<Page> {
+pub(crate) fn pages() -> Vec<Page> {
     let mut names = vec!["README.md".to_owned()];
     let mut docs: Vec<String> = std::fs::read_dir(repo().join("docs"))
         .expect("docs/")
@@ -37,33 +37,33 @@ pub fn pages() -> Vec<Page> {
 
 /// One runnable step of a page: a command block and the excerpt after it.
 #[derive(Debug)]
-pub struct Step {
+pub(crate) struct Step {
     /// `PAGE:LINE` of the command block.
-    pub place: String,
-    pub commands: Vec<String>,
+    pub(crate) place: String,
+    pub(crate) commands: Vec<String>,
     /// The block reads the course's real data (`sh shared`).
-    pub shared: bool,
+    pub(crate) shared: bool,
     /// The exit status every command of the block must have (`sh exit=N`; default 0).
-    pub status: i32,
-    pub expect: Option<Expect>,
+    pub(crate) status: i32,
+    pub(crate) expect: Option<Expect>,
 }
 
 #[derive(Debug)]
-pub enum Expect {
+pub(crate) enum Expect {
     Text(String),
     Json(String),
 }
 
 /// A fenced block: its info string, body and 1-based starting line, and the nearest
 /// heading's section text before it.
-pub struct Fence {
-    pub info: String,
-    pub body: String,
-    pub line: usize,
-    pub section: String,
+pub(crate) struct Fence {
+    pub(crate) info: String,
+    pub(crate) body: String,
+    pub(crate) line: usize,
+    pub(crate) section: String,
 }
 
-pub fn fences(page: &Page) -> Vec<Fence> {
+pub(crate) fn fences(page: &Page) -> Vec<Fence> {
     let mut fences = Vec::new();
     let mut open: Option<Fence> = None;
     let mut section = String::new();
@@ -103,7 +103,7 @@ fn command(line: &str) -> &str {
 }
 
 /// The runnable steps of a page: every `microkin …` line of its `sh` blocks.
-pub fn steps(page: &Page) -> Vec<Step> {
+pub(crate) fn steps(page: &Page) -> Vec<Step> {
     let fences = fences(page);
     let mut steps = Vec::new();
     for (k, fence) in fences.iter().enumerate() {
@@ -170,7 +170,7 @@ pub fn steps(page: &Page) -> Vec<Step> {
 }
 
 /// The `docs/img/…` files the commands of `steps` write.
-pub fn pictures(steps: &[&Step]) -> Vec<String> {
+pub(crate) fn pictures(steps: &[&Step]) -> Vec<String> {
     let mut names: Vec<String> = steps
         .iter()
         .flat_map(|s| &s.commands)
