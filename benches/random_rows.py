@@ -1,5 +1,5 @@
 """Seeded uniform random feasible `--actuations` rows of fixtures/ctr-three-tube.ron (the
-README's torsion-at-scale batch measurement): rotations uniform in (-pi, pi), translations
+the 10 000-row batch of docs/benchmarks.md): rotations uniform in (-pi, pi), translations
 uniform over the feasible set (tips t_0 = u_0 L_0, t_i = t_{i-1} + u_i (L_i - L_{i-1}),
 beta_i = t_i - L_i).
 

@@ -1,6 +1,6 @@
 //! Criterion benchmarks of microkin's hot paths live in `benches/`; this library holds what
 //! they share: the seeded generator (microkin-rng's SplitMix64) and the bundled CTR
-//! fixtures, read from the same RON files the CLI and the README use.
+//! fixtures, read from the same RON files the CLI and the docs use.
 
 use ctr_mechanics::{Actuation, Configuration, Robot};
 

@@ -3,7 +3,7 @@
 //! (`CLOCK_THREAD_CPUTIME_ID`), which leaves out the time the thread waits for a core.
 //! On a machine shared with other jobs (load above the core count) wall-clock medians grow
 //! with the load; CPU-time medians stay close to an idle machine's (they keep the cache
-//! and frequency effects of the other jobs). The README says which clock each row used.
+//! and frequency effects of the other jobs). docs/benchmarks.md says which clock each row used.
 
 use std::time::Duration;
 

@@ -107,7 +107,7 @@ fn run_with_peak(args: &[&str]) -> (i32, String, Option<u64>) {
 }
 
 /// Regression: `fit arcs` on 100 000 points allocated n² (80 GB) and aborted (and 1 000
-/// points took 32 s). Now within 100 MB; the time is in the README's benchmark table.
+/// points took 32 s). Now within 100 MB; the time is in docs/benchmarks.md.
 #[test]
 fn a_hundred_thousand_points_fit_within_100_mb() {
     let env = TestEnv::new();

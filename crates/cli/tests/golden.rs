@@ -48,7 +48,7 @@ macro_rules! cases {
     };
 }
 
-/// Every case. The demo's inputs are the README's commands on the fixtures, the loaded
+/// Every case. The demo's inputs are the docs' commands on the fixtures, the loaded
 /// model's demo load (tip force 0.05 N along x, gravity along −y), the IK demo targets and
 /// the workspace demo (8192 Sobol samples with the obstacle mesh).
 const CASES: &[Case] = cases![

@@ -23,7 +23,7 @@
 //!
 //! ```
 //! use ctr_mechanics::{Accuracy, Configuration, ModelKind, Options, tip_jacobian};
-//! // fixtures/ctr-three-tube.ron, as in the README's `ctr jacobian … --model bending`.
+//! // fixtures/ctr-three-tube.ron, as in docs/ctr.md's `ctr jacobian … --model bending`.
 //! let text = include_str!("../../../fixtures/ctr-three-tube.ron");
 //! let config: Configuration = ron::Options::default()
 //!     .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)

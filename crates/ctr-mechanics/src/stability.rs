@@ -212,7 +212,7 @@ impl StabilityAnalysis {
 ///
 /// ```
 /// use ctr_mechanics::{Configuration, Options, analyse_stability};
-/// // fixtures/ctr-snapping.ron, the README's `ctr stability` example: it snaps.
+/// // fixtures/ctr-snapping.ron, docs/ctr.md's `ctr stability` example: it snaps.
 /// let text = include_str!("../../../fixtures/ctr-snapping.ron");
 /// let config: Configuration = ron::Options::default()
 ///     .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)

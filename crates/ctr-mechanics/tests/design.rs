@@ -182,7 +182,7 @@ fn recovers_a_three_tube_design_with_the_bending_model() {
     assert_eq!(report.sizes, vec![0, 1, 2]);
 }
 
-/// The acceptance run of the three-tube torsion design (minutes; numbers in the README).
+/// The acceptance run of the three-tube torsion design (minutes; numbers in docs/benchmarks.md).
 #[test]
 #[ignore = "acceptance timing: a three-tube torsion design (about a minute)"]
 fn recovers_a_three_tube_design_with_the_torsion_model() {

@@ -69,7 +69,7 @@ impl SymmetricLayout {
     /// joints on a circle of radius 80 at 120°·k ∓ 10°, platform joints on a circle of
     /// radius 50 at 120°·k + 60° ∓ 10° (legs 2k+2, 2k+3), both in their frame's z = 0
     /// plane, home 144 above the base with every reading 115; no limits. The starting
-    /// point for calibrating the real set (`../shared/data/bora-hexapod/`), written out as
+    /// point for calibrating the real set (the course's BORA measurements), written out as
     /// `fixtures/hexapod-calib-nominal.ron`.
     pub fn bora_nominal() -> Self {
         Self {

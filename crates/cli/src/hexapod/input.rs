@@ -87,7 +87,7 @@ pub(crate) enum FrameArg {
     /// The platform frame in the base frame.
     #[default]
     Base,
-    /// The object frame in the user frame (X = U⁻¹·P·O, see the README).
+    /// The object frame in the user frame (X = U⁻¹·P·O, see docs/formats.md, Hexapod geometry).
     User,
 }
 

@@ -62,7 +62,7 @@ impl Workspace<'_> {
     /// ```
     /// use ctr_mechanics::{ActuationSpace, Configuration, ModelKind, Options, PointSequence,
     ///     Sequence, Workspace};
-    /// // fixtures/ctr-two-tube.ron, as in the README's `ctr workspace … --samples 20000`.
+    /// // fixtures/ctr-two-tube.ron, as in docs/ctr.md's `ctr workspace … --samples 20000`.
     /// let text = include_str!("../../../../fixtures/ctr-two-tube.ron");
     /// let config: Configuration = ron::Options::default()
     ///     .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
