@@ -19,87 +19,55 @@
 //! assert_eq!(shape.sections().len(), 2); // 0.05 m straight, then 0.05 m curved
 //! ```
 
-mod accuracy;
-mod backbone;
-mod batch;
 mod bending;
-mod breakpoints;
 mod clearance;
-mod cloud_file;
-mod coefficients;
 pub mod design;
-mod equilibria;
 mod error;
 mod ik;
+mod io;
 mod jacobian;
-mod json;
-mod loaded;
-mod loaded_jacobian;
-mod low_discrepancy;
 mod model;
-mod obj;
-mod ode;
+mod numerics;
 mod robot;
-mod rule;
-mod sampling;
-mod sections;
-mod shape;
-mod shooting;
 mod stability;
 mod torsion;
-mod torsion_jacobian;
-mod translation_box;
-mod tube;
-mod uniqueness;
 mod workspace;
 
-pub use crate::accuracy::{
-    ACCURATE_LOADED_TOLERANCE, ACCURATE_TORSION_TOLERANCE, Accuracy, ModelJacobian, tip_jacobian,
-};
-pub use crate::backbone::BackbonePoint;
-pub use crate::batch::{BatchResult, BatchSolver, MAX_RUN, RUNS};
 pub use crate::bending::{BendingShape, bending_tip};
 pub use crate::clearance::{Clearance, MAX_COORDINATE, Obstacles, outer_tube_at};
-pub use crate::cloud_file::CloudFormat;
-pub use crate::equilibria::{Equilibria, MAX_EQUILIBRIA};
 pub use crate::error::MechanicsError;
 pub use crate::ik::{CLEARANCE_SAMPLES, IkOptions, IkSolution, IkTarget, InverseKinematics};
+pub use crate::io::{CloudFormat, ObjProblem, write_cloud_csv, write_cloud_ply};
 pub use crate::jacobian::{
-    ActuationMatrix, MAX_ACTUATIONS, PrecurvatureMatrix, TipJacobian, bending_jacobian,
+    ACCURATE_LOADED_TOLERANCE, ACCURATE_TORSION_TOLERANCE, Accuracy, ActuationMatrix,
+    LoadedJacobian, MAX_ACTUATIONS, ModelJacobian, PrecurvatureMatrix, TipJacobian,
+    bending_jacobian, loaded_jacobian, tip_jacobian, torsion_jacobian,
 };
-pub use crate::loaded::{
-    Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
-    MAX_INTEGRATION_STEPS,
+pub use crate::model::{
+    BatchResult, BatchSolver, EquilibriumSummary, LoadedShape, MAX_RUN, ModelKind, Options, RUNS,
+    Rule, RuleCounts, Shape, ShapeSection, solve_shape,
 };
-pub use crate::loaded_jacobian::{LoadedJacobian, loaded_jacobian};
-pub use crate::low_discrepancy::{MAX_DIMENSION, PointSequence, Sequence};
-pub use crate::model::{ModelKind, Options};
-pub use crate::obj::ObjProblem;
-pub use crate::robot::{Actuation, Configuration, Robot};
-pub use crate::rule::{Rule, RuleCounts};
-pub use crate::sampling::WorkspaceSampling;
-pub use crate::sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
-pub use crate::shape::{EquilibriumSummary, LoadedShape, Shape, ShapeSection, solve_shape};
+pub use crate::numerics::{Equilibria, MAX_DIMENSION, MAX_EQUILIBRIA, PointSequence, Sequence};
+pub use crate::robot::{
+    Actuation, BackbonePoint, Configuration, MAX_LENGTH, MAX_SECTIONS, MERGE_TOLERANCE, Robot,
+    Section, Sections, TranslationBox, Tube, TubeSet,
+};
 pub use crate::stability::{
-    PairStability, SCurvePoint, StabilityAnalysis, analyse_stability, anti_aligned_stability,
-    coupling, has_fold, lambda_critical, pair_stability, s_curve,
+    CERTIFICATE_MARGIN_FLOOR, Certificate, PairStability, SCurvePoint, StabilityAnalysis,
+    UniquenessTest, analyse_stability, anti_aligned_stability, coupling, has_fold, lambda_critical,
+    pair_stability, s_curve, uniqueness_certificate,
 };
 pub use crate::torsion::{
-    Equilibrium, TipAngleEvaluation, TorsionModel, TorsionOptions, TorsionSample, TorsionSolution,
-    TubeMatrix, TubeVector,
-};
-pub use crate::torsion_jacobian::torsion_jacobian;
-pub use crate::translation_box::TranslationBox;
-pub use crate::tube::{MAX_LENGTH, Tube};
-pub use crate::uniqueness::{
-    CERTIFICATE_MARGIN_FLOOR, Certificate, UniquenessTest, uniqueness_certificate,
+    Equilibrium, Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
+    MAX_INTEGRATION_STEPS, TipAngleEvaluation, TorsionModel, TorsionOptions, TorsionSample,
+    TorsionSolution, TubeMatrix, TubeVector,
 };
 pub use crate::workspace::{
     ActuationSpace, CloudClearance, Excluded, Extent, TipSample, VoxelVolume, Workspace,
-    WorkspaceSummary, default_voxel_size, write_cloud_csv, write_cloud_ply,
+    WorkspaceSampling, WorkspaceSummary, default_voxel_size,
 };
 
-pub(crate) use crate::ode::{DormandPrince, System};
+pub(crate) use crate::numerics::{DormandPrince, System};
 
 /// The most tubes the fixed-size solvers hold.
 pub const MAX_TUBES: usize = 6;

@@ -37,7 +37,6 @@
 
 mod constraints;
 mod evaluate;
-mod json;
 mod report;
 mod search;
 mod snap;

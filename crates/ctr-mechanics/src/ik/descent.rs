@@ -6,9 +6,9 @@
 use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 
 use super::{ClearanceConstraint, IkSolution, IkTarget, InverseKinematics, wrap};
-use crate::accuracy::state_jacobian;
+use crate::jacobian::state_jacobian;
+use crate::jacobian::torsion_group_jacobian;
 use crate::model::{self, State};
-use crate::torsion_jacobian::torsion_group_jacobian;
 use crate::{
     Actuation, Clearance, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, ModelKind, Rule, TipJacobian,
     TorsionModel, UniquenessTest,

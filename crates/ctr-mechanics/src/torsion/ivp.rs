@@ -5,8 +5,8 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::{TipAngleEvaluation, TorsionModel, TubeMatrix, TubeVector};
-use crate::coefficients::{Coefficients, relative_frame_rate};
-use crate::ode::Stages;
+use crate::numerics::ode::Stages;
+use crate::robot::coefficients::{Coefficients, relative_frame_rate};
 use crate::{DormandPrince, MAX_TUBES, MechanicsError, System};
 
 /// State entries: ψ and u_z per tube, their derivatives with respect to the tip angles

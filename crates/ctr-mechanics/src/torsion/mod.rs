@@ -30,16 +30,21 @@
 //! that the right-hand side needs no trigonometric function.
 
 mod ivp;
+pub(crate) mod loaded;
 mod profile;
 mod solve;
 mod types;
 
+pub use loaded::{
+    Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
+    MAX_INTEGRATION_STEPS,
+};
 pub use types::{
     Equilibrium, TipAngleEvaluation, TorsionOptions, TorsionSample, TorsionSolution, TubeMatrix,
     TubeVector,
 };
 
-use crate::coefficients::{Coefficients, section_coefficients, torsional_stiffnesses};
+use crate::robot::coefficients::{Coefficients, section_coefficients, torsional_stiffnesses};
 use crate::{Actuation, MAX_SECTIONS, MAX_TUBES, Robot, Sections};
 
 /// The torsion model of one robot at one set of translations.

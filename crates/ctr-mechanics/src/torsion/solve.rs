@@ -1,5 +1,5 @@
 //! Solving the torsion model: Newton on α(ψ_L) = α from a guess, a nearby equilibrium or
-//! zero twist (the shared shooting-Newton, [`crate::shooting`]), and the multi-start
+//! zero twist (the shared shooting-Newton, [`crate::numerics::shooting`]), and the multi-start
 //! equilibrium search (roots located at the looser [`TorsionOptions::search_tolerance`],
 //! each distinct one polished at the model's tolerance).
 //!
@@ -10,7 +10,7 @@ use nalgebra::SVector;
 use super::{
     Equilibrium, TipAngleEvaluation, TorsionModel, TorsionSolution, TubeMatrix, TubeVector,
 };
-use crate::shooting::{self, Detail, FINISH_STEP, Settings, Shooting};
+use crate::numerics::shooting::{self, Detail, FINISH_STEP, Settings, Shooting};
 use crate::{Equilibria, MAX_TUBES, MechanicsError};
 
 /// Newton iterations allowed per start of the multi-start search.

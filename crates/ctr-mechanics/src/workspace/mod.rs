@@ -24,13 +24,13 @@
 //! converges from below as samples fill the reachable set and over-estimates it by about
 //! the surface area times h/2 (voxels cut by the boundary count whole).
 
-mod cloud;
 mod compute;
+mod sampling;
 mod space;
 mod volume;
 
-pub use cloud::{write_cloud_csv, write_cloud_ply};
 pub use compute::{CloudClearance, WorkspaceSummary};
+pub use sampling::WorkspaceSampling;
 pub use space::ActuationSpace;
 pub use volume::{Extent, VoxelVolume, default_voxel_size};
 

@@ -22,11 +22,19 @@
 //! assert_eq!(ModelKind::Torsion.name(), "torsion");
 //! ```
 
+mod batch;
+mod rule;
+mod shape;
+
+pub use batch::{BatchResult, BatchSolver, MAX_RUN, RUNS};
+pub use rule::{Rule, RuleCounts};
+pub use shape::{EquilibriumSummary, LoadedShape, Shape, ShapeSection, solve_shape};
+
 use nalgebra::Isometry3;
 
 use crate::{
     Actuation, BackbonePoint, BendingShape, Equilibrium, Load, LoadedEquilibrium, LoadedModel,
-    LoadedOptions, MechanicsError, Robot, Rule, TorsionModel, TorsionOptions, UniquenessTest,
+    LoadedOptions, MechanicsError, Robot, TorsionModel, TorsionOptions, UniquenessTest,
     bending_tip, pair_stability,
 };
 
@@ -226,7 +234,7 @@ pub(crate) fn solve_near(
 
 /// The equilibrium `kind` returns at `actuation` (which must have passed
 /// [`Robot::check`]), decided by the cheapest rule that gives the full search's answer
-/// ([`crate::rule`]): certified (one Newton solve, from `neighbour`'s predictor when
+/// ([`crate::model::rule`]): certified (one Newton solve, from `neighbour`'s predictor when
 /// given), continued (loaded model only: `neighbour` warm-started where the design test
 /// passes) or searched. No allocation.
 pub(crate) fn solve_decided(

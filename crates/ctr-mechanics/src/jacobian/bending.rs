@@ -27,7 +27,7 @@
 
 use nalgebra::{Isometry3, Matrix3, SMatrix, Vector3, Vector6};
 
-use crate::breakpoints::{Content, boundaries, content_at, owners};
+use crate::robot::breakpoints::{Content, boundaries, content_at, owners};
 use crate::{Actuation, MAX_TUBES, Robot, Sections, TubeSet};
 use ctr_kinematics::bishop_transform;
 

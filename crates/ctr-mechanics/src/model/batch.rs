@@ -30,7 +30,7 @@
 use nalgebra::Isometry3;
 use rayon::prelude::*;
 
-use crate::model::{self, State};
+use super::{self as model, State};
 use crate::{Actuation, MechanicsError, ModelKind, Options, Robot, Rule};
 
 /// Runs of consecutive rows a batch is split into (fewer rows: one run per row).

@@ -14,6 +14,12 @@
 //! λ ≥ λ* with λ*·tan λ* = L/L_t (λ* = π/2 without transmission). The S-curve (relative
 //! tip angle against relative base rotation) of a two-tube robot folds exactly then.
 
+mod uniqueness;
+
+pub use uniqueness::{
+    CERTIFICATE_MARGIN_FLOOR, Certificate, UniquenessTest, uniqueness_certificate,
+};
+
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use crate::{
@@ -213,7 +219,7 @@ impl StabilityAnalysis {
 /// ```
 /// use ctr_mechanics::{Configuration, Options, analyse_stability};
 /// // fixtures/ctr-snapping.ron, the README's `ctr stability` example: it snaps.
-/// let text = include_str!("../../../fixtures/ctr-snapping.ron");
+/// let text = include_str!("../../../../fixtures/ctr-snapping.ron");
 /// let config: Configuration = ron::Options::default()
 ///     .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
 ///     .from_str(text).unwrap();

@@ -7,9 +7,21 @@
 //! never behind the outer tube's tip (β_{i+1} + L_{i+1} ≥ β_i + L_i), both up to
 //! [`MERGE_TOLERANCE`] so that coincident tips computed in floating point are accepted.
 
+mod backbone;
+pub(crate) mod breakpoints;
+pub(crate) mod coefficients;
+mod sections;
+mod translation_box;
+mod tube;
+
+pub use backbone::BackbonePoint;
+pub use sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
+pub use translation_box::TranslationBox;
+pub use tube::{MAX_LENGTH, Tube};
+
 use serde::{Deserialize, Serialize};
 
-use crate::{MAX_TUBES, MERGE_TOLERANCE, MechanicsError, Tube};
+use crate::{MAX_TUBES, MechanicsError};
 
 /// A validated set of nested tubes, outermost first (at most [`MAX_TUBES`]).
 #[derive(Debug, Clone, PartialEq)]

@@ -104,7 +104,7 @@ pub use types::{
 
 use nalgebra::Vector3;
 
-use crate::coefficients::{Coefficients, section_coefficients, torsional_stiffnesses};
+use crate::robot::coefficients::{Coefficients, section_coefficients, torsional_stiffnesses};
 use crate::{
     Actuation, MAX_SECTIONS, MAX_TUBES, MechanicsError, Options, Robot, Sections, TorsionModel,
     TubeVector,

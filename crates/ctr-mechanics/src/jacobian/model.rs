@@ -24,7 +24,7 @@
 //! ```
 //! use ctr_mechanics::{Accuracy, Configuration, ModelKind, Options, tip_jacobian};
 //! // fixtures/ctr-three-tube.ron, as in the README's `ctr jacobian … --model bending`.
-//! let text = include_str!("../../../fixtures/ctr-three-tube.ron");
+//! let text = include_str!("../../../../fixtures/ctr-three-tube.ron");
 //! let config: Configuration = ron::Options::default()
 //!     .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
 //!     .from_str(text).unwrap();
@@ -38,7 +38,7 @@
 
 use nalgebra::DMatrix;
 
-use crate::loaded_jacobian::loaded_actuation_jacobian;
+use super::loaded::loaded_actuation_jacobian;
 use crate::model::{self, State};
 use crate::{
     Actuation, LoadedModel, LoadedOptions, MechanicsError, ModelKind, Options, Robot, Sections,

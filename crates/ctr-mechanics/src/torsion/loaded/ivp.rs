@@ -7,7 +7,7 @@ use super::state::{
     ENERGY, FIXED, M0, MAX_COLUMNS, N0, P0, R0, WORK, cross, mat, state_size, times_skew, var, vec3,
 };
 use crate::System;
-use crate::coefficients::Coefficients;
+use crate::robot::coefficients::Coefficients;
 
 /// Absolute scale of the variational entries in the error norm, relative to their states'.
 pub(super) const VARIATION_WEIGHT: f64 = 10.0;

@@ -485,7 +485,7 @@ impl fmt::Display for MechanicsError {
                  buckle or snap under it: try a smaller load (check its units: N, N·m, m/s²), \
                  or a load closer to the robot's tangent",
                 100.0 * fraction,
-                crate::loaded::stop_reason(*step, *budget)
+                crate::torsion::loaded::stop_reason(*step, *budget)
             ),
         }
     }

@@ -104,7 +104,7 @@ mod enclosure;
 mod sweep;
 
 use self::enclosure::Enclosure;
-use crate::coefficients::section_coefficients;
+use crate::robot::coefficients::section_coefficients;
 use crate::{Actuation, MAX_SECTIONS, MAX_TUBES, Robot, Sections, TubeSet};
 
 /// A margin μ at or below this does not certify (a guard against rounding at the boundary).

@@ -15,8 +15,8 @@
 use ctr_kinematics::Frame;
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 
-use super::{DesignReport, Margins, SnapMethod, TargetResult};
 use crate::Configuration;
+use crate::design::{DesignReport, Margins, SnapMethod, TargetResult};
 
 impl SnapMethod {
     /// Its name in JSON: `uncoupled`, `pair_test`, `certificate` or `sweep`.

@@ -36,9 +36,9 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use crate::breakpoints::{Content, boundaries, content_at, owners};
-use crate::coefficients::relative_frame_rate;
-use crate::ode::Stages;
+use crate::numerics::ode::Stages;
+use crate::robot::breakpoints::{Content, boundaries, content_at, owners};
+use crate::robot::coefficients::relative_frame_rate;
 use crate::{
     Actuation, DormandPrince, MAX_TUBES, MechanicsError, Robot, Sections, System, TipJacobian,
     TubeMatrix, TubeSet, TubeVector,

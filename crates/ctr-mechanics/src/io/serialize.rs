@@ -11,7 +11,7 @@
 //!
 //! ```
 //! use ctr_mechanics::{Configuration, ModelKind, Options, solve_shape};
-//! let text = include_str!("../../../fixtures/ctr-two-tube.ron");
+//! let text = include_str!("../../../../fixtures/ctr-two-tube.ron");
 //! let config: Configuration = ron::Options::default()
 //!     .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
 //!     .from_str(text).unwrap();

@@ -1,5 +1,5 @@
 //! Newton on the loaded model's shooting residuals (the shared shooting-Newton of
-//! [`crate::shooting`], with chord steps) and the equilibrium it yields; the warm start
+//! [`crate::numerics::shooting`], with chord steps) and the equilibrium it yields; the warm start
 //! from a nearby equilibrium.
 
 use nalgebra::{Isometry3, Rotation3, SVector, Translation3, UnitQuaternion, Vector3};
@@ -8,7 +8,7 @@ use super::continuation::Budget;
 use super::evaluate::Evaluation;
 use super::state::{Columns, MAX_UNKNOWNS, UnknownMatrix, rotation_vector};
 use super::{LoadedEquilibrium, LoadedModel};
-use crate::shooting::{self, CHORD_STEP, Detail, Settings, Shooting};
+use crate::numerics::shooting::{self, CHORD_STEP, Detail, Settings, Shooting};
 use crate::{MechanicsError, TubeVector};
 
 /// The loaded shooting residuals at one fraction of the load as a shooting problem: the

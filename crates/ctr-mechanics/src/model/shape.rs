@@ -20,7 +20,7 @@
 //! ```
 //! use ctr_mechanics::{Configuration, ModelKind, Options, solve_shape};
 //! // fixtures/ctr-two-tube.ron, the README's `ctr shape … --model bending` and torsion.
-//! let text = include_str!("../../../fixtures/ctr-two-tube.ron");
+//! let text = include_str!("../../../../fixtures/ctr-two-tube.ron");
 //! let config: Configuration = ron::Options::default()
 //!     .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
 //!     .from_str(text).unwrap();

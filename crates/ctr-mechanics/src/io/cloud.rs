@@ -3,7 +3,7 @@
 
 use std::io::{self, Write};
 
-use super::TipSample;
+use crate::TipSample;
 
 /// Writes `cloud` as CSV: `sample, x, y, z, depth, rotation_i…, translation_i…` for `tubes`
 /// tubes, then `stability` (with `stability`) and `clearance` (with `clearance`; empty

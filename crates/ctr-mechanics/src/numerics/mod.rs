@@ -1,0 +1,13 @@
+//! The numerical machinery the models share: the Dormand–Prince integrator ([`ode`]),
+//! the shooting-Newton on a boundary-value residual ([`shooting`]), the set of equilibria a
+//! multi-start search returns ([`Equilibria`]) and the low-discrepancy sequences that
+//! spread starts and workspace samples ([`PointSequence`]).
+
+mod equilibria;
+mod low_discrepancy;
+pub(crate) mod ode;
+pub(crate) mod shooting;
+
+pub use equilibria::{Equilibria, MAX_EQUILIBRIA};
+pub use low_discrepancy::{MAX_DIMENSION, PointSequence, Sequence};
+pub(crate) use ode::{DormandPrince, System};
