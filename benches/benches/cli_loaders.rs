@@ -1,11 +1,11 @@
-//! Benchmarks of the CLI's file loaders (`microkin_cli::inputs`): a point CSV of 10⁶ rows
+//! Benchmarks of the CLI's file loaders (`microkin_app::inputs`): a point CSV of 10⁶ rows
 //! (issue 20: `fit circle` on 10⁶ points within 1 s, parsing included) and the bundled
 //! three-tube robot RON file.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use microkin_app::inputs::Loader;
 use microkin_benches::SplitMix64;
-use microkin_cli::inputs::Loader;
 use std::fmt::Write;
 use std::hint::black_box;
 

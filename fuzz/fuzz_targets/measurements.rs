@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use microkin_cli::inputs::Loader;
+use microkin_app::inputs::Loader;
 
 fuzz_target!(|data: &[u8]| {
     if let Err(rejection) = Loader::Measurements.load(data) {

@@ -1,6 +1,6 @@
 //! The command line: one subcommand family per module (`ctr`, `fit`, `hexapod`, `demo`).
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Parser, Subcommand};
 
 use crate::{ctr, demo, fit, hexapod};
 
@@ -26,12 +26,4 @@ pub(crate) enum Command {
     Hexapod(hexapod::HexapodCommand),
     /// Run every model on the bundled fixtures and write plots and meshes.
     Demo(demo::DemoArgs),
-}
-
-/// Options shared by every command that prints a report.
-#[derive(Debug, Clone, Copy, Args)]
-pub(crate) struct OutputArgs {
-    /// Print one JSON object on stdout instead of a table.
-    #[arg(long)]
-    pub(crate) json: bool,
 }

@@ -1,12 +1,21 @@
-//! The printer layer: every command builds a report (a serde struct, see each family's
-//! `report` module) and prints it either as a human-readable text with aligned tables or,
-//! with `--json`, as one JSON object.
+//! The printer layer: every command builds a report (a serde struct of
+//! `microkin_report`) and prints it either as a human-readable text with aligned tables
+//! or, with `--json` ([`OutputArgs`]), as one JSON object.
 
 use std::io::Write;
 
-use crate::failure::Failure;
+use clap::Args;
+use microkin_app::Failure;
 
 pub(crate) use microkin_report::text::{Report, num, vec3};
+
+/// Options shared by every command that prints a report.
+#[derive(Debug, Clone, Copy, Args)]
+pub(crate) struct OutputArgs {
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
 
 /// Prints `report` on `out` as JSON (one object and a newline) or as text, after checking
 /// that every number in it is finite ([`microkin_io::first_non_finite`]; exit 1 if not).

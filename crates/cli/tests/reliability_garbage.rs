@@ -7,7 +7,7 @@
 mod common;
 
 use common::{TestEnv, fixture};
-use microkin_cli::inputs::Loader;
+use microkin_app::inputs::Loader;
 use proptest::prelude::*;
 
 /// A valid input of each loader, the seed of its malformed files.

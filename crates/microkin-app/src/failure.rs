@@ -1,12 +1,11 @@
-//! The one error type of the CLI and its exit codes (SPEC.md, Errors).
+//! The one error type of the application and its exit statuses (SPEC.md, Errors).
 
 use std::fmt;
-use std::process::ExitCode;
 
 /// Why a command failed. The message is complete: it names the file, position and field
 /// for bad input, and says what failed and what to try for numerical failures.
 #[derive(Debug)]
-pub(crate) enum Failure {
+pub enum Failure {
     /// Bad input: unreadable file, syntax, unknown or missing field, non-physical value.
     Input(String),
     /// The input was valid but the computation failed (no convergence, unreachable…).
@@ -15,20 +14,21 @@ pub(crate) enum Failure {
 
 impl Failure {
     /// A bad-input failure (exit status 2).
-    pub(crate) fn input(message: impl Into<String>) -> Self {
+    pub fn input(message: impl Into<String>) -> Self {
         Self::Input(message.into())
     }
 
     /// A numerical failure (exit status 1).
-    pub(crate) fn numerical(message: impl Into<String>) -> Self {
+    pub fn numerical(message: impl Into<String>) -> Self {
         Self::Numerical(message.into())
     }
 
-    /// The process exit status for this failure.
-    pub(crate) fn exit_code(&self) -> ExitCode {
+    /// The process exit status of the command line for this failure: 2 bad input, 1
+    /// numerical failure.
+    pub fn exit_status(&self) -> u8 {
         match self {
-            Self::Input(_) => ExitCode::from(2),
-            Self::Numerical(_) => ExitCode::from(1),
+            Self::Input(_) => 2,
+            Self::Numerical(_) => 1,
         }
     }
 }

@@ -1,9 +1,9 @@
-//! Every file loader of the command line, callable on bytes: the entry points of the fuzz
+//! Every file loader of the application, callable on bytes: the entry points of the fuzz
 //! targets (`fuzz/`) and of the "garbage in, exit 2 or 1" tests. Each loader parses and
 //! validates exactly as the commands do and returns the same message and exit status.
 //!
 //! ```
-//! use microkin_cli::inputs::Loader;
+//! use microkin_app::inputs::Loader;
 //! let rejection = Loader::Robot.load(b"( tubes: [] )").unwrap_err();
 //! assert_eq!(rejection.status, 2);
 //! assert!(rejection.message.starts_with("input.ron:1:"));
@@ -13,7 +13,7 @@ use crate::failure::Failure;
 use crate::load::{self, CsvTable};
 use crate::{ctr, fit, hexapod};
 
-/// A file loader of the command line.
+/// A file loader of the commands.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Loader {
     /// A CTR configuration (`ctr shape`, `stability`, `jacobian`, `ik`, `workspace`).
@@ -83,14 +83,7 @@ impl Loader {
             Self::Robot => ctr::RobotInput::parse(name, &text).map(drop),
             Self::Arcs => ctr::arcs_from_ron(name, &text).map(drop),
             Self::HexapodGeometry => hexapod::geometry_from_ron(name, &text).map(drop),
-            Self::Points => {
-                let scale = fit::ScaleArgs {
-                    scale: None,
-                    reference: None,
-                    flip_y: false,
-                };
-                fit::parse_points(name, &text, &scale, 0).map(drop)
-            }
+            Self::Points => fit::parse_points(name, &text, &fit::Scale::default(), 0).map(drop),
             Self::Measurements => {
                 let table = CsvTable::parse(name, &text, "calibration measurements")?;
                 hexapod::measurements_from_table(&table).map(drop)
@@ -108,12 +101,9 @@ impl Loader {
 }
 
 /// The rejection of a failure: its exit status and message.
-pub(crate) fn rejection(failure: Failure) -> Rejection {
+pub fn rejection(failure: Failure) -> Rejection {
     Rejection {
-        status: match failure {
-            Failure::Input(_) => 2,
-            Failure::Numerical(_) => 1,
-        },
+        status: failure.exit_status(),
         message: failure.to_string(),
     }
 }

@@ -36,7 +36,7 @@ fn file_id(path: &Path) -> Option<FileId> {
 }
 
 /// Whether `path` names a file this process has read as an input.
-pub(crate) fn is_input(path: &Path) -> bool {
+pub fn is_input(path: &Path) -> bool {
     file_id(path).is_some_and(|id| {
         INPUTS
             .lock()
@@ -46,7 +46,7 @@ pub(crate) fn is_input(path: &Path) -> bool {
 }
 
 /// Reads a whole file; `what` says what the file should contain.
-pub(crate) fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
+pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
     let bytes = microkin_io::text::read_bytes(path, what)?;
     if let Some(id) = file_id(path) {
         INPUTS
@@ -58,18 +58,18 @@ pub(crate) fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
 }
 
 /// Reads a whole file as UTF-8 text; `what` says what the file should contain.
-pub(crate) fn read_text(path: &Path, what: &str) -> Result<String, Failure> {
+pub fn read_text(path: &Path, what: &str) -> Result<String, Failure> {
     text_from_bytes(&path.display().to_string(), read_bytes(path, what)?, what)
 }
 
 /// `bytes` (from the file called `name`) as UTF-8 text.
-pub(crate) fn text_from_bytes(name: &str, bytes: Vec<u8>, what: &str) -> Result<String, Failure> {
+pub fn text_from_bytes(name: &str, bytes: Vec<u8>, what: &str) -> Result<String, Failure> {
     Ok(microkin_io::text::from_bytes(name, bytes, what)?)
 }
 
 /// An input error of a library that names the field it is about, as a path into the file
 /// (`tubes[1].inner_diameter`); see [`located`].
-pub(crate) trait FieldError: fmt::Display {
+pub trait FieldError: fmt::Display {
     /// The field path, or `None` when the error is not about one field.
     fn field_path(&self) -> Option<String>;
 }
@@ -94,23 +94,19 @@ impl FieldError for hexapod_model::ModelError {
 
 /// `name:LINE:COLUMN: message`, at the field `err` names in the RON `text`, or
 /// `name: message` when it names none.
-pub(crate) fn located(name: &str, text: &str, err: &impl FieldError) -> String {
+pub fn located(name: &str, text: &str, err: &impl FieldError) -> String {
     microkin_io::ron::at_field(name, text, err.field_path().as_deref(), err).to_string()
 }
 
 /// Parses RON `text` (from the file or fixture called `name`) into `T`. A syntax or type
 /// error names the line, the column and the innermost field there.
-pub(crate) fn ron_str<T: DeserializeOwned>(
-    name: &str,
-    text: &str,
-    what: &str,
-) -> Result<T, Failure> {
+pub fn ron_str<T: DeserializeOwned>(name: &str, text: &str, what: &str) -> Result<T, Failure> {
     Ok(microkin_io::ron::parse(name, text, what)?)
 }
 
 /// Parses RON `text` into its file form `F`, then checks it into `T` with `check`, whose
 /// error is located at the field it names.
-pub(crate) fn ron_checked<F, T, E>(
+pub fn ron_checked<F, T, E>(
     name: &str,
     text: &str,
     what: &str,
@@ -127,11 +123,11 @@ where
 /// A CSV table read by the CLI: [`microkin_io::CsvTable`], with its file remembered as an
 /// input (see [`is_input`]).
 #[derive(Debug, Clone)]
-pub(crate) struct CsvTable(microkin_io::CsvTable);
+pub struct CsvTable(microkin_io::CsvTable);
 
 impl CsvTable {
     /// Reads the CSV file at `path`; `what` names the expected content for messages.
-    pub(crate) fn read(path: &Path, what: &str) -> Result<Self, Failure> {
+    pub fn read(path: &Path, what: &str) -> Result<Self, Failure> {
         let text = read_text(path, what)?;
         Ok(Self(microkin_io::CsvTable::from_text(
             path.display().to_string(),
@@ -141,7 +137,7 @@ impl CsvTable {
     }
 
     /// Parses CSV `text` from the file or fixture called `name`.
-    pub(crate) fn parse(name: &str, text: &str, what: &str) -> Result<Self, Failure> {
+    pub fn parse(name: &str, text: &str, what: &str) -> Result<Self, Failure> {
         Ok(Self(microkin_io::CsvTable::parse(name, text, what)?))
     }
 }
@@ -155,13 +151,13 @@ impl Deref for CsvTable {
 }
 
 /// Reads and decodes the image at `path` as 8-bit RGB (PNG, JPEG or BMP).
-pub(crate) fn image(path: &Path) -> Result<image::RgbImage, Failure> {
+pub fn image(path: &Path) -> Result<image::RgbImage, Failure> {
     let bytes = read_bytes(path, "an image")?;
     image_from_bytes(&path.display().to_string(), &bytes)
 }
 
 /// Decodes image `bytes` from the file called `name` as 8-bit RGB; at least 8×8 pixels.
-pub(crate) fn image_from_bytes(name: &str, bytes: &[u8]) -> Result<image::RgbImage, Failure> {
+pub fn image_from_bytes(name: &str, bytes: &[u8]) -> Result<image::RgbImage, Failure> {
     let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|err| Failure::input(format!("{name}: cannot read the image: {err}")))?;
@@ -188,7 +184,7 @@ pub(crate) fn image_from_bytes(name: &str, bytes: &[u8]) -> Result<image::RgbIma
 
 /// Parses a comma-separated list of exactly `n` finite numbers given for option `option`,
 /// such as `--pose 1,2,3,0,0,0`.
-pub(crate) fn number_list(option: &str, text: &str, n: usize) -> Result<Vec<f64>, Failure> {
+pub fn number_list(option: &str, text: &str, n: usize) -> Result<Vec<f64>, Failure> {
     let values = text
         .split(',')
         .map(|item| {

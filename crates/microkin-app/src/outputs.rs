@@ -9,7 +9,7 @@
 //! nor the target of another output. Then it writes every file to a temporary file beside
 //! its target (`.mk-PID-K.tmp`, short whatever the target's name), synced, and stages it.
 //! When the command has returned successfully (its report printed and checked, see
-//! [`crate::finite`]), [`finish`] renames every staged file over its target; when anything
+//! `microkin_io::first_non_finite`), [`finish`] renames every staged file over its target; when anything
 //! failed, it removes every temporary file and no target has changed.
 
 use std::fs::{self, File};
@@ -29,19 +29,19 @@ static STAGED: Mutex<Vec<(PathBuf, PathBuf, PathBuf)>> = Mutex::new(Vec::new());
 
 /// The files a command will write when it succeeds.
 #[derive(Debug, Default)]
-pub(crate) struct Outputs {
+pub struct Outputs {
     files: Vec<(PathBuf, Vec<u8>)>,
 }
 
 impl Outputs {
     /// Queues `contents` for `path`.
-    pub(crate) fn add(&mut self, path: &Path, contents: Vec<u8>) {
+    pub fn add(&mut self, path: &Path, contents: Vec<u8>) {
         self.files.push((path.to_owned(), contents));
     }
 
     /// Checks every queued file's target and writes it to a temporary file beside it, all or
     /// none; [`finish`] renames them once the command has succeeded.
-    pub(crate) fn commit(self) -> Result<(), Failure> {
+    pub fn commit(self) -> Result<(), Failure> {
         let mut staged = STAGED.lock().unwrap_or_else(PoisonError::into_inner);
         let mut targets: Vec<(PathBuf, &Path)> = Vec::with_capacity(self.files.len());
         for (given, contents) in &self.files {
@@ -86,7 +86,7 @@ impl Outputs {
 
 /// Ends a command: when it `succeeded`, renames every staged file over its target;
 /// otherwise (or when a rename fails) removes every temporary file left.
-pub(crate) fn finish(succeeded: bool) -> Result<(), Failure> {
+pub fn finish(succeeded: bool) -> Result<(), Failure> {
     let staged = std::mem::take(&mut *STAGED.lock().unwrap_or_else(PoisonError::into_inner));
     let mut result = Ok(());
     for (temp, target, given) in &staged {

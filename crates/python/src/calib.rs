@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use hexapod_calib::{CalibError, CalibrationOptions, LegModel, Measurement, ResidualKind};
-use microkin_cli::inputs;
+use microkin_app::inputs;
 use microkin_report::hexapod::{CalibrationReport, ValidationReport};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

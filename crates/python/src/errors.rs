@@ -2,7 +2,7 @@
 //! the command line) and `ConvergenceError`, a `RuntimeError`, for numerical failures
 //! (exit status 1), each with the message the command line prints after `error: `.
 
-use microkin_cli::inputs::Rejection;
+use microkin_app::inputs::Rejection;
 use pyo3::PyErr;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 

@@ -1,12 +1,12 @@
 //! Circle and arc-chain fits to points (geometry-fit, MODELS.md §4) and the tube traced in
 //! a camera image: `fit_circle`, `fit_arcs`, `fit_image`. Points come from a CSV file (a
 //! path) or an (N, 2) / (N, 3) array; the results are the dicts `microkin fit … --json`
-//! prints, computed by the command's own code (`microkin_cli::reports`), and each
+//! prints, computed by the command's own code (`microkin_app::reports`), and each
 //! warning the command prints is issued as a Python `UserWarning`.
 
 use std::path::PathBuf;
 
-use microkin_cli::reports::{self, ImageOptions, PointsInput, Report};
+use microkin_app::reports::{self, ImageOptions, PointsInput, Report};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -9,7 +9,7 @@
 use std::path::PathBuf;
 
 use hexapod_model::{AXES, AssemblyOptions, Geometry, ModelError, Pose, Subject, WorkspaceOptions};
-use microkin_cli::inputs;
+use microkin_app::inputs;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

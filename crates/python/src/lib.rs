@@ -1,7 +1,7 @@
 //! `microkin` for Python: the library crates' front doors behind NumPy arrays (PyO3 and
 //! the `numpy` crate, built by maturin). Every function makes the same library call the
-//! command line makes; inputs are read by the command line's own loaders (through the CLI
-//! crate's library target `microkin_cli`), so a bad file raises `ValueError` with the very
+//! command line makes; inputs are read by the command line's own loaders (the application
+//! crate `microkin_app`), so a bad file raises `ValueError` with the very
 //! message `microkin` prints (file, line, field), and a numerical failure raises
 //! `microkin.ConvergenceError` (a `RuntimeError`).
 //!

@@ -8,7 +8,7 @@ use ctr_mechanics::{
     Actuation, BatchSolver, IkOptions, Load, MechanicsError, ModelKind, Options, Robot as Tubes,
     Tube, solve_shape,
 };
-use microkin_cli::inputs::RobotFile;
+use microkin_app::inputs::RobotFile;
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};

@@ -16,13 +16,11 @@ use clap::Args;
 use ctr_mechanics::{IkOptions, IkTarget, InverseKinematics, ModelKind, Obstacles, Options};
 use microkin_report::ctr::{IkReport, PathReport};
 
-use crate::cli::OutputArgs;
-use crate::ctr::input::{
-    LoadArgs, ModelArg, RobotInput, parse_direction, parse_vector, read_obstacles, read_targets,
-};
-use crate::failure::Failure;
-use crate::load::CsvTable;
-use crate::printer::{self, num};
+use crate::ctr::model::{LoadArgs, ModelArg};
+use crate::printer::{self, OutputArgs, num};
+use microkin_app::Failure;
+use microkin_app::ctr::{RobotInput, parse_direction, parse_vector, read_obstacles, read_targets};
+use microkin_app::load::CsvTable;
 
 /// Arguments of `ctr ik`.
 #[derive(Debug, Args)]

@@ -13,10 +13,10 @@ use clap::Args;
 use ctr_mechanics::{Accuracy, Options, tip_jacobian};
 use microkin_report::ctr::JacobianReport;
 
-use crate::cli::OutputArgs;
-use crate::ctr::input::{LoadArgs, ModelArg, RobotInput};
-use crate::failure::Failure;
-use crate::printer;
+use crate::ctr::model::{LoadArgs, ModelArg};
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::ctr::RobotInput;
 
 /// Arguments of `ctr jacobian`.
 #[derive(Debug, Args)]

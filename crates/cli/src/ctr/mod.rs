@@ -3,18 +3,18 @@
 mod arcs;
 mod design;
 mod ik;
-mod input;
 mod jacobian;
+mod model;
 mod shape;
 mod stability;
 mod workspace;
 
 use clap::Subcommand;
 
-use crate::failure::Failure;
+use microkin_app::Failure;
 
 pub(crate) use arcs::ArcsArgs;
-pub(crate) use design::{DesignArgs, task_from_ron};
+pub(crate) use design::DesignArgs;
 pub(crate) use ik::IkArgs;
 pub(crate) use jacobian::JacobianArgs;
 pub(crate) use shape::ShapeArgs;
@@ -54,10 +54,7 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
     }
 }
 
-pub(crate) use arcs::{arcs_from_ron, encode as encode_mesh, evaluate as evaluate_arcs, tube_mesh};
-pub(crate) use design::demo as design_demo;
 pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
-pub(crate) use input::{RobotInput, parse_obstacles};
 pub(crate) use shape::{RADIAL_SEGMENTS, solve as solve_shape};
 pub(crate) use stability::analyse as analyse_stability;
 pub(crate) use workspace::demo as workspace_demo;

@@ -9,14 +9,14 @@ use clap::Args;
 use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, Shape, solve_shape};
 use microkin_report::ctr::{BatchReport, ShapeReport};
 
-use crate::cli::OutputArgs;
-use crate::ctr::arcs::{encode, mesh_format};
-use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, read_obstacles};
-use crate::failure::Failure;
-use crate::load::CsvTable;
-use crate::outputs::Outputs;
-use crate::printer;
+use crate::ctr::model::{LoadArgs, ModelArg};
+use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
+use microkin_app::Failure;
+use microkin_app::ctr::{RobotInput, read_obstacles};
+use microkin_app::ctr::{encode, mesh_format};
+use microkin_app::load::CsvTable;
+use microkin_app::outputs::Outputs;
 
 /// Radial segments of each meshed tube.
 pub(crate) const RADIAL_SEGMENTS: usize = 24;

@@ -9,11 +9,10 @@ use clap::Args;
 use ctr_mechanics::{Options, StabilityAnalysis, analyse_stability};
 use microkin_report::ctr::StabilityReport;
 
-use crate::cli::OutputArgs;
-use crate::ctr::input::RobotInput;
-use crate::failure::Failure;
-use crate::outputs::Outputs;
-use crate::printer;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::ctr::RobotInput;
+use microkin_app::outputs::Outputs;
 
 /// Arguments of `ctr stability`.
 #[derive(Debug, Args)]

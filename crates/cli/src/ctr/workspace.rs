@@ -16,13 +16,13 @@ use ctr_mechanics::{
 };
 use microkin_report::ctr::{WorkspaceReport, duration};
 
-use crate::cli::OutputArgs;
-use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, parse_obstacles, read_obstacles};
-use crate::failure::Failure;
-use crate::load;
-use crate::outputs::Outputs;
-use crate::printer;
+use crate::ctr::model::{LoadArgs, ModelArg};
+use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
+use microkin_app::Failure;
+use microkin_app::ctr::{RobotInput, parse_obstacles, read_obstacles};
+use microkin_app::load;
+use microkin_app::outputs::Outputs;
 
 /// The point sequence of the actuation samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -9,9 +9,9 @@ use nalgebra::{Isometry3, Vector3};
 
 use super::Demo;
 use crate::ctr;
-use crate::failure::Failure;
 use crate::fixtures::{self, CTR_THREE_TUBE, CTR_TWO_TUBE};
 use crate::printer::vec3;
+use microkin_app::Failure;
 
 /// A frame's origin in millimetres: `(x, y, z)`.
 fn millimetres(frame: &Isometry3<f64>) -> String {
@@ -21,9 +21,9 @@ fn millimetres(frame: &Isometry3<f64>) -> String {
 /// `ctr arcs` on three arcs, with a 1 mm tube of 0.6 mm bore swept along the backbone.
 pub(super) fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     let fixture = fixtures::ARCS_THREE;
-    let chain = ctr::arcs_from_ron(fixture.name, fixture.text)?;
-    let (report, samples) = ctr::evaluate_arcs(&chain, 40);
-    let mesh = ctr::tube_mesh(&samples, 0.5e-3, 0.3e-3);
+    let chain = microkin_app::ctr::arcs_from_ron(fixture.name, fixture.text)?;
+    let (report, samples) = microkin_app::ctr::evaluate(&chain, 40);
+    let mesh = microkin_app::ctr::tube_mesh(&samples, 0.5e-3, 0.3e-3);
     demo.lines.push(format!(
         "ctr arcs     {}: {} arcs, tip at {} mm; tube mesh of {} triangles",
         fixture.name,
@@ -33,7 +33,10 @@ pub(super) fn arcs(demo: &mut Demo) -> Result<(), Failure> {
     ));
     let svg = report.svg(&format!("ctr arcs: {}", fixture.name));
     demo.write("ctr-arcs.svg", svg.as_bytes())?;
-    demo.write("ctr-arcs.obj", &ctr::encode_mesh(&mesh, MeshFormat::Obj)?)
+    demo.write(
+        "ctr-arcs.obj",
+        &microkin_app::ctr::encode(&mesh, MeshFormat::Obj)?,
+    )
 }
 
 /// `ctr shape` with the bending and the torsion model (and a mesh), and `ctr stability
@@ -43,7 +46,7 @@ pub(super) fn shapes_and_stability(demo: &mut Demo) -> Result<(), Failure> {
         (CTR_TWO_TUBE, ModelKind::Bending, "ctr-shape-bending.svg"),
         (CTR_THREE_TUBE, ModelKind::Torsion, "ctr-shape-torsion.svg"),
     ] {
-        let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
+        let input = microkin_app::ctr::RobotInput::parse(fixture.name, fixture.text)?;
         let shape = ctr::solve_shape(&input, &model, 30)?;
         let report = ShapeReport::new(&shape, None);
         demo.lines.push(format!(
@@ -55,12 +58,12 @@ pub(super) fn shapes_and_stability(demo: &mut Demo) -> Result<(), Failure> {
         demo.write(file, report.svg(&title).as_bytes())?;
         if model == ModelKind::Torsion {
             let mesh = shape.tube_mesh(&input.robot, ctr::RADIAL_SEGMENTS);
-            let obj = ctr::encode_mesh(&mesh, MeshFormat::Obj)?;
+            let obj = microkin_app::ctr::encode(&mesh, MeshFormat::Obj)?;
             demo.write("ctr-shape-torsion.obj", &obj)?;
         }
     }
     let fixture = fixtures::CTR_SNAPPING;
-    let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
+    let input = microkin_app::ctr::RobotInput::parse(fixture.name, fixture.text)?;
     let analysis = ctr::analyse_stability(&input, Some(360))?;
     let report = StabilityReport(&analysis);
     let title = format!("ctr stability: {}", fixture.name);
@@ -76,7 +79,7 @@ pub(super) fn shapes_and_stability(demo: &mut Demo) -> Result<(), Failure> {
 /// --targets` along a straight line of 5 targets 2 mm apart.
 pub(super) fn ik(demo: &mut Demo) -> Result<(), Failure> {
     let fixture = CTR_THREE_TUBE;
-    let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
+    let input = microkin_app::ctr::RobotInput::parse(fixture.name, fixture.text)?;
     let goal = Actuation::new(&[0.5, -1.0, 2.5], &[-0.04, -0.06, -0.1])
         .map_err(|err| input.failure(&err))?;
     let position = bending_tip(&input.robot, &goal).translation.vector;
@@ -126,7 +129,7 @@ pub(super) fn workspace(demo: &mut Demo) -> Result<(), Failure> {
 /// `ctr shape --model loaded` under a tip force and gravity.
 pub(super) fn loaded(demo: &mut Demo) -> Result<(), Failure> {
     let fixture = fixtures::CTR_LOADED;
-    let input = ctr::RobotInput::parse(fixture.name, fixture.text)?;
+    let input = microkin_app::ctr::RobotInput::parse(fixture.name, fixture.text)?;
     let load = Load {
         tip_force: Vector3::new(0.05, 0.0, 0.0),
         gravity: Vector3::new(0.0, -9.81, 0.0),
@@ -146,7 +149,10 @@ pub(super) fn loaded(demo: &mut Demo) -> Result<(), Failure> {
 
 /// `ctr design` of the bundled two-tube task with a small budget.
 pub(super) fn design(demo: &mut Demo) -> Result<(), Failure> {
-    let (line, svg) = ctr::design_demo(&fixtures::CTR_DESIGN_TWO_TUBE)?;
+    let (line, svg) = microkin_app::ctr::design_demo(
+        fixtures::CTR_DESIGN_TWO_TUBE.name,
+        fixtures::CTR_DESIGN_TWO_TUBE.text,
+    )?;
     demo.lines.push(line);
     demo.write("ctr-design.svg", svg.as_bytes())
 }

@@ -2,14 +2,15 @@
 //! tube's points and the sections of a synthetic tube image.
 
 use super::Demo;
-use crate::failure::Failure;
-use crate::{fit, fixtures};
+use microkin_app::{Failure, fit};
+
+use crate::fixtures;
 
 /// `fit circle` and `fit arcs` on the bundled points.
 pub(super) fn points(demo: &mut Demo) -> Result<(), Failure> {
     // 20 clicks in an image at 0.1 mm per pixel, two of them bad.
     let fixture = fixtures::ARC_POINTS;
-    let scale = fit::ScaleArgs {
+    let scale = fit::Scale {
         scale: Some(0.1),
         reference: None,
         flip_y: true,
@@ -28,7 +29,7 @@ pub(super) fn points(demo: &mut Demo) -> Result<(), Failure> {
     ));
     demo.write("fit-circle.svg", circle.svg.as_bytes())?;
     let fixture = fixtures::TUBE_POINTS;
-    let unscaled = fit::ScaleArgs {
+    let unscaled = fit::Scale {
         scale: None,
         reference: None,
         flip_y: false,

@@ -3,15 +3,15 @@
 //! and a robust calibration from measured poses.
 
 use super::Demo;
-use crate::failure::Failure;
 use crate::fixtures;
 use crate::printer::num;
+use microkin_app::Failure;
 
 /// `hexapod ik`, `fk`, `fk --all` and `workspace`, and a symmetric BORA-like layout.
 pub(super) fn kinematics(demo: &mut Demo) -> Result<(), Failure> {
     use hexapod_model::{AssemblyOptions, Pose, SymmetricLayout, WorkspaceOptions};
     let fixture = fixtures::HEXAPOD_H811;
-    let h811 = crate::hexapod::geometry_from_ron(fixture.name, fixture.text)?;
+    let h811 = microkin_app::hexapod::geometry_from_ron(fixture.name, fixture.text)?;
     let numerical = |err: hexapod_model::ModelError| Failure::numerical(err.to_string());
     let pose = Pose::new(5.0, -3.0, 2.0, 4.0, -2.0, 10.0);
     let q = h811.readings(&pose.to_isometry());
@@ -35,7 +35,7 @@ pub(super) fn kinematics(demo: &mut Demo) -> Result<(), Failure> {
         num(start.elapsed().as_secs_f64(), 3)
     ));
     let bora_fixture = fixtures::HEXAPOD_BORA;
-    let bora = crate::hexapod::geometry_from_ron(bora_fixture.name, bora_fixture.text)?;
+    let bora = microkin_app::hexapod::geometry_from_ron(bora_fixture.name, bora_fixture.text)?;
     let options = WorkspaceOptions {
         orientation: bora.home().to_isometry().rotation,
         angular_step: 4.0,
@@ -50,7 +50,7 @@ pub(super) fn kinematics(demo: &mut Demo) -> Result<(), Failure> {
         num(ws.extent[0][0], 4),
         num(ws.extent[0][1], 4)
     ));
-    let svg = crate::hexapod::workspace_svg(
+    let svg = microkin_report::hexapod::workspace_svg(
         &bora,
         &ws,
         &format!("hexapod workspace: {}", bora_fixture.name),
@@ -59,7 +59,7 @@ pub(super) fn kinematics(demo: &mut Demo) -> Result<(), Failure> {
     let layout = SymmetricLayout::bora_like().build().map_err(numerical)?;
     demo.write(
         "hexapod-bora-layout.ron",
-        crate::hexapod::geometry_to_ron(&layout)?.as_bytes(),
+        microkin_app::hexapod::geometry_to_ron(&layout)?.as_bytes(),
     )
 }
 
@@ -68,7 +68,7 @@ pub(super) fn motion(demo: &mut Demo) -> Result<(), Failure> {
     use crate::hexapod::{FrameArg, FrameArgs, plan_move};
     use hexapod_model::{Frame, MotionLimits, Pose};
     let fixture = fixtures::HEXAPOD_BORA_CONTROLLER;
-    let bora = crate::hexapod::geometry_from_ron(fixture.name, fixture.text)?;
+    let bora = microkin_app::hexapod::geometry_from_ron(fixture.name, fixture.text)?;
     let frame = FrameArgs {
         frame: FrameArg::User,
     };
@@ -113,25 +113,26 @@ pub(super) fn motion(demo: &mut Demo) -> Result<(), Failure> {
 
 /// `hexapod calibrate --robust` on the bundled measurements.
 pub(super) fn calibration(demo: &mut Demo) -> Result<(), Failure> {
-    use crate::hexapod::{
-        ModelArg, ResidualArg, calibrate_files, calibrated_geometry, residual_svg,
-    };
+    use hexapod_calib::{LegModel, ResidualKind};
+    use microkin_app::hexapod::{calibrate_files, calibrated_geometry};
+    use microkin_report::hexapod::residual_svg;
     let geometry_fixture = fixtures::HEXAPOD_CALIB_NOMINAL;
     let meas_fixture = fixtures::HEXAPOD_CALIB_MEASUREMENTS;
-    let nominal = crate::hexapod::geometry_from_ron(geometry_fixture.name, geometry_fixture.text)?;
-    let table = crate::load::CsvTable::parse(
+    let nominal =
+        microkin_app::hexapod::geometry_from_ron(geometry_fixture.name, geometry_fixture.text)?;
+    let table = microkin_app::load::CsvTable::parse(
         meas_fixture.name,
         meas_fixture.text,
         "calibration measurements",
     )?;
-    let measurements = crate::hexapod::measurements_from_table(&table)?;
+    let measurements = microkin_app::hexapod::measurements_from_table(&table)?;
     let (cal, _) = calibrate_files(
         &nominal,
         &measurements,
         std::path::Path::new(meas_fixture.name),
         true,
-        ResidualArg::Explicit,
-        ModelArg::Auto,
+        ResidualKind::Explicit,
+        LegModel::Auto,
     )?;
     let flagged: Vec<String> = cal
         .legs
@@ -163,6 +164,6 @@ pub(super) fn calibration(demo: &mut Demo) -> Result<(), Failure> {
     let calibrated = calibrated_geometry(&nominal, &cal)?;
     demo.write(
         "hexapod-calibrated.ron",
-        crate::hexapod::geometry_to_ron(&calibrated)?.as_bytes(),
+        microkin_app::hexapod::geometry_to_ron(&calibrated)?.as_bytes(),
     )
 }

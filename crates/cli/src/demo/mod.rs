@@ -13,8 +13,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::failure::Failure;
-use crate::outputs::Outputs;
+use microkin_app::Failure;
+use microkin_app::outputs::Outputs;
 
 /// Arguments of `demo`.
 #[derive(Debug, Args)]

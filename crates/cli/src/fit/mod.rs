@@ -3,17 +3,13 @@
 mod arcs;
 mod circle;
 mod image;
-mod picture;
-mod points;
 
-use clap::Subcommand;
+use clap::{Args, Subcommand};
+use microkin_app::Failure;
+use microkin_app::fit::Scale;
 
-use crate::failure::Failure;
-
-pub(crate) use arcs::{ArcsArgs, ArcsRequest, Sections, fit_arcs_parsed, fit_arcs_text};
-pub(crate) use circle::{CircleArgs, fit_circle_parsed, fit_circle_text};
-pub(crate) use image::{BreakAtArg, ImageArgs, demo as fit_image_demo, measure as measure_image};
-pub(crate) use points::{ScaleArgs, parse as parse_points};
+use arcs::ArcsArgs;
+use circle::CircleArgs;
 
 /// The `fit` subcommands.
 #[derive(Debug, Subcommand)]
@@ -35,11 +31,32 @@ pub(crate) fn run(command: FitCommand) -> Result<(), Failure> {
     }
 }
 
-/// A library error as a CLI failure: bad input exit 2, numerical failures exit 1.
-pub(crate) fn failure(name: &str, err: &geometry_fit::FitError) -> Failure {
-    if err.is_bad_input() {
-        Failure::input(format!("{name}: {err}"))
-    } else {
-        Failure::numerical(format!("{name}: {err}"))
+/// Pixel scaling of the input coordinates.
+#[derive(Debug, Clone, Args)]
+pub(crate) struct ScaleArgs {
+    /// Multiply every coordinate by S (e.g. mm per pixel).
+    #[arg(
+        long,
+        value_name = "S",
+        conflicts_with = "reference",
+        allow_hyphen_values = true
+    )]
+    pub(crate) scale: Option<f64>,
+    /// Two points in input coordinates a known distance D apart: scale = D / ‖p2 − p1‖.
+    #[arg(long, value_name = "x1,y1,x2,y2,D", allow_hyphen_values = true)]
+    pub(crate) reference: Option<String>,
+    /// Negate y (image rows grow downward) before fitting.
+    #[arg(long)]
+    pub(crate) flip_y: bool,
+}
+
+impl ScaleArgs {
+    /// The application's scale.
+    pub(crate) fn get(&self) -> Scale {
+        Scale {
+            scale: self.scale,
+            reference: self.reference.clone(),
+            flip_y: self.flip_y,
+        }
     }
 }

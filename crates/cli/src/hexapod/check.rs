@@ -8,10 +8,10 @@ use std::path::PathBuf;
 use clap::Args;
 use microkin_report::hexapod::{CheckBatchReport, CheckReport};
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{PoseArgs, leg_diameter, load_geometry};
-use crate::printer;
+use crate::hexapod::frame::PoseArgs;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::hexapod::{leg_diameter, load_geometry};
 
 /// Arguments of `hexapod check`.
 #[derive(Debug, Args)]

@@ -9,10 +9,10 @@ use clap::Args;
 use hexapod_model::AssemblyOptions;
 use microkin_report::hexapod::{AssemblyModesReport, FkBatchReport, FkReport};
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{FrameArgs, csv_rows, load_geometry, model_failure, parse_six};
-use crate::printer;
+use crate::hexapod::frame::FrameArgs;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::hexapod::{csv_rows, load_geometry, model_failure, parse_six};
 
 /// Arguments of `hexapod fk`.
 #[derive(Debug, Args)]

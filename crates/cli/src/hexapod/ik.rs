@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use clap::Args;
 use microkin_report::hexapod::{IkBatchReport, LegsReport};
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{PoseArgs, load_geometry};
-use crate::printer;
+use crate::hexapod::frame::PoseArgs;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::hexapod::load_geometry;
 
 /// Arguments of `hexapod ik`.
 #[derive(Debug, Args)]

@@ -10,10 +10,10 @@ use std::path::PathBuf;
 use clap::Args;
 use microkin_report::hexapod::InverseJacobian;
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{FrameArgs, load_geometry};
-use crate::printer;
+use crate::hexapod::frame::FrameArgs;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::hexapod::load_geometry;
 
 /// Arguments of `hexapod jacobian`.
 #[derive(Debug, Args)]

@@ -5,8 +5,8 @@
 mod calibrate;
 mod check;
 mod fk;
+mod frame;
 mod ik;
-mod input;
 mod jacobian;
 mod moves;
 mod plan_poses;
@@ -17,13 +17,9 @@ mod workspace;
 
 use clap::Subcommand;
 
-use crate::failure::Failure;
+use microkin_app::Failure;
 
-pub(crate) use calibrate::{
-    ModelArg, ResidualArg, calibrate_files, calibrated_geometry, measurements_from_table,
-};
-pub(crate) use input::{FrameArg, FrameArgs, geometry_from_ron, geometry_to_ron};
-pub(crate) use microkin_report::hexapod::{residual_svg, workspace_svg};
+pub(crate) use frame::{FrameArg, FrameArgs};
 pub(crate) use moves::plan as plan_move;
 
 /// The `hexapod` subcommands.

@@ -12,12 +12,12 @@ use clap::Args;
 use hexapod_model::{Geometry, MotionLimits, StraightMove, Trapezoid};
 use microkin_report::hexapod::{MoveReport, trajectory_csv, trajectory_svg, violation_text};
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{FrameArgs, leg_diameter, load_geometry, model_failure};
-use crate::load;
-use crate::outputs::Outputs;
-use crate::printer::{self, num};
+use crate::hexapod::frame::FrameArgs;
+use crate::printer::{self, OutputArgs, num};
+use microkin_app::Failure;
+use microkin_app::hexapod::{leg_diameter, load_geometry, model_failure};
+use microkin_app::load;
+use microkin_app::outputs::Outputs;
 
 /// Arguments of `hexapod move`.
 #[derive(Debug, Args)]

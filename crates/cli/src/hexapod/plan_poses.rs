@@ -11,11 +11,10 @@ use hexapod_calib::{CandidateBox, LEG_UNKNOWNS, MAX_CANDIDATES, candidate_poses,
 use hexapod_model::Pose;
 use microkin_report::hexapod::PlanReport;
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::load_geometry;
-use crate::outputs::Outputs;
-use crate::printer;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::hexapod::load_geometry;
+use microkin_app::outputs::Outputs;
 
 /// Arguments of `hexapod plan-poses`.
 #[derive(Debug, Args)]

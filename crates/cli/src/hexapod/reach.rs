@@ -9,10 +9,10 @@ use std::path::PathBuf;
 use clap::Args;
 use microkin_report::hexapod::ReachReport;
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{FrameArgs, leg_diameter, load_geometry, model_failure, parse_six};
-use crate::printer;
+use crate::hexapod::frame::FrameArgs;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::hexapod::{leg_diameter, load_geometry, model_failure, parse_six};
 
 /// Arguments of `hexapod reach`.
 #[derive(Debug, Args)]

@@ -9,10 +9,10 @@ use std::path::PathBuf;
 use clap::Args;
 use microkin_report::hexapod::StaticsReport;
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{FrameArgs, load_geometry, model_failure, parse_load};
-use crate::printer;
+use crate::hexapod::frame::FrameArgs;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::hexapod::{load_geometry, model_failure, parse_load};
 
 /// Arguments of `hexapod statics`.
 #[derive(Debug, Args)]

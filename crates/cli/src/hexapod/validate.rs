@@ -8,11 +8,10 @@ use clap::Args;
 use hexapod_calib::validate;
 use microkin_report::hexapod::ValidationReport;
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::calibrate::{calib_failure, load_measurements};
-use crate::hexapod::input::load_geometry;
-use crate::printer;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::hexapod::load_geometry;
+use microkin_app::hexapod::{calib_failure, load_measurements};
 
 /// Arguments of `hexapod validate`.
 #[derive(Debug, Args)]

@@ -9,12 +9,11 @@ use clap::Args;
 use hexapod_model::{Geometry, Pose, Workspace, WorkspaceOptions};
 use microkin_report::hexapod::{WorkspaceReport, workspace_svg};
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{load_geometry, parse_load};
-use crate::load;
-use crate::outputs::Outputs;
-use crate::printer;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::hexapod::{load_geometry, parse_load};
+use microkin_app::load;
+use microkin_app::outputs::Outputs;
 
 /// Arguments of `hexapod workspace`.
 #[derive(Debug, Args)]

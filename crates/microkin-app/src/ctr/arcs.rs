@@ -1,57 +1,28 @@
-//! `microkin ctr arcs FILE.ron`: the arc-parameter model of SPEC.md. Bending directions in
+//! `ctr arcs`: the arc list file and the arc-parameter model of SPEC.md. Bending directions in
 //! the file are relative to the previous arc's end frame. The backbone is sampled at
 //! `--samples` points per arc with twist-free frames; `--mesh` sweeps a rod of `--radius`
 //! (a bare arc list has no tube sizes; default 0.5 mm) along those frames.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use clap::Args;
 use ctr_kinematics::{Arc, ArcChain, BackboneSample, Directions, MeshFormat, TriMesh, sweep_tube};
 use microkin_report::ctr::ArcsReport;
 use nalgebra::Isometry3;
 use serde::Deserialize;
 
-use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::load;
-use crate::outputs::Outputs;
-use crate::printer;
-
-/// Arguments of `ctr arcs`.
-#[derive(Debug, Args)]
-pub(crate) struct ArcsArgs {
-    /// RON file with `arcs: [(curvature, bending_direction, length), …]` (SI units).
-    pub(crate) file: PathBuf,
-    /// Backbone points per arc, 1 to 10000 (the base point is added once).
-    #[arg(long, default_value_t = 20, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=10_000))]
-    pub(crate) samples: u32,
-    /// Write the backbone in three orthographic views to this SVG file.
-    #[arg(long)]
-    pub(crate) svg: Option<PathBuf>,
-    /// Write a tube swept along the backbone to this mesh file (`.obj` or binary `.stl`;
-    /// coordinates in metres). Its rings sit at the backbone samples.
-    #[arg(long)]
-    pub(crate) mesh: Option<PathBuf>,
-    /// Outer radius of the meshed tube (m); keep it below the smallest radius of
-    /// curvature 1/|κ|, or the surface folds over itself.
-    #[arg(long, default_value_t = 0.5e-3, allow_hyphen_values = true)]
-    pub(crate) radius: f64,
-    /// Inner radius of the meshed tube (m); 0 meshes a solid rod.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub(crate) inner_radius: f64,
-    #[command(flatten)]
-    pub(crate) output: OutputArgs,
-}
 
 /// The arc list file.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(crate) struct ArcsFile {
+pub struct ArcsFile {
+    /// The arcs, from the base.
     arcs: Vec<Arc>,
 }
 
 /// The mesh format of `--mesh PATH`, from its extension.
-pub(crate) fn mesh_format(path: &Path) -> Result<MeshFormat, Failure> {
+pub fn mesh_format(path: &Path) -> Result<MeshFormat, Failure> {
     MeshFormat::from_path(path).ok_or_else(|| {
         Failure::input(format!(
             "--mesh {}: unknown mesh format; expected a file name ending in .obj or .stl",
@@ -61,7 +32,7 @@ pub(crate) fn mesh_format(path: &Path) -> Result<MeshFormat, Failure> {
 }
 
 /// `mesh` encoded in `format`.
-pub(crate) fn encode(mesh: &TriMesh, format: MeshFormat) -> Result<Vec<u8>, Failure> {
+pub fn encode(mesh: &TriMesh, format: MeshFormat) -> Result<Vec<u8>, Failure> {
     mesh.encode(format)
         .map_err(|err| Failure::numerical(format!("cannot encode the mesh: {err}")))
 }
@@ -78,7 +49,7 @@ const MAX_BACKBONE_POINTS: u64 = 2_000_000;
 const MAX_MESH_TRIANGLES: u64 = 5_000_000;
 
 /// Refuses, before any work, a backbone or mesh too large to hold in memory.
-fn check_size(arcs: usize, per_arc: u32, mesh: bool, hollow: bool) -> Result<(), Failure> {
+pub fn check_size(arcs: usize, per_arc: u32, mesh: bool, hollow: bool) -> Result<(), Failure> {
     let arcs = arcs as u64;
     let points = arcs * u64::from(per_arc) + 1;
     if points > MAX_BACKBONE_POINTS {
@@ -105,7 +76,7 @@ fn check_size(arcs: usize, per_arc: u32, mesh: bool, hollow: bool) -> Result<(),
 }
 
 /// Checks the tube radii given on the command line.
-fn check_radii(radius: f64, inner: f64) -> Result<(), Failure> {
+pub fn check_radii(radius: f64, inner: f64) -> Result<(), Failure> {
     if !(radius.is_finite() && radius > 0.0) {
         return Err(Failure::input(format!(
             "--radius: expected a finite tube radius > 0 (m), got {radius}"
@@ -120,7 +91,7 @@ fn check_radii(radius: f64, inner: f64) -> Result<(), Failure> {
 }
 
 /// Parses an arc list from RON text.
-pub(crate) fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure> {
+pub fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure> {
     let file: ArcsFile = load::ron_str(name, text, "an arc list `( arcs: [...] )`")?;
     if file.arcs.is_empty() {
         let message = "arcs: expected at least one arc, got an empty list";
@@ -132,55 +103,14 @@ pub(crate) fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure>
 
 /// The report of a chain sampled at `per_arc` samples per arc, and the samples (for a
 /// mesh).
-pub(crate) fn evaluate(chain: &ArcChain, per_arc: usize) -> (ArcsReport, Vec<BackboneSample>) {
+pub fn evaluate(chain: &ArcChain, per_arc: usize) -> (ArcsReport, Vec<BackboneSample>) {
     let mut samples = Vec::new();
     chain.sample_into(per_arc, &mut samples);
     (ArcsReport::new(chain, &samples, per_arc), samples)
 }
 
 /// A tube of `radius` (and `inner`, 0 for solid) swept along the sampled backbone.
-pub(crate) fn tube_mesh(samples: &[BackboneSample], radius: f64, inner: f64) -> TriMesh {
+pub fn tube_mesh(samples: &[BackboneSample], radius: f64, inner: f64) -> TriMesh {
     let frames: Vec<Isometry3<f64>> = samples.iter().map(BackboneSample::frame).collect();
     sweep_tube(&frames, radius, inner, RADIAL_SEGMENTS)
-}
-
-/// Runs `ctr arcs`.
-pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
-    let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
-    if args.mesh.is_some() {
-        check_radii(args.radius, args.inner_radius)?;
-    }
-    let chain = arcs_from_ron(
-        &args.file.display().to_string(),
-        &load::read_text(&args.file, "an arc list")?,
-    )?;
-    check_size(
-        chain.len(),
-        args.samples,
-        args.mesh.is_some(),
-        args.inner_radius > 0.0,
-    )?;
-    let (mut report, samples) = evaluate(&chain, args.samples as usize);
-    if !samples
-        .iter()
-        .all(|p| p.position.coords.iter().all(|c| c.is_finite()))
-    {
-        return Err(Failure::numerical(format!(
-            "{}: the backbone overflowed (non-finite points); use lengths and curvatures of \
-             a physical size (m, 1/m)",
-            args.file.display()
-        )));
-    }
-    let mut outputs = Outputs::default();
-    if let Some(path) = &args.svg {
-        let title = format!("ctr arcs: {}", args.file.display());
-        outputs.add(path, report.svg(&title).into_bytes());
-    }
-    if let (Some(path), Some(format)) = (&args.mesh, mesh_format) {
-        let mesh = tube_mesh(&samples, args.radius, args.inner_radius);
-        outputs.add(path, encode(&mesh, format)?);
-        report = report.with_mesh(&path.display().to_string(), &mesh);
-    }
-    outputs.commit()?;
-    printer::print_stdout(&report, args.output.json)
 }

@@ -1,66 +1,23 @@
-//! `microkin ctr design TASK.ron [--out DESIGN.ron] [--actuations A.csv] [--svg F]
-//! [--seed N] [--population N] [--generations N] [--json]`: a concentric-tube robot
-//! designed for a task ([`ctr_mechanics::design::design`]): stock sizes, precurvatures,
-//! curved and straight lengths that reach every target with the task's model, snap-free
-//! over every rotation and the whole stroke, within the strain limit, nested, clear of the
-//! obstacles. Obstacle paths are relative to the task file.
-//!
-//! The best design is printed whether or not it is feasible; an infeasible one exits 1
-//! naming the targets it misses, and nothing is written. A feasible one writes the robot
-//! file (`--out`, loadable by every `ctr` command, actuated as for the first target), the
-//! actuations of every target (`--actuations`, the CSV `ctr shape --actuations` reads) and
-//! the SVG of every target's shape with the obstacles (`--svg`).
+//! `ctr design`: the design task file (obstacle paths relative to the task file), the
+//! search options and what a feasible design writes: the robot file (loadable by every
+//! `ctr` command, actuated as for the first target); an infeasible design is a numerical
+//! failure naming the targets it misses.
 
-use std::path::{Path, PathBuf};
-
-use clap::Args;
 use ctr_mechanics::Obstacles;
 use ctr_mechanics::design::{
     DesignOptions, DesignTask, SearchOptions, TaskError, TaskFile, design,
 };
 use microkin_report::ctr::DesignSummary;
 
-use crate::cli::OutputArgs;
-use crate::ctr::input::read_obstacles;
 use crate::failure::Failure;
 use crate::load;
-use crate::outputs::Outputs;
-use crate::printer;
-use crate::progress::progress_bar;
 
 /// What a task file is, for messages.
-const WHAT: &str = "a CTR design task `( tubes: N, stock: [...], material: (...), bounds: (...), \
+pub const TASK_FILE: &str = "a CTR design task `( tubes: N, stock: [...], material: (...), bounds: (...), \
                     model: \"bending\", targets: [...] )`";
 
-/// Arguments of `ctr design`.
-#[derive(Debug, Args)]
-pub(crate) struct DesignArgs {
-    /// RON design task (SPEC.md): tubes, stock, material, bounds, targets, obstacles.
-    pub(crate) file: PathBuf,
-    /// Write the design as a robot file (RON), actuated as for the first target.
-    #[arg(long)]
-    pub(crate) out: Option<PathBuf>,
-    /// Write every target's actuation (CSV: target, rotation_i, translation_i, x, y, z).
-    #[arg(long)]
-    pub(crate) actuations: Option<PathBuf>,
-    /// Write every target's shape with the obstacles (SVG, three views).
-    #[arg(long)]
-    pub(crate) svg: Option<PathBuf>,
-    /// Seed of the search (same seed, same design).
-    #[arg(long, default_value_t = 1)]
-    pub(crate) seed: u64,
-    /// Designs per generation of the search.
-    #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u32).range(4..=10_000))]
-    pub(crate) population: u32,
-    /// Most generations of the main search (each stock set is screened for a sixth of it).
-    #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u32).range(1..=100_000))]
-    pub(crate) generations: u32,
-    #[command(flatten)]
-    pub(crate) output: OutputArgs,
-}
-
 /// The search options of these arguments.
-pub(crate) fn options(seed: u64, population: u32, generations: u32) -> DesignOptions {
+pub fn options(seed: u64, population: u32, generations: u32) -> DesignOptions {
     DesignOptions {
         search: SearchOptions::with_effort(seed, population as usize, generations as usize),
         ..DesignOptions::default()
@@ -69,12 +26,12 @@ pub(crate) fn options(seed: u64, population: u32, generations: u32) -> DesignOpt
 
 /// Parses and validates the task in `text` (from `name`), its obstacles read through
 /// `obstacle`; errors name the file, line and field.
-pub(crate) fn task_from_ron(
+pub fn task_from_ron(
     name: &str,
     text: &str,
     obstacle: impl Fn(&str) -> Result<Obstacles, Failure>,
 ) -> Result<DesignTask, Failure> {
-    let file: TaskFile = load::ron_str(name, text, WHAT)?;
+    let file: TaskFile = load::ron_str(name, text, TASK_FILE)?;
     let meshes = file
         .obstacles
         .iter()
@@ -92,7 +49,7 @@ impl load::FieldError for TaskError {
 }
 
 /// The numerical failure of an infeasible design, naming what it misses.
-fn infeasible(summary: &DesignSummary<'_>) -> Failure {
+pub fn infeasible(summary: &DesignSummary<'_>) -> Failure {
     Failure::numerical(format!(
         "ctr design: no feasible design found: the best one is reported ({}); try more \
          --generations or another --seed, wider bounds, or targets inside the reach of the stock",
@@ -101,7 +58,7 @@ fn infeasible(summary: &DesignSummary<'_>) -> Failure {
 }
 
 /// The design as a robot file (RON), loadable by every `ctr` command.
-fn robot_ron(summary: &DesignSummary<'_>) -> Result<String, Failure> {
+pub fn robot_ron(summary: &DesignSummary<'_>) -> Result<String, Failure> {
     let pretty = ron::ser::PrettyConfig::new().depth_limit(2);
     ron::ser::to_string_pretty(&summary.design, pretty)
         .map(|mut text| {
@@ -111,51 +68,18 @@ fn robot_ron(summary: &DesignSummary<'_>) -> Result<String, Failure> {
         .map_err(|err| Failure::numerical(format!("cannot encode the design as RON: {err}")))
 }
 
-/// Runs `ctr design`.
-pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
-    let name = args.file.display().to_string();
-    let text = load::read_text(&args.file, WHAT)?;
-    let base = args.file.parent().unwrap_or(Path::new(".")).to_owned();
-    let task = task_from_ron(&name, &text, |path| read_obstacles(&base.join(path)))?;
-    let options = options(args.seed, args.population, args.generations);
-    let budget = options.search.budget(task.stock_sets().len());
-    let bar = progress_bar(budget as u64, "designs");
-    let report = design(&task, &options, &|_| bar.inc(1))
-        .map_err(|err| Failure::numerical(format!("ctr design: the search failed: {err}")))?;
-    bar.finish_and_clear();
-    let summary = DesignSummary::new(&task, &report);
-    if !report.feasible {
-        printer::print_stdout(&summary, args.output.json)?;
-        return Err(infeasible(&summary));
-    }
-    let mut outputs = Outputs::default();
-    if let Some(path) = &args.out {
-        outputs.add(path, robot_ron(&summary)?.into_bytes());
-    }
-    if let Some(path) = &args.actuations {
-        outputs.add(path, summary.actuations_csv().into_bytes());
-    }
-    if let Some(path) = &args.svg {
-        let title = format!("ctr design: {name}");
-        outputs.add(path, summary.svg(&title).into_bytes());
-    }
-    outputs.commit()?;
-    printer::print_stdout(&summary, args.output.json)
-}
-
-/// The demo's design: the bundled two-tube task with a small budget; one summary line
-/// and the SVG.
-pub(crate) fn demo(fixture: &crate::fixtures::Fixture) -> Result<(String, String), Failure> {
-    let task = task_from_ron(fixture.name, fixture.text, |path| {
+/// The demo's design: the task `text` of the bundled file `name` with a small budget;
+/// one summary line and the SVG.
+pub fn demo(name: &str, text: &str) -> Result<(String, String), Failure> {
+    let task = task_from_ron(name, text, |path| {
         Err(Failure::input(format!(
-            "{}: obstacles: {path}: not bundled",
-            fixture.name
+            "{name}: obstacles: {path}: not bundled"
         )))
     })?;
     let report = design(&task, &options(1, 12, 12), &|_| {})
         .map_err(|err| Failure::numerical(format!("ctr design: {err}")))?;
     let summary = DesignSummary::new(&task, &report);
-    let line = format!("ctr design   {}: {}", fixture.name, summary.summary());
-    let svg = summary.svg(&format!("ctr design: {}", fixture.name));
+    let line = format!("ctr design   {name}: {}", summary.summary());
+    let svg = summary.svg(&format!("ctr design: {name}"));
     Ok((line, svg))
 }

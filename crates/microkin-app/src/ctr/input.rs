@@ -7,7 +7,6 @@
 
 use std::path::Path;
 
-use clap::{Args, ValueEnum};
 use ctr_mechanics::{
     Actuation, Configuration, IkTarget, Load, MechanicsError, ModelKind, Obstacles, Robot,
 };
@@ -20,9 +19,9 @@ use crate::load::{self, CsvTable};
 const ROBOT_FILE: &str =
     "a CTR configuration `( tubes: [...], rotations: [...], translations: [...] )`";
 
-/// `--model`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(crate) enum ModelArg {
+/// The mechanics model a `ctr` command runs (`--model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelName {
     /// Torsionally rigid tubes: each section a circular arc (f_specific).
     Bending,
     /// Torsionally compliant tubes (Dupont et al. 2010), every equilibrium searched.
@@ -32,25 +31,22 @@ pub(crate) enum ModelArg {
     Loaded,
 }
 
-/// `--tip-force`, `--tip-moment` and `--gravity`.
-#[derive(Debug, Default, Args)]
-pub(crate) struct LoadArgs {
-    /// Loaded model: force on the distal end, base frame (N), `fx,fy,fz`.
-    #[arg(long, value_name = "FX,FY,FZ", allow_hyphen_values = true)]
-    pub(crate) tip_force: Option<String>,
-    /// Loaded model: moment on the distal end, base frame (N·m), `mx,my,mz`.
-    #[arg(long, value_name = "MX,MY,MZ", allow_hyphen_values = true)]
-    pub(crate) tip_moment: Option<String>,
-    /// Loaded model: gravitational acceleration, base frame (m/s²), `gx,gy,gz`; needs
-    /// every tube's `density`.
-    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
-    pub(crate) gravity: Option<String>,
+/// The load of the loaded model as given on the command line (`--tip-force`,
+/// `--tip-moment`, `--gravity`: each `x,y,z`, base frame, SI).
+#[derive(Debug, Default, Clone)]
+pub struct LoadFlags {
+    /// Force on the distal end (N).
+    pub tip_force: Option<String>,
+    /// Moment on the distal end (N·m).
+    pub tip_moment: Option<String>,
+    /// Gravitational acceleration (m/s²).
+    pub gravity: Option<String>,
 }
 
-impl LoadArgs {
+impl LoadFlags {
     /// The model `--model` names, with the load of `--model loaded` (each flag 3 finite
     /// numbers, absent flags zero); load flags with another model are an input error.
-    pub(crate) fn model(&self, model: ModelArg) -> Result<ModelKind, Failure> {
+    pub fn model(&self, model: ModelName) -> Result<ModelKind, Failure> {
         let given = self.tip_force.is_some() || self.tip_moment.is_some() || self.gravity.is_some();
         let parse = |flag: &str, value: &Option<String>| -> Result<Vector3<f64>, Failure> {
             match value {
@@ -61,7 +57,7 @@ impl LoadArgs {
             }
         };
         match model {
-            ModelArg::Loaded => Ok(ModelKind::Loaded(Load {
+            ModelName::Loaded => Ok(ModelKind::Loaded(Load {
                 tip_force: parse("--tip-force", &self.tip_force)?,
                 tip_moment: parse("--tip-moment", &self.tip_moment)?,
                 gravity: parse("--gravity", &self.gravity)?,
@@ -69,14 +65,14 @@ impl LoadArgs {
             })),
             _ if given => Err(Failure::input(format!(
                 "--tip-force, --tip-moment and --gravity need `--model loaded` (got `--model {}`)",
-                if model == ModelArg::Bending {
+                if model == ModelName::Bending {
                     "bending"
                 } else {
                     "torsion"
                 }
             ))),
-            ModelArg::Bending => Ok(ModelKind::Bending),
-            ModelArg::Torsion => Ok(ModelKind::Torsion),
+            ModelName::Bending => Ok(ModelKind::Bending),
+            ModelName::Torsion => Ok(ModelKind::Torsion),
         }
     }
 }
@@ -84,23 +80,26 @@ impl LoadArgs {
 /// A robot file read and validated: its name and text (for messages), the robot and the
 /// file's actuation.
 #[derive(Debug, Clone)]
-pub(crate) struct RobotInput {
-    pub(crate) name: String,
+pub struct RobotInput {
+    /// The file name messages use.
+    pub name: String,
     text: String,
-    pub(crate) robot: Robot,
-    pub(crate) actuation: Actuation,
+    /// The robot.
+    pub robot: Robot,
+    /// The file's actuation.
+    pub actuation: Actuation,
 }
 
 impl RobotInput {
     /// Reads the robot file at `path`.
-    pub(crate) fn read(path: &Path) -> Result<Self, Failure> {
+    pub fn read(path: &Path) -> Result<Self, Failure> {
         let text = load::read_text(path, ROBOT_FILE)?;
         Self::parse(&path.display().to_string(), &text)
     }
 
     /// Parses and validates the robot file called `name`; errors name the file and the
     /// line and column of the field they are about (RON spans, [`load::located`]).
-    pub(crate) fn parse(name: &str, text: &str) -> Result<Self, Failure> {
+    pub fn parse(name: &str, text: &str) -> Result<Self, Failure> {
         let (robot, actuation) =
             load::ron_checked(name, text, ROBOT_FILE, |config: Configuration| {
                 config.validate()
@@ -114,14 +113,14 @@ impl RobotInput {
     }
 
     /// `model` checked against the robot before anything is solved.
-    pub(crate) fn checked(&self, model: ModelKind) -> Result<ModelKind, Failure> {
+    pub fn checked(&self, model: ModelKind) -> Result<ModelKind, Failure> {
         model.check(&self.robot).map_err(|err| self.failure(&err))?;
         Ok(model)
     }
 
     /// The failure of a library error on this robot: bad input names the flag of a load
     /// or the file's line of a tube; a numerical failure says what failed.
-    pub(crate) fn failure(&self, err: &MechanicsError) -> Failure {
+    pub fn failure(&self, err: &MechanicsError) -> Failure {
         if !err.is_bad_input() {
             return Failure::numerical(err.to_string());
         }
@@ -138,13 +137,13 @@ impl RobotInput {
 const OBSTACLES: &str = "a triangle mesh in Wavefront OBJ format (`v x y z` and `f a b c` records)";
 
 /// Reads and validates the obstacle mesh at `path` (`--obstacles`).
-pub(crate) fn read_obstacles(path: &Path) -> Result<Obstacles, Failure> {
+pub fn read_obstacles(path: &Path) -> Result<Obstacles, Failure> {
     let text = load::read_text(path, OBSTACLES)?;
     parse_obstacles(&path.display().to_string(), &text)
 }
 
 /// Parses the obstacle mesh called `name`; errors name the file and the line.
-pub(crate) fn parse_obstacles(name: &str, text: &str) -> Result<Obstacles, Failure> {
+pub fn parse_obstacles(name: &str, text: &str) -> Result<Obstacles, Failure> {
     Obstacles::from_obj(text.as_bytes()).map_err(|err| {
         Failure::input(match &err {
             MechanicsError::Obj {
@@ -161,13 +160,13 @@ pub(crate) fn parse_obstacles(name: &str, text: &str) -> Result<Obstacles, Failu
 }
 
 /// `--target`-like options: three finite numbers.
-pub(crate) fn parse_vector(option: &str, text: &str) -> Result<Vector3<f64>, Failure> {
+pub fn parse_vector(option: &str, text: &str) -> Result<Vector3<f64>, Failure> {
     let v = load::number_list(option, text, 3)?;
     Ok(Vector3::new(v[0], v[1], v[2]))
 }
 
 /// `--direction`: three finite numbers, not all zero.
-pub(crate) fn parse_direction(option: &str, text: &str) -> Result<Vector3<f64>, Failure> {
+pub fn parse_direction(option: &str, text: &str) -> Result<Vector3<f64>, Failure> {
     let d = parse_vector(option, text)?;
     if d.norm() > 0.0 && d.norm().is_finite() {
         Ok(d)
@@ -179,7 +178,7 @@ pub(crate) fn parse_direction(option: &str, text: &str) -> Result<Vector3<f64>, 
 }
 
 /// Reads `--targets`: columns x, y, z, and dx, dy, dz when any of them is present.
-pub(crate) fn read_targets(table: &CsvTable) -> Result<Vec<IkTarget>, Failure> {
+pub fn read_targets(table: &CsvTable) -> Result<Vec<IkTarget>, Failure> {
     let positions = table.numeric(&["x", "y", "z"])?;
     if positions.is_empty() {
         return Err(Failure::input(format!(

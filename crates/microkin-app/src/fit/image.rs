@@ -1,5 +1,5 @@
-//! `microkin fit image IMAGE`: a tube measured in a camera image — the arguments, one call
-//! to `geometry_fit::measure_tube`, and the outputs.
+//! `fit image`: a tube measured in a camera image — the request, one call to
+//! `geometry_fit::measure_tube`, the report and the figure.
 //!
 //! Coordinates are image pixels (x right, y down, pixel centres at integers), so the
 //! signed curvature is positive for a clockwise turn on screen. `--grid-pitch` (the
@@ -8,21 +8,17 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, ValueEnum};
 use geometry_fit::{
     BreakAt, ColorImage, GridOptions, LengthScale, Polarity, TubeMeasurement, TubeOptions,
     measure_tube,
 };
 use microkin_report::fit::{ImageReport, image_figure, tube_ron};
 
-use super::arcs::{Sections, parse_sections};
+use super::arcs::Sections;
 use super::picture::png_data_uri;
 use super::points::reference_scale;
-use crate::cli::OutputArgs;
 use crate::failure::Failure;
 use crate::load;
-use crate::outputs::Outputs;
-use crate::printer;
 
 /// Most sections `--sections auto` tries.
 const AUTO_MAX: usize = 4;
@@ -30,99 +26,43 @@ const AUTO_MAX: usize = 4;
 /// Width of the picture embedded in the SVG (pixels, at most).
 const SVG_IMAGE_WIDTH: u32 = 800;
 
-/// `--break-at`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(crate) enum BreakAtArg {
-    /// Only at junctions seen in the image, where the curvature agrees.
-    Junctions,
-    /// Only where the curvature says so.
-    Curvature,
-    /// At junctions where the curvature agrees, and where the curvature alone says so.
-    Both,
-}
-
-impl From<BreakAtArg> for BreakAt {
-    fn from(b: BreakAtArg) -> Self {
-        match b {
-            BreakAtArg::Junctions => Self::Junctions,
-            BreakAtArg::Curvature => Self::Curvature,
-            BreakAtArg::Both => Self::Both,
-        }
-    }
-}
-
-/// Arguments of `fit image`.
-#[derive(Debug, Args)]
-pub(crate) struct ImageArgs {
+/// What `fit image` is asked: the image and the options of the command (pixel points
+/// as `x,y` text, checked against the image once it is read).
+#[derive(Debug, Clone)]
+pub struct ImageRequest {
     /// PNG, JPEG or BMP image of the tube.
-    pub(crate) file: PathBuf,
-    /// Start of the tube (its base) in pixels; without --from/--to the whole visible tube
-    /// is found automatically.
-    #[arg(long, value_name = "x,y", requires = "to", allow_hyphen_values = true)]
-    pub(crate) from: Option<String>,
-    /// End of the tube (its tip) in pixels.
-    #[arg(
-        long,
-        value_name = "x,y",
-        requires = "from",
-        allow_hyphen_values = true
-    )]
-    pub(crate) to: Option<String>,
-    /// A point the trace must pass through (repeatable, in order from --from to --to).
-    #[arg(
-        long,
-        value_name = "x,y",
-        requires = "from",
-        allow_hyphen_values = true
-    )]
-    pub(crate) via: Vec<String>,
-    /// Two image points a known distance D (millimetres) apart: results in mm and m.
-    #[arg(
-        long,
-        value_name = "x1,y1,x2,y2,D",
-        allow_hyphen_values = true,
-        conflicts_with = "grid_pitch"
-    )]
-    pub(crate) reference: Option<String>,
-    /// The background grid's pitch with its unit (e.g. `5mm`, `0.5cm`, `200um`): the
-    /// grid's lines are the scale bar; results in that unit.
-    #[arg(long, value_name = "LENGTH", allow_hyphen_values = true)]
-    pub(crate) grid_pitch: Option<String>,
-    /// Number of sections, or `auto` to choose 1–4 (significant and least BIC).
-    #[arg(long, default_value = "auto", value_parser = parse_sections)]
-    pub(crate) sections: Sections,
-    /// Where sections may break.
-    #[arg(long, value_enum, default_value_t = BreakAtArg::Both)]
-    pub(crate) break_at: BreakAtArg,
-    /// The tube is darker than its background (default: brighter or differently coloured).
-    #[arg(long)]
-    pub(crate) dark: bool,
-    /// Widest tube section (pixels); wider structures are treated as background.
-    #[arg(long, value_name = "W", default_value_t = 12.0)]
-    pub(crate) max_width: f64,
-    /// Write the image with the trace, junctions, grid and fitted sections to this SVG file.
-    #[arg(long)]
-    pub(crate) svg: Option<PathBuf>,
-    /// Write the kept points as CSV `x,y` (pixels), readable by `fit arcs`.
-    #[arg(long, value_name = "P.csv")]
-    pub(crate) points_out: Option<PathBuf>,
-    /// Write the sections as tube entries of a CTR configuration `ctr shape` reads
-    /// (curvature in 1/m, lengths in m; needs --grid-pitch or --reference).
-    #[arg(long, value_name = "OUT.ron")]
-    pub(crate) tube_ron: Option<PathBuf>,
-    #[command(flatten)]
-    pub(crate) output: OutputArgs,
+    pub file: PathBuf,
+    /// `--from x,y`: start of the tube (its base) in pixels.
+    pub from: Option<String>,
+    /// `--to x,y`: end of the tube (its tip).
+    pub to: Option<String>,
+    /// `--via x,y`: points the trace passes through, in order.
+    pub via: Vec<String>,
+    /// `--reference x1,y1,x2,y2,D`.
+    pub reference: Option<String>,
+    /// `--grid-pitch LENGTH`.
+    pub grid_pitch: Option<String>,
+    /// `--sections`.
+    pub sections: Sections,
+    /// `--break-at`.
+    pub break_at: BreakAt,
+    /// `--dark`.
+    pub dark: bool,
+    /// `--max-width W` (pixels).
+    pub max_width: f64,
+    /// Whether `--tube-ron` is asked for (it needs a length scale).
+    pub tube_ron: bool,
 }
 
 /// A tube measured in an image: its report, the image and the library's measurement.
-pub(crate) type Measured = (ImageReport, image::RgbImage, TubeMeasurement);
+pub type Measured = (ImageReport, image::RgbImage, TubeMeasurement);
 
 /// Reads the image of `args` and measures the tube as `fit image` does.
-pub(crate) fn measure(args: &ImageArgs) -> Result<Measured, Failure> {
+pub fn measure(args: &ImageRequest) -> Result<Measured, Failure> {
     let name = args.file.display().to_string();
     let rgb = load::image(&args.file)?;
     let scale = scale_of(args)?;
-    if args.tube_ron.is_some() && scale == LengthScale::Pixels {
+    if args.tube_ron && scale == LengthScale::Pixels {
         return Err(Failure::input(
             "--tube-ron: tube entries are in metres; give the scale with --grid-pitch LENGTH \
              or --reference x1,y1,x2,y2,D",
@@ -143,30 +83,8 @@ pub(crate) fn measure(args: &ImageArgs) -> Result<Measured, Failure> {
     Ok((report, rgb, tube))
 }
 
-/// Runs `fit image`.
-pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
-    let name = args.file.display().to_string();
-    let (report, rgb, tube) = measure(args)?;
-    let mut outputs = Outputs::default();
-    if let Some(path) = &args.points_out {
-        let mut csv = String::from("x,y\n");
-        for p in &tube.sections.points {
-            csv.push_str(&format!("{},{}\n", p.x, p.y));
-        }
-        outputs.add(path, csv.into_bytes());
-    }
-    if let Some(path) = &args.svg {
-        outputs.add(path, svg(&name, &rgb, &report, &tube)?.into_bytes());
-    }
-    if let Some(path) = &args.tube_ron {
-        outputs.add(path, tube_ron_checked(&name, &report, &tube)?.into_bytes());
-    }
-    outputs.commit()?;
-    printer::print_stdout(&report, args.output.json)
-}
-
 /// `--tube-ron`: the configuration text, checked with `ctr shape`'s own loader.
-fn tube_ron_checked(
+pub fn tube_ron_checked(
     name: &str,
     report: &ImageReport,
     tube: &TubeMeasurement,
@@ -187,7 +105,7 @@ fn tube_ron_checked(
 }
 
 /// `--grid-pitch` or `--reference` as a scale; pixels without either.
-fn scale_of(args: &ImageArgs) -> Result<LengthScale, Failure> {
+fn scale_of(args: &ImageRequest) -> Result<LengthScale, Failure> {
     if let Some(text) = &args.grid_pitch {
         return LengthScale::grid(text).ok_or_else(|| {
             Failure::input(format!(
@@ -206,7 +124,7 @@ fn scale_of(args: &ImageArgs) -> Result<LengthScale, Failure> {
 
 /// The library's options from the arguments.
 fn tube_options(
-    args: &ImageArgs,
+    args: &ImageRequest,
     width: usize,
     height: usize,
     scale: &LengthScale,
@@ -247,7 +165,7 @@ fn tube_options(
         max_width: args.max_width,
         waypoints,
         sections: args.sections.count(AUTO_MAX),
-        break_at: args.break_at.into(),
+        break_at: args.break_at,
         grid: matches!(scale, LengthScale::Grid { .. }).then(GridOptions::default),
         ..TubeOptions::default()
     })
@@ -256,7 +174,7 @@ fn tube_options(
 /// The demo: a synthetic 640×480 camera image of a two-section tube over a dark background
 /// with a bright grid of pitch 160 px = 5 mm, traced from its two ends. Returns the
 /// summary line and the SVG.
-pub(crate) fn demo() -> Result<(String, String), Failure> {
+pub fn demo() -> Result<(String, String), Failure> {
     let scene = demo_scene();
     let image = scene.render();
     let options = TubeOptions {
@@ -345,7 +263,7 @@ fn waypoint(option: &str, text: &str, width: usize, height: usize) -> Result<[f6
 }
 
 /// The SVG: the image as a PNG data URI with the trace, the junctions, the grid and the fit.
-fn svg(
+pub fn svg(
     name: &str,
     rgb: &image::RgbImage,
     report: &ImageReport,

@@ -1,35 +1,26 @@
 //! Point files for `fit`: CSV with columns `x,y` or `x,y,z` (matched by name, extra columns
-//! ignored), and the pixel scaling options shared by the fit commands.
+//! ignored), and the pixel scaling shared by the fit commands.
 
-use clap::Args;
 use geometry_fit::Points;
 use nalgebra::{Point2, Point3};
 
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
 
-/// Pixel scaling of the input coordinates.
-#[derive(Debug, Clone, Args)]
-pub(crate) struct ScaleArgs {
-    /// Multiply every coordinate by S (e.g. mm per pixel).
-    #[arg(
-        long,
-        value_name = "S",
-        conflicts_with = "reference",
-        allow_hyphen_values = true
-    )]
-    pub(crate) scale: Option<f64>,
-    /// Two points in input coordinates a known distance D apart: scale = D / ‖p2 − p1‖.
-    #[arg(long, value_name = "x1,y1,x2,y2,D", allow_hyphen_values = true)]
-    pub(crate) reference: Option<String>,
+/// Pixel scaling of the input coordinates (`--scale`, `--reference`, `--flip-y`).
+#[derive(Debug, Clone, Default)]
+pub struct Scale {
+    /// Multiply every coordinate by this factor (e.g. mm per pixel).
+    pub scale: Option<f64>,
+    /// `x1,y1,x2,y2,D`: two points a known distance D apart, scale = D / ‖p2 − p1‖.
+    pub reference: Option<String>,
     /// Negate y (image rows grow downward) before fitting.
-    #[arg(long)]
-    pub(crate) flip_y: bool,
+    pub flip_y: bool,
 }
 
-impl ScaleArgs {
+impl Scale {
     /// The factor from input units to output units.
-    pub(crate) fn factor(&self) -> Result<f64, Failure> {
+    pub fn factor(&self) -> Result<f64, Failure> {
         if let Some(s) = self.scale {
             if !(s.is_finite() && s > 0.0) {
                 return Err(Failure::input(format!(
@@ -46,7 +37,7 @@ impl ScaleArgs {
 }
 
 /// Units per pixel from `--reference x1,y1,x2,y2,D`: D / ‖p2 − p1‖ (the course's method).
-pub(crate) fn reference_scale(text: &str) -> Result<f64, Failure> {
+pub fn reference_scale(text: &str) -> Result<f64, Failure> {
     let v = load::number_list("--reference", text, 5)?;
     let pixels = (v[2] - v[0]).hypot(v[3] - v[1]);
     if pixels.is_nan() || pixels <= 0.0 {
@@ -64,12 +55,7 @@ pub(crate) fn reference_scale(text: &str) -> Result<f64, Failure> {
 }
 
 /// Reads `x,y[,z]` points from CSV text, scales them and flips y when asked.
-pub(crate) fn parse(
-    name: &str,
-    text: &str,
-    scale: &ScaleArgs,
-    minimum: usize,
-) -> Result<Points, Failure> {
+pub fn parse(name: &str, text: &str, scale: &Scale, minimum: usize) -> Result<Points, Failure> {
     let table = CsvTable::parse(name, text, "points with columns x,y (or x,y,z)")?;
     let factor = scale.factor()?;
     let flip = if scale.flip_y { -1.0 } else { 1.0 };

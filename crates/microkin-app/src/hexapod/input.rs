@@ -1,11 +1,11 @@
 //! Inputs shared by the hexapod commands: the geometry RON file (SPEC.md, Files) read
 //! with every check of `hexapod_model::Geometry` and written back in the same format,
-//! and the `--pose`/`--legs` options and CSV columns.
+//! the pose and leg-reading options, CSV columns and loads.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use hexapod_model::{Frame, Geometry, GeometryFile, Load, ModelError, Payload, Pose};
-use nalgebra::{Isometry3, Vector3, Vector6};
+use hexapod_model::{Geometry, GeometryFile, Load, ModelError, Payload, Pose};
+use nalgebra::{Vector3, Vector6};
 
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
@@ -13,20 +13,20 @@ use crate::load::{self, CsvTable};
 const WHAT: &str = "a hexapod geometry `( base_joints: [...], platform_joints: [...], ... )`";
 
 /// Reads and validates the geometry file at `path`.
-pub(crate) fn load_geometry(path: &Path) -> Result<Geometry, Failure> {
+pub fn load_geometry(path: &Path) -> Result<Geometry, Failure> {
     let text = load::read_text(path, "a hexapod geometry")?;
     geometry_from_ron(&path.display().to_string(), &text)
 }
 
 /// Parses and validates geometry RON text from the file or fixture `name`.
-pub(crate) fn geometry_from_ron(name: &str, text: &str) -> Result<Geometry, Failure> {
+pub fn geometry_from_ron(name: &str, text: &str) -> Result<Geometry, Failure> {
     load::ron_checked(name, text, WHAT, |file: GeometryFile| {
         Geometry::try_from(file)
     })
 }
 
 /// The geometry as RON text in the input format (loadable by every hexapod command).
-pub(crate) fn geometry_to_ron(geometry: &Geometry) -> Result<String, Failure> {
+pub fn geometry_to_ron(geometry: &Geometry) -> Result<String, Failure> {
     let config = ron::ser::PrettyConfig::new()
         .struct_names(false)
         .extensions(ron::extensions::Extensions::IMPLICIT_SOME);
@@ -37,7 +37,7 @@ pub(crate) fn geometry_to_ron(geometry: &Geometry) -> Result<String, Failure> {
 }
 
 /// A pose option `tx,ty,tz,rx,ry,rz` (degrees), checked by [`Pose::checked`].
-pub(crate) fn parse_pose(option: &str, text: &str) -> Result<Pose, Failure> {
+pub fn parse_pose(option: &str, text: &str) -> Result<Pose, Failure> {
     let v = load::number_list(option, text, 6)?;
     Pose::new(v[0], v[1], v[2], v[3], v[4], v[5])
         .checked()
@@ -45,7 +45,7 @@ pub(crate) fn parse_pose(option: &str, text: &str) -> Result<Pose, Failure> {
 }
 
 /// A model failure as a CLI failure: bad input (exit 2) or numerical (exit 1).
-pub(crate) fn model_failure(err: &ModelError) -> Failure {
+pub fn model_failure(err: &ModelError) -> Failure {
     if err.is_bad_input() {
         Failure::input(err.to_string())
     } else {
@@ -54,13 +54,13 @@ pub(crate) fn model_failure(err: &ModelError) -> Failure {
 }
 
 /// Six numbers for option `option` (`--legs q1,…,q6`).
-pub(crate) fn parse_six(option: &str, text: &str) -> Result<[f64; 6], Failure> {
+pub fn parse_six(option: &str, text: &str) -> Result<[f64; 6], Failure> {
     let v = load::number_list(option, text, 6)?;
     Ok([v[0], v[1], v[2], v[3], v[4], v[5]])
 }
 
 /// Rows of six named numeric columns of a CSV file.
-pub(crate) fn csv_rows(
+pub fn csv_rows(
     path: &Path,
     columns: &[&str; 6],
     what: &str,
@@ -81,99 +81,9 @@ pub(crate) fn csv_rows(
     Ok((table, rows))
 }
 
-/// The frame poses are given in (`--frame base|user`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub(crate) enum FrameArg {
-    /// The platform frame in the base frame.
-    #[default]
-    Base,
-    /// The object frame in the user frame (X = U⁻¹·P·O, see the README).
-    User,
-}
-
-/// `--frame`, flattened into every pose-taking command.
-#[derive(Debug, Clone, Copy, clap::Args)]
-pub(crate) struct FrameArgs {
-    /// Frame of the poses: `base` (the platform in the base frame) or `user` (the object
-    /// frame in the geometry's user frame: X = U⁻¹·P·O).
-    #[arg(long, value_enum, default_value_t = FrameArg::Base)]
-    pub(crate) frame: FrameArg,
-}
-
-impl FrameArgs {
-    /// The model's frame.
-    pub(crate) fn get(&self) -> Frame {
-        match self.frame {
-            FrameArg::Base => Frame::Base,
-            FrameArg::User => Frame::User,
-        }
-    }
-
-    /// The platform pose of option `option`'s pose, given in this frame.
-    pub(crate) fn platform_pose(
-        &self,
-        geometry: &Geometry,
-        option: &str,
-        text: &str,
-    ) -> Result<Isometry3<f64>, Failure> {
-        let pose = parse_pose(option, text)?.to_isometry();
-        Ok(geometry.platform_pose(self.get(), &pose))
-    }
-
-    /// The coordinates of platform pose `platform` in this frame.
-    pub(crate) fn coordinates(&self, geometry: &Geometry, platform: &Isometry3<f64>) -> [f64; 6] {
-        Pose::from_isometry(&geometry.frame_pose(self.get(), platform)).to_array()
-    }
-}
-
-/// `--pose` or `--poses`, with `--frame`: the poses of `hexapod ik` and `hexapod check`.
-#[derive(Debug, clap::Args)]
-pub(crate) struct PoseArgs {
-    /// Pose `tx,ty,tz,rx,ry,rz` (length units, degrees) in the --frame.
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        required_unless_present = "poses",
-        conflicts_with = "poses"
-    )]
-    pub(crate) pose: Option<String>,
-    /// CSV of poses with columns tx,ty,tz,rx,ry,rz (one result per row).
-    #[arg(long)]
-    pub(crate) poses: Option<PathBuf>,
-    #[command(flatten)]
-    pub(crate) frame: FrameArgs,
-}
-
-/// A platform pose (base frame) with its 1-based CSV row (`None` for `--pose`).
-pub(crate) type NumberedPose = (Isometry3<f64>, Option<usize>);
-
-impl PoseArgs {
-    /// The platform poses asked for, each with its CSV row.
-    pub(crate) fn platforms(&self, geometry: &Geometry) -> Result<Vec<NumberedPose>, Failure> {
-        if let Some(path) = &self.poses {
-            let frame = self.frame.get();
-            return Ok(pose_rows(path)?
-                .iter()
-                .enumerate()
-                .map(|(k, pose)| {
-                    (
-                        geometry.platform_pose(frame, &pose.to_isometry()),
-                        Some(k + 1),
-                    )
-                })
-                .collect());
-        }
-        let text = self.pose.as_deref().unwrap_or_default();
-        Ok(vec![(
-            self.frame.platform_pose(geometry, "--pose", text)?,
-            None,
-        )])
-    }
-}
-
 /// The poses of a CSV file (columns tx,ty,tz,rx,ry,rz), each checked by [`Pose::checked`]
 /// with its file line named.
-pub(crate) fn pose_rows(path: &Path) -> Result<Vec<Pose>, Failure> {
+pub fn pose_rows(path: &Path) -> Result<Vec<Pose>, Failure> {
     let (table, rows) = csv_rows(path, &["tx", "ty", "tz", "rx", "ry", "rz"], "poses")?;
     rows.iter()
         .enumerate()
@@ -186,10 +96,7 @@ pub(crate) fn pose_rows(path: &Path) -> Result<Vec<Pose>, Failure> {
 }
 
 /// `--leg-diameter D` (positive) or the geometry's leg diameter.
-pub(crate) fn leg_diameter(
-    geometry: &Geometry,
-    option: Option<f64>,
-) -> Result<Option<f64>, Failure> {
+pub fn leg_diameter(geometry: &Geometry, option: Option<f64>) -> Result<Option<f64>, Failure> {
     match option {
         None => Ok(geometry.leg_diameter()),
         Some(d) if d.is_finite() && d > 0.0 && d <= hexapod_model::MAX_MAGNITUDE => Ok(Some(d)),
@@ -200,7 +107,7 @@ pub(crate) fn leg_diameter(
 }
 
 /// A load from `--payload m,cx,cy,cz`, `--gravity gx,gy,gz` and `--wrench fx,fy,fz,mx,my,mz`.
-pub(crate) fn parse_load(
+pub fn parse_load(
     payload: Option<&str>,
     gravity: Option<&str>,
     wrench: Option<&str>,

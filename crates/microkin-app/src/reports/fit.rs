@@ -2,13 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
-use geometry_fit::{Method, Points};
+use geometry_fit::{BreakAt, Method, Points};
 use nalgebra::{Point2, Point3};
 
 use super::{Report, json};
-use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::fit::{self, ArcsRequest, BreakAtArg, ScaleArgs, Sections};
+use crate::fit::{self, ArcsRequest, Scale, Sections};
 use crate::inputs::{Rejection, rejection};
 use crate::load;
 
@@ -44,7 +43,7 @@ fn load_points(input: PointsInput<'_>, minimum: usize) -> Result<(String, Points
         } => {
             let name = path.display().to_string();
             let text = load::read_text(path, "points with columns x,y (or x,y,z)")?;
-            let args = ScaleArgs {
+            let args = Scale {
                 scale,
                 reference: None,
                 flip_y,
@@ -202,16 +201,16 @@ pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report, Rejectio
             ));
         }
         let break_at = match options.break_at.as_deref() {
-            None | Some("both") => BreakAtArg::Both,
-            Some("junctions") => BreakAtArg::Junctions,
-            Some("curvature") => BreakAtArg::Curvature,
+            None | Some("both") => BreakAt::Both,
+            Some("junctions") => BreakAt::Junctions,
+            Some("curvature") => BreakAt::Curvature,
             Some(other) => {
                 return Err(Failure::input(format!(
                     "break_at: expected \"junctions\", \"curvature\" or \"both\", got {other:?}"
                 )));
             }
         };
-        let args = fit::ImageArgs {
+        let args = fit::ImageRequest {
             file: PathBuf::from(path),
             from: options.from.map(pair),
             to: options.to.map(pair),
@@ -224,10 +223,7 @@ pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report, Rejectio
             break_at,
             dark: options.dark,
             max_width: options.max_width,
-            svg: None,
-            points_out: None,
-            tube_ron: None,
-            output: OutputArgs { json: true },
+            tube_ron: false,
         };
         let (report, ..) = fit::measure_image(&args)?;
         Ok(Report {

@@ -1,0 +1,14 @@
+//! Gough–Stewart hexapods: the geometry file, pose and leg options, CSV columns and loads
+//! ([`input`]), and the calibration measurements and per-leg calibration ([`calibrate`]).
+
+mod calibrate;
+mod input;
+
+pub use calibrate::{
+    MEASUREMENT_COLUMNS, calib_failure, calibrate_files, calibrated_geometry, load_measurements,
+    measurements_from_table,
+};
+pub use input::{
+    csv_rows, geometry_from_ron, geometry_to_ron, leg_diameter, load_geometry, model_failure,
+    parse_load, parse_pose, parse_six, pose_rows,
+};
