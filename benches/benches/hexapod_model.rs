@@ -27,7 +27,7 @@ fn poses(g: &Geometry, n: usize, rng: &mut SplitMix64) -> Vec<Isometry3<f64>> {
         .collect()
 }
 
-/// PI H-811 (MODELS.md §7), from the fixture the CLI uses.
+/// PI H-811 (docs/models.md §7), from the fixture the CLI uses.
 fn h811() -> Geometry {
     ron::Options::default()
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)

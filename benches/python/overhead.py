@@ -9,7 +9,7 @@
    tips out as an (N, 3) array) against `BatchSolver::solve` over the same rows in Rust,
    per shape.
 3. The same torsion model written as a Python user would with SciPy: shooting from the
-   base (Dupont et al. 2010; MODELS.md §3) with `solve_ivp` (DOP853, rtol 1e-10) for the
+   base (Dupont et al. 2010; docs/models.md §3) with `solve_ivp` (DOP853, rtol 1e-10) for the
    tube angles, twist rates and the backbone frame, and `scipy.optimize.root` on the n
    unknown base twist rates u_iz(0) from zero twist. Reports microkin's speed-up and the
    distance between the two tips.

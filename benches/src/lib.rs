@@ -16,7 +16,7 @@ pub fn loaded_robot() -> (Robot, Actuation) {
     ctr_fixture(include_str!("../../fixtures/ctr-loaded.ron"))
 }
 
-/// SPEC's two-tube example (`fixtures/ctr-two-tube.ron`).
+/// docs/formats.md's two-tube example (`fixtures/ctr-two-tube.ron`).
 pub fn two_tube_robot() -> (Robot, Actuation) {
     ctr_fixture(include_str!("../../fixtures/ctr-two-tube.ron"))
 }

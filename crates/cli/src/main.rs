@@ -20,7 +20,7 @@ use microkin_app::{Failure, outputs};
 use crate::cli::{Cli, Command};
 
 /// Parses the process arguments, runs the command, prints any failure once on stderr and
-/// maps it to the exit status of SPEC.md: 0 success, 1 numerical failure, 2 bad input.
+/// maps it to the exit status of docs/formats.md: 0 success, 1 numerical failure, 2 bad input.
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,

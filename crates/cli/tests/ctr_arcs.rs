@@ -321,7 +321,7 @@ fn svg_has_three_views_and_names_the_file() {
     }
 }
 
-/// MODELS §1 with plain 4×4 arrays, independent of the library.
+/// docs/models.md §1 with plain 4×4 arrays, independent of the library.
 fn reference_tip(arcs: &[(f64, f64, f64)]) -> [[f64; 4]; 4] {
     let mul = |a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]| {
         let mut c = [[0.0; 4]; 4];

@@ -1,4 +1,4 @@
-//! A frame in the JSON form of every CTR result (SPEC.md): `{ "position": [x, y, z],
+//! A frame in the JSON form of every CTR result (docs/formats.md): `{ "position": [x, y, z],
 //! "rotation": [[r00, r01, r02], [r10, r11, r12], [r20, r21, r22]] }`, the rotation matrix
 //! row by row (its columns are the frame's axes in the base frame; the third is the
 //! tangent). Units m.

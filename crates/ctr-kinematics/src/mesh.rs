@@ -1,5 +1,5 @@
 //! Triangle meshes of tubes swept along a backbone (the `extrude.m` of the original course
-//! material, MODELS §1).
+//! material, docs/models.md §1).
 //!
 //! A ring of `m` vertices, p + r·(cos(2πk/m)·x + sin(2πk/m)·y) with x, y the frame's first
 //! two axes, is placed at every frame; consecutive rings are joined by quads split into two

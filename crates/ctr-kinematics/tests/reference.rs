@@ -1,4 +1,4 @@
-//! Independent evaluation of chained arc transforms: MODELS §1 written out with plain 4×4
+//! Independent evaluation of chained arc transforms: docs/models.md §1 written out with plain 4×4
 //! arrays (no nalgebra, no code from the crate), compared on seeded random chains that
 //! include κ = 0 and |κ| < 1e-8 arcs, to 1e-12.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
@@ -34,7 +34,7 @@ fn rz(a: f64) -> M4 {
 }
 
 /// T(κ, φ, ℓ) = [Rz(φ)·Ry(κℓ), Rz(φ)·p], p = [(1 − cos κℓ)/κ, 0, sin κℓ/κ], with the
-/// MODELS series p_x = κℓ²/2·(1 − (κℓ)²/12), p_z = ℓ·(1 − (κℓ)²/6) for small κℓ.
+/// docs/models.md series p_x = κℓ²/2·(1 − (κℓ)²/12), p_z = ℓ·(1 − (κℓ)²/6) for small κℓ.
 fn webster_jones(kappa: f64, phi: f64, length: f64) -> M4 {
     let t = kappa * length;
     let (px, pz) = if kappa == 0.0 {
@@ -89,7 +89,7 @@ fn random_arc(rng: &mut Rng) -> Arc {
 
 #[test]
 fn models_test_value() {
-    // MODELS §1: T(10, 0, 0.1) has p = (0.0459698, 0, 0.0841471), R = Ry(1 rad).
+    // docs/models.md §1: T(10, 0, 0.1) has p = (0.0459698, 0, 0.0841471), R = Ry(1 rad).
     let t = Arc::new(10.0, 0.0, 0.1).transform();
     let p = t.translation.vector;
     assert!((p.x - 0.045_969_8).abs() < 5e-8 && p.y.abs() < 1e-15);
@@ -131,7 +131,7 @@ fn chained_transforms_match_plain_matrices() {
 }
 
 /// The twist-free form Π Rz(Φ_j)·A_j·Rz(−Φ_j) with absolute Φ_j = φ_0 + … + φ_j equals
-/// the relative product times Rz(−Φ_last) (MODELS §1).
+/// the relative product times Rz(−Φ_last) (docs/models.md §1).
 #[test]
 fn bishop_form_differs_by_the_accumulated_direction() {
     let mut rng = Rng::new(99);

@@ -1,9 +1,9 @@
 //! Concentric-tube robot mechanics: tubes, actuation, sections of equilibrium curvature
 //! (the bending-only model, `f_specific`), the torsionally compliant model and elastic
-//! stability. See MODELS.md §2–3 (Webster, Romano & Cowan 2009; Dupont et al. 2010;
+//! stability. See docs/models.md §2–3 (Webster, Romano & Cowan 2009; Dupont et al. 2010;
 //! Rucker, Jones & Webster 2010; Gilbert, Hendrick & Webster 2016).
 //!
-//! Conventions (SPEC.md): SI units; tubes outermost first; s = 0 at the front plate with
+//! Conventions (docs/formats.md): SI units; tubes outermost first; s = 0 at the front plate with
 //! the base frame's z along insertion; tube i's base at s = β_i ≤ 0, rotated by α_i; a
 //! tube at rotation 0 bends toward +x. Output frames are twist-free (Bishop) frames.
 //!

@@ -1,4 +1,4 @@
-//! The bending-only model against an independent evaluation written from MODELS.md §2:
+//! The bending-only model against an independent evaluation written from docs/models.md §2:
 //! breakpoints collected and merged here, the curvature vector u = [−κ_y, κ_x, 0] per
 //! section, and the shape integrated with the exact exponential of a constant curvature
 //! (Rodrigues), without ctr-kinematics.

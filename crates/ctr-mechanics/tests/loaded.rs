@@ -557,7 +557,7 @@ type Distal = (
     Vec<f64>,
 );
 
-/// MODELS.md §3b integrated forward from the base with a fixed-step RK4 written here, from
+/// docs/models.md §3b integrated forward from the base with a fixed-step RK4 written here, from
 /// the solver's base values n(0), m(0), u_iz(0) and ψ_i(0) = α_i − β_i u_iz(0): returns the
 /// tip position, frame, n and m at the distal end, and each tube's u_z at its tip.
 fn forward_loaded(

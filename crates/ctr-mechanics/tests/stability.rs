@@ -36,7 +36,7 @@ fn lambda_critical_table_of_models_md() {
         let l = lambda_critical(ratio);
         assert!(
             (l - want).abs() < 5e-5,
-            "L_t/L = {ratio}: λ* = {l}, MODELS says {want}"
+            "L_t/L = {ratio}: λ* = {l}, docs/models.md says {want}"
         );
         assert!((l * l.tan() - 1.0 / ratio).abs() < 1e-9);
     }

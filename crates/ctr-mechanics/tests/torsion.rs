@@ -1,5 +1,5 @@
 //! The torsionally compliant model: self-convergence, invariants (property tests), an
-//! independent forward integration of MODELS.md §3 from the base, and the multi-start
+//! independent forward integration of docs/models.md §3 from the base, and the multi-start
 //! equilibrium search on a robot with several equilibria.
 #![allow(clippy::unwrap_used, missing_docs)]
 
@@ -73,7 +73,7 @@ fn every_random_actuation_of_the_fixture_robot_solves() {
     }
 }
 
-/// MODELS.md §3 integrated forward from the base with a fixed-step RK4 written here:
+/// docs/models.md §3 integrated forward from the base with a fixed-step RK4 written here:
 /// state (ψ, u_z, p, R); returns each tube's u_z at its tip and the tip position.
 fn forward(robot: &Robot, act: &Actuation, psi0: &[f64], u0: &[f64]) -> (Vec<f64>, Vector3<f64>) {
     let tubes = robot.tubes();

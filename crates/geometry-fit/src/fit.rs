@@ -1,5 +1,5 @@
 //! Fitting one circle (or line) to 2-D points: the method choice, the result and its
-//! statistics (MODELS.md §4).
+//! statistics (docs/models.md §4).
 //!
 //! Every method works in the conditioned local frame ([`crate::frame`]) and returns a
 //! [`CircleFit`]: the curve, its curvature `κ = 2|A|/√(B² + C² − 4AD)` (computed without

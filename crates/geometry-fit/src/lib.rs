@@ -1,6 +1,6 @@
 //! Circle and arc fitting: Kåsa, Pratt, Taubin, Hyper and geometric (orthogonal
 //! distance) fits in 2-D and 3-D, their uncertainties, robust fitting, piecewise
-//! constant-curvature arcs, and tubes measured in camera images. See MODELS.md §4
+//! constant-curvature arcs, and tubes measured in camera images. See docs/models.md §4
 //! (Chernov 2010; Al-Sharadqah & Chernov 2009).
 //!
 //! - [`fit_circle`] (2-D, any [`Method`]) → [`CircleFit`]: centre, radius, curvature,

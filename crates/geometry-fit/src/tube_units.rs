@@ -10,7 +10,7 @@
 //! **Tubes** ([`TubeMeasurement::tube_entries`]). Section j, from the base, becomes tube
 //! j (outermost first): straight for the arc length before the section, then curved over
 //! it; a section bending the other way than the first gets rotation π. Over section j the
-//! tubes j, j + 1, … are present, all straight but tube j, so the bending model (MODELS.md
+//! tubes j, j + 1, … are present, all straight but tube j, so the bending model (docs/models.md
 //! §2) gives the section the curvature `k_j κ_j / Σ_{i≥j} k_i` (k = EI ∝ d_o⁴ − d_i⁴ for
 //! one material); tube j's precurvature is therefore `κ_j = |κ_measured| Σ_{i≥j} k_i / k_j`.
 //! The outer diameter is the measured width, capped by the previous tube's bore so that

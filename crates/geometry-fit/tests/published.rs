@@ -39,7 +39,7 @@ fn gander_golub_strebel_kasa() {
 }
 
 /// Pratt, Taubin and Hyper each minimise the Rayleigh quotient `AᵀMA / AᵀNA` over the
-/// circle coefficients (centred data, MODELS.md §4): no nearby circle does better.
+/// circle coefficients (centred data, docs/models.md §4): no nearby circle does better.
 #[test]
 fn algebraic_fits_minimise_their_own_objective() {
     let points = gander();

@@ -1,6 +1,6 @@
 //! Which poses to add to an unidentifiable pose set.
 //!
-//! MODELS.md §6: pure translations identify only 4 of the 7 per-leg parameters; rotations
+//! docs/models.md §6: pure translations identify only 4 of the 7 per-leg parameters; rotations
 //! about one axis leave the joints' common shift along that axis free; rotations about at
 //! least two non-parallel axes are needed. The rotation axes are read from the relative
 //! rotations `R_k·R_1ᵀ` of the poses used.

@@ -5,7 +5,7 @@
 //!
 //! 1. Each model asked for ([`LegModel`]) is fitted from all its starts (`fit.rs`): the
 //!    classical leg `(L, A, B)` from the nominal parameters and the closed-form linear
-//!    start; the twist model (MODELS.md §6b) adds the screw lead and, where the data
+//!    start; the twist model (docs/models.md §6b) adds the screw lead and, where the data
 //!    determine them, the in-plane angles of the joint axes.
 //! 2. With `robust`, gross errors are flagged and the leg refitted without them, in each
 //!    model (`robust.rs`): the twist term is not mistaken for outliers.

@@ -2,7 +2,7 @@
 //! model kept, its residuals before (nominal leg) and after, the readings rejected as
 //! gross errors, the cross-validated RMS of each model tried and the identifiability;
 //! for the hexapod ([`Calibration`]) the totals, the poses flagged on several legs and
-//! the calibrated geometry. Residuals are explicit (SPEC.md), in length units.
+//! the calibrated geometry. Residuals are explicit (docs/formats.md), in length units.
 
 use hexapod_model::{Geometry, Leg, ModelError, ScrewTwist};
 
@@ -37,7 +37,7 @@ pub struct TwistEstimate {
 }
 
 /// k-fold cross-validated RMS of each model tried (length units); serialized as
-/// `{classical, twist}` (SPEC.md, `hexapod calibrate`: `cv_rms`), `null` for a model not
+/// `{classical, twist}` (docs/formats.md, `hexapod calibrate`: `cv_rms`), `null` for a model not
 /// tried.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct CrossValidation {

@@ -11,7 +11,7 @@
 //! `(1 + d_i(c))(1 − d_i(s)) + d_i(c, s)²`, `d_i(x, y) = g_xᵀ M_i⁻¹ g_y`; the best swap is
 //! made while it improves the objective. Candidate generation and feasibility belong to
 //! the caller (e.g. the workspace of `hexapod-model`). A geometry with the strut twist
-//! (MODELS.md §6b) is designed for its twist model: each leg's rows carry the lead's column
+//! (docs/models.md §6b) is designed for its twist model: each leg's rows carry the lead's column
 //! too (8 unknowns per leg, the joint axes as given).
 
 use crate::error::CalibError;

@@ -2,7 +2,7 @@
 //!
 //! - **Classical** (7 unknowns): Levenberg–Marquardt from the nominal parameters and, with
 //!   at least 17 readings, from the closed-form linear start; the lower cost wins.
-//! - **Twist** (MODELS.md §6b): from the classical fit, the lead with the starting axes
+//! - **Twist** (docs/models.md §6b): from the classical fit, the lead with the starting axes
 //!   held (8 unknowns); then, when asked, the axes' in-plane angles (10 unknowns) from the
 //!   best cells of a scan ([`crate::scan`]) and from the fixed-axes fit. Each joint axis is
 //!   kept within 90° of its starting axis (turning an axis by 180° only flips the sign of

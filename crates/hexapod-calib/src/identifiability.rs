@@ -4,7 +4,7 @@
 //! for the classical leg, 8 or 10 with the strut twist: lead, axis angles) is
 //! column-scaled by the root-mean-square of each column, `Ĵ = J·D⁻¹`, `D_j = ‖J_·j‖/√m`,
 //! so the indices do not depend on the length unit. From its singular values
-//! `σ₁ ≥ … ≥ σ_L` (MODELS.md §6): `O1 = (Πσ)^{1/L}/√m` (Borm & Menq 1991), `O2 = σ_L/σ₁`,
+//! `σ₁ ≥ … ≥ σ_L` (docs/models.md §6): `O1 = (Πσ)^{1/L}/√m` (Borm & Menq 1991), `O2 = σ_L/σ₁`,
 //! `O3 = σ_L`, `O4 = σ_L²/σ₁` (Nahvi & Hollerbach 1996), `O5 = 1/Σ 1/σ_i`.
 //! Parameter standard deviations are the square roots of the diagonal of
 //! `s²·(JᵀJ)⁻¹ = s²·D⁻¹·V·Σ⁻²·Vᵀ·D⁻¹` with `s² = RSS/(m − n)`.
@@ -17,8 +17,8 @@ use nalgebra::DMatrix;
 /// unidentifiable.
 pub const UNIDENTIFIABLE_RCOND: f64 = 1e-8;
 
-/// Observability indices of a pose set (MODELS.md §6); larger is better for all five.
-/// Serialized as `{o1, o2, o3, o4, o5}` (SPEC.md, `hexapod plan-poses`).
+/// Observability indices of a pose set (docs/models.md §6); larger is better for all five.
+/// Serialized as `{o1, o2, o3, o4, o5}` (docs/formats.md, `hexapod plan-poses`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct ObservabilityIndices {
     /// `(Π σ_i)^{1/L} / √m` — D-optimality.

@@ -1,8 +1,8 @@
 //! Kinematic calibration of hexapods from measured poses and leg readings: per-leg
 //! identification of `(L_i, A_i, B_i)` by Levenberg–Marquardt on faer, with the strut twist
-//! through the screw (lead and joint axes, MODELS.md §6b) where it predicts better by
+//! through the screw (lead and joint axes, docs/models.md §6b) where it predicts better by
 //! cross-validation; a closed-form linear start, gross-error detection, identifiability and
-//! uncertainty, pose-set design and validation. See MODELS.md §6 (Zhuang & Roth 1993;
+//! uncertainty, pose-set design and validation. See docs/models.md §6 (Zhuang & Roth 1993;
 //! Wampler, Hollerbach & Arai 1995; Daney 2003). The leg equation is `hexapod-model`'s
 //! [`hexapod_model::Leg`], the one the models use.
 //!

@@ -1,4 +1,4 @@
-//! Closed-form start for one leg (MODELS.md §6, *derived*; tested below).
+//! Closed-form start for one leg (docs/models.md §6, *derived*; tested below).
 //!
 //! Squaring `‖A − R·B − t‖ = q + L` and using `‖R·B‖ = ‖B‖` gives, per pose,
 //!

@@ -3,7 +3,7 @@
 //!
 //! Minimises `½ Σ_k w_k r_k(p)²` with `r` the explicit residual `q(p) − q_k`
 //! (`‖R_k·B + t_k − A‖ − (q_k + L)` for the classical leg) or, for the classical leg, the
-//! implicit one `(q_k + L)² − ‖R_k·B + t_k − A‖²` (MODELS.md §6). Each
+//! implicit one `(q_k + L)² − ‖R_k·B + t_k − A‖²` (docs/models.md §6). Each
 //! step solves the damped, column-scaled least-squares problem
 //! `min ‖[Ĵ; √λ·I]·h + [r; 0]‖` by QR (`Ĵ = J·D⁻¹`, `D` the running maximum of the
 //! column norms, Moré 1978), and λ follows Nielsen's rule (Madsen, Nielsen & Tingleff,

@@ -5,8 +5,8 @@
 //! joins the base joint `A_i` (in the measurement frame) to the platform joint `B_i`
 //! (in the platform frame); its length is `ρ_i = ‖R·B_i + t − A_i‖` and the reading is
 //! `q_i = ρ_i − L_i` with `L_i` the leg offset, plus the strut-twist correction of
-//! MODELS.md §6b in the twist model: one leg equation, [`hexapod_model::Leg`]. All
-//! lengths in one unit (the examples use millimetres). SPEC.md defines the explicit
+//! docs/models.md §6b in the twist model: one leg equation, [`hexapod_model::Leg`]. All
+//! lengths in one unit (the examples use millimetres). docs/formats.md defines the explicit
 //! residual `‖R·B + t − A‖ − (q + L)`; with twist it is the model's reading minus the
 //! measured one.
 
@@ -50,7 +50,7 @@ impl Measurement {
         Self { pose, readings }
     }
 
-    /// A measurement from a pose in SPEC.md's convention (`tx, ty, tz` in length units,
+    /// A measurement from a pose in docs/formats.md's convention (`tx, ty, tz` in length units,
     /// `rx, ry, rz` in degrees, R = Rz·Ry·Rx; [`hexapod_model::Pose`]) and six readings:
     /// one CSV row `tx,ty,tz,rx,ry,rz,q1,…,q6`.
     pub fn from_row(row: &[f64; 12]) -> Self {

@@ -1,7 +1,7 @@
 //! The per-leg parameterisations the calibration fits. Every one evaluates the leg through
-//! [`hexapod_model::Leg`], the one leg equation of the models (MODELS.md §5, §6b): the
+//! [`hexapod_model::Leg`], the one leg equation of the models (docs/models.md §5, §6b): the
 //! residual is the model's reading minus the measured one, `r = q(p) − q_measured`
-//! (`‖R·B + t − A‖ − (q + L)` for the classical leg, SPEC.md).
+//! (`‖R·B + t − A‖ − (q + L)` for the classical leg, docs/formats.md).
 //!
 //! Parameters, in order ([`crate::PARAMETER_NAMES`]):
 //!

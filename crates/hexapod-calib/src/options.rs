@@ -1,6 +1,6 @@
 //! The settings of a calibration ([`CalibrationOptions`]) and the leg models it may fit
 //! ([`LegModel`]: the classical leg `q = ρ − L`, the strut twist through the screw
-//! `q = ρ − L + p·θ/2π` of MODELS.md §6b, or both with the better one kept by
+//! `q = ρ − L + p·θ/2π` of docs/models.md §6b, or both with the better one kept by
 //! cross-validation).
 
 use crate::lm::ResidualKind;
@@ -49,7 +49,7 @@ impl Default for CalibrationOptions {
 pub enum LegModel {
     /// `q = ρ − L`: offset and joint centres (7 unknowns).
     Classical,
-    /// `q = ρ − L + p·θ/2π` (MODELS.md §6b): also the screw lead and, where the data
+    /// `q = ρ − L + p·θ/2π` (docs/models.md §6b): also the screw lead and, where the data
     /// determine them, the joint axes' in-plane angles (8 or 10 unknowns).
     Twist,
     /// Both; keeps the twist model on a leg only where it predicts better.

@@ -1,7 +1,7 @@
 //! Residual statistics of a geometry on a measurement set (cross-validation on poses not
-//! used for calibration). Residuals are the explicit ones of SPEC.md,
+//! used for calibration). Residuals are the explicit ones of docs/formats.md,
 //! `‖R·B_i + t − A_i‖ − (q_i + L_i)`, in length units; with the geometry's strut twist
-//! (MODELS.md §6b) the model's reading minus the measured one ([`hexapod_model::Leg`]).
+//! (docs/models.md §6b) the model's reading minus the measured one ([`hexapod_model::Leg`]).
 
 use hexapod_model::Geometry;
 

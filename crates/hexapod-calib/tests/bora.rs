@@ -77,7 +77,7 @@ fn bora_classical_calibration_shows_the_rz_signature() {
     let nominal = symmetric_geometry(80.0, 50.0);
     let options = CalibrationOptions::default().model(LegModel::Classical);
     let cal = calibrate(&m, &nominal, &options).unwrap();
-    // MODELS §6b: fit 10.2–12.0 µm per leg (pose 2 left out on leg 6), cross-validated
+    // docs/models.md §6b: fit 10.2–12.0 µm per leg (pose 2 left out on leg 6), cross-validated
     // 12.8–16.0 µm. Here pose 2 is kept on leg 6, so only legs 1–5 compare.
     for leg in &cal.legs[..5] {
         assert!(

@@ -11,7 +11,7 @@
 //! Each mode found also seeds Newton from its mirror image (M·R·M, M·t + 2c·e_z − 2h·M·R·M·e_z),
 //! M = diag(1, 1, −1), about the mean base joint height c (h the mean platform joint height
 //! in the platform frame) — an exact mode again when base and platform joints are each
-//! coplanar (MODELS.md §5 for h = 0), a nearby start otherwise.
+//! coplanar (docs/models.md §5 for h = 0), a nearby start otherwise.
 //!
 //! This is a numerical search, not an algebraic elimination: a mode whose basin of
 //! attraction misses every start can in principle be missed. The tests compare it with

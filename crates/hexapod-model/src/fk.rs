@@ -1,6 +1,6 @@
-//! The direct geometric model (MODELS.md §5): given actuator readings q*, find the pose x
+//! The direct geometric model (docs/models.md §5): given actuator readings q*, find the pose x
 //! with q(x) = q*, q the reading of [`crate::Leg`] (ρ − L, plus the strut-twist correction
-//! of MODELS.md §6b when the geometry has it). Newton's method on SE(3): solve
+//! of docs/models.md §6b when the geometry has it). Newton's method on SE(3): solve
 //! J(x)·δ = −(q(x) − q*) for δ = [δv; δω] (J = ∂q/∂x of [`Geometry::jacobian`], twist
 //! included), then t ← t + α·δv and
 //! R ← exp([α·δω]×)·R, with α = 1 unless a backtracking line search on ‖ρ(x) − ρ*‖ has to

@@ -3,7 +3,7 @@
 //!
 //! # Convention
 //!
-//! Three rigid transforms, each given as a [`Pose`] (SPEC.md's convention):
+//! Three rigid transforms, each given as a [`Pose`] (docs/formats.md's convention):
 //!
 //! - P, the platform frame in the base frame (the pose of every other command);
 //! - U = `user_frame`, the user's fixed frame in the base frame (identity when absent);

@@ -1,9 +1,9 @@
-//! The hexapod geometry (SPEC.md, Files): six base joints A_i in the base frame, six
+//! The hexapod geometry (docs/formats.md): six base joints A_i in the base frame, six
 //! platform joints B_i in the platform frame, leg offsets L_i (ρ_i = q_i + L_i, q_i the
 //! actuator reading), an optional stroke on q_i, optional joint-angle limits (degrees;
 //! base joints from the base +z axis, platform joints from the platform −z axis) and the
 //! home pose (initial guess of the direct model and centre of the workspace), and
-//! optionally the strut twist through the screw of every leg (MODELS.md §6b, see
+//! optionally the strut twist through the screw of every leg (docs/models.md §6b, see
 //! [`crate::Leg`]): `screw_leads`, `base_axes`, `platform_axes`, all three or none.
 //! Optional vendor-controller settings: the user and object frames ([`crate::Frame`]),
 //! per-axis `travel` from home and a leg diameter for leg–leg clearance
@@ -247,7 +247,7 @@ impl Geometry {
     }
 
     /// The same geometry with (or without) the strut twist through the screw of every leg
-    /// (MODELS.md §6b). Axes are normalised; each must be finite and non-zero, and at home
+    /// (docs/models.md §6b). Axes are normalised; each must be finite and non-zero, and at home
     /// neither may be parallel to its leg (the spin would be undefined).
     pub fn with_twist(mut self, twist: Option<[ScrewTwist; 6]>) -> Result<Self, ModelError> {
         self.twist = match twist {
@@ -374,7 +374,7 @@ impl Geometry {
 
     /// Whether all base joints share one plane z = c and all platform joints lie in the
     /// platform plane z = 0 (to 1e-9 of the size): then every assembly mode has a mirror
-    /// image with the same leg lengths (MODELS.md §5). Returns c.
+    /// image with the same leg lengths (docs/models.md §5). Returns c.
     pub fn planar_base_height(&self) -> Option<f64> {
         let scale = self
             .base

@@ -1,4 +1,4 @@
-//! The RON file form of a geometry (SPEC.md, Files), both ways: every field as written
+//! The RON file form of a geometry (docs/formats.md), both ways: every field as written
 //! in a file, converted with every check of the builders of [`Geometry`].
 
 use nalgebra::Vector3;
@@ -10,7 +10,7 @@ use crate::leg::ScrewTwist;
 use crate::limits::Travel;
 use crate::pose::Pose;
 
-/// The RON file form of a geometry (SPEC.md, Files), before its checks:
+/// The RON file form of a geometry (docs/formats.md), before its checks:
 /// `Geometry::try_from(file)` validates it and returns the typed [`ModelError`] (whose
 /// [`ModelError::field_path`] names the field), where deserializing a [`Geometry`]
 /// directly can only report the error as text.

@@ -1,5 +1,5 @@
-//! The inverse geometric model (MODELS.md §5): ρ_i = ‖t + R·B_i − A_i‖, q_i = ρ_i − L_i
-//! (plus the strut-twist correction p_i·θ_i/2π of MODELS.md §6b when the geometry has it,
+//! The inverse geometric model (docs/models.md §5): ρ_i = ‖t + R·B_i − A_i‖, q_i = ρ_i − L_i
+//! (plus the strut-twist correction p_i·θ_i/2π of docs/models.md §6b when the geometry has it,
 //! see [`crate::Leg`]), with the joint angles and the limits of the pose (stroke, joint
 //! cones, travel, clearance: see [`Geometry::check`]).
 

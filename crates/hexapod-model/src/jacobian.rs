@@ -1,7 +1,7 @@
-//! The inverse kinematic Jacobian (MODELS.md §5): q̇ = J·[v; ω] with row
+//! The inverse kinematic Jacobian (docs/models.md §5): q̇ = J·[v; ω] with row
 //! J_i = [u_iᵀ, ((R·B_i) × u_i)ᵀ], u_i the unit leg vector, v the platform-origin velocity
 //! and ω the angular velocity, both in the base frame. With the strut-twist term
-//! (MODELS.md §6b) the rows are those of the full reading, [`crate::LegState::pose_row`].
+//! (docs/models.md §6b) the rows are those of the full reading, [`crate::LegState::pose_row`].
 //!
 //! Its columns mix units (length/length for v, length/radian for ω). The conditioning
 //! measures therefore use the scaled matrix J·diag(1, 1, 1, 1/r, 1/r, 1/r), r the

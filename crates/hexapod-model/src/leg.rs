@@ -1,5 +1,5 @@
 //! One leg's equation, in one place for the models and the calibration: the actuator
-//! reading of a leg at a pose, with the strut-twist (screw-lead) correction of MODELS.md
+//! reading of a leg at a pose, with the strut-twist (screw-lead) correction of docs/models.md
 //! §6b when the leg has one, and its derivatives.
 //!
 //! # Equation
@@ -37,7 +37,7 @@
 
 use nalgebra::{Isometry3, Matrix3, RowVector6, Vector3};
 
-/// The strut twist through the screw of one leg (MODELS.md §6b).
+/// The strut twist through the screw of one leg (docs/models.md §6b).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScrewTwist {
     /// Screw lead p: leg length per revolution of the nut on the screw, signed.
@@ -164,7 +164,7 @@ impl Leg {
     }
 
     /// Explicit residual `q_model − q` of a measured reading `q` at `pose`, length units
-    /// (`‖R·B + t − A‖ − (q + L)` without twist, SPEC.md).
+    /// (`‖R·B + t − A‖ − (q + L)` without twist, docs/formats.md).
     pub fn residual(&self, pose: &Isometry3<f64>, reading: f64) -> f64 {
         self.reading(pose) - reading
     }

@@ -1,15 +1,15 @@
 //! Gough–Stewart (6-UPS) hexapod micromanipulators: geometry, poses, the inverse and
-//! direct geometric models, the Jacobian and the workspace (MODELS.md §5 and §7); and
+//! direct geometric models, the Jacobian and the workspace (docs/models.md §5 and §7); and
 //! motion as vendor controllers do it: user and object frames ([`Frame`]), limits
 //! ([`Geometry::check`]), straight moves validated along their length and the reach along
 //! a direction ([`StraightMove`], [`Geometry::validate_move`], [`Geometry::reach`]),
 //! trapezoidal profiles ([`Trapezoid`]), statics and stiffness ([`Geometry::statics`]).
 //!
-//! Conventions (SPEC.md): a pose `(tx, ty, tz, rx, ry, rz)` places the platform frame in
+//! Conventions (docs/formats.md): a pose `(tx, ty, tz, rx, ry, rz)` places the platform frame in
 //! the base frame with R = Rz(rz)·Ry(ry)·Rx(rx), angles in degrees; a platform point B
 //! maps to R·B + t; leg i has length ρ_i = ‖R·B_i + t − A_i‖ = q_i + L_i, q_i the
 //! actuator reading. A geometry may also model the strut twist through the screw of each
-//! leg (MODELS.md §6b): q_i = ρ_i − L_i + p_i·θ_i/2π, see [`Leg`]. One length unit
+//! leg (docs/models.md §6b): q_i = ρ_i − L_i + p_i·θ_i/2π, see [`Leg`]. One length unit
 //! throughout (the fixtures use millimetres).
 //!
 //! ```

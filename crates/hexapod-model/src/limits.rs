@@ -7,7 +7,7 @@
 //!   platform joint angle acos(u_i·R·e_z) ≤ `platform_joint_max_angle` (u_i the unit leg
 //!   vector from A_i to the platform joint, base frame; the leg leaves the platform joint
 //!   along −u_i, i.e. at that angle from the platform −z axis);
-//! - **travel**: each coordinate of the platform pose P (base frame, SPEC.md's
+//! - **travel**: each coordinate of the platform pose P (base frame, docs/formats.md's
 //!   `tx, ty, tz, rx, ry, rz`) minus the same coordinate of home, angles wrapped to
 //!   (−180°, 180°], within `[min, max]`, as datasheets give it (BORA: ±20/±20/±10 mm,
 //!   ±10/±10/±15°): the machine's limits, whatever the user and object frames;
@@ -119,7 +119,7 @@ pub enum Subject {
     Legs(usize, usize),
 }
 
-/// One violated limit. Its serde form is SPEC.md's `{kind, leg | axis | legs, value,
+/// One violated limit. Its serde form is docs/formats.md's `{kind, leg | axis | legs, value,
 /// limit}` (`leg` 1-based, `axis` one of [`AXES`], `legs` a 1-based pair).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Violation {

@@ -1,6 +1,6 @@
 //! Platform poses `(tx, ty, tz, rx, ry, rz)`: the platform frame in the base frame, angles
 //! in degrees, R = Rz(rz)·Ry(ry)·Rx(rx) (fixed axes x, then y, then z), so that a platform
-//! point B maps to R·B + t (SPEC.md, Hexapod).
+//! point B maps to R·B + t (docs/formats.md).
 //!
 //! Angle extraction from a rotation matrix is defined everywhere, including at and near
 //! ry = ±90° (gimbal lock): ry = atan2(−r₂₀, √(r₀₀² + r₁₀²)) ∈ [−90°, 90°] is always well

@@ -4,7 +4,7 @@
 //! φ₀ + 60° + 120°k ∓ α_P on the platform circle of radius r_P at height z_P (platform
 //! frame). Each leg thus runs from one base pair to a neighbouring platform pair.
 //!
-//! The PI H-811 of MODELS.md §7 is φ₀ = 60°, α_A = 47.07°, α_P = 41.18°,
+//! The PI H-811 of docs/models.md §7 is φ₀ = 60°, α_A = 47.07°, α_P = 41.18°,
 //! r_A = 57.22 mm, r_P = 39.00 mm (see the tests).
 
 use nalgebra::Vector3;

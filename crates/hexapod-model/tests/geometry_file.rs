@@ -1,4 +1,4 @@
-//! The RON form of a geometry: the SPEC format in, the same format out, and every
+//! The RON form of a geometry: the docs/formats.md format in, the same format out, and every
 //! validation failure named with field and index.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 

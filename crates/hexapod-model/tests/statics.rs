@@ -56,7 +56,7 @@ fn fd_jacobian(g: &Geometry, frame: Frame, platform: &Isometry3<f64>) -> Matrix6
 
 #[test]
 fn centred_vertical_payload_at_home_gives_six_equal_forces() {
-    // Two exactly 3-fold symmetric layouts (the H-811 of MODELS §7 is symmetric only to
+    // Two exactly 3-fold symmetric layouts (the H-811 of docs/models.md §7 is symmetric only to
     // its 6 printed decimals).
     let other = SymmetricLayout {
         base_half_angle: 25.0,

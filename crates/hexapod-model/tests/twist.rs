@@ -1,4 +1,4 @@
-//! The strut twist through the screw (MODELS.md §6b) in the models: IK∘FK, the Jacobian of
+//! The strut twist through the screw (docs/models.md §6b) in the models: IK∘FK, the Jacobian of
 //! the corrected readings against finite differences, the closed form of a pure spin, the
 //! geometry file's three fields.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]

@@ -1,4 +1,4 @@
-//! The one error type of the application and its exit statuses (SPEC.md, Errors).
+//! The one error type of the application and its exit statuses (docs/formats.md).
 
 use std::fmt;
 

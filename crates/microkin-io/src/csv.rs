@@ -1,4 +1,4 @@
-//! CSV tables with a header row, matched by column name (SPEC.md, Files).
+//! CSV tables with a header row, matched by column name (docs/formats.md).
 //!
 //! ```
 //! use microkin_io::CsvTable;

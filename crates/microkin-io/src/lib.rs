@@ -1,5 +1,5 @@
 //! microkin's file formats, readable by any Rust program (and by the Python package) with
-//! the same checks and the same messages as the `microkin` command line (SPEC.md, Files):
+//! the same checks and the same messages as the `microkin` command line (docs/formats.md):
 //!
 //! - [`ron`]: RON configurations (with RON's `implicit_some`; unknown fields are rejected
 //!   by the target types). A syntax or type error, and any library error that names its

@@ -1,7 +1,7 @@
 //! microkin's reports and figures, shared by every front end (the `microkin` CLI and the
 //! Python package): a result's human-readable text ([`text::Report`], [`text::Table`],
 //! [`text::num`]) and its SVG figure ([`figure::Figure`], panels of 2-D axes in data units).
-//! Its JSON form is the result's `serde::Serialize` with the keys of SPEC.md.
+//! Its JSON form is the result's `serde::Serialize` with the keys of docs/formats.md.
 //!
 //! ```
 //! use microkin_report::figure::{Figure, Panel, Shape, colour};

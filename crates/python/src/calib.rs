@@ -1,4 +1,4 @@
-//! Per-leg kinematic calibration of a hexapod (hexapod-calib, MODELS.md §6, §6b) and the
+//! Per-leg kinematic calibration of a hexapod (hexapod-calib, docs/models.md §6, §6b) and the
 //! residuals of a geometry on measurements: `calibrate` and `validate`. Measurements are a
 //! CSV path (columns tx,ty,tz,rx,ry,rz,q1..q6, as the commands read them) or an (N, 12)
 //! array of the same columns; results are the dicts of `hexapod calibrate --json` and

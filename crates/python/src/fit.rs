@@ -1,4 +1,4 @@
-//! Circle and arc-chain fits to points (geometry-fit, MODELS.md §4) and the tube traced in
+//! Circle and arc-chain fits to points (geometry-fit, docs/models.md §4) and the tube traced in
 //! a camera image: `fit_circle`, `fit_arcs`, `fit_image`. Points come from a CSV file (a
 //! path) or an (N, 2) / (N, 3) array; the results are the dicts `microkin fit … --json`
 //! prints, computed by the command's own code (`microkin_app::reports`), and each

@@ -1,4 +1,4 @@
-//! `microkin.Hexapod`: a Gough–Stewart hexapod geometry (SPEC.md's RON file) and its
+//! `microkin.Hexapod`: a Gough–Stewart hexapod geometry (docs/formats.md's RON file) and its
 //! models from hexapod-model: the inverse model vectorised over (N, 6) poses
 //! ([`hexapod_model::Geometry::inverse`]), the direct model (Newton on SE(3), one reading
 //! or (N, 6) readings in parallel, or every assembly mode), the inverse Jacobian and the
@@ -55,7 +55,7 @@ pub(crate) struct Hexapod {
 
 #[pymethods]
 impl Hexapod {
-    /// The geometry in a RON file (SPEC.md: joints, leg offsets, strokes, home).
+    /// The geometry in a RON file (docs/formats.md: joints, leg offsets, strokes, home).
     #[staticmethod]
     fn from_ron(path: PathBuf) -> PyResult<Self> {
         inputs::hexapod_geometry(&path)

@@ -5,7 +5,7 @@
 //! message `microkin` prints (file, line, field), and a numerical failure raises
 //! `microkin.ConvergenceError` (a `RuntimeError`).
 //!
-//! Units and frames are the command line's (SPEC.md): SI units, rotations in radians, the
+//! Units and frames are the command line's (docs/formats.md): SI units, rotations in radians, the
 //! base frame's z along insertion; hexapod poses `tx, ty, tz` in mm and `rx, ry, rz` in
 //! degrees. The Python stubs (`python/microkin/__init__.pyi`) document each call.
 

@@ -29,7 +29,7 @@ pub(crate) struct Robot {
     actuation: Option<Actuation>,
 }
 
-/// The tube fields of SPEC.md, in order; `density` is optional.
+/// The tube fields of docs/formats.md, in order; `density` is optional.
 const TUBE_FIELDS: [&str; 8] = [
     "outer_diameter",
     "inner_diameter",
@@ -41,7 +41,7 @@ const TUBE_FIELDS: [&str; 8] = [
     "density",
 ];
 
-/// One tube from a dict with SPEC.md's field names.
+/// One tube from a dict with docs/formats.md's field names.
 fn tube_from_dict(index: usize, item: &Bound<'_, PyAny>) -> PyResult<Tube> {
     let dict = item
         .cast::<PyDict>()
@@ -181,7 +181,7 @@ impl Robot {
 
 #[pymethods]
 impl Robot {
-    /// A robot from tube dicts (SPEC.md's fields), with an optional actuation.
+    /// A robot from tube dicts (docs/formats.md's fields), with an optional actuation.
     #[new]
     #[pyo3(signature = (tubes, rotations=None, translations=None))]
     fn new(

@@ -27,7 +27,7 @@ use crate::progress::progress_bar;
 /// Arguments of `ctr design`.
 #[derive(Debug, Args)]
 pub(crate) struct DesignArgs {
-    /// RON design task (SPEC.md): tubes, stock, material, bounds, targets, obstacles.
+    /// RON design task (docs/formats.md): tubes, stock, material, bounds, targets, obstacles.
     pub(crate) file: PathBuf,
     /// Write the design as a robot file (RON), actuated as for the first target.
     #[arg(long)]

@@ -1,6 +1,6 @@
 //! `microkin ctr ik FILE.ron --target x,y,z [--direction dx,dy,dz] [--targets T.csv]`:
 //! inverse kinematics of a concentric-tube robot ([`ctr_mechanics::InverseKinematics`]):
-//! damped least squares within SPEC's translation constraints, seeded restarts, started
+//! damped least squares within docs/formats.md's translation constraints, seeded restarts, started
 //! from the file's actuation; with `--targets` every row of the CSV (columns x, y, z and
 //! optionally dx, dy, dz) in order, each warm-started from the previous solution. A target
 //! out of reach is not an error: the closest point found is reported with

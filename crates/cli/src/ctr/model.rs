@@ -1,5 +1,5 @@
 //! `--model` and the loaded model's `--tip-force`, `--tip-moment`, `--gravity` (base
-//! frame, SI; MODELS.md §3b), flattened into every `ctr` command that solves a shape.
+//! frame, SI; docs/models.md §3b), flattened into every `ctr` command that solves a shape.
 
 use clap::{Args, ValueEnum};
 use ctr_mechanics::ModelKind;

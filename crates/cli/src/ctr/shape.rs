@@ -1,5 +1,5 @@
 //! `microkin ctr shape FILE.ron`: the bending-only, the torsionally compliant or the
-//! externally loaded model of a concentric-tube robot (SPEC.md; MODELS.md §2–3b) —
+//! externally loaded model of a concentric-tube robot (docs/formats.md; docs/models.md §2–3b) —
 //! [`ctr_mechanics::solve_shape`] for the file's actuation, or a
 //! [`ctr_mechanics::BatchSolver`] over every row of `--actuations A.csv`.
 

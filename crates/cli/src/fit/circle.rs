@@ -12,7 +12,7 @@ use microkin_app::outputs::Outputs;
 use super::ScaleArgs;
 use crate::printer::{self, OutputArgs};
 
-/// The fitting methods of MODELS.md §4.
+/// The fitting methods of docs/models.md §4.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub(crate) enum MethodArg {
     Kasa,

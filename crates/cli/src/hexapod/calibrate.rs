@@ -1,6 +1,6 @@
 //! `microkin hexapod calibrate GEOM.ron MEAS.csv [--robust] [--model classical|twist|auto]
 //! [--residual explicit|implicit] [--out CAL.ron] [--svg F]`: per-leg kinematic calibration
-//! (hexapod-calib, MODELS.md §6, §6b) from measured poses and leg readings, with k-fold
+//! (hexapod-calib, docs/models.md §6, §6b) from measured poses and leg readings, with k-fold
 //! cross-validated RMS per model.
 
 use std::path::PathBuf;
@@ -30,7 +30,7 @@ pub(crate) enum ResidualArg {
 pub(crate) enum ModelArg {
     /// q = ρ − L (offset and joints).
     Classical,
-    /// q = ρ − L + p·θ/2π: also the screw lead and the joint axes (MODELS §6b).
+    /// q = ρ − L + p·θ/2π: also the screw lead and the joint axes (docs/models.md §6b).
     Twist,
     /// Both; keep the twist model on a leg where it predicts held-out poses better.
     Auto,

@@ -5,7 +5,7 @@
 //! anatomical constraints", TRO 2015, who searched curvature, curved length and base
 //! location with MATLAB's `fminsearchbnd`).
 //!
-//! - [`task`](TaskFile): the task (SPEC.md's design task file) and its validation, every
+//! - [`task`](TaskFile): the task (docs/formats.md's design task file) and its validation, every
 //!   error naming its field's path ([`TaskError`]).
 //! - Constraints: nesting and strain ([`nesting_margin`], [`strain_margin`],
 //!   κ ≤ [`strain_curvature_limit`] = 2ε/(OD(1−ε))); snap-free over every rotation and
@@ -22,7 +22,7 @@
 //! [`design`] runs the search and the verification in one call.
 //!
 //! Units SI (m, rad, 1/m, Pa); base frame at the front plate, z along insertion
-//! (SPEC.md). Tubes outermost first.
+//! (docs/formats.md). Tubes outermost first.
 //!
 //! ```no_run
 //! use ctr_mechanics::design::{DesignOptions, DesignTask, TaskFile, design};

@@ -1,4 +1,4 @@
-//! The design task (SPEC.md, "CTR design task"): the file form ([`TaskFile`], SI units)
+//! The design task (docs/formats.md, "CTR design task"): the file form ([`TaskFile`], SI units)
 //! and its validated form ([`DesignTask`]). Every validation error names the offending
 //! field by its path in the file (`targets[1].tolerance`, `bounds.curvature`), so that a
 //! front end can point at its line ([`TaskError::field_path`]).
@@ -63,7 +63,7 @@ pub struct TargetFile {
     pub angle_tolerance: Option<f64>,
 }
 
-/// A design task file (SPEC.md). Obstacles are paths relative to the file, read by the
+/// A design task file (docs/formats.md). Obstacles are paths relative to the file, read by the
 /// caller.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

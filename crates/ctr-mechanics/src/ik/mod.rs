@@ -9,7 +9,7 @@
 //! the actuation columns of [`crate::loaded_jacobian`] (central differences of
 //! warm-started solves, without its error estimate), with the direction rows
 //! ∂t = ω × t. Translations move in the box coordinates of [`TranslationBox`] and every
-//! trial point is clamped into the box, so each iterate satisfies SPEC's constraints
+//! trial point is clamped into the box, so each iterate satisfies docs/formats.md's constraints
 //! (β ≤ 0, bases and tips in order, every tube reaching the plate). For the torsion
 //! model a box coordinate at a bound that the gradient pushes through is held there for
 //! the step (an active set), so the clamp does not spoil the other coordinates' step

@@ -1,5 +1,5 @@
-//! The JSON form of a design's verified result (SPEC.md, `ctr design`): each
-//! [`TargetResult`] and the [`Margins`] serialize with SPEC's keys, the [`SnapMethod`] as
+//! The JSON form of a design's verified result (docs/formats.md, `ctr design`): each
+//! [`TargetResult`] and the [`Margins`] serialize with the keys of docs/formats.md, the [`SnapMethod`] as
 //! its snake-case name, and [`DesignReport::configuration`] is the design as a robot file
 //! (`tubes`, `rotations`, `translations`), actuated as for the first target. Units SI (m,
 //! rad), base frame; a margin that does not apply is `null`.

@@ -1,8 +1,8 @@
-//! The JSON form of the results (SPEC.md: `ctr shape` with its batch rows, `ctr ik`,
+//! The JSON form of the results (docs/formats.md: `ctr shape` with its batch rows, `ctr ik`,
 //! `ctr stability`, `ctr jacobian`, `ctr workspace`, and the clearance of every `ctr`
 //! command): [`Shape`], [`BatchResult`], [`IkTarget`], [`IkSolution`],
 //! [`StabilityAnalysis`], [`ModelJacobian`], [`WorkspaceSummary`] and [`Clearance`]
-//! serialize with SPEC's keys, so that the command line, the Python
+//! serialize with the keys of docs/formats.md, so that the command line, the Python
 //! package and any other serde user print the same objects.
 //!
 //! Frames are [`ctr_kinematics::Frame`]s (`{ position, rotation }`); vectors and points
@@ -68,7 +68,7 @@ impl Serialize for EquilibriumSummary {
     }
 }
 
-/// The load as SPEC echoes it: tip force, tip moment and gravity.
+/// The load as docs/formats.md echoes it: tip force, tip moment and gravity.
 impl Serialize for Load {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut s = serializer.serialize_struct("Load", 3)?;

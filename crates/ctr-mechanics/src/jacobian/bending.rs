@@ -6,7 +6,7 @@
 //! precurvature (per 1/m).
 //!
 //! Section j is the exponential of the body twist ξ_j = (v, ω) = (e_z, u_j) over its length
-//! ℓ_j, u_j = (−κ_y, κ_x, 0) its curvature vector (MODELS.md §2), so the tip is
+//! ℓ_j, u_j = (−κ_y, κ_x, 0) its curvature vector (docs/models.md §2), so the tip is
 //! T = Π_j exp(ℓ_j ξ̂_j) with F_j the frame at the section's start. With spatial twists
 //! (v_s, ω), the tip position moves by δp = v_s + ω × p_tip.
 //!

@@ -1,5 +1,5 @@
 //! The tip-pose Jacobian of the torsionally compliant model, by the implicit function
-//! theorem on the tip-angle form (MODELS.md §3) with variational equations.
+//! theorem on the tip-angle form (docs/models.md §3) with variational equations.
 //!
 //! An equilibrium is a root ψ_L of α(ψ_L; β, κ) = α_commanded, and the tip pose is
 //! T(ψ_L; β, κ). One initial-value problem from the distal end to the plate integrates the

@@ -2,7 +2,7 @@
 //! ([`Options`]), and what the capabilities built on them share: the equilibrium a model
 //! returns at one actuation, warm starts from a nearby one, and the backbone it samples.
 //!
-//! - [`ModelKind::Bending`]: torsionally rigid tubes (MODELS.md §2), each section a circular
+//! - [`ModelKind::Bending`]: torsionally rigid tubes (docs/models.md §2), each section a circular
 //!   arc ([`crate::BendingShape`]); one equilibrium, no stability measure.
 //! - [`ModelKind::Torsion`]: torsionally compliant tubes in free space (§3), the stable
 //!   equilibrium of least elastic energy found by the multi-start search

@@ -7,7 +7,7 @@
 //! Section curvature. For the bending-only model each section is an arc of its constant
 //! curvature ([`crate::Sections`]). For the twisting models the curvature varies along a
 //! section; a section reports the curvature at its start, from the tube angles ψ_i and the
-//! internal moment m there (backbone frame, zero without load; MODELS.md §3b, §3 at m = 0):
+//! internal moment m there (backbone frame, zero without load; docs/models.md §3b, §3 at m = 0):
 //!
 //! ```text
 //! u_xy = (1/K) [ (Rᵀm)_xy + Σ_curved k_i κ_i (−sin ψ_i, cos ψ_i) ],
@@ -65,7 +65,7 @@ pub struct EquilibriumSummary {
     pub twist: Vec<f64>,
     /// ψ_i(ℓ_i): each tube's angle at its tip in the Bishop frame (rad).
     pub tip_angles: Vec<f64>,
-    /// S (> 0: stable; MODELS.md §3).
+    /// S (> 0: stable; docs/models.md §3).
     pub stability: f64,
     /// Elastic (torsion) or potential (loaded) energy (J).
     pub energy: f64,

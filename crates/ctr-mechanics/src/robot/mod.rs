@@ -233,7 +233,7 @@ impl Actuation {
     }
 }
 
-/// A configuration file: the tubes and one actuation at top level (SPEC.md's CTR format).
+/// A configuration file: the tubes and one actuation at top level (docs/formats.md's CTR format).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Configuration {

@@ -1,5 +1,5 @@
 //! Sections of constant tube content (`f_specific`, Webster, Romano & Cowan 2009, and
-//! MODELS.md §2).
+//! docs/models.md §2).
 //!
 //! Tube i spans [β_i, ℓ_i] with ℓ_i = β_i + L_i and is curved on [β_i + Ls_i, ℓ_i]. The
 //! section breakpoints along the exposed backbone are

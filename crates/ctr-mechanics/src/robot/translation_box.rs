@@ -1,7 +1,7 @@
 //! The feasible translations as a box: bounded steps of inverse kinematics, and the
 //! unit-cube map of the workspace sampler ([`crate::ActuationSpace`]).
 //!
-//! SPEC's constraints on the translations (tubes outermost first, lengths L_i): β_i ≤ 0;
+//! docs/formats.md's constraints on the translations (tubes outermost first, lengths L_i): β_i ≤ 0;
 //! an inner base never in front of its outer base, β_i ≤ β_{i−1}; an inner tip never
 //! behind its outer tip, β_i + L_i ≥ β_{i−1} + L_{i−1}; and (tube lengths) the outermost
 //! tip not behind the plate, β_0 ≥ −L_0, so every tube reaches the plate. In the

@@ -1,6 +1,6 @@
 //! Elastic stability (snapping) of concentric-tube robots (Gilbert, Hendrick & Webster,
 //! "Elastic stability of concentric tube robots: a stability measure and design test",
-//! TRO 2016; MODELS.md §3).
+//! TRO 2016; docs/models.md §3).
 //!
 //! Two tubes curved over an overlap L, θ = ψ₂ − ψ₁, obey θ'' = c·sin θ with
 //! c = κ₁κ₂ · k₁k₂/(k₁ + k₂) · (1/G₁J₁ + 1/G₂J₂) (one material: c = (1 + ν)κ₁κ₂), and

@@ -1,4 +1,4 @@
-//! A uniqueness certificate for the torsion model's equilibrium (MODELS.md §3): when it
+//! A uniqueness certificate for the torsion model's equilibrium (docs/models.md §3): when it
 //! holds, the equilibrium at an actuation is unique (over every winding of every tube),
 //! stable, and one Newton solve finds it; no multi-start search is needed.
 //!

@@ -1,5 +1,5 @@
 //! The torsionally compliant model in free space (Dupont, Lock, Itkowitz & Butler, TRO
-//! 2010; Rucker, Jones & Webster, TRO 2010; MODELS.md §3), solved in the tip-angle form of
+//! 2010; Rucker, Jones & Webster, TRO 2010; docs/models.md §3), solved in the tip-angle form of
 //! Gilbert, Hendrick & Webster (TRO 2016).
 //!
 //! ψ_i(s) is tube i's material angle in the Bishop frame and u_iz = ψ_i' its twist rate.

@@ -3,7 +3,7 @@
 //! its volume by voxel count.
 //!
 //! **Actuation space.** Rotations α_i = 2π·u_i ∈ [0, 2π). Translations: with L_i the tube
-//! lengths, SPEC's constraints (β_i ≤ 0, β_i ≤ β_{i−1}, β_i + L_i ≥ β_{i−1} + L_{i−1}) read,
+//! lengths, docs/formats.md's constraints (β_i ≤ 0, β_i ≤ β_{i−1}, β_i + L_i ≥ β_{i−1} + L_{i−1}) read,
 //! in terms of the tips t_i = β_i + L_i, as 0 ≤ t_i − t_{i−1} ≤ L_i − L_{i−1} (and t_0 ≤ L_0).
 //! Restricting the outer tube to 0 ≤ t_0 ≤ L_0 (its tip between the plate and full
 //! extension; further back it is hidden and only pushes the others), the feasible set is

@@ -1,7 +1,7 @@
 //! What a workspace run samples ([`WorkspaceSampling`]): the point sequence, which
 //! coordinates are held at a given actuation, and the backbone resolution of the clearance —
 //! turned into the [`Workspace`] of a robot in one call. Rotations in rad, translations in
-//! m, SPEC.md's actuation space (module docs of [`Workspace`]).
+//! m, docs/formats.md's actuation space (module docs of [`Workspace`]).
 
 use crate::{
     Actuation, ActuationSpace, MechanicsError, ModelKind, Obstacles, Options, PointSequence, Robot,

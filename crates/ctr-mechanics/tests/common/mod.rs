@@ -67,7 +67,7 @@ pub fn random_three(rng: &mut Rng) -> (Robot, Actuation) {
     }
 }
 
-/// SPEC.md's two-tube example.
+/// docs/formats.md's two-tube example.
 pub fn spec_two_tube() -> (Robot, Actuation) {
     let mut a = tube(1.07e-3, 0.77e-3, 0.10, 0.064, 14.4);
     let mut b = tube(0.65e-3, 0.42e-3, 0.15, 0.05, 11.02);

@@ -4,7 +4,7 @@
 use hexapod_model::{Geometry, Pose, Stroke};
 use nalgebra::Vector3;
 
-/// PI H-811.I2 of MODELS.md §7 with home at tz = 0 (base joints at z = −88.326097).
+/// PI H-811.I2 of docs/models.md §7 with home at tz = 0 (base joints at z = −88.326097).
 pub fn h811() -> Geometry {
     let a = [
         (55.773843, 12.801635),

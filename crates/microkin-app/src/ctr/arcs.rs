@@ -1,4 +1,4 @@
-//! `ctr arcs`: the arc list file and the arc-parameter model of SPEC.md. Bending directions in
+//! `ctr arcs`: the arc list file and the arc-parameter model of docs/formats.md. Bending directions in
 //! the file are relative to the previous arc's end frame. The backbone is sampled at
 //! `--samples` points per arc with twist-free frames; `--mesh` sweeps a rod of `--radius`
 //! (a bare arc list has no tube sizes; default 0.5 mm) along those frames.

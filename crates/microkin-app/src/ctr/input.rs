@@ -1,5 +1,5 @@
 //! What the `ctr` commands read: the robot file, the model (`--model` and the loaded
-//! model's `--tip-force`, `--tip-moment`, `--gravity`: base frame, SI; MODELS.md §3b),
+//! model's `--tip-force`, `--tip-moment`, `--gravity`: base frame, SI; docs/models.md §3b),
 //! obstacle meshes and inverse-kinematics targets (`--target`, `--direction`, `--targets`);
 //! and the one mapping of the library's errors to failures — bad input (exit 2) names the
 //! file's line or the flag, anything else is a numerical failure (exit 1) that says what

@@ -1,6 +1,6 @@
 //! `hexapod calibrate` and `validate`: the measurement CSV and per-leg kinematic calibration
-//! (hexapod-calib, MODELS.md §6, §6b) from measured poses and leg readings, with k-fold
-//! cross-validated RMS per model. Residuals are the explicit ones of SPEC.md,
+//! (hexapod-calib, docs/models.md §6, §6b) from measured poses and leg readings, with k-fold
+//! cross-validated RMS per model. Residuals are the explicit ones of docs/formats.md,
 //! `‖R·B_i + t − A_i‖ − (q_i + L_i)` (with the twist term, model reading minus measured),
 //! in the geometry's length unit.
 

@@ -1,4 +1,4 @@
-//! Inputs shared by the hexapod commands: the geometry RON file (SPEC.md, Files) read
+//! Inputs shared by the hexapod commands: the geometry RON file (docs/formats.md) read
 //! with every check of `hexapod_model::Geometry` and written back in the same format,
 //! the pose and leg-reading options, CSV columns and loads.
 

@@ -1,6 +1,6 @@
 //! What `ctr design` prints and draws: the verified design
 //! ([`ctr_mechanics::design::DesignReport`], whose targets and margins serialize with
-//! SPEC's keys) as JSON or tables, the per-target actuations as CSV, and an SVG of every
+//! the keys of docs/formats.md) as JSON or tables, the per-target actuations as CSV, and an SVG of every
 //! target's shape with the obstacles.
 
 use std::fmt::Write as _;

@@ -1,5 +1,5 @@
 //! What `ctr ik` prints: the target and the library's [`ctr_mechanics::IkSolution`]
-//! (SPEC's keys) for one target (`--target`), or one row per target along a path
+//! (the keys of docs/formats.md) for one target (`--target`), or one row per target along a path
 //! (`--targets`).
 
 use ctr_kinematics::Frame;

@@ -1,5 +1,5 @@
 //! What `ctr jacobian` prints: the model and the library's
-//! [`ctr_mechanics::ModelJacobian`] (SPEC's keys): the tip-pose Jacobian (rows tip x, y, z
+//! [`ctr_mechanics::ModelJacobian`] (the keys of docs/formats.md): the tip-pose Jacobian (rows tip x, y, z
 //! in m, then the base-frame rotation rate ω; columns α per rad, then β per m), the
 //! precurvature Jacobian (per 1/m) and the unit-scaled singular values.
 

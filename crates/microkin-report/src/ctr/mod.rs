@@ -1,6 +1,6 @@
 //! The reports and figures of the concentric-tube robot commands (`microkin ctr …`): each
 //! wraps a library result of [`ctr_kinematics`] or [`ctr_mechanics`] with what a person
-//! reads ([`crate::text::Report::human`]), its JSON form (serde, SPEC.md's keys, mostly the
+//! reads ([`crate::text::Report::human`]), its JSON form (serde, the keys of docs/formats.md, mostly the
 //! library type's own) and its SVG figure (three orthographic views of the backbone in
 //! millimetres, [`views`]).
 //!

@@ -1,5 +1,5 @@
 //! What `ctr shape` prints and draws: for one actuation the library's
-//! [`ctr_mechanics::Shape`] (which serializes with SPEC's keys) and its clearance, as JSON,
+//! [`ctr_mechanics::Shape`] (which serializes with the keys of docs/formats.md) and its clearance, as JSON,
 //! as tables and in three orthographic views; for a batch of actuations
 //! ([`ctr_mechanics::BatchSolver`]) one row per actuation.
 

@@ -1,5 +1,5 @@
 //! What `ctr stability` prints and draws: the library's
-//! [`ctr_mechanics::StabilityAnalysis`] (SPEC's keys) as a table of overlapping pairs, the
+//! [`ctr_mechanics::StabilityAnalysis`] (the keys of docs/formats.md) as a table of overlapping pairs, the
 //! S-curve of a two-tube robot as an SVG plot (unstable branch dashed) and as CSV.
 
 use std::f64::consts::PI;

@@ -1,5 +1,5 @@
 //! What `ctr workspace` prints and draws: how it sampled and the library's
-//! [`ctr_mechanics::WorkspaceSummary`] (SPEC's keys) as JSON and tables, and the tip cloud
+//! [`ctr_mechanics::WorkspaceSummary`] (the keys of docs/formats.md) as JSON and tables, and the tip cloud
 //! in three views coloured by insertion depth.
 
 use ctr_mechanics::{ModelKind, RuleCounts, Sequence, TipSample, WorkspaceSummary};

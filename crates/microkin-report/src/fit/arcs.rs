@@ -24,7 +24,7 @@ struct SectionReport {
     start_std: Option<f64>,
 }
 
-/// What `fit arcs` prints (SPEC.md's keys).
+/// What `fit arcs` prints (the keys of docs/formats.md).
 #[derive(Debug, Serialize)]
 pub struct ArcsReport {
     points: usize,

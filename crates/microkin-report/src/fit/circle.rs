@@ -15,7 +15,7 @@ struct LineReport {
     direction: Vec<f64>,
 }
 
-/// What `fit circle` prints (SPEC.md's keys), in the input's coordinates.
+/// What `fit circle` prints (the keys of docs/formats.md), in the input's coordinates.
 #[derive(Debug, Serialize)]
 pub struct CircleReport {
     method: &'static str,

@@ -1,5 +1,5 @@
 //! The fit commands' reports and figures (`microkin fit circle`, `fit arcs`, `fit image`),
-//! built from the results of `geometry-fit`: each report is the JSON of SPEC.md (serde)
+//! built from the results of `geometry-fit`: each report is the JSON of docs/formats.md (serde)
 //! and a text for people ([`Report`](crate::text::Report)); each figure an SVG.
 //!
 //! ```

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::text::{Report, Table, num};
 
-/// One leg's calibration in SPEC.md's keys.
+/// One leg's calibration in the keys of docs/formats.md.
 #[derive(Debug, Clone, Serialize)]
 pub struct LegCalibrationReport {
     /// Leg number, 1-based.

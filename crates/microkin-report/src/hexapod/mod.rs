@@ -1,9 +1,9 @@
 //! The hexapod commands' reports (`microkin hexapod …`, the Python `Hexapod`): each a
-//! serde struct with SPEC.md's JSON keys, built from a `hexapod-model` or `hexapod-calib`
+//! serde struct with the JSON keys of docs/formats.md, built from a `hexapod-model` or `hexapod-calib`
 //! result, with its human text ([`crate::text::Report`]); and the figures (workspace
 //! slices, trajectories, calibration residuals). Poses are `tx, ty, tz` (length units)
 //! and `rx, ry, rz` (degrees, R = Rz·Ry·Rx); limits are [`hexapod_model::Violation`]s,
-//! whose serde form is SPEC's `{kind, leg | axis | legs, value, limit}`.
+//! whose serde form is docs/formats.md's `{kind, leg | axis | legs, value, limit}`.
 //!
 //! ```
 //! use hexapod_model::{Pose, SymmetricLayout};

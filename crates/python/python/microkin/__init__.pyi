@@ -1,6 +1,6 @@
 """microkin: micro-robot models from Python, on NumPy arrays.
 
-Conventions (the command line's, SPEC.md):
+Conventions (the command line's, docs/formats.md):
 
 * Concentric-tube robots: SI units (m, rad, N, N·m, Pa, kg/m³). Tubes are listed outermost
   first. Arc length s = 0 at the front plate; the base frame's z axis points along
@@ -134,7 +134,7 @@ class Robot:
         rotations: Optional[ArrayLike] = None,
         translations: Optional[ArrayLike] = None,
     ) -> None:
-        """A robot from tube dicts with SPEC.md's fields: ``outer_diameter``,
+        """A robot from tube dicts with docs/formats.md's fields: ``outer_diameter``,
         ``inner_diameter`` (m), ``youngs_modulus`` (Pa), ``poisson_ratio``,
         ``straight_length``, ``curved_length`` (m), ``curvature`` (1/m) and optionally
         ``density`` (kg/m³, for gravity). ``rotations`` (rad) and ``translations`` (m, ≤ 0)
@@ -281,7 +281,7 @@ def calibrate(
     model: Literal["classical", "twist", "auto"] = "auto",
     residual: Literal["explicit", "implicit"] = "explicit",
 ) -> Tuple[dict[str, Any], Hexapod]:
-    """Per-leg kinematic calibration (``hexapod calibrate --json``, MODELS.md §6, §6b) from
+    """Per-leg kinematic calibration (``hexapod calibrate --json``, docs/models.md §6, §6b) from
     measured poses and leg readings: a CSV path (columns tx,ty,tz,rx,ry,rz,q1..q6) or an
     (N, 12) array of those columns. Returns the report (``legs``: per-leg offset, joints,
     RMS before and after, cross-validated RMS per model, outlier poses, parameter σ,
@@ -301,7 +301,7 @@ def fit_circle(
     scale: Optional[float] = None,
     flip_y: bool = False,
 ) -> dict[str, Any]:
-    """One circle (or a line) through points (``fit circle --json``, MODELS.md §4): a CSV
+    """One circle (or a line) through points (``fit circle --json``, docs/models.md §4): a CSV
     path (columns x, y and optionally z; ``scale`` and ``flip_y`` as ``--scale`` and
     ``--flip-y``) or an (N, 2) / (N, 3) array (3-D points are fitted in their SVD plane).
     ``center``, ``radius``, ``curvature`` and their σ, ``rms_residual``, ``angular_span``…

@@ -1,6 +1,6 @@
 //! The geometrically exact model of an externally loaded concentric-tube robot (Rucker,
 //! Jones & Webster, "A geometrically exact model for externally loaded concentric-tube
-//! continuum robots", IEEE TRO 2010; MODELS.md §3b), re-derived in the conventions of the
+//! continuum robots", IEEE TRO 2010; docs/models.md §3b), re-derived in the conventions of the
 //! torsion model ([`crate::TorsionModel`]).
 //!
 //! # Equations
@@ -8,7 +8,7 @@
 //! R(s) is the twist-free (Bishop) backbone frame in the base frame, ψ_i tube i's angle
 //! relative to it and u_iz = ψ_i' its twist rate. Tube i at angle ψ_i has the precurvature
 //! R_z(ψ_i)(0, κ_i, 0) in the backbone frame (at ψ = 0 it bends toward +x, as
-//! u = [−b_y, b_x, 0] of MODELS.md §3), so the bending moment in the backbone frame is
+//! u = [−b_y, b_x, 0] of docs/models.md §3), so the bending moment in the backbone frame is
 //! Σ k_i (u − R_z(ψ_i) u_i*) and, with n and m the internal force and moment in the base
 //! frame (SI: N, N·m):
 //!
@@ -19,7 +19,7 @@
 //! ```
 //!
 //! (the torsion equation is G_iJ_i ψ_i'' = ∂/∂ψ_i of tube i's bending energy
-//! ½ k_i |R_z(ψ_i)ᵀ u − u_i*|²). With no load m ≡ 0 and these are exactly MODELS.md §3:
+//! ½ k_i |R_z(ψ_i)ᵀ u − u_i*|²). With no load m ≡ 0 and these are exactly docs/models.md §3:
 //! u_x cos ψ_i + u_y sin ψ_i = (1/K) Σ_j k_jκ_j sin(ψ_i − ψ_j). The torsional moment
 //! obeys (Rᵀm)_z = Σ G_iJ_i u_iz identically along s (differentiate both sides), so the
 //! z-component of the tip moment is carried by the innermost tube, which always reaches
