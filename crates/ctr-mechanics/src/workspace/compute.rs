@@ -42,7 +42,7 @@ pub struct WorkspaceSummary {
     pub extent: Extent,
     /// [min, max] insertion depth over the cloud (m).
     pub depth: [f64; 2],
-    /// The voxel count (module docs of [`super`]).
+    /// The voxel count (module docs of `workspace`).
     pub volume: VoxelVolume,
     /// Whether the voxel edge was given (else [`default_voxel_size`]).
     pub voxel_size_given: bool,
@@ -136,7 +136,7 @@ impl Workspace<'_> {
     }
 
     /// How long [`Workspace::compute`] of `samples` samples would take on this machine:
-    /// the first [`PROBE_SAMPLES`] samples evaluated on one thread, scaled to `samples`
+    /// the first `PROBE_SAMPLES` (32) samples evaluated on one thread, scaled to `samples`
     /// over rayon's threads. The probe's own duration is part of the cost of asking.
     pub fn estimate(&self, samples: u64) -> Duration {
         let probe = PROBE_SAMPLES.min(samples).max(1);

@@ -1,6 +1,6 @@
 //! Concentric-tube robots: the robot file, the model and its load, obstacle meshes and
-//! inverse-kinematics targets ([`input`]), the arc list of `ctr arcs` ([`arcs`]) and the
-//! design task of `ctr design` ([`design`]).
+//! inverse-kinematics targets (`input`), the arc list of `ctr arcs` (`arcs`) and the
+//! design task of `ctr design` (`design`).
 
 mod arcs;
 mod design;

@@ -1,5 +1,5 @@
 //! Gough–Stewart hexapods: the geometry file, pose and leg options, CSV columns and loads
-//! ([`input`]), and the calibration measurements and per-leg calibration ([`calibrate`]).
+//! (`input`), and the calibration measurements and per-leg calibration (`calibrate`).
 
 mod calibrate;
 mod input;

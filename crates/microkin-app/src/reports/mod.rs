@@ -2,7 +2,7 @@
 //! in-memory inputs: what the Python package (`crates/python`) returns for `fit_circle`,
 //! `fit_arcs` and `fit_image`. Each function runs the code the
 //! command runs and returns the [`serde_json::Value`] the command prints with `--json`
-//! (numbers bit for bit), or the command's [`Rejection`].
+//! (numbers bit for bit), or the command's [`Rejection`](crate::inputs::Rejection).
 
 mod fit;
 
