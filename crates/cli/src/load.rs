@@ -160,16 +160,51 @@ pub(crate) fn image(path: &Path) -> Result<image::RgbImage, Failure> {
     image_from_bytes(&path.display().to_string(), &bytes)
 }
 
-/// Decodes image `bytes` from the file called `name` as 8-bit RGB; at least 8×8 pixels.
+/// Most working memory an image may need to be measured (bytes): with the decoder's and
+/// the process's own, well inside a 4 GiB address space.
+const IMAGE_MEMORY: u64 = 2_000_000_000;
+
+/// Decodes image `bytes` from the file called `name` as 8-bit RGB; at least 8×8 pixels,
+/// and no more than measuring it in [`IMAGE_MEMORY`] allows (from the header's
+/// dimensions, before anything is decoded).
 pub(crate) fn image_from_bytes(name: &str, bytes: &[u8]) -> Result<image::RgbImage, Failure> {
-    let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|err| Failure::input(format!("{name}: cannot read the image: {err}")))?;
-    if reader.format().is_none() {
+    let open = || {
+        let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|err| Failure::input(format!("{name}: cannot read the image: {err}")))?;
+        if reader.format().is_none() {
+            return Err(Failure::input(format!(
+                "{name}: not a PNG, JPEG or BMP image (unrecognised content)"
+            )));
+        }
+        Ok(reader)
+    };
+    let (width, height) = open()?.into_dimensions().map_err(|err| {
+        Failure::input(format!(
+            "{name}: cannot decode the image ({err}); expected PNG, JPEG or BMP"
+        ))
+    })?;
+    let (w, h) = (u64::from(width), u64::from(height));
+    let needed = geometry_fit::tube_working_memory(w, h);
+    if needed > IMAGE_MEMORY {
+        let most = IMAGE_MEMORY / geometry_fit::BYTES_PER_PIXEL;
         return Err(Failure::input(format!(
-            "{name}: not a PNG, JPEG or BMP image (unrecognised content)"
+            "{name}: the image is {width}×{height} pixels ({:.1} Mpx); measuring it would \
+             need about {:.1} GB of memory, more than the {:.1} GB allowed ({:.1} Mpx, e.g. \
+             {side}×{side}); downscale or crop the image",
+            (w * h) as f64 / 1e6,
+            needed as f64 / 1e9,
+            IMAGE_MEMORY as f64 / 1e9,
+            most as f64 / 1e6,
+            side = (most as f64).sqrt().floor()
         )));
     }
+    let mut reader = open()?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(width);
+    limits.max_image_height = Some(height);
+    limits.max_alloc = Some(IMAGE_MEMORY);
+    reader.limits(limits);
     let decoded = reader.decode().map_err(|err| {
         Failure::input(format!(
             "{name}: cannot decode the image ({err}); expected PNG, JPEG or BMP"

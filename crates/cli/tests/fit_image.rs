@@ -467,3 +467,37 @@ fn real_images_sections_are_trusted_and_the_tip_agrees_across_the_five() {
         );
     }
 }
+
+/// With and without clicks, the tip section's curvature of each real image agrees within
+/// the two measurements' combined σ (for every `--break-at`), in pixels as the course
+/// reports it.
+#[test]
+fn real_images_tip_curvature_agrees_with_and_without_clicks() {
+    for &(file, from, to) in &REAL {
+        let Some(path) = shared_data(&format!("tube-images/{file}")) else {
+            eprintln!("skipped: ../shared/data/tube-images/{file} absent");
+            return;
+        };
+        let path = path.to_str().unwrap().to_owned();
+        for break_at in ["both", "curvature", "junctions"] {
+            let env = TestEnv::new();
+            let base = ["fit", "image", &path, "--break-at", break_at, "--json"];
+            let tip = |extra: &[&str]| {
+                let mut args = base.to_vec();
+                args.extend_from_slice(extra);
+                let json = env.run(&args).json();
+                let sections = json["sections"].as_array().unwrap().clone();
+                let last = &sections[sections.len() - 1];
+                (f(last, "curvature"), f(last, "curvature_std"))
+            };
+            let (auto, auto_std) = tip(&[]);
+            let (clicked, clicked_std) = tip(&["--from", from, "--to", to]);
+            let combined = auto_std.hypot(clicked_std);
+            assert!(
+                (auto - clicked).abs() <= combined,
+                "{file} --break-at {break_at}: κ {auto} ± {auto_std} automatically, \
+                 {clicked} ± {clicked_std} with clicks"
+            );
+        }
+    }
+}

@@ -22,6 +22,22 @@ pub enum FitError {
         /// 0-based index of the point.
         index: usize,
     },
+    /// Fewer distinct locations among the points than the model has parameters (points
+    /// closer than [`crate::DISTINCT`] of the points' RMS spread count as one).
+    TooFewDistinct {
+        /// Distinct locations found (counting stops at `needed`).
+        found: usize,
+        /// Distinct locations needed.
+        needed: usize,
+    },
+    /// The points are not in order along the curve: point `index` (0-based) lies `behind`
+    /// (the points' unit) before a point that precedes it.
+    Unordered {
+        /// 0-based index of the point.
+        index: usize,
+        /// How far behind (along the fitted curve).
+        behind: f64,
+    },
     /// The points do not determine the model (all equal, or too few distinct points).
     Degenerate {
         /// What is degenerate.
@@ -130,6 +146,8 @@ impl FitError {
     pub fn is_bad_input(&self) -> bool {
         match self {
             Self::TooFewPoints { .. }
+            | Self::TooFewDistinct { .. }
+            | Self::Unordered { .. }
             | Self::NonFinite { .. }
             | Self::Degenerate { .. }
             | Self::InvalidOption { .. }
@@ -154,6 +172,17 @@ impl fmt::Display for FitError {
             Self::TooFewPoints { found, needed } => {
                 write!(f, "{found} points given, at least {needed} needed")
             }
+            Self::TooFewDistinct { found, needed } => write!(
+                f,
+                "the points lie at only {found} distinct places, at least {needed} needed \
+                 (points closer than 1e-9 of the points' spread count as one)"
+            ),
+            Self::Unordered { index, behind } => write!(
+                f,
+                "the points are not in order along the curve: point {index} (0-based) lies \
+                 {behind:.3e} behind an earlier point; give the points in order from one end \
+                 of the curve to the other"
+            ),
             Self::NonFinite { index } => {
                 write!(
                     f,
@@ -223,8 +252,8 @@ impl fmt::Display for FitError {
             ),
             Self::NoTubeFound { chains, longest } => write!(
                 f,
-                "no long curved ridge found ({chains} ridge pieces, the longest {longest:.0} px); \
-                 give the end points with --from and --to"
+                "no tube found: no long, clear, curved ridge ({chains} ridge pieces, the longest \
+                 {longest:.0} px); give the end points with --from and --to"
             ),
             Self::NoGrid { lines } => write!(
                 f,

@@ -117,7 +117,14 @@ impl CircleFit {
 pub fn fit_circle(points: &[Point2<f64>], method: Method) -> Result<CircleFit, FitError> {
     let frame = Frame::of(points, 3)?;
     let (local, iterations) = fit_local(points, &frame, method)?;
-    Ok(summarise(points, &frame, &local, method, iterations))
+    let fit = summarise(points, &frame, &local, method, iterations);
+    if fit.points > 3 && fit.std.is_none() {
+        return Err(FitError::Degenerate {
+            reason: "the points do not determine the curve to first order \
+                     (the Jacobian is rank-deficient)",
+        });
+    }
+    Ok(fit)
 }
 
 /// The fit in the local frame.
@@ -180,8 +187,9 @@ pub(crate) fn summarise(
     };
     let stats = geometric::statistics(points, frame, &local);
     let center = curve.center();
+    // σ in local units, then scaled: lengths × scale, curvature ÷ scale
     let std = stats.covariance.and_then(|cov| {
-        let curvature = cov[(0, 0)].max(0.0).sqrt();
+        let curvature = cov[(0, 0)].max(0.0).sqrt() / frame.scale;
         if curve.curvature == 0.0 {
             return Some(Uncertainty {
                 curvature,
@@ -189,17 +197,18 @@ pub(crate) fn summarise(
                 radius: None,
             });
         }
-        let k = curve.curvature;
-        let (t, n) = (curve.tangent(), curve.normal());
+        let k = local.curvature;
+        let (t, n) = (local.tangent(), local.normal());
         // ∂(c, R)/∂(κ, θ, s) at s = 0: c = p + n/κ, R = 1/|κ|.
         let dc = Matrix2x3::from_columns(&[-n / (k * k), -t / k, n]);
         let dr = Vector3::new(-k.signum() / (k * k), 0.0, 0.0);
         let cov_c = dc * cov * dc.transpose();
         let var_r = (dr.transpose() * cov * dr).x;
+        let length = |var: f64| var.max(0.0).sqrt() * frame.scale;
         let u = Uncertainty {
             curvature,
-            center: Some([cov_c[(0, 0)].max(0.0).sqrt(), cov_c[(1, 1)].max(0.0).sqrt()]),
-            radius: Some(var_r.max(0.0).sqrt()),
+            center: Some([length(cov_c[(0, 0)]), length(cov_c[(1, 1)])]),
+            radius: Some(length(var_r)),
         };
         let finite = u.radius.is_some_and(f64::is_finite)
             && u.center.is_some_and(|c| c.iter().all(|v| v.is_finite()));

@@ -5,6 +5,10 @@ use nalgebra::{Point2, Vector2};
 
 use crate::FitError;
 
+/// Points closer than this fraction of the points' RMS spread are the same location: more
+/// than the rounding of any coordinate, less than any measurement's resolution.
+pub const DISTINCT: f64 = 1e-9;
+
 /// Centroid and RMS spread of a point set.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Frame {
@@ -43,10 +47,10 @@ impl Frame {
                 reason: "the coordinates are too large to fit (their spread overflows)",
             });
         }
-        // Equal points: the centroid's own rounding (a few ulps of the coordinates) is all
-        // the spread there is, and a "circle" through it would be rounding noise.
-        let magnitude = lo.abs().sup(&hi.abs()).max();
-        if largest <= 0.0 || hi == lo || largest <= 16.0 * f64::EPSILON * magnitude {
+        // Equal points: tested on the coordinates themselves (centred, the test of a
+        // spread against the coordinates' magnitude would call distinct points far from
+        // the origin equal).
+        if largest <= 0.0 || hi == lo {
             return Err(FitError::Degenerate {
                 reason: "all points are equal",
             });
@@ -58,11 +62,32 @@ impl Frame {
             .sum::<f64>()
             * inv_n;
         let scale = largest * spread.sqrt();
-        Ok(Self {
+        let frame = Self {
             origin,
             scale,
             inverse: 1.0 / scale,
-        })
+        };
+        let found = frame.distinct(points, needed);
+        if found < needed {
+            return Err(FitError::TooFewDistinct { found, needed });
+        }
+        Ok(frame)
+    }
+
+    /// The number of distinct locations among `points`, counting up to `most`: points
+    /// closer than [`DISTINCT`] of the RMS spread are one location. O(n · most).
+    fn distinct(&self, points: &[Point2<f64>], most: usize) -> usize {
+        let mut seen: Vec<Point2<f64>> = Vec::with_capacity(most);
+        for p in points {
+            let q = self.local(p);
+            if seen.iter().all(|s| (s - q).norm() > DISTINCT) {
+                seen.push(q);
+                if seen.len() >= most {
+                    break;
+                }
+            }
+        }
+        seen.len()
     }
 
     /// A point in local coordinates.

@@ -186,8 +186,9 @@ fn circle(reference: &Point2<f64>, p: &Vector3<f64>) -> Circle {
     }
 }
 
-/// Residual statistics of a local curve (local units) and the covariance of `(κ, θ, s)`
-/// in the caller's units, `s` the normal offset at the curve's anchor.
+/// Residual statistics of a local curve and the covariance of `(κ, θ, s)`, all in local
+/// units (the caller's are out of range at extreme scales: σ_κ² at 1e-200 overflows), `s`
+/// the normal offset at the curve's anchor.
 pub(crate) struct Statistics {
     pub(crate) rms: f64,
     pub(crate) max: f64,
@@ -213,11 +214,7 @@ pub(crate) fn statistics(points: &[Point2<f64>], frame: &Frame, local: &Circle) 
     let covariance = (points.len() > 3)
         .then(|| jtj.try_inverse())
         .flatten()
-        .map(|inverse| {
-            let sigma2 = rss / (points.len() - 3) as f64;
-            let d = Matrix3::from_diagonal(&Vector3::new(1.0 / frame.scale, 1.0, frame.scale));
-            d * inverse * d * sigma2
-        })
+        .map(|inverse| inverse * (rss / (points.len() - 3) as f64))
         .filter(|cov| cov.iter().all(|v| v.is_finite()));
     Statistics {
         rms: (rss / points.len() as f64).sqrt(),

@@ -55,6 +55,7 @@ pub use crate::circle::Circle;
 pub use crate::correlation::correlation_inflation;
 pub use crate::error::FitError;
 pub use crate::fit::{CircleFit, Method, Uncertainty, fit_circle};
+pub use crate::frame::DISTINCT;
 pub use crate::plane::{Plane, SpaceCircleFit, fit_circle_3d};
 pub use crate::points::{
     CircleRecipe, Points, PointsCircleFit, PointsSectionFit, fit_circle_points, fit_sections_points,

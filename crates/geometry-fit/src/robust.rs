@@ -8,7 +8,13 @@
 //! 3. A geometric fit on those points, then again on the points within `threshold · σ̂`
 //!    of it, `σ̂ = 1.4826 · median|δ|` (the MAD scale), until the set stops changing.
 //!
-//! Deterministic: the same points and options give the same answer.
+//!
+//! Every robust scale here and in [`crate::fit_sections`] is at least [`SCALE_FLOOR`] of
+//! the points' RMS spread (exact points leave residuals of rounding size, and a threshold
+//! on those would call most of them outliers), and no step drops half of the points or
+//! more ([`within`]): when a threshold would, the model, not the data, is wrong, and the
+//! previous inlier set stands. Deterministic: the same points and options give the same
+//! answer.
 
 use nalgebra::{Matrix3, Point2};
 
@@ -83,7 +89,7 @@ pub fn fit_circle_robust(
         .iter()
         .map(|p| best.0.signed_distance(&frame.local(p)).abs() * frame.scale)
         .collect();
-    let floor = 1e-12 * frame.scale;
+    let floor = SCALE_FLOOR * frame.scale;
     let sigma = (1.4826 * (1.0 + 5.0 / (n - 3) as f64) * best.1.sqrt() * frame.scale).max(floor);
     let mut inlier: Vec<bool> = residuals.iter().map(|r| *r <= 2.5 * sigma).collect();
     let mut selected = Vec::with_capacity(n);
@@ -100,20 +106,18 @@ pub fn fit_circle_robust(
         for (r, p) in residuals.iter_mut().zip(points) {
             *r = fit.curve.signed_distance(p).abs();
         }
-        let scale = (1.4826 * median(&residuals)).max(floor);
-        let next: Vec<bool> = residuals
-            .iter()
-            .map(|r| *r <= options.threshold * scale)
-            .collect();
-        if next == inlier || next.iter().filter(|k| **k).count() < 3 {
-            let outliers = (0..n).filter(|&i| !inlier[i]).collect();
-            return Ok(RobustFit {
-                fit,
-                outliers,
-                scale,
-            });
+        let scale = mad_scale(&residuals, floor);
+        match within(&residuals, options.threshold * scale) {
+            Some(next) if next != inlier => inlier = next,
+            _ => {
+                let outliers = (0..n).filter(|&i| !inlier[i]).collect();
+                return Ok(RobustFit {
+                    fit,
+                    outliers,
+                    scale,
+                });
+            }
         }
-        inlier = next;
     }
     Err(FitError::NotConverged {
         what: "robust circle fit (the inlier set kept changing)",
@@ -177,6 +181,22 @@ fn through(a: &Point2<f64>, b: &Point2<f64>, c: &Point2<f64>) -> Option<Circle> 
     };
     let coefficients = [minor(0), -minor(1), minor(2), -minor(3)];
     Circle::from_algebraic(coefficients, a)
+}
+
+/// The smallest robust scale, as a fraction of the points' RMS spread (see the module docs).
+pub(crate) const SCALE_FLOOR: f64 = 1e-9;
+
+/// The MAD scale `1.4826 · median |r|` of `residuals`, at least `floor`.
+pub(crate) fn mad_scale(residuals: &[f64], floor: f64) -> f64 {
+    let abs: Vec<f64> = residuals.iter().map(|r| r.abs()).collect();
+    (1.4826 * median(&abs)).max(floor)
+}
+
+/// Which residuals are within `limit`; `None` when that keeps half of them or fewer (a
+/// robust fit never drops most of the data).
+pub(crate) fn within(residuals: &[f64], limit: f64) -> Option<Vec<bool>> {
+    let keep: Vec<bool> = residuals.iter().map(|r| r.abs() <= limit).collect();
+    (2 * keep.iter().filter(|k| **k).count() > residuals.len()).then_some(keep)
 }
 
 /// The median of `values` (the mean of the two middle ones for an even count).

@@ -134,11 +134,14 @@ pub fn f64_of(v: &serde_json::Value) -> f64 {
     v.as_f64().expect("a JSON number")
 }
 
-/// `../shared/data/<name>` next to the project, when present (tests on real data skip
-/// when it is absent).
+/// `../shared/data/<name>` next to the project (or `data/<name>` in the folder
+/// `MICROKIN_SHARED` names, as for the course guide), when present (tests on real data
+/// skip when it is absent).
 pub fn shared_data(name: &str) -> Option<PathBuf> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data")
-        .join(name);
+    let shared = std::env::var_os("MICROKIN_SHARED").map_or_else(
+        || Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared"),
+        PathBuf::from,
+    );
+    let path = shared.join("data").join(name);
     path.exists().then_some(path)
 }

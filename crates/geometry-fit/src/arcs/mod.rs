@@ -32,6 +32,7 @@
 //! [`ArcsFit::bic`] here, `N ln(RSS/N) + m ln N`, counts every point as independent.
 
 mod chain;
+mod order;
 mod solve;
 mod split;
 mod start;
@@ -105,9 +106,14 @@ pub struct ArcsFit {
     pub bic: f64,
     /// Levenberg–Marquardt iterations.
     pub iterations: usize,
-    /// Covariance of (θ₀, s₀, κ₁, b₁, κ₂, …, b_{K−1}, κ_K) in the caller's units (rows and
-    /// columns of held breakpoints are zero); `None` when not determined.
+    /// Covariance of (θ₀, s₀, κ₁, b₁, κ₂, …, b_{K−1}, κ_K) in the conditioned unit: lengths
+    /// divided by [`ArcsFit::scale`], curvatures multiplied by it (so that it stays in range
+    /// at any scale of the points; rows and columns of held breakpoints are zero); `None`
+    /// when not determined.
     pub covariance: Option<DMatrix<f64>>,
+    /// The points' RMS distance from their centroid (the caller's unit): the length unit
+    /// of `covariance`.
+    pub scale: f64,
 }
 
 impl ArcsFit {
@@ -137,7 +143,7 @@ impl ArcsFit {
             return None;
         }
         let v = c[(a, a)] + c[(b, b)] - 2.0 * c[(a, b)];
-        (v.is_finite() && v >= 0.0).then(|| v.sqrt())
+        (v.is_finite() && v >= 0.0).then(|| v.sqrt() / self.scale)
     }
 
     /// Multiplies every standard deviation of the fit by `factor` (and the covariance by
@@ -290,12 +296,20 @@ pub fn fit_arcs_with(points: &[Point2<f64>], options: &ArcsOptions) -> Result<Ar
     let solution = solution.ok_or(FitError::Degenerate {
         reason: "no split of the points into sections has a circle fit",
     })?;
-    Ok(summarise(
+    let fit = summarise(
         &chain,
         &frame,
         &solution,
         &free,
         &options.fixed_breaks,
         &fixed,
-    ))
+    );
+    order::check_order(&fit, points)?;
+    if fit.covariance.is_none() {
+        return Err(FitError::Degenerate {
+            reason: "the points do not determine every section to first order \
+                     (the chain's Jacobian is rank-deficient)",
+        });
+    }
+    Ok(fit)
 }

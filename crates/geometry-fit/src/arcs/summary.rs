@@ -1,5 +1,6 @@
 //! The fitted chain in the caller's units: sections with their σ from `σ²(JᵀJ)⁻¹`
-//! (`σ² = RSS/(N − m)`, rows and columns of held breakpoints zero), point assignment,
+//! (`σ² = RSS/(N − m)`, kept in the conditioned unit, rows and columns of held breakpoints
+//! zero), point assignment,
 //! residuals and the independent-points BIC `N ln(RSS/N) + m ln N`.
 
 use nalgebra::DMatrix;
@@ -22,7 +23,7 @@ pub(super) fn summarise(
     let p = &solution.p;
     let m = free.len();
     let dof = n.saturating_sub(m);
-    // covariance in the caller's units: θ₀ unitless, s₀ and b_j lengths, κ_j inverse
+    // σ in the caller's units: θ₀ unitless, s₀ and b_j lengths, κ_j inverse lengths
     let unit = |i: usize| {
         if i == 0 {
             1.0
@@ -41,7 +42,7 @@ pub(super) fn summarise(
             let mut c = DMatrix::zeros(size, size);
             for (a, &ia) in free.iter().enumerate() {
                 for (b, &ib) in free.iter().enumerate() {
-                    c[(ia, ib)] = inverse[a * m + b] * sigma2 * unit(ia) * unit(ib);
+                    c[(ia, ib)] = inverse[a * m + b] * sigma2;
                 }
             }
             c
@@ -51,7 +52,7 @@ pub(super) fn summarise(
             .as_ref()
             .map(|c| c[(i, i)])
             .filter(|v| v.is_finite() && *v >= 0.0)
-            .map(f64::sqrt)
+            .map(|v| v.sqrt() * unit(i))
     };
     let last_local = chain.local[n - 1];
     let mut first_rows = vec![usize::MAX; k];
@@ -117,5 +118,6 @@ pub(super) fn summarise(
         bic,
         iterations: solution.iterations,
         covariance,
+        scale,
     }
 }

@@ -99,8 +99,10 @@ pub(super) fn choose(
 fn bic(fit: &ArcsFit, inflation: f64) -> f64 {
     let n = fit.points as f64;
     let n_eff = (n / (inflation * inflation)).max(2.0);
-    let mean_square = (fit.rms_residual * fit.rms_residual).max(f64::MIN_POSITIVE);
-    n_eff * mean_square.ln() + fit.parameters as f64 * n_eff.ln()
+    // ln(RSS/n) = 2 ln RMS: the square underflows for points at scales ≲ 1e-154, and a
+    // floor on it would make the choice depend on the points' unit
+    let log_mean_square = 2.0 * fit.rms_residual.max(f64::MIN_POSITIVE).ln();
+    n_eff * log_mean_square + fit.parameters as f64 * n_eff.ln()
 }
 
 /// Why `fit` is not admissible (`None` when it is).

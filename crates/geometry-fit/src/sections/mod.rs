@@ -2,10 +2,12 @@
 //! support, where they break and how well each is known, for points whose errors are
 //! correlated along the curve (a traced centreline: neighbouring points share pixels).
 //!
-//! 1. **Outliers** (optional): points more than `t` robust σ (1.4826·MAD of the residuals,
-//!    at least `outlier_floor`) off a fit of the asked sections (for `Auto`, the held
-//!    breakpoints plus one free one: a more flexible chain would absorb the very stretches
-//!    to be removed) are removed and the fit redone, up to three times.
+//! 1. **Outliers** (optional): points more than `t` robust σ (1.4826·MAD of every point's
+//!    residual to the latest fit, the σ at least 10⁻⁹ of the points' spread, the distance
+//!    at least `outlier_floor`; never half of the points or more) off a fit of the asked
+//!    sections (for `Auto`, the held breakpoints plus one free one: a more flexible chain
+//!    would absorb the very stretches to be removed) are removed and the fit redone, up
+//!    to three times.
 //! 2. **Correlation.** τ, the integrated autocorrelation time of the residuals in order
 //!    ([`correlation_inflation`]²) of the closest fit tried (the least RMS residual:
 //!    normally the most flexible, but not one stuck in a poor local minimum), gives the effective
@@ -33,6 +35,8 @@ mod count;
 
 use nalgebra::Point2;
 
+use crate::frame::Frame;
+use crate::robust::{SCALE_FLOOR, mad_scale, within};
 use crate::{ArcsFit, ArcsOptions, FitError, FixedBreak, correlation_inflation, fit_arcs_with};
 use count::{choose, held_significance};
 
@@ -336,16 +340,17 @@ fn rebase(
         .collect()
 }
 
-/// Step 1: the points without outliers, and the input indices removed.
+/// Step 1: the points without outliers, and the input indices removed. Every point's
+/// residual, kept or not, is taken to the latest fit, so that the robust scale does not
+/// shrink with each removal; the scale has the floor of [`crate::fit_circle_robust`] and
+/// no round drops half of the points.
 fn remove_outliers(
     points: &[Point2<f64>],
     options: &SectionOptions,
     min_points: usize,
 ) -> Result<(Vec<Point2<f64>>, Vec<usize>), FitError> {
-    let mut index: Vec<usize> = (0..points.len()).collect();
-    let mut kept = points.to_vec();
     let Some(threshold) = options.outlier_threshold else {
-        return Ok((kept, Vec::new()));
+        return Ok((points.to_vec(), Vec::new()));
     };
     let k = match options.count {
         SectionCount::Fixed(k) => k,
@@ -353,47 +358,40 @@ fn remove_outliers(
     };
     let breaks = &options.breaks[..k.saturating_sub(1).min(options.breaks.len())];
     let flexible = |p: &[Point2<f64>]| fit_arcs_with(p, &arcs_options(k, breaks, min_points));
-    let mut outliers = Vec::new();
-    let mut fit = match flexible(&kept) {
+    let mut fit = match flexible(points) {
         Ok(fit) => fit,
         // too few points for the flexible chain: nothing to compare against
-        Err(FitError::TooFewPoints { .. }) => return Ok((kept, outliers)),
+        Err(FitError::TooFewPoints { .. }) => return Ok((points.to_vec(), Vec::new())),
         Err(err) => return Err(err),
     };
+    let floor = SCALE_FLOOR * Frame::of(points, 1).map_or(0.0, |f| f.scale);
+    let mut keep = vec![true; points.len()];
     for _ in 0..3 {
-        let mut abs: Vec<f64> = fit.residuals.iter().map(|v| v.abs()).collect();
-        let mid = abs.len() / 2;
-        let (_, median, _) = abs.select_nth_unstable_by(mid, f64::total_cmp);
-        let limit = (threshold * 1.4826 * *median).max(options.outlier_floor);
-        if fit.residuals.iter().all(|v| v.abs() <= limit) {
-            break;
-        }
-        let keep: Vec<bool> = fit.residuals.iter().map(|v| v.abs() <= limit).collect();
-        let next: Vec<Point2<f64>> = kept
-            .iter()
-            .zip(&keep)
-            .filter(|(_, k)| **k)
-            .map(|(p, _)| *p)
-            .collect();
-        let Ok(refit) = flexible(&next) else {
+        let residuals: Vec<f64> = points.iter().map(|p| fit.foot(p).2).collect();
+        let limit = (threshold * mad_scale(&residuals, floor)).max(options.outlier_floor);
+        let Some(next) = within(&residuals, limit) else {
             break;
         };
-        outliers.extend(
-            index
-                .iter()
-                .zip(&keep)
-                .filter(|(_, k)| !**k)
-                .map(|(i, _)| *i),
-        );
-        index = index
-            .into_iter()
-            .zip(&keep)
-            .filter(|(_, k)| **k)
-            .map(|(i, _)| i)
-            .collect();
-        kept = next;
+        if next == keep {
+            break;
+        }
+        let kept = subset(points, &next);
+        let Ok(refit) = flexible(&kept) else {
+            break;
+        };
+        keep = next;
         fit = refit;
     }
-    outliers.sort_unstable();
-    Ok((kept, outliers))
+    let outliers = (0..points.len()).filter(|&i| !keep[i]).collect();
+    Ok((subset(points, &keep), outliers))
+}
+
+/// The points whose flag is set, in order.
+fn subset(points: &[Point2<f64>], keep: &[bool]) -> Vec<Point2<f64>> {
+    points
+        .iter()
+        .zip(keep)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| *p)
+        .collect()
 }

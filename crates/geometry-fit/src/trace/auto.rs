@@ -7,7 +7,9 @@
 //!    running direction whose tangent agrees within 20°; where there is none (a crossing
 //!    line, a change of background) the tracker jumps up to `max_gap` px straight ahead
 //!    (±15°) to a ridge pixel whose tangent agrees. It stops where the direction turns by
-//!    more than 20° within 20 px (a junction followed into another line).
+//!    more than 20° within 20 px (a junction followed into another line). The tracking of
+//!    all pieces together is bounded by 4 steps or bridge samples per image pixel (the
+//!    real images need 0.2; noise would need the number of seeds times the image size).
 //! 3. The tube: the longest piece whose sagitta (largest distance of its pixels from the
 //!    chord between its extremities) exceeds 2 % of the chord and 3 px: straight lines (a
 //!    grid) are skipped.
@@ -16,6 +18,8 @@
 //! 4. [`follow_tube`]: the points traced between those ends, followed beyond both ends to
 //!    the whole visible tube (`follow.rs`): a piece stops where the background changes
 //!    or something crosses the tube.
+
+use std::cell::Cell;
 
 use super::RidgeMap;
 use super::follow::extend;
@@ -34,6 +38,11 @@ pub struct TubeEnds {
     /// Pieces examined.
     pub chains: usize,
 }
+
+/// Tracking work allowed per image pixel (steps and bridge samples, over every piece):
+/// pieces that bridge gap after gap (as in noise, where a ridge pixel lies ahead of every
+/// end) would otherwise cost the number of seeds times the image size.
+const WORK_PER_PIXEL: usize = 4;
 
 /// Ridge pixels more isotropic than this (crossings, blobs) split pieces.
 const MAX_ANISOTROPY: f32 = 0.5;
@@ -69,7 +78,17 @@ pub fn find_tube(ridge: &RidgeMap, max_gap: f64) -> Result<TubeEnds, FitError> {
     let mut order: Vec<usize> = (0..w * h).filter(|&i| ridge_px[i]).collect();
     order.sort_by(|&a, &b| resp[b].total_cmp(&resp[a]));
     let mut pieces = Vec::new();
+    let tracker = Tracker {
+        ridge,
+        ridge_px: &ridge_px,
+        max_gap,
+        work: Cell::new(0),
+        budget: WORK_PER_PIXEL * w * h,
+    };
     for &seed in &order {
+        if tracker.exhausted() {
+            break;
+        }
         if owner[seed] != u32::MAX || resp[seed] <= high {
             continue;
         }
@@ -77,11 +96,6 @@ pub fn find_tube(ridge: &RidgeMap, max_gap: f64) -> Result<TubeEnds, FitError> {
         owner[seed] = id;
         let n = ridge.normal_at(seed);
         let t = [-f64::from(n[1]), f64::from(n[0])];
-        let tracker = Tracker {
-            ridge,
-            ridge_px: &ridge_px,
-            max_gap,
-        };
         let mut pixels = tracker.track(&mut owner, id, seed, [-t[0], -t[1]]);
         pixels.reverse();
         pixels.push(seed);
@@ -159,9 +173,23 @@ struct Tracker<'a> {
     ridge: &'a RidgeMap,
     ridge_px: &'a [bool],
     max_gap: f64,
+    /// Steps and bridge samples spent so far, over every piece.
+    work: Cell<usize>,
+    /// The most work for the whole image: [`WORK_PER_PIXEL`] per pixel.
+    budget: usize,
 }
 
 impl Tracker<'_> {
+    /// Whether the work budget is spent: no further piece is tracked (the pieces are
+    /// seeded strongest first, so the tube's own come before).
+    fn exhausted(&self) -> bool {
+        self.work.get() >= self.budget
+    }
+
+    fn spend(&self, units: usize) {
+        self.work.set(self.work.get() + units);
+    }
+
     /// The ordered pixels of a ridge curve from `start` along `dir`: each step goes to the
     /// unowned ridge neighbour best aligned with the running direction whose own tangent
     /// agrees within 20°; where there is none, the nearest ridge pixel (of any other piece)
@@ -183,7 +211,8 @@ impl Tracker<'_> {
                 tq
             }
         };
-        while out.len() < 4 * (w + h) as usize {
+        while out.len() < 4 * (w + h) as usize && !self.exhausted() {
+            self.spend(1);
             let (x, y) = ((p % w as usize) as isize, (p / w as usize) as isize);
             let mut best: Option<(f64, usize)> = None;
             for dy in -1..=1_isize {
@@ -254,6 +283,7 @@ impl Tracker<'_> {
         let mut dist = 2.0;
         while dist <= self.max_gap {
             let steps = (max_angle * dist).ceil() as i32;
+            self.spend(2 * steps as usize + 1);
             for k in -steps..=steps {
                 let a = max_angle * f64::from(k) / f64::from(steps.max(1));
                 let (c, s) = (a.cos(), a.sin());

@@ -3,7 +3,8 @@
 //! 1. [`contrast_map`] and [`ridge_map`] (widths 3 px … `max_width`).
 //! 2. The centreline: [`trace_centreline`] through the caller's waypoints, or, without
 //!    waypoints, between the ends of the whole visible tube: a piece ([`find_tube`]),
-//!    traced, then followed beyond its ends ([`follow_tube`]).
+//!    traced, then followed beyond its ends ([`follow_tube`]); a piece whose trace is
+//!    not a clear ridge (pure noise) is no tube ([`FitError::NoTubeFound`]).
 //! 3. Appearance along it ([`sample_appearance`]) and the junctions where width or
 //!    colour step ([`find_junctions`]).
 //! 4. The sections ([`fit_sections`]) of the kept points: outliers beyond 4 robust σ
@@ -25,6 +26,22 @@ use crate::{FitError, FixedBreak, SectionCount, SectionFit, SectionOptions, fit_
 
 /// Narrowest tube section looked for (pixels).
 pub const MIN_TUBE_WIDTH: f64 = 3.0;
+
+/// Peak working memory of [`measure_tube`] per image pixel (bytes): the colour image, the
+/// feature image and its morphology buffers, the ridge map (response, normal, scale and
+/// anisotropy per pixel), the path search's distances and the tracker's flags. Measured
+/// at 56–76 bytes per pixel on 0.8–16 Mpx images; rounded up.
+pub const BYTES_PER_PIXEL: u64 = 80;
+
+/// The working memory [`measure_tube`] needs for a `width × height` image (bytes), so
+/// that a caller can refuse an image too large before decoding it.
+///
+/// ```
+/// assert_eq!(geometry_fit::tube_working_memory(1000, 1000), 80_000_000);
+/// ```
+pub fn tube_working_memory(width: u64, height: u64) -> u64 {
+    width.saturating_mul(height).saturating_mul(BYTES_PER_PIXEL)
+}
 
 /// Where sections may break.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -190,17 +207,27 @@ pub fn measure_tube(
     };
     let feature = contrast_map(image, options.polarity, options.max_width);
     let ridge = ridge_map(&feature, &ridge_scales(MIN_TUBE_WIDTH, options.max_width));
-    let (waypoints, automatic) = if options.waypoints.is_empty() {
+    let (waypoints, automatic, trace) = if options.waypoints.is_empty() {
         // a piece of the tube, traced, then followed to the whole visible tube
         let max_gap = 3.0 * options.max_width + 4.0;
         let piece = find_tube(&ridge, max_gap)?;
-        let first = trace_centreline(&ridge, &[piece.from, piece.to], &options.trace)?;
+        // a piece whose trace is no clear ridge (noise) is no tube
+        let no_tube = |err| match err {
+            FitError::WeakRidge { .. } => FitError::NoTubeFound {
+                chains: piece.chains,
+                longest: piece.length,
+            },
+            err => err,
+        };
+        let first =
+            trace_centreline(&ridge, &[piece.from, piece.to], &options.trace).map_err(no_tube)?;
         let (from, to) = follow_tube(&ridge, &first.points, max_gap);
-        (vec![from, to], Some(piece))
+        let trace = trace_centreline(&ridge, &[from, to], &options.trace).map_err(no_tube)?;
+        (vec![from, to], Some(piece), trace)
     } else {
-        (options.waypoints.clone(), None)
+        let trace = trace_centreline(&ridge, &options.waypoints, &options.trace)?;
+        (options.waypoints.clone(), None, trace)
     };
-    let trace = trace_centreline(&ridge, &waypoints, &options.trace)?;
     let width = 2.0 * trace.scale;
     let appearance = sample_appearance(image, &trace.points, trace.spacing, options.max_width);
     let junctions = find_junctions(&appearance, &options.junctions);

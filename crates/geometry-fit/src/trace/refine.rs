@@ -12,6 +12,8 @@
 //!   or when the maximum is at the edge of the search window. Each flag is widened by
 //!   2σ + 1 px of arc length either way, σ the point's ridge scale, so the influence zone of
 //!   a crossing line goes too.
+//! - **Clear ridge.** The kept points must cover at least a quarter of the traced length
+//!   (and be three at least); otherwise the trace is no tube's ([`FitError::WeakRidge`]).
 //! - **Resampling.** Each run of kept points is cut into bins of `spacing` px of arc length;
 //!   a bin's points are averaged into one output point (the averaging bias on an arc of
 //!   curvature κ is ≈ κΔ²/12 px, 10⁻⁵ of the radius at Δ = 5 px, κ = 1/500 px⁻¹).
@@ -130,7 +132,11 @@ pub fn trace_centreline(
         .filter(|(_, k)| !**k)
         .map(|(p, _)| *p)
         .collect();
-    if points.len() < 3 {
+    let traced: f64 = cumulative_length(&centreline)
+        .last()
+        .copied()
+        .unwrap_or(0.0);
+    if points.len() < 3 || (points.len() as f64) * spacing < MIN_KEPT * traced {
         return Err(FitError::WeakRidge {
             kept: points.len(),
             traced: centreline.len(),
@@ -158,6 +164,9 @@ struct Refined {
 }
 
 const REACH: i32 = 3;
+/// The least fraction of the traced length the kept points must cover: below it the path
+/// is not along a ridge (noise, or end points off the tube).
+const MIN_KEPT: f64 = 0.25;
 /// Smallest output spacing (pixels): closer points would repeat the same pixels.
 const MIN_SPACING: f64 = 2.0;
 

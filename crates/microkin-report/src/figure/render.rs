@@ -1,5 +1,7 @@
 //! Writing a [`Figure`] as SVG: the figure's layout, each panel's frame (data to pixels,
-//! with padding and equal aspect), axes with round ticks, the items and the legend.
+//! with padding and equal aspect), axes with round ticks, the items and the legend. Long
+//! series are drawn thinned (at most 5000 markers or 20000 line vertices each), with a
+//! caption line saying so.
 
 use svg::Document;
 use svg::node::element::{
@@ -38,19 +40,29 @@ impl Figure {
                     .set("fill", "white"),
             )
             .add(text(width / 2.0, 24.0, &self.title, 16.0, "middle").set("font-weight", "bold"));
+        let mut thinned = false;
         for (i, panel) in self.panels.iter().enumerate() {
             let x0 = cell_w * (i % self.columns) as f64 + MARGIN_LEFT;
             let y0 = TITLE_HEIGHT + cell_h * (i / self.columns) as f64 + MARGIN_TOP;
-            doc = doc.add(render_panel(
-                panel,
-                x0,
-                y0,
-                self.panel_width,
-                self.panel_height,
-            ));
+            let (group, thin) = render_panel(panel, x0, y0, self.panel_width, self.panel_height);
+            doc = doc.add(group);
+            thinned |= thin;
         }
+        let note = format!(
+            "(series of more than {MAX_MARKERS} markers or {MAX_VERTICES} line vertices are \
+             drawn thinned to every k-th point; the numbers above are of every point)"
+        );
+        let caption: Vec<&String> = self
+            .caption
+            .iter()
+            .chain(thinned.then_some(&note))
+            .collect();
+        let height = height + if thinned { CAPTION_LINE } else { 0.0 };
+        doc = doc
+            .set("height", height)
+            .set("viewBox", (0.0, 0.0, width, height));
         let caption_top = TITLE_HEIGHT + cell_h * rows as f64;
-        for (k, line) in self.caption.iter().enumerate() {
+        for (k, line) in caption.into_iter().enumerate() {
             doc = doc.add(text(
                 12.0,
                 caption_top + CAPTION_LINE * (k as f64 + 0.5),
@@ -119,8 +131,30 @@ impl Frame {
     }
 }
 
-fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
+/// Most markers drawn per series, and most vertices per polyline: beyond them a series is
+/// drawn thinned to every k-th point (the last vertex of a line kept), so that a figure's
+/// size is bounded whatever the number of points (a 400-px panel shows no more).
+const MAX_MARKERS: usize = 5000;
+const MAX_VERTICES: usize = 20000;
+
+/// Every k-th of `points` (and the last), at most about `most` of them; whether any was
+/// left out.
+fn thin(points: &[[f64; 2]], most: usize) -> (Vec<[f64; 2]>, bool) {
+    if points.len() <= most {
+        return (points.to_vec(), false);
+    }
+    let stride = points.len().div_ceil(most);
+    let mut kept: Vec<[f64; 2]> = points.iter().step_by(stride).copied().collect();
+    if (points.len() - 1) % stride != 0 {
+        kept.extend(points.last());
+    }
+    (kept, true)
+}
+
+/// The panel's SVG group, and whether a series was thinned.
+fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> (Group, bool) {
     let frame = Frame::new(panel, x0, y0, w, h);
+    let mut thinned = false;
     let mut group = Group::new()
         .add(
             Rectangle::new()
@@ -187,6 +221,8 @@ fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
                 stroke,
                 label,
             } => {
+                let (points, thin) = thin(points, MAX_VERTICES);
+                thinned |= thin;
                 let coords: Vec<String> = points
                     .iter()
                     .filter(|p| p[0].is_finite() && p[1].is_finite())
@@ -216,7 +252,9 @@ fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
                 size,
                 label,
             } => {
-                for &p in points {
+                let (points, thin) = thin(points, MAX_MARKERS);
+                thinned |= thin;
+                for p in points {
                     let (x, y) = frame.px(p);
                     group = group.add(marker(x, y, *shape, colour, *size));
                 }
@@ -270,7 +308,7 @@ fn render_panel(panel: &Panel, x0: f64, y0: f64, w: f64, h: f64) -> Group {
         }
         .add(text(x0 + 30.0, y, label, 11.0, "start"));
     }
-    group
+    (group, thinned)
 }
 
 fn marker(x: f64, y: f64, shape: Shape, colour: &'static str, size: f64) -> Group {
