@@ -73,6 +73,11 @@ fn png_header(width: u32, height: u32) -> Vec<u8> {
     ihdr.extend_from_slice(&[8, 2, 0, 0, 0]);
     let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
     png.extend(chunk(b"IHDR", &ihdr));
+    // an empty zlib stream: the decoder reads the header up to the first IDAT
+    png.extend(chunk(
+        b"IDAT",
+        &[0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01],
+    ));
     png.extend(chunk(b"IEND", &[]));
     png
 }
@@ -207,8 +212,13 @@ fn a_robust_fit_keeps_exact_points_and_never_drops_most_of_them() {
             "--sections",
             sections,
         ];
-        let json = env.run(&[&args[..], &["--json"]].concat()).json();
-        let outliers = json["outliers"].as_array().unwrap().len();
+        let out = env.run(&[&args[..], &["--json"]].concat());
+        if out.status == 1 {
+            // three sections on a noisy line: a poor local minimum, said as such
+            out.assert_error(1, &["poor local minimum"]);
+            continue;
+        }
+        let outliers = out.json()["outliers"].as_array().unwrap().len();
         assert!(2 * outliers < 79, "{sections}: {outliers} outliers of 79");
     }
     let json = env

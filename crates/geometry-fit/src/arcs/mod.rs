@@ -304,7 +304,22 @@ pub fn fit_arcs_with(points: &[Point2<f64>], options: &ArcsOptions) -> Result<Ar
         &options.fixed_breaks,
         &fixed,
     );
-    order::check_order(&fit, points)?;
+    if let Err(unordered) = order::check_order(&fit, points) {
+        // the points, or this chain? a chain that doubles back over points one section
+        // keeps in order is a poor local minimum, not unordered input
+        let one = (k > 1)
+            .then(|| fit_arcs_with(points, &ArcsOptions::new(1)))
+            .and_then(Result::ok);
+        return Err(match one {
+            Some(one) if order::check_order(&one, points).is_ok() => FitError::NotConverged {
+                what: "arc chain (it doubles back over points in order: a poor local \
+                       minimum; try fewer sections)",
+                iterations: fit.iterations,
+                rms: fit.rms_residual,
+            },
+            _ => unordered,
+        });
+    }
     if fit.covariance.is_none() {
         return Err(FitError::Degenerate {
             reason: "the points do not determine every section to first order \

@@ -12,7 +12,9 @@
 //! between consecutive points; ≈ 6 σ of along-track scatter of noisy points closer than
 //! their noise) means the points go back and forth, or are shuffled. The sections of such
 //! points overlap, or are shorter than the points they hold, and no chain describes
-//! them. Points more than 4 robust σ off the chain (gross outliers) are not judged.
+//! them. Points more than 4 robust σ off the chain (gross outliers) are not judged. When a
+//! chain of several sections fails the check but one section keeps the same points in
+//! order, the chain is a poor local minimum (a numerical failure), not unordered input.
 
 use nalgebra::Point2;
 

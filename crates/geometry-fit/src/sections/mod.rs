@@ -360,8 +360,11 @@ fn remove_outliers(
     let flexible = |p: &[Point2<f64>]| fit_arcs_with(p, &arcs_options(k, breaks, min_points));
     let mut fit = match flexible(points) {
         Ok(fit) => fit,
-        // too few points for the flexible chain: nothing to compare against
-        Err(FitError::TooFewPoints { .. }) => return Ok((points.to_vec(), Vec::new())),
+        // too few points for the flexible chain, or no good fit of it: nothing to compare
+        // against (the count's own fits report)
+        Err(err) if matches!(err, FitError::TooFewPoints { .. }) || !err.is_bad_input() => {
+            return Ok((points.to_vec(), Vec::new()));
+        }
         Err(err) => return Err(err),
     };
     let floor = SCALE_FLOOR * Frame::of(points, 1).map_or(0.0, |f| f.scale);
