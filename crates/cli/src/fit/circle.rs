@@ -3,15 +3,14 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use geometry_fit::{CircleRecipe, Method, Points, RobustOptions, fit_circle_points};
-use microkin_report::fit::{CircleReport, circle_figure, circle_plane_warning};
+use geometry_fit::Method;
+use microkin_app::Failure;
+use microkin_app::fit::fit_circle_points_text;
+use microkin_app::load;
+use microkin_app::outputs::Outputs;
 
-use super::points::{self, ScaleArgs};
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::load;
-use crate::outputs::Outputs;
-use crate::printer;
+use super::ScaleArgs;
+use crate::printer::{self, OutputArgs};
 
 /// The fitting methods of MODELS.md §4.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -55,71 +54,6 @@ pub(crate) struct CircleArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// The outcome of a fit, ready to print and plot.
-pub(crate) struct CircleOutcome {
-    pub(crate) report: CircleReport,
-    pub(crate) svg: String,
-    pub(crate) warnings: Vec<String>,
-}
-
-impl CircleOutcome {
-    /// One line for the demo summary.
-    pub(crate) fn summary(&self) -> String {
-        self.report.summary()
-    }
-}
-
-/// Fits the points of CSV `text` (file or fixture `name`), with the SVG.
-pub(crate) fn fit_circle_text(
-    name: &str,
-    text: &str,
-    method: Method,
-    scale: &ScaleArgs,
-    robust: bool,
-) -> Result<CircleOutcome, Failure> {
-    fit_circle_points_text(name, text, method, scale, robust, true)
-}
-
-/// Fits the points; the SVG (empty unless `plot`) costs more than the fit on large files.
-fn fit_circle_points_text(
-    name: &str,
-    text: &str,
-    method: Method,
-    scale: &ScaleArgs,
-    robust: bool,
-    plot: bool,
-) -> Result<CircleOutcome, Failure> {
-    let factor = scale.factor()?;
-    let points = points::parse(name, text, scale, 3)?;
-    fit_circle_parsed(name, &points, factor, method, robust, plot)
-}
-
-/// Fits `points` (already scaled by `factor`) from the file or array called `name`.
-pub(crate) fn fit_circle_parsed(
-    name: &str,
-    points: &Points,
-    factor: f64,
-    method: Method,
-    robust: bool,
-    plot: bool,
-) -> Result<CircleOutcome, Failure> {
-    let recipe = if robust {
-        CircleRecipe::Robust(RobustOptions::default())
-    } else {
-        CircleRecipe::Method(method)
-    };
-    let found = fit_circle_points(points, &recipe).map_err(|err| super::failure(name, &err))?;
-    Ok(CircleOutcome {
-        report: CircleReport::new(&found, factor),
-        svg: if plot {
-            circle_figure(name, &found)
-        } else {
-            String::new()
-        },
-        warnings: circle_plane_warning(name, &found).into_iter().collect(),
-    })
-}
-
 /// Runs `fit circle`.
 pub(crate) fn run(args: &CircleArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
@@ -132,7 +66,8 @@ pub(crate) fn run(args: &CircleArgs) -> Result<(), Failure> {
         )));
     }
     let plot = args.svg.is_some();
-    let outcome = fit_circle_points_text(&name, &text, method, &args.scale, args.robust, plot)?;
+    let outcome =
+        fit_circle_points_text(&name, &text, method, &args.scale.get(), args.robust, plot)?;
     for warning in &outcome.warnings {
         eprintln!("warning: {warning}");
     }
