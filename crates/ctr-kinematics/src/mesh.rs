@@ -105,6 +105,29 @@ impl TriMesh {
     }
 }
 
+/// The most triangles a swept mesh is built with: 5·10⁶ is 250 MB of binary STL (and
+/// twice that in memory while it is encoded).
+pub const MAX_MESH_TRIANGLES: u64 = 5_000_000;
+
+/// An upper bound on the triangles [`sweep_tube`] makes through `rings` frames with
+/// `radial_segments` per ring: two per segment and ring (the outer wall, and the bore of a
+/// `hollow` tube), and the caps.
+///
+/// ```
+/// use ctr_kinematics::{swept_triangles, sweep_tube};
+/// use nalgebra::Isometry3;
+/// let frames = [Isometry3::identity(), Isometry3::translation(0.0, 0.0, 1.0)];
+/// let mesh = sweep_tube(&frames, 0.1, 0.05, 8);
+/// assert!(mesh.triangles.len() as u64 <= swept_triangles(2, true, 8));
+/// ```
+pub fn swept_triangles(rings: u64, hollow: bool, radial_segments: usize) -> u64 {
+    let walls = if hollow { 2 } else { 1 };
+    rings
+        .saturating_mul(walls)
+        .saturating_add(2)
+        .saturating_mul(2 * radial_segments as u64)
+}
+
 /// Sweeps a tube of `outer_radius` and `inner_radius` (0 for a solid rod) along `frames`,
 /// with `radial_segments` vertices per ring, closed by end caps; see the module docs.
 /// Fewer than two frames give an empty mesh.

@@ -76,7 +76,8 @@ impl TriMesh {
     }
 
     /// Writes the mesh as binary STL (f32 coordinates). Fails with
-    /// [`io::ErrorKind::InvalidInput`] beyond 2³² − 1 triangles.
+    /// [`io::ErrorKind::InvalidInput`] beyond 2³² − 1 triangles, or where a coordinate does
+    /// not fit an f32 (|x| > 3.4e38 would be written as ±inf).
     pub fn write_stl_binary(&self, out: &mut impl Write) -> io::Result<()> {
         let count = u32::try_from(self.triangles.len()).map_err(|_| {
             io::Error::new(
@@ -84,6 +85,21 @@ impl TriMesh {
                 "binary STL holds at most 2³² − 1 triangles",
             )
         })?;
+        let misfit = self
+            .vertices
+            .iter()
+            .flat_map(|v| v.coords.iter().copied())
+            .find(|&x| !(x as f32).is_finite());
+        if let Some(x) = misfit {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!(
+                    "vertex coordinate {x:e} does not fit binary STL's 32-bit floats (at most \
+                     {:e} in magnitude)",
+                    f32::MAX
+                ),
+            ));
+        }
         let mut out = io::BufWriter::new(out);
         let mut header = [b' '; 80];
         let title = b"microkin tube mesh (binary STL)";

@@ -40,6 +40,7 @@ use nalgebra::DMatrix;
 
 use crate::loaded_jacobian::loaded_actuation_jacobian;
 use crate::model::{self, State};
+use crate::spectrum::singular_values;
 use crate::{
     Actuation, LoadedModel, LoadedOptions, MechanicsError, ModelKind, Options, Robot, Sections,
     TipJacobian, TorsionModel, TorsionOptions, bending_jacobian, loaded_jacobian, torsion_jacobian,
@@ -145,7 +146,7 @@ pub fn tip_jacobian(
         }
     };
     let scale_length = Sections::new(robot, actuation).total_length().max(1e-6);
-    let (singular_values, condition_number) = scaled_singular_values(&jacobian, scale_length);
+    let (singular_values, condition_number) = scaled_singular_values(&jacobian, scale_length)?;
     Ok(ModelJacobian {
         jacobian,
         stability,
@@ -178,7 +179,10 @@ pub(crate) fn state_jacobian(
 
 /// The singular values (largest first) and condition number of the actuation Jacobian
 /// with its rotation rows and translation columns multiplied by `length`.
-fn scaled_singular_values(jacobian: &TipJacobian, length: f64) -> (Vec<f64>, f64) {
+fn scaled_singular_values(
+    jacobian: &TipJacobian,
+    length: f64,
+) -> Result<(Vec<f64>, f64), MechanicsError> {
     let n = jacobian.len();
     let rows = jacobian.actuation_rows();
     let scaled = DMatrix::from_fn(6, 2 * n, |r, c| {
@@ -186,11 +190,11 @@ fn scaled_singular_values(jacobian: &TipJacobian, length: f64) -> (Vec<f64>, f64
         let col = if c >= n { length } else { 1.0 };
         rows[r][c] * row * col
     });
-    let mut values: Vec<f64> = scaled.singular_values().iter().copied().collect();
+    let mut values = singular_values(scaled, "tip Jacobian")?;
     values.sort_by(|a, b| b.total_cmp(a));
     let condition = match (values.first(), values.last()) {
         (Some(&hi), Some(&lo)) if lo > 0.0 => hi / lo,
         _ => f64::INFINITY,
     };
-    (values, condition)
+    Ok((values, condition))
 }

@@ -89,6 +89,13 @@ pub enum MechanicsError {
         /// What it was.
         quantity: &'static str,
     },
+    /// An iteration stopped at its cap before converging.
+    IterationLimit {
+        /// What was iterated.
+        what: &'static str,
+        /// The cap.
+        iterations: usize,
+    },
     /// The torsion solver did not reach the commanded rotations.
     NotConverged {
         /// Largest rotation error left (rad).
@@ -209,6 +216,14 @@ pub enum MechanicsError {
         /// The first failure, in sequence order.
         first_failure: Option<Box<MechanicsError>>,
     },
+    /// A workspace voxel edge that is not positive and finite, above 1e100 m, or so small
+    /// that the tips' voxel indices are not exact.
+    InvalidVoxelSize {
+        /// The edge given (m).
+        value: f64,
+        /// The smallest edge for these tips (m).
+        smallest: f64,
+    },
     /// Load continuation stalled before the full load.
     LoadNotReached {
         /// Fraction of the load at which the last equilibrium converged (0…1).
@@ -261,10 +276,12 @@ impl MechanicsError {
             | Self::NoFeasibleTranslation { .. }
             | Self::InvalidTarget { .. }
             | Self::InvalidLoad { .. }
-            | Self::MissingDensity { .. } => true,
+            | Self::MissingDensity { .. }
+            | Self::InvalidVoxelSize { .. } => true,
             Self::Kinematics(err) => err.is_bad_input(),
             Self::IntegrationFailed { .. }
             | Self::NonFinite { .. }
+            | Self::IterationLimit { .. }
             | Self::NotConverged { .. }
             | Self::NoStableEquilibrium { .. }
             | Self::SingularEquilibrium { .. }
@@ -291,7 +308,8 @@ impl fmt::Display for MechanicsError {
                 expected,
             } => write!(
                 f,
-                "tubes[{index}].{field}: expected {expected}, got {value}"
+                "tubes[{index}].{field}: expected {expected}, got {}",
+                crate::tube::Shown(*value)
             ),
             Self::TubeDoesNotFit {
                 inner,
@@ -352,6 +370,11 @@ impl fmt::Display for MechanicsError {
                 f,
                 "the model produced a non-finite {quantity}: the tube parameters are outside \
                  the range it can represent (lengths, curvatures or stiffness ratios too large)"
+            ),
+            Self::IterationLimit { what, iterations } => write!(
+                f,
+                "the {what} did not converge within {iterations} iterations; try an actuation \
+                 or load a little away from this one"
             ),
             Self::NotConverged {
                 residual,
@@ -432,7 +455,8 @@ impl fmt::Display for MechanicsError {
             ),
             Self::InvalidTarget { field, value } => write!(
                 f,
-                "target {field}: expected finite values (a non-zero direction), got {value}"
+                "target {field}: expected finite values (coordinates within ±1e6 m, a non-zero \
+                 direction), got {value}"
             ),
             Self::ClearanceBelowMinimum { clearance, minimum } => write!(
                 f,
@@ -475,6 +499,11 @@ impl fmt::Display for MechanicsError {
                 }
                 write!(f, "); try the bending model or more samples")
             }
+            Self::InvalidVoxelSize { value, smallest } => write!(
+                f,
+                "voxel edge: expected a length from {smallest:.3e} m (the farthest tip is 2^52 \
+                 edges from the base there) to 1e100 m, got {value:e}"
+            ),
             Self::LoadNotReached {
                 fraction,
                 step,

@@ -286,7 +286,7 @@ impl Serialize for WorkspaceSummary {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut s = serializer.serialize_struct("WorkspaceSummary", 9)?;
         s.serialize_field("samples", &self.samples)?;
-        s.serialize_field("stable", &self.cloud.len())?;
+        s.serialize_field("stable", &self.stable)?;
         s.serialize_field("excluded", &ExcludedCounts(self))?;
         s.serialize_field("volume", &self.volume.volume)?;
         s.serialize_field("voxel_size", &self.volume.voxel_size)?;

@@ -45,6 +45,7 @@ mod sampling;
 mod sections;
 mod shape;
 mod shooting;
+mod spectrum;
 mod stability;
 mod torsion;
 mod torsion_jacobian;
@@ -81,8 +82,8 @@ pub use crate::sampling::WorkspaceSampling;
 pub use crate::sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
 pub use crate::shape::{EquilibriumSummary, LoadedShape, Shape, ShapeSection, solve_shape};
 pub use crate::stability::{
-    PairStability, SCurvePoint, StabilityAnalysis, analyse_stability, anti_aligned_stability,
-    coupling, has_fold, lambda_critical, pair_stability, s_curve,
+    PairStability, S_CURVE_GROWTH, SCurvePoint, StabilityAnalysis, analyse_stability,
+    anti_aligned_stability, coupling, has_fold, lambda_critical, pair_stability, s_curve,
 };
 pub use crate::torsion::{
     Equilibrium, TipAngleEvaluation, TorsionModel, TorsionOptions, TorsionSample, TorsionSolution,
@@ -90,7 +91,10 @@ pub use crate::torsion::{
 };
 pub use crate::torsion_jacobian::torsion_jacobian;
 pub use crate::translation_box::TranslationBox;
-pub use crate::tube::{MAX_LENGTH, Tube};
+pub use crate::tube::{
+    MAX_CURVATURE, MAX_DENSITY, MAX_DIAMETER, MAX_LENGTH, MAX_MODULUS, MIN_DIAMETER, MIN_MODULUS,
+    Tube,
+};
 pub use crate::uniqueness::{
     CERTIFICATE_MARGIN_FLOOR, Certificate, UniquenessTest, uniqueness_certificate,
 };

@@ -140,11 +140,40 @@ pub struct SCurvePoint {
 /// tip angle: each IVP gives the base rotation and its derivative, and the step in tip
 /// angle is chosen so that successive points are about `2π/points` apart along the curve,
 /// so a fold (S ≤ 0, several tip angles for one base rotation) shows.
+///
+/// The curve holds at most [`S_CURVE_GROWTH`] × `points` points: a strongly snapping
+/// pair winds its base rotation through many turns (hundreds of radians), and where
+/// tracing it at full scale would need more, the base-rotation axis is shrunk 8-fold
+/// (then 64-fold, then to nothing: even steps in tip angle) and the curve traced again.
 pub fn s_curve(model: &TorsionModel, points: usize) -> Result<Vec<SCurvePoint>, MechanicsError> {
     if model.len() != 2 {
         return Err(MechanicsError::SweepNeedsTwoTubes { tubes: model.len() });
     }
-    let target = TAU / points.max(8) as f64;
+    let points = points.max(8);
+    let most = S_CURVE_GROWTH * points + 2;
+    for scale in [1.0, 0.125, 0.015_625, 0.0] {
+        if let Some(curve) = trace_s_curve(model, points, scale, most)? {
+            return Ok(curve);
+        }
+    }
+    Err(MechanicsError::IterationLimit {
+        what: "S-curve",
+        iterations: most,
+    })
+}
+
+/// How many times the points asked for an S-curve may hold.
+pub const S_CURVE_GROWTH: usize = 4;
+
+/// The S-curve with the base rotation scaled by `scale` in the step rule, or `None` if it
+/// needs more than `most` points.
+fn trace_s_curve(
+    model: &TorsionModel,
+    points: usize,
+    scale: f64,
+    most: usize,
+) -> Result<Option<Vec<SCurvePoint>>, MechanicsError> {
+    let target = TAU / points as f64;
     let eval = |theta: f64| -> Result<SCurvePoint, MechanicsError> {
         let mut psi = TubeVector::zeros();
         psi[1] = theta;
@@ -159,7 +188,10 @@ pub fn s_curve(model: &TorsionModel, points: usize) -> Result<Vec<SCurvePoint>, 
     let mut theta = 0.0;
     let mut passed_middle = false;
     while theta < TAU {
-        let slope = curve.last().map_or(1.0, |p| p.stability);
+        if curve.len() >= most {
+            return Ok(None);
+        }
+        let slope = scale * curve.last().map_or(1.0, |p| p.stability);
         let mut step = (target / (1.0 + slope * slope).sqrt()).clamp(target * 1e-3, target);
         if !passed_middle && theta + step >= PI {
             step = PI - theta;
@@ -168,7 +200,7 @@ pub fn s_curve(model: &TorsionModel, points: usize) -> Result<Vec<SCurvePoint>, 
         theta = (theta + step).min(TAU);
         curve.push(eval(theta)?);
     }
-    Ok(curve)
+    Ok(Some(curve))
 }
 
 /// Whether an S-curve folds back (S ≤ 0 somewhere): then some base rotation snaps.

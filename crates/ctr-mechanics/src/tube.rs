@@ -5,6 +5,12 @@
 //! `curvature` on the following `curved_length`. Bending stiffness k = E·I with
 //! I = π(OD⁴ − ID⁴)/64; torsional stiffness G·J = k/(1 + ν) since J = 2I and
 //! G = E / (2(1 + ν)).
+//!
+//! Every field is bounded to a physical magnitude ([`MIN_DIAMETER`] … [`MAX_DENSITY`]), so
+//! that the derived quantities (k ∝ E·OD⁴, the couplings κ²·k, positions up to a few
+//! [`MAX_LENGTH`]) stay normal `f64` numbers and fit the output formats (f32 meshes): a
+//! tube 1e-150 m wide would otherwise have a stiffness that underflows to 0 and bend as
+//! if straight.
 
 use serde::{Deserialize, Serialize};
 
@@ -13,6 +19,45 @@ use crate::MechanicsError;
 /// The longest tube section accepted (m): beyond, backbones and meshes overflow their
 /// output units (a straight length of 1e308 m used to write NaN into plots and meshes).
 pub const MAX_LENGTH: f64 = 1e3;
+
+/// The thinnest outer diameter accepted (m): 1 µm.
+pub const MIN_DIAMETER: f64 = 1e-6;
+
+/// The widest outer diameter accepted (m).
+pub const MAX_DIAMETER: f64 = 1.0;
+
+/// The softest Young's modulus accepted (Pa).
+pub const MIN_MODULUS: f64 = 1.0;
+
+/// The stiffest Young's modulus accepted (Pa; diamond is about 1.2e12).
+pub const MAX_MODULUS: f64 = 1e13;
+
+/// The largest precurvature accepted (1/m): a radius of curvature of 1 µm.
+pub const MAX_CURVATURE: f64 = 1e6;
+
+/// The largest density accepted (kg/m³; osmium is about 2.3e4).
+pub const MAX_DENSITY: f64 = 1e5;
+
+/// A number as messages show it: in scientific notation when it would otherwise print
+/// more than 16 digits (1e100, not a 1 followed by 100 zeros).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Shown(pub(crate) f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() || (1e-4..1e16).contains(&v.abs()) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
+/// Whether `value` is finite and within `[min, max]`.
+pub(crate) fn within(value: f64, min: f64, max: f64) -> bool {
+    value.is_finite() && (min..=max).contains(&value)
+}
 
 /// A precurved superelastic tube.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -75,8 +120,8 @@ impl Tube {
         check(
             "outer_diameter",
             self.outer_diameter,
-            self.outer_diameter > 0.0,
-            "a finite diameter > 0 (m)",
+            within(self.outer_diameter, MIN_DIAMETER, MAX_DIAMETER),
+            "a finite diameter from 1e-6 to 1 m",
         )?;
         check(
             "inner_diameter",
@@ -93,8 +138,8 @@ impl Tube {
         check(
             "youngs_modulus",
             self.youngs_modulus,
-            self.youngs_modulus > 0.0,
-            "a finite modulus > 0 (Pa)",
+            within(self.youngs_modulus, MIN_MODULUS, MAX_MODULUS),
+            "a finite modulus from 1 to 1e13 Pa",
         )?;
         check(
             "poisson_ratio",
@@ -105,13 +150,13 @@ impl Tube {
         check(
             "straight_length",
             self.straight_length,
-            (0.0..=MAX_LENGTH).contains(&self.straight_length),
+            within(self.straight_length, 0.0, MAX_LENGTH),
             "a finite length from 0 to 1000 m",
         )?;
         check(
             "curved_length",
             self.curved_length,
-            (0.0..=MAX_LENGTH).contains(&self.curved_length),
+            within(self.curved_length, 0.0, MAX_LENGTH),
             "a finite length from 0 to 1000 m",
         )?;
         check(
@@ -123,15 +168,15 @@ impl Tube {
         check(
             "curvature",
             self.curvature,
-            self.curvature >= 0.0,
-            "a finite curvature ≥ 0 (1/m; the rotation sets the bending direction)",
+            within(self.curvature, 0.0, MAX_CURVATURE),
+            "a finite curvature from 0 to 1e6 1/m (the rotation sets the bending direction)",
         )?;
         if let Some(density) = self.density {
             check(
                 "density",
                 density,
-                density > 0.0,
-                "a finite density > 0 (kg/m³)",
+                density > 0.0 && density <= MAX_DENSITY,
+                "a finite density > 0 and at most 1e5 kg/m³",
             )?;
         }
         Ok(())

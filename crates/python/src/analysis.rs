@@ -327,7 +327,7 @@ pub(crate) fn workspace<'py>(
         d.set_item("seed", settings.seed)?;
     }
     d.set_item("samples", summary.samples)?;
-    d.set_item("stable", summary.cloud.len())?;
+    d.set_item("stable", summary.stable)?;
     let excluded = PyDict::new(py);
     excluded.set_item("unstable", summary.unstable)?;
     excluded.set_item("not_converged", summary.failed)?;

@@ -6,12 +6,17 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use ctr_kinematics::{Arc, ArcChain, BackboneSample, Directions, MeshFormat, TriMesh, sweep_tube};
+use ctr_kinematics::{
+    Arc, ArcChain, BackboneSample, Directions, MAX_MESH_TRIANGLES, MeshFormat, TriMesh, sweep_tube,
+    swept_triangles,
+};
+use ctr_mechanics::{MAX_DIAMETER, MIN_DIAMETER};
 use microkin_report::ctr::ArcsReport;
 use nalgebra::Isometry3;
 use serde::Deserialize;
 
 use crate::cli::OutputArgs;
+use crate::ctr::shape::RADIAL_SEGMENTS;
 use crate::failure::Failure;
 use crate::load;
 use crate::outputs::Outputs;
@@ -60,22 +65,21 @@ pub(crate) fn mesh_format(path: &Path) -> Result<MeshFormat, Failure> {
     })
 }
 
-/// `mesh` encoded in `format`.
+/// `mesh` encoded in `format`: a mesh the format cannot hold (coordinates beyond f32 in
+/// STL) is bad input, naming `--mesh`.
 pub(crate) fn encode(mesh: &TriMesh, format: MeshFormat) -> Result<Vec<u8>, Failure> {
-    mesh.encode(format)
-        .map_err(|err| Failure::numerical(format!("cannot encode the mesh: {err}")))
+    mesh.encode(format).map_err(|err| match err.kind() {
+        std::io::ErrorKind::InvalidInput => Failure::input(format!(
+            "--mesh: {err}; write a .obj (64-bit coordinates) or use sizes of a physical \
+             magnitude (m)"
+        )),
+        _ => Failure::numerical(format!("cannot encode the mesh: {err}")),
+    })
 }
-
-/// Radial segments of the meshed tube.
-const RADIAL_SEGMENTS: usize = 24;
 
 /// Backbone points `ctr arcs` holds at most: each costs about 130 bytes in memory (sample,
 /// report, SVG) and 60 in the JSON, so the limit is about 0.4 GB.
 const MAX_BACKBONE_POINTS: u64 = 2_000_000;
-
-/// Triangles of a `--mesh` at most: 5·10⁶ is 250 MB of binary STL (and twice that in
-/// memory while it is encoded).
-const MAX_MESH_TRIANGLES: u64 = 5_000_000;
 
 /// Refuses, before any work, a backbone or mesh too large to hold in memory.
 fn check_size(arcs: usize, per_arc: u32, mesh: bool, hollow: bool) -> Result<(), Failure> {
@@ -89,26 +93,46 @@ fn check_size(arcs: usize, per_arc: u32, mesh: bool, hollow: bool) -> Result<(),
             ((MAX_BACKBONE_POINTS - 1) / arcs).max(1)
         )));
     }
-    // Per ring interval: the outer wall (and the bore) in 2 triangles per segment; caps.
-    let walls = if hollow { 2 } else { 1 };
-    let triangles = (points * walls + 2) * 2 * RADIAL_SEGMENTS as u64;
-    if mesh && triangles > MAX_MESH_TRIANGLES {
-        let most = MAX_MESH_TRIANGLES / (2 * RADIAL_SEGMENTS as u64 * walls) / arcs;
-        return Err(Failure::input(format!(
-            "--mesh: {points} backbone points give a mesh of about {triangles} triangles, more \
-             than the {MAX_MESH_TRIANGLES} (250 MB of STL) microkin writes; use --samples {} \
-             or fewer",
-            most.max(1)
-        )));
+    if !mesh {
+        return Ok(());
     }
-    Ok(())
+    check_mesh_size(
+        u64::from(per_arc),
+        |s| arcs * s + 1,
+        |points| swept_triangles(points, hollow, RADIAL_SEGMENTS),
+    )
+}
+
+/// Refuses a `--mesh` of more than [`MAX_MESH_TRIANGLES`] at `--samples samples`: a
+/// mesh of `triangles(points)` triangles through `points(samples)` backbone points (both
+/// affine in their argument), with the largest `--samples` within the limit.
+pub(crate) fn check_mesh_size(
+    samples: u64,
+    points: impl Fn(u64) -> u64,
+    triangles: impl Fn(u64) -> u64,
+) -> Result<(), Failure> {
+    let at = |s: u64| triangles(points(s));
+    let count = at(samples);
+    if count <= MAX_MESH_TRIANGLES {
+        return Ok(());
+    }
+    let most = MAX_MESH_TRIANGLES.saturating_sub(at(0)) / (at(1) - at(0)).max(1);
+    Err(Failure::input(format!(
+        "--mesh: {} backbone points give a mesh of about {count} triangles, more than the \
+         {MAX_MESH_TRIANGLES} (250 MB of STL) microkin writes; use --samples {} or fewer",
+        points(samples),
+        most.max(1)
+    )))
 }
 
 /// Checks the tube radii given on the command line.
 fn check_radii(radius: f64, inner: f64) -> Result<(), Failure> {
-    if !(radius.is_finite() && radius > 0.0) {
+    // The radii of a tube file's diameters (`ctr shape`), so that meshes keep a physical
+    // size and fit binary STL.
+    let (least, most) = (0.5 * MIN_DIAMETER, 0.5 * MAX_DIAMETER);
+    if !(radius.is_finite() && (least..=most).contains(&radius)) {
         return Err(Failure::input(format!(
-            "--radius: expected a finite tube radius > 0 (m), got {radius}"
+            "--radius: expected a finite tube radius from {least:e} to {most} m, got {radius}"
         )));
     }
     if !(inner.is_finite() && inner >= 0.0 && inner < radius) {

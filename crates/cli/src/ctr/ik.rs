@@ -131,14 +131,18 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     let options = options(args)?;
     // Validate the targets before the (possibly long) solve.
     let single = match &args.target {
-        Some(text) => Some(IkTarget {
-            position: parse_vector("--target", text)?,
-            direction: args
-                .direction
-                .as_deref()
-                .map(|d| parse_direction("--direction", d))
-                .transpose()?,
-        }),
+        Some(text) => Some(
+            IkTarget {
+                position: parse_vector("--target", text)?,
+                direction: args
+                    .direction
+                    .as_deref()
+                    .map(|d| parse_direction("--direction", d))
+                    .transpose()?,
+            }
+            .checked()
+            .map_err(|err| Failure::input(format!("--target: {err}")))?,
+        ),
         None => None,
     };
     let path_targets = match &args.targets {

@@ -200,23 +200,27 @@ pub(crate) fn read_targets(table: &CsvTable) -> Result<Vec<IkTarget>, Failure> {
             let direction = match &directions {
                 None => None,
                 Some(rows) => {
-                    let d = rows.get(k).map_or(Vector3::zeros(), |d| {
-                        Vector3::new(d[0], d[1], d[2])
-                    });
-                    if d.norm() <= 0.0 {
+                    let d = rows
+                        .get(k)
+                        .map_or(Vector3::zeros(), |d| Vector3::new(d[0], d[1], d[2]));
+                    if !(d.norm() > 0.0 && d.norm().is_finite()) {
                         return Err(Failure::input(format!(
-                            "{}:{}: columns `dx,dy,dz`: expected a non-zero direction, got (0, 0, 0)",
+                            "{}:{}: columns `dx,dy,dz`: expected a non-zero direction of finite \
+                             length, got one of length {:e}",
                             table.name(),
-                            table.line_of(k)
+                            table.line_of(k),
+                            d.norm()
                         )));
                     }
                     Some(d)
                 }
             };
-            Ok(IkTarget {
+            IkTarget {
                 position: Vector3::new(p[0], p[1], p[2]),
                 direction,
-            })
+            }
+            .checked()
+            .map_err(|err| Failure::input(format!("{}:{}: {err}", table.name(), table.line_of(k))))
         })
         .collect()
 }

@@ -6,11 +6,14 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, Shape, solve_shape};
+use ctr_kinematics::swept_triangles;
+use ctr_mechanics::{
+    Actuation, BatchSolver, ModelKind, Options, Robot, Sections, Shape, solve_shape,
+};
 use microkin_report::ctr::{BatchReport, ShapeReport};
 
 use crate::cli::OutputArgs;
-use crate::ctr::arcs::{encode, mesh_format};
+use crate::ctr::arcs::{check_mesh_size, encode, mesh_format};
 use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, read_obstacles};
 use crate::failure::Failure;
 use crate::load::CsvTable;
@@ -18,7 +21,7 @@ use crate::outputs::Outputs;
 use crate::printer;
 use crate::progress::progress_bar;
 
-/// Radial segments of each meshed tube.
+/// Radial segments of each meshed tube (`ctr shape` and `ctr arcs`).
 pub(crate) const RADIAL_SEGMENTS: usize = 24;
 
 /// Arguments of `ctr shape`.
@@ -120,6 +123,25 @@ pub(crate) fn solve(
     solve_shape(&input.robot, &input.actuation, model, &options).map_err(|err| input.failure(&err))
 }
 
+/// Refuses, before the solve, a `--mesh` of the file's actuation beyond the mesh limit:
+/// each tube is swept through at most every backbone point (`samples` per section).
+fn check_mesh(input: &RobotInput, samples: u32) -> Result<(), Failure> {
+    let sections = Sections::new(&input.robot, &input.actuation)
+        .as_slice()
+        .len() as u64;
+    let tubes = input.robot.tubes();
+    check_mesh_size(
+        u64::from(samples),
+        |s| sections * s + 1,
+        |points| {
+            tubes
+                .iter()
+                .map(|t| swept_triangles(points, t.inner_diameter > 0.0, RADIAL_SEGMENTS))
+                .fold(0, u64::saturating_add)
+        },
+    )
+}
+
 /// Runs `ctr shape`.
 pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     let input = RobotInput::read(&args.file)?;
@@ -128,6 +150,9 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     let model = input.checked(args.load.model(args.model)?)?;
     if let Some(path) = &args.actuations {
         return run_batch(args, &input, &model, path);
+    }
+    if args.mesh.is_some() {
+        check_mesh(&input, args.samples)?;
     }
     let shape = solve(&input, &model, args.samples as usize)?;
     let clearance = obstacles

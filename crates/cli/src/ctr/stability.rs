@@ -27,7 +27,8 @@ pub(crate) struct StabilityArgs {
     /// Write the S-curve points to this CSV file (columns tip_angle, base_rotation, stability).
     #[arg(long)]
     pub(crate) sweep_csv: Option<PathBuf>,
-    /// Approximate number of points along the S-curve.
+    /// Approximate number of points along the S-curve (it holds at most 4 times as many:
+    /// the base-rotation axis of a curve that winds through many turns is shrunk).
     #[arg(long, default_value_t = 360, value_parser = clap::value_parser!(u32).range(8..=100_000))]
     pub(crate) points: u32,
     #[command(flatten)]

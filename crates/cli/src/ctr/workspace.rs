@@ -12,9 +12,10 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use ctr_mechanics::{
-    CloudFormat, ModelKind, Obstacles, Sequence, WorkspaceSampling, WorkspaceSummary,
+    CloudFormat, MechanicsError, ModelKind, Obstacles, Sequence, TipSample, WorkspaceSampling,
+    WorkspaceSummary,
 };
-use microkin_report::ctr::{WorkspaceReport, duration};
+use microkin_report::ctr::{MAX_PLOTTED, WorkspaceReport, duration};
 
 use crate::cli::OutputArgs;
 use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, parse_obstacles, read_obstacles};
@@ -117,12 +118,37 @@ fn parse_resolution(text: &str) -> Result<f64, Failure> {
     }
 }
 
-/// How long a run may take, and how large its voxels are.
+/// How long a run may take, how large its voxels are and how many samples of the cloud
+/// it keeps (all for `--out`, those plotted for `--svg`).
 #[derive(Debug, Clone, Copy)]
 struct Budget {
     samples: u64,
     resolution: Option<f64>,
     max_minutes: f64,
+    keep: usize,
+}
+
+/// The most memory a kept cloud and its `--out` text may take (bytes).
+const MAX_CLOUD_BYTES: u64 = 1 << 31;
+
+/// Refuses, before any sample is solved, an `--out` cloud of `samples` samples (each held
+/// in memory, then written as a row of about 25 bytes per column) beyond
+/// [`MAX_CLOUD_BYTES`].
+fn check_cloud_size(samples: u64, tubes: usize) -> Result<(), Failure> {
+    let columns = 7 + 2 * tubes as u64;
+    let each = std::mem::size_of::<TipSample>() as u64 + 25 * columns;
+    let bytes = samples.saturating_mul(each);
+    if bytes <= MAX_CLOUD_BYTES {
+        return Ok(());
+    }
+    Err(Failure::input(format!(
+        "--out: a cloud of {samples} samples takes about {:.1} GB in memory ({each} bytes a \
+         sample), more than the {:.1} GB microkin holds for it; use --samples {} or fewer \
+         with --out (without --out, a run holds 24 bytes a sample)",
+        bytes as f64 / 1e9,
+        MAX_CLOUD_BYTES as f64 / 1e9,
+        MAX_CLOUD_BYTES / each
+    )))
 }
 
 /// Runs the workspace of `input` with `model` sampled by `sampling`; refuses a run
@@ -157,8 +183,13 @@ fn compute(
     }
     let bar = progress_bar(samples, "samples");
     let summary = workspace
-        .compute(samples, budget.resolution, &|| bar.inc(1))
-        .map_err(|err| input.failure(&err))?;
+        .compute_kept(samples, budget.resolution, budget.keep, &|| bar.inc(1))
+        .map_err(|err| match err {
+            MechanicsError::InvalidVoxelSize { .. } => {
+                Failure::input(format!("--resolution: {err}"))
+            }
+            _ => input.failure(&err),
+        })?;
     bar.finish_and_clear();
     Ok((summary, workspace.space().dimension()))
 }
@@ -187,6 +218,14 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
             .map(parse_resolution)
             .transpose()?,
         max_minutes: args.max_minutes,
+        keep: if args.out.is_some() {
+            check_cloud_size(u64::from(args.samples), input.robot.len())?;
+            usize::MAX
+        } else if args.svg.is_some() {
+            MAX_PLOTTED
+        } else {
+            0
+        },
     };
     let (summary, dimension) = compute(&input, &model, &sampling, budget, obstacles.as_ref())?;
     let report = WorkspaceReport::new(sampling.sequence, &model, &summary, dimension);
@@ -221,6 +260,7 @@ pub(crate) fn demo(
         samples: u64::from(samples),
         resolution: None,
         max_minutes: f64::INFINITY,
+        keep: usize::MAX,
     };
     let model = ModelKind::Bending;
     let (summary, dimension) = compute(&input, &model, &sampling, budget, Some(&mesh))?;

@@ -8,7 +8,11 @@ use std::fmt;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::{MAX_TUBES, ModelKind, Obstacles};
+use crate::tube::{Shown, within};
+use crate::{
+    MAX_COORDINATE, MAX_CURVATURE, MAX_DENSITY, MAX_DIAMETER, MAX_LENGTH, MAX_MODULUS, MAX_TUBES,
+    MIN_DIAMETER, MIN_MODULUS, ModelKind, Obstacles,
+};
 
 /// One available tube size.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -180,7 +184,7 @@ fn check(field: &str, value: f64, ok: bool, expected: &str) -> Result<f64, TaskE
     if ok && value.is_finite() {
         Ok(value)
     } else {
-        Err(TaskError::new(field, value, expected))
+        Err(TaskError::new(field, Shown(value), expected))
     }
 }
 
@@ -209,8 +213,8 @@ fn vector(field: &str, v: [f64; 3]) -> Result<Vector3<f64>, TaskError> {
         check(
             &format!("{field}.{axis}"),
             value,
-            true,
-            "a finite coordinate (m)",
+            value.abs() <= MAX_COORDINATE,
+            "a finite component within ±1e6 (m for positions)",
         )?;
     }
     Ok(Vector3::from(v))
@@ -245,8 +249,8 @@ impl DesignTask {
             check(
                 &format!("stock[{i}].outer_diameter"),
                 s.outer_diameter,
-                s.outer_diameter > 0.0,
-                "a finite diameter > 0 (m)",
+                within(s.outer_diameter, MIN_DIAMETER, MAX_DIAMETER),
+                "a finite diameter from 1e-6 to 1 m",
             )?;
             check(
                 &format!("stock[{i}].inner_diameter"),
@@ -259,8 +263,8 @@ impl DesignTask {
         check(
             "material.youngs_modulus",
             m.youngs_modulus,
-            m.youngs_modulus > 0.0,
-            "a finite modulus > 0 (Pa)",
+            within(m.youngs_modulus, MIN_MODULUS, MAX_MODULUS),
+            "a finite modulus from 1 to 1e13 Pa",
         )?;
         check(
             "material.poisson_ratio",
@@ -272,8 +276,8 @@ impl DesignTask {
             check(
                 "material.density",
                 density,
-                density > 0.0,
-                "a finite density > 0 (kg/m³)",
+                density > 0.0 && density <= MAX_DENSITY,
+                "a finite density > 0 and at most 1e5 kg/m³",
             )?;
         }
         let nesting_gap = check(
@@ -286,20 +290,20 @@ impl DesignTask {
         range(
             "bounds.curvature",
             b.curvature,
-            |v| v >= 0.0,
-            "finite curvatures ≥ 0 (1/m)",
+            |v| within(v, 0.0, MAX_CURVATURE),
+            "finite curvatures from 0 to 1e6 1/m",
         )?;
         range(
             "bounds.curved_length",
             b.curved_length,
-            |v| v >= 0.0,
-            "finite lengths ≥ 0 (m)",
+            |v| within(v, 0.0, MAX_LENGTH),
+            "finite lengths from 0 to 1000 m",
         )?;
         range(
             "bounds.straight_length",
             b.straight_length,
-            |v| v >= 0.0,
-            "finite lengths ≥ 0 (m)",
+            |v| within(v, 0.0, MAX_LENGTH),
+            "finite lengths from 0 to 1000 m",
         )?;
         if b.curved_length.0 + b.straight_length.0 <= 0.0 {
             return Err(TaskError::new(
@@ -312,8 +316,8 @@ impl DesignTask {
         range(
             "bounds.translation",
             b.translation,
-            |v| v <= 0.0,
-            "finite base positions β ≤ 0 (m; bases behind the front plate)",
+            |v| within(v, -MAX_LENGTH, 0.0),
+            "finite base positions β from −1000 m to 0 (bases behind the front plate)",
         )?;
         if let Some(eps) = file.strain_limit {
             check(

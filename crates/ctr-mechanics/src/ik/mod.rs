@@ -57,8 +57,8 @@ use microkin_rng::SplitMix64;
 
 use crate::model::State;
 use crate::{
-    Actuation, Clearance, Equilibrium, LoadedEquilibrium, MAX_ACTUATIONS, MAX_TUBES,
-    MechanicsError, ModelKind, Obstacles, Options, Robot, Rule, TranslationBox,
+    Actuation, Clearance, Equilibrium, LoadedEquilibrium, MAX_ACTUATIONS, MAX_COORDINATE,
+    MAX_TUBES, MechanicsError, ModelKind, Obstacles, Options, Robot, Rule, TranslationBox,
 };
 
 mod descent;
@@ -74,6 +74,41 @@ pub struct IkTarget {
     pub position: Vector3<f64>,
     /// Desired tip z axis (any non-zero length; normalised).
     pub direction: Option<Vector3<f64>>,
+}
+
+impl IkTarget {
+    /// The target with its direction normalised, or why it is invalid: a position
+    /// coordinate that is not finite or beyond ±[`MAX_COORDINATE`] m (no robot reaches
+    /// there, and squared distances would overflow), a zero or overflowing direction.
+    pub fn checked(&self) -> Result<Self, MechanicsError> {
+        let p = self.position;
+        if let Some(bad) = p
+            .iter()
+            .find(|v| !(v.is_finite() && v.abs() <= MAX_COORDINATE))
+        {
+            return Err(MechanicsError::InvalidTarget {
+                field: "position",
+                value: *bad,
+            });
+        }
+        let direction = match self.direction {
+            None => None,
+            Some(d) => {
+                let norm = d.norm();
+                if !(norm.is_finite() && norm > 0.0) {
+                    return Err(MechanicsError::InvalidTarget {
+                        field: "direction",
+                        value: norm,
+                    });
+                }
+                Some(d / norm)
+            }
+        };
+        Ok(Self {
+            position: p,
+            direction,
+        })
+    }
 }
 
 /// Tolerances and effort of the solver.
@@ -261,7 +296,7 @@ impl<'a> InverseKinematics<'a> {
         start: &Actuation,
         previous: Option<State>,
     ) -> Result<IkSolution, MechanicsError> {
-        let target = self.checked_target(target)?;
+        let target = target.checked()?;
         let n = self.bounds.len();
         let mut z = self.point(start);
         let mut rng = SplitMix64::new(self.options.seed);
@@ -387,32 +422,5 @@ impl<'a> InverseKinematics<'a> {
             results.push(solution);
         }
         Ok(results)
-    }
-
-    fn checked_target(&self, target: &IkTarget) -> Result<IkTarget, MechanicsError> {
-        let p = target.position;
-        if let Some(bad) = p.iter().find(|v| !v.is_finite()) {
-            return Err(MechanicsError::InvalidTarget {
-                field: "position",
-                value: *bad,
-            });
-        }
-        let direction = match target.direction {
-            None => None,
-            Some(d) => {
-                let norm = d.norm();
-                if !(norm.is_finite() && norm > 0.0) {
-                    return Err(MechanicsError::InvalidTarget {
-                        field: "direction",
-                        value: norm,
-                    });
-                }
-                Some(d / norm)
-            }
-        };
-        Ok(IkTarget {
-            position: p,
-            direction,
-        })
     }
 }

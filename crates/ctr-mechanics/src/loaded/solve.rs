@@ -9,6 +9,7 @@ use super::evaluate::Evaluation;
 use super::state::{Columns, MAX_UNKNOWNS, UnknownMatrix, rotation_vector};
 use super::{LoadedEquilibrium, LoadedModel};
 use crate::shooting::{self, CHORD_STEP, Detail, Settings, Shooting};
+use crate::spectrum::no_real_nonpositive_eigenvalue;
 use crate::{MechanicsError, TubeVector};
 
 /// The loaded shooting residuals at one fraction of the load as a shooting problem: the
@@ -125,7 +126,7 @@ impl LoadedModel {
         let (psi, rotation) = solved.point;
         let mut eval = solved.eval.0;
         eval.jacobian = solved.jacobian;
-        Ok(self.equilibrium(rotations, psi, rotation, fraction, &eval, solved.iterations))
+        self.equilibrium(rotations, psi, rotation, fraction, &eval, solved.iterations)
     }
 
     fn equilibrium(
@@ -136,7 +137,8 @@ impl LoadedModel {
         fraction: f64,
         eval: &Evaluation,
         iterations: usize,
-    ) -> LoadedEquilibrium {
+    ) -> Result<LoadedEquilibrium, MechanicsError> {
+        let stable = no_real_nonpositive_eigenvalue(&eval.jacobian, "loaded shooting Jacobian")?;
         let force = self.load.tip_force * fraction;
         let moment = self.load.tip_moment * fraction;
         let tip_position = -eval.base_position;
@@ -147,7 +149,7 @@ impl LoadedModel {
                 &(rotation * Rotation3::from_axis_angle(&Vector3::z_axis(), psi[self.n - 1])),
             ));
         let tip_rotation = UnitQuaternion::from_rotation_matrix(&rotation);
-        LoadedEquilibrium {
+        Ok(LoadedEquilibrium {
             tubes: self.n,
             tip_angles: psi,
             rotations: *rotations,
@@ -156,11 +158,7 @@ impl LoadedModel {
             base_force: eval.base_force,
             base_moment: eval.base_moment,
             stability: eval.jacobian.determinant(),
-            stable: eval
-                .jacobian
-                .complex_eigenvalues()
-                .iter()
-                .all(|z| z.im.abs() > 1e-9 * z.re.abs().max(1.0) || z.re > 0.0),
+            stable,
             jacobian: eval.jacobian,
             energy: eval.elastic_energy - load_work,
             elastic_energy: eval.elastic_energy,
@@ -168,7 +166,7 @@ impl LoadedModel {
             iterations,
             load_steps: 1,
             integration_steps: 0,
-        }
+        })
     }
 
     pub(super) fn tip_rotation(eq_tip: &Isometry3<f64>) -> Rotation3<f64> {

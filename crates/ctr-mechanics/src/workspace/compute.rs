@@ -1,16 +1,25 @@
 //! A whole workspace run: every sample evaluated in parallel (rayon), the cloud with its
 //! exclusions, extent, insertion depths, voxel volume and clearance summary, and an
 //! estimate of a run's duration measured on its first samples.
+//!
+//! Samples are evaluated in blocks of [`BLOCK`] and folded into the summary in sequence
+//! order, so that a run holds the tips (24 bytes a sample, for the extent and the voxels)
+//! and only as much of the cloud as asked for ([`Workspace::compute_kept`]).
 
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
+
+use nalgebra::Point3;
 
 use super::{Excluded, Extent, TipSample, VoxelVolume, Workspace, default_voxel_size};
 use crate::{Clearance, MechanicsError, RuleCounts};
 
 /// Samples timed by [`Workspace::estimate`].
 const PROBE_SAMPLES: u64 = 32;
+
+/// Samples evaluated in parallel before they are folded into the summary.
+const BLOCK: u64 = 1 << 14;
 
 /// The clearance over a cloud.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,8 +37,11 @@ pub struct CloudClearance {
 /// What [`Workspace::compute`] measures.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WorkspaceSummary {
-    /// The samples in the cloud, in sequence order.
+    /// The samples in the cloud, in sequence order (the first of them only, when fewer
+    /// were kept: [`Workspace::compute_kept`]).
     pub cloud: Vec<TipSample>,
+    /// Samples in the cloud: those that reached a stable equilibrium.
+    pub stable: usize,
     /// Samples drawn.
     pub samples: u64,
     /// Samples excluded because every equilibrium found is unstable (the robot snaps).
@@ -82,27 +94,46 @@ impl Workspace<'_> {
         voxel_size: Option<f64>,
         progress: &(dyn Fn() + Sync),
     ) -> Result<WorkspaceSummary, MechanicsError> {
-        let outcomes: Vec<Result<TipSample, Excluded>> = (0..samples)
-            .into_par_iter()
-            .map(|i| {
-                let outcome = self.evaluate(i);
-                progress();
-                outcome
-            })
-            .collect();
-        let (mut unstable, mut failed, mut first_failure) = (0, 0, None);
-        let mut cloud = Vec::with_capacity(outcomes.len());
-        for outcome in outcomes {
-            match outcome {
-                Ok(sample) => cloud.push(sample),
-                Err(Excluded::Unstable) => unstable += 1,
-                Err(Excluded::Failed(err)) => {
-                    failed += 1;
-                    first_failure.get_or_insert(err);
-                }
+        self.compute_kept(samples, voxel_size, usize::MAX, progress)
+    }
+
+    /// [`Self::compute`] keeping only the first `keep` samples of the cloud in the
+    /// summary (every count, extent, depth, volume and clearance is of the whole cloud):
+    /// memory is then 24 bytes a sample.
+    pub fn compute_kept(
+        &self,
+        samples: u64,
+        voxel_size: Option<f64>,
+        keep: usize,
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<WorkspaceSummary, MechanicsError> {
+        let mut fold = Fold::default();
+        let mut start = 0;
+        while start < samples {
+            let end = samples.min(start + BLOCK);
+            let outcomes: Vec<Result<TipSample, Excluded>> = (start..end)
+                .into_par_iter()
+                .map(|i| {
+                    let outcome = self.evaluate(i);
+                    progress();
+                    outcome
+                })
+                .collect();
+            for outcome in outcomes {
+                fold.add(outcome, keep);
             }
+            start = end;
         }
-        let tips: Vec<_> = cloud.iter().map(|s| s.tip).collect();
+        let Fold {
+            cloud,
+            tips,
+            unstable,
+            failed,
+            first_failure,
+            depth,
+            clearance,
+            rules,
+        } = fold;
         let Some(extent) = Extent::of(&tips) else {
             return Err(MechanicsError::EmptyWorkspace {
                 unstable,
@@ -111,17 +142,14 @@ impl Workspace<'_> {
             });
         };
         let voxel_size_given = voxel_size.is_some();
-        let edge = voxel_size.unwrap_or_else(|| default_voxel_size(&extent, cloud.len()));
+        let edge = match voxel_size {
+            Some(edge) => VoxelVolume::check_size(&extent, edge)?,
+            None => default_voxel_size(&extent, tips.len()),
+        };
         let volume = VoxelVolume::of(&tips, edge);
-        let depth = cloud
-            .iter()
-            .fold([f64::INFINITY, f64::NEG_INFINITY], |d, s| {
-                [d[0].min(s.depth), d[1].max(s.depth)]
-            });
-        let clearance = self.obstacles.and_then(|_| cloud_clearance(&cloud));
-        let rules = RuleCounts::of(cloud.iter().map(|s| s.rule));
         Ok(WorkspaceSummary {
             cloud,
+            stable: tips.len(),
             samples,
             unstable,
             failed,
@@ -130,7 +158,7 @@ impl Workspace<'_> {
             depth,
             volume,
             voxel_size_given,
-            clearance,
+            clearance: self.obstacles.and(clearance),
             rules,
         })
     }
@@ -151,19 +179,80 @@ impl Workspace<'_> {
     }
 }
 
-/// The clearance summary of a cloud; `None` when no sample has a clearance.
-fn cloud_clearance(cloud: &[TipSample]) -> Option<CloudClearance> {
-    let with: Vec<(u64, &Clearance)> = cloud
-        .iter()
-        .filter_map(|s| s.clearance.as_ref().map(|c| (s.index, c)))
-        .collect();
-    let (sample, min) = with
-        .iter()
-        .min_by(|a, b| a.1.distance.total_cmp(&b.1.distance))?;
-    Some(CloudClearance {
-        colliding: with.iter().filter(|(_, c)| c.distance <= 0.0).count(),
-        evaluated: with.len(),
-        sample: *sample,
-        min: **min,
-    })
+/// A run's summary accumulated in sequence order.
+#[derive(Debug)]
+struct Fold {
+    cloud: Vec<TipSample>,
+    tips: Vec<Point3<f64>>,
+    unstable: usize,
+    failed: usize,
+    first_failure: Option<MechanicsError>,
+    depth: [f64; 2],
+    clearance: Option<CloudClearance>,
+    rules: RuleCounts,
+}
+
+impl Default for Fold {
+    fn default() -> Self {
+        Self {
+            cloud: Vec::new(),
+            tips: Vec::new(),
+            unstable: 0,
+            failed: 0,
+            first_failure: None,
+            depth: [f64::INFINITY, f64::NEG_INFINITY],
+            clearance: None,
+            rules: RuleCounts::default(),
+        }
+    }
+}
+
+impl Fold {
+    /// Adds the next sample's outcome, keeping it in the cloud while it holds fewer
+    /// than `keep`.
+    fn add(&mut self, outcome: Result<TipSample, Excluded>, keep: usize) {
+        let sample = match outcome {
+            Ok(sample) => sample,
+            Err(Excluded::Unstable) => {
+                self.unstable += 1;
+                return;
+            }
+            Err(Excluded::Failed(err)) => {
+                self.failed += 1;
+                self.first_failure.get_or_insert(err);
+                return;
+            }
+        };
+        self.tips.push(sample.tip);
+        self.depth = [
+            self.depth[0].min(sample.depth),
+            self.depth[1].max(sample.depth),
+        ];
+        if let Some(rule) = sample.rule {
+            self.rules.add(rule);
+        }
+        if let Some(c) = &sample.clearance {
+            let least = match &mut self.clearance {
+                Some(least) => least,
+                None => self.clearance.insert(CloudClearance {
+                    colliding: 0,
+                    evaluated: 0,
+                    sample: sample.index,
+                    min: *c,
+                }),
+            };
+            least.evaluated += 1;
+            if c.distance <= 0.0 {
+                least.colliding += 1;
+            }
+            // The first sample of least clearance, in sequence order.
+            if c.distance.total_cmp(&least.min.distance).is_lt() {
+                least.sample = sample.index;
+                least.min = *c;
+            }
+        }
+        if self.cloud.len() < keep {
+            self.cloud.push(sample);
+        }
+    }
 }

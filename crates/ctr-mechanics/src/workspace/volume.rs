@@ -3,6 +3,8 @@
 
 use nalgebra::Point3;
 
+use crate::MechanicsError;
+
 /// The axis-aligned extent of a point cloud, [min, max] per axis (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Extent {
@@ -62,7 +64,38 @@ pub struct VoxelVolume {
     pub volume: f64,
 }
 
+/// The most voxel edges a tip may lie from the base origin: beyond 2⁵², ⌊x/h⌋ is no
+/// longer an exact integer and distinct voxels merge (an edge of 1e-25 m counted 1 000
+/// samples as 8 voxels).
+const MAX_CELLS: f64 = 4_503_599_627_370_496.0;
+
+/// The largest voxel edge accepted (m): its cube must be a finite volume.
+const MAX_VOXEL_SIZE: f64 = 1e100;
+
 impl VoxelVolume {
+    /// `voxel_size` if it is a valid edge for the tips of `extent`: finite, positive, at
+    /// most [`MAX_VOXEL_SIZE`], and large enough that every tip's voxel index is exact
+    /// (the farthest coordinate at most 2⁵² edges from the origin).
+    pub fn check_size(extent: &Extent, voxel_size: f64) -> Result<f64, MechanicsError> {
+        let reach = [extent.x, extent.y, extent.z]
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |m, x| m.max(x.abs()));
+        let smallest = reach / MAX_CELLS;
+        if voxel_size.is_finite()
+            && voxel_size >= smallest
+            && voxel_size > 0.0
+            && voxel_size <= MAX_VOXEL_SIZE
+        {
+            Ok(voxel_size)
+        } else {
+            Err(MechanicsError::InvalidVoxelSize {
+                value: voxel_size,
+                smallest,
+            })
+        }
+    }
+
     /// Bins `points` into voxels of edge `voxel_size` (> 0 and finite; otherwise the
     /// volume is 0 with 0 voxels).
     pub fn of(points: &[Point3<f64>], voxel_size: f64) -> Self {

@@ -90,7 +90,7 @@ impl Report for WorkspaceReport<'_> {
             },
             self.dimension,
             self.description,
-            summary.cloud.len(),
+            summary.stable,
             summary.unstable,
             summary.failed
         ));
@@ -151,7 +151,7 @@ const DEPTH_COLOURS: [&str; 8] = [
 ];
 
 /// Most points drawn per view (the first ones of the sequence).
-const MAX_PLOTTED: usize = 6000;
+pub const MAX_PLOTTED: usize = 6000;
 
 impl WorkspaceReport<'_> {
     /// The tip cloud in three views (SVG text), coloured by insertion depth, colliding
@@ -214,7 +214,7 @@ impl WorkspaceReport<'_> {
         });
         figure.caption(format!(
             "{} of {} tips in the cloud ({} shown), coloured by insertion depth {}–{} mm",
-            summary.cloud.len(),
+            summary.stable,
             summary.samples,
             shown.len(),
             num(lo * 1e3, 4),

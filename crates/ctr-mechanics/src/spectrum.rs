@@ -1,0 +1,118 @@
+//! Eigenvalues and singular values with a capped iteration count: nalgebra's default
+//! decompositions iterate until they converge, which a matrix with NaN entries, or a
+//! nearly defective one (an identity with a 1e-12 skew part), never does.
+//!
+//! The stability of a loaded equilibrium (Rucker, Jones & Webster 2010) is that of its
+//! shooting Jacobian J: stable unless J has a real eigenvalue ≤ 0. Where every Gershgorin
+//! disc of J (centre J_ii, radius Σ_{j≠i} |J_ij|) lies in Re z > 0, every eigenvalue does,
+//! and J is stable without a decomposition; otherwise the real Schur form decides.
+
+use nalgebra::{DMatrix, SMatrix, SVD, Schur};
+
+use crate::MechanicsError;
+
+/// QR sweeps the Schur and singular value decompositions get (a few per eigenvalue
+/// suffice for the matrices of the models, at most 9 × 9).
+const MAX_SWEEPS: usize = 1000;
+
+/// Whether the square matrix `m` has no real eigenvalue ≤ 0: eigenvalues with an
+/// imaginary part above 1e-9·max(|Re|, 1) count as complex.
+pub(crate) fn no_real_nonpositive_eigenvalue<const D: usize>(
+    m: &SMatrix<f64, D, D>,
+    what: &'static str,
+) -> Result<bool, MechanicsError> {
+    if !m.iter().all(|x| x.is_finite()) {
+        return Err(MechanicsError::NonFinite { quantity: what });
+    }
+    let gershgorin = (0..D).all(|i| {
+        let radius: f64 = (0..D).filter(|&j| j != i).map(|j| m[(i, j)].abs()).sum();
+        m[(i, i)] - radius > 0.0
+    });
+    if gershgorin {
+        return Ok(true);
+    }
+    let schur = Schur::try_new(
+        DMatrix::from_column_slice(D, D, m.as_slice()),
+        f64::EPSILON,
+        MAX_SWEEPS,
+    )
+    .ok_or(MechanicsError::IterationLimit {
+        what,
+        iterations: MAX_SWEEPS,
+    })?;
+    Ok(schur
+        .complex_eigenvalues()
+        .iter()
+        .all(|z| z.im.abs() > 1e-9 * z.re.abs().max(1.0) || z.re > 0.0))
+}
+
+/// The singular values of `m` (in no particular order).
+pub(crate) fn singular_values(
+    m: DMatrix<f64>,
+    what: &'static str,
+) -> Result<Vec<f64>, MechanicsError> {
+    if !m.iter().all(|x| x.is_finite()) {
+        return Err(MechanicsError::NonFinite { quantity: what });
+    }
+    let svd = SVD::try_new(m, false, false, f64::EPSILON, MAX_SWEEPS).ok_or(
+        MechanicsError::IterationLimit {
+            what,
+            iterations: MAX_SWEEPS,
+        },
+    )?;
+    Ok(svd.singular_values.iter().copied().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use nalgebra::{DMatrix, Matrix3, SMatrix};
+
+    use super::*;
+
+    /// The near-identity Jacobian of a fully retracted loaded robot, on which the
+    /// unbounded Schur iteration never stopped: stable (eigenvalues 1 ± 7e-12 i, 1).
+    #[test]
+    fn a_near_identity_with_a_tiny_skew_part_is_stable() {
+        let mut m = SMatrix::<f64, 9, 9>::identity();
+        m[(3, 4)] = 2.75e-16;
+        m[(3, 5)] = -4.03e-12;
+        m[(4, 3)] = -2.75e-16;
+        m[(4, 5)] = 5.79e-12;
+        m[(5, 3)] = 4.03e-12;
+        m[(5, 4)] = -5.79e-12;
+        assert!(no_real_nonpositive_eigenvalue(&m, "J").unwrap());
+    }
+
+    /// A real negative eigenvalue is found through the Schur form (the discs cross 0);
+    /// a rotation by 90° (eigenvalues ±i, 1) has none.
+    #[test]
+    fn the_schur_form_decides_where_the_discs_do_not() {
+        let m = Matrix3::new(2.0, 3.0, 0.0, 3.0, 2.0, 0.0, 0.0, 0.0, 1.0); // eigenvalues 5, −1, 1
+        assert!(!no_real_nonpositive_eigenvalue(&m, "J").unwrap());
+        let r = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(no_real_nonpositive_eigenvalue(&r, "J").unwrap());
+    }
+
+    /// NaN entries are a failure, not an endless iteration.
+    #[test]
+    fn non_finite_entries_are_refused() {
+        let mut m = Matrix3::<f64>::identity();
+        m[(0, 1)] = f64::NAN;
+        assert!(matches!(
+            no_real_nonpositive_eigenvalue(&m, "J"),
+            Err(MechanicsError::NonFinite { .. })
+        ));
+        let d = DMatrix::from_element(2, 3, f64::NAN);
+        assert!(singular_values(d, "J").is_err());
+    }
+
+    /// Singular values of a diagonal matrix are its absolute diagonal.
+    #[test]
+    fn singular_values_of_a_diagonal_matrix() {
+        let d = DMatrix::from_row_slice(2, 3, &[3.0, 0.0, 0.0, 0.0, -2.0, 0.0]);
+        let mut v = singular_values(d, "J").unwrap();
+        v.sort_by(f64::total_cmp);
+        assert!((v[0] - 2.0).abs() < 1e-12 && (v[1] - 3.0).abs() < 1e-12);
+    }
+}
