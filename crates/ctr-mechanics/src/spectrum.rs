@@ -4,16 +4,18 @@
 //!
 //! The stability of a loaded equilibrium (Rucker, Jones & Webster 2010) is that of its
 //! shooting Jacobian J: stable unless J has a real eigenvalue ≤ 0. Where every Gershgorin
-//! disc of J (centre J_ii, radius Σ_{j≠i} |J_ij|) lies in Re z > 0, every eigenvalue does,
-//! and J is stable without a decomposition; otherwise the real Schur form decides.
+//! disc of J (centre J_ii, radius Σ_{j≠i} |J_ij|), or of Jᵀ (radius Σ_{j≠i} |J_ji|), lies in
+//! Re z > 0, every eigenvalue does, and J is stable without a decomposition; otherwise the
+//! real Schur form decides (nalgebra's needs several thousand sweeps for some of these
+//! 9 × 9 matrices).
 
 use nalgebra::{DMatrix, SMatrix, SVD, Schur};
 
 use crate::MechanicsError;
 
-/// QR sweeps the Schur and singular value decompositions get (a few per eigenvalue
-/// suffice for the matrices of the models, at most 9 × 9).
-const MAX_SWEEPS: usize = 1000;
+/// QR sweeps the Schur and singular value decompositions get: a few thousand were seen
+/// for 9 × 9 shooting Jacobians; 10⁵ sweeps of a 9 × 9 matrix take about 0.1 s.
+const MAX_SWEEPS: usize = 100_000;
 
 /// Whether the square matrix `m` has no real eigenvalue ≤ 0: eigenvalues with an
 /// imaginary part above 1e-9·max(|Re|, 1) count as complex.
@@ -24,11 +26,12 @@ pub(crate) fn no_real_nonpositive_eigenvalue<const D: usize>(
     if !m.iter().all(|x| x.is_finite()) {
         return Err(MechanicsError::NonFinite { quantity: what });
     }
-    let gershgorin = (0..D).all(|i| {
-        let radius: f64 = (0..D).filter(|&j| j != i).map(|j| m[(i, j)].abs()).sum();
-        m[(i, i)] - radius > 0.0
-    });
-    if gershgorin {
+    // Row discs, then column discs (those of Jᵀ, which has the same eigenvalues).
+    let discs_right = |radius: &dyn Fn(usize) -> f64| (0..D).all(|i| m[(i, i)] - radius(i) > 0.0);
+    let off = |i: usize, j: usize| if i == j { 0.0 } else { m[(i, j)].abs() };
+    if discs_right(&|i| (0..D).map(|j| off(i, j)).sum())
+        || discs_right(&|j| (0..D).map(|i| off(i, j)).sum())
+    {
         return Ok(true);
     }
     let schur = Schur::try_new(
@@ -82,6 +85,55 @@ mod tests {
         m[(5, 3)] = 4.03e-12;
         m[(5, 4)] = -5.79e-12;
         assert!(no_real_nonpositive_eigenvalue(&m, "J").unwrap());
+    }
+
+    /// The unloaded three-tube Jacobian of fixtures/ctr-loaded.ron (a block lower
+    /// triangle; its 9th unknown is padding): the row discs cross 0, the column discs do
+    /// not, and nalgebra's Schur iteration takes thousands of sweeps on it.
+    #[test]
+    fn the_column_discs_decide_a_block_triangular_jacobian() {
+        let rows: [[f64; 6]; 6] = [
+            [0.986106, 0.013972, -0.000079, 0.0, 0.0, 0.0],
+            [0.036444, 1.005929, -0.042373, 0.0, 0.0, 0.0],
+            [0.0, -0.149721, 1.149721, 0.0, 0.0, 0.0],
+            [
+                0.297867,
+                -0.076450,
+                -0.689795,
+                0.999999999,
+                4.5e-11,
+                -2.3e-10,
+            ],
+            [0.040087, 0.269304, -0.107284, 1.7e-10, 0.999999998, 2.1e-10],
+            [
+                -0.045644,
+                -0.030730,
+                -0.063524,
+                2.3e-10,
+                2.4e-10,
+                0.999999999,
+            ],
+        ];
+        let mut m = SMatrix::<f64, 9, 9>::identity();
+        for (i, row) in rows.iter().enumerate() {
+            for (j, &x) in row.iter().enumerate() {
+                m[(i, j)] = x;
+            }
+        }
+        assert!(no_real_nonpositive_eigenvalue(&m, "J").unwrap());
+        // The same verdict as the (slow) Schur form.
+        let schur = Schur::try_new(
+            DMatrix::from_column_slice(9, 9, m.as_slice()),
+            f64::EPSILON,
+            MAX_SWEEPS,
+        );
+        assert!(
+            schur
+                .unwrap()
+                .complex_eigenvalues()
+                .iter()
+                .all(|z| z.re > 0.0)
+        );
     }
 
     /// A real negative eigenvalue is found through the Schur form (the discs cross 0);
