@@ -12,17 +12,14 @@ use ctr_mechanics::{
 };
 use microkin_report::ctr::{BatchReport, ShapeReport};
 
-use crate::cli::OutputArgs;
-use crate::ctr::arcs::{check_mesh_size, encode, mesh_format};
-use crate::ctr::input::{LoadArgs, ModelArg, RobotInput, read_obstacles};
-use crate::failure::Failure;
-use crate::load::CsvTable;
-use crate::outputs::Outputs;
-use crate::printer;
+use crate::ctr::model::{LoadArgs, ModelArg};
+use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
-
-/// Radial segments of each meshed tube (`ctr shape` and `ctr arcs`).
-pub(crate) const RADIAL_SEGMENTS: usize = 24;
+use microkin_app::Failure;
+use microkin_app::ctr::{RADIAL_SEGMENTS, check_mesh_size, encode, mesh_format};
+use microkin_app::ctr::{RobotInput, read_obstacles};
+use microkin_app::load::CsvTable;
+use microkin_app::outputs::Outputs;
 
 /// Arguments of `ctr shape`.
 #[derive(Debug, Args)]

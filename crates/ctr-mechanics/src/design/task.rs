@@ -8,7 +8,7 @@ use std::fmt;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::tube::{Shown, within};
+use crate::robot::{Shown, within};
 use crate::{
     MAX_COORDINATE, MAX_CURVATURE, MAX_DENSITY, MAX_DIAMETER, MAX_LENGTH, MAX_MODULUS, MAX_TUBES,
     MIN_DIAMETER, MIN_MODULUS, ModelKind, Obstacles,

@@ -1,0 +1,206 @@
+//! Reading inputs, in one place for every command: files (each one read is remembered, so
+//! that no output can replace an input), and through the file formats of [`microkin_io`]:
+//! RON configurations (errors at the field's own line and column) and CSV tables matched
+//! by header name (errors at the file line and column name). Images are decoded here.
+//! Every failure is a [`Failure::Input`].
+
+use std::fmt;
+use std::ops::Deref;
+use std::path::Path;
+use std::sync::{Mutex, PoisonError};
+
+use microkin_io::parse_finite;
+use serde::de::DeserializeOwned;
+
+use crate::failure::Failure;
+
+/// The files read so far by this process (see [`is_input`]).
+static INPUTS: Mutex<Vec<FileId>> = Mutex::new(Vec::new());
+
+/// A file's identity: device and inode, so that a symlink or a hard link to an input is
+/// recognised as that input.
+#[cfg(unix)]
+type FileId = (u64, u64);
+#[cfg(not(unix))]
+type FileId = std::path::PathBuf;
+
+#[cfg(unix)]
+fn file_id(path: &Path) -> Option<FileId> {
+    use std::os::unix::fs::MetadataExt;
+    std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
+}
+
+#[cfg(not(unix))]
+fn file_id(path: &Path) -> Option<FileId> {
+    std::fs::canonicalize(path).ok()
+}
+
+/// Whether `path` names a file this process has read as an input.
+pub fn is_input(path: &Path) -> bool {
+    file_id(path).is_some_and(|id| {
+        INPUTS
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .contains(&id)
+    })
+}
+
+/// Reads a whole file; `what` says what the file should contain.
+pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
+    let bytes = microkin_io::text::read_bytes(path, what)?;
+    if let Some(id) = file_id(path) {
+        INPUTS
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .push(id);
+    }
+    Ok(bytes)
+}
+
+/// Reads a whole file as UTF-8 text; `what` says what the file should contain.
+pub fn read_text(path: &Path, what: &str) -> Result<String, Failure> {
+    text_from_bytes(&path.display().to_string(), read_bytes(path, what)?, what)
+}
+
+/// `bytes` (from the file called `name`) as UTF-8 text.
+pub fn text_from_bytes(name: &str, bytes: Vec<u8>, what: &str) -> Result<String, Failure> {
+    Ok(microkin_io::text::from_bytes(name, bytes, what)?)
+}
+
+/// An input error of a library that names the field it is about, as a path into the file
+/// (`tubes[1].inner_diameter`); see [`located`].
+pub trait FieldError: fmt::Display {
+    /// The field path, or `None` when the error is not about one field.
+    fn field_path(&self) -> Option<String>;
+}
+
+impl FieldError for ctr_mechanics::MechanicsError {
+    fn field_path(&self) -> Option<String> {
+        self.field_path()
+    }
+}
+
+impl FieldError for ctr_kinematics::KinematicsError {
+    fn field_path(&self) -> Option<String> {
+        self.field_path()
+    }
+}
+
+impl FieldError for hexapod_model::ModelError {
+    fn field_path(&self) -> Option<String> {
+        self.field_path()
+    }
+}
+
+/// `name:LINE:COLUMN: message`, at the field `err` names in the RON `text`, or
+/// `name: message` when it names none.
+pub fn located(name: &str, text: &str, err: &impl FieldError) -> String {
+    microkin_io::ron::at_field(name, text, err.field_path().as_deref(), err).to_string()
+}
+
+/// Parses RON `text` (from the file or fixture called `name`) into `T`. A syntax or type
+/// error names the line, the column and the innermost field there.
+pub fn ron_str<T: DeserializeOwned>(name: &str, text: &str, what: &str) -> Result<T, Failure> {
+    Ok(microkin_io::ron::parse(name, text, what)?)
+}
+
+/// Parses RON `text` into its file form `F`, then checks it into `T` with `check`, whose
+/// error is located at the field it names.
+pub fn ron_checked<F, T, E>(
+    name: &str,
+    text: &str,
+    what: &str,
+    check: impl FnOnce(F) -> Result<T, E>,
+) -> Result<T, Failure>
+where
+    F: DeserializeOwned,
+    E: FieldError,
+{
+    let file: F = ron_str(name, text, what)?;
+    check(file).map_err(|err| Failure::input(located(name, text, &err)))
+}
+
+/// A CSV table read by the CLI: [`microkin_io::CsvTable`], with its file remembered as an
+/// input (see [`is_input`]).
+#[derive(Debug, Clone)]
+pub struct CsvTable(microkin_io::CsvTable);
+
+impl CsvTable {
+    /// Reads the CSV file at `path`; `what` names the expected content for messages.
+    pub fn read(path: &Path, what: &str) -> Result<Self, Failure> {
+        let text = read_text(path, what)?;
+        Ok(Self(microkin_io::CsvTable::from_text(
+            path.display().to_string(),
+            text,
+            what,
+        )?))
+    }
+
+    /// Parses CSV `text` from the file or fixture called `name`.
+    pub fn parse(name: &str, text: &str, what: &str) -> Result<Self, Failure> {
+        Ok(Self(microkin_io::CsvTable::parse(name, text, what)?))
+    }
+}
+
+impl Deref for CsvTable {
+    type Target = microkin_io::CsvTable;
+
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
+}
+
+/// Reads and decodes the image at `path` as 8-bit RGB (PNG, JPEG or BMP).
+pub fn image(path: &Path) -> Result<image::RgbImage, Failure> {
+    let bytes = read_bytes(path, "an image")?;
+    image_from_bytes(&path.display().to_string(), &bytes)
+}
+
+/// Decodes image `bytes` from the file called `name` as 8-bit RGB; at least 8×8 pixels.
+pub fn image_from_bytes(name: &str, bytes: &[u8]) -> Result<image::RgbImage, Failure> {
+    let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|err| Failure::input(format!("{name}: cannot read the image: {err}")))?;
+    if reader.format().is_none() {
+        return Err(Failure::input(format!(
+            "{name}: not a PNG, JPEG or BMP image (unrecognised content)"
+        )));
+    }
+    let decoded = reader.decode().map_err(|err| {
+        Failure::input(format!(
+            "{name}: cannot decode the image ({err}); expected PNG, JPEG or BMP"
+        ))
+    })?;
+    let rgb = decoded.to_rgb8();
+    if rgb.width() < 8 || rgb.height() < 8 {
+        return Err(Failure::input(format!(
+            "{name}: the image is {}×{} pixels; at least 8×8 is needed",
+            rgb.width(),
+            rgb.height()
+        )));
+    }
+    Ok(rgb)
+}
+
+/// Parses a comma-separated list of exactly `n` finite numbers given for option `option`,
+/// such as `--pose 1,2,3,0,0,0`.
+pub fn number_list(option: &str, text: &str, n: usize) -> Result<Vec<f64>, Failure> {
+    let values = text
+        .split(',')
+        .map(|item| {
+            parse_finite(item.trim()).ok_or_else(|| {
+                Failure::input(format!(
+                    "{option}: expected a finite number, got `{}`",
+                    item.trim()
+                ))
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if values.len() != n {
+        return Err(Failure::input(format!(
+            "{option}: expected {n} comma-separated numbers, got {}",
+            values.len()
+        )));
+    }
+    Ok(values)
+}
