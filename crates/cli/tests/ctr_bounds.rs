@@ -172,7 +172,7 @@ fn a_voxel_edge_the_count_cannot_represent_is_refused() {
         "1e-12",
         "--json",
     ]);
-    let voxels = out.json()["volume"]["voxels"].as_u64().unwrap();
+    let voxels = out.json()["voxels"].as_u64().unwrap();
     assert!(voxels > 900, "{voxels} voxels for 1000 samples");
 }
 
