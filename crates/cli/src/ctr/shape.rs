@@ -6,20 +6,20 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, Shape, solve_shape};
+use ctr_kinematics::swept_triangles;
+use ctr_mechanics::{
+    Actuation, BatchSolver, ModelKind, Options, Robot, Sections, Shape, solve_shape,
+};
 use microkin_report::ctr::{BatchReport, ShapeReport};
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
 use microkin_app::Failure;
+use microkin_app::ctr::{RADIAL_SEGMENTS, check_mesh_size, encode, mesh_format};
 use microkin_app::ctr::{RobotInput, read_obstacles};
-use microkin_app::ctr::{encode, mesh_format};
 use microkin_app::load::CsvTable;
 use microkin_app::outputs::Outputs;
-
-/// Radial segments of each meshed tube.
-pub(crate) const RADIAL_SEGMENTS: usize = 24;
 
 /// Arguments of `ctr shape`.
 #[derive(Debug, Args)]
@@ -120,6 +120,25 @@ pub(crate) fn solve(
     solve_shape(&input.robot, &input.actuation, model, &options).map_err(|err| input.failure(&err))
 }
 
+/// Refuses, before the solve, a `--mesh` of the file's actuation beyond the mesh limit:
+/// each tube is swept through at most every backbone point (`samples` per section).
+fn check_mesh(input: &RobotInput, samples: u32) -> Result<(), Failure> {
+    let sections = Sections::new(&input.robot, &input.actuation)
+        .as_slice()
+        .len() as u64;
+    let tubes = input.robot.tubes();
+    check_mesh_size(
+        u64::from(samples),
+        |s| sections * s + 1,
+        |points| {
+            tubes
+                .iter()
+                .map(|t| swept_triangles(points, t.inner_diameter > 0.0, RADIAL_SEGMENTS))
+                .fold(0, u64::saturating_add)
+        },
+    )
+}
+
 /// Runs `ctr shape`.
 pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     let input = RobotInput::read(&args.file)?;
@@ -128,6 +147,9 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     let model = input.checked(args.load.model(args.model)?)?;
     if let Some(path) = &args.actuations {
         return run_batch(args, &input, &model, path);
+    }
+    if args.mesh.is_some() {
+        check_mesh(&input, args.samples)?;
     }
     let shape = solve(&input, &model, args.samples as usize)?;
     let clearance = obstacles
