@@ -50,13 +50,14 @@ pub use crate::model::{
 };
 pub use crate::numerics::{Equilibria, MAX_DIMENSION, MAX_EQUILIBRIA, PointSequence, Sequence};
 pub use crate::robot::{
-    Actuation, BackbonePoint, Configuration, MAX_LENGTH, MAX_SECTIONS, MERGE_TOLERANCE, Robot,
-    Section, Sections, TranslationBox, Tube, TubeSet,
+    Actuation, BackbonePoint, Configuration, MAX_CURVATURE, MAX_DENSITY, MAX_DIAMETER, MAX_LENGTH,
+    MAX_MODULUS, MAX_SECTIONS, MERGE_TOLERANCE, MIN_DIAMETER, MIN_MODULUS, Robot, Section,
+    Sections, TranslationBox, Tube, TubeSet,
 };
 pub use crate::stability::{
-    CERTIFICATE_MARGIN_FLOOR, Certificate, PairStability, SCurvePoint, StabilityAnalysis,
-    UniquenessTest, analyse_stability, anti_aligned_stability, coupling, has_fold, lambda_critical,
-    pair_stability, s_curve, uniqueness_certificate,
+    CERTIFICATE_MARGIN_FLOOR, Certificate, PairStability, S_CURVE_GROWTH, SCurvePoint,
+    StabilityAnalysis, UniquenessTest, analyse_stability, anti_aligned_stability, coupling,
+    has_fold, lambda_critical, pair_stability, s_curve, uniqueness_certificate,
 };
 pub use crate::torsion::{
     Equilibrium, Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
