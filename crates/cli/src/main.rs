@@ -15,7 +15,7 @@ mod progress;
 use std::process::ExitCode;
 
 use clap::Parser;
-use microkin_app::{Failure, outputs};
+use microkin_app::{Failure, Files, outputs};
 
 use crate::cli::{Cli, Command};
 
@@ -40,15 +40,16 @@ fn main() -> ExitCode {
     }
 }
 
-/// Runs one command to completion: computes, stages the requested files, prints, then
-/// writes the files only if all of it succeeded (see [`outputs`]).
+/// Runs one command to completion: computes, stages the requested files in the run's
+/// [`Files`], prints, then writes the files only if all of it succeeded (see [`outputs`]).
 fn run(cli: Cli) -> Result<ExitCode, Failure> {
+    let files = Files::new();
     let result = match cli.command {
-        Command::Ctr(args) => ctr::run(args),
-        Command::Fit(args) => fit::run(args),
-        Command::Hexapod(args) => hexapod::run(args),
-        Command::Demo(args) => demo::run(args),
+        Command::Ctr(args) => ctr::run(args, &files),
+        Command::Fit(args) => fit::run(args, &files),
+        Command::Hexapod(args) => hexapod::run(args, &files),
+        Command::Demo(args) => demo::run(args, &files),
     };
-    outputs::finish(result.is_ok())?;
+    outputs::finish(&files, result.is_ok())?;
     result.map(|()| ExitCode::SUCCESS)
 }

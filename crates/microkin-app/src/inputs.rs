@@ -10,6 +10,7 @@
 //! ```
 
 use crate::failure::Failure;
+use crate::files::Files;
 use crate::load::{self, CsvTable};
 use crate::{ctr, fit, hexapod};
 
@@ -117,7 +118,9 @@ pub struct RobotFile(ctr::RobotInput);
 impl RobotFile {
     /// Reads and validates the configuration at `path`; messages name the path as given.
     pub fn read(path: &std::path::Path) -> Result<Self, Rejection> {
-        ctr::RobotInput::read(path).map(Self).map_err(rejection)
+        ctr::RobotInput::read(&Files::new(), path)
+            .map(Self)
+            .map_err(rejection)
     }
 
     /// Parses and validates configuration `text` from the file called `name`.
@@ -146,12 +149,10 @@ impl RobotFile {
 
 /// Reads and validates the hexapod geometry at `path`, as every `hexapod` command does.
 pub fn hexapod_geometry(path: &std::path::Path) -> Result<hexapod_model::Geometry, Rejection> {
-    let text = load::read_text(path, "a hexapod geometry").map_err(rejection)?;
-    hexapod::geometry_from_ron(&path.display().to_string(), &text).map_err(rejection)
+    hexapod::load_geometry(&Files::new(), path).map_err(rejection)
 }
 
 /// Reads the calibration measurements at `path` (`hexapod calibrate`, `validate`).
 pub fn measurements(path: &std::path::Path) -> Result<Vec<hexapod_calib::Measurement>, Rejection> {
-    let table = CsvTable::read(path, "calibration measurements").map_err(rejection)?;
-    hexapod::measurements_from_table(&table).map_err(rejection)
+    hexapod::load_measurements(&Files::new(), path).map_err(rejection)
 }

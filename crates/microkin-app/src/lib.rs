@@ -12,6 +12,7 @@
 
 pub mod ctr;
 pub mod failure;
+pub mod files;
 pub mod fit;
 pub mod hexapod;
 pub mod inputs;
@@ -20,3 +21,4 @@ pub mod outputs;
 pub mod reports;
 
 pub use failure::Failure;
+pub use files::Files;

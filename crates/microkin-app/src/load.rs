@@ -1,5 +1,5 @@
-//! Reading inputs, in one place for every command: files (each one read is remembered, so
-//! that no output can replace an input), and through the file formats of [`microkin_io`]:
+//! Reading inputs, in one place for every command: files (each one read is remembered in
+//! the run's [`Files`], so that no output can replace an input), and through the file formats of [`microkin_io`]:
 //! RON configurations (errors at the field's own line and column) and CSV tables matched
 //! by header name (errors at the file line and column name). Images are decoded here.
 //! Every failure is a [`Failure::Input`].
@@ -7,59 +7,29 @@
 use std::fmt;
 use std::ops::Deref;
 use std::path::Path;
-use std::sync::{Mutex, PoisonError};
 
 use microkin_io::parse_finite;
 use serde::de::DeserializeOwned;
 
 use crate::failure::Failure;
+use crate::files::Files;
 
-/// The files read so far by this process (see [`is_input`]).
-static INPUTS: Mutex<Vec<FileId>> = Mutex::new(Vec::new());
-
-/// A file's identity: device and inode, so that a symlink or a hard link to an input is
-/// recognised as that input.
-#[cfg(unix)]
-type FileId = (u64, u64);
-#[cfg(not(unix))]
-type FileId = std::path::PathBuf;
-
-#[cfg(unix)]
-fn file_id(path: &Path) -> Option<FileId> {
-    use std::os::unix::fs::MetadataExt;
-    std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
-}
-
-#[cfg(not(unix))]
-fn file_id(path: &Path) -> Option<FileId> {
-    std::fs::canonicalize(path).ok()
-}
-
-/// Whether `path` names a file this process has read as an input.
-pub fn is_input(path: &Path) -> bool {
-    file_id(path).is_some_and(|id| {
-        INPUTS
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .contains(&id)
-    })
-}
-
-/// Reads a whole file; `what` says what the file should contain.
-pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
+/// Reads a whole file as an input of the run `files`; `what` says what the file should
+/// contain.
+pub fn read_bytes(files: &Files, path: &Path, what: &str) -> Result<Vec<u8>, Failure> {
     let bytes = microkin_io::text::read_bytes(path, what)?;
-    if let Some(id) = file_id(path) {
-        INPUTS
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .push(id);
-    }
+    files.record_input(path);
     Ok(bytes)
 }
 
-/// Reads a whole file as UTF-8 text; `what` says what the file should contain.
-pub fn read_text(path: &Path, what: &str) -> Result<String, Failure> {
-    text_from_bytes(&path.display().to_string(), read_bytes(path, what)?, what)
+/// Reads a whole file as UTF-8 text, an input of the run `files`; `what` says what the
+/// file should contain.
+pub fn read_text(files: &Files, path: &Path, what: &str) -> Result<String, Failure> {
+    text_from_bytes(
+        &path.display().to_string(),
+        read_bytes(files, path, what)?,
+        what,
+    )
 }
 
 /// `bytes` (from the file called `name`) as UTF-8 text.
@@ -120,15 +90,15 @@ where
     check(file).map_err(|err| Failure::input(located(name, text, &err)))
 }
 
-/// A CSV table read by the CLI: [`microkin_io::CsvTable`], with its file remembered as an
-/// input (see [`is_input`]).
+/// A CSV table read by a command: [`microkin_io::CsvTable`], with its file remembered as
+/// an input of the run.
 #[derive(Debug, Clone)]
 pub struct CsvTable(microkin_io::CsvTable);
 
 impl CsvTable {
     /// Reads the CSV file at `path`; `what` names the expected content for messages.
-    pub fn read(path: &Path, what: &str) -> Result<Self, Failure> {
-        let text = read_text(path, what)?;
+    pub fn read(files: &Files, path: &Path, what: &str) -> Result<Self, Failure> {
+        let text = read_text(files, path, what)?;
         Ok(Self(microkin_io::CsvTable::from_text(
             path.display().to_string(),
             text,
@@ -151,8 +121,8 @@ impl Deref for CsvTable {
 }
 
 /// Reads and decodes the image at `path` as 8-bit RGB (PNG, JPEG or BMP).
-pub fn image(path: &Path) -> Result<image::RgbImage, Failure> {
-    let bytes = read_bytes(path, "an image")?;
+pub fn image(files: &Files, path: &Path) -> Result<image::RgbImage, Failure> {
+    let bytes = read_bytes(files, path, "an image")?;
     image_from_bytes(&path.display().to_string(), &bytes)
 }
 

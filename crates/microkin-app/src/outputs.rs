@@ -5,27 +5,23 @@
 //! names (the file is replaced, the link kept); a target that exists must be a regular file
 //! (a device, FIFO, socket or folder is refused, so `--svg /dev/full` leaves the device
 //! alone); a text output may not contain `NaN` or `inf` (a result that overflowed is a
-//! numerical failure, not a file); a target may not be any file the command read (see [`crate::load::is_input`]),
-//! nor the target of another output. Then it writes every file to a temporary file beside
-//! its target (`.mk-PID-K.tmp`, short whatever the target's name), synced, and stages it.
-//! When the command has returned successfully (its report printed and checked, see
-//! `microkin_io::first_non_finite`), [`finish`] renames every staged file over its target; when anything
-//! failed, it removes every temporary file and no target has changed.
+//! numerical failure, not a file); a target may not be any file the run read (its
+//! [`Files`]), nor the target of another output. Then it writes every file to a temporary
+//! file beside its target (`.mk-PID-K.tmp`, short whatever the target's name), synced,
+//! and stages it in the run's [`Files`]. When the command has returned successfully (its
+//! report printed and checked, see `microkin_io::first_non_finite`), [`finish`] renames
+//! every staged file over its target; when anything failed, it removes every temporary
+//! file and no target has changed.
 
 use std::fs::{self, File};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, PoisonError};
 
 use crate::failure::Failure;
-use crate::load;
+use crate::files::{Files, Staged};
 
 /// Symbolic links followed before giving up (as Linux's `MAXSYMLINKS`).
 const MAX_LINKS: usize = 40;
-
-/// Temporary files written and waiting for the command to succeed: (temporary, target,
-/// path given).
-static STAGED: Mutex<Vec<(PathBuf, PathBuf, PathBuf)>> = Mutex::new(Vec::new());
 
 /// The files a command will write when it succeeds.
 #[derive(Debug, Default)]
@@ -40,9 +36,9 @@ impl Outputs {
     }
 
     /// Checks every queued file's target and writes it to a temporary file beside it, all or
-    /// none; [`finish`] renames them once the command has succeeded.
-    pub fn commit(self) -> Result<(), Failure> {
-        let mut staged = STAGED.lock().unwrap_or_else(PoisonError::into_inner);
+    /// none, staged in `files`; [`finish`] renames them once the command has succeeded.
+    pub fn commit(self, files: &Files) -> Result<(), Failure> {
+        let staged = files.staged();
         let mut targets: Vec<(PathBuf, &Path)> = Vec::with_capacity(self.files.len());
         for (given, contents) in &self.files {
             if let Some(token) = non_finite_token(contents) {
@@ -53,8 +49,10 @@ impl Outputs {
                     given.display()
                 )));
             }
-            let target = checked_target(given)?;
-            let earlier = staged.iter().map(|(_, t, g)| (t.as_path(), g.as_path()));
+            let target = checked_target(files, given)?;
+            let earlier = staged
+                .iter()
+                .map(|s| (s.target.as_path(), s.given.as_path()));
             let mine = targets.iter().map(|(t, g)| (t.as_path(), *g));
             if let Some((_, other)) = earlier.chain(mine).find(|(t, _)| same_file(t, &target)) {
                 return Err(Failure::input(format!(
@@ -65,6 +63,7 @@ impl Outputs {
             }
             targets.push((target, given));
         }
+        drop(staged);
         let mut temps = Vec::with_capacity(targets.len());
         for ((target, given), (_, contents)) in targets.iter().zip(&self.files) {
             match write_temp(target, contents) {
@@ -77,19 +76,30 @@ impl Outputs {
                 }
             }
         }
-        for (temp, (target, given)) in temps.into_iter().zip(targets) {
-            staged.push((temp, target, given.to_owned()));
-        }
+        files.stage(
+            temps
+                .into_iter()
+                .zip(targets)
+                .map(|(temp, (target, given))| Staged {
+                    temp,
+                    target,
+                    given: given.to_owned(),
+                }),
+        );
         Ok(())
     }
 }
 
-/// Ends a command: when it `succeeded`, renames every staged file over its target;
-/// otherwise (or when a rename fails) removes every temporary file left.
-pub fn finish(succeeded: bool) -> Result<(), Failure> {
-    let staged = std::mem::take(&mut *STAGED.lock().unwrap_or_else(PoisonError::into_inner));
+/// Ends the run of `files`: when it `succeeded`, renames every staged file over its
+/// target; otherwise (or when a rename fails) removes every temporary file left.
+pub fn finish(files: &Files, succeeded: bool) -> Result<(), Failure> {
     let mut result = Ok(());
-    for (temp, target, given) in &staged {
+    for Staged {
+        temp,
+        target,
+        given,
+    } in &files.take_staged()
+    {
         if succeeded && result.is_ok() {
             if let Err(err) = fs::rename(temp, target) {
                 result = Err(cannot_write(given, &err));
@@ -126,7 +136,7 @@ fn cannot_write(path: &Path, err: &io::Error) -> Failure {
 
 /// The file `given` will replace: symlinks followed, checked to be a regular file (when it
 /// exists) that is not an input.
-fn checked_target(given: &Path) -> Result<PathBuf, Failure> {
+fn checked_target(files: &Files, given: &Path) -> Result<PathBuf, Failure> {
     let target = follow_links(given)?;
     if target.file_name().is_none() {
         return Err(Failure::input(format!(
@@ -150,7 +160,7 @@ fn checked_target(given: &Path) -> Result<PathBuf, Failure> {
         }
         _ => {}
     }
-    if load::is_input(&target) {
+    if files.is_input(&target) {
         return Err(Failure::input(format!(
             "{}: this file is an input of the command; writing the output there would \
              replace it (choose another path)",

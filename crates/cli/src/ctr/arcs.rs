@@ -6,12 +6,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use microkin_app::Failure;
 use microkin_app::ctr::{
     arcs_from_ron, check_radii, check_size, encode, evaluate, mesh_format, tube_mesh,
 };
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 use crate::printer::{self, OutputArgs};
 
@@ -42,14 +42,14 @@ pub(crate) struct ArcsArgs {
 }
 
 /// Runs `ctr arcs`.
-pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
+pub(crate) fn run(args: &ArcsArgs, files: &Files) -> Result<(), Failure> {
     let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
     if args.mesh.is_some() {
         check_radii(args.radius, args.inner_radius)?;
     }
     let chain = arcs_from_ron(
         &args.file.display().to_string(),
-        &load::read_text(&args.file, "an arc list")?,
+        &load::read_text(files, &args.file, "an arc list")?,
     )?;
     check_size(
         chain.len(),
@@ -78,6 +78,6 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
         outputs.add(path, encode(&mesh, format)?);
         report = report.with_mesh(&path.display().to_string(), &mesh);
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }

@@ -15,10 +15,10 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use ctr_mechanics::design::design;
-use microkin_app::Failure;
 use microkin_app::ctr::{TASK_FILE, infeasible, options, read_obstacles, robot_ron, task_from_ron};
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 use microkin_report::ctr::DesignSummary;
 
 use crate::printer::{self, OutputArgs};
@@ -52,11 +52,11 @@ pub(crate) struct DesignArgs {
 }
 
 /// Runs `ctr design`.
-pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
+pub(crate) fn run(args: &DesignArgs, files: &Files) -> Result<(), Failure> {
     let name = args.file.display().to_string();
-    let text = load::read_text(&args.file, TASK_FILE)?;
+    let text = load::read_text(files, &args.file, TASK_FILE)?;
     let base = args.file.parent().unwrap_or(Path::new(".")).to_owned();
-    let task = task_from_ron(&name, &text, |path| read_obstacles(&base.join(path)))?;
+    let task = task_from_ron(&name, &text, |path| read_obstacles(files, &base.join(path)))?;
     let options = options(args.seed, args.population, args.generations);
     let budget = options.search.budget(task.stock_sets().len());
     let bar = progress_bar(budget as u64, "designs");
@@ -79,6 +79,6 @@ pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
         let title = format!("ctr design: {name}");
         outputs.add(path, summary.svg(&title).into_bytes());
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&summary, args.output.json)
 }

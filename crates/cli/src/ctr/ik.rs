@@ -18,9 +18,9 @@ use microkin_report::ctr::{IkReport, PathReport};
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs, num};
-use microkin_app::Failure;
 use microkin_app::ctr::{RobotInput, parse_direction, parse_vector, read_obstacles, read_targets};
 use microkin_app::load::CsvTable;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `ctr ik`.
 #[derive(Debug, Args)]
@@ -125,7 +125,7 @@ fn options(args: &IkArgs) -> Result<IkOptions, Failure> {
 }
 
 /// Runs `ctr ik`.
-pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
+pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
     let options = options(args)?;
     // Validate the targets before the (possibly long) solve.
     let single = match &args.target {
@@ -140,7 +140,7 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
         None => None,
     };
     let path_targets = match &args.targets {
-        Some(path) => Some(read_targets(&CsvTable::read(path, "targets")?)?),
+        Some(path) => Some(read_targets(&CsvTable::read(files, path, "targets")?)?),
         None => None,
     };
     let minimum = args.min_clearance.unwrap_or(0.0);
@@ -149,9 +149,13 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
             "--min-clearance: expected a finite length (m), got {minimum}"
         )));
     }
-    let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
+    let obstacles = args
+        .obstacles
+        .as_deref()
+        .map(|path| read_obstacles(files, path))
+        .transpose()?;
     let limit = obstacles.as_ref().map(|o| (o, minimum));
-    let input = RobotInput::read(&args.file)?;
+    let input = RobotInput::read(files, &args.file)?;
     let model = input.checked(args.load.model(args.model)?)?;
     if let Some(targets) = path_targets {
         let report = follow(&input, &model, options, &targets, limit)?;

@@ -15,8 +15,8 @@ use microkin_report::ctr::JacobianReport;
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::ctr::RobotInput;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `ctr jacobian`.
 #[derive(Debug, Args)]
@@ -33,8 +33,8 @@ pub(crate) struct JacobianArgs {
 }
 
 /// Runs `ctr jacobian`.
-pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
-    let input = RobotInput::read(&args.file)?;
+pub(crate) fn run(args: &JacobianArgs, files: &Files) -> Result<(), Failure> {
+    let input = RobotInput::read(files, &args.file)?;
     let model = input.checked(args.load.model(args.model)?)?;
     let jacobian = tip_jacobian(
         &input.robot,

@@ -11,7 +11,7 @@ mod workspace;
 
 use clap::Subcommand;
 
-use microkin_app::Failure;
+use microkin_app::{Failure, Files};
 
 pub(crate) use arcs::ArcsArgs;
 pub(crate) use design::DesignArgs;
@@ -42,15 +42,15 @@ pub(crate) enum CtrCommand {
 }
 
 /// Runs one `ctr` subcommand.
-pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
+pub(crate) fn run(command: CtrCommand, files: &Files) -> Result<(), Failure> {
     match command {
-        CtrCommand::Arcs(args) => arcs::run(&args),
-        CtrCommand::Shape(args) => shape::run(&args),
-        CtrCommand::Stability(args) => stability::run(&args),
-        CtrCommand::Jacobian(args) => jacobian::run(&args),
-        CtrCommand::Ik(args) => ik::run(&args),
-        CtrCommand::Workspace(args) => workspace::run(&args),
-        CtrCommand::Design(args) => design::run(&args),
+        CtrCommand::Arcs(args) => arcs::run(&args, files),
+        CtrCommand::Shape(args) => shape::run(&args, files),
+        CtrCommand::Stability(args) => stability::run(&args, files),
+        CtrCommand::Jacobian(args) => jacobian::run(&args, files),
+        CtrCommand::Ik(args) => ik::run(&args, files),
+        CtrCommand::Workspace(args) => workspace::run(&args, files),
+        CtrCommand::Design(args) => design::run(&args, files),
     }
 }
 

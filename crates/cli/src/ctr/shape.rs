@@ -12,11 +12,11 @@ use microkin_report::ctr::{BatchReport, ShapeReport};
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
-use microkin_app::Failure;
 use microkin_app::ctr::{RobotInput, read_obstacles};
 use microkin_app::ctr::{encode, mesh_format};
 use microkin_app::load::CsvTable;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 /// Radial segments of each meshed tube.
 pub(crate) const RADIAL_SEGMENTS: usize = 24;
@@ -80,12 +80,13 @@ fn read_actuations(table: &CsvTable, robot: &Robot) -> Result<Vec<Actuation>, Fa
 
 /// `--actuations`: every row through one batch solver.
 fn run_batch(
+    files: &Files,
     args: &ShapeArgs,
     input: &RobotInput,
     model: &ModelKind,
     path: &std::path::Path,
 ) -> Result<(), Failure> {
-    let table = CsvTable::read(path, "actuations")?;
+    let table = CsvTable::read(files, path, "actuations")?;
     let rows = read_actuations(&table, &input.robot)?;
     let solver = BatchSolver::new(&input.robot, model, &Options::default())
         .map_err(|err| input.failure(&err))?;
@@ -121,13 +122,17 @@ pub(crate) fn solve(
 }
 
 /// Runs `ctr shape`.
-pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
-    let input = RobotInput::read(&args.file)?;
+pub(crate) fn run(args: &ShapeArgs, files: &Files) -> Result<(), Failure> {
+    let input = RobotInput::read(files, &args.file)?;
     let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
-    let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
+    let obstacles = args
+        .obstacles
+        .as_deref()
+        .map(|path| read_obstacles(files, path))
+        .transpose()?;
     let model = input.checked(args.load.model(args.model)?)?;
     if let Some(path) = &args.actuations {
-        return run_batch(args, &input, &model, path);
+        return run_batch(files, args, &input, &model, path);
     }
     let shape = solve(&input, &model, args.samples as usize)?;
     let clearance = obstacles
@@ -143,6 +148,6 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
         let mesh = shape.tube_mesh(&input.robot, RADIAL_SEGMENTS);
         outputs.add(path, encode(&mesh, format)?);
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }

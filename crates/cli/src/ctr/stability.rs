@@ -10,9 +10,9 @@ use ctr_mechanics::{Options, StabilityAnalysis, analyse_stability};
 use microkin_report::ctr::StabilityReport;
 
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::ctr::RobotInput;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `ctr stability`.
 #[derive(Debug, Args)]
@@ -34,8 +34,8 @@ pub(crate) struct StabilityArgs {
 }
 
 /// Runs `ctr stability`.
-pub(crate) fn run(args: &StabilityArgs) -> Result<(), Failure> {
-    let input = RobotInput::read(&args.file)?;
+pub(crate) fn run(args: &StabilityArgs, files: &Files) -> Result<(), Failure> {
+    let input = RobotInput::read(files, &args.file)?;
     let wants_sweep = args.sweep.is_some() || args.sweep_csv.is_some();
     let analysis = analyse(&input, wants_sweep.then_some(args.points as usize))?;
     let report = StabilityReport(&analysis);
@@ -47,7 +47,7 @@ pub(crate) fn run(args: &StabilityArgs) -> Result<(), Failure> {
     if let (Some(path), Some(csv)) = (&args.sweep_csv, report.sweep_csv()) {
         outputs.add(path, csv.into_bytes());
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }
 

@@ -19,10 +19,12 @@ use microkin_report::ctr::{WorkspaceReport, duration};
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
-use microkin_app::Failure;
-use microkin_app::ctr::{RobotInput, parse_obstacles, read_obstacles};
+use microkin_app::ctr::{
+    MAX_SAMPLES, RobotInput, check_resolution, parse_obstacles, read_obstacles,
+};
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 /// The point sequence of the actuation samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -42,7 +44,7 @@ pub(crate) struct WorkspaceArgs {
     /// used only where `--fixed-rotations`/`--fixed-translations` hold it.
     pub(crate) file: PathBuf,
     /// Number of actuation samples, 1 to 10 000 000.
-    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SAMPLES)))]
     pub(crate) samples: u32,
     /// The mechanics model (bending is about 1000× faster).
     #[arg(long, value_enum, default_value_t = ModelArg::Bending)]
@@ -108,13 +110,7 @@ fn parse_resolution(text: &str) -> Result<f64, Failure> {
         .first()
         .copied()
         .unwrap_or(0.0);
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(Failure::input(format!(
-            "--resolution: expected a voxel edge > 0 (m), got {value}"
-        )))
-    }
+    check_resolution("--resolution", value)
 }
 
 /// How long a run may take, and how large its voxels are.
@@ -164,10 +160,14 @@ fn compute(
 }
 
 /// Runs `ctr workspace`.
-pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
-    let input = RobotInput::read(&args.file)?;
+pub(crate) fn run(args: &WorkspaceArgs, files: &Files) -> Result<(), Failure> {
+    let input = RobotInput::read(files, &args.file)?;
     let format = args.out.as_deref().map(cloud_format).transpose()?;
-    let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
+    let obstacles = args
+        .obstacles
+        .as_deref()
+        .map(|path| read_obstacles(files, path))
+        .transpose()?;
     let model = input.checked(args.load.model(args.model)?)?;
     let sampling = WorkspaceSampling {
         sequence: match args.sampler {
@@ -202,7 +202,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         let title = format!("ctr workspace: {}", input.name);
         outputs.add(path, report.cloud_svg(&title).into_bytes());
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }
 

@@ -13,8 +13,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use microkin_app::Failure;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `demo`.
 #[derive(Debug, Args)]
@@ -61,7 +61,7 @@ const ENTRIES: [Entry; 11] = [
 ];
 
 /// Runs the demo.
-pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
+pub(crate) fn run(args: DemoArgs, files: &Files) -> Result<(), Failure> {
     let mut demo = Demo {
         dir: args.out.clone(),
         lines: Vec::new(),
@@ -74,7 +74,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<(), Failure> {
     let dir = args.out.display();
     std::fs::create_dir_all(&args.out)
         .map_err(|err| Failure::input(format!("{dir}: cannot create the demo folder: {err}")))?;
-    std::mem::take(&mut demo.outputs).commit()?;
+    std::mem::take(&mut demo.outputs).commit(files)?;
     println!("microkin demo: every model on the bundled fixtures\n");
     for line in &demo.lines {
         println!("  {line}");

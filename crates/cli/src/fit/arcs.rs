@@ -4,10 +4,10 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use microkin_app::Failure;
 use microkin_app::fit::{ArcsRequest, Sections, fit_arcs_points, parse_sections};
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 use super::ScaleArgs;
 use crate::printer::{self, OutputArgs};
@@ -42,9 +42,9 @@ pub(crate) struct ArcsArgs {
 }
 
 /// Runs `fit arcs`.
-pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
+pub(crate) fn run(args: &ArcsArgs, files: &Files) -> Result<(), Failure> {
     let name = args.file.display().to_string();
-    let text = load::read_text(&args.file, "points with columns x,y (or x,y,z)")?;
+    let text = load::read_text(files, &args.file, "points with columns x,y (or x,y,z)")?;
     if !(args.min_length.is_finite() && args.min_length >= 0.0) {
         return Err(Failure::input(format!(
             "--min-length: expected a length ≥ 0, got {}",
@@ -65,6 +65,6 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
     if let Some(path) = &args.svg {
         outputs.add(path, svg.into_bytes());
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }

@@ -4,10 +4,10 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use geometry_fit::Method;
-use microkin_app::Failure;
 use microkin_app::fit::fit_circle_points_text;
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 use super::ScaleArgs;
 use crate::printer::{self, OutputArgs};
@@ -55,9 +55,9 @@ pub(crate) struct CircleArgs {
 }
 
 /// Runs `fit circle`.
-pub(crate) fn run(args: &CircleArgs) -> Result<(), Failure> {
+pub(crate) fn run(args: &CircleArgs, files: &Files) -> Result<(), Failure> {
     let name = args.file.display().to_string();
-    let text = load::read_text(&args.file, "points with columns x,y (or x,y,z)")?;
+    let text = load::read_text(files, &args.file, "points with columns x,y (or x,y,z)")?;
     let method: Method = args.method.into();
     if args.robust && method != Method::Geometric {
         return Err(Failure::input(format!(
@@ -75,6 +75,6 @@ pub(crate) fn run(args: &CircleArgs) -> Result<(), Failure> {
     if let Some(path) = &args.svg {
         outputs.add(path, outcome.svg.into_bytes());
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&outcome.report, args.output.json)
 }

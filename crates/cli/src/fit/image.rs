@@ -5,11 +5,11 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use geometry_fit::BreakAt;
-use microkin_app::Failure;
 use microkin_app::fit::{
     ImageRequest, Sections, measure_image, parse_sections, svg, tube_ron_checked,
 };
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 use crate::printer::{self, OutputArgs};
 
@@ -117,9 +117,9 @@ impl ImageArgs {
 }
 
 /// Runs `fit image`.
-pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
+pub(crate) fn run(args: &ImageArgs, files: &Files) -> Result<(), Failure> {
     let name = args.file.display().to_string();
-    let (report, rgb, tube) = measure_image(&args.request())?;
+    let (report, rgb, tube) = measure_image(files, &args.request())?;
     let mut outputs = Outputs::default();
     if let Some(path) = &args.points_out {
         let mut csv = String::from("x,y\n");
@@ -134,6 +134,6 @@ pub(crate) fn run(args: &ImageArgs) -> Result<(), Failure> {
     if let Some(path) = &args.tube_ron {
         outputs.add(path, tube_ron_checked(&name, &report, &tube)?.into_bytes());
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }

@@ -5,8 +5,8 @@ mod circle;
 mod image;
 
 use clap::{Args, Subcommand};
-use microkin_app::Failure;
 use microkin_app::fit::Scale;
+use microkin_app::{Failure, Files};
 
 use arcs::ArcsArgs;
 use circle::CircleArgs;
@@ -23,11 +23,11 @@ pub(crate) enum FitCommand {
 }
 
 /// Runs one `fit` subcommand.
-pub(crate) fn run(command: FitCommand) -> Result<(), Failure> {
+pub(crate) fn run(command: FitCommand, files: &Files) -> Result<(), Failure> {
     match command {
-        FitCommand::Circle(args) => circle::run(&args),
-        FitCommand::Arcs(args) => arcs::run(&args),
-        FitCommand::Image(args) => image::run(&args),
+        FitCommand::Circle(args) => circle::run(&args, files),
+        FitCommand::Arcs(args) => arcs::run(&args, files),
+        FitCommand::Image(args) => image::run(&args, files),
     }
 }
 

@@ -7,11 +7,11 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use hexapod_calib::{LegModel, ResidualKind};
-use microkin_app::Failure;
 use microkin_app::hexapod::{
     calibrate_files, calibrated_geometry, geometry_to_ron, load_geometry, load_measurements,
 };
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 use microkin_report::hexapod::residual_svg;
 
 use crate::printer::{self, OutputArgs};
@@ -82,9 +82,9 @@ impl From<ModelArg> for LegModel {
 }
 
 /// Runs `hexapod calibrate`.
-pub(crate) fn run(args: &CalibrateArgs) -> Result<(), Failure> {
-    let geometry = load_geometry(&args.geometry)?;
-    let measurements = load_measurements(&args.measurements)?;
+pub(crate) fn run(args: &CalibrateArgs, files: &Files) -> Result<(), Failure> {
+    let geometry = load_geometry(files, &args.geometry)?;
+    let measurements = load_measurements(files, &args.measurements)?;
     let (cal, report) = calibrate_files(
         &geometry,
         &measurements,
@@ -106,6 +106,6 @@ pub(crate) fn run(args: &CalibrateArgs) -> Result<(), Failure> {
         );
         outputs.add(path, residual_svg(&cal, &measurements, &title).into_bytes());
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }

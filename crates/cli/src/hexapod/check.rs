@@ -10,8 +10,8 @@ use microkin_report::hexapod::{CheckBatchReport, CheckReport};
 
 use crate::hexapod::frame::PoseArgs;
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::hexapod::{leg_diameter, load_geometry};
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod check`.
 #[derive(Debug, Args)]
@@ -28,12 +28,12 @@ pub(crate) struct CheckArgs {
 }
 
 /// Runs `hexapod check`.
-pub(crate) fn run(args: &CheckArgs) -> Result<(), Failure> {
-    let geometry = load_geometry(&args.geometry)?;
+pub(crate) fn run(args: &CheckArgs, files: &Files) -> Result<(), Failure> {
+    let geometry = load_geometry(files, &args.geometry)?;
     let d = leg_diameter(&geometry, args.leg_diameter)?;
     let mut results: Vec<CheckReport> = args
         .input
-        .platforms(&geometry)?
+        .platforms(files, &geometry)?
         .iter()
         .map(|(platform, row)| CheckReport::new(geometry.check_with(platform, d), platform, *row))
         .collect();

@@ -11,8 +11,8 @@ use microkin_report::hexapod::{AssemblyModesReport, FkBatchReport, FkReport};
 
 use crate::hexapod::frame::FrameArgs;
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::hexapod::{csv_rows, load_geometry, model_failure, parse_six};
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod fk`.
 #[derive(Debug, Args)]
@@ -45,10 +45,15 @@ pub(crate) struct FkArgs {
 }
 
 /// Runs `hexapod fk`.
-pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
-    let geometry = load_geometry(&args.geometry)?;
+pub(crate) fn run(args: &FkArgs, files: &Files) -> Result<(), Failure> {
+    let geometry = load_geometry(files, &args.geometry)?;
     if let Some(path) = &args.legs_file {
-        let (table, rows) = csv_rows(path, &["q1", "q2", "q3", "q4", "q5", "q6"], "leg readings")?;
+        let (table, rows) = csv_rows(
+            files,
+            path,
+            &["q1", "q2", "q3", "q4", "q5", "q6"],
+            "leg readings",
+        )?;
         for (k, q) in rows.iter().enumerate() {
             geometry.check_readings(q).map_err(|err| {
                 Failure::input(format!("{}:{}: {err}", table.name(), table.line_of(k)))

@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 
 use hexapod_model::{Frame, Geometry, Pose};
-use microkin_app::Failure;
 use microkin_app::hexapod::{parse_pose, pose_rows};
+use microkin_app::{Failure, Files};
 use nalgebra::Isometry3;
 
 /// The frame poses are given in (`--frame base|user`).
@@ -76,10 +76,14 @@ pub(crate) type NumberedPose = (Isometry3<f64>, Option<usize>);
 
 impl PoseArgs {
     /// The platform poses asked for, each with its CSV row.
-    pub(crate) fn platforms(&self, geometry: &Geometry) -> Result<Vec<NumberedPose>, Failure> {
+    pub(crate) fn platforms(
+        &self,
+        files: &Files,
+        geometry: &Geometry,
+    ) -> Result<Vec<NumberedPose>, Failure> {
         if let Some(path) = &self.poses {
             let frame = self.frame.get();
-            return Ok(pose_rows(path)?
+            return Ok(pose_rows(files, path)?
                 .iter()
                 .enumerate()
                 .map(|(k, pose)| {

@@ -8,8 +8,8 @@ use microkin_report::hexapod::{IkBatchReport, LegsReport};
 
 use crate::hexapod::frame::PoseArgs;
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::hexapod::load_geometry;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod ik`.
 #[derive(Debug, Args)]
@@ -23,11 +23,11 @@ pub(crate) struct IkArgs {
 }
 
 /// Runs `hexapod ik`.
-pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
-    let geometry = load_geometry(&args.geometry)?;
+pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
+    let geometry = load_geometry(files, &args.geometry)?;
     let mut results: Vec<LegsReport> = args
         .input
-        .platforms(&geometry)?
+        .platforms(files, &geometry)?
         .iter()
         .map(|(platform, row)| LegsReport::new(&geometry.inverse(platform), *row))
         .collect();

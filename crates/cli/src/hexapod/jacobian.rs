@@ -12,8 +12,8 @@ use microkin_report::hexapod::InverseJacobian;
 
 use crate::hexapod::frame::FrameArgs;
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::hexapod::load_geometry;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod jacobian`.
 #[derive(Debug, Args)]
@@ -30,8 +30,8 @@ pub(crate) struct JacobianArgs {
 }
 
 /// Runs `hexapod jacobian`.
-pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
-    let geometry = load_geometry(&args.geometry)?;
+pub(crate) fn run(args: &JacobianArgs, files: &Files) -> Result<(), Failure> {
+    let geometry = load_geometry(files, &args.geometry)?;
     let pose = args.frame.platform_pose(&geometry, "--pose", &args.pose)?;
     let r = geometry.frame_jacobian_report(args.frame.get(), &pose);
     printer::print_stdout(&InverseJacobian::new(&r), args.output.json)

@@ -17,7 +17,7 @@ mod workspace;
 
 use clap::Subcommand;
 
-use microkin_app::Failure;
+use microkin_app::{Failure, Files};
 
 pub(crate) use frame::{FrameArg, FrameArgs};
 pub(crate) use moves::plan as plan_move;
@@ -53,18 +53,18 @@ pub(crate) enum HexapodCommand {
 }
 
 /// Runs one `hexapod` subcommand.
-pub(crate) fn run(command: HexapodCommand) -> Result<(), Failure> {
+pub(crate) fn run(command: HexapodCommand, files: &Files) -> Result<(), Failure> {
     match command {
-        HexapodCommand::Ik(args) => ik::run(&args),
-        HexapodCommand::Fk(args) => fk::run(&args),
-        HexapodCommand::Jacobian(args) => jacobian::run(&args),
-        HexapodCommand::Workspace(args) => workspace::run(&args),
-        HexapodCommand::Calibrate(args) => calibrate::run(&args),
-        HexapodCommand::Validate(args) => validate::run(&args),
-        HexapodCommand::PlanPoses(args) => plan_poses::run(&args),
-        HexapodCommand::Check(args) => check::run(&args),
-        HexapodCommand::Move(args) => moves::run(&args),
-        HexapodCommand::Reach(args) => reach::run(&args),
-        HexapodCommand::Statics(args) => statics::run(&args),
+        HexapodCommand::Ik(args) => ik::run(&args, files),
+        HexapodCommand::Fk(args) => fk::run(&args, files),
+        HexapodCommand::Jacobian(args) => jacobian::run(&args, files),
+        HexapodCommand::Workspace(args) => workspace::run(&args, files),
+        HexapodCommand::Calibrate(args) => calibrate::run(&args, files),
+        HexapodCommand::Validate(args) => validate::run(&args, files),
+        HexapodCommand::PlanPoses(args) => plan_poses::run(&args, files),
+        HexapodCommand::Check(args) => check::run(&args, files),
+        HexapodCommand::Move(args) => moves::run(&args, files),
+        HexapodCommand::Reach(args) => reach::run(&args, files),
+        HexapodCommand::Statics(args) => statics::run(&args, files),
     }
 }

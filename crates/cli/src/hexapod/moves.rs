@@ -14,10 +14,10 @@ use microkin_report::hexapod::{MoveReport, trajectory_csv, trajectory_svg, viola
 
 use crate::hexapod::frame::FrameArgs;
 use crate::printer::{self, OutputArgs, num};
-use microkin_app::Failure;
 use microkin_app::hexapod::{leg_diameter, load_geometry, model_failure};
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod move`.
 #[derive(Debug, Args)]
@@ -135,8 +135,8 @@ fn motion_limits(args: &MoveArgs) -> Result<Option<(MotionLimits, Option<f64>)>,
 }
 
 /// Runs `hexapod move`.
-pub(crate) fn run(args: &MoveArgs) -> Result<(), Failure> {
-    let geometry = load_geometry(&args.geometry)?;
+pub(crate) fn run(args: &MoveArgs, files: &Files) -> Result<(), Failure> {
+    let geometry = load_geometry(files, &args.geometry)?;
     let d = leg_diameter(&geometry, args.leg_diameter)?;
     let limits = motion_limits(args)?;
     let from = args.frame.platform_pose(&geometry, "--from", &args.from)?;
@@ -153,7 +153,7 @@ pub(crate) fn run(args: &MoveArgs) -> Result<(), Failure> {
         if let (Some(path), Some(svg)) = (&args.svg, &result.svg) {
             outputs.add(path, svg.clone().into_bytes());
         }
-        outputs.commit()?;
+        outputs.commit(files)?;
     }
     printer::print_stdout(&result.report, args.output.json)?;
     if valid {

@@ -12,9 +12,9 @@ use hexapod_model::Pose;
 use microkin_report::hexapod::PlanReport;
 
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::hexapod::load_geometry;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod plan-poses`.
 #[derive(Debug, Args)]
@@ -58,7 +58,7 @@ fn whole_number(text: &str) -> Result<usize, String> {
 }
 
 /// Runs `hexapod plan-poses`.
-pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
+pub(crate) fn run(args: &PlanPosesArgs, files: &Files) -> Result<(), Failure> {
     if args.count < LEG_UNKNOWNS {
         return Err(Failure::input(format!(
             "--count: {} poses cannot identify the {LEG_UNKNOWNS} parameters of each leg \
@@ -74,7 +74,7 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
             args.candidates
         )));
     }
-    let geometry = load_geometry(&args.geometry)?;
+    let geometry = load_geometry(files, &args.geometry)?;
     if args.candidates < args.count.max(7) {
         return Err(Failure::input(format!(
             "--candidates: {} is fewer than --count {}",
@@ -116,7 +116,7 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
         }
         outputs.add(path, csv.into_bytes());
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     let report = PlanReport::new(&design, poses, candidates.len());
     printer::print_stdout(&report, args.output.json)
 }

@@ -11,8 +11,8 @@ use microkin_report::hexapod::ReachReport;
 
 use crate::hexapod::frame::FrameArgs;
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::hexapod::{leg_diameter, load_geometry, model_failure, parse_six};
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod reach`.
 #[derive(Debug, Args)]
@@ -36,8 +36,8 @@ pub(crate) struct ReachArgs {
 }
 
 /// Runs `hexapod reach`.
-pub(crate) fn run(args: &ReachArgs) -> Result<(), Failure> {
-    let mut geometry = load_geometry(&args.geometry)?;
+pub(crate) fn run(args: &ReachArgs, files: &Files) -> Result<(), Failure> {
+    let mut geometry = load_geometry(files, &args.geometry)?;
     let d = leg_diameter(&geometry, args.leg_diameter)?;
     geometry = geometry
         .with_leg_diameter(d)

@@ -11,8 +11,8 @@ use microkin_report::hexapod::StaticsReport;
 
 use crate::hexapod::frame::FrameArgs;
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::hexapod::{load_geometry, model_failure, parse_load};
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod statics`.
 #[derive(Debug, Args)]
@@ -38,8 +38,8 @@ pub(crate) struct StaticsArgs {
 }
 
 /// Runs `hexapod statics`.
-pub(crate) fn run(args: &StaticsArgs) -> Result<(), Failure> {
-    let geometry = load_geometry(&args.geometry)?;
+pub(crate) fn run(args: &StaticsArgs, files: &Files) -> Result<(), Failure> {
+    let geometry = load_geometry(files, &args.geometry)?;
     let platform = args.frame.platform_pose(&geometry, "--pose", &args.pose)?;
     let load = parse_load(
         args.payload.as_deref(),

@@ -9,9 +9,9 @@ use hexapod_calib::validate;
 use microkin_report::hexapod::ValidationReport;
 
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::hexapod::load_geometry;
 use microkin_app::hexapod::{calib_failure, load_measurements};
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod validate`.
 #[derive(Debug, Args)]
@@ -25,9 +25,9 @@ pub(crate) struct ValidateArgs {
 }
 
 /// Runs `hexapod validate`.
-pub(crate) fn run(args: &ValidateArgs) -> Result<(), Failure> {
-    let geometry = load_geometry(&args.geometry)?;
-    let measurements = load_measurements(&args.measurements)?;
+pub(crate) fn run(args: &ValidateArgs, files: &Files) -> Result<(), Failure> {
+    let geometry = load_geometry(files, &args.geometry)?;
+    let measurements = load_measurements(files, &args.measurements)?;
     let v = validate(&measurements, &geometry)
         .map_err(|err| calib_failure(&args.measurements, &err))?;
     let report = ValidationReport::new(&v, measurements.len());

@@ -10,10 +10,10 @@ use hexapod_model::{Geometry, Pose, Workspace, WorkspaceOptions};
 use microkin_report::hexapod::{WorkspaceReport, workspace_svg};
 
 use crate::printer::{self, OutputArgs};
-use microkin_app::Failure;
 use microkin_app::hexapod::{load_geometry, parse_load};
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod workspace`.
 #[derive(Debug, Args)]
@@ -55,8 +55,8 @@ pub(crate) fn compute(
 }
 
 /// Runs `hexapod workspace`.
-pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
-    let geometry = load_geometry(&args.geometry)?;
+pub(crate) fn run(args: &WorkspaceArgs, files: &Files) -> Result<(), Failure> {
+    let geometry = load_geometry(files, &args.geometry)?;
     let home = geometry.home();
     let orientation = match &args.orientation {
         Some(text) => {
@@ -112,7 +112,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         let title = format!("hexapod workspace: {}", args.geometry.display());
         outputs.add(path, workspace_svg(&geometry, &ws, &title).into_bytes());
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     let report = WorkspaceReport::new(
         &ws,
         orientation,

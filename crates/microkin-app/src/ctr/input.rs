@@ -13,6 +13,7 @@ use ctr_mechanics::{
 use nalgebra::Vector3;
 
 use crate::failure::Failure;
+use crate::files::Files;
 use crate::load::{self, CsvTable};
 
 /// What a CTR configuration file is, for messages.
@@ -29,6 +30,30 @@ pub enum ModelName {
     /// Torsionally compliant tubes under a tip force and moment and gravity (Rucker,
     /// Jones & Webster 2010).
     Loaded,
+}
+
+impl ModelName {
+    /// The model called `name` (`bending`, `torsion`, `loaded`), named `option` in
+    /// messages.
+    pub fn named(option: &str, name: &str) -> Result<Self, Failure> {
+        match name {
+            "bending" => Ok(Self::Bending),
+            "torsion" => Ok(Self::Torsion),
+            "loaded" => Ok(Self::Loaded),
+            other => Err(Failure::input(format!(
+                "{option}: expected \"bending\", \"torsion\" or \"loaded\", got {other:?}"
+            ))),
+        }
+    }
+
+    /// The model's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Bending => "bending",
+            Self::Torsion => "torsion",
+            Self::Loaded => "loaded",
+        }
+    }
 }
 
 /// The load of the loaded model as given on the command line (`--tip-force`,
@@ -65,11 +90,7 @@ impl LoadFlags {
             })),
             _ if given => Err(Failure::input(format!(
                 "--tip-force, --tip-moment and --gravity need `--model loaded` (got `--model {}`)",
-                if model == ModelName::Bending {
-                    "bending"
-                } else {
-                    "torsion"
-                }
+                model.name()
             ))),
             ModelName::Bending => Ok(ModelKind::Bending),
             ModelName::Torsion => Ok(ModelKind::Torsion),
@@ -92,8 +113,8 @@ pub struct RobotInput {
 
 impl RobotInput {
     /// Reads the robot file at `path`.
-    pub fn read(path: &Path) -> Result<Self, Failure> {
-        let text = load::read_text(path, ROBOT_FILE)?;
+    pub fn read(files: &Files, path: &Path) -> Result<Self, Failure> {
+        let text = load::read_text(files, path, ROBOT_FILE)?;
         Self::parse(&path.display().to_string(), &text)
     }
 
@@ -137,8 +158,8 @@ impl RobotInput {
 const OBSTACLES: &str = "a triangle mesh in Wavefront OBJ format (`v x y z` and `f a b c` records)";
 
 /// Reads and validates the obstacle mesh at `path` (`--obstacles`).
-pub fn read_obstacles(path: &Path) -> Result<Obstacles, Failure> {
-    let text = load::read_text(path, OBSTACLES)?;
+pub fn read_obstacles(files: &Files, path: &Path) -> Result<Obstacles, Failure> {
+    let text = load::read_text(files, path, OBSTACLES)?;
     parse_obstacles(&path.display().to_string(), &text)
 }
 

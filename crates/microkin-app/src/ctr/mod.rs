@@ -1,10 +1,12 @@
 //! Concentric-tube robots: the robot file, the model and its load, obstacle meshes and
 //! inverse-kinematics targets ([`input`]), the arc list of `ctr arcs` ([`arcs`]) and the
-//! design task of `ctr design` ([`design`]).
+//! design task of `ctr design` ([`design`]), the workspace request of `ctr workspace`
+//! ([`workspace`]).
 
 mod arcs;
 mod design;
 mod input;
+mod workspace;
 
 pub use arcs::{
     ArcsFile, arcs_from_ron, check_radii, check_size, encode, evaluate, mesh_format, tube_mesh,
@@ -14,3 +16,4 @@ pub use input::{
     LoadFlags, ModelName, RobotInput, parse_direction, parse_obstacles, parse_vector,
     read_obstacles, read_targets,
 };
+pub use workspace::{MAX_SAMPLES, WorkspaceRequest, check_resolution, sequence_named};

@@ -27,16 +27,34 @@ impl Sections {
             Self::Auto => SectionCount::Auto { max },
         }
     }
+
+    /// A fixed count, if it is one of 1 to [`MAX_SECTIONS`].
+    pub fn fixed(count: usize) -> Option<Self> {
+        (1..=MAX_SECTIONS)
+            .contains(&count)
+            .then_some(Self::Fixed(count))
+    }
+
+    /// The fewest points a fit of this many sections needs.
+    pub fn minimum_points(self) -> usize {
+        match self {
+            Self::Fixed(k) => (3 * k).max(2 * k + 2),
+            Self::Auto => 4,
+        }
+    }
 }
+
+/// The most sections a fixed `--sections` may ask for.
+pub const MAX_SECTIONS: usize = 20;
 
 /// Parses `--sections`: `auto` or a count 1–20.
 pub fn parse_sections(text: &str) -> Result<Sections, String> {
     if text == "auto" {
         return Ok(Sections::Auto);
     }
-    match text.parse::<usize>() {
-        Ok(k) if (1..=20).contains(&k) => Ok(Sections::Fixed(k)),
-        _ => Err(format!(
+    match text.parse::<usize>().ok().and_then(Sections::fixed) {
+        Some(sections) => Ok(sections),
+        None => Err(format!(
             "expected `auto` or a number of sections 1–20, got `{text}`"
         )),
     }
@@ -83,10 +101,7 @@ pub fn fit_arcs_points(
     plot: bool,
 ) -> Result<(ArcsReport, String, Vec<String>), Failure> {
     let factor = scale.factor()?;
-    let minimum = match request.sections {
-        Sections::Fixed(k) => (3 * k).max(2 * k + 2),
-        Sections::Auto => 4,
-    };
+    let minimum = request.sections.minimum_points();
     let points = points::parse(name, text, scale, minimum)?;
     fit_arcs_parsed(name, &points, request, factor, plot)
 }

@@ -18,6 +18,7 @@ use super::arcs::Sections;
 use super::picture::png_data_uri;
 use super::points::reference_scale;
 use crate::failure::Failure;
+use crate::files::Files;
 use crate::load;
 
 /// Most sections `--sections auto` tries.
@@ -58,9 +59,9 @@ pub struct ImageRequest {
 pub type Measured = (ImageReport, image::RgbImage, TubeMeasurement);
 
 /// Reads the image of `args` and measures the tube as `fit image` does.
-pub fn measure(args: &ImageRequest) -> Result<Measured, Failure> {
+pub fn measure(files: &Files, args: &ImageRequest) -> Result<Measured, Failure> {
     let name = args.file.display().to_string();
-    let rgb = load::image(&args.file)?;
+    let rgb = load::image(files, &args.file)?;
     let scale = scale_of(args)?;
     if args.tube_ron && scale == LengthScale::Pixels {
         return Err(Failure::input(

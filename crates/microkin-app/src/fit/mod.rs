@@ -8,6 +8,7 @@ mod picture;
 mod points;
 
 pub use arcs::{
+    MAX_SECTIONS,
     ArcsRequest, Sections, fit_arcs_parsed, fit_arcs_points, fit_arcs_text, parse_sections,
 };
 pub use circle::{CircleOutcome, fit_circle_parsed, fit_circle_points_text, fit_circle_text};

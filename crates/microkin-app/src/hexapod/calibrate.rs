@@ -13,6 +13,7 @@ use hexapod_model::Geometry;
 use microkin_report::hexapod::CalibrationReport;
 
 use crate::failure::Failure;
+use crate::files::Files;
 use crate::load::CsvTable;
 
 /// Columns of a calibration measurement CSV, in order.
@@ -21,8 +22,8 @@ pub const MEASUREMENT_COLUMNS: [&str; 12] = [
 ];
 
 /// Reads a measurement CSV: poses (degrees, R = Rz·Ry·Rx) and six readings per row.
-pub fn load_measurements(path: &Path) -> Result<Vec<Measurement>, Failure> {
-    measurements_from_table(&CsvTable::read(path, "calibration measurements")?)
+pub fn load_measurements(files: &Files, path: &Path) -> Result<Vec<Measurement>, Failure> {
+    measurements_from_table(&CsvTable::read(files, path, "calibration measurements")?)
 }
 
 /// Measurements from a parsed CSV table (columns matched by header name).

@@ -8,13 +8,14 @@ use hexapod_model::{Geometry, GeometryFile, Load, ModelError, Payload, Pose};
 use nalgebra::{Vector3, Vector6};
 
 use crate::failure::Failure;
+use crate::files::Files;
 use crate::load::{self, CsvTable};
 
 const WHAT: &str = "a hexapod geometry `( base_joints: [...], platform_joints: [...], ... )`";
 
 /// Reads and validates the geometry file at `path`.
-pub fn load_geometry(path: &Path) -> Result<Geometry, Failure> {
-    let text = load::read_text(path, "a hexapod geometry")?;
+pub fn load_geometry(files: &Files, path: &Path) -> Result<Geometry, Failure> {
+    let text = load::read_text(files, path, "a hexapod geometry")?;
     geometry_from_ron(&path.display().to_string(), &text)
 }
 
@@ -61,11 +62,12 @@ pub fn parse_six(option: &str, text: &str) -> Result<[f64; 6], Failure> {
 
 /// Rows of six named numeric columns of a CSV file.
 pub fn csv_rows(
+    files: &Files,
     path: &Path,
     columns: &[&str; 6],
     what: &str,
 ) -> Result<(CsvTable, Vec<[f64; 6]>), Failure> {
-    let table = CsvTable::read(path, what)?;
+    let table = CsvTable::read(files, path, what)?;
     if table.len() == 0 {
         return Err(Failure::input(format!(
             "{}: no data rows; expected {what} with columns {}",
@@ -83,8 +85,8 @@ pub fn csv_rows(
 
 /// The poses of a CSV file (columns tx,ty,tz,rx,ry,rz), each checked by [`Pose::checked`]
 /// with its file line named.
-pub fn pose_rows(path: &Path) -> Result<Vec<Pose>, Failure> {
-    let (table, rows) = csv_rows(path, &["tx", "ty", "tz", "rx", "ry", "rz"], "poses")?;
+pub fn pose_rows(files: &Files, path: &Path) -> Result<Vec<Pose>, Failure> {
+    let (table, rows) = csv_rows(files, path, &["tx", "ty", "tz", "rx", "ry", "rz"], "poses")?;
     rows.iter()
         .enumerate()
         .map(|(k, row)| {

@@ -5,8 +5,11 @@ use std::path::{Path, PathBuf};
 use geometry_fit::{BreakAt, Method, Points};
 use nalgebra::{Point2, Point3};
 
-use super::{Report, json};
+use microkin_report::fit::{ArcsReport, CircleReport, ImageReport};
+
+use super::Report;
 use crate::failure::Failure;
+use crate::files::Files;
 use crate::fit::{self, ArcsRequest, Scale, Sections};
 use crate::inputs::{Rejection, rejection};
 use crate::load;
@@ -42,7 +45,7 @@ fn load_points(input: PointsInput<'_>, minimum: usize) -> Result<(String, Points
             flip_y,
         } => {
             let name = path.display().to_string();
-            let text = load::read_text(path, "points with columns x,y (or x,y,z)")?;
+            let text = load::read_text(&Files::new(), path, "points with columns x,y (or x,y,z)")?;
             let args = Scale {
                 scale,
                 reference: None,
@@ -92,7 +95,7 @@ pub fn fit_circle(
     points: PointsInput<'_>,
     method: &str,
     robust: bool,
-) -> Result<Report, Rejection> {
+) -> Result<Report<CircleReport>, Rejection> {
     let Some(method) = Method::ALL.into_iter().find(|m| m.name() == method) else {
         return Err(rejection(Failure::input(format!(
             "method: expected \"kasa\", \"pratt\", \"taubin\", \"hyper\" or \"geometric\", \
@@ -105,11 +108,11 @@ pub fn fit_circle(
             method.name()
         ))));
     }
-    let run = || -> Result<Report, Failure> {
+    let run = || -> Result<Report<CircleReport>, Failure> {
         let (name, points, factor) = load_points(points, 3)?;
         let outcome = fit::fit_circle_parsed(&name, &points, factor, method, robust, false)?;
         Ok(Report {
-            json: json(&outcome.report)?,
+            report: outcome.report,
             warnings: outcome.warnings,
         })
     };
@@ -122,30 +125,24 @@ pub fn fit_arcs(
     sections: Option<usize>,
     robust: bool,
     min_length: f64,
-) -> Result<Report, Rejection> {
+) -> Result<Report<ArcsReport>, Rejection> {
     let sections = sections_of(sections).map_err(rejection)?;
     if !(min_length.is_finite() && min_length >= 0.0) {
         return Err(rejection(Failure::input(format!(
             "min_length: expected a length ≥ 0, got {min_length}"
         ))));
     }
-    let minimum = match sections {
-        Sections::Fixed(k) => (3 * k).max(2 * k + 2),
-        Sections::Auto => 4,
-    };
+    let minimum = sections.minimum_points();
     let request = ArcsRequest {
         sections,
         robust,
         min_length,
     };
-    let run = || -> Result<Report, Failure> {
+    let run = || -> Result<Report<ArcsReport>, Failure> {
         let (name, points, factor) = load_points(points, minimum)?;
         let (report, _svg, warnings) =
             fit::fit_arcs_parsed(&name, &points, request, factor, false)?;
-        Ok(Report {
-            json: json(&report)?,
-            warnings,
-        })
+        Ok(Report { report, warnings })
     };
     run().map_err(rejection)
 }
@@ -154,10 +151,11 @@ pub fn fit_arcs(
 fn sections_of(sections: Option<usize>) -> Result<Sections, Failure> {
     match sections {
         None => Ok(Sections::Auto),
-        Some(k) if (1..=20).contains(&k) => Ok(Sections::Fixed(k)),
-        Some(k) => Err(Failure::input(format!(
-            "sections: expected None (automatic) or a number of sections 1–20, got {k}"
-        ))),
+        Some(k) => Sections::fixed(k).ok_or_else(|| {
+            Failure::input(format!(
+                "sections: expected None (automatic) or a number of sections 1–20, got {k}"
+            ))
+        }),
     }
 }
 
@@ -185,8 +183,8 @@ pub struct ImageOptions {
 }
 
 /// `fit image FILE --json`.
-pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report, Rejection> {
-    let run = || -> Result<Report, Failure> {
+pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report<ImageReport>, Rejection> {
+    let run = || -> Result<Report<ImageReport>, Failure> {
         let pair = |p: [f64; 2]| format!("{},{}", p[0], p[1]);
         if options.from.is_some() != options.to.is_some()
             || (!options.via.is_empty() && options.from.is_none())
@@ -225,9 +223,9 @@ pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report, Rejectio
             max_width: options.max_width,
             tube_ron: false,
         };
-        let (report, ..) = fit::measure_image(&args)?;
+        let (report, ..) = fit::measure_image(&Files::new(), &args)?;
         Ok(Report {
-            json: json(&report)?,
+            report,
             warnings: Vec::new(),
         })
     };
