@@ -2,32 +2,40 @@
 //! ([`ctr_mechanics::tip_jacobian`]), the snapping analysis
 //! ([`ctr_mechanics::analyse_stability`]), inverse kinematics
 //! ([`ctr_mechanics::InverseKinematics`]) and the sampled workspace
-//! ([`ctr_mechanics::Workspace`]). Each returns a dict with the keys of the command's
-//! `--json` output (arrays as NumPy arrays), from the same library call with the
-//! command's default options.
+//! ([`ctr_mechanics::Workspace`]). Each returns the command's report (`microkin_report`)
+//! as a dict ([`crate::report`]), from the same library call with the command's default
+//! options, on any robot that says how its library errors read ([`Analysed`]).
 
 use ctr_mechanics::{
-    Accuracy, Actuation, ActuationSpace, IkOptions, IkSolution, IkTarget, InverseKinematics,
-    ModelKind, Options, PointSequence, Sequence, Workspace, analyse_stability, tip_jacobian,
+    Accuracy, Actuation, IkOptions, IkTarget, InverseKinematics, MechanicsError, ModelKind,
+    Options, Robot as Tubes, analyse_stability, tip_jacobian,
+};
+use microkin_app::ctr::WorkspaceRequest;
+use microkin_report::ctr::{
+    IkReport, JacobianReport, PathReport, StabilityReport, WorkspaceReport,
 };
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use serde::Serialize;
 
-use crate::arrays::{array1, array2, rows};
+use crate::arrays::rows;
 use crate::errors::bad_input;
-use crate::robot::Robot;
-use crate::shape::frame_dict;
+use crate::report::dict;
 
-/// Row-major values of a list of rows.
-fn rows_flat(rows: &[Vec<f64>]) -> Vec<f64> {
-    rows.iter().flatten().copied().collect()
+/// A robot the analyses run on: its tubes and the Python error of a library error on it
+/// (located in its file when it was read from one).
+pub(crate) trait Analysed {
+    /// The tubes.
+    fn tubes(&self) -> &Tubes;
+    /// The Python error of `err`.
+    fn error(&self, err: &MechanicsError) -> PyErr;
 }
 
 /// `ctr jacobian --json`.
 pub(crate) fn jacobian<'py>(
     py: Python<'py>,
-    robot: &Robot,
+    robot: &impl Analysed,
     actuation: &Actuation,
     model: &ModelKind,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -43,38 +51,28 @@ pub(crate) fn jacobian<'py>(
             )
         })
         .map_err(|err| robot.error(&err))?;
-    let n = tubes.len();
-    let d = PyDict::new(py);
-    d.set_item("model", model.name())?;
-    d.set_item("tip", frame_dict(py, &j.jacobian.tip)?)?;
-    d.set_item(
-        "jacobian",
-        array2(py, 6, 2 * n, rows_flat(&j.jacobian.actuation_rows()))?,
-    )?;
-    d.set_item(
-        "precurvature_jacobian",
-        array2(py, 6, n, rows_flat(&j.jacobian.precurvature_rows()))?,
-    )?;
-    d.set_item("singular_values", array1(py, j.singular_values.clone()))?;
-    d.set_item("condition_number", j.condition_number)?;
-    d.set_item("scale_length", j.scale_length)?;
-    if let Some(s) = j.stability {
-        d.set_item("stability", s)?;
-    }
-    if let Some(e) = j.error_estimate {
-        d.set_item("error_estimate", e)?;
-    }
-    Ok(d)
+    dict(py, &JacobianReport::new(model, &j), &[])
+}
+
+/// `ctr stability --json` with, when the S-curve was traced, the curve itself.
+#[derive(Serialize)]
+struct StabilityDict<'a> {
+    #[serde(flatten)]
+    report: StabilityReport<'a>,
+    /// (tip angle, base rotation, S) per point.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    curve: Option<Vec<[f64; 3]>>,
 }
 
 /// `ctr stability --json` (with `points` S-curve points for a two-tube robot: `sweep` and
 /// the curve itself as `curve`, an (M, 3) array of tip angle, base rotation, S).
 pub(crate) fn stability<'py>(
     py: Python<'py>,
-    robot: &Robot,
+    robot: &impl Analysed,
     actuation: &Actuation,
     points: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let tubes = robot.tubes();
     if let Some(p) = points
         && !(8..=100_000).contains(&p)
     {
@@ -82,45 +80,18 @@ pub(crate) fn stability<'py>(
             "sweep: expected 8 to 100000 points, got {p}"
         )));
     }
-    let tubes = robot.tubes();
     let analysis = py
         .detach(|| analyse_stability(tubes, actuation, &Options::default(), points))
         .map_err(|err| robot.error(&err))?;
-    let d = PyDict::new(py);
-    d.set_item("snap_free", analysis.snap_free)?;
-    let pairs = analysis
-        .pairs
-        .iter()
-        .map(|p| {
-            let pair = PyDict::new(py);
-            pair.set_item("tubes", p.tubes.to_vec())?;
-            pair.set_item("lambda", p.lambda)?;
-            pair.set_item("lambda_critical", p.lambda_critical)?;
-            pair.set_item("overlap", p.overlap)?;
-            pair.set_item("transmission", p.transmission)?;
-            pair.set_item("coupling", p.coupling)?;
-            pair.set_item("snap_free", p.snap_free())?;
-            Ok(pair)
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    d.set_item("pairs", pairs)?;
-    d.set_item("stability", analysis.stability)?;
-    d.set_item("equilibria", analysis.equilibria)?;
-    if let (Some(curve), Some(fold), Some(min)) =
-        (&analysis.curve, analysis.fold(), analysis.min_stability())
-    {
-        let sweep = PyDict::new(py);
-        sweep.set_item("points", curve.len())?;
-        sweep.set_item("fold", fold)?;
-        sweep.set_item("min_stability", min)?;
-        d.set_item("sweep", sweep)?;
-        let values = curve
-            .iter()
-            .flat_map(|p| [p.tip, p.base, p.stability])
-            .collect();
-        d.set_item("curve", array2(py, curve.len(), 3, values)?)?;
-    }
-    Ok(d)
+    let curve = analysis
+        .curve
+        .as_ref()
+        .map(|curve| curve.iter().map(|p| [p.tip, p.base, p.stability]).collect());
+    let report = StabilityDict {
+        report: StabilityReport(&analysis),
+        curve,
+    };
+    dict(py, &report, &[])
 }
 
 /// The targets of `ctr ik`: one (3,) position or (N, 3) positions, with optional
@@ -172,200 +143,83 @@ pub(crate) fn ik_targets(
     Ok((targets, single))
 }
 
-fn solution_dict<'py>(
-    py: Python<'py>,
-    target: &IkTarget,
-    solution: &IkSolution,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item(
-        "target",
-        array1(py, target.position.iter().copied().collect()),
-    )?;
-    if let Some(dir) = target.direction {
-        d.set_item(
-            "direction",
-            array1(py, dir.normalize().iter().copied().collect()),
-        )?;
-    }
-    d.set_item(
-        "rotations",
-        array1(py, solution.actuation.rotations().to_vec()),
-    )?;
-    d.set_item(
-        "translations",
-        array1(py, solution.actuation.translations().to_vec()),
-    )?;
-    d.set_item("tip", frame_dict(py, &solution.tip)?)?;
-    d.set_item("residual", solution.residual)?;
-    if let Some(e) = solution.direction_error {
-        d.set_item("direction_error", e)?;
-    }
-    d.set_item("reached", solution.reached)?;
-    d.set_item("iterations", solution.iterations)?;
-    d.set_item("starts", solution.starts)?;
-    if let Some(s) = solution.stability() {
-        d.set_item("stability", s)?;
-    }
-    Ok(d)
-}
-
-/// `ctr ik --json`: one target (a dict with `model` and the solution's keys) or a path of
-/// targets followed in order (a dict with `model`, `results` and `reached`).
+/// `ctr ik --json`: one target (the report of `ctr ik --target`) or a path of targets
+/// followed in order (the report of `ctr ik --targets`).
 pub(crate) fn ik<'py>(
     py: Python<'py>,
-    robot: &Robot,
+    robot: &impl Analysed,
     start: &Actuation,
     model: &ModelKind,
     (targets, single): (Vec<IkTarget>, bool),
     options: IkOptions,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let tubes = robot.tubes();
     if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
         return Err(bad_input(format!(
             "tolerance: expected a finite length > 0 (m), got {}",
             options.tolerance
         )));
     }
-    let solver = InverseKinematics::new(robot.tubes(), model, &Options::default(), options)
+    let solver = InverseKinematics::new(tubes, model, &Options::default(), options)
         .map_err(|err| robot.error(&err))?;
-    let d = if single {
+    if single {
         let solution = py
             .detach(|| solver.solve(&targets[0], start))
             .map_err(|err| robot.error(&err))?;
-        let d = solution_dict(py, &targets[0], &solution)?;
-        d.set_item("model", model.name())?;
-        d
-    } else {
-        let solutions = py
-            .detach(|| solver.follow(&targets, start))
-            .map_err(|err| robot.error(&err))?;
-        let d = PyDict::new(py);
-        d.set_item("model", model.name())?;
-        let results = targets
-            .iter()
-            .zip(&solutions)
-            .map(|(t, s)| solution_dict(py, t, s))
-            .collect::<PyResult<Vec<_>>>()?;
-        d.set_item("results", results)?;
-        d.set_item("reached", solutions.iter().filter(|s| s.reached).count())?;
-        d
-    };
-    Ok(d)
+        return dict(py, &IkReport::new(model, targets[0], solution), &[]);
+    }
+    let solutions = py
+        .detach(|| solver.follow(&targets, start))
+        .map_err(|err| robot.error(&err))?;
+    dict(py, &PathReport::new(model, &targets, solutions), &[])
 }
 
-/// The settings of a workspace run.
-pub(crate) struct WorkspaceSettings<'a> {
-    pub(crate) samples: u64,
-    pub(crate) sampler: &'a str,
-    pub(crate) seed: u64,
-    pub(crate) resolution: Option<f64>,
-    pub(crate) fixed_rotations: bool,
-    pub(crate) fixed_translations: bool,
+/// `ctr workspace --json` with the cloud.
+#[derive(Serialize)]
+struct WorkspaceDict<'a> {
+    #[serde(flatten)]
+    report: WorkspaceReport<'a>,
+    /// Tip positions of the kept samples (m), (M, 3).
+    tips: Vec<[f64; 3]>,
+    /// Insertion depth of each kept sample (m), (M,).
+    depths: Vec<f64>,
+    /// Rotations of each kept sample (rad), (M, n).
+    rotations: Vec<&'a [f64]>,
+    /// Translations of each kept sample (m), (M, n).
+    translations: Vec<&'a [f64]>,
 }
 
 /// `ctr workspace --json`, with the cloud: `tips` (M, 3), `depths` (M,), and the
 /// actuation of each kept sample, `rotations` and `translations` (M, n).
 pub(crate) fn workspace<'py>(
     py: Python<'py>,
-    robot: &Robot,
+    robot: &impl Analysed,
     actuation: &Actuation,
     model: &ModelKind,
-    settings: &WorkspaceSettings<'_>,
+    request: &WorkspaceRequest,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if !(1..=10_000_000).contains(&settings.samples) {
-        return Err(bad_input(format!(
-            "samples: expected 1 to 10000000, got {}",
-            settings.samples
-        )));
-    }
-    if let Some(r) = settings.resolution
-        && !(r > 0.0 && r.is_finite())
-    {
-        return Err(bad_input(format!(
-            "resolution: expected a voxel edge > 0 (m), got {r}"
-        )));
-    }
-    let sequence = match settings.sampler {
-        "sobol" => Sequence::Sobol,
-        "halton" => Sequence::Halton,
-        "random" => Sequence::Random {
-            seed: settings.seed,
-        },
-        other => {
-            return Err(bad_input(format!(
-                "sampler: expected \"sobol\", \"halton\" or \"random\", got {other:?}"
-            )));
-        }
-    };
     let tubes = robot.tubes();
-    let mut space = ActuationSpace::new(tubes).map_err(|err| robot.error(&err))?;
-    if settings.fixed_rotations {
-        space = space.with_fixed_rotations(actuation);
-    }
-    if settings.fixed_translations {
-        space = space.with_fixed_translations(actuation);
-    }
-    let dimension = space.dimension();
-    let options = Options {
-        backbone_samples: 10,
-        ..Options::default()
-    };
-    let workspace = Workspace::new(
-        tubes,
-        space,
-        PointSequence::new(sequence, dimension),
-        model,
-        &options,
-    );
-    let summary = py
-        .detach(|| workspace.compute(settings.samples, settings.resolution, &|| {}))
+    let workspace = request
+        .workspace(tubes, actuation, model)
         .map_err(|err| robot.error(&err))?;
-    let d = PyDict::new(py);
-    d.set_item("model", model.name())?;
-    d.set_item("sampler", settings.sampler)?;
-    if settings.sampler == "random" {
-        d.set_item("seed", settings.seed)?;
-    }
-    d.set_item("samples", summary.samples)?;
-    d.set_item("stable", summary.cloud.len())?;
-    let excluded = PyDict::new(py);
-    excluded.set_item("unstable", summary.unstable)?;
-    excluded.set_item("not_converged", summary.failed)?;
-    d.set_item("excluded", excluded)?;
-    d.set_item("volume", summary.volume.volume)?;
-    d.set_item("voxel_size", summary.volume.voxel_size)?;
-    d.set_item("voxels", summary.volume.voxels)?;
-    let extent = PyDict::new(py);
-    // + 0.0 turns the −0 of tips on an axis into 0, as the command prints them.
-    extent.set_item("x", summary.extent.x.map(|v| v + 0.0).to_vec())?;
-    extent.set_item("y", summary.extent.y.map(|v| v + 0.0).to_vec())?;
-    extent.set_item("z", summary.extent.z.map(|v| v + 0.0).to_vec())?;
-    d.set_item("extent", extent)?;
-    d.set_item("depth", summary.depth.to_vec())?;
-    d.set_item("dimension", dimension)?;
-    let m = summary.cloud.len();
-    let n = tubes.len();
-    let tips = summary
-        .cloud
-        .iter()
-        .flat_map(|s| s.tip.coords.iter().copied().collect::<Vec<_>>())
-        .collect();
-    d.set_item("tips", array2(py, m, 3, tips)?)?;
-    d.set_item(
-        "depths",
-        array1(py, summary.cloud.iter().map(|s| s.depth).collect()),
-    )?;
-    let alpha = summary
-        .cloud
-        .iter()
-        .flat_map(|s| s.actuation.rotations().to_vec())
-        .collect();
-    let beta = summary
-        .cloud
-        .iter()
-        .flat_map(|s| s.actuation.translations().to_vec())
-        .collect();
-    d.set_item("rotations", array2(py, m, n, alpha)?)?;
-    d.set_item("translations", array2(py, m, n, beta)?)?;
+    let summary = py
+        .detach(|| workspace.compute(request.samples, request.resolution, &|| {}))
+        .map_err(|err| robot.error(&err))?;
+    let cloud = &summary.cloud;
+    let report = WorkspaceDict {
+        report: WorkspaceReport::new(
+            request.sequence(),
+            model,
+            &summary,
+            workspace.space().dimension(),
+        ),
+        tips: cloud.iter().map(|s| s.tip.coords.into()).collect(),
+        depths: cloud.iter().map(|s| s.depth).collect(),
+        rotations: cloud.iter().map(|s| s.actuation.rotations()).collect(),
+        translations: cloud.iter().map(|s| s.actuation.translations()).collect(),
+    };
+    let d = dict(py, &report, &[])?;
+    // Where the voxel size came from names the command's flag: not a Python value.
+    d.del_item("resolution")?;
     Ok(d)
 }

@@ -16,18 +16,11 @@ use pyo3::types::PyDict;
 use crate::arrays::rows;
 use crate::errors::{bad_input, classified, numerical, rejected};
 use crate::hexapod::Hexapod;
-use crate::json::to_python;
+use crate::report::dict;
 
 /// A library failure as the command reports it, naming the measurements `name`.
 fn calib_error(name: &str, err: &CalibError) -> PyErr {
     classified(err.is_bad_input(), format!("{name}: {err}"))
-}
-
-/// A report as a Python dict.
-fn dict<'py>(py: Python<'py>, report: &impl serde::Serialize) -> PyResult<Bound<'py, PyDict>> {
-    let json = serde_json::to_value(report)
-        .map_err(|err| numerical(format!("cannot encode the report: {err}")))?;
-    Ok(to_python(py, &json)?.cast_into::<PyDict>()?)
 }
 
 /// The measurements and the name messages use for them.
@@ -85,7 +78,7 @@ pub(crate) fn calibrate<'py>(
         .geometry(nominal)
         .map_err(|err| numerical(format!("the calibrated geometry is not valid: {err}")))?;
     Ok((
-        dict(py, &CalibrationReport::new(&cal, &options))?,
+        dict(py, &CalibrationReport::new(&cal, &options), &[])?,
         Hexapod {
             geometry: calibrated,
         },
@@ -104,5 +97,5 @@ pub(crate) fn validate<'py>(
     let v = py
         .detach(|| hexapod_calib::validate(&m, g))
         .map_err(|err| calib_error(&name, &err))?;
-    dict(py, &ValidationReport::new(&v, m.len()))
+    dict(py, &ValidationReport::new(&v, m.len()), &[])
 }

@@ -10,10 +10,11 @@ use microkin_app::reports::{self, ImageOptions, PointsInput, Report};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use serde::Serialize;
 
 use crate::arrays::rows;
 use crate::errors::{bad_input, rejected};
-use crate::json::to_python;
+use crate::report::dict;
 
 /// A path, or rows of coordinates.
 enum Source {
@@ -46,13 +47,13 @@ fn input<'a>(source: &'a Source, scale: Option<f64>, flip_y: bool) -> PyResult<P
 }
 
 /// The report as a dict, its warnings issued.
-fn finish<'py>(py: Python<'py>, report: &Report) -> PyResult<Bound<'py, PyDict>> {
+fn finish<'py, R: Serialize>(py: Python<'py>, report: &Report<R>) -> PyResult<Bound<'py, PyDict>> {
     for warning in &report.warnings {
         let category = py.get_type::<PyUserWarning>();
         let message = std::ffi::CString::new(warning.as_str()).unwrap_or_default();
         PyErr::warn(py, &category, &message, 1)?;
     }
-    Ok(to_python(py, &report.json)?.cast_into::<PyDict>()?)
+    dict(py, &report.report, &[])
 }
 
 /// `fit circle --json`: one circle (or line) through 2-D or 3-D points.

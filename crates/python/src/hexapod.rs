@@ -8,14 +8,16 @@
 
 use std::path::PathBuf;
 
-use hexapod_model::{AXES, AssemblyOptions, Geometry, ModelError, Pose, Subject, WorkspaceOptions};
+use hexapod_model::{AssemblyOptions, Geometry, ModelError, Pose, Violation, WorkspaceOptions};
 use microkin_app::inputs;
-use numpy::IntoPyArray;
+use microkin_report::hexapod::{FkReport, InverseJacobian, LegsReport, WorkspaceReport};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use serde::Serialize;
 
-use crate::arrays::{array1, array2, flat, rows};
+use crate::arrays::{array1, rows};
 use crate::errors::{bad_input, classified, numerical, rejected};
+use crate::report::dict;
 
 /// Six numbers per row: one (6,) row or (N, 6) rows, and whether one row was given.
 fn six_rows(value: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec<[f64; 6]>, bool)> {
@@ -45,6 +47,39 @@ fn row_name(name: &str, k: usize, single: bool) -> String {
 
 fn model_error(err: &ModelError) -> PyErr {
     classified(err.is_bad_input(), err.to_string())
+}
+
+/// The inverse model of N poses, a column per key (`hexapod ik --poses`, transposed).
+#[derive(Serialize)]
+struct LegColumns {
+    legs: Vec<[f64; 6]>,
+    lengths: Vec<[f64; 6]>,
+    base_joint_angles: Vec<[f64; 6]>,
+    platform_joint_angles: Vec<[f64; 6]>,
+    within_limits: Vec<bool>,
+    violations: Vec<Vec<Violation>>,
+}
+
+/// The direct model of N readings or every assembly mode, a column per key.
+#[derive(Serialize)]
+struct PoseColumns {
+    #[serde(rename = "pose", skip_serializing_if = "Option::is_none")]
+    batch: Option<Vec<[f64; 6]>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    poses: Option<Vec<[f64; 6]>>,
+    iterations: Vec<usize>,
+    residual: Vec<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    count: Option<usize>,
+}
+
+/// `hexapod workspace --json` with the boundary slices through home.
+#[derive(Serialize)]
+struct WorkspaceDict {
+    #[serde(flatten)]
+    report: WorkspaceReport,
+    xy_slice: Vec<[f64; 2]>,
+    xz_slice: Vec<[f64; 2]>,
 }
 
 /// A Gough–Stewart hexapod.
@@ -90,56 +125,18 @@ impl Hexapod {
             .collect::<PyResult<Vec<_>>>()?;
         let geometry = &self.geometry;
         let solutions: Vec<_> = py.detach(|| poses.iter().map(|p| geometry.inverse(p)).collect());
-        let n = solutions.len();
-        let pick =
-            |f: &dyn Fn(&hexapod_model::LegSolution) -> [f64; 6]| -> PyResult<Bound<'py, PyAny>> {
-                let values: Vec<[f64; 6]> = solutions.iter().map(f).collect();
-                if single {
-                    Ok(array1(py, values[0].to_vec()).into_any())
-                } else {
-                    Ok(array2(py, n, 6, flat(&values))?.into_any())
-                }
-            };
-        let d = PyDict::new(py);
-        d.set_item("legs", pick(&|s| s.legs)?)?;
-        d.set_item("lengths", pick(&|s| s.lengths)?)?;
-        d.set_item("base_joint_angles", pick(&|s| s.base_joint_angles)?)?;
-        d.set_item("platform_joint_angles", pick(&|s| s.platform_joint_angles)?)?;
-        let within: Vec<bool> = solutions.iter().map(|s| s.within_limits()).collect();
-        let violations = solutions
-            .iter()
-            .map(|s| {
-                s.violations
-                    .iter()
-                    .map(|v| {
-                        let d = PyDict::new(py);
-                        d.set_item("kind", v.kind.name())?;
-                        match v.subject {
-                            Subject::Leg(i) => d.set_item("leg", i)?,
-                            Subject::Axis(k) => d.set_item("axis", AXES[k])?,
-                            Subject::Legs(i, j) => d.set_item("legs", vec![i, j])?,
-                        }
-                        d.set_item("value", v.value)?;
-                        d.set_item("limit", v.limit)?;
-                        Ok(d)
-                    })
-                    .collect::<PyResult<Vec<_>>>()
-            })
-            .collect::<PyResult<Vec<_>>>()?;
         if single {
-            d.set_item("within_limits", within[0])?;
-            d.set_item(
-                "violations",
-                violations.into_iter().next().unwrap_or_default(),
-            )?;
-        } else {
-            d.set_item(
-                "within_limits",
-                numpy::ndarray::Array1::from_vec(within).into_pyarray(py),
-            )?;
-            d.set_item("violations", violations)?;
+            return dict(py, &LegsReport::new(&solutions[0], None), &[]);
         }
-        Ok(d)
+        let columns = LegColumns {
+            legs: solutions.iter().map(|s| s.legs).collect(),
+            lengths: solutions.iter().map(|s| s.lengths).collect(),
+            base_joint_angles: solutions.iter().map(|s| s.base_joint_angles).collect(),
+            platform_joint_angles: solutions.iter().map(|s| s.platform_joint_angles).collect(),
+            within_limits: solutions.iter().map(|s| s.within_limits()).collect(),
+            violations: solutions.iter().map(|s| s.violations.clone()).collect(),
+        };
+        dict(py, &columns, &["within_limits"])
     }
 
     /// The direct model (`hexapod fk --json`): from one reading (6,), Newton on SE(3) from
@@ -160,7 +157,6 @@ impl Hexapod {
                 .map_err(|err| bad_input(format!("{}: {err}", row_name("legs", k, single))))?;
         }
         let geometry = &self.geometry;
-        let d = PyDict::new(py);
         if single {
             let guess = match guess {
                 Some(g) => {
@@ -173,13 +169,8 @@ impl Hexapod {
             let s = py
                 .detach(|| geometry.forward(&q, &guess.to_isometry()))
                 .map_err(|err| model_error(&err))?;
-            d.set_item(
-                "pose",
-                array1(py, Pose::from_isometry(&s.pose).to_array().to_vec()),
-            )?;
-            d.set_item("iterations", s.iterations)?;
-            d.set_item("residual", s.residual)?;
-            return Ok(d);
+            let pose = Pose::from_isometry(&s.pose).to_array();
+            return dict(py, &FkReport::new(&s, None, pose), &[]);
         }
         if guess.is_some() {
             return Err(bad_input(
@@ -193,16 +184,17 @@ impl Hexapod {
         for (k, s) in solved.into_iter().enumerate() {
             let s = s.map_err(|err| numerical(format!("legs[{k}]: {err}")))?;
             poses.push(Pose::from_isometry(&s.pose).to_array());
-            iterations.push(s.iterations as i64);
+            iterations.push(s.iterations);
             residuals.push(s.residual);
         }
-        d.set_item("pose", array2(py, poses.len(), 6, flat(&poses))?)?;
-        d.set_item(
-            "iterations",
-            numpy::ndarray::Array1::from_vec(iterations).into_pyarray(py),
-        )?;
-        d.set_item("residual", array1(py, residuals))?;
-        Ok(d)
+        let columns = PoseColumns {
+            batch: Some(poses),
+            poses: None,
+            iterations,
+            residual: residuals,
+            count: None,
+        };
+        dict(py, &columns, &["iterations", "residual"])
     }
 
     /// Every assembly mode of one reading (`hexapod fk --all --json`, without its
@@ -233,19 +225,14 @@ impl Hexapod {
             .iter()
             .map(|s| Pose::from_isometry(&s.pose).to_array())
             .collect();
-        let d = PyDict::new(py);
-        d.set_item("poses", array2(py, poses.len(), 6, flat(&poses))?)?;
-        d.set_item(
-            "iterations",
-            numpy::ndarray::Array1::from_vec(modes.iter().map(|s| s.iterations as i64).collect())
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "residual",
-            array1(py, modes.iter().map(|s| s.residual).collect()),
-        )?;
-        d.set_item("count", modes.len())?;
-        Ok(d)
+        let columns = PoseColumns {
+            batch: None,
+            count: Some(poses.len()),
+            poses: Some(poses),
+            iterations: modes.iter().map(|s| s.iterations).collect(),
+            residual: modes.iter().map(|s| s.residual).collect(),
+        };
+        dict(py, &columns, &["iterations", "residual"])
     }
 
     /// The inverse Jacobian at a pose (`hexapod jacobian --json`): `jacobian` (6, 6) with
@@ -262,20 +249,7 @@ impl Hexapod {
         }
         let pose = checked_pose(&rows[0], "pose")?.to_isometry();
         let r = self.geometry.jacobian_report(&pose);
-        let d = PyDict::new(py);
-        let j: Vec<f64> = (0..6)
-            .flat_map(|i| (0..6).map(move |k| (i, k)))
-            .map(|(i, k)| r.jacobian[(i, k)])
-            .collect();
-        d.set_item("jacobian", array2(py, 6, 6, j)?)?;
-        d.set_item(
-            "condition_number",
-            r.condition_number.is_finite().then_some(r.condition_number),
-        )?;
-        d.set_item("determinant", r.determinant)?;
-        d.set_item("smallest_singular_value", r.smallest_singular_value)?;
-        d.set_item("characteristic_length", r.characteristic_length)?;
-        Ok(d)
+        dict(py, &InverseJacobian::new(&r), &[])
     }
 
     /// The constant-orientation workspace (`hexapod workspace --json`), with the two
@@ -326,44 +300,11 @@ impl Hexapod {
         let ws = py
             .detach(|| geometry.workspace(&options))
             .map_err(|err| numerical(err.to_string()))?;
-        let d = PyDict::new(py);
-        d.set_item("volume", ws.volume)?;
-        let extent = PyDict::new(py);
-        for (axis, range) in ["x", "y", "z"].iter().zip(ws.extent) {
-            extent.set_item(*axis, range.to_vec())?;
-        }
-        d.set_item("extent", extent)?;
-        let limits = PyDict::new(py);
-        for (axis, range) in ["tx", "ty", "tz", "rx", "ry", "rz"]
-            .iter()
-            .zip(ws.axis_limits)
-        {
-            limits.set_item(*axis, range.to_vec())?;
-        }
-        d.set_item("axis_limits", limits)?;
-        d.set_item("centre", array1(py, ws.centre.iter().copied().collect()))?;
-        d.set_item("orientation", orientation.to_vec())?;
-        d.set_item("rays", ws.rays)?;
-        d.set_item("resolution", resolution)?;
-        d.set_item("leg_diameter", leg_diameter)?;
-        d.set_item(
-            "xy_slice",
-            array2(
-                py,
-                ws.xy_slice.boundary.len(),
-                2,
-                flat(&ws.xy_slice.boundary),
-            )?,
-        )?;
-        d.set_item(
-            "xz_slice",
-            array2(
-                py,
-                ws.xz_slice.boundary.len(),
-                2,
-                flat(&ws.xz_slice.boundary),
-            )?,
-        )?;
-        Ok(d)
+        let report = WorkspaceDict {
+            report: WorkspaceReport::new(&ws, orientation, resolution, leg_diameter, None),
+            xy_slice: ws.xy_slice.boundary.clone(),
+            xz_slice: ws.xz_slice.boundary.clone(),
+        };
+        dict(py, &report, &[])
     }
 }

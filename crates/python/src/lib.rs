@@ -16,7 +16,7 @@ mod calib;
 mod errors;
 mod fit;
 mod hexapod;
-mod json;
+mod report;
 mod robot;
 mod shape;
 

@@ -6,16 +6,18 @@ use std::path::PathBuf;
 
 use ctr_mechanics::{
     Actuation, BatchSolver, IkOptions, Load, MechanicsError, ModelKind, Options, Robot as Tubes,
-    Tube, solve_shape,
+    Tube, WorkspaceSampling, solve_shape,
 };
-use microkin_app::inputs::RobotFile;
+use microkin_app::ctr::{ModelName, WorkspaceRequest, sequence_named};
+use microkin_app::inputs::{RobotFile, rejection};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::analysis;
+use crate::analysis::{self, Analysed};
 use crate::arrays::{array1, rows, vector, vector3};
 use crate::errors::{bad_input, classified, rejected};
+use crate::report;
 use crate::shape::{Shape, Shapes};
 
 /// A concentric-tube robot: its tubes (outermost first) and, when read from a file, the
@@ -83,10 +85,11 @@ fn tube_from_dict(index: usize, item: &Bound<'_, PyAny>) -> PyResult<Tube> {
 /// The model named `model`, with `load` (a dict of `tip_force`, `tip_moment`, `gravity`)
 /// for the loaded model.
 pub(crate) fn model_kind(model: &str, load: Option<&Bound<'_, PyDict>>) -> PyResult<ModelKind> {
-    let kind = match model {
-        "bending" => ModelKind::Bending,
-        "torsion" => ModelKind::Torsion,
-        "loaded" => {
+    let name = ModelName::named("model", model).map_err(|f| rejected(rejection(f)))?;
+    let kind = match name {
+        ModelName::Bending => ModelKind::Bending,
+        ModelName::Torsion => ModelKind::Torsion,
+        ModelName::Loaded => {
             let mut value = Load::default();
             if let Some(load) = load {
                 for (key, item) in load.iter() {
@@ -108,13 +111,8 @@ pub(crate) fn model_kind(model: &str, load: Option<&Bound<'_, PyDict>>) -> PyRes
             }
             ModelKind::Loaded(value)
         }
-        other => {
-            return Err(bad_input(format!(
-                "model: expected \"bending\", \"torsion\" or \"loaded\", got {other:?}"
-            )));
-        }
     };
-    if load.is_some() && model != "loaded" {
+    if load.is_some() && name != ModelName::Loaded {
         return Err(bad_input(format!(
             "load: a tip force, tip moment or gravity needs model=\"loaded\" (got model={model:?})"
         )));
@@ -122,15 +120,14 @@ pub(crate) fn model_kind(model: &str, load: Option<&Bound<'_, PyDict>>) -> PyRes
     Ok(kind)
 }
 
-impl Robot {
-    /// The tubes.
-    pub(crate) fn tubes(&self) -> &Tubes {
+impl Analysed for Robot {
+    fn tubes(&self) -> &Tubes {
         &self.tubes
     }
 
     /// The Python error of a library error on this robot: located in its file as the
     /// command line locates it, or the library's message (which names the field).
-    pub(crate) fn error(&self, err: &MechanicsError) -> PyErr {
+    fn error(&self, err: &MechanicsError) -> PyErr {
         match (&self.file, err) {
             (_, MechanicsError::InvalidLoad { .. }) | (None, _) => {
                 classified(err.is_bad_input(), err.to_string())
@@ -138,7 +135,9 @@ impl Robot {
             (Some(file), _) => rejected(file.rejection(err)),
         }
     }
+}
 
+impl Robot {
     /// The actuation of `rotations` and `translations` (each defaulting to the file's).
     pub(crate) fn actuation(
         &self,
@@ -232,23 +231,8 @@ impl Robot {
 
     /// The tubes as dicts, outermost first.
     #[getter]
-    fn tube_dicts<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        self.tubes
-            .tubes()
-            .iter()
-            .map(|t| {
-                let d = PyDict::new(py);
-                d.set_item("outer_diameter", t.outer_diameter)?;
-                d.set_item("inner_diameter", t.inner_diameter)?;
-                d.set_item("youngs_modulus", t.youngs_modulus)?;
-                d.set_item("poisson_ratio", t.poisson_ratio)?;
-                d.set_item("straight_length", t.straight_length)?;
-                d.set_item("curved_length", t.curved_length)?;
-                d.set_item("curvature", t.curvature)?;
-                d.set_item("density", t.density)?;
-                Ok(d)
-            })
-            .collect()
+    fn tube_dicts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        report::list(py, self.tubes.tubes())
     }
 
     /// The actuation given with the robot (or the file's): rotations (rad).
@@ -425,14 +409,16 @@ impl Robot {
             None => Actuation::new(&vec![0.0; self.tubes.len()], &vec![0.0; self.tubes.len()])
                 .map_err(|err| self.error(&err))?,
         };
-        let settings = analysis::WorkspaceSettings {
-            samples,
-            sampler,
-            seed,
-            resolution,
+        let sampling = WorkspaceSampling {
             fixed_rotations,
             fixed_translations,
+            ..WorkspaceSampling::default()
         };
-        analysis::workspace(py, self, &actuation, &model, &settings)
+        let checked = |f| rejected(rejection(f));
+        let mut request =
+            WorkspaceRequest::new(sampling, samples, resolution, ["samples", "resolution"])
+                .map_err(checked)?;
+        request.sampling.sequence = sequence_named("sampler", sampler, seed).map_err(checked)?;
+        analysis::workspace(py, self, &actuation, &model, &request)
     }
 }

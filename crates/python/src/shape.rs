@@ -3,13 +3,15 @@
 //! read, so a call that only needs the tip pays for nothing else. `Shape.to_dict()` has
 //! the keys and values of `microkin ctr shape --json`.
 
-use ctr_mechanics::{BackbonePoint, BatchResult, EquilibriumSummary, Shape as Solved};
+use ctr_mechanics::{BackbonePoint, BatchResult, Shape as Solved};
+use microkin_report::ctr::ShapeReport;
 use nalgebra::Isometry3;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 
 use crate::arrays::{array1, array2, array3, flat};
+use crate::report;
 
 /// A frame as the command line prints it: position and row-major rotation.
 pub(crate) fn frame_rows(frame: &Isometry3<f64>) -> ([f64; 3], [[f64; 3]; 3]) {
@@ -19,18 +21,6 @@ pub(crate) fn frame_rows(frame: &Isometry3<f64>) -> ([f64; 3], [[f64; 3]; 3]) {
         frame.translation.vector.into(),
         [0, 1, 2].map(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)]]),
     )
-}
-
-/// A frame as a dict `{position, rotation}` (the command line's JSON).
-pub(crate) fn frame_dict<'py>(
-    py: Python<'py>,
-    frame: &Isometry3<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (position, rotation) = frame_rows(frame);
-    let d = PyDict::new(py);
-    d.set_item("position", array1(py, position.to_vec()))?;
-    d.set_item("rotation", array2(py, 3, 3, flat(&rotation))?)?;
-    Ok(d)
 }
 
 fn points<'py>(py: Python<'py>, backbone: &[BackbonePoint]) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -46,14 +36,6 @@ fn points<'py>(py: Python<'py>, backbone: &[BackbonePoint]) -> PyResult<Bound<'p
         })
         .collect();
     array2(py, backbone.len(), 3, values)
-}
-
-fn equilibrium_dict<'py>(py: Python<'py>, e: &EquilibriumSummary) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("energy", e.energy)?;
-    d.set_item("stability", e.stability)?;
-    d.set_item("twist", array1(py, e.twist.clone()))?;
-    Ok(d)
 }
 
 /// The shape of a robot at one actuation: tip frame, backbone, sections and, for the
@@ -133,20 +115,8 @@ impl Shape {
     /// the start for the twisting models), `bending_direction` (rad, Bishop frame) and
     /// `tubes` (indices present).
     #[getter]
-    fn sections<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        self.shape
-            .sections
-            .iter()
-            .map(|s| {
-                let d = PyDict::new(py);
-                d.set_item("start", s.start)?;
-                d.set_item("end", s.end)?;
-                d.set_item("curvature", s.curvature)?;
-                d.set_item("bending_direction", s.bending_direction)?;
-                d.set_item("tubes", s.tubes.iter().collect::<Vec<usize>>())?;
-                Ok(d)
-            })
-            .collect()
+    fn sections<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        report::list(py, &self.shape.sections)
     }
 
     /// S of the returned equilibrium (> 0: stable); None for the bending model.
@@ -190,16 +160,11 @@ impl Shape {
 
     /// Every equilibrium found, least energy first: dicts of `energy`, `stability`, `twist`.
     #[getter]
-    fn all_equilibria<'py>(&self, py: Python<'py>) -> PyResult<Option<Vec<Bound<'py, PyDict>>>> {
+    fn all_equilibria<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyList>>> {
         if self.shape.equilibrium.is_none() {
             return Ok(None);
         }
-        self.shape
-            .equilibria
-            .iter()
-            .map(|e| equilibrium_dict(py, e))
-            .collect::<PyResult<Vec<_>>>()
-            .map(Some)
+        report::list(py, &self.shape.equilibria).map(Some)
     }
 
     /// Loaded model: tip compliance ∂(tip position, tool rotation)/∂(F, M), (6, 6).
@@ -245,40 +210,7 @@ impl Shape {
 
     /// The keys and values of `microkin ctr shape --json` (arrays as NumPy arrays).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("model", self.model())?;
-        d.set_item("tip", frame_dict(py, &self.shape.tip)?)?;
-        d.set_item("sections", self.sections(py)?)?;
-        d.set_item("backbone", self.backbone(py)?)?;
-        d.set_item("length", self.length())?;
-        if let Some(e) = &self.shape.equilibrium {
-            d.set_item("twist", array1(py, e.twist.clone()))?;
-            d.set_item("tip_angles", array1(py, e.tip_angles.clone()))?;
-            d.set_item("stability", e.stability)?;
-            d.set_item("equilibria", self.shape.equilibria.len())?;
-            d.set_item("energy", e.energy)?;
-            d.set_item("all_equilibria", self.all_equilibria(py)?)?;
-        }
-        if let Some(l) = &self.shape.loaded {
-            d.set_item("compliance", self.compliance(py)?)?;
-            let load = PyDict::new(py);
-            load.set_item(
-                "tip_force",
-                array1(py, l.load.tip_force.iter().copied().collect()),
-            )?;
-            load.set_item(
-                "tip_moment",
-                array1(py, l.load.tip_moment.iter().copied().collect()),
-            )?;
-            load.set_item(
-                "gravity",
-                array1(py, l.load.gravity.iter().copied().collect()),
-            )?;
-            d.set_item("load", load)?;
-            d.set_item("base_force", self.base_force(py))?;
-            d.set_item("base_moment", self.base_moment(py))?;
-        }
-        Ok(d)
+        report::dict(py, &ShapeReport::new(&self.shape, None), &[])
     }
 
     fn __repr__(&self) -> String {
