@@ -8,6 +8,7 @@ use std::time::Instant;
 use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, solve_shape};
 use pyo3::prelude::*;
 
+use crate::analysis::Analysed;
 use crate::arrays::rows;
 use crate::errors::bad_input;
 use crate::robot::Robot;

@@ -24,13 +24,16 @@ pub(crate) fn dict<'py>(
 }
 
 /// `items` as a Python list of converted values.
-pub(crate) fn list<'py>(py: Python<'py>, items: &impl Serialize) -> PyResult<Bound<'py, PyList>> {
+pub(crate) fn list<'py>(
+    py: Python<'py>,
+    items: &(impl Serialize + ?Sized),
+) -> PyResult<Bound<'py, PyList>> {
     Ok(value(py, items, &[])?.cast_into::<PyList>()?)
 }
 
 fn value<'py>(
     py: Python<'py>,
-    report: &impl Serialize,
+    report: &(impl Serialize + ?Sized),
     typed: &[&str],
 ) -> PyResult<Bound<'py, PyAny>> {
     let plain = pythonize::pythonize(py, report)
