@@ -1,14 +1,15 @@
 //! A report as Python values: its serde form (the keys and values the command line
 //! prints with `--json`) converted by `pythonize`, then the lists NumPy users expect as
-//! arrays: a list of numbers with at least one float becomes a 1-D `float64` array, a
-//! rectangular list of such lists a 2-D array; the lists under the keys a caller names
+//! arrays: a list (or tuple: pythonize's form of a fixed-size array) of numbers with at
+//! least one float becomes a 1-D `float64` array, a rectangular list of such lists a 2-D
+//! array; other tuples become lists, as in the JSON; the lists under the keys a caller names
 //! (booleans, counts) become arrays of their own dtype. Integers, booleans, strings,
 //! None and other lists stay Python values.
 
 use numpy::IntoPyArray;
 use numpy::ndarray::Array2;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyTuple};
 use serde::Serialize;
 
 use crate::arrays::array1;
@@ -59,6 +60,14 @@ fn floats(items: &[Bound<'_, PyAny>]) -> Option<Vec<f64>> {
     values.filter(|v| any_float && !v.is_empty())
 }
 
+/// The items of a list or a tuple.
+fn sequence<'py>(value: &Bound<'py, PyAny>) -> Option<Vec<Bound<'py, PyAny>>> {
+    if let Ok(list) = value.cast::<PyList>() {
+        return Some(list.iter().collect());
+    }
+    value.cast::<PyTuple>().ok().map(|t| t.iter().collect())
+}
+
 /// `value` with its lists of numbers as arrays (see the module's documentation).
 fn arrays<'py>(
     py: Python<'py>,
@@ -71,7 +80,7 @@ fn arrays<'py>(
             let named = key
                 .extract::<String>()
                 .is_ok_and(|k| typed.contains(&k.as_str()));
-            let converted = if named && item.is_instance_of::<PyList>() {
+            let converted = if named && sequence(&item).is_some() {
                 py.import("numpy")?.call_method1("asarray", (item,))?
             } else {
                 arrays(py, item, typed)?
@@ -80,17 +89,13 @@ fn arrays<'py>(
         }
         return Ok(value);
     }
-    let Ok(list) = value.cast::<PyList>() else {
+    let Some(items) = sequence(&value) else {
         return Ok(value);
     };
-    let items: Vec<Bound<'py, PyAny>> = list.iter().collect();
     if let Some(values) = floats(&items) {
         return Ok(array1(py, values).into_any());
     }
-    let rows: Option<Vec<Vec<Bound<'py, PyAny>>>> = items
-        .iter()
-        .map(|item| item.cast::<PyList>().ok().map(|row| row.iter().collect()))
-        .collect();
+    let rows: Option<Vec<Vec<Bound<'py, PyAny>>>> = items.iter().map(sequence).collect();
     if let Some(rows) = rows.filter(|r| !r.is_empty()) {
         let numbers: Option<Vec<Vec<f64>>> = rows
             .iter()
