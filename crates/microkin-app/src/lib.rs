@@ -21,6 +21,7 @@
 
 pub mod ctr;
 pub mod failure;
+pub mod files;
 pub mod fit;
 pub mod hexapod;
 pub mod inputs;
@@ -29,3 +30,4 @@ pub mod outputs;
 pub mod reports;
 
 pub use failure::Failure;
+pub use files::Files;

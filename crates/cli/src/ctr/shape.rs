@@ -15,11 +15,11 @@ use microkin_report::ctr::{BatchReport, ShapeReport};
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
-use microkin_app::Failure;
 use microkin_app::ctr::{RADIAL_SEGMENTS, check_mesh_size, encode, mesh_format};
 use microkin_app::ctr::{RobotInput, read_obstacles};
 use microkin_app::load::CsvTable;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 
 /// Arguments of `ctr shape`.
 #[derive(Debug, Args)]
@@ -80,12 +80,13 @@ fn read_actuations(table: &CsvTable, robot: &Robot) -> Result<Vec<Actuation>, Fa
 
 /// `--actuations`: every row through one batch solver.
 fn run_batch(
+    files: &Files,
     args: &ShapeArgs,
     input: &RobotInput,
     model: &ModelKind,
     path: &std::path::Path,
 ) -> Result<(), Failure> {
-    let table = CsvTable::read(path, "actuations")?;
+    let table = CsvTable::read(files, path, "actuations")?;
     let rows = read_actuations(&table, &input.robot)?;
     let solver = BatchSolver::new(&input.robot, model, &Options::default())
         .map_err(|err| input.failure(&err))?;
@@ -140,13 +141,17 @@ fn check_mesh(input: &RobotInput, samples: u32) -> Result<(), Failure> {
 }
 
 /// Runs `ctr shape`.
-pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
-    let input = RobotInput::read(&args.file)?;
+pub(crate) fn run(args: &ShapeArgs, files: &Files) -> Result<(), Failure> {
+    let input = RobotInput::read(files, &args.file)?;
     let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
-    let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
+    let obstacles = args
+        .obstacles
+        .as_deref()
+        .map(|path| read_obstacles(files, path))
+        .transpose()?;
     let model = input.checked(args.load.model(args.model)?)?;
     if let Some(path) = &args.actuations {
-        return run_batch(args, &input, &model, path);
+        return run_batch(files, args, &input, &model, path);
     }
     if args.mesh.is_some() {
         check_mesh(&input, args.samples)?;
@@ -165,6 +170,6 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
         let mesh = shape.tube_mesh(&input.robot, RADIAL_SEGMENTS);
         outputs.add(path, encode(&mesh, format)?);
     }
-    outputs.commit()?;
+    outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }

@@ -1,10 +1,12 @@
 //! Concentric-tube robots: the robot file, the model and its load, obstacle meshes and
-//! inverse-kinematics targets (`input`), the arc list of `ctr arcs` (`arcs`) and the
-//! design task of `ctr design` (`design`).
+//! inverse-kinematics targets (`input`), the arc list of `ctr arcs` (`arcs`), the
+//! design task of `ctr design` (`design`) and the workspace request of `ctr workspace`
+//! (`workspace`).
 
 mod arcs;
 mod design;
 mod input;
+mod workspace;
 
 pub use arcs::{
     ArcsFile, RADIAL_SEGMENTS, arcs_from_ron, check_mesh_size, check_radii, check_size, encode,
@@ -15,3 +17,4 @@ pub use input::{
     LoadFlags, ModelName, RobotInput, parse_direction, parse_obstacles, parse_vector,
     read_obstacles, read_targets,
 };
+pub use workspace::{MAX_SAMPLES, WorkspaceRequest, check_resolution, sequence_named};
