@@ -13,7 +13,7 @@
 //!     tubes: vec![ctr_mechanics::Tube { outer_diameter: 1e-3, inner_diameter: 0.8e-3,
 //!         youngs_modulus: 60e9, poisson_ratio: 0.3, straight_length: 0.1,
 //!         curved_length: 0.05, curvature: 10.0, density: None }],
-//!     rotations: vec![0.0], translations: vec![-0.05] };
+//!     rotations: vec![0.0], translations: vec![-0.05], ..Configuration::default() };
 //! let (robot, actuation) = config.validate().unwrap();
 //! let shape = BendingShape::new(&robot, &actuation).unwrap();
 //! assert_eq!(shape.sections().len(), 2); // 0.05 m straight, then 0.05 m curved
@@ -38,6 +38,7 @@ mod loaded_jacobian;
 mod low_discrepancy;
 mod model;
 mod obj;
+mod offsets;
 mod ode;
 mod robot;
 mod rule;
@@ -75,6 +76,7 @@ pub use crate::loaded_jacobian::{LoadedJacobian, loaded_jacobian};
 pub use crate::low_discrepancy::{MAX_DIMENSION, PointSequence, Sequence};
 pub use crate::model::{ModelKind, Options};
 pub use crate::obj::ObjProblem;
+pub use crate::offsets::{MeasurementFrame, Offsets};
 pub use crate::robot::{Actuation, Configuration, Robot};
 pub use crate::rule::{Rule, RuleCounts};
 pub use crate::sampling::WorkspaceSampling;

@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{MAX_TUBES, MERGE_TOLERANCE, MechanicsError, Tube};
+use crate::{MAX_TUBES, MERGE_TOLERANCE, MeasurementFrame, MechanicsError, Offsets, Tube};
 
 /// A validated set of nested tubes, outermost first (at most [`MAX_TUBES`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -221,16 +221,27 @@ impl Actuation {
     }
 }
 
-/// A configuration file: the tubes and one actuation at top level (SPEC.md's CTR format).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A configuration file: the tubes and one commanded actuation at top level (SPEC.md's
+/// CTR format), with optional actuator offsets and tracker registration ([`Offsets`],
+/// [`MeasurementFrame`]).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Configuration {
     /// The tubes, outermost first.
     pub tubes: Vec<Tube>,
-    /// Base rotations α_i (rad).
+    /// Commanded base rotations α_i (rad).
     pub rotations: Vec<f64>,
-    /// Base translations β_i ≤ 0 (m).
+    /// Commanded base translations β_i (m; with the offsets, ≤ 0).
     pub translations: Vec<f64>,
+    /// δα_i added to every commanded rotation (rad).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation_offsets: Option<Vec<f64>>,
+    /// δβ_i added to every commanded translation (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub translation_offsets: Option<Vec<f64>>,
+    /// The robot base in a tracker's frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measurement_frame: Option<MeasurementFrame>,
 }
 
 impl Configuration {
@@ -241,13 +252,27 @@ impl Configuration {
     /// let tube = Tube { outer_diameter: 1e-3, inner_diameter: 0.8e-3, youngs_modulus: 60e9,
     ///     poisson_ratio: 0.3, straight_length: 0.1, curved_length: 0.05, curvature: 10.0,
     ///     density: None };
-    /// let config = Configuration { tubes: vec![tube], rotations: vec![0.0], translations: vec![0.1] };
+    /// let config = Configuration { tubes: vec![tube], rotations: vec![0.0],
+    ///     translations: vec![0.1], ..Configuration::default() };
     /// let err = config.validate().unwrap_err();
     /// assert!(err.to_string().starts_with("translations[0]"));
     /// ```
+    ///
+    /// The actuation returned is the true one: the commanded one plus the offsets.
     pub fn validate(&self) -> Result<(Robot, Actuation), MechanicsError> {
         let robot = Robot::new(self.tubes.clone())?;
-        let actuation = robot.actuation(&self.rotations, &self.translations)?;
+        let offsets = self.offsets()?;
+        let (rotations, translations) = offsets.apply(&self.rotations, &self.translations);
+        let actuation = robot.actuation(&rotations, &translations)?;
         Ok((robot, actuation))
+    }
+
+    /// The file's actuator offsets (zero where absent).
+    pub fn offsets(&self) -> Result<Offsets, MechanicsError> {
+        Offsets::new(
+            self.tubes.len(),
+            self.rotation_offsets.as_deref(),
+            self.translation_offsets.as_deref(),
+        )
     }
 }

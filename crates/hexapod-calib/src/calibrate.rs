@@ -27,8 +27,8 @@ use crate::calibration::{Calibration, CrossValidation, LegCalibration, TwistEsti
 use crate::crossval::cross_validated_rms;
 use crate::error::CalibError;
 use crate::fit::{Fitted, Kind, LegProblem};
-use crate::identifiability::{Identifiability, describe_direction};
-use crate::lm::LmSettings;
+use crate::measurement::PARAMETER_NAMES;
+use microkin_lstsq::{Identifiability, LmSettings, describe_direction};
 use crate::measurement::{LEG_UNKNOWNS, LEGS, Measurement, observations};
 use crate::options::{CalibrationOptions, LegModel};
 use crate::robust::robust_fit;
@@ -370,7 +370,7 @@ fn finish(
             directions: identifiability
                 .null_directions
                 .iter()
-                .map(|d| describe_direction(d))
+                .map(|d| describe_direction(d, &PARAMETER_NAMES))
                 .collect(),
             rcond: if s[0] > 0.0 {
                 s[s.len() - 1] / s[0]

@@ -6,7 +6,7 @@
 
 use hexapod_model::{Geometry, Leg, ModelError, ScrewTwist};
 
-use crate::identifiability::Identifiability;
+use microkin_lstsq::Identifiability;
 use crate::measurement::{LEG_UNKNOWNS, LEGS};
 use crate::models::TwistFixed;
 use crate::options::LegModel;

@@ -1,8 +1,5 @@
-//! k-fold cross-validation of one leg's model: the readings kept are split by pose number
-//! (pose k in fold k mod K); each fold is predicted by the model refitted on the other
-//! folds. The cross-validated RMS is that of every held-out prediction error, in length
-//! units: what the calibration will do on poses it has not seen, where the fit RMS only
-//! says how well it describes its own data.
+//! k-fold cross-validation of one leg's model (`microkin-lstsq`'s folds: pose k in fold
+//! k mod K, each fold predicted by the model refitted on the other folds), in length units.
 //!
 //! Each training fit is Levenberg–Marquardt started from the fit on all readings (the
 //! model's structure, e.g. whether the twist axes are identified, is the one that fit
@@ -21,28 +18,16 @@ pub(crate) fn cross_validated_rms(
     mask: &[bool],
     folds: usize,
 ) -> Option<f64> {
-    let folds = folds.max(2);
-    let n = mask.len();
-    let (mut ss, mut count) = (0.0, 0usize);
-    for f in 0..folds {
-        let train: Vec<bool> = (0..n).map(|k| mask[k] && k % folds != f).collect();
-        if train.iter().filter(|t| **t).count() < 14 {
-            return None;
-        }
-        let (mut params, cost, _) = problem.refine(fitted, &weights(&train), &problem.settings);
+    microkin_lstsq::cross_validated_rms(mask, folds, 14, |train| {
+        let (mut params, cost, _) = problem.refine(fitted, &weights(train), &problem.settings);
         if !cost.is_finite() || params.iter().any(|v| !v.is_finite()) {
             let kind = if fitted.len() == 7 {
                 Kind::Classical
             } else {
                 Kind::Twist
             };
-            params = problem.fit(kind, &train, Some(fitted)).params;
+            params = problem.fit(kind, train, Some(fitted)).params;
         }
-        let residuals = problem.residuals(&params);
-        for k in (0..n).filter(|&k| mask[k] && k % folds == f) {
-            ss += residuals[k] * residuals[k];
-            count += 1;
-        }
-    }
-    (count > 0).then(|| (ss / count as f64).sqrt())
+        Some(problem.residuals(&params))
+    })
 }

@@ -15,7 +15,7 @@
 //! too (8 unknowns per leg, the joint axes as given).
 
 use crate::error::CalibError;
-use crate::identifiability::ObservabilityIndices;
+use microkin_lstsq::ObservabilityIndices;
 use crate::measurement::{LEG_UNKNOWNS, LEGS, Observation};
 use crate::models::{Classical, LegModel, TwistFixed};
 use faer::Mat;

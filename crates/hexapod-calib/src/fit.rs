@@ -9,18 +9,19 @@
 //!   the lead), so the sign of the lead is set by the starting convention.
 //!
 //! Readings are selected by a mask (excluded readings get weight zero); the solver never
-//! allocates per iteration (see `lm.rs`).
+//! allocates per iteration (`microkin-lstsq`).
 
 use hexapod_model::Leg;
 
 use crate::calibration::Start;
-use crate::identifiability::{Identifiability, analyse};
+use crate::UNIDENTIFIABLE_RCOND;
 use crate::linear_start::{LINEAR_UNKNOWNS, linear_start};
-use crate::lm::{LmSettings, LmWorkspace, ResidualKind, minimise};
 use crate::measurement::Observation;
 use crate::models::{Classical, LegModel, TwistAxes, TwistFixed};
+use crate::residual::{ResidualKind, minimise_leg};
 use crate::scan::best_axis_angles;
 use faer::Mat;
+use microkin_lstsq::{Identifiability, LmSettings, analyse};
 
 /// The two leg models.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,9 +113,7 @@ impl LegProblem<'_> {
             w: &[f64],
             settings: &LmSettings,
         ) -> (Vec<f64>, f64, usize) {
-            let mut ws = LmWorkspace::<N>::new(p.observations.len().max(N));
-            let out = minimise(
-                &mut ws,
+            let (params, cost, iterations) = minimise_leg(
                 model,
                 p.observations,
                 w,
@@ -122,7 +121,7 @@ impl LegProblem<'_> {
                 &array(start),
                 settings,
             );
-            (out.params.to_vec(), out.cost, out.iterations)
+            (params.to_vec(), cost, iterations)
         }
         match start.len() {
             7 => run(self, &Classical, start, sqrt_weights, settings),
@@ -265,7 +264,12 @@ impl LegProblem<'_> {
                 }
             }
         }
-        analyse(&jac, mask.iter().filter(|k| **k).count(), rss)
+        analyse(
+            &jac,
+            mask.iter().filter(|k| **k).count(),
+            rss,
+            UNIDENTIFIABLE_RCOND,
+        )
     }
 }
 

@@ -19,13 +19,11 @@ mod crossval;
 mod design;
 mod error;
 mod fit;
-mod identifiability;
 mod linear_start;
-mod lm;
-mod lstsq;
 mod measurement;
 mod models;
 mod options;
+mod residual;
 mod robust;
 mod scan;
 mod validate;
@@ -39,9 +37,13 @@ pub use crate::candidates::{
 };
 pub use crate::design::{BASELINE_TRIALS, PoseDesign, design_indices, design_poses};
 pub use crate::error::CalibError;
-pub use crate::identifiability::{Identifiability, ObservabilityIndices, UNIDENTIFIABLE_RCOND};
-pub use crate::lm::ResidualKind;
+pub use crate::residual::ResidualKind;
+pub use microkin_lstsq::{Identifiability, ObservabilityIndices};
 pub use crate::measurement::{LEG_UNKNOWNS, LEGS, Measurement, PARAMETER_NAMES};
 pub use crate::options::{CalibrationOptions, LegModel};
 pub use crate::robust::{MIN_KEPT, RESOLUTION_STEPS, reading_resolution};
 pub use crate::validate::{LegResiduals, Validation, validate};
+
+/// Ratio `σ_min/σ_max` of a leg's scaled Jacobian below which a direction counts as
+/// unidentifiable.
+pub const UNIDENTIFIABLE_RCOND: f64 = 1e-8;

@@ -3,7 +3,7 @@
 //! `q = ρ − L + p·θ/2π` of MODELS.md §6b, or both with the better one kept by
 //! cross-validation).
 
-use crate::lm::ResidualKind;
+use crate::residual::ResidualKind;
 
 /// Settings of [`calibrate`](crate::calibrate()).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -22,7 +22,7 @@
 //! largest power of ten of which every reading is a multiple, see [`reading_resolution`]).
 
 use crate::fit::{Fitted, Kind, LegProblem};
-use crate::lm::LmSettings;
+use microkin_lstsq::LmSettings;
 
 /// Fewest readings a leg keeps after rejection: twice the number of unknowns.
 pub const MIN_KEPT: usize = 14;

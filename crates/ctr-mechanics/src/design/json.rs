@@ -81,6 +81,7 @@ impl DesignReport {
             tubes,
             rotations: first.map_or(vec![0.0; n], |a| a.rotations().to_vec()),
             translations: first.map_or(vec![0.0; n], |a| a.translations().to_vec()),
+            ..Configuration::default()
         }
     }
 }

@@ -11,7 +11,8 @@
 //! let tube = Tube { outer_diameter: 1e-3, inner_diameter: 0.8e-3, youngs_modulus: 60e9,
 //!     poisson_ratio: 0.3, straight_length: 0.05, curved_length: 0.05, curvature: 10.0,
 //!     density: None };
-//! let config = Configuration { tubes: vec![tube], rotations: vec![0.0], translations: vec![-0.02] };
+//! let config = Configuration { tubes: vec![tube], rotations: vec![0.0], translations: vec![-0.02],
+//!     ..Configuration::default() };
 //! let (robot, actuation) = config.validate().unwrap();
 //! let shape = solve_shape(&robot, &actuation, &ModelKind::Bending, &Options::default()).unwrap();
 //! let report = ShapeReport::new(&shape, None);

@@ -1,24 +1,20 @@
-//! Identifiability of one leg's parameters from a pose set, and their uncertainty.
+//! Identifiability of a calibration's parameters from a measurement set, and their
+//! uncertainty.
 //!
-//! The identification Jacobian `J` (`m × n`, rows `∂r_k/∂p` of the explicit residual, n = 7
-//! for the classical leg, 8 or 10 with the strut twist: lead, axis angles) is
+//! The identification Jacobian `J` (`m × n`, rows `∂r_k/∂p` of the residuals) is
 //! column-scaled by the root-mean-square of each column, `Ĵ = J·D⁻¹`, `D_j = ‖J_·j‖/√m`,
-//! so the indices do not depend on the length unit. From its singular values
-//! `σ₁ ≥ … ≥ σ_L` (MODELS.md §6): `O1 = (Πσ)^{1/L}/√m` (Borm & Menq 1991), `O2 = σ_L/σ₁`,
+//! so the indices do not depend on the parameters' units. From its singular values
+//! `σ₁ ≥ … ≥ σ_L`: `O1 = (Πσ)^{1/L}/√m` (Borm & Menq 1991), `O2 = σ_L/σ₁`,
 //! `O3 = σ_L`, `O4 = σ_L²/σ₁` (Nahvi & Hollerbach 1996), `O5 = 1/Σ 1/σ_i`.
 //! Parameter standard deviations are the square roots of the diagonal of
-//! `s²·(JᵀJ)⁻¹ = s²·D⁻¹·V·Σ⁻²·Vᵀ·D⁻¹` with `s² = RSS/(m − n)`.
+//! `s²·(JᵀJ)⁻¹ = s²·D⁻¹·V·Σ⁻²·Vᵀ·D⁻¹` with `s² = RSS/(m − n)`. The directions `v_i` of
+//! singular values below `rcond·σ₁` are the parameter combinations the data cannot see.
 
-use crate::measurement::PARAMETER_NAMES;
 use faer::Mat;
 use nalgebra::DMatrix;
 
-/// Ratio `σ_min/σ_max` of the scaled Jacobian below which a direction counts as
-/// unidentifiable.
-pub const UNIDENTIFIABLE_RCOND: f64 = 1e-8;
-
-/// Observability indices of a pose set (MODELS.md §6); larger is better for all five.
-/// Serialized as `{o1, o2, o3, o4, o5}` (SPEC.md, `hexapod plan-poses`).
+/// Observability indices of a measurement set; larger is better for all five.
+/// Serialized as `{o1, o2, o3, o4, o5}`.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct ObservabilityIndices {
     /// `(Π σ_i)^{1/L} / √m` — D-optimality.
@@ -34,10 +30,11 @@ pub struct ObservabilityIndices {
 }
 
 impl ObservabilityIndices {
-    /// Indices from singular values (any order) of a column-scaled Jacobian of `poses` poses.
+    /// Indices from singular values (any order) of a column-scaled Jacobian of `poses`
+    /// measurements.
     ///
     /// ```
-    /// use hexapod_calib::ObservabilityIndices;
+    /// use microkin_lstsq::ObservabilityIndices;
     /// let o = ObservabilityIndices::from_singular_values(&[4.0, 1.0], 4);
     /// assert!((o.o1 - 1.0).abs() < 1e-12 && (o.o2 - 0.25).abs() < 1e-12);
     /// assert!((o.o4 - 0.25).abs() < 1e-12 && (o.o5 - 0.8).abs() < 1e-12);
@@ -65,8 +62,7 @@ impl ObservabilityIndices {
     }
 }
 
-/// Identifiability and uncertainty of one leg's parameters (in the order of
-/// [`crate::PARAMETER_NAMES`], as many as the model has).
+/// Identifiability and uncertainty of a set of parameters (in the Jacobian's column order).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Identifiability {
     /// Singular values of the column-scaled Jacobian, largest first.
@@ -75,12 +71,11 @@ pub struct Identifiability {
     pub condition_number: f64,
     /// Observability indices O1–O5.
     pub indices: ObservabilityIndices,
-    /// Standard deviation of each parameter (offset, base joint x y z, platform joint
-    /// x y z, then lead and axis angles in radians), from `s²(JᵀJ)⁻¹`; infinite when no
-    /// degrees of freedom are left.
+    /// Standard deviation of each parameter, from `s²(JᵀJ)⁻¹`; infinite when no degrees
+    /// of freedom are left.
     pub parameter_std: Vec<f64>,
     /// Unit vectors (in parameter order, column-scaled) spanning the directions with
-    /// `σ/σ₁ < UNIDENTIFIABLE_RCOND`: the parameter combinations the poses cannot see.
+    /// `σ/σ₁ ≤ rcond`: the parameter combinations the data cannot see.
     pub null_directions: Vec<Vec<f64>>,
 }
 
@@ -107,8 +102,9 @@ impl Identifiability {
 }
 
 /// Analyses the Jacobian `jacobian` (rows of excluded readings must be zero), with `poses`
-/// the number of readings used and `rss` their residual sum of squares.
-pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiability {
+/// the number of readings used, `rss` their residual sum of squares and `rcond` the ratio
+/// `σ/σ₁` of the scaled Jacobian at or below which a direction counts as unidentifiable.
+pub fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64, rcond: f64) -> Identifiability {
     let m = jacobian.nrows();
     let n = jacobian.ncols();
     let mut scale = vec![1.0; n];
@@ -154,7 +150,7 @@ pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiab
     };
     let null_directions: Vec<Vec<f64>> = (0..n)
         .filter(|&i| {
-            singular_values[i] <= UNIDENTIFIABLE_RCOND * smax
+            singular_values[i] <= rcond * smax
                 || !singular_values[i].is_finite()
                 || smax <= 0.0
         })
@@ -181,8 +177,9 @@ pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiab
     }
 }
 
-/// Describes a null direction, e.g. `0.71·base_joint.z + 0.71·platform_joint.z`.
-pub(crate) fn describe_direction(direction: &[f64]) -> String {
+/// Describes a null direction in the parameters' `names`, e.g.
+/// `0.71·base_joint.z +0.71·platform_joint.z` (the terms of at least 0.2 of the largest).
+pub fn describe_direction(direction: &[f64], names: &[&str]) -> String {
     let largest = direction
         .iter()
         .copied()
@@ -192,7 +189,7 @@ pub(crate) fn describe_direction(direction: &[f64]) -> String {
     let largest = largest.abs();
     let terms: Vec<String> = direction
         .iter()
-        .zip(PARAMETER_NAMES)
+        .zip(names)
         .filter(|(v, _)| v.abs() >= 0.2 * largest)
         .map(|(v, name)| format!("{:+.2}·{name}", sign * v))
         .collect();
@@ -204,6 +201,16 @@ mod tests {
     use super::*;
 
     const LEG_UNKNOWNS: usize = 7;
+    const RCOND: f64 = 1e-8;
+    const NAMES: [&str; 7] = [
+        "offset",
+        "base_joint.x",
+        "base_joint.y",
+        "base_joint.z",
+        "platform_joint.x",
+        "platform_joint.y",
+        "platform_joint.z",
+    ];
 
     #[test]
     fn parameter_std_matches_the_inverse_normal_matrix() {
@@ -215,7 +222,7 @@ mod tests {
                 + if c == k % 7 { 1e-3 } else { 0.0 }
         });
         let rss = 0.5;
-        let out = analyse(&j, m, rss);
+        let out = analyse(&j, m, rss, RCOND);
         let normal = nalgebra::DMatrix::from_fn(LEG_UNKNOWNS, LEG_UNKNOWNS, |a, b| {
             (0..m).map(|k| j[(k, a)] * j[(k, b)]).sum::<f64>()
         });
@@ -242,9 +249,9 @@ mod tests {
                 _ => ((x + 1.0) * (c as f64 + 1.3)).sin(),
             }
         });
-        let out = analyse(&j, m, 1.0);
+        let out = analyse(&j, m, 1.0, RCOND);
         assert_eq!(out.null_directions.len(), 1);
-        let text = describe_direction(&out.null_directions[0]);
+        let text = describe_direction(&out.null_directions[0], &NAMES);
         assert!(
             text.contains("base_joint.z") && text.contains("platform_joint.z"),
             "{text}"
