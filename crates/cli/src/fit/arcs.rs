@@ -4,18 +4,13 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use geometry_fit::{Points, SectionCount, SectionOptions, fit_sections_points};
-use microkin_report::fit::{ArcsReport, arcs_figure, arcs_plane_warning};
+use microkin_app::Failure;
+use microkin_app::fit::{ArcsRequest, Sections, fit_arcs_points, parse_sections};
+use microkin_app::load;
+use microkin_app::outputs::Outputs;
 
-use super::points::{self, ScaleArgs};
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::load;
-use crate::outputs::Outputs;
-use crate::printer;
-
-/// Most sections `--sections auto` tries.
-const AUTO_MAX: usize = 6;
+use super::ScaleArgs;
+use crate::printer::{self, OutputArgs};
 
 /// Arguments of `fit arcs`.
 #[derive(Debug, Args)]
@@ -46,106 +41,6 @@ pub(crate) struct ArcsArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// `--sections K|auto`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Sections {
-    Fixed(usize),
-    Auto,
-}
-
-impl Sections {
-    /// The library's count, `auto` trying up to `max`.
-    pub(crate) fn count(self, max: usize) -> SectionCount {
-        match self {
-            Self::Fixed(k) => SectionCount::Fixed(k),
-            Self::Auto => SectionCount::Auto { max },
-        }
-    }
-}
-
-pub(crate) fn parse_sections(text: &str) -> Result<Sections, String> {
-    if text == "auto" {
-        return Ok(Sections::Auto);
-    }
-    match text.parse::<usize>() {
-        Ok(k) if (1..=20).contains(&k) => Ok(Sections::Fixed(k)),
-        _ => Err(format!(
-            "expected `auto` or a number of sections 1–20, got `{text}`"
-        )),
-    }
-}
-
-/// What `fit arcs` asks of the library.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct ArcsRequest {
-    pub(crate) sections: Sections,
-    pub(crate) robust: bool,
-    pub(crate) min_length: f64,
-}
-
-impl ArcsRequest {
-    /// `--sections auto` with the defaults.
-    pub(crate) fn auto() -> Self {
-        Self {
-            sections: Sections::Auto,
-            robust: false,
-            min_length: 0.0,
-        }
-    }
-}
-
-/// Fits the points of CSV `text`; returns the report, the SVG and warnings.
-pub(crate) fn fit_arcs_text(
-    name: &str,
-    text: &str,
-    request: ArcsRequest,
-    scale: &ScaleArgs,
-) -> Result<(ArcsReport, String, Vec<String>), Failure> {
-    fit_arcs_points(name, text, request, scale, true)
-}
-
-/// Fits the points; the SVG (empty unless `plot`) costs more than the fit on large files.
-fn fit_arcs_points(
-    name: &str,
-    text: &str,
-    request: ArcsRequest,
-    scale: &ScaleArgs,
-    plot: bool,
-) -> Result<(ArcsReport, String, Vec<String>), Failure> {
-    let factor = scale.factor()?;
-    let minimum = match request.sections {
-        Sections::Fixed(k) => (3 * k).max(2 * k + 2),
-        Sections::Auto => 4,
-    };
-    let points = points::parse(name, text, scale, minimum)?;
-    fit_arcs_parsed(name, &points, request, factor, plot)
-}
-
-/// Fits `points` (already scaled by `factor`) from the file or array called `name`.
-pub(crate) fn fit_arcs_parsed(
-    name: &str,
-    points: &Points,
-    request: ArcsRequest,
-    factor: f64,
-    plot: bool,
-) -> Result<(ArcsReport, String, Vec<String>), Failure> {
-    let options = SectionOptions {
-        count: request.sections.count(AUTO_MAX),
-        min_length: request.min_length,
-        outlier_threshold: request.robust.then_some(4.0),
-        ..SectionOptions::default()
-    };
-    let chain = fit_sections_points(points, &options).map_err(|err| super::failure(name, &err))?;
-    let report = ArcsReport::new(&chain, request.sections == Sections::Auto, factor);
-    let svg = if plot {
-        arcs_figure(name, &chain)
-    } else {
-        String::new()
-    };
-    let warnings = arcs_plane_warning(name, &chain).into_iter().collect();
-    Ok((report, svg, warnings))
-}
-
 /// Runs `fit arcs`.
 pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
@@ -162,7 +57,7 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
         min_length: args.min_length,
     };
     let (report, svg, warnings) =
-        fit_arcs_points(&name, &text, request, &args.scale, args.svg.is_some())?;
+        fit_arcs_points(&name, &text, request, &args.scale.get(), args.svg.is_some())?;
     for warning in &warnings {
         eprintln!("warning: {warning}");
     }

@@ -1,30 +1,20 @@
 //! `microkin hexapod calibrate GEOM.ron MEAS.csv [--robust] [--model classical|twist|auto]
 //! [--residual explicit|implicit] [--out CAL.ron] [--svg F]`: per-leg kinematic calibration
 //! (hexapod-calib, MODELS.md §6, §6b) from measured poses and leg readings, with k-fold
-//! cross-validated RMS per model. Residuals are the explicit ones of SPEC.md,
-//! `‖R·B_i + t − A_i‖ − (q_i + L_i)` (with the twist term, model reading minus measured),
-//! in the geometry's length unit.
+//! cross-validated RMS per model.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use hexapod_calib::{
-    CalibError, Calibration, CalibrationOptions, LegModel, Measurement, ResidualKind, calibrate,
+use hexapod_calib::{LegModel, ResidualKind};
+use microkin_app::Failure;
+use microkin_app::hexapod::{
+    calibrate_files, calibrated_geometry, geometry_to_ron, load_geometry, load_measurements,
 };
-use hexapod_model::Geometry;
-use microkin_report::hexapod::{CalibrationReport, residual_svg};
+use microkin_app::outputs::Outputs;
+use microkin_report::hexapod::residual_svg;
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{geometry_to_ron, load_geometry};
-use crate::load::CsvTable;
-use crate::outputs::Outputs;
-use crate::printer;
-
-/// Columns of a calibration measurement CSV, in order.
-pub(crate) const MEASUREMENT_COLUMNS: [&str; 12] = [
-    "tx", "ty", "tz", "rx", "ry", "rz", "q1", "q2", "q3", "q4", "q5", "q6",
-];
+use crate::printer::{self, OutputArgs};
 
 /// Which residual Levenberg–Marquardt minimises.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -72,73 +62,23 @@ pub(crate) struct CalibrateArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// Reads a measurement CSV: poses (degrees, R = Rz·Ry·Rx) and six readings per row.
-pub(crate) fn load_measurements(path: &Path) -> Result<Vec<Measurement>, Failure> {
-    measurements_from_table(&CsvTable::read(path, "calibration measurements")?)
-}
-
-/// Measurements from a parsed CSV table (columns matched by header name).
-pub(crate) fn measurements_from_table(table: &CsvTable) -> Result<Vec<Measurement>, Failure> {
-    let what = "calibration measurements";
-    if table.len() == 0 {
-        return Err(Failure::input(format!(
-            "{}: no data rows; expected {what} with columns {}",
-            table.name(),
-            MEASUREMENT_COLUMNS.join(",")
-        )));
-    }
-    Ok(table
-        .numeric(&MEASUREMENT_COLUMNS)?
-        .iter()
-        .map(|r| Measurement::from_row(&std::array::from_fn(|i| r[i])))
-        .collect())
-}
-
-/// A library failure as a CLI failure naming the measurement file.
-pub(crate) fn calib_failure(path: &Path, err: &CalibError) -> Failure {
-    let message = format!("{}: {err}", path.display());
-    if err.is_bad_input() {
-        Failure::input(message)
-    } else {
-        Failure::numerical(message)
+impl From<ResidualArg> for ResidualKind {
+    fn from(residual: ResidualArg) -> Self {
+        match residual {
+            ResidualArg::Explicit => Self::Explicit,
+            ResidualArg::Implicit => Self::Implicit,
+        }
     }
 }
 
-/// Runs the calibration and builds the report (shared with `demo`).
-pub(crate) fn calibrate_files(
-    geometry: &Geometry,
-    measurements: &[Measurement],
-    meas_path: &Path,
-    robust: bool,
-    residual: ResidualArg,
-    model: ModelArg,
-) -> Result<(Calibration, CalibrationReport), Failure> {
-    let kind = match residual {
-        ResidualArg::Explicit => ResidualKind::Explicit,
-        ResidualArg::Implicit => ResidualKind::Implicit,
-    };
-    let model = match model {
-        ModelArg::Classical => LegModel::Classical,
-        ModelArg::Twist => LegModel::Twist,
-        ModelArg::Auto => LegModel::Auto,
-    };
-    let options = CalibrationOptions::default()
-        .robust(robust)
-        .residual(kind)
-        .model(model);
-    let cal = calibrate(measurements, geometry, &options)
-        .map_err(|err| calib_failure(meas_path, &err))?;
-    let report = CalibrationReport::new(&cal, &options);
-    Ok((cal, report))
-}
-
-/// The calibrated geometry, or the numerical failure saying why it is not valid.
-pub(crate) fn calibrated_geometry(
-    nominal: &Geometry,
-    cal: &Calibration,
-) -> Result<Geometry, Failure> {
-    cal.geometry(nominal)
-        .map_err(|err| Failure::numerical(format!("the calibrated geometry is not valid: {err}")))
+impl From<ModelArg> for LegModel {
+    fn from(model: ModelArg) -> Self {
+        match model {
+            ModelArg::Classical => Self::Classical,
+            ModelArg::Twist => Self::Twist,
+            ModelArg::Auto => Self::Auto,
+        }
+    }
 }
 
 /// Runs `hexapod calibrate`.
@@ -150,8 +90,8 @@ pub(crate) fn run(args: &CalibrateArgs) -> Result<(), Failure> {
         &measurements,
         &args.measurements,
         args.robust,
-        args.residual,
-        args.model,
+        args.residual.into(),
+        args.model.into(),
     )?;
     let mut outputs = Outputs::default();
     if let Some(path) = &args.out {
