@@ -19,3 +19,15 @@ pub(crate) fn progress_bar(len: u64, unit: &str) -> ProgressBar {
     }
     bar
 }
+
+/// A spinner saying `message` for a computation of unknown length (hidden when stderr is
+/// not a terminal).
+pub(crate) fn spinner(message: &str) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new_spinner();
+    bar.set_message(message.to_owned());
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    bar
+}

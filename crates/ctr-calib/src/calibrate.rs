@@ -34,7 +34,7 @@ struct RowError {
 
 /// Checks every row against the robot: one finite value per tube, finite measurements,
 /// positive curvature σ.
-fn check_rows(robot: &RobotState, rows: &[MeasurementRow]) -> Result<(), CalibError> {
+pub(crate) fn check_rows(robot: &RobotState, rows: &[MeasurementRow]) -> Result<(), CalibError> {
     let n = robot.robot.len();
     for (row, r) in rows.iter().enumerate() {
         for (field, values) in [("rotations", &r.rotations), ("translations", &r.translations)] {

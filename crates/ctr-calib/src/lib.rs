@@ -35,6 +35,7 @@ mod model;
 mod options;
 mod parameters;
 mod problem;
+mod validate;
 
 pub use crate::calibrate::{OUTLIER_FACTOR, calibrate};
 pub use crate::calibration::{CtrCalibration, ModelScore, ParameterEstimate};
@@ -44,3 +45,4 @@ pub use crate::measurement::{CurvatureReading, MeasurementRow};
 pub use crate::model::{CALIBRATION_TORSION_TOLERANCE, Model};
 pub use crate::options::{AUTO_MARGIN, CalibrationOptions, DEFAULT_RCOND, ModelChoice};
 pub use crate::parameters::{FreeParameter, RobotState};
+pub use crate::validate::{Validation, validate};

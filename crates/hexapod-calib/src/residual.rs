@@ -57,7 +57,7 @@ struct LegResiduals<'a, M> {
 
 impl<const N: usize, M: LegModel<N>> Problem<Const<N>> for LegResiduals<'_, M> {
     fn evaluate(&mut self, p: &SVector<f64, N>, residuals: &mut [f64], jacobian: &mut Mat<f64>) {
-        let p: [f64; N] = p.into();
+        let p: [f64; N] = (*p).into();
         for (k, (o, &w)) in self.observations.iter().zip(self.sqrt_weights).enumerate() {
             let (r, g) = match self.kind {
                 ResidualKind::Implicit => self

@@ -1,6 +1,7 @@
 //! `microkin ctr …`: concentric-tube robots.
 
 mod arcs;
+mod calibrate;
 mod design;
 mod ik;
 mod jacobian;
@@ -36,6 +37,13 @@ pub(crate) enum CtrCommand {
     Ik(IkArgs),
     /// Reachable workspace: sampled actuations, tip cloud, volume, optional clearance.
     Workspace(WorkspaceArgs),
+    /// Calibrate the tube set from tracked tips and/or section curvatures: precurvatures,
+    /// moduli, actuator offsets, tracker registration; identifiability and model choice.
+    Calibrate(calibrate::CalibrateArgs),
+    /// Tip errors of a robot file on tracked tips, through its measurement frame.
+    Validate(calibrate::ValidateArgs),
+    /// Choose actuations to measure that make the calibration well conditioned.
+    PlanMeasurements(calibrate::PlanArgs),
     /// Design a robot for a task: stock, precurvatures and lengths that reach every
     /// target, snap-free, within strain, clear of obstacles.
     Design(DesignArgs),
@@ -51,6 +59,9 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
         CtrCommand::Ik(args) => ik::run(&args),
         CtrCommand::Workspace(args) => workspace::run(&args),
         CtrCommand::Design(args) => design::run(&args),
+        CtrCommand::Calibrate(args) => calibrate::run_calibrate(&args),
+        CtrCommand::Validate(args) => calibrate::run_validate(&args),
+        CtrCommand::PlanMeasurements(args) => calibrate::run_plan(&args),
     }
 }
 

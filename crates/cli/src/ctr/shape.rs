@@ -52,9 +52,10 @@ pub(crate) struct ShapeArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// Reads `--actuations`: one actuation per row, checked against the robot.
-fn read_actuations(table: &CsvTable, robot: &Robot) -> Result<Vec<Actuation>, Failure> {
-    let n = robot.len();
+/// Reads `--actuations`: one commanded actuation per row, the robot file's offsets added,
+/// checked against the robot.
+fn read_actuations(table: &CsvTable, input: &RobotInput) -> Result<Vec<Actuation>, Failure> {
+    let n = input.robot.len();
     let names: Vec<String> = (0..n)
         .map(|i| format!("rotation_{i}"))
         .chain((0..n).map(|i| format!("translation_{i}")))
@@ -71,7 +72,7 @@ fn read_actuations(table: &CsvTable, robot: &Robot) -> Result<Vec<Actuation>, Fa
     rows.into_iter()
         .enumerate()
         .map(|(k, row)| {
-            robot.actuation(&row[..n], &row[n..]).map_err(|err| {
+            input.actuation_of(&row[..n], &row[n..]).map_err(|err| {
                 Failure::input(format!("{}:{}: {err}", table.name(), table.line_of(k)))
             })
         })
@@ -86,7 +87,7 @@ fn run_batch(
     path: &std::path::Path,
 ) -> Result<(), Failure> {
     let table = CsvTable::read(path, "actuations")?;
-    let rows = read_actuations(&table, &input.robot)?;
+    let rows = read_actuations(&table, &input)?;
     let solver = BatchSolver::new(&input.robot, model, &Options::default())
         .map_err(|err| input.failure(&err))?;
     let bar = progress_bar(rows.len() as u64, "rows");

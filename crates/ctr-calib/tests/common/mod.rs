@@ -13,7 +13,7 @@ use microkin_rng::SplitMix64;
 use nalgebra::{Isometry3, Point3, Vector3};
 
 /// The nominal robot: three nitinol tubes with long transmissions (so that torsion shows).
-pub fn nominal_tubes() -> Vec<Tube> {
+pub(crate) fn nominal_tubes() -> Vec<Tube> {
     let tube = |od: f64, id: f64, straight: f64, curved: f64, kappa: f64| Tube {
         outer_diameter: od,
         inner_diameter: id,
@@ -31,7 +31,7 @@ pub fn nominal_tubes() -> Vec<Tube> {
     ]
 }
 
-pub fn nominal() -> RobotState {
+pub(crate) fn nominal() -> RobotState {
     let robot = Robot::new(nominal_tubes()).unwrap();
     RobotState {
         rotation_offsets: vec![0.0; 3],
@@ -43,7 +43,7 @@ pub fn nominal() -> RobotState {
 
 /// The true robot: precurvatures off by up to 8 %, moduli by up to 10 %, offsets of a few
 /// degrees and millimetres, and a tracker frame far from the identity.
-pub fn truth(seed: u64) -> RobotState {
+pub(crate) fn truth(seed: u64) -> RobotState {
     let mut rng = SplitMix64::new(seed);
     let mut tubes = nominal_tubes();
     for t in &mut tubes {
@@ -76,7 +76,7 @@ fn true_actuation(truth: &RobotState, rotations: &[f64], translations: &[f64]) -
 }
 
 /// `count` commanded snap-free actuations valid for both the nominal and the true robot.
-pub fn actuations(truth: &RobotState, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
+pub(crate) fn actuations(truth: &RobotState, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
     let nominal = nominal();
     let mut rng = SplitMix64::new(seed);
     let b = TranslationBox::new(&nominal.robot).unwrap();
@@ -104,7 +104,7 @@ pub fn actuations(truth: &RobotState, count: usize, seed: u64) -> Vec<(Vec<f64>,
 }
 
 /// The true tip (tracker frame) of a commanded actuation.
-pub fn true_tip(truth: &RobotState, model: Model, rotations: &[f64], translations: &[f64]) -> Vector3<f64> {
+pub(crate) fn true_tip(truth: &RobotState, model: Model, rotations: &[f64], translations: &[f64]) -> Vector3<f64> {
     let a = true_actuation(truth, rotations, translations).unwrap();
     let tip = match model {
         Model::Bending => bending_tip(&truth.robot, &a).translation.vector,
@@ -127,7 +127,7 @@ pub fn true_tip(truth: &RobotState, model: Model, rotations: &[f64], translation
 }
 
 /// Tip rows of the true robot in `model` with isotropic noise `sigma` (m).
-pub fn tip_rows(truth: &RobotState, model: Model, count: usize, sigma: f64, seed: u64) -> Vec<MeasurementRow> {
+pub(crate) fn tip_rows(truth: &RobotState, model: Model, count: usize, sigma: f64, seed: u64) -> Vec<MeasurementRow> {
     let mut rng = SplitMix64::new(seed ^ 0x9e37_79b9);
     actuations(truth, count, seed)
         .into_iter()
@@ -140,7 +140,7 @@ pub fn tip_rows(truth: &RobotState, model: Model, count: usize, sigma: f64, seed
 
 /// Curvature rows: every section of each actuation that holds a curved tube, read at its
 /// middle, with relative noise `relative` (σ = relative·κ).
-pub fn curvature_rows(truth: &RobotState, count: usize, relative: f64, seed: u64) -> Vec<MeasurementRow> {
+pub(crate) fn curvature_rows(truth: &RobotState, count: usize, relative: f64, seed: u64) -> Vec<MeasurementRow> {
     let mut rng = SplitMix64::new(seed ^ 0x51ed);
     let mut rows = Vec::new();
     for (r, t) in actuations(truth, count, seed) {

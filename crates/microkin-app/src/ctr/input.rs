@@ -8,9 +8,9 @@
 use std::path::Path;
 
 use ctr_mechanics::{
-    Actuation, Configuration, IkTarget, Load, MechanicsError, ModelKind, Obstacles, Robot,
+    Actuation, Configuration, IkTarget, Load, MechanicsError, ModelKind, Obstacles, Offsets, Robot,
 };
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Vector3};
 
 use crate::failure::Failure;
 use crate::load::{self, CsvTable};
@@ -77,17 +77,23 @@ impl LoadFlags {
     }
 }
 
-/// A robot file read and validated: its name and text (for messages), the robot and the
-/// file's actuation.
+/// A robot file read and validated: its name and text (for messages), the robot, the
+/// file's true actuation (commanded plus offsets), the offsets and the measurement frame.
 #[derive(Debug, Clone)]
 pub struct RobotInput {
     /// The file name messages use.
     pub name: String,
     text: String,
+    /// The file as read.
+    pub configuration: Configuration,
     /// The robot.
     pub robot: Robot,
-    /// The file's actuation.
+    /// The file's true actuation: the commanded one plus the offsets.
     pub actuation: Actuation,
+    /// The actuator offsets, added to every commanded actuation.
+    pub offsets: Offsets,
+    /// The robot base in a tracker's frame (`measurement_frame`), if the file gives it.
+    pub measurement_frame: Option<Isometry3<f64>>,
 }
 
 impl RobotInput {
@@ -100,16 +106,36 @@ impl RobotInput {
     /// Parses and validates the robot file called `name`; errors name the file and the
     /// line and column of the field they are about (RON spans, [`load::located`]).
     pub fn parse(name: &str, text: &str) -> Result<Self, Failure> {
-        let (robot, actuation) =
+        let (configuration, robot, actuation, offsets, measurement_frame) =
             load::ron_checked(name, text, ROBOT_FILE, |config: Configuration| {
-                config.validate()
+                let (robot, actuation) = config.validate()?;
+                let offsets = config.offsets()?;
+                let frame = config
+                    .measurement_frame
+                    .map(|f| f.isometry())
+                    .transpose()?;
+                Ok::<_, MechanicsError>((config, robot, actuation, offsets, frame))
             })?;
         Ok(Self {
             name: name.to_owned(),
             text: text.to_owned(),
+            configuration,
             robot,
             actuation,
+            offsets,
+            measurement_frame,
         })
+    }
+
+    /// The true actuation of commanded `rotations` and `translations` (the offsets added),
+    /// checked against the robot.
+    pub fn actuation_of(
+        &self,
+        rotations: &[f64],
+        translations: &[f64],
+    ) -> Result<Actuation, MechanicsError> {
+        let (rotations, translations) = self.offsets.apply(rotations, translations);
+        self.robot.actuation(&rotations, &translations)
     }
 
     /// `model` checked against the robot before anything is solved.

@@ -3,6 +3,7 @@
 //! design task of `ctr design` ([`design`]).
 
 mod arcs;
+pub mod calibrate;
 mod design;
 mod input;
 

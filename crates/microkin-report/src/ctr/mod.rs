@@ -23,6 +23,7 @@
 //! ```
 
 mod arcs;
+mod calibration;
 mod design;
 mod ik;
 mod jacobian;
@@ -32,6 +33,10 @@ pub mod views;
 mod workspace;
 
 pub use arcs::ArcsReport;
+pub use calibration::{
+    CtrCalibrationReport, CtrValidationReport, CvReport, FrameReport, MeasurementPlanReport,
+    ParameterReport, calibration_svg,
+};
 pub use design::DesignSummary;
 pub use ik::{IkReport, PathReport, SolutionReport};
 pub use jacobian::JacobianReport;
