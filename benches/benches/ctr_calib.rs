@@ -18,7 +18,9 @@ use microkin_app::load::CsvTable;
 use std::hint::black_box;
 
 fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fixtures").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../fixtures")
+        .join(name)
 }
 
 fn calibration<M: Clock + 'static>(c: &mut Criterion<M>) {
@@ -27,7 +29,10 @@ fn calibration<M: Clock + 'static>(c: &mut Criterion<M>) {
         CsvTable::read(&fixture("ctr-calib-measurements.csv"), MEASUREMENTS).expect("fixture");
     let mut group = c.benchmark_group("ctr_calib");
     group.sample_size(10);
-    for (name, model) in [("bending", ModelChoice::Bending), ("torsion", ModelChoice::Torsion)] {
+    for (name, model) in [
+        ("bending", ModelChoice::Bending),
+        ("torsion", ModelChoice::Torsion),
+    ] {
         let options = CalibrationOptions {
             model,
             ..CalibrationOptions::default()

@@ -37,7 +37,10 @@ struct RowError {
 pub(crate) fn check_rows(robot: &RobotState, rows: &[MeasurementRow]) -> Result<(), CalibError> {
     let n = robot.robot.len();
     for (row, r) in rows.iter().enumerate() {
-        for (field, values) in [("rotations", &r.rotations), ("translations", &r.translations)] {
+        for (field, values) in [
+            ("rotations", &r.rotations),
+            ("translations", &r.translations),
+        ] {
             if values.len() != n {
                 return Err(CalibError::TubeCount {
                     row,
@@ -135,7 +138,12 @@ fn rms(errors: &[RowError], mask: &[bool]) -> (Option<f64>, Option<f64>) {
     };
     let kept = || errors.iter().zip(mask).filter(|(_, m)| **m).map(|(e, _)| e);
     (
-        mean(kept().filter_map(|e| e.tip).map(|t| t.norm_squared()).collect()),
+        mean(
+            kept()
+                .filter_map(|e| e.tip)
+                .map(|t| t.norm_squared())
+                .collect(),
+        ),
         mean(kept().filter_map(|e| e.curvature).map(|c| c * c).collect()),
     )
 }
@@ -204,7 +212,12 @@ impl Context<'_> {
             let weights: Vec<f64> = mask.iter().map(|&m| f64::from(u8::from(m))).collect();
             let all: Vec<usize> = (0..self.layout.unknowns.len()).collect();
             let mut problem = self.problem(&weights, base.clone(), all, evaluator.clone());
-            let fitted = fit(&mut problem, &self.nominal, self.options.rcond, &self.settings)?;
+            let fitted = fit(
+                &mut problem,
+                &self.nominal,
+                self.options.rcond,
+                &self.settings,
+            )?;
             evaluator = problem.evaluator;
             let errors = predict(self.layout, &fitted.values, &evaluator, self.rows).ok_or(
                 CalibError::NotConverged {
@@ -256,7 +269,11 @@ impl Context<'_> {
             }
         };
         let (tip_rms, curvature_rms) = rms(errors, mask);
-        let rms = if self.has_tips { tip_rms } else { curvature_rms };
+        let rms = if self.has_tips {
+            tip_rms
+        } else {
+            curvature_rms
+        };
         let cv_mask: Vec<bool> = self
             .rows
             .iter()
@@ -264,11 +281,8 @@ impl Context<'_> {
             .map(|(r, &m)| m && scored(r))
             .collect();
         let min_train = fitted.fitted.len() / 3 + 2;
-        let cv_rms = microkin_lstsq::cross_validated_rms(
-            &cv_mask,
-            self.options.folds,
-            min_train,
-            |train| {
+        let cv_rms =
+            microkin_lstsq::cross_validated_rms(&cv_mask, self.options.folds, min_train, |train| {
                 let weights: Vec<f64> = (0..self.rows.len())
                     .map(|k| f64::from(u8::from(train[k] || (mask[k] && !scored(&self.rows[k])))))
                     .collect();
@@ -292,8 +306,7 @@ impl Context<'_> {
                 let values = problem.values(out.params.as_slice());
                 let errors = predict(self.layout, &values, &problem.evaluator, self.rows)?;
                 Some(errors.iter().map(metric).collect())
-            },
-        );
+            });
         ModelScore {
             model,
             cv_rms,
@@ -312,7 +325,13 @@ impl Context<'_> {
             .collect();
         let evaluator = Evaluator::new(model, self.rows.len());
         let mut problem = self.problem(&weights, self.nominal.clone(), registration, evaluator);
-        let fitted = fit(&mut problem, &self.nominal, self.options.rcond, &self.settings).ok()?;
+        let fitted = fit(
+            &mut problem,
+            &self.nominal,
+            self.options.rcond,
+            &self.settings,
+        )
+        .ok()?;
         predict(self.layout, &fitted.values, &problem.evaluator, self.rows)
     }
 }
@@ -427,9 +446,7 @@ fn report(
         })
         .collect();
     let before = context.before(model, &kept.mask);
-    let (rms_before, _) = before
-        .as_ref()
-        .map_or((None, None), |b| rms(b, &kept.mask));
+    let (rms_before, _) = before.as_ref().map_or((None, None), |b| rms(b, &kept.mask));
     let (rms_after, curvature_rms) = rms(&kept.errors, &kept.mask);
     Ok(CtrCalibration {
         model,
@@ -442,12 +459,20 @@ fn report(
         unidentifiable: kept.fitted.held.iter().map(|(_, d)| d.clone()).collect(),
         calibrated,
         outliers: (0..kept.mask.len()).filter(|&k| !kept.mask[k]).collect(),
-        residuals: kept.errors.iter().map(|e| e.tip.map(|t| t.norm())).collect(),
+        residuals: kept
+            .errors
+            .iter()
+            .map(|e| e.tip.map(|t| t.norm()))
+            .collect(),
         residuals_before: match before {
             Some(b) => b.iter().map(|e| e.tip.map(|t| t.norm())).collect(),
             None => vec![None; context.rows.len()],
         },
-        curvature_residuals: kept.errors.iter().map(|e| e.curvature.map(f64::abs)).collect(),
+        curvature_residuals: kept
+            .errors
+            .iter()
+            .map(|e| e.curvature.map(f64::abs))
+            .collect(),
         iterations: kept.fitted.iterations,
     })
 }

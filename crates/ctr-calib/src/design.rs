@@ -44,7 +44,11 @@ pub struct MeasurementPlan {
 
 /// Commanded snap-free actuations of `robot` drawn with `rng`, `count` of them (at most
 /// 50 draws per candidate).
-fn candidates(robot: &RobotState, count: usize, rng: &mut SplitMix64) -> Result<Vec<MeasurementRow>, CalibError> {
+fn candidates(
+    robot: &RobotState,
+    count: usize,
+    rng: &mut SplitMix64,
+) -> Result<Vec<MeasurementRow>, CalibError> {
     let tubes = robot.robot.len();
     let translation_box =
         TranslationBox::new(&robot.robot).map_err(|error| CalibError::Model { error })?;
@@ -85,7 +89,11 @@ fn candidates(robot: &RobotState, count: usize, rng: &mut SplitMix64) -> Result<
             .all(|p| p.snap_free())
         {
             let tip = robot.registration
-                * Point3::from(ctr_mechanics::bending_tip(&robot.robot, &actuation).translation.vector);
+                * Point3::from(
+                    ctr_mechanics::bending_tip(&robot.robot, &actuation)
+                        .translation
+                        .vector,
+                );
             out.push(MeasurementRow::tip(&commanded_r, &commanded_t, tip.coords));
         }
     }

@@ -10,8 +10,8 @@
 //! unstable, the full search decides.
 
 use ctr_mechanics::{
-    Actuation, Equilibrium, MechanicsError, Robot, TipJacobian, TorsionModel, TorsionOptions,
-    bending_jacobian, bending_tip, torsion_jacobian, Sections,
+    Actuation, Equilibrium, MechanicsError, Robot, Sections, TipJacobian, TorsionModel,
+    TorsionOptions, bending_jacobian, bending_tip, torsion_jacobian,
 };
 use nalgebra::Vector3;
 
@@ -146,7 +146,11 @@ impl Evaluator {
     ) -> Result<Vector3<f64>, MechanicsError> {
         match self.model {
             Model::Bending => Ok(bending_tip(robot, actuation).translation.vector),
-            Model::Torsion => Ok(self.equilibrium(k, robot, actuation)?.tip.translation.vector),
+            Model::Torsion => Ok(self
+                .equilibrium(k, robot, actuation)?
+                .tip
+                .translation
+                .vector),
         }
     }
 }

@@ -249,7 +249,10 @@ pub(crate) fn best_fit_transform(x: &[Vector3<f64>], y: &[Vector3<f64>]) -> Isom
     let correction = nalgebra::Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d));
     let r = Rotation3::from_matrix_unchecked(v * correction * u.transpose());
     let t = my - r * mx;
-    Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_rotation_matrix(&r))
+    Isometry3::from_parts(
+        Translation3::from(t),
+        UnitQuaternion::from_rotation_matrix(&r),
+    )
 }
 
 #[cfg(test)]
@@ -265,7 +268,11 @@ mod tests {
                 Vector3::new(a.sin(), (1.7 * a).cos(), 0.3 * a)
             })
             .collect();
-        let y: Vec<Vector3<f64>> = x.iter().map(|p| truth * nalgebra::Point3::from(*p)).map(|p| p.coords).collect();
+        let y: Vec<Vector3<f64>> = x
+            .iter()
+            .map(|p| truth * nalgebra::Point3::from(*p))
+            .map(|p| p.coords)
+            .collect();
         let fit = best_fit_transform(&x, &y);
         assert!((fit.to_homogeneous() - truth.to_homogeneous()).amax() < 1e-12);
     }

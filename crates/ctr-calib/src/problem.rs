@@ -95,7 +95,10 @@ impl CalibrationProblem<'_> {
             }
             if let Some(measured) = row.tip {
                 let scale = w / self.tip_std;
-                let (tip, jac) = self.evaluator.tip_jacobian(k, &state.robot, &actuation).ok()?;
+                let (tip, jac) = self
+                    .evaluator
+                    .tip_jacobian(k, &state.robot, &actuation)
+                    .ok()?;
                 let predicted = state.registration * nalgebra::Point3::from(tip);
                 let r = predicted.coords - measured;
                 for a in 0..3 {
@@ -111,8 +114,7 @@ impl CalibrationProblem<'_> {
                                 rotation * jac.rotation_column(i).fixed_rows::<3>(0).into_owned()
                             }
                             Unknown::TranslationOffset(i) => {
-                                rotation
-                                    * jac.translation_column(i).fixed_rows::<3>(0).into_owned()
+                                rotation * jac.translation_column(i).fixed_rows::<3>(0).into_owned()
                             }
                             Unknown::Translation(a) => rotation * Vector3::ith(a, 1.0),
                             Unknown::Rotation(a) => {

@@ -58,17 +58,34 @@ pub fn validate(
                     &robot.translation_offsets,
                 )
                 .map_err(|error| CalibError::Actuation { row: k, error })?;
-                base.push(evaluator.tip(k, &robot.robot, &a).map_err(|error| CalibError::Model { error })?);
+                base.push(
+                    evaluator
+                        .tip(k, &robot.robot, &a)
+                        .map_err(|error| CalibError::Model { error })?,
+                );
                 measured.push(p);
             }
         }
-        let unknowns: Vec<Unknown> = (0..3).map(Unknown::Rotation).chain((0..3).map(Unknown::Translation)).collect();
-        let layout = Layout::new(unknowns, robot.clone(), best_fit_transform(&base, &measured));
+        let unknowns: Vec<Unknown> = (0..3)
+            .map(Unknown::Rotation)
+            .chain((0..3).map(Unknown::Translation))
+            .collect();
+        let layout = Layout::new(
+            unknowns,
+            robot.clone(),
+            best_fit_transform(&base, &measured),
+        );
         let nominal = layout.nominal_values();
-        let weights: Vec<f64> = rows.iter().map(|r| f64::from(u8::from(r.tip.is_some()))).collect();
+        let weights: Vec<f64> = rows
+            .iter()
+            .map(|r| f64::from(u8::from(r.tip.is_some())))
+            .collect();
         let tip_only: Vec<MeasurementRow> = rows
             .iter()
-            .map(|r| MeasurementRow { curvature: None, ..r.clone() })
+            .map(|r| MeasurementRow {
+                curvature: None,
+                ..r.clone()
+            })
             .collect();
         let mut problem = CalibrationProblem {
             layout: &layout,
@@ -79,9 +96,17 @@ pub fn validate(
             fitted: (0..6).collect(),
             evaluator,
         };
-        let fitted = fit(&mut problem, &nominal, crate::DEFAULT_RCOND, &LmSettings::default())?;
+        let fitted = fit(
+            &mut problem,
+            &nominal,
+            crate::DEFAULT_RCOND,
+            &LmSettings::default(),
+        )?;
         evaluator = problem.evaluator;
-        registration = layout.state(&fitted.values).map_err(|error| CalibError::Model { error })?.registration;
+        registration = layout
+            .state(&fitted.values)
+            .map_err(|error| CalibError::Model { error })?
+            .registration;
     }
     let mut residuals = Vec::with_capacity(rows.len());
     for (k, row) in rows.iter().enumerate() {
@@ -95,7 +120,9 @@ pub fn validate(
                     &robot.translation_offsets,
                 )
                 .map_err(|error| CalibError::Actuation { row: k, error })?;
-                let tip = evaluator.tip(k, &robot.robot, &a).map_err(|error| CalibError::Model { error })?;
+                let tip = evaluator
+                    .tip(k, &robot.robot, &a)
+                    .map_err(|error| CalibError::Model { error })?;
                 Some(((registration * Point3::from(tip)).coords - p).norm())
             }
             None => None,

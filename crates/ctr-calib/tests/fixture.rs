@@ -46,7 +46,10 @@ fn csv(rows: &[MeasurementRow]) -> String {
 
 fn truth_ron(truth: &RobotState) -> String {
     let list = |v: &[f64], digits: usize| {
-        v.iter().map(|x| format!("{x:.digits$}")).collect::<Vec<_>>().join(", ")
+        v.iter()
+            .map(|x| format!("{x:.digits$}"))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
     let mut out = String::from(
         "// The true robot of ctr-calib-measurements.csv (crates/ctr-calib/tests/fixture.rs):\n\
@@ -91,7 +94,9 @@ fn truth_ron(truth: &RobotState) -> String {
 fn the_committed_fixtures_are_what_the_generator_writes() {
     let truth = common::truth(SEED);
     let mut rows = common::tip_rows(&truth, Model::Torsion, ROWS, SIGMA, SEED);
-    rows[GLITCH.0].tip = rows[GLITCH.0].tip.map(|p| p + nalgebra::Vector3::x() * GLITCH.1);
+    rows[GLITCH.0].tip = rows[GLITCH.0]
+        .tip
+        .map(|p| p + nalgebra::Vector3::x() * GLITCH.1);
     let files = [
         ("ctr-calib-measurements.csv", csv(&rows)),
         ("ctr-calib-truth.ron", truth_ron(&truth)),
@@ -102,6 +107,9 @@ fn the_committed_fixtures_are_what_the_generator_writes() {
             std::fs::write(&path, &text).unwrap();
         }
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(committed == text, "{name} differs from the generator's output; regenerate");
+        assert!(
+            committed == text,
+            "{name} differs from the generator's output; regenerate"
+        );
     }
 }

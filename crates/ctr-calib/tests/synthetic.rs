@@ -9,8 +9,8 @@ mod common;
 use std::collections::HashMap;
 
 use ctr_calib::{
-    CalibError, CalibrationOptions, CtrCalibration, MeasurementRow, Model, ModelChoice,
-    RobotState, calibrate,
+    CalibError, CalibrationOptions, CtrCalibration, MeasurementRow, Model, ModelChoice, RobotState,
+    calibrate,
 };
 use nalgebra::Vector3;
 
@@ -46,9 +46,18 @@ fn gauged_truth(truth: &RobotState, cal: &CtrCalibration) -> HashMap<String, f64
     let mut out = HashMap::new();
     for (i, t) in truth.robot.tubes().iter().enumerate() {
         out.insert(format!("tubes[{i}].curvature"), t.curvature);
-        out.insert(format!("tubes[{i}].youngs_modulus"), t.youngs_modulus * scale);
-        out.insert(format!("rotation_offsets[{i}]"), truth.rotation_offsets[i] - da);
-        out.insert(format!("translation_offsets[{i}]"), truth.translation_offsets[i] - db);
+        out.insert(
+            format!("tubes[{i}].youngs_modulus"),
+            t.youngs_modulus * scale,
+        );
+        out.insert(
+            format!("rotation_offsets[{i}]"),
+            truth.rotation_offsets[i] - da,
+        );
+        out.insert(
+            format!("translation_offsets[{i}]"),
+            truth.translation_offsets[i] - db,
+        );
     }
     out
 }
@@ -65,7 +74,12 @@ fn assert_within_three_sigma(truth: &RobotState, cal: &CtrCalibration, names: &[
         }
         if let Some(std) = p.std {
             let z = (p.value - want) / std;
-            assert!(z.abs() < 3.0, "{}: {} vs truth {want} (σ {std}, z {z:.2})", p.name, p.value);
+            assert!(
+                z.abs() < 3.0,
+                "{}: {} vs truth {want} (σ {std}, z {z:.2})",
+                p.name,
+                p.value
+            );
         }
     }
 }
@@ -97,15 +111,26 @@ fn torsion_data_are_calibrated_to_the_noise_floor() {
     let floor = SIGMA * 3f64.sqrt();
     let test = common::tip_rows(&truth, Model::Torsion, 40, SIGMA, 4);
     let predicted = held_out_rms(&cal, &test);
-    assert!(predicted <= 1.25 * floor, "held-out RMS {predicted} vs floor {floor}");
-    assert!(cal.rms_before.unwrap() > 5.0 * floor, "{:?}", cal.rms_before);
+    assert!(
+        predicted <= 1.25 * floor,
+        "held-out RMS {predicted} vs floor {floor}"
+    );
+    assert!(
+        cal.rms_before.unwrap() > 5.0 * floor,
+        "{:?}",
+        cal.rms_before
+    );
     assert_within_three_sigma(&truth, &cal, &["tubes", "offsets"]);
     // The common scale of the moduli and a common rotation offset against the
     // registration's rotation about the insertion axis: held, without a σ.
     assert!(
         unidentifiable_mentions(
             &cal,
-            &["tubes[0].youngs_modulus", "tubes[1].youngs_modulus", "tubes[2].youngs_modulus"]
+            &[
+                "tubes[0].youngs_modulus",
+                "tubes[1].youngs_modulus",
+                "tubes[2].youngs_modulus"
+            ]
         ),
         "{:?}",
         cal.unidentifiable
@@ -139,7 +164,10 @@ fn bending_only_data_keep_the_bending_model() {
     let rows = common::tip_rows(&truth, Model::Bending, 80, SIGMA, 5);
     let cal = calibrate(&common::nominal(), &rows, &options(ModelChoice::Auto)).unwrap();
     assert_eq!(cal.model, Model::Bending, "{:?}", cal.scores);
-    let (b, t) = (cal.cv_rms(Model::Bending).unwrap(), cal.cv_rms(Model::Torsion).unwrap());
+    let (b, t) = (
+        cal.cv_rms(Model::Bending).unwrap(),
+        cal.cv_rms(Model::Torsion).unwrap(),
+    );
     assert!(b < t, "cv bending {b}, torsion {t}");
     let floor = SIGMA * 3f64.sqrt();
     let test = common::tip_rows(&truth, Model::Bending, 40, SIGMA, 6);
@@ -151,7 +179,10 @@ fn bending_only_data_keep_the_bending_model() {
 fn two_glitch_rows_are_flagged_and_only_they() {
     let truth = common::truth(13);
     let mut rows = common::tip_rows(&truth, Model::Bending, 80, SIGMA, 7);
-    for (k, shift) in [(9, Vector3::new(3e-3, 0.0, -1e-3)), (41, Vector3::new(0.0, -2.5e-3, 2e-3))] {
+    for (k, shift) in [
+        (9, Vector3::new(3e-3, 0.0, -1e-3)),
+        (41, Vector3::new(0.0, -2.5e-3, 2e-3)),
+    ] {
         rows[k].tip = rows[k].tip.map(|p| p + shift);
     }
     let robust = CalibrationOptions {
@@ -160,7 +191,11 @@ fn two_glitch_rows_are_flagged_and_only_they() {
     };
     let cal = calibrate(&common::nominal(), &rows, &robust).unwrap();
     assert_eq!(cal.outliers, vec![9, 41]);
-    assert!(cal.rms.unwrap() < 1.25 * SIGMA * 3f64.sqrt(), "{:?}", cal.rms);
+    assert!(
+        cal.rms.unwrap() < 1.25 * SIGMA * 3f64.sqrt(),
+        "{:?}",
+        cal.rms
+    );
     assert_within_three_sigma(&truth, &cal, &["tubes", "offsets"]);
     // Without the robust mode the glitches stay in and spoil the fit.
     let plain = calibrate(&common::nominal(), &rows, &options(ModelChoice::Bending)).unwrap();
@@ -181,7 +216,11 @@ fn curvatures_alone_recover_precurvatures_and_stiffness_ratios() {
     assert_within_three_sigma(&truth, &cal, &["curvature", "youngs_modulus"]);
     // Only ratios of the moduli are seen: one of them is held.
     let held_moduli = (0..3)
-        .filter(|i| cal.parameter(&format!("tubes[{i}].youngs_modulus")).unwrap().is_held())
+        .filter(|i| {
+            cal.parameter(&format!("tubes[{i}].youngs_modulus"))
+                .unwrap()
+                .is_held()
+        })
         .count();
     assert_eq!(held_moduli, 1);
 }
@@ -194,14 +233,23 @@ fn bad_rows_are_refused_with_their_row() {
     let mut wrong = rows.clone();
     wrong[4].rotations.pop();
     let err = calibrate(&nominal, &wrong, &options(ModelChoice::Bending)).unwrap_err();
-    assert!(matches!(err, CalibError::TubeCount { row: 4, .. }) && err.is_bad_input(), "{err}");
+    assert!(
+        matches!(err, CalibError::TubeCount { row: 4, .. }) && err.is_bad_input(),
+        "{err}"
+    );
     let mut nan = rows.clone();
     nan[7].tip = Some(Vector3::new(0.0, f64::NAN, 0.0));
     let err = calibrate(&nominal, &nan, &options(ModelChoice::Bending)).unwrap_err();
-    assert!(matches!(err, CalibError::InvalidValue { row: 7, .. }) && err.is_bad_input(), "{err}");
+    assert!(
+        matches!(err, CalibError::InvalidValue { row: 7, .. }) && err.is_bad_input(),
+        "{err}"
+    );
     rows.truncate(5);
     let err = calibrate(&nominal, &rows, &options(ModelChoice::Bending)).unwrap_err();
-    assert!(matches!(err, CalibError::TooFewRows { .. }) && err.is_bad_input(), "{err}");
+    assert!(
+        matches!(err, CalibError::TooFewRows { .. }) && err.is_bad_input(),
+        "{err}"
+    );
 }
 
 #[test]
@@ -213,5 +261,8 @@ fn a_fit_that_does_not_converge_says_so() {
         ..options(ModelChoice::Bending)
     };
     let err = calibrate(&common::nominal(), &rows, &starved).unwrap_err();
-    assert!(matches!(err, CalibError::NotConverged { .. }) && !err.is_bad_input(), "{err}");
+    assert!(
+        matches!(err, CalibError::NotConverged { .. }) && !err.is_bad_input(),
+        "{err}"
+    );
 }

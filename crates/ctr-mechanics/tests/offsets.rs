@@ -33,7 +33,8 @@ fn offsets_are_the_same_as_an_actuation_with_them_added() {
           measurement_frame: (translation: [0.1, 0.0, 0.2],
                               rotation: [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]))"
     ));
-    let added = |a: [f64; 3], b: [f64; 3]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x + y).collect() };
+    let added =
+        |a: [f64; 3], b: [f64; 3]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x + y).collect() };
     let plain = parse(&format!(
         "({TUBES} rotations: {:?}, translations: {:?})",
         added(rotations, da),
@@ -41,7 +42,14 @@ fn offsets_are_the_same_as_an_actuation_with_them_added() {
     ));
     let (robot_a, actuation_a) = with_offsets.validate().unwrap();
     let (robot_b, actuation_b) = plain.validate().unwrap();
-    assert!(with_offsets.measurement_frame.unwrap().isometry().is_ok());
+    assert!(
+        with_offsets
+            .measurement_frame
+            .as_ref()
+            .unwrap()
+            .isometry()
+            .is_ok()
+    );
     for model in [ModelKind::Bending, ModelKind::Torsion] {
         let a = solve_shape(&robot_a, &actuation_a, &model, &Options::default()).unwrap();
         let b = solve_shape(&robot_b, &actuation_b, &model, &Options::default()).unwrap();
@@ -65,11 +73,22 @@ fn offsets_for_the_wrong_number_of_tubes_are_refused() {
           rotation_offsets: [0.1, 0.2])"
     ));
     let err = config.validate().unwrap_err();
-    assert!(err.is_bad_input() && err.to_string().contains("rotation_offsets"), "{err}");
+    assert!(
+        err.is_bad_input() && err.to_string().contains("rotation_offsets"),
+        "{err}"
+    );
     let skewed = parse(&format!(
         "({TUBES} rotations: [0.0, 0.0, 0.0], translations: [-0.05, -0.07, -0.09],
           measurement_frame: (translation: [0.0, 0.0, 0.0],
                               rotation: [[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]))"
     ));
-    assert!(skewed.measurement_frame.unwrap().isometry().unwrap_err().is_bad_input());
+    assert!(
+        skewed
+            .measurement_frame
+            .as_ref()
+            .unwrap()
+            .isometry()
+            .unwrap_err()
+            .is_bad_input()
+    );
 }

@@ -28,10 +28,10 @@ use crate::crossval::cross_validated_rms;
 use crate::error::CalibError;
 use crate::fit::{Fitted, Kind, LegProblem};
 use crate::measurement::PARAMETER_NAMES;
-use microkin_lstsq::{Identifiability, LmSettings, describe_direction};
 use crate::measurement::{LEG_UNKNOWNS, LEGS, Measurement, observations};
 use crate::options::{CalibrationOptions, LegModel};
 use crate::robust::robust_fit;
+use microkin_lstsq::{Identifiability, LmSettings, describe_direction};
 
 /// Checks that every pose and reading is finite and within [`hexapod_model::MAX_MAGNITUDE`]
 /// (beyond it, squares overflow and residuals become infinite).

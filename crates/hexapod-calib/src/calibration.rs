@@ -6,10 +6,10 @@
 
 use hexapod_model::{Geometry, Leg, ModelError, ScrewTwist};
 
-use microkin_lstsq::Identifiability;
 use crate::measurement::{LEG_UNKNOWNS, LEGS};
 use crate::models::TwistFixed;
 use crate::options::LegModel;
+use microkin_lstsq::Identifiability;
 
 /// Which start produced the retained solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

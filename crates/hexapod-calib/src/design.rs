@@ -15,11 +15,11 @@
 //! too (8 unknowns per leg, the joint axes as given).
 
 use crate::error::CalibError;
-use microkin_lstsq::ObservabilityIndices;
 use crate::measurement::{LEG_UNKNOWNS, LEGS, Observation};
 use crate::models::{Classical, LegModel, TwistFixed};
 use faer::Mat;
 use hexapod_model::Geometry;
+use microkin_lstsq::ObservabilityIndices;
 use microkin_rng::SplitMix64;
 use nalgebra::{Cholesky, Isometry3, SMatrix, SVector};
 

@@ -13,8 +13,8 @@
 
 use hexapod_model::Leg;
 
-use crate::calibration::Start;
 use crate::UNIDENTIFIABLE_RCOND;
+use crate::calibration::Start;
 use crate::linear_start::{LINEAR_UNKNOWNS, linear_start};
 use crate::measurement::Observation;
 use crate::models::{Classical, LegModel, TwistAxes, TwistFixed};

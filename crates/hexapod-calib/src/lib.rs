@@ -37,12 +37,12 @@ pub use crate::candidates::{
 };
 pub use crate::design::{BASELINE_TRIALS, PoseDesign, design_indices, design_poses};
 pub use crate::error::CalibError;
-pub use crate::residual::ResidualKind;
-pub use microkin_lstsq::{Identifiability, ObservabilityIndices};
 pub use crate::measurement::{LEG_UNKNOWNS, LEGS, Measurement, PARAMETER_NAMES};
 pub use crate::options::{CalibrationOptions, LegModel};
+pub use crate::residual::ResidualKind;
 pub use crate::robust::{MIN_KEPT, RESOLUTION_STEPS, reading_resolution};
 pub use crate::validate::{LegResiduals, Validation, validate};
+pub use microkin_lstsq::{Identifiability, ObservabilityIndices};
 
 /// Ratio `σ_min/σ_max` of a leg's scaled Jacobian below which a direction counts as
 /// unidentifiable.

@@ -150,9 +150,7 @@ pub fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64, rcond: f64) -> Ident
     };
     let null_directions: Vec<Vec<f64>> = (0..n)
         .filter(|&i| {
-            singular_values[i] <= rcond * smax
-                || !singular_values[i].is_finite()
-                || smax <= 0.0
+            singular_values[i] <= rcond * smax || !singular_values[i].is_finite() || smax <= 0.0
         })
         .map(|i| (0..n).map(|j| v[j][i]).collect())
         .collect();

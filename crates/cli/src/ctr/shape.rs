@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Robot, Shape, solve_shape};
+use ctr_mechanics::{Actuation, BatchSolver, ModelKind, Options, Shape, solve_shape};
 use microkin_report::ctr::{BatchReport, ShapeReport};
 
 use crate::ctr::model::{LoadArgs, ModelArg};

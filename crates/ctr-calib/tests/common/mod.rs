@@ -54,7 +54,11 @@ pub(crate) fn truth(seed: u64) -> RobotState {
     let translation_offsets = (0..3).map(|_| rng.uniform(-2e-3, 2e-3)).collect();
     let registration = Isometry3::new(
         Vector3::new(0.12, -0.05, 0.30),
-        Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)),
+        Vector3::new(
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        ),
     );
     RobotState {
         robot: Robot::new(tubes).unwrap(),
@@ -64,7 +68,11 @@ pub(crate) fn truth(seed: u64) -> RobotState {
     }
 }
 
-fn true_actuation(truth: &RobotState, rotations: &[f64], translations: &[f64]) -> Option<Actuation> {
+fn true_actuation(
+    truth: &RobotState,
+    rotations: &[f64],
+    translations: &[f64],
+) -> Option<Actuation> {
     let add = |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x + y).collect() };
     truth
         .robot
@@ -95,7 +103,8 @@ pub(crate) fn actuations(truth: &RobotState, count: usize, seed: u64) -> Vec<(Ve
         let Some(actual) = true_actuation(truth, &rotations, &translations) else {
             continue;
         };
-        let snap_free = |r: &Robot, a: &Actuation| pair_stability(r, a).iter().all(|p| p.snap_free());
+        let snap_free =
+            |r: &Robot, a: &Actuation| pair_stability(r, a).iter().all(|p| p.snap_free());
         if snap_free(&nominal.robot, &commanded) && snap_free(&truth.robot, &actual) {
             out.push((rotations, translations));
         }
@@ -104,7 +113,12 @@ pub(crate) fn actuations(truth: &RobotState, count: usize, seed: u64) -> Vec<(Ve
 }
 
 /// The true tip (tracker frame) of a commanded actuation.
-pub(crate) fn true_tip(truth: &RobotState, model: Model, rotations: &[f64], translations: &[f64]) -> Vector3<f64> {
+pub(crate) fn true_tip(
+    truth: &RobotState,
+    model: Model,
+    rotations: &[f64],
+    translations: &[f64],
+) -> Vector3<f64> {
     let a = true_actuation(truth, rotations, translations).unwrap();
     let tip = match model {
         Model::Bending => bending_tip(&truth.robot, &a).translation.vector,
@@ -127,7 +141,13 @@ pub(crate) fn true_tip(truth: &RobotState, model: Model, rotations: &[f64], tran
 }
 
 /// Tip rows of the true robot in `model` with isotropic noise `sigma` (m).
-pub(crate) fn tip_rows(truth: &RobotState, model: Model, count: usize, sigma: f64, seed: u64) -> Vec<MeasurementRow> {
+pub(crate) fn tip_rows(
+    truth: &RobotState,
+    model: Model,
+    count: usize,
+    sigma: f64,
+    seed: u64,
+) -> Vec<MeasurementRow> {
     let mut rng = SplitMix64::new(seed ^ 0x9e37_79b9);
     actuations(truth, count, seed)
         .into_iter()
@@ -140,7 +160,12 @@ pub(crate) fn tip_rows(truth: &RobotState, model: Model, count: usize, sigma: f6
 
 /// Curvature rows: every section of each actuation that holds a curved tube, read at its
 /// middle, with relative noise `relative` (σ = relative·κ).
-pub(crate) fn curvature_rows(truth: &RobotState, count: usize, relative: f64, seed: u64) -> Vec<MeasurementRow> {
+pub(crate) fn curvature_rows(
+    truth: &RobotState,
+    count: usize,
+    relative: f64,
+    seed: u64,
+) -> Vec<MeasurementRow> {
     let mut rng = SplitMix64::new(seed ^ 0x51ed);
     let mut rows = Vec::new();
     for (r, t) in actuations(truth, count, seed) {

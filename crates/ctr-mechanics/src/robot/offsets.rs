@@ -14,14 +14,15 @@ use crate::{Actuation, MAX_TUBES, MechanicsError};
 /// measurement frame: four written decimals are enough.
 const ORTHONORMAL_TOLERANCE: f64 = 1e-4;
 
-/// The robot base in a tracker's frame (`measurement_frame`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The robot base in a tracker's frame (`measurement_frame`), as the file writes it (lists,
+/// checked by [`MeasurementFrame::isometry`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MeasurementFrame {
-    /// t (m).
-    pub translation: [f64; 3],
-    /// R, row-major.
-    pub rotation: [[f64; 3]; 3],
+    /// t (m), three values.
+    pub translation: Vec<f64>,
+    /// R, row-major: three rows of three.
+    pub rotation: Vec<Vec<f64>>,
 }
 
 impl MeasurementFrame {
@@ -30,23 +31,41 @@ impl MeasurementFrame {
         let r = frame.rotation.to_rotation_matrix();
         let t = frame.translation.vector;
         Self {
-            translation: [t.x, t.y, t.z],
-            rotation: std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)])),
+            translation: vec![t.x, t.y, t.z],
+            rotation: (0..3)
+                .map(|i| (0..3).map(|j| r[(i, j)]).collect())
+                .collect(),
         }
     }
 
     /// The isometry p ↦ R·p + t (R made exactly orthonormal). Errors: a non-finite value,
     /// or a matrix that is not a rotation.
     pub fn isometry(&self) -> Result<Isometry3<f64>, MechanicsError> {
-        let m = Matrix3::from_fn(|i, j| self.rotation[i][j]);
-        let t = Vector3::from(self.translation);
         let invalid = |index: usize, value: f64| MechanicsError::InvalidActuation {
             field: "measurement_frame",
             index,
             value,
-            expected: "a finite translation and a rotation matrix (orthonormal rows, det 1)",
+            expected: "a finite translation [x, y, z] and a rotation matrix (three rows of \
+                       three, orthonormal, det 1)",
         };
-        if let Some((k, &v)) = m.iter().chain(t.iter()).enumerate().find(|(_, v)| !v.is_finite()) {
+        if self.translation.len() != 3 {
+            return Err(invalid(0, self.translation.len() as f64));
+        }
+        if self.rotation.len() != 3 || self.rotation.iter().any(|row| row.len() != 3) {
+            return Err(invalid(0, self.rotation.len() as f64));
+        }
+        let m = Matrix3::from_fn(|i, j| self.rotation[i][j]);
+        let t = Vector3::new(
+            self.translation[0],
+            self.translation[1],
+            self.translation[2],
+        );
+        if let Some((k, &v)) = m
+            .iter()
+            .chain(t.iter())
+            .enumerate()
+            .find(|(_, v)| !v.is_finite())
+        {
             return Err(invalid(k, v));
         }
         let departure = (m.transpose() * m - Matrix3::identity()).amax();
@@ -126,7 +145,10 @@ impl Offsets {
 
     /// Whether every offset is zero.
     pub fn is_zero(&self) -> bool {
-        self.rotations().iter().chain(self.translations()).all(|v| *v == 0.0)
+        self.rotations()
+            .iter()
+            .chain(self.translations())
+            .all(|v| *v == 0.0)
     }
 
     /// The true actuation of commanded `rotations` and `translations` (the offsets added;

@@ -28,7 +28,9 @@ pub fn measurements_from_table(
 ) -> Result<Vec<MeasurementRow>, Failure> {
     let name = table.name();
     if table.len() == 0 {
-        return Err(Failure::input(format!("{name}: no data rows; expected {MEASUREMENTS}")));
+        return Err(Failure::input(format!(
+            "{name}: no data rows; expected {MEASUREMENTS}"
+        )));
     }
     for kind in ["rotation", "translation"] {
         if table.has(&format!("{kind}_{tubes}")) {
@@ -65,7 +67,9 @@ pub fn measurements_from_table(
         .map(|(k, a)| MeasurementRow {
             rotations: a[..tubes].to_vec(),
             translations: a[tubes..].to_vec(),
-            tip: tips.as_ref().map(|t| nalgebra::Vector3::new(t[k][0], t[k][1], t[k][2])),
+            tip: tips
+                .as_ref()
+                .map(|t| nalgebra::Vector3::new(t[k][0], t[k][1], t[k][2])),
             curvature: curvatures.as_ref().map(|c| CurvatureReading {
                 s: c[k][0],
                 curvature: c[k][1],

@@ -8,7 +8,8 @@
 use std::path::Path;
 
 use ctr_mechanics::{
-    Actuation, Configuration, IkTarget, Load, MechanicsError, ModelKind, Obstacles, Offsets, Robot,
+    Actuation, Configuration, IkTarget, Load, MeasurementFrame, MechanicsError, ModelKind,
+    Obstacles, Offsets, Robot,
 };
 use nalgebra::{Isometry3, Vector3};
 
@@ -112,7 +113,8 @@ impl RobotInput {
                 let offsets = config.offsets()?;
                 let frame = config
                     .measurement_frame
-                    .map(|f| f.isometry())
+                    .as_ref()
+                    .map(MeasurementFrame::isometry)
                     .transpose()?;
                 Ok::<_, MechanicsError>((config, robot, actuation, offsets, frame))
             })?;

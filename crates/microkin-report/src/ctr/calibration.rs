@@ -153,7 +153,11 @@ impl Report for CtrCalibrationReport {
             ("torsion", self.fit_rms.torsion, self.cv_rms.torsion),
         ] {
             if fit.is_some() {
-                scores.row(vec![name.to_owned(), opt(fit, unit, unit_name), opt(cv, unit, unit_name)]);
+                scores.row(vec![
+                    name.to_owned(),
+                    opt(fit, unit, unit_name),
+                    opt(cv, unit, unit_name),
+                ]);
             }
         }
         out.push('\n');
@@ -288,9 +292,24 @@ pub fn calibration_svg(cal: &CtrCalibration, rows: &[MeasurementRow], title: &st
             .collect::<Vec<[f64; 2]>>()
     };
     let mut per_row = Panel::new("tip error per row", "row", "tip error (mm)");
-    per_row.markers(series(&cal.residuals_before, &|k| k as f64, false), Shape::Dot, colour(1), Some("nominal"));
-    per_row.markers(series(&cal.residuals, &|k| k as f64, false), Shape::Dot, colour(0), Some("calibrated"));
-    per_row.markers(series(&cal.residuals, &|k| k as f64, true), Shape::Cross, colour(3), Some("outlier"));
+    per_row.markers(
+        series(&cal.residuals_before, &|k| k as f64, false),
+        Shape::Dot,
+        colour(1),
+        Some("nominal"),
+    );
+    per_row.markers(
+        series(&cal.residuals, &|k| k as f64, false),
+        Shape::Dot,
+        colour(0),
+        Some("calibrated"),
+    );
+    per_row.markers(
+        series(&cal.residuals, &|k| k as f64, true),
+        Shape::Cross,
+        colour(3),
+        Some("outlier"),
+    );
     figure.panel(per_row);
     for i in 0..2 * tubes {
         let (name, scale) = if i < tubes {
@@ -300,11 +319,25 @@ pub fn calibration_svg(cal: &CtrCalibration, rows: &[MeasurementRow], title: &st
         };
         let x = |k: usize| {
             let r = &rows[k];
-            if i < tubes { r.rotations[i] } else { r.translations[i - tubes] * scale }
+            if i < tubes {
+                r.rotations[i]
+            } else {
+                r.translations[i - tubes] * scale
+            }
         };
         let mut panel = Panel::new(&format!("tip error vs {name}"), &name, "tip error (mm)");
-        panel.markers(series(&cal.residuals_before, &x, false), Shape::Dot, colour(1), (i == 0).then_some("nominal"));
-        panel.markers(series(&cal.residuals, &x, false), Shape::Dot, colour(0), (i == 0).then_some("calibrated"));
+        panel.markers(
+            series(&cal.residuals_before, &x, false),
+            Shape::Dot,
+            colour(1),
+            (i == 0).then_some("nominal"),
+        );
+        panel.markers(
+            series(&cal.residuals, &x, false),
+            Shape::Dot,
+            colour(0),
+            (i == 0).then_some("calibrated"),
+        );
         figure.panel(panel);
     }
     figure.render()
