@@ -580,3 +580,14 @@ fn excerpt_numbers_match_to_the_digits_shown() {
         .is_err()
     );
 }
+
+#[test]
+fn calibration_walkthrough_runs() {
+    let text = std::fs::read_to_string(repo().join("docs/ctr-calibration.md"))
+        .expect("docs/ctr-calibration.md");
+    let steps = steps(&text);
+    let all: Vec<&Step> = steps.iter().collect();
+    assert!(all.len() >= 3, "only {} runnable steps found", all.len());
+    let sandbox = Sandbox::new("calibration", false);
+    run_steps(&all, &sandbox);
+}

@@ -180,9 +180,17 @@ impl Layout {
     pub(crate) fn nominal_values(&self) -> Vec<f64> {
         let mut at_start = self.nominal.clone();
         at_start.registration = self.start;
+        // The registration unknowns are 0 at the start by definition (no rounding of
+        // start⁻¹·start).
         self.unknowns
             .iter()
-            .map(|&u| self.value(u, &at_start))
+            .map(|&u| {
+                if u.is_registration() {
+                    0.0
+                } else {
+                    self.value(u, &at_start)
+                }
+            })
             .collect()
     }
 
