@@ -55,8 +55,17 @@ fn robust_calibration_of_the_fixture_flags_the_glitch_and_writes_a_loadable_robo
         .collect();
     assert_eq!(held, ["tubes[0].youngs_modulus", "rotation_offsets[0]"]);
     assert_eq!(json["unidentifiable"].as_array().unwrap().len(), 2);
-    assert_eq!(json["registration"]["rotation"].as_array().unwrap().len(), 3);
-    assert_eq!(json["registration"]["translation"].as_array().unwrap().len(), 3);
+    assert_eq!(
+        json["registration"]["rotation"].as_array().unwrap().len(),
+        3
+    );
+    assert_eq!(
+        json["registration"]["translation"]
+            .as_array()
+            .unwrap()
+            .len(),
+        3
+    );
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
     // The calibrated file loads in every ctr command, and predicts the tips through its
     // measurement frame.
@@ -68,7 +77,14 @@ fn robust_calibration_of_the_fixture_flags_the_glitch_and_writes_a_loadable_robo
     assert!(f(&validation["rms"]) < 5e-4 && f(&validation["max"]) > 2e-3);
     // The nominal robot registered as well as possible is millimetres off.
     let nominal = env
-        .run(&["ctr", "validate", &robot(), &measurements(), "--register", "--json"])
+        .run(&[
+            "ctr",
+            "validate",
+            &robot(),
+            &measurements(),
+            "--register",
+            "--json",
+        ])
         .json();
     assert!(f(&nominal["rms"]) > 2e-3);
 }
@@ -112,7 +128,12 @@ fn offsets_in_the_robot_file_are_added_to_every_actuation_csv_row() {
         };
         let a = run(&with, &commanded);
         let b = run(&plain, &added);
-        for (ra, rb) in a["results"].as_array().unwrap().iter().zip(b["results"].as_array().unwrap()) {
+        for (ra, rb) in a["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(b["results"].as_array().unwrap())
+        {
             for k in 0..3 {
                 let (pa, pb) = (f(&ra["tip"]["position"][k]), f(&rb["tip"]["position"][k]));
                 assert!((pa - pb).abs() <= 1e-12, "{model}: {pa} vs {pb}");
@@ -145,18 +166,35 @@ fn bad_measurement_files_exit_2_naming_the_line() {
     let nan = env.write("nan.csv", lines.join("\n") + "\n");
     env.run(&["ctr", "calibrate", &robot(), nan.to_str().unwrap()])
         .assert_input_error(&["nan.csv:6", "column `y`"]);
-    let few = env.write("few.csv", text.lines().take(6).collect::<Vec<_>>().join("\n") + "\n");
+    let few = env.write(
+        "few.csv",
+        text.lines().take(6).collect::<Vec<_>>().join("\n") + "\n",
+    );
     env.run(&["ctr", "calibrate", &robot(), few.to_str().unwrap()])
         .assert_input_error(&["few.csv", "cannot identify", "measure more rows"]);
-    env.run(&["ctr", "calibrate", &robot(), &measurements(), "--free", "stiffness"])
-        .assert_input_error(&["--free", "poisson_ratio"]);
+    env.run(&[
+        "ctr",
+        "calibrate",
+        &robot(),
+        &measurements(),
+        "--free",
+        "stiffness",
+    ])
+    .assert_input_error(&["--free", "poisson_ratio"]);
 }
 
 #[test]
 fn planned_measurements_are_better_conditioned_than_random_ones() {
     let env = TestEnv::new();
     let json = env
-        .run(&["ctr", "plan-measurements", &robot(), "--count", "15", "--json"])
+        .run(&[
+            "ctr",
+            "plan-measurements",
+            &robot(),
+            "--count",
+            "15",
+            "--json",
+        ])
         .json();
     assert_eq!(json["rotations"].as_array().unwrap().len(), 15);
     assert_eq!(json["translations"][0].as_array().unwrap().len(), 3);
