@@ -168,7 +168,7 @@ pub fn plan_measurements(
         let mut best: Option<(usize, f64)> = None;
         for c in (0..rows.len()).filter(|&c| !chosen[c]) {
             let block = g.rows(3 * c, 3);
-            let gain = Matrix3::identity() + &block * &inverse * block.transpose();
+            let gain = Matrix3::identity() + block * &inverse * block.transpose();
             let gain = Matrix3::from_fn(|r, q| gain[(r, q)]).determinant().ln();
             if best.is_none_or(|(_, b)| gain > b) {
                 best = Some((c, gain));

@@ -70,7 +70,7 @@ pub(crate) fn section_curvature(robot: &Robot, actuation: &Actuation, s: f64) ->
     let list = sections.as_slice();
     list.iter()
         .find(|sec| s >= sec.start && s < sec.end)
-        .or_else(|| list.last().filter(|sec| s == sec.end))
+        .or_else(|| list.last().filter(|sec| s >= sec.start && s <= sec.end))
         .map(|sec| sec.curvature)
 }
 

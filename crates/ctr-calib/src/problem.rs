@@ -129,11 +129,8 @@ impl CalibrationProblem<'_> {
                                 (turn(1.0) - turn(-1.0)) / (2.0 * h)
                             }
                             _ => {
-                                let Some((_, _, h, plus, minus)) =
-                                    differenced.iter().find(|d| d.0 == col)
-                                else {
-                                    return None;
-                                };
+                                let (_, _, h, plus, minus) =
+                                    differenced.iter().find(|d| d.0 == col)?;
                                 let tip_at = |s: &RobotState| -> Option<Vector3<f64>> {
                                     let act = true_actuation(
                                         &s.robot,
