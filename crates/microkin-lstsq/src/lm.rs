@@ -314,12 +314,8 @@ mod tests {
             &LmSettings::default(),
         );
         assert!(fixed.converged && dynamic.converged);
-        for j in 0..3 {
-            assert!(
-                (fixed.params[j] - truth[j]).abs() < 1e-9,
-                "{}",
-                fixed.params
-            );
+        for (j, want) in truth.iter().enumerate() {
+            assert!((fixed.params[j] - want).abs() < 1e-9, "{}", fixed.params);
             // The same arithmetic whichever way the dimension is known.
             assert_eq!(fixed.params[j].to_bits(), dynamic.params[j].to_bits());
         }

@@ -87,7 +87,7 @@ fn run_batch(
     path: &std::path::Path,
 ) -> Result<(), Failure> {
     let table = CsvTable::read(path, "actuations")?;
-    let rows = read_actuations(&table, &input)?;
+    let rows = read_actuations(&table, input)?;
     let solver = BatchSolver::new(&input.robot, model, &Options::default())
         .map_err(|err| input.failure(&err))?;
     let bar = progress_bar(rows.len() as u64, "rows");
