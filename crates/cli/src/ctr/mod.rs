@@ -66,6 +66,6 @@ pub(crate) fn run(command: CtrCommand) -> Result<(), Failure> {
 }
 
 pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
-pub(crate) use shape::{RADIAL_SEGMENTS, solve as solve_shape};
+pub(crate) use shape::solve as solve_shape;
 pub(crate) use stability::analyse as analyse_stability;
 pub(crate) use workspace::demo as workspace_demo;

@@ -57,7 +57,7 @@ pub(super) fn shapes_and_stability(demo: &mut Demo) -> Result<(), Failure> {
         let title = format!("ctr shape: {}", fixture.name);
         demo.write(file, report.svg(&title).as_bytes())?;
         if model == ModelKind::Torsion {
-            let mesh = shape.tube_mesh(&input.robot, ctr::RADIAL_SEGMENTS);
+            let mesh = shape.tube_mesh(&input.robot, microkin_app::ctr::RADIAL_SEGMENTS);
             let obj = microkin_app::ctr::encode(&mesh, MeshFormat::Obj)?;
             demo.write("ctr-shape-torsion.obj", &obj)?;
         }

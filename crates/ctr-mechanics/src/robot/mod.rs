@@ -19,7 +19,11 @@ pub use backbone::BackbonePoint;
 pub use offsets::{MeasurementFrame, Offsets};
 pub use sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
 pub use translation_box::TranslationBox;
-pub use tube::{MAX_LENGTH, Tube};
+pub use tube::{
+    MAX_CURVATURE, MAX_DENSITY, MAX_DIAMETER, MAX_LENGTH, MAX_MODULUS, MIN_DIAMETER, MIN_MODULUS,
+    Tube,
+};
+pub(crate) use tube::{Shown, within};
 
 use serde::{Deserialize, Serialize};
 

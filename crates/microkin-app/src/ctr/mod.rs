@@ -8,7 +8,8 @@ mod design;
 mod input;
 
 pub use arcs::{
-    ArcsFile, arcs_from_ron, check_radii, check_size, encode, evaluate, mesh_format, tube_mesh,
+    ArcsFile, RADIAL_SEGMENTS, arcs_from_ron, check_mesh_size, check_radii, check_size, encode,
+    evaluate, mesh_format, tube_mesh,
 };
 pub use design::{TASK_FILE, demo as design_demo, infeasible, options, robot_ron, task_from_ron};
 pub use input::{
