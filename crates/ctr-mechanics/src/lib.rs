@@ -49,14 +49,9 @@ pub use crate::model::{
 };
 pub use crate::numerics::{Equilibria, MAX_DIMENSION, MAX_EQUILIBRIA, PointSequence, Sequence};
 pub use crate::robot::{
-<<<<<<< HEAD
-    Actuation, BackbonePoint, Configuration, MAX_LENGTH, MAX_SECTIONS, MERGE_TOLERANCE,
-    MeasurementFrame, Offsets, Robot, Section, Sections, TranslationBox, Tube, TubeSet,
-=======
     Actuation, BackbonePoint, Configuration, MAX_CURVATURE, MAX_DENSITY, MAX_DIAMETER, MAX_LENGTH,
-    MAX_MODULUS, MAX_SECTIONS, MERGE_TOLERANCE, MIN_DIAMETER, MIN_MODULUS, Robot, Section,
-    Sections, TranslationBox, Tube, TubeSet,
->>>>>>> main
+    MAX_MODULUS, MAX_SECTIONS, MERGE_TOLERANCE, MIN_DIAMETER, MIN_MODULUS, MeasurementFrame,
+    Offsets, Robot, Section, Sections, TranslationBox, Tube, TubeSet,
 };
 pub use crate::stability::{
     CERTIFICATE_MARGIN_FLOOR, Certificate, PairStability, S_CURVE_GROWTH, SCurvePoint,
