@@ -13,7 +13,7 @@
 //!     tubes: vec![ctr_mechanics::Tube { outer_diameter: 1e-3, inner_diameter: 0.8e-3,
 //!         youngs_modulus: 60e9, poisson_ratio: 0.3, straight_length: 0.1,
 //!         curved_length: 0.05, curvature: 10.0, density: None }],
-//!     rotations: vec![0.0], translations: vec![-0.05] };
+//!     rotations: vec![0.0], translations: vec![-0.05], ..Configuration::default() };
 //! let (robot, actuation) = config.validate().unwrap();
 //! let shape = BendingShape::new(&robot, &actuation).unwrap();
 //! assert_eq!(shape.sections().len(), 2); // 0.05 m straight, then 0.05 m curved
@@ -51,8 +51,8 @@ pub use crate::model::{
 pub use crate::numerics::{Equilibria, MAX_DIMENSION, MAX_EQUILIBRIA, PointSequence, Sequence};
 pub use crate::robot::{
     Actuation, BackbonePoint, Configuration, MAX_CURVATURE, MAX_DENSITY, MAX_DIAMETER, MAX_LENGTH,
-    MAX_MODULUS, MAX_SECTIONS, MERGE_TOLERANCE, MIN_DIAMETER, MIN_MODULUS, Robot, Section,
-    Sections, TranslationBox, Tube, TubeSet,
+    MAX_MODULUS, MAX_SECTIONS, MERGE_TOLERANCE, MIN_DIAMETER, MIN_MODULUS, MeasurementFrame,
+    Offsets, Robot, Section, Sections, TranslationBox, Tube, TubeSet,
 };
 pub use crate::stability::{
     CERTIFICATE_MARGIN_FLOOR, Certificate, PairStability, S_CURVE_GROWTH, SCurvePoint,

@@ -4,6 +4,7 @@
 //! (`workspace`).
 
 mod arcs;
+pub mod calibrate;
 mod design;
 mod input;
 mod workspace;
