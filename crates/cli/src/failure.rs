@@ -40,9 +40,13 @@ impl From<microkin_io::InputError> for Failure {
 }
 
 impl fmt::Display for Failure {
+    /// The message with its control characters escaped: input it echoes (a CSV cell, an
+    /// option, a file name) is shown, never obeyed, by the terminal.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Input(message) | Self::Numerical(message) => f.write_str(message),
+            Self::Input(message) | Self::Numerical(message) => {
+                f.write_str(&microkin_io::text::printable(message))
+            }
         }
     }
 }

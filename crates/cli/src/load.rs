@@ -194,8 +194,9 @@ pub(crate) fn number_list(option: &str, text: &str, n: usize) -> Result<Vec<f64>
         .map(|item| {
             parse_finite(item.trim()).ok_or_else(|| {
                 Failure::input(format!(
-                    "{option}: expected a finite number, got `{}`",
-                    item.trim()
+                    "{option}: expected a finite number, got `{}`{}",
+                    item.trim(),
+                    microkin_io::text::number_hint(item)
                 ))
             })
         })

@@ -6,8 +6,12 @@
 //! (a device, FIFO, socket or folder is refused, so `--svg /dev/full` leaves the device
 //! alone); a text output may not contain `NaN` or `inf` (a result that overflowed is a
 //! numerical failure, not a file); a target may not be any file the command read (see [`crate::load::is_input`]),
-//! nor the target of another output. Then it writes every file to a temporary file beside
-//! its target (`.mk-PID-K.tmp`, short whatever the target's name), synced, and stages it.
+//! nor the target of another output, nor a file the caller may not replace: an existing
+//! target must be writable by the caller (opened for writing, with the caller's permissions,
+//! and closed unchanged), and in a sticky folder such as `/tmp` it must be the caller's own
+//! (or the folder's) — a rename would otherwise replace files the caller could not write.
+//! Then it writes every file to a temporary file beside its target (`.mk-PID-K.tmp`, short
+//! whatever the target's name), synced, and stages it.
 //! When the command has returned successfully (its report printed and checked, see
 //! [`crate::finite`]), [`finish`] renames every staged file over its target; when anything
 //! failed, it removes every temporary file and no target has changed.
@@ -67,14 +71,17 @@ impl Outputs {
         }
         let mut temps = Vec::with_capacity(targets.len());
         for ((target, given), (_, contents)) in targets.iter().zip(&self.files) {
-            match write_temp(target, contents) {
-                Ok(temp) => temps.push(temp),
-                Err(err) => {
-                    for temp in &temps {
-                        let _ = fs::remove_file(temp);
-                    }
-                    return Err(cannot_write(given, &err));
+            let written = write_temp(target, contents).map_err(|err| cannot_write(given, &err));
+            let allowed = written.and_then(|temp| {
+                let allowed = may_replace(&temp, target, given);
+                temps.push(temp);
+                allowed
+            });
+            if let Err(failure) = allowed {
+                for temp in &temps {
+                    let _ = fs::remove_file(temp);
                 }
+                return Err(failure);
             }
         }
         for (temp, (target, given)) in temps.into_iter().zip(targets) {
@@ -150,6 +157,15 @@ fn checked_target(given: &Path) -> Result<PathBuf, Failure> {
         }
         _ => {}
     }
+    if target.is_file()
+        && let Err(err) = File::options().write(true).open(&target)
+    {
+        return Err(Failure::input(format!(
+            "{}: you may not write this file ({err}); microkin replaces an output only where \
+             you could write it yourself (choose another path)",
+            given.display()
+        )));
+    }
     if load::is_input(&target) {
         return Err(Failure::input(format!(
             "{}: this file is an input of the command; writing the output there would \
@@ -158,6 +174,40 @@ fn checked_target(given: &Path) -> Result<PathBuf, Failure> {
         )));
     }
     Ok(target)
+}
+
+/// Whether the caller may replace `target` by renaming over it: in a sticky folder, only
+/// the owner of the file or of the folder may (root aside). `temp` is a file the caller
+/// has just created there, so its owner is the caller.
+#[cfg(unix)]
+fn may_replace(temp: &Path, target: &Path, given: &Path) -> Result<(), Failure> {
+    use std::os::unix::fs::MetadataExt;
+    let (Ok(me), Ok(file)) = (fs::metadata(temp), fs::metadata(target)) else {
+        return Ok(());
+    };
+    let dir = match target.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => Path::new("."),
+    };
+    let Ok(folder) = fs::metadata(dir) else {
+        return Ok(());
+    };
+    let caller = me.uid();
+    if folder.mode() & 0o1000 == 0 || caller == 0 || caller == file.uid() || caller == folder.uid()
+    {
+        return Ok(());
+    }
+    Err(Failure::input(format!(
+        "{}: the file belongs to another user (uid {}) in a sticky folder; only its owner may \
+         replace it there (choose another path)",
+        given.display(),
+        file.uid()
+    )))
+}
+
+#[cfg(not(unix))]
+fn may_replace(_temp: &Path, _target: &Path, _given: &Path) -> Result<(), Failure> {
+    Ok(())
 }
 
 /// `path` with every symbolic link along its last component followed.

@@ -14,7 +14,9 @@
 //!    (those the most general model kept). [`LegModel::Auto`] keeps the twist model only
 //!    where it predicts held-out poses better and its lead is significant (|p| ≥ 3σ).
 //!    A lead the poses cannot identify falls back to the classical leg, with the reason.
-//! 4. The identification Jacobian at the solution gives the condition number, the
+//! 4. Without `robust`, a reading whose residual is far beyond the others' (a gross
+//!    error the ordinary fit spreads over the leg's geometry) is an error naming it.
+//! 5. The identification Jacobian at the solution gives the condition number, the
 //!    observability indices and the parameter standard deviations (lead and axis angles
 //!    included); a pose set that leaves a direction unobservable is an error naming it,
 //!    and a fit that fails where the nominal geometry is observable is reported as a
@@ -31,7 +33,7 @@ use crate::identifiability::{Identifiability, describe_direction};
 use crate::lm::LmSettings;
 use crate::measurement::{LEG_UNKNOWNS, LEGS, Measurement, observations};
 use crate::options::{CalibrationOptions, LegModel};
-use crate::robust::robust_fit;
+use crate::robust::{gross_error, median_length, robust_fit};
 
 /// Checks that every pose and reading is finite and within [`hexapod_model::MAX_MAGNITUDE`]
 /// (beyond it, squares overflow and residuals become infinite).
@@ -57,6 +59,28 @@ pub(crate) fn check_finite(measurements: &[Measurement]) -> Result<(), CalibErro
                 pose: k + 1,
                 field: format!("q{} = {v:e}", i + 1),
             });
+        }
+    }
+    Ok(())
+}
+
+/// Checks that every reading gives a leg length q + L ≥ 0 with the offsets `offsets` of
+/// the legs `legs` (0-based).
+pub(crate) fn check_lengths(
+    measurements: &[Measurement],
+    legs: impl Iterator<Item = (usize, f64)> + Clone,
+) -> Result<(), CalibError> {
+    for (k, m) in measurements.iter().enumerate() {
+        for (leg, offset) in legs.clone() {
+            let reading = m.readings[leg];
+            if reading + offset < 0.0 {
+                return Err(CalibError::NegativeLength {
+                    pose: k + 1,
+                    leg: leg + 1,
+                    reading,
+                    offset,
+                });
+            }
         }
     }
     Ok(())
@@ -92,6 +116,7 @@ pub fn calibrate(
     options: &CalibrationOptions,
 ) -> Result<Calibration, CalibError> {
     check_finite(measurements)?;
+    check_lengths(measurements, (0..LEGS).map(|i| (i, nominal.leg(i).offset)))?;
     if measurements.len() < LEG_UNKNOWNS {
         return Err(CalibError::TooFewPoses {
             leg: 0,
@@ -178,6 +203,7 @@ pub fn calibrate_leg(
 ) -> Result<LegCalibration, CalibError> {
     assert!(leg < LEGS, "leg index {leg} out of range");
     check_finite(measurements)?;
+    check_lengths(measurements, std::iter::once((leg, nominal.offset)))?;
     let n = measurements.len();
     if n < LEG_UNKNOWNS {
         return Err(CalibError::TooFewPoses {
@@ -293,6 +319,18 @@ pub fn calibrate_leg(
         (_, _, Some(c)) => (c, LegModel::Classical),
         (_, None, None) => (attempt(Kind::Classical), LegModel::Classical),
     };
+    if !options.robust
+        && let Some((pose, residual, scale)) =
+            gross_error(&problem, &chosen.fitted.params, options.outlier_cut)
+    {
+        return Err(CalibError::GrossError {
+            leg: leg + 1,
+            pose: pose + 1,
+            residual,
+            scale,
+        });
+    }
+    implausible_change(&problem, leg, &chosen, options.robust)?;
     finish(
         &problem,
         leg,
@@ -303,6 +341,53 @@ pub fn calibrate_leg(
         cv_rms,
         note,
     )
+}
+
+/// Largest change of the offset or of a joint coordinate from the nominal leg, as a
+/// fraction of the median leg length, that a calibration may make: manufacturing and
+/// assembly errors are millimetres on legs of decimetres, a fit that moves a joint by a
+/// quarter of the leg has followed a gross error (or a wrong nominal geometry).
+const MAX_CHANGE: f64 = 0.25;
+
+/// [`CalibError::Implausible`] when the fit `chosen` moves the leg by more than
+/// [`MAX_CHANGE`] of its length from the nominal parameters.
+fn implausible_change(
+    problem: &LegProblem<'_>,
+    leg: usize,
+    chosen: &Tried,
+    robust: bool,
+) -> Result<(), CalibError> {
+    let p = &chosen.fitted.params;
+    let length = median_length(problem, &problem.nominal);
+    let (index, change) = p
+        .iter()
+        .zip(&problem.nominal)
+        .map(|(a, b)| (a - b).abs())
+        .enumerate()
+        .fold((0, 0.0_f64), |a, (k, c)| if c > a.1 { (k, c) } else { a });
+    if change <= MAX_CHANGE * length {
+        return Ok(());
+    }
+    let residuals = problem.residuals(p);
+    let (worst, residual) = residuals
+        .iter()
+        .copied()
+        .enumerate()
+        .zip(&chosen.kept)
+        .filter(|(_, k)| **k)
+        .map(|(r, _)| r)
+        .fold((0, 0.0_f64), |a, (k, r)| if r.abs() > a.1.abs() { (k, r) } else { a });
+    Err(CalibError::Implausible {
+        leg: leg + 1,
+        pose: worst + 1,
+        residual,
+        reason: format!(
+            "the fit moves {} by {change:.3e} from the nominal geometry, more than {MAX_CHANGE} \
+             of the leg length {length:.3e}",
+            crate::measurement::PARAMETER_NAMES[index]
+        ),
+        robust,
+    })
 }
 
 /// The twist model's estimate for the report.
@@ -362,6 +447,9 @@ fn finish(
                 leg: leg + 1,
                 pose: worst + 1,
                 residual: r,
+                reason: "the fit went astray although the poses identify the nominal leg"
+                    .to_owned(),
+                robust: false,
             });
         }
         let s = &identifiability.singular_values;

@@ -15,7 +15,7 @@
 //! too (8 unknowns per leg, the joint axes as given).
 
 use crate::error::CalibError;
-use crate::identifiability::ObservabilityIndices;
+use crate::identifiability::{ObservabilityIndices, UNIDENTIFIABLE_RCOND};
 use crate::measurement::{LEG_UNKNOWNS, LEGS, Observation};
 use crate::models::{Classical, LegModel, TwistFixed};
 use faer::Mat;
@@ -178,10 +178,17 @@ pub fn design_poses(
             candidates: candidates.len(),
         });
     }
-    Ok(match Rows::new(nominal, candidates) {
+    let design = match Rows::new(nominal, candidates) {
         Rows::Classical(rows) => exchange(&rows, count, seed),
         Rows::Twist(rows) => exchange(&rows, count, seed),
-    })
+    };
+    // The best set must identify every leg: candidates that hardly differ (ranges of
+    // nothing) give a set of the same pose many times.
+    let rcond = design.indices.o2;
+    if rcond.is_nan() || rcond <= UNIDENTIFIABLE_RCOND {
+        return Err(CalibError::DegenerateDesign { poses: count, rcond });
+    }
+    Ok(design)
 }
 
 /// Greedy start and Fedorov exchange on the rows.

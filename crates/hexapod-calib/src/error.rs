@@ -41,8 +41,9 @@ pub enum CalibError {
         /// Iterations spent.
         iterations: usize,
     },
-    /// The fit left the pose set's observable region although the nominal leg is
-    /// observable from the same poses: most likely a gross error in a reading.
+    /// The fit is not a plausible calibration (it left the pose set's observable region
+    /// although the nominal leg is observable from the same poses, or it moved the leg by
+    /// a large part of its length): most likely a gross error in a reading.
     Implausible {
         /// 1-based leg number.
         leg: usize,
@@ -50,6 +51,41 @@ pub enum CalibError {
         pose: usize,
         /// Its residual, length units.
         residual: f64,
+        /// What is implausible.
+        reason: String,
+        /// Whether gross errors were already being rejected (`robust`).
+        robust: bool,
+    },
+    /// A reading gives a negative leg length q + L with the nominal offset L.
+    NegativeLength {
+        /// 1-based pose number.
+        pose: usize,
+        /// 1-based leg number.
+        leg: usize,
+        /// The reading q.
+        reading: f64,
+        /// The nominal offset L.
+        offset: f64,
+    },
+    /// An ordinary (non-robust) fit left one reading far beyond all the others: a gross
+    /// error (a typing or sensor error) the least-squares fit would spread over the leg.
+    GrossError {
+        /// 1-based leg number.
+        leg: usize,
+        /// 1-based pose with the largest residual.
+        pose: usize,
+        /// Its residual, length units.
+        residual: f64,
+        /// The robust scale of the leg's residuals (1.4826·MAD, floored), length units.
+        scale: f64,
+    },
+    /// The best pose set of a design does not identify the legs (the candidates hardly
+    /// differ).
+    DegenerateDesign {
+        /// Poses chosen.
+        poses: usize,
+        /// `σ_min/σ_max` of the stacked, column-scaled identification Jacobian.
+        rcond: f64,
     },
     /// A pose-set design was asked for more poses than there are candidates.
     NotEnoughCandidates {
@@ -103,11 +139,49 @@ impl fmt::Display for CalibError {
                 leg,
                 pose,
                 residual,
+                reason,
+                robust,
             } => write!(
                 f,
-                "leg {leg}: the fit went astray although the poses identify the nominal leg: \
-                 pose {pose} has a residual of {residual:.4e}, most likely a gross error in \
-                 its reading; check it, or run with --robust"
+                "leg {leg}: {reason}: pose {pose} has a residual of {residual:.4e}, most likely \
+                 a gross error in its reading; check it{}",
+                if *robust {
+                    " and the nominal geometry"
+                } else {
+                    ", or run with --robust"
+                }
+            ),
+            Self::NegativeLength {
+                pose,
+                leg,
+                reading,
+                offset,
+            } => write!(
+                f,
+                "pose {pose}: q{leg} = {reading}: the leg length q + L = {:.6} is negative with \
+                 the nominal offset L = {offset}; expected a reading of at least {}",
+                reading + offset,
+                -offset
+            ),
+            Self::GrossError {
+                leg,
+                pose,
+                residual,
+                scale,
+            } => write!(
+                f,
+                "leg {leg}: the reading q{leg} of pose {pose} is inconsistent with the others: \
+                 its residual {residual:.4e} is {:.0} times the typical residual {scale:.2e}, \
+                 most likely a typing or sensor error, which an ordinary fit would spread over \
+                 the leg's geometry; check that reading, or run with --robust to detect and \
+                 exclude gross errors",
+                (residual / scale).abs()
+            ),
+            Self::DegenerateDesign { poses, rcond } => write!(
+                f,
+                "the best set of {poses} candidate poses cannot identify the legs' parameters \
+                 (σ_min/σ_max = {rcond:.1e}): the candidates hardly differ from one another; \
+                 give larger ranges (--translation, --rotation, the geometry's travel)"
             ),
             Self::NotEnoughCandidates {
                 requested,
@@ -127,8 +201,12 @@ impl CalibError {
     /// no convergence, an unidentifiable pose set, a fit that went astray).
     pub fn is_bad_input(&self) -> bool {
         match self {
-            Self::NonFinite { .. } | Self::TooFewPoses { .. } => true,
-            Self::Unidentifiable { .. }
+            Self::NonFinite { .. }
+            | Self::TooFewPoses { .. }
+            | Self::NegativeLength { .. }
+            | Self::DegenerateDesign { .. } => true,
+            Self::GrossError { .. }
+            | Self::Unidentifiable { .. }
             | Self::NotConverged { .. }
             | Self::Implausible { .. }
             | Self::NotEnoughCandidates { .. } => false,

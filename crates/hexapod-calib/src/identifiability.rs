@@ -133,7 +133,13 @@ pub(crate) fn analyse(jacobian: &Mat<f64>, poses: usize, rss: f64) -> Identifiab
     let r = DMatrix::<f64>::from_fn(n, n, |i, j| if j >= i { r_factor[(i, j)] } else { 0.0 });
     let mut singular_values = vec![0.0; n];
     let mut v = vec![vec![0.0; n]; n];
-    let svd = r.try_svd(false, true, f64::EPSILON, 0);
+    // Capped, and never run on NaN (nalgebra's SVD does not converge on it): without a
+    // decomposition every direction counts as unidentifiable.
+    let svd = if r.iter().all(|v| v.is_finite()) {
+        r.try_svd(false, true, f64::EPSILON, hexapod_model::SVD_MAX_ITERATIONS)
+    } else {
+        None
+    };
     if let Some((sv, vt)) = svd.and_then(|d| d.v_t.map(|vt| (d.singular_values, vt))) {
         // Largest first.
         let mut order: Vec<usize> = (0..n).collect();

@@ -115,6 +115,64 @@ pub fn reading_resolution(readings: &[f64]) -> f64 {
         .unwrap_or(0.0)
 }
 
+/// The smallest robust scale of a leg's residuals: never less than 1e-9 of the leg
+/// length, nor than [`RESOLUTION_STEPS`] steps of the readings' resolution over `cut`.
+fn scale_floor(problem: &LegProblem<'_>, params: &[f64], cut: f64) -> f64 {
+    let obs = problem.observations;
+    let readings: Vec<f64> = obs.iter().map(|o| o.reading).collect();
+    let offset = params.first().copied().unwrap_or(0.0);
+    (1e-9
+        * obs
+            .iter()
+            .map(|o| (o.reading + offset).abs())
+            .fold(1.0_f64, f64::max))
+    .max(RESOLUTION_STEPS * reading_resolution(&readings) / cut.max(1e-300))
+}
+
+/// Residuals of an ordinary fit beyond this many robust scales are gross errors: a
+/// Gaussian sample of 10⁶ readings stays within 5 σ, and a model term left out (the strut
+/// twist in the classical model) moves the whole residual curve, not one reading.
+pub(crate) const GROSS_ERROR_SCALES: f64 = 10.0;
+
+/// ... and beyond this fraction of the leg length: a reading wrong by that much moves the
+/// fitted joints by a sizeable part of the hexapod (a sub-micrometre slip in a set fitted
+/// to nanometres is left to `robust`, the ordinary fit stays plausible).
+pub(crate) const GROSS_ERROR_LENGTH: f64 = 1e-2;
+
+/// The gross error an ordinary fit `params` of the leg leaves, if any: the 0-based
+/// observation of the largest residual, the residual and the robust scale, when that
+/// residual is beyond [`GROSS_ERROR_SCALES`] robust scales (1.4826·MAD, floored as in
+/// [`robust_fit`] with the cut `cut`) and [`GROSS_ERROR_LENGTH`] of the median leg length.
+pub(crate) fn gross_error(
+    problem: &LegProblem<'_>,
+    params: &[f64],
+    cut: f64,
+) -> Option<(usize, f64, f64)> {
+    let residuals = problem.residuals(params);
+    let all = vec![true; residuals.len()];
+    let mut scratch = Vec::with_capacity(residuals.len());
+    let scale = mad_scale(&residuals, &all, &mut scratch).max(scale_floor(problem, params, cut));
+    let length = median_length(problem, params);
+    let (worst, r) = residuals
+        .iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+    (r.abs() > GROSS_ERROR_SCALES * scale && r.abs() > GROSS_ERROR_LENGTH * length)
+        .then_some((worst, r, scale))
+}
+
+/// The median leg length |q + L| over the observations, with the offset of `params`.
+pub(crate) fn median_length(problem: &LegProblem<'_>, params: &[f64]) -> f64 {
+    let offset = params.first().copied().unwrap_or(0.0);
+    let mut lengths: Vec<f64> = problem
+        .observations
+        .iter()
+        .map(|o| (o.reading + offset).abs())
+        .collect();
+    median(&mut lengths)
+}
+
 /// Robust fit of one leg in `kind`, starting from the ordinary fit `start`: the final fit
 /// without the flagged readings and the kept mask.
 pub(crate) fn robust_fit(
@@ -132,13 +190,7 @@ pub(crate) fn robust_fit(
     let mut scratch = Vec::with_capacity(n);
     // Scale floor: readings are never standardised by less than 1e-9 of the leg length,
     // nor flagged within RESOLUTION_STEPS steps of their resolution.
-    let readings: Vec<f64> = obs.iter().map(|o| o.reading).collect();
-    let floor = (1e-9
-        * obs
-            .iter()
-            .map(|o| (o.reading + p[0]).abs())
-            .fold(1.0_f64, f64::max))
-    .max(RESOLUTION_STEPS * reading_resolution(&readings) / cut.max(1e-300));
+    let floor = scale_floor(problem, &p, cut);
     let pass = LmSettings {
         max_iterations: problem.settings.max_iterations.min(5),
         ..problem.settings

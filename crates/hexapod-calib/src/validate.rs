@@ -5,7 +5,7 @@
 
 use hexapod_model::Geometry;
 
-use crate::calibrate::check_finite;
+use crate::calibrate::{check_finite, check_lengths};
 use crate::error::CalibError;
 use crate::measurement::Measurement;
 
@@ -49,6 +49,7 @@ pub fn validate(
     geometry: &Geometry,
 ) -> Result<Validation, CalibError> {
     check_finite(measurements)?;
+    check_lengths(measurements, (0..6).map(|i| (i, geometry.leg(i).offset)))?;
     let n = measurements.len();
     let per_leg: Vec<LegResiduals> = geometry
         .legs()

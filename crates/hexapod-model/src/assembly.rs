@@ -3,8 +3,8 @@
 //! 1998 built one with all 40 real).
 //!
 //! Method: multistart damped Newton ([`Geometry::forward_with`]). Starting orientations
-//! are a super-Fibonacci spiral on the unit quaternions (Alexa, CVPR 2022), which covers
-//! SO(3) evenly; for each, the platform is placed with its joint centroid above and below
+//! are home and a super-Fibonacci spiral on the unit quaternions (Alexa, CVPR 2022), which
+//! covers SO(3) evenly; for each spiral orientation, the platform is placed with its joint centroid above and below
 //! the base joint centroid at the mean leg length, and level with it. Converged poses
 //! (residual ≤ 1e-9 of the geometry's size) are de-duplicated with the distance
 //! ‖Δt‖ + r·θ(ΔR) (r the platform radius, θ the rotation angle) below 1e-6 of the size.
@@ -90,8 +90,24 @@ impl Geometry {
             .filter(|s| s.residual <= accept)
             .collect();
         let mut modes: Vec<FkSolution> = Vec::new();
+        // Home as a start too: where every spiral start ends on a singular Jacobian (base
+        // and platform congruent, legs parallel at every level pose), the mode at home is
+        // still found.
+        let home = self
+            .forward_with(readings, &self.home.to_isometry(), fk)
+            .ok()
+            .filter(|s| s.residual <= accept);
         for s in found {
             self.insert_distinct(&mut modes, s);
+        }
+        if let Some(s) = home {
+            let same = 1e-6 * self.size();
+            if modes
+                .iter()
+                .all(|m| self.pose_distance(&m.pose, &s.pose) > same)
+            {
+                modes.push(s);
+            }
         }
         // Mirror images as further starts, until no new mode appears.
         let c = centroid_a.z;

@@ -97,6 +97,14 @@ pub enum ModelError {
         /// How far along the path (fraction) validation got.
         fraction: f64,
     },
+    /// A quantity is undefined at this input (a leg of zero length has no direction, an
+    /// SVD did not converge): the computation stopped instead of carrying NaN on.
+    Undefined {
+        /// What could not be computed, e.g. `the inverse Jacobian`.
+        what: String,
+        /// Why, and what to try.
+        reason: String,
+    },
     /// A pose, reading or option value the model cannot use (e.g. infinite legs).
     BadValue {
         /// What the value is, e.g. `pose` or `--resolution`.
@@ -126,6 +134,7 @@ impl ModelError {
             | Self::Singular { .. }
             | Self::Workspace { .. }
             | Self::Singularity { .. }
+            | Self::Undefined { .. }
             | Self::PathBudget { .. } => false,
         }
     }
@@ -211,12 +220,19 @@ impl fmt::Display for ModelError {
                 largest_singular_value,
             } => write!(
                 f,
-                "the pose is singular (pivot Jacobian singular values {smallest_singular_value:.3e}                  to {largest_singular_value:.3e}): the legs cannot balance every load there;                  move away from the singularity"
+                "the pose is singular (pivot Jacobian singular values {smallest_singular_value:.3e} \
+                 to {largest_singular_value:.3e}): the legs cannot balance every load there; \
+                 move away from the singularity"
             ),
             Self::PathBudget { samples, fraction } => write!(
                 f,
-                "path validation stopped after {samples} limit evaluations at fraction                  {fraction:.6} of the path: the path runs along a limit; move it away from the                  limit or split it"
+                "path validation stopped after {samples} limit evaluations at fraction \
+                 {fraction:.6} of the path: the path runs along a limit; move it away from the \
+                 limit or split it"
             ),
+            Self::Undefined { what, reason } => {
+                write!(f, "{what} is undefined at this input: {reason}")
+            }
             Self::BadValue {
                 field,
                 value,

@@ -46,7 +46,7 @@ pub use crate::frames::Frame;
 pub use crate::geometry::{Geometry, MAX_MAGNITUDE, Stroke};
 pub use crate::geometry_file::GeometryFile;
 pub use crate::ik::LegSolution;
-pub use crate::jacobian::JacobianReport;
+pub use crate::jacobian::{JacobianReport, SVD_MAX_ITERATIONS, singular_values};
 pub use crate::leg::{Leg, LegState, ScrewTwist};
 pub use crate::limits::{AXES, LimitKind, Subject, Travel, Violation};
 pub use crate::path::{MAX_PATH_SAMPLES, PathCheck, PathViolation, Reach, StraightMove};

@@ -114,6 +114,17 @@ impl Trapezoid {
         })
     }
 
+    /// How many samples a step of `dt` seconds gives: every `dt` from 0, and the end.
+    pub fn sample_count(&self, dt: f64) -> usize {
+        let steps = if self.duration > 0.0 && dt > 0.0 {
+            (self.duration / dt).ceil()
+        } else {
+            0.0
+        };
+        // Saturating: a count beyond usize is refused by the callers anyway.
+        (steps as usize).saturating_add(1)
+    }
+
     /// `(s, ṡ)` at time `t` (clamped to [0, duration]).
     pub fn at(&self, t: f64) -> (f64, f64) {
         if self.duration == 0.0 {
@@ -177,13 +188,20 @@ impl Geometry {
         profile: &Trapezoid,
         dt: f64,
     ) -> Vec<TrajectorySample> {
-        let count = if profile.duration > 0.0 && dt > 0.0 {
-            (profile.duration / dt).ceil() as usize
-        } else {
-            0
-        };
-        (0..=count)
-            .map(|k| {
+        self.move_samples(path, profile, dt).collect()
+    }
+
+    /// The samples of [`Geometry::sample_move`] one at a time, computed as they are asked
+    /// for (memory independent of their number; [`Trapezoid::sample_count`] of them).
+    pub fn move_samples<'a>(
+        &'a self,
+        path: &'a StraightMove,
+        profile: &'a Trapezoid,
+        dt: f64,
+    ) -> impl Iterator<Item = TrajectorySample> + 'a {
+        let count = profile.sample_count(dt);
+        (0..count)
+            .map(move |k| {
                 let time = (k as f64 * dt).min(profile.duration);
                 let (s, rate) = profile.at(time);
                 let pose = path.platform_at(s);
@@ -196,6 +214,5 @@ impl Geometry {
                     velocities: dq.map(|v| v * rate),
                 }
             })
-            .collect()
     }
 }

@@ -42,6 +42,7 @@ use nalgebra::{Isometry3, Matrix6, Point3, Vector3, Vector6};
 use crate::error::ModelError;
 use crate::frames::Frame;
 use crate::geometry::{Geometry, finite};
+use crate::jacobian::singular_values;
 use crate::limits::positive;
 
 /// A payload carried by the platform.
@@ -200,6 +201,7 @@ impl Geometry {
         platform: &Isometry3<f64>,
         load: &Load,
     ) -> Result<Statics, ModelError> {
+        self.checked_jacobian(platform)?;
         let j = self.pivot_jacobian(frame, platform);
         let w = self.pivot_load(frame, platform, load);
         let forces = self.balance(&j, &w)?;
@@ -238,6 +240,9 @@ impl Geometry {
 
     /// f with J_Fᵀ·f = −W.
     fn balance(&self, j: &Matrix6<f64>, w: &Vector6<f64>) -> Result<[f64; 6], ModelError> {
+        if !j.iter().all(|v| v.is_finite()) {
+            return Err(singular(j));
+        }
         let f = j.transpose().lu().solve(&(-w)).ok_or_else(|| singular(j))?;
         if !f.iter().all(|v| v.is_finite()) {
             return Err(singular(j));
@@ -249,10 +254,13 @@ impl Geometry {
     }
 }
 
+/// The singularity at pivot Jacobian `j`, or why its singular values are undefined.
 fn singular(j: &Matrix6<f64>) -> ModelError {
-    let sv = j.singular_values();
-    ModelError::Singularity {
-        smallest_singular_value: sv.min(),
-        largest_singular_value: sv.max(),
+    match singular_values("the pivot Jacobian", j) {
+        Ok(sv) => ModelError::Singularity {
+            smallest_singular_value: sv.min(),
+            largest_singular_value: sv.max(),
+        },
+        Err(err) => err,
     }
 }

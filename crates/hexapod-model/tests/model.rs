@@ -198,7 +198,7 @@ fn batch_matches_single_solves() {
 fn jacobian_report_scales_rotations_by_platform_radius() {
     let g = common::h811();
     let x = Pose::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0).to_isometry();
-    let report = g.jacobian_report(&x);
+    let report = g.jacobian_report(&x).unwrap();
     let r = g.platform_radius();
     assert!((r - 39.0).abs() < 0.1);
     let mut scaled = report.jacobian;
@@ -209,4 +209,21 @@ fn jacobian_report_scales_rotations_by_platform_radius() {
     assert!((report.condition_number - sv.max() / sv.min()).abs() < 1e-9 * report.condition_number);
     assert!((report.determinant - report.jacobian.determinant()).abs() < 1e-12);
     assert!(report.condition_number >= 1.0 && report.condition_number < 100.0);
+}
+
+#[test]
+fn a_leg_of_zero_length_makes_the_jacobian_undefined_not_nan() {
+    let g = common::h811();
+    // Platform joint 1 placed on base joint 1: leg 1 has length 0.
+    let a = g.leg(0).base_joint - g.leg(0).platform_joint;
+    let x = Pose::new(a.x, a.y, a.z, 0.0, 0.0, 0.0).to_isometry();
+    assert!(g.leg(0).length(&x) < 1e-9);
+    let err = g.jacobian_report(&x).unwrap_err();
+    assert!(!err.is_bad_input());
+    assert!(err.to_string().contains("leg 1 has zero length"), "{err}");
+    let load = hexapod_model::Load::default();
+    let err = g.statics(hexapod_model::Frame::Base, &x, &load).unwrap_err();
+    assert!(err.to_string().contains("leg 1 has zero length"), "{err}");
+    let nan = nalgebra::Matrix6::from_element(f64::NAN);
+    assert!(hexapod_model::singular_values("m", &nan).is_err());
 }

@@ -69,9 +69,9 @@ fn the_peak_leg_velocity_is_the_largest_magnitude_over_samples_and_legs() {
 fn the_user_frame_jacobian_is_the_pivot_jacobian_with_the_same_conditioning() {
     let g = bora();
     let p = Pose::new(1.0, -2.0, 145.0, 2.0, -1.0, 3.0).to_isometry();
-    let base = g.frame_jacobian_report(Frame::Base, &p);
-    assert_eq!(base, g.jacobian_report(&p));
-    let user = g.frame_jacobian_report(Frame::User, &p);
+    let base = g.frame_jacobian_report(Frame::Base, &p).unwrap();
+    assert_eq!(base, g.jacobian_report(&p).unwrap());
+    let user = g.frame_jacobian_report(Frame::User, &p).unwrap();
     let j = g.pivot_jacobian(Frame::User, &p);
     assert_eq!(user.jacobian, j);
     assert!((user.determinant - j.determinant()).abs() <= 1e-12 * j.determinant().abs());

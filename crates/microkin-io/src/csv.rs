@@ -81,7 +81,24 @@ impl CsvTable {
                 .at_line(line)
             })?;
             match &headers {
-                None => headers = Some(cells.iter().map(|c| unquote(c).into_owned()).collect()),
+                None => {
+                    let names: Vec<String> = cells.iter().map(|c| unquote(c).into_owned()).collect();
+                    if let Some((first, second)) = duplicate(&names) {
+                        return Err(InputError::new(
+                            &name,
+                            format!(
+                                "column `{}` appears twice in the header (columns {} and {}); \
+                                 expected {what} with one column per name",
+                                names[second],
+                                first + 1,
+                                second + 1
+                            ),
+                        )
+                        .at_line(line)
+                        .about(names[second].clone()));
+                    }
+                    headers = Some(names);
+                }
                 Some(names) => {
                     if cells.iter().all(|c| c.is_empty()) {
                         continue;
@@ -173,7 +190,8 @@ impl CsvTable {
                             InputError::new(
                                 &self.name,
                                 format!(
-                                    "column `{column}`: expected a finite number, got `{cell}`"
+                                    "column `{column}`: expected a finite number, got `{cell}`{}",
+                                    crate::text::number_hint(cell)
                                 ),
                             )
                             .at_line(row.line)
@@ -204,6 +222,14 @@ impl CsvTable {
             })
             .map_or(1, |(line, _, _)| line)
     }
+}
+
+/// The 0-based columns (first, second) of the first name given twice (empty names aside).
+fn duplicate(names: &[String]) -> Option<(usize, usize)> {
+    names.iter().enumerate().find_map(|(second, name)| {
+        let first = names[..second].iter().position(|n| n == name)?;
+        (!name.is_empty()).then_some((first, second))
+    })
 }
 
 /// A finite number, or `None`.
@@ -317,6 +343,26 @@ mod tests {
             msg.starts_with("t.csv:2: the quote opened at column 1"),
             "{msg}"
         );
+    }
+
+    #[test]
+    fn a_duplicated_header_is_refused_at_its_line() {
+        let msg = message(table("# c\nx,y,x\n1,2,3\n"));
+        assert!(
+            msg.starts_with("t.csv:2: column `x` appears twice in the header (columns 1 and 3)"),
+            "{msg}"
+        );
+        assert!(table("x,,\n1,,\n").is_ok());
+    }
+
+    #[test]
+    fn echoed_cells_are_escaped_and_look_alike_minus_signs_named() {
+        let t = table("x\n\u{2212}1\n\u{1b}[2J\n").expect("parses");
+        let msg = message(t.numeric(&["x"]));
+        assert!(msg.contains("use an ASCII '-'"), "{msg}");
+        let t = table("x\n\u{1b}[2J\n").expect("parses");
+        let msg = message(t.numeric(&["x"]));
+        assert!(msg.ends_with("got `\\u{1b}[2J`"), "{msg}");
     }
 
     #[test]

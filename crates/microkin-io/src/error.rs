@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use crate::text::printable;
+
 /// Why an input was rejected: the file, where in it (when known) and what was expected.
 ///
 /// Displayed as `file:LINE:COLUMN: message` (RON), `file:LINE: message` (CSV, UTF-8) or
@@ -56,15 +58,17 @@ impl InputError {
 }
 
 impl fmt::Display for InputError {
+    /// The error with its control characters escaped ([`crate::text::printable`]): the file
+    /// name and any input the message echoes are shown, never obeyed, by a terminal.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.file)?;
+        f.write_str(&printable(&self.file))?;
         if let Some(line) = self.line {
             write!(f, ":{line}")?;
             if let Some(column) = self.column {
                 write!(f, ":{column}")?;
             }
         }
-        write!(f, ": {}", self.message)
+        write!(f, ": {}", printable(&self.message))
     }
 }
 

@@ -1,10 +1,13 @@
 //! RON configurations: parsing with RON's `implicit_some` extension, and every error placed
-//! at its field's own line and column (the [`SpanIndex`] of the text).
+//! at its field's own line and column (the [`SpanIndex`] of the text). The text is
+//! [`normalize`]d first: a byte-order mark is not a syntax error, and a lone `\r` ends a
+//! line.
 
 use std::fmt::Display;
 
 use serde::de::DeserializeOwned;
 
+use crate::text::{LOOK_ALIKE_MINUS, normalize, number_hint};
 use crate::{InputError, Position, SpanIndex};
 
 /// Parses RON `text` (from the file or fixture called `name`) into `T`; `what` says what the
@@ -15,6 +18,7 @@ use crate::{InputError, Position, SpanIndex};
 /// # Errors
 /// The text is empty, is not RON, or does not match `T`.
 pub fn parse<T: DeserializeOwned>(name: &str, text: &str, what: &str) -> Result<T, InputError> {
+    let text = &*normalize(text);
     if text.trim().is_empty() {
         return Err(InputError::new(
             name,
@@ -29,7 +33,21 @@ pub fn parse<T: DeserializeOwned>(name: &str, text: &str, what: &str) -> Result<
                 line: err.span.start.line,
                 col: err.span.start.col,
             };
-            let index = SpanIndex::new(text);
+            // The characters where the parser stopped: a look-alike minus sign is named,
+            // and the text indexed as if it were an ASCII '-' (the same positions), so that
+            // the value's field is found.
+            let hint = text
+                .lines()
+                .nth(position.line.saturating_sub(1))
+                .map_or("", |l| {
+                    let near: String = l.chars().skip(position.col.saturating_sub(2)).take(3).collect();
+                    number_hint(&near)
+                });
+            let index = if hint.is_empty() {
+                SpanIndex::new(text)
+            } else {
+                SpanIndex::new(&text.replace(LOOK_ALIKE_MINUS, "-"))
+            };
             let field = index.path_at(position).filter(|path| !path.is_empty());
             let Position { line, col } = field
                 .and_then(|path| index.locate(path))
@@ -37,8 +55,8 @@ pub fn parse<T: DeserializeOwned>(name: &str, text: &str, what: &str) -> Result<
             let located =
                 |message: String| InputError::new(name, message).at(line as u64, col as u64);
             match field {
-                Some(path) => located(format!("{path}: {}", err.code)).about(path),
-                None => located(err.code.to_string()),
+                Some(path) => located(format!("{path}: {}{hint}", err.code)).about(path),
+                None => located(format!("{}{hint}", err.code)),
             }
         })
 }
@@ -57,7 +75,7 @@ pub fn at_field(name: &str, text: &str, field: Option<&str>, message: impl Displ
     let Some(field) = field else {
         return error;
     };
-    match SpanIndex::new(text).locate(field) {
+    match SpanIndex::new(&normalize(text)).locate(field) {
         Some(Position { line, col }) => error.at(line as u64, col as u64).about(field),
         None => error.about(field),
     }

@@ -261,7 +261,10 @@ impl Hexapod {
             return Err(bad_input("pose: expected one pose of 6 numbers"));
         }
         let pose = checked_pose(&rows[0], "pose")?.to_isometry();
-        let r = self.geometry.jacobian_report(&pose);
+        let r = self
+            .geometry
+            .jacobian_report(&pose)
+            .map_err(|err| model_error(&err))?;
         let d = PyDict::new(py);
         let j: Vec<f64> = (0..6)
             .flat_map(|i| (0..6).map(move |k| (i, k)))

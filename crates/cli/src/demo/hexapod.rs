@@ -90,6 +90,10 @@ pub(super) fn motion(demo: &mut Demo) -> Result<(), Failure> {
         &path,
         bora.leg_diameter(),
         Some((limits, None)),
+        crate::hexapod::MoveWanted {
+            csv: false,
+            svg: true,
+        },
         &title,
     )?;
     let report = &planned.report;

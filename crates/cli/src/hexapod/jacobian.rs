@@ -12,7 +12,7 @@ use microkin_report::hexapod::InverseJacobian;
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
-use crate::hexapod::input::{FrameArgs, load_geometry};
+use crate::hexapod::input::{FrameArgs, load_geometry, model_failure};
 use crate::printer;
 
 /// Arguments of `hexapod jacobian`.
@@ -33,6 +33,8 @@ pub(crate) struct JacobianArgs {
 pub(crate) fn run(args: &JacobianArgs) -> Result<(), Failure> {
     let geometry = load_geometry(&args.geometry)?;
     let pose = args.frame.platform_pose(&geometry, "--pose", &args.pose)?;
-    let r = geometry.frame_jacobian_report(args.frame.get(), &pose);
+    let r = geometry
+        .frame_jacobian_report(args.frame.get(), &pose)
+        .map_err(|err| model_failure(&err))?;
     printer::print_stdout(&InverseJacobian::new(&r), args.output.json)
 }

@@ -24,7 +24,7 @@ pub(crate) use calibrate::{
 };
 pub(crate) use input::{FrameArg, FrameArgs, geometry_from_ron, geometry_to_ron};
 pub(crate) use microkin_report::hexapod::{residual_svg, workspace_svg};
-pub(crate) use moves::plan as plan_move;
+pub(crate) use moves::{Wanted as MoveWanted, plan as plan_move};
 
 /// The `hexapod` subcommands.
 #[derive(Debug, Subcommand)]

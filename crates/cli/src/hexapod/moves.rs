@@ -9,8 +9,10 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use hexapod_model::{Geometry, MotionLimits, StraightMove, Trapezoid};
-use microkin_report::hexapod::{MoveReport, trajectory_csv, trajectory_svg, violation_text};
+use hexapod_model::{Geometry, MotionLimits, StraightMove, Trapezoid, peak_leg_velocity};
+use microkin_report::hexapod::{
+    MoveReport, TRAJECTORY_CSV_HEADER, trajectory_csv_row, trajectory_svg, violation_text,
+};
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
@@ -55,20 +57,39 @@ pub(crate) struct MoveArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// The pieces `demo` shows: the report, the trajectory CSV and its SVG.
+/// The pieces `demo` shows: the report, the trajectory CSV and its SVG (each only when
+/// asked for).
 pub(crate) struct MoveResult {
     pub(crate) report: MoveReport,
     pub(crate) csv: Option<String>,
     pub(crate) svg: Option<String>,
 }
 
-/// Validates the move and, with `limits`, samples it in time.
+/// Which files of the sampled trajectory to build.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Wanted {
+    pub(crate) csv: bool,
+    pub(crate) svg: bool,
+}
+
+/// Most samples of a trajectory (the time it takes: about 1 µs each).
+const MAX_SAMPLES: usize = 10_000_000;
+/// Most samples written as CSV (about 250 bytes a line: 250 MB).
+const MAX_CSV_SAMPLES: usize = 1_000_000;
+/// Most samples plotted per line of the SVG (a longer trajectory is plotted every k-th
+/// sample, its last one included).
+const MAX_PLOTTED: usize = 2001;
+
+/// Validates the move and, with `limits`, samples it in time: the samples are computed
+/// one at a time, only the report's peak, the CSV lines and the plotted samples asked for
+/// are kept, so that memory is bounded by the outputs requested.
 pub(crate) fn plan(
     geometry: &Geometry,
     frame: &FrameArgs,
     path: &StraightMove,
     d: Option<f64>,
     limits: Option<(MotionLimits, Option<f64>)>,
+    wanted: Wanted,
     title: &str,
 ) -> Result<MoveResult, Failure> {
     let check = geometry
@@ -79,17 +100,44 @@ pub(crate) fn plan(
     if let (Some((limits, dt)), true) = (limits, report.valid) {
         let profile = Trapezoid::new(path, &limits).map_err(|err| model_failure(&err))?;
         let step = dt.unwrap_or(profile.duration / 200.0);
-        if profile.duration / step > 1e7 {
-            return Err(Failure::input(format!(
-                "--dt: {step} s would give {:.0} samples over the {} s of the move; at most 1e7",
-                profile.duration / step,
+        let count = profile.sample_count(step);
+        let too_many = |option: &str, limit: usize, why: &str| {
+            Failure::input(format!(
+                "{option}: a step of {step} s gives {count} samples over the {} s of the move; \
+                 at most {limit} {why}: give a larger --dt",
                 num(profile.duration, 6)
-            )));
+            ))
+        };
+        if count > MAX_SAMPLES {
+            return Err(too_many("--dt", MAX_SAMPLES, "are computed"));
         }
-        let samples = geometry.sample_move(path, &profile, step);
-        report = report.with_trajectory(profile.duration, &samples);
-        csv = Some(trajectory_csv(geometry, frame.get(), &samples));
-        svg = Some(trajectory_svg(&samples, title));
+        if wanted.csv && count > MAX_CSV_SAMPLES {
+            return Err(too_many(
+                "--out",
+                MAX_CSV_SAMPLES,
+                &format!("are written (about {} MB of CSV)", count / 4000),
+            ));
+        }
+        let stride = if count <= MAX_PLOTTED {
+            1
+        } else {
+            count.div_ceil(MAX_PLOTTED - 1)
+        };
+        let mut text = wanted.csv.then(|| String::from(TRAJECTORY_CSV_HEADER));
+        let mut plotted = Vec::new();
+        let mut peak = 0.0_f64;
+        for (k, sample) in geometry.move_samples(path, &profile, step).enumerate() {
+            peak = peak.max(peak_leg_velocity(std::slice::from_ref(&sample)));
+            if let Some(text) = &mut text {
+                trajectory_csv_row(geometry, frame.get(), &sample, text);
+            }
+            if wanted.svg && (k % stride == 0 || k + 1 == count) {
+                plotted.push(sample);
+            }
+        }
+        report = report.with_trajectory(profile.duration, count, peak);
+        csv = text;
+        svg = wanted.svg.then(|| trajectory_svg(&plotted, count, title));
     }
     Ok(MoveResult { report, csv, svg })
 }
@@ -143,7 +191,11 @@ pub(crate) fn run(args: &MoveArgs) -> Result<(), Failure> {
     let to = args.frame.platform_pose(&geometry, "--to", &args.to)?;
     let path = geometry.straight_move(hexapod_model::Frame::Base, &from, &to);
     let title = format!("hexapod move: {}", args.geometry.display());
-    let result = plan(&geometry, &args.frame, &path, d, limits, &title)?;
+    let wanted = Wanted {
+        csv: args.out.is_some(),
+        svg: args.svg.is_some(),
+    };
+    let result = plan(&geometry, &args.frame, &path, d, limits, wanted, &title)?;
     let valid = result.report.valid;
     if valid {
         let mut outputs = Outputs::default();

@@ -97,11 +97,15 @@ pub(crate) fn run(args: &PlanPosesArgs) -> Result<(), Failure> {
     let found = candidate_poses(&geometry, &bounds, args.candidates, args.seed);
     let (candidates, attempts) = (found.poses, found.attempts);
     let design = design_poses(&geometry, &candidates, args.count, args.seed).map_err(|err| {
-        Failure::numerical(format!(
-            "{err} (found {} feasible poses in {attempts} random tries; try smaller \
+        if err.is_bad_input() {
+            Failure::input(err.to_string())
+        } else {
+            Failure::numerical(format!(
+                "{err} (found {} feasible poses in {attempts} random tries; try smaller \
                  --translation/--rotation)",
-            candidates.len()
-        ))
+                candidates.len()
+            ))
+        }
     })?;
     let poses: Vec<[f64; 6]> = design
         .selected

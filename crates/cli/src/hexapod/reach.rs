@@ -2,12 +2,13 @@
 //! [--frame base|user] [--leg-diameter D]`: the largest valid step along a direction
 //! (PI's `TRA?`): the pivot translated by s·(dx, dy, dz) and the object turned by
 //! s·(drx, dry, drz) (a rotation vector in degrees) about it, in the frame's axes, with
-//! the whole path validated (`hexapod_model::Geometry::reach`).
+//! the whole path validated (`hexapod_model::Geometry::reach`). A start pose outside the
+//! limits is refused, listing what it violates.
 
 use std::path::PathBuf;
 
 use clap::Args;
-use microkin_report::hexapod::ReachReport;
+use microkin_report::hexapod::{ReachReport, violation_text};
 
 use crate::cli::OutputArgs;
 use crate::failure::Failure;
@@ -50,6 +51,17 @@ pub(crate) fn run(args: &ReachArgs) -> Result<(), Failure> {
     {
         return Err(Failure::input(format!(
             "--direction: {v} is beyond 1e100; give a direction of moderate size"
+        )));
+    }
+    let violations = geometry.check(&start);
+    if !violations.is_empty() {
+        let list: Vec<String> = violations.iter().map(violation_text).collect();
+        return Err(Failure::input(format!(
+            "--pose: the start pose is not valid, so no step from it is: it violates {} \
+             limit{}: {}; start from a valid pose (see `hexapod check`)",
+            violations.len(),
+            if violations.len() == 1 { "" } else { "s" },
+            list.join("; ")
         )));
     }
     let frame_pose = geometry.frame_pose(args.frame.get(), &start);

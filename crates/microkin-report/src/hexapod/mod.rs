@@ -30,7 +30,9 @@ pub use kinematics::{
     AssemblyModesReport, FkBatchReport, FkReport, IkBatchReport, InverseJacobian, LegsReport,
 };
 pub use limits::{CheckBatchReport, CheckReport, ReachReport};
-pub use motion::{FirstViolation, MoveReport, StaticsReport, trajectory_csv, trajectory_svg};
+pub use motion::{
+    FirstViolation, MoveReport, StaticsReport, TRAJECTORY_CSV_HEADER, trajectory_csv_row, trajectory_svg,
+};
 pub use residual_figure::residual_svg;
 pub use workspace::{WorkspaceReport, workspace_svg};
 

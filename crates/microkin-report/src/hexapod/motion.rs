@@ -1,5 +1,5 @@
 //! The reports of motion and load: `hexapod move` ([`MoveReport`], the trajectory's CSV
-//! [`trajectory_csv`] and figure [`trajectory_svg`]) and `hexapod statics`
+//! [`trajectory_csv_row`] and figure [`trajectory_svg`]) and `hexapod statics`
 //! ([`StaticsReport`]).
 
 use std::fmt::Write as _;
@@ -77,11 +77,17 @@ impl MoveReport {
         }
     }
 
-    /// The report with the profile of `duration` seconds sampled as `samples`.
-    pub fn with_trajectory(mut self, duration: f64, samples: &[TrajectorySample]) -> Self {
+    /// The report with the profile of `duration` seconds sampled `samples` times, its
+    /// fastest leg at `peak_leg_velocity` (see [`hexapod_model::peak_leg_velocity`]).
+    pub fn with_trajectory(
+        mut self,
+        duration: f64,
+        samples: usize,
+        peak_leg_velocity: f64,
+    ) -> Self {
         self.duration = Some(duration);
-        self.trajectory_samples = Some(samples.len());
-        self.peak_leg_velocity = Some(hexapod_model::peak_leg_velocity(samples));
+        self.trajectory_samples = Some(samples);
+        self.peak_leg_velocity = Some(peak_leg_velocity);
         self
     }
 
@@ -134,26 +140,33 @@ impl Report for MoveReport {
     }
 }
 
-/// The sampled trajectory as CSV: `t, s`, the pose in `frame`, `q1…q6`, `v1…v6`.
-pub fn trajectory_csv(geometry: &Geometry, frame: Frame, samples: &[TrajectorySample]) -> String {
-    let mut text = String::from("t,s,tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6,v1,v2,v3,v4,v5,v6\n");
-    for s in samples {
-        let pose = coordinates(geometry, frame, &s.pose);
-        let cells: Vec<String> = [s.time, s.fraction]
-            .iter()
-            .chain(&pose)
-            .chain(&s.readings)
-            .chain(&s.velocities)
-            .map(|v| format!("{v:.9}"))
-            .collect();
-        text.push_str(&cells.join(","));
-        text.push('\n');
+/// The header line of the trajectory CSV: t, s, the pose in the move's frame, q1…q6,
+/// v1…v6 (one line per sample, [`trajectory_csv_row`]).
+pub const TRAJECTORY_CSV_HEADER: &str =
+    "t,s,tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6,v1,v2,v3,v4,v5,v6\n";
+
+/// Appends the trajectory CSV line of sample `s` to `text` (rows are written as the
+/// trajectory is sampled, never held as samples).
+pub fn trajectory_csv_row(geometry: &Geometry, frame: Frame, s: &TrajectorySample, text: &mut String) {
+    let pose = coordinates(geometry, frame, &s.pose);
+    for (k, v) in [s.time, s.fraction]
+        .iter()
+        .chain(&pose)
+        .chain(&s.readings)
+        .chain(&s.velocities)
+        .enumerate()
+    {
+        if k > 0 {
+            text.push(',');
+        }
+        let _ = write!(text, "{v:.9}");
     }
-    text
+    text.push('\n');
 }
 
-/// Leg readings and velocities against time, one line per leg, as SVG.
-pub fn trajectory_svg(samples: &[TrajectorySample], title: &str) -> String {
+/// Leg readings and velocities against time, one line per leg, as SVG: `samples` plotted
+/// of a trajectory of `total` samples.
+pub fn trajectory_svg(samples: &[TrajectorySample], total: usize, title: &str) -> String {
     let mut figure = Figure::new(title, 2, 380.0, 300.0);
     for (name, y_label, pick) in [
         ("leg readings", "q", 0usize),
@@ -178,8 +191,7 @@ pub fn trajectory_svg(samples: &[TrajectorySample], title: &str) -> String {
         figure.panel(panel);
     }
     figure.caption(format!(
-        "trapezoidal profile, {} samples over {} s",
-        samples.len(),
+        "trapezoidal profile, {total} samples over {} s",
         num(samples.last().map_or(0.0, |s| s.time), 4)
     ));
     figure.render()
