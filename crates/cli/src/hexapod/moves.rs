@@ -72,7 +72,7 @@ pub(crate) struct Wanted {
     pub(crate) svg: bool,
 }
 
-/// Most samples of a trajectory (the time it takes: about 1 µs each).
+/// Most time steps of a trajectory (the time it takes: about 1 µs a sample).
 const MAX_SAMPLES: usize = 10_000_000;
 /// Most samples written as CSV (about 250 bytes a line: 250 MB).
 const MAX_CSV_SAMPLES: usize = 1_000_000;
@@ -108,7 +108,7 @@ pub(crate) fn plan(
                 num(profile.duration, 6)
             ))
         };
-        if count > MAX_SAMPLES {
+        if count - 1 > MAX_SAMPLES {
             return Err(too_many("--dt", MAX_SAMPLES, "are computed"));
         }
         if wanted.csv && count > MAX_CSV_SAMPLES {
