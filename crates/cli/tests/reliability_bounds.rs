@@ -61,9 +61,22 @@ fn a_typed_reading_fails_the_ordinary_calibration_naming_it_and_robust_excludes_
         assert!(!env.path("cal.ron").exists());
     }
     let json = env
-        .run(&["hexapod", "calibrate", &nominal, "typo.csv", "--robust", "--json"])
+        .run(&[
+            "hexapod",
+            "calibrate",
+            &nominal,
+            "typo.csv",
+            "--robust",
+            "--json",
+        ])
         .json();
-    assert!(json["legs"][0]["outliers"].as_array().unwrap().iter().any(|v| v == 6));
+    assert!(
+        json["legs"][0]["outliers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|v| v == 6)
+    );
     assert!(f64_of(&json["legs"][0]["rms_after"]) < 0.05, "{json}");
 }
 
@@ -133,7 +146,11 @@ fn a_reach_from_an_invalid_start_lists_what_the_start_violates() {
         "--direction",
         "1,0,0,0,0,0",
     ])
-    .assert_input_error(&["start pose is not valid", "violates 4 limits", "leg 1 stroke_max"]);
+    .assert_input_error(&[
+        "start pose is not valid",
+        "violates 4 limits",
+        "leg 1 stroke_max",
+    ]);
 }
 
 #[test]
@@ -151,7 +168,15 @@ fn fk_all_finds_the_home_pose_of_a_congruent_geometry() {
         ),
     );
     let json = env
-        .run(&["hexapod", "fk", "congruent.ron", "--legs", "0,0,0,0,0,0", "--all", "--json"])
+        .run(&[
+            "hexapod",
+            "fk",
+            "congruent.ron",
+            "--legs",
+            "0,0,0,0,0,0",
+            "--all",
+            "--json",
+        ])
         .json();
     let first = &json["solutions"][0]["pose"];
     let expected = [0.0, 0.0, 100.0, 0.0, 0.0, 0.0];
@@ -199,16 +224,34 @@ fn a_robust_calibration_of_100000_poses_finishes() {
     let mut rng = microkin_rng::SplitMix64::new(7);
     let mut uniform = |a: f64| a * (2.0 * rng.next_f64() - 1.0);
     let poses: Vec<[f64; 6]> = (0..100_000)
-        .map(|_| [uniform(8.0), uniform(8.0), 144.0 + uniform(5.0), uniform(6.0), uniform(6.0), uniform(10.0)])
+        .map(|_| {
+            [
+                uniform(8.0),
+                uniform(8.0),
+                144.0 + uniform(5.0),
+                uniform(6.0),
+                uniform(6.0),
+                uniform(10.0),
+            ]
+        })
         .collect();
     let mut text = String::from("tx,ty,tz,rx,ry,rz\n");
     for p in &poses {
-        text.push_str(&format!("{},{},{},{},{},{}\n", p[0], p[1], p[2], p[3], p[4], p[5]));
+        text.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            p[0], p[1], p[2], p[3], p[4], p[5]
+        ));
     }
     env.write("poses.csv", text);
-    let ik = env.run(&["hexapod", "ik", &truth, "--poses", "poses.csv", "--json"]).json();
+    let ik = env
+        .run(&["hexapod", "ik", &truth, "--poses", "poses.csv", "--json"])
+        .json();
     let mut text = String::from("tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6\n");
-    for (k, (p, r)) in poses.iter().zip(ik["results"].as_array().unwrap()).enumerate() {
+    for (k, (p, r)) in poses
+        .iter()
+        .zip(ik["results"].as_array().unwrap())
+        .enumerate()
+    {
         let mut q: Vec<f64> = r["legs"].as_array().unwrap().iter().map(f64_of).collect();
         if k % 997 == 1 {
             q[k % 6] += 0.5; // a gross error now and then
@@ -219,7 +262,14 @@ fn a_robust_calibration_of_100000_poses_finishes() {
     }
     env.write("many.csv", text);
     let json = env
-        .run(&["hexapod", "calibrate", &nominal, "many.csv", "--robust", "--json"])
+        .run(&[
+            "hexapod",
+            "calibrate",
+            &nominal,
+            "many.csv",
+            "--robust",
+            "--json",
+        ])
         .json();
     assert_eq!(json["poses"], 100_000);
     let flagged: usize = (0..6)

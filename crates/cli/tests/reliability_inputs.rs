@@ -17,7 +17,10 @@ fn lone_carriage_returns_count_as_line_ends_in_ron() {
     env.write("cr.ron", GEOMETRY.replace('\n', "\r"));
     env.run(&["hexapod", "ik", "cr.ron", "--pose", "0,0,0,0,0,0"])
         .assert_input_error(&["cr.ron:3:3: colour"]);
-    env.write("mixed.ron", "(\r\n  base_joints: [(1, 2, 3)],\r  colour: 1,\n)\n");
+    env.write(
+        "mixed.ron",
+        "(\r\n  base_joints: [(1, 2, 3)],\r  colour: 1,\n)\n",
+    );
     env.run(&["hexapod", "ik", "mixed.ron", "--pose", "0,0,0,0,0,0"])
         .assert_input_error(&["mixed.ron:3:3: colour"]);
 }
@@ -37,14 +40,23 @@ fn a_byte_order_mark_does_not_hide_the_real_error() {
 fn a_unicode_minus_is_named_with_its_field() {
     let env = TestEnv::new();
     let text = std::fs::read_to_string(common::fixture("hexapod-h811.ron")).unwrap();
-    env.write("minus.ron", text.replacen("-88.326097", "\u{2212}88.326097", 1));
+    env.write(
+        "minus.ron",
+        text.replacen("-88.326097", "\u{2212}88.326097", 1),
+    );
     env.run(&["hexapod", "ik", "minus.ron", "--pose", "0,0,0,0,0,0"])
         .assert_input_error(&["minus.ron:6:28: base_joints[0][2]", "use an ASCII '-'"]);
     env.write("minus.csv", "x,y\n1,2\n\u{2212}3,4\n");
     env.run(&["fit", "circle", "minus.csv"])
         .assert_input_error(&["minus.csv:3: column `x`", "use an ASCII '-'"]);
-    env.run(&["hexapod", "ik", &fixture_arg("hexapod-h811.ron"), "--pose", "\u{2212}1,0,0,0,0,0"])
-        .assert_input_error(&["--pose", "use an ASCII '-'"]);
+    env.run(&[
+        "hexapod",
+        "ik",
+        &fixture_arg("hexapod-h811.ron"),
+        "--pose",
+        "\u{2212}1,0,0,0,0,0",
+    ])
+    .assert_input_error(&["--pose", "use an ASCII '-'"]);
 }
 
 #[test]
@@ -53,7 +65,10 @@ fn control_characters_from_a_file_are_escaped_in_messages() {
     env.write("esc.csv", "x,y\n1,2\n\u{1b}[2J\u{1b}]0;owned\u{7},3\n");
     let out = env.run(&["fit", "circle", "esc.csv"]);
     out.assert_input_error(&["esc.csv:3: column `x`", "\\u{1b}[2J"]);
-    assert!(!out.stderr.contains('\u{1b}') && !out.stderr.contains('\u{7}'), "{out:?}");
+    assert!(
+        !out.stderr.contains('\u{1b}') && !out.stderr.contains('\u{7}'),
+        "{out:?}"
+    );
     env.write("esc.ron", "( base_joints: [(1, 2, 3)], \"\u{1b}[31m\": 1 )");
     let out = env.run(&["hexapod", "ik", "esc.ron", "--pose", "0,0,0,0,0,0"]);
     assert_eq!(out.status, 2, "{out:?}");
@@ -67,8 +82,13 @@ fn a_duplicated_csv_header_is_refused_naming_the_column_and_line() {
     env.run(&["fit", "circle", "dup.csv"])
         .assert_input_error(&["dup.csv:1: column `x` appears twice", "columns 1 and 3"]);
     env.write("dupq.csv", "tx,ty,tz,rx,ry,rz,q1,q2,q3,q4,q5,q6,q1\n");
-    env.run(&["hexapod", "calibrate", &fixture_arg("hexapod-calib-nominal.ron"), "dupq.csv"])
-        .assert_input_error(&["dupq.csv:1: column `q1` appears twice"]);
+    env.run(&[
+        "hexapod",
+        "calibrate",
+        &fixture_arg("hexapod-calib-nominal.ron"),
+        "dupq.csv",
+    ])
+    .assert_input_error(&["dupq.csv:1: column `q1` appears twice"]);
 }
 
 #[test]
@@ -85,7 +105,11 @@ fn devices_fifos_and_folders_are_never_read() {
     env.run(&["fit", "circle", "."])
         .assert_input_error(&["is a folder, not a regular file"]);
     let fifo = env.path("pipe.csv");
-    if std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()) {
+    if std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success())
+    {
         env.run(&["fit", "circle", "pipe.csv"])
             .assert_input_error(&["is a FIFO, not a regular file"]);
     }
@@ -143,14 +167,20 @@ fn outputs_the_caller_may_not_write_are_refused() {
     std::fs::write(&open, "root's too").unwrap();
     std::fs::set_permissions(&open, std::fs::Permissions::from_mode(0o666)).unwrap();
     let points = fixture_arg("tube-points.csv");
-    let Some(out) = as_nobody(&env, &["fit", "circle", &points, "--svg", "shared/locked.svg"])
-    else {
+    let Some(out) = as_nobody(
+        &env,
+        &["fit", "circle", &points, "--svg", "shared/locked.svg"],
+    ) else {
         eprintln!("skipped: not root, or no setpriv");
         return;
     };
     out.assert_input_error(&["shared/locked.svg: you may not write this file"]);
     assert_eq!(std::fs::read_to_string(&locked).unwrap(), "root's");
-    let out = as_nobody(&env, &["fit", "circle", &points, "--svg", "shared/open.svg"]).unwrap();
+    let out = as_nobody(
+        &env,
+        &["fit", "circle", &points, "--svg", "shared/open.svg"],
+    )
+    .unwrap();
     out.assert_input_error(&["shared/open.svg: the file belongs to another user"]);
     assert_eq!(std::fs::read_to_string(&open).unwrap(), "root's too");
     // Nothing left behind, and a new file there is written.

@@ -376,7 +376,10 @@ fn implausible_change(
         .zip(&chosen.kept)
         .filter(|(_, k)| **k)
         .map(|(r, _)| r)
-        .fold((0, 0.0_f64), |a, (k, r)| if r.abs() > a.1.abs() { (k, r) } else { a });
+        .fold(
+            (0, 0.0_f64),
+            |a, (k, r)| if r.abs() > a.1.abs() { (k, r) } else { a },
+        );
     Err(CalibError::Implausible {
         leg: leg + 1,
         pose: worst + 1,

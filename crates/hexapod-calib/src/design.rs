@@ -186,7 +186,10 @@ pub fn design_poses(
     // nothing) give a set of the same pose many times.
     let rcond = design.indices.o2;
     if rcond.is_nan() || rcond <= UNIDENTIFIABLE_RCOND {
-        return Err(CalibError::DegenerateDesign { poses: count, rcond });
+        return Err(CalibError::DegenerateDesign {
+            poses: count,
+            rcond,
+        });
     }
     Ok(design)
 }

@@ -5,7 +5,9 @@
 //! Gaussian σ (Huber 1981; Hampel et al. 1986). A few Huber passes
 //! (`w = min(1, c_H/|u|)`, `c_H = 1.345`) bring the fit near the bulk of the data, then
 //! Tukey's biweight (`w = (1 − (u/c)²)²` for `|u| < c`, else 0, `c = 4.685` by default)
-//! redescends: readings with `|r| ≥ c·s` get weight zero and are flagged. The flagged set
+//! redescends: readings with `|r| ≥ c·s` get weight zero and are flagged. On a large set
+//! the passes weigh an even sample of at most [`IRLS_READINGS`] readings (every k-th), so
+//! that their cost does not grow with the set; flagging and refitting use every reading. The flagged set
 //! is capped (a fraction of the poses, at least [`MIN_KEPT`] kept, the remaining set still
 //! identifiable; the smallest residuals are un-flagged first) and the leg is refitted
 //! without them, from every start of its model again (a fit dragged far off by a gross
@@ -23,6 +25,7 @@
 
 use crate::fit::{Fitted, Kind, LegProblem};
 use crate::lm::LmSettings;
+use crate::measurement::Observation;
 
 /// Fewest readings a leg keeps after rejection: twice the number of unknowns.
 pub const MIN_KEPT: usize = 14;
@@ -89,6 +92,9 @@ impl Weight {
         }
     }
 }
+
+/// Most readings the IRLS passes weigh (a larger set is sampled evenly).
+const IRLS_READINGS: usize = 5000;
 
 /// Rounds of "flag, refit from every start" after IRLS.
 const ROUNDS: usize = 4;
@@ -182,11 +188,30 @@ pub(crate) fn robust_fit(
     cut: f64,
     max_fraction: f64,
 ) -> (Fitted, Vec<bool>) {
-    let obs = problem.observations;
-    let n = obs.len();
+    let n = problem.observations.len();
     let all = vec![true; n];
     let mut p = start.params.clone();
-    let mut sqrt_w = vec![1.0; n];
+    // IRLS on at most IRLS_READINGS readings (every k-th): the weights' passes cost
+    // O(passes · n) otherwise; the flagging rounds below use every reading.
+    let stride = n.div_ceil(IRLS_READINGS).max(1);
+    let sample: Vec<Observation> = problem
+        .observations
+        .iter()
+        .step_by(stride)
+        .copied()
+        .collect();
+    let irls = LegProblem {
+        observations: &sample,
+        nominal: problem.nominal,
+        axes: problem.axes,
+        lead: problem.lead,
+        identify_axes: problem.identify_axes,
+        settings: problem.settings,
+        residual: problem.residual,
+    };
+    let m = sample.len();
+    let sampled = vec![true; m];
+    let mut sqrt_w = vec![1.0; m];
     let mut scratch = Vec::with_capacity(n);
     // Scale floor: readings are never standardised by less than 1e-9 of the leg length,
     // nor flagged within RESOLUTION_STEPS steps of their resolution.
@@ -197,8 +222,8 @@ pub(crate) fn robust_fit(
     };
     for (weight, passes) in [(Weight::Huber, 10), (Weight::Tukey(cut), 30)] {
         for _ in 0..passes {
-            let residuals = problem.residuals(&p);
-            let scale = mad_scale(&residuals, &all, &mut scratch).max(floor);
+            let residuals = irls.residuals(&p);
+            let scale = mad_scale(&residuals, &sampled, &mut scratch).max(floor);
             let mut change = 0.0_f64;
             for (w, r) in sqrt_w.iter_mut().zip(&residuals) {
                 let new = weight.of(r / scale).sqrt();
@@ -206,7 +231,7 @@ pub(crate) fn robust_fit(
                 *w = new;
             }
             // One pass needs only a few iterations: the weights change anyway.
-            let (q, cost, _) = problem.refine(&p, &sqrt_w, &pass);
+            let (q, cost, _) = irls.refine(&p, &sqrt_w, &pass);
             if cost.is_finite() && q.iter().all(|v| v.is_finite()) {
                 p = q;
             }

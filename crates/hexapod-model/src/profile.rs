@@ -200,19 +200,18 @@ impl Geometry {
         dt: f64,
     ) -> impl Iterator<Item = TrajectorySample> + 'a {
         let count = profile.sample_count(dt);
-        (0..count)
-            .map(move |k| {
-                let time = (k as f64 * dt).min(profile.duration);
-                let (s, rate) = profile.at(time);
-                let pose = path.platform_at(s);
-                let dq = self.reading_rates(path, s);
-                TrajectorySample {
-                    time,
-                    fraction: s,
-                    pose,
-                    readings: self.readings(&pose),
-                    velocities: dq.map(|v| v * rate),
-                }
-            })
+        (0..count).map(move |k| {
+            let time = (k as f64 * dt).min(profile.duration);
+            let (s, rate) = profile.at(time);
+            let pose = path.platform_at(s);
+            let dq = self.reading_rates(path, s);
+            TrajectorySample {
+                time,
+                fraction: s,
+                pose,
+                readings: self.readings(&pose),
+                velocities: dq.map(|v| v * rate),
+            }
+        })
     }
 }

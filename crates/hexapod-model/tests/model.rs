@@ -222,7 +222,9 @@ fn a_leg_of_zero_length_makes_the_jacobian_undefined_not_nan() {
     assert!(!err.is_bad_input());
     assert!(err.to_string().contains("leg 1 has zero length"), "{err}");
     let load = hexapod_model::Load::default();
-    let err = g.statics(hexapod_model::Frame::Base, &x, &load).unwrap_err();
+    let err = g
+        .statics(hexapod_model::Frame::Base, &x, &load)
+        .unwrap_err();
     assert!(err.to_string().contains("leg 1 has zero length"), "{err}");
     let nan = nalgebra::Matrix6::from_element(f64::NAN);
     assert!(hexapod_model::singular_values("m", &nan).is_err());

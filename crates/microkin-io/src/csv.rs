@@ -82,7 +82,8 @@ impl CsvTable {
             })?;
             match &headers {
                 None => {
-                    let names: Vec<String> = cells.iter().map(|c| unquote(c).into_owned()).collect();
+                    let names: Vec<String> =
+                        cells.iter().map(|c| unquote(c).into_owned()).collect();
                     if let Some((first, second)) = duplicate(&names) {
                         return Err(InputError::new(
                             &name,

@@ -40,7 +40,11 @@ pub fn parse<T: DeserializeOwned>(name: &str, text: &str, what: &str) -> Result<
                 .lines()
                 .nth(position.line.saturating_sub(1))
                 .map_or("", |l| {
-                    let near: String = l.chars().skip(position.col.saturating_sub(2)).take(3).collect();
+                    let near: String = l
+                        .chars()
+                        .skip(position.col.saturating_sub(2))
+                        .take(3)
+                        .collect();
                     number_hint(&near)
                 });
             let index = if hint.is_empty() {

@@ -169,7 +169,8 @@ pub fn normalize(text: &str) -> Cow<'_, str> {
 /// ```
 pub fn printable(text: &str) -> Cow<'_, str> {
     let unsafe_char = |c: char| {
-        c.is_control() || matches!(c, '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+        c.is_control()
+            || matches!(c, '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
     };
     if !text.chars().any(unsafe_char) {
         return Cow::Borrowed(text);
@@ -189,7 +190,9 @@ pub fn printable(text: &str) -> Cow<'_, str> {
 
 /// Characters people type for a minus sign that are not one: the Unicode minus `−`, the
 /// figure, en and em dashes, the small and full-width hyphen-minus.
-pub const LOOK_ALIKE_MINUS: [char; 6] = ['\u{2212}', '\u{2012}', '\u{2013}', '\u{2014}', '\u{fe63}', '\u{ff0d}'];
+pub const LOOK_ALIKE_MINUS: [char; 6] = [
+    '\u{2212}', '\u{2012}', '\u{2013}', '\u{2014}', '\u{fe63}', '\u{ff0d}',
+];
 
 /// A hint for a number that did not parse because of a look-alike character (the Unicode
 /// minus `−`, en and em dashes, full-width digits' minus), or `""`.

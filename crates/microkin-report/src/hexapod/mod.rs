@@ -31,7 +31,8 @@ pub use kinematics::{
 };
 pub use limits::{CheckBatchReport, CheckReport, ReachReport};
 pub use motion::{
-    FirstViolation, MoveReport, StaticsReport, TRAJECTORY_CSV_HEADER, trajectory_csv_row, trajectory_svg,
+    FirstViolation, MoveReport, StaticsReport, TRAJECTORY_CSV_HEADER, trajectory_csv_row,
+    trajectory_svg,
 };
 pub use residual_figure::residual_svg;
 pub use workspace::{WorkspaceReport, workspace_svg};

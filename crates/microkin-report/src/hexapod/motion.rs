@@ -147,7 +147,12 @@ pub const TRAJECTORY_CSV_HEADER: &str =
 
 /// Appends the trajectory CSV line of sample `s` to `text` (rows are written as the
 /// trajectory is sampled, never held as samples).
-pub fn trajectory_csv_row(geometry: &Geometry, frame: Frame, s: &TrajectorySample, text: &mut String) {
+pub fn trajectory_csv_row(
+    geometry: &Geometry,
+    frame: Frame,
+    s: &TrajectorySample,
+    text: &mut String,
+) {
     let pose = coordinates(geometry, frame, &s.pose);
     for (k, v) in [s.time, s.fraction]
         .iter()
