@@ -104,8 +104,9 @@ pub(crate) fn plan(
         let too_many = |option: &str, limit: usize, why: &str| {
             Failure::input(format!(
                 "{option}: a step of {step} s gives {count} samples over the {} s of the move; \
-                 at most {limit} {why}: give a larger --dt",
-                num(profile.duration, 6)
+                 at most {:e} {why}: give a larger --dt",
+                num(profile.duration, 6),
+                limit as f64
             ))
         };
         if count - 1 > MAX_SAMPLES {
