@@ -16,13 +16,11 @@ use clap::Args;
 use ctr_mechanics::{IkOptions, IkTarget, InverseKinematics, ModelKind, Obstacles, Options};
 use microkin_report::ctr::{IkReport, PathReport};
 
-use crate::cli::OutputArgs;
-use crate::ctr::input::{
-    LoadArgs, ModelArg, RobotInput, parse_direction, parse_vector, read_obstacles, read_targets,
-};
-use crate::failure::Failure;
-use crate::load::CsvTable;
-use crate::printer::{self, num};
+use crate::ctr::model::{LoadArgs, ModelArg};
+use crate::printer::{self, OutputArgs, num};
+use microkin_app::Failure;
+use microkin_app::ctr::{RobotInput, parse_direction, parse_vector, read_obstacles, read_targets};
+use microkin_app::load::CsvTable;
 
 /// Arguments of `ctr ik`.
 #[derive(Debug, Args)]
@@ -131,14 +129,18 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     let options = options(args)?;
     // Validate the targets before the (possibly long) solve.
     let single = match &args.target {
-        Some(text) => Some(IkTarget {
-            position: parse_vector("--target", text)?,
-            direction: args
-                .direction
-                .as_deref()
-                .map(|d| parse_direction("--direction", d))
-                .transpose()?,
-        }),
+        Some(text) => Some(
+            IkTarget {
+                position: parse_vector("--target", text)?,
+                direction: args
+                    .direction
+                    .as_deref()
+                    .map(|d| parse_direction("--direction", d))
+                    .transpose()?,
+            }
+            .checked()
+            .map_err(|err| Failure::input(format!("--target: {err}")))?,
+        ),
         None => None,
     };
     let path_targets = match &args.targets {

@@ -9,11 +9,10 @@ use clap::Args;
 use ctr_mechanics::{Options, StabilityAnalysis, analyse_stability};
 use microkin_report::ctr::StabilityReport;
 
-use crate::cli::OutputArgs;
-use crate::ctr::input::RobotInput;
-use crate::failure::Failure;
-use crate::outputs::Outputs;
-use crate::printer;
+use crate::printer::{self, OutputArgs};
+use microkin_app::Failure;
+use microkin_app::ctr::RobotInput;
+use microkin_app::outputs::Outputs;
 
 /// Arguments of `ctr stability`.
 #[derive(Debug, Args)]
@@ -27,7 +26,8 @@ pub(crate) struct StabilityArgs {
     /// Write the S-curve points to this CSV file (columns tip_angle, base_rotation, stability).
     #[arg(long)]
     pub(crate) sweep_csv: Option<PathBuf>,
-    /// Approximate number of points along the S-curve.
+    /// Approximate number of points along the S-curve (it holds at most 4 times as many:
+    /// the base-rotation axis of a curve that winds through many turns is shrunk).
     #[arg(long, default_value_t = 360, value_parser = clap::value_parser!(u32).range(8..=100_000))]
     pub(crate) points: u32,
     #[command(flatten)]

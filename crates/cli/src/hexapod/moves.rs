@@ -14,12 +14,12 @@ use microkin_report::hexapod::{
     MoveReport, TRAJECTORY_CSV_HEADER, trajectory_csv_row, trajectory_svg, violation_text,
 };
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::hexapod::input::{FrameArgs, leg_diameter, load_geometry, model_failure};
-use crate::load;
-use crate::outputs::Outputs;
-use crate::printer::{self, num};
+use crate::hexapod::frame::FrameArgs;
+use crate::printer::{self, OutputArgs, num};
+use microkin_app::Failure;
+use microkin_app::hexapod::{leg_diameter, load_geometry, model_failure};
+use microkin_app::load;
+use microkin_app::outputs::Outputs;
 
 /// Arguments of `hexapod move`.
 #[derive(Debug, Args)]
