@@ -5,7 +5,9 @@
 //! Gaussian σ (Huber 1981; Hampel et al. 1986). A few Huber passes
 //! (`w = min(1, c_H/|u|)`, `c_H = 1.345`) bring the fit near the bulk of the data, then
 //! Tukey's biweight (`w = (1 − (u/c)²)²` for `|u| < c`, else 0, `c = 4.685` by default)
-//! redescends: readings with `|r| ≥ c·s` get weight zero and are flagged. The flagged set
+//! redescends: readings with `|r| ≥ c·s` get weight zero and are flagged. On a large set
+//! the passes weigh an even sample of at most [`IRLS_READINGS`] readings (every k-th), so
+//! that their cost does not grow with the set; flagging and refitting use every reading. The flagged set
 //! is capped (a fraction of the poses, at least [`MIN_KEPT`] kept, the remaining set still
 //! identifiable; the smallest residuals are un-flagged first) and the leg is refitted
 //! without them, from every start of its model again (a fit dragged far off by a gross
@@ -22,6 +24,7 @@
 //! largest power of ten of which every reading is a multiple, see [`reading_resolution`]).
 
 use crate::fit::{Fitted, Kind, LegProblem};
+use crate::measurement::Observation;
 use microkin_lstsq::LmSettings;
 
 /// Fewest readings a leg keeps after rejection: twice the number of unknowns.
@@ -90,6 +93,9 @@ impl Weight {
     }
 }
 
+/// Most readings the IRLS passes weigh (a larger set is sampled evenly).
+const IRLS_READINGS: usize = 5000;
+
 /// Rounds of "flag, refit from every start" after IRLS.
 const ROUNDS: usize = 4;
 
@@ -115,6 +121,64 @@ pub fn reading_resolution(readings: &[f64]) -> f64 {
         .unwrap_or(0.0)
 }
 
+/// The smallest robust scale of a leg's residuals: never less than 1e-9 of the leg
+/// length, nor than [`RESOLUTION_STEPS`] steps of the readings' resolution over `cut`.
+fn scale_floor(problem: &LegProblem<'_>, params: &[f64], cut: f64) -> f64 {
+    let obs = problem.observations;
+    let readings: Vec<f64> = obs.iter().map(|o| o.reading).collect();
+    let offset = params.first().copied().unwrap_or(0.0);
+    (1e-9
+        * obs
+            .iter()
+            .map(|o| (o.reading + offset).abs())
+            .fold(1.0_f64, f64::max))
+    .max(RESOLUTION_STEPS * reading_resolution(&readings) / cut.max(1e-300))
+}
+
+/// Residuals of an ordinary fit beyond this many robust scales are gross errors: a
+/// Gaussian sample of 10⁶ readings stays within 5 σ, and a model term left out (the strut
+/// twist in the classical model) moves the whole residual curve, not one reading.
+pub(crate) const GROSS_ERROR_SCALES: f64 = 10.0;
+
+/// ... and beyond this fraction of the leg length: a reading wrong by that much moves the
+/// fitted joints by a sizeable part of the hexapod (a sub-micrometre slip in a set fitted
+/// to nanometres is left to `robust`, the ordinary fit stays plausible).
+pub(crate) const GROSS_ERROR_LENGTH: f64 = 1e-2;
+
+/// The gross error an ordinary fit `params` of the leg leaves, if any: the 0-based
+/// observation of the largest residual, the residual and the robust scale, when that
+/// residual is beyond [`GROSS_ERROR_SCALES`] robust scales (1.4826·MAD, floored as in
+/// [`robust_fit`] with the cut `cut`) and [`GROSS_ERROR_LENGTH`] of the median leg length.
+pub(crate) fn gross_error(
+    problem: &LegProblem<'_>,
+    params: &[f64],
+    cut: f64,
+) -> Option<(usize, f64, f64)> {
+    let residuals = problem.residuals(params);
+    let all = vec![true; residuals.len()];
+    let mut scratch = Vec::with_capacity(residuals.len());
+    let scale = mad_scale(&residuals, &all, &mut scratch).max(scale_floor(problem, params, cut));
+    let length = median_length(problem, params);
+    let (worst, r) = residuals
+        .iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+    (r.abs() > GROSS_ERROR_SCALES * scale && r.abs() > GROSS_ERROR_LENGTH * length)
+        .then_some((worst, r, scale))
+}
+
+/// The median leg length |q + L| over the observations, with the offset of `params`.
+pub(crate) fn median_length(problem: &LegProblem<'_>, params: &[f64]) -> f64 {
+    let offset = params.first().copied().unwrap_or(0.0);
+    let mut lengths: Vec<f64> = problem
+        .observations
+        .iter()
+        .map(|o| (o.reading + offset).abs())
+        .collect();
+    median(&mut lengths)
+}
+
 /// Robust fit of one leg in `kind`, starting from the ordinary fit `start`: the final fit
 /// without the flagged readings and the kept mask.
 pub(crate) fn robust_fit(
@@ -124,29 +188,42 @@ pub(crate) fn robust_fit(
     cut: f64,
     max_fraction: f64,
 ) -> (Fitted, Vec<bool>) {
-    let obs = problem.observations;
-    let n = obs.len();
+    let n = problem.observations.len();
     let all = vec![true; n];
     let mut p = start.params.clone();
-    let mut sqrt_w = vec![1.0; n];
+    // IRLS on at most IRLS_READINGS readings (every k-th): the weights' passes cost
+    // O(passes · n) otherwise; the flagging rounds below use every reading.
+    let stride = n.div_ceil(IRLS_READINGS).max(1);
+    let sample: Vec<Observation> = problem
+        .observations
+        .iter()
+        .step_by(stride)
+        .copied()
+        .collect();
+    let irls = LegProblem {
+        observations: &sample,
+        nominal: problem.nominal,
+        axes: problem.axes,
+        lead: problem.lead,
+        identify_axes: problem.identify_axes,
+        settings: problem.settings,
+        residual: problem.residual,
+    };
+    let m = sample.len();
+    let sampled = vec![true; m];
+    let mut sqrt_w = vec![1.0; m];
     let mut scratch = Vec::with_capacity(n);
     // Scale floor: readings are never standardised by less than 1e-9 of the leg length,
     // nor flagged within RESOLUTION_STEPS steps of their resolution.
-    let readings: Vec<f64> = obs.iter().map(|o| o.reading).collect();
-    let floor = (1e-9
-        * obs
-            .iter()
-            .map(|o| (o.reading + p[0]).abs())
-            .fold(1.0_f64, f64::max))
-    .max(RESOLUTION_STEPS * reading_resolution(&readings) / cut.max(1e-300));
+    let floor = scale_floor(problem, &p, cut);
     let pass = LmSettings {
         max_iterations: problem.settings.max_iterations.min(5),
         ..problem.settings
     };
     for (weight, passes) in [(Weight::Huber, 10), (Weight::Tukey(cut), 30)] {
         for _ in 0..passes {
-            let residuals = problem.residuals(&p);
-            let scale = mad_scale(&residuals, &all, &mut scratch).max(floor);
+            let residuals = irls.residuals(&p);
+            let scale = mad_scale(&residuals, &sampled, &mut scratch).max(floor);
             let mut change = 0.0_f64;
             for (w, r) in sqrt_w.iter_mut().zip(&residuals) {
                 let new = weight.of(r / scale).sqrt();
@@ -154,7 +231,7 @@ pub(crate) fn robust_fit(
                 *w = new;
             }
             // One pass needs only a few iterations: the weights change anyway.
-            let (q, cost, _) = problem.refine(&p, &sqrt_w, &pass);
+            let (q, cost, _) = irls.refine(&p, &sqrt_w, &pass);
             if cost.is_finite() && q.iter().all(|v| v.is_finite()) {
                 p = q;
             }

@@ -248,7 +248,10 @@ impl Hexapod {
             return Err(bad_input("pose: expected one pose of 6 numbers"));
         }
         let pose = checked_pose(&rows[0], "pose")?.to_isometry();
-        let r = self.geometry.jacobian_report(&pose);
+        let r = self
+            .geometry
+            .jacobian_report(&pose)
+            .map_err(|err| model_error(&err))?;
         dict(py, &InverseJacobian::new(&r), &[])
     }
 

@@ -12,7 +12,7 @@ use microkin_report::hexapod::InverseJacobian;
 
 use crate::hexapod::frame::FrameArgs;
 use crate::printer::{self, OutputArgs};
-use microkin_app::hexapod::load_geometry;
+use microkin_app::hexapod::{load_geometry, model_failure};
 use microkin_app::{Failure, Files};
 
 /// Arguments of `hexapod jacobian`.
@@ -33,6 +33,8 @@ pub(crate) struct JacobianArgs {
 pub(crate) fn run(args: &JacobianArgs, files: &Files) -> Result<(), Failure> {
     let geometry = load_geometry(files, &args.geometry)?;
     let pose = args.frame.platform_pose(&geometry, "--pose", &args.pose)?;
-    let r = geometry.frame_jacobian_report(args.frame.get(), &pose);
+    let r = geometry
+        .frame_jacobian_report(args.frame.get(), &pose)
+        .map_err(|err| model_failure(&err))?;
     printer::print_stdout(&InverseJacobian::new(&r), args.output.json)
 }

@@ -20,7 +20,7 @@ use clap::Subcommand;
 use microkin_app::{Failure, Files};
 
 pub(crate) use frame::{FrameArg, FrameArgs};
-pub(crate) use moves::plan as plan_move;
+pub(crate) use moves::{Wanted as MoveWanted, plan as plan_move};
 
 /// The `hexapod` subcommands.
 #[derive(Debug, Subcommand)]
