@@ -16,6 +16,8 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
+use nalgebra::Isometry3;
+
 use crate::{
     Actuation, MERGE_TOLERANCE, MechanicsError, Options, Robot, TorsionModel, Tube, TubeVector,
 };
@@ -133,6 +135,12 @@ pub struct SCurvePoint {
     pub base: f64,
     /// S = det(∂α/∂ψ_L) there (= d base / d tip for two tubes).
     pub stability: f64,
+    /// The outer tube's base rotation α_0 of this equilibrium (rad; the curve is traced
+    /// with the outer tube's tip angle at 0).
+    pub outer_rotation: f64,
+    /// The tip frame of this equilibrium in the base frame (base rotations α_0 and
+    /// α_0 + `base`).
+    pub tip_frame: Isometry3<f64>,
 }
 
 /// The S-curve of a two-tube robot over a full turn of the relative tip angle
@@ -153,6 +161,8 @@ pub fn s_curve(model: &TorsionModel, points: usize) -> Result<Vec<SCurvePoint>, 
             tip: theta,
             base: e.rotations[1] - e.rotations[0],
             stability: e.jacobian.determinant(),
+            outer_rotation: e.rotations[0],
+            tip_frame: e.tip,
         })
     };
     let mut curve = vec![eval(0.0)?];

@@ -75,7 +75,10 @@ impl Geometry {
             .is_some_and(|(distance, _, _)| distance >= diameter)
     }
 
-    fn feasible(&self, pose: &Isometry3<f64>, options: &WorkspaceOptions) -> bool {
+    /// Whether `pose` is in the workspace of `options`: within every limit (the leg
+    /// clearance at the options' or the geometry's leg diameter) and, under a load, within
+    /// the force limit.
+    pub fn feasible(&self, pose: &Isometry3<f64>, options: &WorkspaceOptions) -> bool {
         self.is_valid_with(pose, options.leg_diameter.or(self.leg_diameter))
             && options
                 .load

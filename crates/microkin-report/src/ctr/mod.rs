@@ -36,4 +36,4 @@ pub use ik::{IkReport, PathReport, SolutionReport};
 pub use jacobian::JacobianReport;
 pub use shape::{BatchReport, ShapeReport};
 pub use stability::StabilityReport;
-pub use workspace::{WorkspaceReport, duration};
+pub use workspace::{DEPTH_COLOURS, WorkspaceReport, duration};

@@ -145,8 +145,9 @@ pub fn duration(seconds: f64) -> String {
     }
 }
 
-/// A sequential colour scale (viridis, 8 steps) for the depth bins.
-const DEPTH_COLOURS: [&str; 8] = [
+/// A sequential colour scale (viridis, 8 steps) for the depth bins (and the 3-D scenes'
+/// stability colours).
+pub const DEPTH_COLOURS: [&str; 8] = [
     "#440154", "#46327E", "#365C8D", "#277F8E", "#1FA187", "#4AC16D", "#A0DA39", "#FDE725",
 ];
 

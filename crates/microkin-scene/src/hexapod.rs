@@ -1,0 +1,329 @@
+//! Scenes of Gough–Stewart hexapods, in the geometry's length unit (millimetres for the
+//! bundled files; the scene's root scales to metres): the base plate through the base
+//! joints A_i, the `platform` node at the platform frame (pose (R, t)) carrying the
+//! platform plate through its joints B_i, and `leg 1`…`leg 6` as cylinders of the leg
+//! diameter from A_i to R·B_i + t (a unit cylinder placed by each leg node's transform:
+//! translation A_i, the rotation taking z to the leg, scale (d/2, d/2, ρ_i)). A leg whose
+//! limit is violated (stroke, joint angle, clearance) is red; a violated axis (travel)
+//! reddens the platform plate.
+//!
+//! `hexapod move` animates the path s ∈ [0, 1] (`move`, 6 s, 61 keyframes: the platform's
+//! translation and rotation, each leg's rotation and length) up to the first violation,
+//! where the violating legs (and the platform plate for an axis) appear in red.
+//! `hexapod workspace` draws the cells of a grid over the workspace's extent whose centres
+//! are in the workspace (at the held orientation) as points, the two boundary sections as
+//! lines, and the hexapod at the workspace's centre.
+
+use hexapod_model::{
+    Geometry, PathCheck, StraightMove, Subject, Violation, Workspace, WorkspaceOptions,
+};
+use microkin_report::figure::colour;
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+
+use crate::ctr::{RED, base_axes};
+use crate::ctr_motion::show_between;
+use crate::shapes::{polygon, unit_cylinder};
+use crate::{Interpolation, LengthUnit, MaterialId, MeshId, NodeId, Scene, SceneError, Track, Trs};
+
+/// Sides of a leg cylinder.
+const LEG_SIDES: usize = 16;
+
+/// Duration of the move animation (s) and its keyframe intervals.
+const MOVE_SECONDS: f64 = 6.0;
+const MOVE_STEPS: usize = 60;
+
+/// The leg diameter drawn when none is given, as a fraction of the machine's size.
+const DEFAULT_LEG_FRACTION: f64 = 0.04;
+
+/// The joints as a plate polygon, ordered by angle about their centroid.
+fn plate(joints: &[Vector3<f64>; 6]) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
+    let centre = joints.iter().sum::<Vector3<f64>>() / 6.0;
+    let mut corners: Vec<Point3<f64>> = joints.iter().map(|j| Point3::from(*j)).collect();
+    let angle = |p: &Point3<f64>| (p.y - centre.y).atan2(p.x - centre.x);
+    corners.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
+    polygon(&corners)
+}
+
+/// The leg transform: a unit cylinder from `base` along `leg` (module docs).
+fn leg_trs(base: &Vector3<f64>, leg: &Vector3<f64>, radius: f64) -> Trs {
+    let length = leg.norm();
+    let rotation = UnitQuaternion::rotation_between(&Vector3::z(), leg).unwrap_or_else(|| {
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+    });
+    Trs {
+        translation: *base,
+        rotation,
+        scale: Vector3::new(radius, radius, length),
+    }
+}
+
+/// Which legs (0-based) and whether an axis are violated.
+fn violated(violations: &[Violation]) -> ([bool; 6], bool) {
+    let mut legs = [false; 6];
+    let mut axis = false;
+    for v in violations {
+        match v.subject {
+            Subject::Leg(i) => legs[(i.max(1) - 1).min(5)] = true,
+            Subject::Legs(i, j) => {
+                legs[(i.max(1) - 1).min(5)] = true;
+                legs[(j.max(1) - 1).min(5)] = true;
+            }
+            Subject::Axis(_) => axis = true,
+        }
+    }
+    (legs, axis)
+}
+
+/// The meshes and materials a hexapod scene shares.
+struct Parts {
+    leg: MeshId,
+    red_leg: MeshId,
+    platform: MeshId,
+    red_platform: MeshId,
+    radius: f64,
+}
+
+fn parts(
+    scene: &mut Scene,
+    geometry: &Geometry,
+    leg_diameter: Option<f64>,
+) -> Result<Parts, SceneError> {
+    let size = geometry.size();
+    let d = leg_diameter
+        .or(geometry.leg_diameter())
+        .unwrap_or(DEFAULT_LEG_FRACTION * size);
+    let (v, t) = unit_cylinder(LEG_SIDES);
+    let leg_material = scene.material("legs", colour(4));
+    let red: MaterialId = scene.material("violation", RED);
+    let leg = scene.triangles("leg", &v, &t, leg_material)?;
+    let red_leg = scene.triangles("leg out of limits", &v, &t, red)?;
+    let (v, t) = plate(geometry.platform_joints());
+    let platform_material = scene.material("platform plate", colour(0));
+    let platform = scene.triangles("platform plate", &v, &t, platform_material)?;
+    let red_platform = scene.triangles("platform plate out of limits", &v, &t, red)?;
+    let base = base_axes(scene, 0.3 * size)?;
+    let (v, t) = plate(geometry.base_joints());
+    let base_material = scene.material("base plate", "#999999");
+    let base_plate = scene.triangles("base plate", &v, &t, base_material)?;
+    scene.node(
+        Some("base plate"),
+        Some(base),
+        &Trs::identity(),
+        Some(base_plate),
+    )?;
+    Ok(Parts {
+        leg,
+        red_leg,
+        platform,
+        red_platform,
+        radius: 0.5 * d,
+    })
+}
+
+/// The platform frame and the legs at `pose`, red where `violations` say; returns the
+/// leg nodes.
+fn pose_parts(
+    scene: &mut Scene,
+    geometry: &Geometry,
+    parts: &Parts,
+    pose: &Isometry3<f64>,
+    violations: &[Violation],
+) -> Result<[NodeId; 6], SceneError> {
+    let (legs, axis) = violated(violations);
+    let plate = if axis {
+        parts.red_platform
+    } else {
+        parts.platform
+    };
+    scene.frame("platform", None, pose, Some(plate))?;
+    leg_nodes(scene, geometry, parts, pose, legs, true)
+}
+
+fn leg_nodes(
+    scene: &mut Scene,
+    geometry: &Geometry,
+    parts: &Parts,
+    pose: &Isometry3<f64>,
+    red: [bool; 6],
+    named: bool,
+) -> Result<[NodeId; 6], SceneError> {
+    let vectors = geometry.leg_vectors(pose);
+    let mut nodes = Vec::with_capacity(6);
+    for (i, v) in vectors.iter().enumerate() {
+        let trs = leg_trs(&geometry.base_joints()[i], v, parts.radius);
+        let mesh = if red[i] { parts.red_leg } else { parts.leg };
+        let name = format!("leg {}", i + 1);
+        nodes.push(scene.node(named.then_some(name.as_str()), None, &trs, Some(mesh))?);
+    }
+    nodes
+        .try_into()
+        .map_err(|_| SceneError::Empty("legs".to_owned()))
+}
+
+/// The scene of `hexapod ik|fk|check` at the platform `pose`, with the `violations` of
+/// its limits (module docs).
+pub fn pose_scene(
+    geometry: &Geometry,
+    pose: &Isometry3<f64>,
+    violations: &[Violation],
+    leg_diameter: Option<f64>,
+    unit: LengthUnit,
+) -> Result<Scene, SceneError> {
+    let mut scene = Scene::new(unit);
+    let parts = parts(&mut scene, geometry, leg_diameter)?;
+    pose_parts(&mut scene, geometry, &parts, pose, violations)?;
+    Ok(scene)
+}
+
+/// The scene of `hexapod move` along `path` as `check` validated it (module docs).
+pub fn move_scene(
+    geometry: &Geometry,
+    path: &StraightMove,
+    check: &PathCheck,
+    leg_diameter: Option<f64>,
+    unit: LengthUnit,
+) -> Result<Scene, SceneError> {
+    let mut scene = Scene::new(unit);
+    let parts = parts(&mut scene, geometry, leg_diameter)?;
+    let end = check.first_violation.as_ref().map_or(1.0, |v| v.fraction);
+    let times: Vec<f64> = (0..=MOVE_STEPS)
+        .map(|k| MOVE_SECONDS * k as f64 / MOVE_STEPS as f64)
+        .collect();
+    let poses: Vec<Isometry3<f64>> = (0..=MOVE_STEPS)
+        .map(|k| path.platform_at(end * k as f64 / MOVE_STEPS as f64))
+        .collect();
+    let platform = scene.node(
+        Some("platform"),
+        None,
+        &Trs::rigid(&poses[0]),
+        Some(parts.platform),
+    )?;
+    let translations = poses.iter().map(|p| p.translation.vector).collect();
+    let rotations = poses.iter().map(|p| p.rotation).collect();
+    scene.animate(
+        "move",
+        platform,
+        &times,
+        &Track::Translation(translations),
+        Interpolation::Linear,
+    )?;
+    scene.animate(
+        "move",
+        platform,
+        &times,
+        &Track::Rotation(rotations),
+        Interpolation::Linear,
+    )?;
+    let legs = leg_nodes(&mut scene, geometry, &parts, &poses[0], [false; 6], true)?;
+    let per_pose: Vec<[Trs; 6]> = poses
+        .iter()
+        .map(|p| {
+            let vectors = geometry.leg_vectors(p);
+            std::array::from_fn(|i| leg_trs(&geometry.base_joints()[i], &vectors[i], parts.radius))
+        })
+        .collect();
+    for (i, node) in legs.iter().enumerate() {
+        let rotations = per_pose.iter().map(|t| t[i].rotation).collect();
+        let scales = per_pose.iter().map(|t| t[i].scale).collect();
+        scene.animate(
+            "move",
+            *node,
+            &times,
+            &Track::Rotation(rotations),
+            Interpolation::Linear,
+        )?;
+        scene.animate(
+            "move",
+            *node,
+            &times,
+            &Track::Scale(scales),
+            Interpolation::Linear,
+        )?;
+    }
+    if let Some(first) = &check.first_violation {
+        let (red, axis) = violated(&first.violations);
+        let from = times[MOVE_STEPS];
+        let hidden = Trs {
+            scale: Vector3::zeros(),
+            ..Trs::identity()
+        };
+        let group = scene.node(Some("first violation"), None, &hidden, None)?;
+        show_between(&mut scene, "move", group, from, None)?;
+        let vectors = geometry.leg_vectors(&first.pose);
+        for (i, v) in vectors.iter().enumerate().filter(|(i, _)| red[*i]) {
+            let trs = leg_trs(&geometry.base_joints()[i], v, parts.radius * 1.05);
+            scene.node(None, Some(group), &trs, Some(parts.red_leg))?;
+        }
+        if axis {
+            scene.node(
+                None,
+                Some(group),
+                &Trs::rigid(&first.pose),
+                Some(parts.red_platform),
+            )?;
+        }
+    }
+    Ok(scene)
+}
+
+/// Grid cells per axis for a workspace of `rays` rays: about 16 cell centres per ray
+/// (checking one costs what one step of a ray's march does), 8 to 32.
+fn cells_per_axis(rays: usize) -> usize {
+    ((16.0 * rays as f64).cbrt().round() as usize).clamp(8, 32)
+}
+
+/// The scene of `hexapod workspace` (module docs).
+pub fn workspace_scene(
+    geometry: &Geometry,
+    options: &WorkspaceOptions,
+    workspace: &Workspace,
+    unit: LengthUnit,
+) -> Result<Scene, SceneError> {
+    let mut scene = Scene::new(unit);
+    let parts = parts(&mut scene, geometry, options.leg_diameter)?;
+    let at = |p: Vector3<f64>| Isometry3::from_parts(Translation3::from(p), options.orientation);
+    pose_parts(&mut scene, geometry, &parts, &at(workspace.centre), &[])?;
+    let n = cells_per_axis(workspace.rays);
+    let [ex, ey, ez] = workspace.extent;
+    let cell =
+        |range: [f64; 2], k: usize| range[0] + (range[1] - range[0]) * (k as f64 + 0.5) / n as f64;
+    let mut cells = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let p = Vector3::new(cell(ex, i), cell(ey, j), cell(ez, k));
+                if geometry.feasible(&at(p), options) {
+                    cells.push(Point3::from(p));
+                }
+            }
+        }
+    }
+    let material = scene.material("reachable cells", colour(0));
+    let mesh = scene.points("reachable cells", &cells, None, material)?;
+    scene.node(Some("reachable cells"), None, &Trs::identity(), Some(mesh))?;
+    let c = workspace.centre;
+    let sections = [
+        ("x-y section", &workspace.xy_slice.boundary, 2),
+        ("x-z section", &workspace.xz_slice.boundary, 1),
+    ];
+    for (name, boundary, fixed) in sections {
+        let mut points: Vec<Point3<f64>> = boundary
+            .iter()
+            .map(|[u, v]| {
+                let mut p = c;
+                p.x = *u;
+                p[3 - fixed] = *v;
+                Point3::from(p)
+            })
+            .collect();
+        if let Some(first) = points.first().copied() {
+            points.push(first);
+        }
+        if points.len() > 1 {
+            let material = scene.material("workspace sections", colour(7));
+            let mesh = scene.polyline(name, &points, material)?;
+            scene.node(Some(name), None, &Trs::identity(), Some(mesh))?;
+        }
+    }
+    Ok(scene)
+}
