@@ -10,6 +10,7 @@ mod fit;
 mod fixtures;
 mod hexapod;
 mod printer;
+mod scene;
 mod progress;
 
 use std::process::ExitCode;

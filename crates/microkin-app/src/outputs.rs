@@ -30,13 +30,21 @@ static STAGED: Mutex<Vec<(PathBuf, PathBuf, PathBuf)>> = Mutex::new(Vec::new());
 /// The files a command will write when it succeeds.
 #[derive(Debug, Default)]
 pub struct Outputs {
-    files: Vec<(PathBuf, Vec<u8>)>,
+    /// (path, contents, whether to scan the contents for non-finite numbers)
+    files: Vec<(PathBuf, Vec<u8>, bool)>,
 }
 
 impl Outputs {
     /// Queues `contents` for `path`.
     pub fn add(&mut self, path: &Path, contents: Vec<u8>) {
-        self.files.push((path.to_owned(), contents));
+        self.files.push((path.to_owned(), contents, true));
+    }
+
+    /// Queues `contents` for `path` without the scan for `NaN` and `inf`: for encoded
+    /// outputs (3-D scenes, whose base64 may spell them by chance) whose writer refused
+    /// non-finite numbers itself.
+    pub fn add_encoded(&mut self, path: &Path, contents: Vec<u8>) {
+        self.files.push((path.to_owned(), contents, false));
     }
 
     /// Checks every queued file's target and writes it to a temporary file beside it, all or
@@ -44,8 +52,8 @@ impl Outputs {
     pub fn commit(self) -> Result<(), Failure> {
         let mut staged = STAGED.lock().unwrap_or_else(PoisonError::into_inner);
         let mut targets: Vec<(PathBuf, &Path)> = Vec::with_capacity(self.files.len());
-        for (given, contents) in &self.files {
-            if let Some(token) = non_finite_token(contents) {
+        for (given, contents, scan) in &self.files {
+            if let Some(token) = non_finite_token(contents).filter(|_| *scan) {
                 return Err(Failure::numerical(format!(
                     "{}: the output would contain a non-finite number (`{token}`): the result \
                      overflowed or is undefined for this input; nothing was written (check the \
@@ -66,7 +74,7 @@ impl Outputs {
             targets.push((target, given));
         }
         let mut temps = Vec::with_capacity(targets.len());
-        for ((target, given), (_, contents)) in targets.iter().zip(&self.files) {
+        for ((target, given), (_, contents, _)) in targets.iter().zip(&self.files) {
             match write_temp(target, contents) {
                 Ok(temp) => temps.push(temp),
                 Err(err) => {

@@ -38,6 +38,6 @@ pub use builder::{
 pub use ctr::{RADIAL_SEGMENTS, RED, arcs_scene, shape_scene};
 pub use ctr_cloud::workspace_scene as ctr_workspace_scene;
 pub use ctr_motion::{fold_and_landing, stability_scene, targets_scene};
-pub use encode::SceneFormat;
+pub use encode::{Document, SceneFormat};
 pub use error::SceneError;
 pub use hexapod::{move_scene, pose_scene, workspace_scene as hexapod_workspace_scene};

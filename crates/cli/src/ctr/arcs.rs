@@ -14,6 +14,7 @@ use microkin_app::load;
 use microkin_app::outputs::Outputs;
 
 use crate::printer::{self, OutputArgs};
+use crate::scene::SceneArgs;
 
 /// Arguments of `ctr arcs`.
 #[derive(Debug, Args)]
@@ -38,13 +39,16 @@ pub(crate) struct ArcsArgs {
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub(crate) inner_radius: f64,
     #[command(flatten)]
+    pub(crate) scene: SceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
 /// Runs `ctr arcs`.
 pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
     let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
-    if args.mesh.is_some() {
+    args.scene.check()?;
+    if args.mesh.is_some() || args.scene.wanted() {
         check_radii(args.radius, args.inner_radius)?;
     }
     let chain = arcs_from_ron(
@@ -78,6 +82,10 @@ pub(crate) fn run(args: &ArcsArgs) -> Result<(), Failure> {
         outputs.add(path, encode(&mesh, format)?);
         report = report.with_mesh(&path.display().to_string(), &mesh);
     }
+    let title = format!("ctr arcs: {}", args.file.display());
+    args.scene.stage(&mut outputs, &title, || {
+        microkin_scene::arcs_scene(&samples, &chain.tip(), args.radius)
+    })?;
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)
 }

@@ -22,6 +22,7 @@ use microkin_app::outputs::Outputs;
 use microkin_report::ctr::DesignSummary;
 
 use crate::printer::{self, OutputArgs};
+use crate::scene::{self, SceneArgs};
 use crate::progress::progress_bar;
 
 /// Arguments of `ctr design`.
@@ -48,12 +49,15 @@ pub(crate) struct DesignArgs {
     #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub(crate) generations: u32,
     #[command(flatten)]
+    pub(crate) scene: SceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
 /// Runs `ctr design`.
 pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
+    args.scene.check()?;
     let text = load::read_text(&args.file, TASK_FILE)?;
     let base = args.file.parent().unwrap_or(Path::new(".")).to_owned();
     let task = task_from_ron(&name, &text, |path| read_obstacles(&base.join(path)))?;
@@ -79,6 +83,14 @@ pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
         let title = format!("ctr design: {name}");
         outputs.add(path, summary.svg(&title).into_bytes());
     }
+    args.scene.stage(&mut outputs, &format!("ctr design: {name}"), || {
+        let steps: Vec<_> = report
+            .targets
+            .iter()
+            .map(|t| (t.target.position.into(), &t.actuation))
+            .collect();
+        scene::targets(&report.robot, &task.model, &steps)
+    })?;
     outputs.commit()?;
     printer::print_stdout(&summary, args.output.json)
 }

@@ -18,6 +18,8 @@ use microkin_report::ctr::{IkReport, PathReport};
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs, num};
+use crate::scene::{self, SceneArgs};
+use microkin_app::outputs::Outputs;
 use microkin_app::Failure;
 use microkin_app::ctr::{RobotInput, parse_direction, parse_vector, read_obstacles, read_targets};
 use microkin_app::load::CsvTable;
@@ -58,6 +60,8 @@ pub(crate) struct IkArgs {
     /// The load of `--model loaded`.
     #[command(flatten)]
     pub(crate) load: LoadArgs,
+    #[command(flatten)]
+    pub(crate) scene: SceneArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -124,9 +128,25 @@ fn options(args: &IkArgs) -> Result<IkOptions, Failure> {
     })
 }
 
+/// Stages `--gltf`/`--html`: the robot at each solution (written only if every target is
+/// reached, as the command then succeeds).
+fn stage_scene(
+    args: &IkArgs,
+    input: &RobotInput,
+    model: &ModelKind,
+    steps: &[(nalgebra::Point3<f64>, &ctr_mechanics::Actuation)],
+) -> Result<(), Failure> {
+    let mut outputs = Outputs::default();
+    let title = format!("ctr ik: {}", input.name);
+    args.scene
+        .stage(&mut outputs, &title, || scene::targets(&input.robot, model, steps))?;
+    outputs.commit()
+}
+
 /// Runs `ctr ik`.
 pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     let options = options(args)?;
+    args.scene.check()?;
     // Validate the targets before the (possibly long) solve.
     let single = match &args.target {
         Some(text) => Some(IkTarget {
@@ -155,6 +175,12 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
     let model = input.checked(args.load.model(args.model)?)?;
     if let Some(targets) = path_targets {
         let report = follow(&input, &model, options, &targets, limit)?;
+        let steps: Vec<_> = report
+            .results
+            .iter()
+            .map(|r| (r.target.position.into(), &r.solution.actuation))
+            .collect();
+        stage_scene(args, &input, &model, &steps)?;
         printer::print_stdout(&report, args.output.json)?;
         let missed: Vec<String> = report.missed_rows().iter().map(usize::to_string).collect();
         if missed.is_empty() {
@@ -174,6 +200,9 @@ pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
         ));
     };
     let report = solve_one(&input, &model, options, &target, limit)?;
+    let solved = &report.solution;
+    let steps = [(solved.target.position.into(), &solved.solution.actuation)];
+    stage_scene(args, &input, &model, &steps)?;
     printer::print_stdout(&report, args.output.json)?;
     let s = &report.solution.solution;
     if s.reached {

@@ -11,6 +11,7 @@ use microkin_report::ctr::{BatchReport, ShapeReport};
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
+use crate::scene::SceneArgs;
 use crate::progress::progress_bar;
 use microkin_app::Failure;
 use microkin_app::ctr::{RobotInput, read_obstacles};
@@ -41,13 +42,15 @@ pub(crate) struct ShapeArgs {
     pub(crate) mesh: Option<PathBuf>,
     /// Evaluate every row of this CSV (columns rotation_0…, translation_0…) instead of the
     /// file's actuation, in parallel, warm-starting along the rows.
-    #[arg(long, conflicts_with_all = ["svg", "mesh", "obstacles"])]
+    #[arg(long, conflicts_with_all = ["svg", "mesh", "obstacles", "gltf", "html"])]
     pub(crate) actuations: Option<PathBuf>,
     /// Triangle mesh (OBJ, metres) to report the robot's clearance to.
     #[arg(long)]
     pub(crate) obstacles: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) load: LoadArgs,
+    #[command(flatten)]
+    pub(crate) scene: SceneArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -124,6 +127,7 @@ pub(crate) fn solve(
 pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
     let input = RobotInput::read(&args.file)?;
     let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
+    args.scene.check()?;
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
     let model = input.checked(args.load.model(args.model)?)?;
     if let Some(path) = &args.actuations {
@@ -143,6 +147,11 @@ pub(crate) fn run(args: &ShapeArgs) -> Result<(), Failure> {
         let mesh = shape.tube_mesh(&input.robot, RADIAL_SEGMENTS);
         outputs.add(path, encode(&mesh, format)?);
     }
+    let title = format!("ctr shape: {}", input.name);
+    args.scene.stage(&mut outputs, &title, || {
+        let with = obstacles.as_ref().map(|o| (o, report.clearance.as_ref()));
+        microkin_scene::shape_scene(&input.robot, &shape, with)
+    })?;
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)
 }

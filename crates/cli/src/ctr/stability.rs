@@ -10,6 +10,7 @@ use ctr_mechanics::{Options, StabilityAnalysis, analyse_stability};
 use microkin_report::ctr::StabilityReport;
 
 use crate::printer::{self, OutputArgs};
+use crate::scene::SceneArgs;
 use microkin_app::Failure;
 use microkin_app::ctr::RobotInput;
 use microkin_app::outputs::Outputs;
@@ -30,13 +31,16 @@ pub(crate) struct StabilityArgs {
     #[arg(long, default_value_t = 360, value_parser = clap::value_parser!(u32).range(8..=100_000))]
     pub(crate) points: u32,
     #[command(flatten)]
+    pub(crate) scene: SceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
 /// Runs `ctr stability`.
 pub(crate) fn run(args: &StabilityArgs) -> Result<(), Failure> {
+    args.scene.check()?;
     let input = RobotInput::read(&args.file)?;
-    let wants_sweep = args.sweep.is_some() || args.sweep_csv.is_some();
+    let wants_sweep = args.sweep.is_some() || args.sweep_csv.is_some() || args.scene.wanted();
     let analysis = analyse(&input, wants_sweep.then_some(args.points as usize))?;
     let report = StabilityReport(&analysis);
     let mut outputs = Outputs::default();
@@ -46,6 +50,12 @@ pub(crate) fn run(args: &StabilityArgs) -> Result<(), Failure> {
     }
     if let (Some(path), Some(csv)) = (&args.sweep_csv, report.sweep_csv()) {
         outputs.add(path, csv.into_bytes());
+    }
+    if let Some(curve) = &analysis.curve {
+        args.scene.stage(&mut outputs, &title, || {
+            let options = Options::default();
+            microkin_scene::stability_scene(&input.robot, &input.actuation, curve, &options)
+        })?;
     }
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)

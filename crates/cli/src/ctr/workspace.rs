@@ -18,6 +18,7 @@ use microkin_report::ctr::{WorkspaceReport, duration};
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
+use crate::scene::SceneArgs;
 use crate::progress::progress_bar;
 use microkin_app::Failure;
 use microkin_app::ctr::{RobotInput, parse_obstacles, read_obstacles};
@@ -82,6 +83,8 @@ pub(crate) struct WorkspaceArgs {
     /// The load of `--model loaded`, the same for every sample.
     #[command(flatten)]
     pub(crate) load: LoadArgs,
+    #[command(flatten)]
+    pub(crate) scene: SceneArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -167,6 +170,7 @@ fn compute(
 pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
     let input = RobotInput::read(&args.file)?;
     let format = args.out.as_deref().map(cloud_format).transpose()?;
+    args.scene.check()?;
     let obstacles = args.obstacles.as_deref().map(read_obstacles).transpose()?;
     let model = input.checked(args.load.model(args.model)?)?;
     let sampling = WorkspaceSampling {
@@ -202,6 +206,10 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         let title = format!("ctr workspace: {}", input.name);
         outputs.add(path, report.cloud_svg(&title).into_bytes());
     }
+    let title = format!("ctr workspace: {}", input.name);
+    args.scene.stage(&mut outputs, &title, || {
+        microkin_scene::ctr_workspace_scene(&summary, obstacles.as_ref())
+    })?;
     outputs.commit()?;
     printer::print_stdout(&report, args.output.json)
 }

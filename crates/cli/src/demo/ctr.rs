@@ -60,6 +60,8 @@ pub(super) fn shapes_and_stability(demo: &mut Demo) -> Result<(), Failure> {
             let mesh = shape.tube_mesh(&input.robot, ctr::RADIAL_SEGMENTS);
             let obj = microkin_app::ctr::encode(&mesh, MeshFormat::Obj)?;
             demo.write("ctr-shape-torsion.obj", &obj)?;
+            let scene = microkin_scene::shape_scene(&input.robot, &shape, None);
+            demo.write_scene("ctr-shape-torsion", &title, scene)?;
         }
     }
     let fixture = fixtures::CTR_SNAPPING;
@@ -69,6 +71,12 @@ pub(super) fn shapes_and_stability(demo: &mut Demo) -> Result<(), Failure> {
     let title = format!("ctr stability: {}", fixture.name);
     if let Some(svg) = report.sweep_svg(&input.actuation, &title) {
         demo.write("ctr-stability-sweep.svg", svg.as_bytes())?;
+    }
+    if let Some(curve) = &analysis.curve {
+        let options = ctr_mechanics::Options::default();
+        let scene =
+            microkin_scene::stability_scene(&input.robot, &input.actuation, curve, &options);
+        demo.write_scene("ctr-stability-sweep", &title, scene)?;
     }
     let line = format!("ctr stability {}: {}", fixture.name, report.summary());
     demo.lines.push(line);

@@ -108,6 +108,9 @@ pub(super) fn motion(demo: &mut Demo) -> Result<(), Failure> {
     if let Some(svg) = &planned.svg {
         demo.write("hexapod-move.svg", svg.as_bytes())?;
     }
+    let unit = microkin_scene::LengthUnit::Millimetre;
+    let scene = microkin_scene::move_scene(&bora, &path, &planned.check, bora.leg_diameter(), unit);
+    demo.write_scene("hexapod-move", &title, scene)?;
     Ok(())
 }
 

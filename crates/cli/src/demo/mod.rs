@@ -40,6 +40,28 @@ impl Demo {
         self.files.push(path);
         Ok(())
     }
+
+    /// Stages the 3-D scene `stem.glb` and its HTML view `stem.html` under `title`.
+    fn write_scene(
+        &mut self,
+        stem: &str,
+        title: &str,
+        scene: Result<microkin_scene::Scene, microkin_scene::SceneError>,
+    ) -> Result<(), Failure> {
+        let failed = |err: microkin_scene::SceneError| {
+            Failure::numerical(format!("demo: the scene {stem}: {err}"))
+        };
+        let document = scene.map_err(failed)?.into_document();
+        for (extension, bytes) in [
+            ("glb", document.glb().map_err(failed)?),
+            ("html", document.html(title).map_err(failed)?.into_bytes()),
+        ] {
+            let path = self.dir.join(format!("{stem}.{extension}"));
+            self.outputs.add_encoded(&path, bytes);
+            self.files.push(path);
+        }
+        Ok(())
+    }
 }
 
 /// One entry of the demo.

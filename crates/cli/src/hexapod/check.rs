@@ -10,6 +10,7 @@ use microkin_report::hexapod::{CheckBatchReport, CheckReport};
 
 use crate::hexapod::frame::PoseArgs;
 use crate::printer::{self, OutputArgs};
+use crate::scene::HexapodSceneArgs;
 use microkin_app::Failure;
 use microkin_app::hexapod::{leg_diameter, load_geometry};
 
@@ -24,16 +25,25 @@ pub(crate) struct CheckArgs {
     #[arg(long)]
     pub(crate) leg_diameter: Option<f64>,
     #[command(flatten)]
+    pub(crate) scene: HexapodSceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
 /// Runs `hexapod check`.
 pub(crate) fn run(args: &CheckArgs) -> Result<(), Failure> {
+    args.scene.single(args.input.poses.is_some().then_some("--poses"))?;
     let geometry = load_geometry(&args.geometry)?;
     let d = leg_diameter(&geometry, args.leg_diameter)?;
-    let mut results: Vec<CheckReport> = args
-        .input
-        .platforms(&geometry)?
+    let platforms = args.input.platforms(&geometry)?;
+    if let Some((platform, _)) = platforms.first() {
+        let title = format!("hexapod check: {}", args.geometry.display());
+        args.scene.write(&title, |unit| {
+            let violations = geometry.check_with(platform, d);
+            microkin_scene::pose_scene(&geometry, platform, &violations, d, unit)
+        })?;
+    }
+    let mut results: Vec<CheckReport> = platforms
         .iter()
         .map(|(platform, row)| CheckReport::new(geometry.check_with(platform, d), platform, *row))
         .collect();

@@ -11,6 +11,7 @@ use microkin_report::hexapod::{AssemblyModesReport, FkBatchReport, FkReport};
 
 use crate::hexapod::frame::FrameArgs;
 use crate::printer::{self, OutputArgs};
+use crate::scene::HexapodSceneArgs;
 use microkin_app::Failure;
 use microkin_app::hexapod::{csv_rows, load_geometry, model_failure, parse_six};
 
@@ -41,11 +42,19 @@ pub(crate) struct FkArgs {
     #[command(flatten)]
     pub(crate) frame: FrameArgs,
     #[command(flatten)]
+    pub(crate) scene: HexapodSceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
 /// Runs `hexapod fk`.
 pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
+    let batch = match (&args.legs_file, args.all) {
+        (Some(_), _) => Some("--legs-file"),
+        (None, true) => Some("--all"),
+        (None, false) => None,
+    };
+    args.scene.single(batch)?;
     let geometry = load_geometry(&args.geometry)?;
     if let Some(path) = &args.legs_file {
         let (table, rows) = csv_rows(path, &["q1", "q2", "q3", "q4", "q5", "q6"], "leg readings")?;
@@ -97,6 +106,11 @@ pub(crate) fn run(args: &FkArgs) -> Result<(), Failure> {
     let solution = geometry
         .forward(&q, &guess)
         .map_err(|err| model_failure(&err))?;
+    let title = format!("hexapod fk: {}", args.geometry.display());
+    args.scene.write(&title, |unit| {
+        let legs = geometry.inverse(&solution.pose);
+        microkin_scene::pose_scene(&geometry, &solution.pose, &legs.violations, None, unit)
+    })?;
     let pose = args.frame.coordinates(&geometry, &solution.pose);
     printer::print_stdout(&FkReport::new(&solution, None, pose), args.output.json)
 }

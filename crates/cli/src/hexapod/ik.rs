@@ -8,6 +8,7 @@ use microkin_report::hexapod::{IkBatchReport, LegsReport};
 
 use crate::hexapod::frame::PoseArgs;
 use crate::printer::{self, OutputArgs};
+use crate::scene::HexapodSceneArgs;
 use microkin_app::Failure;
 use microkin_app::hexapod::load_geometry;
 
@@ -19,15 +20,24 @@ pub(crate) struct IkArgs {
     #[command(flatten)]
     pub(crate) input: PoseArgs,
     #[command(flatten)]
+    pub(crate) scene: HexapodSceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
 /// Runs `hexapod ik`.
 pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
+    args.scene.single(args.input.poses.is_some().then_some("--poses"))?;
     let geometry = load_geometry(&args.geometry)?;
-    let mut results: Vec<LegsReport> = args
-        .input
-        .platforms(&geometry)?
+    let platforms = args.input.platforms(&geometry)?;
+    if let Some((platform, _)) = platforms.first() {
+        let title = format!("hexapod ik: {}", args.geometry.display());
+        args.scene.write(&title, |unit| {
+            let legs = geometry.inverse(platform);
+            microkin_scene::pose_scene(&geometry, platform, &legs.violations, None, unit)
+        })?;
+    }
+    let mut results: Vec<LegsReport> = platforms
         .iter()
         .map(|(platform, row)| LegsReport::new(&geometry.inverse(platform), *row))
         .collect();

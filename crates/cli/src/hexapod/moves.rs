@@ -9,11 +9,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use hexapod_model::{Geometry, MotionLimits, StraightMove, Trapezoid};
+use hexapod_model::{Geometry, MotionLimits, PathCheck, StraightMove, Trapezoid};
 use microkin_report::hexapod::{MoveReport, trajectory_csv, trajectory_svg, violation_text};
 
 use crate::hexapod::frame::FrameArgs;
 use crate::printer::{self, OutputArgs, num};
+use crate::scene::HexapodSceneArgs;
 use microkin_app::Failure;
 use microkin_app::hexapod::{leg_diameter, load_geometry, model_failure};
 use microkin_app::load;
@@ -52,12 +53,16 @@ pub(crate) struct MoveArgs {
     #[arg(long, requires = "speed")]
     pub(crate) svg: Option<PathBuf>,
     #[command(flatten)]
+    pub(crate) scene: HexapodSceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
 /// The pieces `demo` shows: the report, the trajectory CSV and its SVG.
 pub(crate) struct MoveResult {
     pub(crate) report: MoveReport,
+    /// The validation along the path.
+    pub(crate) check: PathCheck,
     pub(crate) csv: Option<String>,
     pub(crate) svg: Option<String>,
 }
@@ -91,7 +96,12 @@ pub(crate) fn plan(
         csv = Some(trajectory_csv(geometry, frame.get(), &samples));
         svg = Some(trajectory_svg(&samples, title));
     }
-    Ok(MoveResult { report, csv, svg })
+    Ok(MoveResult {
+        report,
+        check,
+        csv,
+        svg,
+    })
 }
 
 /// `--speed v,w` and `--accel a,alpha` as motion limits.
@@ -136,6 +146,7 @@ fn motion_limits(args: &MoveArgs) -> Result<Option<(MotionLimits, Option<f64>)>,
 
 /// Runs `hexapod move`.
 pub(crate) fn run(args: &MoveArgs) -> Result<(), Failure> {
+    args.scene.single(None)?;
     let geometry = load_geometry(&args.geometry)?;
     let d = leg_diameter(&geometry, args.leg_diameter)?;
     let limits = motion_limits(args)?;
@@ -154,6 +165,9 @@ pub(crate) fn run(args: &MoveArgs) -> Result<(), Failure> {
             outputs.add(path, svg.clone().into_bytes());
         }
         outputs.commit()?;
+        args.scene.write(&title, |unit| {
+            microkin_scene::move_scene(&geometry, &path, &result.check, d, unit)
+        })?;
     }
     printer::print_stdout(&result.report, args.output.json)?;
     if valid {

@@ -10,6 +10,7 @@ use hexapod_model::{Geometry, Pose, Workspace, WorkspaceOptions};
 use microkin_report::hexapod::{WorkspaceReport, workspace_svg};
 
 use crate::printer::{self, OutputArgs};
+use crate::scene::HexapodSceneArgs;
 use microkin_app::Failure;
 use microkin_app::hexapod::{load_geometry, parse_load};
 use microkin_app::load;
@@ -41,6 +42,8 @@ pub(crate) struct WorkspaceArgs {
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
     #[command(flatten)]
+    pub(crate) scene: HexapodSceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
@@ -56,6 +59,7 @@ pub(crate) fn compute(
 
 /// Runs `hexapod workspace`.
 pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
+    args.scene.single(None)?;
     let geometry = load_geometry(&args.geometry)?;
     let home = geometry.home();
     let orientation = match &args.orientation {
@@ -107,6 +111,10 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), Failure> {
         load,
     };
     let ws = compute(&geometry, &options)?;
+    let title = format!("hexapod workspace: {}", args.geometry.display());
+    args.scene.write(&title, |unit| {
+        microkin_scene::hexapod_workspace_scene(&geometry, &options, &ws, unit)
+    })?;
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
         let title = format!("hexapod workspace: {}", args.geometry.display());

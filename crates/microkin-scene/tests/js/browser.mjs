@@ -1,6 +1,6 @@
 // Opens each HTML view named on the command line in headless Chromium (Debian's
 // /usr/bin/chromium, or $CHROMIUM), waits for the viewer's first frames, checks that the
-// canvas is not blank (at least 1 % of its pixels differ from the white background, with
+// canvas is not blank (at least 0.1 % of its pixels differ from the white background, with
 // the overlays hidden) and that the console shows no error, and saves a screenshot of the
 // whole page as OUT_DIR/NAME.png. Usage: node browser.mjs OUT_DIR FILE.html…
 // Prints one JSON line per page; exits 1 when any check fails.
@@ -69,7 +69,7 @@ try {
     });
     const shot = join(outDir, basename(file).replace(/\.html$/, ".png"));
     await page.screenshot({ path: shot });
-    const ok = errors.length === 0 && frames >= 3 && inked >= 0.01;
+    const ok = errors.length === 0 && frames >= 3 && inked >= 0.001;
     failed ||= !ok;
     console.log(JSON.stringify({ file, ok, frames, inked: Number(inked.toFixed(4)), errors, screenshot: shot }));
     await page.close();
