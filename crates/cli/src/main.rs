@@ -10,8 +10,8 @@ mod fit;
 mod fixtures;
 mod hexapod;
 mod printer;
-mod scene;
 mod progress;
+mod scene;
 
 use std::process::ExitCode;
 

@@ -105,7 +105,11 @@ impl SceneArgs {
         if !self.wanted() {
             return Ok(());
         }
-        let first = self.gltf.as_deref().or(self.html.as_deref()).unwrap_or(Path::new(""));
+        let first = self
+            .gltf
+            .as_deref()
+            .or(self.html.as_deref())
+            .unwrap_or(Path::new(""));
         let document = build().map_err(|err| failure(first, &err))?.into_document();
         if let Some(path) = &self.gltf {
             let format = SceneFormat::from_path(path).map_err(|err| failure(path, &err))?;

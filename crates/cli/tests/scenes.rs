@@ -6,10 +6,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
-#[path = "../../microkin-scene/tests/common/mod.rs"]
-mod scene;
 #[path = "../../microkin-scene/tests/common/node.rs"]
 mod node;
+#[path = "../../microkin-scene/tests/common/mod.rs"]
+mod scene;
 
 use common::{TestEnv, f64_of, fixture_arg};
 use nalgebra::Vector3;
@@ -25,8 +25,14 @@ fn the_shape_scenes_tip_is_the_json_tip() {
     let glb = env.path("shape.glb");
     let html = env.path("shape.html");
     let out = env.run(&[
-        "ctr", "shape", &fixture_arg("ctr-three-tube.ron"), "--json",
-        "--gltf", glb.to_str().unwrap(), "--html", html.to_str().unwrap(),
+        "ctr",
+        "shape",
+        &fixture_arg("ctr-three-tube.ron"),
+        "--json",
+        "--gltf",
+        glb.to_str().unwrap(),
+        "--html",
+        html.to_str().unwrap(),
     ]);
     let json = out.json();
     let tip = vector(&json["tip"]["position"]);
@@ -47,8 +53,14 @@ fn the_sweep_has_a_keyframe_per_point_and_snaps_at_the_csv_fold() {
     let glb = env.path("sweep.glb");
     let csv = env.path("sweep.csv");
     let out = env.run(&[
-        "ctr", "stability", &fixture_arg("ctr-snapping.ron"), "--json",
-        "--gltf", glb.to_str().unwrap(), "--sweep-csv", csv.to_str().unwrap(),
+        "ctr",
+        "stability",
+        &fixture_arg("ctr-snapping.ron"),
+        "--json",
+        "--gltf",
+        glb.to_str().unwrap(),
+        "--sweep-csv",
+        csv.to_str().unwrap(),
     ]);
     let json = out.json();
     assert_eq!(json["sweep"]["fold"], true);
@@ -79,7 +91,7 @@ fn the_sweep_has_a_keyframe_per_point_and_snaps_at_the_csv_fold() {
         .unwrap()
         .last()
         .unwrap();
-    assert_eq!(appears, tracks[0].1[fold]);
+    assert_eq!(appears.to_bits(), tracks[0].1[fold].to_bits());
 }
 
 #[test]
@@ -87,19 +99,32 @@ fn the_fk_scenes_platform_is_the_json_pose() {
     let env = TestEnv::new();
     let glb = env.path("fk.glb");
     let out = env.run(&[
-        "hexapod", "fk", &fixture_arg("hexapod-h811.ron"), "--legs", "2,1,0.5,-1,0,1",
-        "--json", "--gltf", glb.to_str().unwrap(),
+        "hexapod",
+        "fk",
+        &fixture_arg("hexapod-h811.ron"),
+        "--legs",
+        "2,1,0.5,-1,0,1",
+        "--json",
+        "--gltf",
+        glb.to_str().unwrap(),
     ]);
     let json = out.json();
     let pose = &json["pose"];
-    let t = Vector3::new(f64_of(&pose["tx"]), f64_of(&pose["ty"]), f64_of(&pose["tz"]));
+    let t = Vector3::new(f64_of(&pose[0]), f64_of(&pose[1]), f64_of(&pose[2]));
     let doc = Doc::read(&std::fs::read(&glb).unwrap());
     let got = base_frame(&doc.world_of("platform"), 1e-3);
     assert!((got - t).norm() < 1e-6, "{got} vs {t}"); // mm: 1e-9 m
     let metres = env.path("fk-m.glb");
     env.run(&[
-        "hexapod", "fk", &fixture_arg("hexapod-h811.ron"), "--legs", "2,1,0.5,-1,0,1",
-        "--gltf", metres.to_str().unwrap(), "--length-unit", "m",
+        "hexapod",
+        "fk",
+        &fixture_arg("hexapod-h811.ron"),
+        "--legs",
+        "2,1,0.5,-1,0,1",
+        "--gltf",
+        metres.to_str().unwrap(),
+        "--length-unit",
+        "m",
     ]);
     let doc = Doc::read(&std::fs::read(&metres).unwrap());
     assert!((base_frame(&doc.world_of("platform"), 1.0) - t).norm() < 1e-6);
@@ -112,27 +137,49 @@ fn failed_commands_and_unknown_formats_write_no_scene() {
     let html = env.path("x.html");
     // Three tubes have no S-curve: bad input.
     env.run(&[
-        "ctr", "stability", &fixture_arg("ctr-three-tube.ron"),
-        "--gltf", glb.to_str().unwrap(), "--html", html.to_str().unwrap(),
+        "ctr",
+        "stability",
+        &fixture_arg("ctr-three-tube.ron"),
+        "--gltf",
+        glb.to_str().unwrap(),
+        "--html",
+        html.to_str().unwrap(),
     ])
     .assert_input_error(&["two"]);
     let obj = env.path("x.obj");
     env.run(&[
-        "ctr", "shape", &fixture_arg("ctr-two-tube.ron"), "--gltf", obj.to_str().unwrap(),
-        "--html", html.to_str().unwrap(),
+        "ctr",
+        "shape",
+        &fixture_arg("ctr-two-tube.ron"),
+        "--gltf",
+        obj.to_str().unwrap(),
+        "--html",
+        html.to_str().unwrap(),
     ])
     .assert_input_error(&["x.obj", ".glb or .gltf"]);
     // A refused move: exit 1, nothing written.
     env.run(&[
-        "hexapod", "move", &fixture_arg("hexapod-bora.ron"), "--from", "0,0,0,0,0,0",
-        "--to", "0,0,500,0,0,0", "--gltf", glb.to_str().unwrap(),
+        "hexapod",
+        "move",
+        &fixture_arg("hexapod-bora.ron"),
+        "--from",
+        "0,0,0,0,0,0",
+        "--to",
+        "0,0,500,0,0,0",
+        "--gltf",
+        glb.to_str().unwrap(),
     ])
     .assert_error(1, &["refused"]);
     // A scene shows one pose.
     let poses = env.write("poses.csv", "tx,ty,tz,rx,ry,rz\n0,0,0,0,0,0\n1,0,0,0,0,0\n");
     env.run(&[
-        "hexapod", "ik", &fixture_arg("hexapod-h811.ron"), "--poses", poses.to_str().unwrap(),
-        "--gltf", glb.to_str().unwrap(),
+        "hexapod",
+        "ik",
+        &fixture_arg("hexapod-h811.ron"),
+        "--poses",
+        poses.to_str().unwrap(),
+        "--gltf",
+        glb.to_str().unwrap(),
     ])
     .assert_input_error(&["--poses"]);
     for path in [&glb, &html, &obj] {
@@ -153,13 +200,19 @@ fn the_demos_scenes_validate_and_draw_in_a_browser() {
         let html = dir.join(format!("{stem}.html"));
         let size = std::fs::metadata(&html).unwrap().len();
         assert!(size < 1_500_000, "{}: {size} bytes", html.display());
-        println!("{}: {} bytes, {}: {size} bytes", glb.display(), std::fs::metadata(&glb).unwrap().len(), html.display());
+        println!(
+            "{}: {} bytes, {}: {size} bytes",
+            glb.display(),
+            std::fs::metadata(&glb).unwrap().len(),
+            html.display()
+        );
         glbs.push(glb);
         pages.push(html);
     }
     let Some(js) = node::js_dir() else { return };
     println!("{}", node::run(&js, "validate.mjs", &glbs));
-    let shots = std::env::var_os("MICROKIN_SCREENSHOTS").map_or(dir.clone(), std::path::PathBuf::from);
+    let shots =
+        std::env::var_os("MICROKIN_SCREENSHOTS").map_or(dir.clone(), std::path::PathBuf::from);
     let mut args = vec![shots];
     args.extend(pages);
     println!("{}", node::run(&js, "browser.mjs", &args));

@@ -89,8 +89,7 @@ fn tubes_cover_their_own_extent_outermost_first() {
         let end = shape
             .backbone
             .iter()
-            .filter(|p| p.s <= tip_s + 1e-9)
-            .last()
+            .rfind(|p| p.s <= tip_s + 1e-9)
             .unwrap()
             .position();
         let name = format!("tube {i}");
@@ -203,7 +202,10 @@ fn the_sweep_has_one_keyframe_per_step_and_its_snap_at_the_fold() {
         .read_inputs()
         .unwrap()
         .collect();
-    assert_eq!(*inputs.last().unwrap(), times[fold]);
+    assert_eq!(
+        inputs.last().map(|t| t.to_bits()),
+        Some(times[fold].to_bits())
+    );
 }
 
 #[test]

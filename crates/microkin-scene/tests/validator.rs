@@ -28,7 +28,7 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     let sequence = PointSequence::new(Sequence::Sobol, space.dimension());
     let workspace = Workspace::new(&three, space, sequence, &ModelKind::Bending, &options);
     let summary = workspace.compute(256, None, &|| {}).unwrap();
-    let mut moved = actuation.clone();
+    let mut moved = actuation;
     moved.translations_mut()[2] -= 0.005;
     let second = solve_shape(&three, &moved, &ModelKind::Torsion, &options).unwrap();
     let targets = [

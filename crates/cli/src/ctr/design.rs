@@ -22,8 +22,8 @@ use microkin_app::outputs::Outputs;
 use microkin_report::ctr::DesignSummary;
 
 use crate::printer::{self, OutputArgs};
-use crate::scene::{self, SceneArgs};
 use crate::progress::progress_bar;
+use crate::scene::{self, SceneArgs};
 
 /// Arguments of `ctr design`.
 #[derive(Debug, Args)]
@@ -83,14 +83,15 @@ pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
         let title = format!("ctr design: {name}");
         outputs.add(path, summary.svg(&title).into_bytes());
     }
-    args.scene.stage(&mut outputs, &format!("ctr design: {name}"), || {
-        let steps: Vec<_> = report
-            .targets
-            .iter()
-            .map(|t| (t.target.position.into(), &t.actuation))
-            .collect();
-        scene::targets(&report.robot, &task.model, &steps)
-    })?;
+    args.scene
+        .stage(&mut outputs, &format!("ctr design: {name}"), || {
+            let steps: Vec<_> = report
+                .targets
+                .iter()
+                .map(|t| (t.target.position.into(), &t.actuation))
+                .collect();
+            scene::targets(&report.robot, &task.model, &steps)
+        })?;
     outputs.commit()?;
     printer::print_stdout(&summary, args.output.json)
 }

@@ -19,10 +19,10 @@ use microkin_report::ctr::{IkReport, PathReport};
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs, num};
 use crate::scene::{self, SceneArgs};
-use microkin_app::outputs::Outputs;
 use microkin_app::Failure;
 use microkin_app::ctr::{RobotInput, parse_direction, parse_vector, read_obstacles, read_targets};
 use microkin_app::load::CsvTable;
+use microkin_app::outputs::Outputs;
 
 /// Arguments of `ctr ik`.
 #[derive(Debug, Args)]
@@ -138,8 +138,9 @@ fn stage_scene(
 ) -> Result<(), Failure> {
     let mut outputs = Outputs::default();
     let title = format!("ctr ik: {}", input.name);
-    args.scene
-        .stage(&mut outputs, &title, || scene::targets(&input.robot, model, steps))?;
+    args.scene.stage(&mut outputs, &title, || {
+        scene::targets(&input.robot, model, steps)
+    })?;
     outputs.commit()
 }
 

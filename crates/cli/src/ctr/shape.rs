@@ -11,8 +11,8 @@ use microkin_report::ctr::{BatchReport, ShapeReport};
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
-use crate::scene::SceneArgs;
 use crate::progress::progress_bar;
+use crate::scene::SceneArgs;
 use microkin_app::Failure;
 use microkin_app::ctr::{RobotInput, read_obstacles};
 use microkin_app::ctr::{encode, mesh_format};

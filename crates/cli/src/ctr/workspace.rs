@@ -18,8 +18,8 @@ use microkin_report::ctr::{WorkspaceReport, duration};
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
-use crate::scene::SceneArgs;
 use crate::progress::progress_bar;
+use crate::scene::SceneArgs;
 use microkin_app::Failure;
 use microkin_app::ctr::{RobotInput, parse_obstacles, read_obstacles};
 use microkin_app::load;

@@ -32,7 +32,8 @@ pub(crate) struct CheckArgs {
 
 /// Runs `hexapod check`.
 pub(crate) fn run(args: &CheckArgs) -> Result<(), Failure> {
-    args.scene.single(args.input.poses.is_some().then_some("--poses"))?;
+    args.scene
+        .single(args.input.poses.is_some().then_some("--poses"))?;
     let geometry = load_geometry(&args.geometry)?;
     let d = leg_diameter(&geometry, args.leg_diameter)?;
     let platforms = args.input.platforms(&geometry)?;

@@ -27,7 +27,8 @@ pub(crate) struct IkArgs {
 
 /// Runs `hexapod ik`.
 pub(crate) fn run(args: &IkArgs) -> Result<(), Failure> {
-    args.scene.single(args.input.poses.is_some().then_some("--poses"))?;
+    args.scene
+        .single(args.input.poses.is_some().then_some("--poses"))?;
     let geometry = load_geometry(&args.geometry)?;
     let platforms = args.input.platforms(&geometry)?;
     if let Some((platform, _)) = platforms.first() {

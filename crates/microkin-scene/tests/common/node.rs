@@ -15,7 +15,10 @@ use std::process::Command;
 /// `tests/js`, if its packages are installed.
 pub fn js_dir() -> Option<PathBuf> {
     // From this crate or another of the workspace (the CLI's tests use this file too).
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../microkin-scene/tests/js"));
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../microkin-scene/tests/js"
+    ));
     let dir = dir.canonicalize().unwrap_or_else(|_| dir.to_owned());
     if dir.join("node_modules/gltf-validator").is_dir() {
         return Some(dir);

@@ -26,6 +26,11 @@ use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 
 use crate::SceneError;
 
+mod animation;
+mod buffers;
+
+pub use animation::{Interpolation, Track};
+
 /// A material of the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct MaterialId(u32);
@@ -105,26 +110,6 @@ impl Trs {
     }
 }
 
-/// The values of one animation channel, one per keyframe.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Track {
-    /// Translations.
-    Translation(Vec<Vector3<f64>>),
-    /// Rotations (interpolated spherically, the short way).
-    Rotation(Vec<UnitQuaternion<f64>>),
-    /// Scales (a scale of 0 hides a node: visibility switches).
-    Scale(Vec<Vector3<f64>>),
-}
-
-/// How a channel goes from one keyframe to the next.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Interpolation {
-    /// Linearly (spherically for rotations).
-    Linear,
-    /// Held until the next keyframe.
-    Step,
-}
-
 /// A scene being built (module docs).
 #[derive(Debug)]
 pub struct Scene {
@@ -137,21 +122,21 @@ pub struct Scene {
     times: HashMap<Vec<u32>, json::Index<json::Accessor>>,
 }
 
-fn index<T>(i: u32) -> json::Index<T> {
+pub(crate) fn index<T>(i: u32) -> json::Index<T> {
     json::Index::new(i)
 }
 
-fn count(n: usize) -> u32 {
+pub(crate) fn count(n: usize) -> u32 {
     u32::try_from(n).unwrap_or(u32::MAX)
 }
 
 /// f32 components of a vector, and whether every one is finite.
-fn f32x3(v: &Vector3<f64>) -> [f32; 3] {
+pub(crate) fn f32x3(v: &Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 
 /// A unit quaternion as glTF's `[x, y, z, w]` in f32, renormalised in f32.
-fn quaternion(q: &UnitQuaternion<f64>) -> [f32; 4] {
+pub(crate) fn quaternion(q: &UnitQuaternion<f64>) -> [f32; 4] {
     let c = q.coords;
     let v = [c.x as f32, c.y as f32, c.z as f32, c.w as f32];
     let norm = v.iter().map(|x| x * x).sum::<f32>().sqrt();
@@ -223,104 +208,6 @@ impl Scene {
         self.root.materials.push(material);
         self.materials.insert(name.to_owned(), id);
         id
-    }
-
-    /// Appends `bytes` as a buffer view (4-byte aligned) with an optional target.
-    fn view(
-        &mut self,
-        bytes: &[u8],
-        target: Option<json::buffer::Target>,
-    ) -> json::Index<json::buffer::View> {
-        while self.bin.len() % 4 != 0 {
-            self.bin.push(0);
-        }
-        let view = json::buffer::View {
-            buffer: index(0),
-            byte_length: USize64::from(bytes.len()),
-            byte_offset: Some(USize64::from(self.bin.len())),
-            byte_stride: None,
-            extensions: None,
-            extras: Default::default(),
-            name: None,
-            target: target.map(Valid),
-        };
-        self.bin.extend_from_slice(bytes);
-        self.root.push(view)
-    }
-
-    /// An accessor of f32 vectors (`width` components each), with min and max when asked.
-    fn floats(
-        &mut self,
-        values: &[f32],
-        width: usize,
-        target: Option<json::buffer::Target>,
-        bounds: bool,
-    ) -> json::Index<json::Accessor> {
-        let bytes: Vec<u8> = values.iter().flat_map(|x| x.to_le_bytes()).collect();
-        let view = self.view(&bytes, target);
-        let (min, max) = if bounds {
-            let mut lo = vec![f32::INFINITY; width];
-            let mut hi = vec![f32::NEG_INFINITY; width];
-            for chunk in values.chunks(width) {
-                for (k, x) in chunk.iter().enumerate() {
-                    lo[k] = lo[k].min(*x);
-                    hi[k] = hi[k].max(*x);
-                }
-            }
-            (Some(json::Value::from(lo)), Some(json::Value::from(hi)))
-        } else {
-            (None, None)
-        };
-        let type_ = match width {
-            1 => json::accessor::Type::Scalar,
-            3 => json::accessor::Type::Vec3,
-            _ => json::accessor::Type::Vec4,
-        };
-        self.root.push(json::Accessor {
-            buffer_view: Some(view),
-            byte_offset: None,
-            count: USize64::from(values.len() / width),
-            component_type: Valid(json::accessor::GenericComponentType(
-                json::accessor::ComponentType::F32,
-            )),
-            extensions: None,
-            extras: Default::default(),
-            type_: Valid(type_),
-            min,
-            max,
-            name: None,
-            normalized: false,
-            sparse: None,
-        })
-    }
-
-    /// An index accessor: u16 when every index fits, else u32.
-    fn indices(&mut self, indices: &[u32], vertices: usize) -> json::Index<json::Accessor> {
-        let (bytes, component) = if vertices <= usize::from(u16::MAX) {
-            let bytes: Vec<u8> = indices
-                .iter()
-                .flat_map(|&i| u16::try_from(i).unwrap_or(u16::MAX).to_le_bytes())
-                .collect();
-            (bytes, json::accessor::ComponentType::U16)
-        } else {
-            let bytes = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
-            (bytes, json::accessor::ComponentType::U32)
-        };
-        let view = self.view(&bytes, Some(json::buffer::Target::ElementArrayBuffer));
-        self.root.push(json::Accessor {
-            buffer_view: Some(view),
-            byte_offset: None,
-            count: USize64::from(indices.len()),
-            component_type: Valid(json::accessor::GenericComponentType(component)),
-            extensions: None,
-            extras: Default::default(),
-            type_: Valid(json::accessor::Type::Scalar),
-            min: None,
-            max: None,
-            name: None,
-            normalized: false,
-            sparse: None,
-        })
     }
 
     fn primitive(
@@ -484,101 +371,6 @@ impl Scene {
             scale: Vector3::repeat(1.0),
         };
         self.node(Some(name), Some(holder), &fine, mesh)
-    }
-
-    /// Adds a channel to the animation `name` (created on first use): `node`'s `track`
-    /// at `times` (seconds, increasing), with `interpolation` between them.
-    pub fn animate(
-        &mut self,
-        name: &str,
-        node: NodeId,
-        times: &[f64],
-        track: &Track,
-        interpolation: Interpolation,
-    ) -> Result<(), SceneError> {
-        let (values, width, path): (Vec<f32>, usize, _) = match track {
-            Track::Translation(v) => (
-                v.iter().flat_map(f32x3).collect(),
-                3,
-                json::animation::Property::Translation,
-            ),
-            Track::Scale(v) => (
-                v.iter().flat_map(f32x3).collect(),
-                3,
-                json::animation::Property::Scale,
-            ),
-            Track::Rotation(v) => {
-                // Consecutive quaternions in one hemisphere, so that slerp turns the short way.
-                let mut previous = [0.0_f32, 0.0, 0.0, 1.0];
-                let mut flat = Vec::with_capacity(4 * v.len());
-                for q in v {
-                    let mut c = quaternion(q);
-                    if c.iter().zip(&previous).map(|(a, b)| a * b).sum::<f32>() < 0.0 {
-                        c = c.map(|x| -x);
-                    }
-                    flat.extend_from_slice(&c);
-                    previous = c;
-                }
-                (flat, 4, json::animation::Property::Rotation)
-            }
-        };
-        let interpolation = match interpolation {
-            Interpolation::Linear => json::animation::Interpolation::Linear,
-            Interpolation::Step => json::animation::Interpolation::Step,
-        };
-        let input: Vec<f32> = times.iter().map(|&t| t as f32).collect();
-        let increasing = input.windows(2).all(|w| w[0] < w[1]);
-        if input.is_empty() || !increasing || values.len() != width * input.len() {
-            return Err(SceneError::Keyframes(name.to_owned()));
-        }
-        if !values.iter().chain(&input).all(|x| x.is_finite()) {
-            return Err(SceneError::NonFinite(name.to_owned()));
-        }
-        let key: Vec<u32> = input.iter().map(|t| t.to_bits()).collect();
-        let input = match self.times.get(&key) {
-            Some(accessor) => *accessor,
-            None => {
-                let accessor = self.floats(&input, 1, None, true);
-                self.times.insert(key, accessor);
-                accessor
-            }
-        };
-        let output = self.floats(&values, width, None, false);
-        let at = match self.animations.iter().position(|(n, _)| n == name) {
-            Some(at) => at,
-            None => {
-                let animation = json::Animation {
-                    extensions: None,
-                    extras: Default::default(),
-                    channels: Vec::new(),
-                    name: Some(name.to_owned()),
-                    samplers: Vec::new(),
-                };
-                self.animations.push((name.to_owned(), animation));
-                self.animations.len() - 1
-            }
-        };
-        let animation = &mut self.animations[at].1;
-        let sampler = index(count(animation.samplers.len()));
-        animation.samplers.push(json::animation::Sampler {
-            extensions: None,
-            extras: Default::default(),
-            input,
-            interpolation: Valid(interpolation),
-            output,
-        });
-        animation.channels.push(json::animation::Channel {
-            sampler,
-            target: json::animation::Target {
-                extensions: None,
-                extras: Default::default(),
-                node: index(node.0),
-                path: Valid(path),
-            },
-            extensions: None,
-            extras: Default::default(),
-        });
-        Ok(())
     }
 
     /// The finished document and its binary buffer (the root node added, the buffer
