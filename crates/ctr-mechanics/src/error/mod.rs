@@ -6,6 +6,8 @@ use ctr_kinematics::KinematicsError;
 
 use crate::ObjProblem;
 
+mod kind;
+
 /// Why a robot, an actuation or a solve was rejected.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -88,6 +90,13 @@ pub enum MechanicsError {
     NonFinite {
         /// What it was.
         quantity: &'static str,
+    },
+    /// An iteration stopped at its cap before converging.
+    IterationLimit {
+        /// What was iterated.
+        what: &'static str,
+        /// The cap.
+        iterations: usize,
     },
     /// The torsion solver did not reach the commanded rotations.
     NotConverged {
@@ -209,6 +218,14 @@ pub enum MechanicsError {
         /// The first failure, in sequence order.
         first_failure: Option<Box<MechanicsError>>,
     },
+    /// A workspace voxel edge that is not positive and finite, above 1e100 m, or so small
+    /// that the tips' voxel indices are not exact.
+    InvalidVoxelSize {
+        /// The edge given (m).
+        value: f64,
+        /// The smallest edge for these tips (m).
+        smallest: f64,
+    },
     /// Load continuation stalled before the full load.
     LoadNotReached {
         /// Fraction of the load at which the last equilibrium converged (0…1).
@@ -218,63 +235,6 @@ pub enum MechanicsError {
         /// The budget of integration steps, when it was spent.
         budget: Option<usize>,
     },
-}
-
-impl MechanicsError {
-    /// The input field the error is about, as a path into the configuration file
-    /// (`tubes[1].inner_diameter`, `translations[2]`, `tubes[0]`), or `None` for a
-    /// numerical failure. The CLI maps it to the field's line and column.
-    pub fn field_path(&self) -> Option<String> {
-        match self {
-            Self::NoTubes | Self::TooManyTubes { .. } => Some("tubes".to_owned()),
-            Self::InvalidTube { index, field, .. } => Some(format!("tubes[{index}].{field}")),
-            Self::TubeDoesNotFit { inner, .. } => Some(format!("tubes[{inner}].outer_diameter")),
-            Self::CountMismatch { field, .. } => Some((*field).to_owned()),
-            Self::InvalidActuation { field, index, .. } => Some(format!("{field}[{index}]")),
-            Self::BaseInFront { inner, .. } | Self::TipBehind { inner, .. } => {
-                Some(format!("translations[{inner}]"))
-            }
-            Self::MissingDensity { index } => Some(format!("tubes[{index}]")),
-            _ => None,
-        }
-    }
-
-    /// Whether the error is bad input (the robot, the actuation, a load, a target or an
-    /// obstacle mesh is invalid: exit status 2 in the CLI) rather than a numerical failure
-    /// of valid input (no convergence, no stable equilibrium, a bifurcation: exit 1).
-    pub fn is_bad_input(&self) -> bool {
-        match self {
-            Self::NoTubes
-            | Self::TooManyTubes { .. }
-            | Self::InvalidTube { .. }
-            | Self::TubeDoesNotFit { .. }
-            | Self::CountMismatch { .. }
-            | Self::InvalidActuation { .. }
-            | Self::BaseInFront { .. }
-            | Self::TipBehind { .. }
-            | Self::SweepNeedsTwoTubes { .. }
-            | Self::EmptyObstacles { .. }
-            | Self::InvalidVertex { .. }
-            | Self::VertexIndexOutOfRange { .. }
-            | Self::DegenerateTriangle { .. }
-            | Self::Obj { .. }
-            | Self::NoFeasibleTranslation { .. }
-            | Self::InvalidTarget { .. }
-            | Self::InvalidLoad { .. }
-            | Self::MissingDensity { .. } => true,
-            Self::Kinematics(err) => err.is_bad_input(),
-            Self::IntegrationFailed { .. }
-            | Self::NonFinite { .. }
-            | Self::NotConverged { .. }
-            | Self::NoStableEquilibrium { .. }
-            | Self::SingularEquilibrium { .. }
-            | Self::ClearanceBelowMinimum { .. }
-            | Self::NoAdmissibleStart { .. }
-            | Self::NoStableLoadedEquilibrium { .. }
-            | Self::EmptyWorkspace { .. }
-            | Self::LoadNotReached { .. } => false,
-        }
-    }
 }
 
 impl fmt::Display for MechanicsError {
@@ -291,7 +251,8 @@ impl fmt::Display for MechanicsError {
                 expected,
             } => write!(
                 f,
-                "tubes[{index}].{field}: expected {expected}, got {value}"
+                "tubes[{index}].{field}: expected {expected}, got {}",
+                crate::robot::Shown(*value)
             ),
             Self::TubeDoesNotFit {
                 inner,
@@ -352,6 +313,11 @@ impl fmt::Display for MechanicsError {
                 f,
                 "the model produced a non-finite {quantity}: the tube parameters are outside \
                  the range it can represent (lengths, curvatures or stiffness ratios too large)"
+            ),
+            Self::IterationLimit { what, iterations } => write!(
+                f,
+                "the {what} did not converge within {iterations} iterations; try an actuation \
+                 or load a little away from this one"
             ),
             Self::NotConverged {
                 residual,
@@ -432,7 +398,8 @@ impl fmt::Display for MechanicsError {
             ),
             Self::InvalidTarget { field, value } => write!(
                 f,
-                "target {field}: expected finite values (a non-zero direction), got {value}"
+                "target {field}: expected finite values (coordinates within ±1e6 m, a non-zero \
+                 direction), got {value}"
             ),
             Self::ClearanceBelowMinimum { clearance, minimum } => write!(
                 f,
@@ -475,6 +442,11 @@ impl fmt::Display for MechanicsError {
                 }
                 write!(f, "); try the bending model or more samples")
             }
+            Self::InvalidVoxelSize { value, smallest } => write!(
+                f,
+                "voxel edge: expected a length from {smallest:.3e} m (the farthest tip is 2^52 \
+                 edges from the base there) to 1e100 m, got {value:e}"
+            ),
             Self::LoadNotReached {
                 fraction,
                 step,
