@@ -25,9 +25,14 @@ fn fixture(name: &str) -> PathBuf {
 }
 
 fn calibration<M: Clock + 'static>(c: &mut Criterion<M>) {
-    let input = RobotInput::read(&Files::new(), &fixture("ctr-three-tube.ron")).expect("robot fixture");
-    let table =
-        CsvTable::read(&Files::new(), &fixture("ctr-calib-measurements.csv"), MEASUREMENTS).expect("fixture");
+    let input =
+        RobotInput::read(&Files::new(), &fixture("ctr-three-tube.ron")).expect("robot fixture");
+    let table = CsvTable::read(
+        &Files::new(),
+        &fixture("ctr-calib-measurements.csv"),
+        MEASUREMENTS,
+    )
+    .expect("fixture");
     let mut group = c.benchmark_group("ctr_calib");
     group.sample_size(10);
     for (name, model) in [

@@ -11,6 +11,7 @@ mod fixtures;
 mod hexapod;
 mod printer;
 mod progress;
+mod scene;
 
 use std::process::ExitCode;
 

@@ -14,8 +14,8 @@
 //! (docs/models.md §6b) is designed for its twist model: each leg's rows carry the lead's column
 //! too (8 unknowns per leg, the joint axes as given).
 
-use crate::error::CalibError;
 use crate::UNIDENTIFIABLE_RCOND;
+use crate::error::CalibError;
 use crate::measurement::{LEG_UNKNOWNS, LEGS, Observation};
 use crate::models::{Classical, LegModel, TwistFixed};
 use faer::Mat;

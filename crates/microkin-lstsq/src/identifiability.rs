@@ -15,7 +15,7 @@ use nalgebra::DMatrix;
 
 /// Sweeps after which the SVD of the triangular factor gives up (it converges in a few
 /// dozen on finite input), so the analysis never iterates without bound.
-pub const SVD_MAX_ITERATIONS: usize = 10_000;
+const SVD_MAX_ITERATIONS: usize = 10_000;
 
 /// Observability indices of a measurement set; larger is better for all five.
 /// Serialized as `{o1, o2, o3, o4, o5}`.

@@ -8,7 +8,6 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use ctr_calib::{CalibrationOptions, FreeParameter, Model, ModelChoice};
-use microkin_app::{Failure, Files};
 use microkin_app::ctr::RobotInput;
 use microkin_app::ctr::calibrate::{
     MEASUREMENTS, calib_failure, calibrate_table, calibrated_ron, measurements_from_table,
@@ -16,6 +15,7 @@ use microkin_app::ctr::calibrate::{
 };
 use microkin_app::load::CsvTable;
 use microkin_app::outputs::Outputs;
+use microkin_app::{Failure, Files};
 use microkin_report::ctr::{
     CtrCalibrationReport, CtrValidationReport, MeasurementPlanReport, calibration_svg,
 };

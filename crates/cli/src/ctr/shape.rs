@@ -13,6 +13,7 @@ use microkin_report::ctr::{BatchReport, ShapeReport};
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
+use crate::scene::SceneArgs;
 use microkin_app::ctr::{RADIAL_SEGMENTS, check_mesh_size, encode, mesh_format};
 use microkin_app::ctr::{RobotInput, read_obstacles};
 use microkin_app::load::CsvTable;
@@ -39,13 +40,15 @@ pub(crate) struct ShapeArgs {
     pub(crate) mesh: Option<PathBuf>,
     /// Evaluate every row of this CSV (columns rotation_0…, translation_0…) instead of the
     /// file's actuation, in parallel, warm-starting along the rows.
-    #[arg(long, conflicts_with_all = ["svg", "mesh", "obstacles"])]
+    #[arg(long, conflicts_with_all = ["svg", "mesh", "obstacles", "gltf", "html"])]
     pub(crate) actuations: Option<PathBuf>,
     /// Triangle mesh (OBJ, metres) to report the robot's clearance to.
     #[arg(long)]
     pub(crate) obstacles: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) load: LoadArgs,
+    #[command(flatten)]
+    pub(crate) scene: SceneArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -143,6 +146,7 @@ fn check_mesh(input: &RobotInput, samples: u32) -> Result<(), Failure> {
 pub(crate) fn run(args: &ShapeArgs, files: &Files) -> Result<(), Failure> {
     let input = RobotInput::read(files, &args.file)?;
     let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
+    args.scene.check()?;
     let obstacles = args
         .obstacles
         .as_deref()
@@ -169,6 +173,11 @@ pub(crate) fn run(args: &ShapeArgs, files: &Files) -> Result<(), Failure> {
         let mesh = shape.tube_mesh(&input.robot, RADIAL_SEGMENTS);
         outputs.add(path, encode(&mesh, format)?);
     }
+    let title = format!("ctr shape: {}", input.name);
+    args.scene.stage(&mut outputs, &title, || {
+        let with = obstacles.as_ref().map(|o| (o, report.clearance.as_ref()));
+        microkin_scene::shape_scene(&input.robot, &shape, with)
+    })?;
     outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }

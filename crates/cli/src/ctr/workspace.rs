@@ -20,6 +20,7 @@ use microkin_report::ctr::{MAX_PLOTTED, WorkspaceReport, duration};
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
+use crate::scene::SceneArgs;
 use microkin_app::ctr::{
     MAX_SAMPLES, RobotInput, check_resolution, parse_obstacles, read_obstacles,
 };
@@ -85,6 +86,8 @@ pub(crate) struct WorkspaceArgs {
     /// The load of `--model loaded`, the same for every sample.
     #[command(flatten)]
     pub(crate) load: LoadArgs,
+    #[command(flatten)]
+    pub(crate) scene: SceneArgs,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -194,6 +197,7 @@ fn compute(
 pub(crate) fn run(args: &WorkspaceArgs, files: &Files) -> Result<(), Failure> {
     let input = RobotInput::read(files, &args.file)?;
     let format = args.out.as_deref().map(cloud_format).transpose()?;
+    args.scene.check()?;
     let obstacles = args
         .obstacles
         .as_deref()
@@ -241,6 +245,10 @@ pub(crate) fn run(args: &WorkspaceArgs, files: &Files) -> Result<(), Failure> {
         let title = format!("ctr workspace: {}", input.name);
         outputs.add(path, report.cloud_svg(&title).into_bytes());
     }
+    let title = format!("ctr workspace: {}", input.name);
+    args.scene.stage(&mut outputs, &title, || {
+        microkin_scene::ctr_workspace_scene(&summary, obstacles.as_ref())
+    })?;
     outputs.commit(files)?;
     printer::print_stdout(&report, args.output.json)
 }

@@ -8,6 +8,7 @@ use microkin_report::hexapod::{IkBatchReport, LegsReport};
 
 use crate::hexapod::frame::PoseArgs;
 use crate::printer::{self, OutputArgs};
+use crate::scene::HexapodSceneArgs;
 use microkin_app::hexapod::load_geometry;
 use microkin_app::{Failure, Files};
 
@@ -19,15 +20,25 @@ pub(crate) struct IkArgs {
     #[command(flatten)]
     pub(crate) input: PoseArgs,
     #[command(flatten)]
+    pub(crate) scene: HexapodSceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
 /// Runs `hexapod ik`.
 pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
+    args.scene
+        .single(args.input.poses.is_some().then_some("--poses"))?;
     let geometry = load_geometry(files, &args.geometry)?;
-    let mut results: Vec<LegsReport> = args
-        .input
-        .platforms(files, &geometry)?
+    let platforms = args.input.platforms(files, &geometry)?;
+    if let Some((platform, _)) = platforms.first() {
+        let title = format!("hexapod ik: {}", args.geometry.display());
+        args.scene.write(files, &title, |unit| {
+            let legs = geometry.inverse(platform);
+            microkin_scene::pose_scene(&geometry, platform, &legs.violations, None, unit)
+        })?;
+    }
+    let mut results: Vec<LegsReport> = platforms
         .iter()
         .map(|(platform, row)| LegsReport::new(&geometry.inverse(platform), *row))
         .collect();

@@ -9,13 +9,16 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use hexapod_model::{Geometry, MotionLimits, StraightMove, Trapezoid, peak_leg_velocity};
+use hexapod_model::{
+    Geometry, MotionLimits, PathCheck, StraightMove, Trapezoid, peak_leg_velocity,
+};
 use microkin_report::hexapod::{
     MoveReport, TRAJECTORY_CSV_HEADER, trajectory_csv_row, trajectory_svg, violation_text,
 };
 
 use crate::hexapod::frame::FrameArgs;
 use crate::printer::{self, OutputArgs, num};
+use crate::scene::HexapodSceneArgs;
 use microkin_app::hexapod::{leg_diameter, load_geometry, model_failure};
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
@@ -54,6 +57,8 @@ pub(crate) struct MoveArgs {
     #[arg(long, requires = "speed")]
     pub(crate) svg: Option<PathBuf>,
     #[command(flatten)]
+    pub(crate) scene: HexapodSceneArgs,
+    #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
 
@@ -61,6 +66,8 @@ pub(crate) struct MoveArgs {
 /// asked for).
 pub(crate) struct MoveResult {
     pub(crate) report: MoveReport,
+    /// The validation along the path.
+    pub(crate) check: PathCheck,
     pub(crate) csv: Option<String>,
     pub(crate) svg: Option<String>,
 }
@@ -140,7 +147,12 @@ pub(crate) fn plan(
         csv = text;
         svg = wanted.svg.then(|| trajectory_svg(&plotted, count, title));
     }
-    Ok(MoveResult { report, csv, svg })
+    Ok(MoveResult {
+        report,
+        check,
+        csv,
+        svg,
+    })
 }
 
 /// `--speed v,w` and `--accel a,alpha` as motion limits.
@@ -186,6 +198,7 @@ fn motion_limits(args: &MoveArgs) -> Result<Option<(MotionLimits, Option<f64>)>,
 /// Runs `hexapod move`.
 pub(crate) fn run(args: &MoveArgs, files: &Files) -> Result<(), Failure> {
     let geometry = load_geometry(files, &args.geometry)?;
+    args.scene.single(None)?;
     let d = leg_diameter(&geometry, args.leg_diameter)?;
     let limits = motion_limits(args)?;
     let from = args.frame.platform_pose(&geometry, "--from", &args.from)?;
@@ -207,6 +220,9 @@ pub(crate) fn run(args: &MoveArgs, files: &Files) -> Result<(), Failure> {
             outputs.add(path, svg.clone().into_bytes());
         }
         outputs.commit(files)?;
+        args.scene.write(files, &title, |unit| {
+            microkin_scene::move_scene(&geometry, &path, &result.check, d, unit)
+        })?;
     }
     printer::print_stdout(&result.report, args.output.json)?;
     if valid {

@@ -11,9 +11,9 @@ use ctr_calib::{
 use ctr_mechanics::{Configuration, MeasurementFrame};
 use nalgebra::Isometry3;
 
+use crate::Files;
 use crate::ctr::RobotInput;
 use crate::failure::Failure;
-use crate::Files;
 use crate::load::CsvTable;
 
 /// What a measurement file is, for messages.
@@ -81,7 +81,11 @@ pub fn measurements_from_table(
 }
 
 /// Reads the measurement CSV at `path` for a robot of `tubes` tubes.
-pub fn load_measurements(files: &Files, path: &Path, tubes: usize) -> Result<Vec<MeasurementRow>, Failure> {
+pub fn load_measurements(
+    files: &Files,
+    path: &Path,
+    tubes: usize,
+) -> Result<Vec<MeasurementRow>, Failure> {
     measurements_from_table(&CsvTable::read(files, path, MEASUREMENTS)?, tubes)
 }
 

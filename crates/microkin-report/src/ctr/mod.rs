@@ -42,4 +42,4 @@ pub use ik::{IkReport, PathReport, SolutionReport};
 pub use jacobian::JacobianReport;
 pub use shape::{BatchReport, ShapeReport};
 pub use stability::StabilityReport;
-pub use workspace::{MAX_PLOTTED, WorkspaceReport, duration};
+pub use workspace::{DEPTH_COLOURS, MAX_PLOTTED, WorkspaceReport, duration};
