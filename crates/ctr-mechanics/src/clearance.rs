@@ -49,11 +49,7 @@ use nalgebra::Point3;
 use parry3d::partitioning::BvhNode;
 use parry3d::shape::TriMesh;
 
-use crate::{Actuation, BackbonePoint, MechanicsError, Robot};
-
-/// The largest obstacle coordinate accepted (m): a mesh beyond ±1000 km is not in the
-/// robot's frame (and squared distances of coordinates near f64's range overflow).
-pub const MAX_COORDINATE: f64 = 1e6;
+use crate::{Actuation, BackbonePoint, MAX_COORDINATE, MechanicsError, Robot};
 
 /// A triangle is degenerate when twice its area is below this fraction of its longest
 /// edge squared (its height is below ~1e-12 of its longest edge).

@@ -34,18 +34,18 @@ mod torsion;
 mod workspace;
 
 pub use crate::bending::{BendingShape, bending_tip};
-pub use crate::clearance::{Clearance, MAX_COORDINATE, Obstacles, outer_tube_at};
-pub use crate::error::MechanicsError;
+pub use crate::clearance::{Clearance, Obstacles, outer_tube_at};
+pub use crate::error::{MechanicsError, ObjProblem};
 pub use crate::ik::{CLEARANCE_SAMPLES, IkOptions, IkSolution, IkTarget, InverseKinematics};
-pub use crate::io::{CloudFormat, ObjProblem, write_cloud_csv, write_cloud_ply};
+pub use crate::io::{CloudFormat, write_cloud_csv, write_cloud_ply};
 pub use crate::jacobian::{
     ACCURATE_LOADED_TOLERANCE, ACCURATE_TORSION_TOLERANCE, Accuracy, ActuationMatrix,
     LoadedJacobian, MAX_ACTUATIONS, ModelJacobian, PrecurvatureMatrix, TipJacobian,
     bending_jacobian, loaded_jacobian, tip_jacobian, torsion_jacobian,
 };
 pub use crate::model::{
-    BatchResult, BatchSolver, EquilibriumSummary, LoadedShape, MAX_RUN, ModelKind, Options, RUNS,
-    Rule, RuleCounts, Shape, ShapeSection, solve_shape,
+    BatchResult, BatchSolver, EquilibriumSummary, LoadedShape, MAX_RUN, ModelKind, RUNS, Rule,
+    RuleCounts, Shape, ShapeSection, solve_shape,
 };
 pub use crate::numerics::{Equilibria, MAX_DIMENSION, MAX_EQUILIBRIA, PointSequence, Sequence};
 pub use crate::robot::{
@@ -59,8 +59,8 @@ pub use crate::stability::{
 };
 pub use crate::torsion::{
     Equilibrium, Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
-    MAX_INTEGRATION_STEPS, TipAngleEvaluation, TorsionModel, TorsionOptions, TorsionSample,
-    TorsionSolution, TubeMatrix, TubeVector,
+    MAX_INTEGRATION_STEPS, Options, TipAngleEvaluation, TorsionModel, TorsionOptions,
+    TorsionSample, TorsionSolution, TubeMatrix, TubeVector,
 };
 pub use crate::workspace::{
     ActuationSpace, CloudClearance, Excluded, Extent, TipSample, VoxelVolume, Workspace,
@@ -71,3 +71,7 @@ pub(crate) use crate::numerics::{DormandPrince, System};
 
 /// The most tubes the fixed-size solvers hold.
 pub const MAX_TUBES: usize = 6;
+
+/// The largest obstacle coordinate accepted (m): a mesh beyond ±1000 km is not in the
+/// robot's frame (and squared distances of coordinates near f64's range overflow).
+pub const MAX_COORDINATE: f64 = 1e6;

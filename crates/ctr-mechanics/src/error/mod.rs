@@ -1,18 +1,25 @@
-//! The one error type of the mechanics models.
+//! The one error type of the mechanics models ([`MechanicsError`]), with what is wrong in an
+//! obstacle file ([`ObjProblem`]). Which input field an error is about and whether it is bad
+//! input are in `classify`. This module imports no model: the models import it.
 
-use std::fmt;
+mod classify;
+mod obj;
+
+pub use obj::ObjProblem;
 
 use ctr_kinematics::KinematicsError;
 
-use crate::ObjProblem;
+use crate::MAX_COORDINATE;
 
 /// Why a robot, an actuation or a solve was rejected.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum MechanicsError {
     /// The robot has no tubes.
+    #[error("tubes: expected at least one tube, got none")]
     NoTubes,
     /// More tubes than the fixed-size solvers hold.
+    #[error("tubes: at most {max} tubes are supported, got {count}")]
     TooManyTubes {
         /// Tubes given.
         count: usize,
@@ -20,6 +27,7 @@ pub enum MechanicsError {
         max: usize,
     },
     /// A field of tube `index` is non-physical.
+    #[error("tubes[{index}].{field}: expected {expected}, got {value}")]
     InvalidTube {
         /// 0-based tube index (outermost first).
         index: usize,
@@ -31,6 +39,11 @@ pub enum MechanicsError {
         expected: &'static str,
     },
     /// Tube `inner` does not fit in the bore of tube `inner − 1`.
+    #[error(
+        "tubes[{inner}].outer_diameter: {outer_diameter} m does not fit in the bore of tubes[{}] \
+         (inner_diameter {bore} m); tubes are listed outermost first",
+        .inner - 1
+    )]
     TubeDoesNotFit {
         /// The inner tube.
         inner: usize,
@@ -40,6 +53,7 @@ pub enum MechanicsError {
         bore: f64,
     },
     /// An actuation list has the wrong length.
+    #[error("{field}: expected {expected} values (one per tube), got {found}")]
     CountMismatch {
         /// `rotations` or `translations`.
         field: &'static str,
@@ -49,6 +63,7 @@ pub enum MechanicsError {
         found: usize,
     },
     /// An actuation value is non-physical.
+    #[error("{field}[{index}] (tubes[{index}]): expected {expected}, got {value}")]
     InvalidActuation {
         /// `rotations` or `translations`.
         field: &'static str,
@@ -60,6 +75,12 @@ pub enum MechanicsError {
         expected: &'static str,
     },
     /// Tube `inner`'s base is in front of the base of the tube around it.
+    #[error(
+        "translations[{inner}]: the base of tubes[{inner}] (s = {inner_base} m) is in front of \
+         the base of tubes[{}] (s = {outer_base} m); an inner tube's base must not be in front \
+         of its outer tube's base",
+        .inner - 1
+    )]
     BaseInFront {
         /// The inner tube.
         inner: usize,
@@ -69,6 +90,11 @@ pub enum MechanicsError {
         outer_base: f64,
     },
     /// Tube `inner`'s tip is behind the tip of the tube around it.
+    #[error(
+        "translations[{inner}]: the tip of tubes[{inner}] (s = {inner_tip} m) is behind the tip \
+         of tubes[{}] (s = {outer_tip} m); lengthen the inner tube or translate it forward",
+        .inner - 1
+    )]
     TipBehind {
         /// The inner tube.
         inner: usize,
@@ -78,6 +104,11 @@ pub enum MechanicsError {
         outer_tip: f64,
     },
     /// The ODE integrator could not keep the error within tolerance.
+    #[error(
+        "the torsion ODE could not be integrated past s = {s} m (step shrank to {step:.3e} m): \
+         the tubes are too stiff or too curved for the torsion model here; try the bending \
+         model (--model bending)"
+    )]
     IntegrationFailed {
         /// Arc length reached (m).
         s: f64,
@@ -85,11 +116,20 @@ pub enum MechanicsError {
         step: f64,
     },
     /// A computed quantity overflowed or is undefined.
+    #[error(
+        "the model produced a non-finite {quantity}: the tube parameters are outside the range \
+         it can represent (lengths, curvatures or stiffness ratios too large)"
+    )]
     NonFinite {
         /// What it was.
         quantity: &'static str,
     },
     /// The torsion solver did not reach the commanded rotations.
+    #[error(
+        "the torsion model did not converge: rotation error {residual:.3e} rad after \
+         {iterations} Newton iterations (near a fold, where the robot snaps); try rotations a \
+         little away from these, or the bending model (--model bending)"
+    )]
     NotConverged {
         /// Largest rotation error left (rad).
         residual: f64,
@@ -97,29 +137,48 @@ pub enum MechanicsError {
         iterations: usize,
     },
     /// The arc-parameter model rejected the sections (only for unchecked input).
+    #[error("sections: {0}")]
     Kinematics(KinematicsError),
     /// The S-curve sweep is defined for two tubes.
+    #[error(
+        "tubes: the stability sweep plots the S-curve of a two-tube robot, this one has {tubes} \
+         tubes"
+    )]
     SweepNeedsTwoTubes {
         /// Tubes in the robot.
         tubes: usize,
     },
     /// Equilibria were found but every one of them is unstable.
+    #[error(
+        "the torsion model found {found} equilibria and every one is unstable (S ≤ 0); the robot \
+         snaps at this actuation: change the rotations slightly"
+    )]
     NoStableEquilibrium {
         /// How many (unstable) equilibria were found.
         found: usize,
     },
     /// The equilibrium is at a bifurcation (S = det ∂α/∂ψ_L ≈ 0): no Jacobian exists.
+    #[error(
+        "the equilibrium is at a bifurcation (S = {stability:.3e}): the tip pose is not \
+         differentiable in the actuation here; move the rotations slightly"
+    )]
     SingularEquilibrium {
         /// The stability measure S found.
         stability: f64,
     },
     /// An obstacle mesh has no triangles.
+    #[error("obstacles: expected at least one triangle, got none ({vertices} vertices)")]
     EmptyObstacles {
         /// Vertices it had.
         vertices: usize,
     },
     /// An obstacle vertex has a coordinate that is not finite or beyond
     /// ±[`crate::MAX_COORDINATE`] m.
+    #[error(
+        "obstacles: vertex {vertex}: expected a finite {} coordinate within ±{:e} m, got {value}",
+        axis_name(*.axis),
+        MAX_COORDINATE
+    )]
     InvalidVertex {
         /// 0-based vertex index.
         vertex: usize,
@@ -129,6 +188,7 @@ pub enum MechanicsError {
         value: f64,
     },
     /// An obstacle file (Wavefront OBJ) could not be read.
+    #[error("{}{problem}", line_prefix(*.line))]
     Obj {
         /// The file line (1-based) where known.
         line: Option<usize>,
@@ -136,6 +196,10 @@ pub enum MechanicsError {
         problem: ObjProblem,
     },
     /// An obstacle triangle refers to a vertex that does not exist.
+    #[error(
+        "obstacles: triangle {triangle}: vertex index {index} is out of range (expected \
+         0..{vertices})"
+    )]
     VertexIndexOutOfRange {
         /// 0-based triangle index.
         triangle: usize,
@@ -145,6 +209,10 @@ pub enum MechanicsError {
         vertices: usize,
     },
     /// An obstacle triangle has (numerically) zero area.
+    #[error(
+        "obstacles: triangle {triangle} is degenerate (area {area:.3e} m², longest edge \
+         {longest_edge:.3e} m): expected three distinct, non-collinear vertices"
+    )]
     DegenerateTriangle {
         /// 0-based triangle index.
         triangle: usize,
@@ -155,6 +223,12 @@ pub enum MechanicsError {
     },
     /// Tube `inner` is shorter than the tube around it, so no translation keeps its base
     /// behind and its tip in front of the outer tube's.
+    #[error(
+        "tubes[{inner}]: length {inner_length} m is shorter than tubes[{}] ({outer_length} m), \
+         so no translation keeps its base behind and its tip in front of the outer tube's; an \
+         inner tube must be at least as long as the tube around it",
+        .inner - 1
+    )]
     NoFeasibleTranslation {
         /// The inner tube.
         inner: usize,
@@ -164,6 +238,7 @@ pub enum MechanicsError {
         outer_length: f64,
     },
     /// An inverse-kinematics target is not finite (or a direction is zero).
+    #[error("target {field}: expected finite values (a non-zero direction), got {value}")]
     InvalidTarget {
         /// `position` or `direction`.
         field: &'static str,
@@ -171,6 +246,10 @@ pub enum MechanicsError {
         value: f64,
     },
     /// The robot comes closer to the obstacles than the minimum clearance asked for.
+    #[error(
+        "the robot comes within {clearance:.3e} m of the obstacles, less than the minimum \
+         clearance {minimum:.3e} m"
+    )]
     ClearanceBelowMinimum {
         /// The clearance found (m; NaN if none could be computed).
         clearance: f64,
@@ -179,11 +258,16 @@ pub enum MechanicsError {
     },
     /// No start of the inverse-kinematics search passed the admissibility test (e.g. a
     /// minimum clearance) and evaluated successfully.
+    #[error(
+        "inverse kinematics: none of the {starts} starts was admissible (a stable equilibrium \
+         meeting the clearance); try more --restarts or a smaller minimum clearance"
+    )]
     NoAdmissibleStart {
         /// Starts tried.
         starts: usize,
     },
     /// A load component is not finite.
+    #[error("{field}: expected finite components (N, N·m or m/s²), got {value}")]
     InvalidLoad {
         /// `tip_force`, `tip_moment`, `gravity` or `distributed_force`.
         field: &'static str,
@@ -191,16 +275,31 @@ pub enum MechanicsError {
         value: f64,
     },
     /// Gravity was asked for but tube `index` has no density.
+    #[error(
+        "tubes[{index}].density: gravity needs every tube's density (kg/m³) and tube {index} has \
+         none; add `density: <kg/m³>` to it or drop the gravity"
+    )]
     MissingDensity {
         /// The tube without `density`.
         index: usize,
     },
     /// Loaded equilibria were reached but every one of them is unstable.
+    #[error(
+        "the loaded model reached {found} equilibri{} under this load and every one is unstable \
+         (the shooting Jacobian has a negative real eigenvalue): the robot buckles or snaps \
+         under it; try a smaller load or another actuation",
+        if *.found == 1 { "um" } else { "a" }
+    )]
     NoStableLoadedEquilibrium {
         /// How many (unstable) loaded equilibria were reached.
         found: usize,
     },
     /// No workspace sample reached a stable equilibrium.
+    #[error(
+        "no sample reached an equilibrium ({unstable} unstable, {failed} not converged{}); try \
+         the bending model or more samples",
+        first_failure_suffix(.first_failure.as_deref())
+    )]
     EmptyWorkspace {
         /// Samples whose every equilibrium was unstable.
         unstable: usize,
@@ -210,6 +309,13 @@ pub enum MechanicsError {
         first_failure: Option<Box<MechanicsError>>,
     },
     /// Load continuation stalled before the full load.
+    #[error(
+        "the loaded model converged only up to {:.1} % of the load {}; the robot may buckle or \
+         snap under it: try a smaller load (check its units: N, N·m, m/s²), or a load closer to \
+         the robot's tangent",
+        100.0 * .fraction,
+        stop_reason(*.step, *.budget)
+    )]
     LoadNotReached {
         /// Fraction of the load at which the last equilibrium converged (0…1).
         fraction: f64,
@@ -220,281 +326,34 @@ pub enum MechanicsError {
     },
 }
 
-impl MechanicsError {
-    /// The input field the error is about, as a path into the configuration file
-    /// (`tubes[1].inner_diameter`, `translations[2]`, `tubes[0]`), or `None` for a
-    /// numerical failure. The CLI maps it to the field's line and column.
-    pub fn field_path(&self) -> Option<String> {
-        match self {
-            Self::NoTubes | Self::TooManyTubes { .. } => Some("tubes".to_owned()),
-            Self::InvalidTube { index, field, .. } => Some(format!("tubes[{index}].{field}")),
-            Self::TubeDoesNotFit { inner, .. } => Some(format!("tubes[{inner}].outer_diameter")),
-            Self::CountMismatch { field, .. } => Some((*field).to_owned()),
-            Self::InvalidActuation { field, index, .. } => Some(format!("{field}[{index}]")),
-            Self::BaseInFront { inner, .. } | Self::TipBehind { inner, .. } => {
-                Some(format!("translations[{inner}]"))
-            }
-            Self::MissingDensity { index } => Some(format!("tubes[{index}]")),
-            _ => None,
-        }
-    }
-
-    /// Whether the error is bad input (the robot, the actuation, a load, a target or an
-    /// obstacle mesh is invalid: exit status 2 in the CLI) rather than a numerical failure
-    /// of valid input (no convergence, no stable equilibrium, a bifurcation: exit 1).
-    pub fn is_bad_input(&self) -> bool {
-        match self {
-            Self::NoTubes
-            | Self::TooManyTubes { .. }
-            | Self::InvalidTube { .. }
-            | Self::TubeDoesNotFit { .. }
-            | Self::CountMismatch { .. }
-            | Self::InvalidActuation { .. }
-            | Self::BaseInFront { .. }
-            | Self::TipBehind { .. }
-            | Self::SweepNeedsTwoTubes { .. }
-            | Self::EmptyObstacles { .. }
-            | Self::InvalidVertex { .. }
-            | Self::VertexIndexOutOfRange { .. }
-            | Self::DegenerateTriangle { .. }
-            | Self::Obj { .. }
-            | Self::NoFeasibleTranslation { .. }
-            | Self::InvalidTarget { .. }
-            | Self::InvalidLoad { .. }
-            | Self::MissingDensity { .. } => true,
-            Self::Kinematics(err) => err.is_bad_input(),
-            Self::IntegrationFailed { .. }
-            | Self::NonFinite { .. }
-            | Self::NotConverged { .. }
-            | Self::NoStableEquilibrium { .. }
-            | Self::SingularEquilibrium { .. }
-            | Self::ClearanceBelowMinimum { .. }
-            | Self::NoAdmissibleStart { .. }
-            | Self::NoStableLoadedEquilibrium { .. }
-            | Self::EmptyWorkspace { .. }
-            | Self::LoadNotReached { .. } => false,
-        }
-    }
-}
-
-impl fmt::Display for MechanicsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::NoTubes => write!(f, "tubes: expected at least one tube, got none"),
-            Self::TooManyTubes { count, max } => {
-                write!(f, "tubes: at most {max} tubes are supported, got {count}")
-            }
-            Self::InvalidTube {
-                index,
-                field,
-                value,
-                expected,
-            } => write!(
-                f,
-                "tubes[{index}].{field}: expected {expected}, got {value}"
-            ),
-            Self::TubeDoesNotFit {
-                inner,
-                outer_diameter,
-                bore,
-            } => write!(
-                f,
-                "tubes[{inner}].outer_diameter: {outer_diameter} m does not fit in the bore of \
-                 tubes[{}] (inner_diameter {bore} m); tubes are listed outermost first",
-                inner - 1
-            ),
-            Self::CountMismatch {
-                field,
-                expected,
-                found,
-            } => write!(
-                f,
-                "{field}: expected {expected} values (one per tube), got {found}"
-            ),
-            Self::InvalidActuation {
-                field,
-                index,
-                value,
-                expected,
-            } => write!(
-                f,
-                "{field}[{index}] (tubes[{index}]): expected {expected}, got {value}"
-            ),
-            Self::BaseInFront {
-                inner,
-                inner_base,
-                outer_base,
-            } => write!(
-                f,
-                "translations[{inner}]: the base of tubes[{inner}] (s = {inner_base} m) is in \
-                 front of the base of tubes[{}] (s = {outer_base} m); an inner tube's base must \
-                 not be in front of its outer tube's base",
-                inner - 1
-            ),
-            Self::TipBehind {
-                inner,
-                inner_tip,
-                outer_tip,
-            } => write!(
-                f,
-                "translations[{inner}]: the tip of tubes[{inner}] (s = {inner_tip} m) is behind \
-                 the tip of tubes[{}] (s = {outer_tip} m); lengthen the inner tube or translate \
-                 it forward",
-                inner - 1
-            ),
-            Self::IntegrationFailed { s, step } => write!(
-                f,
-                "the torsion ODE could not be integrated past s = {s} m (step shrank to \
-                 {step:.3e} m): the tubes are too stiff or too curved for the torsion model \
-                 here; try the bending model (--model bending)"
-            ),
-            Self::NonFinite { quantity } => write!(
-                f,
-                "the model produced a non-finite {quantity}: the tube parameters are outside \
-                 the range it can represent (lengths, curvatures or stiffness ratios too large)"
-            ),
-            Self::NotConverged {
-                residual,
-                iterations,
-            } => write!(
-                f,
-                "the torsion model did not converge: rotation error {residual:.3e} rad after \
-                 {iterations} Newton iterations (near a fold, where the robot snaps); try \
-                 rotations a little away from these, or the bending model (--model bending)"
-            ),
-            Self::Kinematics(err) => write!(f, "sections: {err}"),
-            Self::SweepNeedsTwoTubes { tubes } => write!(
-                f,
-                "tubes: the stability sweep plots the S-curve of a two-tube robot, this one has \
-                 {tubes} tubes"
-            ),
-            Self::NoStableEquilibrium { found } => write!(
-                f,
-                "the torsion model found {found} equilibria and every one is unstable (S ≤ 0); \
-                 the robot snaps at this actuation: change the rotations slightly"
-            ),
-            Self::SingularEquilibrium { stability } => write!(
-                f,
-                "the equilibrium is at a bifurcation (S = {stability:.3e}): the tip pose is not \
-                 differentiable in the actuation here; move the rotations slightly"
-            ),
-            Self::EmptyObstacles { vertices } => write!(
-                f,
-                "obstacles: expected at least one triangle, got none ({vertices} vertices)"
-            ),
-            Self::InvalidVertex {
-                vertex,
-                axis,
-                value,
-            } => write!(
-                f,
-                "obstacles: vertex {vertex}: expected a finite {} coordinate within ±{:e} m, \
-                 got {value}",
-                ["x", "y", "z"].get(*axis).copied().unwrap_or("?"),
-                crate::MAX_COORDINATE
-            ),
-            Self::Obj {
-                line: Some(line),
-                problem,
-            } => write!(f, "line {line}: {problem}"),
-            Self::Obj {
-                line: None,
-                problem,
-            } => write!(f, "{problem}"),
-            Self::VertexIndexOutOfRange {
-                triangle,
-                index,
-                vertices,
-            } => write!(
-                f,
-                "obstacles: triangle {triangle}: vertex index {index} is out of range (expected \
-                 0..{vertices})"
-            ),
-            Self::DegenerateTriangle {
-                triangle,
-                area,
-                longest_edge,
-            } => write!(
-                f,
-                "obstacles: triangle {triangle} is degenerate (area {area:.3e} m², longest edge \
-                 {longest_edge:.3e} m): expected three distinct, non-collinear vertices"
-            ),
-            Self::NoFeasibleTranslation {
-                inner,
-                inner_length,
-                outer_length,
-            } => write!(
-                f,
-                "tubes[{inner}]: length {inner_length} m is shorter than tubes[{}] ({outer_length} \
-                 m), so no translation keeps its base behind and its tip in front of the outer \
-                 tube's; an inner tube must be at least as long as the tube around it",
-                inner - 1
-            ),
-            Self::InvalidTarget { field, value } => write!(
-                f,
-                "target {field}: expected finite values (a non-zero direction), got {value}"
-            ),
-            Self::ClearanceBelowMinimum { clearance, minimum } => write!(
-                f,
-                "the robot comes within {clearance:.3e} m of the obstacles, less than the \
-                 minimum clearance {minimum:.3e} m"
-            ),
-            Self::NoAdmissibleStart { starts } => write!(
-                f,
-                "inverse kinematics: none of the {starts} starts was admissible (a stable \
-                 equilibrium meeting the clearance); try more --restarts or a smaller \
-                 minimum clearance"
-            ),
-            Self::InvalidLoad { field, value } => write!(
-                f,
-                "{field}: expected finite components (N, N·m or m/s²), got {value}"
-            ),
-            Self::MissingDensity { index } => write!(
-                f,
-                "tubes[{index}].density: gravity needs every tube's density (kg/m³) and tube \
-                 {index} has none; add `density: <kg/m³>` to it or drop the gravity"
-            ),
-            Self::NoStableLoadedEquilibrium { found } => write!(
-                f,
-                "the loaded model reached {found} equilibri{} under this load and every one is \
-                 unstable (the shooting Jacobian has a negative real eigenvalue): the robot \
-                 buckles or snaps under it; try a smaller load or another actuation",
-                if *found == 1 { "um" } else { "a" }
-            ),
-            Self::EmptyWorkspace {
-                unstable,
-                failed,
-                first_failure,
-            } => {
-                write!(
-                    f,
-                    "no sample reached an equilibrium ({unstable} unstable, {failed} not converged"
-                )?;
-                if let Some(err) = first_failure {
-                    write!(f, "; first failure: {err}")?;
-                }
-                write!(f, "); try the bending model or more samples")
-            }
-            Self::LoadNotReached {
-                fraction,
-                step,
-                budget,
-            } => write!(
-                f,
-                "the loaded model converged only up to {:.1} % of the load {}; the robot may \
-                 buckle or snap under it: try a smaller load (check its units: N, N·m, m/s²), \
-                 or a load closer to the robot's tangent",
-                100.0 * fraction,
-                crate::torsion::loaded::stop_reason(*step, *budget)
-            ),
-        }
-    }
-}
-
-impl std::error::Error for MechanicsError {}
-
 impl From<KinematicsError> for MechanicsError {
     fn from(err: KinematicsError) -> Self {
         Self::Kinematics(err)
+    }
+}
+
+/// A coordinate axis by its index (0 = x, 1 = y, 2 = z), for messages.
+fn axis_name(axis: usize) -> &'static str {
+    ["x", "y", "z"].get(axis).copied().unwrap_or("?")
+}
+
+/// `line N: ` where the line is known, for [`MechanicsError::Obj`]'s message.
+fn line_prefix(line: Option<usize>) -> String {
+    line.map(|line| format!("line {line}: "))
+        .unwrap_or_default()
+}
+
+/// `; first failure: …` where one is known, for [`MechanicsError::EmptyWorkspace`]'s message.
+fn first_failure_suffix(first_failure: Option<&MechanicsError>) -> String {
+    first_failure
+        .map(|err| format!("; first failure: {err}"))
+        .unwrap_or_default()
+}
+
+/// Why load continuation stopped, for [`MechanicsError::LoadNotReached`]'s message.
+fn stop_reason(step: f64, budget: Option<usize>) -> String {
+    match budget {
+        Some(steps) => format!("within its budget of {steps} integration steps"),
+        None => format!("(load continuation stalled at steps of {step:.2e} of the load)"),
     }
 }

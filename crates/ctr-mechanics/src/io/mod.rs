@@ -10,4 +10,3 @@ mod serialize;
 
 pub use cloud::{write_cloud_csv, write_cloud_ply};
 pub use cloud_format::CloudFormat;
-pub use obj::ObjProblem;

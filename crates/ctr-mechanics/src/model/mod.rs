@@ -34,8 +34,7 @@ use nalgebra::Isometry3;
 
 use crate::{
     Actuation, BackbonePoint, BendingShape, Equilibrium, Load, LoadedEquilibrium, LoadedModel,
-    LoadedOptions, MechanicsError, Robot, TorsionModel, TorsionOptions, UniquenessTest,
-    bending_tip, pair_stability,
+    MechanicsError, Options, Robot, TorsionModel, UniquenessTest, bending_tip, pair_stability,
 };
 
 /// Which mechanics model answers.
@@ -83,28 +82,6 @@ impl ModelKind {
         match self {
             Self::Loaded(load) => load.check(robot),
             _ => Ok(()),
-        }
-    }
-}
-
-/// Accuracy and effort of the models, and how finely backbones are sampled.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Options {
-    /// The torsion model's solver; also the loaded model's unloaded starts.
-    pub torsion: TorsionOptions,
-    /// The loaded model's solver.
-    pub loaded: LoadedOptions,
-    /// Backbone points per section (a shape's backbone, and the backbone a clearance to
-    /// obstacles is measured on).
-    pub backbone_samples: usize,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Self {
-            torsion: TorsionOptions::default(),
-            loaded: LoadedOptions::default(),
-            backbone_samples: 20,
         }
     }
 }

@@ -31,6 +31,7 @@
 
 mod ivp;
 pub(crate) mod loaded;
+mod options;
 mod profile;
 mod solve;
 mod types;
@@ -39,6 +40,7 @@ pub use loaded::{
     Load, LoadedEquilibrium, LoadedModel, LoadedOptions, LoadedSample, LoadedSolution,
     MAX_INTEGRATION_STEPS,
 };
+pub use options::Options;
 pub use types::{
     Equilibrium, TipAngleEvaluation, TorsionOptions, TorsionSample, TorsionSolution, TubeMatrix,
     TubeVector,

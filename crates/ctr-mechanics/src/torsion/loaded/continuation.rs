@@ -47,14 +47,6 @@ impl Budget {
     }
 }
 
-/// Why continuation stopped, for [`MechanicsError::LoadNotReached`]'s message.
-pub(crate) fn stop_reason(step: f64, budget: Option<usize>) -> String {
-    match budget {
-        Some(steps) => format!("within its budget of {steps} integration steps"),
-        None => format!("(load continuation stalled at steps of {step:.2e} of the load)"),
-    }
-}
-
 impl LoadedModel {
     /// Newton at the full load from an unloaded torsion equilibrium, splitting the load
     /// into steps (halved on failure, doubled on success, secant predictor) when the direct

@@ -87,7 +87,6 @@
 
 mod compliance;
 mod continuation;
-pub(crate) use continuation::stop_reason;
 mod evaluate;
 mod ivp;
 mod load;
