@@ -4,22 +4,24 @@
 //!   at least 17 readings, from the closed-form linear start; the lower cost wins.
 //! - **Twist** (MODELS.md §6b): from the classical fit, the lead with the starting axes
 //!   held (8 unknowns); then, when asked, the axes' in-plane angles (10 unknowns) from the
-//!   best cells of a scan ([`crate::scan`]) and from the fixed-axes fit. Each joint axis is
+//!   best cells of a scan (`scan`) and from the fixed-axes fit. Each joint axis is
 //!   kept within 90° of its starting axis (turning an axis by 180° only flips the sign of
 //!   the lead), so the sign of the lead is set by the starting convention.
 //!
 //! Readings are selected by a mask (excluded readings get weight zero); the solver never
 //! allocates per iteration (see `lm.rs`).
 
+mod scan;
+
 use hexapod_model::Leg;
 
+use self::scan::best_axis_angles;
 use crate::calibration::Start;
 use crate::identifiability::{Identifiability, analyse};
 use crate::linear_start::{LINEAR_UNKNOWNS, linear_start};
 use crate::lm::{LmSettings, LmWorkspace, ResidualKind, minimise};
 use crate::measurement::Observation;
 use crate::models::{Classical, LegModel, TwistAxes, TwistFixed};
-use crate::scan::best_axis_angles;
 use faer::Mat;
 
 /// The two leg models.

@@ -27,7 +27,6 @@ mod measurement;
 mod models;
 mod options;
 mod robust;
-mod scan;
 mod validate;
 
 pub use crate::calibrate::{calibrate, calibrate_leg};

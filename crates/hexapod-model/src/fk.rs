@@ -90,7 +90,7 @@ impl Geometry {
     pub fn check_readings(&self, readings: &[f64; 6]) -> Result<(), ModelError> {
         for (i, &q) in readings.iter().enumerate() {
             let field = format!("q{} (leg {})", i + 1, i + 1);
-            crate::geometry::finite(&field, q)?;
+            crate::finite::finite(&field, q)?;
             if q + self.offsets[i] <= 0.0 {
                 return Err(ModelError::BadValue {
                     field,

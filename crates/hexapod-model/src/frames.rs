@@ -37,7 +37,8 @@
 use nalgebra::{Isometry3, Matrix6, Vector3};
 
 use crate::error::ModelError;
-use crate::geometry::{Geometry, finite};
+use crate::finite::finite;
+use crate::geometry::Geometry;
 use crate::pose::Pose;
 
 /// The frame a pose is given in.

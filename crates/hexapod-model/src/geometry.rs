@@ -16,13 +16,18 @@
 //! serializes back to the same format, loadable again (used to write calibrated
 //! geometries). Optional fields that are absent are not written.
 
+mod file;
+
+pub use file::GeometryFile;
+
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ModelError;
+use crate::finite::finite;
 use crate::leg::{Leg, ScrewTwist};
-use crate::limits::Travel;
 use crate::pose::Pose;
+use crate::travel::Travel;
 
 /// Limits on the actuator readings q_i (length units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -68,10 +73,7 @@ impl Stroke {
 /// # Ok::<(), hexapod_model::ModelError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(
-    try_from = "crate::geometry_file::GeometryFile",
-    into = "crate::geometry_file::GeometryFile"
-)]
+#[serde(try_from = "crate::GeometryFile", into = "crate::GeometryFile")]
 pub struct Geometry {
     pub(crate) base: [Vector3<f64>; 6],
     pub(crate) platform: [Vector3<f64>; 6],
@@ -412,28 +414,6 @@ impl Geometry {
             .max((0.25 * target).powi(2))
             .sqrt();
         Pose::new(0.0, 0.0, dz + height, 0.0, 0.0, 0.0)
-    }
-}
-
-/// Largest magnitude accepted for a length or angle of the geometry: squares of larger
-/// values overflow, so a leg length of a joint at 1e308 would be infinite.
-pub const MAX_MAGNITUDE: f64 = 1e100;
-
-/// Rejects a non-finite value, or one beyond [`MAX_MAGNITUDE`], naming the field.
-pub(crate) fn finite(field: &str, value: f64) -> Result<f64, ModelError> {
-    if !value.is_finite() {
-        Err(ModelError::NonFinite {
-            field: field.to_owned(),
-            value,
-        })
-    } else if value.abs() > MAX_MAGNITUDE {
-        Err(ModelError::OutOfRange {
-            field: field.to_owned(),
-            value,
-            expected: "of magnitude at most 1e100 (larger values overflow the leg lengths)",
-        })
-    } else {
-        Ok(value)
     }
 }
 

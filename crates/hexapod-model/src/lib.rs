@@ -24,10 +24,10 @@
 
 mod assembly;
 mod error;
+mod finite;
 mod fk;
 mod frames;
 mod geometry;
-mod geometry_file;
 mod ik;
 mod jacobian;
 mod leg;
@@ -37,21 +37,23 @@ mod pose;
 mod profile;
 mod statics;
 mod symmetric;
+mod travel;
 mod workspace;
 
 pub use crate::assembly::AssemblyOptions;
 pub use crate::error::ModelError;
+pub use crate::finite::MAX_MAGNITUDE;
 pub use crate::fk::{FkOptions, FkSolution};
 pub use crate::frames::Frame;
-pub use crate::geometry::{Geometry, MAX_MAGNITUDE, Stroke};
-pub use crate::geometry_file::GeometryFile;
+pub use crate::geometry::{Geometry, GeometryFile, Stroke};
 pub use crate::ik::LegSolution;
 pub use crate::jacobian::JacobianReport;
 pub use crate::leg::{Leg, LegState, ScrewTwist};
-pub use crate::limits::{AXES, LimitKind, Subject, Travel, Violation};
+pub use crate::limits::{AXES, LimitKind, Subject, Violation};
 pub use crate::path::{MAX_PATH_SAMPLES, PathCheck, PathViolation, Reach, StraightMove};
 pub use crate::pose::Pose;
 pub use crate::profile::{MotionLimits, TrajectorySample, Trapezoid, peak_leg_velocity};
 pub use crate::statics::{Load, Payload, Statics};
 pub use crate::symmetric::SymmetricLayout;
+pub use crate::travel::Travel;
 pub use crate::workspace::{Slice, Workspace, WorkspaceOptions};

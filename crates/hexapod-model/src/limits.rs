@@ -20,10 +20,12 @@
 use nalgebra::{Isometry3, Matrix3, Point3};
 use parry3d::query;
 use parry3d::shape::Segment;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
+use crate::Travel;
 use crate::error::ModelError;
-use crate::geometry::{Geometry, finite};
+use crate::finite::finite;
+use crate::geometry::Geometry;
 use crate::leg::LegState;
 use crate::pose::{Pose, angles_of, wrap_degrees};
 
@@ -34,38 +36,6 @@ pub const AXES: [&str; 6] = ["tx", "ty", "tz", "rx", "ry", "rz"];
 /// at a limit comes back from its rotation matrix up to ~1e-13 beyond it (15° reads as
 /// 15.000000000000002), far inside any stage's resolution.
 pub(crate) const TRAVEL_ROUNDING: f64 = 1e-9;
-
-/// Per-axis travel from home, `[min, max]` of each pose coordinate minus home's (length
-/// units, degrees); an absent axis is not limited.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Travel {
-    /// Range of tx − home.tx.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tx: Option<(f64, f64)>,
-    /// Range of ty − home.ty.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ty: Option<(f64, f64)>,
-    /// Range of tz − home.tz.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tz: Option<(f64, f64)>,
-    /// Range of rx − home.rx, degrees.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rx: Option<(f64, f64)>,
-    /// Range of ry − home.ry, degrees.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ry: Option<(f64, f64)>,
-    /// Range of rz − home.rz, degrees.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rz: Option<(f64, f64)>,
-}
-
-impl Travel {
-    /// The six ranges in the order tx, ty, tz, rx, ry, rz.
-    pub fn axes(&self) -> [Option<(f64, f64)>; 6] {
-        [self.tx, self.ty, self.tz, self.rx, self.ry, self.rz]
-    }
-}
 
 /// Which limit is violated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -96,7 +96,7 @@ impl Pose {
             .iter()
             .zip(self.to_array())
         {
-            crate::geometry::finite(name, v)?;
+            crate::finite::finite(name, v)?;
         }
         Ok(self)
     }

@@ -40,8 +40,9 @@
 use nalgebra::{Isometry3, Matrix6, Point3, Vector3, Vector6};
 
 use crate::error::ModelError;
+use crate::finite::finite;
 use crate::frames::Frame;
-use crate::geometry::{Geometry, finite};
+use crate::geometry::Geometry;
 use crate::limits::positive;
 
 /// A payload carried by the platform.

@@ -10,7 +10,8 @@
 use nalgebra::Vector3;
 
 use crate::error::ModelError;
-use crate::geometry::{Geometry, Stroke, finite};
+use crate::finite::finite;
+use crate::geometry::{Geometry, Stroke};
 use crate::pose::Pose;
 
 /// Parameters of the symmetric layout (lengths in the user's unit, angles in degrees).

@@ -17,7 +17,7 @@
 use hexapod_model::{Leg, ScrewTwist};
 use nalgebra::{SMatrix, SVector};
 
-use crate::fit::LegProblem;
+use super::LegProblem;
 use crate::models::{Classical, LegModel};
 
 /// Cells per angle (15° steps over 180°).

@@ -4,11 +4,11 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::{Geometry, Stroke};
 use crate::error::ModelError;
-use crate::geometry::{Geometry, Stroke};
 use crate::leg::ScrewTwist;
-use crate::limits::Travel;
 use crate::pose::Pose;
+use crate::travel::Travel;
 
 /// The RON file form of a geometry (SPEC.md, Files), before its checks:
 /// `Geometry::try_from(file)` validates it and returns the typed [`ModelError`] (whose
