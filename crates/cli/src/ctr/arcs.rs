@@ -3,19 +3,17 @@
 //! `--samples` points per arc with twist-free frames; `--mesh` sweeps a rod of `--radius`
 //! (a bare arc list has no tube sizes; default 0.5 mm) along those frames.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
-use ctr_kinematics::{Arc, ArcChain, BackboneSample, Directions, MeshFormat, TriMesh, sweep_tube};
-use microkin_report::ctr::ArcsReport;
-use nalgebra::Isometry3;
-use serde::Deserialize;
+use microkin_app::Failure;
+use microkin_app::ctr::{
+    arcs_from_ron, check_radii, check_size, encode, evaluate, mesh_format, tube_mesh,
+};
+use microkin_app::load;
+use microkin_app::outputs::Outputs;
 
-use crate::cli::OutputArgs;
-use crate::failure::Failure;
-use crate::load;
-use crate::outputs::Outputs;
-use crate::printer;
+use crate::printer::{self, OutputArgs};
 
 /// Arguments of `ctr arcs`.
 #[derive(Debug, Args)]
@@ -41,107 +39,6 @@ pub(crate) struct ArcsArgs {
     pub(crate) inner_radius: f64,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
-}
-
-/// The arc list file.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct ArcsFile {
-    arcs: Vec<Arc>,
-}
-
-/// The mesh format of `--mesh PATH`, from its extension.
-pub(crate) fn mesh_format(path: &Path) -> Result<MeshFormat, Failure> {
-    MeshFormat::from_path(path).ok_or_else(|| {
-        Failure::input(format!(
-            "--mesh {}: unknown mesh format; expected a file name ending in .obj or .stl",
-            path.display()
-        ))
-    })
-}
-
-/// `mesh` encoded in `format`.
-pub(crate) fn encode(mesh: &TriMesh, format: MeshFormat) -> Result<Vec<u8>, Failure> {
-    mesh.encode(format)
-        .map_err(|err| Failure::numerical(format!("cannot encode the mesh: {err}")))
-}
-
-/// Radial segments of the meshed tube.
-const RADIAL_SEGMENTS: usize = 24;
-
-/// Backbone points `ctr arcs` holds at most: each costs about 130 bytes in memory (sample,
-/// report, SVG) and 60 in the JSON, so the limit is about 0.4 GB.
-const MAX_BACKBONE_POINTS: u64 = 2_000_000;
-
-/// Triangles of a `--mesh` at most: 5·10⁶ is 250 MB of binary STL (and twice that in
-/// memory while it is encoded).
-const MAX_MESH_TRIANGLES: u64 = 5_000_000;
-
-/// Refuses, before any work, a backbone or mesh too large to hold in memory.
-fn check_size(arcs: usize, per_arc: u32, mesh: bool, hollow: bool) -> Result<(), Failure> {
-    let arcs = arcs as u64;
-    let points = arcs * u64::from(per_arc) + 1;
-    if points > MAX_BACKBONE_POINTS {
-        return Err(Failure::input(format!(
-            "--samples {per_arc}: {arcs} arcs × {per_arc} samples = {points} backbone points, \
-             more than the {MAX_BACKBONE_POINTS} ctr arcs holds in memory (about 200 bytes \
-             each); use --samples {} or fewer",
-            ((MAX_BACKBONE_POINTS - 1) / arcs).max(1)
-        )));
-    }
-    // Per ring interval: the outer wall (and the bore) in 2 triangles per segment; caps.
-    let walls = if hollow { 2 } else { 1 };
-    let triangles = (points * walls + 2) * 2 * RADIAL_SEGMENTS as u64;
-    if mesh && triangles > MAX_MESH_TRIANGLES {
-        let most = MAX_MESH_TRIANGLES / (2 * RADIAL_SEGMENTS as u64 * walls) / arcs;
-        return Err(Failure::input(format!(
-            "--mesh: {points} backbone points give a mesh of about {triangles} triangles, more \
-             than the {MAX_MESH_TRIANGLES} (250 MB of STL) microkin writes; use --samples {} \
-             or fewer",
-            most.max(1)
-        )));
-    }
-    Ok(())
-}
-
-/// Checks the tube radii given on the command line.
-fn check_radii(radius: f64, inner: f64) -> Result<(), Failure> {
-    if !(radius.is_finite() && radius > 0.0) {
-        return Err(Failure::input(format!(
-            "--radius: expected a finite tube radius > 0 (m), got {radius}"
-        )));
-    }
-    if !(inner.is_finite() && inner >= 0.0 && inner < radius) {
-        return Err(Failure::input(format!(
-            "--inner-radius: expected a radius ≥ 0 and below --radius {radius} (m), got {inner}"
-        )));
-    }
-    Ok(())
-}
-
-/// Parses an arc list from RON text.
-pub(crate) fn arcs_from_ron(name: &str, text: &str) -> Result<ArcChain, Failure> {
-    let file: ArcsFile = load::ron_str(name, text, "an arc list `( arcs: [...] )`")?;
-    if file.arcs.is_empty() {
-        let message = "arcs: expected at least one arc, got an empty list";
-        return Err(microkin_io::ron::at_field(name, text, Some("arcs"), message).into());
-    }
-    ArcChain::new(&file.arcs, Directions::Relative)
-        .map_err(|err| Failure::input(load::located(name, text, &err)))
-}
-
-/// The report of a chain sampled at `per_arc` samples per arc, and the samples (for a
-/// mesh).
-pub(crate) fn evaluate(chain: &ArcChain, per_arc: usize) -> (ArcsReport, Vec<BackboneSample>) {
-    let mut samples = Vec::new();
-    chain.sample_into(per_arc, &mut samples);
-    (ArcsReport::new(chain, &samples, per_arc), samples)
-}
-
-/// A tube of `radius` (and `inner`, 0 for solid) swept along the sampled backbone.
-pub(crate) fn tube_mesh(samples: &[BackboneSample], radius: f64, inner: f64) -> TriMesh {
-    let frames: Vec<Isometry3<f64>> = samples.iter().map(BackboneSample::frame).collect();
-    sweep_tube(&frames, radius, inner, RADIAL_SEGMENTS)
 }
 
 /// Runs `ctr arcs`.

@@ -14,23 +14,15 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use ctr_mechanics::Obstacles;
-use ctr_mechanics::design::{
-    DesignOptions, DesignTask, SearchOptions, TaskError, TaskFile, design,
-};
+use ctr_mechanics::design::design;
+use microkin_app::Failure;
+use microkin_app::ctr::{TASK_FILE, infeasible, options, read_obstacles, robot_ron, task_from_ron};
+use microkin_app::load;
+use microkin_app::outputs::Outputs;
 use microkin_report::ctr::DesignSummary;
 
-use crate::cli::OutputArgs;
-use crate::ctr::input::read_obstacles;
-use crate::failure::Failure;
-use crate::load;
-use crate::outputs::Outputs;
-use crate::printer;
+use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
-
-/// What a task file is, for messages.
-const WHAT: &str = "a CTR design task `( tubes: N, stock: [...], material: (...), bounds: (...), \
-                    model: \"bending\", targets: [...] )`";
 
 /// Arguments of `ctr design`.
 #[derive(Debug, Args)]
@@ -59,62 +51,10 @@ pub(crate) struct DesignArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// The search options of these arguments.
-pub(crate) fn options(seed: u64, population: u32, generations: u32) -> DesignOptions {
-    DesignOptions {
-        search: SearchOptions::with_effort(seed, population as usize, generations as usize),
-        ..DesignOptions::default()
-    }
-}
-
-/// Parses and validates the task in `text` (from `name`), its obstacles read through
-/// `obstacle`; errors name the file, line and field.
-pub(crate) fn task_from_ron(
-    name: &str,
-    text: &str,
-    obstacle: impl Fn(&str) -> Result<Obstacles, Failure>,
-) -> Result<DesignTask, Failure> {
-    let file: TaskFile = load::ron_str(name, text, WHAT)?;
-    let meshes = file
-        .obstacles
-        .iter()
-        .map(|path| obstacle(path))
-        .collect::<Result<Vec<_>, _>>()?;
-    let obstacles = Obstacles::merge(meshes)
-        .map_err(|err| Failure::input(format!("{name}: obstacles: {err}")))?;
-    DesignTask::new(file, obstacles).map_err(|err| Failure::input(load::located(name, text, &err)))
-}
-
-impl load::FieldError for TaskError {
-    fn field_path(&self) -> Option<String> {
-        self.field_path()
-    }
-}
-
-/// The numerical failure of an infeasible design, naming what it misses.
-fn infeasible(summary: &DesignSummary<'_>) -> Failure {
-    Failure::numerical(format!(
-        "ctr design: no feasible design found: the best one is reported ({}); try more \
-         --generations or another --seed, wider bounds, or targets inside the reach of the stock",
-        summary.shortfalls()
-    ))
-}
-
-/// The design as a robot file (RON), loadable by every `ctr` command.
-fn robot_ron(summary: &DesignSummary<'_>) -> Result<String, Failure> {
-    let pretty = ron::ser::PrettyConfig::new().depth_limit(2);
-    ron::ser::to_string_pretty(&summary.design, pretty)
-        .map(|mut text| {
-            text.push('\n');
-            text
-        })
-        .map_err(|err| Failure::numerical(format!("cannot encode the design as RON: {err}")))
-}
-
 /// Runs `ctr design`.
 pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
-    let text = load::read_text(&args.file, WHAT)?;
+    let text = load::read_text(&args.file, TASK_FILE)?;
     let base = args.file.parent().unwrap_or(Path::new(".")).to_owned();
     let task = task_from_ron(&name, &text, |path| read_obstacles(&base.join(path)))?;
     let options = options(args.seed, args.population, args.generations);
@@ -141,21 +81,4 @@ pub(crate) fn run(args: &DesignArgs) -> Result<(), Failure> {
     }
     outputs.commit()?;
     printer::print_stdout(&summary, args.output.json)
-}
-
-/// The demo's design: the bundled two-tube task with a small budget; one summary line
-/// and the SVG.
-pub(crate) fn demo(fixture: &crate::fixtures::Fixture) -> Result<(String, String), Failure> {
-    let task = task_from_ron(fixture.name, fixture.text, |path| {
-        Err(Failure::input(format!(
-            "{}: obstacles: {path}: not bundled",
-            fixture.name
-        )))
-    })?;
-    let report = design(&task, &options(1, 12, 12), &|_| {})
-        .map_err(|err| Failure::numerical(format!("ctr design: {err}")))?;
-    let summary = DesignSummary::new(&task, &report);
-    let line = format!("ctr design   {}: {}", fixture.name, summary.summary());
-    let svg = summary.svg(&format!("ctr design: {}", fixture.name));
-    Ok((line, svg))
 }
