@@ -10,11 +10,13 @@ use module_graph::Graph;
 const CHECKED: &[&str] = &[
     "benches",
     "crates/alloc-count",
+    "crates/cli",
     "crates/ctr-kinematics",
     "crates/ctr-mechanics",
     "crates/geometry-fit",
     "crates/hexapod-calib",
     "crates/hexapod-model",
+    "crates/microkin-app",
     "crates/microkin-io",
     "crates/microkin-report",
     "crates/microkin-rng",
@@ -23,7 +25,7 @@ const CHECKED: &[&str] = &[
 
 /// Crates not yet held to it, each with its circles printed by `pending_crates_have_no_circle`
 /// (`cargo test -p module-graph -- --ignored`); a crate moves to [`CHECKED`] once acyclic.
-const PENDING: &[&str] = &["crates/cli", "crates/python"];
+const PENDING: &[&str] = &["crates/python"];
 
 fn repository() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
