@@ -1,12 +1,11 @@
 //! Errors of the arc-parameter model.
 
-use std::fmt;
-
 /// Why a set of arcs was rejected.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum KinematicsError {
     /// A field of arc `index` is not finite, or a length is negative.
+    #[error("arcs[{index}].{field}: expected {expected}, got {value}")]
     InvalidArc {
         /// 0-based position of the arc in the list.
         index: usize,
@@ -29,19 +28,6 @@ impl KinematicsError {
     }
 }
 
-impl fmt::Display for KinematicsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::InvalidArc {
-                index,
-                field,
-                value,
-                expected,
-            } => write!(f, "arcs[{index}].{field}: expected {expected}, got {value}"),
-        }
-    }
-}
-
 impl KinematicsError {
     /// Whether the error is bad input (always, today: every variant rejects an arc).
     pub fn is_bad_input(&self) -> bool {
@@ -50,5 +36,3 @@ impl KinematicsError {
         }
     }
 }
-
-impl std::error::Error for KinematicsError {}

@@ -1,12 +1,11 @@
 //! The one error of every reader: bad input, located.
 
-use std::fmt;
-
 /// Why an input was rejected: the file, where in it (when known) and what was expected.
 ///
 /// Displayed as `file:LINE:COLUMN: message` (RON), `file:LINE: message` (CSV, UTF-8) or
 /// `file: message` (no position).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{file}{}: {message}", position(*.line, *.column))]
 pub struct InputError {
     /// The file or fixture name, as given by the caller.
     pub file: String,
@@ -53,19 +52,17 @@ impl InputError {
         self.field = Some(field.into());
         self
     }
-}
-
-impl fmt::Display for InputError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.file)?;
-        if let Some(line) = self.line {
-            write!(f, ":{line}")?;
-            if let Some(column) = self.column {
-                write!(f, ":{column}")?;
-            }
-        }
-        write!(f, ": {}", self.message)
+    /// The field path the error is about (`tubes[1].inner_diameter`, `x`), when known.
+    pub fn field_path(&self) -> Option<String> {
+        self.field.clone()
     }
 }
 
-impl std::error::Error for InputError {}
+/// `:LINE:COLUMN`, `:LINE` or nothing, for the message.
+fn position(line: Option<u64>, column: Option<u64>) -> String {
+    match (line, column) {
+        (Some(line), Some(column)) => format!(":{line}:{column}"),
+        (Some(line), None) => format!(":{line}"),
+        (None, _) => String::new(),
+    }
+}

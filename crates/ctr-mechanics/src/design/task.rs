@@ -134,7 +134,8 @@ pub struct DesignTask {
 
 /// A design task field that is missing its meaning: the field's path in the file, the
 /// value found and what was expected.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field}: found {found}; expected {expected}")]
 pub struct TaskError {
     /// Path of the field in the file (`targets[1].tolerance`).
     pub field: String,
@@ -162,18 +163,6 @@ impl TaskError {
         Some(self.field.clone())
     }
 }
-
-impl fmt::Display for TaskError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}: found {}; expected {}",
-            self.field, self.found, self.expected
-        )
-    }
-}
-
-impl std::error::Error for TaskError {}
 
 /// `value` finite and accepted by `ok`, else an error naming `field`.
 fn check(field: &str, value: f64, ok: bool, expected: &str) -> Result<f64, TaskError> {
