@@ -1,6 +1,8 @@
 //! No circle among the top-level modules of the workspace's crates (a top-level module
 //! counting with its whole subtree), and no crate left out of the check unnoticed.
 
+#![allow(clippy::panic, missing_docs)]
+
 use std::path::{Path, PathBuf};
 
 use module_graph::Graph;

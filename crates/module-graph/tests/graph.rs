@@ -2,6 +2,8 @@
 //! re-exports, `super`, macros, attributes, nested files and inline modules), which it must
 //! not (doc links, own-module paths, `$crate`), and what it refuses.
 
+#![allow(clippy::unwrap_used, clippy::panic, missing_docs)]
+
 use std::path::PathBuf;
 
 use module_graph::{Graph, GraphError};
