@@ -1,8 +1,8 @@
 //! The one error type of the mechanics models ([`MechanicsError`]), with what is wrong in an
 //! obstacle file ([`ObjProblem`]). Which input field an error is about and whether it is bad
-//! input are in `classify`. This module imports no model: the models import it.
+//! input are in `kind`. This module imports no model: the models import it.
 
-mod classify;
+mod kind;
 mod obj;
 
 pub use obj::ObjProblem;
@@ -27,7 +27,7 @@ pub enum MechanicsError {
         max: usize,
     },
     /// A field of tube `index` is non-physical.
-    #[error("tubes[{index}].{field}: expected {expected}, got {value}")]
+    #[error("tubes[{index}].{field}: expected {expected}, got {}", Shown(*.value))]
     InvalidTube {
         /// 0-based tube index (outermost first).
         index: usize,
@@ -136,6 +136,17 @@ pub enum MechanicsError {
         /// Newton iterations spent.
         iterations: usize,
     },
+    /// An iteration stopped at its cap before converging.
+    #[error(
+        "the {what} did not converge within {iterations} iterations; try an actuation or load \
+         a little away from this one"
+    )]
+    IterationLimit {
+        /// What was iterated.
+        what: &'static str,
+        /// The cap.
+        iterations: usize,
+    },
     /// The arc-parameter model rejected the sections (only for unchecked input).
     #[error("sections: {0}")]
     Kinematics(KinematicsError),
@@ -238,7 +249,10 @@ pub enum MechanicsError {
         outer_length: f64,
     },
     /// An inverse-kinematics target is not finite (or a direction is zero).
-    #[error("target {field}: expected finite values (a non-zero direction), got {value}")]
+    #[error(
+        "target {field}: expected finite values (coordinates within ±1e6 m, a non-zero \
+         direction), got {value}"
+    )]
     InvalidTarget {
         /// `position` or `direction`.
         field: &'static str,
@@ -308,6 +322,18 @@ pub enum MechanicsError {
         /// The first failure, in sequence order.
         first_failure: Option<Box<MechanicsError>>,
     },
+    /// A workspace voxel edge that is not positive and finite, above 1e100 m, or so small
+    /// that the tips' voxel indices are not exact.
+    #[error(
+        "voxel edge: expected a length from {smallest:.3e} m (the farthest tip is 2^52 edges \
+         from the base there) to 1e100 m, got {value:e}"
+    )]
+    InvalidVoxelSize {
+        /// The edge given (m).
+        value: f64,
+        /// The smallest edge for these tips (m).
+        smallest: f64,
+    },
     /// Load continuation stalled before the full load.
     #[error(
         "the loaded model converged only up to {:.1} % of the load {}; the robot may buckle or \
@@ -329,6 +355,22 @@ pub enum MechanicsError {
 impl From<KinematicsError> for MechanicsError {
     fn from(err: KinematicsError) -> Self {
         Self::Kinematics(err)
+    }
+}
+
+/// A number as messages show it: in scientific notation when it would otherwise print
+/// more than 16 digits (1e100, not a 1 followed by 100 zeros).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Shown(pub(crate) f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() || (1e-4..1e16).contains(&v.abs()) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
     }
 }
 

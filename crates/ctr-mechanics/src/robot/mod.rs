@@ -17,7 +17,11 @@ mod tube;
 pub use backbone::BackbonePoint;
 pub use sections::{MAX_SECTIONS, MERGE_TOLERANCE, Section, Sections, TubeSet};
 pub use translation_box::TranslationBox;
-pub use tube::{MAX_LENGTH, Tube};
+pub(crate) use tube::within;
+pub use tube::{
+    MAX_CURVATURE, MAX_DENSITY, MAX_DIAMETER, MAX_LENGTH, MAX_MODULUS, MIN_DIAMETER, MIN_MODULUS,
+    Tube,
+};
 
 use serde::{Deserialize, Serialize};
 

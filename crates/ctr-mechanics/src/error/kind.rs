@@ -1,5 +1,5 @@
-//! Which input field a [`MechanicsError`] is about, and whether it is bad input (exit
-//! status 2 in the CLI) or a numerical failure of valid input (exit 1).
+//! What kind of failure each [`MechanicsError`] is: bad input (with the configuration
+//! field it is about) or a numerical failure of valid input.
 
 use super::MechanicsError;
 
@@ -44,10 +44,12 @@ impl MechanicsError {
             | Self::NoFeasibleTranslation { .. }
             | Self::InvalidTarget { .. }
             | Self::InvalidLoad { .. }
-            | Self::MissingDensity { .. } => true,
+            | Self::MissingDensity { .. }
+            | Self::InvalidVoxelSize { .. } => true,
             Self::Kinematics(err) => err.is_bad_input(),
             Self::IntegrationFailed { .. }
             | Self::NonFinite { .. }
+            | Self::IterationLimit { .. }
             | Self::NotConverged { .. }
             | Self::NoStableEquilibrium { .. }
             | Self::SingularEquilibrium { .. }
