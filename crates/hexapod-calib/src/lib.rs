@@ -47,7 +47,6 @@ mod models;
 mod options;
 mod residual;
 mod robust;
-mod scan;
 mod validate;
 
 pub use crate::calibrate::{calibrate, calibrate_leg};

@@ -1,14 +1,15 @@
 //! The one error of every reader: bad input, located.
 
-use std::fmt;
-
 use crate::text::printable;
 
 /// Why an input was rejected: the file, where in it (when known) and what was expected.
 ///
 /// Displayed as `file:LINE:COLUMN: message` (RON), `file:LINE: message` (CSV, UTF-8) or
 /// `file: message` (no position).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+/// File name and message have their control characters escaped ([`printable`]): what
+/// the message echoes is shown, never obeyed, by a terminal.
+#[error("{}{}: {}", printable(file), position(*.line, *.column), printable(message))]
 pub struct InputError {
     /// The file or fixture name, as given by the caller.
     pub file: String,
@@ -55,21 +56,17 @@ impl InputError {
         self.field = Some(field.into());
         self
     }
-}
-
-impl fmt::Display for InputError {
-    /// The error with its control characters escaped ([`crate::text::printable`]): the file
-    /// name and any input the message echoes are shown, never obeyed, by a terminal.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&printable(&self.file))?;
-        if let Some(line) = self.line {
-            write!(f, ":{line}")?;
-            if let Some(column) = self.column {
-                write!(f, ":{column}")?;
-            }
-        }
-        write!(f, ": {}", printable(&self.message))
+    /// The field path the error is about (`tubes[1].inner_diameter`, `x`), when known.
+    pub fn field_path(&self) -> Option<String> {
+        self.field.clone()
     }
 }
 
-impl std::error::Error for InputError {}
+/// `:LINE:COLUMN`, `:LINE` or nothing, for the message.
+fn position(line: Option<u64>, column: Option<u64>) -> String {
+    match (line, column) {
+        (Some(line), Some(column)) => format!(":{line}:{column}"),
+        (Some(line), None) => format!(":{line}"),
+        (None, _) => String::new(),
+    }
+}

@@ -8,7 +8,8 @@ use std::fmt;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::robot::{Shown, within};
+use crate::error::Shown;
+use crate::robot::within;
 use crate::{
     MAX_COORDINATE, MAX_CURVATURE, MAX_DENSITY, MAX_DIAMETER, MAX_LENGTH, MAX_MODULUS, MAX_TUBES,
     MIN_DIAMETER, MIN_MODULUS, ModelKind, Obstacles,
@@ -138,7 +139,8 @@ pub struct DesignTask {
 
 /// A design task field that is missing its meaning: the field's path in the file, the
 /// value found and what was expected.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field}: found {found}; expected {expected}")]
 pub struct TaskError {
     /// Path of the field in the file (`targets[1].tolerance`).
     pub field: String,
@@ -166,18 +168,6 @@ impl TaskError {
         Some(self.field.clone())
     }
 }
-
-impl fmt::Display for TaskError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}: found {}; expected {}",
-            self.field, self.found, self.expected
-        )
-    }
-}
-
-impl std::error::Error for TaskError {}
 
 /// `value` finite and accepted by `ok`, else an error naming `field`.
 fn check(field: &str, value: f64, ok: bool, expected: &str) -> Result<f64, TaskError> {

@@ -38,22 +38,6 @@ pub const MAX_CURVATURE: f64 = 1e6;
 /// The largest density accepted (kg/m³; osmium is about 2.3e4).
 pub const MAX_DENSITY: f64 = 1e5;
 
-/// A number as messages show it: in scientific notation when it would otherwise print
-/// more than 16 digits (1e100, not a 1 followed by 100 zeros).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Shown(pub(crate) f64);
-
-impl std::fmt::Display for Shown {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let v = self.0;
-        if v == 0.0 || !v.is_finite() || (1e-4..1e16).contains(&v.abs()) {
-            write!(f, "{v}")
-        } else {
-            write!(f, "{v:e}")
-        }
-    }
-}
-
 /// Whether `value` is finite and within `[min, max]`.
 pub(crate) fn within(value: f64, min: f64, max: f64) -> bool {
     value.is_finite() && (min..=max).contains(&value)
