@@ -1,6 +1,6 @@
 //! The one error of every reader: bad input, located.
 
-use crate::text::printable;
+use crate::escape::printable;
 
 /// Why an input was rejected: the file, where in it (when known) and what was expected.
 ///

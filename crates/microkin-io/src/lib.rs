@@ -30,6 +30,7 @@
 
 pub mod csv;
 mod error;
+mod escape;
 mod finite;
 pub mod ron;
 mod spans;

@@ -13,6 +13,7 @@ const CHECKED: &[&str] = &[
     "benches",
     "crates/alloc-count",
     "crates/cli",
+    "crates/ctr-calib",
     "crates/ctr-kinematics",
     "crates/ctr-mechanics",
     "crates/geometry-fit",
@@ -20,14 +21,17 @@ const CHECKED: &[&str] = &[
     "crates/hexapod-model",
     "crates/microkin-app",
     "crates/microkin-io",
+    "crates/microkin-lstsq",
     "crates/microkin-report",
     "crates/microkin-rng",
+    "crates/microkin-scene",
     "crates/module-graph",
+    "crates/python",
 ];
 
 /// Crates not yet held to it, each with its circles printed by `pending_crates_have_no_circle`
 /// (`cargo test -p module-graph -- --ignored`); a crate moves to [`CHECKED`] once acyclic.
-const PENDING: &[&str] = &["crates/python"];
+const PENDING: &[&str] = &[];
 
 fn repository() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
