@@ -15,8 +15,8 @@ mod scan;
 
 use hexapod_model::Leg;
 
-use crate::UNIDENTIFIABLE_RCOND;
 use self::scan::best_axis_angles;
+use crate::UNIDENTIFIABLE_RCOND;
 use crate::calibration::Start;
 use crate::linear_start::{LINEAR_UNKNOWNS, linear_start};
 use crate::measurement::Observation;

@@ -9,7 +9,8 @@
 //! real Schur form decides (nalgebra's needs several thousand sweeps for some of these
 //! 9 × 9 matrices).
 
-use nalgebra::{DMatrix, SMatrix, SVD, Schur};
+use nalgebra::allocator::Allocator;
+use nalgebra::{DMatrix, DefaultAllocator, Dim, DimDiff, DimSub, OMatrix, SVD, Schur, U1};
 
 use crate::MechanicsError;
 
@@ -19,30 +20,35 @@ const MAX_SWEEPS: usize = 100_000;
 
 /// Whether the square matrix `m` has no real eigenvalue ≤ 0: eigenvalues with an
 /// imaginary part above 1e-9·max(|Re|, 1) count as complex.
-pub(crate) fn no_real_nonpositive_eigenvalue<const D: usize>(
-    m: &SMatrix<f64, D, D>,
+/// The matrix is decomposed where it is (a stack matrix stays on the stack: the loaded
+/// solver's iterations allocate nothing).
+pub(crate) fn no_real_nonpositive_eigenvalue<D>(
+    m: &OMatrix<f64, D, D>,
     what: &'static str,
-) -> Result<bool, MechanicsError> {
+) -> Result<bool, MechanicsError>
+where
+    D: Dim + DimSub<U1>,
+    DefaultAllocator:
+        Allocator<D, D> + Allocator<D> + Allocator<D, DimDiff<D, U1>> + Allocator<DimDiff<D, U1>>,
+{
+    let n = m.nrows();
     if !m.iter().all(|x| x.is_finite()) {
         return Err(MechanicsError::NonFinite { quantity: what });
     }
     // Row discs, then column discs (those of Jᵀ, which has the same eigenvalues).
-    let discs_right = |radius: &dyn Fn(usize) -> f64| (0..D).all(|i| m[(i, i)] - radius(i) > 0.0);
+    let discs_right = |radius: &dyn Fn(usize) -> f64| (0..n).all(|i| m[(i, i)] - radius(i) > 0.0);
     let off = |i: usize, j: usize| if i == j { 0.0 } else { m[(i, j)].abs() };
-    if discs_right(&|i| (0..D).map(|j| off(i, j)).sum())
-        || discs_right(&|j| (0..D).map(|i| off(i, j)).sum())
+    if discs_right(&|i| (0..n).map(|j| off(i, j)).sum())
+        || discs_right(&|j| (0..n).map(|i| off(i, j)).sum())
     {
         return Ok(true);
     }
-    let schur = Schur::try_new(
-        DMatrix::from_column_slice(D, D, m.as_slice()),
-        f64::EPSILON,
-        MAX_SWEEPS,
-    )
-    .ok_or(MechanicsError::IterationLimit {
-        what,
-        iterations: MAX_SWEEPS,
-    })?;
+    let schur = Schur::try_new(m.clone(), f64::EPSILON, MAX_SWEEPS).ok_or(
+        MechanicsError::IterationLimit {
+            what,
+            iterations: MAX_SWEEPS,
+        },
+    )?;
     Ok(schur
         .complex_eigenvalues()
         .iter()
