@@ -330,7 +330,10 @@ pub fn calibrate_leg(
             scale,
         });
     }
-    implausible_change(&problem, leg, &chosen, options.robust)?;
+    if !options.robust {
+        // A robust fit reports the readings it set aside instead (its outliers).
+        implausible_change(&problem, leg, &chosen, false)?;
+    }
     finish(
         &problem,
         leg,
@@ -343,14 +346,15 @@ pub fn calibrate_leg(
     )
 }
 
-/// Largest change of the offset or of a joint coordinate from the nominal leg, as a
-/// fraction of the median leg length, that a calibration may make: manufacturing and
-/// assembly errors are millimetres on legs of decimetres, a fit that moves a joint by a
-/// quarter of the leg has followed a gross error (or a wrong nominal geometry).
-const MAX_CHANGE: f64 = 0.25;
+/// Largest change of the offset or of a joint coordinate from the nominal leg, in median
+/// leg lengths, that a calibration may make. A pose set measured in another frame moves
+/// the joints by as much as the frames differ (a leg length or two), and a nominal file
+/// without offsets moves L by a quarter of the leg; a fit that goes further, tens of leg
+/// lengths, has followed a gross error and describes no hexapod that holds these readings.
+const MAX_CHANGE: f64 = 10.0;
 
 /// [`CalibError::Implausible`] when the fit `chosen` moves the leg by more than
-/// [`MAX_CHANGE`] of its length from the nominal parameters.
+/// [`MAX_CHANGE`] leg lengths from the nominal parameters.
 fn implausible_change(
     problem: &LegProblem<'_>,
     leg: usize,
@@ -386,7 +390,7 @@ fn implausible_change(
         residual,
         reason: format!(
             "the fit moves {} by {change:.3e} from the nominal geometry, more than {MAX_CHANGE} \
-             of the leg length {length:.3e}",
+             leg lengths ({length:.3e} each)",
             crate::measurement::PARAMETER_NAMES[index]
         ),
         robust,

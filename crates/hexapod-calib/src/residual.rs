@@ -1,7 +1,7 @@
 //! One leg's residuals as a least-squares problem for `microkin-lstsq`'s
 //! Levenberg–Marquardt: `√w_k·r_k(p)` with `r` the explicit residual `q(p) − q_k`
 //! (`‖R_k·B + t_k − A‖ − (q_k + L)` for the classical leg) or, for the classical leg, the
-//! implicit one `(q_k + L)² − ‖R_k·B + t_k − A‖²` (MODELS.md §6), and their gradients from
+//! implicit one `(q_k + L)² − ‖R_k·B + t_k − A‖²` (docs/models.md §6), and their gradients from
 //! the leg models (`models.rs`).
 
 use crate::measurement::Observation;

@@ -140,10 +140,11 @@ fn scale_floor(problem: &LegProblem<'_>, params: &[f64], cut: f64) -> f64 {
 /// twist in the classical model) moves the whole residual curve, not one reading.
 pub(crate) const GROSS_ERROR_SCALES: f64 = 10.0;
 
-/// ... and beyond this fraction of the leg length: a reading wrong by that much moves the
-/// fitted joints by a sizeable part of the hexapod (a sub-micrometre slip in a set fitted
-/// to nanometres is left to `robust`, the ordinary fit stays plausible).
-pub(crate) const GROSS_ERROR_LENGTH: f64 = 1e-2;
+/// ... and beyond this fraction of the leg length: a reading wrong by that much (a typed
+/// digit, a reading of another leg) moves the fitted joints by a sizeable part of the
+/// hexapod. Lab sets with millimetre slips (2.8 mm on 155 mm legs in a real BORA set) are
+/// left to the ordinary fit, whose residuals show them, and to `robust`.
+pub(crate) const GROSS_ERROR_LENGTH: f64 = 0.1;
 
 /// The gross error an ordinary fit `params` of the leg leaves, if any: the 0-based
 /// observation of the largest residual, the residual and the robust scale, when that

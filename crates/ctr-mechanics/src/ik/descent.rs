@@ -43,8 +43,8 @@ const STALL_DECREASE: f64 = 0.01;
 /// fraction of the tolerance.
 const POLISH: f64 = 1e-3;
 
-/// The bending and loaded models' polish (their rules are those before issue 19, so that
-/// their outputs stay the recorded ones: see [`InverseKinematics::torsion_rules`]).
+/// The bending and loaded models' polish (the plain descent rules; see
+/// [`InverseKinematics::torsion_rules`]).
 const BENDING_POLISH: f64 = 1e-2;
 
 /// A model evaluation at one point.
@@ -292,9 +292,9 @@ impl InverseKinematics<'_> {
         (residual, direction, reached)
     }
 
-    /// Whether issue 19's descent rules (the active set, the stall window, the 0.1 %
+    /// Whether the torsion descent rules (the active set, the stall window, the 0.1 %
     /// polish) apply: to the torsion model only. The bending and loaded models keep the
-    /// rules before it, so that their recorded outputs stay unchanged (the rules would move
+    /// plain rules, so that their recorded outputs stay unchanged (the rules would move
     /// the closest points of the bending model's unreachable targets, and the loaded
     /// model's reached tips by its old residual, 1.9e-9 m).
     fn torsion_rules(&self) -> bool {

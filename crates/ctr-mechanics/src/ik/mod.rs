@@ -372,8 +372,8 @@ impl<'a> InverseKinematics<'a> {
 
     /// For the torsion model, the point the bending-only model's descent from `z` ends at
     /// (it costs microseconds; where tubes twist little, the torsion tip there is near
-    /// the target): a restart's promise. `z` itself for the other models (whose rules are
-    /// those before issue 19), or where the rigid descent fails.
+    /// the target): a restart's promise. `z` itself for the other models (which keep the
+    /// plain descent rules), or where the rigid descent fails.
     fn rigid_start(&self, target: &IkTarget, z: [f64; MAX_ACTUATIONS]) -> [f64; MAX_ACTUATIONS] {
         if self.model != ModelKind::Torsion {
             return z;

@@ -1,4 +1,4 @@
-//! Which rule decided an equilibrium of a twisting model (issue 19): where the uniqueness
+//! Which rule decided an equilibrium of a twisting model: where the uniqueness
 //! certificate holds one Newton solve is the answer ([`Rule::Certified`]); a warm start
 //! from a nearby equilibrium may be accepted where a rule says it is the one the search
 //! would return ([`Rule::Continued`]); everywhere else the full multi-start search runs
@@ -15,7 +15,7 @@
 //!
 //! The loaded model has no certificate: a batch row whose translations pass the pairwise
 //! design test (λ < λ* for every overlapping pair, [`crate::pair_stability`]) is warm-started
-//! from the row before and kept if stable (**continued**, the batch's rule since issue 15:
+//! from the row before and kept if stable (**continued**, the batch's rule:
 //! a heuristic, as the design test ignores the load); every other loaded solve is
 //! **searched**. A continued torsion equilibrium is never returned as the answer where the
 //! certificate does not hold: nothing cheap shows that no other, lower-energy, stable
