@@ -131,7 +131,7 @@ pub fn image(files: &Files, path: &Path) -> Result<image::RgbImage, Failure> {
 const IMAGE_MEMORY: u64 = 2_000_000_000;
 
 /// Decodes image `bytes` from the file called `name` as 8-bit RGB; at least 8×8 pixels,
-/// and no more than measuring it in [`IMAGE_MEMORY`] allows (from the header's
+/// and no more than measuring it in `IMAGE_MEMORY` allows (from the header's
 /// dimensions, before anything is decoded).
 pub fn image_from_bytes(name: &str, bytes: &[u8]) -> Result<image::RgbImage, Failure> {
     let open = || {

@@ -64,7 +64,11 @@ impl Sandbox {
             .chars()
             .map(|c| if c.is_alphanumeric() { c } else { '-' })
             .collect();
-        let root = std::env::temp_dir().join(format!("microkin-docs-{tag}-{}", std::process::id()));
+        // The tests with and without the shared data run the same pages at the same time:
+        // each has its own sandbox.
+        let kind = if with_shared { "shared" } else { "plain" };
+        let root =
+            std::env::temp_dir().join(format!("microkin-docs-{tag}-{kind}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
         std::fs::create_dir_all(root.join("repo/docs/img")).unwrap();
         symlink(&repo().join("fixtures"), &root.join("repo/fixtures"));

@@ -74,7 +74,7 @@ const MAX_VOXEL_SIZE: f64 = 1e100;
 
 impl VoxelVolume {
     /// `voxel_size` if it is a valid edge for the tips of `extent`: finite, positive, at
-    /// most [`MAX_VOXEL_SIZE`], and large enough that every tip's voxel index is exact
+    /// most `MAX_VOXEL_SIZE`, and large enough that every tip's voxel index is exact
     /// (the farthest coordinate at most 2⁵² edges from the origin).
     pub fn check_size(extent: &Extent, voxel_size: f64) -> Result<f64, MechanicsError> {
         let reach = [extent.x, extent.y, extent.z]
