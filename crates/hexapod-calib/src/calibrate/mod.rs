@@ -22,6 +22,9 @@
 //!    and a fit that fails where the nominal geometry is observable is reported as a
 //!    likely gross error, not as a pose-set problem.
 
+mod plausibility;
+
+use self::plausibility::implausible_change;
 use hexapod_model::{Geometry, Leg, ScrewTwist};
 
 use crate::advice::pose_advice;
@@ -32,7 +35,7 @@ use crate::fit::{Fitted, Kind, LegProblem};
 use crate::measurement::PARAMETER_NAMES;
 use crate::measurement::{LEG_UNKNOWNS, LEGS, Measurement, observations};
 use crate::options::{CalibrationOptions, LegModel};
-use crate::robust::{gross_error, median_length, robust_fit};
+use crate::robust::{gross_error, robust_fit};
 use microkin_lstsq::{Identifiability, LmSettings, describe_direction};
 
 /// Checks that every pose and reading is finite and within [`hexapod_model::MAX_MAGNITUDE`]
@@ -344,57 +347,6 @@ pub fn calibrate_leg(
         cv_rms,
         note,
     )
-}
-
-/// Largest change of the offset or of a joint coordinate from the nominal leg, in median
-/// leg lengths, that a calibration may make. A pose set measured in another frame moves
-/// the joints by as much as the frames differ (a leg length or two), and a nominal file
-/// without offsets moves L by a quarter of the leg; a fit that goes further, tens of leg
-/// lengths, has followed a gross error and describes no hexapod that holds these readings.
-const MAX_CHANGE: f64 = 10.0;
-
-/// [`CalibError::Implausible`] when the fit `chosen` moves the leg by more than
-/// [`MAX_CHANGE`] leg lengths from the nominal parameters.
-fn implausible_change(
-    problem: &LegProblem<'_>,
-    leg: usize,
-    chosen: &Tried,
-    robust: bool,
-) -> Result<(), CalibError> {
-    let p = &chosen.fitted.params;
-    let length = median_length(problem, &problem.nominal);
-    let (index, change) = p
-        .iter()
-        .zip(&problem.nominal)
-        .map(|(a, b)| (a - b).abs())
-        .enumerate()
-        .fold((0, 0.0_f64), |a, (k, c)| if c > a.1 { (k, c) } else { a });
-    if change <= MAX_CHANGE * length {
-        return Ok(());
-    }
-    let residuals = problem.residuals(p);
-    let (worst, residual) = residuals
-        .iter()
-        .copied()
-        .enumerate()
-        .zip(&chosen.kept)
-        .filter(|(_, k)| **k)
-        .map(|(r, _)| r)
-        .fold(
-            (0, 0.0_f64),
-            |a, (k, r)| if r.abs() > a.1.abs() { (k, r) } else { a },
-        );
-    Err(CalibError::Implausible {
-        leg: leg + 1,
-        pose: worst + 1,
-        residual,
-        reason: format!(
-            "the fit moves {} by {change:.3e} from the nominal geometry, more than {MAX_CHANGE} \
-             leg lengths ({length:.3e} each)",
-            crate::measurement::PARAMETER_NAMES[index]
-        ),
-        robust,
-    })
 }
 
 /// The twist model's estimate for the report.
