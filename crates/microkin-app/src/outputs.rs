@@ -169,7 +169,7 @@ fn checked_target(files: &Files, given: &Path) -> Result<PathBuf, Failure> {
                 "{}: {what}is {}, not a regular file; microkin writes outputs only to \
                  regular files (choose another path)",
                 given.display(),
-                kind(&meta.file_type())
+                microkin_io::text::file_kind(&meta.file_type())
             )));
         }
         _ => {}
@@ -255,28 +255,6 @@ fn same_file(a: &Path, b: &Path) -> bool {
             (Ok(a), Ok(b)) => a == b,
             _ => false,
         }
-}
-
-/// What a non-regular file is, for messages.
-fn kind(file_type: &fs::FileType) -> &'static str {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        if file_type.is_char_device() || file_type.is_block_device() {
-            return "a device";
-        }
-        if file_type.is_fifo() {
-            return "a FIFO";
-        }
-        if file_type.is_socket() {
-            return "a socket";
-        }
-    }
-    if file_type.is_dir() {
-        "a folder"
-    } else {
-        "not a regular file"
-    }
 }
 
 /// Writes `contents` to a new temporary file in `target`'s folder and syncs it; the file

@@ -28,7 +28,7 @@ pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, InputError> {
             &name,
             format!(
                 "is {}, not a regular file; expected a file of {what}",
-                kind(&meta.file_type())
+                file_kind(&meta.file_type())
             ),
         )
     };
@@ -64,8 +64,8 @@ pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, InputError> {
     Ok(bytes)
 }
 
-/// What a non-regular file is, for messages.
-fn kind(file_type: &std::fs::FileType) -> &'static str {
+/// What a non-regular file is, for messages (`a device`, `a FIFO`, `a folder`…).
+pub fn file_kind(file_type: &std::fs::FileType) -> &'static str {
     #[cfg(unix)]
     {
         use std::os::unix::fs::FileTypeExt;
