@@ -4,10 +4,11 @@
 use ctr_mechanics::MechanicsError;
 
 /// A calibration error.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum CalibError {
     /// Row `row` (0-based) does not have one value per tube.
+    #[error("{field}: expected {expected} values (one per tube of the robot), found {found}")]
     TubeCount {
         /// 0-based row.
         row: usize,
@@ -19,6 +20,7 @@ pub enum CalibError {
         found: usize,
     },
     /// A non-finite (or, for a standard deviation, non-positive) value.
+    #[error("{field}: expected {expected}, got {value}")]
     InvalidValue {
         /// 0-based row.
         row: usize,
@@ -30,6 +32,7 @@ pub enum CalibError {
         expected: &'static str,
     },
     /// The actuation of a row is not one the robot can take.
+    #[error("actuation: {error}")]
     Actuation {
         /// 0-based row.
         row: usize,
@@ -37,6 +40,10 @@ pub enum CalibError {
         error: MechanicsError,
     },
     /// Fewer scalar measurements than the parameters the data could determine.
+    #[error(
+        "{measurements} scalar measurements (3 per tip, 1 per curvature) cannot identify \
+         {parameters} parameters: measure more rows"
+    )]
     TooFewRows {
         /// Scalar measurements used (3 per tip, 1 per curvature).
         measurements: usize,
@@ -44,6 +51,10 @@ pub enum CalibError {
         parameters: usize,
     },
     /// Levenberg–Marquardt did not converge.
+    #[error(
+        "the {model} calibration did not converge in {iterations} iterations: check the \
+         measurements against the robot file (units, tube order), or try --robust"
+    )]
     NotConverged {
         /// The model.
         model: &'static str,
@@ -51,6 +62,7 @@ pub enum CalibError {
         iterations: usize,
     },
     /// The model could not be evaluated at the nominal robot.
+    #[error("the model failed at the nominal robot: {error}")]
     Model {
         /// Why.
         error: MechanicsError,
@@ -63,6 +75,19 @@ impl CalibError {
         !matches!(self, Self::NotConverged { .. } | Self::Model { .. })
     }
 
+    /// The measurement the error is about, as a path with 0-based indices into the
+    /// measurement rows (`measurements[4].rotations`, `measurements[4]`), or `None` when it is about no one
+    /// row.
+    pub fn field_path(&self) -> Option<String> {
+        match self {
+            Self::TubeCount { row, field, .. } | Self::InvalidValue { row, field, .. } => {
+                Some(format!("measurements[{row}].{field}"))
+            }
+            Self::Actuation { row, .. } => Some(format!("measurements[{row}]")),
+            _ => None,
+        }
+    }
+
     /// The 0-based row the error is about, if any.
     pub fn row(&self) -> Option<usize> {
         match self {
@@ -73,42 +98,3 @@ impl CalibError {
         }
     }
 }
-
-impl std::fmt::Display for CalibError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::TubeCount {
-                field,
-                expected,
-                found,
-                ..
-            } => write!(
-                f,
-                "{field}: expected {expected} values (one per tube of the robot), found {found}"
-            ),
-            Self::InvalidValue {
-                field,
-                value,
-                expected,
-                ..
-            } => write!(f, "{field}: expected {expected}, got {value}"),
-            Self::Actuation { error, .. } => write!(f, "actuation: {error}"),
-            Self::TooFewRows {
-                measurements,
-                parameters,
-            } => write!(
-                f,
-                "{measurements} scalar measurements (3 per tip, 1 per curvature) cannot identify \
-                 {parameters} parameters: measure more rows"
-            ),
-            Self::NotConverged { model, iterations } => write!(
-                f,
-                "the {model} calibration did not converge in {iterations} iterations: check the \
-                 measurements against the robot file (units, tube order), or try --robust"
-            ),
-            Self::Model { error } => write!(f, "the model failed at the nominal robot: {error}"),
-        }
-    }
-}
-
-impl std::error::Error for CalibError {}

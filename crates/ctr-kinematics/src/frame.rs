@@ -12,11 +12,12 @@
 //! ```
 
 use nalgebra::Isometry3;
-use serde::ser::{Serialize, SerializeStruct, Serializer};
+use serde::Serialize;
 
 /// A frame (position and orientation in the base frame) that serializes as
 /// `{ position, rotation }`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(into = "FrameJson")]
 pub struct Frame(pub Isometry3<f64>);
 
 impl Frame {
@@ -39,11 +40,19 @@ impl Frame {
     }
 }
 
-impl Serialize for Frame {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("Frame", 2)?;
-        s.serialize_field("position", &self.position())?;
-        s.serialize_field("rotation", &self.rotation())?;
-        s.end()
+/// The JSON form of a [`Frame`].
+#[derive(Serialize)]
+#[serde(rename = "Frame")]
+struct FrameJson {
+    position: [f64; 3],
+    rotation: [[f64; 3]; 3],
+}
+
+impl From<Frame> for FrameJson {
+    fn from(frame: Frame) -> Self {
+        Self {
+            position: frame.position(),
+            rotation: frame.rotation(),
+        }
     }
 }

@@ -4,13 +4,12 @@
 //! input: fix the data or the options) and what the numerics could not do with valid input
 //! (a numerical failure: try other options).
 
-use std::fmt;
-
 /// Why a fit, a trace or a grid measurement could not be computed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum FitError {
     /// Fewer points than the model has parameters.
+    #[error("{found} points given, at least {needed} needed")]
     TooFewPoints {
         /// Points given.
         found: usize,
@@ -18,12 +17,17 @@ pub enum FitError {
         needed: usize,
     },
     /// A coordinate of point `index` (0-based) is NaN or infinite.
+    #[error("point {index} has a coordinate that is not a finite number")]
     NonFinite {
         /// 0-based index of the point.
         index: usize,
     },
     /// Fewer distinct locations among the points than the model has parameters (points
     /// closer than [`crate::DISTINCT`] of the points' RMS spread count as one).
+    #[error(
+        "the points lie at only {found} distinct places, at least {needed} needed (points \
+         closer than 1e-9 of the points' spread count as one)"
+    )]
     TooFewDistinct {
         /// Distinct locations found (counting stops at `needed`).
         found: usize,
@@ -32,6 +36,11 @@ pub enum FitError {
     },
     /// The points are not in order along the curve: point `index` (0-based) lies `behind`
     /// (the points' unit) before a point that precedes it.
+    #[error(
+        "the points are not in order along the curve: point {index} (0-based) lies \
+         {behind:.3e} behind an earlier point; give the points in order from one end of the \
+         curve to the other"
+    )]
     Unordered {
         /// 0-based index of the point.
         index: usize,
@@ -39,16 +48,22 @@ pub enum FitError {
         behind: f64,
     },
     /// The points do not determine the model (all equal, or too few distinct points).
+    #[error("the points do not determine a fit: {reason}")]
     Degenerate {
         /// What is degenerate.
         reason: &'static str,
     },
     /// The points are collinear and the method cannot represent a straight line (Kåsa).
+    #[error(
+        "the points are collinear and the {method} fit cannot represent a straight line; use \
+         the geometric, Pratt, Taubin or Hyper fit"
+    )]
     Collinear {
         /// The method that failed.
         method: &'static str,
     },
     /// An iterative fit did not converge.
+    #[error("the {what} did not converge in {iterations} iterations (RMS residual {rms:e})")]
     NotConverged {
         /// What was being fitted.
         what: &'static str,
@@ -58,6 +73,7 @@ pub enum FitError {
         rms: f64,
     },
     /// An option is outside its valid range.
+    #[error("{name}: expected {expected}, got {value}")]
     InvalidOption {
         /// The option's name.
         name: &'static str,
@@ -67,6 +83,7 @@ pub enum FitError {
         expected: &'static str,
     },
     /// A pixel buffer does not hold width × height values.
+    #[error("pixel buffer holds {len} values, a {width}×{height} image needs {}", .width * .height)]
     BufferSize {
         /// Image width (pixels).
         width: usize,
@@ -76,8 +93,14 @@ pub enum FitError {
         len: usize,
     },
     /// The image has no pixels.
+    #[error("the image has no pixels")]
     EmptyImage,
     /// A waypoint lies outside the image.
+    #[error(
+        "point ({x}, {y}) lies outside the {width}×{height} image (x in 0..{}, y in 0..{})",
+        .width.saturating_sub(1),
+        .height.saturating_sub(1)
+    )]
     PointOutside {
         /// The point's x (pixels).
         x: f64,
@@ -89,11 +112,19 @@ pub enum FitError {
         height: usize,
     },
     /// Fewer than two waypoints were given.
+    #[error("{given} waypoint(s) given, a trace needs a start and an end")]
     TooFewWaypoints {
         /// How many were given.
         given: usize,
     },
     /// Two consecutive waypoints are the same pixel: the trace between them has no length.
+    #[error(
+        "waypoints {} and {index} are the same point ({}, {}): a trace needs a start and an \
+         end at different places",
+        .index - 1,
+        .point[0],
+        .point[1]
+    )]
     CoincidentWaypoints {
         /// 0-based index of the second of the two waypoints.
         index: usize,
@@ -101,6 +132,7 @@ pub enum FitError {
         point: [f64; 2],
     },
     /// No path joins two waypoints.
+    #[error("no path along the image from ({}, {}) to ({}, {})", .from[0], .from[1], .to[0], .to[1])]
     NoPath {
         /// Start of the leg.
         from: [f64; 2],
@@ -108,6 +140,10 @@ pub enum FitError {
         to: [f64; 2],
     },
     /// Too few traced points lie on a clear ridge.
+    #[error(
+        "only {kept} of {traced} traced points lie on a clear ridge; check the end points, or \
+         try --dark"
+    )]
     WeakRidge {
         /// Points kept.
         kept: usize,
@@ -115,6 +151,10 @@ pub enum FitError {
         traced: usize,
     },
     /// No long curved ridge was found for the automatic mode.
+    #[error(
+        "no tube found: no long, clear, curved ridge ({chains} ridge pieces, the longest \
+         {longest:.0} px); give the end points with --from and --to"
+    )]
     NoTubeFound {
         /// Ridge pieces examined.
         chains: usize,
@@ -122,6 +162,13 @@ pub enum FitError {
         longest: f64,
     },
     /// No background grid was found.
+    #[error(
+        "no background grid found ({} vertical and {} horizontal lines, at least 2 of each \
+         needed); give the scale with --reference x1,y1,x2,y2,D instead, or leave out \
+         --grid-pitch for results in pixels",
+        .lines[0],
+        .lines[1]
+    )]
     NoGrid {
         /// Grid lines found along x (vertical lines) and along y (horizontal lines).
         lines: [usize; 2],
@@ -164,106 +211,27 @@ impl FitError {
             | Self::NoTubeFound { .. } => false,
         }
     }
-}
 
-impl fmt::Display for FitError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    /// The input the error is about, as a path with 0-based indices (`points[3]`,
+    /// `waypoints[1]`, an option's name), or `None` when it is about no one input.
+    ///
+    /// ```
+    /// use geometry_fit::FitError;
+    /// assert_eq!(FitError::NonFinite { index: 3 }.field_path().as_deref(), Some("points[3]"));
+    /// ```
+    pub fn field_path(&self) -> Option<String> {
         match self {
-            Self::TooFewPoints { found, needed } => {
-                write!(f, "{found} points given, at least {needed} needed")
+            Self::NonFinite { index } | Self::Unordered { index, .. } => {
+                Some(format!("points[{index}]"))
             }
-            Self::TooFewDistinct { found, needed } => write!(
-                f,
-                "the points lie at only {found} distinct places, at least {needed} needed \
-                 (points closer than 1e-9 of the points' spread count as one)"
-            ),
-            Self::Unordered { index, behind } => write!(
-                f,
-                "the points are not in order along the curve: point {index} (0-based) lies \
-                 {behind:.3e} behind an earlier point; give the points in order from one end \
-                 of the curve to the other"
-            ),
-            Self::NonFinite { index } => {
-                write!(
-                    f,
-                    "point {index} has a coordinate that is not a finite number"
-                )
+            Self::TooFewPoints { .. } | Self::TooFewDistinct { .. } | Self::Degenerate { .. } => {
+                Some("points".to_owned())
             }
-            Self::Degenerate { reason } => write!(f, "the points do not determine a fit: {reason}"),
-            Self::Collinear { method } => write!(
-                f,
-                "the points are collinear and the {method} fit cannot represent a straight line; \
-                 use the geometric, Pratt, Taubin or Hyper fit"
-            ),
-            Self::NotConverged {
-                what,
-                iterations,
-                rms,
-            } => write!(
-                f,
-                "the {what} did not converge in {iterations} iterations (RMS residual {rms:e})"
-            ),
-            Self::InvalidOption {
-                name,
-                value,
-                expected,
-            } => write!(f, "{name}: expected {expected}, got {value}"),
-            Self::BufferSize { width, height, len } => write!(
-                f,
-                "pixel buffer holds {len} values, a {width}×{height} image needs {}",
-                width * height
-            ),
-            Self::EmptyImage => write!(f, "the image has no pixels"),
-            Self::PointOutside {
-                x,
-                y,
-                width,
-                height,
-            } => write!(
-                f,
-                "point ({x}, {y}) lies outside the {width}×{height} image \
-                 (x in 0..{}, y in 0..{})",
-                width.saturating_sub(1),
-                height.saturating_sub(1)
-            ),
-            Self::TooFewWaypoints { given } => {
-                write!(
-                    f,
-                    "{given} waypoint(s) given, a trace needs a start and an end"
-                )
-            }
-            Self::CoincidentWaypoints { index, point } => write!(
-                f,
-                "waypoints {} and {index} are the same point ({}, {}): a trace needs a start \
-                 and an end at different places",
-                index - 1,
-                point[0],
-                point[1]
-            ),
-            Self::NoPath { from, to } => write!(
-                f,
-                "no path along the image from ({}, {}) to ({}, {})",
-                from[0], from[1], to[0], to[1]
-            ),
-            Self::WeakRidge { kept, traced } => write!(
-                f,
-                "only {kept} of {traced} traced points lie on a clear ridge; \
-                 check the end points, or try --dark"
-            ),
-            Self::NoTubeFound { chains, longest } => write!(
-                f,
-                "no tube found: no long, clear, curved ridge ({chains} ridge pieces, the longest \
-                 {longest:.0} px); give the end points with --from and --to"
-            ),
-            Self::NoGrid { lines } => write!(
-                f,
-                "no background grid found ({} vertical and {} horizontal lines, at least 2 \
-                 of each needed); give the scale with --reference x1,y1,x2,y2,D instead, or \
-                 leave out --grid-pitch for results in pixels",
-                lines[0], lines[1]
-            ),
+            Self::CoincidentWaypoints { index, .. } => Some(format!("waypoints[{index}]")),
+            Self::TooFewWaypoints { .. } => Some("waypoints".to_owned()),
+            Self::InvalidOption { name, .. } => Some((*name).to_owned()),
+            _ => None,
         }
     }
 }
 
-impl std::error::Error for FitError {}

@@ -168,7 +168,7 @@ pub fn design_poses(
 ) -> Result<PoseDesign, CalibError> {
     if count < LEG_UNKNOWNS {
         return Err(CalibError::TooFewPoses {
-            leg: 0,
+            leg: None,
             poses: count,
             required: LEG_UNKNOWNS,
         });

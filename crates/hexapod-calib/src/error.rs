@@ -1,31 +1,47 @@
 //! The crate's error type.
 
-use std::fmt;
-
-/// Why a calibration, validation or pose-set design failed. Leg and pose numbers in the
-/// variants are 1-based, as shown to people.
-#[derive(Debug, Clone, PartialEq)]
+/// Why a calibration, validation or pose-set design failed. Leg and pose indices in the
+/// variants are 0-based (pose `k` is the `k`-th measurement); the messages show them
+/// 1-based, as people count legs and poses.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum CalibError {
     /// A pose or reading is NaN, infinite or beyond 1e100 (squares would overflow).
+    #[error(
+        "pose {}: {field}: expected a finite number of magnitude at most 1e100",
+        .pose + 1
+    )]
     NonFinite {
-        /// 1-based pose number.
+        /// 0-based pose.
         pose: usize,
         /// What is wrong, with its value (`"q3 = 1e308"`, …).
         field: String,
     },
     /// Fewer poses than unknowns.
+    #[error(
+        "{}{poses} poses cannot identify the 7 parameters of a leg: add at least {} poses \
+         (20–50 well-spread poses are recommended)",
+        leg_prefix(*.leg),
+        .required - .poses
+    )]
     TooFewPoses {
-        /// 1-based leg number (0 when the whole set is concerned).
-        leg: usize,
+        /// 0-based leg (`None` when the whole set is concerned).
+        leg: Option<usize>,
         /// Poses available.
         poses: usize,
         /// Poses required.
         required: usize,
     },
     /// The pose set cannot separate some parameter combinations.
+    #[error(
+        "leg {}: the pose set cannot identify the parameters: {} {} unobservable \
+         (σ_min/σ_max = {rcond:.1e}); {advice}",
+        .leg + 1,
+        .directions.join("; "),
+        if .directions.len() == 1 { "is" } else { "are" }
+    )]
     Unidentifiable {
-        /// 1-based leg number.
+        /// 0-based leg.
         leg: usize,
         /// The unobservable parameter combinations, e.g. `0.71·base_joint.z + 0.71·platform_joint.z`.
         directions: Vec<String>,
@@ -35,8 +51,13 @@ pub enum CalibError {
         advice: String,
     },
     /// The solver produced non-finite parameters.
+    #[error(
+        "leg {}: Levenberg–Marquardt produced non-finite parameters after {iterations} \
+         iterations; check the readings and the nominal geometry",
+        .leg + 1
+    )]
     NotConverged {
-        /// 1-based leg number.
+        /// 0-based leg.
         leg: usize,
         /// Iterations spent.
         iterations: usize,
@@ -44,10 +65,17 @@ pub enum CalibError {
     /// The fit is not a plausible calibration (it left the pose set's observable region
     /// although the nominal leg is observable from the same poses, or it moved the leg by
     /// a large part of its length): most likely a gross error in a reading.
+    #[error(
+        "leg {}: {reason}: pose {} has a residual of {residual:.4e}, most likely a gross error \
+         in its reading; check it{}",
+        .leg + 1,
+        .pose + 1,
+        if *.robust { " and the nominal geometry" } else { ", or run with --robust" }
+    )]
     Implausible {
-        /// 1-based leg number.
+        /// 0-based leg.
         leg: usize,
-        /// 1-based pose with the largest residual.
+        /// 0-based pose with the largest residual.
         pose: usize,
         /// Its residual, length units.
         residual: f64,
@@ -57,10 +85,18 @@ pub enum CalibError {
         robust: bool,
     },
     /// A reading gives a negative leg length q + L with the nominal offset L.
+    #[error(
+        "pose {}: q{} = {reading}: the leg length q + L = {:.6} is negative with the nominal \
+         offset L = {offset}; expected a reading of at least {}",
+        .pose + 1,
+        .leg + 1,
+        .reading + .offset,
+        -.offset
+    )]
     NegativeLength {
-        /// 1-based pose number.
+        /// 0-based pose.
         pose: usize,
-        /// 1-based leg number.
+        /// 0-based leg.
         leg: usize,
         /// The reading q.
         reading: f64,
@@ -69,10 +105,20 @@ pub enum CalibError {
     },
     /// An ordinary (non-robust) fit left one reading far beyond all the others: a gross
     /// error (a typing or sensor error) the least-squares fit would spread over the leg.
+    #[error(
+        "leg {}: the reading q{} of pose {} is inconsistent with the others: its residual \
+         {residual:.4e} is {:.0} times the typical residual {scale:.2e}, most likely a typing \
+         or sensor error, which an ordinary fit would spread over the leg's geometry; check \
+         that reading, or run with --robust to detect and exclude gross errors",
+        .leg + 1,
+        .leg + 1,
+        .pose + 1,
+        (.residual / .scale).abs()
+    )]
     GrossError {
-        /// 1-based leg number.
+        /// 0-based leg.
         leg: usize,
-        /// 1-based pose with the largest residual.
+        /// 0-based pose with the largest residual.
         pose: usize,
         /// Its residual, length units.
         residual: f64,
@@ -81,6 +127,11 @@ pub enum CalibError {
     },
     /// The best pose set of a design does not identify the legs (the candidates hardly
     /// differ).
+    #[error(
+        "the best set of {poses} candidate poses cannot identify the legs' parameters \
+         (σ_min/σ_max = {rcond:.1e}): the candidates hardly differ from one another; give \
+         larger ranges (--translation, --rotation, the geometry's travel)"
+    )]
     DegenerateDesign {
         /// Poses chosen.
         poses: usize,
@@ -88,111 +139,16 @@ pub enum CalibError {
         rcond: f64,
     },
     /// A pose-set design was asked for more poses than there are candidates.
+    #[error(
+        "cannot choose {requested} distinct poses from {candidates} feasible candidates; ask \
+         for fewer poses or a finer candidate grid"
+    )]
     NotEnoughCandidates {
         /// Poses requested.
         requested: usize,
         /// Candidate poses available.
         candidates: usize,
     },
-}
-
-impl fmt::Display for CalibError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::NonFinite { pose, field } => write!(
-                f,
-                "pose {pose}: {field}: expected a finite number of magnitude at most 1e100"
-            ),
-            Self::TooFewPoses {
-                leg,
-                poses,
-                required,
-            } => {
-                if *leg > 0 {
-                    write!(f, "leg {leg}: ")?;
-                }
-                write!(
-                    f,
-                    "{poses} poses cannot identify the 7 parameters of a leg: add at least {} \
-                     poses (20–50 well-spread poses are recommended)",
-                    required - poses
-                )
-            }
-            Self::Unidentifiable {
-                leg,
-                directions,
-                rcond,
-                advice,
-            } => write!(
-                f,
-                "leg {leg}: the pose set cannot identify the parameters: {} {} unobservable \
-                 (σ_min/σ_max = {rcond:.1e}); {advice}",
-                directions.join("; "),
-                if directions.len() == 1 { "is" } else { "are" }
-            ),
-            Self::NotConverged { leg, iterations } => write!(
-                f,
-                "leg {leg}: Levenberg–Marquardt produced non-finite parameters after \
-                 {iterations} iterations; check the readings and the nominal geometry"
-            ),
-            Self::Implausible {
-                leg,
-                pose,
-                residual,
-                reason,
-                robust,
-            } => write!(
-                f,
-                "leg {leg}: {reason}: pose {pose} has a residual of {residual:.4e}, most likely \
-                 a gross error in its reading; check it{}",
-                if *robust {
-                    " and the nominal geometry"
-                } else {
-                    ", or run with --robust"
-                }
-            ),
-            Self::NegativeLength {
-                pose,
-                leg,
-                reading,
-                offset,
-            } => write!(
-                f,
-                "pose {pose}: q{leg} = {reading}: the leg length q + L = {:.6} is negative with \
-                 the nominal offset L = {offset}; expected a reading of at least {}",
-                reading + offset,
-                -offset
-            ),
-            Self::GrossError {
-                leg,
-                pose,
-                residual,
-                scale,
-            } => write!(
-                f,
-                "leg {leg}: the reading q{leg} of pose {pose} is inconsistent with the others: \
-                 its residual {residual:.4e} is {:.0} times the typical residual {scale:.2e}, \
-                 most likely a typing or sensor error, which an ordinary fit would spread over \
-                 the leg's geometry; check that reading, or run with --robust to detect and \
-                 exclude gross errors",
-                (residual / scale).abs()
-            ),
-            Self::DegenerateDesign { poses, rcond } => write!(
-                f,
-                "the best set of {poses} candidate poses cannot identify the legs' parameters \
-                 (σ_min/σ_max = {rcond:.1e}): the candidates hardly differ from one another; \
-                 give larger ranges (--translation, --rotation, the geometry's travel)"
-            ),
-            Self::NotEnoughCandidates {
-                requested,
-                candidates,
-            } => write!(
-                f,
-                "cannot choose {requested} distinct poses from {candidates} feasible candidates; \
-                 ask for fewer poses or a finer candidate grid"
-            ),
-        }
-    }
 }
 
 impl CalibError {
@@ -212,6 +168,31 @@ impl CalibError {
             | Self::NotEnoughCandidates { .. } => false,
         }
     }
+
+    /// The measurement the error is about, as a path with 0-based indices into the
+    /// measurement rows (`measurements[4]`, `measurements[4].q2` for the reading of a leg),
+    /// or `None` when it is about no one measurement.
+    ///
+    /// ```
+    /// use hexapod_calib::CalibError;
+    /// let err = CalibError::NegativeLength { pose: 4, leg: 1, reading: -3.0, offset: 1.0 };
+    /// assert_eq!(err.field_path().as_deref(), Some("measurements[4].q2"));
+    /// assert!(err.to_string().starts_with("pose 5: q2 = -3:"));
+    /// ```
+    pub fn field_path(&self) -> Option<String> {
+        match self {
+            Self::NonFinite { pose, .. } => Some(format!("measurements[{pose}]")),
+            Self::NegativeLength { pose, leg, .. } | Self::GrossError { pose, leg, .. } => {
+                Some(format!("measurements[{pose}].q{}", leg + 1))
+            }
+            Self::TooFewPoses { .. } => Some("measurements".to_owned()),
+            _ => None,
+        }
+    }
 }
 
-impl std::error::Error for CalibError {}
+/// `leg N: ` (1-based) for an error about one leg, nothing for the whole set.
+fn leg_prefix(leg: Option<usize>) -> String {
+    leg.map(|leg| format!("leg {}: ", leg + 1))
+        .unwrap_or_default()
+}

@@ -171,7 +171,7 @@ fn one_gross_outlier_is_not_called_unobservable() {
             let msg = err.to_string();
             assert!(!msg.contains("unobservable"), "{msg}");
             assert!(
-                matches!(err, CalibError::Implausible { leg: 2, .. }),
+                matches!(err, CalibError::Implausible { leg: 1, .. }),
                 "{msg}"
             );
             assert!(msg.contains("pose 4") && msg.contains("--robust"), "{msg}");

@@ -1,13 +1,12 @@
 //! The one error type of the crate: invalid geometry and numerical failures, each
 //! carrying the numbers a user needs to understand what went wrong.
 
-use std::fmt;
-
 /// Why a geometry was rejected or a computation failed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ModelError {
     /// A list in the geometry has the wrong number of entries.
+    #[error("{field}: expected exactly {expected} entries (one per leg), found {found}")]
     WrongCount {
         /// The field, e.g. `base_joints`.
         field: &'static str,
@@ -17,6 +16,7 @@ pub enum ModelError {
         found: usize,
     },
     /// A value is NaN or infinite.
+    #[error("{field}: expected a finite number, got {}", show(*.value))]
     NonFinite {
         /// The field and position, e.g. `base_joints[2].z`.
         field: String,
@@ -24,6 +24,12 @@ pub enum ModelError {
         value: f64,
     },
     /// Two joints of the same set coincide (closer than 1e-9 of their distance from the origin).
+    #[error(
+        "{field}[{first}] and {field}[{second}] (legs {} and {}) coincide; joints must be \
+         distinct",
+        .first + 1,
+        .second + 1
+    )]
     CoincidentJoints {
         /// `base_joints` or `platform_joints`.
         field: &'static str,
@@ -33,6 +39,7 @@ pub enum ModelError {
         second: usize,
     },
     /// The stroke does not satisfy `min < max`.
+    #[error("stroke: expected min < max, got min = {min} and max = {max}")]
     StrokeOrder {
         /// The lower limit given.
         min: f64,
@@ -40,6 +47,7 @@ pub enum ModelError {
         max: f64,
     },
     /// A joint-angle limit outside (0, 180] degrees, or another out-of-range value.
+    #[error("{field}: expected a value {expected}, got {}", show(*.value))]
     OutOfRange {
         /// The field.
         field: String,
@@ -50,6 +58,11 @@ pub enum ModelError {
     },
     /// The direct geometric model found no pose with these leg lengths from the start
     /// pose (the lengths may be unreachable, or the start too far from any assembly mode).
+    #[error(
+        "no assembly mode found for these leg lengths: Newton stopped after {iterations} \
+         iterations with a largest leg-length residual of {residual:.3e}; the lengths may be \
+         unreachable — check them, or try another --guess or --all"
+    )]
     NoAssembly {
         /// Newton iterations performed.
         iterations: usize,
@@ -57,6 +70,10 @@ pub enum ModelError {
         residual: f64,
     },
     /// The Jacobian became singular during the direct geometric model.
+    #[error(
+        "the Jacobian became singular after {iterations} Newton iterations (largest \
+         leg-length residual {residual:.3e}); try another --guess or --all"
+    )]
     Singular {
         /// Newton iterations performed before the singularity.
         iterations: usize,
@@ -64,11 +81,13 @@ pub enum ModelError {
         residual: f64,
     },
     /// The workspace computation could not proceed.
+    #[error("workspace: {reason}")]
     Workspace {
         /// What is wrong and what to try.
         reason: String,
     },
     /// The strut-twist fields (`screw_leads`, `base_axes`, `platform_axes`) are invalid.
+    #[error("{field}: {reason}")]
     Twist {
         /// The field and position, e.g. `base_axes[2]`.
         field: String,
@@ -76,6 +95,7 @@ pub enum ModelError {
         reason: String,
     },
     /// A limit in the geometry (travel, …) that is not a valid range.
+    #[error("{field}: {reason}")]
     Limit {
         /// The field, e.g. `travel.tz`.
         field: String,
@@ -84,6 +104,11 @@ pub enum ModelError {
     },
     /// The pose is at (or numerically at) a singularity: the legs cannot balance every
     /// load, and the platform is not stiff in some direction.
+    #[error(
+        "the pose is singular (pivot Jacobian singular values {smallest_singular_value:.3e} \
+         to {largest_singular_value:.3e}): the legs cannot balance every load there; move \
+         away from the singularity"
+    )]
     Singularity {
         /// Smallest singular value of the pivot Jacobian.
         smallest_singular_value: f64,
@@ -91,6 +116,10 @@ pub enum ModelError {
         largest_singular_value: f64,
     },
     /// Path validation needed more samples than its budget: the path runs along a limit.
+    #[error(
+        "path validation stopped after {samples} limit evaluations at fraction {fraction:.6} \
+         of the path: the path runs along a limit; move it away from the limit or split it"
+    )]
     PathBudget {
         /// Limit evaluations made.
         samples: usize,
@@ -99,6 +128,7 @@ pub enum ModelError {
     },
     /// A quantity is undefined at this input (a leg of zero length has no direction, an
     /// SVD did not converge): the computation stopped instead of carrying NaN on.
+    #[error("{what} is undefined at this input: {reason}")]
     Undefined {
         /// What could not be computed, e.g. `the inverse Jacobian`.
         what: String,
@@ -106,6 +136,7 @@ pub enum ModelError {
         reason: String,
     },
     /// A pose, reading or option value the model cannot use (e.g. infinite legs).
+    #[error("{field}: expected {expected}, got {}", show(*.value))]
     BadValue {
         /// What the value is, e.g. `pose` or `--resolution`.
         field: String,
@@ -156,93 +187,6 @@ impl ModelError {
         }
     }
 }
-
-impl fmt::Display for ModelError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::WrongCount {
-                field,
-                expected,
-                found,
-            } => write!(
-                f,
-                "{field}: expected exactly {expected} entries (one per leg), found {found}"
-            ),
-            Self::NonFinite { field, value } => {
-                write!(f, "{field}: expected a finite number, got {}", show(*value))
-            }
-            Self::CoincidentJoints {
-                field,
-                first,
-                second,
-            } => write!(
-                f,
-                "{field}[{first}] and {field}[{second}] (legs {} and {}) coincide; joints must be distinct",
-                first + 1,
-                second + 1
-            ),
-            Self::StrokeOrder { min, max } => write!(
-                f,
-                "stroke: expected min < max, got min = {min} and max = {max}"
-            ),
-            Self::OutOfRange {
-                field,
-                value,
-                expected,
-            } => write!(
-                f,
-                "{field}: expected a value {expected}, got {}",
-                show(*value)
-            ),
-            Self::NoAssembly {
-                iterations,
-                residual,
-            } => write!(
-                f,
-                "no assembly mode found for these leg lengths: Newton stopped after {iterations} iterations \
-                 with a largest leg-length residual of {residual:.3e}; the lengths may be unreachable \
-                 — check them, or try another --guess or --all"
-            ),
-            Self::Singular {
-                iterations,
-                residual,
-            } => write!(
-                f,
-                "the Jacobian became singular after {iterations} Newton iterations (largest leg-length \
-                 residual {residual:.3e}); try another --guess or --all"
-            ),
-            Self::Workspace { reason } => write!(f, "workspace: {reason}"),
-            Self::Twist { field, reason } | Self::Limit { field, reason } => {
-                write!(f, "{field}: {reason}")
-            }
-            Self::Singularity {
-                smallest_singular_value,
-                largest_singular_value,
-            } => write!(
-                f,
-                "the pose is singular (pivot Jacobian singular values {smallest_singular_value:.3e} \
-                 to {largest_singular_value:.3e}): the legs cannot balance every load there; \
-                 move away from the singularity"
-            ),
-            Self::PathBudget { samples, fraction } => write!(
-                f,
-                "path validation stopped after {samples} limit evaluations at fraction \
-                 {fraction:.6} of the path: the path runs along a limit; move it away from the \
-                 limit or split it"
-            ),
-            Self::Undefined { what, reason } => {
-                write!(f, "{what} is undefined at this input: {reason}")
-            }
-            Self::BadValue {
-                field,
-                value,
-                expected,
-            } => write!(f, "{field}: expected {expected}, got {}", show(*value)),
-        }
-    }
-}
-
-impl std::error::Error for ModelError {}
 
 /// A value as people read it: `1e308` rather than its 309 digits.
 fn show(value: f64) -> String {

@@ -91,7 +91,8 @@ pub enum Subject {
 
 /// One violated limit. Its serde form is docs/formats.md's `{kind, leg | axis | legs, value,
 /// limit}` (`leg` 1-based, `axis` one of [`AXES`], `legs` a 1-based pair).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(into = "ViolationJson")]
 pub struct Violation {
     /// Which limit.
     pub kind: LimitKind,
@@ -104,19 +105,36 @@ pub struct Violation {
     pub limit: f64,
 }
 
-impl Serialize for Violation {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeStruct as _;
-        let mut s = serializer.serialize_struct("Violation", 4)?;
-        s.serialize_field("kind", self.kind.name())?;
-        match self.subject {
-            Subject::Leg(i) => s.serialize_field("leg", &i)?,
-            Subject::Axis(k) => s.serialize_field("axis", AXES.get(k).unwrap_or(&"?"))?,
-            Subject::Legs(i, j) => s.serialize_field("legs", &[i, j])?,
+/// The JSON form of a [`Violation`]: one of `leg`, `axis` and `legs`.
+#[derive(Serialize)]
+#[serde(rename = "Violation")]
+struct ViolationJson {
+    kind: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    leg: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    axis: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    legs: Option<[usize; 2]>,
+    value: f64,
+    limit: f64,
+}
+
+impl From<Violation> for ViolationJson {
+    fn from(v: Violation) -> Self {
+        let (leg, axis, legs) = match v.subject {
+            Subject::Leg(i) => (Some(i), None, None),
+            Subject::Axis(k) => (None, Some(AXES.get(k).copied().unwrap_or("?")), None),
+            Subject::Legs(i, j) => (None, None, Some([i, j])),
+        };
+        Self {
+            kind: v.kind.name(),
+            leg,
+            axis,
+            legs,
+            value: v.value,
+            limit: v.limit,
         }
-        s.serialize_field("value", &self.value)?;
-        s.serialize_field("limit", &self.limit)?;
-        s.end()
     }
 }
 

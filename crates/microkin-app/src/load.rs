@@ -44,23 +44,28 @@ pub trait FieldError: fmt::Display {
     fn field_path(&self) -> Option<String>;
 }
 
-impl FieldError for ctr_mechanics::MechanicsError {
-    fn field_path(&self) -> Option<String> {
-        self.field_path()
-    }
+/// [`FieldError`] for library errors with an inherent `field_path` (the same method).
+macro_rules! field_errors {
+    ($($error:ty),* $(,)?) => {
+        $(impl FieldError for $error {
+            fn field_path(&self) -> Option<String> {
+                <$error>::field_path(self)
+            }
+        })*
+    };
 }
 
-impl FieldError for ctr_kinematics::KinematicsError {
-    fn field_path(&self) -> Option<String> {
-        self.field_path()
-    }
-}
-
-impl FieldError for hexapod_model::ModelError {
-    fn field_path(&self) -> Option<String> {
-        self.field_path()
-    }
-}
+field_errors!(
+    ctr_mechanics::MechanicsError,
+    ctr_mechanics::ObjProblem,
+    ctr_mechanics::design::TaskError,
+    ctr_kinematics::KinematicsError,
+    hexapod_model::ModelError,
+    hexapod_calib::CalibError,
+    ctr_calib::CalibError,
+    geometry_fit::FitError,
+    microkin_io::InputError,
+);
 
 /// `name:LINE:COLUMN: message`, at the field `err` names in the RON `text`, or
 /// `name: message` when it names none.
@@ -185,6 +190,13 @@ pub fn image_from_bytes(name: &str, bytes: &[u8]) -> Result<image::RgbImage, Fai
         )));
     }
     Ok(rgb)
+}
+
+/// Parses a comma-separated list of exactly `N` finite numbers given for option `option`,
+/// such as `--from 120,300`, into an array ([`number_list`]).
+pub fn numbers<const N: usize>(option: &str, text: &str) -> Result<[f64; N], Failure> {
+    let v = number_list(option, text, N)?;
+    Ok(std::array::from_fn(|i| v[i]))
 }
 
 /// Parses a comma-separated list of exactly `n` finite numbers given for option `option`,

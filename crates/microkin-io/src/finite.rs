@@ -44,22 +44,13 @@ pub fn first_non_finite<T: Serialize + ?Sized>(value: &T) -> Option<NonFinite> {
 }
 
 /// Why the walk stopped.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 enum Found {
+    #[error("{path}: {value}")]
     NonFinite { path: String, value: f64 },
+    #[error("{0}")]
     Other(String),
 }
-
-impl fmt::Display for Found {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::NonFinite { path, value } => write!(f, "{path}: {value}"),
-            Self::Other(message) => f.write_str(message),
-        }
-    }
-}
-
-impl std::error::Error for Found {}
 
 impl ser::Error for Found {
     fn custom<T: fmt::Display>(msg: T) -> Self {

@@ -13,13 +13,15 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use ctr_mechanics::{IkOptions, IkTarget, InverseKinematics, ModelKind, Obstacles, Options};
-use microkin_report::ctr::{IkReport, PathReport};
+use ctr_mechanics::{IkOptions, IkTarget, ModelKind};
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs, num};
 use crate::scene::{self, SceneArgs};
-use microkin_app::ctr::{RobotInput, parse_direction, parse_vector, read_obstacles, read_targets};
+use microkin_app::ctr::{
+    RobotInput, follow, ik_options, parse_direction, parse_vector, read_obstacles, read_targets,
+    solve_one,
+};
 use microkin_app::load::CsvTable;
 use microkin_app::outputs::Outputs;
 use microkin_app::{Failure, Files};
@@ -66,66 +68,9 @@ pub(crate) struct IkArgs {
     pub(crate) output: OutputArgs,
 }
 
-/// A minimum clearance to obstacles.
-pub(crate) type ClearanceLimit<'a> = Option<(&'a Obstacles, f64)>;
-
-fn solver<'a>(
-    input: &'a RobotInput,
-    model: &ModelKind,
-    options: IkOptions,
-    limit: ClearanceLimit<'a>,
-) -> Result<InverseKinematics<'a>, Failure> {
-    let ik = InverseKinematics::new(&input.robot, model, &Options::default(), options)
-        .map_err(|err| input.failure(&err))?;
-    Ok(match limit {
-        Some((obstacles, minimum)) => ik.with_clearance(obstacles, minimum),
-        None => ik,
-    })
-}
-
-/// Solves one target from the file's actuation.
-pub(crate) fn solve_one(
-    input: &RobotInput,
-    model: &ModelKind,
-    options: IkOptions,
-    target: &IkTarget,
-    limit: ClearanceLimit<'_>,
-) -> Result<IkReport, Failure> {
-    let ik = solver(input, model, options, limit)?;
-    let solution = ik
-        .solve(target, &input.actuation)
-        .map_err(|err| input.failure(&err))?;
-    Ok(IkReport::new(model, *target, solution))
-}
-
-/// Follows a list of targets from the file's actuation.
-pub(crate) fn follow(
-    input: &RobotInput,
-    model: &ModelKind,
-    options: IkOptions,
-    targets: &[IkTarget],
-    limit: ClearanceLimit<'_>,
-) -> Result<PathReport, Failure> {
-    let ik = solver(input, model, options, limit)?;
-    let solutions = ik
-        .follow(targets, &input.actuation)
-        .map_err(|err| input.failure(&err))?;
-    Ok(PathReport::new(model, targets, solutions))
-}
-
+/// The solver's options of the arguments.
 fn options(args: &IkArgs) -> Result<IkOptions, Failure> {
-    if !(args.tolerance.is_finite() && args.tolerance > 0.0) {
-        return Err(Failure::input(format!(
-            "--tolerance: expected a finite length > 0 (m), got {}",
-            args.tolerance
-        )));
-    }
-    Ok(IkOptions {
-        tolerance: args.tolerance,
-        restarts: args.restarts as usize,
-        seed: args.seed,
-        ..IkOptions::default()
-    })
+    ik_options("--tolerance", args.tolerance, args.restarts as usize, args.seed)
 }
 
 /// Stages `--gltf`/`--html`: the robot at each solution (written only if every target is

@@ -65,7 +65,6 @@ pub(crate) fn run(command: CtrCommand, files: &Files) -> Result<(), Failure> {
     }
 }
 
-pub(crate) use ik::{follow as ik_follow, solve_one as ik_solve};
 pub(crate) use shape::solve as solve_shape;
 pub(crate) use stability::analyse as analyse_stability;
 pub(crate) use workspace::demo as workspace_demo;

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use ctr_mechanics::{
-    CloudFormat, MechanicsError, ModelKind, Obstacles, Sequence, TipSample, WorkspaceSampling,
+    CloudFormat, MechanicsError, ModelKind, Obstacles, Sequence, WorkspaceSampling,
     WorkspaceSummary,
 };
 use microkin_report::ctr::{MAX_PLOTTED, WorkspaceReport, duration};
@@ -22,7 +22,8 @@ use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
 use crate::scene::SceneArgs;
 use microkin_app::ctr::{
-    MAX_SAMPLES, RobotInput, check_resolution, parse_obstacles, read_obstacles,
+    MAX_SAMPLES, RobotInput, check_cloud_size, check_estimate, check_resolution, parse_obstacles,
+    read_obstacles,
 };
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
@@ -127,29 +128,6 @@ struct Budget {
     keep: usize,
 }
 
-/// The most memory a kept cloud and its `--out` text may take (bytes).
-const MAX_CLOUD_BYTES: u64 = 1 << 31;
-
-/// Refuses, before any sample is solved, an `--out` cloud of `samples` samples (each held
-/// in memory, then written as a row of about 25 bytes per column) beyond
-/// [`MAX_CLOUD_BYTES`].
-fn check_cloud_size(samples: u64, tubes: usize) -> Result<(), Failure> {
-    let columns = 7 + 2 * tubes as u64;
-    let each = std::mem::size_of::<TipSample>() as u64 + 25 * columns;
-    let bytes = samples.saturating_mul(each);
-    if bytes <= MAX_CLOUD_BYTES {
-        return Ok(());
-    }
-    Err(Failure::input(format!(
-        "--out: a cloud of {samples} samples takes about {:.1} GB in memory ({each} bytes a \
-         sample), more than the {:.1} GB microkin holds for it; use --samples {} or fewer \
-         with --out (without --out, a run holds 24 bytes a sample)",
-        bytes as f64 / 1e9,
-        MAX_CLOUD_BYTES as f64 / 1e9,
-        MAX_CLOUD_BYTES / each
-    )))
-}
-
 /// Runs the workspace of `input` with `model` sampled by `sampling`; refuses a run
 /// estimated to exceed the budget's minutes. Returns the summary and its free coordinates.
 fn compute(
@@ -163,17 +141,7 @@ fn compute(
         .workspace(&input.robot, &input.actuation, model, obstacles)
         .map_err(|err| input.failure(&err))?;
     let samples = budget.samples;
-    let estimate = workspace.estimate(samples).as_secs_f64();
-    if estimate > 60.0 * budget.max_minutes {
-        return Err(Failure::input(format!(
-            "--samples {samples}: about {} for the {} model on this machine (estimated from its \
-             first samples), beyond --max-minutes {}: use fewer samples, the bending model, or \
-             a larger --max-minutes",
-            duration(estimate),
-            model.description(),
-            budget.max_minutes
-        )));
-    }
+    let estimate = check_estimate(&workspace, samples, model, budget.max_minutes)?;
     if estimate > 10.0 {
         eprintln!(
             "ctr workspace: {samples} samples, about {} on this machine (estimated from its first samples)",

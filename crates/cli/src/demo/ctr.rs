@@ -96,7 +96,7 @@ pub(super) fn ik(demo: &mut Demo) -> Result<(), Failure> {
         direction: None,
     };
     for model in [ModelKind::Bending, ModelKind::Torsion] {
-        let report = ctr::ik_solve(&input, &model, IkOptions::default(), &target, None)?;
+        let report = microkin_app::ctr::solve_one(&input, &model, IkOptions::default(), &target, None)?;
         demo.lines.push(format!(
             "ctr ik       {}: {} model, {}",
             fixture.name,
@@ -111,7 +111,7 @@ pub(super) fn ik(demo: &mut Demo) -> Result<(), Failure> {
         })
         .collect();
     let bending = ModelKind::Bending;
-    let path = ctr::ik_follow(&input, &bending, IkOptions::default(), &targets, None)?;
+    let path = microkin_app::ctr::follow(&input, &bending, IkOptions::default(), &targets, None)?;
     demo.lines.push(format!(
         "ctr ik --targets {}: {}/{} targets of a 8 mm line reached (bending-only)",
         fixture.name,

@@ -9,7 +9,7 @@ use microkin_app::fit::{
     ImageRequest, Sections, measure_image, parse_sections, svg, tube_ron_checked,
 };
 use microkin_app::outputs::Outputs;
-use microkin_app::{Failure, Files};
+use microkin_app::{Failure, Files, load};
 
 use crate::printer::{self, OutputArgs};
 
@@ -98,28 +98,37 @@ pub(crate) struct ImageArgs {
 }
 
 impl ImageArgs {
-    /// The application's request.
-    fn request(&self) -> ImageRequest {
-        ImageRequest {
+    /// The application's request, its points parsed from their `x,y` text.
+    fn request(&self) -> Result<ImageRequest, Failure> {
+        let point = |option: &str, text: &String| load::numbers::<2>(option, text);
+        Ok(ImageRequest {
             file: self.file.clone(),
-            from: self.from.clone(),
-            to: self.to.clone(),
-            via: self.via.clone(),
-            reference: self.reference.clone(),
+            from: self.from.as_ref().map(|t| point("--from", t)).transpose()?,
+            to: self.to.as_ref().map(|t| point("--to", t)).transpose()?,
+            via: self
+                .via
+                .iter()
+                .map(|t| point("--via", t))
+                .collect::<Result<_, _>>()?,
+            reference: self
+                .reference
+                .as_ref()
+                .map(|t| load::numbers("--reference", t))
+                .transpose()?,
             grid_pitch: self.grid_pitch.clone(),
             sections: self.sections,
             break_at: self.break_at.into(),
             dark: self.dark,
             max_width: self.max_width,
             tube_ron: self.tube_ron.is_some(),
-        }
+        })
     }
 }
 
 /// Runs `fit image`.
 pub(crate) fn run(args: &ImageArgs, files: &Files) -> Result<(), Failure> {
     let name = args.file.display().to_string();
-    let (report, rgb, tube) = measure_image(files, &args.request())?;
+    let (report, rgb, tube) = measure_image(files, &args.request()?)?;
     let mut outputs = Outputs::default();
     if let Some(path) = &args.points_out {
         let mut csv = String::from("x,y\n");

@@ -7,12 +7,9 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use hexapod_calib::{CandidateBox, LEG_UNKNOWNS, MAX_CANDIDATES, candidate_poses, design_poses};
-use hexapod_model::Pose;
-use microkin_report::hexapod::PlanReport;
 
 use crate::printer::{self, OutputArgs};
-use microkin_app::hexapod::load_geometry;
+use microkin_app::hexapod::{PlanRequest, load_geometry, plan_poses, poses_csv};
 use microkin_app::outputs::Outputs;
 use microkin_app::{Failure, Files};
 
@@ -59,68 +56,20 @@ fn whole_number(text: &str) -> Result<usize, String> {
 
 /// Runs `hexapod plan-poses`.
 pub(crate) fn run(args: &PlanPosesArgs, files: &Files) -> Result<(), Failure> {
-    if args.count < LEG_UNKNOWNS {
-        return Err(Failure::input(format!(
-            "--count: {} poses cannot identify the {LEG_UNKNOWNS} parameters of each leg \
-             (offset, base joint, platform joint); give at least {LEG_UNKNOWNS}, 20–50 recommended",
-            args.count
-        )));
-    }
-    if args.candidates > MAX_CANDIDATES {
-        return Err(Failure::input(format!(
-            "--candidates: {} is more than the limit of {MAX_CANDIDATES}: every candidate keeps \
-             six identification rows and each exchange sweep visits all of them, so the time \
-             grows with the candidates (about 5–10 s at the limit on 2 cores); 1000–10000 are plenty",
-            args.candidates
-        )));
-    }
-    let geometry = load_geometry(files, &args.geometry)?;
-    if args.candidates < args.count.max(7) {
-        return Err(Failure::input(format!(
-            "--candidates: {} is fewer than --count {}",
-            args.candidates, args.count
-        )));
-    }
-    let bounds = CandidateBox {
-        translation: args
-            .translation
-            .unwrap_or(CandidateBox::around(&geometry).translation),
+    let request = PlanRequest {
+        count: args.count,
+        candidates: args.candidates,
+        translation: args.translation,
         rotation: args.rotation,
+        seed: args.seed,
     };
-    let positive = |v: f64| v.is_finite() && v > 0.0;
-    if !(positive(bounds.translation) && positive(bounds.rotation)) {
-        return Err(Failure::input(
-            "--translation and --rotation: expected positive finite numbers".to_string(),
-        ));
-    }
-    let found = candidate_poses(&geometry, &bounds, args.candidates, args.seed);
-    let (candidates, attempts) = (found.poses, found.attempts);
-    let design = design_poses(&geometry, &candidates, args.count, args.seed).map_err(|err| {
-        if err.is_bad_input() {
-            Failure::input(err.to_string())
-        } else {
-            Failure::numerical(format!(
-                "{err} (found {} feasible poses in {attempts} random tries; try smaller \
-                 --translation/--rotation)",
-                candidates.len()
-            ))
-        }
-    })?;
-    let poses: Vec<[f64; 6]> = design
-        .selected
-        .iter()
-        .map(|&k| Pose::from_isometry(&candidates[k]).to_array())
-        .collect();
+    request.check_counts()?;
+    let geometry = load_geometry(files, &args.geometry)?;
+    let report = plan_poses(&geometry, &request)?;
     let mut outputs = Outputs::default();
     if let Some(path) = &args.out {
-        let mut csv = String::from("pose,tx,ty,tz,rx,ry,rz\n");
-        for (k, p) in poses.iter().enumerate() {
-            let cells: Vec<String> = p.iter().map(|v| format!("{v:.6}")).collect();
-            csv.push_str(&format!("{},{}\n", k + 1, cells.join(",")));
-        }
-        outputs.add(path, csv.into_bytes());
+        outputs.add(path, poses_csv(&report.poses).into_bytes());
     }
     outputs.commit(files)?;
-    let report = PlanReport::new(&design, poses, candidates.len());
     printer::print_stdout(&report, args.output.json)
 }

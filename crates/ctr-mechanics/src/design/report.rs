@@ -45,8 +45,9 @@ pub struct TargetResult {
     pub backbone: Vec<Point3<f64>>,
 }
 
-/// Every constraint's margin (≥ 0 holds; snap > 0).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Every constraint's margin (≥ 0 holds; snap > 0); `null` in JSON where a constraint
+/// does not apply.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Margins {
     /// Strain: min over tubes of 1 − κ/κ_max (relative), if the strain is limited.
     pub strain: Option<f64>,

@@ -29,8 +29,9 @@ use crate::{
     UniquenessTest, pair_stability,
 };
 
-/// How a snap verdict was reached.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a snap verdict was reached; serialized as its [`SnapMethod::name`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum SnapMethod {
     /// One tube, or no curved parts that can overlap.
     Uncoupled,

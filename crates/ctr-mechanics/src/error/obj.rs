@@ -32,6 +32,8 @@ pub enum ObjProblem {
     /// A `v` record without three numbers.
     #[error("vertex: expected three numbers `v x y z`, got `{record}`")]
     Vertex {
+        /// 0-based index of the vertex among the file's `v` records.
+        vertex: usize,
         /// The record as written.
         record: String,
     },
@@ -42,6 +44,8 @@ pub enum ObjProblem {
         MAX_COORDINATE
     )]
     Coordinate {
+        /// 0-based index of the vertex among the file's `v` records.
+        vertex: usize,
         /// 0 = x, 1 = y, 2 = z.
         axis: usize,
         /// The value as written.
@@ -53,6 +57,8 @@ pub enum ObjProblem {
          `{item}`"
     )]
     Reference {
+        /// 0-based index of the face among the file's `f` records.
+        face: usize,
         /// The reference as written.
         item: String,
     },
@@ -62,6 +68,8 @@ pub enum ObjProblem {
          references are 1-based, negative ones count back from the last)"
     )]
     ReferenceOutOfRange {
+        /// 0-based index of the face among the file's `f` records.
+        face: usize,
         /// The reference.
         index: i64,
         /// Vertices defined before the face.
@@ -70,12 +78,16 @@ pub enum ObjProblem {
     /// A face with fewer than three vertices.
     #[error("face: expected at least 3 vertices, got {count}")]
     ShortFace {
+        /// 0-based index of the face among the file's `f` records.
+        face: usize,
         /// Vertices given.
         count: usize,
     },
     /// A face referring to a vertex the file does not define.
     #[error("face: vertex {vertex} does not exist (the file defines {defined} vertices)")]
     MissingVertex {
+        /// 0-based index of the face among the file's `f` records.
+        face: usize,
         /// The 1-based vertex number.
         vertex: i64,
         /// Vertices the file defines.
@@ -95,4 +107,33 @@ pub enum ObjProblem {
     /// A face the mesh check refused (a degenerate triangle).
     #[error("face: {0}")]
     Face(Box<MechanicsError>),
+}
+
+impl ObjProblem {
+    /// The record the problem is about, as a path with 0-based indices into the file's
+    /// records (`vertices[3].y`, `vertices[3]`, `faces[0]`, `faces` when there is none), or
+    /// `None` when it is about the file as a whole.
+    ///
+    /// ```
+    /// use ctr_mechanics::{MechanicsError, Obstacles};
+    /// let err = Obstacles::from_obj("v 0 0 0\nv 1 nan 0\n".as_bytes()).unwrap_err();
+    /// let MechanicsError::Obj { problem, .. } = err else { panic!() };
+    /// assert_eq!(problem.field_path().as_deref(), Some("vertices[1].y"));
+    /// ```
+    pub fn field_path(&self) -> Option<String> {
+        match self {
+            Self::Vertex { vertex, .. } => Some(format!("vertices[{vertex}]")),
+            Self::Coordinate { vertex, axis, .. } => {
+                Some(format!("vertices[{vertex}].{}", axis_name(*axis)))
+            }
+            Self::Reference { face, .. }
+            | Self::ReferenceOutOfRange { face, .. }
+            | Self::ShortFace { face, .. }
+            | Self::MissingVertex { face, .. } => Some(format!("faces[{face}]")),
+            Self::NoFaces { .. } => Some("faces".to_owned()),
+            Self::Unreadable { .. } | Self::NotText { .. } | Self::Binary { .. } | Self::Face(_) => {
+                None
+            }
+        }
+    }
 }

@@ -13,10 +13,10 @@
 //! ```
 
 use ctr_kinematics::Frame;
-use serde::ser::{Serialize, SerializeStruct, Serializer};
+use serde::{Serialize, Serializer};
 
 use crate::Configuration;
-use crate::design::{DesignReport, Margins, SnapMethod, TargetResult};
+use crate::design::{DesignReport, SnapMethod, TargetResult};
 
 impl SnapMethod {
     /// Its name in JSON: `uncoupled`, `pair_test`, `certificate` or `sweep`.
@@ -30,43 +30,41 @@ impl SnapMethod {
     }
 }
 
-impl Serialize for SnapMethod {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.serialize_str(self.name())
-    }
-}
-
-/// `strain`, `snap`, `clearance`, `nesting` (null where a constraint does not apply).
-impl Serialize for Margins {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("Margins", 4)?;
-        s.serialize_field("strain", &self.strain)?;
-        s.serialize_field("snap", &self.snap)?;
-        s.serialize_field("clearance", &self.clearance)?;
-        s.serialize_field("nesting", &self.nesting)?;
-        s.end()
-    }
-}
-
 /// `target`, `reached`, `error`, `tolerance`, `direction_error` (when a direction is asked
 /// for), `rotations`, `translations`, `tip`, `clearance` and `stability` (null when absent).
+#[derive(Serialize)]
+#[serde(rename = "TargetResult")]
+struct TargetResultJson<'a> {
+    target: [f64; 3],
+    reached: bool,
+    error: f64,
+    tolerance: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    direction_error: Option<f64>,
+    rotations: &'a [f64],
+    translations: &'a [f64],
+    tip: Frame,
+    clearance: Option<f64>,
+    stability: Option<f64>,
+}
+
+/// Through the borrowing view [`TargetResultJson`], whose derive spells the keys: serde's
+/// `into` would clone the backbone.
 impl Serialize for TargetResult {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("TargetResult", 10)?;
-        let target: [f64; 3] = self.target.position.into();
-        s.serialize_field("target", &target)?;
-        s.serialize_field("reached", &self.reached)?;
-        s.serialize_field("error", &self.error)?;
-        s.serialize_field("tolerance", &self.target.tolerance)?;
-        if let Some(error) = self.direction_error {
-            s.serialize_field("direction_error", &error)?;
+        TargetResultJson {
+            target: self.target.position.into(),
+            reached: self.reached,
+            error: self.error,
+            tolerance: self.target.tolerance,
+            direction_error: self.direction_error,
+            rotations: self.actuation.rotations(),
+            translations: self.actuation.translations(),
+            tip: Frame(self.tip),
+            clearance: self.clearance,
+            stability: self.stability,
         }
-        s.serialize_field("rotations", self.actuation.rotations())?;
-        s.serialize_field("translations", self.actuation.translations())?;
-        s.serialize_field("tip", &Frame(self.tip))?;
-        s.serialize_field("clearance", &self.clearance)?;
-        s.serialize_field("stability", &self.stability)?;
-        s.end()
+        .serialize(serializer)
     }
 }
 
@@ -110,6 +108,18 @@ mod tests {
             clearance: None,
             stability: Some(3.0),
             backbone: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_snap_method_serializes_as_its_name() {
+        for method in [
+            SnapMethod::Uncoupled,
+            SnapMethod::PairTest,
+            SnapMethod::Certificate,
+            SnapMethod::Sweep,
+        ] {
+            assert_eq!(ron::to_string(&method).unwrap(), method.name());
         }
     }
 

@@ -6,7 +6,7 @@ mod cloud;
 mod cloud_format;
 mod design;
 mod obj;
-mod serialize;
+pub(crate) mod serialize;
 
 pub use cloud::{write_cloud_csv, write_cloud_ply};
 pub use cloud_format::CloudFormat;

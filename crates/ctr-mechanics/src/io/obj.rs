@@ -77,19 +77,23 @@ fn parse(text: &str) -> Result<Obstacles, MechanicsError> {
         let code = raw.split('#').next().unwrap_or("");
         let mut fields = code.split_whitespace();
         match fields.next() {
-            Some("v") => vertices.push(vertex(line, code, fields)?),
-            Some("f") => faces.push((line, face(line, fields, vertices.len())?)),
+            Some("v") => vertices.push(vertex(line, vertices.len(), code, fields)?),
+            Some("f") => {
+                let refs = face(line, faces.len(), fields, vertices.len())?;
+                faces.push((line, refs));
+            }
             _ => {}
         }
     }
     let mut triangles: Vec<[u32; 3]> = Vec::new();
     let mut lines: Vec<usize> = Vec::new();
-    for (line, refs) in &faces {
+    for (index, (line, refs)) in faces.iter().enumerate() {
         for &r in refs {
             if r as usize >= vertices.len() || r > i64::from(u32::MAX) {
                 return Err(at(
                     *line,
                     ObjProblem::MissingVertex {
+                        face: index,
                         vertex: r + 1,
                         defined: vertices.len(),
                     },
@@ -123,9 +127,11 @@ fn parse(text: &str) -> Result<Obstacles, MechanicsError> {
     })
 }
 
-/// The vertex of a `v` record (`code` without its comment).
+/// The vertex of a `v` record (`code` without its comment), the file's vertex `index`
+/// (0-based).
 fn vertex<'a>(
     line: usize,
+    index: usize,
     code: &str,
     fields: impl Iterator<Item = &'a str>,
 ) -> Result<Point3<f64>, MechanicsError> {
@@ -139,6 +145,7 @@ fn vertex<'a>(
         return Err(at(
             line,
             ObjProblem::Vertex {
+                vertex: index,
                 record: code.trim().to_owned(),
             },
         ));
@@ -150,6 +157,7 @@ fn vertex<'a>(
         return Err(at(
             line,
             ObjProblem::Coordinate {
+                vertex: index,
                 axis,
                 value: values[axis].to_owned(),
             },
@@ -158,9 +166,11 @@ fn vertex<'a>(
     Ok(Point3::new(coords[0], coords[1], coords[2]))
 }
 
-/// The 0-based vertex indices of an `f` record, `defined` vertices read so far.
+/// The 0-based vertex indices of an `f` record, the file's face `number` (0-based),
+/// `defined` vertices read so far.
 fn face<'a>(
     line: usize,
+    number: usize,
     fields: impl Iterator<Item = &'a str>,
     defined: usize,
 ) -> Result<Vec<i64>, MechanicsError> {
@@ -171,6 +181,7 @@ fn face<'a>(
             at(
                 line,
                 ObjProblem::Reference {
+                    face: number,
                     item: item.to_owned(),
                 },
             )
@@ -182,12 +193,19 @@ fn face<'a>(
             index - 1
         };
         if index == 0 || resolved < 0 {
-            return Err(at(line, ObjProblem::ReferenceOutOfRange { index, defined }));
+            return Err(at(line, ObjProblem::ReferenceOutOfRange {
+                    face: number,
+                    index,
+                    defined,
+                }));
         }
         refs.push(resolved);
     }
     if refs.len() < 3 {
-        return Err(at(line, ObjProblem::ShortFace { count: refs.len() }));
+        return Err(at(line, ObjProblem::ShortFace {
+                    face: number,
+                    count: refs.len(),
+                }));
     }
     Ok(refs)
 }

@@ -5,6 +5,14 @@
 //! serialize with the keys of docs/formats.md, so that the command line, the Python
 //! package and any other serde user print the same objects.
 //!
+//! Every key is spelled once, in a serde derive: on the result type itself where its fields
+//! are its JSON form ([`crate::ShapeSection`], [`crate::Load`], [`crate::Extent`],
+//! [`crate::CloudClearance`], …), otherwise on a view below that holds what the JSON shows
+//! (a frame instead of an isometry, a flag computed from a distance, fields present only for
+//! some models). A result that is `Copy` converts into its view (`#[serde(into)]`); the
+//! larger ones (a backbone, a cloud) lend their fields to a borrowing view instead of being
+//! cloned.
+//!
 //! Frames are [`ctr_kinematics::Frame`]s (`{ position, rotation }`); vectors and points
 //! `[x, y, z]`; tube sets lists of 0-based indices; matrices lists of rows. Units SI (m,
 //! rad, 1/m, J, N, N·m), base frame.
@@ -23,258 +31,319 @@
 
 use ctr_kinematics::Frame;
 use nalgebra::{Point3, Vector3};
-use serde::ser::{Serialize, SerializeStruct, Serializer};
+use serde::{Serialize, Serializer};
 
 use crate::{
     BatchResult, Clearance, CloudClearance, EquilibriumSummary, Extent, IkSolution, IkTarget, Load,
-    ModelJacobian, PairStability, Shape, ShapeSection, StabilityAnalysis, TubeSet,
+    ModelJacobian, PairStability, Rule, Shape, ShapeSection, StabilityAnalysis, TubeSet,
     WorkspaceSummary,
 };
-
-fn xyz(v: &Vector3<f64>) -> [f64; 3] {
-    (*v).into()
-}
 
 fn point(p: &Point3<f64>) -> [f64; 3] {
     p.coords.into()
 }
 
-impl Serialize for TubeSet {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.collect_seq(self.iter())
+impl From<TubeSet> for Vec<usize> {
+    fn from(set: TubeSet) -> Self {
+        set.iter().collect()
     }
 }
 
-impl Serialize for ShapeSection {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("ShapeSection", 5)?;
-        s.serialize_field("start", &self.start)?;
-        s.serialize_field("end", &self.end)?;
-        s.serialize_field("curvature", &self.curvature)?;
-        s.serialize_field("bending_direction", &self.bending_direction)?;
-        s.serialize_field("tubes", &self.tubes)?;
-        s.end()
-    }
-}
-
-/// One equilibrium in `all_equilibria`.
-impl Serialize for EquilibriumSummary {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("Equilibrium", 3)?;
-        s.serialize_field("energy", &self.energy)?;
-        s.serialize_field("stability", &self.stability)?;
-        s.serialize_field("twist", &self.twist)?;
-        s.end()
-    }
-}
-
-/// The load as docs/formats.md echoes it: tip force, tip moment and gravity.
-impl Serialize for Load {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("Load", 3)?;
-        s.serialize_field("tip_force", &xyz(&self.tip_force))?;
-        s.serialize_field("tip_moment", &xyz(&self.tip_moment))?;
-        s.serialize_field("gravity", &xyz(&self.gravity))?;
-        s.end()
-    }
+/// A range with −0 written as 0 (the −0 of tips on an axis), for [`Extent`].
+pub(crate) fn without_negative_zero<S: Serializer>(
+    range: &[f64; 2],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    range.map(|v| v + 0.0).serialize(serializer)
 }
 
 /// `model`, `tip`, `sections`, `backbone` (points), `length`; the twisting models add
 /// `twist`, `tip_angles`, `stability`, `equilibria` (how many), `energy` and
 /// `all_equilibria`; the loaded model `compliance` (6 rows), `load`, `base_force` and
 /// `base_moment`.
+#[derive(Serialize)]
+#[serde(rename = "Shape")]
+struct ShapeJson<'a> {
+    model: &'static str,
+    tip: Frame,
+    sections: &'a [ShapeSection],
+    backbone: Vec<[f64; 3]>,
+    length: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    twist: Option<&'a [f64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tip_angles: Option<&'a [f64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stability: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    equilibria: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    energy: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    all_equilibria: Option<&'a [EquilibriumSummary]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    compliance: Option<Vec<[f64; 6]>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    load: Option<&'a Load>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    base_force: Option<Vector3<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    base_moment: Option<Vector3<f64>>,
+}
+
+impl<'a> From<&'a Shape> for ShapeJson<'a> {
+    fn from(shape: &'a Shape) -> Self {
+        let eq = shape.equilibrium.as_ref();
+        let loaded = shape.loaded.as_ref();
+        Self {
+            model: shape.model.name(),
+            tip: Frame(shape.tip),
+            sections: &shape.sections,
+            backbone: shape.backbone.iter().map(|p| point(&p.position())).collect(),
+            length: shape.length,
+            twist: eq.map(|eq| eq.twist.as_slice()),
+            tip_angles: eq.map(|eq| eq.tip_angles.as_slice()),
+            stability: eq.map(|eq| eq.stability),
+            equilibria: eq.map(|_| shape.equilibria.len()),
+            energy: eq.map(|eq| eq.energy),
+            all_equilibria: eq.map(|_| shape.equilibria.as_slice()),
+            compliance: loaded.map(|loaded| {
+                let c = &loaded.compliance;
+                (0..6).map(|r| std::array::from_fn(|k| c[(r, k)])).collect()
+            }),
+            load: loaded.map(|loaded| &loaded.load),
+            base_force: loaded.map(|loaded| loaded.base_force),
+            base_moment: loaded.map(|loaded| loaded.base_moment),
+        }
+    }
+}
+
+/// Through the borrowing view [`ShapeJson`], whose derive spells the keys: serde's
+/// `into` would clone the backbone.
 impl Serialize for Shape {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("Shape", 15)?;
-        s.serialize_field("model", self.model.name())?;
-        s.serialize_field("tip", &Frame(self.tip))?;
-        s.serialize_field("sections", &self.sections)?;
-        let backbone: Vec<[f64; 3]> = self.backbone.iter().map(|p| point(&p.position())).collect();
-        s.serialize_field("backbone", &backbone)?;
-        s.serialize_field("length", &self.length)?;
-        if let Some(eq) = &self.equilibrium {
-            s.serialize_field("twist", &eq.twist)?;
-            s.serialize_field("tip_angles", &eq.tip_angles)?;
-            s.serialize_field("stability", &eq.stability)?;
-            s.serialize_field("equilibria", &self.equilibria.len())?;
-            s.serialize_field("energy", &eq.energy)?;
-            s.serialize_field("all_equilibria", &self.equilibria)?;
-        }
-        if let Some(loaded) = &self.loaded {
-            let c = &loaded.compliance;
-            let rows: Vec<[f64; 6]> = (0..6).map(|r| std::array::from_fn(|k| c[(r, k)])).collect();
-            s.serialize_field("compliance", &rows)?;
-            s.serialize_field("load", &loaded.load)?;
-            s.serialize_field("base_force", &xyz(&loaded.base_force))?;
-            s.serialize_field("base_moment", &xyz(&loaded.base_moment))?;
-        }
-        s.end()
+        ShapeJson::from(self).serialize(serializer)
     }
 }
 
 /// `distance`, `s`, `point` (on the robot's surface), `obstacle_point`, `backbone_point`,
 /// `tube`, `radius`, `triangle` and `colliding` (distance ≤ 0).
-impl Serialize for Clearance {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("Clearance", 9)?;
-        s.serialize_field("distance", &self.distance)?;
-        s.serialize_field("s", &self.s)?;
-        s.serialize_field("point", &point(&self.robot_point))?;
-        s.serialize_field("obstacle_point", &point(&self.obstacle_point))?;
-        s.serialize_field("backbone_point", &point(&self.backbone_point))?;
-        s.serialize_field("tube", &self.tube)?;
-        s.serialize_field("radius", &self.radius)?;
-        s.serialize_field("triangle", &self.triangle)?;
-        s.serialize_field("colliding", &(self.distance <= 0.0))?;
-        s.end()
+#[derive(Serialize)]
+#[serde(rename = "Clearance")]
+pub(crate) struct ClearanceJson {
+    distance: f64,
+    s: f64,
+    point: [f64; 3],
+    obstacle_point: [f64; 3],
+    backbone_point: [f64; 3],
+    tube: usize,
+    radius: f64,
+    triangle: usize,
+    colliding: bool,
+}
+
+impl From<Clearance> for ClearanceJson {
+    fn from(c: Clearance) -> Self {
+        Self {
+            distance: c.distance,
+            s: c.s,
+            point: point(&c.robot_point),
+            obstacle_point: point(&c.obstacle_point),
+            backbone_point: point(&c.backbone_point),
+            tube: c.tube,
+            radius: c.radius,
+            triangle: c.triangle,
+            colliding: c.distance <= 0.0,
+        }
     }
 }
 
 /// One row of a batch: `tip`, and for the twisting models `stability` and `equilibria`.
-impl Serialize for BatchResult {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("BatchResult", 4)?;
-        s.serialize_field("tip", &Frame(self.tip))?;
-        if let Some(stability) = self.stability {
-            s.serialize_field("stability", &stability)?;
+#[derive(Serialize)]
+#[serde(rename = "BatchResult")]
+pub(crate) struct BatchResultJson {
+    tip: Frame,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stability: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    equilibria: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rule: Option<Rule>,
+}
+
+impl From<BatchResult> for BatchResultJson {
+    fn from(row: BatchResult) -> Self {
+        Self {
+            tip: Frame(row.tip),
+            stability: row.stability,
+            equilibria: row.equilibria,
+            rule: row.rule,
         }
-        if let Some(equilibria) = self.equilibria {
-            s.serialize_field("equilibria", &equilibria)?;
-        }
-        if let Some(rule) = self.rule {
-            s.serialize_field("rule", &rule)?;
-        }
-        s.end()
     }
 }
 
 /// `target` and, when given, `direction` (normalised).
-impl Serialize for IkTarget {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("IkTarget", 2)?;
-        s.serialize_field("target", &xyz(&self.position))?;
-        if let Some(direction) = self.direction {
-            s.serialize_field("direction", &xyz(&direction.normalize()))?;
+#[derive(Serialize)]
+#[serde(rename = "IkTarget")]
+pub(crate) struct IkTargetJson {
+    target: Vector3<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    direction: Option<Vector3<f64>>,
+}
+
+impl From<IkTarget> for IkTargetJson {
+    fn from(target: IkTarget) -> Self {
+        Self {
+            target: target.position,
+            direction: target.direction.map(|d| d.normalize()),
         }
-        s.end()
     }
 }
 
 /// `rotations`, `translations`, `tip`, `residual`, `direction_error` (when a direction was
 /// asked for), `reached`, `iterations`, `starts`, `stability` (twisting models) and
 /// `clearance` (with obstacles).
+#[derive(Serialize)]
+#[serde(rename = "IkSolution")]
+struct IkSolutionJson<'a> {
+    rotations: &'a [f64],
+    translations: &'a [f64],
+    tip: Frame,
+    residual: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    direction_error: Option<f64>,
+    reached: bool,
+    iterations: usize,
+    starts: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stability: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rule: Option<Rule>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    clearance: Option<&'a Clearance>,
+}
+
+/// Through the borrowing view [`IkSolutionJson`], whose derive spells the keys: serde's
+/// `into` would clone the equilibrium with its backbone.
 impl Serialize for IkSolution {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("IkSolution", 11)?;
-        s.serialize_field("rotations", self.actuation.rotations())?;
-        s.serialize_field("translations", self.actuation.translations())?;
-        s.serialize_field("tip", &Frame(self.tip))?;
-        s.serialize_field("residual", &self.residual)?;
-        if let Some(error) = self.direction_error {
-            s.serialize_field("direction_error", &error)?;
+        IkSolutionJson {
+            rotations: self.actuation.rotations(),
+            translations: self.actuation.translations(),
+            tip: Frame(self.tip),
+            residual: self.residual,
+            direction_error: self.direction_error,
+            reached: self.reached,
+            iterations: self.iterations,
+            starts: self.starts,
+            stability: self.stability(),
+            rule: self.rule,
+            clearance: self.clearance.as_ref(),
         }
-        s.serialize_field("reached", &self.reached)?;
-        s.serialize_field("iterations", &self.iterations)?;
-        s.serialize_field("starts", &self.starts)?;
-        if let Some(stability) = self.stability() {
-            s.serialize_field("stability", &stability)?;
-        }
-        if let Some(rule) = self.rule {
-            s.serialize_field("rule", &rule)?;
-        }
-        if let Some(clearance) = &self.clearance {
-            s.serialize_field("clearance", clearance)?;
-        }
-        s.end()
+        .serialize(serializer)
     }
 }
 
 /// `tubes`, `lambda`, `lambda_critical`, `overlap`, `transmission`, `coupling`, `snap_free`.
-impl Serialize for PairStability {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("PairStability", 7)?;
-        s.serialize_field("tubes", &self.tubes)?;
-        s.serialize_field("lambda", &self.lambda)?;
-        s.serialize_field("lambda_critical", &self.lambda_critical)?;
-        s.serialize_field("overlap", &self.overlap)?;
-        s.serialize_field("transmission", &self.transmission)?;
-        s.serialize_field("coupling", &self.coupling)?;
-        s.serialize_field("snap_free", &self.snap_free())?;
-        s.end()
+#[derive(Serialize)]
+#[serde(rename = "PairStability")]
+pub(crate) struct PairStabilityJson {
+    tubes: [usize; 2],
+    lambda: f64,
+    lambda_critical: f64,
+    overlap: f64,
+    transmission: f64,
+    coupling: f64,
+    snap_free: bool,
+}
+
+impl From<PairStability> for PairStabilityJson {
+    fn from(pair: PairStability) -> Self {
+        Self {
+            tubes: pair.tubes,
+            lambda: pair.lambda,
+            lambda_critical: pair.lambda_critical,
+            overlap: pair.overlap,
+            transmission: pair.transmission,
+            coupling: pair.coupling,
+            snap_free: pair.snap_free(),
+        }
     }
 }
 
 /// `snap_free`, `pairs`, `stability`, `equilibria` and, when the S-curve was traced,
-/// `sweep` (`points`, `fold`, `min_stability`).
+/// `sweep`.
+#[derive(Serialize)]
+#[serde(rename = "StabilityAnalysis")]
+struct StabilityAnalysisJson<'a> {
+    snap_free: bool,
+    pairs: &'a [PairStability],
+    stability: f64,
+    equilibria: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sweep: Option<Sweep>,
+}
+
+/// The summary of a traced S-curve: `points`, `fold`, `min_stability`.
+#[derive(Serialize)]
+struct Sweep {
+    points: usize,
+    fold: bool,
+    min_stability: f64,
+}
+
+/// Through the borrowing view [`StabilityAnalysisJson`], whose derive spells the keys:
+/// serde's `into` would clone the S-curve.
 impl Serialize for StabilityAnalysis {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("StabilityAnalysis", 5)?;
-        s.serialize_field("snap_free", &self.snap_free)?;
-        s.serialize_field("pairs", &self.pairs)?;
-        s.serialize_field("stability", &self.stability)?;
-        s.serialize_field("equilibria", &self.equilibria)?;
-        if let Some(curve) = &self.curve {
-            s.serialize_field(
-                "sweep",
-                &Sweep {
-                    points: curve.len(),
-                    analysis: self,
-                },
-            )?;
+        StabilityAnalysisJson {
+            snap_free: self.snap_free,
+            pairs: &self.pairs,
+            stability: self.stability,
+            equilibria: self.equilibria,
+            sweep: self.curve.as_ref().map(|curve| Sweep {
+                points: curve.len(),
+                fold: self.fold().unwrap_or(false),
+                min_stability: self.min_stability().unwrap_or(f64::NAN),
+            }),
         }
-        s.end()
-    }
-}
-
-/// The summary of a traced S-curve.
-struct Sweep<'a> {
-    points: usize,
-    analysis: &'a StabilityAnalysis,
-}
-
-impl Serialize for Sweep<'_> {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("Sweep", 3)?;
-        s.serialize_field("points", &self.points)?;
-        s.serialize_field("fold", &self.analysis.fold().unwrap_or(false))?;
-        let least = self.analysis.min_stability().unwrap_or(f64::NAN);
-        s.serialize_field("min_stability", &least)?;
-        s.end()
+        .serialize(serializer)
     }
 }
 
 /// `tip`, `jacobian` (6 rows: x, y, z, ω_x, ω_y, ω_z; 2n columns: α…, β…),
 /// `precurvature_jacobian` (6 rows × n), `singular_values`, `condition_number`,
 /// `scale_length`, and when known `stability` and `error_estimate`.
-impl Serialize for ModelJacobian {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("ModelJacobian", 8)?;
-        s.serialize_field("tip", &Frame(self.jacobian.tip))?;
-        s.serialize_field("jacobian", &self.jacobian.actuation_rows())?;
-        s.serialize_field("precurvature_jacobian", &self.jacobian.precurvature_rows())?;
-        s.serialize_field("singular_values", &self.singular_values)?;
-        s.serialize_field("condition_number", &self.condition_number)?;
-        s.serialize_field("scale_length", &self.scale_length)?;
-        if let Some(stability) = self.stability {
-            s.serialize_field("stability", &stability)?;
-        }
-        if let Some(error) = self.error_estimate {
-            s.serialize_field("error_estimate", &error)?;
-        }
-        s.end()
-    }
+#[derive(Serialize)]
+#[serde(rename = "ModelJacobian")]
+struct ModelJacobianJson<'a> {
+    tip: Frame,
+    jacobian: Vec<Vec<f64>>,
+    precurvature_jacobian: Vec<Vec<f64>>,
+    singular_values: &'a [f64],
+    condition_number: f64,
+    scale_length: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stability: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error_estimate: Option<f64>,
 }
 
-/// `colliding`, `evaluated`, `sample` (the sample of least clearance) and `min` (that
-/// clearance).
-impl Serialize for CloudClearance {
+/// Through the view [`ModelJacobianJson`], whose derive spells the keys: the Jacobians are
+/// written as rows, which the result does not store.
+impl Serialize for ModelJacobian {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("CloudClearance", 4)?;
-        s.serialize_field("colliding", &self.colliding)?;
-        s.serialize_field("evaluated", &self.evaluated)?;
-        s.serialize_field("sample", &self.sample)?;
-        s.serialize_field("min", &self.min)?;
-        s.end()
+        ModelJacobianJson {
+            tip: Frame(self.jacobian.tip),
+            jacobian: self.jacobian.actuation_rows(),
+            precurvature_jacobian: self.jacobian.precurvature_rows(),
+            singular_values: &self.singular_values,
+            condition_number: self.condition_number,
+            scale_length: self.scale_length,
+            stability: self.stability,
+            error_estimate: self.error_estimate,
+        }
+        .serialize(serializer)
     }
 }
 
@@ -282,44 +351,47 @@ impl Serialize for CloudClearance {
 /// `volume`, `voxel_size`, `voxels`, `extent` (`x`, `y`, `z`: [min, max], −0 written as 0),
 /// `depth` and, with obstacles, `clearance`. The cloud itself is not part of it (the CLI
 /// writes it as CSV or PLY).
-impl Serialize for WorkspaceSummary {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("WorkspaceSummary", 9)?;
-        s.serialize_field("samples", &self.samples)?;
-        s.serialize_field("stable", &self.stable)?;
-        s.serialize_field("excluded", &ExcludedCounts(self))?;
-        s.serialize_field("volume", &self.volume.volume)?;
-        s.serialize_field("voxel_size", &self.volume.voxel_size)?;
-        s.serialize_field("voxels", &self.volume.voxels)?;
-        s.serialize_field("extent", &self.extent)?;
-        s.serialize_field("depth", &self.depth)?;
-        if let Some(clearance) = &self.clearance {
-            s.serialize_field("clearance", clearance)?;
-        }
-        s.end()
-    }
+#[derive(Serialize)]
+#[serde(rename = "WorkspaceSummary")]
+struct WorkspaceSummaryJson<'a> {
+    samples: u64,
+    stable: usize,
+    excluded: ExcludedCounts,
+    volume: f64,
+    voxel_size: f64,
+    voxels: usize,
+    extent: Extent,
+    depth: [f64; 2],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    clearance: Option<&'a CloudClearance>,
 }
 
 /// The samples a workspace summary leaves out of its cloud.
-struct ExcludedCounts<'a>(&'a WorkspaceSummary);
-
-impl Serialize for ExcludedCounts<'_> {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("Excluded", 2)?;
-        s.serialize_field("unstable", &self.0.unstable)?;
-        s.serialize_field("not_converged", &self.0.failed)?;
-        s.end()
-    }
+#[derive(Serialize)]
+#[serde(rename = "Excluded")]
+struct ExcludedCounts {
+    unstable: usize,
+    not_converged: usize,
 }
 
-impl Serialize for Extent {
+/// Through the borrowing view [`WorkspaceSummaryJson`], whose derive spells the keys:
+/// serde's `into` would clone the cloud.
+impl Serialize for WorkspaceSummary {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        // + 0.0 turns the −0 of tips on an axis into 0.
-        let range = |r: [f64; 2]| r.map(|v| v + 0.0);
-        let mut s = serializer.serialize_struct("Extent", 3)?;
-        s.serialize_field("x", &range(self.x))?;
-        s.serialize_field("y", &range(self.y))?;
-        s.serialize_field("z", &range(self.z))?;
-        s.end()
+        WorkspaceSummaryJson {
+            samples: self.samples,
+            stable: self.stable,
+            excluded: ExcludedCounts {
+                unstable: self.unstable,
+                not_converged: self.failed,
+            },
+            volume: self.volume.volume,
+            voxel_size: self.volume.voxel_size,
+            voxels: self.volume.voxels,
+            extent: self.extent,
+            depth: self.depth,
+            clearance: self.clearance.as_ref(),
+        }
+        .serialize(serializer)
     }
 }

@@ -44,7 +44,7 @@ use crate::{
 };
 
 /// One section of a shape.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ShapeSection {
     /// Arc length where the section starts (m).
     pub start: f64,
@@ -58,17 +58,20 @@ pub struct ShapeSection {
     pub tubes: TubeSet,
 }
 
-/// What a shape says of one equilibrium of a twisting model.
-#[derive(Debug, Clone, PartialEq)]
+/// What a shape says of one equilibrium of a twisting model; one entry of
+/// `all_equilibria` in JSON (`energy`, `stability`, `twist`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(rename = "Equilibrium")]
 pub struct EquilibriumSummary {
+    /// Elastic (torsion) or potential (loaded) energy (J).
+    pub energy: f64,
+    /// S (> 0: stable; docs/models.md §3).
+    pub stability: f64,
     /// ψ_i(ℓ_i) − α_i: each tube's twist from its base to its tip (rad).
     pub twist: Vec<f64>,
     /// ψ_i(ℓ_i): each tube's angle at its tip in the Bishop frame (rad).
+    #[serde(skip)]
     pub tip_angles: Vec<f64>,
-    /// S (> 0: stable; docs/models.md §3).
-    pub stability: f64,
-    /// Elastic (torsion) or potential (loaded) energy (J).
-    pub energy: f64,
 }
 
 /// What a shape of the loaded model adds.

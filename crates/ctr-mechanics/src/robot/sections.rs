@@ -26,8 +26,10 @@ pub const MERGE_TOLERANCE: f64 = 1e-10;
 /// The most sections a robot of [`MAX_TUBES`] tubes can have.
 pub const MAX_SECTIONS: usize = 2 * MAX_TUBES;
 
-/// A set of tube indices (a bit mask; tube i is bit i).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+/// A set of tube indices (a bit mask; tube i is bit i). Serialized as the list of its
+/// 0-based indices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, serde::Serialize)]
+#[serde(into = "Vec<usize>")]
 pub struct TubeSet(u16);
 
 impl TubeSet {

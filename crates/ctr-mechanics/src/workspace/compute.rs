@@ -22,7 +22,7 @@ const PROBE_SAMPLES: u64 = 32;
 const BLOCK: u64 = 1 << 14;
 
 /// The clearance over a cloud.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct CloudClearance {
     /// Samples that touch or penetrate the mesh (clearance ≤ 0).
     pub colliding: usize,

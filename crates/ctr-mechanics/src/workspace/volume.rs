@@ -5,14 +5,18 @@ use nalgebra::Point3;
 
 use crate::MechanicsError;
 
-/// The axis-aligned extent of a point cloud, [min, max] per axis (m).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The axis-aligned extent of a point cloud, [min, max] per axis (m); serialized with −0
+/// written as 0.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Extent {
     /// x range.
+    #[serde(serialize_with = "crate::io::serialize::without_negative_zero")]
     pub x: [f64; 2],
     /// y range.
+    #[serde(serialize_with = "crate::io::serialize::without_negative_zero")]
     pub y: [f64; 2],
     /// z range.
+    #[serde(serialize_with = "crate::io::serialize::without_negative_zero")]
     pub z: [f64; 2],
 }
 

@@ -47,19 +47,19 @@ pub(crate) fn check_finite(measurements: &[Measurement]) -> Result<(), CalibErro
         let q = m.pose.rotation.coords;
         if let Some((i, v)) = t.iter().enumerate().find(|(_, v)| !ok(**v)) {
             return Err(CalibError::NonFinite {
-                pose: k + 1,
+                pose: k,
                 field: format!("{} = {v:e}", ["tx", "ty", "tz"][i]),
             });
         }
         if !q.iter().all(|v| v.is_finite()) {
             return Err(CalibError::NonFinite {
-                pose: k + 1,
+                pose: k,
                 field: "pose rotation".to_string(),
             });
         }
         if let Some((i, v)) = m.readings.iter().enumerate().find(|(_, v)| !ok(**v)) {
             return Err(CalibError::NonFinite {
-                pose: k + 1,
+                pose: k,
                 field: format!("q{} = {v:e}", i + 1),
             });
         }
@@ -78,8 +78,8 @@ pub(crate) fn check_lengths(
             let reading = m.readings[leg];
             if reading + offset < 0.0 {
                 return Err(CalibError::NegativeLength {
-                    pose: k + 1,
-                    leg: leg + 1,
+                    pose: k,
+                    leg,
                     reading,
                     offset,
                 });
@@ -122,7 +122,7 @@ pub fn calibrate(
     check_lengths(measurements, (0..LEGS).map(|i| (i, nominal.leg(i).offset)))?;
     if measurements.len() < LEG_UNKNOWNS {
         return Err(CalibError::TooFewPoses {
-            leg: 0,
+            leg: None,
             poses: measurements.len(),
             required: LEG_UNKNOWNS,
         });
@@ -210,7 +210,7 @@ pub fn calibrate_leg(
     let n = measurements.len();
     if n < LEG_UNKNOWNS {
         return Err(CalibError::TooFewPoses {
-            leg: leg + 1,
+            leg: Some(leg),
             poses: n,
             required: LEG_UNKNOWNS,
         });
@@ -327,8 +327,8 @@ pub fn calibrate_leg(
             gross_error(&problem, &chosen.fitted.params, options.outlier_cut)
     {
         return Err(CalibError::GrossError {
-            leg: leg + 1,
-            pose: pose + 1,
+            leg,
+            pose,
             residual,
             scale,
         });
@@ -390,7 +390,7 @@ fn finish(
     let rms_after = rms(kept_residuals(), kept_count);
     if !(fitted.params.iter().all(|v| v.is_finite()) && rms_after.is_finite()) {
         return Err(CalibError::NotConverged {
-            leg: leg + 1,
+            leg,
             iterations: fitted.iterations,
         });
     }
@@ -403,8 +403,8 @@ fn finish(
                 |a, (k, r)| if r.abs() > a.1.abs() { (k, *r) } else { a },
             );
             return Err(CalibError::Implausible {
-                leg: leg + 1,
-                pose: worst + 1,
+                leg,
+                pose: worst,
                 residual: r,
                 reason: "the fit went astray although the poses identify the nominal leg"
                     .to_owned(),
@@ -413,7 +413,7 @@ fn finish(
         }
         let s = &identifiability.singular_values;
         return Err(CalibError::Unidentifiable {
-            leg: leg + 1,
+            leg,
             directions: identifiability
                 .null_directions
                 .iter()

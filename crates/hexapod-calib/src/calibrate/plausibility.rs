@@ -44,8 +44,8 @@ pub(super) fn implausible_change(
             |a, (k, r)| if r.abs() > a.1.abs() { (k, r) } else { a },
         );
     Err(CalibError::Implausible {
-        leg: leg + 1,
-        pose: worst + 1,
+        leg,
+        pose: worst,
         residual,
         reason: format!(
             "the fit moves {} by {change:.3e} from the nominal geometry, more than {MAX_CHANGE} \

@@ -5,7 +5,7 @@
 
 use ctr_mechanics::Obstacles;
 use ctr_mechanics::design::{
-    DesignOptions, DesignTask, SearchOptions, TaskError, TaskFile, design,
+    DesignOptions, DesignTask, SearchOptions, TaskFile, design,
 };
 use microkin_report::ctr::DesignSummary;
 
@@ -40,12 +40,6 @@ pub fn task_from_ron(
     let obstacles = Obstacles::merge(meshes)
         .map_err(|err| Failure::input(format!("{name}: obstacles: {err}")))?;
     DesignTask::new(file, obstacles).map_err(|err| Failure::input(load::located(name, text, &err)))
-}
-
-impl load::FieldError for TaskError {
-    fn field_path(&self) -> Option<String> {
-        self.field_path()
-    }
 }
 
 /// The numerical failure of an infeasible design, naming what it misses.

@@ -2,8 +2,10 @@
 //! what is held, the voxel edge) and the rules every front end checks it by.
 
 use ctr_mechanics::{
-    Actuation, MechanicsError, ModelKind, Robot, Sequence, Workspace, WorkspaceSampling,
+    Actuation, MechanicsError, ModelKind, Robot, Sequence, TipSample, Workspace,
+    WorkspaceSampling,
 };
+use microkin_report::ctr::duration;
 
 use crate::failure::Failure;
 
@@ -86,4 +88,48 @@ pub fn sequence_named(option: &str, name: &str, seed: u64) -> Result<Sequence, F
             "{option}: expected \"sobol\", \"halton\" or \"random\", got {other:?}"
         ))),
     }
+}
+
+/// The most memory a kept cloud and its `--out` text may take (bytes).
+pub const MAX_CLOUD_BYTES: u64 = 1 << 31;
+
+/// Refuses, before any sample is solved, an `--out` cloud of `samples` samples (each held
+/// in memory, then written as a row of about 25 bytes per column) beyond
+/// [`MAX_CLOUD_BYTES`].
+pub fn check_cloud_size(samples: u64, tubes: usize) -> Result<(), Failure> {
+    let columns = 7 + 2 * tubes as u64;
+    let each = std::mem::size_of::<TipSample>() as u64 + 25 * columns;
+    let bytes = samples.saturating_mul(each);
+    if bytes <= MAX_CLOUD_BYTES {
+        return Ok(());
+    }
+    Err(Failure::input(format!(
+        "--out: a cloud of {samples} samples takes about {:.1} GB in memory ({each} bytes a \
+         sample), more than the {:.1} GB microkin holds for it; use --samples {} or fewer \
+         with --out (without --out, a run holds 24 bytes a sample)",
+        bytes as f64 / 1e9,
+        MAX_CLOUD_BYTES as f64 / 1e9,
+        MAX_CLOUD_BYTES / each
+    )))
+}
+
+/// The run time of `samples` samples of `workspace` with `model`, estimated from its first
+/// samples (s); refused beyond `max_minutes` (`--max-minutes`).
+pub fn check_estimate(
+    workspace: &Workspace<'_>,
+    samples: u64,
+    model: &ModelKind,
+    max_minutes: f64,
+) -> Result<f64, Failure> {
+    let estimate = workspace.estimate(samples).as_secs_f64();
+    if estimate > 60.0 * max_minutes {
+        return Err(Failure::input(format!(
+            "--samples {samples}: about {} for the {} model on this machine (estimated from its \
+             first samples), beyond --max-minutes {max_minutes}: use fewer samples, the bending \
+             model, or a larger --max-minutes",
+            duration(estimate),
+            model.description(),
+        )));
+    }
+    Ok(estimate)
 }

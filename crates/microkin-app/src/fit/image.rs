@@ -16,7 +16,7 @@ use microkin_report::fit::{ImageReport, image_figure, tube_ron};
 
 use super::arcs::Sections;
 use super::picture::png_data_uri;
-use super::points::reference_scale;
+use super::points::reference_factor;
 use crate::failure::Failure;
 use crate::files::Files;
 use crate::load;
@@ -27,20 +27,20 @@ const AUTO_MAX: usize = 4;
 /// Width of the picture embedded in the SVG (pixels, at most).
 const SVG_IMAGE_WIDTH: u32 = 800;
 
-/// What `fit image` is asked: the image and the options of the command (pixel points
-/// as `x,y` text, checked against the image once it is read).
+/// What `fit image` is asked: the image and the options of the command (pixel points,
+/// checked against the image once it is read).
 #[derive(Debug, Clone)]
 pub struct ImageRequest {
     /// PNG, JPEG or BMP image of the tube.
     pub file: PathBuf,
     /// `--from x,y`: start of the tube (its base) in pixels.
-    pub from: Option<String>,
+    pub from: Option<[f64; 2]>,
     /// `--to x,y`: end of the tube (its tip).
-    pub to: Option<String>,
+    pub to: Option<[f64; 2]>,
     /// `--via x,y`: points the trace passes through, in order.
-    pub via: Vec<String>,
-    /// `--reference x1,y1,x2,y2,D`.
-    pub reference: Option<String>,
+    pub via: Vec<[f64; 2]>,
+    /// `--reference x1,y1,x2,y2,D`: two pixel points a distance D (mm) apart.
+    pub reference: Option<[f64; 5]>,
     /// `--grid-pitch LENGTH`.
     pub grid_pitch: Option<String>,
     /// `--sections`.
@@ -116,8 +116,8 @@ fn scale_of(args: &ImageRequest) -> Result<LengthScale, Failure> {
         });
     }
     match &args.reference {
-        Some(text) => Ok(LengthScale::Reference {
-            mm_per_px: reference_scale(text)?,
+        Some(reference) => Ok(LengthScale::Reference {
+            mm_per_px: reference_factor(*reference)?,
         }),
         None => Ok(LengthScale::Pixels),
     }
@@ -138,11 +138,11 @@ fn tube_options(
     }
     let mut waypoints = Vec::new();
     if let (Some(from), Some(to)) = (&args.from, &args.to) {
-        let mut named = vec![("--from", waypoint("--from", from, width, height)?)];
+        let mut named = vec![("--from", waypoint("--from", *from, width, height)?)];
         for via in &args.via {
-            named.push(("--via", waypoint("--via", via, width, height)?));
+            named.push(("--via", waypoint("--via", *via, width, height)?));
         }
-        named.push(("--to", waypoint("--to", to, width, height)?));
+        named.push(("--to", waypoint("--to", *to, width, height)?));
         for pair in named.windows(2) {
             let ((a, p), (b, q)) = (pair[0], pair[1]);
             if p[0].round() as i64 == q[0].round() as i64
@@ -245,9 +245,14 @@ fn demo_scene() -> geometry_fit::TubeScene {
     }
 }
 
-/// A pixel point from an option, inside the image.
-fn waypoint(option: &str, text: &str, width: usize, height: usize) -> Result<[f64; 2], Failure> {
-    let v = load::number_list(option, text, 2)?;
+/// A pixel point of an option, checked to lie inside the image.
+fn waypoint(option: &str, v: [f64; 2], width: usize, height: usize) -> Result<[f64; 2], Failure> {
+    if !v.iter().all(|c| c.is_finite()) {
+        return Err(Failure::input(format!(
+            "{option}: expected a point of finite numbers, got ({}, {})",
+            v[0], v[1]
+        )));
+    }
     let inside =
         v[0] >= 0.0 && v[1] >= 0.0 && v[0] <= width as f64 - 1.0 && v[1] <= height as f64 - 1.0;
     if !inside {
@@ -260,7 +265,7 @@ fn waypoint(option: &str, text: &str, width: usize, height: usize) -> Result<[f6
             height - 1
         )));
     }
-    Ok([v[0], v[1]])
+    Ok(v)
 }
 
 /// The SVG: the image as a PNG data URI with the trace, the junctions, the grid and the fit.

@@ -15,7 +15,7 @@ pub use circle::{CircleOutcome, fit_circle_parsed, fit_circle_points_text, fit_c
 pub use image::{
     ImageRequest, Measured, demo as fit_image_demo, measure as measure_image, svg, tube_ron_checked,
 };
-pub use points::{Scale, parse as parse_points, reference_scale};
+pub use points::{Scale, parse as parse_points, reference_factor, reference_scale};
 
 use crate::failure::Failure;
 

@@ -36,9 +36,19 @@ impl Scale {
     }
 }
 
-/// Units per pixel from `--reference x1,y1,x2,y2,D`: D / ‖p2 − p1‖ (the course's method).
+/// Units per pixel from `--reference x1,y1,x2,y2,D` as text: [`reference_factor`].
 pub fn reference_scale(text: &str) -> Result<f64, Failure> {
-    let v = load::number_list("--reference", text, 5)?;
+    reference_factor(load::numbers("--reference", text)?)
+}
+
+/// Units per pixel from the reference `[x1, y1, x2, y2, D]`: D / ‖p2 − p1‖ (the course's
+/// method).
+pub fn reference_factor(v: [f64; 5]) -> Result<f64, Failure> {
+    if !v.iter().all(|c| c.is_finite()) {
+        return Err(Failure::input(format!(
+            "--reference: expected finite numbers, got {v:?}"
+        )));
+    }
     let pixels = (v[2] - v[0]).hypot(v[3] - v[1]);
     if pixels.is_nan() || pixels <= 0.0 {
         return Err(Failure::input(

@@ -185,7 +185,6 @@ pub struct ImageOptions {
 /// `fit image FILE --json`.
 pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report<ImageReport>, Rejection> {
     let run = || -> Result<Report<ImageReport>, Failure> {
-        let pair = |p: [f64; 2]| format!("{},{}", p[0], p[1]);
         if options.from.is_some() != options.to.is_some()
             || (!options.via.is_empty() && options.from.is_none())
         {
@@ -210,12 +209,10 @@ pub fn fit_image(path: &Path, options: &ImageOptions) -> Result<Report<ImageRepo
         };
         let args = fit::ImageRequest {
             file: PathBuf::from(path),
-            from: options.from.map(pair),
-            to: options.to.map(pair),
-            via: options.via.iter().map(|p| pair(*p)).collect(),
-            reference: options
-                .reference
-                .map(|r| r.iter().map(f64::to_string).collect::<Vec<_>>().join(",")),
+            from: options.from,
+            to: options.to,
+            via: options.via.clone(),
+            reference: options.reference,
             grid_pitch: options.grid_pitch.clone(),
             sections: sections_of(options.sections)?,
             break_at,

@@ -4,8 +4,9 @@ use nalgebra::Vector3;
 
 use crate::{MAX_TUBES, MechanicsError, Robot};
 
-/// External loads, all in the base frame (SI).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// External loads, all in the base frame (SI). JSON echoes the tip force, the tip moment
+/// and gravity.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct Load {
     /// Force on the distal end (N).
     pub tip_force: Vector3<f64>,
@@ -14,6 +15,7 @@ pub struct Load {
     /// Gravitational acceleration (m/s²); needs every tube's `density`.
     pub gravity: Vector3<f64>,
     /// A uniform force per length along the whole exposed backbone (N/m).
+    #[serde(skip)]
     pub distributed_force: Vector3<f64>,
 }
 
