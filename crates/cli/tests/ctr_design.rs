@@ -472,3 +472,21 @@ fn recovers_a_known_three_tube_design_with_the_bending_model() {
         ["--population", "12", "--generations", "15"],
     );
 }
+
+/// The largest search the options allow (10⁴ designs per generation for 10⁴ generations)
+/// would run for days: refused up front with its estimate, before any evaluation.
+#[test]
+fn a_search_of_days_is_refused_with_its_estimate() {
+    let env = TestEnv::new();
+    let task = fixture("ctr-design-two-tube.ron").display().to_string();
+    env.run(&[
+        "ctr",
+        "design",
+        &task,
+        "--population",
+        "10000",
+        "--generations",
+        "10000",
+    ])
+    .assert_input_error(&["--population 10000", "target solves", "lower --population"]);
+}

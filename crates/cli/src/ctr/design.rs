@@ -61,7 +61,7 @@ pub(crate) fn run(args: &DesignArgs, files: &Files) -> Result<(), Failure> {
     let text = load::read_text(files, &args.file, TASK_FILE)?;
     let base = args.file.parent().unwrap_or(Path::new(".")).to_owned();
     let task = task_from_ron(&name, &text, |path| read_obstacles(files, &base.join(path)))?;
-    let options = options(args.seed, args.population, args.generations);
+    let options = options(&task, args.seed, args.population, args.generations)?;
     let budget = options.search.budget(task.stock_sets().len());
     let bar = progress_bar(budget as u64, "designs");
     let report = design(&task, &options, &|_| bar.inc(1))
