@@ -70,7 +70,12 @@ pub(crate) struct IkArgs {
 
 /// The solver's options of the arguments.
 fn options(args: &IkArgs) -> Result<IkOptions, Failure> {
-    ik_options("--tolerance", args.tolerance, args.restarts as usize, args.seed)
+    ik_options(
+        "--tolerance",
+        args.tolerance,
+        args.restarts as usize,
+        args.seed,
+    )
 }
 
 /// Stages `--gltf`/`--html`: the robot at each solution (written only if every target is

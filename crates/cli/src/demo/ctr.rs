@@ -96,7 +96,8 @@ pub(super) fn ik(demo: &mut Demo) -> Result<(), Failure> {
         direction: None,
     };
     for model in [ModelKind::Bending, ModelKind::Torsion] {
-        let report = microkin_app::ctr::solve_one(&input, &model, IkOptions::default(), &target, None)?;
+        let report =
+            microkin_app::ctr::solve_one(&input, &model, IkOptions::default(), &target, None)?;
         demo.lines.push(format!(
             "ctr ik       {}: {} model, {}",
             fixture.name,

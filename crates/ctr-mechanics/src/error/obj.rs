@@ -131,9 +131,10 @@ impl ObjProblem {
             | Self::ShortFace { face, .. }
             | Self::MissingVertex { face, .. } => Some(format!("faces[{face}]")),
             Self::NoFaces { .. } => Some("faces".to_owned()),
-            Self::Unreadable { .. } | Self::NotText { .. } | Self::Binary { .. } | Self::Face(_) => {
-                None
-            }
+            Self::Unreadable { .. }
+            | Self::NotText { .. }
+            | Self::Binary { .. }
+            | Self::Face(_) => None,
         }
     }
 }

@@ -193,19 +193,25 @@ fn face<'a>(
             index - 1
         };
         if index == 0 || resolved < 0 {
-            return Err(at(line, ObjProblem::ReferenceOutOfRange {
+            return Err(at(
+                line,
+                ObjProblem::ReferenceOutOfRange {
                     face: number,
                     index,
                     defined,
-                }));
+                },
+            ));
         }
         refs.push(resolved);
     }
     if refs.len() < 3 {
-        return Err(at(line, ObjProblem::ShortFace {
-                    face: number,
-                    count: refs.len(),
-                }));
+        return Err(at(
+            line,
+            ObjProblem::ShortFace {
+                face: number,
+                count: refs.len(),
+            },
+        ));
     }
     Ok(refs)
 }

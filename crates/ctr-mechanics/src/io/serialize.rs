@@ -99,7 +99,11 @@ impl<'a> From<&'a Shape> for ShapeJson<'a> {
             model: shape.model.name(),
             tip: Frame(shape.tip),
             sections: &shape.sections,
-            backbone: shape.backbone.iter().map(|p| point(&p.position())).collect(),
+            backbone: shape
+                .backbone
+                .iter()
+                .map(|p| point(&p.position()))
+                .collect(),
             length: shape.length,
             twist: eq.map(|eq| eq.twist.as_slice()),
             tip_angles: eq.map(|eq| eq.tip_angles.as_slice()),

@@ -3,9 +3,7 @@
 //! `ctr` command, actuated as for the first target); an infeasible design is a numerical
 //! failure naming the targets it misses.
 
-use ctr_mechanics::design::{
-    DesignOptions, DesignTask, SearchOptions, TaskFile, design,
-};
+use ctr_mechanics::design::{DesignOptions, DesignTask, SearchOptions, TaskFile, design};
 use ctr_mechanics::{ModelKind, Obstacles};
 use microkin_report::ctr::DesignSummary;
 

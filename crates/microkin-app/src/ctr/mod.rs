@@ -14,8 +14,8 @@ pub use arcs::{
     ArcsFile, RADIAL_SEGMENTS, arcs_from_ron, check_mesh_size, check_radii, check_size, encode,
     evaluate, mesh_format, tube_mesh,
 };
-pub use ik::{ClearanceLimit, follow, ik_options, solve_one};
 pub use design::{TASK_FILE, demo as design_demo, infeasible, options, robot_ron, task_from_ron};
+pub use ik::{ClearanceLimit, follow, ik_options, solve_one};
 pub use input::{
     LoadFlags, ModelName, RobotInput, parse_direction, parse_obstacles, parse_vector,
     read_obstacles, read_targets,

@@ -2,8 +2,7 @@
 //! what is held, the voxel edge) and the rules every front end checks it by.
 
 use ctr_mechanics::{
-    Actuation, MechanicsError, ModelKind, Robot, Sequence, TipSample, Workspace,
-    WorkspaceSampling,
+    Actuation, MechanicsError, ModelKind, Robot, Sequence, TipSample, Workspace, WorkspaceSampling,
 };
 use microkin_report::ctr::duration;
 

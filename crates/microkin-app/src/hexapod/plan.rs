@@ -71,8 +71,8 @@ pub fn plan_poses(geometry: &Geometry, request: &PlanRequest) -> Result<PlanRepo
     }
     let found = candidate_poses(geometry, &bounds, request.candidates, request.seed);
     let (candidates, attempts) = (found.poses, found.attempts);
-    let design = design_poses(geometry, &candidates, request.count, request.seed).map_err(
-        |err| {
+    let design =
+        design_poses(geometry, &candidates, request.count, request.seed).map_err(|err| {
             if err.is_bad_input() {
                 Failure::input(err.to_string())
             } else {
@@ -82,8 +82,7 @@ pub fn plan_poses(geometry: &Geometry, request: &PlanRequest) -> Result<PlanRepo
                     candidates.len()
                 ))
             }
-        },
-    )?;
+        })?;
     let poses: Vec<[f64; 6]> = design
         .selected
         .iter()
