@@ -71,8 +71,7 @@ impl std::fmt::Debug for Obstacles {
 }
 
 /// The closest approach of the robot to the obstacles.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[serde(into = "crate::io::serialize::ClearanceJson")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Clearance {
     /// Distance between the capsule surface and the mesh (m); negative when penetrating
     /// (down to −r when the backbone itself crosses the mesh surface).

@@ -68,8 +68,7 @@ mod descent;
 pub const CLEARANCE_SAMPLES: usize = 8;
 
 /// A target: a tip position (m, base frame) and optionally a tip direction.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[serde(into = "crate::io::serialize::IkTargetJson")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IkTarget {
     /// Desired tip position (m).
     pub position: Vector3<f64>,

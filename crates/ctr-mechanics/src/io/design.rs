@@ -133,6 +133,7 @@ mod tests {
         assert!(text.ends_with("clearance:None,stability:Some(3.0))"));
         assert!(!text.contains("direction_error"));
         let with = ron::to_string(&result(Some(0.25))).unwrap();
-        assert!(with.contains("tolerance:0.0001,direction_error:0.25,rotations:"));
+        // An optional key is serde's `Option`: in RON `Some(…)`, in JSON the bare number.
+        assert!(with.contains("tolerance:0.0001,direction_error:Some(0.25),rotations:"));
     }
 }

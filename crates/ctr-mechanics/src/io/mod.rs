@@ -6,7 +6,7 @@ mod cloud;
 mod cloud_format;
 mod design;
 mod obj;
-pub(crate) mod serialize;
+mod serialize;
 
 pub use cloud::{write_cloud_csv, write_cloud_ply};
 pub use cloud_format::CloudFormat;

@@ -9,9 +9,10 @@
 //! are its JSON form ([`crate::ShapeSection`], [`crate::Load`], [`crate::Extent`],
 //! [`crate::CloudClearance`], …), otherwise on a view below that holds what the JSON shows
 //! (a frame instead of an isometry, a flag computed from a distance, fields present only for
-//! some models). A result that is `Copy` converts into its view (`#[serde(into)]`); the
-//! larger ones (a backbone, a cloud) lend their fields to a borrowing view instead of being
-//! cloned.
+//! some models), and the result's `Serialize` is one line that hands it to its view. The
+//! views live here, importing the results, so that no result module imports this one
+//! (`#[serde(into)]` would); the larger results (a backbone, a cloud) lend their fields to a
+//! borrowing view instead of being cloned.
 //!
 //! Frames are [`ctr_kinematics::Frame`]s (`{ position, rotation }`); vectors and points
 //! `[x, y, z]`; tube sets lists of 0-based indices; matrices lists of rows. Units SI (m,
@@ -47,14 +48,6 @@ impl From<TubeSet> for Vec<usize> {
     fn from(set: TubeSet) -> Self {
         set.iter().collect()
     }
-}
-
-/// A range with −0 written as 0 (the −0 of tips on an axis), for [`Extent`].
-pub(crate) fn without_negative_zero<S: Serializer>(
-    range: &[f64; 2],
-    serializer: S,
-) -> Result<S::Ok, S::Error> {
-    range.map(|v| v + 0.0).serialize(serializer)
 }
 
 /// `model`, `tip`, `sections`, `backbone` (points), `length`; the twisting models add
@@ -134,7 +127,7 @@ impl Serialize for Shape {
 /// `tube`, `radius`, `triangle` and `colliding` (distance ≤ 0).
 #[derive(Serialize)]
 #[serde(rename = "Clearance")]
-pub(crate) struct ClearanceJson {
+struct ClearanceJson {
     distance: f64,
     s: f64,
     point: [f64; 3],
@@ -162,10 +155,18 @@ impl From<Clearance> for ClearanceJson {
     }
 }
 
+/// Through its view [`ClearanceJson`], whose derive spells the keys (the view imports the
+/// result; a `#[serde(into)]` on the result would import the view).
+impl Serialize for Clearance {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        ClearanceJson::from(*self).serialize(serializer)
+    }
+}
+
 /// One row of a batch: `tip`, and for the twisting models `stability` and `equilibria`.
 #[derive(Serialize)]
 #[serde(rename = "BatchResult")]
-pub(crate) struct BatchResultJson {
+struct BatchResultJson {
     tip: Frame,
     #[serde(skip_serializing_if = "Option::is_none")]
     stability: Option<f64>,
@@ -186,10 +187,18 @@ impl From<BatchResult> for BatchResultJson {
     }
 }
 
+/// Through its view [`BatchResultJson`], whose derive spells the keys (the view imports the
+/// result; a `#[serde(into)]` on the result would import the view).
+impl Serialize for BatchResult {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        BatchResultJson::from(*self).serialize(serializer)
+    }
+}
+
 /// `target` and, when given, `direction` (normalised).
 #[derive(Serialize)]
 #[serde(rename = "IkTarget")]
-pub(crate) struct IkTargetJson {
+struct IkTargetJson {
     target: Vector3<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     direction: Option<Vector3<f64>>,
@@ -201,6 +210,14 @@ impl From<IkTarget> for IkTargetJson {
             target: target.position,
             direction: target.direction.map(|d| d.normalize()),
         }
+    }
+}
+
+/// Through its view [`IkTargetJson`], whose derive spells the keys (the view imports the
+/// result; a `#[serde(into)]` on the result would import the view).
+impl Serialize for IkTarget {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        IkTargetJson::from(*self).serialize(serializer)
     }
 }
 
@@ -251,7 +268,7 @@ impl Serialize for IkSolution {
 /// `tubes`, `lambda`, `lambda_critical`, `overlap`, `transmission`, `coupling`, `snap_free`.
 #[derive(Serialize)]
 #[serde(rename = "PairStability")]
-pub(crate) struct PairStabilityJson {
+struct PairStabilityJson {
     tubes: [usize; 2],
     lambda: f64,
     lambda_critical: f64,
@@ -272,6 +289,14 @@ impl From<PairStability> for PairStabilityJson {
             coupling: pair.coupling,
             snap_free: pair.snap_free(),
         }
+    }
+}
+
+/// Through its view [`PairStabilityJson`], whose derive spells the keys (the view imports the
+/// result; a `#[serde(into)]` on the result would import the view).
+impl Serialize for PairStability {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        PairStabilityJson::from(*self).serialize(serializer)
     }
 }
 

@@ -40,8 +40,7 @@ pub const RUNS: usize = 8;
 pub const MAX_RUN: usize = 256;
 
 /// One solved row.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[serde(into = "crate::io::serialize::BatchResultJson")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BatchResult {
     /// The tip frame.
     pub tip: Isometry3<f64>,

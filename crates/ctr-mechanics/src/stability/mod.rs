@@ -29,8 +29,7 @@ use crate::{
 };
 
 /// The design test for one pair of tubes whose curved parts overlap.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[serde(into = "crate::io::serialize::PairStabilityJson")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairStability {
     /// The two tubes (outer first).
     pub tubes: [usize; 2],

@@ -10,14 +10,22 @@ use crate::MechanicsError;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Extent {
     /// x range.
-    #[serde(serialize_with = "crate::io::serialize::without_negative_zero")]
+    #[serde(serialize_with = "without_negative_zero")]
     pub x: [f64; 2],
     /// y range.
-    #[serde(serialize_with = "crate::io::serialize::without_negative_zero")]
+    #[serde(serialize_with = "without_negative_zero")]
     pub y: [f64; 2],
     /// z range.
-    #[serde(serialize_with = "crate::io::serialize::without_negative_zero")]
+    #[serde(serialize_with = "without_negative_zero")]
     pub z: [f64; 2],
+}
+
+/// A range with −0 written as 0 (the −0 of tips on an axis), for [`Extent`]'s JSON.
+fn without_negative_zero<S: serde::Serializer>(
+    range: &[f64; 2],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    serde::Serialize::serialize(&range.map(|v| v + 0.0), serializer)
 }
 
 impl Extent {
