@@ -48,7 +48,7 @@ struct TargetResultJson<'a> {
     stability: Option<f64>,
 }
 
-/// Through the borrowing view [`TargetResultJson`], whose derive spells the keys: serde's
+/// Through the borrowing view `TargetResultJson`, whose derive spells the keys: serde's
 /// `into` would clone the backbone.
 impl Serialize for TargetResult {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {

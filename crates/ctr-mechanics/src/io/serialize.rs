@@ -115,7 +115,7 @@ impl<'a> From<&'a Shape> for ShapeJson<'a> {
     }
 }
 
-/// Through the borrowing view [`ShapeJson`], whose derive spells the keys: serde's
+/// Through the borrowing view `ShapeJson`, whose derive spells the keys: serde's
 /// `into` would clone the backbone.
 impl Serialize for Shape {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -155,7 +155,7 @@ impl From<Clearance> for ClearanceJson {
     }
 }
 
-/// Through its view [`ClearanceJson`], whose derive spells the keys (the view imports the
+/// Through its view `ClearanceJson`, whose derive spells the keys (the view imports the
 /// result; a `#[serde(into)]` on the result would import the view).
 impl Serialize for Clearance {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -187,7 +187,7 @@ impl From<BatchResult> for BatchResultJson {
     }
 }
 
-/// Through its view [`BatchResultJson`], whose derive spells the keys (the view imports the
+/// Through its view `BatchResultJson`, whose derive spells the keys (the view imports the
 /// result; a `#[serde(into)]` on the result would import the view).
 impl Serialize for BatchResult {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -213,7 +213,7 @@ impl From<IkTarget> for IkTargetJson {
     }
 }
 
-/// Through its view [`IkTargetJson`], whose derive spells the keys (the view imports the
+/// Through its view `IkTargetJson`, whose derive spells the keys (the view imports the
 /// result; a `#[serde(into)]` on the result would import the view).
 impl Serialize for IkTarget {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -244,7 +244,7 @@ struct IkSolutionJson<'a> {
     clearance: Option<&'a Clearance>,
 }
 
-/// Through the borrowing view [`IkSolutionJson`], whose derive spells the keys: serde's
+/// Through the borrowing view `IkSolutionJson`, whose derive spells the keys: serde's
 /// `into` would clone the equilibrium with its backbone.
 impl Serialize for IkSolution {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -292,7 +292,7 @@ impl From<PairStability> for PairStabilityJson {
     }
 }
 
-/// Through its view [`PairStabilityJson`], whose derive spells the keys (the view imports the
+/// Through its view `PairStabilityJson`, whose derive spells the keys (the view imports the
 /// result; a `#[serde(into)]` on the result would import the view).
 impl Serialize for PairStability {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -321,7 +321,7 @@ struct Sweep {
     min_stability: f64,
 }
 
-/// Through the borrowing view [`StabilityAnalysisJson`], whose derive spells the keys:
+/// Through the borrowing view `StabilityAnalysisJson`, whose derive spells the keys:
 /// serde's `into` would clone the S-curve.
 impl Serialize for StabilityAnalysis {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -358,7 +358,7 @@ struct ModelJacobianJson<'a> {
     error_estimate: Option<f64>,
 }
 
-/// Through the view [`ModelJacobianJson`], whose derive spells the keys: the Jacobians are
+/// Through the view `ModelJacobianJson`, whose derive spells the keys: the Jacobians are
 /// written as rows, which the result does not store.
 impl Serialize for ModelJacobian {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -403,7 +403,7 @@ struct ExcludedCounts {
     not_converged: usize,
 }
 
-/// Through the borrowing view [`WorkspaceSummaryJson`], whose derive spells the keys:
+/// Through the borrowing view `WorkspaceSummaryJson`, whose derive spells the keys:
 /// serde's `into` would clone the cloud.
 impl Serialize for WorkspaceSummary {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {

@@ -29,7 +29,7 @@ fn solve_weight(model: &ModelKind) -> u64 {
 }
 
 /// The search options of these arguments for `task`; a search whose evaluation budget
-/// implies more than [`MAX_TARGET_SOLVES`] weighted target solves is refused up front
+/// implies more than `MAX_TARGET_SOLVES` weighted target solves is refused up front
 /// (bad input), with its estimate.
 pub fn options(
     task: &DesignTask,
