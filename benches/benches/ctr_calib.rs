@@ -44,7 +44,9 @@ fn calibration<M: Clock + 'static>(c: &mut Criterion<M>) {
             ..CalibrationOptions::default()
         };
         group.bench_function(format!("calibrate_120_rows_{name}"), |b| {
-            b.iter(|| calibrate_table(black_box(&input), &table, &options).expect("calibrates"))
+            b.iter(|| {
+                calibrate_table(black_box(&input), &table, &options, &|_| {}).expect("calibrates")
+            })
         });
     }
     group.finish();

@@ -205,3 +205,75 @@ fn planned_measurements_are_better_conditioned_than_random_ones() {
         }
     }
 }
+
+#[test]
+fn a_fit_that_does_not_converge_exits_1_saying_so_and_writes_nothing() {
+    let env = TestEnv::new();
+    let out = env.path("cal.ron");
+    env.run(&[
+        "ctr",
+        "calibrate",
+        &robot(),
+        &measurements(),
+        "--model",
+        "bending",
+        "--max-iterations",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .assert_error(1, &["ctr-calib-measurements.csv", "did not converge"]);
+    assert!(!out.exists());
+}
+
+#[test]
+fn gravity_loads_the_torsion_model_and_needs_every_density() {
+    let env = TestEnv::new();
+    // The three-tube fixture gives the outer tube's density only.
+    env.run(&[
+        "ctr",
+        "calibrate",
+        &robot(),
+        &measurements(),
+        "--gravity",
+        "0,-9.81,0",
+    ])
+    .assert_input_error(&["gravity", "density"]);
+    env.run(&[
+        "ctr",
+        "calibrate",
+        &fixture_arg("ctr-loaded.ron"),
+        &measurements(),
+        "--model",
+        "bending",
+        "--gravity",
+        "0,-9.81,0",
+    ])
+    .assert_input_error(&["--gravity", "torsion"]);
+    env.run(&[
+        "ctr",
+        "calibrate",
+        &fixture_arg("ctr-loaded.ron"),
+        &measurements(),
+        "--gravity",
+        "0,nan,0",
+    ])
+    .assert_input_error(&["--gravity"]);
+}
+
+#[test]
+fn the_progress_bar_is_hidden_when_stderr_is_not_a_terminal() {
+    let env = TestEnv::new();
+    let run = env.run(&[
+        "ctr",
+        "calibrate",
+        &robot(),
+        &measurements(),
+        "--model",
+        "bending",
+        "--json",
+    ]);
+    assert_eq!(run.status, 0, "{run:?}");
+    assert_eq!(run.stderr, "");
+    assert_eq!(run.json()["model"], "bending");
+}

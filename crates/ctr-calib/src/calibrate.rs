@@ -3,17 +3,19 @@
 //! [`OUTLIER_FACTOR`] robust standard deviations are left out and the fit repeated until
 //! the flagged set settles), scores each by k-fold cross-validation and keeps one.
 
+use ctr_mechanics::Load;
 use microkin_lstsq::LmSettings;
 use nalgebra::{Point3, Vector3};
 
 use crate::calibration::{CtrCalibration, ModelScore, ParameterEstimate};
 use crate::error::CalibError;
 use crate::fit::{Fitted, fit};
-use crate::measurement::MeasurementRow;
-use crate::model::{Evaluator, Model, section_curvature, true_actuation};
+use crate::measurement::{MeasurementRow, check_rows};
+use crate::model::{Evaluator, Model, section_curvature};
 use crate::options::{AUTO_MARGIN, CalibrationOptions, ModelChoice};
 use crate::parameters::{Layout, RobotState, Unknown, best_fit_transform, unknowns};
 use crate::problem::CalibrationProblem;
+use crate::progress::{Progress, Tracker};
 
 /// A row's tip is an outlier when its 3-D error exceeds this many robust standard
 /// deviations of a coordinate (σ̂ = 1.4826·median |coordinate error|): the χ²(3) tail
@@ -32,70 +34,6 @@ struct RowError {
     curvature: Option<f64>,
 }
 
-/// Checks every row against the robot: one finite value per tube, finite measurements,
-/// positive curvature σ.
-pub(crate) fn check_rows(robot: &RobotState, rows: &[MeasurementRow]) -> Result<(), CalibError> {
-    let n = robot.robot.len();
-    for (row, r) in rows.iter().enumerate() {
-        for (field, values) in [
-            ("rotations", &r.rotations),
-            ("translations", &r.translations),
-        ] {
-            if values.len() != n {
-                return Err(CalibError::TubeCount {
-                    row,
-                    field,
-                    expected: n,
-                    found: values.len(),
-                });
-            }
-            if let Some(&value) = values.iter().find(|v| !v.is_finite()) {
-                return Err(CalibError::InvalidValue {
-                    row,
-                    field,
-                    value,
-                    expected: "a finite number",
-                });
-            }
-        }
-        if let Some(tip) = r.tip {
-            if let Some(&value) = tip.iter().find(|v| !v.is_finite()) {
-                return Err(CalibError::InvalidValue {
-                    row,
-                    field: "x,y,z",
-                    value,
-                    expected: "a finite tip position (m)",
-                });
-            }
-        }
-        if let Some(c) = r.curvature {
-            for (field, value, ok) in [
-                ("s", c.s, c.s.is_finite()),
-                ("curvature", c.curvature, c.curvature.is_finite()),
-                ("curvature_std", c.std, c.std.is_finite() && c.std > 0.0),
-            ] {
-                if !ok {
-                    return Err(CalibError::InvalidValue {
-                        row,
-                        field,
-                        value,
-                        expected: "a finite number (curvature_std > 0)",
-                    });
-                }
-            }
-        }
-        true_actuation(
-            &robot.robot,
-            &r.rotations,
-            &r.translations,
-            &robot.rotation_offsets,
-            &robot.translation_offsets,
-        )
-        .map_err(|error| CalibError::Actuation { row, error })?;
-    }
-    Ok(())
-}
-
 /// Errors of every row at `values`, with the cached equilibria of `evaluator`.
 fn predict(
     layout: &Layout,
@@ -107,14 +45,7 @@ fn predict(
     rows.iter()
         .enumerate()
         .map(|(k, row)| {
-            let actuation = true_actuation(
-                &state.robot,
-                &row.rotations,
-                &row.translations,
-                &state.rotation_offsets,
-                &state.translation_offsets,
-            )
-            .ok()?;
+            let actuation = state.actuation(&row.rotations, &row.translations).ok()?;
             let tip = match row.tip {
                 Some(measured) => {
                     let tip = evaluator.tip(k, &state.robot, &actuation).ok()?;
@@ -181,6 +112,7 @@ struct Context<'a> {
     options: &'a CalibrationOptions,
     settings: LmSettings,
     has_tips: bool,
+    tracker: Tracker<'a>,
 }
 
 impl Context<'_> {
@@ -199,6 +131,7 @@ impl Context<'_> {
             base,
             fitted,
             evaluator,
+            tracker: Some(&self.tracker),
         }
     }
 
@@ -206,7 +139,7 @@ impl Context<'_> {
     fn fit_model(&self, model: Model) -> Result<ModelFit, CalibError> {
         let n = self.rows.len();
         let mut mask = vec![true; n];
-        let mut evaluator = Evaluator::new(model, n);
+        let mut evaluator = Evaluator::new(model, n, self.options.gravity);
         let mut base = self.nominal.clone();
         for _ in 0..ROBUST_PASSES {
             let weights: Vec<f64> = mask.iter().map(|&m| f64::from(u8::from(m))).collect();
@@ -231,6 +164,7 @@ impl Context<'_> {
                 vec![true; n]
             };
             if flagged == mask || !self.options.robust {
+                self.tracker.fit_done();
                 let score = self.score(model, &fitted, &mask, &evaluator, &errors);
                 return Ok(ModelFit {
                     fitted,
@@ -300,6 +234,7 @@ impl Context<'_> {
                 let m = crate::problem::residual_count(self.rows);
                 let mut ws = microkin_lstsq::LmWorkspace::new(m.max(n), nalgebra::Dyn(n));
                 let out = microkin_lstsq::minimise(&mut ws, &mut problem, &start, &self.settings);
+                self.tracker.fit_done();
                 if !out.cost.is_finite() {
                     return None;
                 }
@@ -323,7 +258,7 @@ impl Context<'_> {
         let registration: Vec<usize> = (0..self.layout.unknowns.len())
             .filter(|&j| self.layout.unknowns[j].is_registration())
             .collect();
-        let evaluator = Evaluator::new(model, self.rows.len());
+        let evaluator = Evaluator::new(model, self.rows.len(), self.options.gravity);
         let mut problem = self.problem(&weights, self.nominal.clone(), registration, evaluator);
         let fitted = fit(
             &mut problem,
@@ -340,13 +275,35 @@ impl Context<'_> {
 /// starting values) from `rows`.
 ///
 /// Errors: rows that do not fit the robot, non-finite values, fewer scalar measurements
-/// than unknowns (bad input); a fit that does not converge (numerical).
+/// than unknowns, gravity without every tube's density (bad input); a fit that does not
+/// converge (numerical).
 pub fn calibrate(
     nominal: &RobotState,
     rows: &[MeasurementRow],
     options: &CalibrationOptions,
 ) -> Result<CtrCalibration, CalibError> {
+    calibrate_observed(nominal, rows, options, &|_| {})
+}
+
+/// [`calibrate`], telling `observer` of its progress (fits finished and evaluations of the
+/// fit running) as it goes: a progress display's hook.
+pub fn calibrate_observed(
+    nominal: &RobotState,
+    rows: &[MeasurementRow],
+    options: &CalibrationOptions,
+    observer: &dyn Fn(&Progress),
+) -> Result<CtrCalibration, CalibError> {
     check_rows(nominal, rows)?;
+    if let Some(gravity) = options.gravity
+        && options.model.models().contains(&Model::Torsion)
+    {
+        let load = Load {
+            gravity,
+            ..Load::default()
+        };
+        load.check(&nominal.robot)
+            .map_err(|error| CalibError::Load { error })?;
+    }
     let has_tips = rows.iter().any(|r| r.tip.is_some());
     let mut list = unknowns(nominal.robot.len(), &options.free);
     if !has_tips {
@@ -360,19 +317,14 @@ pub fn calibrate(
         });
     }
     // Registration start: the nominal bending-only tips matched to the measured ones.
-    let evaluator = Evaluator::new(Model::Bending, rows.len());
+    let evaluator = Evaluator::new(Model::Bending, rows.len(), None);
     let mut nominal_tips = Vec::new();
     let mut measured = Vec::new();
     for (k, row) in rows.iter().enumerate() {
         if let Some(p) = row.tip {
-            let actuation = true_actuation(
-                &nominal.robot,
-                &row.rotations,
-                &row.translations,
-                &nominal.rotation_offsets,
-                &nominal.translation_offsets,
-            )
-            .map_err(|error| CalibError::Actuation { row: k, error })?;
+            let actuation = nominal
+                .actuation(&row.rotations, &row.translations)
+                .map_err(|error| CalibError::Actuation { row: k, error })?;
             let tip = evaluator
                 .tip(k, &nominal.robot, &actuation)
                 .map_err(|error| CalibError::Model { error })?;
@@ -398,11 +350,14 @@ pub fn calibrate(
             ftol: 1e-12,
         },
         has_tips,
+        tracker: Tracker::new(observer, options.model.models().len(), options.folds),
     };
     let mut fits = Vec::new();
-    for &model in options.model.models() {
+    for (index, &model) in options.model.models().iter().enumerate() {
+        context.tracker.start_model(index, model);
         fits.push(context.fit_model(model)?);
     }
+    context.tracker.finish();
     let keep = match (options.model, fits.as_slice()) {
         (ModelChoice::Auto, [bending, torsion]) => {
             match (bending.score.cv_rms, torsion.score.cv_rms) {
@@ -474,5 +429,6 @@ fn report(
             .map(|e| e.curvature.map(f64::abs))
             .collect(),
         iterations: kept.fitted.iterations,
+        gravity: context.options.gravity.filter(|_| model == Model::Torsion),
     })
 }

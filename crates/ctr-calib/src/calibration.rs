@@ -1,5 +1,7 @@
 //! What a calibration reports.
 
+use nalgebra::Vector3;
+
 use crate::model::Model;
 use crate::parameters::RobotState;
 
@@ -68,6 +70,8 @@ pub struct CtrCalibration {
     pub curvature_residuals: Vec<Option<f64>>,
     /// Levenberg–Marquardt iterations of the kept model's final fit.
     pub iterations: usize,
+    /// The gravity (base frame, m/s²) the kept torsion model was loaded with, if any.
+    pub gravity: Option<Vector3<f64>>,
 }
 
 impl CtrCalibration {

@@ -21,7 +21,7 @@ use nalgebra::{DMatrix, Matrix3, Point3};
 use crate::error::CalibError;
 use crate::fit::hold_unidentifiable;
 use crate::measurement::MeasurementRow;
-use crate::model::{Evaluator, Model, true_actuation};
+use crate::model::{Evaluator, Model};
 use crate::options::DEFAULT_RCOND;
 use crate::parameters::{Layout, RobotState, unknowns};
 use crate::problem::CalibrationProblem;
@@ -75,13 +75,7 @@ fn candidates(
             .zip(&robot.translation_offsets)
             .map(|(b, d)| b - d)
             .collect();
-        let Ok(actuation) = true_actuation(
-            &robot.robot,
-            &commanded_r,
-            &commanded_t,
-            &robot.rotation_offsets,
-            &robot.translation_offsets,
-        ) else {
+        let Ok(actuation) = robot.actuation(&commanded_r, &commanded_t) else {
             continue;
         };
         if pair_stability(&robot.robot, &actuation)
@@ -144,7 +138,8 @@ pub fn plan_measurements(
         tip_std: 1.0,
         base: values.clone(),
         fitted: (0..layout.unknowns.len()).collect(),
-        evaluator: Evaluator::new(model, rows.len()),
+        evaluator: Evaluator::new(model, rows.len(), None),
+        tracker: None,
     };
     let held = hold_unidentifiable(&mut problem, &values, DEFAULT_RCOND)?;
     let (jac, _) = crate::fit::jacobian_at(&mut problem);

@@ -50,6 +50,11 @@ pub enum CalibError {
         /// Iterations run.
         iterations: usize,
     },
+    /// The torsion model's gravity load does not fit the robot (a tube without `density`).
+    Load {
+        /// Why.
+        error: MechanicsError,
+    },
     /// The model could not be evaluated at the nominal robot.
     Model {
         /// Why.
@@ -106,6 +111,7 @@ impl std::fmt::Display for CalibError {
                 "the {model} calibration did not converge in {iterations} iterations: check the \
                  measurements against the robot file (units, tube order), or try --robust"
             ),
+            Self::Load { error } => write!(f, "gravity: {error}"),
             Self::Model { error } => write!(f, "the model failed at the nominal robot: {error}"),
         }
     }

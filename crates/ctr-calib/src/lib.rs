@@ -24,6 +24,50 @@
 //!
 //! Frames and units: SI; tips in the tracker frame, the model in the robot's base frame
 //! (s = 0 at the front plate, z along insertion).
+//!
+//! A two-tube robot whose inner tube is 5 % more curved than its drawing, tracked in an
+//! unknown frame: the calibration finds the precurvature and says that the common scale of
+//! the moduli is not seen.
+//!
+//! ```
+//! use ctr_calib::{CalibrationOptions, MeasurementRow, ModelChoice, RobotState, calibrate};
+//! use ctr_mechanics::{MAX_TUBES, Robot, TranslationBox, Tube, bending_tip};
+//! use nalgebra::{Isometry3, Point3, Vector3};
+//!
+//! let tube = |od: f64, id: f64, straight: f64, curved: f64, kappa: f64| Tube {
+//!     outer_diameter: od, inner_diameter: id, youngs_modulus: 60e9, poisson_ratio: 0.33,
+//!     straight_length: straight, curved_length: curved, curvature: kappa, density: None };
+//! let drawn = vec![tube(1.7e-3, 1.4e-3, 0.15, 0.05, 12.0), tube(1.2e-3, 0.9e-3, 0.20, 0.06, 16.0)];
+//! let mut made = drawn.clone();
+//! made[1].curvature *= 1.05;
+//! let (nominal, truth) = (Robot::new(drawn).unwrap(), Robot::new(made).unwrap());
+//! let tracker = Isometry3::new(Vector3::new(0.01, -0.02, 0.3), Vector3::new(0.2, 0.0, 0.1));
+//! let box_ = TranslationBox::new(&nominal).unwrap();
+//! let rows: Vec<MeasurementRow> = (0..30)
+//!     .map(|k| {
+//!         let f = (k as f64 * 0.618_034).fract();
+//!         let mut fractions = [0.0; MAX_TUBES];
+//!         fractions[..2].copy_from_slice(&[0.2 + 0.6 * f, 0.8 - 0.6 * f]);
+//!         let translations = box_.translations(&box_.at_fractions(&fractions))[..2].to_vec();
+//!         let rotations = [0.4 * k as f64 % 6.0 - 3.0, -(0.7 * k as f64 % 6.0) + 3.0];
+//!         let actuation = truth.actuation(&rotations, &translations).unwrap();
+//!         let tip = tracker * Point3::from(bending_tip(&truth, &actuation).translation.vector);
+//!         MeasurementRow::tip(&rotations, &translations, tip.coords)
+//!     })
+//!     .collect();
+//! let start = RobotState {
+//!     robot: nominal,
+//!     rotation_offsets: vec![0.0; 2],
+//!     translation_offsets: vec![0.0; 2],
+//!     registration: Isometry3::identity(),
+//! };
+//! let options = CalibrationOptions { model: ModelChoice::Bending, ..CalibrationOptions::default() };
+//! let cal = calibrate(&start, &rows, &options).unwrap();
+//! let kappa = cal.parameter("tubes[1].curvature").unwrap();
+//! assert!((kappa.value - 16.8).abs() < 1e-6, "{}", kappa.value);
+//! assert!(cal.rms.unwrap() < 1e-9);
+//! assert!(cal.unidentifiable.iter().any(|d| d.contains("youngs_modulus")));
+//! ```
 
 mod calibrate;
 mod calibration;
@@ -35,9 +79,10 @@ mod model;
 mod options;
 mod parameters;
 mod problem;
+mod progress;
 mod validate;
 
-pub use crate::calibrate::{OUTLIER_FACTOR, calibrate};
+pub use crate::calibrate::{OUTLIER_FACTOR, calibrate, calibrate_observed};
 pub use crate::calibration::{CtrCalibration, ModelScore, ParameterEstimate};
 pub use crate::design::{BASELINE_TRIALS, MeasurementPlan, plan_measurements};
 pub use crate::error::CalibError;
@@ -45,4 +90,5 @@ pub use crate::measurement::{CurvatureReading, MeasurementRow};
 pub use crate::model::{CALIBRATION_TORSION_TOLERANCE, Model};
 pub use crate::options::{AUTO_MARGIN, CalibrationOptions, DEFAULT_RCOND, ModelChoice};
 pub use crate::parameters::{FreeParameter, RobotState};
+pub use crate::progress::Progress;
 pub use crate::validate::{Validation, validate};

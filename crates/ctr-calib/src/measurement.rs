@@ -5,6 +5,9 @@
 
 use nalgebra::Vector3;
 
+use crate::error::CalibError;
+use crate::parameters::RobotState;
+
 /// A section curvature read at one actuation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CurvatureReading {
@@ -54,4 +57,63 @@ impl MeasurementRow {
     pub(crate) fn residuals(&self) -> usize {
         3 * usize::from(self.tip.is_some()) + usize::from(self.curvature.is_some())
     }
+}
+
+/// Checks every row against the robot: one finite value per tube, finite measurements,
+/// positive curvature σ.
+pub(crate) fn check_rows(robot: &RobotState, rows: &[MeasurementRow]) -> Result<(), CalibError> {
+    let n = robot.robot.len();
+    for (row, r) in rows.iter().enumerate() {
+        for (field, values) in [
+            ("rotations", &r.rotations),
+            ("translations", &r.translations),
+        ] {
+            if values.len() != n {
+                return Err(CalibError::TubeCount {
+                    row,
+                    field,
+                    expected: n,
+                    found: values.len(),
+                });
+            }
+            if let Some(&value) = values.iter().find(|v| !v.is_finite()) {
+                return Err(CalibError::InvalidValue {
+                    row,
+                    field,
+                    value,
+                    expected: "a finite number",
+                });
+            }
+        }
+        if let Some(tip) = r.tip {
+            if let Some(&value) = tip.iter().find(|v| !v.is_finite()) {
+                return Err(CalibError::InvalidValue {
+                    row,
+                    field: "x,y,z",
+                    value,
+                    expected: "a finite tip position (m)",
+                });
+            }
+        }
+        if let Some(c) = r.curvature {
+            for (field, value, ok) in [
+                ("s", c.s, c.s.is_finite()),
+                ("curvature", c.curvature, c.curvature.is_finite()),
+                ("curvature_std", c.std, c.std.is_finite() && c.std > 0.0),
+            ] {
+                if !ok {
+                    return Err(CalibError::InvalidValue {
+                        row,
+                        field,
+                        value,
+                        expected: "a finite number (curvature_std > 0)",
+                    });
+                }
+            }
+        }
+        robot
+            .actuation(&r.rotations, &r.translations)
+            .map_err(|error| CalibError::Actuation { row, error })?;
+    }
+    Ok(())
 }

@@ -1,5 +1,7 @@
-//! How a calibration runs: which model, robust or not, the optional unknowns, the folds of
-//! the cross-validation and the identifiability threshold.
+//! How a calibration runs: which model (and the torsion model's gravity), robust or not, the
+//! optional unknowns, the folds of the cross-validation and the identifiability threshold.
+
+use nalgebra::Vector3;
 
 use crate::model::Model;
 use crate::parameters::FreeParameter;
@@ -55,6 +57,10 @@ pub struct CalibrationOptions {
     pub rcond: f64,
     /// Most Levenberg–Marquardt iterations per fit.
     pub max_iterations: usize,
+    /// Gravitational acceleration (base frame, m/s²): the torsion model becomes the loaded
+    /// model under the tubes' weight (every tube needs a `density`); the bending model has
+    /// no load. `None`: free space.
+    pub gravity: Option<Vector3<f64>>,
 }
 
 impl Default for CalibrationOptions {
@@ -67,6 +73,7 @@ impl Default for CalibrationOptions {
             tip_std: 1e-4,
             rcond: DEFAULT_RCOND,
             max_iterations: 100,
+            gravity: None,
         }
     }
 }

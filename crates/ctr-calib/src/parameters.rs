@@ -9,7 +9,7 @@
 //! `measurement_frame.translation.{x,y,z}` (m, a base-frame shift u), with
 //! p_tracker = R₀·exp([ω]×)·(p_base + u) + t₀ about the starting registration (R₀, t₀).
 
-use ctr_mechanics::{MechanicsError, Robot, Tube};
+use ctr_mechanics::{Actuation, MechanicsError, Robot, Tube};
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 /// The optional per-tube unknowns (`--free`).
@@ -127,6 +127,23 @@ pub struct RobotState {
     pub translation_offsets: Vec<f64>,
     /// The robot base in the tracker frame: p_tracker = registration · p_base.
     pub registration: Isometry3<f64>,
+}
+
+impl RobotState {
+    /// The true actuation of commanded `rotations` and `translations`: the offsets added,
+    /// checked against the robot (one value per tube, translations in range).
+    pub fn actuation(
+        &self,
+        rotations: &[f64],
+        translations: &[f64],
+    ) -> Result<Actuation, MechanicsError> {
+        let add =
+            |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x + y).collect() };
+        self.robot.actuation(
+            &add(rotations, &self.rotation_offsets),
+            &add(translations, &self.translation_offsets),
+        )
+    }
 }
 
 /// The nominal state and the registration's starting point: maps parameter vectors

@@ -8,13 +8,15 @@
 //! (translation: R·e_a) or by central differences of the rotation vector (no model solve).
 //! Curvature rows are differenced in every robot unknown. Rows left out have weight 0.
 
+use ctr_mechanics::TipJacobian;
 use faer::Mat;
 use microkin_lstsq::Problem;
 use nalgebra::{DVector, Dyn, UnitQuaternion, Vector3};
 
 use crate::measurement::MeasurementRow;
-use crate::model::{Evaluator, section_curvature, true_actuation};
+use crate::model::{Evaluator, section_curvature};
 use crate::parameters::{Layout, RobotState, Unknown};
+use crate::progress::Tracker;
 
 /// The rows, weights and the unknowns fitted.
 pub(crate) struct CalibrationProblem<'a> {
@@ -29,6 +31,8 @@ pub(crate) struct CalibrationProblem<'a> {
     /// Indices (into the layout's unknowns) of the unknowns fitted, in column order.
     pub(crate) fitted: Vec<usize>,
     pub(crate) evaluator: Evaluator,
+    /// Told of every evaluation, where a progress display listens.
+    pub(crate) tracker: Option<&'a Tracker<'a>>,
 }
 
 /// How many scalar residuals `rows` give.
@@ -53,6 +57,22 @@ impl CalibrationProblem<'_> {
         self.layout.state(&v).ok()
     }
 
+    /// The tip of row `k` (base frame) at state `s`, warm-started from the row's cached
+    /// equilibrium.
+    fn tip_at(&self, k: usize, s: &RobotState) -> Option<Vector3<f64>> {
+        let row = &self.rows[k];
+        let actuation = s.actuation(&row.rotations, &row.translations).ok()?;
+        self.evaluator.tip(k, &s.robot, &actuation).ok()
+    }
+
+    /// The curvature of row `k`'s section at state `s`.
+    fn curvature_at(&self, k: usize, s: &RobotState) -> Option<f64> {
+        let row = &self.rows[k];
+        let reading = row.curvature?;
+        let actuation = s.actuation(&row.rotations, &row.translations).ok()?;
+        section_curvature(&s.robot, &actuation, reading.s)
+    }
+
     /// Fills the residuals and Jacobian; a failure leaves NaN.
     fn fill(&mut self, p: &[f64], residuals: &mut [f64], jacobian: &mut Mat<f64>) -> Option<()> {
         let values = self.values(p);
@@ -66,30 +86,31 @@ impl CalibrationProblem<'_> {
                 let h = u.step();
                 let plus = self.perturbed(&values, j, h)?;
                 let minus = self.perturbed(&values, j, -h)?;
-                differenced.push((col, u, h, plus, minus));
+                differenced.push(Differenced {
+                    col,
+                    h,
+                    plus,
+                    minus,
+                });
             }
         }
         let rotation = state.registration.rotation;
         let shift = self.registration_shift(&values);
+        let omega = self.registration_omega(&values);
+        let start = self.layout.start().rotation;
         let mut at = 0;
         for (k, row) in self.rows.iter().enumerate() {
             let w = self.weights[k];
-            let actuation = true_actuation(
-                &state.robot,
-                &row.rotations,
-                &row.translations,
-                &state.rotation_offsets,
-                &state.translation_offsets,
-            )
-            .ok()?;
-            if w == 0.0 {
-                let n = row.residuals();
-                for r in at..at + n {
-                    residuals[r] = 0.0;
-                    for col in 0..self.fitted.len() {
-                        jacobian[(r, col)] = 0.0;
-                    }
+            // Every row's actuation stays valid, the rows left out too (they are predicted).
+            let actuation = state.actuation(&row.rotations, &row.translations).ok()?;
+            let n = row.residuals();
+            for r in at..at + n {
+                residuals[r] = 0.0;
+                for col in 0..self.fitted.len() {
+                    jacobian[(r, col)] = 0.0;
                 }
+            }
+            if w == 0.0 {
                 at += n;
                 continue;
             }
@@ -105,45 +126,24 @@ impl CalibrationProblem<'_> {
                     residuals[at + a] = scale * r[a];
                 }
                 for (col, &j) in self.fitted.iter().enumerate() {
-                    let d: Vector3<f64> = {
-                        match unknowns[j] {
-                            Unknown::Curvature(i) => {
-                                rotation * jac.precurvature.fixed_view::<3, 1>(0, i).into_owned()
-                            }
-                            Unknown::RotationOffset(i) => {
-                                rotation * jac.rotation_column(i).fixed_rows::<3>(0).into_owned()
-                            }
-                            Unknown::TranslationOffset(i) => {
-                                rotation * jac.translation_column(i).fixed_rows::<3>(0).into_owned()
-                            }
-                            Unknown::Translation(a) => rotation * Vector3::ith(a, 1.0),
-                            Unknown::Rotation(a) => {
-                                let h = Unknown::Rotation(a).step();
-                                let turn = |sign: f64| {
-                                    let mut omega = self.registration_omega(&values);
-                                    omega[a] += sign * h;
-                                    self.layout_start_rotation()
-                                        * UnitQuaternion::from_scaled_axis(omega)
-                                        * (tip + shift)
-                                };
-                                (turn(1.0) - turn(-1.0)) / (2.0 * h)
-                            }
-                            _ => {
-                                let (_, _, h, plus, minus) =
-                                    differenced.iter().find(|d| d.0 == col)?;
-                                let tip_at = |s: &RobotState| -> Option<Vector3<f64>> {
-                                    let act = true_actuation(
-                                        &s.robot,
-                                        &row.rotations,
-                                        &row.translations,
-                                        &s.rotation_offsets,
-                                        &s.translation_offsets,
-                                    )
-                                    .ok()?;
-                                    self.evaluator.tip(k, &s.robot, &act).ok()
-                                };
-                                rotation * (tip_at(plus)? - tip_at(minus)?) / (2.0 * h)
-                            }
+                    let u = unknowns[j];
+                    // Tracker-frame columns.
+                    let d = match (u, jac.as_ref().and_then(|jac| model_column(jac, u))) {
+                        (Unknown::Translation(a), _) => rotation * Vector3::ith(a, 1.0),
+                        (Unknown::Rotation(a), _) => {
+                            let h = u.step();
+                            let turn = |sign: f64| {
+                                let mut omega = omega;
+                                omega[a] += sign * h;
+                                start * UnitQuaternion::from_scaled_axis(omega) * (tip + shift)
+                            };
+                            (turn(1.0) - turn(-1.0)) / (2.0 * h)
+                        }
+                        (_, Some(column)) => rotation * column,
+                        _ => {
+                            let d = differenced.iter().find(|d| d.col == col)?;
+                            rotation * (self.tip_at(k, &d.plus)? - self.tip_at(k, &d.minus)?)
+                                / (2.0 * d.h)
                         }
                     };
                     for a in 0..3 {
@@ -154,23 +154,11 @@ impl CalibrationProblem<'_> {
             }
             if let Some(reading) = row.curvature {
                 let scale = w / reading.std;
-                let kappa = |s: &RobotState| -> Option<f64> {
-                    let act = true_actuation(
-                        &s.robot,
-                        &row.rotations,
-                        &row.translations,
-                        &s.rotation_offsets,
-                        &s.translation_offsets,
-                    )
-                    .ok()?;
-                    section_curvature(&s.robot, &act, reading.s)
-                };
-                residuals[at] = scale * (kappa(&state)? - reading.curvature);
-                for col in 0..self.fitted.len() {
-                    jacobian[(at, col)] = 0.0;
-                }
-                for (col, _, h, plus, minus) in &differenced {
-                    jacobian[(at, *col)] = scale * (kappa(plus)? - kappa(minus)?) / (2.0 * h);
+                residuals[at] = scale * (self.curvature_at(k, &state)? - reading.curvature);
+                for d in &differenced {
+                    let rate = (self.curvature_at(k, &d.plus)? - self.curvature_at(k, &d.minus)?)
+                        / (2.0 * d.h);
+                    jacobian[(at, d.col)] = scale * rate;
                 }
                 at += 1;
             }
@@ -199,14 +187,35 @@ impl CalibrationProblem<'_> {
         }
         shift
     }
+}
 
-    fn layout_start_rotation(&self) -> UnitQuaternion<f64> {
-        self.layout.start().rotation
+/// Column of the model's own tip Jacobian for unknown `u` (base frame), where it has one.
+fn model_column(jac: &TipJacobian, u: Unknown) -> Option<Vector3<f64>> {
+    match u {
+        Unknown::Curvature(i) => Some(jac.precurvature.fixed_view::<3, 1>(0, i).into_owned()),
+        Unknown::RotationOffset(i) => Some(jac.rotation_column(i).fixed_rows::<3>(0).into_owned()),
+        Unknown::TranslationOffset(i) => {
+            Some(jac.translation_column(i).fixed_rows::<3>(0).into_owned())
+        }
+        _ => None,
     }
+}
+
+/// The states one differenced unknown's step either side of the evaluation point.
+struct Differenced {
+    /// Column of the unknown.
+    col: usize,
+    /// Step (internal units).
+    h: f64,
+    plus: RobotState,
+    minus: RobotState,
 }
 
 impl Problem<Dyn> for CalibrationProblem<'_> {
     fn evaluate(&mut self, p: &DVector<f64>, residuals: &mut [f64], jacobian: &mut Mat<f64>) {
+        if let Some(tracker) = self.tracker {
+            tracker.evaluated();
+        }
         if self.fill(p.as_slice(), residuals, jacobian).is_none() {
             residuals.iter_mut().for_each(|r| *r = f64::NAN);
         }

@@ -8,7 +8,7 @@ use nalgebra::{Isometry3, Point3};
 use crate::error::CalibError;
 use crate::fit::fit;
 use crate::measurement::MeasurementRow;
-use crate::model::{Evaluator, Model, true_actuation};
+use crate::model::{Evaluator, Model};
 use crate::parameters::{Layout, RobotState, Unknown, best_fit_transform};
 use crate::problem::CalibrationProblem;
 
@@ -35,7 +35,7 @@ pub fn validate(
     model: Model,
     register: bool,
 ) -> Result<Validation, CalibError> {
-    crate::calibrate::check_rows(robot, rows)?;
+    crate::measurement::check_rows(robot, rows)?;
     let tips = rows.iter().filter(|r| r.tip.is_some()).count();
     if tips == 0 || (register && 3 * tips <= 6) {
         return Err(CalibError::TooFewRows {
@@ -43,21 +43,16 @@ pub fn validate(
             parameters: if register { 6 } else { 0 },
         });
     }
-    let mut evaluator = Evaluator::new(model, rows.len());
+    let mut evaluator = Evaluator::new(model, rows.len(), None);
     let mut registration = robot.registration;
     if register {
         let mut base = Vec::new();
         let mut measured = Vec::new();
         for (k, row) in rows.iter().enumerate() {
             if let Some(p) = row.tip {
-                let a = true_actuation(
-                    &robot.robot,
-                    &row.rotations,
-                    &row.translations,
-                    &robot.rotation_offsets,
-                    &robot.translation_offsets,
-                )
-                .map_err(|error| CalibError::Actuation { row: k, error })?;
+                let a = robot
+                    .actuation(&row.rotations, &row.translations)
+                    .map_err(|error| CalibError::Actuation { row: k, error })?;
                 base.push(
                     evaluator
                         .tip(k, &robot.robot, &a)
@@ -95,6 +90,7 @@ pub fn validate(
             base: nominal.clone(),
             fitted: (0..6).collect(),
             evaluator,
+            tracker: None,
         };
         let fitted = fit(
             &mut problem,
@@ -112,14 +108,9 @@ pub fn validate(
     for (k, row) in rows.iter().enumerate() {
         residuals.push(match row.tip {
             Some(p) => {
-                let a = true_actuation(
-                    &robot.robot,
-                    &row.rotations,
-                    &row.translations,
-                    &robot.rotation_offsets,
-                    &robot.translation_offsets,
-                )
-                .map_err(|error| CalibError::Actuation { row: k, error })?;
+                let a = robot
+                    .actuation(&row.rotations, &row.translations)
+                    .map_err(|error| CalibError::Actuation { row: k, error })?;
                 let tip = evaluator
                     .tip(k, &robot.robot, &a)
                     .map_err(|error| CalibError::Model { error })?;

@@ -6,11 +6,8 @@
 
 mod common;
 
-use std::collections::HashMap;
-
 use ctr_calib::{
-    CalibError, CalibrationOptions, CtrCalibration, MeasurementRow, Model, ModelChoice, RobotState,
-    calibrate,
+    CalibError, CalibrationOptions, CtrCalibration, MeasurementRow, Model, ModelChoice, calibrate,
 };
 use nalgebra::Vector3;
 
@@ -20,67 +17,6 @@ fn options(model: ModelChoice) -> CalibrationOptions {
     CalibrationOptions {
         model,
         ..CalibrationOptions::default()
-    }
-}
-
-/// The truth as the calibration can know it: the moduli scaled so that the held one keeps
-/// its nominal value (only ratios are seen), and the offsets of a held one subtracted from
-/// the others of its kind (only differences are seen where a common offset is held).
-fn gauged_truth(truth: &RobotState, cal: &CtrCalibration) -> HashMap<String, f64> {
-    let nominal = common::nominal();
-    let held = |name: &str| cal.parameter(name).is_some_and(|p| p.is_held());
-    let n = truth.robot.len();
-    let mut scale = 1.0;
-    let (mut da, mut db) = (0.0, 0.0);
-    for k in 0..n {
-        if held(&format!("tubes[{k}].youngs_modulus")) {
-            scale = nominal.robot.tubes()[k].youngs_modulus / truth.robot.tubes()[k].youngs_modulus;
-        }
-        if held(&format!("rotation_offsets[{k}]")) {
-            da = truth.rotation_offsets[k];
-        }
-        if held(&format!("translation_offsets[{k}]")) {
-            db = truth.translation_offsets[k];
-        }
-    }
-    let mut out = HashMap::new();
-    for (i, t) in truth.robot.tubes().iter().enumerate() {
-        out.insert(format!("tubes[{i}].curvature"), t.curvature);
-        out.insert(
-            format!("tubes[{i}].youngs_modulus"),
-            t.youngs_modulus * scale,
-        );
-        out.insert(
-            format!("rotation_offsets[{i}]"),
-            truth.rotation_offsets[i] - da,
-        );
-        out.insert(
-            format!("translation_offsets[{i}]"),
-            truth.translation_offsets[i] - db,
-        );
-    }
-    out
-}
-
-/// Every identified robot parameter within 3σ of the gauged truth.
-fn assert_within_three_sigma(truth: &RobotState, cal: &CtrCalibration, names: &[&str]) {
-    let expected = gauged_truth(truth, cal);
-    for p in &cal.parameters {
-        let Some(&want) = expected.get(&p.name) else {
-            continue;
-        };
-        if !names.iter().any(|n| p.name.contains(n)) {
-            continue;
-        }
-        if let Some(std) = p.std {
-            let z = (p.value - want) / std;
-            assert!(
-                z.abs() < 3.0,
-                "{}: {} vs truth {want} (σ {std}, z {z:.2})",
-                p.name,
-                p.value
-            );
-        }
     }
 }
 
@@ -120,7 +56,7 @@ fn torsion_data_are_calibrated_to_the_noise_floor() {
         "{:?}",
         cal.rms_before
     );
-    assert_within_three_sigma(&truth, &cal, &["tubes", "offsets"]);
+    common::assert_within_three_sigma(&truth, &cal, &["tubes", "offsets"]);
     // The common scale of the moduli and a common rotation offset against the
     // registration's rotation about the insertion axis: held, without a σ.
     assert!(
@@ -172,7 +108,7 @@ fn bending_only_data_keep_the_bending_model() {
     let floor = SIGMA * 3f64.sqrt();
     let test = common::tip_rows(&truth, Model::Bending, 40, SIGMA, 6);
     assert!(held_out_rms(&cal, &test) <= 1.25 * floor);
-    assert_within_three_sigma(&truth, &cal, &["tubes", "offsets"]);
+    common::assert_within_three_sigma(&truth, &cal, &["tubes", "offsets"]);
 }
 
 #[test]
@@ -196,7 +132,7 @@ fn two_glitch_rows_are_flagged_and_only_they() {
         "{:?}",
         cal.rms
     );
-    assert_within_three_sigma(&truth, &cal, &["tubes", "offsets"]);
+    common::assert_within_three_sigma(&truth, &cal, &["tubes", "offsets"]);
     // Without the robust mode the glitches stay in and spoil the fit.
     let plain = calibrate(&common::nominal(), &rows, &options(ModelChoice::Bending)).unwrap();
     assert!(plain.outliers.is_empty() && plain.rms.unwrap() > 2.0 * cal.rms.unwrap());
@@ -213,7 +149,7 @@ fn curvatures_alone_recover_precurvatures_and_stiffness_ratios() {
         let p = cal.parameter(&format!("tubes[{i}].curvature")).unwrap();
         assert!(p.std.is_some(), "{} held", p.name);
     }
-    assert_within_three_sigma(&truth, &cal, &["curvature", "youngs_modulus"]);
+    common::assert_within_three_sigma(&truth, &cal, &["curvature", "youngs_modulus"]);
     // Only ratios of the moduli are seen: one of them is held.
     let held_moduli = (0..3)
         .filter(|i| {

@@ -140,6 +140,11 @@ impl RobotFile {
         &self.0.actuation
     }
 
+    /// The file as the `ctr` commands read it (its offsets and measurement frame too).
+    pub fn input(&self) -> &ctr::RobotInput {
+        &self.0
+    }
+
     /// What the commands print for a library error on this robot: bad input located at the
     /// file's line (or naming the load's flag), a numerical failure saying what failed.
     pub fn rejection(&self, err: &ctr_mechanics::MechanicsError) -> Rejection {

@@ -13,6 +13,7 @@ mod analysis;
 mod arrays;
 mod bench;
 mod calib;
+mod ctr_calibrate;
 mod errors;
 mod fit;
 mod hexapod;

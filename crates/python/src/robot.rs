@@ -4,10 +4,12 @@
 
 use std::path::PathBuf;
 
+use ctr_calib::{CtrCalibration, RobotState};
 use ctr_mechanics::{
     Actuation, BatchSolver, IkOptions, Load, MechanicsError, ModelKind, Options, Robot as Tubes,
     Tube, WorkspaceSampling, solve_shape,
 };
+use microkin_app::ctr::calibrate::{calibrated_ron, robot_state};
 use microkin_app::ctr::{ModelName, WorkspaceRequest, sequence_named};
 use microkin_app::inputs::{RobotFile, rejection};
 use nalgebra::Vector3;
@@ -16,7 +18,8 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::analysis::{self, Analysed};
 use crate::arrays::{array1, rows, vector, vector3};
-use crate::errors::{bad_input, classified, rejected};
+use crate::ctr_calibrate;
+use crate::errors::{bad_input, classified, numerical, rejected};
 use crate::report;
 use crate::shape::{Shape, Shapes};
 
@@ -166,6 +169,51 @@ impl Robot {
             .map_err(|err| classified(err.is_bad_input(), err.to_string()))
     }
 
+    /// The calibration's starting point: the tubes, and the file's offsets and measurement
+    /// frame (none for a robot built from tube dicts).
+    fn calibration_state(&self) -> RobotState {
+        match &self.file {
+            Some(file) => robot_state(file.input()),
+            None => RobotState {
+                robot: self.tubes.clone(),
+                rotation_offsets: vec![0.0; self.tubes.len()],
+                translation_offsets: vec![0.0; self.tubes.len()],
+                registration: nalgebra::Isometry3::identity(),
+            },
+        }
+    }
+
+    /// The calibrated robot: for a file, the file `ctr calibrate --out` writes (read back);
+    /// otherwise the calibrated tubes with the given actuation plus the calibrated offsets.
+    fn calibrated(&self, cal: &CtrCalibration) -> PyResult<Self> {
+        if let Some(file) = &self.file {
+            let input = file.input();
+            let text = calibrated_ron(input, cal).map_err(|f| rejected(rejection(f)))?;
+            let file = RobotFile::parse(&input.name, &text).map_err(rejected)?;
+            return Ok(Self {
+                tubes: file.robot().clone(),
+                actuation: Some(*file.actuation()),
+                file: Some(file),
+            });
+        }
+        let state = &cal.calibrated;
+        let actuation = self
+            .actuation
+            .map(|a| state.actuation(a.rotations(), a.translations()))
+            .transpose()
+            .map_err(|err| {
+                numerical(format!(
+                    "the calibrated robot cannot take the given actuation ({err}): the offsets \
+                     moved it out of range"
+                ))
+            })?;
+        Ok(Self {
+            tubes: state.robot.clone(),
+            file: None,
+            actuation,
+        })
+    }
+
     /// The checked model.
     pub(crate) fn model(
         &self,
@@ -218,6 +266,24 @@ impl Robot {
             actuation: Some(*file.actuation()),
             file: Some(file),
         })
+    }
+
+    /// Calibrates the tubes from measurements, as `microkin ctr calibrate --json`: the
+    /// report and the calibrated robot.
+    #[pyo3(signature = (measurements, model="auto", robust=false, free=Vec::new(), gravity=None))]
+    fn calibrate<'py>(
+        &self,
+        py: Python<'py>,
+        measurements: &Bound<'_, PyAny>,
+        model: &str,
+        robust: bool,
+        free: Vec<String>,
+        gravity: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyDict>, Self)> {
+        let state = self.calibration_state();
+        let (report, cal) =
+            ctr_calibrate::calibrate(py, state, measurements, model, robust, &free, gravity)?;
+        Ok((report, self.calibrated(&cal)?))
     }
 
     /// Number of tubes.

@@ -1,5 +1,5 @@
 //! `microkin ctr calibrate ROBOT.ron MEAS.csv [--model bending|torsion|auto] [--robust]
-//! [--free LIST] [--out CAL.ron] [--svg F]`, `ctr validate ROBOT.ron MEAS.csv [--register]`
+//! [--free LIST] [--gravity GX,GY,GZ] [--max-iterations N] [--out CAL.ron] [--svg F]`, `ctr validate ROBOT.ron MEAS.csv [--register]`
 //! and `ctr plan-measurements ROBOT.ron --count N`: tube-set calibration from tracked tips
 //! and section curvatures (ctr-calib), its check on other measurements, and the choice of
 //! actuations to measure.
@@ -7,21 +7,22 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use ctr_calib::{CalibrationOptions, FreeParameter, Model, ModelChoice};
+use ctr_calib::{CalibrationOptions, FreeParameter, Model, ModelChoice, Progress};
 use microkin_app::ctr::RobotInput;
 use microkin_app::ctr::calibrate::{
     MEASUREMENTS, calib_failure, calibrate_table, calibrated_ron, measurements_from_table,
     robot_state,
 };
-use microkin_app::load::CsvTable;
+use microkin_app::load::{self, CsvTable};
 use microkin_app::outputs::Outputs;
 use microkin_app::{Failure, Files};
 use microkin_report::ctr::{
     CtrCalibrationReport, CtrValidationReport, MeasurementPlanReport, calibration_svg,
 };
+use nalgebra::Vector3;
 
 use crate::printer::{self, OutputArgs};
-use crate::progress::spinner;
+use crate::progress::progress_bar_with_message;
 
 /// `--model` of `ctr calibrate`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -69,6 +70,13 @@ pub(crate) struct CalibrateArgs {
     /// Also identify these per-tube fields: comma-separated `poisson_ratio`, `curved_length`.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub(crate) free: Vec<String>,
+    /// The torsion model under the tubes' weight: gravitational acceleration, base frame
+    /// (m/s²), `gx,gy,gz`; needs every tube's `density` (not with `--model bending`).
+    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
+    pub(crate) gravity: Option<String>,
+    /// Most Levenberg–Marquardt iterations per fit.
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub(crate) max_iterations: u32,
     /// Write the calibrated robot file (RON, loadable by every ctr command).
     #[arg(long)]
     pub(crate) out: Option<PathBuf>,
@@ -92,6 +100,18 @@ pub(crate) fn run_calibrate(args: &CalibrateArgs, files: &Files) -> Result<(), F
                 .map_err(|err| Failure::input(format!("--free: {err}")))
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let gravity = args
+        .gravity
+        .as_deref()
+        .map(|text| load::number_list("--gravity", text, 3))
+        .transpose()?
+        .map(|g| Vector3::from_column_slice(&g));
+    if gravity.is_some() && args.model == CalibrationModelArg::Bending {
+        return Err(Failure::input(
+            "--gravity loads the torsion model: use `--model torsion` or `--model auto` (the \
+             bending model has no load)",
+        ));
+    }
     let options = CalibrationOptions {
         model: match args.model {
             CalibrationModelArg::Bending => ModelChoice::Bending,
@@ -100,10 +120,18 @@ pub(crate) fn run_calibrate(args: &CalibrateArgs, files: &Files) -> Result<(), F
         },
         robust: args.robust,
         free,
+        gravity,
+        max_iterations: args.max_iterations as usize,
         ..CalibrationOptions::default()
     };
-    let bar = spinner("calibrating");
-    let result = calibrate_table(&input, &table, &options);
+    let bar = progress_bar_with_message(
+        (options.model.models().len() * (1 + options.folds)) as u64,
+        "fits",
+    );
+    let result = calibrate_table(&input, &table, &options, &|p: &Progress| {
+        bar.set_position(p.fits_done as u64);
+        bar.set_message(format!("{}, {} evaluations", p.model.name(), p.evaluations));
+    });
     bar.finish_and_clear();
     let (rows, cal) = result?;
     let mut outputs = Outputs::default();

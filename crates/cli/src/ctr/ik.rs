@@ -4,7 +4,8 @@
 //! from the file's actuation; with `--targets` every row of the CSV (columns x, y, z and
 //! optionally dx, dy, dz) in order, each warm-started from the previous solution. A target
 //! out of reach is not an error: the closest point found is reported with
-//! `reached: false`.
+//! `reached: false`. The actuation printed is the one to command: the robot file's
+//! offsets subtracted from the true actuation the solver works on.
 //!
 //! `--obstacles M.obj` adds the constraint that the robot's outer surface (capsules along
 //! the backbone) keeps at least `--min-clearance D` (m; default 0: no contact) from the
@@ -14,7 +15,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use ctr_mechanics::{IkOptions, IkTarget, InverseKinematics, ModelKind, Obstacles, Options};
-use microkin_report::ctr::{IkReport, PathReport};
+use microkin_report::ctr::{IkReport, PathReport, SolutionReport};
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs, num};
@@ -145,6 +146,13 @@ fn stage_scene(
     outputs.commit(files)
 }
 
+/// Reports a solution's actuation as the one to command: the file's offsets subtracted
+/// (the solver works on the true actuation, as `ctr shape` takes the file's commanded one
+/// plus the offsets).
+fn commanded(input: &RobotInput, row: &mut SolutionReport) {
+    row.solution.actuation = input.offsets.commanded(&row.solution.actuation);
+}
+
 /// Runs `ctr ik`.
 pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
     let options = options(args)?;
@@ -191,6 +199,10 @@ pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
             .map(|r| (r.target.position.into(), &r.solution.actuation))
             .collect();
         stage_scene(args, files, &input, &model, &steps)?;
+        let mut report = report;
+        for row in &mut report.results {
+            commanded(&input, row);
+        }
         printer::print_stdout(&report, args.output.json)?;
         let missed: Vec<String> = report.missed_rows().iter().map(usize::to_string).collect();
         if missed.is_empty() {
@@ -213,6 +225,8 @@ pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
     let solved = &report.solution;
     let steps = [(solved.target.position.into(), &solved.solution.actuation)];
     stage_scene(args, files, &input, &model, &steps)?;
+    let mut report = report;
+    commanded(&input, &mut report.solution);
     printer::print_stdout(&report, args.output.json)?;
     let s = &report.solution.solution;
     if s.reached {

@@ -6,7 +6,8 @@
 //! (unstable and failed torsion solves are excluded and counted). Reports the extent, the
 //! volume by voxel count and, with `--obstacles`, each sample's clearance: a
 //! [`ctr_mechanics::WorkspaceSampling`] turned into a [`ctr_mechanics::Workspace`] and
-//! computed, the cloud written as a [`ctr_mechanics::CloudFormat`].
+//! computed, the cloud written as a [`ctr_mechanics::CloudFormat`] with each sample's actuation
+//! as commanded (the robot file's offsets subtracted).
 
 use std::path::{Path, PathBuf};
 
@@ -231,7 +232,11 @@ pub(crate) fn run(args: &WorkspaceArgs, files: &Files) -> Result<(), Failure> {
             0
         },
     };
-    let (summary, dimension) = compute(&input, &model, &sampling, budget, obstacles.as_ref())?;
+    let (mut summary, dimension) = compute(&input, &model, &sampling, budget, obstacles.as_ref())?;
+    // The cloud's actuations as the user commands them (the file's offsets subtracted).
+    for sample in &mut summary.cloud {
+        sample.actuation = input.offsets.commanded(&sample.actuation);
+    }
     let report = WorkspaceReport::new(sampling.sequence, &model, &summary, dimension);
     let mut outputs = Outputs::default();
     if let (Some(path), Some(format)) = (&args.out, format) {

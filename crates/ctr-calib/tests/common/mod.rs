@@ -4,10 +4,12 @@
 
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
-use ctr_calib::{CurvatureReading, MeasurementRow, Model, RobotState};
+use std::collections::HashMap;
+
+use ctr_calib::{CtrCalibration, CurvatureReading, MeasurementRow, Model, RobotState};
 use ctr_mechanics::{
-    Actuation, MAX_TUBES, Robot, Sections, TorsionModel, TorsionOptions, TranslationBox, Tube,
-    bending_tip, pair_stability,
+    Actuation, Load, LoadedModel, LoadedOptions, MAX_TUBES, Options, Robot, Sections, TorsionModel,
+    TorsionOptions, TranslationBox, Tube, bending_tip, pair_stability,
 };
 use microkin_rng::SplitMix64;
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -186,4 +188,140 @@ pub(crate) fn curvature_rows(
         }
     }
     rows
+}
+
+/// `state` with every tube of density `rho` (kg/m³).
+pub(crate) fn with_density(state: &RobotState, rho: f64) -> RobotState {
+    let tubes: Vec<Tube> = state
+        .robot
+        .tubes()
+        .iter()
+        .map(|t| Tube {
+            density: Some(rho),
+            ..*t
+        })
+        .collect();
+    RobotState {
+        robot: Robot::new(tubes).unwrap(),
+        ..state.clone()
+    }
+}
+
+/// The true tip (tracker frame) of a commanded actuation in the loaded model under
+/// `gravity` (base frame, m/s²).
+pub(crate) fn true_loaded_tip(
+    truth: &RobotState,
+    gravity: Vector3<f64>,
+    rotations: &[f64],
+    translations: &[f64],
+) -> Vector3<f64> {
+    let a = true_actuation(truth, rotations, translations).unwrap();
+    let options = Options {
+        torsion: TorsionOptions {
+            tolerance: 1e-11,
+            newton_tolerance: 1e-12,
+            ..TorsionOptions::default()
+        },
+        loaded: LoadedOptions {
+            tolerance: 1e-11,
+            newton_tolerance: 1e-12,
+            ..LoadedOptions::default()
+        },
+        ..Options::default()
+    };
+    let load = Load {
+        gravity,
+        ..Load::default()
+    };
+    let tip = LoadedModel::new(&truth.robot, &a, &load, &options)
+        .unwrap()
+        .solve(a.rotations())
+        .unwrap()
+        .equilibrium
+        .tip
+        .translation
+        .vector;
+    (truth.registration * Point3::from(tip)).coords
+}
+
+/// Tip rows of the true robot in the loaded model under `gravity`, with isotropic noise
+/// `sigma` (m).
+pub(crate) fn loaded_tip_rows(
+    truth: &RobotState,
+    gravity: Vector3<f64>,
+    count: usize,
+    sigma: f64,
+    seed: u64,
+) -> Vec<MeasurementRow> {
+    let mut rng = SplitMix64::new(seed ^ 0x9e37_79b9);
+    actuations(truth, count, seed)
+        .into_iter()
+        .map(|(r, t)| {
+            let noise = Vector3::new(rng.normal(), rng.normal(), rng.normal()) * sigma;
+            MeasurementRow::tip(&r, &t, true_loaded_tip(truth, gravity, &r, &t) + noise)
+        })
+        .collect()
+}
+
+/// The truth as the calibration can know it: the moduli scaled so that the held one keeps
+/// its nominal value (only ratios are seen), and the offsets of a held one subtracted from
+/// the others of its kind (only differences are seen where a common offset is held).
+pub(crate) fn gauged_truth(truth: &RobotState, cal: &CtrCalibration) -> HashMap<String, f64> {
+    let nominal = nominal();
+    let held = |name: &str| cal.parameter(name).is_some_and(|p| p.is_held());
+    let n = truth.robot.len();
+    let mut scale = 1.0;
+    let (mut da, mut db) = (0.0, 0.0);
+    for k in 0..n {
+        if held(&format!("tubes[{k}].youngs_modulus")) {
+            scale = nominal.robot.tubes()[k].youngs_modulus / truth.robot.tubes()[k].youngs_modulus;
+        }
+        if held(&format!("rotation_offsets[{k}]")) {
+            da = truth.rotation_offsets[k];
+        }
+        if held(&format!("translation_offsets[{k}]")) {
+            db = truth.translation_offsets[k];
+        }
+    }
+    let mut out = HashMap::new();
+    for (i, t) in truth.robot.tubes().iter().enumerate() {
+        out.insert(format!("tubes[{i}].curvature"), t.curvature);
+        out.insert(
+            format!("tubes[{i}].youngs_modulus"),
+            t.youngs_modulus * scale,
+        );
+        out.insert(format!("tubes[{i}].curved_length"), t.curved_length);
+        out.insert(format!("tubes[{i}].poisson_ratio"), t.poisson_ratio);
+        out.insert(
+            format!("rotation_offsets[{i}]"),
+            truth.rotation_offsets[i] - da,
+        );
+        out.insert(
+            format!("translation_offsets[{i}]"),
+            truth.translation_offsets[i] - db,
+        );
+    }
+    out
+}
+
+/// Every identified robot parameter within 3σ of the gauged truth.
+pub(crate) fn assert_within_three_sigma(truth: &RobotState, cal: &CtrCalibration, names: &[&str]) {
+    let expected = gauged_truth(truth, cal);
+    for p in &cal.parameters {
+        let Some(&want) = expected.get(&p.name) else {
+            continue;
+        };
+        if !names.iter().any(|n| p.name.contains(n)) {
+            continue;
+        }
+        if let Some(std) = p.std {
+            let z = (p.value - want) / std;
+            assert!(
+                z.abs() < 3.0,
+                "{}: {} vs truth {want} (σ {std}, z {z:.2})",
+                p.name,
+                p.value
+            );
+        }
+    }
 }

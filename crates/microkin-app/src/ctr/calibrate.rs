@@ -6,7 +6,8 @@
 use std::path::Path;
 
 use ctr_calib::{
-    CalibError, CalibrationOptions, CtrCalibration, CurvatureReading, MeasurementRow, RobotState,
+    CalibError, CalibrationOptions, CtrCalibration, CurvatureReading, MeasurementRow, Progress,
+    RobotState,
 };
 use ctr_mechanics::{Configuration, MeasurementFrame};
 use nalgebra::Isometry3;
@@ -115,14 +116,16 @@ pub fn calib_failure(table: &CsvTable, err: &CalibError) -> Failure {
     }
 }
 
-/// Calibrates the robot of `input` from the measurement `table`.
+/// Calibrates the robot of `input` from the measurement `table`, telling `observer` of the
+/// progress.
 pub fn calibrate_table(
     input: &RobotInput,
     table: &CsvTable,
     options: &CalibrationOptions,
+    observer: &dyn Fn(&Progress),
 ) -> Result<(Vec<MeasurementRow>, CtrCalibration), Failure> {
     let rows = measurements_from_table(table, input.robot.len())?;
-    let cal = ctr_calib::calibrate(&robot_state(input), &rows, options)
+    let cal = ctr_calib::calibrate_observed(&robot_state(input), &rows, options, observer)
         .map_err(|err| calib_failure(table, &err))?;
     Ok((rows, cal))
 }

@@ -85,6 +85,10 @@ pub struct CtrCalibrationReport {
     pub residuals: Vec<Option<f64>>,
     /// Levenberg–Marquardt iterations of the final fit.
     pub iterations: usize,
+    /// The gravity (base frame, m/s²) the kept torsion model was loaded with; absent in
+    /// free space.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<[f64; 3]>,
 }
 
 impl CtrCalibrationReport {
@@ -125,6 +129,7 @@ impl CtrCalibrationReport {
             outliers: cal.outliers.clone(),
             residuals: cal.residuals.clone(),
             iterations: cal.iterations,
+            gravity: cal.gravity.map(|g| [g.x, g.y, g.z]),
         }
     }
 }
@@ -142,6 +147,14 @@ impl Report for CtrCalibrationReport {
             opt(self.rms_before, 1e3, "mm"),
             opt(self.rms, 1e3, "mm"),
         ));
+        if let Some(g) = self.gravity {
+            out.push_str(&format!(
+                "torsion model loaded with gravity ({}, {}, {}) m/s² (base frame)\n",
+                num(g[0], 4),
+                num(g[1], 4),
+                num(g[2], 4)
+            ));
+        }
         if let Some(c) = self.curvature_rms {
             out.push_str(&format!("curvature RMS after: {} 1/m\n", num(c, 4)));
         }
