@@ -232,6 +232,23 @@ class Robot:
         """``microkin ctr workspace --json`` (extent, ``volume`` m³ by voxel count,
         ``voxel_size`` m, excluded samples) with the cloud: ``tips`` (M, 3) m, ``depths``
         (M,) m and each kept sample's ``rotations`` and ``translations`` (M, n)."""
+    def calibrate(
+        self,
+        measurements: Union[Path, ArrayLike],
+        model: Literal["bending", "torsion", "auto"] = "auto",
+        robust: bool = False,
+        free: Sequence[Literal["poisson_ratio", "curved_length"]] = (),
+        gravity: Optional[ArrayLike] = None,
+    ) -> Tuple[dict[str, Any], "Robot"]:
+        """Tube-set calibration (``microkin ctr calibrate --json``, docs/ctr-calibration.md)
+        from a measurement CSV (``rotation_i``, ``translation_i`` and ``x,y,z`` and/or
+        ``s,curvature,curvature_std``) or an (N, 2n + 3) array of commanded rotations,
+        commanded translations and tracked tips (m, tracker frame). Returns the report
+        (``parameters`` with σ, ``unidentifiable``, ``cv_rms`` per model, ``registration``,
+        ``outliers``, ``residuals``) and the calibrated :class:`Robot` (for a robot read from
+        a file, the file ``--out`` writes). ``gravity`` (m/s², base frame) loads the torsion
+        model with the tubes' weight. A bad row raises ``ValueError`` naming it; a fit that
+        does not converge raises :class:`ConvergenceError`. The GIL is released."""
 
 class Hexapod:
     """A Gough–Stewart hexapod geometry (joints, leg offsets, strokes, home)."""
