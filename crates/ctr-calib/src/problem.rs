@@ -4,9 +4,11 @@
 //! A tip row gives r = (R·(tip(θ; α + δα, β + δβ) + u) + t₀ − p)/σ_tip (3 components,
 //! R = R₀·exp([ω]×)); a curvature row r = (κ(θ; s) − κ_measured)/σ_κ. Columns: the
 //! model's tip Jacobian for the offsets and precurvatures, rotated by R; central differences
-//! for the moduli, Poisson's ratios and curved lengths; the registration in closed form
-//! (translation: R·e_a) or by central differences of the rotation vector (no model solve).
-//! Curvature rows are differenced in every robot unknown. Rows left out have weight 0.
+//! for the moduli, Poisson's ratios and curved lengths (for every robot unknown with the
+//! gravity-loaded model, which has no tip Jacobian of its own here); the registration in
+//! closed form (translation: R·e_a) or by central differences of the rotation vector (no
+//! model solve). Curvature rows are differenced in every robot unknown. Rows left out have
+//! weight 0, but their actuation must stay valid: they are predicted.
 
 use ctr_mechanics::TipJacobian;
 use faer::Mat;
