@@ -112,13 +112,22 @@ impl SceneArgs {
             .or(self.html.as_deref())
             .unwrap_or(Path::new(""));
         let document = build().map_err(|err| failure(first, &err))?.into_document();
+        // The page embeds the GLB: encoded once when both are asked for.
+        let mut glb = None;
         if let Some(path) = &self.gltf {
             let format = SceneFormat::from_path(path).map_err(|err| failure(path, &err))?;
             let bytes = document.encode(format).map_err(|err| failure(path, &err))?;
+            if format == SceneFormat::Glb && self.html.is_some() {
+                glb = Some(bytes.clone());
+            }
             outputs.add_encoded(path, bytes);
         }
         if let Some(path) = &self.html {
-            let page = document.html(title).map_err(|err| failure(path, &err))?;
+            let glb = match glb {
+                Some(glb) => glb,
+                None => document.glb().map_err(|err| failure(path, &err))?,
+            };
+            let page = microkin_scene::html::page(title, &glb);
             outputs.add_encoded(path, page.into_bytes());
         }
         Ok(())

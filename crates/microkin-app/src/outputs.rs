@@ -52,7 +52,7 @@ impl Outputs {
         let staged = files.staged();
         let mut targets: Vec<(PathBuf, &Path)> = Vec::with_capacity(self.files.len());
         for (given, contents, scan) in &self.files {
-            if let Some(token) = non_finite_token(contents).filter(|_| *scan) {
+            if let Some(token) = scan.then(|| non_finite_token(contents)).flatten() {
                 return Err(Failure::numerical(format!(
                     "{}: the output would contain a non-finite number (`{token}`): the result \
                      overflowed or is undefined for this input; nothing was written (check the \

@@ -22,11 +22,27 @@ fn escape(text: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The page showing `glb` under `title`.
+/// The page showing `glb` under `title`: the template copied once, each placeholder
+/// replaced by its value as it is reached (the values are not searched again).
 pub fn page(title: &str, glb: &[u8]) -> String {
-    // The script last, so that nothing in it is taken for a placeholder.
-    TEMPLATE
-        .replace("{{TITLE}}", &escape(title))
-        .replace("{{GLB}}", &STANDARD.encode(glb))
-        .replace("{{VIEWER}}", VIEWER)
+    let title = escape(title);
+    let glb = STANDARD.encode(glb);
+    let mut page = String::with_capacity(TEMPLATE.len() + title.len() + glb.len() + VIEWER.len());
+    let mut rest = TEMPLATE;
+    while let Some(at) = rest.find("{{") {
+        page.push_str(&rest[..at]);
+        let tail = &rest[at..];
+        let (value, length) = [
+            ("{{TITLE}}", title.as_str()),
+            ("{{GLB}}", glb.as_str()),
+            ("{{VIEWER}}", VIEWER),
+        ]
+        .into_iter()
+        .find(|(key, _)| tail.starts_with(key))
+        .map_or(("{{", 2), |(key, value)| (value, key.len()));
+        page.push_str(value);
+        rest = &tail[length..];
+    }
+    page.push_str(rest);
+    page
 }

@@ -28,12 +28,21 @@ pub fn tube_surface(frames: &[Isometry3<f64>], radius: f64, m: usize) -> Solid {
     if frames.len() < 2 {
         return (vertices, triangles);
     }
-    for frame in frames {
-        for k in 0..m {
+    // The ring's directions, the same for every frame.
+    let ring: Vec<(f64, f64)> = (0..m)
+        .map(|k| {
             let (s, c) = (TAU * k as f64 / m as f64).sin_cos();
-            let offset = frame.rotation * Vector3::new(radius * c, radius * s, 0.0);
-            vertices.push(Point3::from(frame.translation.vector + offset));
-        }
+            (radius * c, radius * s)
+        })
+        .collect();
+    for frame in frames {
+        let rotation = frame.rotation.to_rotation_matrix();
+        let (x, y) = (rotation.matrix().column(0), rotation.matrix().column(1));
+        let centre = frame.translation.vector;
+        vertices.extend(
+            ring.iter()
+                .map(|&(c, s)| Point3::from(centre + x * c + y * s)),
+        );
     }
     for ring in 0..frames.len() - 1 {
         let (a, b) = (ring * m, (ring + 1) * m);

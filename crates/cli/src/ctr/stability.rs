@@ -46,10 +46,15 @@ pub(crate) fn run(args: &StabilityArgs, files: &Files) -> Result<(), Failure> {
     let report = StabilityReport(&analysis);
     let mut outputs = Outputs::default();
     let title = format!("ctr stability: {}", input.name);
-    if let (Some(path), Some(svg)) = (&args.sweep, report.sweep_svg(&input.actuation, &title)) {
+    // Each figure is drawn only when its file is asked for.
+    if let Some(path) = &args.sweep
+        && let Some(svg) = report.sweep_svg(&input.actuation, &title)
+    {
         outputs.add(path, svg.into_bytes());
     }
-    if let (Some(path), Some(csv)) = (&args.sweep_csv, report.sweep_csv()) {
+    if let Some(path) = &args.sweep_csv
+        && let Some(csv) = report.sweep_csv()
+    {
         outputs.add(path, csv.into_bytes());
     }
     if let Some(curve) = &analysis.curve {

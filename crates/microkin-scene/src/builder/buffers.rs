@@ -9,26 +9,32 @@ use json::validation::USize64;
 use super::{Scene, index};
 
 impl Scene {
-    /// Appends `bytes` as a buffer view (4-byte aligned) with an optional target.
-    pub(crate) fn view(
+    /// Appends `values`, each as the `N` bytes `bytes` gives, as a buffer view (4-byte
+    /// aligned) with an optional target.
+    pub(crate) fn view<T: Copy, const N: usize>(
         &mut self,
-        bytes: &[u8],
+        values: &[T],
+        bytes: impl Fn(T) -> [u8; N],
         target: Option<json::buffer::Target>,
     ) -> json::Index<json::buffer::View> {
         while self.bin.len() % 4 != 0 {
             self.bin.push(0);
         }
+        let offset = self.bin.len();
+        self.bin.reserve(values.len() * N);
+        for &value in values {
+            self.bin.extend_from_slice(&bytes(value));
+        }
         let view = json::buffer::View {
             buffer: index(0),
-            byte_length: USize64::from(bytes.len()),
-            byte_offset: Some(USize64::from(self.bin.len())),
+            byte_length: USize64::from(self.bin.len() - offset),
+            byte_offset: Some(USize64::from(offset)),
             byte_stride: None,
             extensions: None,
             extras: Default::default(),
             name: None,
             target: target.map(Valid),
         };
-        self.bin.extend_from_slice(bytes);
         self.root.push(view)
     }
 
@@ -40,8 +46,7 @@ impl Scene {
         target: Option<json::buffer::Target>,
         bounds: bool,
     ) -> json::Index<json::Accessor> {
-        let bytes: Vec<u8> = values.iter().flat_map(|x| x.to_le_bytes()).collect();
-        let view = self.view(&bytes, target);
+        let view = self.view(values, f32::to_le_bytes, target);
         let (min, max) = if bounds {
             let mut lo = vec![f32::INFINITY; width];
             let mut hi = vec![f32::NEG_INFINITY; width];
@@ -84,17 +89,19 @@ impl Scene {
         indices: &[u32],
         vertices: usize,
     ) -> json::Index<json::Accessor> {
-        let (bytes, component) = if vertices <= usize::from(u16::MAX) {
-            let bytes: Vec<u8> = indices
-                .iter()
-                .flat_map(|&i| u16::try_from(i).unwrap_or(u16::MAX).to_le_bytes())
-                .collect();
-            (bytes, json::accessor::ComponentType::U16)
+        let target = Some(json::buffer::Target::ElementArrayBuffer);
+        let (view, component) = if vertices <= usize::from(u16::MAX) {
+            let narrow = |i: u32| u16::try_from(i).unwrap_or(u16::MAX).to_le_bytes();
+            (
+                self.view(indices, narrow, target),
+                json::accessor::ComponentType::U16,
+            )
         } else {
-            let bytes = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
-            (bytes, json::accessor::ComponentType::U32)
+            (
+                self.view(indices, u32::to_le_bytes, target),
+                json::accessor::ComponentType::U32,
+            )
         };
-        let view = self.view(&bytes, Some(json::buffer::Target::ElementArrayBuffer));
         self.root.push(json::Accessor {
             buffer_view: Some(view),
             byte_offset: None,

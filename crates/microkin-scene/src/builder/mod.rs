@@ -228,7 +228,10 @@ impl Scene {
         {
             return Err(SceneError::NonFinite(name.to_owned()));
         }
-        let flat: Vec<f32> = positions.iter().flat_map(|p| f32x3(&p.coords)).collect();
+        let mut flat = Vec::with_capacity(3 * positions.len());
+        for p in positions {
+            flat.extend(f32x3(&p.coords));
+        }
         let target = Some(json::buffer::Target::ArrayBuffer);
         let mut attributes = std::collections::BTreeMap::new();
         let position = self.floats(&flat, 3, target, true);
@@ -272,18 +275,11 @@ impl Scene {
         triangles: &[[u32; 3]],
         material: MaterialId,
     ) -> Result<MeshId, SceneError> {
-        let flat: Vec<u32> = triangles.iter().flatten().copied().collect();
+        let flat = triangles.as_flattened();
         if flat.iter().any(|&i| i as usize >= positions.len()) || flat.is_empty() {
             return Err(SceneError::Empty(name.to_owned()));
         }
-        self.primitive(
-            name,
-            positions,
-            Some(&flat),
-            None,
-            Mode::Triangles,
-            material,
-        )
+        self.primitive(name, positions, Some(flat), None, Mode::Triangles, material)
     }
 
     /// A polyline through `positions`.
