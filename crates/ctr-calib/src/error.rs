@@ -61,6 +61,12 @@ pub enum CalibError {
         /// Iterations run.
         iterations: usize,
     },
+    /// The torsion model's gravity load does not fit the robot (a tube without `density`).
+    #[error("gravity: {error}")]
+    Load {
+        /// Why.
+        error: MechanicsError,
+    },
     /// The model could not be evaluated at the nominal robot.
     #[error("the model failed at the nominal robot: {error}")]
     Model {
