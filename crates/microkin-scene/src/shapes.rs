@@ -1,8 +1,11 @@
 //! The solids scenes are made of: a tube's outer surface swept along frames, a UV sphere,
 //! a unit cylinder (for hexapod legs, placed by a node's transform) and a convex polygon.
 //!
-//! A tube surface puts a ring of `m` vertices p + R·(cos(2πk/m)·x + sin(2πk/m)·y) at every
-//! frame (x, y its first two axes), joins consecutive rings by quads split in two
+//! A tube surface puts a ring of `m` vertices p + R·(cos(2πk/m)·x + sin(2πk/m)·y) at the
+//! frames (x, y their first two axes) where the tangent z has turned by [`RING_TURN`] since
+//! the last ring, and at both ends (a straight stretch is one cylinder; the chord of an arc
+//! of bend radius ρ between two rings is within ρ·(1 − cos(RING_TURN/2)) ≈ 3.4e-4·ρ of it),
+//! joins consecutive rings by quads split in two
 //! triangles and closes both ends by a fan over the end ring's own vertices, so the mesh is
 //! closed and every vertex lies at the outer radius R from the frames' origins (a hollow
 //! tube's bore is not visible from outside and is not drawn; `ctr shape --mesh` writes it).
@@ -15,6 +18,30 @@ use nalgebra::{Isometry3, Point3, Vector3};
 /// Vertices and triangles.
 pub type Solid = (Vec<Point3<f64>>, Vec<[u32; 3]>);
 
+/// The largest turn of the tangent between two rings of a tube surface (rad): 3°.
+pub const RING_TURN: f64 = 3.0 * std::f64::consts::PI / 180.0;
+
+/// The indices of the `frames` that carry a ring: the first, the last, and each one past
+/// which the tangent would have turned by more than [`RING_TURN`] since the last ring.
+fn ring_frames(frames: &[Isometry3<f64>]) -> Vec<usize> {
+    let tangent = |f: &Isometry3<f64>| f.rotation * Vector3::z();
+    let Some(last) = frames.len().checked_sub(1) else {
+        return Vec::new();
+    };
+    let mut rings = vec![0];
+    let mut previous = tangent(&frames[0]);
+    for k in 1..last {
+        if previous.angle(&tangent(&frames[k + 1])) > RING_TURN {
+            rings.push(k);
+            previous = tangent(&frames[k]);
+        }
+    }
+    if last > 0 {
+        rings.push(last);
+    }
+    rings
+}
+
 fn index(i: usize) -> u32 {
     u32::try_from(i).unwrap_or(u32::MAX)
 }
@@ -23,11 +50,15 @@ fn index(i: usize) -> u32 {
 /// per ring; fewer than two frames give nothing.
 pub fn tube_surface(frames: &[Isometry3<f64>], radius: f64, m: usize) -> Solid {
     let m = m.max(3);
+    if frames.len() < 2 {
+        return (Vec::new(), Vec::new());
+    }
+    let frames: Vec<&Isometry3<f64>> = ring_frames(frames)
+        .into_iter()
+        .map(|k| &frames[k])
+        .collect();
     let mut vertices = Vec::with_capacity(frames.len() * m);
     let mut triangles = Vec::with_capacity(2 * frames.len() * m);
-    if frames.len() < 2 {
-        return (vertices, triangles);
-    }
     // The ring's directions, the same for every frame.
     let ring: Vec<(f64, f64)> = (0..m)
         .map(|k| {
@@ -35,7 +66,7 @@ pub fn tube_surface(frames: &[Isometry3<f64>], radius: f64, m: usize) -> Solid {
             (radius * c, radius * s)
         })
         .collect();
-    for frame in frames {
+    for frame in &frames {
         let rotation = frame.rotation.to_rotation_matrix();
         let (x, y) = (rotation.matrix().column(0), rotation.matrix().column(1));
         let centre = frame.translation.vector;
@@ -129,6 +160,45 @@ mod tests {
                 a.dot(&b.cross(&c)) / 6.0
             })
             .sum()
+    }
+
+    /// A straight stretch then a quarter circle of bend radius 0.05 m in 200 frames each:
+    /// the straight part is one cylinder, the arc has a ring every 3° at most, and every
+    /// vertex is at the radius from its frame.
+    #[test]
+    fn rings_stand_where_the_tangent_turns() {
+        let mut frames: Vec<Isometry3<f64>> = (0..200)
+            .map(|k| Isometry3::translation(0.0, 0.0, 0.1 * f64::from(k) / 199.0))
+            .collect();
+        let rho = 0.05;
+        for k in 1..=200 {
+            let theta = std::f64::consts::FRAC_PI_2 * f64::from(k) / 200.0;
+            let position = Vector3::new(rho * (1.0 - theta.cos()), 0.0, 0.1 + rho * theta.sin());
+            let rotation = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::y_axis(), theta);
+            frames.push(Isometry3::from_parts(position.into(), rotation));
+        }
+        let rings = ring_frames(&frames);
+        // The straight stretch and the arc's first 3° are one cylinder.
+        assert!(
+            rings[0] == 0 && (200..=206).contains(&rings[1]),
+            "{rings:?}"
+        );
+        assert_eq!(*rings.last().unwrap(), frames.len() - 1);
+        let tangent = |k: usize| frames[k].rotation * Vector3::z();
+        for pair in rings.windows(2) {
+            assert!(tangent(pair[0]).angle(&tangent(pair[1])) <= RING_TURN + 1e-12);
+        }
+        // 90° in steps of at most 3° (each step a whole number of 0.45° frames).
+        assert!((31..=35).contains(&(rings.len() - 2)), "{}", rings.len());
+        let (vertices, triangles) = tube_surface(&frames, 1e-3, 16);
+        assert!(closed(&triangles));
+        assert_eq!(vertices.len(), rings.len() * 16);
+        for (r, ring) in vertices.chunks(16).zip(&rings) {
+            for v in r {
+                let d = (v.coords - frames[*ring].translation.vector).norm();
+                assert!((d - 1e-3).abs() < 1e-15);
+            }
+        }
     }
 
     #[test]
