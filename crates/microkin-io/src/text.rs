@@ -99,16 +99,25 @@ pub fn read(path: &Path, what: &str) -> Result<String, InputError> {
 /// ```
 /// let err = microkin_io::text::from_bytes("a.csv", b"x\ry\n\xff".to_vec(), "points").unwrap_err();
 /// assert_eq!(err.to_string(), "a.csv:3: not UTF-8 text (byte 4); expected points");
+/// let text = microkin_io::text::from_bytes("a.csv", b"\xef\xbb\xbfx\ry\r\n".to_vec(), "points");
+/// assert_eq!(text.unwrap(), "x\ny\r\n");
+/// let text = microkin_io::text::from_bytes("a.csv", b"\xef\xbb\xbfx,y\n".to_vec(), "points");
+/// assert_eq!(text.unwrap(), "x,y\n");
 /// ```
 ///
 /// # Errors
 /// The bytes are not UTF-8: the error names the line of the first invalid byte.
 pub fn from_bytes(name: &str, bytes: Vec<u8>, what: &str) -> Result<String, InputError> {
     match String::from_utf8(bytes) {
-        Ok(text) => Ok(match normalize(&text) {
-            Cow::Borrowed(_) => text,
-            Cow::Owned(normal) => normal,
-        }),
+        Ok(text) => {
+            let unchanged =
+                matches!(normalize(&text), Cow::Borrowed(body) if body.len() == text.len());
+            Ok(if unchanged {
+                text
+            } else {
+                normalize(&text).into_owned()
+            })
+        }
         Err(err) => {
             let at = err.utf8_error().valid_up_to();
             let line = line_at(&err.as_bytes()[..at]);
@@ -143,7 +152,8 @@ pub fn normalize(text: &str) -> Cow<'_, str> {
     let body = text.strip_prefix('\u{feff}').unwrap_or(text);
     let bytes = body.as_bytes();
     let lone_cr = |k: usize| bytes[k] == b'\r' && bytes.get(k + 1) != Some(&b'\n');
-    if !(0..bytes.len()).any(lone_cr) {
+    // A text with no `\r` at all (the common case) is found so by one fast byte search.
+    if !bytes.contains(&b'\r') || !(0..bytes.len()).any(lone_cr) {
         return Cow::Borrowed(body);
     }
     let mut out = String::with_capacity(body.len());
