@@ -20,6 +20,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
+mod ik_reach;
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;

@@ -10,8 +10,8 @@ use crate::jacobian::state_jacobian;
 use crate::jacobian::torsion_group_jacobian;
 use crate::model::{self, State};
 use crate::{
-    Actuation, Clearance, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, ModelKind, Rule, TipJacobian,
-    TorsionModel, UniquenessTest,
+    Actuation, ActuationMatrix, Clearance, MAX_ACTUATIONS, MAX_TUBES, MechanicsError, ModelKind,
+    Rule, TipJacobian, TorsionModel, UniquenessTest,
 };
 
 /// How much farther from the target (m) a trial's solve may put the tip than the current
@@ -30,26 +30,47 @@ const TRIAL_EVALUATIONS: usize = 8;
 
 /// A descent stops when its cost has fallen by less than [`STALL_DECREASE`] over this
 /// many iterations: it is blocked (at a fold, where trials fail, or at a local minimum
-/// of the distance) and the remaining iterations are better spent on another start.
+/// of the distance) and the remaining iterations are better spent on another start (the
+/// refinement of the closest point, [`Start::Closest`], has none left and runs on).
 const STALL_WINDOW: usize = 10;
 
 /// The relative decrease of the cost over [`STALL_WINDOW`] iterations below which a
 /// descent is blocked.
 const STALL_DECREASE: f64 = 0.01;
 
-/// A torsion-model descent that reaches the target polishes on to this fraction of
-/// the tolerances (one or two more iterations where Gauss–Newton converges
-/// quadratically), so that the tip found does not depend on the path to it beyond a small
-/// fraction of the tolerance.
+/// A descent that reaches the target polishes on to this fraction of the tolerances (one
+/// or two more iterations where Gauss–Newton converges quadratically), so that the tip
+/// found does not depend on the path to it beyond a small fraction of the tolerance.
 const POLISH: f64 = 1e-3;
 
-/// The bending and loaded models' polish (the plain descent rules; see
-/// [`InverseKinematics::torsion_rules`]).
-const BENDING_POLISH: f64 = 1e-2;
+/// Turns per-tube translation columns n…2n−1 of ∂(p, ω)/∂(α, β) into group columns:
+/// column n + k becomes the sum of tubes k…n−1's, the motion of that group together (the
+/// columns [`torsion_group_jacobian`] integrates directly).
+fn group_columns(j: &mut ActuationMatrix, n: usize) {
+    let mut tail = SVector::<f64, 6>::zeros();
+    for i in (0..n).rev() {
+        tail += j.column(n + i);
+        j.set_column(n + i, &tail);
+    }
+}
+
+/// Where a descent starts, which decides how it begins and whether it may stall.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Start {
+    /// The given actuation (warm-started where an equilibrium is given).
+    Given,
+    /// A random restart ([`InverseKinematics::evaluate_restart`]).
+    Random,
+    /// The closest point of starts none of which reached: refined without the stall rule,
+    /// as no other start is left to spend the iterations on.
+    Closest,
+}
 
 /// A model evaluation at one point.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Evaluation {
+    /// The tip and ∂(p, ω)/∂(α, β) there, with translation columns per group of tubes
+    /// k…n−1 (see [`group_columns`]).
     jacobian: TipJacobian,
     equilibrium: State,
     clearance: Option<Clearance>,
@@ -168,7 +189,12 @@ impl InverseKinematics<'_> {
                 &eq.tip_angles,
                 self.solver.torsion.tolerance,
             )?,
-            _ => state_jacobian(self.robot, actuation, &self.model, &self.solver, &state)?,
+            _ => {
+                let mut j =
+                    state_jacobian(self.robot, actuation, &self.model, &self.solver, &state)?;
+                group_columns(&mut j.actuation, self.bounds.len());
+                j
+            }
         };
         let clearance = match &self.clearance {
             None => None,
@@ -240,19 +266,10 @@ impl InverseKinematics<'_> {
         for c in 0..n {
             a.set_column(c, &j.column(c).into_owned());
         }
-        // β_i = x_0 − Σ_{1≤k≤i} d_k: x_0 moves every tube, d_k tubes k…n−1 back.
-        let mut tail = SVector::<f64, 6>::zeros();
-        for i in (0..n).rev() {
-            tail = if self.model == ModelKind::Torsion {
-                j.column(n + i).into_owned()
-            } else {
-                tail + j.column(n + i)
-            };
-            if i == 0 {
-                a.set_column(n, &tail);
-            } else {
-                a.set_column(n + i, &(-tail));
-            }
+        // β_i = x_0 − Σ_{1≤k≤i} d_k: x_0 moves every tube (group 0), d_k group k back.
+        a.set_column(n, &j.column(n).into_owned());
+        for k in 1..n {
+            a.set_column(n + k, &(-j.column(n + k)));
         }
         if target.direction.is_some() {
             // Rows 3..6: w·∂t = w·(ω × t) = −w·[t]× ω.
@@ -292,28 +309,19 @@ impl InverseKinematics<'_> {
         (residual, direction, reached)
     }
 
-    /// Whether the torsion descent rules (the active set, the stall window, the 0.1 %
-    /// polish) apply: to the torsion model only. The bending and loaded models keep the
-    /// plain rules, so that their recorded outputs stay unchanged (the rules would move
-    /// the closest points of the bending model's unreachable targets, and the loaded
-    /// model's reached tips by its old residual, 1.9e-9 m).
-    fn torsion_rules(&self) -> bool {
-        self.model == ModelKind::Torsion
-    }
-
     /// One damped least-squares descent from `z`.
     pub(super) fn descend(
         &self,
         target: &IkTarget,
         mut z: [f64; MAX_ACTUATIONS],
         warm: Option<&State>,
-        restart: bool,
+        start: Start,
     ) -> Result<(IkSolution, usize), MechanicsError> {
         let n = self.bounds.len();
         let m = 2 * n;
         let mut actuation = Actuation::zeros(n);
         self.write_actuation(&z, &mut actuation);
-        let mut current = if restart {
+        let mut current = if start == Start::Random {
             self.evaluate_restart(target, &actuation)?
         } else {
             self.evaluate(target, &actuation, warm)?
@@ -321,17 +329,11 @@ impl InverseKinematics<'_> {
         let mut lambda = 1e-3;
         let mut iterations = 0;
         let mut stalls = 0;
-        let torsion_rules = self.torsion_rules();
-        let polish = if torsion_rules {
-            POLISH
-        } else {
-            BENDING_POLISH
-        };
         // The cost at the last STALL_WINDOW iterations (a ring).
         let mut history = [f64::INFINITY; STALL_WINDOW];
         while iterations < self.options.max_iterations {
             let slot = &mut history[iterations % STALL_WINDOW];
-            if torsion_rules
+            if start != Start::Closest
                 && iterations >= STALL_WINDOW
                 && current.cost > (1.0 - STALL_DECREASE) * *slot
             {
@@ -339,7 +341,7 @@ impl InverseKinematics<'_> {
             }
             *slot = current.cost;
             // Polish while it is cheap (quadratic convergence).
-            if self.within(target, &current.jacobian.tip, polish) {
+            if self.within(target, &current.jacobian.tip, POLISH) {
                 break;
             }
             iterations += 1;
@@ -349,17 +351,15 @@ impl InverseKinematics<'_> {
             // Translation coordinates held at a bound that the descent direction pushes
             // through stay there this step (an active set), so the step of the others is
             // not spoiled by the clamp.
-            if torsion_rules {
-                for k in 0..n {
-                    let (lo, hi) = self.bounds.bounds(k);
-                    let v = z[n + k];
-                    let slack = 1e-12 * (hi - lo).abs().max(1e-300);
-                    if (v <= lo + slack && g[n + k] < 0.0) || (v >= hi - slack && g[n + k] > 0.0) {
-                        g[n + k] = 0.0;
-                        for c in 0..MAX_ACTUATIONS {
-                            normal[(n + k, c)] = 0.0;
-                            normal[(c, n + k)] = 0.0;
-                        }
+            for k in 0..n {
+                let (lo, hi) = self.bounds.bounds(k);
+                let v = z[n + k];
+                let slack = 1e-12 * (hi - lo).abs().max(1e-300);
+                if (v <= lo + slack && g[n + k] < 0.0) || (v >= hi - slack && g[n + k] > 0.0) {
+                    g[n + k] = 0.0;
+                    for c in 0..MAX_ACTUATIONS {
+                        normal[(n + k, c)] = 0.0;
+                        normal[(c, n + k)] = 0.0;
                     }
                 }
             }

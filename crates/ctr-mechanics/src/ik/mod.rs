@@ -10,26 +10,24 @@
 //! warm-started solves, without its error estimate), with the direction rows
 //! ∂t = ω × t. Translations move in the box coordinates of [`TranslationBox`] and every
 //! trial point is clamped into the box, so each iterate satisfies docs/formats.md's constraints
-//! (β ≤ 0, bases and tips in order, every tube reaching the plate). For the torsion
-//! model a box coordinate at a bound that the gradient pushes through is held there for
-//! the step (an active set), so the clamp does not spoil the other coordinates' step
-//! (the bending and loaded models keep the plain clamp, so that their recorded outputs
-//! stay those of before; the active set would change their paths). For the torsion model the
-//! translation columns are those of group motions in box coordinates
-//! ([`crate::torsion_jacobian`]'s module docs): with the tips aligned, at the box's
-//! bound, the sum of per-tube one-sided columns is not the derivative of moving tubes
-//! together. Rotations are wrapped into (−π, π] after each accepted step (the models are
-//! 2π-periodic in every α). A reaching torsion descent polishes to 0.1 % of the
-//! tolerances (1 % for the other models).
+//! (β ≤ 0, bases and tips in order, every tube reaching the plate). A box coordinate at a
+//! bound that the gradient pushes through is held there for the step (an active set), so
+//! the clamp does not spoil the other coordinates' step. The translation columns are those
+//! of group motions in box coordinates (a coordinate moves tubes k…n−1 together): the
+//! torsion model integrates them ([`crate::torsion_jacobian`]'s module docs: with the tips
+//! aligned, at the box's bound, the sum of per-tube one-sided columns is not the derivative
+//! of moving tubes together), the other models sum their per-tube columns. Rotations are
+//! wrapped into (−π, π] after each accepted step (the models are 2π-periodic in every α).
+//! A reaching descent polishes to 0.1 % of the tolerances; a descent whose cost falls by
+//! less than 1 % over 10 iterations stops (blocked at a fold, at a bound or at a local
+//! minimum of the distance). The same descent serves every model.
 //!
 //! Several starts: the given actuation first, then `restarts` seeded random feasible
 //! actuations, stopping at the first that reaches the target; otherwise the closest point
 //! found is returned with `reached: false` (an unreachable target is not an error). For
-//! the torsion model a restart first runs the bending-only descent from its random
-//! point (microseconds), and the torsion descent starts where that ends: where tubes
-//! twist little the tip there is already near the target. A torsion descent whose cost
-//! falls by less than 1 % over 10 iterations stops (blocked at a fold or at a local
-//! minimum of the distance).
+//! the torsion and loaded models a restart first runs the bending-only descent from its
+//! random point (microseconds), and the model's descent starts where that ends: where
+//! tubes twist little and the load is small, the tip there is already near the target.
 //!
 //! Torsion model: every iterate must be a stable equilibrium (S > 0), warm-started from the
 //! previous iterate (a trial's Newton solve gets 8 evaluations: one that needs more is a
@@ -62,6 +60,8 @@ use crate::{
 };
 
 mod descent;
+
+use descent::Start;
 
 /// Backbone points per section where the clearance constraint is evaluated (default of
 /// [`IkOptions::clearance_samples`]).
@@ -321,18 +321,27 @@ impl<'a> InverseKinematics<'a> {
             } else {
                 None
             };
-            let descent =
-                self.descend(&target, z, warm, attempt > 0)
-                    .and_then(|(followed, used)| {
-                        iterations += used;
-                        // Only a start that reached pays for the least-energy check now; the
-                        // best of those that did not is checked once, at the end.
-                        if followed.reached {
-                            self.settle(&target, followed).map(|s| (s, true))
-                        } else {
-                            Ok((followed, false))
-                        }
-                    });
+            let descent = self
+                .descend(
+                    &target,
+                    z,
+                    warm,
+                    if attempt > 0 {
+                        Start::Random
+                    } else {
+                        Start::Given
+                    },
+                )
+                .and_then(|(followed, used)| {
+                    iterations += used;
+                    // Only a start that reached pays for the least-energy check now; the
+                    // best of those that did not is checked once, at the end.
+                    if followed.reached {
+                        self.settle(&target, followed).map(|s| (s, true))
+                    } else {
+                        Ok((followed, false))
+                    }
+                });
             match descent {
                 Ok((solution, checked)) => {
                     let better = best.as_ref().is_none_or(|(b, _)| {
@@ -350,7 +359,10 @@ impl<'a> InverseKinematics<'a> {
             }
         }
         let best = match best {
-            Some((solution, false)) => Some(self.settle(&target, solution)?),
+            Some((solution, false)) => {
+                let closest = self.refine(&target, solution, &mut iterations);
+                Some(self.settle(&target, closest)?)
+            }
             other => other.map(|(solution, _)| solution),
         };
         match best {
@@ -370,21 +382,44 @@ impl<'a> InverseKinematics<'a> {
         }
     }
 
-    /// For the torsion model, the point the bending-only model's descent from `z` ends at
-    /// (it costs microseconds; where tubes twist little, the torsion tip there is near
-    /// the target): a restart's promise. `z` itself for the other models (which keep the
-    /// plain descent rules), or where the rigid descent fails.
+    /// The point the bending-only model's descent from `z` ends at (it costs
+    /// microseconds; where tubes twist little and loads are small, the model's tip there is
+    /// near the target): a restart's promise. `z` itself where the rigid descent fails, or
+    /// for the bending model, whose own descent from `z` that would be.
     fn rigid_start(&self, target: &IkTarget, z: [f64; MAX_ACTUATIONS]) -> [f64; MAX_ACTUATIONS] {
-        if self.model != ModelKind::Torsion {
+        if self.model == ModelKind::Bending {
             return z;
         }
         let rigid = Self {
             model: ModelKind::Bending,
             ..self.clone()
         };
-        match rigid.descend(target, z, None, false) {
+        match rigid.descend(target, z, None, Start::Given) {
             Ok((solution, _)) => self.point(&solution.actuation),
             Err(_) => z,
+        }
+    }
+
+    /// The closest point `solution` of starts none of which reached, refined by a descent
+    /// from it without the stall rule (adding its iterations to `iterations`); `solution`
+    /// itself where that descent fails.
+    fn refine(
+        &self,
+        target: &IkTarget,
+        solution: IkSolution,
+        iterations: &mut usize,
+    ) -> IkSolution {
+        let warm = solution
+            .equilibrium
+            .map(State::Torsion)
+            .or(solution.loaded.map(State::Loaded));
+        let z = self.point(&solution.actuation);
+        match self.descend(target, z, warm.as_ref(), Start::Closest) {
+            Ok((refined, used)) => {
+                *iterations += used;
+                refined
+            }
+            Err(_) => solution,
         }
     }
 
