@@ -30,8 +30,9 @@ const TRIAL_EVALUATIONS: usize = 8;
 
 /// A descent stops when its cost has fallen by less than [`STALL_DECREASE`] over this
 /// many iterations: it is blocked (at a fold, where trials fail, or at a local minimum
-/// of the distance) and the remaining iterations are better spent on another start (the
-/// refinement of the closest point, [`Start::Closest`], has none left and runs on).
+/// of the distance) and the remaining iterations are better spent on another start. The
+/// refinement of the closest point ([`Start::Closest`]) has none left: it stops when the
+/// distance has fallen by less than the tolerance over the window.
 const STALL_WINDOW: usize = 10;
 
 /// The relative decrease of the cost over [`STALL_WINDOW`] iterations below which a
@@ -61,8 +62,9 @@ pub(super) enum Start {
     Given,
     /// A random restart ([`InverseKinematics::evaluate_restart`]).
     Random,
-    /// The closest point of starts none of which reached: refined without the stall rule,
-    /// as no other start is left to spend the iterations on.
+    /// The closest point of starts none of which reached: refined until it gains less than
+    /// the tolerance over [`STALL_WINDOW`] iterations, as no other start is left to spend
+    /// the iterations on.
     Closest,
 }
 
@@ -333,10 +335,12 @@ impl InverseKinematics<'_> {
         let mut history = [f64::INFINITY; STALL_WINDOW];
         while iterations < self.options.max_iterations {
             let slot = &mut history[iterations % STALL_WINDOW];
-            if start != Start::Closest
-                && iterations >= STALL_WINDOW
-                && current.cost > (1.0 - STALL_DECREASE) * *slot
-            {
+            let stalled = match start {
+                // The answer is judged to the tolerance: finer gains are not worth a window.
+                Start::Closest => current.cost.sqrt() > slot.sqrt() - self.options.tolerance,
+                Start::Given | Start::Random => current.cost > (1.0 - STALL_DECREASE) * *slot,
+            };
+            if iterations >= STALL_WINDOW && stalled {
                 break;
             }
             *slot = current.cost;
