@@ -311,14 +311,16 @@ impl InverseKinematics<'_> {
         (residual, direction, reached)
     }
 
-    /// One damped least-squares descent from `z`.
+    /// One damped least-squares descent from `z`: the point it ends at, its iterations
+    /// and whether the stall rule stopped it (rather than convergence, the damping or the
+    /// iteration budget).
     pub(super) fn descend(
         &self,
         target: &IkTarget,
         mut z: [f64; MAX_ACTUATIONS],
         warm: Option<&State>,
         start: Start,
-    ) -> Result<(IkSolution, usize), MechanicsError> {
+    ) -> Result<(IkSolution, usize, bool), MechanicsError> {
         let n = self.bounds.len();
         let m = 2 * n;
         let mut actuation = Actuation::zeros(n);
@@ -331,19 +333,23 @@ impl InverseKinematics<'_> {
         let mut lambda = 1e-3;
         let mut iterations = 0;
         let mut stalls = 0;
+        let mut blocked = false;
         // The cost at the last STALL_WINDOW iterations (a ring).
         let mut history = [f64::INFINITY; STALL_WINDOW];
         while iterations < self.options.max_iterations {
-            let slot = &mut history[iterations % STALL_WINDOW];
-            let stalled = match start {
-                // The answer is judged to the tolerance: finer gains are not worth a window.
-                Start::Closest => current.cost.sqrt() > slot.sqrt() - self.options.tolerance,
-                Start::Given | Start::Random => current.cost > (1.0 - STALL_DECREASE) * *slot,
-            };
-            if iterations >= STALL_WINDOW && stalled {
-                break;
+            if iterations >= STALL_WINDOW {
+                let before = history[iterations % STALL_WINDOW];
+                let stalled = match start {
+                    // Judged to the tolerance: finer gains do not change the answer.
+                    Start::Closest => current.cost.sqrt() > before.sqrt() - self.options.tolerance,
+                    Start::Given | Start::Random => current.cost > (1.0 - STALL_DECREASE) * before,
+                };
+                if stalled {
+                    blocked = true;
+                    break;
+                }
             }
-            *slot = current.cost;
+            history[iterations % STALL_WINDOW] = current.cost;
             // Polish while it is cheap (quadratic convergence).
             if self.within(target, &current.jacobian.tip, POLISH) {
                 break;
@@ -444,6 +450,7 @@ impl InverseKinematics<'_> {
                 rule: None,
             },
             iterations,
+            blocked,
         ))
     }
 

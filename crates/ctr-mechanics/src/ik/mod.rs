@@ -300,7 +300,7 @@ impl<'a> InverseKinematics<'a> {
         let n = self.bounds.len();
         let mut z = self.point(start);
         let mut rng = SplitMix64::new(self.options.seed);
-        let mut best: Option<(IkSolution, bool)> = None;
+        let mut best: Option<(IkSolution, bool, bool)> = None;
         let mut iterations = 0;
         let mut last_error = None;
         let mut tried = 0;
@@ -332,38 +332,43 @@ impl<'a> InverseKinematics<'a> {
                         Start::Given
                     },
                 )
-                .and_then(|(followed, used)| {
+                .and_then(|(followed, used, blocked)| {
                     iterations += used;
                     // Only a start that reached pays for the least-energy check now; the
                     // best of those that did not is checked once, at the end.
                     if followed.reached {
-                        self.settle(&target, followed).map(|s| (s, true))
+                        self.settle(&target, followed).map(|s| (s, true, blocked))
                     } else {
-                        Ok((followed, false))
+                        Ok((followed, false, blocked))
                     }
                 });
             match descent {
-                Ok((solution, checked)) => {
-                    let better = best.as_ref().is_none_or(|(b, _)| {
+                Ok((solution, checked, blocked)) => {
+                    let better = best.as_ref().is_none_or(|(b, _, _)| {
                         solution.reached && !b.reached
                             || solution.reached == b.reached && solution.residual < b.residual
                     });
                     if better {
-                        best = Some((solution, checked));
+                        best = Some((solution, checked, blocked));
                     }
-                    if best.as_ref().is_some_and(|(b, _)| b.reached) {
+                    if best.as_ref().is_some_and(|(b, _, _)| b.reached) {
                         break;
                     }
                 }
                 Err(err) => last_error = Some(err),
             }
         }
+        // (solution, least-energy check done, stopped by the stall rule)
         let best = match best {
-            Some((solution, false)) => {
-                let closest = self.refine(&target, solution, &mut iterations);
+            Some((solution, false, blocked)) => {
+                let closest = if blocked {
+                    self.refine(&target, solution, &mut iterations)
+                } else {
+                    solution
+                };
                 Some(self.settle(&target, closest)?)
             }
-            other => other.map(|(solution, _)| solution),
+            other => other.map(|(solution, _, _)| solution),
         };
         match best {
             Some(mut solution) => {
@@ -395,14 +400,14 @@ impl<'a> InverseKinematics<'a> {
             ..self.clone()
         };
         match rigid.descend(target, z, None, Start::Given) {
-            Ok((solution, _)) => self.point(&solution.actuation),
+            Ok((solution, _, _)) => self.point(&solution.actuation),
             Err(_) => z,
         }
     }
 
-    /// The closest point `solution` of starts none of which reached, refined by a descent
-    /// from it without the stall rule (adding its iterations to `iterations`); `solution`
-    /// itself where that descent fails.
+    /// The closest point `solution` of starts none of which reached, whose descent the
+    /// stall rule stopped, refined by a descent from it ([`Start::Closest`], adding its
+    /// iterations to `iterations`); `solution` itself where that descent fails.
     fn refine(
         &self,
         target: &IkTarget,
@@ -415,7 +420,7 @@ impl<'a> InverseKinematics<'a> {
             .or(solution.loaded.map(State::Loaded));
         let z = self.point(&solution.actuation);
         match self.descend(target, z, warm.as_ref(), Start::Closest) {
-            Ok((refined, used)) => {
+            Ok((refined, used, _)) => {
                 *iterations += used;
                 refined
             }
