@@ -150,12 +150,26 @@ pub(crate) fn tip_rows(
     sigma: f64,
     seed: u64,
 ) -> Vec<MeasurementRow> {
+    noisy_tip_rows(truth, count, sigma, seed, |r, t| {
+        true_tip(truth, model, r, t)
+    })
+}
+
+/// `count` tip rows at the [`actuations`] of `seed`, each the tip `tip` gives plus
+/// isotropic noise `sigma` (m).
+fn noisy_tip_rows(
+    truth: &RobotState,
+    count: usize,
+    sigma: f64,
+    seed: u64,
+    tip: impl Fn(&[f64], &[f64]) -> Vector3<f64>,
+) -> Vec<MeasurementRow> {
     let mut rng = SplitMix64::new(seed ^ 0x9e37_79b9);
     actuations(truth, count, seed)
         .into_iter()
         .map(|(r, t)| {
             let noise = Vector3::new(rng.normal(), rng.normal(), rng.normal()) * sigma;
-            MeasurementRow::tip(&r, &t, true_tip(truth, model, &r, &t) + noise)
+            MeasurementRow::tip(&r, &t, tip(&r, &t) + noise)
         })
         .collect()
 }
@@ -253,14 +267,9 @@ pub(crate) fn loaded_tip_rows(
     sigma: f64,
     seed: u64,
 ) -> Vec<MeasurementRow> {
-    let mut rng = SplitMix64::new(seed ^ 0x9e37_79b9);
-    actuations(truth, count, seed)
-        .into_iter()
-        .map(|(r, t)| {
-            let noise = Vector3::new(rng.normal(), rng.normal(), rng.normal()) * sigma;
-            MeasurementRow::tip(&r, &t, true_loaded_tip(truth, gravity, &r, &t) + noise)
-        })
-        .collect()
+    noisy_tip_rows(truth, count, sigma, seed, |r, t| {
+        true_loaded_tip(truth, gravity, r, t)
+    })
 }
 
 /// The truth as the calibration can know it: the moduli scaled so that the held one keeps
