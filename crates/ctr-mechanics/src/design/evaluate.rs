@@ -211,9 +211,12 @@ pub struct EvaluationOptions {
 impl Default for EvaluationOptions {
     fn default() -> Self {
         Self {
+            // The search ranks an unreached target by its distance: the closest point is
+            // not refined (the verification of the best design refines it).
             ik: IkOptions {
                 restarts: 2,
                 max_iterations: 60,
+                refine_closest: false,
                 ..IkOptions::default()
             },
             solver: Options::default(),

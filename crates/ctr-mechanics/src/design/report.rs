@@ -185,6 +185,7 @@ fn retry(
         restarts: options.restarts,
         max_iterations: 100,
         seed: evaluation.ik.seed ^ 0x5EED ^ index as u64,
+        refine_closest: true,
         ..evaluation.ik
     };
     let (lower, upper) = task.stroke();

@@ -128,6 +128,10 @@ pub struct IkOptions {
     pub seed: u64,
     /// Backbone points per section where a minimum clearance is checked.
     pub clearance_samples: usize,
+    /// Whether the closest point of a target no start reached is refined by one more
+    /// descent when the stall rule stopped it (what `ctr ik` reports for an unreachable
+    /// target); a search that only ranks candidates by that distance may skip the cost.
+    pub refine_closest: bool,
 }
 
 impl Default for IkOptions {
@@ -140,6 +144,7 @@ impl Default for IkOptions {
             restarts: 8,
             seed: 1,
             clearance_samples: CLEARANCE_SAMPLES,
+            refine_closest: true,
         }
     }
 }
@@ -361,7 +366,7 @@ impl<'a> InverseKinematics<'a> {
         // (solution, least-energy check done, stopped by the stall rule)
         let best = match best {
             Some((solution, false, blocked)) => {
-                let closest = if blocked {
+                let closest = if blocked && self.options.refine_closest {
                     self.refine(&target, solution, &mut iterations)
                 } else {
                     solution
