@@ -4,13 +4,16 @@
 //! ([`ctr_mechanics::InverseKinematics`]) and the sampled workspace
 //! ([`ctr_mechanics::Workspace`]). Each returns the command's report (`microkin_report`)
 //! as a dict ([`crate::report`]), from the same library call with the command's default
-//! options, on any robot that says how its library errors read ([`Analysed`]).
+//! options, on any robot that says how its library errors read and what its actuator
+//! offsets are ([`Analysed`]). Each takes the true actuation (commanded plus offsets) and
+//! reports the actuations it finds as commanded, as the command does
+//! ([`microkin_app::ctr::commanded_solutions`], [`microkin_app::ctr::commanded_cloud`]).
 
 use ctr_mechanics::{
     Accuracy, Actuation, IkOptions, IkTarget, InverseKinematics, MechanicsError, ModelKind,
-    Options, Robot as Tubes, analyse_stability, tip_jacobian,
+    Offsets, Options, Robot as Tubes, analyse_stability, tip_jacobian,
 };
-use microkin_app::ctr::WorkspaceRequest;
+use microkin_app::ctr::{WorkspaceRequest, commanded_cloud, commanded_solutions};
 use microkin_report::ctr::{
     IkReport, JacobianReport, PathReport, StabilityReport, WorkspaceReport,
 };
@@ -23,13 +26,15 @@ use crate::arrays::rows;
 use crate::errors::bad_input;
 use crate::report::dict;
 
-/// A robot the analyses run on: its tubes and the Python error of a library error on it
-/// (located in its file when it was read from one).
+/// A robot the analyses run on: its tubes, the Python error of a library error on it
+/// (located in its file when it was read from one) and its actuator offsets.
 pub(crate) trait Analysed {
     /// The tubes.
     fn tubes(&self) -> &Tubes;
     /// The Python error of `err`.
     fn error(&self, err: &MechanicsError) -> PyErr;
+    /// The offsets added to every commanded actuation.
+    fn offsets(&self) -> &Offsets;
 }
 
 /// `ctr jacobian --json`.
@@ -144,7 +149,8 @@ pub(crate) fn ik_targets(
 }
 
 /// `ctr ik --json`: one target (the report of `ctr ik --target`) or a path of targets
-/// followed in order (the report of `ctr ik --targets`).
+/// followed in order (the report of `ctr ik --targets`), from the true actuation `start`;
+/// the actuations found are reported as commanded.
 pub(crate) fn ik<'py>(
     py: Python<'py>,
     robot: &impl Analysed,
@@ -166,12 +172,16 @@ pub(crate) fn ik<'py>(
         let solution = py
             .detach(|| solver.solve(&targets[0], start))
             .map_err(|err| robot.error(&err))?;
-        return dict(py, &IkReport::new(model, targets[0], solution), &[]);
+        let mut report = IkReport::new(model, targets[0], solution);
+        commanded_solutions(robot.offsets(), [&mut report.solution]);
+        return dict(py, &report, &[]);
     }
     let solutions = py
         .detach(|| solver.follow(&targets, start))
         .map_err(|err| robot.error(&err))?;
-    dict(py, &PathReport::new(model, &targets, solutions), &[])
+    let mut report = PathReport::new(model, &targets, solutions);
+    commanded_solutions(robot.offsets(), &mut report.results);
+    dict(py, &report, &[])
 }
 
 /// `ctr workspace --json` with the cloud.
@@ -190,7 +200,8 @@ struct WorkspaceDict<'a> {
 }
 
 /// `ctr workspace --json`, with the cloud: `tips` (M, 3), `depths` (M,), and the
-/// actuation of each kept sample, `rotations` and `translations` (M, n).
+/// commanded actuation of each kept sample, `rotations` and `translations` (M, n);
+/// `actuation` is the true one whose coordinates are held where asked.
 pub(crate) fn workspace<'py>(
     py: Python<'py>,
     robot: &impl Analysed,
@@ -202,9 +213,10 @@ pub(crate) fn workspace<'py>(
     let workspace = request
         .workspace(tubes, actuation, model)
         .map_err(|err| robot.error(&err))?;
-    let summary = py
+    let mut summary = py
         .detach(|| workspace.compute(request.samples, request.resolution, &|| {}))
         .map_err(|err| robot.error(&err))?;
+    commanded_cloud(robot.offsets(), &mut summary.cloud);
     let cloud = &summary.cloud;
     let report = WorkspaceDict {
         report: WorkspaceReport::new(

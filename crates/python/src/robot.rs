@@ -6,11 +6,11 @@ use std::path::PathBuf;
 
 use ctr_calib::{CtrCalibration, RobotState};
 use ctr_mechanics::{
-    Actuation, BatchSolver, IkOptions, Load, MechanicsError, ModelKind, Options, Robot as Tubes,
-    Tube, WorkspaceSampling, solve_shape,
+    Actuation, BatchSolver, IkOptions, Load, MechanicsError, ModelKind, Offsets, Options,
+    Robot as Tubes, Tube, WorkspaceSampling, solve_shape,
 };
 use microkin_app::ctr::calibrate::{calibrated_ron, robot_state};
-use microkin_app::ctr::{ModelName, WorkspaceRequest, sequence_named};
+use microkin_app::ctr::{ModelName, WorkspaceRequest, sequence_named, true_actuation};
 use microkin_app::inputs::{RobotFile, rejection};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
@@ -23,15 +23,20 @@ use crate::errors::{bad_input, classified, numerical, rejected};
 use crate::report;
 use crate::shape::{Shape, Shapes};
 
-/// A concentric-tube robot: its tubes (outermost first) and, when read from a file, the
-/// file's actuation.
+/// A concentric-tube robot: its tubes (outermost first), its actuator offsets and, when
+/// read from a file, the file's actuation. Every actuation a method takes or returns is
+/// commanded: the models take it plus the offsets, as the `ctr` commands do
+/// ([`microkin_app::ctr::true_actuation`]).
 #[pyclass(module = "microkin", frozen)]
 pub(crate) struct Robot {
     tubes: Tubes,
-    /// The configuration file, for messages located in it and its actuation.
+    /// The configuration file, for messages located in it.
     file: Option<RobotFile>,
-    /// The actuation given with the tubes (or the file's).
-    actuation: Option<Actuation>,
+    /// The commanded actuation given with the tubes (or the file's).
+    commanded: Option<Actuation>,
+    /// The offsets added to every commanded actuation: the file's (zero where it gives
+    /// none), zero for tubes given as dicts, the calibrated ones after a calibration.
+    offsets: Offsets,
 }
 
 /// The tube fields of docs/formats.md, in order; `density` is optional.
@@ -138,10 +143,29 @@ impl Analysed for Robot {
             (Some(file), _) => rejected(file.rejection(err)),
         }
     }
+
+    fn offsets(&self) -> &Offsets {
+        &self.offsets
+    }
 }
 
 impl Robot {
-    /// The actuation of `rotations` and `translations` (each defaulting to the file's).
+    /// The robot of a configuration file: its tubes, commanded actuation and offsets.
+    fn of_file(file: RobotFile) -> PyResult<Self> {
+        let input = file.input();
+        let config = &input.configuration;
+        let commanded = Actuation::new(&config.rotations, &config.translations)
+            .map_err(|err| rejected(file.rejection(&err)))?;
+        Ok(Self {
+            tubes: file.robot().clone(),
+            commanded: Some(commanded),
+            offsets: input.offsets,
+            file: Some(file),
+        })
+    }
+
+    /// The true actuation of commanded `rotations` and `translations` (each defaulting to
+    /// the robot's): the offsets added, checked against the tubes.
     pub(crate) fn actuation(
         &self,
         rotations: Option<&Bound<'_, PyAny>>,
@@ -157,60 +181,61 @@ impl Robot {
                 "{name}: required (the robot was built without an actuation)"
             ))),
         };
-        let file = self.actuation.as_ref();
-        let alpha = given(rotations, "rotations", file.map(Actuation::rotations))?;
+        let commanded = self.commanded.as_ref();
+        let alpha = given(rotations, "rotations", commanded.map(Actuation::rotations))?;
         let beta = given(
             translations,
             "translations",
-            file.map(Actuation::translations),
+            commanded.map(Actuation::translations),
         )?;
-        self.tubes
-            .actuation(&alpha, &beta)
+        true_actuation(&self.tubes, &self.offsets, &alpha, &beta)
             .map_err(|err| classified(err.is_bad_input(), err.to_string()))
     }
 
     /// The calibration's starting point: the tubes, and the file's offsets and measurement
-    /// frame (none for a robot built from tube dicts).
+    /// frame (for a robot built from tube dicts, its offsets and no frame).
     fn calibration_state(&self) -> RobotState {
         match &self.file {
             Some(file) => robot_state(file.input()),
             None => RobotState {
                 robot: self.tubes.clone(),
-                rotation_offsets: vec![0.0; self.tubes.len()],
-                translation_offsets: vec![0.0; self.tubes.len()],
+                rotation_offsets: self.offsets.rotations().to_vec(),
+                translation_offsets: self.offsets.translations().to_vec(),
                 registration: nalgebra::Isometry3::identity(),
             },
         }
     }
 
     /// The calibrated robot: for a file, the file `ctr calibrate --out` writes (read back);
-    /// otherwise the calibrated tubes with the given actuation plus the calibrated offsets.
+    /// otherwise the calibrated tubes and offsets with the given commanded actuation.
     fn calibrated(&self, cal: &CtrCalibration) -> PyResult<Self> {
         if let Some(file) = &self.file {
             let input = file.input();
             let text = calibrated_ron(input, cal).map_err(|f| rejected(rejection(f)))?;
-            let file = RobotFile::parse(&input.name, &text).map_err(rejected)?;
-            return Ok(Self {
-                tubes: file.robot().clone(),
-                actuation: Some(*file.actuation()),
-                file: Some(file),
-            });
+            return Self::of_file(RobotFile::parse(&input.name, &text).map_err(rejected)?);
         }
         let state = &cal.calibrated;
-        let actuation = self
-            .actuation
-            .map(|a| state.actuation(a.rotations(), a.translations()))
-            .transpose()
-            .map_err(|err| {
-                numerical(format!(
-                    "the calibrated robot cannot take the given actuation ({err}): the offsets \
-                     moved it out of range"
-                ))
-            })?;
+        let offsets = Offsets::new(
+            state.robot.len(),
+            Some(&state.rotation_offsets),
+            Some(&state.translation_offsets),
+        )
+        .map_err(|err| numerical(format!("the calibrated offsets: {err}")))?;
+        if let Some(a) = &self.commanded {
+            true_actuation(&state.robot, &offsets, a.rotations(), a.translations()).map_err(
+                |err| {
+                    numerical(format!(
+                        "the calibrated robot cannot take the given actuation ({err}): the \
+                         offsets moved it out of range"
+                    ))
+                },
+            )?;
+        }
         Ok(Self {
             tubes: state.robot.clone(),
             file: None,
-            actuation,
+            commanded: self.commanded,
+            offsets,
         })
     }
 
@@ -246,13 +271,17 @@ impl Robot {
             .collect::<PyResult<Vec<_>>>()?;
         let tubes =
             Tubes::new(tubes).map_err(|err| classified(err.is_bad_input(), err.to_string()))?;
+        let offsets = Offsets::new(tubes.len(), None, None)
+            .map_err(|err| classified(err.is_bad_input(), err.to_string()))?;
         let mut robot = Self {
             tubes,
             file: None,
-            actuation: None,
+            commanded: None,
+            offsets,
         };
         if rotations.is_some() || translations.is_some() {
-            robot.actuation = Some(robot.actuation(rotations, translations)?);
+            // Zero offsets: the commanded actuation is the true one.
+            robot.commanded = Some(robot.actuation(rotations, translations)?);
         }
         Ok(robot)
     }
@@ -260,12 +289,7 @@ impl Robot {
     /// A robot read from a RON configuration (`tubes`, `rotations`, `translations`).
     #[staticmethod]
     fn from_ron(path: PathBuf) -> PyResult<Self> {
-        let file = RobotFile::read(&path).map_err(rejected)?;
-        Ok(Self {
-            tubes: file.robot().clone(),
-            actuation: Some(*file.actuation()),
-            file: Some(file),
-        })
+        Self::of_file(RobotFile::read(&path).map_err(rejected)?)
     }
 
     /// Calibrates the tubes from measurements, as `microkin ctr calibrate --json`: the
@@ -301,17 +325,29 @@ impl Robot {
         report::list(py, self.tubes.tubes())
     }
 
-    /// The actuation given with the robot (or the file's): rotations (rad).
+    /// The commanded actuation given with the robot (or the file's): rotations (rad).
     #[getter]
     fn rotations<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray1<f64>>> {
-        self.actuation.map(|a| array1(py, a.rotations().to_vec()))
+        self.commanded.map(|a| array1(py, a.rotations().to_vec()))
     }
 
-    /// The actuation given with the robot (or the file's): translations (m).
+    /// The commanded actuation given with the robot (or the file's): translations (m).
     #[getter]
     fn translations<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray1<f64>>> {
-        self.actuation
+        self.commanded
             .map(|a| array1(py, a.translations().to_vec()))
+    }
+
+    /// The offsets added to every commanded rotation (rad), (n,).
+    #[getter]
+    fn rotation_offsets<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        array1(py, self.offsets.rotations().to_vec())
+    }
+
+    /// The offsets added to every commanded translation (m), (n,).
+    #[getter]
+    fn translation_offsets<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        array1(py, self.offsets.translations().to_vec())
     }
 
     /// The shape at one actuation.
@@ -367,8 +403,7 @@ impl Robot {
         let row = |r: &Vec<Vec<f64>>, k: usize| r[if r.len() == 1 { 0 } else { k }].clone();
         let actuations = (0..count)
             .map(|k| {
-                self.tubes
-                    .actuation(&row(&alpha, k), &row(&beta, k))
+                true_actuation(&self.tubes, &self.offsets, &row(&alpha, k), &row(&beta, k))
                     .map_err(|err| bad_input(format!("row {k}: {err}")))
             })
             .collect::<PyResult<Vec<_>>>()?;
@@ -464,8 +499,8 @@ impl Robot {
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = self.model(model, load)?;
         let held = fixed_rotations || fixed_translations;
-        let actuation = match self.actuation {
-            Some(a) => a,
+        let actuation = match self.commanded {
+            Some(_) => self.actuation(None, None)?,
             None if held => {
                 return Err(bad_input(
                     "fixed_rotations, fixed_translations: hold the robot's actuation, and it \

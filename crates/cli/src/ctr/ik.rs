@@ -15,14 +15,13 @@ use std::path::PathBuf;
 
 use clap::Args;
 use ctr_mechanics::{IkOptions, IkTarget, ModelKind};
-use microkin_report::ctr::SolutionReport;
 
 use crate::ctr::model::{LoadArgs, ModelArg};
 use crate::printer::{self, OutputArgs, num};
 use crate::scene::{self, SceneArgs};
 use microkin_app::ctr::{
-    RobotInput, follow, ik_options, parse_direction, parse_vector, read_obstacles, read_targets,
-    solve_one,
+    RobotInput, commanded_solutions, follow, ik_options, parse_direction, parse_vector,
+    read_obstacles, read_targets, solve_one,
 };
 use microkin_app::load::CsvTable;
 use microkin_app::outputs::Outputs;
@@ -97,13 +96,6 @@ fn stage_scene(
     outputs.commit(files)
 }
 
-/// Reports a solution's actuation as the one to command: the file's offsets subtracted
-/// (the solver works on the true actuation, as `ctr shape` takes the file's commanded one
-/// plus the offsets).
-fn commanded(input: &RobotInput, row: &mut SolutionReport) {
-    row.solution.actuation = input.offsets.commanded(&row.solution.actuation);
-}
-
 /// Runs `ctr ik`.
 pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
     let options = options(args)?;
@@ -151,9 +143,7 @@ pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
             .collect();
         stage_scene(args, files, &input, &model, &steps)?;
         let mut report = report;
-        for row in &mut report.results {
-            commanded(&input, row);
-        }
+        commanded_solutions(&input.offsets, &mut report.results);
         printer::print_stdout(&report, args.output.json)?;
         let missed: Vec<String> = report.missed_rows().iter().map(usize::to_string).collect();
         if missed.is_empty() {
@@ -177,7 +167,7 @@ pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
     let steps = [(solved.target.position.into(), &solved.solution.actuation)];
     stage_scene(args, files, &input, &model, &steps)?;
     let mut report = report;
-    commanded(&input, &mut report.solution);
+    commanded_solutions(&input.offsets, [&mut report.solution]);
     printer::print_stdout(&report, args.output.json)?;
     let s = &report.solution.solution;
     if s.reached {

@@ -23,8 +23,8 @@ use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
 use crate::scene::SceneArgs;
 use microkin_app::ctr::{
-    MAX_SAMPLES, RobotInput, check_cloud_size, check_estimate, check_resolution, parse_obstacles,
-    read_obstacles,
+    MAX_SAMPLES, RobotInput, check_cloud_size, check_estimate, check_resolution, commanded_cloud,
+    parse_obstacles, read_obstacles,
 };
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
@@ -202,9 +202,7 @@ pub(crate) fn run(args: &WorkspaceArgs, files: &Files) -> Result<(), Failure> {
     };
     let (mut summary, dimension) = compute(&input, &model, &sampling, budget, obstacles.as_ref())?;
     // The cloud's actuations as the user commands them (the file's offsets subtracted).
-    for sample in &mut summary.cloud {
-        sample.actuation = input.offsets.commanded(&sample.actuation);
-    }
+    commanded_cloud(&input.offsets, &mut summary.cloud);
     let report = WorkspaceReport::new(sampling.sequence, &model, &summary, dimension);
     let mut outputs = Outputs::default();
     if let (Some(path), Some(format)) = (&args.out, format) {

@@ -13,6 +13,7 @@ use ctr_mechanics::{
 };
 use nalgebra::{Isometry3, Vector3};
 
+use super::true_actuation;
 use crate::failure::Failure;
 use crate::files::Files;
 use crate::load::{self, CsvTable};
@@ -157,8 +158,7 @@ impl RobotInput {
         rotations: &[f64],
         translations: &[f64],
     ) -> Result<Actuation, MechanicsError> {
-        let (rotations, translations) = self.offsets.apply(rotations, translations);
-        self.robot.actuation(&rotations, &translations)
+        true_actuation(&self.robot, &self.offsets, rotations, translations)
     }
 
     /// `model` checked against the robot before anything is solved.

@@ -126,7 +126,11 @@ class Shapes:
         solve), ``"continued"`` (warm start) or ``"searched"`` (full search); None for bending."""
 
 class Robot:
-    """A concentric-tube robot: tubes outermost first, with an optional actuation."""
+    """A concentric-tube robot: tubes outermost first, with an optional actuation.
+
+    Every actuation a method takes or returns is commanded: the models take it plus the
+    robot's ``rotation_offsets`` and ``translation_offsets`` (a file's calibrated offsets;
+    zero for a robot built from tube dicts), as ``microkin ctr …`` does."""
 
     def __init__(
         self,
@@ -151,10 +155,17 @@ class Robot:
         """The tubes as dicts (the constructor's fields)."""
     @property
     def rotations(self) -> Optional[FloatArray]:
-        """The default rotations α (rad), (n,)."""
+        """The default commanded rotations α (rad), (n,): the file's ``rotations``."""
     @property
     def translations(self) -> Optional[FloatArray]:
-        """The default translations β (m, ≤ 0), (n,)."""
+        """The default commanded translations β (m), (n,): the file's ``translations``
+        (with the offsets, ≤ 0)."""
+    @property
+    def rotation_offsets(self) -> FloatArray:
+        """δα (rad), (n,), added to every commanded rotation."""
+    @property
+    def translation_offsets(self) -> FloatArray:
+        """δβ (m), (n,), added to every commanded translation."""
     def shape(
         self,
         rotations: Optional[ArrayLike] = None,
@@ -215,7 +226,8 @@ class Robot:
     ) -> dict[str, Any]:
         """``microkin ctr ik --json``: the actuation putting the tip at ``target`` (m, base
         frame; (3,) or (N, 3) targets followed in order), optionally with the tip z axis
-        along ``direction``, started from the given (default: the robot's) actuation. A
+        along ``direction``, started from the given (default: the robot's) actuation. The
+        ``actuation`` returned is the one to command (the offsets subtracted). A
         target out of reach is not an exception: the closest point found is returned with
         ``reached=False`` (the command line exits with status 1 then)."""
     def workspace(
@@ -231,7 +243,7 @@ class Robot:
     ) -> dict[str, Any]:
         """``microkin ctr workspace --json`` (extent, ``volume`` m³ by voxel count,
         ``voxel_size`` m, excluded samples) with the cloud: ``tips`` (M, 3) m, ``depths``
-        (M,) m and each kept sample's ``rotations`` and ``translations`` (M, n)."""
+        (M,) m and each kept sample's commanded ``rotations`` and ``translations`` (M, n)."""
     def calibrate(
         self,
         measurements: Union[Path, ArrayLike],
