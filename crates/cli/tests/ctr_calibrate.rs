@@ -277,3 +277,131 @@ fn the_progress_bar_is_hidden_when_stderr_is_not_a_terminal() {
     assert_eq!(run.stderr, "");
     assert_eq!(run.json()["model"], "bending");
 }
+
+/// `header` and one CSV line per row of `values`.
+fn csv(header: &str, values: &[Vec<f64>]) -> String {
+    let lines: Vec<String> = values
+        .iter()
+        .map(|row| {
+            let cells: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
+            cells.join(",")
+        })
+        .collect();
+    format!("{header}\n{}\n", lines.join("\n"))
+}
+
+#[test]
+fn validating_a_gravity_calibration_needs_its_gravity() {
+    let env = TestEnv::new();
+    let gravity = "0,-9.81,0";
+    // The truth: the loaded fixture (every tube's density) with other precurvatures.
+    let nominal = std::fs::read_to_string(fixture("ctr-loaded.ron")).unwrap();
+    let truth = nominal
+        .replace("curvature: 8.0,", "curvature: 8.4,")
+        .replace("curvature: 12.0,", "curvature: 11.5,")
+        .replace("curvature: 16.0,", "curvature: 16.6,");
+    assert_ne!(truth, nominal);
+    let truth = env.write("truth.ron", truth);
+    // The commanded actuations of the shipped rows: 30 to calibrate with, 20 to validate.
+    let text = std::fs::read_to_string(fixture("ctr-calib-measurements.csv")).unwrap();
+    let actuations: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .take(50)
+        .map(|line| {
+            line.split(',')
+                .take(6)
+                .map(|c| c.parse().unwrap())
+                .collect()
+        })
+        .collect();
+    let header = "rotation_0,rotation_1,rotation_2,translation_0,translation_1,translation_2";
+    let table = env.write("actuations.csv", csv(header, &actuations));
+    // The true tips under gravity, measured with 10 µm of seeded noise per coordinate.
+    let shapes = env
+        .run(&[
+            "ctr",
+            "shape",
+            truth.to_str().unwrap(),
+            "--actuations",
+            table.to_str().unwrap(),
+            "--model",
+            "loaded",
+            "--gravity",
+            gravity,
+            "--json",
+        ])
+        .json();
+    let sigma = 1e-5;
+    let mut rng = microkin_rng::SplitMix64::new(11);
+    let rows: Vec<Vec<f64>> = actuations
+        .iter()
+        .zip(shapes["results"].as_array().unwrap())
+        .map(|(a, r)| {
+            let tip = (0..3).map(|k| f(&r["tip"]["position"][k]) + sigma * rng.normal());
+            a.iter().copied().chain(tip).collect()
+        })
+        .collect();
+    let header = format!("{header},x,y,z");
+    let train = env.write("train.csv", csv(&header, &rows[..30]));
+    let test = env.write("test.csv", csv(&header, &rows[30..]));
+    let cal = env.path("cal.ron");
+    env.run(&[
+        "ctr",
+        "calibrate",
+        &fixture_arg("ctr-loaded.ron"),
+        train.to_str().unwrap(),
+        "--model",
+        "torsion",
+        "--gravity",
+        gravity,
+        "--out",
+        cal.to_str().unwrap(),
+        "--json",
+    ])
+    .json();
+    let validate = |extra: &[&str]| {
+        let mut args = vec![
+            "ctr",
+            "validate",
+            cal.to_str().unwrap(),
+            test.to_str().unwrap(),
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        f(&env.run(&args).json()["rms"])
+    };
+    let floor = sigma * 3f64.sqrt();
+    let loaded = validate(&["--gravity", gravity]);
+    let free_space = validate(&[]);
+    assert!(
+        loaded < 1.5 * floor,
+        "with --gravity: {loaded} m, noise {floor} m"
+    );
+    assert!(
+        free_space > 4.0 * loaded,
+        "without --gravity: {free_space} m, with: {loaded} m"
+    );
+    // Gravity needs every tube's density (named at the robot file's line) and the
+    // torsion model.
+    env.run(&[
+        "ctr",
+        "validate",
+        &robot(),
+        &measurements(),
+        "--gravity",
+        gravity,
+    ])
+    .assert_input_error(&["ctr-three-tube.ron:7:", "density"]);
+    env.run(&[
+        "ctr",
+        "validate",
+        cal.to_str().unwrap(),
+        test.to_str().unwrap(),
+        "--model",
+        "bending",
+        "--gravity",
+        gravity,
+    ])
+    .assert_input_error(&["--gravity", "torsion"]);
+}

@@ -3,7 +3,6 @@
 //! [`OUTLIER_FACTOR`] robust standard deviations are left out and the fit repeated until
 //! the flagged set settles), scores each by k-fold cross-validation and keeps one.
 
-use ctr_mechanics::Load;
 use microkin_lstsq::LmSettings;
 use nalgebra::{Point3, Vector3};
 
@@ -11,7 +10,7 @@ use crate::calibration::{CtrCalibration, ModelScore, ParameterEstimate};
 use crate::error::CalibError;
 use crate::fit::{Fitted, fit};
 use crate::measurement::{MeasurementRow, check_rows};
-use crate::model::{Evaluator, Model, section_curvature};
+use crate::model::{Evaluator, Model, check_gravity, section_curvature};
 use crate::options::{AUTO_MARGIN, CalibrationOptions, ModelChoice};
 use crate::parameters::{Layout, RobotState, Unknown, best_fit_transform, unknowns};
 use crate::problem::CalibrationProblem;
@@ -297,12 +296,7 @@ pub fn calibrate_observed(
     if let Some(gravity) = options.gravity
         && options.model.models().contains(&Model::Torsion)
     {
-        let load = Load {
-            gravity,
-            ..Load::default()
-        };
-        load.check(&nominal.robot)
-            .map_err(|error| CalibError::Load { error })?;
+        check_gravity(&nominal.robot, gravity)?;
     }
     let has_tips = rows.iter().any(|r| r.tip.is_some());
     let mut list = unknowns(nominal.robot.len(), &options.free);

@@ -19,6 +19,8 @@ use ctr_mechanics::{
 };
 use nalgebra::Vector3;
 
+use crate::error::CalibError;
+
 /// The mechanics model of a calibration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Model {
@@ -80,6 +82,17 @@ pub(crate) struct Evaluator {
     load: Option<Load>,
     equilibria: Vec<Option<Equilibrium>>,
     loaded: Vec<Option<LoadedEquilibrium>>,
+}
+
+/// Refuses a gravity load (base frame, m/s²) the robot cannot take: a tube without
+/// `density` (bad input).
+pub(crate) fn check_gravity(robot: &Robot, gravity: Vector3<f64>) -> Result<(), CalibError> {
+    let load = Load {
+        gravity,
+        ..Load::default()
+    };
+    load.check(robot)
+        .map_err(|error| CalibError::Load { error })
 }
 
 impl Evaluator {

@@ -1,14 +1,16 @@
 //! Validation of a robot file against tracked tips: the 3-D error of each row through the
 //! robot's measurement frame, or with the frame fitted first (the registration alone, by
-//! the calibration's Levenberg–Marquardt, the robot held).
+//! the calibration's Levenberg–Marquardt, the robot held). With a gravity load (base
+//! frame, m/s²) the torsion model is the loaded model under the tubes' weight, as in the
+//! calibration.
 
 use microkin_lstsq::LmSettings;
-use nalgebra::{Isometry3, Point3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::error::CalibError;
 use crate::fit::fit;
 use crate::measurement::MeasurementRow;
-use crate::model::{Evaluator, Model};
+use crate::model::{Evaluator, Model, check_gravity};
 use crate::parameters::{Layout, RobotState, Unknown, best_fit_transform};
 use crate::problem::CalibrationProblem;
 
@@ -26,16 +28,23 @@ pub struct Validation {
 }
 
 /// The tip errors of `robot` (its offsets and measurement frame) in `model` on the tip
-/// rows of `rows`; with `register`, the frame is fitted first. Errors: rows that do not fit
-/// the robot, no tip rows, fewer than 3 tips to register with (bad input); a
-/// registration that does not converge (numerical).
+/// rows of `rows`; with `register`, the frame is fitted first; with `gravity`, the torsion
+/// model is loaded by the tubes' weight (the bending model has no load: it is ignored
+/// there). Errors: rows that do not fit the robot, no tip rows, fewer than 3 tips to
+/// register with, gravity without every tube's density (bad input); a registration that
+/// does not converge (numerical).
 pub fn validate(
     robot: &RobotState,
     rows: &[MeasurementRow],
     model: Model,
     register: bool,
+    gravity: Option<Vector3<f64>>,
 ) -> Result<Validation, CalibError> {
     crate::measurement::check_rows(robot, rows)?;
+    let gravity = gravity.filter(|_| model == Model::Torsion);
+    if let Some(gravity) = gravity {
+        check_gravity(&robot.robot, gravity)?;
+    }
     let tips = rows.iter().filter(|r| r.tip.is_some()).count();
     if tips == 0 || (register && 3 * tips <= 6) {
         return Err(CalibError::TooFewRows {
@@ -43,7 +52,7 @@ pub fn validate(
             parameters: if register { 6 } else { 0 },
         });
     }
-    let mut evaluator = Evaluator::new(model, rows.len(), None);
+    let mut evaluator = Evaluator::new(model, rows.len(), gravity);
     let mut registration = robot.registration;
     if register {
         let mut base = Vec::new();

@@ -1,5 +1,6 @@
 //! `microkin ctr calibrate ROBOT.ron MEAS.csv [--model bending|torsion|auto] [--robust]
-//! [--free LIST] [--gravity GX,GY,GZ] [--max-iterations N] [--out CAL.ron] [--svg F]`, `ctr validate ROBOT.ron MEAS.csv [--register]`
+//! [--free LIST] [--gravity GX,GY,GZ] [--max-iterations N] [--out CAL.ron] [--svg F]`,
+//! `ctr validate ROBOT.ron MEAS.csv [--register] [--gravity GX,GY,GZ]`
 //! and `ctr plan-measurements ROBOT.ron --count N`: tube-set calibration from tracked tips
 //! and section curvatures (ctr-calib), its check on other measurements, and the choice of
 //! actuations to measure.
@@ -10,16 +11,15 @@ use clap::{Args, ValueEnum};
 use ctr_calib::{CalibrationOptions, FreeParameter, Model, ModelChoice, Progress};
 use microkin_app::ctr::RobotInput;
 use microkin_app::ctr::calibrate::{
-    MEASUREMENTS, calib_failure, calibrate_table, calibrated_ron, measurements_from_table,
-    robot_state,
+    MEASUREMENTS, calib_failure, calibrate_table, calibrated_ron, gravity_option,
+    measurements_from_table, robot_state,
 };
-use microkin_app::load::{self, CsvTable};
+use microkin_app::load::CsvTable;
 use microkin_app::outputs::Outputs;
 use microkin_app::{Failure, Files};
 use microkin_report::ctr::{
     CtrCalibrationReport, CtrValidationReport, MeasurementPlanReport, calibration_svg,
 };
-use nalgebra::Vector3;
 
 use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar_with_message;
@@ -100,18 +100,8 @@ pub(crate) fn run_calibrate(args: &CalibrateArgs, files: &Files) -> Result<(), F
                 .map_err(|err| Failure::input(format!("--free: {err}")))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let gravity = args
-        .gravity
-        .as_deref()
-        .map(|text| load::number_list("--gravity", text, 3))
-        .transpose()?
-        .map(|g| Vector3::from_column_slice(&g));
-    if gravity.is_some() && args.model == CalibrationModelArg::Bending {
-        return Err(Failure::input(
-            "--gravity loads the torsion model: use `--model torsion` or `--model auto` (the \
-             bending model has no load)",
-        ));
-    }
+    let bending = args.model == CalibrationModelArg::Bending;
+    let gravity = gravity_option(&input, args.gravity.as_deref(), bending)?;
     let options = CalibrationOptions {
         model: match args.model {
             CalibrationModelArg::Bending => ModelChoice::Bending,
@@ -164,6 +154,10 @@ pub(crate) struct ValidateArgs {
     /// Model.
     #[arg(long, value_enum, default_value = "torsion")]
     pub(crate) model: FitModelArg,
+    /// The torsion model under the tubes' weight: gravitational acceleration, base frame
+    /// (m/s²), `gx,gy,gz`; needs every tube's `density` (not with `--model bending`).
+    #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
+    pub(crate) gravity: Option<String>,
     #[command(flatten)]
     pub(crate) output: OutputArgs,
 }
@@ -171,6 +165,8 @@ pub(crate) struct ValidateArgs {
 /// Runs `ctr validate`.
 pub(crate) fn run_validate(args: &ValidateArgs, files: &Files) -> Result<(), Failure> {
     let input = RobotInput::read(files, &args.robot)?;
+    let bending = args.model == FitModelArg::Bending;
+    let gravity = gravity_option(&input, args.gravity.as_deref(), bending)?;
     let table = CsvTable::read(files, &args.measurements, MEASUREMENTS)?;
     let rows = measurements_from_table(&table, input.robot.len())?;
     let validation = ctr_calib::validate(
@@ -178,6 +174,7 @@ pub(crate) fn run_validate(args: &ValidateArgs, files: &Files) -> Result<(), Fai
         &rows,
         args.model.into(),
         args.register,
+        gravity,
     )
     .map_err(|err| calib_failure(&table, &err))?;
     printer::print_stdout(&CtrValidationReport::new(&validation), args.output.json)

@@ -1,7 +1,8 @@
 //! `ctr calibrate`, `ctr validate` and `ctr plan-measurements`: the measurement CSV
 //! (commanded `rotation_i`, `translation_i`; the tracked tip `x,y,z` in metres, tracker
 //! frame; and/or a section curvature `s, curvature, curvature_std` in metres and 1/m), the
-//! robot file as the calibration's starting point, and the calibrated robot file.
+//! torsion model's gravity (`--gravity`, base frame, m/s²), the robot file as the
+//! calibration's starting point, and the calibrated robot file.
 
 use std::path::Path;
 
@@ -9,11 +10,11 @@ use ctr_calib::{
     CalibError, CalibrationOptions, CtrCalibration, CurvatureReading, MeasurementRow, Progress,
     RobotState,
 };
-use ctr_mechanics::{Configuration, MeasurementFrame};
-use nalgebra::Isometry3;
+use ctr_mechanics::{Configuration, Load, MeasurementFrame, ModelKind};
+use nalgebra::{Isometry3, Vector3};
 
 use crate::Files;
-use crate::ctr::RobotInput;
+use crate::ctr::{RobotInput, parse_vector};
 use crate::failure::Failure;
 use crate::load::CsvTable;
 
@@ -88,6 +89,32 @@ pub fn load_measurements(
     tubes: usize,
 ) -> Result<Vec<MeasurementRow>, Failure> {
     measurements_from_table(&CsvTable::read(files, path, MEASUREMENTS)?, tubes)
+}
+
+/// `--gravity gx,gy,gz` of `ctr calibrate` and `ctr validate`, given as `text`: three
+/// finite numbers (base frame, m/s²) loading the torsion model, refused with the bending
+/// model (`bending`) and checked against the robot as every `ctr` command checks its
+/// loaded model (a tube without `density` is bad input naming the robot file's line).
+pub fn gravity_option(
+    input: &RobotInput,
+    text: Option<&str>,
+    bending: bool,
+) -> Result<Option<Vector3<f64>>, Failure> {
+    let Some(text) = text else {
+        return Ok(None);
+    };
+    let gravity = parse_vector("--gravity", text)?;
+    if bending {
+        return Err(Failure::input(
+            "--gravity loads the torsion model: use `--model torsion` (the bending model has \
+             no load)",
+        ));
+    }
+    input.checked(ModelKind::Loaded(Load {
+        gravity,
+        ..Load::default()
+    }))?;
+    Ok(Some(gravity))
 }
 
 /// The starting state of a calibration: the file's robot, offsets and measurement frame
