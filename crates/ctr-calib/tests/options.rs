@@ -9,7 +9,7 @@ use std::cell::RefCell;
 
 use ctr_calib::{
     CalibError, CalibrationOptions, FreeParameter, MeasurementRow, Model, ModelChoice, Progress,
-    RobotState, calibrate, calibrate_observed,
+    RobotState, calibrate, calibrate_observed, validate,
 };
 use nalgebra::Vector3;
 
@@ -90,6 +90,21 @@ fn gravity_needs_every_density() {
         "{err}"
     );
     assert!(err.to_string().contains("density"), "{err}");
+}
+
+#[test]
+fn validation_under_gravity_needs_every_density_and_leaves_the_bending_model_unloaded() {
+    let rows = common::tip_rows(&common::truth(22), Model::Bending, 10, SIGMA, 35);
+    let nominal = common::nominal();
+    let err = validate(&nominal, &rows, Model::Torsion, false, Some(gravity())).unwrap_err();
+    assert!(
+        matches!(err, CalibError::Load { .. }) && err.is_bad_input(),
+        "{err}"
+    );
+    // The bending model has no load: the gravity changes nothing there.
+    let free = validate(&nominal, &rows, Model::Bending, false, None).unwrap();
+    let loaded = validate(&nominal, &rows, Model::Bending, false, Some(gravity())).unwrap();
+    assert_eq!(free, loaded);
 }
 
 #[test]
