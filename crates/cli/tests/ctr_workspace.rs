@@ -490,17 +490,19 @@ fn bad_meshes_are_input_errors_naming_the_line() {
             assert!(!svg.exists(), "{name}: wrote the SVG after an error");
         }
     }
+    // A missing mesh is refused alike by the three commands that take one.
     let missing = env.path("missing.obj");
-    env.run(&[
-        "ctr",
-        "workspace",
-        robot.to_str().unwrap(),
-        "--samples",
-        "4",
-        "--obstacles",
-        missing.to_str().unwrap(),
-    ])
-    .assert_input_error(&["missing.obj", "cannot read"]);
+    let r = robot.to_str().unwrap();
+    for args in [
+        &["workspace", r, "--samples", "4"][..],
+        &["shape", r],
+        &["ik", r, "--target", "0,0,0.1"],
+    ] {
+        let mut args = [&["ctr"][..], args].concat();
+        args.extend(["--obstacles", missing.to_str().unwrap()]);
+        env.run(&args)
+            .assert_input_error(&["missing.obj", "cannot read"]);
+    }
 }
 
 #[test]

@@ -21,7 +21,7 @@ use crate::printer::{self, OutputArgs, num};
 use crate::scene::{self, SceneArgs};
 use microkin_app::ctr::{
     RobotInput, commanded_solutions, follow, ik_options, parse_direction, parse_vector,
-    read_obstacles, read_targets, solve_one,
+    read_optional_obstacles, read_targets, solve_one,
 };
 use microkin_app::load::CsvTable;
 use microkin_app::outputs::Outputs;
@@ -126,11 +126,7 @@ pub(crate) fn run(args: &IkArgs, files: &Files) -> Result<(), Failure> {
             "--min-clearance: expected a finite length (m), got {minimum}"
         )));
     }
-    let obstacles = args
-        .obstacles
-        .as_deref()
-        .map(|path| read_obstacles(files, path))
-        .transpose()?;
+    let obstacles = read_optional_obstacles(files, args.obstacles.as_deref())?;
     let limit = obstacles.as_ref().map(|o| (o, minimum));
     let input = RobotInput::read(files, &args.file)?;
     let model = input.checked(args.load.model(args.model)?)?;

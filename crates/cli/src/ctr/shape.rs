@@ -15,7 +15,7 @@ use crate::printer::{self, OutputArgs};
 use crate::progress::progress_bar;
 use crate::scene::SceneArgs;
 use microkin_app::ctr::{RADIAL_SEGMENTS, check_mesh_size, encode, mesh_format};
-use microkin_app::ctr::{RobotInput, read_obstacles};
+use microkin_app::ctr::{RobotInput, read_optional_obstacles};
 use microkin_app::load::CsvTable;
 use microkin_app::outputs::Outputs;
 use microkin_app::{Failure, Files};
@@ -147,11 +147,7 @@ pub(crate) fn run(args: &ShapeArgs, files: &Files) -> Result<(), Failure> {
     let input = RobotInput::read(files, &args.file)?;
     let mesh_format = args.mesh.as_deref().map(mesh_format).transpose()?;
     args.scene.check()?;
-    let obstacles = args
-        .obstacles
-        .as_deref()
-        .map(|path| read_obstacles(files, path))
-        .transpose()?;
+    let obstacles = read_optional_obstacles(files, args.obstacles.as_deref())?;
     let model = input.checked(args.load.model(args.model)?)?;
     if let Some(path) = &args.actuations {
         return run_batch(files, args, &input, &model, path);

@@ -24,7 +24,7 @@ use crate::progress::progress_bar;
 use crate::scene::SceneArgs;
 use microkin_app::ctr::{
     MAX_SAMPLES, RobotInput, check_cloud_size, check_estimate, check_resolution, commanded_cloud,
-    parse_obstacles, read_obstacles,
+    parse_obstacles, read_optional_obstacles,
 };
 use microkin_app::load;
 use microkin_app::outputs::Outputs;
@@ -167,11 +167,7 @@ pub(crate) fn run(args: &WorkspaceArgs, files: &Files) -> Result<(), Failure> {
     let input = RobotInput::read(files, &args.file)?;
     let format = args.out.as_deref().map(cloud_format).transpose()?;
     args.scene.check()?;
-    let obstacles = args
-        .obstacles
-        .as_deref()
-        .map(|path| read_obstacles(files, path))
-        .transpose()?;
+    let obstacles = read_optional_obstacles(files, args.obstacles.as_deref())?;
     let model = input.checked(args.load.model(args.model)?)?;
     let sampling = WorkspaceSampling {
         sequence: match args.sampler {

@@ -191,6 +191,15 @@ pub fn read_obstacles(files: &Files, path: &Path) -> Result<Obstacles, Failure> 
     parse_obstacles(&path.display().to_string(), &text)
 }
 
+/// Reads the obstacle mesh of `--obstacles` when the option is given (`ctr shape`, `ik`,
+/// `workspace`).
+pub fn read_optional_obstacles(
+    files: &Files,
+    path: Option<&Path>,
+) -> Result<Option<Obstacles>, Failure> {
+    path.map(|path| read_obstacles(files, path)).transpose()
+}
+
 /// Parses the obstacle mesh called `name`; errors name the file and the line.
 pub fn parse_obstacles(name: &str, text: &str) -> Result<Obstacles, Failure> {
     Obstacles::from_obj(text.as_bytes()).map_err(|err| {

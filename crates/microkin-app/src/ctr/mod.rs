@@ -20,7 +20,7 @@ pub use design::{TASK_FILE, demo as design_demo, infeasible, options, robot_ron,
 pub use ik::{ClearanceLimit, follow, ik_options, solve_one};
 pub use input::{
     LoadFlags, ModelName, RobotInput, parse_direction, parse_obstacles, parse_vector,
-    read_obstacles, read_targets,
+    read_obstacles, read_optional_obstacles, read_targets,
 };
 pub use workspace::{
     MAX_CLOUD_BYTES, MAX_SAMPLES, WorkspaceRequest, check_cloud_size, check_estimate,
