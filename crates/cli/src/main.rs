@@ -42,7 +42,8 @@ fn main() -> ExitCode {
 }
 
 /// Runs one command to completion: computes, stages the requested files in the run's
-/// [`Files`], prints, then writes the files only if all of it succeeded (see [`outputs`]).
+/// [`Files`], prints, then writes the files only if all of it succeeded, or the failure is a
+/// refusal the files show (see [`outputs`], [`Failure::keeps_outputs`]).
 fn run(cli: Cli) -> Result<ExitCode, Failure> {
     let files = Files::new();
     let result = match cli.command {
@@ -51,6 +52,9 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Hexapod(args) => hexapod::run(args, &files),
         Command::Demo(args) => demo::run(args, &files),
     };
-    outputs::finish(&files, result.is_ok())?;
+    let keep = result
+        .as_ref()
+        .map_or_else(Failure::keeps_outputs, |()| true);
+    outputs::finish(&files, keep)?;
     result.map(|()| ExitCode::SUCCESS)
 }

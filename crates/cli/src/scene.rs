@@ -55,10 +55,11 @@ impl HexapodSceneArgs {
         }
     }
 
-    /// Builds the scene in the geometry's unit (when asked for), stages and commits it.
-    pub(crate) fn write(
+    /// Builds the scene in the geometry's unit (when asked for) and stages its files with
+    /// the command's other `outputs`.
+    pub(crate) fn stage(
         &self,
-        files: &Files,
+        outputs: &mut Outputs,
         title: &str,
         build: impl FnOnce(LengthUnit) -> Result<Scene, SceneError>,
     ) -> Result<(), Failure> {
@@ -66,8 +67,19 @@ impl HexapodSceneArgs {
             LengthUnitArg::M => LengthUnit::Metre,
             LengthUnitArg::Mm => LengthUnit::Millimetre,
         };
+        self.scene.stage(outputs, title, || build(unit))
+    }
+
+    /// [`Self::stage`] for a command whose only outputs are the scene's: stages and
+    /// commits it.
+    pub(crate) fn write(
+        &self,
+        files: &Files,
+        title: &str,
+        build: impl FnOnce(LengthUnit) -> Result<Scene, SceneError>,
+    ) -> Result<(), Failure> {
         let mut outputs = Outputs::default();
-        self.scene.stage(&mut outputs, title, || build(unit))?;
+        self.stage(&mut outputs, title, build)?;
         outputs.commit(files)
     }
 }

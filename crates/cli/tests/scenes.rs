@@ -1,6 +1,7 @@
 //! `--gltf` and `--html` through the command line: the scene's `tip` and `platform` are the
 //! JSON's, the sweep has one keyframe per S-curve point and shows its snap at the fold of
-//! the `--sweep-csv`, failures write nothing; the demo's GLBs pass the Khronos
+//! the `--sweep-csv`, failures write nothing (a refused move writes its scene, up to the
+//! violation, and no trajectory); the demo's GLBs pass the Khronos
 //! glTF-Validator and its HTML views draw in headless Chromium (screenshots into
 //! `$MICROKIN_SCREENSHOTS`, else the demo folder).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -157,19 +158,6 @@ fn failed_commands_and_unknown_formats_write_no_scene() {
         html.to_str().unwrap(),
     ])
     .assert_input_error(&["x.obj", ".glb or .gltf"]);
-    // A refused move: exit 1, nothing written.
-    env.run(&[
-        "hexapod",
-        "move",
-        &fixture_arg("hexapod-bora.ron"),
-        "--from",
-        "0,0,0,0,0,0",
-        "--to",
-        "0,0,500,0,0,0",
-        "--gltf",
-        glb.to_str().unwrap(),
-    ])
-    .assert_error(1, &["refused"]);
     // A scene shows one pose.
     let poses = env.write("poses.csv", "tx,ty,tz,rx,ry,rz\n0,0,0,0,0,0\n1,0,0,0,0,0\n");
     env.run(&[
@@ -185,6 +173,53 @@ fn failed_commands_and_unknown_formats_write_no_scene() {
     for path in [&glb, &html, &obj] {
         assert!(!path.exists(), "{} was written", path.display());
     }
+}
+
+#[test]
+fn a_refused_move_writes_its_scene_to_the_violation_and_no_trajectory() {
+    let env = TestEnv::new();
+    let glb = env.path("refused.glb");
+    let csv = env.path("q.csv");
+    // From −10° to 20° about z in the user frame: rz leaves its travel at 15°.
+    let out = env.run(&[
+        "hexapod",
+        "move",
+        &fixture_arg("hexapod-bora-controller.ron"),
+        "--frame",
+        "user",
+        "--from",
+        "0,0,0,0,0,-10",
+        "--to",
+        "0,0,0,0,0,20",
+        "--speed",
+        "5,2",
+        "--out",
+        csv.to_str().unwrap(),
+        "--gltf",
+        glb.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("refused") && out.stderr.contains("the scene shows"),
+        "{}",
+        out.stderr
+    );
+    assert!(!csv.exists(), "a refused move wrote its trajectory");
+    let json: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+    assert!((f64_of(&json["first_violation"]["fraction"]) - 25.0 / 30.0).abs() < 1e-6);
+    let doc = Doc::read(&std::fs::read(&glb).unwrap());
+    assert!(doc.names().iter().any(|n| n == "first violation"));
+    // The animation ends at the first violation: the platform turned by 15° from home
+    // (the user frame's z is the base's), where it started at −10°.
+    let turn = |t: f64| {
+        let world = doc.world_at("platform", "move", t);
+        let x = world.fixed_view::<3, 1>(0, 0);
+        // Base-frame x axis of the platform: (x, z, −y) in the scene.
+        -x[2].atan2(x[0]).to_degrees()
+    };
+    assert!((turn(0.0) + 10.0).abs() < 1e-3, "{}", turn(0.0));
+    assert!((turn(6.0) - 15.0).abs() < 1e-3, "{}", turn(6.0));
 }
 
 #[test]

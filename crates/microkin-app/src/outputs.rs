@@ -13,8 +13,9 @@
 //! Then it writes every file to a temporary file beside its target (`.mk-PID-K.tmp`, short
 //! whatever the target's name), synced, and stages it in the run's [`Files`].
 //! When the command has returned successfully (its report printed and checked, see
-//! `microkin_io::first_non_finite`), [`finish`] renames every staged file over its target; when anything
-//! failed, it removes every temporary file and no target has changed.
+//! `microkin_io::first_non_finite`), or refused with outputs that show why
+//! ([`Failure::keeps_outputs`]), [`finish`] renames every staged file over its target; when
+//! anything failed, it removes every temporary file and no target has changed.
 
 use std::fs::{self, File};
 use std::io::{self, Write};

@@ -7,9 +7,14 @@
 //! limit is violated (stroke, joint angle, clearance) is red; a violated axis (travel)
 //! reddens the platform plate.
 //!
-//! `hexapod move` animates the path s ∈ [0, 1] (`move`, 6 s, 61 keyframes: the platform's
-//! translation and rotation, each leg's rotation and length) up to the first violation,
-//! where the violating legs (and the platform plate for an axis) appear in red.
+//! `hexapod move` animates the path s ∈ [0, 1] (`move`, 6 s, even in s) up to the first
+//! violation, where the violating legs (and the platform plate for an axis) appear in red.
+//! The object frame moves on a line and turns about a fixed axis at a constant rate, so an
+//! unnamed node at the object frame, with keyframes at its ends (one per quarter turn),
+//! is interpolated exactly by a reader (translation linearly, rotation spherically); the
+//! `platform` node hangs under it at O⁻¹. Each leg's rotation and length are keyframed at
+//! 2, 4, 8… even steps, as few as put every drawn leg's end within 10⁻⁴ of the machine's
+//! size of its platform joint at each step's middle (at most 64 steps).
 //! `hexapod workspace` draws the cells of a grid over the workspace's extent whose centres
 //! are in the workspace (at the held orientation) as points, the two boundary sections as
 //! lines, and the hexapod at the workspace's centre.
@@ -18,6 +23,8 @@ use hexapod_model::{
     Geometry, PathCheck, StraightMove, Subject, Violation, Workspace, WorkspaceOptions,
 };
 use microkin_report::figure::colour;
+use std::f64::consts::FRAC_PI_2;
+
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use crate::ctr::{RED, base_axes};
@@ -28,9 +35,15 @@ use crate::{Interpolation, LengthUnit, MaterialId, MeshId, NodeId, Scene, SceneE
 /// Sides of a leg cylinder.
 const LEG_SIDES: usize = 16;
 
-/// Duration of the move animation (s) and its keyframe intervals.
+/// Duration of the move animation (s).
 const MOVE_SECONDS: f64 = 6.0;
-const MOVE_STEPS: usize = 60;
+
+/// Most leg keyframe intervals of the move animation.
+const MAX_MOVE_STEPS: usize = 64;
+
+/// How far a drawn leg may end from its platform joint between keyframes, as a fraction
+/// of the machine's size.
+const LEG_END_TOLERANCE: f64 = 1e-4;
 
 /// The leg diameter drawn when none is given, as a fraction of the machine's size.
 const DEFAULT_LEG_FRACTION: f64 = 0.04;
@@ -175,6 +188,66 @@ pub fn pose_scene(
     Ok(scene)
 }
 
+/// The leg transforms at fraction `s` of `path`.
+fn legs_at(geometry: &Geometry, path: &StraightMove, s: f64, radius: f64) -> [Trs; 6] {
+    let vectors = geometry.leg_vectors(&path.platform_at(s));
+    std::array::from_fn(|i| leg_trs(&geometry.base_joints()[i], &vectors[i], radius))
+}
+
+/// The far end of a leg drawn with `trs` (the unit cylinder's top).
+fn leg_end(trs: &Trs) -> Vector3<f64> {
+    trs.translation + trs.rotation * Vector3::new(0.0, 0.0, trs.scale.z)
+}
+
+/// The leg keyframes of the move up to fraction `end` (module docs): `k` intervals even
+/// in s, `k` doubled from 2 until, at every interval's middle, each leg interpolated as a
+/// reader does (rotation spherically, length linearly) ends within `tolerance` of its
+/// platform joint, or until [`MAX_MOVE_STEPS`].
+fn leg_keyframes(
+    geometry: &Geometry,
+    path: &StraightMove,
+    end: f64,
+    radius: f64,
+    tolerance: f64,
+) -> Vec<[Trs; 6]> {
+    let mut steps = 2;
+    loop {
+        let keys: Vec<[Trs; 6]> = (0..=steps)
+            .map(|k| legs_at(geometry, path, end * k as f64 / steps as f64, radius))
+            .collect();
+        if steps >= MAX_MOVE_STEPS {
+            return keys;
+        }
+        let within = keys.windows(2).enumerate().all(|(k, pair)| {
+            let middle = legs_at(
+                geometry,
+                path,
+                end * (k as f64 + 0.5) / steps as f64,
+                radius,
+            );
+            (0..6).all(|i| {
+                let (a, b) = (&pair[0][i], &pair[1][i]);
+                // The hemisphere the animation writes the second rotation in.
+                let q1 = if a.rotation.coords.dot(&b.rotation.coords) < 0.0 {
+                    UnitQuaternion::new_unchecked(-b.rotation.into_inner())
+                } else {
+                    b.rotation
+                };
+                let drawn = Trs {
+                    translation: a.translation,
+                    rotation: a.rotation.slerp(&q1, 0.5),
+                    scale: (a.scale + b.scale) * 0.5,
+                };
+                (leg_end(&drawn) - leg_end(&middle[i])).norm() <= tolerance
+            })
+        });
+        if within {
+            return keys;
+        }
+        steps *= 2;
+    }
+}
+
 /// The scene of `hexapod move` along `path` as `check` validated it (module docs).
 pub fn move_scene(
     geometry: &Geometry,
@@ -186,45 +259,52 @@ pub fn move_scene(
     let mut scene = Scene::new(unit);
     let parts = parts(&mut scene, geometry, leg_diameter)?;
     let end = check.first_violation.as_ref().map_or(1.0, |v| v.fraction);
-    let times: Vec<f64> = (0..=MOVE_STEPS)
-        .map(|k| MOVE_SECONDS * k as f64 / MOVE_STEPS as f64)
+    let at = |k: usize, steps: usize| k as f64 / steps as f64;
+    // The object frame: a keyframe per quarter turn, interpolated exactly.
+    let pieces = ((end * path.angle() / FRAC_PI_2).ceil() as usize).clamp(1, 4);
+    let object_frames: Vec<Isometry3<f64>> = (0..=pieces)
+        .map(|k| path.object_at(end * at(k, pieces)))
         .collect();
-    let poses: Vec<Isometry3<f64>> = (0..=MOVE_STEPS)
-        .map(|k| path.platform_at(end * k as f64 / MOVE_STEPS as f64))
-        .collect();
-    let platform = scene.node(
-        Some("platform"),
-        None,
-        &Trs::rigid(&poses[0]),
-        Some(parts.platform),
-    )?;
-    let translations = poses.iter().map(|p| p.translation.vector).collect();
-    let rotations = poses.iter().map(|p| p.rotation).collect();
+    let object = scene.node(None, None, &Trs::rigid(&object_frames[0]), None)?;
+    let times: Vec<f64> = (0..=pieces).map(|k| MOVE_SECONDS * at(k, pieces)).collect();
+    let translations = object_frames.iter().map(|p| p.translation.vector).collect();
+    let rotations = object_frames.iter().map(|p| p.rotation).collect();
     scene.animate(
         "move",
-        platform,
+        object,
         &times,
         &Track::Translation(translations),
         Interpolation::Linear,
     )?;
     scene.animate(
         "move",
-        platform,
+        object,
         &times,
         &Track::Rotation(rotations),
         Interpolation::Linear,
     )?;
-    let legs = leg_nodes(&mut scene, geometry, &parts, &poses[0], [false; 6], true)?;
-    let per_pose: Vec<[Trs; 6]> = poses
-        .iter()
-        .map(|p| {
-            let vectors = geometry.leg_vectors(p);
-            std::array::from_fn(|i| leg_trs(&geometry.base_joints()[i], &vectors[i], parts.radius))
-        })
-        .collect();
+    let object_to_platform = object_frames[0].inverse() * path.platform_at(0.0);
+    scene.node(
+        Some("platform"),
+        Some(object),
+        &Trs::rigid(&object_to_platform),
+        Some(parts.platform),
+    )?;
+    let tolerance = LEG_END_TOLERANCE * geometry.size();
+    let keys = leg_keyframes(geometry, path, end, parts.radius, tolerance);
+    let steps = keys.len() - 1;
+    let times: Vec<f64> = (0..=steps).map(|k| MOVE_SECONDS * at(k, steps)).collect();
+    let legs = leg_nodes(
+        &mut scene,
+        geometry,
+        &parts,
+        &path.platform_at(0.0),
+        [false; 6],
+        true,
+    )?;
     for (i, node) in legs.iter().enumerate() {
-        let rotations = per_pose.iter().map(|t| t[i].rotation).collect();
-        let scales = per_pose.iter().map(|t| t[i].scale).collect();
+        let rotations = keys.iter().map(|t| t[i].rotation).collect();
+        let scales = keys.iter().map(|t| t[i].scale).collect();
         scene.animate(
             "move",
             *node,
@@ -242,7 +322,7 @@ pub fn move_scene(
     }
     if let Some(first) = &check.first_violation {
         let (red, axis) = violated(&first.violations);
-        let from = times[MOVE_STEPS];
+        let from = MOVE_SECONDS;
         let hidden = Trs {
             scale: Vector3::zeros(),
             ..Trs::identity()

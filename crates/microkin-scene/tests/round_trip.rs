@@ -158,6 +158,61 @@ fn the_hexapod_platform_node_is_the_fk_pose() {
     }
 }
 
+/// The base-frame ends of leg `i` as drawn in `world` (the unit cylinder's axis), in the
+/// geometry's millimetres.
+fn leg_ends(world: &nalgebra::Matrix4<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let top = world.transform_point(&Point3::new(0.0, 0.0, 1.0));
+    let top = Vector3::new(top.x, -top.z, top.y) / 1e-3;
+    (base_frame(world, 1e-3), top)
+}
+
+#[test]
+fn the_move_animation_follows_the_path_between_its_keyframes() {
+    let bora = hexapod(common::BORA);
+    let from = bora.from_home([-5.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    // A long move with a large turn about an off-centre pivot, and a refused one.
+    let cases = [
+        bora.from_home([3.0, 6.0, 2.0, 0.0, 4.0, 5.0]),
+        bora.from_home([12.0, -9.0, 4.0, 6.0, -5.0, 14.0]),
+        bora.from_home([0.0, 0.0, 0.0, 0.0, 0.0, 40.0]),
+    ];
+    for to in cases {
+        let path = bora.straight_move(hexapod_model::Frame::Base, &from, &to);
+        let check = bora.validate_move(&path).unwrap();
+        let end = check.first_violation.as_ref().map_or(1.0, |v| v.fraction);
+        let scene = microkin_scene::move_scene(&bora, &path, &check, None, LengthUnit::Millimetre);
+        let doc = Doc::read(&scene.unwrap().to_glb().unwrap());
+        let size = bora.size();
+        // 6 s; sampled off the keyframes too.
+        for k in 0..=97 {
+            let t = 6.0 * f64::from(k) / 97.0;
+            let expected = path.platform_at(end * t / 6.0);
+            let world = doc.world_at("platform", "move", t);
+            let position = base_frame(&world, 1e-3);
+            assert!(
+                (position - expected.translation.vector).norm() < 1e-6 * size,
+                "t = {t}: {position} vs {}",
+                expected.translation.vector
+            );
+            for i in 0..6 {
+                let (foot, top) = leg_ends(&doc.world_at(&format!("leg {}", i + 1), "move", t));
+                let joint = expected * Point3::from(bora.platform_joints()[i]);
+                assert!((foot - bora.base_joints()[i]).norm() < 1e-6 * size);
+                assert!(
+                    (top - joint.coords).norm() < 1.05e-4 * size,
+                    "t = {t}, leg {}: {}",
+                    i + 1,
+                    (top - joint.coords).norm()
+                );
+            }
+        }
+        // A refused move stops at its first violation.
+        let last = base_frame(&doc.world_at("platform", "move", 6.0), 1e-3);
+        assert!((last - path.platform_at(end).translation.vector).norm() < 1e-6 * size);
+        assert_eq!(check.first_violation.is_some(), end < 1.0);
+    }
+}
+
 #[test]
 fn the_sweep_has_one_keyframe_per_step_and_its_snap_at_the_fold() {
     let (robot, actuation) = robot(common::SNAPPING);

@@ -3,8 +3,9 @@
 //! the straight path between two poses (the pivot on a line, the rotation on the geodesic
 //! about it), validated along its whole length (`hexapod_model::Geometry::validate_move`);
 //! with speeds, a trapezoidal profile sampled in time, its readings and leg velocities
-//! written as CSV and plotted. A refused move prints its report and exits 1, writing
-//! nothing.
+//! written as CSV and plotted. A refused move prints its report and exits 1 with no
+//! trajectory written; its scene (`--gltf`, `--html`), when asked for, shows the path up
+//! to the first violation, in red there.
 
 use std::path::PathBuf;
 
@@ -210,30 +211,34 @@ pub(crate) fn run(args: &MoveArgs, files: &Files) -> Result<(), Failure> {
         svg: args.svg.is_some(),
     };
     let result = plan(&geometry, &args.frame, &path, d, limits, wanted, &title)?;
-    let valid = result.report.valid;
-    if valid {
-        let mut outputs = Outputs::default();
-        if let (Some(path), Some(csv)) = (&args.out, &result.csv) {
-            outputs.add(path, csv.clone().into_bytes());
-        }
-        if let (Some(path), Some(svg)) = (&args.svg, &result.svg) {
-            outputs.add(path, svg.clone().into_bytes());
-        }
-        outputs.commit(files)?;
-        args.scene.write(files, &title, |unit| {
-            microkin_scene::move_scene(&geometry, &path, &result.check, d, unit)
-        })?;
+    // A refused move has no trajectory; its scene shows the path up to the violation (and
+    // is the only output a refusal writes, see `Failure::refused`).
+    let mut outputs = Outputs::default();
+    if let (Some(path), Some(csv)) = (&args.out, &result.csv) {
+        outputs.add(path, csv.clone().into_bytes());
     }
+    if let (Some(path), Some(svg)) = (&args.svg, &result.svg) {
+        outputs.add(path, svg.clone().into_bytes());
+    }
+    args.scene.stage(&mut outputs, &title, |unit| {
+        microkin_scene::move_scene(&geometry, &path, &result.check, d, unit)
+    })?;
+    outputs.commit(files)?;
     printer::print_stdout(&result.report, args.output.json)?;
-    if valid {
+    let Some(first) = result.report.first_violation.as_ref() else {
         return Ok(());
-    }
-    let first = result.report.first_violation.as_ref();
-    Err(Failure::numerical(format!(
-        "the move is refused: at {} of the path {}; nothing written",
-        first.map_or("?".to_owned(), |v| num(v.fraction, 9)),
+    };
+    let wrote = if args.scene.scene.wanted() {
+        "the scene shows the path up to it; no trajectory written"
+    } else {
+        "nothing written"
+    };
+    Err(Failure::refused(format!(
+        "the move is refused: at {} of the path {}; {wrote}",
+        num(first.fraction, 9),
         first
-            .and_then(|v| v.violations.first())
+            .violations
+            .first()
             .map_or_else(String::new, violation_text)
     )))
 }

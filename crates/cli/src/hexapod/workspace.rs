@@ -112,14 +112,13 @@ pub(crate) fn run(args: &WorkspaceArgs, files: &Files) -> Result<(), Failure> {
     };
     let ws = compute(&geometry, &options)?;
     let title = format!("hexapod workspace: {}", args.geometry.display());
-    args.scene.write(files, &title, |unit| {
-        microkin_scene::hexapod_workspace_scene(&geometry, &options, &ws, unit)
-    })?;
     let mut outputs = Outputs::default();
     if let Some(path) = &args.svg {
-        let title = format!("hexapod workspace: {}", args.geometry.display());
         outputs.add(path, workspace_svg(&geometry, &ws, &title).into_bytes());
     }
+    args.scene.stage(&mut outputs, &title, |unit| {
+        microkin_scene::hexapod_workspace_scene(&geometry, &options, &ws, unit)
+    })?;
     outputs.commit(files)?;
     let report = WorkspaceReport::new(
         &ws,

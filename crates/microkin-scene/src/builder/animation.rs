@@ -1,6 +1,7 @@
 //! Animations of a scene: channels of node translations, rotations or scales at keyframe
 //! times (seconds), interpolated linearly (rotations spherically, the short way) or held
-//! (steps); samplers with equal times share one input accessor.
+//! (steps); samplers with equal times share one input accessor (as every accessor of
+//! identical content does).
 
 use gltf_json as json;
 use json::validation::Checked::Valid;
@@ -78,15 +79,7 @@ impl Scene {
         if !values.iter().chain(&input).all(|x| x.is_finite()) {
             return Err(SceneError::NonFinite(name.to_owned()));
         }
-        let key: Vec<u32> = input.iter().map(|t| t.to_bits()).collect();
-        let input = match self.times.get(&key) {
-            Some(accessor) => *accessor,
-            None => {
-                let accessor = self.floats(&input, 1, None, true);
-                self.times.insert(key, accessor);
-                accessor
-            }
-        };
+        let input = self.floats(&input, 1, None, true);
         let output = self.floats(&values, width, None, false);
         let at = match self.animations.iter().position(|(n, _)| n == name) {
             Some(at) => at,

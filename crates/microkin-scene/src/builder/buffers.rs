@@ -1,22 +1,55 @@
 //! The binary buffer of a scene: one buffer view per accessor, 4-byte aligned; f32
 //! accessors (with their min and max where glTF asks for them) and index accessors (u16
 //! when the vertices allow it, else u32).
+//!
+//! Accessors of identical content are written once: an accessor whose bytes, layout and
+//! target equal an earlier one's is that accessor (the red copy of a mesh shares its
+//! vertices, robots of one topology share their indices, channels of equal keyframe times
+//! share their input).
+
+use std::hash::BuildHasher;
 
 use gltf_json as json;
+use json::accessor::{ComponentType, Type};
 use json::validation::Checked::Valid;
 use json::validation::USize64;
 
 use super::{Scene, index};
 
+/// What makes two accessors one: their bytes (by hash, then compared), component type,
+/// element type, target and whether they carry bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub(super) struct Content {
+    hash: u64,
+    len: usize,
+    component: u32,
+    width: usize,
+    target: Option<u32>,
+    bounds: bool,
+}
+
+/// The accessors written so far, by content: each with its bytes' offset in the buffer.
+pub(super) type Written =
+    std::collections::HashMap<Content, Vec<(usize, json::Index<json::Accessor>)>>;
+
+/// An accessor's layout: its component and element types, its target and its bounds.
+struct Layout {
+    component: ComponentType,
+    width: usize,
+    target: Option<json::buffer::Target>,
+    bounds: Option<(json::Value, json::Value)>,
+}
+
 impl Scene {
-    /// Appends `values`, each as the `N` bytes `bytes` gives, as a buffer view (4-byte
-    /// aligned) with an optional target.
-    pub(crate) fn view<T: Copy, const N: usize>(
+    /// The accessor of `values`, each as the `N` bytes `bytes` gives, in a buffer view
+    /// of its own (4-byte aligned), or the earlier accessor of the same content.
+    fn accessor<T: Copy, const N: usize>(
         &mut self,
         values: &[T],
         bytes: impl Fn(T) -> [u8; N],
-        target: Option<json::buffer::Target>,
-    ) -> json::Index<json::buffer::View> {
+        layout: Layout,
+    ) -> json::Index<json::Accessor> {
+        let before = self.bin.len();
         while self.bin.len() % 4 != 0 {
             self.bin.push(0);
         }
@@ -25,7 +58,25 @@ impl Scene {
         for &value in values {
             self.bin.extend_from_slice(&bytes(value));
         }
-        let view = json::buffer::View {
+        let written = &self.bin[offset..];
+        let content = Content {
+            hash: foldhash::fast::FixedState::with_seed(0).hash_one(written),
+            len: written.len(),
+            component: layout.component.as_gl_enum(),
+            width: layout.width,
+            target: layout.target.map(|t| t as u32),
+            bounds: layout.bounds.is_some(),
+        };
+        let earlier = self.written.get(&content).and_then(|list| {
+            list.iter()
+                .find(|(at, _)| self.bin[*at..*at + written.len()] == *written)
+                .map(|(_, accessor)| *accessor)
+        });
+        if let Some(accessor) = earlier {
+            self.bin.truncate(before);
+            return accessor;
+        }
+        let view = self.root.push(json::buffer::View {
             buffer: index(0),
             byte_length: USize64::from(self.bin.len() - offset),
             byte_offset: Some(USize64::from(offset)),
@@ -33,9 +84,33 @@ impl Scene {
             extensions: None,
             extras: Default::default(),
             name: None,
-            target: target.map(Valid),
+            target: layout.target.map(Valid),
+        });
+        let type_ = match layout.width {
+            1 => Type::Scalar,
+            3 => Type::Vec3,
+            _ => Type::Vec4,
         };
-        self.root.push(view)
+        let (min, max) = layout.bounds.unzip();
+        let accessor = self.root.push(json::Accessor {
+            buffer_view: Some(view),
+            byte_offset: None,
+            count: USize64::from(values.len() / layout.width),
+            component_type: Valid(json::accessor::GenericComponentType(layout.component)),
+            extensions: None,
+            extras: Default::default(),
+            type_: Valid(type_),
+            min,
+            max,
+            name: None,
+            normalized: false,
+            sparse: None,
+        });
+        self.written
+            .entry(content)
+            .or_default()
+            .push((offset, accessor));
+        accessor
     }
 
     /// An accessor of f32 vectors (`width` components each), with min and max when asked.
@@ -46,8 +121,7 @@ impl Scene {
         target: Option<json::buffer::Target>,
         bounds: bool,
     ) -> json::Index<json::Accessor> {
-        let view = self.view(values, f32::to_le_bytes, target);
-        let (min, max) = if bounds {
+        let bounds = bounds.then(|| {
             let mut lo = vec![f32::INFINITY; width];
             let mut hi = vec![f32::NEG_INFINITY; width];
             for chunk in values.chunks(width) {
@@ -56,31 +130,15 @@ impl Scene {
                     hi[k] = hi[k].max(*x);
                 }
             }
-            (Some(json::Value::from(lo)), Some(json::Value::from(hi)))
-        } else {
-            (None, None)
+            (json::Value::from(lo), json::Value::from(hi))
+        });
+        let layout = Layout {
+            component: ComponentType::F32,
+            width,
+            target,
+            bounds,
         };
-        let type_ = match width {
-            1 => json::accessor::Type::Scalar,
-            3 => json::accessor::Type::Vec3,
-            _ => json::accessor::Type::Vec4,
-        };
-        self.root.push(json::Accessor {
-            buffer_view: Some(view),
-            byte_offset: None,
-            count: USize64::from(values.len() / width),
-            component_type: Valid(json::accessor::GenericComponentType(
-                json::accessor::ComponentType::F32,
-            )),
-            extensions: None,
-            extras: Default::default(),
-            type_: Valid(type_),
-            min,
-            max,
-            name: None,
-            normalized: false,
-            sparse: None,
-        })
+        self.accessor(values, f32::to_le_bytes, layout)
     }
 
     /// An index accessor: u16 when every index fits, else u32.
@@ -89,32 +147,58 @@ impl Scene {
         indices: &[u32],
         vertices: usize,
     ) -> json::Index<json::Accessor> {
-        let target = Some(json::buffer::Target::ElementArrayBuffer);
-        let (view, component) = if vertices <= usize::from(u16::MAX) {
-            let narrow = |i: u32| u16::try_from(i).unwrap_or(u16::MAX).to_le_bytes();
-            (
-                self.view(indices, narrow, target),
-                json::accessor::ComponentType::U16,
-            )
-        } else {
-            (
-                self.view(indices, u32::to_le_bytes, target),
-                json::accessor::ComponentType::U32,
-            )
+        let layout = |component| Layout {
+            component,
+            width: 1,
+            target: Some(json::buffer::Target::ElementArrayBuffer),
+            bounds: None,
         };
-        self.root.push(json::Accessor {
-            buffer_view: Some(view),
-            byte_offset: None,
-            count: USize64::from(indices.len()),
-            component_type: Valid(json::accessor::GenericComponentType(component)),
-            extensions: None,
-            extras: Default::default(),
-            type_: Valid(json::accessor::Type::Scalar),
-            min: None,
-            max: None,
-            name: None,
-            normalized: false,
-            sparse: None,
-        })
+        if vertices <= usize::from(u16::MAX) {
+            let narrow = |i: u32| u16::try_from(i).unwrap_or(u16::MAX).to_le_bytes();
+            self.accessor(indices, narrow, layout(ComponentType::U16))
+        } else {
+            self.accessor(indices, u32::to_le_bytes, layout(ComponentType::U32))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point3;
+
+    use crate::{LengthUnit, Scene};
+
+    /// Two meshes of one triangle list in two materials share both accessors; a third of
+    /// other vertices shares only the indices; the buffer holds each content once.
+    #[test]
+    fn identical_contents_are_written_once() {
+        let mut scene = Scene::new(LengthUnit::Metre);
+        let (grey, red) = (
+            scene.material("grey", "#999999"),
+            scene.material("red", "#ff0000"),
+        );
+        let square = [
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(1.0, 1.0, 0.0),
+            Point3::new(0.0, 1.0, 0.0),
+        ];
+        let triangles = [[0, 1, 2], [0, 2, 3]];
+        let moved = square.map(|p| p + nalgebra::Vector3::new(0.0, 0.0, 2.0));
+        scene.triangles("a", &square, &triangles, grey).unwrap();
+        scene.triangles("b", &square, &triangles, red).unwrap();
+        scene.triangles("c", &moved, &triangles, red).unwrap();
+        let (root, bin) = scene.finish();
+        let accessors = |mesh: usize| {
+            let primitive = &root.meshes[mesh].primitives[0];
+            let position = primitive.attributes.values().next().unwrap().value();
+            (position, primitive.indices.unwrap().value())
+        };
+        assert_eq!(accessors(0), accessors(1));
+        assert_eq!(accessors(0).1, accessors(2).1);
+        assert_ne!(accessors(0).0, accessors(2).0);
+        assert_eq!(root.accessors.len(), 3);
+        // Two position lists of 48 bytes and one index list of 12, 4-byte aligned.
+        assert_eq!(bin.len(), 48 + 12 + 48);
     }
 }

@@ -13,8 +13,9 @@
 //! 10⁻⁹ in f32, exact to 10⁻¹⁶) with the rotation, so a reader that sums the translations
 //! in f64 gets the position to about 10⁻¹⁵ of the robot's size.
 //!
-//! Each accessor has its own buffer view, 4-byte aligned; positions carry their f32 min and
-//! max; indices are u16 when the vertices allow it. Triangles carry no normals: glTF
+//! Each accessor has its own buffer view, 4-byte aligned, and accessors of identical content
+//! are one; positions carry their f32 min and max; indices are u16 when the vertices allow
+//! it. Triangles carry no normals: glTF
 //! readers then shade them flat.
 
 use std::collections::HashMap;
@@ -119,7 +120,7 @@ pub struct Scene {
     top: Vec<json::Index<json::Node>>,
     materials: HashMap<String, MaterialId>,
     animations: Vec<(String, json::Animation)>,
-    times: HashMap<Vec<u32>, json::Index<json::Accessor>>,
+    written: buffers::Written,
 }
 
 pub(crate) fn index<T>(i: u32) -> json::Index<T> {
@@ -178,7 +179,7 @@ impl Scene {
             top: Vec::new(),
             materials: HashMap::new(),
             animations: Vec::new(),
-            times: HashMap::new(),
+            written: buffers::Written::default(),
         }
     }
 

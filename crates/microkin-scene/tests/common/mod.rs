@@ -80,13 +80,99 @@ impl Doc {
 
     /// The world matrix of node `index` (the root's mapping included).
     pub fn world(&self, index: usize) -> Matrix4<f64> {
-        let mut m = self.local(index);
+        self.world_with(index, |i| self.local(i))
+    }
+
+    fn world_with(&self, index: usize, local: impl Fn(usize) -> Matrix4<f64>) -> Matrix4<f64> {
+        let mut m = local(index);
         let mut at = index;
         while let Some(parent) = self.parents[at] {
-            m = self.local(parent) * m;
+            m = local(parent) * m;
             at = parent;
         }
         m
+    }
+
+    /// The world matrix of node `name` at time `t` of animation `animation`, every node's
+    /// animated translation, rotation and scale sampled as the glTF specification says
+    /// (linear: lerp, rotations slerp; step: held), in f64.
+    pub fn world_at(&self, name: &str, animation: &str, t: f64) -> Matrix4<f64> {
+        let animation = self
+            .gltf
+            .animations()
+            .find(|a| a.name() == Some(animation))
+            .unwrap_or_else(|| panic!("no animation {animation}"));
+        let local = |index: usize| {
+            let node = self.gltf.nodes().nth(index).unwrap();
+            let gltf::scene::Transform::Decomposed {
+                translation,
+                rotation,
+                scale,
+            } = node.transform()
+            else {
+                return self.local(index);
+            };
+            let mut trs = [
+                translation.map(f64::from).to_vec(),
+                rotation.map(f64::from).to_vec(),
+                scale.map(f64::from).to_vec(),
+            ];
+            for channel in animation.channels() {
+                if channel.target().node().index() != index {
+                    continue;
+                }
+                let reader = channel.reader(|_| Some(&self.blob));
+                let times: Vec<f64> = reader.read_inputs().unwrap().map(f64::from).collect();
+                let (slot, width) = match channel.target().property() {
+                    gltf::animation::Property::Translation => (0, 3),
+                    gltf::animation::Property::Rotation => (1, 4),
+                    gltf::animation::Property::Scale => (2, 3),
+                    gltf::animation::Property::MorphTargetWeights => continue,
+                };
+                let values: Vec<f64> = match reader.read_outputs().unwrap() {
+                    gltf::animation::util::ReadOutputs::Translations(v) => {
+                        v.flatten().map(f64::from).collect()
+                    }
+                    gltf::animation::util::ReadOutputs::Scales(v) => {
+                        v.flatten().map(f64::from).collect()
+                    }
+                    gltf::animation::util::ReadOutputs::Rotations(v) => {
+                        v.into_f32().flatten().map(f64::from).collect()
+                    }
+                    gltf::animation::util::ReadOutputs::MorphTargetWeights(_) => continue,
+                };
+                let key = |k: usize| values[width * k..width * (k + 1)].to_vec();
+                let k = times.iter().rposition(|&x| x <= t).unwrap_or(0);
+                let step =
+                    channel.sampler().interpolation() == gltf::animation::Interpolation::Step;
+                trs[slot] = if t <= times[0] || k + 1 == times.len() || step {
+                    key(if t <= times[0] { 0 } else { k })
+                } else {
+                    let u = (t - times[k]) / (times[k + 1] - times[k]);
+                    let (a, b) = (key(k), key(k + 1));
+                    if slot == 1 {
+                        let q = |v: &[f64]| {
+                            UnitQuaternion::from_quaternion(Quaternion::new(v[3], v[0], v[1], v[2]))
+                        };
+                        let q = q(&a).slerp(&q(&b), u);
+                        vec![q.i, q.j, q.k, q.w]
+                    } else {
+                        a.iter().zip(&b).map(|(x, y)| x + u * (y - x)).collect()
+                    }
+                };
+            }
+            let [x, y, z, w] = [trs[1][0], trs[1][1], trs[1][2], trs[1][3]];
+            let rotation = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+            let mut m = rotation.to_homogeneous();
+            for c in 0..3 {
+                for r in 0..3 {
+                    m[(r, c)] *= trs[2][c];
+                }
+                m[(c, 3)] = trs[0][c];
+            }
+            m
+        };
+        self.world_with(self.node(name).index(), local)
     }
 
     pub fn world_of(&self, name: &str) -> Matrix4<f64> {
