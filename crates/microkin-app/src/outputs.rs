@@ -11,7 +11,8 @@
 //! and closed unchanged), and in a sticky folder such as `/tmp` it must be the caller's own
 //! (or the folder's) — a rename would otherwise replace files the caller could not write.
 //! Then it writes every file to a temporary file beside its target (`.mk-PID-K.tmp`, short
-//! whatever the target's name), synced, and stages it in the run's [`Files`].
+//! whatever the target's name) and stages it in the run's [`Files`]. The files are not
+//! synced to disk (a reader never sees one half-written; the kernel flushes them).
 //! When the command has returned successfully (its report printed and checked, see
 //! `microkin_io::first_non_finite`), or refused with outputs that show why
 //! ([`Failure::keeps_outputs`]), [`finish`] renames every staged file over its target; when
@@ -77,8 +78,9 @@ impl Outputs {
         }
         drop(staged);
         let mut temps = Vec::with_capacity(targets.len());
-        for ((target, given), (_, contents, _)) in targets.iter().zip(&self.files) {
-            let written = write_temp(target, contents).map_err(|err| cannot_write(given, &err));
+        for (k, ((target, given), (_, contents, _))) in targets.iter().zip(&self.files).enumerate()
+        {
+            let written = write_temp(target, contents, k).map_err(|err| cannot_write(given, &err));
             let allowed = written.and_then(|temp| {
                 let allowed = may_replace(&temp, target, given);
                 temps.push(temp);
@@ -258,19 +260,20 @@ fn same_file(a: &Path, b: &Path) -> bool {
         }
 }
 
-/// Writes `contents` to a new temporary file in `target`'s folder and syncs it; the file
-/// takes the target's permissions when the target exists.
-fn write_temp(target: &Path, contents: &[u8]) -> io::Result<PathBuf> {
+/// Writes `contents` to a new temporary file in `target`'s folder (the name tried first is
+/// numbered `first`, the output's place in the command); the file takes the target's
+/// permissions when the target exists.
+fn write_temp(target: &Path, contents: &[u8], first: usize) -> io::Result<PathBuf> {
     let dir = match target.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent.to_owned(),
         _ => PathBuf::from("."),
     };
-    let mut k = 0_u32;
+    let mut k = first;
     let (temp, mut file) = loop {
         let temp = dir.join(format!(".mk-{}-{k}.tmp", std::process::id()));
         match File::options().write(true).create_new(true).open(&temp) {
             Ok(file) => break (temp, file),
-            Err(err) if err.kind() == io::ErrorKind::AlreadyExists && k < 1000 => k += 1,
+            Err(err) if err.kind() == io::ErrorKind::AlreadyExists && k < first + 1000 => k += 1,
             Err(err) => return Err(err),
         }
     };
@@ -278,8 +281,7 @@ fn write_temp(target: &Path, contents: &[u8]) -> io::Result<PathBuf> {
         if let Ok(meta) = fs::metadata(target) {
             file.set_permissions(meta.permissions())?;
         }
-        file.write_all(contents)?;
-        file.sync_all()
+        file.write_all(contents)
     })();
     match written {
         Ok(()) => Ok(temp),

@@ -35,7 +35,7 @@ use crate::{Interpolation, LengthUnit, NodeId, Scene, SceneError, Track, Trs};
 const SWEEP_SECONDS: f64 = 12.0;
 
 /// Robots drawn along the sweep, about (plus the fold and landing ones).
-const SWEEP_ROBOTS: usize = 24;
+const SWEEP_ROBOTS: usize = 16;
 
 /// Backbone samples per section of the sweep's robots.
 const SWEEP_SAMPLES: usize = 10;
