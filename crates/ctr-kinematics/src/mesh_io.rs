@@ -1,7 +1,8 @@
 //! Writing a [`TriMesh`]: Wavefront OBJ (text, `v` and 1-based `f` lines) and binary STL
 //! (80-byte header, little-endian u32 triangle count, then per triangle the unit normal and
 //! three vertices as f32 and a zero u16). Coordinates are written as they are (metres for
-//! chains): both formats carry no unit.
+//! chains): both formats carry no unit. OBJ coordinates are the shortest decimals that read
+//! back to the same f64.
 
 use std::io::{self, Write};
 use std::path::Path;
@@ -66,8 +67,22 @@ impl TriMesh {
             self.vertices.len(),
             self.triangles.len()
         )?;
+        // Shortest round-trip decimals, with an exponent where that is shorter (a rounding
+        // residue of 7.6e-21 is not written as 20 zeros and 16 digits).
+        let mut digits = [
+            zmij::Buffer::new(),
+            zmij::Buffer::new(),
+            zmij::Buffer::new(),
+        ];
         for v in &self.vertices {
-            writeln!(out, "v {} {} {}", v.x, v.y, v.z)?;
+            let [x, y, z] = &mut digits;
+            writeln!(
+                out,
+                "v {} {} {}",
+                x.format(v.x),
+                y.format(v.y),
+                z.format(v.z)
+            )?;
         }
         for [a, b, c] in &self.triangles {
             writeln!(out, "f {} {} {}", a + 1, b + 1, c + 1)?;
@@ -119,5 +134,49 @@ impl TriMesh {
             out.write_all(&record)?;
         }
         out.flush()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point3;
+
+    use crate::TriMesh;
+
+    /// Every coordinate reads back to the same f64, and a tiny or huge one is written with
+    /// an exponent rather than a run of zeros.
+    #[test]
+    fn obj_coordinates_are_short_and_read_back_exactly() {
+        let vertices = vec![
+            Point3::new(7.632783294297952e-21, 0.0011, -1e300),
+            Point3::new(0.1 + 0.2, -0.0, 1.0 / 3.0),
+            Point3::new(0.0, 123456.789, f64::MIN_POSITIVE),
+        ];
+        let mesh = TriMesh {
+            vertices: vertices.clone(),
+            triangles: vec![[0, 1, 2]],
+        };
+        let mut bytes = Vec::new();
+        mesh.write_obj(&mut bytes)
+            .unwrap_or_else(|err| panic!("{err}"));
+        let text = String::from_utf8(bytes).unwrap_or_default();
+        let read: Vec<Vec<f64>> = text
+            .lines()
+            .filter_map(|l| l.strip_prefix("v "))
+            .map(|l| {
+                l.split(' ')
+                    .map(|x| x.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        for (p, r) in vertices.iter().zip(&read) {
+            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(p.coords.as_slice()), bits(r), "{text}");
+        }
+        assert!(
+            text.contains("v 7.632783294297952e-21 0.0011 -1e+300"),
+            "{text}"
+        );
+        assert!(text.lines().all(|l| l.len() < 80), "{text}");
     }
 }
