@@ -82,7 +82,7 @@ pub(crate) struct DormandPrince {
     pub(crate) step: f64,
     /// Work counters.
     pub(crate) stats: OdeStats,
-    /// Most steps allowed in one call of [`Self::integrate`].
+    /// Most steps allowed in one call of [`Self::integrate_in`].
     pub(crate) max_steps: usize,
     /// Largest step size (m); ∞ by default.
     pub(crate) max_step: f64,
@@ -100,20 +100,10 @@ impl DormandPrince {
         }
     }
 
-    /// Integrates `y` from `from` to `to` (either direction) in place.
-    pub(crate) fn integrate<const N: usize, S: System<N>>(
-        &mut self,
-        system: &S,
-        y: &mut [f64; N],
-        from: f64,
-        to: f64,
-    ) -> Result<(), MechanicsError> {
-        self.integrate_in(system, y, from, to, &mut Stages::default())
-    }
-
-    /// [`Self::integrate`] in the storage `stages`, which the pieces of one integration
-    /// (the sections of a backbone) share: only the first `dim()` entries are touched,
-    /// so that no piece clears a whole `[f64; N]` state seven times over.
+    /// Integrates `y` from `from` to `to` (either direction) in place, in the storage
+    /// `stages`, which the pieces of one integration (the sections and samples of a
+    /// backbone) share: only the first `dim()` entries are touched, so that no piece
+    /// clears a whole `[f64; N]` state seven times over.
     pub(crate) fn integrate_in<const N: usize, S: System<N>>(
         &mut self,
         system: &S,
@@ -305,12 +295,14 @@ mod tests {
         for tol in [1e-6, 1e-9, 1e-12] {
             let mut ode = DormandPrince::new(tol, 0.0);
             let mut y = [1.0, 0.0, 0.0, 0.0];
-            ode.integrate(&Oscillator, &mut y, 0.0, 10.0).unwrap();
+            ode.integrate_in(&Oscillator, &mut y, 0.0, 10.0, &mut Stages::default())
+                .unwrap();
             assert!((y[0] - 10f64.cos()).abs() < 50.0 * tol, "{tol}: {}", y[0]);
             assert!((y[1] + 10f64.sin()).abs() < 50.0 * tol);
             // ∫ cos² = s/2 + sin 2s / 4
             assert!((y[2] - (5.0 + 20f64.sin() / 4.0)).abs() < 500.0 * tol);
-            ode.integrate(&Oscillator, &mut y, 10.0, 0.0).unwrap();
+            ode.integrate_in(&Oscillator, &mut y, 10.0, 0.0, &mut Stages::default())
+                .unwrap();
             assert!((y[0] - 1.0).abs() < 100.0 * tol);
             assert!(y[1].abs() < 100.0 * tol);
         }
@@ -323,7 +315,8 @@ mod tests {
             let mut ode = DormandPrince::new(1e30, h);
             ode.max_step = h;
             let mut y = [1.0, 0.0, 0.0, 0.0];
-            ode.integrate(&Oscillator, &mut y, 0.0, 2.0).unwrap();
+            ode.integrate_in(&Oscillator, &mut y, 0.0, 2.0, &mut Stages::default())
+                .unwrap();
             (y[0] - 2f64.cos()).abs()
         };
         let ratio = run(0.04) / run(0.02);

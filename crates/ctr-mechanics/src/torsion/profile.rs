@@ -5,6 +5,7 @@ use nalgebra::{Isometry3, Translation3};
 use super::ivp::STATE_CAPACITY;
 use super::{TorsionModel, TorsionSample, TubeVector};
 use crate::MechanicsError;
+use crate::numerics::ode::Stages;
 
 impl TorsionModel {
     /// The backbone of the equilibrium with tip angles `tip_angles`: the base point, then
@@ -18,6 +19,7 @@ impl TorsionModel {
         let per_section = per_section.max(1);
         let mut y = self.initial_state(tip_angles);
         let mut ode = self.integrator(self.options.tolerance);
+        let mut stages = Stages::default();
         // Samples from the tip back to the plate, in the frame of the tip.
         let mut raw = Vec::with_capacity(1 + per_section * self.sections.len());
         let record = |s: f64, y: &[f64; STATE_CAPACITY], raw: &mut Vec<_>| {
@@ -36,7 +38,7 @@ impl TorsionModel {
             let mut from = section.end;
             for k in (0..per_section).rev() {
                 let to = section.start + section.length() * k as f64 / per_section as f64;
-                ode.integrate(&self.ivp(j, true), &mut y, from, to)?;
+                ode.integrate_in(&self.ivp(j, true), &mut y, from, to, &mut stages)?;
                 record(to, &y, &mut raw);
                 from = to;
             }

@@ -11,6 +11,7 @@ use super::state::{
     Columns, ENERGY, FIXED, M0, MAX_COLUMNS, MAX_UNKNOWNS, N0, P0, R0, UnknownMatrix, WORK,
     state_size, unit, var,
 };
+use crate::numerics::ode::Stages;
 use crate::{DormandPrince, MechanicsError, TubeVector};
 
 /// What one evaluation yields.
@@ -171,14 +172,16 @@ impl LoadedModel {
         let mut y: [f64; N] = self.initial_state(tip_angles, tip_rotation, fraction, C, &mut dn);
         let mut ode = self.integrator();
         let per_call = ode.max_steps;
+        let mut stages = Stages::default();
         for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
             let before = ode.stats.accepted + ode.stats.rejected;
             ode.max_steps = per_call.min(budget.left());
-            let integrated = ode.integrate(
+            let integrated = ode.integrate_in(
                 &self.ivp::<T, C>(j, fraction, &dn),
                 &mut y,
                 section.end,
                 section.start,
+                &mut stages,
             );
             budget.spend(ode.stats.accepted + ode.stats.rejected - before);
             integrated?;

@@ -5,6 +5,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 
 use super::state::{FIXED, M0, MAX_COLUMNS, N0, P0, R0, state_size};
 use super::{LoadedEquilibrium, LoadedModel, LoadedSample};
+use crate::numerics::ode::Stages;
 use crate::{MechanicsError, TubeVector};
 
 impl LoadedModel {
@@ -65,12 +66,19 @@ impl LoadedModel {
                 moment: Vector3::new(y[M0], y[M0 + 1], y[M0 + 2]),
             });
         };
+        let mut stages = Stages::default();
         record(self.sections.total_length(), &y, &mut raw);
         for (j, section) in self.sections.as_slice().iter().enumerate().rev() {
             let mut from = section.end;
             for k in (0..per_section).rev() {
                 let to = section.start + section.length() * k as f64 / per_section as f64;
-                ode.integrate(&self.ivp::<T, 0>(j, 1.0, &dn), &mut y, from, to)?;
+                ode.integrate_in(
+                    &self.ivp::<T, 0>(j, 1.0, &dn),
+                    &mut y,
+                    from,
+                    to,
+                    &mut stages,
+                )?;
                 record(to, &y, &mut raw);
                 from = to;
             }
