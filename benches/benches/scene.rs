@@ -1,6 +1,7 @@
 //! Benchmarks of the 3-D scenes (`--gltf`/`--html`) against the computations they draw:
 //! the three-tube torsion shape, the snapping pair's 360-point sweep and a BORA move; each
-//! scene is built, encoded as GLB and embedded in its HTML page.
+//! scene is built, encoded as GLB once and embedded in its HTML page, as the command line
+//! does.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use std::hint::black_box;
@@ -17,9 +18,11 @@ fn robot(text: &str) -> (ctr_mechanics::Robot, ctr_mechanics::Actuation) {
     config.validate().unwrap()
 }
 
+/// What `--gltf F.glb --html F.html` builds: the GLB, encoded once, and the page embedding
+/// it.
 fn page(scene: microkin_scene::Scene) -> usize {
-    let document = scene.into_document();
-    document.glb().unwrap().len() + document.html("bench").unwrap().len()
+    let glb = scene.into_document().glb().unwrap();
+    glb.len() + microkin_scene::html::page("bench", &glb).len()
 }
 
 fn scenes(c: &mut Criterion) {
