@@ -7,6 +7,7 @@
 //! vertices, robots of one topology share their indices, channels of equal keyframe times
 //! share their input).
 
+use std::borrow::Cow;
 use std::hash::BuildHasher;
 
 use gltf_json as json;
@@ -40,28 +41,30 @@ struct Layout {
     bounds: Option<(json::Value, json::Value)>,
 }
 
+/// `values` as little-endian bytes: their own memory on a little-endian machine.
+fn little_endian<T: bytemuck::Pod, const N: usize>(
+    values: &[T],
+    bytes: impl Fn(T) -> [u8; N],
+) -> Cow<'_, [u8]> {
+    if cfg!(target_endian = "little") {
+        Cow::Borrowed(bytemuck::cast_slice(values))
+    } else {
+        Cow::Owned(values.iter().flat_map(|&v| bytes(v)).collect())
+    }
+}
+
 impl Scene {
-    /// The accessor of `values`, each as the `N` bytes `bytes` gives, in a buffer view
-    /// of its own (4-byte aligned), or the earlier accessor of the same content.
-    fn accessor<T: Copy, const N: usize>(
+    /// The accessor of `count` elements whose little-endian bytes are `bytes`, in a buffer
+    /// view of its own (4-byte aligned), or the earlier accessor of the same content.
+    fn accessor(
         &mut self,
-        values: &[T],
-        bytes: impl Fn(T) -> [u8; N],
+        bytes: &[u8],
+        count: usize,
         layout: Layout,
     ) -> json::Index<json::Accessor> {
-        let before = self.bin.len();
-        while self.bin.len() % 4 != 0 {
-            self.bin.push(0);
-        }
-        let offset = self.bin.len();
-        self.bin.reserve(values.len() * N);
-        for &value in values {
-            self.bin.extend_from_slice(&bytes(value));
-        }
-        let written = &self.bin[offset..];
         let content = Content {
-            hash: foldhash::fast::FixedState::with_seed(0).hash_one(written),
-            len: written.len(),
+            hash: foldhash::fast::FixedState::with_seed(0).hash_one(bytes),
+            len: bytes.len(),
             component: layout.component.as_gl_enum(),
             width: layout.width,
             target: layout.target.map(|t| t as u32),
@@ -69,16 +72,20 @@ impl Scene {
         };
         let earlier = self.written.get(&content).and_then(|list| {
             list.iter()
-                .find(|(at, _)| self.bin[*at..*at + written.len()] == *written)
+                .find(|(at, _)| self.bin[*at..*at + bytes.len()] == *bytes)
                 .map(|(_, accessor)| *accessor)
         });
         if let Some(accessor) = earlier {
-            self.bin.truncate(before);
             return accessor;
         }
+        while self.bin.len() % 4 != 0 {
+            self.bin.push(0);
+        }
+        let offset = self.bin.len();
+        self.bin.extend_from_slice(bytes);
         let view = self.root.push(json::buffer::View {
             buffer: index(0),
-            byte_length: USize64::from(self.bin.len() - offset),
+            byte_length: USize64::from(bytes.len()),
             byte_offset: Some(USize64::from(offset)),
             byte_stride: None,
             extensions: None,
@@ -95,7 +102,7 @@ impl Scene {
         let accessor = self.root.push(json::Accessor {
             buffer_view: Some(view),
             byte_offset: None,
-            count: USize64::from(values.len() / layout.width),
+            count: USize64::from(count),
             component_type: Valid(json::accessor::GenericComponentType(layout.component)),
             extensions: None,
             extras: Default::default(),
@@ -113,7 +120,8 @@ impl Scene {
         accessor
     }
 
-    /// An accessor of f32 vectors (`width` components each), with min and max when asked.
+    /// An accessor of f32 vectors (`width` ≤ 4 components each), with min and max when
+    /// asked.
     pub(crate) fn floats(
         &mut self,
         values: &[f32],
@@ -122,15 +130,16 @@ impl Scene {
         bounds: bool,
     ) -> json::Index<json::Accessor> {
         let bounds = bounds.then(|| {
-            let mut lo = vec![f32::INFINITY; width];
-            let mut hi = vec![f32::NEG_INFINITY; width];
-            for chunk in values.chunks(width) {
+            let mut lo = [f32::INFINITY; 4];
+            let mut hi = [f32::NEG_INFINITY; 4];
+            for chunk in values.chunks_exact(width) {
                 for (k, x) in chunk.iter().enumerate() {
                     lo[k] = lo[k].min(*x);
                     hi[k] = hi[k].max(*x);
                 }
             }
-            (json::Value::from(lo), json::Value::from(hi))
+            let first = |v: [f32; 4]| json::Value::from(v[..width.min(4)].to_vec());
+            (first(lo), first(hi))
         });
         let layout = Layout {
             component: ComponentType::F32,
@@ -138,7 +147,8 @@ impl Scene {
             target,
             bounds,
         };
-        self.accessor(values, f32::to_le_bytes, layout)
+        let bytes = little_endian(values, f32::to_le_bytes);
+        self.accessor(&bytes, values.len() / width, layout)
     }
 
     /// An index accessor: u16 when every index fits, else u32.
@@ -154,10 +164,15 @@ impl Scene {
             bounds: None,
         };
         if vertices <= usize::from(u16::MAX) {
-            let narrow = |i: u32| u16::try_from(i).unwrap_or(u16::MAX).to_le_bytes();
-            self.accessor(indices, narrow, layout(ComponentType::U16))
+            let narrow: Vec<u16> = indices
+                .iter()
+                .map(|&i| u16::try_from(i).unwrap_or(u16::MAX))
+                .collect();
+            let bytes = little_endian(&narrow, u16::to_le_bytes);
+            self.accessor(&bytes, indices.len(), layout(ComponentType::U16))
         } else {
-            self.accessor(indices, u32::to_le_bytes, layout(ComponentType::U32))
+            let bytes = little_endian(indices, u32::to_le_bytes);
+            self.accessor(&bytes, indices.len(), layout(ComponentType::U32))
         }
     }
 }
