@@ -46,36 +46,54 @@ pub(crate) fn base_axes(scene: &mut Scene, length: f64) -> Result<NodeId, SceneE
     Ok(base)
 }
 
-/// The tubes (`tube i` when `named`) of `robot` at `translations` along `backbone`, with
-/// `segments` vertices per ring, and the backbone line, under `parent`; the line red when
-/// asked (an unstable configuration).
+/// How [`robot_parts`] draws a robot.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RobotStyle {
+    /// Vertices per tube ring.
+    pub(crate) segments: usize,
+    /// Whether the tubes and the backbone carry their names (`tube i`, `backbone`).
+    pub(crate) named: bool,
+    /// Whether the backbone is red (an unstable configuration).
+    pub(crate) red: bool,
+    /// Whether each tube is drawn only where it is exposed (beyond the tips of the tubes
+    /// around it), not inside them where it cannot be seen: for the robots of animations.
+    pub(crate) exposed_only: bool,
+}
+
+/// The tubes of `robot` at `translations` along `backbone` and the backbone line, under
+/// `parent`, drawn in `style`; a tube runs over its own extent, from the plate (or, when
+/// only its exposed part is drawn, from the farthest tip of the tubes around it) to its
+/// tip.
 pub(crate) fn robot_parts(
     scene: &mut Scene,
     parent: Option<NodeId>,
     robot: &Robot,
     (translations, backbone): (&[f64], &[BackbonePoint]),
-    segments: usize,
-    (named, red): (bool, bool),
+    style: RobotStyle,
 ) -> Result<(), SceneError> {
+    let mut covered = 0.0_f64;
     for (i, tube) in robot.tubes().iter().enumerate() {
         let tip = translations.get(i).copied().unwrap_or(0.0) + tube.length();
+        let from = if style.exposed_only { covered } else { 0.0 };
+        covered = covered.max(tip);
         let frames: Vec<Isometry3<f64>> = backbone
             .iter()
-            .filter(|p| p.s <= tip + MERGE_TOLERANCE)
+            .filter(|p| p.s >= from - MERGE_TOLERANCE && p.s <= tip + MERGE_TOLERANCE)
             .map(|p| p.frame)
             .collect();
-        let (vertices, triangles) = tube_surface(&frames, 0.5 * tube.outer_diameter, segments);
+        let (vertices, triangles) =
+            tube_surface(&frames, 0.5 * tube.outer_diameter, style.segments);
         if triangles.is_empty() {
-            continue; // a tube retracted behind the plate
+            continue; // a tube retracted behind the plate, or hidden in the tubes around it
         }
         let name = format!("tube {i}");
         let material = tube_material(scene, i);
         let mesh = scene.triangles(&name, &vertices, &triangles, material)?;
-        let label = named.then_some(name.as_str());
+        let label = style.named.then_some(name.as_str());
         scene.node(label, parent, &Trs::identity(), Some(mesh))?;
     }
     let points: Vec<Point3<f64>> = backbone.iter().map(BackbonePoint::position).collect();
-    backbone_line(scene, parent, &points, named, red)
+    backbone_line(scene, parent, &points, style.named, style.red)
 }
 
 /// The backbone through `points` (`backbone` when `named`), black or red.
@@ -149,14 +167,13 @@ pub fn shape_scene(
     let size = scale_of(shape.length);
     base_axes(&mut scene, 0.2 * size)?;
     let parts = (shape.actuation.translations(), shape.backbone.as_slice());
-    robot_parts(
-        &mut scene,
-        None,
-        robot,
-        parts,
-        RADIAL_SEGMENTS,
-        (true, false),
-    )?;
+    let style = RobotStyle {
+        segments: RADIAL_SEGMENTS,
+        named: true,
+        red: false,
+        exposed_only: false,
+    };
+    robot_parts(&mut scene, None, robot, parts, style)?;
     scene.frame("tip", None, &shape.tip, None)?;
     if let Some((mesh, clearance)) = obstacles {
         obstacles_parts(&mut scene, mesh, clearance, 0.01 * size)?;

@@ -14,12 +14,15 @@
 //! and a red segment `snap jump` joins it to the tip on the later stable branch at the
 //! same base rotation (the first later stable point with β ≥ β_f). The tubes and backbone
 //! are drawn at every `stride`-th point and at the fold and landing points (each costs one
-//! backbone integration of the torsion model, about what one curve point costs), each
-//! shown until the next one; those on the unstable branch have a red backbone.
+//! backbone integration of the torsion model, about two curve points' cost), each shown
+//! until the next one; those on the unstable branch have a red backbone.
 //!
 //! **Targets.** One group of tubes and backbone per target, each shown for 1.5 s in turn
 //! (`targets` animation), the `tip` node jumping with them, and every target a small sphere
 //! `target k` (1-based).
+//!
+//! The robots of both animations draw each tube only where it is exposed, beyond the tips
+//! of the tubes around it (an opaque outer tube hides the rest), with 12 vertices a ring.
 
 use ctr_mechanics::{
     Actuation, BackbonePoint, Options, Robot, SCurvePoint, Shape, TorsionModel, TubeVector,
@@ -27,7 +30,7 @@ use ctr_mechanics::{
 use microkin_report::figure::colour;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
-use crate::ctr::{RED, base_axes, robot_parts, scale_of};
+use crate::ctr::{RED, RobotStyle, base_axes, robot_parts, scale_of};
 use crate::shapes::sphere;
 use crate::{Interpolation, LengthUnit, NodeId, Scene, SceneError, Track, Trs};
 
@@ -42,6 +45,17 @@ const SWEEP_SAMPLES: usize = 10;
 
 /// Vertices per tube ring in animations (lighter than the still scenes' 24).
 const ANIMATED_SEGMENTS: usize = 12;
+
+/// How the robots of animations are drawn: lighter rings, unnamed, each tube only where it
+/// is exposed; the backbone red when asked.
+fn animated(red: bool) -> RobotStyle {
+    RobotStyle {
+        segments: ANIMATED_SEGMENTS,
+        named: false,
+        red,
+        exposed_only: true,
+    }
+}
 
 /// Seconds each target is shown.
 const TARGET_SECONDS: f64 = 1.5;
@@ -188,14 +202,7 @@ pub fn stability_scene(
         let node = group(&mut scene, &format!("sweep step {}", k + 1), from)?;
         let parts = (actuation.translations(), backbone.as_slice());
         let red = p.stability <= 0.0;
-        robot_parts(
-            &mut scene,
-            Some(node),
-            robot,
-            parts,
-            ANIMATED_SEGMENTS,
-            (false, red),
-        )?;
+        robot_parts(&mut scene, Some(node), robot, parts, animated(red))?;
         let until = stations.get(j + 1).map(|&next| times[next]);
         show_between(&mut scene, "sweep", node, from, until)?;
     }
@@ -264,14 +271,7 @@ pub fn targets_scene(robot: &Robot, steps: &[(Point3<f64>, &Shape)]) -> Result<S
         )?;
         let node = group(&mut scene, &format!("robot at target {}", k + 1), times[k])?;
         let parts = (shape.actuation.translations(), shape.backbone.as_slice());
-        robot_parts(
-            &mut scene,
-            Some(node),
-            robot,
-            parts,
-            ANIMATED_SEGMENTS,
-            (false, false),
-        )?;
+        robot_parts(&mut scene, Some(node), robot, parts, animated(false))?;
         if steps.len() > 1 {
             show_between(
                 &mut scene,

@@ -106,6 +106,63 @@ fn tubes_cover_their_own_extent_outermost_first() {
     }
 }
 
+/// The positions of every mesh named `name` (animations' robots are unnamed nodes).
+fn mesh_positions(doc: &Doc, name: &str) -> Vec<Vec<Point3<f64>>> {
+    doc.gltf
+        .meshes()
+        .filter(|m| m.name() == Some(name))
+        .map(|m| {
+            let primitive = m.primitives().next().unwrap();
+            let reader = primitive.reader(|_| Some(&doc.blob));
+            let positions = reader.read_positions().unwrap();
+            positions.map(|p| Point3::from(p.map(f64::from))).collect()
+        })
+        .collect()
+}
+
+#[test]
+fn animated_robots_draw_each_tube_where_it_is_exposed() {
+    // Three tubes, each beyond the one around it: tube i from tube i−1's tip to its own.
+    let (robot, shape) = three_tube_shape();
+    let target = shape.tip.translation.vector.into();
+    let scene = microkin_scene::targets_scene(&robot, &[(target, &shape)]).unwrap();
+    let doc = Doc::read(&scene.to_glb().unwrap());
+    let backbone: Vec<Point3<f64>> = shape.backbone.iter().map(|p| p.position()).collect();
+    let tips: Vec<f64> = (0..3)
+        .map(|i| shape.actuation.translations()[i] + robot.tubes()[i].length())
+        .collect();
+    for i in 1..3 {
+        let meshes = mesh_positions(&doc, &format!("tube {i}"));
+        assert_eq!(meshes.len(), 1);
+        let radius = 0.5 * robot.tubes()[i].outer_diameter;
+        for v in &meshes[0] {
+            // The nearest backbone stretch is beyond the outer tube's tip.
+            let exposed: Vec<Point3<f64>> = shape
+                .backbone
+                .iter()
+                .filter(|p| p.s >= tips[i - 1] - 1e-9 && p.s <= tips[i] + 1e-9)
+                .map(|p| p.position())
+                .collect();
+            let d = distance_to_polyline(v, &exposed);
+            assert!(
+                (d - radius).abs() < 0.01 * radius,
+                "tube {i}: {d} vs {radius}"
+            );
+            assert!(distance_to_polyline(v, &backbone) > 0.99 * radius);
+        }
+    }
+    // The snapping pair's tubes end together: the inner one is never seen, never drawn.
+    let (pair, snap) = common::robot(common::SNAPPING);
+    let curve = analyse_stability(&pair, &snap, &Options::default(), Some(360))
+        .unwrap()
+        .curve
+        .unwrap();
+    let sweep = microkin_scene::stability_scene(&pair, &snap, &curve, &Options::default());
+    let doc = Doc::read(&sweep.unwrap().to_glb().unwrap());
+    assert!(mesh_positions(&doc, "tube 1").is_empty());
+    assert!(mesh_positions(&doc, "tube 0").len() >= 16);
+}
+
 #[test]
 fn obstacles_and_their_closest_point_are_drawn() {
     let (robot, shape) = three_tube_shape();
