@@ -19,12 +19,12 @@
 //! are in the workspace (at the held orientation) as points, the two boundary sections as
 //! lines, and the hexapod at the workspace's centre.
 
+use std::f64::consts::FRAC_PI_2;
+
 use hexapod_model::{
     Geometry, PathCheck, StraightMove, Subject, Violation, Workspace, WorkspaceOptions,
 };
 use microkin_report::figure::colour;
-use std::f64::consts::FRAC_PI_2;
-
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use crate::ctr::{RED, base_axes};
