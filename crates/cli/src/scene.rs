@@ -124,22 +124,32 @@ impl SceneArgs {
             .or(self.html.as_deref())
             .unwrap_or(Path::new(""));
         let document = build().map_err(|err| failure(first, &err))?.into_document();
-        // The page embeds the GLB: encoded once when both are asked for.
-        let mut glb = None;
-        if let Some(path) = &self.gltf {
-            let format = SceneFormat::from_path(path).map_err(|err| failure(path, &err))?;
-            let bytes = document.encode(format).map_err(|err| failure(path, &err))?;
-            if format == SceneFormat::Glb && self.html.is_some() {
-                glb = Some(bytes.clone());
+        let scene = match &self.gltf {
+            Some(path) => {
+                let format = SceneFormat::from_path(path).map_err(|err| failure(path, &err))?;
+                let bytes = document.encode(format).map_err(|err| failure(path, &err))?;
+                Some((path, format, bytes))
             }
+            None => None,
+        };
+        // The page embeds the GLB: encoded once when both are asked for.
+        let page = match &self.html {
+            Some(path) => {
+                let page = match &scene {
+                    Some((_, SceneFormat::Glb, glb)) => microkin_scene::html::page(title, glb),
+                    _ => {
+                        let glb = document.glb().map_err(|err| failure(path, &err))?;
+                        microkin_scene::html::page(title, &glb)
+                    }
+                };
+                Some((path, page))
+            }
+            None => None,
+        };
+        if let Some((path, _, bytes)) = scene {
             outputs.add_encoded(path, bytes);
         }
-        if let Some(path) = &self.html {
-            let glb = match glb {
-                Some(glb) => glb,
-                None => document.glb().map_err(|err| failure(path, &err))?,
-            };
-            let page = microkin_scene::html::page(title, &glb);
+        if let Some((path, page)) = page {
             outputs.add_encoded(path, page.into_bytes());
         }
         Ok(())

@@ -210,22 +210,27 @@ pub(crate) fn run(args: &MoveArgs, files: &Files) -> Result<(), Failure> {
         csv: args.out.is_some(),
         svg: args.svg.is_some(),
     };
-    let result = plan(&geometry, &args.frame, &path, d, limits, wanted, &title)?;
+    let MoveResult {
+        report,
+        check,
+        csv,
+        svg,
+    } = plan(&geometry, &args.frame, &path, d, limits, wanted, &title)?;
     // A refused move has no trajectory; its scene shows the path up to the violation (and
     // is the only output a refusal writes, see `Failure::refused`).
     let mut outputs = Outputs::default();
-    if let (Some(path), Some(csv)) = (&args.out, &result.csv) {
-        outputs.add(path, csv.clone().into_bytes());
+    if let (Some(path), Some(csv)) = (&args.out, csv) {
+        outputs.add(path, csv.into_bytes());
     }
-    if let (Some(path), Some(svg)) = (&args.svg, &result.svg) {
-        outputs.add(path, svg.clone().into_bytes());
+    if let (Some(path), Some(svg)) = (&args.svg, svg) {
+        outputs.add(path, svg.into_bytes());
     }
     args.scene.stage(&mut outputs, &title, |unit| {
-        microkin_scene::move_scene(&geometry, &path, &result.check, d, unit)
+        microkin_scene::move_scene(&geometry, &path, &check, d, unit)
     })?;
     outputs.commit(files)?;
-    printer::print_stdout(&result.report, args.output.json)?;
-    let Some(first) = result.report.first_violation.as_ref() else {
+    printer::print_stdout(&report, args.output.json)?;
+    let Some(first) = report.first_violation.as_ref() else {
         return Ok(());
     };
     let wrote = if args.scene.scene.wanted() {
