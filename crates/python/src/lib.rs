@@ -19,6 +19,7 @@ mod fit;
 mod hexapod;
 mod report;
 mod robot;
+mod robot_inputs;
 mod shape;
 
 use pyo3::prelude::*;

@@ -6,21 +6,21 @@ use std::path::PathBuf;
 
 use ctr_calib::{CtrCalibration, RobotState};
 use ctr_mechanics::{
-    Actuation, BatchSolver, IkOptions, Load, MechanicsError, ModelKind, Offsets, Options,
-    Robot as Tubes, Tube, WorkspaceSampling, solve_shape,
+    Actuation, BatchSolver, IkOptions, MechanicsError, ModelKind, Offsets, Options, Robot as Tubes,
+    WorkspaceSampling, solve_shape,
 };
 use microkin_app::ctr::calibrate::{calibrated_ron, robot_state};
-use microkin_app::ctr::{ModelName, WorkspaceRequest, sequence_named, true_actuation};
+use microkin_app::ctr::{WorkspaceRequest, sequence_named, true_actuation};
 use microkin_app::inputs::{RobotFile, rejection};
-use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::analysis::{self, Analysed};
-use crate::arrays::{array1, rows, vector, vector3};
+use crate::arrays::{array1, rows, vector};
 use crate::ctr_calibrate;
 use crate::errors::{bad_input, classified, numerical, rejected};
 use crate::report;
+use crate::robot_inputs::{model_kind, tube_from_dict};
 use crate::shape::{Shape, Shapes};
 
 /// A concentric-tube robot: its tubes (outermost first), its actuator offsets and, when
@@ -37,95 +37,6 @@ pub(crate) struct Robot {
     /// The offsets added to every commanded actuation: the file's (zero where it gives
     /// none), zero for tubes given as dicts, the calibrated ones after a calibration.
     offsets: Offsets,
-}
-
-/// The tube fields of docs/formats.md, in order; `density` is optional.
-const TUBE_FIELDS: [&str; 8] = [
-    "outer_diameter",
-    "inner_diameter",
-    "youngs_modulus",
-    "poisson_ratio",
-    "straight_length",
-    "curved_length",
-    "curvature",
-    "density",
-];
-
-/// One tube from a dict with docs/formats.md's field names.
-fn tube_from_dict(index: usize, item: &Bound<'_, PyAny>) -> PyResult<Tube> {
-    let dict = item
-        .cast::<PyDict>()
-        .map_err(|_| bad_input(format!("tubes[{index}]: expected a dict of tube fields")))?;
-    for key in dict.keys() {
-        let key: String = key.extract().unwrap_or_default();
-        if !TUBE_FIELDS.contains(&key.as_str()) {
-            return Err(bad_input(format!(
-                "tubes[{index}].{key}: unknown field; expected one of {}",
-                TUBE_FIELDS.join(", ")
-            )));
-        }
-    }
-    let number = |field: &str| -> PyResult<Option<f64>> {
-        match dict.get_item(field)? {
-            None => Ok(None),
-            Some(value) if value.is_none() => Ok(None),
-            Some(value) => value
-                .extract::<f64>()
-                .map(Some)
-                .map_err(|_| bad_input(format!("tubes[{index}].{field}: expected a number"))),
-        }
-    };
-    let required = |field: &str| -> PyResult<f64> {
-        number(field)?.ok_or_else(|| bad_input(format!("tubes[{index}].{field}: missing field")))
-    };
-    Ok(Tube {
-        outer_diameter: required("outer_diameter")?,
-        inner_diameter: required("inner_diameter")?,
-        youngs_modulus: required("youngs_modulus")?,
-        poisson_ratio: required("poisson_ratio")?,
-        straight_length: required("straight_length")?,
-        curved_length: required("curved_length")?,
-        curvature: required("curvature")?,
-        density: number("density")?,
-    })
-}
-
-/// The model named `model`, with `load` (a dict of `tip_force`, `tip_moment`, `gravity`)
-/// for the loaded model.
-pub(crate) fn model_kind(model: &str, load: Option<&Bound<'_, PyDict>>) -> PyResult<ModelKind> {
-    let name = ModelName::named("model", model).map_err(|f| rejected(rejection(f)))?;
-    let kind = match name {
-        ModelName::Bending => ModelKind::Bending,
-        ModelName::Torsion => ModelKind::Torsion,
-        ModelName::Loaded => {
-            let mut value = Load::default();
-            if let Some(load) = load {
-                for (key, item) in load.iter() {
-                    let key: String = key.extract().unwrap_or_default();
-                    let name = format!("load['{key}']");
-                    let v = Vector3::from(vector3(&item, &name)?);
-                    match key.as_str() {
-                        "tip_force" => value.tip_force = v,
-                        "tip_moment" => value.tip_moment = v,
-                        "gravity" => value.gravity = v,
-                        _ => {
-                            return Err(bad_input(format!(
-                                "{name}: unknown load; expected tip_force (N), tip_moment \
-                                 (N·m) or gravity (m/s²), each 3 numbers in the base frame"
-                            )));
-                        }
-                    }
-                }
-            }
-            ModelKind::Loaded(value)
-        }
-    };
-    if load.is_some() && name != ModelName::Loaded {
-        return Err(bad_input(format!(
-            "load: a tip force, tip moment or gravity needs model=\"loaded\" (got model={model:?})"
-        )));
-    }
-    Ok(kind)
 }
 
 impl Analysed for Robot {
