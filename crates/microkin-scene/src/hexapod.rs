@@ -199,10 +199,28 @@ fn leg_end(trs: &Trs) -> Vector3<f64> {
     trs.translation + trs.rotation * Vector3::new(0.0, 0.0, trs.scale.z)
 }
 
+/// Whether a leg drawn between keyframes `a` and `b` as a reader interpolates it (rotation
+/// spherically, length linearly) ends, halfway, within `tolerance` of where the leg at
+/// the middle, `middle`, ends.
+fn halfway_within(a: &Trs, b: &Trs, middle: &Trs, tolerance: f64) -> bool {
+    // The hemisphere the animation writes the second rotation in.
+    let q1 = if a.rotation.coords.dot(&b.rotation.coords) < 0.0 {
+        UnitQuaternion::new_unchecked(-b.rotation.into_inner())
+    } else {
+        b.rotation
+    };
+    let drawn = Trs {
+        translation: a.translation,
+        rotation: a.rotation.slerp(&q1, 0.5),
+        scale: (a.scale + b.scale) * 0.5,
+    };
+    (leg_end(&drawn) - leg_end(middle)).norm() <= tolerance
+}
+
 /// The leg keyframes of the move up to fraction `end` (module docs): `k` intervals even
 /// in s, `k` doubled from 2 until, at every interval's middle, each leg interpolated as a
-/// reader does (rotation spherically, length linearly) ends within `tolerance` of its
-/// platform joint, or until [`MAX_MOVE_STEPS`].
+/// reader does ends within `tolerance` of its platform joint, or until
+/// [`MAX_MOVE_STEPS`]. The middles checked become the keyframes of the next doubling.
 fn leg_keyframes(
     geometry: &Geometry,
     path: &StraightMove,
@@ -210,42 +228,29 @@ fn leg_keyframes(
     radius: f64,
     tolerance: f64,
 ) -> Vec<[Trs; 6]> {
+    let at = |s: f64| legs_at(geometry, path, end * s, radius);
     let mut steps = 2;
-    loop {
-        let keys: Vec<[Trs; 6]> = (0..=steps)
-            .map(|k| legs_at(geometry, path, end * k as f64 / steps as f64, radius))
+    let mut keys: Vec<[Trs; 6]> = (0..=steps).map(|k| at(k as f64 / steps as f64)).collect();
+    while steps < MAX_MOVE_STEPS {
+        let middles: Vec<[Trs; 6]> = (0..steps)
+            .map(|k| at((k as f64 + 0.5) / steps as f64))
             .collect();
-        if steps >= MAX_MOVE_STEPS {
-            return keys;
-        }
-        let within = keys.windows(2).enumerate().all(|(k, pair)| {
-            let middle = legs_at(
-                geometry,
-                path,
-                end * (k as f64 + 0.5) / steps as f64,
-                radius,
-            );
-            (0..6).all(|i| {
-                let (a, b) = (&pair[0][i], &pair[1][i]);
-                // The hemisphere the animation writes the second rotation in.
-                let q1 = if a.rotation.coords.dot(&b.rotation.coords) < 0.0 {
-                    UnitQuaternion::new_unchecked(-b.rotation.into_inner())
-                } else {
-                    b.rotation
-                };
-                let drawn = Trs {
-                    translation: a.translation,
-                    rotation: a.rotation.slerp(&q1, 0.5),
-                    scale: (a.scale + b.scale) * 0.5,
-                };
-                (leg_end(&drawn) - leg_end(&middle[i])).norm() <= tolerance
-            })
+        let within = keys.windows(2).zip(&middles).all(|(pair, middle)| {
+            (0..6).all(|i| halfway_within(&pair[0][i], &pair[1][i], &middle[i], tolerance))
         });
         if within {
-            return keys;
+            break;
         }
+        let last = keys[steps];
+        keys = keys
+            .iter()
+            .zip(&middles)
+            .flat_map(|(key, middle)| [*key, *middle])
+            .chain([last])
+            .collect();
         steps *= 2;
     }
+    keys
 }
 
 /// The scene of `hexapod move` along `path` as `check` validated it (module docs).
